@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+project(hilt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(HILT_BUILD_TESTS "Build the tests" ON)
+option(HILT_BUILD_BENCH "Build the benchmarks" ON)
+option(HILT_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+set(HILT_SAMPLES_DIR "${CMAKE_SOURCE_DIR}/../shared/samples" CACHE PATH
+    "Sample captures of an independent ICD implementation (tests skip when absent)")
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
+include(HiltHelpers)
+
+# Third-party dependencies: Debian 12 packages only (see DEVELOPERS.md).
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus>=3.1.6)
+
+# Software identity recorded with every run.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE HILT_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT HILT_GIT_HASH)
+  set(HILT_GIT_HASH "unknown")
+endif()
+
+# Libraries, in dependency order (see docs/architecture.md).
+add_subdirectory(core)
+add_subdirectory(rins_io)
+add_subdirectory(sim)
+add_subdirectory(turntable)
+add_subdirectory(estimation)
+add_subdirectory(db)
+add_subdirectory(procedures)
+add_subdirectory(harness)
+
+if(HILT_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HILT_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,2 @@
+# Google Benchmark programs, one per library that has a performance target.
+hilt_bench(rins_io_bench SOURCES rins_io_bench.cpp LIBS hilt::rins_io)

@@ -1,0 +1,1 @@
+# hilt::db — not built yet (see its issue).

@@ -1,0 +1,1 @@
+# hilt::estimation — not built yet (see its issue).

@@ -1,0 +1,15 @@
+# hilt (executable): CLI, station files, run orchestration, reports.
+configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/harness/version.hpp @ONLY)
+
+add_executable(hilt
+  main.cpp
+  command.cpp
+)
+target_include_directories(hilt PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(hilt PRIVATE
+  hilt::core
+  hilt::rins_io
+  CLI11::CLI11
+  spdlog::spdlog
+)
+hilt_warnings(hilt)

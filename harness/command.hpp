@@ -1,0 +1,33 @@
+#pragma once
+// Subcommand registry of the hilt executable. Each cmd_*.cpp registers one subcommand at static
+// initialisation, so adding a command touches only its own file and harness/CMakeLists.txt.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace hilt::harness {
+
+// What runs once the command line is parsed; returns the process exit code.
+using Action = std::function<int()>;
+// Adds the subcommand's options (and nested subcommands) to `sub`, returns its action.
+using CommandSetup = Action (*)(CLI::App& sub);
+
+struct CommandInfo {
+  std::string name;
+  std::string description;
+  CommandSetup setup;
+};
+
+struct RegisterCommand {
+  explicit RegisterCommand(CommandInfo info);
+};
+
+const std::vector<CommandInfo>& registered_commands();
+
+// Exit codes shared by all commands.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFail = 1;   // a verdict of fail (hilt run)
+inline constexpr int kExitError = 2;  // bad input, error, abort
+
+}  // namespace hilt::harness

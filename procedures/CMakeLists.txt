@@ -1,0 +1,1 @@
+# hilt::procedures — not built yet (see its issue).

@@ -1,0 +1,1 @@
+# hilt::sim — not built yet (see its issue).

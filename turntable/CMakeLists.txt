@@ -1,0 +1,1 @@
+# hilt::turntable — not built yet (see its issue).
