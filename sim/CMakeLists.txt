@@ -1,1 +1,7 @@
-# hilt::sim — not built yet (see its issue).
+# hilt::sim: the simulated world (site, turntable dynamics, unit gimbals, IMU, encoders, the
+# unit's navigation computer). See docs/simulator.md.
+hilt_library(sim SOURCES
+  axis_profile.cpp
+  turntable_model.cpp
+)
+target_link_libraries(hilt_sim PUBLIC hilt::core hilt::rins_io Eigen3::Eigen)

@@ -1,0 +1,60 @@
+#pragma once
+// Elementary rotation matrices, with the two conventions the ICDs use spelled out.
+// Active: R * v rotates the vector v right-handedly by a about the axis (same frame).
+// Passive (ICD RINS-SER-1): the transpose of the active one; it maps coordinates in a frame into
+// a frame that is turned right-handedly by a about the axis.
+#include <Eigen/Core>
+#include <cmath>
+
+namespace hilt::sim {
+
+inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kDegToRad = kPi / 180.0;
+inline constexpr double kRadToDeg = 180.0 / kPi;
+
+inline Eigen::Matrix3d active_x(double a_rad) {
+  const double c = std::cos(a_rad), s = std::sin(a_rad);
+  Eigen::Matrix3d r;
+  r << 1, 0, 0, 0, c, -s, 0, s, c;
+  return r;
+}
+inline Eigen::Matrix3d active_y(double a_rad) {
+  const double c = std::cos(a_rad), s = std::sin(a_rad);
+  Eigen::Matrix3d r;
+  r << c, 0, s, 0, 1, 0, -s, 0, c;
+  return r;
+}
+inline Eigen::Matrix3d active_z(double a_rad) {
+  const double c = std::cos(a_rad), s = std::sin(a_rad);
+  Eigen::Matrix3d r;
+  r << c, -s, 0, s, c, 0, 0, 0, 1;
+  return r;
+}
+
+// ICD RINS-SER-1: R_z(a) = [[cos a, sin a, 0], [-sin a, cos a, 0], [0, 0, 1]].
+inline Eigen::Matrix3d icd_R_z(double a_rad) { return active_z(a_rad).transpose(); }
+// ICD RINS-SER-1: R_y(a) = [[cos a, 0, -sin a], [0, 1, 0], [sin a, 0, cos a]].
+inline Eigen::Matrix3d icd_R_y(double a_rad) { return active_y(a_rad).transpose(); }
+
+// C_b^u of the ICD: maps body coordinates into IMU coordinates for the two encoder angles.
+inline Eigen::Matrix3d C_b_u(double inner_rad, double outer_rad) {
+  return icd_R_z(inner_rad) * icd_R_y(outer_rad);
+}
+
+inline Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// Wraps an angle in degrees into [0, 360).
+inline double wrap_360(double deg) noexcept {
+  double w = std::fmod(deg, 360.0);
+  if (w < 0) w += 360.0;
+  if (w >= 360.0) w -= 360.0;
+  return w;
+}
+// Wraps an angle in degrees into [-180, 180).
+inline double wrap_180(double deg) noexcept { return wrap_360(deg + 180.0) - 180.0; }
+
+}  // namespace hilt::sim
