@@ -1,0 +1,472 @@
+// hilt sim: the simulated rig as separate hardware (the unit on a pseudo-terminal or a TCP port,
+// paced to the wall clock times --time-scale), or a capture at full speed (--capture FILE).
+//
+// Structure (room for the turntable's Modbus server of issue 5): the World lives in a
+// sim::SharedWorld; the unit's link loop below (one thread: poll, advance, write) takes the
+// world's mutex for each step; another server runs in its own thread next to it and commands
+// the turntable between steps with shared.with_world([&](sim::World& w) { ... w.now() ... }).
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <pty.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+#include <sys/socket.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "harness/command.hpp"
+#include "sim/capture_program.hpp"
+#include "sim/shared_world.hpp"
+
+namespace hilt::harness {
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+
+struct SimOptions {
+  // Errors and delays.
+  double encoder_delay_s = 0, accel_delay_s = 0;
+  bool ideal = false;
+  std::optional<double> hysteresis_deg, outer_hysteresis_deg;
+  std::string encoder_harmonic, outer_encoder_harmonic;
+  std::string gyro_bias_dph, gyro_scale_ppm, accel_bias_ug, accel_scale_ppm;
+  std::optional<double> gyro_arw_dpsh, accel_vrw_ug_rhz;
+  bool fixed_bias_signs = false;
+  std::string initial_attitude_error_arcsec;
+  std::uint64_t seed = 1;
+  double lat_deg = 40.0, lon_deg = 116.0, height_m = 50.0;
+  double table_zero_azimuth_deg = 0.0;
+  bool imu_frames = false;
+  std::uint32_t counter_start = 0;
+  double bit_error_rate = 0.0, drop_rate = 0.0;
+  // Capture.
+  std::string capture_path;
+  std::string rates = "1,6,12";
+  int cycles = 4;
+  double outer_rate_dps = 30.0, outer_angle_deg = 180.0;
+  double rest_before_s = 10.0, gap_s = 5.0, rest_after_s = 10.0;
+  std::string compensate;
+  // Serving.
+  bool rins_pty = false;
+  std::optional<int> rins_tcp_port;
+  std::string pty_link;
+  double time_scale = 1.0;
+  std::optional<double> duration_s;
+};
+
+std::vector<double> parse_list(const std::string& text, const std::string& option,
+                               std::size_t min_n, std::size_t max_n) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(item, &used);
+      if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument(item);
+      values.push_back(v);
+    } catch (const std::exception&) {
+      throw InputError(option + ": '" + item + "' is not a number (in '" + text + "')");
+    }
+  }
+  if (values.size() < min_n || values.size() > max_n) {
+    std::ostringstream os;
+    os << option << ": expected " << min_n;
+    if (max_n != min_n) os << " to " << max_n;
+    os << " comma-separated values, got '" << text << "'";
+    throw InputError(os.str());
+  }
+  return values;
+}
+
+// One value for all three axes, or three values x,y,z.
+std::array<double, 3> parse_axes(const std::string& text, const std::string& option) {
+  const std::vector<double> v = parse_list(text, option, 1, 3);
+  if (v.size() == 2)
+    throw InputError(option + ": give one value or three (x,y,z), got '" + text + "'");
+  return v.size() == 1 ? std::array<double, 3>{v[0], v[0], v[0]}
+                       : std::array<double, 3>{v[0], v[1], v[2]};
+}
+
+sim::WorldConfig build_config(const SimOptions& o) {
+  sim::WorldConfig c;
+  c.site = {o.lat_deg, o.lon_deg, o.height_m};
+  if (o.ideal) c.make_ideal();
+  c.encoder_delay_s = o.encoder_delay_s;
+  c.accel_delay_s = o.accel_delay_s;
+  if (o.hysteresis_deg) c.inner_encoder.hysteresis_deg = *o.hysteresis_deg;
+  if (o.outer_hysteresis_deg) c.outer_encoder.hysteresis_deg = *o.outer_hysteresis_deg;
+  auto harmonic = [](const std::string& text, const char* option, sim::EncoderErrors& e) {
+    if (text.empty()) return;
+    const std::vector<double> v = parse_list(text, option, 1, 2);
+    e.harmonic_amp_deg = v[0];
+    e.harmonic_phase_deg = v.size() > 1 ? v[1] : 0.0;
+  };
+  harmonic(o.encoder_harmonic, "--encoder-harmonic", c.inner_encoder);
+  harmonic(o.outer_encoder_harmonic, "--outer-encoder-harmonic", c.outer_encoder);
+  if (!o.gyro_bias_dph.empty()) c.imu.gyro_bias_dph = parse_axes(o.gyro_bias_dph, "--gyro-bias");
+  if (!o.gyro_scale_ppm.empty())
+    c.imu.gyro_scale_ppm = parse_axes(o.gyro_scale_ppm, "--gyro-scale");
+  if (!o.accel_bias_ug.empty()) c.imu.accel_bias_ug = parse_axes(o.accel_bias_ug, "--accel-bias");
+  if (!o.accel_scale_ppm.empty()) {
+    c.imu.accel_scale_ppm = parse_axes(o.accel_scale_ppm, "--accel-scale");
+  }
+  if (o.gyro_arw_dpsh) c.imu.gyro_arw_dpsh = *o.gyro_arw_dpsh;
+  if (o.accel_vrw_ug_rhz) c.imu.accel_vrw_ug_rhz = *o.accel_vrw_ug_rhz;
+  if (o.fixed_bias_signs) c.imu.random_bias_signs = false;
+  if (!o.initial_attitude_error_arcsec.empty()) {
+    const std::vector<double> v =
+        parse_list(o.initial_attitude_error_arcsec, "--initial-attitude-error", 3, 3);
+    c.initial_attitude_error_arcsec = {v[0], v[1], v[2]};
+  }
+  c.seed = o.seed;
+  c.table_zero_azimuth_deg = o.table_zero_azimuth_deg;
+  c.imu_frames = o.imu_frames;
+  c.counter_start = o.counter_start;
+  c.link.bit_error_rate = o.bit_error_rate;
+  c.link.frame_drop_rate = o.drop_rate;
+  c.validate();
+  return c;
+}
+
+// ---- capture at full speed ---------------------------------------------------------------------
+
+int run_capture_mode(const SimOptions& o, const sim::WorldConfig& config) {
+  sim::CaptureProgram program;
+  program.inner_rates_dps = parse_list(o.rates, "--rates", 1, 64);
+  program.cycles = o.cycles;
+  program.outer_rate_dps = o.outer_rate_dps;
+  program.outer_angle_deg = o.outer_angle_deg;
+  program.rest_before_s = o.rest_before_s;
+  program.gap_s = o.gap_s;
+  program.rest_after_s = o.rest_after_s;
+  if (!o.compensate.empty()) {
+    const std::vector<double> v = parse_list(o.compensate, "--compensate", 2, 2);
+    program.compensation_s = std::array<double, 2>{v[0], v[1]};
+  }
+  program.validate();
+  auto world = std::make_unique<sim::World>(config);
+  sim::FileSink file(o.capture_path);
+  const auto t0 = std::chrono::steady_clock::now();
+  const sim::CaptureSummary summary =
+      sim::run_capture(*world, program, file, [](double t, double total) {
+        spdlog::debug("capture: {:.0f} of {:.0f} s of rig time", t, total);
+      });
+  file.close();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  spdlog::info("capture: {} ({} bytes, {} cycles, {:.1f} s of rig time in {:.2f} s)",
+               o.capture_path, file.bytes(), summary.cycles, summary.duration_s, wall);
+  for (const sim::SchemeRun& s : summary.schemes) {
+    std::cout << "scheme inner_rate_dps=" << s.inner_rate_dps << " t_start_s=" << s.t_start_s
+              << " t_end_s=" << s.t_end_s << '\n';
+  }
+  return kExitOk;
+}
+
+// ---- the unit as separate hardware -------------------------------------------------------------
+
+struct Fd {
+  int fd = -1;
+  Fd() = default;
+  explicit Fd(int f) : fd(f) {}
+  Fd(Fd&& other) noexcept : fd(std::exchange(other.fd, -1)) {}
+  Fd& operator=(Fd&& other) noexcept {
+    if (this != &other) {
+      reset();
+      fd = std::exchange(other.fd, -1);
+    }
+    return *this;
+  }
+  ~Fd() { reset(); }
+  void reset() noexcept {
+    if (fd >= 0) ::close(fd);
+    fd = -1;
+  }
+  explicit operator bool() const noexcept { return fd >= 0; }
+};
+
+[[noreturn]] void sys_error(const std::string& what) {
+  throw Error(what + ": " + std::strerror(errno));
+}
+
+void set_nonblocking(int fd) {
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags < 0 || ::fcntl(fd, F_SETFL, flags | O_NONBLOCK) < 0) sys_error("fcntl O_NONBLOCK");
+}
+
+// The unit's side of the link: a pty master, or the one TCP client of a listening socket.
+// Outgoing bytes wait in a bounded queue; when the reader does not keep up (or nobody is
+// connected), bytes beyond the bound are dropped and counted, as on a real serial line.
+class UnitLink {
+ public:
+  static constexpr std::size_t kMaxQueued = 1 << 20;
+
+  static UnitLink open_pty(const std::string& link_path) {
+    UnitLink link;
+    int master = -1, slave = -1;
+    char name[256] = {};
+    if (::openpty(&master, &slave, name, nullptr, nullptr) < 0) sys_error("openpty");
+    link.data_ = Fd(master);
+    link.pty_slave_ = Fd(slave);  // kept open: the master never sees a hang-up between clients
+    termios tio{};
+    if (::tcgetattr(slave, &tio) == 0) {
+      ::cfmakeraw(&tio);
+      ::cfsetispeed(&tio, B460800);
+      ::cfsetospeed(&tio, B460800);
+      ::tcsetattr(slave, TCSANOW, &tio);
+    }
+    set_nonblocking(master);
+    link.description_ = name;
+    if (!link_path.empty()) {
+      std::error_code ec;
+      std::filesystem::remove(link_path, ec);
+      std::filesystem::create_symlink(name, link_path, ec);
+      if (ec)
+        throw Error("cannot create the link " + link_path + " to " + name + ": " + ec.message());
+      link.symlink_ = link_path;
+    }
+    return link;
+  }
+
+  static UnitLink open_tcp(int port) {
+    UnitLink link;
+    link.listen_ = Fd(::socket(AF_INET, SOCK_STREAM, 0));
+    if (!link.listen_) sys_error("socket");
+    const int one = 1;
+    ::setsockopt(link.listen_.fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<std::uint16_t>(port));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::bind(link.listen_.fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) < 0) {
+      sys_error("--rins-tcp: cannot bind 127.0.0.1:" + std::to_string(port));
+    }
+    if (::listen(link.listen_.fd, 1) < 0) sys_error("listen");
+    socklen_t len = sizeof addr;
+    ::getsockname(link.listen_.fd, reinterpret_cast<sockaddr*>(&addr), &len);
+    set_nonblocking(link.listen_.fd);
+    link.description_ = "tcp:127.0.0.1:" + std::to_string(ntohs(addr.sin_port));
+    return link;
+  }
+
+  UnitLink(UnitLink&&) noexcept = default;
+  ~UnitLink() {
+    if (!symlink_.empty()) {
+      std::error_code ec;
+      std::filesystem::remove(symlink_, ec);
+    }
+  }
+
+  const std::string& description() const noexcept { return description_; }
+  std::uint64_t dropped_bytes() const noexcept { return dropped_; }
+
+  void queue(const std::vector<std::uint8_t>& bytes) {
+    const std::size_t room = kMaxQueued > queued_.size() ? kMaxQueued - queued_.size() : 0;
+    const std::size_t n = std::min(room, bytes.size());
+    queued_.insert(queued_.end(), bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n));
+    dropped_ += bytes.size() - n;
+  }
+
+  // poll() entries for this link; returns how many were added.
+  void add_pollfds(std::vector<pollfd>& fds) const {
+    if (listen_) fds.push_back({listen_.fd, POLLIN, 0});
+    if (data_) {
+      fds.push_back({data_.fd, static_cast<short>(POLLIN | (queued_.empty() ? 0 : POLLOUT)), 0});
+    }
+  }
+
+  // Accepts, reads (bytes to on_bytes) and writes what it can; never blocks.
+  template <class OnBytes>
+  void service(OnBytes&& on_bytes) {
+    if (listen_) {
+      const int client = ::accept(listen_.fd, nullptr, nullptr);
+      if (client >= 0) {
+        if (data_) spdlog::info("sim: new connection replaces the previous one");
+        data_ = Fd(client);
+        set_nonblocking(client);
+        spdlog::info("sim: host connected on {}", description_);
+      }
+    }
+    if (!data_) {
+      dropped_ += queued_.size();  // nobody connected: the bytes go nowhere
+      queued_.clear();
+      return;
+    }
+    std::uint8_t buffer[4096];
+    for (;;) {
+      const ssize_t n = ::read(data_.fd, buffer, sizeof buffer);
+      if (n > 0) {
+        on_bytes(std::span<const std::uint8_t>(buffer, static_cast<std::size_t>(n)));
+        continue;
+      }
+      if (n == 0 || (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) {
+        if (listen_) {  // TCP client gone: wait for the next one
+          spdlog::info("sim: host disconnected");
+          data_.reset();
+          return;
+        }
+      }
+      break;
+    }
+    while (!queued_.empty()) {
+      const ssize_t n = ::write(data_.fd, queued_.data(), queued_.size());
+      if (n <= 0) break;
+      queued_.erase(queued_.begin(), queued_.begin() + n);
+    }
+  }
+
+ private:
+  UnitLink() = default;
+  Fd listen_, data_, pty_slave_;
+  std::string description_, symlink_;
+  std::vector<std::uint8_t> queued_;
+  std::uint64_t dropped_ = 0;
+};
+
+int run_server_mode(const SimOptions& o, const sim::WorldConfig& config) {
+  if (!(o.time_scale > 0.0) || !std::isfinite(o.time_scale) || o.time_scale > 10000.0) {
+    throw InputError("--time-scale: must be within (0, 10000], got " +
+                     std::to_string(o.time_scale));
+  }
+  if (o.duration_s && !(*o.duration_s > 0.0)) throw InputError("--duration: must be positive");
+  sim::SharedWorld shared(config);
+  UnitLink link =
+      o.rins_tcp_port ? UnitLink::open_tcp(*o.rins_tcp_port) : UnitLink::open_pty(o.pty_link);
+  // The device path (or tcp:HOST:PORT) on stdout, as socat prints it; logs go to stderr.
+  std::cout << link.description() << std::endl;
+  spdlog::info("sim: unit on {}, time scale {}", link.description(), o.time_scale);
+  // (issue 5: the turntable's Modbus server starts here, in its own thread, on `shared`.)
+
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
+  ::signal(SIGPIPE, SIG_IGN);
+
+  sim::VectorSink out;
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::vector<pollfd> fds;
+  double rig_time = 0.0;
+  while (g_stop_signal == 0) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    rig_time = elapsed * o.time_scale;
+    if (o.duration_s) rig_time = std::min(rig_time, *o.duration_s);
+    shared.with_world([&](sim::World& w) { w.advance_to(rig_time, out); });
+    if (!out.bytes().empty()) {
+      link.queue(out.bytes());
+      out.bytes().clear();
+    }
+    link.service([&](std::span<const std::uint8_t> bytes) {
+      shared.with_world([&](sim::World& w) { w.receive(bytes); });
+    });
+    if (o.duration_s && rig_time >= *o.duration_s) break;
+    fds.clear();
+    link.add_pollfds(fds);
+    // Wake at least once per navigation cycle of wall time (bounded to 1..5 ms).
+    const int timeout_ms = std::clamp(static_cast<int>(5.0 / o.time_scale), 1, 5);
+    if (::poll(fds.data(), fds.size(), timeout_ms) < 0 && errno != EINTR) sys_error("poll");
+  }
+  // Last bytes out (best effort), then a summary.
+  link.service([](std::span<const std::uint8_t>) {});
+  const double t_end = shared.with_world([](sim::World& w) { return w.now(); });
+  spdlog::info("sim: stopped{} at {:.3f} s of rig time; {} bytes dropped on the link",
+               g_stop_signal ? " by signal" : "", t_end, link.dropped_bytes());
+  return kExitOk;
+}
+
+Action setup(CLI::App& sub) {
+  auto o = std::make_shared<SimOptions>();
+  sub.add_option("--encoder-delay", o->encoder_delay_s,
+                 "gyro-encoder asynchrony dt_ge, s (encoder leads when positive; |S| <= 0.01)");
+  sub.add_option("--accel-delay", o->accel_delay_s,
+                 "gyro-accelerometer asynchrony dt_ga, s (accelerometer lags when positive)");
+  sub.add_flag("--ideal", o->ideal,
+               "every sensor error off (only the delays and quantisation remain); error options "
+               "given as well still apply");
+  sub.add_option("--hysteresis", o->hysteresis_deg,
+                 "inner encoder hysteresis, deg: forward minus backward reading error");
+  sub.add_option("--outer-hysteresis", o->outer_hysteresis_deg, "outer encoder hysteresis, deg");
+  sub.add_option("--encoder-harmonic", o->encoder_harmonic,
+                 "inner encoder first-harmonic error AMP_DEG[,PHASE_DEG]");
+  sub.add_option("--outer-encoder-harmonic", o->outer_encoder_harmonic,
+                 "outer encoder first-harmonic error AMP_DEG[,PHASE_DEG]");
+  sub.add_option("--gyro-bias", o->gyro_bias_dph, "gyro bias deg/h: one value or x,y,z (0.005)");
+  sub.add_option("--gyro-arw", o->gyro_arw_dpsh, "angle random walk deg/sqrt(h) (0.0005)");
+  sub.add_option("--gyro-scale", o->gyro_scale_ppm, "gyro scale-factor error ppm: one or x,y,z");
+  sub.add_option("--accel-bias", o->accel_bias_ug, "accelerometer bias ug: one or x,y,z (20)");
+  sub.add_option("--accel-vrw", o->accel_vrw_ug_rhz, "velocity random walk ug/sqrt(Hz) (5)");
+  sub.add_option("--accel-scale", o->accel_scale_ppm, "accelerometer scale-factor error ppm");
+  sub.add_flag("--fixed-bias-signs", o->fixed_bias_signs,
+               "use the bias values as given (default: each axis' sign drawn from the seed)");
+  sub.add_option("--initial-attitude-error", o->initial_attitude_error_arcsec,
+                 "navigation start error E,N,U arcsec (rotation vector of the computed frame)");
+  sub.add_option("--seed", o->seed, "random seed (same seed, same bytes)");
+  sub.add_option("--lat", o->lat_deg, "site latitude deg (40)");
+  sub.add_option("--lon", o->lon_deg, "site longitude deg (116)");
+  sub.add_option("--height", o->height_m, "site height m (50)");
+  sub.add_option("--table-zero-azimuth", o->table_zero_azimuth_deg,
+                 "azimuth of the turntable's zero, deg (0: the unit starts at East-North-Up)");
+  sub.add_flag("--imu-frames", o->imu_frames, "also send the optional IMU frame each cycle");
+  sub.add_option("--counter-start", o->counter_start, "cycle counter of the first frame");
+  sub.add_option("--bit-error-rate", o->bit_error_rate, "link bit error rate (0)");
+  sub.add_option("--drop-rate", o->drop_rate, "fraction of frames not sent (0)");
+
+  sub.add_option("--capture", o->capture_path,
+                 "write a capture FILE at full speed with no link, then exit");
+  sub.add_option("--rates", o->rates, "capture: inner rates deg/s, comma-separated (1,6,12)");
+  sub.add_option("--cycles", o->cycles, "capture: inner cycles per step (4)");
+  sub.add_option("--outer-rate", o->outer_rate_dps, "capture: outer rate deg/s (30)");
+  sub.add_option("--outer-angle", o->outer_angle_deg, "capture: outer angle deg (180)");
+  sub.add_option("--rest-before", o->rest_before_s,
+                 "capture: rest before the first scheme, s (10)");
+  sub.add_option("--gap", o->gap_s, "capture: rest between schemes, s (5)");
+  sub.add_option("--rest-after", o->rest_after_s, "capture: rest after the last scheme, s (10)");
+  sub.add_option("--compensate", o->compensate,
+                 "capture: send SET_COMPENSATION ENCODER_S,ACCEL_S before the first scheme");
+
+  auto* pty = sub.add_flag("--rins-pty", o->rins_pty, "the unit on a pseudo-terminal (default)");
+  auto* tcp = sub.add_option("--rins-tcp", o->rins_tcp_port,
+                             "the unit on TCP PORT at 127.0.0.1 (0: any free port; printed)");
+  pty->excludes(tcp);
+  sub.add_option("--pty-link", o->pty_link, "also make PATH a symlink to the pty device");
+  sub.add_option("--time-scale", o->time_scale, "rig seconds per wall second (1)");
+  sub.add_option("--duration", o->duration_s, "stop after S seconds of rig time");
+
+  return [o]() -> int {
+    if (o->rins_tcp_port && (*o->rins_tcp_port < 0 || *o->rins_tcp_port > 65535)) {
+      throw InputError("--rins-tcp: port must be within 0..65535");
+    }
+    const sim::WorldConfig config = build_config(*o);
+    if (!o->capture_path.empty()) {
+      if (o->rins_pty || o->rins_tcp_port) {
+        throw InputError("--capture runs with no link: drop --rins-pty/--rins-tcp");
+      }
+      return run_capture_mode(*o, config);
+    }
+    return run_server_mode(*o, config);
+  };
+}
+
+const RegisterCommand kRegister{
+    {"sim", "the simulated rig: the unit on a pty or TCP port, or a capture at full speed", setup}};
+
+}  // namespace
+}  // namespace hilt::harness

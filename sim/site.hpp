@@ -1,0 +1,33 @@
+#pragma once
+// The test site on the WGS-84 ellipsoid: normal gravity (Somigliana with the second-order
+// free-air term), earth rate, radii of curvature. Shared by the true world and the unit's
+// navigation computer, so at rest with ideal sensors they agree to rounding.
+#include <Eigen/Core>
+
+namespace hilt::sim {
+
+inline constexpr double kEarthRateRps = 7.292115e-5;
+inline constexpr double kWgs84A = 6378137.0;
+inline constexpr double kWgs84F = 1.0 / 298.257223563;
+inline constexpr double kWgs84E2 = 0.00669437999013;
+inline constexpr double kStandardGravity = 9.80665;  // for ug and ug/sqrt(Hz)
+
+struct Site {
+  double lat_deg = 40.0;
+  double lon_deg = 116.0;
+  double height_m = 50.0;
+};
+
+// WGS-84 normal gravity, m/s^2, at geodetic latitude and ellipsoidal height.
+double normal_gravity_mps2(double lat_rad, double height_m) noexcept;
+
+struct EarthRadii {
+  double meridian_m;  // R_M, north-south curvature
+  double normal_m;    // R_N, prime vertical
+};
+EarthRadii earth_radii(double lat_rad) noexcept;
+
+// Earth rate in East-North-Up at a latitude.
+Eigen::Vector3d w_ie_n(double lat_rad) noexcept;
+
+}  // namespace hilt::sim

@@ -1,0 +1,49 @@
+#pragma once
+// The true kinematics of the IMU frame u: the site (earth rate, normal gravity), the turntable
+// (body b in ENU n) and the unit's gimbals (u in b, C_b^u of ICD RINS-SER-1), evaluated
+// analytically at any time, and the exact sensor increments over an interval:
+//   gyro:          integral of w_iu_u(t) dt = C_b^u (C_n^b w_ie_n + w_nb_b) + w_bu_u
+//   accelerometer: integral of f_u(t) dt,   f_u = C_b^u C_n^b (0, 0, g)
+// The IMU sits at the centre of rotation (no lever arm), the site is fixed on the earth.
+// Each interval is split at the profiles' breakpoints (where an acceleration changes) and each
+// smooth piece is integrated by 4-point Gauss-Legendre, so the result does not depend on a
+// sub-step and is exact to rounding for the motions of a scheme.
+#include <Eigen/Core>
+
+#include "sim/gimbal_model.hpp"
+#include "sim/site.hpp"
+#include "sim/turntable_model.hpp"
+
+namespace hilt::sim {
+
+class TrueMotion {
+ public:
+  TrueMotion(const TurntableModel& table, const GimbalModel& gimbals, const Site& site);
+
+  Eigen::Vector3d w_iu_u(double t_s) const;  // rad/s
+  Eigen::Vector3d f_u(double t_s) const;     // m/s^2
+  Eigen::Matrix3d C_u_n(double t_s) const;
+  Eigen::Matrix3d C_b_u(double t_s) const;  // from the true gimbal angles
+
+  Eigen::Vector3d gyro_increment(double t0_s, double t1_s) const;   // rad
+  Eigen::Vector3d accel_increment(double t0_s, double t1_s) const;  // m/s
+
+  double gravity_mps2() const noexcept { return gravity_; }
+  const Eigen::Vector3d& w_ie_n() const noexcept { return w_ie_n_; }
+
+ private:
+  struct TableTerms {
+    Eigen::Vector3d w_ib_b;  // C_n^b w_ie_n + w_nb_b
+    Eigen::Vector3d f_b;     // C_n^b (0, 0, g)
+  };
+  TableTerms table_terms(double t_s) const;
+  template <class F>
+  Eigen::Vector3d integrate(double t0_s, double t1_s, F&& integrand) const;
+
+  const TurntableModel& table_;
+  const GimbalModel& gimbals_;
+  double gravity_;
+  Eigen::Vector3d w_ie_n_;
+};
+
+}  // namespace hilt::sim

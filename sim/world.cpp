@@ -1,0 +1,272 @@
+#include "sim/world.hpp"
+
+#include <cmath>
+
+#include "rins_io/byte_order.hpp"
+#include "rins_io/codec.hpp"
+#include "sim/rotations.hpp"
+
+namespace hilt::sim {
+namespace {
+
+constexpr double kArcsecToRad = kDegToRad / 3600.0;
+constexpr std::size_t kFlushBytes = 1 << 16;
+constexpr std::uint64_t kForgetEveryCycles = 2000;
+constexpr double kKeepHistoryS = 1.0;  // > the largest delay, for samples at shifted times
+
+Eigen::Vector3d to_vector(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
+// Unwrapped reading: the new reading taken as the nearest turn to the previous one.
+double unwrap_near(double reading_deg, double previous_deg) {
+  return previous_deg + wrap_180(reading_deg - previous_deg);
+}
+
+Eigen::Matrix3d attitude_error(const std::array<double, 3>& error_arcsec) {
+  const Eigen::Vector3d psi = to_vector(error_arcsec) * kArcsecToRad;
+  return rotation_vector_to_quaternion(psi).toRotationMatrix();
+}
+
+bool finite_all(std::initializer_list<double> values) {
+  for (double v : values) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+World::World(const WorldConfig& config)
+    : config_((config.validate(), config)),
+      table_(config.table_limits, config.table_zero_azimuth_deg),
+      motion_(table_, gimbals_, config.site),
+      inner_encoder_(config.inner_encoder),
+      outer_encoder_(config.outer_encoder),
+      noise_rng_(config.seed),
+      link_rng_(config.seed ^ 0x6C696E6B6C696E6Bull),
+      parser_(std::make_unique<rins::StreamParser>(handler_)) {
+  const ImuErrors& imu = config_.imu;
+  Random sign_rng(config.seed ^ 0x7369676E73696773ull);
+  Eigen::Vector3d gyro_sign(1, 1, 1), accel_sign(1, 1, 1);
+  if (imu.random_bias_signs) {
+    for (int i = 0; i < 3; ++i) gyro_sign[i] = sign_rng.uniform() < 0.5 ? -1.0 : 1.0;
+    for (int i = 0; i < 3; ++i) accel_sign[i] = sign_rng.uniform() < 0.5 ? -1.0 : 1.0;
+  }
+  gyro_bias_rps_ = to_vector(imu.gyro_bias_dph).cwiseProduct(gyro_sign) * (kDegToRad / 3600.0);
+  accel_bias_mps2_ =
+      to_vector(imu.accel_bias_ug).cwiseProduct(accel_sign) * (1e-6 * kStandardGravity);
+  gyro_scale_ = Eigen::Vector3d::Ones() + to_vector(imu.gyro_scale_ppm) * 1e-6;
+  accel_scale_ = Eigen::Vector3d::Ones() + to_vector(imu.accel_scale_ppm) * 1e-6;
+  // Random walks: white increments with sigma = N sqrt(T).
+  gyro_sigma_rad_ = imu.gyro_arw_dpsh * kDegToRad / 60.0 * std::sqrt(kCycleS);
+  accel_sigma_mps_ = imu.accel_vrw_ug_rhz * 1e-6 * kStandardGravity * std::sqrt(kCycleS);
+  if (config_.link.bit_error_rate > 0) {
+    bits_to_next_error_ =
+        std::floor(std::log(1.0 - link_rng_.uniform()) / std::log1p(-config_.link.bit_error_rate));
+  }
+  out_.reserve(2 * kFlushBytes);
+  reset_navigation(config_.site.lat_deg * kDegToRad, config_.site.lon_deg * kDegToRad,
+                   config_.site.height_m);
+}
+
+void World::reset_navigation(double lat_rad, double lon_rad, double height_m) {
+  const Eigen::Matrix3d C_u_n = motion_.C_u_n(now());
+  nav_.reset(attitude_error(config_.initial_attitude_error_arcsec) * C_u_n, lat_rad, lon_rad,
+             height_m);
+}
+
+void World::CommandHandler::on_frame(const rins::RawFrame& frame) {
+  world.last_ack_ = world.execute(frame.id, frame.payload);
+  rins::encode(rins::Ack{frame.id, world.last_ack_}, world.out_);
+  world.emit(world.out_.size() - 8);
+}
+
+void World::receive(std::span<const std::uint8_t> bytes) { parser_->feed(bytes); }
+
+rins::AckResult World::command(const rins::Command& command) {
+  std::vector<std::uint8_t> frame;
+  rins::encode(command, frame);
+  last_ack_ = rins::AckResult::kUnknownCommand;
+  receive(frame);
+  return last_ack_;
+}
+
+rins::AckResult World::execute(std::uint8_t id, std::span<const std::uint8_t> payload) {
+  using rins::AckResult;
+  const int size = rins::payload_size(id);
+  const bool is_command = id >= static_cast<std::uint8_t>(rins::MessageId::kSetScheme) &&
+                          id <= static_cast<std::uint8_t>(rins::MessageId::kNavReset);
+  if (!is_command || size < 0) return AckResult::kUnknownCommand;
+  if (payload.size() != static_cast<std::size_t>(size)) return AckResult::kBadLength;
+  rins::Message message;
+  rins::decode(id, payload, message);
+  const double t = now();
+  const bool busy = gimbals_.busy(t);
+
+  if (const auto* m = std::get_if<rins::SetScheme>(&message)) {
+    if (busy) return AckResult::kBusy;
+    const double inner = m->inner_rate_dps, outer = m->outer_rate_dps, angle = m->outer_angle_deg;
+    if (!finite_all({inner, outer, angle}) || inner < rins::kMinInnerRateDps ||
+        inner > rins::kMaxInnerRateDps || m->inner_cycles < rins::kMinInnerCycles ||
+        m->inner_cycles > rins::kMaxInnerCycles || outer < rins::kMinOuterRateDps ||
+        outer > rins::kMaxOuterRateDps || angle < rins::kMinOuterAngleDeg ||
+        angle > rins::kMaxOuterAngleDeg) {
+      return AckResult::kOutOfRange;
+    }
+    scheme_ = {inner, m->inner_cycles, outer, angle};
+    return AckResult::kOk;
+  }
+  if (std::holds_alternative<rins::StartScheme>(message)) {
+    if (busy) return AckResult::kBusy;
+    gimbals_.start_scheme(scheme_, t);
+    return AckResult::kOk;
+  }
+  if (std::holds_alternative<rins::Stop>(message)) {
+    gimbals_.stop(t);
+    return AckResult::kOk;
+  }
+  if (const auto* m = std::get_if<rins::SetCompensation>(&message)) {
+    if (!finite_all({m->encoder_delay_s, m->accel_delay_s}) ||
+        std::abs(m->encoder_delay_s) > rins::kMaxCompensationS ||
+        std::abs(m->accel_delay_s) > rins::kMaxCompensationS) {
+      return AckResult::kOutOfRange;
+    }
+    comp_ge_s_ = m->encoder_delay_s;
+    comp_ga_s_ = m->accel_delay_s;
+    return AckResult::kOk;
+  }
+  if (const auto* m = std::get_if<rins::NavReset>(&message)) {
+    if (busy) return AckResult::kBusy;
+    const double h = m->height_m;
+    if (!finite_all({m->lat_deg, m->lon_deg, h}) || std::abs(m->lat_deg) > 89.0 ||
+        m->lon_deg < -180.0 || m->lon_deg > 360.0 || h < -1000.0 || h > 10000.0) {
+      return AckResult::kOutOfRange;
+    }
+    reset_navigation(m->lat_deg * kDegToRad, m->lon_deg * kDegToRad, h);
+    return AckResult::kOk;
+  }
+  return AckResult::kUnknownCommand;
+}
+
+double World::compensated_encoder_deg(const std::array<double, 4>& history) const noexcept {
+  // The reading of time t - comp_ge, from the readings of the last cycles (linear; beyond the
+  // newest it extrapolates with the newest rate).
+  const double back = comp_ge_s_ / kCycleS;  // in cycles, within [-2, 2]
+  if (back <= 0.0) return history[0] - back * (history[0] - history[1]);
+  const int i = std::min(2, static_cast<int>(back));
+  const double frac = back - i;
+  return history[i] + frac * (history[i + 1] - history[i]);
+}
+
+void World::run_cycle() {
+  const double t0 = static_cast<double>(cycles_) * kCycleS;
+  const double t1 = static_cast<double>(cycles_ + 1) * kCycleS;
+
+  // Sensors: the gyro over [t0, t1]; the accelerometer dt_ga earlier.
+  const double dga = config_.accel_delay_s;
+  Eigen::Vector3d dtheta = motion_.gyro_increment(t0, t1);
+  Eigen::Vector3d dv = motion_.accel_increment(t0 - dga, t1 - dga);
+  dtheta = gyro_scale_.cwiseProduct(dtheta) + gyro_bias_rps_ * kCycleS;
+  dv = accel_scale_.cwiseProduct(dv) + accel_bias_mps2_ * kCycleS;
+  if (gyro_sigma_rad_ > 0) {
+    for (int i = 0; i < 3; ++i) dtheta[i] += gyro_sigma_rad_ * noise_rng_.normal();
+  }
+  if (accel_sigma_mps_ > 0) {
+    for (int i = 0; i < 3; ++i) dv[i] += accel_sigma_mps_ * noise_rng_.normal();
+  }
+
+  // Encoders: the true angles dt_ge later.
+  const double te = t1 + config_.encoder_delay_s;
+  const ProfileSample inner = gimbals_.inner().at(te);
+  const ProfileSample outer = gimbals_.outer().at(te);
+  const std::uint32_t inner_counts = inner_encoder_.read(inner.angle_deg, inner.rate_dps);
+  const std::uint32_t outer_counts = outer_encoder_.read(outer.angle_deg, outer.rate_dps);
+  const double inner_deg = EncoderModel::counts_to_deg(inner_counts);
+  const double outer_deg = EncoderModel::counts_to_deg(outer_counts);
+  if (!have_history_) {
+    inner_history_deg_.fill(inner_deg);
+    outer_history_deg_.fill(outer_deg);
+    prev_dv_ = dv;
+    have_history_ = true;
+  }
+  for (int i = 3; i > 0; --i) {
+    inner_history_deg_[i] = inner_history_deg_[i - 1];
+    outer_history_deg_[i] = outer_history_deg_[i - 1];
+  }
+  inner_history_deg_[0] = unwrap_near(inner_deg, inner_history_deg_[1]);
+  outer_history_deg_[0] = unwrap_near(outer_deg, outer_history_deg_[1]);
+
+  // Navigation with the unit's compensation: accelerometer advanced, encoders delayed.
+  const Eigen::Vector3d dv_used = dv + (comp_ga_s_ / kCycleS) * (dv - prev_dv_);
+  prev_dv_ = dv;
+  nav_.update(dtheta, dv_used, kCycleS);
+  const double phi_in = compensated_encoder_deg(inner_history_deg_) * kDegToRad;
+  const double phi_out = compensated_encoder_deg(outer_history_deg_) * kDegToRad;
+  const Eigen::Matrix3d C_b_n = nav_.C_u_n() * sim::C_b_u(phi_in, phi_out);
+
+  rins::NavFrame& f = last_nav_;
+  f.counter = static_cast<std::uint32_t>(config_.counter_start + cycles_);
+  const int step = gimbals_.step(t1);
+  f.status = static_cast<std::uint16_t>(rins::kStatusNavValid |
+                                        (gimbals_.moving(t1) ? rins::kStatusGimbalsMoving : 0) |
+                                        (step << rins::kStatusStepShift));
+  f.heading_deg = wrap_360(std::atan2(C_b_n(0, 1), C_b_n(1, 1)) * kRadToDeg);
+  f.pitch_deg = std::asin(std::clamp(C_b_n(2, 1), -1.0, 1.0)) * kRadToDeg;
+  f.roll_deg = std::atan2(-C_b_n(2, 0), C_b_n(2, 2)) * kRadToDeg;
+  f.vel_east_mps = nav_.v_n().x();
+  f.vel_north_mps = nav_.v_n().y();
+  f.vel_up_mps = nav_.v_n().z();
+  f.lat_deg = nav_.lat_rad() * kRadToDeg;
+  f.lon_deg = nav_.lon_rad() * kRadToDeg;
+  f.height_m = static_cast<float>(nav_.height_m());
+  f.inner_counts = inner_counts;
+  f.outer_counts = outer_counts;
+
+  const double drop = config_.link.frame_drop_rate;
+  if (drop == 0.0 || link_rng_.uniform() >= drop) {
+    const std::size_t start = out_.size();
+    rins::encode(f, out_);
+    emit(start);
+  }
+  if (config_.imu_frames && (drop == 0.0 || link_rng_.uniform() >= drop)) {
+    const rins::ImuFrame imu{
+        f.counter, {dtheta.x(), dtheta.y(), dtheta.z()}, {dv.x(), dv.y(), dv.z()}};
+    const std::size_t start = out_.size();
+    rins::encode(imu, out_);
+    emit(start);
+  }
+  ++cycles_;
+  if (cycles_ % kForgetEveryCycles == 0) {
+    table_.forget_before(now() - kKeepHistoryS);
+    gimbals_.forget_before(now() - kKeepHistoryS);
+  }
+}
+
+void World::emit(std::size_t frame_start) {
+  if (config_.link.bit_error_rate <= 0.0) return;
+  const double bits = 8.0 * static_cast<double>(out_.size() - frame_start);
+  while (bits_to_next_error_ < bits) {
+    const auto bit = static_cast<std::size_t>(bits_to_next_error_);
+    out_[frame_start + bit / 8] ^= static_cast<std::uint8_t>(1u << (bit % 8));
+    bits_to_next_error_ += 1.0 + std::floor(std::log(1.0 - link_rng_.uniform()) /
+                                            std::log1p(-config_.link.bit_error_rate));
+  }
+  bits_to_next_error_ -= bits;
+}
+
+void World::advance_to(double t_s, ByteSink& sink) {
+  // Cycle j runs when its end (j+1)T <= t_s (with a little slack for rounding of t_s).
+  const double target_cycles = std::floor(t_s / kCycleS + 1e-9);
+  while (static_cast<double>(cycles_) < target_cycles) {
+    run_cycle();
+    if (out_.size() >= kFlushBytes) {
+      sink.write(out_);
+      out_.clear();
+    }
+  }
+  if (!out_.empty()) {
+    sink.write(out_);
+    out_.clear();
+  }
+}
+
+}  // namespace hilt::sim
