@@ -1,3 +1,3 @@
 hilt_test(sim_tests
-  SOURCES axis_profile_test.cpp turntable_model_test.cpp
+  SOURCES axis_profile_test.cpp turntable_model_test.cpp world_test.cpp
   LIBS hilt::sim)

@@ -1,0 +1,61 @@
+#pragma once
+// Helpers of the sim tests: run a world through the one byte path (stream parser) and measure
+// levels of the decoded NAV frames over time windows.
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include "rins_io/codec.hpp"
+#include "rins_io/stream_parser.hpp"
+#include "sim/byte_sink.hpp"
+#include "sim/rotations.hpp"
+#include "sim/world.hpp"
+
+namespace hilt::sim::test {
+
+struct Frames : rins::FrameHandler {
+  std::vector<rins::NavFrame> nav;
+  std::vector<rins::ImuFrame> imu;
+  std::vector<rins::Ack> acks;
+  void on_frame(const rins::RawFrame& f) override {
+    rins::Message m;
+    if (rins::decode(f.id, f.payload, m) != rins::DecodeStatus::kOk) return;
+    if (auto* n = std::get_if<rins::NavFrame>(&m)) nav.push_back(*n);
+    if (auto* i = std::get_if<rins::ImuFrame>(&m)) imu.push_back(*i);
+    if (auto* a = std::get_if<rins::Ack>(&m)) acks.push_back(*a);
+  }
+};
+
+// Parses everything written to it.
+class ParsingSink : public ByteSink {
+ public:
+  void write(std::span<const std::uint8_t> bytes) override { parser_.feed(bytes); }
+  Frames frames;
+  const rins::LinkStats& stats() const { return parser_.stats(); }
+
+ private:
+  rins::StreamParser parser_{frames};
+};
+
+// State time of a frame: frame j carries the state at (j+1)T (counter_start 0).
+inline double state_time_s(const rins::NavFrame& f) { return (f.counter + 1.0) * World::kCycleS; }
+
+// Mean of field(frame) over frames with state time in [t0, t1].
+template <class Field>
+double mean_over(const std::vector<rins::NavFrame>& frames, double t0, double t1, Field field) {
+  double sum = 0;
+  int n = 0;
+  for (const rins::NavFrame& f : frames) {
+    const double t = state_time_s(f);
+    if (t >= t0 && t <= t1) {
+      sum += field(f);
+      ++n;
+    }
+  }
+  return n > 0 ? sum / n : std::nan("");
+}
+
+inline double heading_180(const rins::NavFrame& f) { return wrap_180(f.heading_deg); }
+inline double vel_east(const rins::NavFrame& f) { return f.vel_east_mps; }
+
+}  // namespace hilt::sim::test
