@@ -1,3 +1,12 @@
 hilt_test(sim_tests
-  SOURCES axis_profile_test.cpp turntable_model_test.cpp world_test.cpp
-  LIBS hilt::sim)
+  SOURCES
+    axis_profile_test.cpp
+    turntable_model_test.cpp
+    site_test.cpp
+    gimbal_model_test.cpp
+    encoder_model_test.cpp
+    true_motion_test.cpp
+    nav_computer_test.cpp
+    world_test.cpp
+    capture_program_test.cpp
+  LIBS hilt::sim nlohmann_json::nlohmann_json)
