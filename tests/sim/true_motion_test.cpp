@@ -34,7 +34,7 @@ TEST(TrueMotion, RateIsTheDerivativeOfTheAttitudePlusEarthRate) {
   rig.table.set_rate(TurntableModel::kOuter, 10.0, 100.0, 0.0);
   rig.table.set_rate(TurntableModel::kMiddle, 5.0, 100.0, 0.0);
   rig.gimbals.start_scheme(SchemeParams{12.0, 1, 30.0, 180.0}, 0.0);
-  for (double t : {0.05, 5.0, 61.0, 63.0}) {  // ramps, inner pass, outer flip, outer flip
+  for (double t : {0.03, 5.0, 61.0, 63.0}) {  // ramps, inner pass, outer flip, outer flip
     const double h = 1e-5;
     const Eigen::Matrix3d dC = (rig.motion.C_u_n(t + h) - rig.motion.C_u_n(t - h)) / (2 * h);
     const Eigen::Matrix3d W = rig.motion.C_u_n(t).transpose() * dC;  // [w_nu_u x]
