@@ -10,3 +10,7 @@ hilt_test(sim_tests
     world_test.cpp
     capture_program_test.cpp
   LIBS hilt::sim nlohmann_json::nlohmann_json)
+
+# `hilt sim` as a process over a real pty and loopback TCP.
+hilt_test(sim_cli_tests SOURCES cmd_sim_test.cpp LIBS hilt::sim TIMEOUT 120)
+add_dependencies(sim_cli_tests hilt)

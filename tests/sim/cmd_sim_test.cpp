@@ -1,0 +1,239 @@
+// `hilt sim` as separate hardware: the real executable, over a real pseudo-terminal and a real
+// loopback TCP socket, paced by --time-scale; its options and its errors.
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "rins_io/capture_reader.hpp"
+#include "rins_io/codec.hpp"
+#include "sim_test_util.hpp"
+
+extern char** environ;
+
+namespace hilt::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr auto kStartTimeout = std::chrono::seconds(10);
+
+std::string hilt_path() { return std::string(HILT_BINARY_DIR) + "/harness/hilt"; }
+
+// A child process with its stdout and stderr on pipes.
+class Process {
+ public:
+  explicit Process(std::vector<std::string> args) {
+    int out[2], err[2];
+    EXPECT_EQ(::pipe(out), 0);
+    EXPECT_EQ(::pipe(err), 0);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, out[1], 1);
+    posix_spawn_file_actions_adddup2(&actions, err[1], 2);
+    posix_spawn_file_actions_addclose(&actions, out[0]);
+    posix_spawn_file_actions_addclose(&actions, err[0]);
+    args.insert(args.begin(), hilt_path());
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    EXPECT_EQ(::posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&actions);
+    ::close(out[1]);
+    ::close(err[1]);
+    out_ = out[0];
+    err_ = err[0];
+  }
+  ~Process() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+    ::close(out_);
+    ::close(err_);
+  }
+
+  // First line of stdout (the device path or tcp:HOST:PORT).
+  std::string read_line() {
+    std::string line;
+    const auto deadline = Clock::now() + kStartTimeout;
+    char c;
+    while (Clock::now() < deadline) {
+      pollfd p{out_, POLLIN, 0};
+      if (::poll(&p, 1, 100) <= 0) continue;
+      if (::read(out_, &c, 1) != 1) break;
+      if (c == '\n') return line;
+      line += c;
+    }
+    return line;
+  }
+  std::string read_stderr() {
+    std::string s;
+    char buf[4096];
+    ssize_t n;
+    while ((n = ::read(err_, buf, sizeof buf)) > 0) s.append(buf, static_cast<std::size_t>(n));
+    return s;
+  }
+  // Exit code, or -1 when it did not exit within the timeout.
+  int wait(std::chrono::milliseconds timeout) {
+    const auto deadline = Clock::now() + timeout;
+    while (Clock::now() < deadline) {
+      int status = 0;
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      ::usleep(10000);
+    }
+    return -1;
+  }
+  void signal(int sig) { ::kill(pid_, sig); }
+
+ private:
+  pid_t pid_ = -1;
+  int out_ = -1, err_ = -1;
+};
+
+// Reads from fd for a wall duration into the parser.
+void pump(int fd, test::ParsingSink& sink, std::chrono::milliseconds duration) {
+  const auto deadline = Clock::now() + duration;
+  std::uint8_t buf[8192];
+  while (Clock::now() < deadline) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 20) <= 0) continue;
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n <= 0) break;
+    sink.write(std::span<const std::uint8_t>(buf, static_cast<std::size_t>(n)));
+  }
+}
+
+void send(int fd, const rins::Command& command) {
+  std::vector<std::uint8_t> bytes;
+  rins::encode(command, bytes);
+  ASSERT_EQ(::write(fd, bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
+}
+
+TEST(HiltSim, ServesTheUnitOnLoopbackTcpPacedByTheTimeScale) {
+  Process sim({"sim", "--rins-tcp", "0", "--time-scale", "50", "--duration", "30", "--ideal"});
+  const std::string where = sim.read_line();
+  ASSERT_EQ(where.rfind("tcp:127.0.0.1:", 0), 0u) << where;
+  const int port = std::stoi(where.substr(14));
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  send(fd, rins::SetScheme{60.0f, 1, 60.0f, 90.0f});
+  send(fd, rins::StartScheme{});
+  send(fd, rins::SetScheme{0.01f, 1, 60.0f, 90.0f});  // out of range
+  test::ParsingSink sink;
+  const auto t0 = Clock::now();
+  pump(fd, sink, std::chrono::milliseconds(1500));  // 30 s of rig time take 0.6 s of wall
+  ::close(fd);
+  EXPECT_EQ(sim.wait(std::chrono::seconds(5)), 0) << sim.read_stderr();
+  const auto& f = sink.frames;
+  ASSERT_GE(f.acks.size(), 3u);
+  EXPECT_EQ(f.acks[0].result, rins::AckResult::kOk);
+  EXPECT_EQ(f.acks[1].result, rins::AckResult::kOk);
+  EXPECT_EQ(f.acks[2].result, rins::AckResult::kBusy);  // the scheme runs: busy comes first
+  ASSERT_GT(f.nav.size(), 1000u);
+  EXPECT_EQ(sink.stats().crc_errors, 0u);
+  EXPECT_EQ(sink.stats().counter_gaps, 0u);
+  bool saw_step_1 = false;
+  for (const auto& n : f.nav) saw_step_1 |= n.scheme_step() == 1;
+  EXPECT_TRUE(saw_step_1);
+  (void)t0;
+}
+
+TEST(HiltSim, ServesTheUnitOnAPseudoTerminalAndStopsCleanlyOnSigterm) {
+  Process sim({"sim", "--time-scale", "20", "--seed", "3"});
+  const std::string device = sim.read_line();
+  ASSERT_EQ(device.rfind("/dev/pts/", 0), 0u) << device;
+  const int fd = ::open(device.c_str(), O_RDWR | O_NOCTTY);
+  ASSERT_GE(fd, 0) << device;
+  termios tio{};
+  ASSERT_EQ(::tcgetattr(fd, &tio), 0);
+  ::cfmakeraw(&tio);
+  ::tcsetattr(fd, TCSANOW, &tio);
+  send(fd, rins::SetCompensation{0.02, 0.0});  // out of range
+  send(fd, rins::NavReset{30.0, 100.0, 0.0f});
+  test::ParsingSink sink;
+  pump(fd, sink, std::chrono::milliseconds(1000));  // about 20 s of rig time
+  sim.signal(SIGTERM);
+  EXPECT_EQ(sim.wait(std::chrono::seconds(3)), 0);
+  ::close(fd);
+  const auto& f = sink.frames;
+  ASSERT_EQ(f.acks.size(), 2u);
+  EXPECT_EQ(f.acks[0].command_id, 0x13);
+  EXPECT_EQ(f.acks[0].result, rins::AckResult::kOutOfRange);
+  EXPECT_EQ(f.acks[1].result, rins::AckResult::kOk);
+  ASSERT_GT(f.nav.size(), 1000u);
+  EXPECT_NEAR(f.nav.back().lat_deg, 30.0, 1e-3);  // NAV_RESET took effect
+  EXPECT_EQ(sink.stats().crc_errors, 0u);
+  EXPECT_NE(sim.read_stderr().find("stopped by signal"), std::string::npos);
+}
+
+TEST(HiltSim, WritesACaptureWithTheStairs) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("hilt_cmd_sim_" + std::to_string(::getpid()));
+  Process sim({"sim", "--capture", path.string(), "--rates", "60", "--cycles", "1", "--ideal",
+               "--encoder-delay", "3.5e-4", "--accel-delay", "5.2e-4", "--imu-frames"});
+  EXPECT_EQ(sim.wait(std::chrono::seconds(20)), 0) << sim.read_stderr();
+  const rins::NavCapture capture = rins::read_nav_capture(path);
+  std::filesystem::remove(path);
+  const double expected_frames = (10 + 2 * 14.4 + 2 * 6.3 + 10) / World::kCycleS;
+  EXPECT_NEAR(static_cast<double>(capture.samples.size()), expected_frames, 2.0);
+  EXPECT_GT(capture.stats.other, capture.samples.size());  // IMU frames and the ACKs
+  // Heading in the backward pass below the forward pass by 2 w dt_ge = 0.042 deg.
+  double fwd = 0, bwd = 0;
+  int nf = 0, nb = 0;
+  for (const rins::NavSample& s : capture.samples) {
+    if (s.time_s > 12 && s.time_s < 16) fwd += wrap_180(s.heading_deg), ++nf;
+    if (s.time_s > 19 && s.time_s < 23) bwd += wrap_180(s.heading_deg), ++nb;
+  }
+  EXPECT_NEAR(bwd / nb - fwd / nf, -0.042, 0.02 * 0.042);
+}
+
+TEST(HiltSim, BadOptionsGiveAClearErrorAndExitCode2) {
+  {
+    Process sim({"sim", "--encoder-delay", "0.5", "--capture", "/tmp/never.rins"});
+    EXPECT_EQ(sim.wait(std::chrono::seconds(5)), 2);
+    EXPECT_NE(sim.read_stderr().find("encoder_delay_s"), std::string::npos);
+  }
+  {
+    Process sim({"sim", "--rates", "1,x", "--capture", "/tmp/never.rins"});
+    EXPECT_EQ(sim.wait(std::chrono::seconds(5)), 2);
+    EXPECT_NE(sim.read_stderr().find("--rates"), std::string::npos);
+  }
+  {
+    Process sim({"sim", "--encoder-harmonic", "0.1,2,3", "--capture", "/tmp/never.rins"});
+    EXPECT_EQ(sim.wait(std::chrono::seconds(5)), 2);
+    EXPECT_NE(sim.read_stderr().find("--encoder-harmonic"), std::string::npos);
+  }
+  {
+    Process sim({"sim", "--time-scale", "0"});
+    EXPECT_EQ(sim.wait(std::chrono::seconds(5)), 2);
+    EXPECT_NE(sim.read_stderr().find("--time-scale"), std::string::npos);
+  }
+  {
+    Process sim({"sim", "--capture", "/nonexistent-dir/c.rins", "--rates", "60", "--cycles", "1"});
+    EXPECT_EQ(sim.wait(std::chrono::seconds(10)), 2);
+    EXPECT_NE(sim.read_stderr().find("/nonexistent-dir/c.rins"), std::string::npos);
+  }
+  EXPECT_FALSE(std::filesystem::exists("/tmp/never.rins"));
+}
+
+}  // namespace
+}  // namespace hilt::sim
