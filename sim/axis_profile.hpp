@@ -55,6 +55,9 @@ class AxisProfile {
                           double accel_dps2);
 
   std::vector<ProfileSegment> segments_;  // sorted by t_start_s; the last one has zero accel
+  // Index of the last lookup: samples come mostly in time order, so the next one is usually in
+  // the same or the next segment. (A cache only; the owner serialises access.)
+  mutable std::size_t hint_ = 0;
 };
 
 }  // namespace hilt::sim

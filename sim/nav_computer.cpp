@@ -33,12 +33,14 @@ void NavComputer::reset(const Eigen::Matrix3d& C_u_n, double lat_rad, double lon
 }
 
 void NavComputer::update(const Eigen::Vector3d& dtheta, const Eigen::Vector3d& dv, double dt_s) {
-  const EarthRadii radii = earth_radii(lat_rad_);
+  const double sin_lat = std::sin(lat_rad_), cos_lat = std::cos(lat_rad_);
+  const double sin2 = sin_lat * sin_lat;
+  const EarthRadii radii = earth_radii_from_sin2(sin2);
   const double r_north = radii.meridian_m + height_m_;
   const double r_east = radii.normal_m + height_m_;
-  const Eigen::Vector3d w_ie = w_ie_n(lat_rad_);
+  const Eigen::Vector3d w_ie(0.0, kEarthRateRps * cos_lat, kEarthRateRps * sin_lat);
   const Eigen::Vector3d w_en(-v_n_.y() / r_north, v_n_.x() / r_east,
-                             v_n_.x() * std::tan(lat_rad_) / r_east);
+                             v_n_.x() * (sin_lat / cos_lat) / r_east);
   const Eigen::Vector3d zeta = (w_ie + w_en) * dt_s;
 
   // Velocity (before the attitude moves on: it uses C_u^n(k-1)).
@@ -50,7 +52,7 @@ void NavComputer::update(const Eigen::Vector3d& dtheta, const Eigen::Vector3d& d
   }
   const Eigen::Vector3d dv_n0 = q_u_n_ * dv_u;
   const Eigen::Vector3d dv_sf = dv_n0 - 0.5 * zeta.cross(dv_n0);
-  const Eigen::Vector3d g_n(0.0, 0.0, -normal_gravity_mps2(lat_rad_, height_m_));
+  const Eigen::Vector3d g_n(0.0, 0.0, -normal_gravity_from_sin2_mps2(sin2, height_m_));
   const Eigen::Vector3d v_old = v_n_;
   v_n_ += dv_sf + (g_n - (2.0 * w_ie + w_en).cross(v_old)) * dt_s;
   v_n_.z() = 0.0;  // vertical channel held
@@ -62,7 +64,7 @@ void NavComputer::update(const Eigen::Vector3d& dtheta, const Eigen::Vector3d& d
   // Position from the mean velocity; height held.
   const Eigen::Vector3d v_mean = 0.5 * (v_old + v_n_);
   lat_rad_ += v_mean.y() / r_north * dt_s;
-  lon_rad_ += v_mean.x() / (r_east * std::cos(lat_rad_)) * dt_s;
+  lon_rad_ += v_mean.x() / (r_east * cos_lat) * dt_s;
 
   prev_dtheta_ = dtheta;
   prev_dv_ = dv;

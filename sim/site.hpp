@@ -20,12 +20,15 @@ struct Site {
 
 // WGS-84 normal gravity, m/s^2, at geodetic latitude and ellipsoidal height.
 double normal_gravity_mps2(double lat_rad, double height_m) noexcept;
+// The same from sin^2(latitude) (the navigation computer has the sine at hand).
+double normal_gravity_from_sin2_mps2(double sin2_lat, double height_m) noexcept;
 
 struct EarthRadii {
   double meridian_m;  // R_M, north-south curvature
   double normal_m;    // R_N, prime vertical
 };
 EarthRadii earth_radii(double lat_rad) noexcept;
+EarthRadii earth_radii_from_sin2(double sin2_lat) noexcept;
 
 // Earth rate in East-North-Up at a latitude.
 Eigen::Vector3d w_ie_n(double lat_rad) noexcept;

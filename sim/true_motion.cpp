@@ -50,6 +50,16 @@ TrueMotion::TableTerms TrueMotion::table_terms(double t_s) const {
   return {C_n_b * w_ie_n_ + table_.w_nb_b(t_s), C_n_b.col(2) * gravity_};
 }
 
+const TrueMotion::TableTerms& TrueMotion::table_terms_at_rest(double t_s) const {
+  const Eigen::Vector3d angles(table_.sample(0, t_s).angle_deg, table_.sample(1, t_s).angle_deg,
+                               table_.sample(2, t_s).angle_deg);
+  if (angles != rest_angles_deg_) {
+    rest_terms_ = table_terms(t_s);
+    rest_angles_deg_ = angles;
+  }
+  return rest_terms_;
+}
+
 Eigen::Vector3d TrueMotion::w_iu_u(double t_s) const {
   const GimbalTerms g = gimbal_terms(gimbals_, t_s);
   return g.C_b_u * table_terms(t_s).w_ib_b + g.w_bu_u;
@@ -83,7 +93,7 @@ Eigen::Vector3d TrueMotion::integrate(double t0_s, double t1_s, F&& integrand) c
 Eigen::Vector3d TrueMotion::gyro_increment(double t0_s, double t1_s) const {
   const bool table_at_rest = table_.at_rest_during(t0_s, t1_s);
   if (table_at_rest) {
-    const TableTerms table = table_terms(t0_s);
+    const TableTerms& table = table_terms_at_rest(t0_s);
     if (gimbals_.at_rest_during(t0_s, t1_s)) {
       const GimbalTerms g = gimbal_terms(gimbals_, t0_s);
       return (g.C_b_u * table.w_ib_b) * (t1_s - t0_s);
@@ -99,7 +109,7 @@ Eigen::Vector3d TrueMotion::gyro_increment(double t0_s, double t1_s) const {
 Eigen::Vector3d TrueMotion::accel_increment(double t0_s, double t1_s) const {
   const bool table_at_rest = table_.at_rest_during(t0_s, t1_s);
   if (table_at_rest) {
-    const TableTerms table = table_terms(t0_s);
+    const TableTerms& table = table_terms_at_rest(t0_s);
     if (gimbals_.at_rest_during(t0_s, t1_s)) {
       return (gimbal_terms(gimbals_, t0_s).C_b_u * table.f_b) * (t1_s - t0_s);
     }

@@ -9,6 +9,7 @@
 // smooth piece is integrated by 4-point Gauss-Legendre, so the result does not depend on a
 // sub-step and is exact to rounding for the motions of a scheme.
 #include <Eigen/Core>
+#include <cmath>
 
 #include "sim/gimbal_model.hpp"
 #include "sim/site.hpp"
@@ -37,6 +38,8 @@ class TrueMotion {
     Eigen::Vector3d f_b;     // C_n^b (0, 0, g)
   };
   TableTerms table_terms(double t_s) const;
+  // The same for a table at rest, cached while its three angles stay the same.
+  const TableTerms& table_terms_at_rest(double t_s) const;
   template <class F>
   Eigen::Vector3d integrate(double t0_s, double t1_s, F&& integrand) const;
 
@@ -44,6 +47,8 @@ class TrueMotion {
   const GimbalModel& gimbals_;
   double gravity_;
   Eigen::Vector3d w_ie_n_;
+  mutable TableTerms rest_terms_{};
+  mutable Eigen::Vector3d rest_angles_deg_{NAN, NAN, NAN};
 };
 
 }  // namespace hilt::sim
