@@ -55,8 +55,11 @@ SchemeTimes start_scheme(World& w, ByteSink& sink, double inner_rate, int cycles
 }
 
 // Heading in the backward minus the forward pass of the first inner cycle of step 1.
-double step1_stair_deg(double rate_dps, double dt_ge, double comp_ge = 0.0) {
-  World w(ideal_config(dt_ge, 0.0));
+double step1_stair_deg(double rate_dps, double dt_ge, double comp_ge = 0.0,
+                       double hysteresis_deg = 0.0) {
+  WorldConfig c = ideal_config(dt_ge, 0.0);
+  c.inner_encoder.hysteresis_deg = hysteresis_deg;
+  World w(c);
   ParsingSink sink;
   if (comp_ge != 0.0) {
     EXPECT_EQ(w.command(rins::SetCompensation{comp_ge, 0.0}), rins::AckResult::kOk);
@@ -105,6 +108,37 @@ TEST(HeadingStair, SetCompensationRemovesIt) {
     std::printf("[ figure ] rate %4.1f: compensated stair %+.3e deg (%.3f %% of %+.3e)\n", rate,
                 compensated, 100.0 * std::abs(compensated / raw), raw);
   }
+}
+
+TEST(HeadingStair, HysteresisAddsAConstantToTheStair) {
+  // stair (forward minus backward heading at phi_out = 0) = 2 w dt_ge + h.
+  constexpr double kDtGe = 2e-4, kH = 2e-4;
+  for (double rate : {6.0, 12.0}) {
+    const double stair = -step1_stair_deg(rate, kDtGe, 0.0, kH);
+    const double expected = 2.0 * rate * kDtGe + kH;
+    EXPECT_NEAR(stair, expected, kStairRelTol * expected) << rate;
+  }
+  EXPECT_NEAR(-step1_stair_deg(6.0, 0.0, 0.0, kH), kH, kStairRelTol * kH);
+}
+
+TEST(HeadingStair, EncoderHarmonicIsPeriodicInTheInnerAngle) {
+  constexpr double kAmp = 0.005, kPhase = 40.0, kRate = 30.0;
+  WorldConfig c = ideal_config(0.0, 0.0);
+  c.inner_encoder.harmonic_amp_deg = kAmp;
+  c.inner_encoder.harmonic_phase_deg = kPhase;
+  World w(c);
+  ParsingSink sink;
+  const SchemeTimes s = start_scheme(w, sink, kRate, 1);
+  w.advance_to(s.start + 12.0, sink);
+  double max_err = 0;
+  for (const rins::NavFrame& f : sink.frames.nav) {
+    if (test::state_time_s(f) < s.start) continue;
+    const double phi = EncoderModel::counts_to_deg(f.inner_counts);
+    // The reading is true + A sin(true + phase); the reported heading carries it (cos 0 = 1).
+    const double expected = kAmp * std::sin((phi + kPhase) * kDegToRad);
+    max_err = std::max(max_err, std::abs(wrap_180(f.heading_deg) - expected));
+  }
+  EXPECT_LT(max_err, 2e-5);  // A sin evaluated at the reading instead of the true angle, counts
 }
 
 TEST(HeadingStair, ReversesWithTheOuterAngleInStep3) {
