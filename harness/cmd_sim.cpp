@@ -215,7 +215,7 @@ void set_nonblocking(int fd) {
 // connected), bytes beyond the bound are dropped and counted, as on a real serial line.
 class UnitLink {
  public:
-  static constexpr std::size_t kMaxQueued = 1 << 20;
+  static constexpr std::size_t kMaxQueued = 1 << 16;  // about 3.5 s of NAV frames
 
   static UnitLink open_pty(const std::string& link_path) {
     UnitLink link;
