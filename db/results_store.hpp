@@ -1,0 +1,130 @@
+#pragma once
+// The results database of hilt: one SQLite file (WAL) holding stations, units, procedures, runs,
+// steps, measurements and artifacts. Every write is its own committed transaction, so a process
+// killed in the middle of a run loses nothing that a call here has returned from.
+//
+// Typical use by the harness (see docs/database.md):
+//   auto store = hilt::db::ResultsStore::open(hilt::db::resolve_database_path(db_flag));
+//   RunId run = store.begin_run({.unit = store.upsert_unit(unit), .station = ..., ...});
+//   StepId step = store.begin_step(run, 0, "attitude ENU");
+//   store.add_measurement(run, step, {.name = "dt_ge", .value = 3.5e-4, .unit = "s", ...});
+//   store.finish_step(step, StepStatus::passed, "");
+//   store.finish_run(run, RunStatus::passed, "");
+// Errors throw hilt::db::DbError (a hilt::Error) whose message names the database file.
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/error.hpp"
+#include "db/records.hpp"
+
+namespace hilt::db {
+
+// Any database failure: unreadable, corrupt, newer schema, constraint violated, unknown run.
+class DbError : public hilt::Error {
+ public:
+  using hilt::Error::Error;
+};
+
+// A run id that is not in the database (`hilt show 999`).
+class RunNotFound : public DbError {
+ public:
+  using DbError::DbError;
+};
+
+// synchronous=NORMAL in WAL: a committed transaction survives a killed process; an OS crash or
+// power loss may lose the last few commits (never corrupts). FULL also survives power loss at the
+// cost of an fsync per commit. hilt's default is NORMAL; see docs/database.md for the figures.
+enum class Durability { normal, full };
+
+struct OpenOptions {
+  bool create_if_missing = true;  // false for read-only commands (history, show, export)
+  bool migrate = true;            // migrate an older schema (backup first); false: error instead
+  bool recover_interrupted = true;  // mark runs of dead writers `interrupted` at open
+  Durability durability = Durability::normal;
+  int busy_timeout_ms = 5000;  // how long a write waits for another connection's lock
+};
+
+// What open() found and did; for the CLI to tell the user.
+struct OpenReport {
+  int version_found = 0;  // 0: a new file
+  int version_now = 0;
+  std::optional<std::filesystem::path> backup;  // written before a migration
+  std::vector<RunId> interrupted_runs;          // marked interrupted by this open
+};
+
+// The schema version this program writes and reads.
+int schema_version() noexcept;
+
+// --db FILE when given, else $HILT_DB when set and non-empty, else ./hilt.db.
+std::filesystem::path resolve_database_path(const std::optional<std::string>& flag);
+
+class ResultsStore {
+ public:
+  // Opens (or creates) the database; migrates an older schema after a backup; refuses a newer one
+  // and any file that is not a readable SQLite database, leaving it untouched.
+  static ResultsStore open(const std::filesystem::path& path, const OpenOptions& options = {});
+
+  ResultsStore(ResultsStore&&) noexcept;
+  ResultsStore& operator=(ResultsStore&&) noexcept;
+  ~ResultsStore();
+
+  const std::filesystem::path& path() const noexcept;
+  const OpenReport& open_report() const noexcept;
+
+  // ---- Writes: each call is one committed transaction ----
+  StationId upsert_station(const Station& station);
+  UnitId upsert_unit(const Unit& unit);
+  ProcedureId upsert_procedure(const Procedure& procedure);
+
+  // Inserts the run as `running` with this process's pid and host, before any motion.
+  RunId begin_run(const RunStart& start);
+  // index: position of the step in the procedure (unique per run). Empty start_utc: now.
+  StepId begin_step(RunId run, int index, std::string_view name, std::string_view start_utc = {});
+  void finish_step(StepId step, StepStatus status, std::string_view message,
+                   std::string_view end_utc = {});
+  // The step must belong to the run.
+  MeasurementId add_measurement(RunId run, StepId step, const Measurement& measurement);
+  ArtifactId add_artifact(RunId run, const Artifact& artifact);
+  // status must not be `running`. Empty end_utc: now.
+  void finish_run(RunId run, RunStatus status, std::string_view reason,
+                  std::string_view end_utc = {});
+
+  // ---- Queries ----
+  // Newest first (by start time, then id).
+  std::vector<RunSummary> history(const HistoryFilter& filter = {}) const;
+  // Throws RunNotFound for an unknown id.
+  RunRecord run(RunId run) const;
+  // Streams the flat measurement table ordered by run start, run, step index, measurement id.
+  void export_rows(const ExportFilter& filter,
+                   const std::function<void(const ExportRow&)>& sink) const;
+
+  // Marks runs of dead writers interrupted (also done at open); returns the runs it marked.
+  std::vector<RunId> recover_interrupted_runs();
+
+ private:
+  struct Impl;
+  explicit ResultsStore(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// `hilt db check`: PRAGMA integrity_check and foreign_key_check on an existing file, without
+// migrating or writing. ok is true only when both are clean.
+struct CheckResult {
+  bool ok = false;
+  int version = 0;
+  std::vector<std::string> problems;  // integrity_check / foreign_key_check lines, version issues
+};
+CheckResult check_database(const std::filesystem::path& path);
+
+// Current UTC time as "YYYY-MM-DDTHH:MM:SS.mmmZ".
+std::string utc_now();
+// Accepts YYYY-MM-DD, YYYY-MM-DDTHH:MM[:SS[.fff]][Z] (or a space for T); returns the prefix form
+// used for comparisons with stored times. Throws hilt::InputError naming the text.
+std::string normalize_utc(std::string_view text);
+
+}  // namespace hilt::db
