@@ -1,1 +1,11 @@
-# hilt::db — not built yet (see its issue).
+# hilt::db: the results database (SQLite, WAL): schema and migrations, results store, queries.
+hilt_library(db SOURCES
+  sqlite.cpp
+  schema.cpp
+  process_identity.cpp
+  records.cpp
+  results_store.cpp
+  formats.cpp
+)
+# SQLite is used only inside db/ (design rule), but sqlite.hpp is included by the tests.
+target_link_libraries(hilt_db PUBLIC hilt::core SQLite::SQLite3 PRIVATE nlohmann_json::nlohmann_json)

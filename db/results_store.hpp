@@ -42,8 +42,8 @@ class RunNotFound : public DbError {
 enum class Durability { normal, full };
 
 struct OpenOptions {
-  bool create_if_missing = true;  // false for read-only commands (history, show, export)
-  bool migrate = true;            // migrate an older schema (backup first); false: error instead
+  bool create_if_missing = true;    // false for read-only commands (history, show, export)
+  bool migrate = true;              // migrate an older schema (backup first); false: error instead
   bool recover_interrupted = true;  // mark runs of dead writers `interrupted` at open
   Durability durability = Durability::normal;
   int busy_timeout_ms = 5000;  // how long a write waits for another connection's lock

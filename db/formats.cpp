@@ -1,0 +1,268 @@
+#include "db/formats.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "db/results_store.hpp"
+
+namespace hilt::db {
+namespace {
+
+using nlohmann::json;
+
+json optional_number(const std::optional<double>& value) {
+  if (!value || std::isnan(*value)) return nullptr;
+  return *value;
+}
+
+json number_or_null(double value) {
+  if (std::isnan(value)) return nullptr;
+  return value;
+}
+
+json to_json(const RunSummary& r) {
+  return json{
+      {"id", r.id},
+      {"start_utc", r.start_utc},
+      {"end_utc", r.end_utc.empty() ? json(nullptr) : json(r.end_utc)},
+      {"unit", r.unit_serial},
+      {"unit_model", r.unit_model},
+      {"station", r.station_name},
+      {"procedure", r.procedure_name},
+      {"procedure_version", r.procedure_version},
+      {"operator", r.operator_name},
+      {"status", to_string(r.status)},
+      {"reason", r.reason},
+      {"verdicts", {{"pass", r.pass_count}, {"fail", r.fail_count}, {"none", r.none_count}}}};
+}
+
+json to_json(const Measurement& m) {
+  return json{{"name", m.name},
+              {"value", number_or_null(m.value)},
+              {"unit", m.unit},
+              {"low", optional_number(m.low)},
+              {"high", optional_number(m.high)},
+              {"expected", m.expected ? json(*m.expected) : json(nullptr)},
+              {"std_error", optional_number(m.std_error)},
+              {"verdict", to_string(m.verdict)}};
+}
+
+// Strict UTF-8 would throw on invalid bytes: replace them instead (the database keeps the bytes).
+std::string dump(const json& j, int indent) {
+  return j.dump(indent, ' ', false, json::error_handler_t::replace);
+}
+
+std::string limits_text(const Measurement& m) {
+  std::string text;
+  if (m.expected) text = std::string("== ") + (*m.expected ? "true" : "false");
+  if (m.low && m.high) {
+    text += "[" + format_number(*m.low) + ", " + format_number(*m.high) + "]";
+  } else if (m.low) {
+    text += ">= " + format_number(*m.low);
+  } else if (m.high) {
+    text += "<= " + format_number(*m.high);
+  }
+  return text.empty() ? "-" : text;
+}
+
+std::string pad(std::string text, std::size_t width) {
+  if (text.size() < width) text.append(width - text.size(), ' ');
+  return text;
+}
+
+}  // namespace
+
+std::string format_number(double value) {
+  if (std::isnan(value)) return "";
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+std::string csv_field(std::string_view text) {
+  if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  quoted += '"';
+  return quoted;
+}
+
+std::string escape_control(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", byte);
+      out += hex;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+void write_history_text(std::ostream& out, const std::vector<RunSummary>& runs) {
+  if (runs.empty()) {
+    out << "no runs\n";
+    return;
+  }
+  std::size_t unit_width = 4;
+  std::size_t procedure_width = 9;
+  for (const RunSummary& r : runs) {
+    unit_width = std::max(unit_width, escape_control(r.unit_serial).size());
+    procedure_width = std::max(procedure_width,
+                               escape_control(r.procedure_name + " " + r.procedure_version).size());
+  }
+  unit_width = std::min<std::size_t>(unit_width, 24);
+  procedure_width = std::min<std::size_t>(procedure_width, 32);
+  out << pad("RUN", 7) << pad("START (UTC)", 25) << pad("UNIT", unit_width + 2)
+      << pad("PROCEDURE", procedure_width + 2) << pad("STATUS", 13) << "PASS FAIL INFO\n";
+  for (const RunSummary& r : runs) {
+    char counts[48];
+    std::snprintf(counts, sizeof counts, "%4d %4d %4d", r.pass_count, r.fail_count, r.none_count);
+    out << pad(std::to_string(r.id), 7) << pad(r.start_utc, 25)
+        << pad(escape_control(r.unit_serial), unit_width + 2)
+        << pad(escape_control(r.procedure_name + " " + r.procedure_version), procedure_width + 2)
+        << pad(std::string(to_string(r.status)), 13) << counts << '\n';
+  }
+}
+
+void write_history_json(std::ostream& out, const std::vector<RunSummary>& runs) {
+  json list = json::array();
+  for (const RunSummary& r : runs) list.push_back(to_json(r));
+  out << dump(list, 2) << '\n';
+}
+
+void write_run_text(std::ostream& out, const RunRecord& run) {
+  const RunSummary& s = run.summary;
+  out << "run " << s.id << ": " << to_string(s.status);
+  if (!s.reason.empty()) out << " (" << escape_control(s.reason) << ")";
+  out << "\n  unit       " << escape_control(s.unit_serial);
+  if (!s.unit_model.empty()) out << " (" << escape_control(s.unit_model) << ")";
+  out << "\n  station    " << escape_control(s.station_name) << "  config sha256 "
+      << run.station_config_sha256 << "\n  procedure  " << escape_control(s.procedure_name) << " "
+      << escape_control(s.procedure_version) << "  sha256 " << run.procedure_sha256
+      << "\n  operator   " << escape_control(s.operator_name) << "\n  software   "
+      << escape_control(run.software_version) << " (" << escape_control(run.git_hash) << ")  host "
+      << escape_control(run.host) << " pid " << run.pid << "\n  time       " << s.start_utc
+      << " .. " << (s.end_utc.empty() ? "(running)" : s.end_utc) << "\n  verdicts   pass "
+      << s.pass_count << ", fail " << s.fail_count << ", info " << s.none_count << '\n';
+  for (const StepRecord& step : run.steps) {
+    out << "\nstep " << step.index << " " << escape_control(step.name) << ": "
+        << to_string(step.status) << "  " << step.start_utc << " .. "
+        << (step.end_utc.empty() ? "-" : step.end_utc);
+    if (!step.message.empty()) out << "  " << escape_control(step.message);
+    out << '\n';
+    for (const MeasurementRecord& record : step.measurements) {
+      const Measurement& m = record.measurement;
+      std::string value = m.expected ? (m.value != 0 ? "true" : "false") : format_number(m.value);
+      if (value.empty()) value = "NaN";
+      if (m.std_error) value += " ± " + format_number(*m.std_error);
+      if (!m.unit.empty()) value += " " + escape_control(m.unit);
+      out << "  " << pad(escape_control(m.name), 28) << " " << pad(value, 28) << " "
+          << pad(limits_text(m), 26) << " " << to_string(m.verdict) << '\n';
+    }
+  }
+  if (!run.artifacts.empty()) out << "\nartifacts\n";
+  for (const ArtifactRecord& a : run.artifacts) {
+    out << "  " << pad(escape_control(a.artifact.kind), 10) << " "
+        << escape_control(a.artifact.path) << "  " << a.artifact.size_bytes << " bytes  sha256 "
+        << a.artifact.sha256 << '\n';
+  }
+}
+
+void write_run_json(std::ostream& out, const RunRecord& run) {
+  json j = to_json(run.summary);
+  j["software_version"] = run.software_version;
+  j["git_hash"] = run.git_hash;
+  j["host"] = run.host;
+  j["pid"] = run.pid;
+  j["station_description"] = run.station_description;
+  j["station_config_sha256"] = run.station_config_sha256;
+  j["procedure_sha256"] = run.procedure_sha256;
+  json steps = json::array();
+  for (const StepRecord& step : run.steps) {
+    json measurements = json::array();
+    for (const MeasurementRecord& record : step.measurements) {
+      json m = to_json(record.measurement);
+      m["id"] = record.id;
+      m["recorded_utc"] = record.recorded_utc;
+      measurements.push_back(std::move(m));
+    }
+    steps.push_back({{"id", step.id},
+                     {"index", step.index},
+                     {"name", step.name},
+                     {"start_utc", step.start_utc},
+                     {"end_utc", step.end_utc.empty() ? json(nullptr) : json(step.end_utc)},
+                     {"status", to_string(step.status)},
+                     {"message", step.message},
+                     {"measurements", std::move(measurements)}});
+  }
+  j["steps"] = std::move(steps);
+  json artifacts = json::array();
+  for (const ArtifactRecord& a : run.artifacts) {
+    artifacts.push_back({{"id", a.id},
+                         {"kind", a.artifact.kind},
+                         {"path", a.artifact.path},
+                         {"size_bytes", a.artifact.size_bytes},
+                         {"sha256", a.artifact.sha256},
+                         {"recorded_utc", a.recorded_utc}});
+  }
+  j["artifacts"] = std::move(artifacts);
+  out << dump(j, 2) << '\n';
+}
+
+std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsStore& store,
+                         const ExportFilter& filter) {
+  std::size_t rows = 0;
+  if (format == ExportFormat::csv) {
+    out << "run_id,unit,station,procedure,procedure_version,run_start_utc,run_status,step_index,"
+           "step,measurement,value,unit_of_value,low,high,expected,std_error,verdict\n";
+    store.export_rows(filter, [&](const ExportRow& r) {
+      const Measurement& m = r.measurement;
+      auto optional_text = [](const std::optional<double>& v) {
+        return v ? format_number(*v) : std::string();
+      };
+      out << r.run << ',' << csv_field(r.unit_serial) << ',' << csv_field(r.station_name) << ','
+          << csv_field(r.procedure_name) << ',' << csv_field(r.procedure_version) << ','
+          << r.run_start_utc << ',' << to_string(r.run_status) << ',' << r.step_index << ','
+          << csv_field(r.step_name) << ',' << csv_field(m.name) << ',' << format_number(m.value)
+          << ',' << csv_field(m.unit) << ',' << optional_text(m.low) << ',' << optional_text(m.high)
+          << ',' << (m.expected ? (*m.expected ? "true" : "false") : "") << ','
+          << optional_text(m.std_error) << ',' << to_string(m.verdict) << '\n';
+      ++rows;
+    });
+    return rows;
+  }
+  // JSON: one array, written row by row so that a large export never sits in memory.
+  out << "[";
+  store.export_rows(filter, [&](const ExportRow& r) {
+    json j = to_json(r.measurement);
+    j["measurement"] = j["name"];
+    j.erase("name");
+    j["unit_of_value"] = j["unit"];
+    j["run_id"] = r.run;
+    j["unit"] = r.unit_serial;
+    j["station"] = r.station_name;
+    j["procedure"] = r.procedure_name;
+    j["procedure_version"] = r.procedure_version;
+    j["run_start_utc"] = r.run_start_utc;
+    j["run_status"] = to_string(r.run_status);
+    j["step_index"] = r.step_index;
+    j["step"] = r.step_name;
+    out << (rows == 0 ? "\n" : ",\n") << dump(j, -1);
+    ++rows;
+  });
+  out << (rows == 0 ? "]\n" : "\n]\n");
+  return rows;
+}
+
+}  // namespace hilt::db

@@ -1,0 +1,34 @@
+#pragma once
+// How history, show and export look: human text, JSON for scripts, CSV for spreadsheets and SPC.
+// Text escapes control characters so that one run stays one line; JSON and CSV keep every string
+// verbatim (CSV quotes per RFC 4180: fields with a comma, quote, CR or LF are quoted, quotes
+// doubled; lines end with LF).
+#include <ostream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "db/records.hpp"
+
+namespace hilt::db {
+
+class ResultsStore;
+
+void write_history_text(std::ostream& out, const std::vector<RunSummary>& runs);
+void write_history_json(std::ostream& out, const std::vector<RunSummary>& runs);
+void write_run_text(std::ostream& out, const RunRecord& run);
+void write_run_json(std::ostream& out, const RunRecord& run);
+
+enum class ExportFormat { csv, json };
+// Streams the export table; returns the number of rows written.
+std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsStore& store,
+                         const ExportFilter& filter);
+
+// One CSV field, quoted when needed.
+std::string csv_field(std::string_view text);
+// Shortest text that reads back as the same double; "" for NaN (an empty cell).
+std::string format_number(double value);
+// Control characters (and DEL) as \xNN, so that text output cannot be split or recoloured.
+std::string escape_control(std::string_view text);
+
+}  // namespace hilt::db

@@ -1,0 +1,168 @@
+#include "db/schema.hpp"
+
+#include <array>
+#include <string>
+
+namespace hilt::db {
+namespace {
+
+// Version 1: the first schema. Times are UTC ISO-8601 text ("2026-12-12T22:44:46.123Z"), which
+// sorts in time order and works with SQLite's date functions. Never edit a released migration:
+// add a new one.
+constexpr std::string_view kSchemaV1 = R"sql(
+CREATE TABLE stations (
+  id            INTEGER PRIMARY KEY,
+  name          TEXT NOT NULL,
+  description   TEXT NOT NULL DEFAULT '',
+  config_sha256 TEXT NOT NULL DEFAULT '',
+  UNIQUE (name, config_sha256)
+);
+CREATE TABLE units (
+  id            INTEGER PRIMARY KEY,
+  serial_number TEXT NOT NULL UNIQUE,
+  model         TEXT NOT NULL DEFAULT ''
+);
+CREATE TABLE procedures (
+  id      INTEGER PRIMARY KEY,
+  name    TEXT NOT NULL,
+  version TEXT NOT NULL,
+  sha256  TEXT NOT NULL,
+  text    TEXT NOT NULL,
+  UNIQUE (name, version, sha256)
+);
+CREATE TABLE runs (
+  id               INTEGER PRIMARY KEY,
+  unit_id          INTEGER NOT NULL REFERENCES units(id),
+  station_id       INTEGER NOT NULL REFERENCES stations(id),
+  procedure_id     INTEGER NOT NULL REFERENCES procedures(id),
+  operator         TEXT NOT NULL DEFAULT '',
+  software_version TEXT NOT NULL DEFAULT '',
+  git_hash         TEXT NOT NULL DEFAULT '',
+  host             TEXT NOT NULL DEFAULT '',
+  pid              INTEGER NOT NULL DEFAULT 0,
+  start_utc        TEXT NOT NULL,
+  end_utc          TEXT,
+  status           TEXT NOT NULL CHECK (status IN
+                     ('running','passed','failed','aborted','error','interrupted')),
+  reason           TEXT NOT NULL DEFAULT ''
+);
+CREATE TABLE steps (
+  id        INTEGER PRIMARY KEY,
+  run_id    INTEGER NOT NULL REFERENCES runs(id) ON DELETE CASCADE,
+  idx       INTEGER NOT NULL,
+  name      TEXT NOT NULL,
+  start_utc TEXT NOT NULL,
+  end_utc   TEXT,
+  status    TEXT NOT NULL CHECK (status IN
+              ('running','passed','failed','done','skipped','aborted','error','interrupted')),
+  message   TEXT NOT NULL DEFAULT '',
+  UNIQUE (run_id, idx)
+);
+CREATE TABLE measurements (
+  id           INTEGER PRIMARY KEY,
+  run_id       INTEGER NOT NULL REFERENCES runs(id) ON DELETE CASCADE,
+  step_id      INTEGER NOT NULL REFERENCES steps(id) ON DELETE CASCADE,
+  name         TEXT NOT NULL,
+  value        REAL,
+  unit         TEXT NOT NULL DEFAULT '',
+  low_limit    REAL,
+  high_limit   REAL,
+  verdict      TEXT NOT NULL CHECK (verdict IN ('pass','fail','none')),
+  recorded_utc TEXT NOT NULL
+);
+CREATE TABLE artifacts (
+  id           INTEGER PRIMARY KEY,
+  run_id       INTEGER NOT NULL REFERENCES runs(id) ON DELETE CASCADE,
+  kind         TEXT NOT NULL,
+  path         TEXT NOT NULL,
+  size_bytes   INTEGER NOT NULL,
+  sha256       TEXT NOT NULL,
+  recorded_utc TEXT NOT NULL
+);
+)sql";
+
+// Version 2: boolean limits and standard errors on measurements (estimates carry one), the writer's
+// process start token (so a reused pid is not mistaken for a live writer), and the indexes that
+// history, show and export need at production volumes (100 000 runs).
+constexpr std::string_view kSchemaV2 = R"sql(
+ALTER TABLE runs ADD COLUMN writer_token TEXT NOT NULL DEFAULT '';
+ALTER TABLE measurements ADD COLUMN expected INTEGER CHECK (expected IN (0, 1));
+ALTER TABLE measurements ADD COLUMN std_error REAL;
+CREATE INDEX runs_by_start ON runs(start_utc, id);
+CREATE INDEX runs_by_unit ON runs(unit_id, start_utc);
+CREATE INDEX runs_by_status ON runs(status) WHERE status = 'running';
+CREATE INDEX measurements_by_run ON measurements(run_id, verdict);
+CREATE INDEX measurements_by_step ON measurements(step_id);
+CREATE INDEX artifacts_by_run ON artifacts(run_id);
+)sql";
+
+constexpr std::array<std::string_view, 2> kMigrations = {kSchemaV1, kSchemaV2};
+
+std::filesystem::path free_backup_path(const std::filesystem::path& db_path, int version) {
+  const std::string base = db_path.string() + ".v" + std::to_string(version);
+  std::filesystem::path candidate = base + ".bak";
+  for (int n = 2; std::filesystem::exists(candidate); ++n) {
+    candidate = base + "-" + std::to_string(n) + ".bak";
+  }
+  return candidate;
+}
+
+void apply(sqlite::Database& db, int from, int to) {
+  for (int v = from; v < to; ++v) db.exec(kMigrations[static_cast<std::size_t>(v)]);
+  // PRAGMA does not take parameters; `to` is an int from this program, not input.
+  db.exec("PRAGMA user_version = " + std::to_string(to));
+}
+
+}  // namespace
+
+std::span<const std::string_view> migrations() noexcept { return kMigrations; }
+
+int schema_version() noexcept { return static_cast<int>(kMigrations.size()); }
+
+int read_user_version(sqlite::Database& db) {
+  sqlite::Statement query(db, "PRAGMA user_version");
+  query.step();
+  return query.get_int(0);
+}
+
+MigrationResult migrate(sqlite::Database& db, bool allow_migration) {
+  const int target = schema_version();
+  MigrationResult result;
+  result.from = read_user_version(db);
+  result.to = result.from;
+  auto refuse_newer = [&](int found) {
+    throw DbError("database " + db.path().string() + ": schema version " + std::to_string(found) +
+                  " is newer than this hilt knows (" + std::to_string(target) +
+                  "); use a newer hilt. The file was left unchanged");
+  };
+  if (result.from > target) refuse_newer(result.from);
+  if (result.from == target) return result;
+  if (!allow_migration) {
+    throw DbError("database " + db.path().string() + ": schema version " +
+                  std::to_string(result.from) + " is older than " + std::to_string(target) +
+                  "; run `hilt db migrate` (a backup is written first)");
+  }
+  if (result.from > 0) {
+    // Outside the transaction: VACUUM INTO cannot run inside one. It reads a consistent snapshot.
+    result.backup = free_backup_path(db.path(), result.from);
+    sqlite::Statement backup(db, "VACUUM INTO ?");
+    backup.bind(1, result.backup->string());
+    backup.run();
+  }
+  sqlite::Transaction transaction(db);
+  // Another process may have migrated between our read and our lock: read again under the lock.
+  const int locked_version = read_user_version(db);
+  if (locked_version > target) refuse_newer(locked_version);
+  if (locked_version < target) apply(db, locked_version, target);
+  transaction.commit();
+  result.to = target;
+  return result;
+}
+
+void migrate_to(sqlite::Database& db, int target) {
+  sqlite::Transaction transaction(db);
+  apply(db, read_user_version(db), target);
+  transaction.commit();
+}
+
+}  // namespace hilt::db
