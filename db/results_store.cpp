@@ -457,6 +457,12 @@ std::vector<RunId> ResultsStore::recover_interrupted_runs() {
   return marked;
 }
 
+ResultsStore open_existing(const std::filesystem::path& path) {
+  OpenOptions options;
+  options.create_if_missing = false;
+  return ResultsStore::open(path, options);
+}
+
 std::filesystem::path resolve_database_path(const std::optional<std::string>& flag) {
   if (flag && !flag->empty()) return *flag;
   if (const char* env = std::getenv("HILT_DB"); env != nullptr && *env != '\0') return env;
@@ -500,6 +506,49 @@ std::string normalize_utc(std::string_view text) {
   const int day = std::stoi(s.substr(8, 2));
   if (month < 1 || month > 12 || day < 1 || day > 31) throw bad();
   return s;
+}
+
+}  // namespace hilt::db
+
+namespace hilt::db {
+
+CheckResult check_database(const std::filesystem::path& path) {
+  CheckResult result;
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    result.problems.push_back("no such file");
+    return result;
+  }
+  try {
+    // Read-only: a check never writes, migrates or recovers anything.
+    Database db(path, SQLITE_OPEN_READONLY);
+    db.set_busy_timeout(5000);
+    result.version = read_user_version(db);
+    {
+      Statement q(db, "PRAGMA integrity_check");
+      while (q.step()) {
+        const std::string line = q.get_text(0);
+        if (line != "ok") result.problems.push_back("integrity_check: " + line);
+      }
+    }
+    {
+      Statement q(db, "PRAGMA foreign_key_check");
+      while (q.step()) {
+        result.problems.push_back("foreign_key_check: table " + q.get_text(0) + " row " +
+                                  std::to_string(q.get_int64(1)) + " refers to a missing row of " +
+                                  q.get_text(2));
+      }
+    }
+    if (result.version > schema_version()) {
+      result.problems.push_back("schema version " + std::to_string(result.version) +
+                                " is newer than this hilt knows (" +
+                                std::to_string(schema_version()) + ")");
+    }
+  } catch (const DbError& e) {
+    result.problems.push_back(e.what());
+  }
+  result.ok = result.problems.empty();
+  return result;
 }
 
 }  // namespace hilt::db

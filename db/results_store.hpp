@@ -62,6 +62,8 @@ int schema_version() noexcept;
 
 // --db FILE when given, else $HILT_DB when set and non-empty, else ./hilt.db.
 std::filesystem::path resolve_database_path(const std::optional<std::string>& flag);
+inline constexpr const char* kDbOptionHelp =
+    "results database (default: $HILT_DB when set, else ./hilt.db)";
 
 class ResultsStore {
  public:
@@ -111,6 +113,10 @@ class ResultsStore {
   explicit ResultsStore(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+// Opens a database that must already exist (history, show, export): a missing file is an error
+// naming it, not a new empty database.
+ResultsStore open_existing(const std::filesystem::path& path);
 
 // `hilt db check`: PRAGMA integrity_check and foreign_key_check on an existing file, without
 // migrating or writing. ok is true only when both are clean.

@@ -18,11 +18,18 @@ Database::Database(const std::filesystem::path& path, int flags) : path_(path) {
 }
 
 void Database::fail(std::string_view what, int code) const {
-  std::string message = "database " + path_.string() + ": " + std::string(what) + ": " +
-                        sqlite3_errmsg(db_.get()) + " (" + sqlite3_errstr(code) + ")";
   const int primary = code & 0xff;
-  if (primary == SQLITE_NOTADB || primary == SQLITE_CORRUPT) {
-    message += "; the file was left unchanged, check it with `hilt db check`";
+  const std::string file = "database " + path_.string() + ": ";
+  if (primary == SQLITE_NOTADB) {
+    throw DbError(file + "not an SQLite database, or its header is damaged (" +
+                  sqlite3_errstr(code) + "); the file was left unchanged");
+  }
+  const std::string detail = sqlite3_errmsg(db_.get());
+  const std::string kind = sqlite3_errstr(code);
+  std::string message = file + std::string(what) + ": " + detail;
+  if (detail != kind) message += " (" + kind + ")";
+  if (primary == SQLITE_CORRUPT) {
+    message += "; the file was left unchanged, see `hilt db check`";
   }
   throw DbError(message);
 }

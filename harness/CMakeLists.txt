@@ -4,11 +4,16 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/harness/vers
 add_executable(hilt
   main.cpp
   command.cpp
+  cmd_history.cpp
+  cmd_show.cpp
+  cmd_export.cpp
+  cmd_db.cpp
 )
 target_include_directories(hilt PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hilt PRIVATE
   hilt::core
   hilt::rins_io
+  hilt::db
   CLI11::CLI11
   spdlog::spdlog
 )
