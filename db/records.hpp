@@ -36,23 +36,23 @@ Verdict parse_verdict(std::string_view text);
 // A station as its station file describes it. (name, config_sha256) is unique: editing the station
 // file makes a new station row, so each run points at the exact configuration it ran with.
 struct Station {
-  std::string name;
-  std::string description;
-  std::string config_sha256;
+  std::string name{};
+  std::string description{};
+  std::string config_sha256{};
 };
 
 // A unit under test, by serial number (unique). The model is updated when it changes.
 struct Unit {
-  std::string serial_number;
-  std::string model;
+  std::string serial_number{};
+  std::string model{};
 };
 
 // A procedure file: (name, version, sha256) is unique; the full text is kept for traceability.
 struct Procedure {
-  std::string name;
-  std::string version;
-  std::string sha256;
-  std::string text;
+  std::string name{};
+  std::string version{};
+  std::string sha256{};
+  std::string text{};
 };
 
 // Everything known about a run before the first motion. Times are UTC ISO-8601 strings
@@ -61,22 +61,22 @@ struct RunStart {
   UnitId unit = 0;
   StationId station = 0;
   ProcedureId procedure = 0;
-  std::string operator_name;
-  std::string software_version;
-  std::string git_hash;
-  std::string start_utc;
+  std::string operator_name{};
+  std::string software_version{};
+  std::string git_hash{};
+  std::string start_utc{};
 };
 
 // One measured value with its limits. Numeric limits: low <= value <= high (either may be absent).
 // Boolean limits (e.g. linear = true): value is 1 or 0 and `expected` holds the required value.
 struct Measurement {
-  std::string name;
+  std::string name{};
   double value = 0;
-  std::string unit;  // physical unit of value and limits ("s", "deg", "%", "" for booleans)
-  std::optional<double> low;
-  std::optional<double> high;
-  std::optional<bool> expected;
-  std::optional<double> std_error;  // standard error of an estimate, same unit as value
+  std::string unit{};  // physical unit of value and limits ("s", "deg", "%", "" for booleans)
+  std::optional<double> low{};
+  std::optional<double> high{};
+  std::optional<bool> expected{};
+  std::optional<double> std_error{};  // standard error of an estimate, same unit as value
   Verdict verdict = Verdict::none;
 };
 
@@ -89,10 +89,10 @@ inline Verdict judge(const Measurement& m) noexcept {
 
 // A file a run produced (capture, report, log), with its size and hash at the time of recording.
 struct Artifact {
-  std::string kind;  // "capture", "report", "log", ...
-  std::string path;
+  std::string kind{};  // "capture", "report", "log", ...
+  std::string path{};
   std::int64_t size_bytes = 0;
-  std::string sha256;
+  std::string sha256{};
 };
 
 // ---- Query results ----
@@ -100,16 +100,16 @@ struct Artifact {
 // One line of `hilt history`.
 struct RunSummary {
   RunId id = 0;
-  std::string start_utc;
-  std::string end_utc;  // empty while running
-  std::string unit_serial;
-  std::string unit_model;
-  std::string station_name;
-  std::string procedure_name;
-  std::string procedure_version;
-  std::string operator_name;
+  std::string start_utc{};
+  std::string end_utc{};  // empty while running
+  std::string unit_serial{};
+  std::string unit_model{};
+  std::string station_name{};
+  std::string procedure_name{};
+  std::string procedure_version{};
+  std::string operator_name{};
   RunStatus status = RunStatus::running;
-  std::string reason;
+  std::string reason{};
   int pass_count = 0;  // measurements by verdict
   int fail_count = 0;
   int none_count = 0;
@@ -118,65 +118,65 @@ struct RunSummary {
 struct MeasurementRecord {
   MeasurementId id = 0;
   StepId step = 0;
-  Measurement measurement;
-  std::string recorded_utc;
+  Measurement measurement{};
+  std::string recorded_utc{};
 };
 
 struct StepRecord {
   StepId id = 0;
   int index = 0;
-  std::string name;
-  std::string start_utc;
-  std::string end_utc;  // empty while running or when interrupted
+  std::string name{};
+  std::string start_utc{};
+  std::string end_utc{};  // empty while running or when interrupted
   StepStatus status = StepStatus::running;
-  std::string message;
-  std::vector<MeasurementRecord> measurements;
+  std::string message{};
+  std::vector<MeasurementRecord> measurements{};
 };
 
 struct ArtifactRecord {
   ArtifactId id = 0;
-  Artifact artifact;
-  std::string recorded_utc;
+  Artifact artifact{};
+  std::string recorded_utc{};
 };
 
 // Everything `hilt show` prints: the summary, the traceability block, steps and artifacts.
 struct RunRecord {
-  RunSummary summary;
-  std::string software_version;
-  std::string git_hash;
-  std::string host;
+  RunSummary summary{};
+  std::string software_version{};
+  std::string git_hash{};
+  std::string host{};
   std::int64_t pid = 0;
-  std::string station_description;
-  std::string station_config_sha256;
-  std::string procedure_sha256;
-  std::vector<StepRecord> steps;
-  std::vector<ArtifactRecord> artifacts;
+  std::string station_description{};
+  std::string station_config_sha256{};
+  std::string procedure_sha256{};
+  std::vector<StepRecord> steps{};
+  std::vector<ArtifactRecord> artifacts{};
 };
 
 // Filters of `hilt history`; all optional. since_utc is an ISO-8601 date or date-time (UTC).
 struct HistoryFilter {
-  std::optional<std::string> unit_serial;
-  std::optional<RunStatus> status;
-  std::optional<std::string> since_utc;
+  std::optional<std::string> unit_serial{};
+  std::optional<RunStatus> status{};
+  std::optional<std::string> since_utc{};
   std::size_t limit = 0;  // 0: all runs
 };
 
 // One row of `hilt export`: a measurement with the context a spreadsheet or SPC tool needs.
 struct ExportRow {
   RunId run = 0;
-  std::string unit_serial;
-  std::string station_name;
-  std::string procedure_name;
-  std::string procedure_version;
-  std::string run_start_utc;
+  std::string unit_serial{};
+  std::string station_name{};
+  std::string procedure_name{};
+  std::string procedure_version{};
+  std::string run_start_utc{};
   RunStatus run_status = RunStatus::running;
   int step_index = 0;
-  std::string step_name;
-  Measurement measurement;
+  std::string step_name{};
+  Measurement measurement{};
 };
 
 struct ExportFilter {
-  std::optional<std::string> since_utc;
+  std::optional<std::string> since_utc{};
 };
 
 }  // namespace hilt::db

@@ -128,7 +128,10 @@ ResultsStore ResultsStore::open(const std::filesystem::path& path, const OpenOpt
 
   // Read before anything writes: a file that is not a database fails here, untouched.
   const int version = read_user_version(db);
-  if (version > schema_version()) migrate(db, options.migrate);  // throws "newer"
+  if (version > schema_version() ||
+      (version > 0 && version < schema_version() && !options.migrate)) {
+    migrate(db, options.migrate);  // throws "newer" or "older, run hilt db migrate"
+  }
   db.exec("PRAGMA journal_mode = WAL");
   db.exec("PRAGMA foreign_keys = ON");
   db.exec(options.durability == Durability::full ? "PRAGMA synchronous = FULL"

@@ -53,8 +53,8 @@ struct OpenOptions {
 struct OpenReport {
   int version_found = 0;  // 0: a new file
   int version_now = 0;
-  std::optional<std::filesystem::path> backup;  // written before a migration
-  std::vector<RunId> interrupted_runs;          // marked interrupted by this open
+  std::optional<std::filesystem::path> backup{};  // written before a migration
+  std::vector<RunId> interrupted_runs{};          // marked interrupted by this open
 };
 
 // The schema version this program writes and reads.
@@ -123,7 +123,7 @@ ResultsStore open_existing(const std::filesystem::path& path);
 struct CheckResult {
   bool ok = false;
   int version = 0;
-  std::vector<std::string> problems;  // integrity_check / foreign_key_check lines, version issues
+  std::vector<std::string> problems{};  // integrity_check / foreign_key_check lines, version issues
 };
 CheckResult check_database(const std::filesystem::path& path);
 

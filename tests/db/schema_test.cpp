@@ -1,0 +1,292 @@
+#include "db/schema.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+#include <set>
+
+#include "core/sha256.hpp"
+#include "db/results_store.hpp"
+#include "tests/db/temp_dir.hpp"
+
+namespace hilt::db {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::TempDir;
+
+constexpr int kOpenRw = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+
+std::set<std::string> columns_of(sqlite::Database& db, const std::string& table) {
+  std::set<std::string> names;
+  sqlite::Statement q(db, "SELECT name FROM pragma_table_info(?)");
+  q.bind(1, table);
+  while (q.step()) names.insert(q.get_text(0));
+  return names;
+}
+
+std::int64_t scalar(sqlite::Database& db, const std::string& sql) {
+  sqlite::Statement q(db, sql);
+  q.step();
+  return q.get_int64(0);
+}
+
+// A version-1 database with one finished run, written with version-1 SQL only.
+void write_version1_file(const std::filesystem::path& path) {
+  sqlite::Database db(path, kOpenRw);
+  migrate_to(db, 1);
+  db.exec(R"sql(
+    INSERT INTO units (id, serial_number, model) VALUES (1, 'SN-OLD', 'RINS-1');
+    INSERT INTO stations (id, name, description, config_sha256) VALUES (1, 'lab-0', 'old', 'c0');
+    INSERT INTO procedures (id, name, version, sha256, text) VALUES (1, 'acceptance', '0.9', 'p0', 'x');
+    INSERT INTO runs (id, unit_id, station_id, procedure_id, operator, start_utc, end_utc, status)
+      VALUES (7, 1, 1, 1, 'ann', '2026-01-02T03:04:05.000Z', '2026-01-02T04:00:00.000Z', 'passed');
+    INSERT INTO steps (id, run_id, idx, name, start_utc, end_utc, status)
+      VALUES (1, 7, 0, 'estimate', '2026-01-02T03:04:05.000Z', '2026-01-02T03:50:00.000Z', 'passed');
+    INSERT INTO measurements (run_id, step_id, name, value, unit, low_limit, high_limit, verdict,
+                              recorded_utc)
+      VALUES (7, 1, 'dt_ge', 3.5e-4, 's', -2e-3, 2e-3, 'pass', '2026-01-02T03:50:00.000Z');
+  )sql");
+}
+
+TEST(Schema, NewFileGetsEveryTableAndColumnOfTheCurrentVersion) {
+  TempDir dir;
+  const auto path = dir.file("hilt.db");
+  {
+    ResultsStore store = ResultsStore::open(path);
+    EXPECT_EQ(store.open_report().version_found, 0);
+    EXPECT_EQ(store.open_report().version_now, schema_version());
+    EXPECT_FALSE(store.open_report().backup.has_value());  // nothing to back up
+  }
+  sqlite::Database db(path, SQLITE_OPEN_READWRITE);
+  EXPECT_EQ(read_user_version(db), 2);
+  EXPECT_EQ(schema_version(), 2);
+  sqlite::Statement mode(db, "PRAGMA journal_mode");
+  mode.step();
+  EXPECT_EQ(mode.get_text(0), "wal");  // persistent in the file
+  const std::map<std::string, std::set<std::string>> expected = {
+      {"stations", {"id", "name", "description", "config_sha256"}},
+      {"units", {"id", "serial_number", "model"}},
+      {"procedures", {"id", "name", "version", "sha256", "text"}},
+      {"runs",
+       {"id", "unit_id", "station_id", "procedure_id", "operator", "software_version", "git_hash",
+        "host", "pid", "writer_token", "start_utc", "end_utc", "status", "reason"}},
+      {"steps", {"id", "run_id", "idx", "name", "start_utc", "end_utc", "status", "message"}},
+      {"measurements",
+       {"id", "run_id", "step_id", "name", "value", "unit", "low_limit", "high_limit", "expected",
+        "std_error", "verdict", "recorded_utc"}},
+      {"artifacts", {"id", "run_id", "kind", "path", "size_bytes", "sha256", "recorded_utc"}},
+  };
+  for (const auto& [table, cols] : expected) EXPECT_EQ(columns_of(db, table), cols) << table;
+  EXPECT_EQ(scalar(db,
+                   "SELECT COUNT(*) FROM sqlite_master WHERE type = 'index' AND name IN "
+                   "('runs_by_start', 'runs_by_unit', 'measurements_by_run')"),
+            3);
+}
+
+TEST(Schema, StatusColumnsRejectUnknownValues) {
+  TempDir dir;
+  { ResultsStore store = ResultsStore::open(dir.file("hilt.db")); }
+  sqlite::Database db(dir.file("hilt.db"), SQLITE_OPEN_READWRITE);
+  db.exec("INSERT INTO units (serial_number) VALUES ('u')");
+  db.exec("INSERT INTO stations (name) VALUES ('s')");
+  db.exec("INSERT INTO procedures (name, version, sha256, text) VALUES ('p', '1', 'h', 't')");
+  EXPECT_THROW(db.exec("INSERT INTO runs (unit_id, station_id, procedure_id, start_utc, status) "
+                       "VALUES (1, 1, 1, 'x', 'maybe')"),
+               DbError);
+}
+
+TEST(Schema, Version1FileMigratesInPlaceWithBackupFirst) {
+  TempDir dir;
+  const auto path = dir.file("hilt.db");
+  write_version1_file(path);
+  const std::string v1_sha = sha256_file_hex(path);
+  {
+    ResultsStore store = ResultsStore::open(path);
+    const OpenReport& report = store.open_report();
+    EXPECT_EQ(report.version_found, 1);
+    EXPECT_EQ(report.version_now, 2);
+    ASSERT_TRUE(report.backup.has_value());
+    EXPECT_EQ(*report.backup, std::filesystem::path(path.string() + ".v1.bak"));
+    // The old data reads through the new API; the new columns are empty.
+    const RunRecord run = store.run(7);
+    EXPECT_EQ(run.summary.unit_serial, "SN-OLD");
+    EXPECT_EQ(run.summary.status, RunStatus::passed);
+    EXPECT_EQ(run.summary.pass_count, 1);
+    ASSERT_EQ(run.steps.size(), 1u);
+    ASSERT_EQ(run.steps[0].measurements.size(), 1u);
+    const Measurement& m = run.steps[0].measurements[0].measurement;
+    EXPECT_EQ(m.value, 3.5e-4);
+    EXPECT_EQ(m.low, -2e-3);
+    EXPECT_FALSE(m.expected.has_value());
+    EXPECT_FALSE(m.std_error.has_value());
+    // And new writes use the new columns.
+    const StepId step = store.begin_step(7, 1, "verify");
+    Measurement linear{.name = "linear", .value = 1, .expected = true, .std_error = 0.5};
+    linear.verdict = judge(linear);
+    store.add_measurement(7, step, linear);
+    EXPECT_EQ(store.run(7).steps[1].measurements[0].measurement.expected, true);
+  }
+  // The backup is a complete version-1 database with the old data.
+  sqlite::Database backup(path.string() + ".v1.bak", SQLITE_OPEN_READONLY);
+  EXPECT_EQ(read_user_version(backup), 1);
+  EXPECT_EQ(scalar(backup, "SELECT COUNT(*) FROM measurements"), 1);
+  EXPECT_EQ(columns_of(backup, "measurements").count("expected"), 0u);
+  EXPECT_NE(sha256_file_hex(path), v1_sha);
+  // A second open finds version 2: no second backup.
+  ResultsStore again = ResultsStore::open(path);
+  EXPECT_FALSE(again.open_report().backup.has_value());
+  EXPECT_FALSE(std::filesystem::exists(path.string() + ".v1-2.bak"));
+}
+
+TEST(Schema, ExistingBackupIsNeverOverwritten) {
+  TempDir dir;
+  const auto path = dir.file("hilt.db");
+  write_version1_file(path);
+  { std::ofstream(path.string() + ".v1.bak") << "an older backup"; }
+  ResultsStore store = ResultsStore::open(path);
+  EXPECT_EQ(store.open_report().backup, std::filesystem::path(path.string() + ".v1-2.bak"));
+  std::ifstream old(path.string() + ".v1.bak");
+  std::string text;
+  std::getline(old, text);
+  EXPECT_EQ(text, "an older backup");
+}
+
+TEST(Schema, FailedMigrationRollsBackToVersion1) {
+  TempDir dir;
+  const auto path = dir.file("hilt.db");
+  write_version1_file(path);
+  {
+    // A hand-made index with the name version 2 uses makes the migration fail half-way.
+    sqlite::Database db(path, SQLITE_OPEN_READWRITE);
+    db.exec("CREATE INDEX artifacts_by_run ON artifacts(kind)");
+  }
+  EXPECT_THROW(ResultsStore::open(path), DbError);
+  sqlite::Database db(path, SQLITE_OPEN_READWRITE);
+  EXPECT_EQ(read_user_version(db), 1);
+  // The ALTER TABLEs earlier in the migration were rolled back with the rest.
+  EXPECT_EQ(columns_of(db, "measurements").count("expected"), 0u);
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM measurements"), 1);
+  EXPECT_TRUE(std::filesystem::exists(path.string() + ".v1.bak"));
+}
+
+TEST(Schema, OlderVersionWithoutMigrationIsAClearError) {
+  TempDir dir;
+  const auto path = dir.file("hilt.db");
+  write_version1_file(path);
+  const std::string sha = sha256_file_hex(path);
+  OpenOptions options;
+  options.migrate = false;
+  try {
+    ResultsStore::open(path, options);
+    FAIL() << "an older schema must not open without migration";
+  } catch (const DbError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("hilt db migrate"));
+    EXPECT_THAT(e.what(), HasSubstr(path.string()));
+  }
+  EXPECT_EQ(sha256_file_hex(path), sha);
+}
+
+TEST(Schema, NewerVersionIsRefusedAndLeftUnchanged) {
+  TempDir dir;
+  const auto path = dir.file("hilt.db");
+  { ResultsStore store = ResultsStore::open(path); }
+  {
+    sqlite::Database db(path, SQLITE_OPEN_READWRITE);
+    db.exec("PRAGMA user_version = 99");
+  }
+  const std::string sha = sha256_file_hex(path);
+  try {
+    ResultsStore::open(path);
+    FAIL() << "a newer schema must be refused";
+  } catch (const DbError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("version 99 is newer"));
+    EXPECT_THAT(e.what(), HasSubstr(path.string()));
+  }
+  EXPECT_EQ(sha256_file_hex(path), sha);
+  const CheckResult check = check_database(path);
+  EXPECT_FALSE(check.ok);
+  EXPECT_EQ(check.version, 99);
+}
+
+std::string write_garbage(const std::filesystem::path& path, std::size_t bytes) {
+  std::mt19937 random(42);
+  std::string data(bytes, '\0');
+  for (char& c : data) c = static_cast<char>(random() & 0xff);
+  std::ofstream(path, std::ios::binary) << data;
+  return sha256_file_hex(path);
+}
+
+TEST(Schema, GarbageFileIsRefusedWithItsNameAndLeftUnchanged) {
+  TempDir dir;
+  const auto path = dir.file("hilt.db");
+  const std::string sha = write_garbage(path, 10000);
+  for (const bool existing_only : {false, true}) {
+    try {
+      if (existing_only) {
+        open_existing(path);
+      } else {
+        ResultsStore::open(path);
+      }
+      FAIL() << "garbage must not open";
+    } catch (const DbError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(path.string()));
+      EXPECT_THAT(e.what(), HasSubstr("not an SQLite database"));
+    }
+  }
+  EXPECT_EQ(sha256_file_hex(path), sha);
+  EXPECT_EQ(std::filesystem::file_size(path), 10000u);
+  const CheckResult check = check_database(path);
+  EXPECT_FALSE(check.ok);
+  ASSERT_FALSE(check.problems.empty());
+  EXPECT_THAT(check.problems[0], HasSubstr("not an SQLite database"));
+  EXPECT_EQ(sha256_file_hex(path), sha);
+}
+
+TEST(Schema, CheckFindsDamagedPagesAndPassesAHealthyFile) {
+  TempDir dir;
+  const auto path = dir.file("hilt.db");
+  {
+    ResultsStore store = ResultsStore::open(path);
+    const RunId run = store.begin_run(testing::sample_run_start(store));
+    const StepId step = store.begin_step(run, 0, "capture");
+    for (int i = 0; i < 2000; ++i) {
+      store.add_measurement(run, step, {.name = "m" + std::to_string(i), .value = i * 1.0});
+    }
+  }  // last connection closed: WAL checkpointed into the main file
+  const CheckResult healthy = check_database(path);
+  EXPECT_TRUE(healthy.ok) << (healthy.problems.empty() ? "" : healthy.problems[0]);
+  EXPECT_EQ(healthy.version, 2);
+  {
+    // Overwrite the middle of the file (b-tree pages, not the header) with garbage.
+    std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
+    const auto size = static_cast<std::streamoff>(std::filesystem::file_size(path));
+    file.seekp(size / 2);
+    const std::string junk(8192, '\x5a');
+    file.write(junk.data(), static_cast<std::streamsize>(junk.size()));
+  }
+  const CheckResult damaged = check_database(path);
+  EXPECT_FALSE(damaged.ok);
+  ASSERT_FALSE(damaged.problems.empty());
+}
+
+TEST(Schema, MissingFileIsAnErrorForReadersAndCreatedForWriters) {
+  TempDir dir;
+  const auto path = dir.file("none.db");
+  try {
+    open_existing(path);
+    FAIL() << "readers must not create a database";
+  } catch (const DbError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(path.string()));
+    EXPECT_THAT(e.what(), HasSubstr("no such file"));
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_FALSE(check_database(path).ok);
+  ResultsStore::open(path);
+  EXPECT_TRUE(std::filesystem::exists(path));
+}
+
+}  // namespace
+}  // namespace hilt::db
