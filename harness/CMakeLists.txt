@@ -4,6 +4,8 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/harness/vers
 add_executable(hilt
   main.cpp
   command.cpp
+  cmd_capture.cpp
+  cmd_decode.cpp
 )
 target_include_directories(hilt PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hilt PRIVATE

@@ -10,10 +10,10 @@ namespace hilt::rins {
 template <class T>
 inline void put_le(std::uint8_t* p, T value) noexcept {
   static_assert(std::is_trivially_copyable_v<T>);
-  using U = std::conditional_t<sizeof(T) == 8, std::uint64_t,
-                               std::conditional_t<sizeof(T) == 4, std::uint32_t,
-                                                  std::conditional_t<sizeof(T) == 2, std::uint16_t,
-                                                                     std::uint8_t>>>;
+  using U = std::conditional_t<
+      sizeof(T) == 8, std::uint64_t,
+      std::conditional_t<sizeof(T) == 4, std::uint32_t,
+                         std::conditional_t<sizeof(T) == 2, std::uint16_t, std::uint8_t>>>;
   U bits = std::bit_cast<U>(value);
   for (std::size_t i = 0; i < sizeof(T); ++i) p[i] = static_cast<std::uint8_t>(bits >> (8 * i));
 }
@@ -21,10 +21,10 @@ inline void put_le(std::uint8_t* p, T value) noexcept {
 template <class T>
 inline T get_le(const std::uint8_t* p) noexcept {
   static_assert(std::is_trivially_copyable_v<T>);
-  using U = std::conditional_t<sizeof(T) == 8, std::uint64_t,
-                               std::conditional_t<sizeof(T) == 4, std::uint32_t,
-                                                  std::conditional_t<sizeof(T) == 2, std::uint16_t,
-                                                                     std::uint8_t>>>;
+  using U = std::conditional_t<
+      sizeof(T) == 8, std::uint64_t,
+      std::conditional_t<sizeof(T) == 4, std::uint32_t,
+                         std::conditional_t<sizeof(T) == 2, std::uint16_t, std::uint8_t>>>;
   if constexpr (std::endian::native == std::endian::little) {
     U bits;
     std::memcpy(&bits, p, sizeof(U));

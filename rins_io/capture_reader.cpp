@@ -1,7 +1,11 @@
 #include "rins_io/capture_reader.hpp"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
 #include <memory>
 
@@ -28,27 +32,59 @@ class Dispatcher : public FrameHandler {
   CounterUnwrapper unwrapper_;
 };
 
-struct FileCloser {
-  void operator()(std::FILE* f) const noexcept { std::fclose(f); }
+struct FdCloser {
+  int fd;
+  ~FdCloser() {
+    if (fd >= 0) ::close(fd);
+  }
 };
+
+struct Unmapper {
+  void* data;
+  std::size_t size;
+  ~Unmapper() {
+    if (data != MAP_FAILED) ::munmap(data, size);
+  }
+};
+
+// Fallback for what cannot be mapped (pipes, character devices): read in 1 MiB chunks.
+void read_stream(int fd, const std::filesystem::path& path, StreamParser& parser) {
+  std::vector<std::uint8_t> chunk(1 << 20);
+  while (true) {
+    const ssize_t n = ::read(fd, chunk.data(), chunk.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw Error("error reading " + path.string() + ": " + std::strerror(errno));
+    }
+    if (n == 0) return;
+    parser.feed(std::span(chunk.data(), static_cast<std::size_t>(n)));
+  }
+}
 
 }  // namespace
 
 LinkStats read_capture(const std::filesystem::path& path, NavSampleHandler& handler) {
-  std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
-  if (!file) throw Error("cannot open " + path.string() + ": " + std::strerror(errno));
+  const FdCloser file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+  if (file.fd < 0) throw Error("cannot open " + path.string() + ": " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(file.fd, &st) != 0) {
+    throw Error("cannot stat " + path.string() + ": " + std::strerror(errno));
+  }
+  if (S_ISDIR(st.st_mode)) throw Error("cannot read " + path.string() + ": Is a directory");
   Dispatcher dispatcher(handler);
   StreamParser parser(dispatcher);
-  std::vector<std::uint8_t> chunk(1 << 20);
-  while (true) {
-    const std::size_t n = std::fread(chunk.data(), 1, chunk.size(), file.get());
-    if (n > 0) parser.feed(std::span(chunk.data(), n));
-    if (n < chunk.size()) {
-      if (std::ferror(file.get())) {
-        throw Error("error reading " + path.string() + ": " + std::strerror(errno));
-      }
-      break;
-    }
+  const auto size = static_cast<std::size_t>(st.st_size);
+  // A regular file is mapped and parsed in place: no copy, the parser's fast path reads it
+  // directly.
+  void* data = S_ISREG(st.st_mode) && size > 0
+                   ? ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, file.fd, 0)
+                   : MAP_FAILED;
+  if (data != MAP_FAILED) {
+    const Unmapper unmap{data, size};
+    ::madvise(data, size, MADV_SEQUENTIAL);
+    parser.feed(std::span(static_cast<const std::uint8_t*>(data), size));
+  } else {
+    read_stream(file.fd, path, parser);
   }
   parser.finish();
   return parser.stats();

@@ -9,8 +9,12 @@
 
 namespace hilt::rins {
 
-// CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, no reflection, xorout 0).
+// CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, no reflection, xorout 0). Slicing-by-8 tables:
+// the benchmark (bench/rins_io_bench.cpp, BM_Crc*) measured it faster than Boost.CRC's byte table.
 std::uint16_t crc16_ccitt_false(std::span<const std::uint8_t> bytes) noexcept;
+// The same CRC through Boost.CRC (boost::crc_optimal<16, 0x1021, 0xFFFF, 0, false, false>): the
+// reference the tests compare against, and the baseline of the benchmark.
+std::uint16_t crc16_ccitt_false_boost(std::span<const std::uint8_t> bytes) noexcept;
 
 // Appends one complete frame (sync, id, length, payload, CRC) to out.
 void append_frame(std::uint8_t id, std::span<const std::uint8_t> payload,

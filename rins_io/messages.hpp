@@ -69,10 +69,10 @@ struct Ack {  // 0x81, 2 bytes
   bool operator==(const Ack&) const = default;
 };
 
-struct SetScheme {  // 0x10, 16 bytes
-  float inner_rate_dps = 6.0f;   // 0.1 .. 60
+struct SetScheme {                 // 0x10, 16 bytes
+  float inner_rate_dps = 6.0f;     // 0.1 .. 60
   std::uint16_t inner_cycles = 4;  // 1 .. 100
-  float outer_rate_dps = 30.0f;  // 1 .. 60
+  float outer_rate_dps = 30.0f;    // 1 .. 60
   float outer_angle_deg = 180.0f;  // 1 .. 360
   bool operator==(const SetScheme&) const = default;
 };

@@ -1,6 +1,7 @@
 #pragma once
 // The seam between bytes and math: a decoded NAV frame as plain doubles in engineering units, with
-// its counter unwrapped past 2^32 and its time taken from the counter (ICD: time = counter / 200 Hz).
+// its counter unwrapped past 2^32 and its time taken from the counter (ICD: time = counter / 200
+// Hz).
 #include <cstdint>
 
 #include "rins_io/messages.hpp"

@@ -1,0 +1,213 @@
+#include "rins_io/capture_writer.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <nlohmann/json.hpp>
+
+#include "rins_io/link_spec.hpp"
+#include "rins_io/stats_json.hpp"
+
+namespace hilt::rins {
+namespace {
+
+constexpr std::size_t kBufferBytes = 1 << 16;
+
+std::string errno_text() { return std::strerror(errno); }
+
+void write_all(int fd, const std::uint8_t* data, std::size_t size, const std::string& name) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw Error("cannot write " + name + ": " + errno_text());
+    }
+    data += n;
+    size -= static_cast<std::size_t>(n);
+  }
+}
+
+void fsync_directory_of(const std::filesystem::path& file) noexcept {
+  const auto dir = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+nlohmann::ordered_json link_json(const std::string& link) {
+  nlohmann::ordered_json j;
+  try {
+    const LinkSpec spec = parse_link_spec(link);
+    if (const auto* s = std::get_if<SerialSettings>(&spec)) {
+      j["type"] = "serial";
+      j["device"] = s->device;
+      j["baud"] = s->baud;
+      j["data_bits"] = 8;
+      j["parity"] = s->parity == Parity::kNone  ? "none"
+                    : s->parity == Parity::kOdd ? "odd"
+                                                : "even";
+      j["stop_bits"] = s->stop_bits == StopBits::kOne ? 1 : 2;
+      j["flow"] = s->flow == FlowControl::kNone       ? "none"
+                  : s->flow == FlowControl::kHardware ? "hardware"
+                                                      : "software";
+    } else {
+      const auto& t = std::get<TcpSettings>(spec);
+      j["type"] = "tcp";
+      j["host"] = t.host;
+      j["port"] = t.port;
+      j["reconnect_s"] = t.reconnect_s;
+    }
+  } catch (const InputError&) {
+    j["type"] = "other";  // e.g. an in-process link of the simulated rig
+  }
+  j["spec"] = link;
+  return j;
+}
+
+}  // namespace
+
+std::string utc_iso8601(std::chrono::system_clock::time_point t) {
+  const auto ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(t.time_since_epoch()).count();
+  const std::time_t secs = static_cast<std::time_t>(ms / 1000);
+  std::tm tm{};
+  gmtime_r(&secs, &tm);
+  char buf[80];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
+                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
+                static_cast<int>(ms % 1000));
+  return buf;
+}
+
+std::filesystem::path CaptureWriter::sidecar_path_for(const std::filesystem::path& capture) {
+  return std::filesystem::path(capture).replace_extension(".json");
+}
+
+CaptureWriter::CaptureWriter(std::filesystem::path path, std::string link,
+                             CaptureWriterOptions options)
+    : path_(std::move(path)),
+      sidecar_path_(sidecar_path_for(path_)),
+      link_(std::move(link)),
+      options_(std::move(options)) {
+  if (path_.extension() == ".json") {
+    throw InputError("capture file " + path_.string() +
+                     " must not end in .json (its sidecar is FILE.json)");
+  }
+  const int flags = O_WRONLY | O_CREAT | O_CLOEXEC | (options_.overwrite ? O_TRUNC : O_EXCL);
+  fd_ = ::open(path_.c_str(), flags, 0644);
+  if (fd_ < 0) {
+    if (errno == EEXIST) {
+      throw InputError("capture file " + path_.string() +
+                       " already exists (choose another name or remove it)");
+    }
+    throw Error("cannot create " + path_.string() + ": " + errno_text());
+  }
+  fsync_directory_of(path_);
+  buffer_.reserve(kBufferBytes);
+  start_wall_ = std::chrono::system_clock::now();
+  start_utc_ = utc_iso8601(start_wall_);
+  last_sync_ = std::chrono::steady_clock::now();
+  write_sidecar(false, "");
+}
+
+CaptureWriter::~CaptureWriter() {
+  if (closed_) return;
+  try {
+    close("aborted");
+  } catch (...) {  // never throw from a destructor; the bytes written so far stay on disk
+  }
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void CaptureWriter::on_bytes(std::span<const std::uint8_t> bytes, SteadyTime) {
+  write(bytes);
+  tick();
+}
+
+void CaptureWriter::write(std::span<const std::uint8_t> bytes) {
+  if (closed_) throw Error("capture " + path_.string() + " is closed");
+  sha_.update(bytes);
+  bytes_ += bytes.size();
+  if (buffer_.size() + bytes.size() > kBufferBytes) flush_buffer();
+  if (bytes.size() >= kBufferBytes) {
+    write_all(fd_, bytes.data(), bytes.size(), path_.string());
+  } else {
+    buffer_.insert(buffer_.end(), bytes.begin(), bytes.end());
+  }
+}
+
+void CaptureWriter::flush_buffer() {
+  if (buffer_.empty()) return;
+  write_all(fd_, buffer_.data(), buffer_.size(), path_.string());
+  buffer_.clear();
+}
+
+void CaptureWriter::tick() {
+  if (std::chrono::steady_clock::now() - last_sync_ >= options_.sync_interval) sync();
+}
+
+void CaptureWriter::sync() {
+  if (closed_) return;
+  flush_buffer();
+  if (::fdatasync(fd_) != 0) throw Error("cannot sync " + path_.string() + ": " + errno_text());
+  last_sync_ = std::chrono::steady_clock::now();
+  write_sidecar(false, "");
+}
+
+void CaptureWriter::close(const std::string& end_reason) {
+  if (closed_) return;
+  flush_buffer();
+  if (::fsync(fd_) != 0) throw Error("cannot sync " + path_.string() + ": " + errno_text());
+  write_sidecar(true, end_reason);
+  closed_ = true;
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) throw Error("cannot close " + path_.string() + ": " + errno_text());
+}
+
+void CaptureWriter::write_sidecar(bool complete, const std::string& end_reason) {
+  const auto now = std::chrono::system_clock::now();
+  nlohmann::ordered_json j;
+  j["format"] = "hilt-capture-1";
+  j["icd"] = "RINS-SER-1";
+  j["file"] = path_.filename().string();
+  j["link"] = link_json(link_);
+  j["start_utc"] = start_utc_;
+  j["end_utc"] = utc_iso8601(now);
+  j["duration_s"] = std::chrono::duration<double>(now - start_wall_).count();
+  j["bytes"] = bytes_;
+  Sha256 so_far = sha_;  // hash of the bytes so far; the running hash continues
+  j["sha256"] = so_far.hex_digest();
+  j["complete"] = complete;
+  if (complete) j["end_reason"] = end_reason;
+  nlohmann::ordered_json stats;
+  stats["frames"] = frames_json(stats_);
+  stats["bytes_parsed"] = stats_.bytes;
+  j["stats"] = stats;
+  for (const auto& [key, value] : options_.extra) j[key] = value;
+
+  const std::string text = j.dump(2) + "\n";
+  const auto tmp = std::filesystem::path(sidecar_path_).concat(".tmp");
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw Error("cannot create " + tmp.string() + ": " + errno_text());
+  try {
+    write_all(fd, reinterpret_cast<const std::uint8_t*>(text.data()), text.size(), tmp.string());
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  const bool synced = ::fsync(fd) == 0;
+  ::close(fd);
+  if (!synced) throw Error("cannot sync " + tmp.string() + ": " + errno_text());
+  if (std::rename(tmp.c_str(), sidecar_path_.c_str()) != 0) {
+    throw Error("cannot write " + sidecar_path_.string() + ": " + errno_text());
+  }
+}
+
+}  // namespace hilt::rins

@@ -1,0 +1,75 @@
+#pragma once
+// Capture file writer: the received bytes exactly as received (any ICD reader can re-read the
+// file), flushed and fsynced at least once per sync interval, with a JSON sidecar (the capture's
+// path with extension .json: run.rins -> run.json) that records the link, start time (UTC), byte
+// count, sha256 and link statistics. The sidecar is rewritten atomically at every sync with
+// "complete": false, and a last time by close() with "complete": true, so a capture cut short by
+// a crash or power loss still has a consistent sidecar up to its last sync.
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/sha256.hpp"
+#include "rins_io/link_receiver.hpp"
+#include "rins_io/stream_parser.hpp"
+
+namespace hilt::rins {
+
+struct CaptureWriterOptions {
+  bool overwrite = false;                         // replace an existing file instead of failing
+  std::chrono::milliseconds sync_interval{1000};  // at most this long between fsyncs
+  std::map<std::string, std::string> extra;  // more top-level sidecar fields (run id, unit, ...)
+};
+
+class CaptureWriter final : public ByteSink {
+ public:
+  // Creates the file; throws InputError if it exists (unless overwrite) or ends in .json, Error if
+  // it cannot be created. `link` is the link's description (its spec string).
+  CaptureWriter(std::filesystem::path path, std::string link, CaptureWriterOptions options = {});
+  ~CaptureWriter() override;  // closes as "aborted" if close() was not called; never throws
+  CaptureWriter(const CaptureWriter&) = delete;
+  CaptureWriter& operator=(const CaptureWriter&) = delete;
+
+  void on_bytes(std::span<const std::uint8_t> bytes, SteadyTime received_at) override;
+  void write(std::span<const std::uint8_t> bytes);
+  // Syncs if the sync interval has passed since the last sync; call it regularly (e.g. after
+  // each poll) so that buffered bytes reach the disk even when the link falls silent.
+  void tick();
+  // Writes out the buffer, fsyncs the file and rewrites the sidecar now.
+  void sync();
+  // The statistics the sidecar records (the caller's parser has them).
+  void set_stats(const LinkStats& stats) { stats_ = stats; }
+  // Final sync and sidecar with "complete": true and the reason the capture ended.
+  void close(const std::string& end_reason);
+
+  std::uint64_t bytes() const noexcept { return bytes_; }
+  const std::filesystem::path& path() const noexcept { return path_; }
+  const std::filesystem::path& sidecar_path() const noexcept { return sidecar_path_; }
+  static std::filesystem::path sidecar_path_for(const std::filesystem::path& capture);
+
+ private:
+  void flush_buffer();
+  void write_sidecar(bool complete, const std::string& end_reason);
+
+  std::filesystem::path path_;
+  std::filesystem::path sidecar_path_;
+  std::string link_;
+  CaptureWriterOptions options_;
+  int fd_ = -1;
+  std::vector<std::uint8_t> buffer_;
+  std::uint64_t bytes_ = 0;
+  Sha256 sha_;
+  LinkStats stats_;
+  std::string start_utc_;
+  std::chrono::system_clock::time_point start_wall_;
+  std::chrono::steady_clock::time_point last_sync_;
+  bool closed_ = false;
+};
+
+// UTC time as ISO 8601 with milliseconds: 2026-12-12T23:01:02.345Z.
+std::string utc_iso8601(std::chrono::system_clock::time_point t);
+
+}  // namespace hilt::rins

@@ -1,0 +1,49 @@
+#pragma once
+// The byte link to the unit: one small interface with a serial port (serial_link.hpp), a TCP
+// client for a serial device server (tcp_link.hpp) and, in other libraries, in-process
+// implementations (the simulated rig). Everything above it (the stream parser, the command
+// client, the capture writer) sees only bytes and their reception time.
+//
+// Contract for implementations:
+//  - read_some() waits at most `timeout` for at least one byte and returns what arrived (0 bytes
+//    on timeout, never an error). It stamps the bytes with the steady clock at reception.
+//  - A link that is lost (device unplugged, peer closed, I/O error) throws LinkError from
+//    read_some()/write() with a message naming the link and the reason; it never hangs, never
+//    returns 0 bytes forever on a dead link, and never crashes.
+//  - write() sends all bytes or throws LinkError.
+//  - close() is idempotent and noexcept; the destructor closes.
+#include <chrono>
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "core/error.hpp"
+
+namespace hilt::rins {
+
+using SteadyTime = std::chrono::steady_clock::time_point;
+
+// A link that cannot be opened, or is lost while in use.
+class LinkError : public Error {
+ public:
+  using Error::Error;
+};
+
+struct ReadResult {
+  std::size_t size = 0;      // bytes placed at the start of the buffer; 0 on timeout
+  SteadyTime received_at{};  // steady clock when they were received
+};
+
+class Link {
+ public:
+  virtual ~Link() = default;
+  virtual ReadResult read_some(std::span<std::uint8_t> buffer,
+                               std::chrono::milliseconds timeout) = 0;
+  virtual void write(std::span<const std::uint8_t> bytes) = 0;
+  virtual void close() noexcept = 0;
+  // The link spec it was opened with, e.g.
+  // "serial:/dev/ttyUSB0?baud=460800&parity=none&stop=1&flow=none".
+  virtual std::string description() const = 0;
+};
+
+}  // namespace hilt::rins

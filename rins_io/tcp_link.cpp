@@ -1,0 +1,171 @@
+#include "rins_io/tcp_link.hpp"
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/write.hpp>
+#include <cstdio>
+#include <thread>
+
+#include "rins_io/asio_timed.hpp"
+
+namespace hilt::rins {
+
+namespace asio = boost::asio;
+using asio::ip::tcp;
+using boost::system::error_code;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+std::string seconds_text(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", s);
+  return buf;
+}
+}  // namespace
+
+struct TcpLink::Impl {
+  TcpSettings settings;
+  std::string spec;
+  asio::io_context io;
+  tcp::socket socket{io};
+  asio::steady_timer timer{io};
+  bool connected = false;
+  bool closed = false;
+  int reconnects = 0;
+  Clock::time_point lost_at{};
+  std::string lost_reason;
+  std::string last_error;
+
+  // One connection attempt bounded by `timeout`; false with last_error set on failure.
+  bool try_connect(Clock::duration timeout) {
+    error_code ec;
+    tcp::resolver resolver(io);
+    const auto endpoints = resolver.resolve(settings.host, std::to_string(settings.port), ec);
+    if (ec) {
+      last_error = ec.message();
+      return false;
+    }
+    socket.close(ec);
+    const auto r = detail::run_with_timeout(
+        io, timer, timeout,
+        [&](auto handler) {
+          asio::async_connect(
+              socket, endpoints,
+              [handler](const error_code& e, const tcp::endpoint&) mutable { handler(e, 0); });
+        },
+        [&] { socket.close(ec); });
+    if (r.timed_out || r.ec) {
+      last_error = r.timed_out ? "timed out" : r.ec.message();
+      socket.close(ec);
+      return false;
+    }
+    socket.set_option(tcp::no_delay(true), ec);
+    connected = true;
+    return true;
+  }
+
+  void mark_lost(const std::string& reason) {
+    error_code ignored;
+    socket.close(ignored);
+    connected = false;
+    lost_at = Clock::now();
+    lost_reason = reason;
+  }
+
+  // While lost: one reconnection attempt within `budget`; throws once reconnect_s has passed.
+  bool reconnect(Clock::duration budget) {
+    const auto window = std::chrono::duration<double>(settings.reconnect_s);
+    if (Clock::now() - lost_at >= window) {
+      throw LinkError("lost " + spec + ": " + lost_reason +
+                      (settings.reconnect_s > 0
+                           ? "; reconnecting for " + seconds_text(settings.reconnect_s) +
+                                 " s failed: " + last_error
+                           : std::string()));
+    }
+    const auto connect_timeout = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(settings.connect_timeout_s));
+    const auto start = Clock::now();
+    if (try_connect(std::min(budget, connect_timeout))) {
+      ++reconnects;
+      return true;
+    }
+    // Refused at once: wait out the budget so that a caller's loop does not spin.
+    const auto left = budget - (Clock::now() - start);
+    if (left > Clock::duration::zero())
+      std::this_thread::sleep_for(std::min(left, Clock::duration(std::chrono::milliseconds(200))));
+    return false;
+  }
+};
+
+TcpLink::TcpLink(const TcpSettings& settings) : impl_(std::make_unique<Impl>()) {
+  impl_->settings = settings;
+  impl_->spec = "tcp:" + settings.host + ":" + std::to_string(settings.port);
+  const auto timeout = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(settings.connect_timeout_s));
+  if (!impl_->try_connect(timeout)) {
+    throw LinkError("cannot connect to " + impl_->spec + ": " + impl_->last_error);
+  }
+}
+
+TcpLink::~TcpLink() { close(); }
+
+ReadResult TcpLink::read_some(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) {
+  if (impl_->closed) throw LinkError(impl_->spec + ": link is closed");
+  const auto deadline = Clock::now() + timeout;
+  if (!impl_->connected) {
+    if (!impl_->reconnect(timeout)) return {0, Clock::now()};
+  }
+  auto& socket = impl_->socket;
+  const auto r = detail::run_with_timeout(
+      impl_->io, impl_->timer, std::max(deadline - Clock::now(), Clock::duration::zero()),
+      [&](auto handler) {
+        socket.async_read_some(asio::buffer(buffer.data(), buffer.size()), handler);
+      },
+      [&] {
+        error_code ignored;
+        socket.cancel(ignored);
+      });
+  if (r.size > 0) return {r.size, r.done_at};
+  if (r.timed_out || r.ec == asio::error::operation_aborted) return {0, Clock::now()};
+  impl_->mark_lost(r.ec == asio::error::eof ? "connection closed by peer" : r.ec.message());
+  if (impl_->settings.reconnect_s <= 0) impl_->reconnect(Clock::duration::zero());  // throws
+  return {0, Clock::now()};
+}
+
+void TcpLink::write(std::span<const std::uint8_t> bytes) {
+  if (impl_->closed) throw LinkError(impl_->spec + ": link is closed");
+  if (!impl_->connected && !impl_->reconnect(std::chrono::milliseconds(
+                               static_cast<int>(impl_->settings.connect_timeout_s * 1000)))) {
+    throw LinkError("write to " + impl_->spec + " failed: not connected (" + impl_->lost_reason +
+                    "; reconnect: " + impl_->last_error + ")");
+  }
+  auto& socket = impl_->socket;
+  const auto r = detail::run_with_timeout(
+      impl_->io, impl_->timer, kWriteTimeout,
+      [&](auto handler) {
+        asio::async_write(socket, asio::buffer(bytes.data(), bytes.size()), handler);
+      },
+      [&] {
+        error_code ignored;
+        socket.cancel(ignored);
+      });
+  if (r.timed_out || r.ec) {
+    const std::string why = r.timed_out ? "timed out" : r.ec.message();
+    impl_->mark_lost(why);
+    throw LinkError("write to " + impl_->spec + " failed: " + why);
+  }
+}
+
+void TcpLink::close() noexcept {
+  if (!impl_) return;
+  error_code ignored;
+  impl_->socket.close(ignored);
+  impl_->connected = false;
+  impl_->closed = true;
+}
+
+std::string TcpLink::description() const { return to_string(LinkSpec{impl_->settings}); }
+int TcpLink::reconnects() const noexcept { return impl_->reconnects; }
+bool TcpLink::connected() const noexcept { return impl_->connected; }
+
+}  // namespace hilt::rins
