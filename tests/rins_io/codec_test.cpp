@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <string_view>
+#include <vector>
+
+#include "rins_io/byte_order.hpp"
 
 namespace hilt::rins {
 namespace {
@@ -79,6 +82,57 @@ TEST(Codec, WrongLengthAndUnknownIdAreReported) {
   EXPECT_EQ(decode(0x77, std::span(bytes, 3), out), DecodeStatus::kUnknownId);
   EXPECT_EQ(message_name(0x14), "NAV_RESET");
   EXPECT_EQ(message_id(Command{SetCompensation{}}), 0x13);
+}
+
+}  // namespace
+}  // namespace hilt::rins
+
+namespace hilt::rins {
+namespace {
+
+TEST(Crc16CcittFalse, SlicingBy8MatchesBoostAtEveryLength) {
+  std::vector<std::uint8_t> bytes(600);
+  std::uint32_t x = 12345;
+  for (auto& b : bytes) b = static_cast<std::uint8_t>((x = x * 1664525u + 1013904223u) >> 24);
+  for (std::size_t n = 0; n <= bytes.size(); ++n) {
+    const auto span = std::span(bytes).first(n);
+    ASSERT_EQ(crc16_ccitt_false(span), crc16_ccitt_false_boost(span)) << "length " << n;
+  }
+  constexpr std::string_view kCheck = "123456789";
+  EXPECT_EQ(crc16_ccitt_false_boost(
+                std::span(reinterpret_cast<const std::uint8_t*>(kCheck.data()), kCheck.size())),
+            0x29B1);
+  EXPECT_EQ(crc16_ccitt_false({}), 0xFFFF);  // init value, nothing processed
+}
+
+TEST(Codec, FrameLayoutAndCrcByteOrder) {
+  const auto frame = encode_frame(Ack{0x10, AckResult::kBusy});
+  ASSERT_EQ(frame.size(), 8u);
+  EXPECT_EQ(frame[2], 0x81);
+  EXPECT_EQ(frame[3], 2);
+  EXPECT_EQ(frame[4], 0x10);
+  EXPECT_EQ(frame[5], 3);
+  const std::uint16_t crc = crc16_ccitt_false(std::span(frame).subspan(2, 4));
+  EXPECT_EQ(frame[6], crc & 0xFF);  // CRC little-endian
+  EXPECT_EQ(frame[7], crc >> 8);
+}
+
+TEST(Codec, SetSchemePayloadAtIcdOffsets) {
+  const auto frame = encode_frame(SetScheme{6.0f, 4, 30.0f, 180.0f});
+  const std::uint8_t* p = frame.data() + 4;
+  EXPECT_EQ(get_le<float>(p + 0), 6.0f);
+  EXPECT_EQ(get_le<std::uint16_t>(p + 4), 4);
+  EXPECT_EQ(get_le<std::uint16_t>(p + 6), 0);  // reserved
+  EXPECT_EQ(get_le<float>(p + 8), 30.0f);
+  EXPECT_EQ(get_le<float>(p + 12), 180.0f);
+}
+
+TEST(Codec, AckTextsNameTheReason) {
+  EXPECT_EQ(ack_result_text(AckResult::kOutOfRange), "value out of range");
+  EXPECT_EQ(ack_result_text(AckResult::kBusy), "busy (scheme running)");
+  EXPECT_EQ(ack_result_text(static_cast<AckResult>(9)), "unknown result code");
+  EXPECT_EQ(message_name(0x99), "unknown");
+  EXPECT_EQ(payload_size(0x99), -1);
 }
 
 }  // namespace
