@@ -1,0 +1,186 @@
+#include "rins_io/capture_writer.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <thread>
+
+#include "core/sha256.hpp"
+#include "pty_pair.hpp"
+#include "rins_io/capture_reader.hpp"
+#include "rins_io/codec.hpp"
+#include "rins_io/serial_link.hpp"
+
+namespace hilt::rins {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+class CaptureWriterTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("hilt_capture_writer_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+std::vector<std::uint8_t> read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+std::vector<std::uint8_t> nav_frames(int count) {
+  std::vector<std::uint8_t> out;
+  for (int i = 0; i < count; ++i) encode(NavFrame{.counter = static_cast<std::uint32_t>(i)}, out);
+  return out;
+}
+
+TEST_F(CaptureWriterTest, WritesBytesExactlyAndASidecarThatDescribesThem) {
+  const fs::path file = dir_ / "run.rins";
+  auto bytes = nav_frames(1000);
+  bytes.insert(bytes.begin(), {0x01, 0xAA, 0x02});  // garbage is kept too: bytes as received
+  const std::string link = "serial:/dev/ttyUSB0?baud=460800&parity=none&stop=1&flow=none";
+  {
+    CaptureWriter writer(file, link, {.extra = {{"unit", "SN-0042"}}});
+    EXPECT_EQ(writer.sidecar_path(), dir_ / "run.json");
+    for (std::size_t at = 0; at < bytes.size(); at += 333) {
+      writer.write(std::span(bytes).subspan(at, std::min<std::size_t>(333, bytes.size() - at)));
+    }
+    writer.set_stats(LinkStats{.nav = 1000, .bytes_skipped = 3, .bytes = bytes.size()});
+    writer.close("duration reached");
+    EXPECT_EQ(writer.bytes(), bytes.size());
+  }
+  EXPECT_TRUE(read_bytes(file) == bytes);
+  const auto j = read_json(dir_ / "run.json");
+  EXPECT_EQ(j.at("bytes").get<std::size_t>(), bytes.size());
+  EXPECT_EQ(j.at("sha256").get<std::string>(), sha256_file_hex(file));
+  EXPECT_EQ(j.at("complete").get<bool>(), true);
+  EXPECT_EQ(j.at("end_reason").get<std::string>(), "duration reached");
+  EXPECT_EQ(j.at("file").get<std::string>(), "run.rins");
+  EXPECT_EQ(j.at("unit").get<std::string>(), "SN-0042");
+  EXPECT_EQ(j.at("link").at("type"), "serial");
+  EXPECT_EQ(j.at("link").at("device"), "/dev/ttyUSB0");
+  EXPECT_EQ(j.at("link").at("baud"), 460800);
+  EXPECT_EQ(j.at("link").at("parity"), "none");
+  EXPECT_EQ(j.at("link").at("stop_bits"), 1);
+  EXPECT_EQ(j.at("link").at("spec"), link);
+  EXPECT_EQ(j.at("stats").at("frames").at("nav"), 1000);
+  EXPECT_EQ(j.at("stats").at("frames").at("bytes_skipped"), 3);
+  EXPECT_TRUE(std::regex_match(j.at("start_utc").get<std::string>(),
+                               std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z)")));
+  EXPECT_FALSE(fs::exists(dir_ / "run.json.tmp"));
+}
+
+TEST_F(CaptureWriterTest, SyncPutsBytesOnDiskAndUpdatesTheSidecarWhileRunning) {
+  const fs::path file = dir_ / "live.rins";
+  CaptureWriterOptions options;
+  options.sync_interval = 50ms;
+  CaptureWriter writer(file, "tcp:127.0.0.1:4001", options);
+  EXPECT_EQ(read_json(dir_ / "live.json").at("bytes"), 0);  // a sidecar exists from the start
+  const auto bytes = nav_frames(10);
+  writer.write(bytes);
+  EXPECT_EQ(fs::file_size(file), 0u);  // buffered until the next sync
+  std::this_thread::sleep_for(60ms);
+  writer.tick();  // the interval has passed: sync
+  EXPECT_TRUE(read_bytes(file) == bytes);
+  const auto j = read_json(dir_ / "live.json");
+  EXPECT_EQ(j.at("bytes"), bytes.size());
+  EXPECT_EQ(j.at("complete"), false);
+  EXPECT_EQ(j.at("sha256").get<std::string>(), sha256_file_hex(file));
+  EXPECT_EQ(j.at("link").at("type"), "tcp");
+  EXPECT_EQ(j.at("link").at("port"), 4001);
+  // The running hash continues past the snapshot.
+  writer.write(bytes);
+  writer.close("interrupted (SIGINT)");
+  EXPECT_EQ(read_json(dir_ / "live.json").at("sha256").get<std::string>(), sha256_file_hex(file));
+}
+
+TEST_F(CaptureWriterTest, RefusesToOverwriteUnlessAsked) {
+  const fs::path file = dir_ / "old.rins";
+  { std::ofstream(file) << "precious"; }
+  try {
+    CaptureWriter writer(file, "x");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "capture file " + file.string() +
+                                         " already exists (choose another name or remove it)");
+  }
+  EXPECT_EQ(fs::file_size(file), 8u);
+  CaptureWriterOptions overwrite;
+  overwrite.overwrite = true;
+  CaptureWriter writer(file, "x", overwrite);
+  writer.close("done");
+  EXPECT_EQ(fs::file_size(file), 0u);
+  EXPECT_THROW(CaptureWriter(dir_ / "a.json", "x"), InputError);
+  EXPECT_THROW(CaptureWriter(dir_ / "no" / "such" / "dir.rins", "x"), Error);
+}
+
+TEST_F(CaptureWriterTest, DestructorWithoutCloseLeavesACompleteAbortedCapture) {
+  const fs::path file = dir_ / "cut.rins";
+  const auto bytes = nav_frames(5);
+  {
+    CaptureWriter writer(file, "x");
+    writer.write(bytes);
+  }
+  EXPECT_TRUE(read_bytes(file) == bytes);
+  const auto j = read_json(dir_ / "cut.json");
+  EXPECT_EQ(j.at("end_reason"), "aborted");
+  EXPECT_EQ(j.at("bytes"), bytes.size());
+  EXPECT_EQ(j.at("link").at("type"), "other");
+}
+
+// A device that vanishes mid-capture: a clean LinkError and a file complete up to that point.
+TEST_F(CaptureWriterTest, VanishedSerialDeviceLeavesAFileCompleteUpToThatPoint) {
+  testing::PtyPair pty;
+  SerialLink link(SerialSettings{.device = pty.slave_path()});
+  const fs::path file = dir_ / "vanish.rins";
+  CaptureWriter writer(file, link.description());
+  struct Ignore : FrameHandler {
+    void on_frame(const RawFrame&) override {}
+  } ignore;
+  LinkReceiver receiver(link, ignore, &writer);
+  const auto bytes = nav_frames(400);
+  std::thread unit([&] {
+    for (std::size_t at = 0; at < bytes.size(); at += 900) {
+      pty.write(std::span(bytes).subspan(at, std::min<std::size_t>(900, bytes.size() - at)));
+      std::this_thread::sleep_for(2ms);
+    }
+    std::this_thread::sleep_for(100ms);  // let the reader drain before unplugging
+    pty.close_master();
+  });
+  std::string error;
+  try {
+    for (int i = 0; i < 200; ++i) receiver.poll(50ms);
+  } catch (const LinkError& e) {
+    error = e.what();
+  }
+  unit.join();
+  receiver.finish();
+  writer.set_stats(receiver.stats());
+  writer.close("link lost: " + error);
+  EXPECT_EQ(error.rfind("lost " + pty.slave_path(), 0), 0u) << error;
+  EXPECT_TRUE(read_bytes(file) == bytes);
+  const NavCapture reread = read_nav_capture(file);
+  EXPECT_EQ(reread.stats.nav, 400u);
+  EXPECT_EQ(reread.stats.bytes_skipped, 0u);
+  const auto j = read_json(dir_ / "vanish.json");
+  EXPECT_EQ(j.at("stats").at("frames").at("nav"), 400);
+  EXPECT_EQ(j.at("sha256").get<std::string>(), sha256_file_hex(file));
+}
+
+}  // namespace
+}  // namespace hilt::rins
