@@ -70,8 +70,8 @@ void BM_ParseNavStream(benchmark::State& state) {
     benchmark::DoNotOptimize(parser.stats());
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes.size()));
-  state.counters["frames/s"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * kFrames, benchmark::Counter::kIsRate);
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * kFrames,
+                                                  benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ParseNavStream)->Arg(64)->Arg(4096)->Arg(1 << 20);
 
@@ -105,7 +105,8 @@ void BM_ReadNavCapture(benchmark::State& state) {
   {
     const auto bytes = nav_stream(kFrames);
     std::ofstream out(file, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
   }
   std::uint64_t bytes = 0;
   for (auto _ : state) {
@@ -115,8 +116,8 @@ void BM_ReadNavCapture(benchmark::State& state) {
   }
   std::filesystem::remove(file);
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes));
-  state.counters["frames/s"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * kFrames, benchmark::Counter::kIsRate);
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * kFrames,
+                                                  benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ReadNavCapture)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 

@@ -1,7 +1,6 @@
 #include "rins_io/capture_reader.hpp"
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <filesystem>
@@ -10,9 +9,8 @@
 #include <set>
 #include <thread>
 
-#include "rins_io/codec.hpp"
-
 #include "core/error.hpp"
+#include "rins_io/codec.hpp"
 
 namespace hilt::rins {
 namespace {
@@ -46,7 +44,6 @@ TEST(CaptureReader, GradeSampleHasEveryFrame) {
   EXPECT_EQ(capture.samples.front().counter, 0);
   EXPECT_EQ(capture.samples.back().counter, 82327);
 }
-
 
 nlohmann::json read_truth(const std::filesystem::path& file) {
   std::ifstream in(file);
@@ -83,9 +80,9 @@ TEST(CaptureReader, FaultsSampleGivesExactlyTheIntactNavFramesOfItsTruth) {
   const auto expected = intact_nav_counters(truth);
   const auto& stream = truth.at("stream");
   // Consistency of the truth itself: what was sent is what was not dropped or truncated.
-  ASSERT_EQ(stream.at("nav_sent").get<std::size_t>(),
-            truth.at("n_cycles").get<std::size_t>() - stream.at("nav_dropped").size() -
-                stream.at("nav_truncated").size());
+  ASSERT_EQ(stream.at("nav_sent").get<std::size_t>(), truth.at("n_cycles").get<std::size_t>() -
+                                                          stream.at("nav_dropped").size() -
+                                                          stream.at("nav_truncated").size());
 
   const NavCapture capture = read_nav_capture(file);
   ASSERT_EQ(capture.samples.size(), expected.size());
@@ -107,13 +104,13 @@ TEST(CaptureReader, FaultsSampleGivesExactlyTheIntactNavFramesOfItsTruth) {
   EXPECT_GE(capture.stats.bytes_skipped, stream.at("garbage_bytes").get<std::uint64_t>());
   // The counter wraps through 2^32 inside this file; the unwrapped counter keeps counting.
   EXPECT_EQ(capture.samples.front().counter, truth.at("counter_first").get<std::int64_t>());
-  EXPECT_EQ(capture.samples.back().counter,
-            truth.at("counter_first").get<std::int64_t>() + truth.at("n_cycles").get<std::int64_t>() - 1);
+  EXPECT_EQ(capture.samples.back().counter, truth.at("counter_first").get<std::int64_t>() +
+                                                truth.at("n_cycles").get<std::int64_t>() - 1);
   constexpr double kTimeTolS = 1e-6;  // time_s near 2.1e7 s carries about 4e-9 s of rounding
-  EXPECT_NEAR(capture.samples[1].time_s - capture.samples[0].time_s,
-              static_cast<double>(capture.samples[1].counter - capture.samples[0].counter) /
-                  kNavRateHz,
-              kTimeTolS);
+  EXPECT_NEAR(
+      capture.samples[1].time_s - capture.samples[0].time_s,
+      static_cast<double>(capture.samples[1].counter - capture.samples[0].counter) / kNavRateHz,
+      kTimeTolS);
 }
 
 TEST(CaptureReader, FaultsSampleOtherFramesAreTheIntactImuAckAndUnknownFrames) {
@@ -128,17 +125,22 @@ TEST(CaptureReader, FaultsSampleOtherFramesAreTheIntactImuAckAndUnknownFrames) {
     std::uint64_t imu = 0, ack = 0, unknown = 0;
     void on_nav(const NavSample&) override {}
     void on_other(const RawFrame& f) override {
-      if (f.id == 0x02 && f.payload.size() == 52) ++imu;
-      else if (f.id == 0x81 && f.payload.size() == 2) ++ack;
-      else if (payload_size(f.id) < 0) ++unknown;
+      if (f.id == 0x02 && f.payload.size() == 52)
+        ++imu;
+      else if (f.id == 0x81 && f.payload.size() == 2)
+        ++ack;
+      else if (payload_size(f.id) < 0)
+        ++unknown;
     }
   } count;
   const LinkStats stats = read_capture(file, count);
   std::uint64_t imu_corrupted = 0, other_corrupted = 0;
   for (const auto& f : stream.at("corrupted_frames")) {
     const int id = f.at("id").get<int>();
-    if (id == 0x02) ++imu_corrupted;
-    else if (id != 0x01) ++other_corrupted;
+    if (id == 0x02)
+      ++imu_corrupted;
+    else if (id != 0x01)
+      ++other_corrupted;
   }
   EXPECT_EQ(count.imu, stream.at("imu_sent").get<std::uint64_t>() - imu_corrupted);
   EXPECT_EQ(count.ack, stream.at("ack_frames").get<std::uint64_t>());
@@ -177,7 +179,8 @@ TEST(CaptureReader, PipeAndMappedFileGiveTheSameFrames) {
                     ("hilt_capture_reader_test_" + std::to_string(::getpid()) + ".rins");
   {
     std::ofstream out(file, std::ios::binary);
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
   }
   const NavCapture mapped = read_nav_capture(file);
   int fds[2];
@@ -185,7 +188,8 @@ TEST(CaptureReader, PipeAndMappedFileGiveTheSameFrames) {
   std::thread writer([&] {
     std::size_t at = 0;
     while (at < bytes.size()) {
-      const auto n = ::write(fds[1], bytes.data() + at, std::min<std::size_t>(1000, bytes.size() - at));
+      const auto n =
+          ::write(fds[1], bytes.data() + at, std::min<std::size_t>(1000, bytes.size() - at));
       if (n <= 0) break;
       at += static_cast<std::size_t>(n);
     }

@@ -12,8 +12,8 @@ namespace {
 
 TEST(Crc16CcittFalse, IcdCheckValue) {
   constexpr std::string_view kCheck = "123456789";
-  EXPECT_EQ(crc16_ccitt_false(std::span(reinterpret_cast<const std::uint8_t*>(kCheck.data()),
-                                        kCheck.size())),
+  EXPECT_EQ(crc16_ccitt_false(
+                std::span(reinterpret_cast<const std::uint8_t*>(kCheck.data()), kCheck.size())),
             0x29B1);
 }
 
@@ -43,7 +43,8 @@ void expect_round_trip(const M& original, std::size_t payload_bytes) {
   EXPECT_EQ(frame[1], kSync1);
   EXPECT_EQ(frame[3], payload_bytes);
   Message decoded;
-  ASSERT_EQ(decode(frame[2], std::span(frame).subspan(4, payload_bytes), decoded), DecodeStatus::kOk);
+  ASSERT_EQ(decode(frame[2], std::span(frame).subspan(4, payload_bytes), decoded),
+            DecodeStatus::kOk);
   ASSERT_TRUE(std::holds_alternative<M>(decoded));
   EXPECT_EQ(std::get<M>(decoded), original);
   EXPECT_EQ(payload_size(frame[2]), static_cast<int>(payload_bytes));

@@ -67,7 +67,8 @@ struct NavCounter : FrameHandler {
   std::vector<std::uint32_t> nav;
   int acks = 0;
   void on_frame(const RawFrame& f) override {
-    if (f.id == 0x01 && f.payload.size() == 84) nav.push_back(get_le<std::uint32_t>(f.payload.data()));
+    if (f.id == 0x01 && f.payload.size() == 84)
+      nav.push_back(get_le<std::uint32_t>(f.payload.data()));
     if (f.id == 0x81) ++acks;
   }
 };
@@ -134,15 +135,15 @@ TEST(CommandClient, NoAckTimesOutAfterBoundedRetries) {
     rig.client.send(Stop{});
     FAIL() << "no error without an ACK";
   } catch (const CommandError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "STOP: no ACK from unit on " + rig.link.description() + " after 3 attempts of 150 ms");
+    EXPECT_EQ(std::string(e.what()), "STOP: no ACK from unit on " + rig.link.description() +
+                                         " after 3 attempts of 150 ms");
     EXPECT_FALSE(e.result().has_value());
   }
   const auto waited = std::chrono::steady_clock::now() - start;
   EXPECT_GE(waited, 3 * 150ms);
   EXPECT_LT(waited, 3 * 150ms + 1s);
-  EXPECT_EQ(rig.unit.commands_received, 3);       // sent three times
-  EXPECT_EQ(rig.frames.nav.size(), 9u);           // the NAV frames still arrived
+  EXPECT_EQ(rig.unit.commands_received, 3);  // sent three times
+  EXPECT_EQ(rig.frames.nav.size(), 9u);      // the NAV frames still arrived
   // The client is usable afterwards: the unit answers again.
   rig.unit.result = 0;
   rig.client.send(Stop{});

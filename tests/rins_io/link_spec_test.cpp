@@ -59,8 +59,9 @@ TEST(LinkSpec, BadSpecsSayWhatIsWrong) {
   EXPECT_EQ(error_of("serial:/dev/ttyS0?baud=12345"),
             "bad link spec 'serial:/dev/ttyS0?baud=12345': baud '12345' is not one of 9600, "
             "19200, 38400, 57600, 115200, 230400, 460800, 500000, 576000, 921600, 1000000");
-  EXPECT_EQ(error_of("serial:/dev/ttyS0?parity=mark"),
-            "bad link spec 'serial:/dev/ttyS0?parity=mark': parity 'mark' is not none, odd or even");
+  EXPECT_EQ(
+      error_of("serial:/dev/ttyS0?parity=mark"),
+      "bad link spec 'serial:/dev/ttyS0?parity=mark': parity 'mark' is not none, odd or even");
   EXPECT_EQ(error_of("serial:/dev/ttyS0?stop=1.5"),
             "bad link spec 'serial:/dev/ttyS0?stop=1.5': stop '1.5' is not 1 or 2");
   EXPECT_EQ(error_of("serial:/dev/ttyS0?flow=maybe"),
@@ -77,8 +78,10 @@ TEST(LinkSpec, BadSpecsSayWhatIsWrong) {
   EXPECT_EQ(error_of("tcp::4001"), "bad link spec 'tcp::4001': no host (expected tcp:HOST:PORT)");
   EXPECT_EQ(error_of("tcp:host:70000"),
             "bad link spec 'tcp:host:70000': port '70000' is not a number in 1..65535");
-  EXPECT_EQ(error_of("tcp:host:0"), "bad link spec 'tcp:host:0': port '0' is not a number in 1..65535");
-  EXPECT_EQ(error_of("tcp:host:40x"), "bad link spec 'tcp:host:40x': port '40x' is not a number in 1..65535");
+  EXPECT_EQ(error_of("tcp:host:0"),
+            "bad link spec 'tcp:host:0': port '0' is not a number in 1..65535");
+  EXPECT_EQ(error_of("tcp:host:40x"),
+            "bad link spec 'tcp:host:40x': port '40x' is not a number in 1..65535");
   EXPECT_EQ(error_of("tcp:host:4001?reconnect=-1"),
             "bad link spec 'tcp:host:4001?reconnect=-1': reconnect '-1' is not a number of "
             "seconds >= 0");

@@ -117,7 +117,6 @@ TEST(StreamParser, RandomGarbageBetweenFramesCountsExactly) {
   EXPECT_EQ(parser.stats().bytes, bytes.size());
 }
 
-
 // Bytes of every delivered frame (header, payload, CRC) plus bytes_skipped must be the input.
 struct Accounting : FrameHandler {
   std::uint64_t frame_bytes = 0;
@@ -218,7 +217,7 @@ TEST(StreamParser, UnknownIdsAreSkippedByTheirLength) {
   std::vector<std::uint8_t> payload(200, 0xAA);  // full of sync bytes
   for (std::size_t i = 1; i < payload.size(); i += 2) payload[i] = 0x55;
   append_frame(0x7E, payload, bytes);
-  append_frame(0xC3, {}, bytes);  // unknown id, empty payload
+  append_frame(0xC3, {}, bytes);                            // unknown id, empty payload
   append_frame(0x01, std::span(payload).first(40), bytes);  // NAV id, wrong length: "other"
   encode(NavFrame{.counter = 2}, bytes);
   Accounting a;
@@ -241,7 +240,9 @@ TEST(StreamParser, UniformRandomBytesAreAllAccountedAndChunkingDoesNotMatter) {
     for (int k = 0; k < n; ++k) {
       // Any byte value, with extra sync bytes so that false candidates are frequent.
       const auto r = rng();
-      bytes.push_back(r % 5 == 0 ? kSync0 : r % 5 == 1 ? kSync1 : static_cast<std::uint8_t>(r >> 8));
+      bytes.push_back(r % 5 == 0   ? kSync0
+                      : r % 5 == 1 ? kSync1
+                                   : static_cast<std::uint8_t>(r >> 8));
     }
   }
   Accounting whole;
@@ -267,9 +268,11 @@ TEST(StreamParser, TruncatedFrameInTheMiddleDoesNotHideTheNext) {
 }
 
 TEST(StreamParser, EmptyAndTinyInputs) {
-  for (std::vector<std::uint8_t> bytes :
-       {std::vector<std::uint8_t>{}, {kSync0}, {kSync0, kSync1}, {kSync0, kSync1, 0x01},
-        {kSync0, kSync0, kSync0}}) {
+  for (std::vector<std::uint8_t> bytes : {std::vector<std::uint8_t>{},
+                                          {kSync0},
+                                          {kSync0, kSync1},
+                                          {kSync0, kSync1, 0x01},
+                                          {kSync0, kSync0, kSync0}}) {
     Accounting a;
     const LinkStats s = parse_all(bytes, a, 1);
     EXPECT_EQ(s.bytes_skipped, bytes.size());

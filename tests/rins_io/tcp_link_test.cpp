@@ -25,7 +25,8 @@ TcpSettings settings_for(const TcpServer& server, double reconnect_s) {
 
 std::vector<std::uint8_t> nav_frames(std::uint32_t first, int count) {
   std::vector<std::uint8_t> out;
-  for (int i = 0; i < count; ++i) encode(NavFrame{.counter = first + static_cast<std::uint32_t>(i)}, out);
+  for (int i = 0; i < count; ++i)
+    encode(NavFrame{.counter = first + static_cast<std::uint32_t>(i)}, out);
   return out;
 }
 
@@ -102,8 +103,8 @@ TEST(TcpLink, PeerClosingWithoutReconnectIsAClearError) {
     for (int i = 0; i < 20; ++i) link.read_some(buf, 100ms);
     FAIL();
   } catch (const LinkError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "lost tcp:127.0.0.1:" + std::to_string(server.port()) + ": connection closed by peer");
+    EXPECT_EQ(std::string(e.what()), "lost tcp:127.0.0.1:" + std::to_string(server.port()) +
+                                         ": connection closed by peer");
   }
 }
 
