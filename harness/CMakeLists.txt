@@ -8,6 +8,8 @@ add_executable(hilt
   cmd_show.cpp
   cmd_export.cpp
   cmd_db.cpp
+  cmd_capture.cpp
+  cmd_decode.cpp
 )
 target_include_directories(hilt PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hilt PRIVATE
