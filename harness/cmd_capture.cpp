@@ -30,7 +30,7 @@ struct CaptureOptions {
 };
 
 std::atomic<int> g_stop_signal{0};
-extern "C" void on_stop_signal(int signal) { g_stop_signal = signal; }
+void on_stop_signal(int signal) { g_stop_signal = signal; }
 
 // Installs SIGINT/SIGTERM handlers for the capture's lifetime. SA_RESETHAND: a second Ctrl-C
 // kills at once (the file is still valid up to its last sync).

@@ -37,7 +37,7 @@ namespace hilt::harness {
 namespace {
 
 volatile std::sig_atomic_t g_stop_signal = 0;
-extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+void on_stop_signal(int sig) { g_stop_signal = sig; }
 
 struct SimOptions {
   // Errors and delays.
