@@ -1,2 +1,3 @@
 # Google Benchmark programs, one per library that has a performance target.
 hilt_bench(rins_io_bench SOURCES rins_io_bench.cpp LIBS hilt::rins_io)
+hilt_bench(db_bench SOURCES db_bench.cpp LIBS hilt::db)

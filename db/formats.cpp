@@ -1,6 +1,5 @@
 #include "db/formats.hpp"
 
-#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -109,36 +108,60 @@ std::string escape_control(std::string_view text) {
   return out;
 }
 
+namespace {
+
+// Fixed column widths so that a listing can be streamed; longer values push their line only.
+constexpr std::size_t kUnitWidth = 16;
+constexpr std::size_t kProcedureWidth = 24;
+
+void write_history_header(std::ostream& out) {
+  out << pad("RUN", 7) << pad("START (UTC)", 26) << pad("UNIT", kUnitWidth + 2)
+      << pad("PROCEDURE", kProcedureWidth + 2) << pad("STATUS", 12) << "PASS FAIL INFO\n";
+}
+
+void write_history_line(std::ostream& out, const RunSummary& r) {
+  char counts[48];
+  std::snprintf(counts, sizeof counts, "%4d %4d %4d", r.pass_count, r.fail_count, r.none_count);
+  out << pad(std::to_string(r.id), 7) << pad(r.start_utc, 26)
+      << pad(escape_control(r.unit_serial), kUnitWidth + 2)
+      << pad(escape_control(r.procedure_name + " " + r.procedure_version), kProcedureWidth + 2)
+      << pad(std::string(to_string(r.status)), 12) << counts << '\n';
+}
+
+}  // namespace
+
 void write_history_text(std::ostream& out, const std::vector<RunSummary>& runs) {
   if (runs.empty()) {
     out << "no runs\n";
     return;
   }
-  std::size_t unit_width = 4;
-  std::size_t procedure_width = 9;
-  for (const RunSummary& r : runs) {
-    unit_width = std::max(unit_width, escape_control(r.unit_serial).size());
-    procedure_width = std::max(procedure_width,
-                               escape_control(r.procedure_name + " " + r.procedure_version).size());
-  }
-  unit_width = std::min<std::size_t>(unit_width, 24);
-  procedure_width = std::min<std::size_t>(procedure_width, 32);
-  out << pad("RUN", 7) << pad("START (UTC)", 25) << pad("UNIT", unit_width + 2)
-      << pad("PROCEDURE", procedure_width + 2) << pad("STATUS", 13) << "PASS FAIL INFO\n";
-  for (const RunSummary& r : runs) {
-    char counts[48];
-    std::snprintf(counts, sizeof counts, "%4d %4d %4d", r.pass_count, r.fail_count, r.none_count);
-    out << pad(std::to_string(r.id), 7) << pad(r.start_utc, 25)
-        << pad(escape_control(r.unit_serial), unit_width + 2)
-        << pad(escape_control(r.procedure_name + " " + r.procedure_version), procedure_width + 2)
-        << pad(std::string(to_string(r.status)), 13) << counts << '\n';
-  }
+  write_history_header(out);
+  for (const RunSummary& r : runs) write_history_line(out, r);
 }
 
 void write_history_json(std::ostream& out, const std::vector<RunSummary>& runs) {
   json list = json::array();
   for (const RunSummary& r : runs) list.push_back(to_json(r));
   out << dump(list, 2) << '\n';
+}
+
+std::size_t write_history(std::ostream& out, bool as_json, const ResultsStore& store,
+                          const HistoryFilter& filter) {
+  std::size_t rows = 0;
+  if (as_json) {
+    out << "[";
+    store.for_each_run(filter, [&](const RunSummary& r) {
+      out << (rows++ == 0 ? "\n" : ",\n") << dump(to_json(r), -1);
+    });
+    out << (rows == 0 ? "]\n" : "\n]\n");
+    return rows;
+  }
+  store.for_each_run(filter, [&](const RunSummary& r) {
+    if (rows++ == 0) write_history_header(out);
+    write_history_line(out, r);
+  });
+  if (rows == 0) out << "no runs\n";
+  return rows;
 }
 
 void write_run_text(std::ostream& out, const RunRecord& run) {

@@ -16,6 +16,9 @@ class ResultsStore;
 
 void write_history_text(std::ostream& out, const std::vector<RunSummary>& runs);
 void write_history_json(std::ostream& out, const std::vector<RunSummary>& runs);
+// `hilt history`: streams the runs (text lines or a JSON array); returns how many.
+std::size_t write_history(std::ostream& out, bool as_json, const ResultsStore& store,
+                          const HistoryFilter& filter);
 void write_run_text(std::ostream& out, const RunRecord& run);
 void write_run_json(std::ostream& out, const RunRecord& run);
 

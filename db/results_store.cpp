@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <map>
+#include <unordered_map>
 
 #include "db/process_identity.hpp"
 #include "db/schema.hpp"
@@ -35,36 +36,33 @@ class Lease {
 
 std::string or_now(std::string_view utc) { return utc.empty() ? utc_now() : std::string(utc); }
 
-// Columns of the run summary, shared by history() and run(); counts use measurements_by_run.
+// Columns of the run summary, shared by history() and run(). The verdict counts are kept in runs by
+// triggers (schema version 2).
 constexpr std::string_view kSummaryColumns = R"sql(
   r.id, r.start_utc, r.end_utc, u.serial_number, u.model, s.name, p.name, p.version, r.operator,
-  r.status, r.reason,
-  (SELECT COUNT(*) FROM measurements m WHERE m.run_id = r.id AND m.verdict = 'pass'),
-  (SELECT COUNT(*) FROM measurements m WHERE m.run_id = r.id AND m.verdict = 'fail'),
-  (SELECT COUNT(*) FROM measurements m WHERE m.run_id = r.id AND m.verdict = 'none')
+  r.status, r.reason, r.pass_count, r.fail_count, r.none_count)sql";
+constexpr std::string_view kSummaryFrom = R"sql(
 FROM runs r
 JOIN units u ON u.id = r.unit_id
 JOIN stations s ON s.id = r.station_id
 JOIN procedures p ON p.id = r.procedure_id
 )sql";
 
-RunSummary read_summary(const Statement& row) {
-  RunSummary summary;
+void read_summary(const Statement& row, RunSummary& summary) {
   summary.id = row.get_int64(0);
-  summary.start_utc = row.get_text(1);
-  summary.end_utc = row.get_text(2);
-  summary.unit_serial = row.get_text(3);
-  summary.unit_model = row.get_text(4);
-  summary.station_name = row.get_text(5);
-  summary.procedure_name = row.get_text(6);
-  summary.procedure_version = row.get_text(7);
-  summary.operator_name = row.get_text(8);
+  row.get_text(1, summary.start_utc);
+  row.get_text(2, summary.end_utc);
+  row.get_text(3, summary.unit_serial);
+  row.get_text(4, summary.unit_model);
+  row.get_text(5, summary.station_name);
+  row.get_text(6, summary.procedure_name);
+  row.get_text(7, summary.procedure_version);
+  row.get_text(8, summary.operator_name);
   summary.status = parse_run_status(row.get_text(9));
-  summary.reason = row.get_text(10);
+  row.get_text(10, summary.reason);
   summary.pass_count = row.get_int(11);
   summary.fail_count = row.get_int(12);
   summary.none_count = row.get_int(13);
-  return summary;
 }
 
 // Reads measurement columns starting at `first`: name, value, unit, low, high, expected,
@@ -270,10 +268,22 @@ void ResultsStore::finish_run(RunId run, RunStatus status, std::string_view reas
 }
 
 std::vector<RunSummary> ResultsStore::history(const HistoryFilter& filter) const {
-  // Only the filters that are set go into the SQL (so SQLite can use the matching index); every
-  // value is a bound parameter.
-  std::string sql = "SELECT " + std::string(kSummaryColumns) + " WHERE 1";
-  if (filter.unit_serial) sql += " AND u.serial_number = :unit";
+  std::vector<RunSummary> runs;
+  for_each_run(filter, [&](const RunSummary& run) { runs.push_back(run); });
+  return runs;
+}
+
+void ResultsStore::for_each_run(const HistoryFilter& filter,
+                                const std::function<void(const RunSummary&)>& sink) const {
+  // Runs only, in the order of the runs_by_start index; unit, station and procedure names come from
+  // small per-call caches filled on first sight (there are far fewer of them than runs, and joining
+  // them for every run was a third of the query time over 100 000 runs). Only the filters that are
+  // set go into the SQL, so SQLite can use the matching index; every value is a bound parameter.
+  std::string sql =
+      "SELECT r.id, r.start_utc, r.end_utc, r.unit_id, r.station_id, r.procedure_id, r.operator, "
+      "r.status, r.reason, r.pass_count, r.fail_count, r.none_count FROM runs r WHERE 1";
+  if (filter.unit_serial)
+    sql += " AND r.unit_id = (SELECT id FROM units WHERE serial_number = :unit)";
   if (filter.status) sql += " AND r.status = :status";
   if (filter.since_utc) sql += " AND r.start_utc >= :since";
   sql += " ORDER BY r.start_utc DESC, r.id DESC LIMIT :limit";
@@ -284,29 +294,59 @@ std::vector<RunSummary> ResultsStore::history(const HistoryFilter& filter) const
   if (filter.since_utc) bind_named(":since", normalize_utc(*filter.since_utc));
   bind_named(":limit",
              filter.limit == 0 ? std::int64_t{-1} : static_cast<std::int64_t>(filter.limit));
-  std::vector<RunSummary> runs;
-  while (q->step()) runs.push_back(read_summary(*q));
-  return runs;
+
+  using Names = std::pair<std::string, std::string>;
+  std::unordered_map<std::int64_t, Names> units;
+  std::unordered_map<std::int64_t, Names> stations;
+  std::unordered_map<std::int64_t, Names> procedures;
+  auto lookup = [this](std::unordered_map<std::int64_t, Names>& cache, std::int64_t id,
+                       const char* query) -> const Names& {
+    auto it = cache.find(id);
+    if (it != cache.end()) return it->second;
+    Lease names(impl_->cached(query));
+    names->bind(1, id);
+    Names found;
+    if (names->step()) found = {names->get_text(0), names->get_text(1)};
+    return cache.emplace(id, std::move(found)).first->second;
+  };
+  RunSummary summary;
+  while (q->step()) {
+    summary.id = q->get_int64(0);
+    q->get_text(1, summary.start_utc);
+    q->get_text(2, summary.end_utc);
+    const Names& unit =
+        lookup(units, q->get_int64(3), "SELECT serial_number, model FROM units WHERE id = ?");
+    summary.unit_serial = unit.first;
+    summary.unit_model = unit.second;
+    summary.station_name =
+        lookup(stations, q->get_int64(4), "SELECT name, '' FROM stations WHERE id = ?").first;
+    const Names& procedure =
+        lookup(procedures, q->get_int64(5), "SELECT name, version FROM procedures WHERE id = ?");
+    summary.procedure_name = procedure.first;
+    summary.procedure_version = procedure.second;
+    q->get_text(6, summary.operator_name);
+    summary.status = parse_run_status(q->get_text(7));
+    q->get_text(8, summary.reason);
+    summary.pass_count = q->get_int(9);
+    summary.fail_count = q->get_int(10);
+    summary.none_count = q->get_int(11);
+    sink(summary);
+  }
 }
 
 RunRecord ResultsStore::run(RunId run) const {
   RunRecord record;
-  const std::string sql =
-      "SELECT r.id, r.start_utc, r.end_utc, u.serial_number, u.model, s.name, p.name, p.version, "
-      "r.operator, r.status, r.reason, "
-      "(SELECT COUNT(*) FROM measurements m WHERE m.run_id = r.id AND m.verdict = 'pass'), "
-      "(SELECT COUNT(*) FROM measurements m WHERE m.run_id = r.id AND m.verdict = 'fail'), "
-      "(SELECT COUNT(*) FROM measurements m WHERE m.run_id = r.id AND m.verdict = 'none'), "
-      "r.software_version, r.git_hash, r.host, r.pid, s.description, s.config_sha256, p.sha256 "
-      "FROM runs r JOIN units u ON u.id = r.unit_id JOIN stations s ON s.id = r.station_id "
-      "JOIN procedures p ON p.id = r.procedure_id WHERE r.id = ?";
+  const std::string sql = "SELECT " + std::string(kSummaryColumns) +
+                          ", r.software_version, r.git_hash, r.host, r.pid, s.description, "
+                          "s.config_sha256, p.sha256 " +
+                          std::string(kSummaryFrom) + " WHERE r.id = ?";
   {
     Lease q(impl_->cached(sql));
     q->bind(1, run);
     if (!q->step()) {
       throw RunNotFound("database " + path().string() + ": no run " + std::to_string(run));
     }
-    record.summary = read_summary(*q);
+    read_summary(*q, record.summary);
     record.software_version = q->get_text(14);
     record.git_hash = q->get_text(15);
     record.host = q->get_text(16);

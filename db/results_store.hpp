@@ -99,6 +99,9 @@ class ResultsStore {
   // ---- Queries ----
   // Newest first (by start time, then id).
   std::vector<RunSummary> history(const HistoryFilter& filter = {}) const;
+  // The same rows streamed to `sink` (one RunSummary object reused), for long listings.
+  void for_each_run(const HistoryFilter& filter,
+                    const std::function<void(const RunSummary&)>& sink) const;
   // Throws RunNotFound for an unknown id.
   RunRecord run(RunId run) const;
   // Streams the flat measurement table ordered by run start, run, step index, measurement id.

@@ -81,19 +81,50 @@ CREATE TABLE artifacts (
 );
 )sql";
 
-// Version 2: boolean limits and standard errors on measurements (estimates carry one), the writer's
-// process start token (so a reused pid is not mistaken for a live writer), and the indexes that
-// history, show and export need at production volumes (100 000 runs).
+// Version 2, on top of version 1:
+//  - measurements: boolean limits (`expected`) and the standard error of estimates;
+//  - runs: the writer's process start token (a reused pid is not mistaken for a live writer), and
+//    verdict counts kept by triggers, so that `hilt history` over 100 000 runs reads one row per
+//    run instead of counting millions of measurements;
+//  - the indexes that history, show, export and the interrupted-run check need.
 constexpr std::string_view kSchemaV2 = R"sql(
 ALTER TABLE runs ADD COLUMN writer_token TEXT NOT NULL DEFAULT '';
+ALTER TABLE runs ADD COLUMN pass_count INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE runs ADD COLUMN fail_count INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE runs ADD COLUMN none_count INTEGER NOT NULL DEFAULT 0;
 ALTER TABLE measurements ADD COLUMN expected INTEGER CHECK (expected IN (0, 1));
 ALTER TABLE measurements ADD COLUMN std_error REAL;
 CREATE INDEX runs_by_start ON runs(start_utc, id);
 CREATE INDEX runs_by_unit ON runs(unit_id, start_utc);
-CREATE INDEX runs_by_status ON runs(status) WHERE status = 'running';
-CREATE INDEX measurements_by_run ON measurements(run_id, verdict);
-CREATE INDEX measurements_by_step ON measurements(step_id);
+CREATE INDEX runs_running ON runs(status) WHERE status = 'running';
+CREATE INDEX measurements_by_run ON measurements(run_id);
 CREATE INDEX artifacts_by_run ON artifacts(run_id);
+UPDATE runs SET
+  pass_count = (SELECT COUNT(*) FROM measurements m WHERE m.run_id = runs.id AND m.verdict = 'pass'),
+  fail_count = (SELECT COUNT(*) FROM measurements m WHERE m.run_id = runs.id AND m.verdict = 'fail'),
+  none_count = (SELECT COUNT(*) FROM measurements m WHERE m.run_id = runs.id AND m.verdict = 'none');
+CREATE TRIGGER measurements_count_insert AFTER INSERT ON measurements BEGIN
+  UPDATE runs SET pass_count = pass_count + (NEW.verdict = 'pass'),
+                  fail_count = fail_count + (NEW.verdict = 'fail'),
+                  none_count = none_count + (NEW.verdict = 'none')
+  WHERE id = NEW.run_id;
+END;
+CREATE TRIGGER measurements_count_delete AFTER DELETE ON measurements BEGIN
+  UPDATE runs SET pass_count = pass_count - (OLD.verdict = 'pass'),
+                  fail_count = fail_count - (OLD.verdict = 'fail'),
+                  none_count = none_count - (OLD.verdict = 'none')
+  WHERE id = OLD.run_id;
+END;
+CREATE TRIGGER measurements_count_update AFTER UPDATE OF run_id, verdict ON measurements BEGIN
+  UPDATE runs SET pass_count = pass_count - (OLD.verdict = 'pass'),
+                  fail_count = fail_count - (OLD.verdict = 'fail'),
+                  none_count = none_count - (OLD.verdict = 'none')
+  WHERE id = OLD.run_id;
+  UPDATE runs SET pass_count = pass_count + (NEW.verdict = 'pass'),
+                  fail_count = fail_count + (NEW.verdict = 'fail'),
+                  none_count = none_count + (NEW.verdict = 'none')
+  WHERE id = NEW.run_id;
+END;
 )sql";
 
 constexpr std::array<std::string_view, 2> kMigrations = {kSchemaV1, kSchemaV2};

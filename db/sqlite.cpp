@@ -5,7 +5,21 @@
 
 namespace hilt::db::sqlite {
 
+namespace {
+// Memory statistics take a global mutex on every allocation; hilt does not read them. This must run
+// before SQLite initialises; SQLite is used only by this library, so the first open is early
+// enough.
+void configure_sqlite_once() noexcept {
+  static const bool configured = [] {
+    sqlite3_config(SQLITE_CONFIG_MEMSTATUS, 0);  // SQLITE_MISUSE if already initialised: harmless
+    return true;
+  }();
+  (void)configured;
+}
+}  // namespace
+
 Database::Database(const std::filesystem::path& path, int flags) : path_(path) {
+  configure_sqlite_once();
   sqlite3* raw = nullptr;
   const int rc = sqlite3_open_v2(path.c_str(), &raw, flags | SQLITE_OPEN_NOMUTEX, nullptr);
   db_.reset(raw);  // closed by the deleter even when open failed
@@ -143,6 +157,16 @@ Transaction::~Transaction() {
 void Transaction::commit() {
   db_.exec("COMMIT");
   done_ = true;
+}
+
+void Statement::get_text(int column, std::string& out) const {
+  const auto* text = sqlite3_column_text(stmt_.get(), column);
+  if (text == nullptr) {
+    out.clear();
+    return;
+  }
+  out.assign(reinterpret_cast<const char*>(text),
+             static_cast<std::size_t>(sqlite3_column_bytes(stmt_.get(), column)));
 }
 
 }  // namespace hilt::db::sqlite

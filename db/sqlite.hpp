@@ -78,6 +78,8 @@ class Statement {
   double get_double(int column) const noexcept;  // NULL reads as NaN
   std::optional<double> get_optional_double(int column) const noexcept;
   std::string get_text(int column) const;  // NULL reads as ""
+  // Into an existing string, reusing its capacity (the hot path of long listings).
+  void get_text(int column, std::string& out) const;
 
  private:
   Database* db_;

@@ -35,12 +35,7 @@ Action setup(CLI::App& sub) {
     if (options->since) filter.since_utc = db::normalize_utc(*options->since);
     filter.limit = options->limit;
     db::ResultsStore store = db::open_existing(db::resolve_database_path(options->db));
-    const auto runs = store.history(filter);
-    if (options->json) {
-      db::write_history_json(std::cout, runs);
-    } else {
-      db::write_history_text(std::cout, runs);
-    }
+    db::write_history(std::cout, options->json, store, filter);
     return kExitOk;
   };
 }

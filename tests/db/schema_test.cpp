@@ -72,7 +72,8 @@ TEST(Schema, NewFileGetsEveryTableAndColumnOfTheCurrentVersion) {
       {"procedures", {"id", "name", "version", "sha256", "text"}},
       {"runs",
        {"id", "unit_id", "station_id", "procedure_id", "operator", "software_version", "git_hash",
-        "host", "pid", "writer_token", "start_utc", "end_utc", "status", "reason"}},
+        "host", "pid", "writer_token", "start_utc", "end_utc", "status", "reason", "pass_count",
+        "fail_count", "none_count"}},
       {"steps", {"id", "run_id", "idx", "name", "start_utc", "end_utc", "status", "message"}},
       {"measurements",
        {"id", "run_id", "step_id", "name", "value", "unit", "low_limit", "high_limit", "expected",
@@ -84,6 +85,38 @@ TEST(Schema, NewFileGetsEveryTableAndColumnOfTheCurrentVersion) {
                    "SELECT COUNT(*) FROM sqlite_master WHERE type = 'index' AND name IN "
                    "('runs_by_start', 'runs_by_unit', 'measurements_by_run')"),
             3);
+}
+
+TEST(Schema, VerdictCountsFollowEveryChangeToMeasurements) {
+  TempDir dir;
+  const auto path = dir.file("hilt.db");
+  RunId run_a = 0;
+  RunId run_b = 0;
+  {
+    ResultsStore store = ResultsStore::open(path);
+    run_a = store.begin_run(testing::sample_run_start(store));
+    run_b = store.begin_run(testing::sample_run_start(store));
+    const StepId step = store.begin_step(run_a, 0, "s");
+    for (int i = 0; i < 30; ++i) {
+      store.add_measurement(run_a, step, {.name = "m", .verdict = static_cast<Verdict>(i % 3)});
+    }
+  }
+  sqlite::Database db(path, SQLITE_OPEN_READWRITE);
+  // Hand edits with the sqlite3 shell keep the counts right too.
+  db.exec("DELETE FROM measurements WHERE id IN (1, 2)");            // one pass, one fail
+  db.exec("UPDATE measurements SET verdict = 'fail' WHERE id = 3");  // none -> fail
+  sqlite::Statement move(db, "UPDATE measurements SET run_id = ? WHERE id = 4");  // pass -> run b
+  move.bind(1, run_b).run();
+  const std::string counted =
+      "SELECT COUNT(*) FROM runs r WHERE pass_count != (SELECT COUNT(*) FROM measurements m "
+      "WHERE m.run_id = r.id AND verdict = 'pass') OR fail_count != (SELECT COUNT(*) FROM "
+      "measurements m WHERE m.run_id = r.id AND verdict = 'fail') OR none_count != (SELECT "
+      "COUNT(*) FROM measurements m WHERE m.run_id = r.id AND verdict = 'none')";
+  EXPECT_EQ(scalar(db, counted), 0);
+  EXPECT_EQ(scalar(db, "SELECT pass_count FROM runs WHERE id = " + std::to_string(run_a)), 8);
+  EXPECT_EQ(scalar(db, "SELECT fail_count FROM runs WHERE id = " + std::to_string(run_a)), 10);
+  EXPECT_EQ(scalar(db, "SELECT none_count FROM runs WHERE id = " + std::to_string(run_a)), 9);
+  EXPECT_EQ(scalar(db, "SELECT pass_count FROM runs WHERE id = " + std::to_string(run_b)), 1);
 }
 
 TEST(Schema, StatusColumnsRejectUnknownValues) {
