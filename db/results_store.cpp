@@ -132,6 +132,8 @@ ResultsStore ResultsStore::open(const std::filesystem::path& path, const OpenOpt
   }
   db.exec("PRAGMA journal_mode = WAL");
   db.exec("PRAGMA foreign_keys = ON");
+  db.exec("PRAGMA wal_autocheckpoint = 8192");
+  db.exec("PRAGMA journal_size_limit = 67108864");
   db.exec(options.durability == Durability::full ? "PRAGMA synchronous = FULL"
                                                  : "PRAGMA synchronous = NORMAL");
   const MigrationResult migration = migrate(db, options.migrate);
