@@ -67,12 +67,32 @@ std::string limits_text(const Measurement& m) {
   return text.empty() ? "-" : text;
 }
 
+// Pads to `width` characters (UTF-8 continuation bytes do not count: "±" is one column).
 std::string pad(std::string text, std::size_t width) {
-  if (text.size() < width) text.append(width - text.size(), ' ');
+  std::size_t columns = 0;
+  for (const char c : text) columns += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  if (columns < width) text.append(width - columns, ' ');
   return text;
 }
 
 }  // namespace
+
+std::vector<std::string> describe_open(const ResultsStore& store) {
+  const OpenReport& report = store.open_report();
+  std::vector<std::string> lines;
+  if (report.version_found > 0 && report.version_found != report.version_now) {
+    std::string line = "database " + store.path().string() + ": migrated from schema version " +
+                       std::to_string(report.version_found) + " to " +
+                       std::to_string(report.version_now);
+    if (report.backup) line += "; backup " + report.backup->string();
+    lines.push_back(line);
+  }
+  for (const RunId run : report.interrupted_runs) {
+    lines.push_back("database " + store.path().string() + ": run " + std::to_string(run) +
+                    " was left running by a process that is gone; marked interrupted");
+  }
+  return lines;
+}
 
 std::string format_number(double value) {
   if (std::isnan(value)) return "";

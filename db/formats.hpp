@@ -27,6 +27,10 @@ enum class ExportFormat { csv, json };
 std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsStore& store,
                          const ExportFilter& filter);
 
+// What an open did that the user should hear about (migration and its backup, runs marked
+// interrupted), one message per line; empty when nothing happened. For stderr.
+std::vector<std::string> describe_open(const ResultsStore& store);
+
 // One CSV field, quoted when needed.
 std::string csv_field(std::string_view text);
 // Shortest text that reads back as the same double; "" for NaN (an empty cell).

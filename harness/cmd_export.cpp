@@ -1,4 +1,6 @@
 // hilt export --csv | --json: all measurements as one flat table for spreadsheets and SPC tools.
+#include <spdlog/spdlog.h>
+
 #include <iostream>
 #include <memory>
 
@@ -28,6 +30,7 @@ Action setup(CLI::App& sub) {
     db::ExportFilter filter;
     if (options->since) filter.since_utc = db::normalize_utc(*options->since);
     db::ResultsStore store = db::open_existing(db::resolve_database_path(options->db));
+    for (const std::string& line : db::describe_open(store)) spdlog::warn("{}", line);
     db::write_export(std::cout, options->csv ? db::ExportFormat::csv : db::ExportFormat::json,
                      store, filter);
     std::cout.flush();

@@ -1,4 +1,6 @@
 // hilt history: one line per run, newest first, from the results database.
+#include <spdlog/spdlog.h>
+
 #include <iostream>
 #include <memory>
 
@@ -35,6 +37,7 @@ Action setup(CLI::App& sub) {
     if (options->since) filter.since_utc = db::normalize_utc(*options->since);
     filter.limit = options->limit;
     db::ResultsStore store = db::open_existing(db::resolve_database_path(options->db));
+    for (const std::string& line : db::describe_open(store)) spdlog::warn("{}", line);
     db::write_history(std::cout, options->json, store, filter);
     return kExitOk;
   };

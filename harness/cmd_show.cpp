@@ -1,4 +1,6 @@
 // hilt show RUN: one run with its traceability, steps, measurements, limits, verdicts, artifacts.
+#include <spdlog/spdlog.h>
+
 #include <iostream>
 #include <memory>
 
@@ -22,6 +24,7 @@ Action setup(CLI::App& sub) {
   sub.add_flag("--json", options->json, "JSON object for scripts");
   return [options]() {
     db::ResultsStore store = db::open_existing(db::resolve_database_path(options->db));
+    for (const std::string& line : db::describe_open(store)) spdlog::warn("{}", line);
     const db::RunRecord run = store.run(options->run);  // RunNotFound: exit 2
     if (options->json) {
       db::write_run_json(std::cout, run);
