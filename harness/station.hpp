@@ -1,0 +1,62 @@
+#pragma once
+// Station files (YAML): which turntable (simulated, Modbus TCP or RTU with its register map), the
+// unit's link, the site, the station's motion limits and its id. Validated with file:line:column
+// before anything moves. The format is documented in docs/turntable.md; shipped examples are in
+// stations/.
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "turntable/limits.hpp"
+#include "turntable/modbus_config.hpp"
+#include "turntable/register_map.hpp"
+
+namespace hilt::harness {
+
+enum class TurntableKind { kSimulated, kModbusTcp, kModbusRtu };
+const char* to_string(TurntableKind kind) noexcept;  // "simulated", "modbus_tcp", "modbus_rtu"
+
+struct StationTurntable {
+  TurntableKind kind = TurntableKind::kSimulated;
+  // Endpoint, unit id, response timeout, retries and register map (Modbus kinds only; the limits
+  // inside are overwritten by Station::limits, see modbus_options()).
+  turntable::ModbusOptions modbus;
+};
+
+struct Site {
+  double latitude_deg = 45.0;
+  double longitude_deg = 7.0;
+  double height_m = 250.0;
+  // Azimuth of the table's zero (from north, positive towards east), measured at installation.
+  double table_zero_azimuth_deg = 0.0;
+};
+
+struct Station {
+  std::string id = "sim";
+  std::string description;
+  StationTurntable turntable;
+  // The unit's link spec: "serial:/dev/ttyUSB0?baud=460800", "tcp:HOST:PORT" or "sim".
+  std::string unit_link = "sim";
+  Site site;
+  turntable::StationLimits limits;
+  // Traceability: where it came from ("<built-in>" for the default), its exact text and sha256.
+  std::string source;
+  std::string text;
+  std::string sha256;
+};
+
+// Reads and validates a station file. Throws hilt::InputError "FILE:LINE:COL: message" for syntax
+// errors, unknown keys, missing or mistyped fields and out-of-range values; hilt::InputError naming
+// the file when it cannot be read.
+Station load_station(const std::filesystem::path& path);
+// The same from text; `source_name` stands for the file name in messages.
+Station parse_station(std::string_view text, std::string_view source_name);
+
+// The built-in in-process simulated rig: simulated turntable and unit, TT-MB-1 limits tightened to
+// what the procedures need, a mid-latitude site with the table zero at north.
+Station default_sim_station();
+
+// The Modbus options of a Modbus station, with the station's limits.
+turntable::ModbusOptions modbus_options(const Station& station);
+
+}  // namespace hilt::harness

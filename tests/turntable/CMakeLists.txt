@@ -1,0 +1,1 @@
+hilt_test(word_codec_test SOURCES word_codec_test.cpp LIBS hilt::turntable)
