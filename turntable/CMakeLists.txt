@@ -6,5 +6,6 @@ hilt_library(turntable SOURCES
   word_codec.cpp
   limits.cpp
   modbus_config.cpp
+  attitude.cpp
 )
-target_link_libraries(hilt_turntable PUBLIC hilt::core PRIVATE fmt::fmt)
+target_link_libraries(hilt_turntable PUBLIC hilt::core Eigen3::Eigen PRIVATE fmt::fmt)

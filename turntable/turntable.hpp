@@ -50,12 +50,20 @@ class Turntable {
   virtual void disable() noexcept = 0;
   // Position move; refused (before any register is written) beyond the station's limits.
   virtual void move_to(Axis axis, double position_deg, double max_rate_dps, double accel_dps2) = 0;
+  // Moves all three axes at once (one execute): every axis is checked against the station limits
+  // before anything is written. Indexed by Axis.
+  virtual void move_axes(const std::array<double, kAxisCount>& positions_deg,
+                         const std::array<double, kAxisCount>& max_rate_dps,
+                         const std::array<double, kAxisCount>& accel_dps2) = 0;
   // Rate mode; refused beyond the station's limits.
   virtual void set_rate(Axis axis, double rate_dps, double accel_dps2) = 0;
   // Decelerate every axis to rest and hold. Never throws (used on every exit path).
   virtual void stop_all() noexcept = 0;
+  // Clears a latched fault (e.g. the watchdog's) once its cause is gone.
+  virtual void clear_fault() = 0;
   virtual TurntableStatus status() = 0;
-  // Waits (in rig time of `clock`) until every axis is in position; false on timeout.
+  // Waits (in rig time of `clock`) until every axis is in position; false on timeout. Throws
+  // hilt::Error when the table reports a fault or an emergency stop while waiting.
   virtual bool wait_in_position(Clock& clock, double timeout_s) = 0;
 };
 
