@@ -1,0 +1,206 @@
+// The simulated table's Modbus server, driven by a plain libmodbus client over real loopback TCP:
+// the TT-MB-1 map on the wire, exceptions 1/2/3/4, commands, watchdog, injected faults.
+#include "turntable/turntable_server.hpp"
+
+#include <gtest/gtest.h>
+#include <modbus/modbus.h>
+
+#include <cerrno>
+#include <thread>
+
+#include "served_table.hpp"
+#include "turntable/modbus_handle.hpp"
+#include "turntable/word_codec.hpp"
+
+namespace hilt::turntable {
+namespace {
+
+using testing::ServedTable;
+constexpr double kAngleTolDeg = 1e-3;
+
+class RawClient {
+ public:
+  explicit RawClient(int port) : ctx_(modbus_new_tcp("127.0.0.1", port)) {
+    modbus_set_response_timeout(ctx_.get(), 0, 500000);
+    EXPECT_EQ(modbus_connect(ctx_.get()), 0) << modbus_strerror(errno);
+  }
+  // Returns 0 or the Modbus exception code (or -errno for link errors).
+  int write(int address, std::uint16_t value) {
+    return result(modbus_write_register(ctx_.get(), address, value));
+  }
+  int write_f32(int address, float value, WordOrder order = WordOrder::kABCD) {
+    const auto w = encode_f32(value, order);
+    return result(modbus_write_registers(ctx_.get(), address, 2, w.data()));
+  }
+  int read(int address, int count, std::uint16_t* out) {
+    return result(modbus_read_registers(ctx_.get(), address, count, out));
+  }
+  std::uint16_t read1(int address) {
+    std::uint16_t v = 0xFFFF;
+    EXPECT_EQ(read(address, 1, &v), 0) << address;
+    return v;
+  }
+  float read_f32(int address, WordOrder order = WordOrder::kABCD) {
+    std::array<std::uint16_t, 2> w{};
+    EXPECT_EQ(read(address, 2, w.data()), 0);
+    return decode_f32(w, order);
+  }
+  int read_input(int address) {
+    std::uint16_t v = 0;
+    return result(modbus_read_input_registers(ctx_.get(), address, 1, &v));
+  }
+
+ private:
+  static int result(int rc) {
+    if (rc != -1) return 0;
+    const int code = modbus_exception_code(errno);
+    return code != 0 ? code : -errno;
+  }
+  ModbusContext ctx_;
+};
+
+TEST(TurntableServer, IdentityRegistersAndUnknownAddresses) {
+  ServedTable table;
+  RawClient c(table.server().port());
+  std::uint16_t regs[6] = {};
+  ASSERT_EQ(c.read(0, 6, regs), 0);
+  EXPECT_EQ(regs[0] & 1, 1);     // ready
+  EXPECT_EQ(regs[0] & 2, 2);     // all in position at rest
+  EXPECT_EQ(regs[0] & 0x20, 0);  // not enabled
+  EXPECT_EQ(regs[1], 0);         // no fault
+  EXPECT_EQ(regs[4], 3);         // axes
+  EXPECT_EQ(regs[5], 0x0100);    // firmware
+  std::uint16_t buf[20];
+  EXPECT_EQ(c.read(6, 1, buf), 2);     // unknown controller register
+  EXPECT_EQ(c.read(101, 1, buf), 2);   // the gap between mode and target position
+  EXPECT_EQ(c.read(115, 1, buf), 2);   // past the axis status
+  EXPECT_EQ(c.read(100, 16, buf), 2);  // a block that runs through a gap
+  EXPECT_EQ(c.read(102, 13, buf), 0);  // targets .. axis status are contiguous
+  EXPECT_EQ(c.read(160, 1, buf), 2);
+  EXPECT_EQ(c.write(0, 1), 2);    // status is read-only
+  EXPECT_EQ(c.write(110, 0), 2);  // actual position is read-only
+  EXPECT_EQ(c.read_input(0), 1);  // function 4: TT-MB-1 has holding registers only
+}
+
+TEST(TurntableServer, CommandsAndAPositionMoveByTheMap) {
+  ServedTable table;
+  RawClient c(table.server().port());
+  EXPECT_EQ(c.write(3, 5), 4);  // execute while not enabled: device failure
+  ASSERT_EQ(c.write(2, 1), 0);
+  ASSERT_EQ(c.write(3, 1), 0);  // enable
+  EXPECT_EQ(c.read1(3), 0);     // the command register reads 0
+  EXPECT_EQ(c.read1(0) & 0x20, 0x20);
+  EXPECT_EQ(c.write(3, 9), 3);  // unknown command
+  ASSERT_EQ(c.write(120, 0), 0);
+  ASSERT_EQ(c.write_f32(122, 45.0f), 0);
+  ASSERT_EQ(c.write_f32(126, 100.0f), 0);
+  ASSERT_EQ(c.write_f32(128, 200.0f), 0);
+  ASSERT_EQ(c.write(3, 5), 0);
+  EXPECT_EQ(c.read1(0) & 2, 0);  // no longer all in position
+  for (int i = 0; i < 100 && (c.read1(134) & 1) == 0; ++i) {
+    c.write(2, static_cast<std::uint16_t>(i + 2));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(c.read1(134) & 1, 1);  // middle axis in position
+  EXPECT_NEAR(c.read_f32(130), 45.0, kAngleTolDeg);
+  EXPECT_NEAR(table.axis(1).angle_deg, 45.0, kAngleTolDeg);
+  EXPECT_NEAR(table.axis(0).angle_deg, 0.0, kAngleTolDeg);  // untouched axes stay
+  ASSERT_EQ(c.write(3, 2), 0);                              // disable
+  EXPECT_EQ(c.read1(0) & 0x20, 0);
+}
+
+TEST(TurntableServer, OutOfRangeTargetsAnswerException3) {
+  ServedTable table;
+  RawClient c(table.server().port());
+  EXPECT_EQ(c.write_f32(102, 360.0f), 3);  // position in [0, 360)
+  EXPECT_EQ(c.write_f32(102, -1.0f), 3);
+  EXPECT_EQ(c.write_f32(106, 401.0f), 3);   // outer max rate 400
+  EXPECT_EQ(c.write_f32(126, 301.0f), 3);   // middle max rate 300
+  EXPECT_EQ(c.write_f32(148, 1001.0f), 3);  // inner accel 1000
+  EXPECT_EQ(c.write_f32(144, -501.0f), 3);  // inner rate 500
+  EXPECT_EQ(c.write_f32(108, 0.0f), 3);     // zero acceleration
+  EXPECT_EQ(c.write(100, 2), 3);            // mode 0 or 1
+  EXPECT_EQ(c.write_f32(102, 359.5f), 0);
+  EXPECT_EQ(c.write_f32(146, 500.0f), 0);  // inner max rate at its limit
+  // Half-written floats are checked at execute: accel 0 there is refused.
+  ASSERT_EQ(c.write(2, 1), 0);
+  ASSERT_EQ(c.write(3, 1), 0);
+  ASSERT_EQ(c.write_f32(106, 10.0f), 0);
+  ASSERT_EQ(c.write(108, 0), 0);  // high word only: accel 0.0
+  EXPECT_EQ(c.write(3, 5), 3);
+}
+
+TEST(TurntableServer, WatchdogStopsAxesAndLatchesFault7) {
+  ServedTable table;
+  RawClient c(table.server().port());
+  ASSERT_EQ(c.write(2, 1), 0);
+  ASSERT_EQ(c.write(3, 1), 0);
+  ASSERT_EQ(c.write(140, 1), 0);
+  ASSERT_EQ(c.write_f32(144, 30.0f), 0);
+  ASSERT_EQ(c.write_f32(148, 1000.0f), 0);
+  ASSERT_EQ(c.write(3, 5), 0);
+  // Rewriting the same heartbeat value is not a change.
+  for (int i = 0; i < 14; ++i) {
+    c.write(2, 1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_EQ(c.read1(1), 7);
+  const std::uint16_t status = c.read1(0);
+  EXPECT_EQ(status & 0x08, 0x08);  // fault
+  EXPECT_EQ(status & 0x20, 0);     // remote control dropped
+  EXPECT_EQ(c.write(3, 1), 4);     // enable refused while the fault is latched
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // deceleration (x10 time scale)
+  EXPECT_EQ(table.axis(2).rate_dps, 0.0);
+  EXPECT_EQ(c.write(3, 4), 0);  // clear fault
+  EXPECT_EQ(c.read1(1), 0);
+  EXPECT_EQ(c.write(3, 1), 0);
+}
+
+TEST(TurntableServer, InjectedFaults) {
+  ServedTable table;
+  RawClient c(table.server().port());
+  table.server().set_emergency_stop(true);
+  EXPECT_EQ(c.read1(0) & 0x19, 0x18);  // not ready, fault, e-stop
+  EXPECT_EQ(c.read1(1), 3);
+  EXPECT_EQ(c.write(3, 4), 4);  // cannot clear while the e-stop is active
+  table.server().set_emergency_stop(false);
+  EXPECT_EQ(c.write(3, 4), 0);
+  EXPECT_EQ(c.read1(0) & 1, 1);
+  table.server().inject_following_error(1);
+  EXPECT_EQ(c.read1(1), 1);
+  EXPECT_EQ(c.read1(134) & 8, 8);  // middle axis fault bit
+  EXPECT_EQ(c.write(3, 4), 0);
+  table.server().inject_amplifier_fault();
+  EXPECT_EQ(c.read1(1), 5);
+}
+
+TEST(TurntableServer, CdabWordOrderOnTheWire) {
+  TurntableServerOptions options;
+  options.word_order = WordOrder::kCDAB;
+  ServedTable table(options);
+  table.move_model(0, 24.2);
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  RawClient c(table.server().port());
+  std::array<std::uint16_t, 2> w{};
+  ASSERT_EQ(c.read(110, 2, w.data()), 0);
+  EXPECT_EQ(w[0], 0x999A);
+  EXPECT_EQ(w[1], 0x41C1);
+  EXPECT_EQ(c.write_f32(102, 24.2f, WordOrder::kCDAB), 0);
+  // 123456.0 in CDAB is 2000 47F1 -> out of range for a position: exception 3.
+  EXPECT_EQ(c.write_f32(102, 123456.0f, WordOrder::kCDAB), 3);
+}
+
+TEST(TurntableServer, DroppedAndSlowResponses) {
+  ServedTable table;
+  RawClient c(table.server().port());
+  table.server().set_response_delay(0.1);
+  EXPECT_EQ(c.read1(4), 3);  // within the client's 0.5 s
+  table.server().set_response_delay(0);
+  table.server().set_drop_responses(true);
+  std::uint16_t v = 0;
+  EXPECT_EQ(c.read(4, 1, &v), -ETIMEDOUT);
+  EXPECT_GE(table.server().requests(), 2u);
+}
+
+}  // namespace
+}  // namespace hilt::turntable

@@ -1,0 +1,81 @@
+#pragma once
+// The simulated table as Modbus hardware: a Modbus TCP (or RTU) server with the TT-MB-1 map and
+// behaviour on a sim::TurntableModel. Used by `hilt sim` (model time = wall clock x time scale)
+// and by the tests (ephemeral port on 127.0.0.1).
+//
+// Behaviour (docs/turntable.md): status and axis registers follow the model; targets out of the
+// table's limits answer exception 3, unknown addresses (and writes to read-only registers)
+// exception 2; commands 1..5; the watchdog stops all axes, disables remote control and latches
+// fault 7 when the heartbeat has not changed for 1 s of wall time while enabled. Faults can be
+// injected: emergency stop, following error, amplifier fault, slow and dropped responses.
+//
+// Threading: the server runs on its own thread. It touches the model only while holding
+// model_mutex(); the owner does the same when it reads the model from elsewhere (sim::World).
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "turntable/register_map.hpp"
+
+namespace hilt::sim {
+class TurntableModel;
+}
+
+namespace hilt::turntable {
+
+struct TurntableServerOptions {
+  std::string address = "127.0.0.1";  // TCP: bind address (loopback unless told otherwise)
+  int port = 0;                       // TCP: 0 = an ephemeral port (see port())
+  WordOrder word_order = WordOrder::kABCD;
+  int unit_id = 1;          // RTU: the address it answers (TCP ignores the unit id)
+  double watchdog_s = 1.0;  // wall time without a heartbeat change before fault 7
+  int firmware_version = 0x0100;
+};
+
+class TurntableServer {
+ public:
+  // `model_time_s` gives the model's time (the owner's clock); called with model_mutex() held.
+  TurntableServer(sim::TurntableModel& model, std::function<double()> model_time_s,
+                  TurntableServerOptions options = {});
+  ~TurntableServer();  // stop()
+  TurntableServer(const TurntableServer&) = delete;
+  TurntableServer& operator=(const TurntableServer&) = delete;
+
+  // Binds and listens (Modbus TCP) and starts serving; throws hilt::Error naming address:port.
+  void start_tcp();
+  // Serves Modbus RTU on an open serial/pty file descriptor (not owned; must outlive stop()).
+  void start_rtu(int fd);
+  // Closes every connection and joins the server thread. Idempotent, never throws.
+  void stop() noexcept;
+  int port() const noexcept;  // TCP port actually bound
+
+  std::mutex& model_mutex() noexcept;
+
+  // Fault injection. An emergency stop, following error or amplifier fault stops all axes,
+  // disables remote control and latches its fault code until cleared (command 4); the emergency
+  // stop cannot be cleared while active.
+  void set_emergency_stop(bool active);
+  void inject_following_error(int axis);
+  void inject_amplifier_fault();
+  void set_response_delay(double delay_s);  // answer every request this late (wall time)
+  void set_drop_responses(bool drop);       // read requests but never answer them
+
+  // Inspection (tests, `hilt sim` status line).
+  std::vector<std::uint16_t> registers() const;   // holding registers 0..kRegisterCount-1
+  std::uint64_t write_requests() const noexcept;  // accepted or refused
+  std::uint64_t requests() const noexcept;
+  int fault_code() const;
+  bool remote_enabled() const;
+
+  static constexpr int kRegisterCount = 160;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hilt::turntable
