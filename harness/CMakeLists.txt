@@ -8,12 +8,17 @@ add_executable(hilt
   cmd_show.cpp
   cmd_export.cpp
   cmd_db.cpp
+  cmd_turntable.cpp
+  station.cpp
 )
 target_include_directories(hilt PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hilt PRIVATE
   hilt::core
   hilt::rins_io
   hilt::db
+  hilt::turntable
+  yaml-cpp
+  nlohmann_json::nlohmann_json
   CLI11::CLI11
   spdlog::spdlog
 )

@@ -337,7 +337,8 @@ class ModbusTurntable::Impl {
       modbus_set_slave(ctx_.get(), options_.unit_id);
     }
     if (modbus_connect(ctx_.get()) == -1) {
-      errnum = errno;
+      // libmodbus 3.1.6 leaves EINPROGRESS when the TCP connect times out.
+      errnum = errno == EINPROGRESS ? ETIMEDOUT : errno;
       modbus_close(ctx_.get());
       return false;
     }

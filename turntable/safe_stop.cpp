@@ -43,6 +43,17 @@ void SafeStopGuard::release() noexcept {
   }
 }
 
+std::string signal_name(int number) {
+  switch (number) {
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    default:
+      return strsignal(number);
+  }
+}
+
 class StopSignals::Impl {
  public:
   explicit Impl(std::function<void(int)> on_signal)
@@ -64,7 +75,7 @@ class StopSignals::Impl {
   void request(int number) noexcept {
     const bool first = signal_.exchange(number) == 0;
     try {
-      spdlog::warn("{} received: stopping the turntable{}", strsignal(number),
+      spdlog::warn("{} received: stopping the turntable{}", signal_name(number),
                    first ? "" : " (again)");
       if (on_signal_) on_signal_(number);
     } catch (const std::exception& e) {

@@ -32,6 +32,9 @@ class SafeStopGuard {
   bool done_ = false;
 };
 
+// "SIGINT", "SIGTERM", else strsignal's text.
+std::string signal_name(int number);
+
 // Raised by StopSignals::throw_if_requested(): the run was interrupted by a signal.
 class Interrupted : public Error {
  public:
