@@ -60,13 +60,24 @@ bool writable(int address) {
 
 class TurntableServer::Impl {
  public:
-  Impl(sim::TurntableModel& model, std::function<double()> time, TurntableServerOptions options)
-      : model_(model), time_(std::move(time)), options_(std::move(options)) {
+  Impl(ModelAccess access, TurntableServerOptions options)
+      : access_(std::move(access)), options_(std::move(options)) {
     mapping_.reset(modbus_mapping_new(0, 0, kRegisterCount, 0));
     if (!mapping_) throw Error("turntable server: cannot allocate the register mapping");
     last_heartbeat_change_ = std::chrono::steady_clock::now();
     std::lock_guard lock(mutex_);
-    refresh_locked();
+    with_model([&] { refresh_locked(); });
+  }
+
+  // Runs `body` with model_ and t_ set, inside the owner's access (mutex_ held by the caller).
+  template <class F>
+  void with_model(F body) {
+    access_([&](sim::TurntableModel& model, double t_s) {
+      model_ = &model;
+      t_ = t_s;
+      body();
+      model_ = nullptr;
+    });
   }
 
   ~Impl() { stop(); }
@@ -117,15 +128,18 @@ class TurntableServer::Impl {
   void set_emergency_stop(bool active) {
     std::lock_guard lock(mutex_);
     estop_ = active;
-    if (active) trip_locked(kFaultEstop, -1, "emergency stop");
+    with_model([&] {
+      if (active) trip_locked(kFaultEstop, -1, "emergency stop");
+      refresh_locked();
+    });
   }
   void inject_following_error(int axis) {
     std::lock_guard lock(mutex_);
-    trip_locked(kFaultFollowing, axis, "following error (injected)");
+    with_model([&] { trip_locked(kFaultFollowing, axis, "following error (injected)"); });
   }
   void inject_amplifier_fault() {
     std::lock_guard lock(mutex_);
-    trip_locked(kFaultAmplifier, -1, "amplifier fault (injected)");
+    with_model([&] { trip_locked(kFaultAmplifier, -1, "amplifier fault (injected)"); });
   }
   std::vector<std::uint16_t> registers() const {
     std::lock_guard lock(mutex_);
@@ -140,10 +154,9 @@ class TurntableServer::Impl {
     return enabled_;
   }
 
-  sim::TurntableModel& model_;
-  std::function<double()> time_;
+  ModelAccess access_;
   TurntableServerOptions options_;
-  mutable std::mutex mutex_;
+  mutable std::mutex mutex_;  // server state and the register mapping
   std::atomic<double> response_delay_s_{0};
   std::atomic<bool> drop_{false};
   std::atomic<std::uint64_t> writes_{0};
@@ -206,7 +219,7 @@ class TurntableServer::Impl {
 
   void tick() {
     std::lock_guard lock(mutex_);
-    refresh_locked();
+    with_model([&] { refresh_locked(); });
   }
 
   void handle(const std::uint8_t* q, int len) {
@@ -218,6 +231,10 @@ class TurntableServer::Impl {
     const int function = q[hl];
     const int address = (q[hl + 1] << 8) | q[hl + 2];
     std::lock_guard lock(mutex_);
+    with_model([&] { answer_locked(q, len, hl, function, address); });
+  }
+
+  void answer_locked(const std::uint8_t* q, int len, int hl, int function, int address) {
     refresh_locked();
     int exception = 0;
     switch (function) {
@@ -270,7 +287,7 @@ class TurntableServer::Impl {
 
   // Validity of an axis value against the table's limits (exception 3 when not).
   bool valid_axis_value(int axis, int offset, float v) const {
-    const auto& lim = model_.limits()[static_cast<std::size_t>(axis)];
+    const auto& lim = model_->limits()[static_cast<std::size_t>(axis)];
     if (!std::isfinite(v)) return false;
     switch (offset) {
       case kTargetPos:
@@ -365,7 +382,7 @@ class TurntableServer::Impl {
   }
 
   void run_command_locked(int command) {
-    const double t = time_();
+    const double t = t_;
     const std::uint16_t* regs = mapping_->tab_registers;
     switch (command) {
       case 1:
@@ -374,13 +391,13 @@ class TurntableServer::Impl {
         spdlog::info("sim table: remote control enabled");
         break;
       case 2:
-        model_.stop_all(t);
+        model_->stop_all(t);
         dirty_ = {};
         if (enabled_) spdlog::info("sim table: remote control disabled");
         enabled_ = false;
         break;
       case 3:
-        model_.stop_all(t);
+        model_->stop_all(t);
         dirty_ = {};
         break;
       case 4:
@@ -395,10 +412,10 @@ class TurntableServer::Impl {
           const double accel = f32(&regs[base + kAccel]);
           try {
             if (regs[base + kMode] == 1)
-              model_.set_rate(k, f32(&regs[base + kTargetRate]), accel, t);
+              model_->set_rate(k, f32(&regs[base + kTargetRate]), accel, t);
             else
-              model_.move_to(k, f32(&regs[base + kTargetPos]), f32(&regs[base + kMaxRate]), accel,
-                             t);
+              model_->move_to(k, f32(&regs[base + kTargetPos]), f32(&regs[base + kMaxRate]), accel,
+                              t);
           } catch (const Error& e) {
             spdlog::error("sim table: execute axis {}: {}", k, e.what());
           }
@@ -411,7 +428,7 @@ class TurntableServer::Impl {
   }
 
   void trip_locked(int code, int axis, const char* what) {
-    model_.stop_all(time_());
+    model_->stop_all(t_);
     fault_code_ = code;
     if (axis >= 0 && axis < 3) axis_fault_[static_cast<std::size_t>(axis)] = true;
     enabled_ = false;
@@ -425,11 +442,11 @@ class TurntableServer::Impl {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_heartbeat_change_)
                 .count() > options_.watchdog_s)
       trip_locked(kFaultWatchdog, -1, "watchdog expired (no heartbeat change)");
-    const double t = time_();
+    const double t = t_;
     std::uint16_t* regs = mapping_->tab_registers;
     bool all_in_position = true, any_moving = false;
     for (int k = 0; k < 3; ++k) {
-      const sim::AxisState s = model_.axis(k, t);
+      const sim::AxisState s = model_->axis(k, t);
       const int base = axis_base(k);
       const auto pos = encode_f32(static_cast<float>(s.angle_deg), options_.word_order);
       const auto rate = encode_f32(static_cast<float>(s.rate_dps), options_.word_order);
@@ -454,6 +471,8 @@ class TurntableServer::Impl {
     regs[kFirmware] = static_cast<std::uint16_t>(options_.firmware_version);
   }
 
+  sim::TurntableModel* model_ = nullptr;  // set inside with_model()
+  double t_ = 0;
   ModbusMapping mapping_;
   ModbusContext ctx_;
   std::thread thread_;
@@ -469,16 +488,24 @@ class TurntableServer::Impl {
   std::chrono::steady_clock::time_point last_heartbeat_change_;
 };
 
+TurntableServer::TurntableServer(ModelAccess access, TurntableServerOptions options)
+    : impl_(std::make_unique<Impl>(std::move(access), std::move(options))) {}
+
 TurntableServer::TurntableServer(sim::TurntableModel& model, std::function<double()> model_time_s,
                                  TurntableServerOptions options)
-    : impl_(std::make_unique<Impl>(model, std::move(model_time_s), std::move(options))) {}
+    : impl_(std::make_unique<Impl>(
+          [this, &model, time = std::move(model_time_s)](const ModelFunction& f) {
+            std::lock_guard lock(model_mutex_);
+            f(model, time());
+          },
+          std::move(options))) {}
 TurntableServer::~TurntableServer() = default;
 
 void TurntableServer::start_tcp() { impl_->start_tcp(); }
 void TurntableServer::start_rtu(int fd) { impl_->start_rtu(fd); }
 void TurntableServer::stop() noexcept { impl_->stop(); }
 int TurntableServer::port() const noexcept { return impl_->bound_port_; }
-std::mutex& TurntableServer::model_mutex() noexcept { return impl_->mutex_; }
+std::mutex& TurntableServer::model_mutex() noexcept { return model_mutex_; }
 void TurntableServer::set_emergency_stop(bool active) { impl_->set_emergency_stop(active); }
 void TurntableServer::inject_following_error(int axis) { impl_->inject_following_error(axis); }
 void TurntableServer::inject_amplifier_fault() { impl_->inject_amplifier_fault(); }

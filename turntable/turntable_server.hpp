@@ -9,8 +9,10 @@
 // fault 7 when the heartbeat has not changed for 1 s of wall time while enabled. Faults can be
 // injected: emergency stop, following error, amplifier fault, slow and dropped responses.
 //
-// Threading: the server runs on its own thread. It touches the model only while holding
-// model_mutex(); the owner does the same when it reads the model from elsewhere (sim::World).
+// Threading: the server runs on its own thread and touches the model only inside the owner's
+// ModelAccess (in `hilt sim`: sim::SharedWorld::with_world, time = the world's now()). With the
+// convenience constructor the server guards the model with model_mutex(), which the owner holds
+// when it reads the model from elsewhere.
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -36,9 +38,14 @@ struct TurntableServerOptions {
   int firmware_version = 0x0100;
 };
 
+// Runs the given function with exclusive access to the model and the model's present time.
+using ModelFunction = std::function<void(sim::TurntableModel& model, double t_s)>;
+using ModelAccess = std::function<void(const ModelFunction&)>;
+
 class TurntableServer {
  public:
-  // `model_time_s` gives the model's time (the owner's clock); called with model_mutex() held.
+  TurntableServer(ModelAccess access, TurntableServerOptions options = {});
+  // A model owned by the caller, its time from `model_time_s`, guarded by model_mutex().
   TurntableServer(sim::TurntableModel& model, std::function<double()> model_time_s,
                   TurntableServerOptions options = {});
   ~TurntableServer();  // stop()
@@ -53,7 +60,7 @@ class TurntableServer {
   void stop() noexcept;
   int port() const noexcept;  // TCP port actually bound
 
-  std::mutex& model_mutex() noexcept;
+  std::mutex& model_mutex() noexcept;  // convenience constructor only
 
   // Fault injection. An emergency stop, following error or amplifier fault stops all axes,
   // disables remote control and latches its fault code until cleared (command 4); the emergency
@@ -75,6 +82,7 @@ class TurntableServer {
 
  private:
   class Impl;
+  std::mutex model_mutex_;  // before impl_: the convenience constructor's access locks it
   std::unique_ptr<Impl> impl_;
 };
 
