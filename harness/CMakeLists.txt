@@ -10,6 +10,9 @@ add_executable(hilt
   cmd_db.cpp
   cmd_turntable.cpp
   station.cpp
+  cmd_capture.cpp
+  cmd_decode.cpp
+  cmd_sim.cpp
 )
 target_include_directories(hilt PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hilt PRIVATE
@@ -19,6 +22,7 @@ target_link_libraries(hilt PRIVATE
   hilt::turntable
   yaml-cpp
   nlohmann_json::nlohmann_json
+  hilt::sim
   CLI11::CLI11
   spdlog::spdlog
 )
