@@ -23,6 +23,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -32,12 +33,13 @@
 #include "harness/command.hpp"
 #include "sim/capture_program.hpp"
 #include "sim/shared_world.hpp"
+#include "turntable/turntable_server.hpp"
 
 namespace hilt::harness {
 namespace {
 
 volatile std::sig_atomic_t g_stop_signal = 0;
-extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+extern "C" void on_sim_stop_signal(int sig) { g_stop_signal = sig; }  // unique: C linkage
 
 struct SimOptions {
   // Errors and delays.
@@ -65,6 +67,11 @@ struct SimOptions {
   // Serving.
   bool rins_pty = false;
   std::optional<int> rins_tcp_port;
+  // The turntable's Modbus TCP server (issue 5; turntable/turntable_server.hpp).
+  std::optional<int> modbus_port;
+  std::string modbus_bind = "127.0.0.1";
+  std::string modbus_word_order = "ABCD";
+  double modbus_response_delay_s = 0.0;
   std::string pty_link;
   double time_scale = 1.0;
   std::optional<double> duration_s;
@@ -351,10 +358,26 @@ int run_server_mode(const SimOptions& o, const sim::WorldConfig& config) {
   // The device path (or tcp:HOST:PORT) on stdout, as socat prints it; logs go to stderr.
   std::cout << link.description() << std::endl;
   spdlog::info("sim: unit on {}, time scale {}", link.description(), o.time_scale);
-  // (issue 5: the turntable's Modbus server starts here, in its own thread, on `shared`.)
+  // The turntable's Modbus server, in its own thread, commanding the world's turntable at w.now().
+  std::unique_ptr<turntable::TurntableServer> modbus;
+  if (o.modbus_port) {
+    turntable::TurntableServerOptions so;
+    so.address = o.modbus_bind;
+    so.port = *o.modbus_port;
+    so.word_order = o.modbus_word_order == "CDAB" ? turntable::WordOrder::kCDAB
+                                                   : turntable::WordOrder::kABCD;
+    modbus = std::make_unique<turntable::TurntableServer>(
+        [&shared](const turntable::ModelFunction& f) {
+          shared.with_world([&](sim::World& w) { f(w.turntable(), w.now()); });
+        },
+        so);
+    modbus->start_tcp();
+    modbus->set_response_delay(o.modbus_response_delay_s);
+    std::cout << "modbus:" << o.modbus_bind << ":" << modbus->port() << std::endl;
+  }
 
   struct sigaction action {};
-  action.sa_handler = on_stop_signal;
+  action.sa_handler = on_sim_stop_signal;
   sigemptyset(&action.sa_mask);
   ::sigaction(SIGINT, &action, nullptr);
   ::sigaction(SIGTERM, &action, nullptr);
@@ -449,16 +472,32 @@ Action setup(CLI::App& sub) {
   sub.add_option("--pty-link", o->pty_link, "also make PATH a symlink to the pty device");
   sub.add_option("--time-scale", o->time_scale, "rig seconds per wall second (1)");
   sub.add_option("--duration", o->duration_s, "stop after S seconds of rig time");
+  sub.add_option("--modbus-port", o->modbus_port,
+                 "serve the turntable over Modbus TCP (TT-MB-1) on PORT (0: any free port; printed "
+                 "as modbus:ADDR:PORT)");
+  sub.add_option("--modbus-bind", o->modbus_bind, "address of the Modbus server (127.0.0.1)");
+  sub.add_option("--modbus-word-order", o->modbus_word_order,
+                 "32-bit word order of the Modbus server: ABCD (default) or CDAB")
+      ->check(CLI::IsMember({"ABCD", "CDAB"}));
+  sub.add_option("--modbus-response-delay", o->modbus_response_delay_s,
+                 "answer every Modbus request this late, s (fault drill)");
 
   return [o]() -> int {
     if (o->rins_tcp_port && (*o->rins_tcp_port < 0 || *o->rins_tcp_port > 65535)) {
       throw InputError("--rins-tcp: port must be within 0..65535");
+    }
+    if (o->modbus_port && (*o->modbus_port < 0 || *o->modbus_port > 65535)) {
+      throw InputError("--modbus-port: port must be within 0..65535");
+    }
+    if (!(o->modbus_response_delay_s >= 0 && o->modbus_response_delay_s <= 60)) {
+      throw InputError("--modbus-response-delay: must be within [0, 60] s");
     }
     const sim::WorldConfig config = build_config(*o);
     if (!o->capture_path.empty()) {
       if (o->rins_pty || o->rins_tcp_port) {
         throw InputError("--capture runs with no link: drop --rins-pty/--rins-tcp");
       }
+      if (o->modbus_port) throw InputError("--capture runs with no link: drop --modbus-port");
       return run_capture_mode(*o, config);
     }
     return run_server_mode(*o, config);

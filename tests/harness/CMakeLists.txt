@@ -5,3 +5,7 @@ hilt_test(station_test SOURCES station_test.cpp ${PROJECT_SOURCE_DIR}/harness/st
 hilt_test(cmd_turntable_test SOURCES cmd_turntable_test.cpp
   LIBS hilt::turntable hilt::sim nlohmann_json::nlohmann_json)
 add_dependencies(cmd_turntable_test hilt)
+# Runs hilt sim with its Modbus server and reads the unit's NAV frames.
+hilt_test(cmd_sim_modbus_test SOURCES cmd_sim_modbus_test.cpp
+  LIBS hilt::turntable hilt::rins_io)
+add_dependencies(cmd_sim_modbus_test hilt)

@@ -1,0 +1,177 @@
+// `hilt sim --modbus-port`: the simulated unit stands on the served table. ModbusTurntable moves
+// the table over real loopback TCP and the unit's own NAV frames (read from its TCP link) report
+// the attitude the table was commanded to.
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rins_io/codec.hpp"
+#include "rins_io/nav_sample.hpp"
+#include "rins_io/stream_parser.hpp"
+#include "turntable/attitude.hpp"
+#include "turntable/limits.hpp"
+#include "turntable/modbus_turntable.hpp"
+
+extern char** environ;
+
+namespace hilt::harness {
+namespace {
+
+constexpr const char* kHilt = HILT_BINARY_DIR "/harness/hilt";
+constexpr double kZeroAzimuthDeg = 20.0;
+constexpr double kHeadingTolDeg = 0.05;  // the unit's navigation error over a few rig minutes
+
+// hilt sim as a child process with its stdout on a pipe.
+class SimProcess {
+ public:
+  explicit SimProcess(std::vector<std::string> args) {
+    args.insert(args.begin(), {kHilt, "sim"});
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    int out[2];
+    EXPECT_EQ(pipe(out), 0);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, out[1], 1);
+    posix_spawn_file_actions_addclose(&actions, out[0]);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    EXPECT_EQ(posix_spawn(&pid_, kHilt, &actions, nullptr, argv.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&actions);
+    close(out[1]);
+    out_ = out[0];
+  }
+  ~SimProcess() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    close(out_);
+  }
+  // The next stdout line (empty on timeout or end).
+  std::string line(double timeout_s = 10) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (true) {
+      if (const auto nl = buffer_.find('\n'); nl != std::string::npos) {
+        std::string l = buffer_.substr(0, nl);
+        buffer_.erase(0, nl + 1);
+        return l;
+      }
+      pollfd p{out_, POLLIN, 0};
+      if (std::chrono::steady_clock::now() > end || poll(&p, 1, 100) < 0) return "";
+      if (p.revents & (POLLIN | POLLHUP)) {
+        char chunk[256];
+        const ssize_t n = read(out_, chunk, sizeof chunk);
+        if (n <= 0) return "";
+        buffer_.append(chunk, static_cast<std::size_t>(n));
+      }
+    }
+  }
+  int terminate() {
+    kill(pid_, SIGTERM);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int out_ = -1;
+  std::string buffer_;
+};
+
+int port_of(const std::string& line) { return std::stoi(line.substr(line.rfind(':') + 1)); }
+
+// The last NAV sample of about `seconds` of the unit's TCP stream.
+class NavReader : public rins::FrameHandler {
+ public:
+  explicit NavReader(int port) : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
+    EXPECT_EQ(connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  }
+  ~NavReader() override { close(fd_); }
+  std::optional<rins::NavSample> last_after(double seconds) {
+    last_.reset();
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    std::uint8_t buf[4096];
+    while (std::chrono::steady_clock::now() < end) {
+      pollfd p{fd_, POLLIN, 0};
+      if (poll(&p, 1, 50) <= 0) continue;
+      const ssize_t n = read(fd_, buf, sizeof buf);
+      if (n <= 0) break;
+      parser_.feed({buf, static_cast<std::size_t>(n)});
+    }
+    return last_;
+  }
+  void on_frame(const rins::RawFrame& f) override {
+    if (f.id != static_cast<std::uint8_t>(rins::MessageId::kNav) || f.payload.size() != 84) return;
+    const rins::NavFrame frame =
+        rins::decode_nav(std::span<const std::uint8_t, 84>(f.payload.data(), 84));
+    last_ = rins::to_sample(frame, unwrap_.unwrap(frame.counter));
+  }
+
+ private:
+  int fd_;
+  rins::StreamParser parser_{*this};
+  rins::CounterUnwrapper unwrap_;
+  std::optional<rins::NavSample> last_;
+};
+
+TEST(CmdSimModbus, TheUnitReportsTheAttitudeTheServedTableWasCommandedTo) {
+  SimProcess sim({"--rins-tcp", "0", "--modbus-port", "0", "--time-scale", "10",
+                  "--table-zero-azimuth", std::to_string(kZeroAzimuthDeg)});
+  const std::string unit_line = sim.line();
+  const std::string modbus_line = sim.line();
+  ASSERT_THAT(unit_line, ::testing::StartsWith("tcp:127.0.0.1:"));
+  ASSERT_THAT(modbus_line, ::testing::StartsWith("modbus:127.0.0.1:"));
+  NavReader nav(port_of(unit_line));
+
+  turntable::ModbusOptions o;
+  o.endpoint.host = "127.0.0.1";
+  o.endpoint.port = port_of(modbus_line);
+  o.limits.axes = {turntable::AxisLimits{60, 100}, turntable::AxisLimits{60, 100},
+                   turntable::AxisLimits{60, 100}};
+  turntable::ModbusTurntable table(o);
+  table.connect();
+  EXPECT_EQ(table.identify().axis_count, 3);
+  table.enable();
+  SteadyClock clock;
+  turntable::MoveProfile p;
+  p.max_rate_dps = {60, 60, 60};
+  p.accel_dps2 = {100, 100, 100};
+  for (const double heading : {0.0, 90.0, 250.0}) {
+    turntable::set_attitude(table, {heading, 0, 0}, kZeroAzimuthDeg, p);
+    ASSERT_TRUE(table.wait_in_position(clock, 10.0));
+    const auto s = nav.last_after(0.3);
+    ASSERT_TRUE(s.has_value());
+    EXPECT_NEAR(turntable::wrap_180(s->heading_deg - heading), 0, kHeadingTolDeg) << heading;
+    EXPECT_NEAR(s->pitch_deg, 0, kHeadingTolDeg);
+  }
+  turntable::set_attitude(table, {0, 30, 0}, kZeroAzimuthDeg, p);
+  ASSERT_TRUE(table.wait_in_position(clock, 10.0));
+  const auto s = nav.last_after(0.3);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NEAR(s->pitch_deg, 30, kHeadingTolDeg);
+  table.disable();
+  EXPECT_EQ(sim.terminate(), 0);
+}
+
+}  // namespace
+}  // namespace hilt::harness
