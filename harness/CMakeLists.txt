@@ -8,6 +8,8 @@ add_executable(hilt
   cmd_show.cpp
   cmd_export.cpp
   cmd_db.cpp
+  cmd_turntable.cpp
+  station.cpp
   cmd_capture.cpp
   cmd_decode.cpp
   cmd_sim.cpp
@@ -17,6 +19,9 @@ target_link_libraries(hilt PRIVATE
   hilt::core
   hilt::rins_io
   hilt::db
+  hilt::turntable
+  yaml-cpp
+  nlohmann_json::nlohmann_json
   hilt::sim
   CLI11::CLI11
   spdlog::spdlog
