@@ -39,7 +39,6 @@ namespace hilt::harness {
 namespace {
 
 volatile std::sig_atomic_t g_stop_signal = 0;
-void on_stop_signal(int sig) { g_stop_signal = sig; }
 extern "C" void on_sim_stop_signal(int sig) { g_stop_signal = sig; }  // unique: C linkage
 
 struct SimOptions {
