@@ -1,1 +1,25 @@
-# hilt::procedures — not built yet (see its issue).
+# hilt::procedures: procedure files (YAML), validation, limits and verdicts, the step engine.
+set(HILT_PROCEDURE_FILES acceptance characterisation ci-acceptance)
+set(HILT_BUILTIN_ENTRIES "")
+foreach(name IN LISTS HILT_PROCEDURE_FILES)
+  set(file ${CMAKE_CURRENT_SOURCE_DIR}/files/${name}.yaml)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${file})
+  file(READ ${file} text)
+  string(APPEND HILT_BUILTIN_ENTRIES "      {\"${name}\", R\"hilt_yaml(${text})hilt_yaml\"},\n")
+endforeach()
+configure_file(builtin_procedures.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_procedures.cpp @ONLY)
+
+hilt_library(procedures SOURCES
+  measurements.cpp
+  loader.cpp
+  scheme_timing.cpp
+  unit_session.cpp
+  capture_file.cpp
+  engine.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/builtin_procedures.cpp
+)
+target_link_libraries(hilt_procedures PUBLIC hilt::core hilt::rins_io PRIVATE yaml-cpp)
+# turntable/turntable.hpp is header-only until the turntable library lands.
+if(TARGET hilt_turntable)
+  target_link_libraries(hilt_procedures PUBLIC hilt::turntable)
+endif()

@@ -1,0 +1,495 @@
+#include "procedures/engine.hpp"
+
+#include <cmath>
+#include <csignal>
+#include <cstring>
+#include <sstream>
+
+#include "procedures/scheme_timing.hpp"
+#include "rins_io/messages.hpp"
+
+namespace hilt::procedures {
+
+std::string_view to_string(StepStatus status) noexcept {
+  switch (status) {
+    case StepStatus::kPassed:
+      return "passed";
+    case StepStatus::kFailed:
+      return "failed";
+    case StepStatus::kDone:
+      return "done";
+    case StepStatus::kSkipped:
+      return "skipped";
+    case StepStatus::kAborted:
+      return "aborted";
+    case StepStatus::kError:
+      return "error";
+  }
+  return "error";
+}
+
+std::string_view to_string(RunStatus status) noexcept {
+  switch (status) {
+    case RunStatus::kPassed:
+      return "passed";
+    case RunStatus::kFailed:
+      return "failed";
+    case RunStatus::kAborted:
+      return "aborted";
+    case RunStatus::kError:
+      return "error";
+  }
+  return "error";
+}
+
+namespace {
+
+using turntable::Axis;
+
+double wrap360(double deg) noexcept {
+  double r = std::fmod(deg, 360.0);
+  if (r < 0) r += 360.0;
+  return r >= 360.0 ? 0.0 : r;
+}
+
+double wrap180(double deg) noexcept {
+  double r = wrap360(deg);
+  return r > 180.0 ? r - 360.0 : r;
+}
+
+std::string format_s(double s) {
+  std::ostringstream out;
+  out.precision(3);
+  out << s << " s";
+  return out.str();
+}
+
+// Stops and disables the turntable and sends STOP to the unit; never throws. Runs on every exit
+// path of run_procedure, also when an exception escapes it.
+class SafeStop {
+ public:
+  SafeStop(Rig& rig, UnitSession& unit) : rig_(rig), unit_(unit) {}
+  ~SafeStop() { stop(); }
+  void stop() noexcept {
+    if (done_) return;
+    done_ = true;
+    rig_.turntable().stop_all();
+    rig_.turntable().disable();
+    unit_.send_no_wait(rins::Stop{});
+  }
+
+ private:
+  Rig& rig_;
+  UnitSession& unit_;
+  bool done_ = false;
+};
+
+class Engine {
+ public:
+  Engine(const Procedure& procedure, Rig& rig, Recorder& recorder, Progress& progress,
+         const EngineOptions& options)
+      : procedure_(procedure),
+        rig_(rig),
+        recorder_(recorder),
+        progress_(progress),
+        options_(options),
+        unit_(rig, options.command) {}
+
+  RunResult run() {
+    SafeStop safe_stop(rig_, unit_);
+    RunResult result;
+    int index = 0;
+    bool stop_early = false;
+    for (const Step& step : procedure_.steps) {
+      if (stop_early) break;
+      StepResult& step_result = result.steps.emplace_back();
+      step_result.name = step.name;
+      step_result.type = step.type;
+      current_ = {
+          index, static_cast<int>(procedure_.steps.size()), step.name, 0, step_duration_s(step), 0,
+          0};
+      step_start_counter_ = unit_.latest() ? unit_.latest()->counter : -1;
+      step_start_clock_s_ = rig_.clock().now_s();
+      const std::int64_t step_id = recorder_.begin_step(index, step.name);
+      progress_.step_started(update());
+      try {
+        if (index == 0) connect();
+        run_step(step, step_result);
+      } catch (const std::exception& e) {
+        const bool abort = dynamic_cast<const hilt::Error*>(&e) != nullptr;
+        step_result.status = abort ? StepStatus::kAborted : StepStatus::kError;
+        step_result.message = e.what();
+        result.status = abort ? RunStatus::kAborted : RunStatus::kError;
+        result.reason = "step " + std::to_string(index + 1) + " (" + step.name + "): " + e.what();
+        safe_stop.stop();
+        close_capture_after_abort(result);
+        record_measurements(step_id, step_result);
+        recorder_.finish_step(step_id, step_result.status, step_result.message);
+        progress_.step_finished(update(), step_result.status, step_result.message);
+        return result;
+      }
+      record_measurements(step_id, step_result);
+      recorder_.finish_step(step_id, step_result.status, step_result.message);
+      progress_.step_finished(update(), step_result.status, step_result.message);
+      for (const auto& artifact : new_artifacts_) result.artifacts.push_back(artifact);
+      new_artifacts_.clear();
+      if (step_result.status == StepStatus::kFailed && result.reason.empty())
+        result.reason = "step " + std::to_string(index + 1) + " (" + step.name + ") failed";
+      if (step_result.status == StepStatus::kFailed && step.type == "attitude") {
+        // Measuring at the wrong attitude would waste hours of rig time for nothing.
+        result.reason +=
+            ": the unit does not report the requested attitude (check the station's "
+            "table_zero_azimuth_deg); remaining steps skipped";
+        stop_early = true;
+      }
+      ++index;
+    }
+    safe_stop.stop();
+    // A capture left open by a procedure that ends with a scheme is still kept and referenced.
+    close_capture_after_abort(result);
+    bool failed = false;
+    for (const StepResult& s : result.steps) failed = failed || s.status == StepStatus::kFailed;
+    result.status = failed ? RunStatus::kFailed : RunStatus::kPassed;
+    if (!failed) result.reason.clear();
+    return result;
+  }
+
+ private:
+  ProgressUpdate update() {
+    const auto& latest = unit_.latest();
+    if (latest && step_start_counter_ >= 0)
+      current_.done_s =
+          static_cast<double>(latest->counter - step_start_counter_) / rins::kNavRateHz;
+    else
+      current_.done_s = rig_.clock().now_s() - step_start_clock_s_;
+    current_.frames = unit_.link_stats().nav;
+    current_.crc_errors = unit_.link_stats().crc_errors;
+    return current_;
+  }
+
+  void connect() {
+    turntable::Turntable& table = rig_.turntable();
+    table.connect();
+    const turntable::Identity id = table.identify();
+    progress_.message("turntable: " + id.description + ", " + std::to_string(id.axis_count) +
+                      " axes, firmware " + std::to_string(id.firmware_version));
+    progress_.message("rig: " + rig_.description());
+    // The unit must be talking before anything moves.
+    wait_for([&] { return unit_.latest().has_value(); }, options_.link_timeout_s + 3.0,
+             "the first NAV frame from the unit");
+  }
+
+  // Abort checks, run at every poll of every wait.
+  void poll() {
+    if (options_.stop_signal && options_.stop_signal->load() != 0) {
+      const int sig = options_.stop_signal->load();
+      throw AbortError(std::string("interrupted by ") + (sig == SIGTERM ? "SIGTERM"
+                                                         : sig == SIGINT
+                                                             ? "SIGINT (Ctrl-C)"
+                                                             : "signal " + std::to_string(sig)));
+    }
+    const double now = rig_.clock().now_s();
+    if (now - unit_.last_nav_clock_s() > options_.link_timeout_s)
+      throw AbortError("unit link lost: no NAV frame for " +
+                       format_s(now - unit_.last_nav_clock_s()));
+    if (unit_.latest() && (unit_.latest()->status & rins::kStatusFault))
+      throw AbortError("the unit reports a fault (NAV status bit 15)");
+    if (now - last_turntable_poll_s_ >= options_.turntable_poll_s) {
+      last_turntable_poll_s_ = now;
+      const turntable::TurntableStatus status = rig_.turntable().status();
+      if (status.emergency_stop) throw AbortError("turntable emergency stop is active");
+      if (status.fault)
+        throw AbortError("turntable fault code " + std::to_string(status.fault_code));
+    }
+    progress_.update(update());
+  }
+
+  template <class Predicate>
+  void wait_for(Predicate done, double timeout_s, const std::string& what) {
+    const bool ok = wait_until(
+        rig_.clock(),
+        [&] {
+          poll();
+          return done();
+        },
+        timeout_s, options_.poll_s);
+    if (!ok) throw AbortError("timed out after " + format_s(timeout_s) + " waiting for " + what);
+  }
+
+  std::int64_t counter_now() const { return unit_.latest() ? unit_.latest()->counter : 0; }
+
+  // Lets `seconds` of rig time pass, measured by the unit's NAV counter (so it holds at any time
+  // scale of a simulated unit behind real links).
+  void wait_rig_s(double seconds, const std::string& what) {
+    if (seconds <= 0) return;
+    const std::int64_t target = counter_now() + std::llround(seconds * rins::kNavRateHz);
+    wait_for([&] { return counter_now() >= target; }, 2.0 * seconds + options_.link_timeout_s + 5.0,
+             what);
+  }
+
+  void command(const rins::Command& command) {
+    unit_.command(command, [this] { poll(); });
+  }
+
+  void run_step(const Step& step, StepResult& result) {
+    std::visit([&](const auto& params) { run(params, result); }, step.params);
+  }
+
+  void run(const AttitudeStep& a, StepResult& result) {
+    turntable::Turntable& table = rig_.turntable();
+    if (!enabled_) {
+      table.enable();
+      enabled_ = true;
+    }
+    // Heading of the body y axis, positive east; the outer axis turns clockwise from the table
+    // zero, whose azimuth the station knows. Pitch and roll map to the middle and inner axes.
+    const double outer = wrap360(a.heading_deg - options_.site.table_zero_azimuth_deg);
+    const double middle = wrap360(a.pitch_deg);
+    const double inner = wrap360(a.roll_deg);
+    table.move_to(Axis::kOuter, outer, a.max_rate_dps, a.accel_dps2);
+    table.move_to(Axis::kMiddle, middle, a.max_rate_dps, a.accel_dps2);
+    table.move_to(Axis::kInner, inner, a.max_rate_dps, a.accel_dps2);
+    const std::array<double, 3> target = {outer, middle, inner};
+    wait_for(
+        [&] {
+          const turntable::TurntableStatus s = table.status();
+          if (!s.all_in_position) return false;
+          for (int k = 0; k < 3; ++k)
+            if (std::abs(wrap180(s.axes[k].position_deg - target[k])) > 0.01) return false;
+          return true;
+        },
+        a.timeout_s, "the turntable in position");
+    wait_rig_s(a.settle_s, "the attitude to settle");
+    unit_.start_collecting();
+    wait_rig_s(options_.attitude_average_s, "NAV frames for the attitude check");
+    const std::vector<rins::NavSample> samples = unit_.stop_collecting();
+    if (samples.empty()) throw AbortError("no NAV frames for the attitude check");
+    double sin_h = 0, cos_h = 0, pitch = 0, roll_sin = 0, roll_cos = 0;
+    for (const rins::NavSample& s : samples) {
+      sin_h += std::sin(s.heading_deg * M_PI / 180);
+      cos_h += std::cos(s.heading_deg * M_PI / 180);
+      pitch += s.pitch_deg;
+      roll_sin += std::sin(s.roll_deg * M_PI / 180);
+      roll_cos += std::cos(s.roll_deg * M_PI / 180);
+    }
+    const double heading = std::atan2(sin_h, cos_h) * 180 / M_PI;
+    const double roll = std::atan2(roll_sin, roll_cos) * 180 / M_PI;
+    pitch /= static_cast<double>(samples.size());
+    MeasuredSet set;
+    set.add("heading_error_deg", wrap180(heading - a.heading_deg), "deg");
+    set.add("pitch_error_deg", pitch - a.pitch_deg, "deg");
+    set.add("roll_error_deg", wrap180(roll - a.roll_deg), "deg");
+    std::vector<Limit> limits;
+    for (const char* name : {"heading_error_deg", "pitch_error_deg", "roll_error_deg"})
+      limits.push_back({name, -a.tolerance_deg, a.tolerance_deg, std::nullopt, {}, {}});
+    result.measurements = judge_all(set, limits);
+    result.status =
+        overall(result.measurements) == Verdict::kFail ? StepStatus::kFailed : StepStatus::kPassed;
+    if (result.status == StepStatus::kFailed) {
+      std::ostringstream msg;
+      msg << "unit reports heading " << wrap360(heading) << ", pitch " << pitch << ", roll " << roll
+          << " deg; requested " << a.heading_deg << ", " << a.pitch_deg << ", " << a.roll_deg
+          << " within " << a.tolerance_deg << " deg";
+      result.message = msg.str();
+    }
+  }
+
+  void run(const NavResetStep& n, StepResult& result) {
+    rins::NavReset reset;
+    reset.lat_deg = n.lat_deg.value_or(options_.site.lat_deg);
+    reset.lon_deg = n.lon_deg.value_or(options_.site.lon_deg);
+    reset.height_m = static_cast<float>(n.height_m.value_or(options_.site.height_m));
+    command(reset);
+    wait_rig_s(n.settle_s, "the navigation reset to settle");
+    std::ostringstream msg;
+    msg << "lat " << reset.lat_deg << " deg, lon " << reset.lon_deg << " deg, height "
+        << reset.height_m << " m";
+    result.message = msg.str();
+    result.status = StepStatus::kDone;
+  }
+
+  void open_phase_capture() {
+    if (unit_.capturing()) return;
+    const bool verify = compensated_;
+    int& count = verify ? verify_captures_ : measure_captures_;
+    ++count;
+    std::string name = verify ? "capture-verify" : "capture";
+    if (count > 1) name += "-" + std::to_string(count);
+    capture_kind_ = verify ? "capture-verify" : "capture";
+    unit_.open_capture(options_.capture_dir / (name + ".rins"));
+  }
+
+  std::filesystem::path close_phase_capture() {
+    const std::optional<std::filesystem::path> path = unit_.close_capture();
+    if (!path) throw hilt::Error("nothing was captured for this step");
+    recorder_.add_artifact(capture_kind_, *path);
+    new_artifacts_.emplace_back(capture_kind_, *path);
+    return *path;
+  }
+
+  void close_capture_after_abort(RunResult& result) noexcept {
+    try {
+      if (!unit_.capturing()) return;
+      const std::filesystem::path path = close_phase_capture();
+      (void)path;
+    } catch (...) {
+    }
+    for (const auto& artifact : new_artifacts_) result.artifacts.push_back(artifact);
+    new_artifacts_.clear();
+  }
+
+  void run_scheme(const SchemeParams& s) {
+    open_phase_capture();
+    for (double rate : s.inner_rates_dps) {
+      wait_rig_s(s.rest_s, "the rest before the scheme");
+      rins::SetScheme set;
+      set.inner_rate_dps = static_cast<float>(rate);
+      set.inner_cycles = static_cast<std::uint16_t>(s.cycles);
+      set.outer_rate_dps = static_cast<float>(s.outer_rate_dps);
+      set.outer_angle_deg = static_cast<float>(s.outer_angle_deg);
+      command(set);
+      command(rins::StartScheme{});
+      std::ostringstream what;
+      what << "the scheme at " << rate << " deg/s";
+      wait_for([&] { return unit_.latest() && unit_.latest()->scheme_step() != 0; },
+               options_.link_timeout_s + 5.0, "the unit to start " + what.str());
+      const double expected =
+          scheme_duration_s(rate, s.cycles, s.outer_rate_dps, s.outer_angle_deg);
+      wait_for(
+          [&] {
+            const rins::NavSample& n = *unit_.latest();
+            return n.scheme_step() == 0 && !(n.status & rins::kStatusGimbalsMoving);
+          },
+          1.5 * expected + 60.0, "the end of " + what.str());
+    }
+  }
+
+  void run(const SchemeStep& s, StepResult& result) {
+    run_scheme(s.scheme);
+    result.status = StepStatus::kDone;
+  }
+
+  MeasuredSet analyse_phase() {
+    const PhaseStats stats = unit_.phase_stats();
+    const std::filesystem::path path = close_phase_capture();
+    MeasuredSet set = options_.analyser ? options_.analyser(path) : MeasuredSet{};
+    if (!options_.analyser) set.missing_reasons.push_back("no analyser configured");
+    // The live link statistics of the phase replace those of the file analysis, which has no
+    // notion of frames lost before the first or after the last frame it sees.
+    std::erase_if(set.values, [](const Measured& m) {
+      return m.name == "nav_frames" || m.name == "frame_loss_pct" || m.name == "crc_error_pct" ||
+             m.name == "counter_gaps";
+    });
+    set.add("nav_frames", static_cast<double>(stats.nav), "");
+    set.add("frame_loss_pct", stats.frame_loss_pct(), "%");
+    set.add("crc_error_pct", stats.crc_error_pct(), "%");
+    set.add("counter_gaps", static_cast<double>(stats.counter_gaps), "");
+    return set;
+  }
+
+  void judge_into(const MeasuredSet& set, const std::vector<Limit>& limits, StepResult& result) {
+    result.measurements = judge_all(set, limits);
+    const Verdict verdict = overall(result.measurements);
+    result.status = verdict == Verdict::kFail   ? StepStatus::kFailed
+                    : verdict == Verdict::kPass ? StepStatus::kPassed
+                                                : StepStatus::kDone;
+    std::string failed;
+    for (const Judged& j : result.measurements)
+      if (j.verdict == Verdict::kFail) failed += (failed.empty() ? "" : ", ") + j.measured.name;
+    if (!failed.empty()) result.message = "failed: " + failed;
+  }
+
+  void run(const EstimateStep& e, StepResult& result) {
+    last_estimate_ = analyse_phase();
+    judge_into(last_estimate_, e.limits, result);
+  }
+
+  void run(const CompensateStep&, StepResult& result) {
+    const Measured* ge = last_estimate_.find("dt_ge_s");
+    const Measured* ga = last_estimate_.find("dt_ga_s");
+    compensated_ = true;
+    if (!ge || !ga || std::isnan(ge->value) || std::isnan(ga->value)) {
+      result.status = StepStatus::kFailed;
+      result.message = std::string("no estimate of ") + (!ge ? "dt_ge" : "dt_ga") +
+                       " to compensate; compensation not applied";
+      compensation_applied_ = false;
+      return;
+    }
+    if (std::abs(ge->value) > rins::kMaxCompensationS ||
+        std::abs(ga->value) > rins::kMaxCompensationS) {
+      result.status = StepStatus::kFailed;
+      result.message = "estimates beyond the unit's +-10 ms compensation range; not applied";
+      compensation_applied_ = false;
+      return;
+    }
+    command(rins::SetCompensation{ge->value, ga->value});
+    compensation_applied_ = true;
+    MeasuredSet set;
+    set.add("encoder_delay_s", ge->value, "s");
+    set.add("accel_delay_s", ga->value, "s");
+    result.measurements = judge_all(set, {});
+    result.status = StepStatus::kDone;
+    std::ostringstream msg;
+    msg << "SET_COMPENSATION encoder " << ge->value << " s, accelerometer " << ga->value << " s";
+    result.message = msg.str();
+  }
+
+  void run(const VerifyStep& v, StepResult& result) {
+    if (!compensation_applied_) {
+      result.status = StepStatus::kSkipped;
+      result.message = "skipped: compensation was not applied";
+      return;
+    }
+    run_scheme(v.scheme);
+    judge_into(analyse_phase(), v.limits, result);
+  }
+
+  void run(const WaitStep& w, StepResult& result) {
+    wait_rig_s(w.duration_s, "the end of the wait");
+    result.status = StepStatus::kDone;
+  }
+
+  void run(const PromptStep& p, StepResult& result) {
+    if (!options_.prompt) {
+      result.status = StepStatus::kSkipped;
+      result.message = "not interactive: \"" + p.message + "\" not asked";
+      return;
+    }
+    if (options_.prompt(p.message) == PromptAnswer::kAbort)
+      throw AbortError("the operator stopped the run at \"" + p.message + "\"");
+    result.status = StepStatus::kDone;
+    result.message = "confirmed: " + p.message;
+  }
+
+  void record_measurements(std::int64_t step_id, const StepResult& result) {
+    for (const Judged& j : result.measurements) recorder_.add_measurement(step_id, j);
+  }
+
+  const Procedure& procedure_;
+  Rig& rig_;
+  Recorder& recorder_;
+  Progress& progress_;
+  const EngineOptions& options_;
+  UnitSession unit_;
+  ProgressUpdate current_;
+  std::int64_t step_start_counter_ = -1;
+  double step_start_clock_s_ = 0;
+  double last_turntable_poll_s_ = -1e300;
+  bool enabled_ = false;
+  bool compensated_ = false;
+  bool compensation_applied_ = false;
+  int measure_captures_ = 0, verify_captures_ = 0;
+  std::string capture_kind_;
+  MeasuredSet last_estimate_;
+  std::vector<std::pair<std::string, std::filesystem::path>> new_artifacts_;
+};
+
+}  // namespace
+
+RunResult run_procedure(const Procedure& procedure, Rig& rig, Recorder& recorder,
+                        Progress& progress, const EngineOptions& options) {
+  Engine engine(procedure, rig, recorder, progress, options);
+  return engine.run();
+}
+
+}  // namespace hilt::procedures

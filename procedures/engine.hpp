@@ -1,0 +1,110 @@
+#pragma once
+// The step engine: runs a validated procedure on a Rig, records every step, measurement and
+// artifact as it completes, and leaves the rig safe on every exit path (design idea 6).
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "procedures/measurements.hpp"
+#include "procedures/procedure.hpp"
+#include "procedures/rig.hpp"
+#include "procedures/unit_session.hpp"
+
+namespace hilt::procedures {
+
+enum class StepStatus { kPassed, kFailed, kDone, kSkipped, kAborted, kError };
+enum class RunStatus { kPassed, kFailed, kAborted, kError };
+std::string_view to_string(StepStatus status) noexcept;
+std::string_view to_string(RunStatus status) noexcept;
+
+// Where the engine's records go (the results database in hilt; a test double in tests). Each call
+// is committed when it returns, so a killed run keeps everything recorded before.
+class Recorder {
+ public:
+  virtual ~Recorder() = default;
+  virtual std::int64_t begin_step(int index, const std::string& name) = 0;
+  virtual void finish_step(std::int64_t step, StepStatus status, const std::string& message) = 0;
+  virtual void add_measurement(std::int64_t step, const Judged& judged) = 0;
+  // kind: "capture" (before compensation), "capture-verify" (after); the file is complete.
+  virtual void add_artifact(const std::string& kind, const std::filesystem::path& path) = 0;
+};
+
+struct ProgressUpdate {
+  int step_index = 0;  // 0-based
+  int step_count = 0;
+  std::string step_name;
+  double done_s = 0;      // rig time since the step started (from the NAV counter)
+  double expected_s = 0;  // expected rig time of the step (0: unknown / instant)
+  std::uint64_t frames = 0;
+  std::uint64_t crc_errors = 0;
+};
+
+// Progress of a run (terminal bar or log lines in hilt; nothing in tests). update() is called at
+// every poll: implementations throttle.
+class Progress {
+ public:
+  virtual ~Progress() = default;
+  virtual void step_started(const ProgressUpdate&) {}
+  virtual void update(const ProgressUpdate&) {}
+  virtual void step_finished(const ProgressUpdate&, StepStatus, const std::string& /*message*/) {}
+  virtual void message(const std::string&) {}
+};
+
+// Where the rig stands: NAV_RESET position and the azimuth of the table zero (from the station).
+struct Site {
+  double lat_deg = 40.0, lon_deg = 116.0, height_m = 50.0;
+  double table_zero_azimuth_deg = 0.0;
+};
+
+enum class PromptAnswer { kContinue, kAbort };
+using PromptHandler = std::function<PromptAnswer(const std::string& message)>;
+// Analyses a closed capture file (hilt::estimation in hilt). Frame statistics are added by the
+// engine from the live stream; the analyser gives the asynchrony measurements.
+using Analyser = std::function<MeasuredSet(const std::filesystem::path& capture)>;
+
+struct EngineOptions {
+  Site site;
+  std::filesystem::path capture_dir = ".";
+  Analyser analyser;
+  PromptHandler prompt;  // empty: not interactive, prompts are skipped
+  // Set (to the signal number) by a signal handler: the run aborts at the next poll.
+  const std::atomic<int>* stop_signal = nullptr;
+  double link_timeout_s = 2.0;      // no NAV frame for this long (clock time): link lost
+  double poll_s = 0.05;             // clock time between polls of a wait
+  double turntable_poll_s = 0.5;    // clock time between turntable fault checks
+  double attitude_average_s = 1.0;  // rig time of NAV frames averaged for the attitude check
+  CommandOptions command;
+};
+
+struct StepResult {
+  std::string name;
+  std::string type;
+  StepStatus status = StepStatus::kDone;
+  std::string message;
+  std::vector<Judged> measurements;
+};
+
+struct RunResult {
+  RunStatus status = RunStatus::kPassed;
+  std::string reason;  // why it failed or aborted
+  std::vector<StepResult> steps;
+  std::vector<std::pair<std::string, std::filesystem::path>> artifacts;  // kind, path
+};
+
+// An abort of the run (signal, fault, lost link, timeout, operator): the run ends `aborted`.
+class AbortError : public hilt::Error {
+ public:
+  using hilt::Error::Error;
+};
+
+// Runs the procedure. Never leaves the rig moving: on every exit path the turntable is stopped and
+// disabled and STOP is sent to the unit. Exceptions of the rig and the recorder during a step end
+// the run as aborted (hilt::Error) or error (anything else) with the reason; they are not rethrown.
+RunResult run_procedure(const Procedure& procedure, Rig& rig, Recorder& recorder,
+                        Progress& progress, const EngineOptions& options);
+
+}  // namespace hilt::procedures

@@ -1,0 +1,65 @@
+#pragma once
+// Measurements a step produces and their verdicts against the procedure's limits. Every limit's
+// verdict is recorded; a run passes only when every limit passes.
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "procedures/procedure.hpp"
+
+namespace hilt::procedures {
+
+enum class Verdict { kPass, kFail, kNone };  // kNone: data only, no limit
+std::string_view to_string(Verdict verdict) noexcept;
+
+struct Measured {
+  std::string name;
+  double value = 0;
+  std::string unit;  // "s", "deg", "%", "" (booleans and counts)
+  std::optional<double> std_error;
+  bool is_bool = false;
+};
+
+struct Judged {
+  Measured measured;
+  std::optional<double> low, high;
+  std::optional<bool> expected;
+  Verdict verdict = Verdict::kNone;
+  std::string note;  // why a limit failed without a value ("not measured: ...")
+};
+
+// What an analysis (or an attitude check) produced; `missing` explains absent measurements
+// (e.g. "gyro_accel: no outer flips in the capture").
+struct MeasuredSet {
+  std::vector<Measured> values;
+  std::vector<std::string> missing_reasons;
+
+  const Measured* find(std::string_view name) const noexcept;
+  void add(std::string name, double value, std::string unit,
+           std::optional<double> std_error = std::nullopt);
+  void add_bool(std::string name, bool value);
+};
+
+// Names a limit may refer to, with their units (validated at load time).
+struct MeasurementInfo {
+  std::string_view name;
+  std::string_view unit;
+  bool is_bool;
+  std::string_view meaning;
+};
+const std::vector<MeasurementInfo>& analysis_measurements();
+const MeasurementInfo* find_analysis_measurement(std::string_view name) noexcept;
+
+// Verdict of one value against one limit (NaN fails a numeric limit).
+Verdict judge_value(const Limit& limit, double value) noexcept;
+
+// Judges `set` against `limits`: every limited measurement gets its verdict (a limit on a missing
+// measurement fails, with a note), an any_of limit adds a boolean measurement; the remaining
+// measurements are recorded as data (kNone). Order: limits first, in file order, then the data.
+std::vector<Judged> judge_all(const MeasuredSet& set, const std::vector<Limit>& limits);
+
+// kFail if any judged item failed, else kPass if any passed, else kNone.
+Verdict overall(const std::vector<Judged>& judged) noexcept;
+
+}  // namespace hilt::procedures

@@ -1,0 +1,111 @@
+#include "procedures/unit_session.hpp"
+
+#include <string>
+
+#include "core/error.hpp"
+#include "rins_io/codec.hpp"
+
+namespace hilt::procedures {
+
+double PhaseStats::frame_loss_pct() const noexcept {
+  if (first_counter < 0 || last_counter < first_counter) return 0;
+  const double expected = static_cast<double>(last_counter - first_counter + 1);
+  const double lost = expected - static_cast<double>(nav);
+  return lost > 0 ? 100.0 * lost / expected : 0.0;
+}
+
+double PhaseStats::crc_error_pct() const noexcept {
+  const double candidates = static_cast<double>(nav + crc_errors);
+  return candidates > 0 ? 100.0 * static_cast<double>(crc_errors) / candidates : 0.0;
+}
+
+UnitSession::UnitSession(Rig& rig, CommandOptions options)
+    : rig_(rig), options_(options), parser_(*this) {
+  rig_.set_unit_sink(this);
+  last_nav_clock_s_ = rig_.clock().now_s();
+}
+
+UnitSession::~UnitSession() { rig_.set_unit_sink(nullptr); }
+
+void UnitSession::on_bytes(std::span<const std::uint8_t> bytes) {
+  if (capture_) capture_->write(bytes);
+  const rins::LinkStats before = parser_.stats();
+  parser_.feed(bytes);
+  if (capture_) {
+    const rins::LinkStats& now = parser_.stats();
+    phase_.crc_errors += now.crc_errors - before.crc_errors;
+    phase_.counter_gaps += now.counter_gaps - before.counter_gaps;
+  }
+}
+
+void UnitSession::on_frame(const rins::RawFrame& frame) {
+  if (frame.id == static_cast<std::uint8_t>(rins::MessageId::kNav) && frame.payload.size() == 84) {
+    const rins::NavFrame nav = rins::decode_nav(frame.payload.first<84>());
+    latest_ = rins::to_sample(nav, unwrapper_.unwrap(nav.counter));
+    last_nav_clock_s_ = rig_.clock().now_s();
+    if (capture_) {
+      ++phase_.nav;
+      if (phase_.first_counter < 0) phase_.first_counter = latest_->counter;
+      phase_.last_counter = latest_->counter;
+    }
+    if (collecting_) collected_.push_back(*latest_);
+    return;
+  }
+  if (frame.id == static_cast<std::uint8_t>(rins::MessageId::kAck) && frame.payload.size() == 2) {
+    acks_[frame.payload[0]] = static_cast<rins::AckResult>(frame.payload[1]);
+  }
+}
+
+void UnitSession::command(const rins::Command& command, const std::function<void()>& poll) {
+  const std::uint8_t id = rins::message_id(command);
+  const std::string name(rins::message_name(id));
+  std::vector<std::uint8_t> frame;
+  rins::encode(command, frame);
+  for (int attempt = 1; attempt <= options_.tries; ++attempt) {
+    acks_[id].reset();
+    rig_.send_to_unit(frame);
+    const bool acked = wait_until(
+        rig_.clock(),
+        [&] {
+          if (poll) poll();
+          return acks_[id].has_value();
+        },
+        options_.ack_timeout_s, 0.005);
+    if (!acked) continue;
+    const rins::AckResult result = *acks_[id];
+    if (result == rins::AckResult::kOk) return;
+    throw hilt::Error("the unit refused " + name + ": " +
+                      std::string(rins::ack_result_text(result)));
+  }
+  throw hilt::Error("no ACK from the unit to " + name + " after " + std::to_string(options_.tries) +
+                    " tries of " + std::to_string(options_.ack_timeout_s).substr(0, 4) + " s");
+}
+
+void UnitSession::send_no_wait(const rins::Command& command) noexcept {
+  try {
+    std::vector<std::uint8_t> frame;
+    rins::encode(command, frame);
+    rig_.send_to_unit(frame);
+  } catch (...) {
+  }
+}
+
+void UnitSession::open_capture(const std::filesystem::path& path) {
+  if (capture_) close_capture();
+  capture_ = std::make_unique<CaptureFile>(path);
+  phase_ = {};
+}
+
+std::optional<std::filesystem::path> UnitSession::close_capture() {
+  if (!capture_) return std::nullopt;
+  std::unique_ptr<CaptureFile> capture = std::move(capture_);
+  capture->close();
+  return capture->path();
+}
+
+std::vector<rins::NavSample> UnitSession::stop_collecting() {
+  collecting_ = false;
+  return std::move(collected_);
+}
+
+}  // namespace hilt::procedures

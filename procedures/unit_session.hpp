@@ -1,0 +1,92 @@
+#pragma once
+// The run's side of the unit link: every byte the unit sends goes through the one stream parser
+// (design idea 1) and, while a capture phase is open, into its capture file. Keeps the live
+// statistics, the newest NAV sample and the ACKs, and sends commands with ACK, timeout and retries.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "procedures/capture_file.hpp"
+#include "procedures/rig.hpp"
+#include "rins_io/messages.hpp"
+#include "rins_io/nav_sample.hpp"
+#include "rins_io/stream_parser.hpp"
+
+namespace hilt::procedures {
+
+// Frame statistics of a span of the stream (a capture phase), for the data-quality limits.
+struct PhaseStats {
+  std::uint64_t nav = 0;
+  std::uint64_t crc_errors = 0;
+  std::uint64_t counter_gaps = 0;
+  std::int64_t first_counter = -1, last_counter = -1;
+  // NAV frames missing from the counter sequence between the first and the last frame, percent.
+  double frame_loss_pct() const noexcept;
+  // CRC failures per candidate frame (valid NAV + failed), percent.
+  double crc_error_pct() const noexcept;
+};
+
+struct CommandOptions {
+  double ack_timeout_s = 1.0;  // clock time per try
+  int tries = 3;
+};
+
+class UnitSession final : public ByteSink, private rins::FrameHandler {
+ public:
+  UnitSession(Rig& rig, CommandOptions options = {});
+  ~UnitSession() override;
+  UnitSession(const UnitSession&) = delete;
+  UnitSession& operator=(const UnitSession&) = delete;
+
+  void on_bytes(std::span<const std::uint8_t> bytes) override;
+
+  // Sends the command and waits for its ACK (clock time), retrying; throws hilt::Error naming the
+  // command and the ACK's reason, or the missing ACK. `poll` runs between polls (abort checks).
+  void command(const rins::Command& command, const std::function<void()>& poll = {});
+  // Sends a command without waiting for the ACK (STOP on the abort path). Never throws.
+  void send_no_wait(const rins::Command& command) noexcept;
+
+  // Opens a capture phase: bytes from now on go to `path` too; phase statistics restart.
+  void open_capture(const std::filesystem::path& path);
+  // Closes the capture (fsync); returns its path, or nothing if none was open.
+  std::optional<std::filesystem::path> close_capture();
+  bool capturing() const noexcept { return capture_ != nullptr; }
+
+  const rins::LinkStats& link_stats() const noexcept { return parser_.stats(); }
+  const PhaseStats& phase_stats() const noexcept { return phase_; }
+  std::uint64_t nav_frames() const noexcept { return parser_.stats().nav; }
+  // Newest valid NAV sample, if any has arrived.
+  const std::optional<rins::NavSample>& latest() const noexcept { return latest_; }
+  // Clock time at which the last NAV frame arrived.
+  double last_nav_clock_s() const noexcept { return last_nav_clock_s_; }
+
+  // Collects NAV samples until `frames` more have arrived (for attitude averaging); stop() returns
+  // them.
+  void start_collecting() {
+    collected_.clear();
+    collecting_ = true;
+  }
+  std::vector<rins::NavSample> stop_collecting();
+
+ private:
+  void on_frame(const rins::RawFrame& frame) override;
+
+  Rig& rig_;
+  CommandOptions options_;
+  rins::StreamParser parser_;
+  rins::CounterUnwrapper unwrapper_;
+  std::unique_ptr<CaptureFile> capture_;
+  PhaseStats phase_;
+  rins::LinkStats phase_start_stats_;
+  std::optional<rins::NavSample> latest_;
+  double last_nav_clock_s_ = 0;
+  std::array<std::optional<rins::AckResult>, 256> acks_{};
+  bool collecting_ = false;
+  std::vector<rins::NavSample> collected_;
+};
+
+}  // namespace hilt::procedures
