@@ -1,0 +1,278 @@
+// The step engine on a fake rig (tests/procedures/fake_rig.hpp): step order, recording, verdicts,
+// compensation, and the safe stop on every abort path.
+#include "procedures/engine.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <csignal>
+
+#include "fake_rig.hpp"
+#include "procedures/loader.hpp"
+#include "rins_io/capture_reader.hpp"
+
+namespace hilt::procedures {
+namespace {
+
+using testing::FakeRig;
+using ::testing::HasSubstr;
+using testing::MemoryRecorder;
+
+constexpr double kPaperGeS = 3.5e-4;
+constexpr double kPaperGaS = 5.2e-4;
+
+const char* const kShort = R"(procedure: short
+version: "1"
+steps:
+  - attitude: {enu: true, settle_s: 1}
+  - nav_reset: {settle_s: 1}
+  - scheme: {inner_rates_dps: [12, 30], cycles: 1, rest_s: 1}
+  - estimate:
+      limits:
+        - {measurement: frame_loss_pct, high: 0.1}
+        - {measurement: crc_error_pct, high: 0.01}
+        - {measurement: dt_ge_s, max_abs: 2.0e-3}
+        - {measurement: dt_ga_s, max_abs: 2.0e-3}
+        - {measurement: linear, expected: true}
+  - compensate: {}
+  - verify:
+      inner_rate_dps: 30
+      limits:
+        - {measurement: dt_ge_s, max_abs: 10.0e-6}
+        - {measurement: dt_ga_s, max_abs: 20.0e-6}
+  - prompt: {message: Remove the unit}
+)";
+
+class EngineTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("hilt_engine_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    options_.capture_dir = dir_;
+    // Before compensation the fake unit "has" the paper's delays; after, residuals of 1 us.
+    options_.analyser = [this](const std::filesystem::path& path) {
+      analysed_.push_back(path);
+      MeasuredSet set;
+      const bool verify = path.filename().string().find("verify") != std::string::npos;
+      set.add("dt_ge_s", verify ? 1e-6 : ge_s_, "s", 1e-7);
+      set.add("dt_ga_s", verify ? -2e-6 : kPaperGaS, "s", 1e-6);
+      set.add_bool("linear", true);
+      return set;
+    };
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  RunResult run(const std::string& text) {
+    procedure_ = parse_procedure(text, "test.yaml");
+    return run_procedure(procedure_, rig_, recorder_, progress_, options_);
+  }
+
+  std::filesystem::path dir_;
+  FakeRig rig_;
+  MemoryRecorder recorder_;
+  Progress progress_;
+  EngineOptions options_;
+  Procedure procedure_;
+  double ge_s_ = kPaperGeS;
+  std::vector<std::filesystem::path> analysed_;
+};
+
+TEST_F(EngineTest, PassingRunRecordsEveryStep) {
+  const RunResult result = run(kShort);
+  EXPECT_EQ(result.status, RunStatus::kPassed) << result.reason;
+  ASSERT_EQ(recorder_.steps.size(), 7u);
+  for (const auto& s : recorder_.steps) EXPECT_TRUE(s.finished) << s.name;
+  EXPECT_EQ(recorder_.steps[0].status, StepStatus::kPassed);  // attitude verified
+  EXPECT_EQ(recorder_.steps[1].status, StepStatus::kDone);
+  EXPECT_EQ(recorder_.steps[3].status, StepStatus::kPassed);
+  EXPECT_EQ(recorder_.steps[6].status, StepStatus::kSkipped);  // prompt, not interactive
+  // The turntable went to ENU: outer axis from 10 deg to 0.
+  EXPECT_DOUBLE_EQ(rig_.table.position[0], 0.0);
+  // Commands in order: NAV_RESET, then SET_SCHEME/START per rate, then compensation with the
+  // estimates, then the verification scheme, then STOP of the safe end.
+  ASSERT_EQ(rig_.nav_resets, 1);
+  ASSERT_TRUE(rig_.compensation);
+  EXPECT_DOUBLE_EQ(rig_.compensation->encoder_delay_s, kPaperGeS);
+  EXPECT_DOUBLE_EQ(rig_.compensation->accel_delay_s, kPaperGaS);
+  int schemes = 0;
+  for (const auto& c : rig_.received)
+    if (const auto* s = std::get_if<rins::SetScheme>(&c)) {
+      ++schemes;
+      EXPECT_EQ(s->inner_cycles, 1);
+    }
+  EXPECT_EQ(schemes, 3);
+  EXPECT_EQ(rig_.stops_received, 1);
+  EXPECT_FALSE(rig_.table.enabled);
+  EXPECT_GE(rig_.table.disables, 1);
+  // Two capture phases, recorded as artifacts of their kinds.
+  ASSERT_EQ(recorder_.artifacts.size(), 2u);
+  EXPECT_EQ(recorder_.artifacts[0].first, "capture");
+  EXPECT_EQ(recorder_.artifacts[1].first, "capture-verify");
+  ASSERT_EQ(analysed_.size(), 2u);
+  EXPECT_EQ(analysed_[0], recorder_.artifacts[0].second);
+}
+
+TEST_F(EngineTest, CaptureHoldsTheBytesOfThePhase) {
+  run(kShort);
+  const rins::NavCapture capture = rins::read_nav_capture(recorder_.artifacts[0].second);
+  const Judged* frames = recorder_.find("estimate", "nav_frames");
+  ASSERT_NE(frames, nullptr);
+  EXPECT_EQ(static_cast<double>(capture.stats.nav), frames->measured.value);
+  // Two schemes (12 and 30 deg/s, one cycle) with 1 s rest each, at 200 Hz.
+  const double expected_s =
+      scheme_duration_s(12, 1, 30, 180) + scheme_duration_s(30, 1, 30, 180) + 2;
+  EXPECT_NEAR(static_cast<double>(capture.stats.nav) / 200.0, expected_s, 1.0);
+  EXPECT_EQ(capture.stats.crc_errors, 0u);
+  EXPECT_EQ(recorder_.find("estimate", "frame_loss_pct")->measured.value, 0.0);
+}
+
+TEST_F(EngineTest, DelayBeyondTheCompensableRangeFails) {
+  ge_s_ = 3e-3;
+  const RunResult result = run(kShort);
+  EXPECT_EQ(result.status, RunStatus::kFailed);
+  const Judged* ge = recorder_.find("estimate", "dt_ge_s");
+  ASSERT_NE(ge, nullptr);
+  EXPECT_EQ(ge->verdict, Verdict::kFail);
+  EXPECT_DOUBLE_EQ(*ge->high, 2e-3);
+  EXPECT_EQ(recorder_.steps[3].status, StepStatus::kFailed);
+  EXPECT_THAT(recorder_.steps[3].message, HasSubstr("dt_ge_s"));
+  EXPECT_THAT(result.reason, HasSubstr("step 4 (estimate) failed"));
+  EXPECT_EQ(recorder_.find("estimate", "dt_ga_s")->verdict, Verdict::kPass);
+}
+
+TEST_F(EngineTest, CrcErrorsFailTheDataQualityLimit) {
+  rig_.corrupt_every_100th = true;
+  const RunResult result = run(kShort);
+  EXPECT_EQ(result.status, RunStatus::kFailed);
+  const Judged* crc = recorder_.find("estimate", "crc_error_pct");
+  ASSERT_NE(crc, nullptr);
+  EXPECT_NEAR(crc->measured.value, 1.0, 0.05);  // one frame in a hundred
+  EXPECT_EQ(crc->verdict, Verdict::kFail);
+  // A corrupted frame is also a lost frame.
+  EXPECT_NEAR(recorder_.find("estimate", "frame_loss_pct")->measured.value, 1.0, 0.05);
+}
+
+TEST_F(EngineTest, WrongTableZeroShowsInTheAttitudeCheckAndStopsTheRun) {
+  rig_.true_zero_azimuth_deg = 0.5;  // the station says 0
+  const RunResult result = run(kShort);
+  EXPECT_EQ(result.status, RunStatus::kFailed);
+  ASSERT_EQ(recorder_.steps.size(), 1u);
+  const Judged* heading = recorder_.find("attitude", "heading_error_deg");
+  ASSERT_NE(heading, nullptr);
+  EXPECT_NEAR(heading->measured.value, 0.5, 1e-9);
+  EXPECT_EQ(heading->verdict, Verdict::kFail);
+  EXPECT_THAT(result.reason, HasSubstr("table_zero_azimuth_deg"));
+  for (const auto& c : rig_.received)  // no scheme was set or started
+    EXPECT_TRUE(std::holds_alternative<rins::Stop>(c));
+  EXPECT_EQ(rig_.stops_received, 1);
+}
+
+TEST_F(EngineTest, TableZeroAzimuthOfTheStationIsApplied) {
+  rig_.true_zero_azimuth_deg = 30;
+  options_.site.table_zero_azimuth_deg = 30;
+  const RunResult result = run(kShort);
+  EXPECT_EQ(result.status, RunStatus::kPassed) << result.reason;
+  EXPECT_DOUBLE_EQ(rig_.table.position[0], 330.0);  // heading 0 = table at -30 deg
+}
+
+TEST_F(EngineTest, SignalAbortsInTheMiddleOfASchemeAndLeavesTheRigSafe) {
+  std::atomic<int> stop{0};
+  options_.stop_signal = &stop;
+  rig_.on_time = [&](double t) {
+    if (t > 100) stop = SIGINT;
+  };
+  const RunResult result = run(kShort);
+  EXPECT_EQ(result.status, RunStatus::kAborted);
+  EXPECT_THAT(result.reason, HasSubstr("step 3"));
+  EXPECT_THAT(result.reason, HasSubstr("interrupted by SIGINT"));
+  ASSERT_EQ(recorder_.steps.size(), 3u);
+  EXPECT_EQ(recorder_.steps[2].status, StepStatus::kAborted);
+  EXPECT_TRUE(recorder_.steps[2].finished);
+  EXPECT_GE(rig_.table.stops, 1);
+  EXPECT_FALSE(rig_.table.enabled);
+  EXPECT_EQ(rig_.stops_received, 1);
+  // The partial capture is kept and referenced.
+  ASSERT_EQ(result.artifacts.size(), 1u);
+  EXPECT_EQ(recorder_.artifacts.size(), 1u);
+  EXPECT_GT(std::filesystem::file_size(result.artifacts[0].second), 80u * 200 * 50);
+}
+
+TEST_F(EngineTest, LostLinkAborts) {
+  rig_.link_lost_at_s = 50;
+  const RunResult result = run(kShort);
+  EXPECT_EQ(result.status, RunStatus::kAborted);
+  EXPECT_THAT(result.reason, HasSubstr("unit link lost: no NAV frame for 2"));
+  EXPECT_FALSE(rig_.table.enabled);
+}
+
+TEST_F(EngineTest, TurntableFaultAborts) {
+  rig_.on_time = [&](double t) {
+    if (t > 30) rig_.table.fault_code = 7;
+  };
+  const RunResult result = run(kShort);
+  EXPECT_EQ(result.status, RunStatus::kAborted);
+  EXPECT_THAT(result.reason, HasSubstr("turntable fault code 7"));
+}
+
+TEST_F(EngineTest, RefusedCommandAbortsWithTheReason) {
+  rig_.refuse_command = static_cast<std::uint8_t>(rins::MessageId::kNavReset);
+  const RunResult result = run(kShort);
+  EXPECT_EQ(result.status, RunStatus::kAborted);
+  EXPECT_THAT(result.reason, HasSubstr("step 2 (navigation reset): the unit refused NAV_RESET"));
+}
+
+TEST_F(EngineTest, OperatorPromptAnswers) {
+  int asked = 0;
+  options_.prompt = [&](const std::string& message) {
+    ++asked;
+    EXPECT_EQ(message, "Remove the unit");
+    return PromptAnswer::kAbort;
+  };
+  const RunResult result = run(kShort);
+  EXPECT_EQ(asked, 1);
+  EXPECT_EQ(result.status, RunStatus::kAborted);
+  EXPECT_THAT(result.reason, HasSubstr("the operator stopped the run"));
+}
+
+TEST_F(EngineTest, MissingEstimateSkipsCompensationAndVerification) {
+  options_.analyser = [](const std::filesystem::path&) {
+    MeasuredSet set;
+    set.missing_reasons.push_back("gyro_encoder: no turn-rounds");
+    return set;
+  };
+  const RunResult result = run(kShort);
+  EXPECT_EQ(result.status, RunStatus::kFailed);
+  EXPECT_EQ(recorder_.steps[4].status, StepStatus::kFailed);   // compensate
+  EXPECT_EQ(recorder_.steps[5].status, StepStatus::kSkipped);  // verify
+  EXPECT_THAT(recorder_.find("estimate", "dt_ge_s")->note, HasSubstr("no turn-rounds"));
+  EXPECT_FALSE(rig_.compensation);
+}
+
+class CountingProgress final : public Progress {
+ public:
+  void step_started(const ProgressUpdate& u) override { started.push_back(u); }
+  void update(const ProgressUpdate& u) override {
+    last = u;
+    ++updates;
+  }
+  std::vector<ProgressUpdate> started;
+  ProgressUpdate last;
+  int updates = 0;
+};
+
+TEST_F(EngineTest, ProgressReportsRigTimeAgainstTheExpected) {
+  CountingProgress progress;
+  procedure_ =
+      parse_procedure("procedure: p\nversion: 1\nsteps:\n  - wait: {duration_s: 30}\n", "p.yaml");
+  run_procedure(procedure_, rig_, recorder_, progress, options_);
+  ASSERT_EQ(progress.started.size(), 1u);
+  EXPECT_DOUBLE_EQ(progress.started[0].expected_s, 30.0);
+  EXPECT_NEAR(progress.last.done_s, 30.0, 0.1);
+  EXPECT_GT(progress.last.frames, 30u * 200);
+  EXPECT_GT(progress.updates, 100);
+}
+
+}  // namespace
+}  // namespace hilt::procedures

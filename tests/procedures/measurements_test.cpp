@@ -1,0 +1,102 @@
+// Limits and verdicts: numeric, boolean, any_of, missing measurements, the run-level rule.
+#include "procedures/measurements.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace hilt::procedures {
+namespace {
+
+Limit numeric(std::string name, std::optional<double> low, std::optional<double> high) {
+  Limit l;
+  l.name = std::move(name);
+  l.low = low;
+  l.high = high;
+  return l;
+}
+Limit boolean(std::string name, bool expected) {
+  Limit l;
+  l.name = std::move(name);
+  l.expected = expected;
+  return l;
+}
+
+TEST(Measurements, NumericLimitsAreInclusive) {
+  const Limit l = numeric("dt_ge_s", -2e-3, 2e-3);
+  EXPECT_EQ(judge_value(l, 2e-3), Verdict::kPass);
+  EXPECT_EQ(judge_value(l, -2e-3), Verdict::kPass);
+  EXPECT_EQ(judge_value(l, 2.0001e-3), Verdict::kFail);
+  EXPECT_EQ(judge_value(l, -3e-3), Verdict::kFail);
+  EXPECT_EQ(judge_value(l, std::nan("")), Verdict::kFail);
+  EXPECT_EQ(judge_value(numeric("x", std::nullopt, 0.1), -5.0), Verdict::kPass);
+  EXPECT_EQ(judge_value(numeric("x", std::nullopt, std::nullopt), 1.0), Verdict::kNone);
+}
+
+TEST(Measurements, BooleanLimits) {
+  EXPECT_EQ(judge_value(boolean("linear", true), 1.0), Verdict::kPass);
+  EXPECT_EQ(judge_value(boolean("linear", true), 0.0), Verdict::kFail);
+  EXPECT_EQ(judge_value(boolean("hysteresis_significant", false), 0.0), Verdict::kPass);
+}
+
+TEST(Measurements, JudgeAllRecordsLimitsThenData) {
+  MeasuredSet set;
+  set.add("dt_ge_s", 3.5e-4, "s", 1e-7);
+  set.add("r_squared", 0.99999, "");
+  set.add_bool("linear", true);
+  const auto judged = judge_all(set, {numeric("dt_ge_s", -2e-3, 2e-3), boolean("linear", true)});
+  ASSERT_EQ(judged.size(), 3u);
+  EXPECT_EQ(judged[0].measured.name, "dt_ge_s");
+  EXPECT_EQ(judged[0].verdict, Verdict::kPass);
+  EXPECT_DOUBLE_EQ(*judged[0].high, 2e-3);
+  EXPECT_DOUBLE_EQ(*judged[0].measured.std_error, 1e-7);
+  EXPECT_EQ(judged[1].verdict, Verdict::kPass);
+  EXPECT_EQ(judged[2].measured.name, "r_squared");
+  EXPECT_EQ(judged[2].verdict, Verdict::kNone);
+  EXPECT_EQ(overall(judged), Verdict::kPass);
+}
+
+TEST(Measurements, MissingMeasurementFailsWithTheReason) {
+  MeasuredSet set;
+  set.missing_reasons.push_back("gyro_accel: no outer flips");
+  const auto judged = judge_all(set, {numeric("dt_ga_s", -2e-3, 2e-3)});
+  ASSERT_EQ(judged.size(), 1u);
+  EXPECT_EQ(judged[0].verdict, Verdict::kFail);
+  EXPECT_TRUE(std::isnan(judged[0].measured.value));
+  EXPECT_EQ(judged[0].measured.unit, "s");
+  EXPECT_THAT(judged[0].note, ::testing::HasSubstr("no outer flips"));
+  EXPECT_EQ(overall(judged), Verdict::kFail);
+}
+
+TEST(Measurements, AnyOfPassesWhenOneAlternativePasses) {
+  Limit hyst;
+  hyst.name = "hysteresis_acceptable";
+  hyst.any_of = {boolean("hysteresis_significant", false),
+                 numeric("hysteresis_abs_deg", std::nullopt, 1e-4)};
+  auto judge = [&](bool significant, double abs_deg) {
+    MeasuredSet set;
+    set.add_bool("hysteresis_significant", significant);
+    set.add("hysteresis_abs_deg", abs_deg, "deg");
+    return judge_all(set, {hyst});
+  };
+  EXPECT_EQ(judge(false, 5e-4)[0].verdict, Verdict::kPass);  // not significant
+  EXPECT_EQ(judge(true, 5e-5)[0].verdict, Verdict::kPass);   // significant but small
+  const auto bad = judge(true, 2e-3);
+  EXPECT_EQ(bad[0].verdict, Verdict::kFail);
+  EXPECT_EQ(bad[0].measured.name, "hysteresis_acceptable");
+  EXPECT_EQ(bad[0].measured.value, 0.0);
+  EXPECT_EQ(bad[0].expected, true);
+  // The alternatives' values are still recorded, as data.
+  ASSERT_EQ(bad.size(), 3u);
+  EXPECT_EQ(bad[1].verdict, Verdict::kNone);
+}
+
+TEST(Measurements, OverallOfDataOnlyIsNone) {
+  MeasuredSet set;
+  set.add("r_squared", 1.0, "");
+  EXPECT_EQ(overall(judge_all(set, {})), Verdict::kNone);
+}
+
+}  // namespace
+}  // namespace hilt::procedures
