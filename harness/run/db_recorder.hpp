@@ -1,0 +1,30 @@
+#pragma once
+// The step engine's records into the results database: each step, measurement and artifact is one
+// committed transaction as it completes (a killed run keeps them all).
+#include "db/results_store.hpp"
+#include "procedures/engine.hpp"
+
+namespace hilt::harness::run {
+
+db::StepStatus to_db(procedures::StepStatus status) noexcept;
+db::RunStatus to_db(procedures::RunStatus status) noexcept;
+db::Verdict to_db(procedures::Verdict verdict) noexcept;
+db::Measurement to_db(const procedures::Judged& judged);
+
+class DbRecorder final : public procedures::Recorder {
+ public:
+  DbRecorder(db::ResultsStore& store, db::RunId run) : store_(store), run_(run) {}
+
+  std::int64_t begin_step(int index, const std::string& name) override;
+  void finish_step(std::int64_t step, procedures::StepStatus status,
+                   const std::string& message) override;
+  void add_measurement(std::int64_t step, const procedures::Judged& judged) override;
+  // Records the file's size and sha256 as it is now (the capture is complete).
+  void add_artifact(const std::string& kind, const std::filesystem::path& path) override;
+
+ private:
+  db::ResultsStore& store_;
+  db::RunId run_;
+};
+
+}  // namespace hilt::harness::run

@@ -1,0 +1,70 @@
+#include "harness/run/hardware_rig.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+
+#include "rins_io/link_spec.hpp"
+#include "turntable/modbus_turntable.hpp"
+
+namespace hilt::harness::run {
+
+namespace {
+// Longest single read: short enough to poll abort flags and deadlines promptly.
+constexpr double kMaxReadS = 0.02;
+}  // namespace
+
+struct HardwareRig::Impl final : Clock {
+  Impl(std::unique_ptr<turntable::Turntable> t, std::unique_ptr<rins::Link> l)
+      : table(std::move(t)), link(std::move(l)) {}
+
+  double now_s() override { return steady.now_s(); }
+  // Reads the unit's link until `seconds` have passed, delivering what arrives.
+  void sleep_for(double seconds) override {
+    const double deadline = steady.now_s() + std::max(seconds, 0.0);
+    do {
+      const double remaining = std::clamp(deadline - steady.now_s(), 0.001, kMaxReadS);
+      const rins::ReadResult r = link->read_some(
+          buffer, std::chrono::milliseconds(static_cast<long>(std::ceil(remaining * 1000))));
+      if (r.size > 0 && sink) sink->on_bytes(std::span<const std::uint8_t>(buffer.data(), r.size));
+    } while (steady.now_s() < deadline);
+  }
+
+  SteadyClock steady;
+  std::unique_ptr<turntable::Turntable> table;
+  std::unique_ptr<rins::Link> link;
+  procedures::ByteSink* sink = nullptr;
+  std::array<std::uint8_t, 1 << 14> buffer{};
+};
+
+HardwareRig::HardwareRig(std::unique_ptr<turntable::Turntable> table,
+                         std::unique_ptr<rins::Link> link)
+    : impl_(std::make_unique<Impl>(std::move(table), std::move(link))) {}
+
+std::unique_ptr<HardwareRig> HardwareRig::from_station(const Station& station) {
+  if (station.turntable.kind == TurntableKind::kSimulated)
+    throw hilt::InputError("station " + station.id +
+                           ": a simulated turntable runs on the in-process rig only (unit link "
+                           "'sim'); use a modbus_tcp or modbus_rtu turntable for real links");
+  if (station.unit_link == "sim")
+    throw hilt::InputError("station " + station.id +
+                           ": unit link 'sim' needs the simulated turntable; give a serial: or "
+                           "tcp: link for a Modbus turntable");
+  auto link = rins::open_link(rins::parse_link_spec(station.unit_link));
+  auto table = std::make_unique<turntable::ModbusTurntable>(modbus_options(station));
+  return std::make_unique<HardwareRig>(std::move(table), std::move(link));
+}
+
+HardwareRig::~HardwareRig() = default;
+
+turntable::Turntable& HardwareRig::turntable() { return *impl_->table; }
+Clock& HardwareRig::clock() { return *impl_; }
+void HardwareRig::set_unit_sink(procedures::ByteSink* sink) { impl_->sink = sink; }
+void HardwareRig::send_to_unit(std::span<const std::uint8_t> frame) { impl_->link->write(frame); }
+std::string HardwareRig::description() const {
+  return "unit on " + impl_->link->description() + ", turntable " +
+         impl_->table->identify().description;
+}
+
+}  // namespace hilt::harness::run

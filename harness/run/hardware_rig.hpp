@@ -1,0 +1,33 @@
+#pragma once
+// A rig of real links: the turntable over Modbus (TCP or RTU, the station's register map) and the
+// unit over a serial port or a TCP serial device server. Used for real hardware and for `hilt sim`
+// behind real links. Its clock is the steady clock; letting time pass reads the unit's link.
+#include <memory>
+
+#include "harness/station.hpp"
+#include "procedures/rig.hpp"
+#include "rins_io/link.hpp"
+
+namespace hilt::harness::run {
+
+class HardwareRig final : public procedures::Rig {
+ public:
+  // Opens the unit's link (throws rins::LinkError naming it); the turntable connects when the
+  // engine calls connect(). The turntable may be any backend (tests pass their own).
+  HardwareRig(std::unique_ptr<turntable::Turntable> table, std::unique_ptr<rins::Link> link);
+  // From a Modbus station file.
+  static std::unique_ptr<HardwareRig> from_station(const Station& station);
+  ~HardwareRig() override;
+
+  turntable::Turntable& turntable() override;
+  Clock& clock() override;
+  void set_unit_sink(procedures::ByteSink* sink) override;
+  void send_to_unit(std::span<const std::uint8_t> frame) override;
+  std::string description() const override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hilt::harness::run

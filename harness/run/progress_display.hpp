@@ -1,0 +1,40 @@
+#pragma once
+// Progress of a run on stderr: on a terminal one live line per step (step, rig time done and
+// expected, frames, CRC errors, a bar), redrawn at most 10 times a second of wall time; otherwise
+// plain log lines (one per step start and end, and one every `log_interval_s` of wall time).
+#include <chrono>
+#include <cstdio>
+
+#include "procedures/engine.hpp"
+
+namespace hilt::harness::run {
+
+class ProgressDisplay final : public procedures::Progress {
+ public:
+  // terminal: draw the live line; otherwise log lines.
+  ProgressDisplay(std::FILE* out, bool terminal, double log_interval_s = 10.0);
+
+  void step_started(const procedures::ProgressUpdate& u) override;
+  void update(const procedures::ProgressUpdate& u) override;
+  void step_finished(const procedures::ProgressUpdate& u, procedures::StepStatus status,
+                     const std::string& message) override;
+  void message(const std::string& text) override;
+
+ private:
+  void draw(const procedures::ProgressUpdate& u);
+  void clear_line();
+
+  std::FILE* out_;
+  bool terminal_;
+  double log_interval_s_;
+  std::chrono::steady_clock::time_point last_draw_{};
+  bool line_open_ = false;
+};
+
+// "1:02:03" / "12:34" for a duration in seconds.
+std::string format_duration(double seconds);
+// The live line of a step, e.g.
+// "[3/7] rotation scheme at 1, 6 and 12 deg/s  1:02:03 / 2:00:40  [######------]  51%  frames 744600  crc 0"
+std::string progress_line(const procedures::ProgressUpdate& u, int bar_width);
+
+}  // namespace hilt::harness::run

@@ -1,0 +1,207 @@
+#include "harness/run/run_job.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "harness/run/analysis.hpp"
+#include "harness/run/db_recorder.hpp"
+#include "harness/run/hardware_rig.hpp"
+#include "harness/run/progress_display.hpp"
+#include "harness/run/signals.hpp"
+#include "harness/station.hpp"
+#include "harness/version.hpp"
+#include "procedures/loader.hpp"
+
+namespace hilt::harness::run {
+
+namespace {
+
+procedures::RigLimits rig_limits(const Station& station) {
+  procedures::RigLimits limits;
+  for (int k = 0; k < 3; ++k) {
+    limits.max_rate_dps[k] = station.limits.axes[k].max_rate_dps;
+    limits.max_accel_dps2[k] = station.limits.axes[k].max_accel_dps2;
+  }
+  return limits;
+}
+
+bool is_simulated(const Station& station) {
+  return station.turntable.kind == TurntableKind::kSimulated || station.unit_link == "sim";
+}
+
+std::string format_value(const procedures::Judged& j) {
+  std::ostringstream out;
+  if (std::isnan(j.measured.value)) return "-";
+  if (j.measured.is_bool) return j.measured.value != 0 ? "true" : "false";
+  out << std::setprecision(4) << j.measured.value;
+  if (!j.measured.unit.empty()) out << ' ' << j.measured.unit;
+  return out.str();
+}
+
+std::string format_limit(const procedures::Judged& j) {
+  std::ostringstream out;
+  out << std::setprecision(3);
+  if (j.expected) {
+    out << "= " << (*j.expected ? "true" : "false");
+  } else if (j.low && j.high && *j.low == -*j.high) {
+    out << "|x| <= " << *j.high;
+  } else if (j.low && j.high) {
+    out << *j.low << " .. " << *j.high;
+  } else if (j.high) {
+    out << "<= " << *j.high;
+  } else if (j.low) {
+    out << ">= " << *j.low;
+  }
+  return out.str();
+}
+
+procedures::PromptAnswer ask_operator(const std::string& message) {
+  std::cerr << "\nhilt run: " << message << "\n  [Enter] continue, [a] abort: " << std::flush;
+  std::string line;
+  if (!std::getline(std::cin, line)) return procedures::PromptAnswer::kAbort;
+  return (line == "a" || line == "A" || line == "abort") ? procedures::PromptAnswer::kAbort
+                                                         : procedures::PromptAnswer::kContinue;
+}
+
+}  // namespace
+
+void print_verdict_table(const procedures::RunResult& result, std::ostream& out) {
+  std::size_t step_w = 4, name_w = 11, value_w = 5, limit_w = 5;
+  for (const procedures::StepResult& s : result.steps)
+    for (const procedures::Judged& j : s.measurements) {
+      if (j.verdict == procedures::Verdict::kNone) continue;
+      step_w = std::max(step_w, s.name.size());
+      name_w = std::max(name_w, j.measured.name.size());
+      value_w = std::max(value_w, format_value(j).size());
+      limit_w = std::max(limit_w, format_limit(j).size());
+    }
+  auto row = [&](const std::string& a, const std::string& b, const std::string& c,
+                 const std::string& d, const std::string& e) {
+    out << std::left << std::setw(static_cast<int>(step_w)) << a << "  "
+        << std::setw(static_cast<int>(name_w)) << b << "  " << std::right
+        << std::setw(static_cast<int>(value_w)) << c << "  " << std::left
+        << std::setw(static_cast<int>(limit_w)) << d << "  " << e << '\n';
+  };
+  row("step", "measurement", "value", "limit", "verdict");
+  for (const procedures::StepResult& s : result.steps) {
+    for (const procedures::Judged& j : s.measurements) {
+      if (j.verdict == procedures::Verdict::kNone) continue;
+      std::string verdict = j.verdict == procedures::Verdict::kPass ? "pass" : "FAIL";
+      if (!j.note.empty() && j.verdict == procedures::Verdict::kFail) verdict += " (" + j.note + ")";
+      row(s.name, j.measured.name, format_value(j), format_limit(j), verdict);
+    }
+  }
+}
+
+RunOutcome run_job(const RunRequest& request, std::ostream& out) {
+  // 1. Everything validated before anything moves or is recorded.
+  const Station station = request.station_file ? load_station(*request.station_file)
+                                               : default_sim_station();
+  const procedures::Procedure procedure =
+      procedures::resolve_procedure(request.procedure, rig_limits(station));
+
+  // 2. The database (runs left running by a dead process become interrupted here).
+  db::ResultsStore store = db::ResultsStore::open(db::resolve_database_path(request.db_path));
+  for (db::RunId id : store.open_report().interrupted_runs)
+    std::cerr << "hilt run: run " << id
+              << " was left running by a process that is gone: marked interrupted\n";
+
+  // 3. The rig (opening the unit's link may fail: still nothing recorded).
+  std::unique_ptr<procedures::Rig> rig;
+  if (is_simulated(station))
+    rig = std::make_unique<SimRig>(request.sim, station);
+  else
+    rig = HardwareRig::from_station(station);
+
+  // 4. The run row, before the first motion.
+  const db::StationId station_id =
+      store.upsert_station({station.id, station.description, station.sha256});
+  std::string serial = request.unit_serial.value_or("");
+  if (serial.empty())
+    serial = is_simulated(station) ? "SIM-" + std::to_string(request.sim.seed) : "UNKNOWN";
+  const db::UnitId unit_id = store.upsert_unit({serial, request.unit_model});
+  const db::ProcedureId procedure_id = store.upsert_procedure(
+      {procedure.name, procedure.version, procedure.sha256, procedure.text});
+  db::RunStart start;
+  start.unit = unit_id;
+  start.station = station_id;
+  start.procedure = procedure_id;
+  const char* user = std::getenv("USER");
+  start.operator_name = request.operator_name.value_or(user ? user : "unknown");
+  start.software_version = kVersion;
+  start.git_hash = kGitHash;
+  RunOutcome outcome;
+  outcome.run = store.begin_run(start);
+  outcome.run_dir = std::filesystem::absolute(store.path()).parent_path() / "hilt-runs" /
+                    ("run-" + std::to_string(outcome.run));
+
+  std::cerr << "hilt run: run " << outcome.run << ": " << procedure.name << " "
+            << procedure.version << " (" << procedure.source << ", sha256 "
+            << procedure.sha256.substr(0, 12) << ") on station " << station.id << ", unit "
+            << serial << ", database " << store.path().string() << '\n';
+
+  // 5. The procedure.
+  ScopedStopSignals signals;
+  procedures::EngineOptions options;
+  options.site = {station.site.latitude_deg, station.site.longitude_deg, station.site.height_m,
+                  station.site.table_zero_azimuth_deg};
+  options.capture_dir = outcome.run_dir;
+  options.analyser = estimation_analyser();
+  if (request.interactive) options.prompt = ask_operator;
+  options.stop_signal = &signals.received();
+  ProgressDisplay progress(stderr, request.terminal_progress);
+  DbRecorder recorder(store, outcome.run);
+  try {
+    outcome.result = procedures::run_procedure(procedure, *rig, recorder, progress, options);
+  } catch (const std::exception& e) {
+    // The recorder itself failed (the rig is already safe): record what we can.
+    outcome.result.status = procedures::RunStatus::kError;
+    outcome.result.reason = e.what();
+  }
+  store.finish_run(outcome.run, to_db(outcome.result.status), outcome.result.reason);
+
+  // 6. Report and verdict.
+  if (request.report_writer) {
+    try {
+      outcome.report = request.report_writer(store, outcome.run, outcome.run_dir);
+      const std::filesystem::path& path = *outcome.report;
+      recorder.add_artifact("report", path);
+    } catch (const std::exception& e) {
+      std::cerr << "hilt run: the report could not be written: " << e.what() << '\n';
+    }
+  }
+  out << "run " << outcome.run << ": " << procedure.name << " " << procedure.version << ", unit "
+      << serial << ", station " << station.id << "\n\n";
+  print_verdict_table(outcome.result, out);
+  out << '\n';
+  switch (outcome.result.status) {
+    case procedures::RunStatus::kPassed:
+      out << "PASS\n";
+      outcome.exit_code = 0;
+      break;
+    case procedures::RunStatus::kFailed:
+      out << "FAIL: " << outcome.result.reason << '\n';
+      outcome.exit_code = 1;
+      break;
+    case procedures::RunStatus::kAborted:
+      out << "ABORTED: " << outcome.result.reason << '\n';
+      outcome.exit_code = 2;
+      break;
+    case procedures::RunStatus::kError:
+      out << "ERROR: " << outcome.result.reason << '\n';
+      outcome.exit_code = 2;
+      break;
+  }
+  for (const auto& [kind, path] : outcome.result.artifacts)
+    out << kind << ": " << path.string() << '\n';
+  if (outcome.report) out << "report: " << outcome.report->string() << '\n';
+  out << "database: " << store.path().string() << " (hilt show " << outcome.run << ")\n";
+  return outcome;
+}
+
+}  // namespace hilt::harness::run

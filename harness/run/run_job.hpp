@@ -1,0 +1,51 @@
+#pragma once
+// `hilt run`: the main job. Validates the station and the procedure before anything moves (a bad
+// file is an InputError: exit 2, nothing recorded), records the run in the results database before
+// the first motion, runs the procedure on the station's rig (the in-process simulated rig, or
+// Modbus + serial/TCP links), finishes the run with its verdict or abort reason, writes the report
+// and prints the verdict table.
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+#include "db/results_store.hpp"
+#include "harness/run/sim_rig.hpp"
+#include "procedures/engine.hpp"
+
+namespace hilt::harness::run {
+
+// Writes the HTML report of a finished run into out_dir; returns its path.
+using ReportWriter = std::function<std::filesystem::path(db::ResultsStore& store, db::RunId run,
+                                                         const std::filesystem::path& out_dir)>;
+
+struct RunRequest {
+  std::string procedure = "acceptance";  // a file, or a built-in name
+  std::optional<std::filesystem::path> station_file;  // none: the built-in simulated rig
+  std::optional<std::string> unit_serial;  // none: "SIM-<seed>" on the simulated rig
+  std::string unit_model = "reference dual-axis RINS (ICD RINS-SER-1)";
+  std::optional<std::string> operator_name;  // none: $USER
+  std::optional<std::string> db_path;        // none: $HILT_DB, else ./hilt.db
+  SimOptions sim;
+  bool interactive = false;      // ask the procedure's prompts on the terminal
+  bool terminal_progress = false;  // a live progress line (stderr is a terminal)
+  ReportWriter report_writer;    // empty: no report
+};
+
+struct RunOutcome {
+  db::RunId run = 0;
+  procedures::RunResult result;
+  std::optional<std::filesystem::path> report;
+  std::filesystem::path run_dir;
+  int exit_code = 2;
+};
+
+// Runs the job; the verdict table goes to `out`, progress and logs to stderr.
+RunOutcome run_job(const RunRequest& request, std::ostream& out);
+
+// The verdict table of a run: every measurement with a limit, its value, limit and verdict.
+void print_verdict_table(const procedures::RunResult& result, std::ostream& out);
+
+}  // namespace hilt::harness::run

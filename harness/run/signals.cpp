@@ -1,0 +1,37 @@
+#include "harness/run/signals.hpp"
+
+namespace hilt::harness::run {
+
+namespace {
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+
+extern "C" void on_stop_signal(int sig) {
+  int expected = 0;
+  g_signal.compare_exchange_strong(expected, sig);
+}
+}  // namespace
+
+ScopedStopSignals::ScopedStopSignals() {
+  g_signal = 0;
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, &old_int_);
+  sigaction(SIGTERM, &action, &old_term_);
+  // A link whose peer is gone must give an error on write, not kill the process.
+  struct sigaction ignore {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  sigaction(SIGPIPE, &ignore, &old_pipe_);
+}
+
+ScopedStopSignals::~ScopedStopSignals() {
+  sigaction(SIGINT, &old_int_, nullptr);
+  sigaction(SIGTERM, &old_term_, nullptr);
+  sigaction(SIGPIPE, &old_pipe_, nullptr);
+}
+
+const std::atomic<int>& ScopedStopSignals::received() const noexcept { return g_signal; }
+
+}  // namespace hilt::harness::run
