@@ -1,2 +1,5 @@
 # Google Benchmark programs, one per library that has a performance target.
 hilt_bench(rins_io_bench SOURCES rins_io_bench.cpp LIBS hilt::rins_io)
+if(TARGET hilt_run)
+  hilt_bench(run_bench SOURCES run_bench.cpp LIBS hilt::run)
+endif()

@@ -13,3 +13,25 @@ target_link_libraries(hilt PRIVATE
   spdlog::spdlog
 )
 hilt_warnings(hilt)
+
+# hilt::run: the run orchestration of `hilt run` (harness/run/), a library so that the integration
+# tests and the benchmark drive the same code as the command.
+# Built once the parts it integrates are on the branch (sim, turntable, estimation, db, station).
+if(TARGET hilt_sim AND TARGET hilt_turntable AND TARGET hilt_estimation AND TARGET hilt_db
+   AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/station.cpp)
+hilt_library(run SOURCES
+  station.cpp
+  run/analysis.cpp
+  run/db_recorder.cpp
+  run/hardware_rig.cpp
+  run/progress_display.cpp
+  run/run_job.cpp
+  run/signals.cpp
+  run/sim_rig.cpp
+)
+target_include_directories(hilt_run PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(hilt_run PUBLIC hilt::procedures hilt::db hilt::sim hilt::turntable
+                      hilt::estimation hilt::rins_io yaml-cpp)
+target_sources(hilt PRIVATE cmd_run.cpp)
+target_link_libraries(hilt PRIVATE hilt::run)
+endif()

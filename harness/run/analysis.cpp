@@ -1,6 +1,7 @@
 #include "harness/run/analysis.hpp"
 
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "estimation/analysis.hpp"
@@ -22,8 +23,8 @@ procedures::MeasuredSet measurements_from(const estimation::AnalysisResult& resu
       set.missing_reasons.push_back("linear: not checked (one inner rate only)");
     set.add("rates", static_cast<double>(ge->rates.size()), "");
     for (const estimation::RateStair& r : ge->rates) {
-      std::ostringstream name;
-      name << "stair_deg_at_" << r.rate_dps << "_dps";
+      std::ostringstream name;  // the nominal rate: 3 significant digits (5.99957 -> 6)
+      name << std::setprecision(3) << "stair_deg_at_" << r.rate_dps << "_dps";
       set.add(name.str(), r.stair_deg, "deg", r.stderr_deg);
     }
   } else {

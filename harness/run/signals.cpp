@@ -6,7 +6,7 @@ namespace {
 std::atomic<int> g_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free);
 
-extern "C" void on_stop_signal(int sig) {
+extern "C" void hilt_run_on_stop_signal(int sig) {
   int expected = 0;
   g_signal.compare_exchange_strong(expected, sig);
 }
@@ -15,7 +15,7 @@ extern "C" void on_stop_signal(int sig) {
 ScopedStopSignals::ScopedStopSignals() {
   g_signal = 0;
   struct sigaction action {};
-  action.sa_handler = on_stop_signal;
+  action.sa_handler = hilt_run_on_stop_signal;
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, &old_int_);
   sigaction(SIGTERM, &action, &old_term_);

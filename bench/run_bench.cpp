@@ -1,0 +1,36 @@
+// The whole default acceptance procedure (about 2 h 10 min of rig time) on the in-process
+// simulated rig, as `hilt run` with no arguments does it: simulation, capture files, estimation,
+// compensation, verification, SQLite records. Target: at most 10 s wall (issue 7).
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "harness/run/run_job.hpp"
+
+namespace {
+
+void BM_AcceptanceOnSimRig(benchmark::State& state) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("hilt_run_bench_" + std::to_string(::getpid()));
+  int exit_code = -1;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    hilt::harness::run::RunRequest request;
+    request.db_path = (dir / "hilt.db").string();
+    std::ostringstream out;
+    state.ResumeTiming();
+    exit_code = hilt::harness::run::run_job(request, out).exit_code;
+  }
+  std::filesystem::remove_all(dir);
+  state.counters["exit_code"] = exit_code;
+  state.counters["rig_s"] = 7823;  // rig time of procedures/files/acceptance.yaml
+}
+BENCHMARK(BM_AcceptanceOnSimRig)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(2);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,148 @@
+// hilt run end to end on the in-process simulated rig: the real world (sim), the real estimators,
+// a real SQLite file. The acceptance cases of issue 7 on the CI-sized procedure (the full
+// acceptance procedure runs in the benchmark and in hilt_run_process_test).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "db/results_store.hpp"
+#include "harness/run/run_job.hpp"
+#include "procedures/loader.hpp"
+
+namespace hilt::harness::run {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr double kGeTolS = 2e-6;  // CI-sized procedure: one cycle per rate
+constexpr double kGaTolS = 30e-6;
+
+class SimRunTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("hilt_sim_run_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    request_.procedure = "ci-acceptance";
+    request_.db_path = (dir_ / "hilt.db").string();
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  RunOutcome run() {
+    out_.str("");
+    return run_job(request_, out_);
+  }
+  // The recorded measurement `name` of the first step whose name starts with `step`.
+  db::Measurement measurement(db::RunId run, const std::string& step, const std::string& name) {
+    db::ResultsStore store = db::ResultsStore::open(dir_ / "hilt.db");
+    const db::RunRecord record = store.run(run);
+    for (const db::StepRecord& s : record.steps)
+      if (s.name.rfind(step, 0) == 0)
+        for (const db::MeasurementRecord& m : s.measurements)
+          if (m.measurement.name == name) return m.measurement;
+    ADD_FAILURE() << "no measurement " << name << " in step " << step;
+    return {};
+  }
+
+  std::filesystem::path dir_;
+  RunRequest request_;
+  std::ostringstream out_;
+};
+
+TEST_F(SimRunTest, DefaultUnitPassesAndEverythingIsRecorded) {
+  const RunOutcome o = run();
+  EXPECT_EQ(o.exit_code, 0) << out_.str();
+  EXPECT_THAT(out_.str(), HasSubstr("\nPASS\n"));
+  const db::Measurement ge = measurement(o.run, "estimate", "dt_ge_s");
+  EXPECT_NEAR(ge.value, 3.5e-4, kGeTolS);
+  EXPECT_EQ(ge.verdict, db::Verdict::pass);
+  EXPECT_NEAR(measurement(o.run, "estimate", "dt_ga_s").value, 5.2e-4, kGaTolS);
+  // After compensation the residuals are tiny.
+  EXPECT_LT(std::abs(measurement(o.run, "verify", "dt_ge_s").value), 10e-6);
+  EXPECT_EQ(measurement(o.run, "estimate", "frame_loss_pct").value, 0.0);
+
+  db::ResultsStore store = db::ResultsStore::open(dir_ / "hilt.db");
+  const db::RunRecord record = store.run(o.run);
+  EXPECT_EQ(record.summary.status, db::RunStatus::passed);
+  EXPECT_EQ(record.summary.procedure_name, "ci-acceptance");
+  EXPECT_EQ(record.procedure_sha256,
+            procedures::resolve_procedure("ci-acceptance").sha256);
+  EXPECT_EQ(record.summary.unit_serial, "SIM-1");
+  EXPECT_EQ(record.steps.size(), 6u);
+  EXPECT_EQ(record.summary.fail_count, 0);
+  EXPECT_GT(record.summary.pass_count, 10);
+  int captures = 0;
+  for (const db::ArtifactRecord& a : record.artifacts) {
+    if (a.artifact.kind.rfind("capture", 0) != 0) continue;
+    ++captures;
+    EXPECT_TRUE(std::filesystem::exists(a.artifact.path));
+    EXPECT_EQ(static_cast<std::int64_t>(std::filesystem::file_size(a.artifact.path)),
+              a.artifact.size_bytes);
+    EXPECT_EQ(a.artifact.sha256.size(), 64u);
+  }
+  EXPECT_EQ(captures, 2);
+}
+
+TEST_F(SimRunTest, EncoderDelayBeyondTheCompensableRangeFails) {
+  request_.sim.encoder_delay_s = 3e-3;
+  const RunOutcome o = run();
+  EXPECT_EQ(o.exit_code, 1) << out_.str();
+  const db::Measurement ge = measurement(o.run, "estimate", "dt_ge_s");
+  EXPECT_NEAR(ge.value, 3e-3, 10 * kGeTolS);
+  EXPECT_EQ(ge.verdict, db::Verdict::fail);
+  EXPECT_THAT(out_.str(), HasSubstr("FAIL"));
+  EXPECT_THAT(out_.str(), ::testing::ContainsRegex("dt_ge_s +0\\.003 s +\\|x\\| <= 0\\.002 +FAIL"));
+}
+
+TEST_F(SimRunTest, LargeHysteresisFailsTheHysteresisLimit) {
+  request_.sim.hysteresis_deg = 1e-3;
+  const RunOutcome o = run();
+  EXPECT_EQ(o.exit_code, 1) << out_.str();
+  EXPECT_EQ(measurement(o.run, "estimate", "hysteresis_acceptable").verdict, db::Verdict::fail);
+  EXPECT_NEAR(measurement(o.run, "estimate", "hysteresis_deg").value, 1e-3, 1e-4);
+  // The delay is still measured right: hysteresis is separated from it.
+  EXPECT_NEAR(measurement(o.run, "estimate", "dt_ge_s").value, 3.5e-4, 5 * kGeTolS);
+}
+
+TEST_F(SimRunTest, SeedChangesTheNoiseNotTheVerdict) {
+  request_.sim.seed = 1;
+  const RunOutcome a = run();
+  request_.sim.seed = 7;
+  const RunOutcome b = run();
+  EXPECT_EQ(a.exit_code, 0);
+  EXPECT_EQ(b.exit_code, 0);
+  const double ge_a = measurement(a.run, "estimate", "dt_ge_s").value;
+  const double ge_b = measurement(b.run, "estimate", "dt_ge_s").value;
+  EXPECT_NE(ge_a, ge_b);
+  EXPECT_NEAR(ge_a, ge_b, 2 * kGeTolS);
+}
+
+TEST_F(SimRunTest, WrongTableZeroInTheStationFailsAtTheAttitudeCheck) {
+  request_.sim.table_zero_error_deg = 0.5;
+  const RunOutcome o = run();
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NEAR(measurement(o.run, "attitude", "heading_error_deg").value, 0.5, 0.01);
+  EXPECT_THAT(out_.str(), HasSubstr("table_zero_azimuth_deg"));
+}
+
+TEST_F(SimRunTest, InvalidProcedureRecordsNothing) {
+  const std::filesystem::path bad = dir_ / "bad.yaml";
+  std::ofstream(bad) << "procedure: bad\nversion: 1\nsteps:\n  - scheme: {cycles: 500}\n";
+  request_.procedure = bad.string();
+  try {
+    run();
+    FAIL() << "no error";
+  } catch (const hilt::InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bad.yaml:4:23: steps[0] (scheme).cycles = 500"));
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "hilt.db"));
+}
+
+}  // namespace
+}  // namespace hilt::harness::run
