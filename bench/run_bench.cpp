@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "harness/run/run_job.hpp"
+#include "procedures/loader.hpp"
+#include "procedures/scheme_timing.hpp"
 
 namespace {
 
@@ -27,7 +29,10 @@ void BM_AcceptanceOnSimRig(benchmark::State& state) {
   }
   std::filesystem::remove_all(dir);
   state.counters["exit_code"] = exit_code;
-  state.counters["rig_s"] = 7823;  // rig time of procedures/files/acceptance.yaml
+  double rig_s = 0;
+  for (const auto& step : hilt::procedures::resolve_procedure("acceptance").steps)
+    rig_s += hilt::procedures::step_duration_s(step);
+  state.counters["rig_s"] = rig_s;
 }
 BENCHMARK(BM_AcceptanceOnSimRig)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(2);
 
