@@ -25,9 +25,11 @@ Action setup(CLI::App& sub) {
   sub.add_option("--station", *station,
                  "station file (turntable, unit link, site, limits); default: the built-in "
                  "in-process simulated rig");
-  sub.add_option("--unit", *unit, "serial number of the unit under test (default on the "
-                                  "simulated rig: SIM-<seed>)");
-  sub.add_option("--operator", *operator_name, "operator name recorded with the run (default $USER)");
+  sub.add_option("--unit", *unit,
+                 "serial number of the unit under test (default on the "
+                 "simulated rig: SIM-<seed>)");
+  sub.add_option("--operator", *operator_name,
+                 "operator name recorded with the run (default $USER)");
   sub.add_option("--db", *db, "results database (default $HILT_DB, else ./hilt.db)");
   sub.add_flag("--yes,--non-interactive", *yes,
                "do not ask the procedure's operator prompts (skipped; also when stdin is not a "

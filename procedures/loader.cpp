@@ -94,9 +94,10 @@ class Validator {
       return;
     }
     if (*value < low || *value > high) {
+      const std::string u = unit.empty() ? "" : " " + unit;
       std::ostringstream msg;
-      msg << what << "." << key << " = " << *value << " " << unit << " is outside " << low << " .. "
-          << high << " " << unit;
+      msg << what << "." << key << " = " << *value << u << " is outside " << low << " .. " << high
+          << u;
       problem(map[key], msg.str());
       return;
     }

@@ -24,6 +24,18 @@ const Measured* MeasuredSet::find(std::string_view name) const noexcept {
   return nullptr;
 }
 
+std::string MeasuredSet::why_missing(std::string_view name) const {
+  for (const auto& [n, reason] : missing_by_name)
+    if (n == name) return reason;
+  std::string all;
+  for (const std::string& reason : missing_reasons) all += (all.empty() ? "" : "; ") + reason;
+  return all;
+}
+
+void MeasuredSet::set_missing(std::initializer_list<const char*> names, const std::string& reason) {
+  for (const char* name : names) missing_by_name.emplace_back(name, reason);
+}
+
 void MeasuredSet::add(std::string name, double value, std::string unit,
                       std::optional<double> std_error) {
   values.push_back({std::move(name), value, std::move(unit), std_error, false});
@@ -90,7 +102,8 @@ Judged judge_one(const MeasuredSet& set, const Limit& limit) {
                 info && info->is_bool};
   j.verdict = Verdict::kFail;
   j.note = "not measured";
-  for (const std::string& reason : set.missing_reasons) j.note += "; " + reason;
+  const std::string why = set.why_missing(limit.name);
+  if (!why.empty()) j.note += ": " + why;
   return j;
 }
 

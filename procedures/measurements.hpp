@@ -33,7 +33,12 @@ struct Judged {
 // (e.g. "gyro_accel: no outer flips in the capture").
 struct MeasuredSet {
   std::vector<Measured> values;
-  std::vector<std::string> missing_reasons;
+  std::vector<std::string> missing_reasons;  // for any measurement that is absent
+  std::vector<std::pair<std::string, std::string>> missing_by_name;  // name, why it is absent
+
+  // Why `name` is absent: its own reason if one was given, else all the general ones.
+  std::string why_missing(std::string_view name) const;
+  void set_missing(std::initializer_list<const char*> names, const std::string& reason);
 
   const Measured* find(std::string_view name) const noexcept;
   void add(std::string name, double value, std::string unit,

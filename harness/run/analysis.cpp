@@ -20,7 +20,7 @@ procedures::MeasuredSet measurements_from(const estimation::AnalysisResult& resu
     if (ge->linearity_checked)
       set.add_bool("linear", ge->linear);
     else
-      set.missing_reasons.push_back("linear: not checked (one inner rate only)");
+      set.set_missing({"linear"}, "not checked (one inner rate only)");
     set.add("rates", static_cast<double>(ge->rates.size()), "");
     for (const estimation::RateStair& r : ge->rates) {
       std::ostringstream name;  // the nominal rate: 3 significant digits (5.99957 -> 6)
@@ -28,7 +28,9 @@ procedures::MeasuredSet measurements_from(const estimation::AnalysisResult& resu
       set.add(name.str(), r.stair_deg, "deg", r.stderr_deg);
     }
   } else {
-    set.missing_reasons.push_back("gyro_encoder: " + result.gyro_encoder_reason);
+    set.set_missing({"dt_ge_s", "dt_ge_abs_s", "hysteresis_deg", "hysteresis_abs_deg",
+                     "hysteresis_significant", "r_squared", "linear", "rates"},
+                    "gyro_encoder: " + result.gyro_encoder_reason);
   }
   if (const auto& ga = result.gyro_accel) {
     set.add("dt_ga_s", ga->delay_s, "s", ga->stderr_s);
@@ -37,9 +39,10 @@ procedures::MeasuredSet measurements_from(const estimation::AnalysisResult& resu
     if (ga->consistency_checked)
       set.add_bool("flips_consistent", ga->consistent);
     else
-      set.missing_reasons.push_back("flips_consistent: not checked (needs more than one pair)");
+      set.set_missing({"flips_consistent"}, "not checked (needs more than one pair of flips)");
   } else {
-    set.missing_reasons.push_back("gyro_accel: " + result.gyro_accel_reason);
+    set.set_missing({"dt_ga_s", "dt_ga_abs_s", "flips", "flips_consistent"},
+                    "gyro_accel: " + result.gyro_accel_reason);
   }
   return set;
 }

@@ -34,7 +34,8 @@ class ProgressDisplay final : public procedures::Progress {
 // "1:02:03" / "12:34" for a duration in seconds.
 std::string format_duration(double seconds);
 // The live line of a step, e.g.
-// "[3/7] rotation scheme at 1, 6 and 12 deg/s  1:02:03 / 2:00:40  [######------]  51%  frames 744600  crc 0"
+// "[3/7] rotation scheme at 1, 6 and 12 deg/s  1:02:03 / 2:00:40  [######------]  51%  frames
+// 744600  crc 0"
 std::string progress_line(const procedures::ProgressUpdate& u, int bar_width);
 
 }  // namespace hilt::harness::run

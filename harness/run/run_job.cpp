@@ -60,6 +60,17 @@ std::string format_limit(const procedures::Judged& j) {
   return out.str();
 }
 
+// Next to the database: hilt.db -> hilt-runs/run-<id>/ (another database, another folder). A
+// folder left by an older database of the same name is not reused.
+std::filesystem::path run_directory(const std::filesystem::path& db_path, db::RunId run) {
+  const std::filesystem::path db_abs = std::filesystem::absolute(db_path);
+  const std::filesystem::path base = db_abs.parent_path() / (db_abs.stem().string() + "-runs");
+  std::filesystem::path dir = base / ("run-" + std::to_string(run));
+  for (int n = 2; std::filesystem::exists(dir); ++n)
+    dir = base / ("run-" + std::to_string(run) + "." + std::to_string(n));
+  return dir;
+}
+
 procedures::PromptAnswer ask_operator(const std::string& message) {
   std::cerr << "\nhilt run: " << message << "\n  [Enter] continue, [a] abort: " << std::flush;
   std::string line;
@@ -92,7 +103,8 @@ void print_verdict_table(const procedures::RunResult& result, std::ostream& out)
     for (const procedures::Judged& j : s.measurements) {
       if (j.verdict == procedures::Verdict::kNone) continue;
       std::string verdict = j.verdict == procedures::Verdict::kPass ? "pass" : "FAIL";
-      if (!j.note.empty() && j.verdict == procedures::Verdict::kFail) verdict += " (" + j.note + ")";
+      if (!j.note.empty() && j.verdict == procedures::Verdict::kFail)
+        verdict += " (" + j.note + ")";
       row(s.name, j.measured.name, format_value(j), format_limit(j), verdict);
     }
   }
@@ -100,8 +112,8 @@ void print_verdict_table(const procedures::RunResult& result, std::ostream& out)
 
 RunOutcome run_job(const RunRequest& request, std::ostream& out) {
   // 1. Everything validated before anything moves or is recorded.
-  const Station station = request.station_file ? load_station(*request.station_file)
-                                               : default_sim_station();
+  const Station station =
+      request.station_file ? load_station(*request.station_file) : default_sim_station();
   const procedures::Procedure procedure =
       procedures::resolve_procedure(request.procedure, rig_limits(station));
 
@@ -125,8 +137,8 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
   if (serial.empty())
     serial = is_simulated(station) ? "SIM-" + std::to_string(request.sim.seed) : "UNKNOWN";
   const db::UnitId unit_id = store.upsert_unit({serial, request.unit_model});
-  const db::ProcedureId procedure_id = store.upsert_procedure(
-      {procedure.name, procedure.version, procedure.sha256, procedure.text});
+  const db::ProcedureId procedure_id =
+      store.upsert_procedure({procedure.name, procedure.version, procedure.sha256, procedure.text});
   db::RunStart start;
   start.unit = unit_id;
   start.station = station_id;
@@ -137,13 +149,12 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
   start.git_hash = kGitHash;
   RunOutcome outcome;
   outcome.run = store.begin_run(start);
-  outcome.run_dir = std::filesystem::absolute(store.path()).parent_path() / "hilt-runs" /
-                    ("run-" + std::to_string(outcome.run));
+  outcome.run_dir = run_directory(store.path(), outcome.run);
 
-  std::cerr << "hilt run: run " << outcome.run << ": " << procedure.name << " "
-            << procedure.version << " (" << procedure.source << ", sha256 "
-            << procedure.sha256.substr(0, 12) << ") on station " << station.id << ", unit "
-            << serial << ", database " << store.path().string() << '\n';
+  std::cerr << "hilt run: run " << outcome.run << ": " << procedure.name << " " << procedure.version
+            << " (" << procedure.source << ", sha256 " << procedure.sha256.substr(0, 12)
+            << ") on station " << station.id << ", unit " << serial << ", database "
+            << store.path().string() << '\n';
 
   // 5. The procedure.
   ScopedStopSignals signals;

@@ -22,16 +22,16 @@ using ReportWriter = std::function<std::filesystem::path(db::ResultsStore& store
                                                          const std::filesystem::path& out_dir)>;
 
 struct RunRequest {
-  std::string procedure = "acceptance";  // a file, or a built-in name
+  std::string procedure = "acceptance";               // a file, or a built-in name
   std::optional<std::filesystem::path> station_file;  // none: the built-in simulated rig
-  std::optional<std::string> unit_serial;  // none: "SIM-<seed>" on the simulated rig
+  std::optional<std::string> unit_serial;             // none: "SIM-<seed>" on the simulated rig
   std::string unit_model = "reference dual-axis RINS (ICD RINS-SER-1)";
   std::optional<std::string> operator_name;  // none: $USER
   std::optional<std::string> db_path;        // none: $HILT_DB, else ./hilt.db
   SimOptions sim;
-  bool interactive = false;      // ask the procedure's prompts on the terminal
+  bool interactive = false;        // ask the procedure's prompts on the terminal
   bool terminal_progress = false;  // a live progress line (stderr is a terminal)
-  ReportWriter report_writer;    // empty: no report
+  ReportWriter report_writer;      // empty: no report
 };
 
 struct RunOutcome {

@@ -18,7 +18,8 @@ class ScopedStopSignals {
   const std::atomic<int>& received() const noexcept;
 
  private:
-  struct sigaction old_int_{}, old_term_{}, old_pipe_{};
+  struct sigaction old_int_ {
+  }, old_term_{}, old_pipe_{};
 };
 
 }  // namespace hilt::harness::run

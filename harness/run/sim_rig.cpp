@@ -13,7 +13,8 @@ sim::WorldConfig world_config(const SimOptions& options, const Station& station)
   config.site.lat_deg = station.site.latitude_deg;
   config.site.lon_deg = station.site.longitude_deg;
   config.site.height_m = station.site.height_m;
-  config.table_zero_azimuth_deg = station.site.table_zero_azimuth_deg + options.table_zero_error_deg;
+  config.table_zero_azimuth_deg =
+      station.site.table_zero_azimuth_deg + options.table_zero_error_deg;
   config.encoder_delay_s = options.encoder_delay_s;
   config.accel_delay_s = options.accel_delay_s;
   config.inner_encoder.hysteresis_deg = options.hysteresis_deg;
@@ -91,14 +92,15 @@ class WorldTurntable final : public turntable::Turntable {
     return s;
   }
   bool wait_in_position(Clock& clock, double timeout_s) override {
-    return wait_until(clock, [&] { return world_.turntable().all_in_position(world_.now()); },
-                      timeout_s);
+    return wait_until(
+        clock, [&] { return world_.turntable().all_in_position(world_.now()); }, timeout_s);
   }
 
  private:
   void require_enabled(const char* what) const {
-    if (!enabled_) throw hilt::Error(std::string("simulated turntable: ") + what +
-                                     " refused: remote control is not enabled");
+    if (!enabled_)
+      throw hilt::Error(std::string("simulated turntable: ") + what +
+                        " refused: remote control is not enabled");
   }
   sim::World& world_;
   turntable::StationLimits limits_;

@@ -71,8 +71,7 @@ TEST_F(SimRunTest, DefaultUnitPassesAndEverythingIsRecorded) {
   const db::RunRecord record = store.run(o.run);
   EXPECT_EQ(record.summary.status, db::RunStatus::passed);
   EXPECT_EQ(record.summary.procedure_name, "ci-acceptance");
-  EXPECT_EQ(record.procedure_sha256,
-            procedures::resolve_procedure("ci-acceptance").sha256);
+  EXPECT_EQ(record.procedure_sha256, procedures::resolve_procedure("ci-acceptance").sha256);
   EXPECT_EQ(record.summary.unit_serial, "SIM-1");
   EXPECT_EQ(record.steps.size(), 6u);
   EXPECT_EQ(record.summary.fail_count, 0);
@@ -139,7 +138,8 @@ TEST_F(SimRunTest, InvalidProcedureRecordsNothing) {
     run();
     FAIL() << "no error";
   } catch (const hilt::InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("bad.yaml:4:23: steps[0] (scheme).cycles = 500"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("bad.yaml:4:22: steps[0] (scheme).cycles = 500 is outside 1 .. 100"));
   }
   EXPECT_FALSE(std::filesystem::exists(dir_ / "hilt.db"));
 }

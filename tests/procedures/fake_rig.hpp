@@ -30,6 +30,13 @@ class FakeTurntable final : public turntable::Turntable {
     rate[static_cast<int>(axis)] = max_rate_dps;
     ++moves;
   }
+  // (override once the Turntable interface with move_axes/clear_fault is merged)
+  void move_axes(const std::array<double, 3>& positions_deg, const std::array<double, 3>& rate_dps,
+                 const std::array<double, 3>& accel_dps2) {
+    for (int k = 0; k < 3; ++k)
+      move_to(static_cast<turntable::Axis>(k), positions_deg[k], rate_dps[k], accel_dps2[k]);
+  }
+  void clear_fault() { fault_code = 0; }
   void set_rate(turntable::Axis, double, double) override {}
   void stop_all() noexcept override {
     ++stops;

@@ -69,6 +69,15 @@ TEST(Measurements, MissingMeasurementFailsWithTheReason) {
   EXPECT_EQ(overall(judged), Verdict::kFail);
 }
 
+TEST(Measurements, MissingReasonByNameWinsOverTheGeneralOnes) {
+  MeasuredSet set;
+  set.missing_reasons.push_back("general");
+  set.set_missing({"linear"}, "not checked (one inner rate only)");
+  const auto judged = judge_all(set, {boolean("linear", true), numeric("dt_ge_s", -1, 1)});
+  EXPECT_EQ(judged[0].note, "not measured: not checked (one inner rate only)");
+  EXPECT_EQ(judged[1].note, "not measured: general");
+}
+
 TEST(Measurements, AnyOfPassesWhenOneAlternativePasses) {
   Limit hyst;
   hyst.name = "hysteresis_acceptable";
