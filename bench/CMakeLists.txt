@@ -1,5 +1,6 @@
 # Google Benchmark programs, one per library that has a performance target.
 hilt_bench(rins_io_bench SOURCES rins_io_bench.cpp LIBS hilt::rins_io)
+hilt_bench(sim_bench SOURCES sim_bench.cpp LIBS hilt::sim)
 if(TARGET hilt_run)
   hilt_bench(run_bench SOURCES run_bench.cpp LIBS hilt::run)
 endif()

@@ -2,5 +2,7 @@ include(GoogleTest)
 # One folder per library, plus integration/ (each added as its library lands).
 add_subdirectory(core)
 add_subdirectory(rins_io)
+add_subdirectory(db)
+add_subdirectory(sim)
 add_subdirectory(procedures)
 add_subdirectory(integration)
