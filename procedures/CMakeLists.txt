@@ -14,7 +14,6 @@ hilt_library(procedures SOURCES
   loader.cpp
   scheme_timing.cpp
   unit_session.cpp
-  capture_file.cpp
   engine.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_procedures.cpp
 )

@@ -319,8 +319,8 @@ class Engine {
     unit_.open_capture(options_.capture_dir / (name + ".rins"));
   }
 
-  std::filesystem::path close_phase_capture() {
-    const std::optional<std::filesystem::path> path = unit_.close_capture();
+  std::filesystem::path close_phase_capture(const std::string& end_reason = "complete") {
+    const std::optional<std::filesystem::path> path = unit_.close_capture(end_reason);
     if (!path) throw hilt::Error("nothing was captured for this step");
     recorder_.add_artifact(capture_kind_, *path);
     new_artifacts_.emplace_back(capture_kind_, *path);
@@ -330,7 +330,8 @@ class Engine {
   void close_capture_after_abort(RunResult& result) noexcept {
     try {
       if (!unit_.capturing()) return;
-      const std::filesystem::path path = close_phase_capture();
+      const std::filesystem::path path =
+          close_phase_capture(result.reason.empty() ? "end of run" : "aborted: " + result.reason);
       (void)path;
     } catch (...) {
     }

@@ -28,7 +28,10 @@ UnitSession::UnitSession(Rig& rig, CommandOptions options)
 UnitSession::~UnitSession() { rig_.set_unit_sink(nullptr); }
 
 void UnitSession::on_bytes(std::span<const std::uint8_t> bytes) {
-  if (capture_) capture_->write(bytes);
+  if (capture_) {
+    capture_->write(bytes);
+    capture_->tick();
+  }
   const rins::LinkStats before = parser_.stats();
   parser_.feed(bytes);
   if (capture_) {
@@ -92,14 +95,28 @@ void UnitSession::send_no_wait(const rins::Command& command) noexcept {
 
 void UnitSession::open_capture(const std::filesystem::path& path) {
   if (capture_) close_capture();
-  capture_ = std::make_unique<CaptureFile>(path);
+  std::error_code ec;
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
+  if (ec)
+    throw hilt::Error("cannot create directory " + path.parent_path().string() + ": " +
+                      ec.message());
+  capture_ = std::make_unique<rins::CaptureWriter>(path, rig_.description());
   phase_ = {};
+  phase_start_stats_ = parser_.stats();
 }
 
-std::optional<std::filesystem::path> UnitSession::close_capture() {
+std::optional<std::filesystem::path> UnitSession::close_capture(const std::string& end_reason) {
   if (!capture_) return std::nullopt;
-  std::unique_ptr<CaptureFile> capture = std::move(capture_);
-  capture->close();
+  std::unique_ptr<rins::CaptureWriter> capture = std::move(capture_);
+  rins::LinkStats stats = parser_.stats();  // of the phase
+  stats.nav -= phase_start_stats_.nav;
+  stats.other -= phase_start_stats_.other;
+  stats.crc_errors -= phase_start_stats_.crc_errors;
+  stats.bytes_skipped -= phase_start_stats_.bytes_skipped;
+  stats.counter_gaps -= phase_start_stats_.counter_gaps;
+  stats.bytes -= phase_start_stats_.bytes;
+  capture->set_stats(stats);
+  capture->close(end_reason);
   return capture->path();
 }
 

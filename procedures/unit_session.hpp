@@ -10,8 +10,8 @@
 #include <optional>
 #include <vector>
 
-#include "procedures/capture_file.hpp"
 #include "procedures/rig.hpp"
+#include "rins_io/capture_writer.hpp"
 #include "rins_io/messages.hpp"
 #include "rins_io/nav_sample.hpp"
 #include "rins_io/stream_parser.hpp"
@@ -50,10 +50,12 @@ class UnitSession final : public ByteSink, private rins::FrameHandler {
   // Sends a command without waiting for the ACK (STOP on the abort path). Never throws.
   void send_no_wait(const rins::Command& command) noexcept;
 
-  // Opens a capture phase: bytes from now on go to `path` too; phase statistics restart.
+  // Opens a capture phase: bytes from now on go to `path` too (rins_io's capture writer: the bytes
+  // as received, fsynced at least once a second, a JSON sidecar); phase statistics restart.
   void open_capture(const std::filesystem::path& path);
-  // Closes the capture (fsync); returns its path, or nothing if none was open.
-  std::optional<std::filesystem::path> close_capture();
+  // Closes the capture (fsync, complete sidecar with `end_reason`); returns its path, or nothing
+  // if none was open.
+  std::optional<std::filesystem::path> close_capture(const std::string& end_reason = "complete");
   bool capturing() const noexcept { return capture_ != nullptr; }
 
   const rins::LinkStats& link_stats() const noexcept { return parser_.stats(); }
@@ -79,7 +81,7 @@ class UnitSession final : public ByteSink, private rins::FrameHandler {
   CommandOptions options_;
   rins::StreamParser parser_;
   rins::CounterUnwrapper unwrapper_;
-  std::unique_ptr<CaptureFile> capture_;
+  std::unique_ptr<rins::CaptureWriter> capture_;
   PhaseStats phase_;
   rins::LinkStats phase_start_stats_;
   std::optional<rins::NavSample> latest_;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <fstream>
 
 #include "fake_rig.hpp"
 #include "procedures/loader.hpp"
@@ -126,6 +127,12 @@ TEST_F(EngineTest, CaptureHoldsTheBytesOfThePhase) {
   EXPECT_NEAR(static_cast<double>(capture.stats.nav) / 200.0, expected_s, 1.0);
   EXPECT_EQ(capture.stats.crc_errors, 0u);
   EXPECT_EQ(recorder_.find("estimate", "frame_loss_pct")->measured.value, 0.0);
+  // rins_io's capture writer leaves a complete JSON sidecar beside it.
+  std::filesystem::path sidecar = recorder_.artifacts[0].second;
+  sidecar.replace_extension(".json");
+  std::ifstream in(sidecar);
+  const std::string json((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_THAT(json, HasSubstr("\"complete\": true"));
 }
 
 TEST_F(EngineTest, DelayBeyondTheCompensableRangeFails) {
