@@ -2,3 +2,8 @@
 if(TARGET hilt_run)
   hilt_test(integration_sim_run_test SOURCES sim_run_test.cpp LIBS hilt::run)
 endif()
+if(TARGET hilt_run)
+  # Drives the hilt executable (hilt sim, hilt run) as separate processes.
+  hilt_test(integration_hilt_sim_run_test SOURCES hilt_sim_run_test.cpp LIBS hilt::run TIMEOUT 600)
+  add_dependencies(integration_hilt_sim_run_test hilt)
+endif()
