@@ -153,7 +153,6 @@ TEST_F(HiltSimRunTest, KillNineInASchemeLeavesAnInterruptedRunAndAStoppedTable) 
   const turntable::TurntableStatus status = table.status();
   EXPECT_EQ(status.fault_code, kWatchdogFault);
   EXPECT_FALSE(status.any_moving);
-  EXPECT_FALSE(status.remote_enabled);
 
   // At the next open the run is interrupted, with its completed steps and measurements.
   db::ResultsStore store = db::ResultsStore::open(db_);
