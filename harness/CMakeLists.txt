@@ -43,4 +43,7 @@ target_link_libraries(hilt_run PUBLIC hilt::procedures hilt::db hilt::sim hilt::
                       hilt::estimation hilt::rins_io yaml-cpp)
 target_sources(hilt PRIVATE cmd_run.cpp)
 target_link_libraries(hilt PRIVATE hilt::run)
+if(TARGET hilt_report)
+  target_link_libraries(hilt_run PUBLIC hilt::report)
+endif()
 endif()

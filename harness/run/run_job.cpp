@@ -179,9 +179,8 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
   // 6. Report and verdict.
   if (request.report_writer) {
     try {
+      // The writer records the report as the run's `report` artifact.
       outcome.report = request.report_writer(store, outcome.run, outcome.run_dir);
-      const std::filesystem::path& path = *outcome.report;
-      recorder.add_artifact("report", path);
     } catch (const std::exception& e) {
       std::cerr << "hilt run: the report could not be written: " << e.what() << '\n';
     }

@@ -20,8 +20,8 @@
 namespace hilt {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::ChildProcess;
+using ::testing::HasSubstr;
 
 const std::string kHilt = std::string(HILT_BINARY_DIR) + "/harness/hilt";
 constexpr double kTimeScale = 50;  // rig seconds per wall second in hilt sim
@@ -68,7 +68,8 @@ class HiltSimRunTest : public ::testing::Test {
     ASSERT_TRUE(pty) << "hilt sim printed no device path";
     pty_ = *pty;
     ASSERT_THAT(pty_, HasSubstr("/dev/pts/"));
-    for (int i = 0; i < 200 && !port_open(port_); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    for (int i = 0; i < 200 && !port_open(port_); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
     ASSERT_TRUE(port_open(port_)) << "no Modbus server on port " << port_;
     station_ = dir_ / "station.yaml";
     std::ofstream(station_) << "station: hilt-sim-test\n"
@@ -96,8 +97,9 @@ class HiltSimRunTest : public ::testing::Test {
   }
 
   std::vector<std::string> run_args() const {
-    return {kHilt, "run", "ci-acceptance", "--station", station_.string(), "--db", db_.string(),
-            "--unit", "SN-LINK-1", "--operator", "ci", "--yes"};
+    return {kHilt,  "run",        "ci-acceptance", "--station", station_.string(),
+            "--db", db_.string(), "--unit",        "SN-LINK-1", "--operator",
+            "ci",   "--yes"};
   }
 
   std::filesystem::path dir_, station_, db_;
@@ -164,7 +166,8 @@ TEST_F(HiltSimRunTest, KillNineInASchemeLeavesAnInterruptedRunAndAStoppedTable) 
   EXPECT_EQ(record.steps[0].measurements.size(), 3u);
   EXPECT_EQ(record.steps[1].status, db::StepStatus::done);  // navigation reset
   // The capture file of the interrupted scheme is on disk with what arrived before the kill.
-  const std::filesystem::path capture = dir_ / "hilt-runs" / ("run-" + std::to_string(record.summary.id)) / "capture.rins";
+  const std::filesystem::path capture =
+      dir_ / "hilt-runs" / ("run-" + std::to_string(record.summary.id)) / "capture.rins";
   ASSERT_TRUE(std::filesystem::exists(capture));
   EXPECT_GT(std::filesystem::file_size(capture), 88u * 200 * 10);  // > 10 s of rig time
 }
