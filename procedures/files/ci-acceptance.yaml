@@ -2,7 +2,7 @@
 # of rig time), for tests against `hilt sim` over real links. See docs/procedures.md.
 procedure: ci-acceptance
 version: "1.0"
-description: Acceptance with one cycle at 6 and 12 deg/s, compensation and a short verification.
+description: Acceptance with one cycle at 6 and 12 deg/s, compensation and a verification of the same.
 steps:
   - attitude:
       enu: true
@@ -30,7 +30,7 @@ steps:
         - {measurement: flips_consistent, expected: true}
   - compensate: {}
   - verify:
-      inner_rates_dps: [12]
+      inner_rates_dps: [6, 12]
       cycles: 1
       rest_s: 2
       limits:

@@ -52,8 +52,9 @@ class ChildProcess {
 
   // Reads until a newline or the timeout; returns the line without it (nullopt on timeout/EOF).
   std::optional<std::string> read_line(double timeout_s) {
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(timeout_s));
     while (true) {
       const auto nl = buffered_.find('\n');
       if (nl != std::string::npos) {
@@ -66,8 +67,9 @@ class ChildProcess {
   }
   // Reads everything until EOF or the timeout.
   std::string read_all(double timeout_s) {
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(timeout_s));
     while (read_some(deadline)) {
     }
     std::string all = std::move(buffered_);
@@ -77,8 +79,9 @@ class ChildProcess {
   void signal(int sig) { ::kill(pid_, sig); }
   // Waits for the exit; returns the exit code, 128 + signal, or nullopt on timeout.
   std::optional<int> wait(double timeout_s) {
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(timeout_s));
     while (!exit_status_) {
       int status = 0;
       const pid_t r = ::waitpid(pid_, &status, WNOHANG);

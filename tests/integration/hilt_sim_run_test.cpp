@@ -63,7 +63,8 @@ class HiltSimRunTest : public ::testing::Test {
     port_ = free_port();
     sim_ = std::make_unique<ChildProcess>(std::vector<std::string>{
         kHilt, "sim", "--rins-pty", "--modbus-port", std::to_string(port_), "--time-scale",
-        std::to_string(kTimeScale), "--lat", "45", "--lon", "7", "--height", "250"});
+        std::to_string(kTimeScale), "--lat", "45", "--lon", "7", "--height", "250",
+        "--encoder-delay", "3.5e-4", "--accel-delay", "5.2e-4"});
     const std::optional<std::string> pty = sim_->read_line(10.0);
     ASSERT_TRUE(pty) << "hilt sim printed no device path";
     pty_ = *pty;
