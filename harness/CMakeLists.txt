@@ -8,6 +8,8 @@ add_executable(hilt
   cmd_show.cpp
   cmd_export.cpp
   cmd_db.cpp
+  cmd_turntable.cpp
+  station.cpp
   cmd_capture.cpp
   cmd_decode.cpp
   cmd_sim.cpp
@@ -17,6 +19,9 @@ target_link_libraries(hilt PRIVATE
   hilt::core
   hilt::rins_io
   hilt::db
+  hilt::turntable
+  yaml-cpp
+  nlohmann_json::nlohmann_json
   hilt::sim
   CLI11::CLI11
   spdlog::spdlog
@@ -41,6 +46,10 @@ hilt_library(run SOURCES
 target_include_directories(hilt_run PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hilt_run PUBLIC hilt::procedures hilt::db hilt::sim hilt::turntable
                       hilt::estimation hilt::rins_io yaml-cpp)
+# station.cpp moves from the executable into hilt::run (the tests link it from there).
+get_target_property(hilt_sources hilt SOURCES)
+list(REMOVE_ITEM hilt_sources station.cpp)
+set_target_properties(hilt PROPERTIES SOURCES "${hilt_sources}")
 target_sources(hilt PRIVATE cmd_run.cpp)
 target_link_libraries(hilt PRIVATE hilt::run)
 if(TARGET hilt_report)

@@ -246,10 +246,11 @@ class Engine {
     const double outer = wrap360(a.heading_deg - options_.site.table_zero_azimuth_deg);
     const double middle = wrap360(a.pitch_deg);
     const double inner = wrap360(a.roll_deg);
-    table.move_to(Axis::kOuter, outer, a.max_rate_dps, a.accel_dps2);
-    table.move_to(Axis::kMiddle, middle, a.max_rate_dps, a.accel_dps2);
-    table.move_to(Axis::kInner, inner, a.max_rate_dps, a.accel_dps2);
     const std::array<double, 3> target = {outer, middle, inner};
+    // One simultaneous move (one execute); every axis is checked against the station's limits
+    // before anything is written.
+    table.move_axes(target, {a.max_rate_dps, a.max_rate_dps, a.max_rate_dps},
+                    {a.accel_dps2, a.accel_dps2, a.accel_dps2});
     wait_for(
         [&] {
           const turntable::TurntableStatus s = table.status();
