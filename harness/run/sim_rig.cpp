@@ -3,7 +3,7 @@
 #include <sstream>
 
 #include "sim/byte_sink.hpp"
-#include "turntable/limits.hpp"
+#include "turntable/sim_turntable.hpp"
 
 namespace hilt::harness::run {
 
@@ -27,91 +27,11 @@ sim::WorldConfig world_config(const SimOptions& options, const Station& station)
   return config;
 }
 
-namespace {
-
-// The world's turntable model behind the Turntable interface, acting at the world's time, with the
-// station's limits checked before the model is touched (as a real controller's would be).
-class WorldTurntable final : public turntable::Turntable {
- public:
-  WorldTurntable(sim::World& world, const turntable::StationLimits& limits)
-      : world_(world), limits_(limits) {}
-
-  void connect() override {}
-  turntable::Identity identify() override {
-    return {3, 1, "in-process simulated turntable (TT-MB-1 geometry)"};
-  }
-  void enable() override { enabled_ = true; }
-  void disable() noexcept override {
-    if (enabled_) stop_all();
-    enabled_ = false;
-  }
-  void move_to(turntable::Axis axis, double position_deg, double max_rate_dps,
-               double accel_dps2) override {
-    require_enabled("move");
-    turntable::check_move(limits_, axis, position_deg, max_rate_dps, accel_dps2);
-    world_.turntable().move_to(static_cast<int>(axis), position_deg, max_rate_dps, accel_dps2,
-                               world_.now());
-  }
-  void move_axes(const std::array<double, turntable::kAxisCount>& positions_deg,
-                 const std::array<double, turntable::kAxisCount>& max_rate_dps,
-                 const std::array<double, turntable::kAxisCount>& accel_dps2) override {
-    require_enabled("move");
-    for (int k = 0; k < turntable::kAxisCount; ++k)
-      turntable::check_move(limits_, static_cast<turntable::Axis>(k), positions_deg[k],
-                            max_rate_dps[k], accel_dps2[k]);
-    for (int k = 0; k < turntable::kAxisCount; ++k)
-      world_.turntable().move_to(k, positions_deg[k], max_rate_dps[k], accel_dps2[k], world_.now());
-  }
-  void set_rate(turntable::Axis axis, double rate_dps, double accel_dps2) override {
-    require_enabled("rate mode");
-    turntable::check_rate(limits_, axis, rate_dps, accel_dps2);
-    world_.turntable().set_rate(static_cast<int>(axis), rate_dps, accel_dps2, world_.now());
-  }
-  void stop_all() noexcept override {
-    try {
-      world_.turntable().stop_all(world_.now());
-    } catch (...) {
-    }
-  }
-  void clear_fault() override {}
-  turntable::TurntableStatus status() override {
-    const double t = world_.now();
-    const sim::TurntableModel& model = world_.turntable();
-    turntable::TurntableStatus s;
-    s.ready = true;
-    s.remote_enabled = enabled_;
-    s.all_in_position = model.all_in_position(t);
-    s.any_moving = model.any_moving(t);
-    for (int k = 0; k < turntable::kAxisCount; ++k) {
-      const sim::AxisState a = model.axis(k, t);
-      s.axes[k].position_deg = a.angle_deg;
-      s.axes[k].rate_dps = a.rate_dps;
-      s.axes[k].in_position = a.in_position;
-      s.axes[k].moving = a.moving;
-    }
-    return s;
-  }
-  bool wait_in_position(Clock& clock, double timeout_s) override {
-    return wait_until(
-        clock, [&] { return world_.turntable().all_in_position(world_.now()); }, timeout_s);
-  }
-
- private:
-  void require_enabled(const char* what) const {
-    if (!enabled_)
-      throw hilt::Error(std::string("simulated turntable: ") + what +
-                        " refused: remote control is not enabled");
-  }
-  sim::World& world_;
-  turntable::StationLimits limits_;
-  bool enabled_ = false;
-};
-
-}  // namespace
-
 struct SimRig::Impl final : Clock, sim::ByteSink {
   Impl(const SimOptions& o, const Station& station)
-      : options(o), world(world_config(o, station)), table(world, station.limits) {}
+      : options(o),
+        world(world_config(o, station)),
+        table(world.turntable(), *this, station.limits) {}
 
   double now_s() override { return world.now(); }
   void sleep_for(double seconds) override {
@@ -123,7 +43,8 @@ struct SimRig::Impl final : Clock, sim::ByteSink {
 
   SimOptions options;
   sim::World world;
-  WorldTurntable table;
+  // The turntable backend on the world's table model, at the world's time (this clock).
+  turntable::SimTurntable table;
   procedures::ByteSink* sink = nullptr;
 };
 
