@@ -7,9 +7,9 @@ turntable:
 unit:
   link: sim
 site:
-  latitude_deg: 45.0
-  longitude_deg: 7.0
-  height_m: 250.0
+  latitude_deg: 40.0
+  longitude_deg: 116.0
+  height_m: 50.0
   table_zero_azimuth_deg: 0.0
 limits:
   outer: {max_rate_dps: 60, max_accel_dps2: 100}

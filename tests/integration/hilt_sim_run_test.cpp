@@ -63,7 +63,7 @@ class HiltSimRunTest : public ::testing::Test {
     port_ = free_port();
     sim_ = std::make_unique<ChildProcess>(std::vector<std::string>{
         kHilt, "sim", "--rins-pty", "--modbus-port", std::to_string(port_), "--time-scale",
-        std::to_string(kTimeScale), "--lat", "45", "--lon", "7", "--height", "250",
+        std::to_string(kTimeScale), "--lat", "40", "--lon", "116", "--height", "50",
         "--encoder-delay", "3.5e-4", "--accel-delay", "5.2e-4"});
     const std::optional<std::string> pty = sim_->read_line(10.0);
     ASSERT_TRUE(pty) << "hilt sim printed no device path";
@@ -81,8 +81,8 @@ class HiltSimRunTest : public ::testing::Test {
                                "unit:\n  link: serial:"
                             << pty_
                             << "?baud=460800\n"
-                               "site:\n  latitude_deg: 45.0\n  longitude_deg: 7.0\n"
-                               "  height_m: 250.0\n  table_zero_azimuth_deg: 0.0\n"
+                               "site:\n  latitude_deg: 40.0\n  longitude_deg: 116.0\n"
+                               "  height_m: 50.0\n  table_zero_azimuth_deg: 0.0\n"
                                "limits:\n  outer: {max_rate_dps: 60, max_accel_dps2: 100}\n"
                                "  middle: {max_rate_dps: 60, max_accel_dps2: 100}\n"
                                "  inner: {max_rate_dps: 60, max_accel_dps2: 100}\n";
