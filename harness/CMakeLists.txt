@@ -5,6 +5,7 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/harness/vers
 hilt_library(report SOURCES
   svg_plot.cpp
   report_html.cpp
+  report_capture.cpp
 )
 target_link_libraries(hilt_report PUBLIC hilt::core hilt::rins_io)
 
