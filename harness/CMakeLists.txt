@@ -6,6 +6,7 @@ hilt_library(report SOURCES
   svg_plot.cpp
   report_html.cpp
   report_capture.cpp
+  report_plots.cpp
 )
 target_link_libraries(hilt_report PUBLIC hilt::core hilt::rins_io)
 

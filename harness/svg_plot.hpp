@@ -37,7 +37,7 @@ struct Plot {
   std::vector<PlotSeries> series;
   std::vector<PlotBand> bands;
   std::string note;  // one line under the plot (e.g. the fitted numbers)
-  int width_px = 560;
+  int width_px = 550;
   int height_px = 340;
   bool include_zero_y = false;  // extend the y range to show y = 0
   bool include_zero_x = false;
