@@ -157,6 +157,14 @@ CaptureSeries load_capture_series(const std::filesystem::path& path) {
   return series;
 }
 
+AnalysedCapture analyse_capture(const std::filesystem::path& path, const EventOptions& options) {
+  AnalysedCapture capture;
+  capture.name = path.string();
+  capture.series = load_capture_series(path);
+  capture.events = find_capture_events(capture.series, options);
+  return capture;
+}
+
 double normal_gravity_mps2(double lat_deg, double height_m) noexcept {
   const double s2 = std::pow(std::sin(lat_deg * kDegToRad), 2);
   return 9.7803253359 * (1 + 0.00193185265241 * s2) / std::sqrt(1 - 0.00669437999013 * s2) -

@@ -10,6 +10,7 @@
 // and the velocity step of a flip gives dt_ga = Δv / (g·Δθ) (positive: the accelerometer lags), the
 // conventions of docs/estimation.md and the shared samples' truth files.
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "rins_io/nav_sample.hpp"
@@ -91,6 +92,17 @@ struct EventOptions {
 };
 
 CaptureEvents find_capture_events(const CaptureSeries& series, const EventOptions& options = {});
+
+// A capture file with what the report found in it.
+struct AnalysedCapture {
+  std::string name;  // shown in the report (the artifact path)
+  CaptureSeries series;
+  CaptureEvents events;
+};
+
+// Loads and analyses a capture; throws hilt::Error naming the file.
+AnalysedCapture analyse_capture(const std::filesystem::path& path,
+                                const EventOptions& options = {});
 
 // Normal gravity (WGS-84 Somigliana with the free-air term), m/s².
 double normal_gravity_mps2(double lat_deg, double height_m) noexcept;

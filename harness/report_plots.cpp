@@ -134,10 +134,18 @@ std::optional<StairLine> fit_stair_line(const std::vector<RateStair>& stairs) {
   return line;
 }
 
-std::vector<Plot> turn_round_plots(const CaptureSeries& series, const CaptureEvents& events,
+std::vector<TurnRoundEvent> all_turn_rounds(const std::vector<AnalysedCapture>& captures) {
+  std::vector<TurnRoundEvent> all;
+  for (const AnalysedCapture& c : captures) {
+    all.insert(all.end(), c.events.turn_rounds.begin(), c.events.turn_rounds.end());
+  }
+  return all;
+}
+
+std::vector<Plot> turn_round_plots(const std::vector<AnalysedCapture>& captures,
                                    const std::string& context) {
   std::vector<Plot> plots;
-  const std::vector<RateStair> rates = stairs_by_rate(events.turn_rounds);
+  const std::vector<RateStair> rates = stairs_by_rate(all_turn_rounds(captures));
   for (const RateStair& rate : rates) {
     Plot plot;
     plot.title = "Turn-rounds at " + fixed(rate.rate_dps, rate.rate_dps < 2 ? 2 : 1) + " °/s" +
@@ -146,37 +154,40 @@ std::vector<Plot> turn_round_plots(const CaptureSeries& series, const CaptureEve
     plot.y_label = "normalised heading change (mdeg)";
     double band0 = 0, band1 = 0;
     std::size_t index = 0;
-    for (const TurnRoundEvent& e : events.turn_rounds) {
-      if (std::abs(e.rate_dps - rate.rate_dps) > kRateGroupTolerance * rate.rate_dps) continue;
-      const std::string& color = palette_color(index);
-      const double y_ref = e.before.at(e.t_s);
-      const double scale = e.normaliser * kMdegPerDeg;
-      std::string label;
-      if (index < kLabelledEvents) {
-        label = "t " + fixed(e.t_s, 0) + " s, φout " + fixed(e.outer_deg, 0) + "°, " +
-                dir_name(e.dir_before) + "→" + dir_name(e.dir_after);
-      } else if (index == kLabelledEvents) {
-        label = "and more turn-rounds";
+    for (const AnalysedCapture& capture : captures) {
+      const CaptureSeries& series = capture.series;
+      for (const TurnRoundEvent& e : capture.events.turn_rounds) {
+        if (std::abs(e.rate_dps - rate.rate_dps) > kRateGroupTolerance * rate.rate_dps) continue;
+        const std::string& color = palette_color(index);
+        const double y_ref = e.before.at(e.t_s);
+        const double scale = e.normaliser * kMdegPerDeg;
+        std::string label;
+        if (index < kLabelledEvents) {
+          label = "t " + fixed(e.t_s, 0) + " s, φout " + fixed(e.outer_deg, 0) + "°, " +
+                  dir_name(e.dir_before) + "→" + dir_name(e.dir_after);
+        } else if (index == kLabelledEvents) {
+          label = "and more turn-rounds";
+        }
+        plot.series.push_back({label,
+                               SeriesStyle::points,
+                               color,
+                               binned(series.time_s, series.heading_deg, e.before.t0 - 0.2,
+                                      e.after.t1 + 0.2, e.t_s, y_ref, scale),
+                               {}});
+        plot.series.push_back({index == 0 ? "fits before / after (dashed)" : "",
+                               SeriesStyle::dashed_line,
+                               "#000000",
+                               fit_points(e.before, e.before.t0, e.t_s, e.t_s, y_ref, scale),
+                               {}});
+        plot.series.push_back({"",
+                               SeriesStyle::dashed_line,
+                               "#000000",
+                               fit_points(e.after, e.t_s, e.after.t1, e.t_s, y_ref, scale),
+                               {}});
+        band0 = std::min(band0, e.ramp_t0 - e.t_s);
+        band1 = std::max(band1, e.ramp_t1 - e.t_s);
+        ++index;
       }
-      plot.series.push_back({label,
-                             SeriesStyle::points,
-                             color,
-                             binned(series.time_s, series.heading_deg, e.before.t0 - 0.2,
-                                    e.after.t1 + 0.2, e.t_s, y_ref, scale),
-                             {}});
-      plot.series.push_back({index == 0 ? "fits before / after (dashed)" : "",
-                             SeriesStyle::dashed_line,
-                             "#000000",
-                             fit_points(e.before, e.before.t0, e.t_s, e.t_s, y_ref, scale),
-                             {}});
-      plot.series.push_back({"",
-                             SeriesStyle::dashed_line,
-                             "#000000",
-                             fit_points(e.after, e.t_s, e.after.t1, e.t_s, y_ref, scale),
-                             {}});
-      band0 = std::min(band0, e.ramp_t0 - e.t_s);
-      band1 = std::max(band1, e.ramp_t1 - e.t_s);
-      ++index;
     }
     plot.bands.push_back({band0, band1, "turn-round"});
     plot.include_zero_y = true;
@@ -225,51 +236,57 @@ Plot stair_rate_plot(const std::vector<RateStair>& stairs, const std::optional<S
   return plot;
 }
 
-std::vector<Plot> flip_plots(const CaptureSeries& series, const CaptureEvents& events,
+std::vector<Plot> flip_plots(const std::vector<AnalysedCapture>& captures,
                              const std::string& context) {
   std::vector<Plot> plots;
-  for (const FlipEvent& f : events.flips) {
-    Plot plot;
-    plot.width_px = 360;
-    plot.height_px = 300;
-    plot.title = std::string("Flip ") + (f.angle_deg > 0 ? "+" : "") + fixed(f.angle_deg, 0) +
-                 "° at " + fixed(f.rate_dps, 0) + " °/s, t " + fixed(f.t_mid, 0) + " s" +
-                 (context.empty() ? "" : " (" + context + ")");
-    if (plot.title.size() > 52) plot.title = plot.title.substr(0, plot.title.find(" ("));
-    plot.x_label = "time from mid-flip (s)";
-    plot.y_label = "velocity change (mm/s)";
-    const double y_ref = f.before.at(f.t_mid);
-    plot.series.push_back({"v across outer axis",
-                           SeriesStyle::line,
-                           palette_color(2),
-                           binned(series.time_s, series.vel_cross_mps, f.before.t0 - 0.2,
-                                  f.after.t1 + 0.2, f.t_mid, y_ref, kMmpsPerMps),
-                           {}});
-    plot.series.push_back({"fits",
-                           SeriesStyle::dashed_line,
-                           "#000000",
-                           fit_points(f.before, f.before.t0, f.t_mid, f.t_mid, y_ref, kMmpsPerMps),
-                           {}});
-    plot.series.push_back({"",
-                           SeriesStyle::dashed_line,
-                           "#000000",
-                           fit_points(f.after, f.t_mid, f.after.t1, f.t_mid, y_ref, kMmpsPerMps),
-                           {}});
-    plot.bands.push_back({f.t_start - f.t_mid, f.t_end - f.t_mid, "flip"});
-    plot.include_zero_y = true;
-    plot.note = "Δv " + fixed(f.step_mps * kMmpsPerMps, 3) + " mm/s → dt_ga " +
-                fixed(f.dt_ga_s * kUsPerS, 1) + " µs";
-    plots.push_back(std::move(plot));
+  for (const AnalysedCapture& capture : captures) {
+    const CaptureSeries& series = capture.series;
+    for (const FlipEvent& f : capture.events.flips) {
+      Plot plot;
+      plot.width_px = 360;
+      plot.height_px = 300;
+      plot.title = std::string("Flip ") + (f.angle_deg > 0 ? "+" : "") + fixed(f.angle_deg, 0) +
+                   "° at " + fixed(f.rate_dps, 0) + " °/s, t " + fixed(f.t_mid, 0) + " s" +
+                   (context.empty() ? "" : " (" + context + ")");
+      if (plot.title.size() > 52) plot.title = plot.title.substr(0, plot.title.find(" ("));
+      plot.x_label = "time from mid-flip (s)";
+      plot.y_label = "velocity change (mm/s)";
+      const double y_ref = f.before.at(f.t_mid);
+      plot.series.push_back({"v across outer axis",
+                             SeriesStyle::line,
+                             palette_color(2),
+                             binned(series.time_s, series.vel_cross_mps, f.before.t0 - 0.2,
+                                    f.after.t1 + 0.2, f.t_mid, y_ref, kMmpsPerMps),
+                             {}});
+      plot.series.push_back(
+          {"fits",
+           SeriesStyle::dashed_line,
+           "#000000",
+           fit_points(f.before, f.before.t0, f.t_mid, f.t_mid, y_ref, kMmpsPerMps),
+           {}});
+      plot.series.push_back({"",
+                             SeriesStyle::dashed_line,
+                             "#000000",
+                             fit_points(f.after, f.t_mid, f.after.t1, f.t_mid, y_ref, kMmpsPerMps),
+                             {}});
+      plot.bands.push_back({f.t_start - f.t_mid, f.t_end - f.t_mid, "flip"});
+      plot.include_zero_y = true;
+      plot.note = "Δv " + fixed(f.step_mps * kMmpsPerMps, 3) + " mm/s → dt_ga " +
+                  fixed(f.dt_ga_s * kUsPerS, 1) + " µs";
+      plots.push_back(std::move(plot));
+    }
   }
   return plots;
 }
 
-std::vector<ReportSection> capture_sections(const CaptureSeries& series,
-                                            const CaptureEvents& events,
+std::vector<ReportSection> capture_sections(const std::vector<AnalysedCapture>& captures,
                                             const CaptureSectionOptions& options) {
   const std::string& ctx = options.context;
-  const std::string of_capture =
-      options.capture_name.empty() ? "" : " Capture: " + options.capture_name + ".";
+  std::string of_capture;
+  for (const AnalysedCapture& c : captures) {
+    of_capture += (of_capture.empty() ? " Captures: " : ", ") + c.name;
+  }
+  if (!of_capture.empty()) of_capture += ".";
   std::vector<ReportSection> sections;
 
   ReportSection heading;
@@ -281,7 +298,7 @@ std::vector<ReportSection> capture_sections(const CaptureSeries& series,
       "windows before and after, extrapolated to the turn-round; the shaded transient is left "
       "out." +
       of_capture;
-  heading.plots = turn_round_plots(series, events, "");
+  heading.plots = turn_round_plots(captures, "");
   if (heading.plots.empty()) heading.notes.push_back("No turn-rounds of the inner axis found.");
   sections.push_back(std::move(heading));
 
@@ -291,7 +308,7 @@ std::vector<ReportSection> capture_sections(const CaptureSeries& series,
       "Mean normalised stair at each inner rate with its standard error, and the line "
       "stair = 2·dt_ge·ω + h: slope 2·dt_ge, intercept h (encoder hysteresis). A stair that does "
       "not scale with the rate shows up as points off the line.";
-  const std::vector<RateStair> rates = stairs_by_rate(events.turn_rounds);
+  const std::vector<RateStair> rates = stairs_by_rate(all_turn_rounds(captures));
   std::optional<StairLine> line = options.line ? options.line : fit_stair_line(rates);
   stair.plots.push_back(stair_rate_plot(rates, line, ""));
   for (const RateStair& r : rates) {
@@ -309,13 +326,15 @@ std::vector<ReportSection> capture_sections(const CaptureSeries& series,
       "relative to the level before it. Dashed: straight-line display fits before and after, "
       "extrapolated to mid-flip; the step is g·Δθ·dt_ga plus an accelerometer-bias term that "
       "does not change sign with the flip direction, so flips of both directions are averaged.";
-  flips.plots = flip_plots(series, events, "");
+  flips.plots = flip_plots(captures, "");
   if (flips.plots.empty()) flips.notes.push_back("No outer flips found.");
   double up_sum = 0, down_sum = 0;
   int up = 0, down = 0;
-  for (const FlipEvent& f : events.flips) {
-    (f.angle_deg > 0 ? up_sum : down_sum) += f.dt_ga_s;
-    (f.angle_deg > 0 ? up : down)++;
+  for (const AnalysedCapture& capture : captures) {
+    for (const FlipEvent& f : capture.events.flips) {
+      (f.angle_deg > 0 ? up_sum : down_sum) += f.dt_ga_s;
+      (f.angle_deg > 0 ? up : down)++;
+    }
   }
   if (up > 0 && down > 0) {
     flips.notes.push_back("Mean of the up-flip and down-flip means (bias term cancels): dt_ga " +

@@ -33,22 +33,26 @@ std::vector<RateStair> stairs_by_rate(const std::vector<TurnRoundEvent>& turn_ro
 // Weighted least-squares line through the points; nullopt with fewer than two rates.
 std::optional<StairLine> fit_stair_line(const std::vector<RateStair>& stairs);
 
-std::vector<Plot> turn_round_plots(const CaptureSeries& series, const CaptureEvents& events,
+// All turn-rounds of all the captures.
+std::vector<TurnRoundEvent> all_turn_rounds(const std::vector<AnalysedCapture>& captures);
+
+// One plot per inner rate, over the turn-rounds of all the captures.
+std::vector<Plot> turn_round_plots(const std::vector<AnalysedCapture>& captures,
                                    const std::string& context);
 Plot stair_rate_plot(const std::vector<RateStair>& stairs, const std::optional<StairLine>& line,
                      const std::string& context);
-std::vector<Plot> flip_plots(const CaptureSeries& series, const CaptureEvents& events,
+// One plot per flip of each capture.
+std::vector<Plot> flip_plots(const std::vector<AnalysedCapture>& captures,
                              const std::string& context);
 
 struct CaptureSectionOptions {
   std::string context;            // "before compensation", "after compensation (verification)"
-  std::string capture_name;       // shown in the explanations
   std::optional<StairLine> line;  // the estimate to draw; else a display fit of the points
 };
 
-// Three sections (turn-rounds, stair against rate, flips) for one capture.
-std::vector<ReportSection> capture_sections(const CaptureSeries& series,
-                                            const CaptureEvents& events,
+// Three sections (turn-rounds, stair against rate, flips) over a set of captures (e.g. one per
+// rate, or one for the whole scheme).
+std::vector<ReportSection> capture_sections(const std::vector<AnalysedCapture>& captures,
                                             const CaptureSectionOptions& options);
 
 }  // namespace hilt::harness

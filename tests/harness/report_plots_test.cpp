@@ -54,7 +54,7 @@ TEST(FitStairLine, RecoversSlopeAndInterceptAndNeedsTwoRates) {
 }
 
 // Inner +360°, -360° at `rate` with heading offset ±ω·dt_ge, then a +180° flip with g·dt_ga·Δθ.
-CaptureSeries scheme(double rate_dps, double dt_ge_s, double dt_ga_s) {
+CaptureSeries scheme_series(double rate_dps, double dt_ge_s, double dt_ga_s) {
   std::vector<rins::NavSample> samples;
   double inner = 0, outer = 0, t = 0, vel = 0;
   auto push = [&](double heading) {
@@ -85,11 +85,16 @@ CaptureSeries scheme(double rate_dps, double dt_ge_s, double dt_ga_s) {
   return to_capture_series(samples);
 }
 
+std::vector<AnalysedCapture> scheme(double rate_dps, double dt_ge_s, double dt_ga_s) {
+  AnalysedCapture c{"synthetic.rins", scheme_series(rate_dps, dt_ge_s, dt_ga_s), {}};
+  c.events = find_capture_events(c.series);
+  return {c};
+}
+
 TEST(TurnRoundPlots, OnePlotPerRateWithDataFitsAndTheStairInTheNote) {
-  const CaptureSeries series = scheme(12.0, 3.5e-4, 5.2e-4);
-  const CaptureEvents events = find_capture_events(series);
-  ASSERT_EQ(events.turn_rounds.size(), 1u);
-  const std::vector<Plot> plots = turn_round_plots(series, events, "test");
+  const std::vector<AnalysedCapture> captures = scheme(12.0, 3.5e-4, 5.2e-4);
+  ASSERT_EQ(captures[0].events.turn_rounds.size(), 1u);
+  const std::vector<Plot> plots = turn_round_plots(captures, "test");
   ASSERT_EQ(plots.size(), 1u);
   const Plot& p = plots[0];
   EXPECT_THAT(p.title, HasSubstr("12.0 °/s (test)"));
@@ -111,9 +116,7 @@ TEST(TurnRoundPlots, OnePlotPerRateWithDataFitsAndTheStairInTheNote) {
 }
 
 TEST(FlipPlots, VelocityStepAndDtGaInTheNote) {
-  const CaptureSeries series = scheme(6.0, 3.5e-4, 5.2e-4);
-  const CaptureEvents events = find_capture_events(series);
-  const std::vector<Plot> plots = flip_plots(series, events, "");
+  const std::vector<Plot> plots = flip_plots(scheme(6.0, 3.5e-4, 5.2e-4), "");
   ASSERT_EQ(plots.size(), 1u);
   EXPECT_THAT(plots[0].title, HasSubstr("Flip +180° at 30 °/s"));
   const double dv_mmps = normal_gravity_mps2(45, 0) * 5.2e-4 * std::numbers::pi * 1e3;
@@ -137,16 +140,19 @@ TEST(StairRatePlot, ErrorBarsAndTheGivenLine) {
 }
 
 TEST(CaptureSections, ThreeSectionsAndNotesWhenNothingIsFound) {
-  const CaptureSeries series = scheme(6.0, 3.5e-4, 5.2e-4);
-  const auto sections =
-      capture_sections(series, find_capture_events(series), {"after compensation", "v.rins", {}});
+  // Two captures, one rate each: one turn-round plot per rate, one stair plot with a line.
+  std::vector<AnalysedCapture> captures = scheme(6.0, 3.5e-4, 5.2e-4);
+  captures.push_back(scheme(12.0, 3.5e-4, 5.2e-4)[0]);
+  const auto sections = capture_sections(captures, {"after compensation", {}});
   ASSERT_EQ(sections.size(), 3u);
   EXPECT_THAT(sections[0].title, HasSubstr("after compensation"));
-  EXPECT_THAT(sections[0].text, HasSubstr("v.rins"));
-  EXPECT_EQ(sections[0].plots.size(), 1u);
-  EXPECT_EQ(sections[2].plots.size(), 1u);
+  EXPECT_THAT(sections[0].text, HasSubstr("synthetic.rins"));
+  EXPECT_EQ(sections[0].plots.size(), 2u);
+  ASSERT_EQ(sections[1].plots.size(), 1u);
+  EXPECT_THAT(sections[1].plots[0].note, HasSubstr("dt_ge = 350.00"));
+  EXPECT_EQ(sections[2].plots.size(), 2u);
 
-  const auto empty = capture_sections(CaptureSeries{}, CaptureEvents{}, {});
+  const auto empty = capture_sections({}, {});
   ASSERT_EQ(empty.size(), 3u);
   EXPECT_THAT(empty[0].notes, ::testing::Contains(HasSubstr("No turn-rounds")));
   EXPECT_THAT(empty[2].notes, ::testing::Contains(HasSubstr("No outer flips")));
