@@ -1,5 +1,11 @@
-find_package(PNG REQUIRED)  # decodes the Chromium screenshot in report_html_test
+# Test support: synthetic capture files and the headless-Chromium screenshot with its pixel counts
+# (libpng decodes the PNG).
+find_package(PNG REQUIRED)
+add_library(hilt_report_test_support STATIC report_test_support.cpp)
+target_link_libraries(hilt_report_test_support PUBLIC hilt::rins_io GTest::gtest PNG::PNG)
+hilt_warnings(hilt_report_test_support)
+
 hilt_test(svg_plot_test SOURCES svg_plot_test.cpp LIBS hilt::report)
-hilt_test(report_html_test SOURCES report_html_test.cpp LIBS hilt::report PNG::PNG)
-hilt_test(report_capture_test SOURCES report_capture_test.cpp LIBS hilt::report)
+hilt_test(report_html_test SOURCES report_html_test.cpp LIBS hilt::report hilt_report_test_support)
+hilt_test(report_capture_test SOURCES report_capture_test.cpp LIBS hilt::report hilt_report_test_support)
 hilt_test(report_plots_test SOURCES report_plots_test.cpp LIBS hilt::report)

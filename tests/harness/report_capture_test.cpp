@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <numbers>
 
+#include "report_test_support.hpp"
+
 namespace hilt::harness {
 namespace {
 
@@ -118,6 +120,26 @@ TEST(FindCaptureEvents, RestOnlyHasNoEvents) {
   const CaptureEvents events = find_capture_events(to_capture_series(samples));
   EXPECT_TRUE(events.turn_rounds.empty());
   EXPECT_TRUE(events.flips.empty());
+}
+
+TEST(FindCaptureEvents, SyntheticCaptureFileThroughTheParser) {
+  const fs::path dir = fs::path(HILT_BINARY_DIR) / "test-output" / "report_capture_test";
+  fs::create_directories(dir);
+  const fs::path path = dir / "synthetic.rins";
+  test_support::SyntheticScheme scheme;
+  scheme.rates_dps = {1.0, 6.0};
+  scheme.dt_ge_s = 2e-4;
+  scheme.dt_ga_s = -3e-4;
+  test_support::write_synthetic_capture(path, scheme);
+  const AnalysedCapture c = analyse_capture(path);
+  EXPECT_EQ(c.series.stats.crc_errors, 0u);
+  EXPECT_EQ(c.series.size(), c.series.stats.nav);
+  ASSERT_EQ(c.events.turn_rounds.size(), 4u);  // one per inner cycle
+  for (const TurnRoundEvent& e : c.events.turn_rounds) {
+    EXPECT_NEAR(e.stair_deg, 2 * e.rate_dps * 2e-4, 1e-6) << e.t_s;  // quantised encoders
+  }
+  ASSERT_EQ(c.events.flips.size(), 4u);
+  for (const FlipEvent& f : c.events.flips) EXPECT_NEAR(f.dt_ga_s, -3e-4, 3e-6) << f.t_mid;
 }
 
 fs::path sample(const char* name) { return fs::path(HILT_SAMPLES_DIR) / name; }

@@ -2,7 +2,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <png.h>
 
 #include <cmath>
 #include <cstdio>
@@ -12,10 +11,13 @@
 #include <memory>
 #include <string>
 
+#include "report_test_support.hpp"
+
 namespace hilt::harness {
 namespace {
 
 namespace fs = std::filesystem;
+using namespace test_support;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -195,65 +197,8 @@ TEST(RenderReportHtml, EmptyReportStillRenders) {
 
 // ---- Rendering in headless Chromium ----
 
-struct PixelCounts {
-  int width = 0;
-  int height = 0;
-  long non_white = 0;
-  long pass_green = 0;  // table cells of passed limits (#c8f0c8)
-  long fail_red = 0;    // table cells of failed limits (#f8c8c8)
-  long banner_red = 0;  // the FAILED banner (#c62828)
-};
-
-bool near(int a, int b) { return std::abs(a - b) <= 6; }
-
-// Decodes the PNG with libpng and counts what a reader would see.
-PixelCounts count_pixels(const fs::path& png_path) {
-  PixelCounts c;
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&image, png_path.c_str())) {
-    ADD_FAILURE() << "cannot read " << png_path << ": " << image.message;
-    return c;
-  }
-  image.format = PNG_FORMAT_RGB;
-  std::vector<png_byte> rgb(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, rgb.data(), 0, nullptr)) {
-    ADD_FAILURE() << "cannot decode " << png_path << ": " << image.message;
-    return c;
-  }
-  c.width = static_cast<int>(image.width);
-  c.height = static_cast<int>(image.height);
-  for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) {
-    const int r = rgb[i], g = rgb[i + 1], b = rgb[i + 2];
-    if (r < 245 || g < 245 || b < 245) ++c.non_white;
-    if (near(r, 0xc8) && near(g, 0xf0) && near(b, 0xc8)) ++c.pass_green;
-    if (near(r, 0xf8) && near(g, 0xc8) && near(b, 0xc8)) ++c.fail_red;
-    if (near(r, 0xc6) && near(g, 0x28) && near(b, 0x28)) ++c.banner_red;
-  }
-  return c;
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
-}
-
-// Screenshots `html_path` into `png_path`; false when chromium failed.
-bool screenshot(const fs::path& html_path, const fs::path& png_path, const fs::path& profile) {
-  fs::remove(png_path);
-  const std::string command =
-      "timeout 120 /usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-quic "
-      "--no-first-run --disable-background-networking --disable-component-update --disable-sync "
-      "--hide-scrollbars --user-data-dir=" +
-      shell_quote(profile.string()) + " --screenshot=" + shell_quote(png_path.string()) +
-      " --window-size=1200,3000 " + shell_quote("file://" + fs::absolute(html_path).string()) +
-      " >" + shell_quote((profile / "chromium.log").string()) + " 2>&1";
-  return std::system(command.c_str()) == 0 && fs::exists(png_path);
-}
-
 TEST(RenderReportHtml, ChromiumScreenshotShowsTablesPlotsAndVerdictColours) {
-  if (!fs::exists("/usr/bin/chromium")) {
+  if (!chromium_available()) {
     GTEST_SKIP() << "/usr/bin/chromium not installed (scripts/dev set-up installs it): "
                     "screenshot check skipped";
   }

@@ -1,0 +1,238 @@
+#include "harness/report.hpp"
+
+#include <chrono>
+#include <ctime>
+#include <fstream>
+#include <system_error>
+
+#include "core/error.hpp"
+#include "core/sha256.hpp"
+#include "harness/report_capture.hpp"
+#include "harness/report_html.hpp"
+#include "harness/report_plots.hpp"
+#include "harness/version.hpp"
+
+namespace hilt::harness {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string now_utc() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+ReportVerdict to_report_verdict(db::Verdict v) {
+  switch (v) {
+    case db::Verdict::pass:
+      return ReportVerdict::pass;
+    case db::Verdict::fail:
+      return ReportVerdict::fail;
+    case db::Verdict::none:
+      return ReportVerdict::none;
+  }
+  return ReportVerdict::none;
+}
+
+// The file an artifact path names: as given (absolute, or relative to the base directory), else
+// relative to the database's directory. nullopt when neither exists.
+std::optional<fs::path> resolve_artifact(const std::string& recorded, const fs::path& db_path,
+                                         const ReportOptions& options) {
+  const fs::path path(recorded);
+  std::error_code ec;
+  if (path.is_absolute()) {
+    if (fs::exists(path, ec)) return path;
+    return std::nullopt;
+  }
+  const fs::path base =
+      options.artifact_base_dir.empty() ? fs::current_path() : options.artifact_base_dir;
+  if (fs::exists(base / path, ec)) return base / path;
+  const fs::path beside_db = db_path.parent_path() / path;
+  if (fs::exists(beside_db, ec)) return beside_db;
+  return std::nullopt;
+}
+
+ReportTraceability traceability(const db::RunRecord& r) {
+  ReportTraceability t;
+  t.run_id = std::to_string(r.summary.id);
+  t.unit_serial = r.summary.unit_serial;
+  t.unit_model = r.summary.unit_model;
+  t.station_name = r.summary.station_name;
+  t.station_description = r.station_description;
+  t.station_config_sha256 = r.station_config_sha256;
+  t.procedure_name = r.summary.procedure_name;
+  t.procedure_version = r.summary.procedure_version;
+  t.procedure_sha256 = r.procedure_sha256;
+  t.software_version = r.software_version;
+  t.git_hash = r.git_hash;
+  t.host = r.host + (r.pid != 0 ? " (pid " + std::to_string(r.pid) + ")" : "");
+  t.operator_name = r.summary.operator_name;
+  t.start_utc = r.summary.start_utc;
+  t.end_utc = r.summary.end_utc;
+  t.status = std::string(db::to_string(r.summary.status));
+  t.reason = r.summary.reason;
+  return t;
+}
+
+// Loads and analyses the captures of one kind; problems become warnings.
+std::vector<AnalysedCapture> analyse_captures(const db::RunRecord& record, std::string_view kind,
+                                              const fs::path& db_path, const ReportOptions& options,
+                                              std::vector<std::string>& warnings) {
+  std::vector<AnalysedCapture> captures;
+  for (const db::ArtifactRecord& a : record.artifacts) {
+    if (a.artifact.kind != kind) continue;
+    const std::string& recorded = a.artifact.path;
+    const std::optional<fs::path> file = resolve_artifact(recorded, db_path, options);
+    if (!file) {
+      warnings.push_back(std::string(kind) + " " + recorded +
+                         " not found: its plots are missing from this report");
+      continue;
+    }
+    try {
+      if (!a.artifact.sha256.empty()) {
+        const std::string sha = sha256_file_hex(*file);
+        if (sha != a.artifact.sha256) {
+          warnings.push_back(std::string(kind) + " " + file->string() +
+                             " has changed since it was recorded (sha256 " + sha + ", recorded " +
+                             a.artifact.sha256 + "): plotted anyway, do not trust it");
+        }
+      }
+      AnalysedCapture capture = analyse_capture(*file);
+      capture.name = recorded;
+      if (capture.series.size() == 0) {
+        warnings.push_back(std::string(kind) + " " + recorded + " holds no NAV frames");
+      }
+      captures.push_back(std::move(capture));
+    } catch (const hilt::Error& e) {
+      warnings.push_back(std::string(kind) + " " + recorded +
+                         " could not be analysed: " + e.what());
+    }
+  }
+  return captures;
+}
+
+}  // namespace
+
+std::string report_file_name(db::RunId run) {
+  return "run-" + std::to_string(run) + "-report.html";
+}
+
+ReportData build_run_report(const db::ResultsStore& store, db::RunId run,
+                            const ReportOptions& options) {
+  const db::RunRecord record = store.run(run);
+  ReportData data;
+  data.trace = traceability(record);
+  data.title = "hilt run " + data.trace.run_id + " \u2014 unit " +
+               (data.trace.unit_serial.empty() ? "?" : data.trace.unit_serial) + " \u2014 " +
+               data.trace.procedure_name;
+  data.generated_utc = now_utc();
+  data.generator = std::string("hilt ") + kVersion + " (" + kGitHash + ")";
+
+  for (const db::StepRecord& s : record.steps) {
+    data.steps.push_back(
+        {s.index, s.name, std::string(db::to_string(s.status)), s.start_utc, s.end_utc, s.message});
+    for (const db::MeasurementRecord& mr : s.measurements) {
+      const db::Measurement& m = mr.measurement;
+      data.measurements.push_back({s.index, s.name, m.name, m.value, m.std_error, m.unit, m.low,
+                                   m.high, m.expected, to_report_verdict(m.verdict)});
+    }
+  }
+  for (const db::ArtifactRecord& a : record.artifacts) {
+    data.artifacts.push_back(
+        {a.artifact.kind, a.artifact.path, a.artifact.size_bytes, a.artifact.sha256});
+  }
+
+  switch (record.summary.status) {
+    case db::RunStatus::running:
+      data.warnings.push_back(
+          "The run is still running (or its process died and no later open of the database has "
+          "marked it interrupted yet): this report shows what was committed so far.");
+      break;
+    case db::RunStatus::interrupted:
+    case db::RunStatus::aborted:
+    case db::RunStatus::error:
+      data.warnings.push_back("The run did not complete (" +
+                              std::string(db::to_string(record.summary.status)) +
+                              "): the verdict covers only the steps that finished.");
+      break;
+    default:
+      break;
+  }
+
+  const std::vector<AnalysedCapture> before =
+      analyse_captures(record, kCaptureArtifact, store.path(), options, data.warnings);
+  const std::vector<AnalysedCapture> after =
+      analyse_captures(record, kVerifyCaptureArtifact, store.path(), options, data.warnings);
+  if (before.empty() && after.empty()) {
+    data.warnings.push_back("No capture of this run could be read: the report has no plots.");
+  }
+  if (!before.empty()) {
+    for (ReportSection& s : capture_sections(before, {"before compensation", std::nullopt})) {
+      data.sections.push_back(std::move(s));
+    }
+  }
+  if (!after.empty()) {
+    for (ReportSection& s :
+         capture_sections(after, {"after compensation (verification)", std::nullopt})) {
+      data.sections.push_back(std::move(s));
+    }
+  }
+  return data;
+}
+
+fs::path default_report_dir(const db::ResultsStore& store, db::RunId run,
+                            const ReportOptions& options) {
+  const db::RunRecord record = store.run(run);
+  for (const db::ArtifactRecord& a : record.artifacts) {
+    if (a.artifact.kind != kCaptureArtifact && a.artifact.kind != kVerifyCaptureArtifact) continue;
+    if (auto file = resolve_artifact(a.artifact.path, store.path(), options)) {
+      return file->parent_path().empty() ? fs::current_path() : file->parent_path();
+    }
+  }
+  return fs::current_path();
+}
+
+fs::path write_run_report(db::ResultsStore& store, db::RunId run, const fs::path& out_dir,
+                          const ReportOptions& options) {
+  const ReportData data = build_run_report(store, run, options);
+  const std::string html = render_report_html(data);
+
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec)
+    throw hilt::Error("cannot create report directory " + out_dir.string() + ": " + ec.message());
+  const fs::path path = fs::absolute(out_dir / report_file_name(run)).lexically_normal();
+  const fs::path tmp = fs::path(path.string() + ".tmp");
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out.write(html.data(), static_cast<std::streamsize>(html.size()));
+    out.close();
+    if (!out) {
+      fs::remove(tmp, ec);
+      throw hilt::Error("cannot write report " + tmp.string());
+    }
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw hilt::Error("cannot rename report " + tmp.string() + " to " + path.string());
+  }
+
+  const std::string sha = sha256_hex(html);
+  const db::RunRecord record = store.run(run);
+  const db::ArtifactRecord* newest = nullptr;
+  for (const db::ArtifactRecord& a : record.artifacts) {
+    if (a.artifact.kind == kReportArtifact && a.artifact.path == path.string()) newest = &a;
+  }
+  if (newest == nullptr || newest->artifact.sha256 != sha) {
+    store.add_artifact(run, {std::string(kReportArtifact), path.string(),
+                             static_cast<std::int64_t>(html.size()), sha});
+  }
+  return path;
+}
+
+}  // namespace hilt::harness
