@@ -1,0 +1,199 @@
+#include "harness/report.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/sha256.hpp"
+#include "report_test_support.hpp"
+
+namespace hilt::harness {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using namespace test_support;
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t pos = text.find(what); pos != std::string::npos;
+       pos = text.find(what, pos + 1)) {
+    ++n;
+  }
+  return n;
+}
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A fresh directory per test under the build tree (kept for inspection after the run).
+fs::path test_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::path(HILT_BINARY_DIR) / "test-output" / "report_test" / info->name();
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+db::Artifact capture_artifact(std::string kind, const fs::path& path) {
+  return {std::move(kind), path.string(), static_cast<std::int64_t>(fs::file_size(path)),
+          sha256_file_hex(path)};
+}
+
+// A finished acceptance-like run: estimate step (pass), verify step (one fail), two captures.
+struct Fixture {
+  fs::path dir;
+  db::ResultsStore store;
+  db::RunId run = 0;
+};
+
+Fixture make_run(const fs::path& dir, bool with_captures = true) {
+  Fixture f{dir, db::ResultsStore::open(dir / "hilt.db"), 0};
+  const db::UnitId unit = f.store.upsert_unit({"SN-0042", "RINS-2A"});
+  const db::StationId station =
+      f.store.upsert_station({"sim-default", "in-process simulated rig", std::string(64, '1')});
+  const db::ProcedureId procedure =
+      f.store.upsert_procedure({"acceptance", "1.0", std::string(64, '2'), "name: acceptance\n"});
+  f.run = f.store.begin_run({unit, station, procedure, "Ada O'Neil", "0.1.0", "feedc0ffee12", ""});
+  const db::StepId estimate = f.store.begin_step(f.run, 3, "estimate");
+  f.store.add_measurement(f.run, estimate,
+                          {"dt_ge", 3.5e-4, "s", -2e-3, 2e-3, {}, 1e-7, db::Verdict::pass});
+  f.store.add_measurement(f.run, estimate, {"linear", 1, "", {}, {}, true, {}, db::Verdict::pass});
+  f.store.finish_step(estimate, db::StepStatus::passed, "");
+  const db::StepId verify = f.store.begin_step(f.run, 5, "verify");
+  f.store.add_measurement(f.run, verify,
+                          {"dt_ge_after", 2.2e-5, "s", -1e-5, 1e-5, {}, 1e-7, db::Verdict::fail});
+  f.store.finish_step(verify, db::StepStatus::failed, "residual dt_ge above 10 µs");
+  if (with_captures) {
+    SyntheticScheme before;
+    write_synthetic_capture(dir / "capture.rins", before);
+    f.store.add_artifact(f.run, capture_artifact("capture", dir / "capture.rins"));
+    SyntheticScheme after;
+    after.dt_ge_s = 2.2e-5;
+    after.dt_ga_s = 4e-6;
+    write_synthetic_capture(dir / "verify.rins", after);
+    f.store.add_artifact(f.run, capture_artifact("capture-verify", dir / "verify.rins"));
+  }
+  f.store.finish_run(f.run, db::RunStatus::failed, "limit dt_ge_after failed");
+  return f;
+}
+
+TEST(WriteRunReport, WritesEveryBlockAndRecordsItself) {
+  Fixture f = make_run(test_dir());
+  const fs::path path = write_run_report(f.store, f.run, f.dir / "out");
+  EXPECT_EQ(path, fs::absolute(f.dir / "out" / report_file_name(f.run)).lexically_normal());
+  ASSERT_TRUE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(path.string() + ".tmp"));
+  const std::string html = read_file(path);
+
+  EXPECT_THAT(html, HasSubstr("banner failed"));
+  EXPECT_THAT(html, HasSubstr("limit dt_ge_after failed"));
+  for (const std::string& field :
+       {std::string("SN-0042"), std::string("RINS-2A"), std::string("sim-default"),
+        std::string(64, '1'), std::string(64, '2'), std::string("feedc0ffee12"),
+        std::string("Ada O&#39;Neil"), std::string("acceptance v1.0"),
+        sha256_file_hex(f.dir / "capture.rins")}) {
+    EXPECT_THAT(html, HasSubstr(field)) << field;
+  }
+  EXPECT_EQ(count(html, "<td class=\"pass\">PASS</td>"), 2u);
+  EXPECT_EQ(count(html, "<td class=\"fail\">FAIL</td>"), 1u);
+  EXPECT_THAT(html, HasSubstr("residual dt_ge above 10 µs"));
+  // Per capture: a turn-round plot at 6 and at 12 °/s, the stair plot, four flips.
+  EXPECT_EQ(count(html, "<svg"), 2u * (2 + 1 + 4));
+  EXPECT_THAT(html, HasSubstr("before compensation"));
+  EXPECT_THAT(html, HasSubstr("after compensation (verification)"));
+  EXPECT_THAT(html, HasSubstr("dt_ge = 350.00 ± 0.00 µs"));  // display fit, exact synthetic data
+  EXPECT_THAT(html, HasSubstr("dt_ge = 22.00 ± 0.00 µs"));
+  EXPECT_THAT(html, Not(HasSubstr("Warnings")));
+
+  const db::RunRecord record = f.store.run(f.run);
+  ASSERT_EQ(record.artifacts.size(), 3u);
+  const db::Artifact& report = record.artifacts.back().artifact;
+  EXPECT_EQ(report.kind, "report");
+  EXPECT_EQ(report.path, path.string());
+  EXPECT_EQ(report.size_bytes, static_cast<std::int64_t>(fs::file_size(path)));
+  EXPECT_EQ(report.sha256, sha256_file_hex(path));
+}
+
+TEST(WriteRunReport, MissingAndChangedCapturesAreWarningsNotErrors) {
+  const fs::path dir = test_dir();
+  Fixture f = make_run(dir, false);
+  f.store.add_artifact(f.run, {"capture", (dir / "gone.rins").string(), 10, std::string(64, 'e')});
+  SyntheticScheme scheme;
+  scheme.rates_dps = {6.0};
+  write_synthetic_capture(dir / "changed.rins", scheme);
+  db::Artifact changed = capture_artifact("capture-verify", dir / "changed.rins");
+  changed.sha256 = std::string(64, '0');
+  f.store.add_artifact(f.run, changed);
+  std::ofstream(dir / "garbage.rins") << "not a capture";
+  f.store.add_artifact(f.run, capture_artifact("capture", dir / "garbage.rins"));
+
+  const std::string html = read_file(write_run_report(f.store, f.run, dir));
+  EXPECT_THAT(html, HasSubstr("Warnings"));
+  EXPECT_THAT(html, HasSubstr("gone.rins not found"));
+  EXPECT_THAT(html, HasSubstr("has changed since it was recorded"));
+  EXPECT_THAT(html, HasSubstr("garbage.rins holds no NAV frames"));
+  EXPECT_THAT(html, HasSubstr("after compensation (verification)"));  // still plotted
+}
+
+TEST(WriteRunReport, RelativeCapturePathsResolveBesideTheDatabase) {
+  const fs::path dir = test_dir();
+  Fixture f = make_run(dir, false);
+  write_synthetic_capture(dir / "relative.rins", {});
+  db::Artifact a = capture_artifact("capture", dir / "relative.rins");
+  a.path = "relative.rins";  // not under the current directory of the test
+  f.store.add_artifact(f.run, a);
+  const std::string html = read_file(write_run_report(f.store, f.run, dir / "out"));
+  EXPECT_THAT(html, Not(HasSubstr("not found")));
+  EXPECT_THAT(html, HasSubstr("Turn-rounds at 12.0 °/s"));
+  EXPECT_EQ(default_report_dir(f.store, f.run), dir);
+}
+
+TEST(WriteRunReport, UnknownRunThrowsAndWritesNothing) {
+  const fs::path dir = test_dir();
+  Fixture f = make_run(dir, false);
+  EXPECT_THROW(write_run_report(f.store, f.run + 100, dir / "out"), db::RunNotFound);
+  EXPECT_FALSE(fs::exists(dir / "out" / report_file_name(f.run + 100)));
+}
+
+TEST(WriteRunReport, RunningRunIsReportedWithAWarning) {
+  const fs::path dir = test_dir();
+  db::ResultsStore store = db::ResultsStore::open(dir / "hilt.db");
+  const db::RunId run =
+      store.begin_run({store.upsert_unit({"SN-1", ""}), store.upsert_station({"s", "", ""}),
+                       store.upsert_procedure({"p", "1", "", ""}), "", "", "", ""});
+  const ReportData data = build_run_report(store, run);
+  EXPECT_EQ(data.trace.status, "running");
+  EXPECT_THAT(data.warnings, ::testing::Contains(HasSubstr("still running")));
+  EXPECT_THAT(data.warnings, ::testing::Contains(HasSubstr("no plots")));
+}
+
+TEST(WriteRunReport, ChromiumScreenshotOfARealRunIsNotBlank) {
+  if (!chromium_available()) {
+    GTEST_SKIP() << "/usr/bin/chromium not installed (scripts/dev set-up installs it): "
+                    "screenshot check skipped";
+  }
+  Fixture f = make_run(test_dir());
+  const fs::path html = write_run_report(f.store, f.run, f.dir);
+  const fs::path png = f.dir / "report.png";
+  ASSERT_TRUE(screenshot(html, png, f.dir / "profile"))
+      << "chromium failed; see " << f.dir / "profile" / "chromium.log";
+  const PixelCounts c = count_pixels(png);
+  ASSERT_EQ(c.width, 1200);
+  ASSERT_EQ(c.height, 3000);
+  EXPECT_GT(static_cast<double>(c.non_white) / (1200.0 * 3000.0), 0.02) << c.non_white;
+  EXPECT_GT(c.banner_red, 1000) << "FAILED banner not rendered";
+  EXPECT_GT(c.pass_green, 2 * 200) << "pass cells not rendered green";
+  EXPECT_GT(c.fail_red, 200) << "fail cell not rendered red";
+}
+
+}  // namespace
+}  // namespace hilt::harness
