@@ -28,7 +28,9 @@ td.none { color: #666; }
 .plots { display: flex; flex-wrap: wrap; gap: 12px; }
 .plots svg { border: 1px solid #ddd; }
 .notes { font-size: 12px; color: #555; }
+table.trace, table.artifacts { width: 100%; table-layout: fixed; }
 table.trace th { width: 190px; }
+table.artifacts col.kind { width: 110px; } table.artifacts col.size { width: 110px; } table.artifacts col.sha { width: 520px; }
 footer { margin-top: 30px; font-size: 11px; color: #777; }
 )css";
 
@@ -124,7 +126,10 @@ void render_artifacts(std::string& out, const ReportData& data) {
     out += "<p class=\"notes\">No artifacts recorded.</p>\n";
     return;
   }
-  out += "<table><tr><th>kind</th><th>path</th><th>size (bytes)</th><th>sha256</th></tr>\n";
+  out +=
+      "<table class=\"artifacts\"><colgroup><col class=\"kind\"><col><col class=\"size\">"
+      "<col class=\"sha\"></colgroup>\n<tr><th>kind</th><th>path</th><th>size (bytes)</th>"
+      "<th>sha256</th></tr>\n";
   for (const ReportArtifact& a : data.artifacts) {
     out += "<tr><td>" + esc(a.kind) + "</td><td class=\"mono\">" + esc(a.path) +
            "</td><td class=\"num\">" + std::to_string(a.size_bytes) + "</td><td class=\"mono\">" +

@@ -8,8 +8,10 @@ namespace hilt::harness {
 namespace {
 
 constexpr double kRateGroupTolerance = 0.02;  // rates within 2 % are one group
-constexpr int kPointsPerEvent = 300;          // decimation of each event's window
-constexpr std::size_t kLabelledEvents = 6;    // legend entries per plot; the rest are summarised
+constexpr int kPointsPerEvent = 300;          // decimation of each event's window...
+constexpr int kPointsPerPlot = 1800;          // ...and of a plot overlaying many events
+constexpr int kMinPointsPerEvent = 80;
+constexpr std::size_t kLabelledEvents = 6;  // legend entries per plot; the rest are summarised
 constexpr double kMdegPerDeg = 1e3;
 constexpr double kMmpsPerMps = 1e3;
 constexpr double kUsPerS = 1e6;
@@ -24,12 +26,13 @@ const char* dir_name(int dir) { return dir > 0 ? "fwd" : "bwd"; }
 
 // Bin means of y over [t0, t1] (absolute times), mapped to (t − t_ref, scale·(y − y_ref)).
 std::vector<PlotPoint> binned(const std::vector<double>& t, const std::vector<double>& y, double t0,
-                              double t1, double t_ref, double y_ref, double scale) {
+                              double t1, double t_ref, double y_ref, double scale,
+                              int points = kPointsPerEvent) {
   std::vector<PlotPoint> out;
   const auto i0 = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t0) - t.begin());
   const auto i1 = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), t1) - t.begin());
   if (i1 <= i0) return out;
-  const double bin_s = std::max((t1 - t0) / kPointsPerEvent, 1e-9);
+  const double bin_s = std::max((t1 - t0) / std::max(points, 1), 1e-9);
   double sum_t = 0, sum_y = 0;
   int n = 0;
   double bin_end = t[i0] + bin_s;
@@ -154,6 +157,8 @@ std::vector<Plot> turn_round_plots(const std::vector<AnalysedCapture>& captures,
     plot.y_label = "normalised heading change (mdeg)";
     double band0 = 0, band1 = 0;
     std::size_t index = 0;
+    const int points_per_event =
+        std::clamp(kPointsPerPlot / std::max(rate.events, 1), kMinPointsPerEvent, kPointsPerEvent);
     for (const AnalysedCapture& capture : captures) {
       const CaptureSeries& series = capture.series;
       for (const TurnRoundEvent& e : capture.events.turn_rounds) {
@@ -172,7 +177,7 @@ std::vector<Plot> turn_round_plots(const std::vector<AnalysedCapture>& captures,
                                SeriesStyle::points,
                                color,
                                binned(series.time_s, series.heading_deg, e.before.t0 - 0.2,
-                                      e.after.t1 + 0.2, e.t_s, y_ref, scale),
+                                      e.after.t1 + 0.2, e.t_s, y_ref, scale, points_per_event),
                                {}});
         plot.series.push_back({index == 0 ? "fits before / after (dashed)" : "",
                                SeriesStyle::dashed_line,
