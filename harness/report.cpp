@@ -171,13 +171,14 @@ ReportData build_run_report(const db::ResultsStore& store, db::RunId run,
     data.warnings.push_back("No capture of this run could be read: the report has no plots.");
   }
   if (!before.empty()) {
-    for (ReportSection& s : capture_sections(before, {"before compensation", std::nullopt})) {
+    for (ReportSection& s :
+         capture_sections(before, {"before compensation", std::nullopt, std::nullopt})) {
       data.sections.push_back(std::move(s));
     }
   }
   if (!after.empty()) {
-    for (ReportSection& s :
-         capture_sections(after, {"after compensation (verification)", std::nullopt})) {
+    for (ReportSection& s : capture_sections(
+             after, {"after compensation (verification)", std::nullopt, std::nullopt})) {
       data.sections.push_back(std::move(s));
     }
   }

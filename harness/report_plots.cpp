@@ -12,6 +12,9 @@ constexpr int kPointsPerEvent = 300;          // decimation of each event's wind
 constexpr int kPointsPerPlot = 1800;          // ...and of a plot overlaying many events
 constexpr int kMinPointsPerEvent = 80;
 constexpr std::size_t kLabelledEvents = 6;  // legend entries per plot; the rest are summarised
+constexpr double kMaxTurnRoundSideS = 8.0;  // plotted each side of a turn-round at most
+constexpr double kMaxFlipSideS = 12.0;      // and of a flip
+constexpr double kDataPadS = 0.2;           // data shown beyond the ends of the fit lines
 constexpr double kMdegPerDeg = 1e3;
 constexpr double kMmpsPerMps = 1e3;
 constexpr double kUsPerS = 1e6;
@@ -173,21 +176,23 @@ std::vector<Plot> turn_round_plots(const std::vector<AnalysedCapture>& captures,
         } else if (index == kLabelledEvents) {
           label = "and more turn-rounds";
         }
+        const double from = std::max(e.before.t0, e.ramp_t0 - kMaxTurnRoundSideS);
+        const double to = std::min(e.after.t1, e.ramp_t1 + kMaxTurnRoundSideS);
         plot.series.push_back({label,
                                SeriesStyle::points,
                                color,
-                               binned(series.time_s, series.heading_deg, e.before.t0 - 0.2,
-                                      e.after.t1 + 0.2, e.t_s, y_ref, scale, points_per_event),
+                               binned(series.time_s, series.heading_deg, from - kDataPadS,
+                                      to + kDataPadS, e.t_s, y_ref, scale, points_per_event),
                                {}});
         plot.series.push_back({index == 0 ? "fits before / after (dashed)" : "",
                                SeriesStyle::dashed_line,
                                "#000000",
-                               fit_points(e.before, e.before.t0, e.t_s, e.t_s, y_ref, scale),
+                               fit_points(e.before, from, e.t_s, e.t_s, y_ref, scale),
                                {}});
         plot.series.push_back({"",
                                SeriesStyle::dashed_line,
                                "#000000",
-                               fit_points(e.after, e.t_s, e.after.t1, e.t_s, y_ref, scale),
+                               fit_points(e.after, e.t_s, to, e.t_s, y_ref, scale),
                                {}});
         band0 = std::min(band0, e.ramp_t0 - e.t_s);
         band1 = std::max(band1, e.ramp_t1 - e.t_s);
@@ -214,8 +219,7 @@ Plot stair_rate_plot(const std::vector<RateStair>& stairs, const std::optional<S
   plot.y_label = "stair (mdeg)";
   plot.include_zero_x = true;
   plot.include_zero_y = true;
-  PlotSeries points{
-      "stairs (display fits) ± 1σ", SeriesStyle::error_bars, palette_color(0), {}, {}};
+  PlotSeries points{"per-rate stairs ± 1σ", SeriesStyle::error_bars, palette_color(0), {}, {}};
   double max_rate = 0;
   for (const RateStair& s : stairs) {
     points.points.push_back({s.rate_dps, s.stair_deg * kMdegPerDeg});
@@ -257,22 +261,23 @@ std::vector<Plot> flip_plots(const std::vector<AnalysedCapture>& captures,
       plot.x_label = "time from mid-flip (s)";
       plot.y_label = "velocity change (mm/s)";
       const double y_ref = f.before.at(f.t_mid);
+      const double from = std::max(f.before.t0, f.t_start - kMaxFlipSideS);
+      const double to = std::min(f.after.t1, f.t_end + kMaxFlipSideS);
       plot.series.push_back({"v across outer axis",
                              SeriesStyle::line,
                              palette_color(2),
-                             binned(series.time_s, series.vel_cross_mps, f.before.t0 - 0.2,
-                                    f.after.t1 + 0.2, f.t_mid, y_ref, kMmpsPerMps),
+                             binned(series.time_s, series.vel_cross_mps, from - kDataPadS,
+                                    to + kDataPadS, f.t_mid, y_ref, kMmpsPerMps),
                              {}});
-      plot.series.push_back(
-          {"fits",
-           SeriesStyle::dashed_line,
-           "#000000",
-           fit_points(f.before, f.before.t0, f.t_mid, f.t_mid, y_ref, kMmpsPerMps),
-           {}});
+      plot.series.push_back({"fits",
+                             SeriesStyle::dashed_line,
+                             "#000000",
+                             fit_points(f.before, from, f.t_mid, f.t_mid, y_ref, kMmpsPerMps),
+                             {}});
       plot.series.push_back({"",
                              SeriesStyle::dashed_line,
                              "#000000",
-                             fit_points(f.after, f.t_mid, f.after.t1, f.t_mid, y_ref, kMmpsPerMps),
+                             fit_points(f.after, f.t_mid, to, f.t_mid, y_ref, kMmpsPerMps),
                              {}});
       plot.bands.push_back({f.t_start - f.t_mid, f.t_end - f.t_mid, "flip"});
       plot.include_zero_y = true;
@@ -313,7 +318,8 @@ std::vector<ReportSection> capture_sections(const std::vector<AnalysedCapture>& 
       "Mean normalised stair at each inner rate with its standard error, and the line "
       "stair = 2·dt_ge·ω + h: slope 2·dt_ge, intercept h (encoder hysteresis). A stair that does "
       "not scale with the rate shows up as points off the line.";
-  const std::vector<RateStair> rates = stairs_by_rate(all_turn_rounds(captures));
+  const std::vector<RateStair> rates =
+      options.rates ? *options.rates : stairs_by_rate(all_turn_rounds(captures));
   std::optional<StairLine> line = options.line ? options.line : fit_stair_line(rates);
   stair.plots.push_back(stair_rate_plot(rates, line, ""));
   for (const RateStair& r : rates) {

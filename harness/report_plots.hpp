@@ -48,6 +48,7 @@ std::vector<Plot> flip_plots(const std::vector<AnalysedCapture>& captures,
 struct CaptureSectionOptions {
   std::string context;            // "before compensation", "after compensation (verification)"
   std::optional<StairLine> line;  // the estimate to draw; else a display fit of the points
+  std::optional<std::vector<RateStair>> rates;  // the estimator's per-rate stairs; else the events'
 };
 
 // Three sections (turn-rounds, stair against rate, flips) over a set of captures (e.g. one per

@@ -143,7 +143,7 @@ TEST(CaptureSections, ThreeSectionsAndNotesWhenNothingIsFound) {
   // Two captures, one rate each: one turn-round plot per rate, one stair plot with a line.
   std::vector<AnalysedCapture> captures = scheme(6.0, 3.5e-4, 5.2e-4);
   captures.push_back(scheme(12.0, 3.5e-4, 5.2e-4)[0]);
-  const auto sections = capture_sections(captures, {"after compensation", {}});
+  const auto sections = capture_sections(captures, {"after compensation", {}, {}});
   ASSERT_EQ(sections.size(), 3u);
   EXPECT_THAT(sections[0].title, HasSubstr("after compensation"));
   EXPECT_THAT(sections[0].text, HasSubstr("synthetic.rins"));
