@@ -32,6 +32,7 @@ table.trace, table.artifacts { width: 100%; table-layout: fixed; }
 table.trace th { width: 190px; }
 table.artifacts col.kind { width: 110px; } table.artifacts col.size { width: 110px; } table.artifacts col.sha { width: 520px; }
 footer { margin-top: 30px; font-size: 11px; color: #777; }
+@media print { body { margin: 0; } svg, tr, .banner { break-inside: avoid; } h2 { break-after: avoid; } }
 )css";
 
 std::string esc(const std::string& text) { return escape_xml(text); }

@@ -309,6 +309,17 @@ std::vector<ReportSection> capture_sections(const std::vector<AnalysedCapture>& 
       "out." +
       of_capture;
   heading.plots = turn_round_plots(captures, "");
+  for (const AnalysedCapture& c : captures) {
+    const rins::LinkStats& st = c.series.stats;
+    const double duration_s =
+        c.series.size() > 1 ? c.series.time_s.back() - c.series.time_s.front() : 0.0;
+    heading.notes.push_back(c.name + ": " + std::to_string(st.nav) + " NAV frames over " +
+                            fixed(duration_s, 1) + " s, " + std::to_string(st.crc_errors) +
+                            " CRC errors, " + std::to_string(st.counter_gaps) + " counter gaps, " +
+                            std::to_string(st.bytes_skipped) + " bytes skipped; " +
+                            std::to_string(c.events.turn_rounds.size()) + " turn-rounds, " +
+                            std::to_string(c.events.flips.size()) + " flips plotted");
+  }
   if (heading.plots.empty()) heading.notes.push_back("No turn-rounds of the inner axis found.");
   sections.push_back(std::move(heading));
 

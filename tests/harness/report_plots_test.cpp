@@ -151,6 +151,10 @@ TEST(CaptureSections, ThreeSectionsAndNotesWhenNothingIsFound) {
   ASSERT_EQ(sections[1].plots.size(), 1u);
   EXPECT_THAT(sections[1].plots[0].note, HasSubstr("dt_ge = 350.00"));
   EXPECT_EQ(sections[2].plots.size(), 2u);
+  ASSERT_EQ(sections[0].notes.size(), 2u);  // one line per capture
+  EXPECT_THAT(sections[0].notes[0], HasSubstr("synthetic.rins: "));
+  EXPECT_THAT(sections[0].notes[0], HasSubstr("0 CRC errors"));
+  EXPECT_THAT(sections[0].notes[0], HasSubstr("1 turn-rounds, 1 flips plotted"));
 
   const auto empty = capture_sections({}, {});
   ASSERT_EQ(empty.size(), 3u);
