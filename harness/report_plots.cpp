@@ -20,6 +20,7 @@ constexpr double kMmpsPerMps = 1e3;
 constexpr double kUsPerS = 1e6;
 
 std::string fixed(double value, int decimals) {
+  if (std::abs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0;  // no "-0.0000"
   char buffer[48];
   std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
   return buffer;

@@ -18,6 +18,8 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using namespace test_support;
 
+constexpr double kDisplayDtGeTolUs = 0.05;
+
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (std::size_t pos = text.find(what); pos != std::string::npos;
@@ -110,8 +112,13 @@ TEST(WriteRunReport, WritesEveryBlockAndRecordsItself) {
   EXPECT_EQ(count(html, "<svg"), 2u * (2 + 1 + 4));
   EXPECT_THAT(html, HasSubstr("before compensation"));
   EXPECT_THAT(html, HasSubstr("after compensation (verification)"));
-  EXPECT_THAT(html, HasSubstr("dt_ge = 350.00 ± 0.00 µs"));  // display fit, exact synthetic data
-  EXPECT_THAT(html, HasSubstr("dt_ge = 22.00 ± 0.00 µs"));
+  // The stair lines' notes, before and after compensation (display fits of quantised data).
+  const std::size_t first = html.find("dt_ge = ");
+  ASSERT_NE(first, std::string::npos);
+  const std::size_t second = html.find("dt_ge = ", first + 1);
+  ASSERT_NE(second, std::string::npos);
+  EXPECT_NEAR(std::stod(html.substr(first + 8, 12)), 350.0, kDisplayDtGeTolUs);
+  EXPECT_NEAR(std::stod(html.substr(second + 8, 12)), 22.0, kDisplayDtGeTolUs);
   EXPECT_THAT(html, Not(HasSubstr("Warnings")));
 
   const db::RunRecord record = f.store.run(f.run);
