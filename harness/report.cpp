@@ -93,7 +93,7 @@ std::vector<AnalysedCapture> analyse_captures(const db::RunRecord& record, std::
       continue;
     }
     try {
-      if (!a.artifact.sha256.empty()) {
+      if (options.verify_capture_hashes && !a.artifact.sha256.empty()) {
         const std::string sha = sha256_file_hex(*file);
         if (sha != a.artifact.sha256) {
           warnings.push_back(std::string(kind) + " " + file->string() +

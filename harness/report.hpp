@@ -22,6 +22,10 @@ struct ReportOptions {
   // Relative artifact paths are looked up against this directory (empty: the current one), then
   // against the database file's directory.
   std::filesystem::path artifact_base_dir;
+  // Check each capture's sha256 against the recorded one before plotting (a changed file becomes
+  // a warning). `hilt run`, which has just recorded the hashes, may skip it: it costs about 1 s
+  // per 100 MB.
+  bool verify_capture_hashes = true;
 };
 
 // Everything the page shows for `run`. A missing, changed or unreadable capture becomes a warning

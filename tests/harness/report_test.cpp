@@ -149,6 +149,11 @@ TEST(WriteRunReport, MissingAndChangedCapturesAreWarningsNotErrors) {
   EXPECT_THAT(html, HasSubstr("has changed since it was recorded"));
   EXPECT_THAT(html, HasSubstr("garbage.rins holds no NAV frames"));
   EXPECT_THAT(html, HasSubstr("after compensation (verification)"));  // still plotted
+
+  ReportOptions trusting;
+  trusting.verify_capture_hashes = false;
+  const ReportData unchecked = build_run_report(f.store, f.run, trusting);
+  EXPECT_THAT(unchecked.warnings, Not(::testing::Contains(HasSubstr("has changed"))));
 }
 
 TEST(WriteRunReport, RelativeCapturePathsResolveBesideTheDatabase) {
