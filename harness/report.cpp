@@ -223,6 +223,7 @@ fs::path write_run_report(db::ResultsStore& store, db::RunId run, const fs::path
     throw hilt::Error("cannot rename report " + tmp.string() + " to " + path.string());
   }
 
+  if (!options.record_artifact) return path;
   const std::string sha = sha256_hex(html);
   const db::RunRecord record = store.run(run);
   const db::ArtifactRecord* newest = nullptr;

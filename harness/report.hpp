@@ -26,6 +26,9 @@ struct ReportOptions {
   // a warning). `hilt run`, which has just recorded the hashes, may skip it: it costs about 1 s
   // per 100 MB.
   bool verify_capture_hashes = true;
+  // Record the written report as a `report` artifact of the run (write_run_report only). A caller
+  // that records it itself sets this to false, so the run does not list it twice.
+  bool record_artifact = true;
 };
 
 // Everything the page shows for `run`. A missing, changed or unreadable capture becomes a warning
@@ -43,9 +46,9 @@ std::filesystem::path default_report_dir(const db::ResultsStore& store, db::RunI
 
 // Writes out_dir/run-<id>-report.html (created with its directory; written to a temporary file
 // and renamed, so a half-written report never appears), records it as a `report` artifact with its
-// size and sha256 (not again when the newest record of that path has the same hash) and returns
-// its absolute path. Throws db::RunNotFound for an unknown run and hilt::Error naming the file when
-// it cannot be written.
+// size and sha256 (unless options.record_artifact is false, and not again when the newest record
+// of that path has the same hash) and returns its absolute path. Throws db::RunNotFound for an
+// unknown run and hilt::Error naming the file when it cannot be written.
 std::filesystem::path write_run_report(db::ResultsStore& store, db::RunId run,
                                        const std::filesystem::path& out_dir,
                                        const ReportOptions& options = {});

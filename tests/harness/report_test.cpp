@@ -130,6 +130,24 @@ TEST(WriteRunReport, WritesEveryBlockAndRecordsItself) {
   EXPECT_EQ(report.sha256, sha256_file_hex(path));
 }
 
+TEST(WriteRunReport, RecordsTheReportOnceUnlessTheCallerDoes) {
+  Fixture f = make_run(test_dir(), false);
+  const fs::path path = write_run_report(f.store, f.run, f.dir);
+  const std::string first_sha = sha256_file_hex(path);
+  write_run_report(f.store, f.run, f.dir);
+  const bool same_bytes = sha256_file_hex(path) == first_sha;  // same second: same page
+  std::size_t reports = 0;
+  for (const auto& a : f.store.run(f.run).artifacts) reports += a.artifact.kind == "report";
+  EXPECT_EQ(reports, same_bytes ? 1u : 2u);
+
+  ReportOptions options;
+  options.record_artifact = false;
+  write_run_report(f.store, f.run, f.dir / "again", options);
+  std::size_t after = 0;
+  for (const auto& a : f.store.run(f.run).artifacts) after += a.artifact.kind == "report";
+  EXPECT_EQ(after, reports);
+}
+
 TEST(WriteRunReport, MissingAndChangedCapturesAreWarningsNotErrors) {
   const fs::path dir = test_dir();
   Fixture f = make_run(dir, false);
