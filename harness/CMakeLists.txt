@@ -7,17 +7,25 @@ hilt_library(report SOURCES
   report_html.cpp
   report_capture.cpp
   report_plots.cpp
+  report.cpp
 )
-target_link_libraries(hilt_report PUBLIC hilt::core hilt::rins_io)
+target_include_directories(hilt_report PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(hilt_report PUBLIC hilt::core hilt::rins_io hilt::db)
 
 add_executable(hilt
   main.cpp
   command.cpp
+  cmd_history.cpp
+  cmd_show.cpp
+  cmd_export.cpp
+  cmd_db.cpp
+  cmd_report.cpp
 )
 target_include_directories(hilt PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hilt PRIVATE
   hilt::core
   hilt::rins_io
+  hilt::db
   hilt::report
   CLI11::CLI11
   spdlog::spdlog

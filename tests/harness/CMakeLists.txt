@@ -9,3 +9,6 @@ hilt_test(svg_plot_test SOURCES svg_plot_test.cpp LIBS hilt::report)
 hilt_test(report_html_test SOURCES report_html_test.cpp LIBS hilt::report hilt_report_test_support)
 hilt_test(report_capture_test SOURCES report_capture_test.cpp LIBS hilt::report hilt_report_test_support)
 hilt_test(report_plots_test SOURCES report_plots_test.cpp LIBS hilt::report)
+hilt_test(report_test SOURCES report_test.cpp LIBS hilt::report hilt::db hilt_report_test_support)
+hilt_test(cmd_report_test SOURCES cmd_report_test.cpp LIBS hilt::report hilt::db)
+add_dependencies(cmd_report_test hilt)  # runs the real executable
