@@ -98,6 +98,12 @@ struct AnalysedCapture {
   std::string name;  // shown in the report (the artifact path)
   CaptureSeries series;
   CaptureEvents events;
+  // Where the events and their fitted lines come from: false, the report's display fits; true,
+  // the estimation library's (see report_estimation.hpp).
+  bool estimator_turn_rounds = false;
+  bool estimator_flips = false;
+  std::vector<std::string> turn_round_notes;  // shown under the plots (e.g. the estimator's notes)
+  std::vector<std::string> flip_notes;
 };
 
 // Loads and analyses a capture; throws hilt::Error naming the file.

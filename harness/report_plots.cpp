@@ -302,13 +302,21 @@ std::vector<ReportSection> capture_sections(const std::vector<AnalysedCapture>& 
 
   ReportSection heading;
   heading.title = "Heading around the turn-rounds" + (ctx.empty() ? "" : " — " + ctx);
+  const bool estimator_turn_rounds =
+      !captures.empty() && std::all_of(captures.begin(), captures.end(),
+                                       [](const auto& c) { return c.estimator_turn_rounds; });
+  const bool estimator_flips =
+      !captures.empty() && std::all_of(captures.begin(), captures.end(),
+                                       [](const auto& c) { return c.estimator_flips; });
   heading.text =
       "Heading of the body frame around each reversal of the inner axis, relative to the level "
       "before it and normalised by the reversal's direction and cos φ_out, so that a positive "
-      "step is 2·ω·dt_ge + h for every turn-round. Dashed: straight-line display fits over the "
-      "windows before and after, extrapolated to the turn-round; the shaded transient is left "
-      "out." +
-      of_capture;
+      "step is 2·ω·dt_ge + h for every turn-round. Dashed: " +
+      std::string(estimator_turn_rounds
+                      ? "the estimation library's fitted heading before and after (its joint "
+                        "model, drawn as lines)"
+                      : "straight-line display fits over the windows before and after") +
+      ", extrapolated to the turn-round; the shaded transient is left out." + of_capture;
   heading.plots = turn_round_plots(captures, "");
   for (const AnalysedCapture& c : captures) {
     const rins::LinkStats& st = c.series.stats;
@@ -320,6 +328,10 @@ std::vector<ReportSection> capture_sections(const std::vector<AnalysedCapture>& 
                             std::to_string(st.bytes_skipped) + " bytes skipped; " +
                             std::to_string(c.events.turn_rounds.size()) + " turn-rounds, " +
                             std::to_string(c.events.flips.size()) + " flips plotted");
+  }
+  for (const AnalysedCapture& c : captures) {
+    for (const std::string& note : c.turn_round_notes)
+      heading.notes.push_back(c.name + ": " + note);
   }
   if (heading.plots.empty()) heading.notes.push_back("No turn-rounds of the inner axis found.");
   sections.push_back(std::move(heading));
@@ -346,8 +358,10 @@ std::vector<ReportSection> capture_sections(const std::vector<AnalysedCapture>& 
   flips.title = "Velocity around the outer flips" + (ctx.empty() ? "" : " — " + ctx);
   flips.text =
       "Horizontal velocity across the outer axis (east at East-North-Up) around each flip, "
-      "relative to the level before it. Dashed: straight-line display fits before and after, "
-      "extrapolated to mid-flip; the step is g·Δθ·dt_ga plus an accelerometer-bias term that "
+      "relative to the level before it. Dashed: " +
+      std::string(estimator_flips ? "the estimation library's fitted velocity before and after"
+                                  : "straight-line display fits before and after") +
+      ", extrapolated to mid-flip; the step is g·Δθ·dt_ga plus an accelerometer-bias term that "
       "does not change sign with the flip direction, so flips of both directions are averaged.";
   flips.plots = flip_plots(captures, "");
   if (flips.plots.empty()) flips.notes.push_back("No outer flips found.");
@@ -361,8 +375,12 @@ std::vector<ReportSection> capture_sections(const std::vector<AnalysedCapture>& 
   }
   if (up > 0 && down > 0) {
     flips.notes.push_back("Mean of the up-flip and down-flip means (bias term cancels): dt_ga " +
-                          fixed(0.5 * (up_sum / up + down_sum / down) * kUsPerS, 1) +
-                          " µs (display fits, " + std::to_string(up + down) + " flips).");
+                          fixed(0.5 * (up_sum / up + down_sum / down) * kUsPerS, 1) + " µs (" +
+                          (estimator_flips ? "estimator's flips, " : "display fits, ") +
+                          std::to_string(up + down) + " flips).");
+  }
+  for (const AnalysedCapture& c : captures) {
+    for (const std::string& note : c.flip_notes) flips.notes.push_back(c.name + ": " + note);
   }
   sections.push_back(std::move(flips));
   return sections;

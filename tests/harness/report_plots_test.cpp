@@ -86,7 +86,9 @@ CaptureSeries scheme_series(double rate_dps, double dt_ge_s, double dt_ga_s) {
 }
 
 std::vector<AnalysedCapture> scheme(double rate_dps, double dt_ge_s, double dt_ga_s) {
-  AnalysedCapture c{"synthetic.rins", scheme_series(rate_dps, dt_ge_s, dt_ga_s), {}};
+  AnalysedCapture c;
+  c.name = "synthetic.rins";
+  c.series = scheme_series(rate_dps, dt_ge_s, dt_ga_s);
   c.events = find_capture_events(c.series);
   return {c};
 }
@@ -155,6 +157,16 @@ TEST(CaptureSections, ThreeSectionsAndNotesWhenNothingIsFound) {
   EXPECT_THAT(sections[0].notes[0], HasSubstr("synthetic.rins: "));
   EXPECT_THAT(sections[0].notes[0], HasSubstr("0 CRC errors"));
   EXPECT_THAT(sections[0].notes[0], HasSubstr("1 turn-rounds, 1 flips plotted"));
+
+  EXPECT_THAT(sections[0].text, HasSubstr("display fits"));
+  for (AnalysedCapture& c : captures) {
+    c.estimator_turn_rounds = c.estimator_flips = true;
+    c.flip_notes = {"dt_ga from the estimator"};
+  }
+  const auto estimated = capture_sections(captures, {});
+  EXPECT_THAT(estimated[0].text, HasSubstr("estimation library's fitted heading"));
+  EXPECT_THAT(estimated[2].text, HasSubstr("estimation library's fitted velocity"));
+  EXPECT_THAT(estimated[2].notes, ::testing::Contains("synthetic.rins: dt_ga from the estimator"));
 
   const auto empty = capture_sections({}, {});
   ASSERT_EQ(empty.size(), 3u);
