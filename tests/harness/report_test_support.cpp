@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <png.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -35,50 +36,71 @@ std::string shell_quote(const std::string& s) {
 }  // namespace
 
 void write_synthetic_capture(const fs::path& path, const SyntheticScheme& scheme) {
-  std::vector<std::uint8_t> bytes;
-  std::uint32_t counter = 0;
-  double inner = 0, outer = 0, vel = 0;
+  // The true gimbal angles and the velocity, frame by frame.
+  struct State {
+    double inner = 0, outer = 0, vel = 0;
+  };
+  std::vector<State> states;
+  State now;
   // g as the report computes it (normal gravity at the latitude, height 0).
   const double s2 = std::pow(std::sin(scheme.lat_deg * kDegToRad), 2);
   const double g =
       9.7803253359 * (1 + 0.00193185265241 * s2) / std::sqrt(1 - 0.00669437999013 * s2);
-  auto push = [&](double heading_deg) {
-    rins::NavFrame f;
-    f.counter = counter++;
-    f.status = rins::kStatusNavValid;
-    f.heading_deg = std::fmod(heading_deg + 360.0, 360.0);
-    f.vel_east_mps = vel;
-    f.lat_deg = scheme.lat_deg;
-    f.inner_counts = to_counts(inner);
-    f.outer_counts = to_counts(outer);
-    rins::encode(f, bytes);
+  auto rest = [&](int frames) {
+    for (int i = 0; i < frames; ++i) states.push_back(now);
   };
-  for (int i = 0; i < 1000; ++i) push(0);
-  auto inner_cycle = [&](double rate) {
-    const double offset = rate * scheme.dt_ge_s * std::cos(outer * kDegToRad);
-    for (int dir : {1, -1}) {
-      for (double moved = 0; moved < 360.0 - 1e-9; moved += rate * kFrameS) {
-        inner += dir * rate * kFrameS;
-        push(dir * offset);
+  // A move of `angle` degrees at `rate`, accelerating and braking at `accel` (the ICD's 50 °/s²
+  // inner, 100 °/s² outer); `at` gets the angle moved after each frame.
+  auto move = [&](double angle, double rate, double accel, const auto& at) {
+    const double dir = angle > 0 ? 1 : -1;
+    const double total = std::abs(angle);
+    double moved = 0, speed = 0;
+    while (moved < total - 1e-12) {
+      const double braking_distance = speed * speed / (2 * accel);
+      if (total - moved <= braking_distance + 1e-12) {
+        speed = std::max(speed - accel * kFrameS, accel * kFrameS);
+      } else {
+        speed = std::min(speed + accel * kFrameS, rate);
       }
+      moved = std::min(moved + speed * kFrameS, total);
+      at(dir * moved);
+      states.push_back(now);
     }
   };
-  auto flip = [&](double angle) {
-    const double start = outer, v0 = vel;
-    const double step = (angle > 0 ? 30.0 : -30.0) * kFrameS;
-    for (double moved = 0; moved < std::abs(angle) - 1e-9; moved += std::abs(step)) {
-      outer += step;
-      vel = v0 + g * scheme.dt_ga_s * (outer - start) * kDegToRad;
-      push(0);
-    }
-  };
+  rest(2000);  // 10 s, as the reference implementation settles before the scheme
   for (double rate : scheme.rates_dps) {
-    inner_cycle(rate);
-    flip(180.0);
-    inner_cycle(rate);
-    flip(-180.0);
+    for (double flip : {180.0, -180.0}) {
+      for (double angle : {360.0, -360.0}) {
+        const double start = now.inner;
+        move(angle, rate, 50.0, [&](double moved) { now.inner = start + moved; });
+      }
+      const double start = now.outer, v0 = now.vel;
+      move(flip, 30.0, 100.0, [&](double moved) {
+        now.outer = start + moved;
+        now.vel = v0 + g * scheme.dt_ga_s * moved * kDegToRad;
+      });
+      rest(1000);
+    }
   }
-  for (int i = 0; i < 1000; ++i) push(0);
+  rest(1000);
+
+  // The encoder leads by dt_ge: the reading of frame k is the angle at t_k + dt_ge, which lies in
+  // the interval after t_k, so the heading is off by (rate over that interval)·dt_ge·cos φ_out.
+  std::vector<std::uint8_t> bytes;
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    const State& s = states[k];
+    const double rate_dps = k + 1 < states.size() ? (states[k + 1].inner - s.inner) / kFrameS : 0;
+    rins::NavFrame f;
+    f.counter = static_cast<std::uint32_t>(k);
+    f.status = rins::kStatusNavValid;
+    const double heading = rate_dps * scheme.dt_ge_s * std::cos(s.outer * kDegToRad);
+    f.heading_deg = std::fmod(heading + 360.0, 360.0);
+    f.vel_east_mps = s.vel;
+    f.lat_deg = scheme.lat_deg;
+    f.inner_counts = to_counts(s.inner);
+    f.outer_counts = to_counts(s.outer);
+    rins::encode(f, bytes);
+  }
   std::ofstream out(path, std::ios::binary);
   out.write(reinterpret_cast<const char*>(bytes.data()),
             static_cast<std::streamsize>(bytes.size()));
