@@ -16,6 +16,9 @@ class ResultsStore;
 
 void write_history_text(std::ostream& out, const std::vector<RunSummary>& runs);
 void write_history_json(std::ostream& out, const std::vector<RunSummary>& runs);
+// `hilt history`: streams the runs (text lines or a JSON array); returns how many.
+std::size_t write_history(std::ostream& out, bool as_json, const ResultsStore& store,
+                          const HistoryFilter& filter);
 void write_run_text(std::ostream& out, const RunRecord& run);
 void write_run_json(std::ostream& out, const RunRecord& run);
 
@@ -23,6 +26,10 @@ enum class ExportFormat { csv, json };
 // Streams the export table; returns the number of rows written.
 std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsStore& store,
                          const ExportFilter& filter);
+
+// What an open did that the user should hear about (migration and its backup, runs marked
+// interrupted), one message per line; empty when nothing happened. For stderr.
+std::vector<std::string> describe_open(const ResultsStore& store);
 
 // One CSV field, quoted when needed.
 std::string csv_field(std::string_view text);

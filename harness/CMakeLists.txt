@@ -20,6 +20,9 @@ add_executable(hilt
   cmd_export.cpp
   cmd_db.cpp
   cmd_report.cpp
+  cmd_capture.cpp
+  cmd_decode.cpp
+  cmd_sim.cpp
 )
 target_include_directories(hilt PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hilt PRIVATE
@@ -27,6 +30,7 @@ target_link_libraries(hilt PRIVATE
   hilt::rins_io
   hilt::db
   hilt::report
+  hilt::sim
   CLI11::CLI11
   spdlog::spdlog
 )

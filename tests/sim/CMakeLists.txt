@@ -1,0 +1,16 @@
+hilt_test(sim_tests
+  SOURCES
+    axis_profile_test.cpp
+    turntable_model_test.cpp
+    site_test.cpp
+    gimbal_model_test.cpp
+    encoder_model_test.cpp
+    true_motion_test.cpp
+    nav_computer_test.cpp
+    world_test.cpp
+    capture_program_test.cpp
+  LIBS hilt::sim nlohmann_json::nlohmann_json)
+
+# `hilt sim` as a process over a real pty and loopback TCP.
+hilt_test(sim_cli_tests SOURCES cmd_sim_test.cpp LIBS hilt::sim TIMEOUT 120)
+add_dependencies(sim_cli_tests hilt)
