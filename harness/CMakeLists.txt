@@ -11,6 +11,13 @@ hilt_library(report SOURCES
 )
 target_include_directories(hilt_report PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hilt_report PUBLIC hilt::core hilt::rins_io hilt::db)
+# The plots show the estimation library's events and fits when it is built (its target exists
+# once estimation/ lands); without it they show the report's own display fits and say so.
+if(TARGET hilt::estimation)
+  target_sources(hilt_report PRIVATE report_estimation.cpp)
+  target_link_libraries(hilt_report PUBLIC hilt::estimation)
+  target_compile_definitions(hilt_report PUBLIC HILT_REPORT_WITH_ESTIMATION=1)
+endif()
 
 add_executable(hilt
   main.cpp

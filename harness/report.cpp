@@ -1,6 +1,9 @@
 #include "harness/report.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <system_error>
@@ -12,10 +15,24 @@
 #include "harness/report_plots.hpp"
 #include "harness/version.hpp"
 
+// The estimation library is linked when its target exists (harness/CMakeLists.txt); without it the
+// plots show the report's own display fits and say so.
+#ifdef HILT_REPORT_WITH_ESTIMATION
+#include "estimation/analysis.hpp"
+#include "harness/report_estimation.hpp"
+#endif
+
 namespace hilt::harness {
 namespace {
 
 namespace fs = std::filesystem;
+
+[[maybe_unused]] std::string fixed(double value, int decimals) {
+  if (std::abs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0;  // no "-0.00"
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  return buffer;
+}
 
 std::string now_utc() {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -78,10 +95,101 @@ ReportTraceability traceability(const db::RunRecord& r) {
   return t;
 }
 
+#ifdef HILT_REPORT_WITH_ESTIMATION
+using EstimatorResults = std::vector<std::optional<estimation::AnalysisResult>>;
+
+std::string micro(double seconds) { return fixed(seconds * 1e6, 2); }
+
+// Re-analyses the capture with the estimation library and plots its events and fits where it has
+// them (the display fits stay where it has none, with its reason); keeps its result (or nullopt)
+// in `results` for the stair line.
+void apply_estimation(AnalysedCapture& capture, const fs::path& file, EstimatorResults& results) {
+  try {
+    estimation::AnalysisResult r = estimation::analyze_capture(file);
+    const CaptureEvents events = events_from_analysis(r);
+    if (r.gyro_encoder) {
+      const estimation::GyroEncoderResult& g = *r.gyro_encoder;
+      capture.events.turn_rounds = events.turn_rounds;
+      capture.estimator_turn_rounds = true;
+      capture.turn_round_notes.push_back(
+          "estimation library: dt_ge " + micro(g.delay_s) + " ± " + micro(g.stderr_s) + " µs, h " +
+          fixed(g.hysteresis_deg * 1e3, 4) + " ± " + fixed(g.hysteresis_stderr_deg * 1e3, 4) +
+          " mdeg" + (g.hysteresis_significant ? " (significant)" : "") + ", linear: " +
+          (g.linearity_checked ? (g.linear ? "yes" : "NO") : "not checked (one rate)"));
+      for (const std::string& note : g.notes) capture.turn_round_notes.push_back(note);
+    } else {
+      capture.turn_round_notes.push_back("estimation library: no gyro-encoder result (" +
+                                         r.gyro_encoder_reason + "); display fits shown");
+    }
+    if (r.gyro_accel) {
+      const estimation::GyroAccelResult& g = *r.gyro_accel;
+      capture.events.flips = events.flips;
+      capture.events.gravity_mps2 = events.gravity_mps2;
+      capture.estimator_flips = true;
+      capture.flip_notes.push_back(
+          "estimation library: dt_ga " + micro(g.delay_s) + " ± " + micro(g.stderr_s) +
+          " µs over " + std::to_string(g.flips.size()) + " flips, consistent: " +
+          (g.consistency_checked ? (g.consistent ? "yes" : "NO") : "not checked"));
+      for (const std::string& note : g.notes) capture.flip_notes.push_back(note);
+    } else {
+      capture.flip_notes.push_back("estimation library: no gyro-accelerometer result (" +
+                                   r.gyro_accel_reason + "); display fits shown");
+    }
+    results.push_back(std::move(r));
+  } catch (const hilt::Error& e) {
+    capture.turn_round_notes.push_back(std::string("estimation library failed: ") + e.what() +
+                                       "; display fits shown");
+    results.push_back(std::nullopt);
+  }
+}
+
+// The estimator's stair line and per-rate stairs over all the captures of a kind, when it has a
+// gyro-encoder result for every one of them: its own line for one capture, a weighted line
+// through all their per-rate stairs for several (e.g. one capture per rate).
+CaptureSectionOptions section_options(std::string context, const EstimatorResults& results) {
+  CaptureSectionOptions options;
+  options.context = std::move(context);
+  const bool all =
+      !results.empty() && std::all_of(results.begin(), results.end(),
+                                      [](const auto& r) { return r && r->gyro_encoder; });
+  if (!all) return options;
+  if (results.size() == 1) {
+    options.line = stair_line_from_analysis(*results[0]);
+    options.rates = rate_stairs_from_analysis(*results[0]);
+    return options;
+  }
+  std::vector<RateStair> rates;
+  for (const auto& r : results) {
+    for (const RateStair& s : rate_stairs_from_analysis(*r)) rates.push_back(s);
+  }
+  std::sort(rates.begin(), rates.end(),
+            [](const RateStair& a, const RateStair& b) { return a.rate_dps < b.rate_dps; });
+  options.rates = rates;
+  options.line = fit_stair_line(rates);
+  if (options.line) options.line->source = "weighted fit of the estimator's per-rate stairs";
+  return options;
+}
+
+#else
+using EstimatorResults = std::vector<int>;  // nothing to keep without the estimation library
+
+void apply_estimation(AnalysedCapture& capture, const fs::path&, EstimatorResults&) {
+  capture.turn_round_notes.push_back(
+      "this hilt is built without the estimation library: display fits shown");
+}
+
+CaptureSectionOptions section_options(std::string context, const EstimatorResults&) {
+  CaptureSectionOptions options;
+  options.context = std::move(context);
+  return options;
+}
+#endif
+
 // Loads and analyses the captures of one kind; problems become warnings.
 std::vector<AnalysedCapture> analyse_captures(const db::RunRecord& record, std::string_view kind,
                                               const fs::path& db_path, const ReportOptions& options,
-                                              std::vector<std::string>& warnings) {
+                                              std::vector<std::string>& warnings,
+                                              EstimatorResults& results) {
   std::vector<AnalysedCapture> captures;
   for (const db::ArtifactRecord& a : record.artifacts) {
     if (a.artifact.kind != kind) continue;
@@ -105,6 +213,8 @@ std::vector<AnalysedCapture> analyse_captures(const db::RunRecord& record, std::
       capture.name = recorded;
       if (capture.series.size() == 0) {
         warnings.push_back(std::string(kind) + " " + recorded + " holds no NAV frames");
+      } else {
+        apply_estimation(capture, *file, results);
       }
       captures.push_back(std::move(capture));
     } catch (const hilt::Error& e) {
@@ -163,22 +273,23 @@ ReportData build_run_report(const db::ResultsStore& store, db::RunId run,
       break;
   }
 
-  const std::vector<AnalysedCapture> before =
-      analyse_captures(record, kCaptureArtifact, store.path(), options, data.warnings);
-  const std::vector<AnalysedCapture> after =
-      analyse_captures(record, kVerifyCaptureArtifact, store.path(), options, data.warnings);
+  EstimatorResults before_results, after_results;
+  const std::vector<AnalysedCapture> before = analyse_captures(
+      record, kCaptureArtifact, store.path(), options, data.warnings, before_results);
+  const std::vector<AnalysedCapture> after = analyse_captures(
+      record, kVerifyCaptureArtifact, store.path(), options, data.warnings, after_results);
   if (before.empty() && after.empty()) {
     data.warnings.push_back("No capture of this run could be read: the report has no plots.");
   }
   if (!before.empty()) {
     for (ReportSection& s :
-         capture_sections(before, {"before compensation", std::nullopt, std::nullopt})) {
+         capture_sections(before, section_options("before compensation", before_results))) {
       data.sections.push_back(std::move(s));
     }
   }
   if (!after.empty()) {
     for (ReportSection& s : capture_sections(
-             after, {"after compensation (verification)", std::nullopt, std::nullopt})) {
+             after, section_options("after compensation (verification)", after_results))) {
       data.sections.push_back(std::move(s));
     }
   }

@@ -8,6 +8,9 @@
 #include <sstream>
 
 #include "core/sha256.hpp"
+#ifdef HILT_REPORT_WITH_ESTIMATION
+#include "estimation/analysis.hpp"
+#endif
 #include "report_test_support.hpp"
 
 namespace hilt::harness {
@@ -18,7 +21,9 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using namespace test_support;
 
-constexpr double kDisplayDtGeTolUs = 0.05;
+constexpr double kDisplayDtGeTolUs = 0.05;  // display fits of a noise-free synthetic capture
+constexpr double kNoteTolUs = 0.006;     // the estimator's figure, rounded to 0.01 µs in the note
+constexpr double kStairTolMdeg = 0.002;  // per-rate stairs of a noise-free synthetic capture
 
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
@@ -112,6 +117,32 @@ TEST(WriteRunReport, WritesEveryBlockAndRecordsItself) {
   EXPECT_EQ(count(html, "<svg"), 2u * (2 + 1 + 4));
   EXPECT_THAT(html, HasSubstr("before compensation"));
   EXPECT_THAT(html, HasSubstr("after compensation (verification)"));
+#ifdef HILT_REPORT_WITH_ESTIMATION
+  // The stair line is the estimation library's dt_ge of each capture (its note, 2 decimals in µs).
+  const std::size_t first = html.find("dt_ge = ");
+  ASSERT_NE(first, std::string::npos);
+  const std::size_t second = html.find("dt_ge = ", first + 1);
+  ASSERT_NE(second, std::string::npos);
+  const estimation::AnalysisResult before = estimation::analyze_capture(f.dir / "capture.rins");
+  const estimation::AnalysisResult after = estimation::analyze_capture(f.dir / "verify.rins");
+  ASSERT_TRUE(before.gyro_encoder && after.gyro_encoder);
+  EXPECT_NEAR(std::stod(html.substr(first + 8, 12)), before.gyro_encoder->delay_s * 1e6,
+              kNoteTolUs);
+  EXPECT_NEAR(std::stod(html.substr(second + 8, 12)), after.gyro_encoder->delay_s * 1e6,
+              kNoteTolUs);
+  EXPECT_THAT(html, HasSubstr("estimation library: dt_ge"));
+  EXPECT_THAT(html, HasSubstr("estimation library&#39;s fitted heading"));
+  EXPECT_THAT(html, HasSubstr("estimation library&#39;s fitted velocity"));
+  // The per-rate stairs (the estimator's) are the synthetic truth 2·ω·dt_ge.
+  for (const auto& [label, truth_mdeg] :
+       {std::pair{"6.00 °/s: stair ", 4.2}, {"12.00 °/s: stair ", 8.4}}) {
+    const std::size_t at = html.find(label);
+    ASSERT_NE(at, std::string::npos) << label;
+    EXPECT_NEAR(std::stod(html.substr(at + std::string(label).size(), 10)), truth_mdeg,
+                kStairTolMdeg)
+        << label;
+  }
+#else
   // The stair lines' notes, before and after compensation (display fits of quantised data).
   const std::size_t first = html.find("dt_ge = ");
   ASSERT_NE(first, std::string::npos);
@@ -119,6 +150,8 @@ TEST(WriteRunReport, WritesEveryBlockAndRecordsItself) {
   ASSERT_NE(second, std::string::npos);
   EXPECT_NEAR(std::stod(html.substr(first + 8, 12)), 350.0, kDisplayDtGeTolUs);
   EXPECT_NEAR(std::stod(html.substr(second + 8, 12)), 22.0, kDisplayDtGeTolUs);
+  EXPECT_THAT(html, HasSubstr("built without the estimation library: display fits shown"));
+#endif
   EXPECT_THAT(html, Not(HasSubstr("Warnings")));
 
   const db::RunRecord record = f.store.run(f.run);
