@@ -9,3 +9,17 @@ add_dependencies(cmd_turntable_test hilt)
 hilt_test(cmd_sim_modbus_test SOURCES cmd_sim_modbus_test.cpp
   LIBS hilt::turntable hilt::rins_io)
 add_dependencies(cmd_sim_modbus_test hilt)
+# Test support: synthetic capture files and the headless-Chromium screenshot with its pixel counts
+# (libpng decodes the PNG).
+find_package(PNG REQUIRED)
+add_library(hilt_report_test_support STATIC report_test_support.cpp)
+target_link_libraries(hilt_report_test_support PUBLIC hilt::rins_io GTest::gtest PNG::PNG)
+hilt_warnings(hilt_report_test_support)
+
+hilt_test(svg_plot_test SOURCES svg_plot_test.cpp LIBS hilt::report)
+hilt_test(report_html_test SOURCES report_html_test.cpp LIBS hilt::report hilt_report_test_support)
+hilt_test(report_capture_test SOURCES report_capture_test.cpp LIBS hilt::report hilt_report_test_support)
+hilt_test(report_plots_test SOURCES report_plots_test.cpp LIBS hilt::report)
+hilt_test(report_test SOURCES report_test.cpp LIBS hilt::report hilt::db hilt_report_test_support)
+hilt_test(cmd_report_test SOURCES cmd_report_test.cpp LIBS hilt::report hilt::db)
+add_dependencies(cmd_report_test hilt)  # runs the real executable
