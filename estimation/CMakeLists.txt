@@ -1,1 +1,14 @@
-# hilt::estimation — not built yet (see its issue).
+# hilt::estimation: segmentation, azimuth-stair and velocity-stair estimators, rate-linearity fit.
+hilt_library(estimation SOURCES
+  series.cpp
+  gravity.cpp
+  least_squares.cpp
+  segmentation.cpp
+  gyro_encoder.cpp
+  gyro_accel.cpp
+  analysis.cpp
+  result_format.cpp
+)
+target_link_libraries(hilt_estimation
+  PUBLIC hilt::core hilt::rins_io Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE Boost::headers fmt::fmt)

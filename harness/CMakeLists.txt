@@ -4,11 +4,13 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/harness/vers
 add_executable(hilt
   main.cpp
   command.cpp
+  cmd_analyze.cpp
 )
 target_include_directories(hilt PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hilt PRIVATE
   hilt::core
   hilt::rins_io
+  hilt::estimation
   CLI11::CLI11
   spdlog::spdlog
 )

@@ -1,0 +1,53 @@
+#include "estimation/analysis.hpp"
+
+#include "core/error.hpp"
+
+namespace hilt::estimation {
+
+std::string AnalysisOptions::validate() const {
+  if (auto m = segmentation.validate(); !m.empty()) return "segmentation." + m;
+  if (auto m = gyro_encoder.validate(); !m.empty()) return "gyro_encoder." + m;
+  if (auto m = gyro_accel.validate(); !m.empty()) return "gyro_accel." + m;
+  return {};
+}
+
+AnalysisResult analyze_series(const CaptureSeries& series, const AnalysisOptions& options) {
+  if (const std::string bad = options.validate(); !bad.empty()) {
+    throw InputError("invalid analysis options: " + bad);
+  }
+  if (series.points.empty()) throw InputError("no NAV frames");
+  AnalysisResult result;
+  result.frames = series.frames;
+  result.lat_deg = series.lat_deg;
+  result.height_m = series.height_m;
+  const Segmentation seg = segment(series, options.segmentation);
+  SegmentSummary& sum = result.segments;
+  sum.duration_s = series.points.back().time_s - series.points.front().time_s;
+  sum.inner_runs = static_cast<int>(seg.inner_runs.size());
+  sum.passes = static_cast<int>(seg.passes.size());
+  sum.outer_moves = static_cast<int>(seg.outer_moves.size());
+  for (const InnerTransition& t : seg.transitions) {
+    if (t.kind == TransitionKind::kTurnRound) ++sum.turnrounds;
+    if (t.kind == TransitionKind::kStart) ++sum.starts;
+    if (t.kind == TransitionKind::kStop) ++sum.stops;
+  }
+  result.gyro_encoder =
+      estimate_gyro_encoder(series, seg, options.gyro_encoder, result.gyro_encoder_reason);
+  result.gyro_accel =
+      estimate_gyro_accel(series, seg, options.gyro_accel, result.gyro_accel_reason);
+  return result;
+}
+
+AnalysisResult analyze_samples(std::span<const rins::NavSample> samples,
+                               const AnalysisOptions& options) {
+  return analyze_series(series_from_samples(samples), options);
+}
+
+AnalysisResult analyze_capture(const std::filesystem::path& path,
+                               const AnalysisOptions& options) {
+  const CaptureSeries series = load_series(path);
+  if (series.points.empty()) throw InputError(path.string() + ": no NAV frames in the capture");
+  return analyze_series(series, options);
+}
+
+}  // namespace hilt::estimation

@@ -1,0 +1,32 @@
+#pragma once
+// The whole analysis of one capture: segmentation, gyro-encoder and gyro-accelerometer estimators.
+// `hilt analyze` and `hilt run` call these; they need nothing but the NAV data (design idea 4).
+#include <filesystem>
+#include <span>
+#include <string>
+
+#include "estimation/gyro_accel.hpp"
+#include "estimation/gyro_encoder.hpp"
+#include "estimation/result.hpp"
+#include "estimation/segmentation.hpp"
+
+namespace hilt::estimation {
+
+struct AnalysisOptions {
+  SegmentationOptions segmentation;
+  GyroEncoderOptions gyro_encoder;
+  GyroAccelOptions gyro_accel;
+  // Empty when valid, otherwise "<block>.<field> ...".
+  std::string validate() const;
+};
+
+// Throws hilt::InputError for invalid options and when the series holds no NAV frame.
+AnalysisResult analyze_series(const CaptureSeries& series, const AnalysisOptions& options = {});
+AnalysisResult analyze_samples(std::span<const rins::NavSample> samples,
+                               const AnalysisOptions& options = {});
+// Reads the capture in one streaming pass; throws hilt::Error when it cannot be read and
+// hilt::InputError naming the file when it holds no NAV frame.
+AnalysisResult analyze_capture(const std::filesystem::path& path,
+                               const AnalysisOptions& options = {});
+
+}  // namespace hilt::estimation

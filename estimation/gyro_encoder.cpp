@@ -1,0 +1,686 @@
+#include "estimation/gyro_encoder.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+#include "estimation/least_squares.hpp"
+#include "rins_io/messages.hpp"
+
+namespace hilt::estimation {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double kFrameS = 1.0 / rins::kNavRateHz;
+constexpr double kLsbDeg = 360.0 / rins::kEncoderCountsPerRev;
+constexpr int kMaxDense = 12;
+constexpr double kRestCountsPerFrame = 3.0;
+
+double wrap180(double deg) noexcept {
+  double w = std::fmod(deg + 180.0, 360.0);
+  if (w < 0) w += 360.0;
+  return w - 180.0;
+}
+
+// Template of one transition: x(k) = cos(phi_out) * w(t_k), the heading offset per second of
+// dt_ge; constant outside the ramp, so its increments live on the ramp only.
+struct EventColumn {
+  std::size_t transition = 0;  // index into Segmentation::transitions
+  std::size_t ramp_first = 0, ramp_last = 0;
+  double x_before = 0, x_after = 0;
+  // Trapezoidal rate profile fitted to the encoder angle over the ramp (constant acceleration
+  // between the corners t1, t2); falls back to central differences when it does not fit.
+  bool model_ok = false;
+  double t1 = 0, t2 = 0, w_before = 0, w_after = 0;
+  // whitening state
+  bool active = false, finished = false;
+  double prev_w = 0, peak = 0;
+  std::size_t slot = 0;
+};
+
+struct NoiseModel {
+  double rw_var_per_s = 0;  // heading random walk, deg^2/s
+  double level_var = 0;     // white level noise while the inner axis moves, deg^2
+};
+
+}  // namespace
+
+std::string GyroEncoderOptions::validate() const {
+  if (harmonics < 0 || 3 + 2 * harmonics > kMaxDense) return "harmonics must be in 0..4";
+  if (!(min_abs_cos_outer > 0 && min_abs_cos_outer <= 1)) return "min_abs_cos_outer in (0, 1]";
+  if (!(rate_cluster_tolerance > 0)) return "rate_cluster_tolerance must be > 0";
+  if (!(significance_sigma > 0)) return "significance_sigma must be > 0";
+  if (!(min_p_value > 0 && min_p_value < 1)) return "min_p_value must be in (0, 1)";
+  if (!(plot_span_s > 0)) return "plot_span_s must be > 0";
+  return {};
+}
+
+namespace {
+
+class RunFitter {
+ public:
+  RunFitter(const CaptureSeries& series, const Segmentation& seg, const InnerRun& run,
+            const GyroEncoderOptions& opt)
+      : pts_(series.points), seg_(seg), run_(run), opt_(opt) {
+    w0_ = run.window_first;
+    w1_ = run.window_last;
+    cos_outer_ = std::cos(run.outer_deg * kDegToRad);
+    dense_ = 3 + 2 * opt.harmonics;
+    t_mid_ = 0.5 * (pts_[w0_].time_s + pts_[w1_].time_s);
+    half_span_ = std::max(0.5 * (pts_[w1_].time_s - pts_[w0_].time_s), 1.0);
+  }
+
+  void fit(std::vector<InnerEvent>& events_out, HeadingRunFit& fit_out,
+           const std::vector<int>& hysteresis_change) {
+    build_columns();
+    for (EventColumn& c : columns_) fit_ramp(c);
+    // Pass 1: provisional noise from the encoder resolution and the ICD grade; the residual
+    // levels of that fit give the random walk and the level noise; pass 2 is the GLS.
+    noise_.level_var = kLsbDeg * kLsbDeg / 12.0 * cos_outer_ * cos_outer_;
+    noise_.rw_var_per_s = std::pow(0.0005 / 60.0, 2);
+    accumulate();
+    const NormalSolution first = solve_normal(normal_, rhs_);
+    estimate_noise(first.beta);
+    accumulate();
+    solve(events_out, fit_out, hysteresis_change);
+  }
+
+ private:
+  double heading(std::size_t k) const { return rel_heading_[k - w0_]; }
+  double inner_rad(std::size_t k) const { return seg_.tracks.inner_deg[k] * kDegToRad; }
+  double rate_dps(std::size_t k) const {
+    const std::size_t a = k > w0_ ? k - 1 : k, b = k < w1_ ? k + 1 : k;
+    if (a == b) return 0;
+    return (seg_.tracks.inner_deg[b] - seg_.tracks.inner_deg[a]) /
+           (pts_[b].time_s - pts_[a].time_s);
+  }
+  bool moves(std::size_t i) const {  // interval (i-1, i)
+    const double frames = std::max(1.0, std::round((pts_[i].time_s - pts_[i - 1].time_s) *
+                                                   rins::kNavRateHz));
+    return std::abs(seg_.tracks.inner_deg[i] - seg_.tracks.inner_deg[i - 1]) >
+           kRestCountsPerFrame * kLsbDeg * frames;
+  }
+
+  void build_columns() {
+    rel_heading_.resize(w1_ - w0_ + 1);
+    rel_heading_[0] = 0;
+    for (std::size_t k = w0_ + 1; k <= w1_; ++k) {
+      rel_heading_[k - w0_] =
+          rel_heading_[k - 1 - w0_] + wrap180(pts_[k].heading_deg - pts_[k - 1].heading_deg);
+    }
+    level_moving_.assign(w1_ - w0_ + 1, 0);
+    for (std::size_t k = w0_ + 1; k <= w1_; ++k) {
+      if (moves(k)) level_moving_[k - w0_] = level_moving_[k - 1 - w0_] = 1;
+    }
+    for (std::size_t ti = 0; ti < seg_.transitions.size(); ++ti) {
+      const InnerTransition& tr = seg_.transitions[ti];
+      if (&seg_.inner_runs[tr.run] != &run_) continue;
+      EventColumn col;
+      col.transition = ti;
+      col.ramp_first = std::max(tr.ramp_first, w0_);
+      col.ramp_last = std::min(tr.ramp_last, w1_);
+      col.x_before = tr.kind == TransitionKind::kStart ? 0.0 : cos_outer_ * rate_dps(col.ramp_first);
+      col.x_after = tr.kind == TransitionKind::kStop ? 0.0 : cos_outer_ * rate_dps(col.ramp_last);
+      if (tr.usable && tr.pass_before >= 0) {
+        col.x_before = cos_outer_ * tr.rate_before_dps;
+      }
+      if (tr.usable && tr.pass_after >= 0) col.x_after = cos_outer_ * tr.rate_after_dps;
+      col.slot = columns_.size();
+      columns_.push_back(col);
+    }
+  }
+
+  double template_value(const EventColumn& c, std::size_t k) const {
+    if (k <= c.ramp_first) return c.x_before;
+    if (k >= c.ramp_last) return c.x_after;
+    if (c.model_ok) return cos_outer_ * ramp_rate(c, pts_[k].time_s - shift_s_);
+    return cos_outer_ * rate_dps(k);
+  }
+
+  static double ramp_rate(const EventColumn& c, double t) {
+    if (t <= c.t1) return c.w_before;
+    if (t >= c.t2) return c.w_after;
+    return c.w_before + (c.w_after - c.w_before) * (t - c.t1) / (c.t2 - c.t1);
+  }
+  // Integral of the ramp rate from t_ref (before t1) to t.
+  static double ramp_angle(const EventColumn& c, double t, double t_ref) {
+    double v = c.w_before * (t - t_ref);
+    if (t > c.t1) {
+      const double u = std::min(t, c.t2) - c.t1;
+      v += (c.w_after - c.w_before) * u * u / (2 * (c.t2 - c.t1));
+    }
+    if (t > c.t2) v += (c.w_after - c.w_before) * (t - c.t2);
+    return v;
+  }
+
+  // Gauss-Newton on the corner times; the offset is solved in closed form.
+  void fit_ramp(EventColumn& c) const {
+    const std::size_t a = c.ramp_first, b = c.ramp_last;
+    if (b < a + 3) return;
+    c.w_before = cos_outer_ != 0 ? c.x_before / cos_outer_ : 0;
+    c.w_after = cos_outer_ != 0 ? c.x_after / cos_outer_ : 0;
+    const double dw = c.w_after - c.w_before;
+    if (std::abs(dw) < 1e-6) return;
+    const double t_ref = pts_[a].time_s;
+    std::size_t j1 = a, j2 = b;
+    for (std::size_t j = a + 1; j < b; ++j) {
+      if (std::abs(rate_dps(j) - c.w_before) > 0.1 * std::abs(dw)) {
+        j1 = j;
+        break;
+      }
+    }
+    for (std::size_t j = b - 1; j > a; --j) {
+      if (std::abs(rate_dps(j) - c.w_after) > 0.1 * std::abs(dw)) {
+        j2 = j;
+        break;
+      }
+    }
+    c.t1 = pts_[j1].time_s - kFrameS;
+    c.t2 = std::max(pts_[j2].time_s + kFrameS, c.t1 + 2 * kFrameS);
+    const std::vector<double>& phi = seg_.tracks.inner_deg;
+    const std::size_t n = b - a + 1;
+    auto residuals = [&](const EventColumn& m, Eigen::VectorXd& r) {
+      r.resize(static_cast<Eigen::Index>(n));
+      double mean = 0;
+      for (std::size_t j = a; j <= b; ++j) {
+        r(static_cast<Eigen::Index>(j - a)) = phi[j] - ramp_angle(m, pts_[j].time_s, t_ref);
+        mean += r(static_cast<Eigen::Index>(j - a));
+      }
+      r.array() -= mean / static_cast<double>(n);
+    };
+    Eigen::VectorXd r, r1, r2;
+    Eigen::MatrixXd jac(static_cast<Eigen::Index>(n), 2);
+    constexpr double kH = 1e-5;
+    for (int iter = 0; iter < 30; ++iter) {
+      residuals(c, r);
+      EventColumn m1 = c, m2 = c;
+      m1.t1 += kH;
+      m2.t2 += kH;
+      residuals(m1, r1);
+      residuals(m2, r2);
+      jac.col(0) = (r1 - r) / kH;
+      jac.col(1) = (r2 - r) / kH;
+      const Eigen::Vector2d step = -(jac.transpose() * jac).ldlt().solve(jac.transpose() * r);
+      if (!step.allFinite()) return;
+      c.t1 += std::clamp(step(0), -0.05, 0.05);
+      c.t2 += std::clamp(step(1), -0.05, 0.05);
+      if (c.t2 < c.t1 + 1e-4) c.t2 = c.t1 + 1e-4;
+      if (std::abs(step(0)) < 1e-8 && std::abs(step(1)) < 1e-8) break;
+    }
+    residuals(c, r);
+    const double rms = std::sqrt(r.squaredNorm() / static_cast<double>(n));
+    c.model_ok = rms < 10 * kLsbDeg && c.t1 >= t_ref && c.t2 <= pts_[b].time_s;
+  }
+
+  // Residual heading levels of the first fit over each cruise: var(R(k+L) - R(k)) = s L + 2 q^2
+  // for random walk s per frame and white level noise q^2 (encoder quantisation), fitted over
+  // lags long enough that the quantisation pattern of a steady rate looks white.
+  void estimate_noise(const Eigen::VectorXd& beta) {
+    const std::size_t n = w1_ - w0_ + 1;
+    std::vector<double> level(n, 0.0);
+    std::array<double, kMaxDense> z{};
+    for (std::size_t k = w0_ + 1; k <= w1_; ++k) {
+      dense_increments(k, z.data());
+      double r = heading(k) - heading(k - 1);
+      for (int j = 0; j < dense_; ++j) r -= z[j] * beta(j);
+      level[k - w0_] = level[k - 1 - w0_] + r;
+    }
+    // Event terms: their increments live on the ramps.
+    std::vector<double> event_level(n, 0.0);
+    for (const EventColumn& c : columns_) {
+      const double bc = beta(dense_ + static_cast<Eigen::Index>(c.slot));
+      for (std::size_t k = c.ramp_first + 1; k <= w1_; ++k) {
+        const double x = k <= c.ramp_last ? template_value(c, k) - c.x_before : c.x_after - c.x_before;
+        event_level[k - w0_] += bc * x;
+      }
+    }
+    constexpr std::array<std::size_t, 5> kLags{8, 16, 32, 64, 128};
+    std::array<double, kLags.size()> sum{};
+    std::array<long, kLags.size()> count{};
+    for (int p = run_.first_pass; p < run_.first_pass + run_.pass_count; ++p) {
+      const InnerPass& pass = seg_.passes[static_cast<std::size_t>(p)];
+      if (!pass.has_cruise()) continue;
+      const std::size_t c0 = std::max(pass.cruise_first, w0_), c1 = std::min(pass.cruise_last, w1_);
+      for (std::size_t li = 0; li < kLags.size(); ++li) {
+        const std::size_t lag = kLags[li];
+        for (std::size_t k = c0; k + lag <= c1; k += 1) {
+          if (std::abs(pts_[k + lag].time_s - pts_[k].time_s - lag * kFrameS) > 1e-6) continue;
+          const double d = (level[k + lag - w0_] - event_level[k + lag - w0_]) -
+                           (level[k - w0_] - event_level[k - w0_]);
+          sum[li] += d * d;
+          ++count[li];
+        }
+      }
+    }
+    // Weighted LS of var(L) on [L, 2]: weights 1/var^2 (relative errors alike).
+    Eigen::Matrix2d nn = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d bb = Eigen::Vector2d::Zero();
+    int used = 0;
+    for (std::size_t li = 0; li < kLags.size(); ++li) {
+      if (count[li] < 100) continue;
+      const double v = sum[li] / static_cast<double>(count[li]);
+      if (!(v > 0)) continue;
+      const Eigen::Vector2d x(static_cast<double>(kLags[li]), 2.0);
+      nn += x * x.transpose() / (v * v);
+      bb += x * v / (v * v);
+      ++used;
+    }
+    if (used < 2) return;  // keep the provisional model
+    const Eigen::Vector2d sol = nn.ldlt().solve(bb);
+    const double nominal_q = kLsbDeg * kLsbDeg / 12.0 * cos_outer_ * cos_outer_;
+    double s_frame = sol(0), q2 = sol(1);
+    if (q2 < 0) {
+      q2 = 0;
+      s_frame = bb(0) / nn(0, 0);
+    }
+    if (s_frame < 1e-6 * nominal_q) {
+      s_frame = 1e-6 * nominal_q;
+    }
+    noise_.level_var = q2;
+    noise_.rw_var_per_s = s_frame / kFrameS;
+  }
+
+  void dense_increments(std::size_t k, double* z) const {
+    const double dt = pts_[k].time_s - pts_[k - 1].time_s;
+    const double tau1 = (pts_[k].time_s - t_mid_) / half_span_;
+    const double tau0 = (pts_[k - 1].time_s - t_mid_) / half_span_;
+    const double a1 = inner_rad(k), a0 = inner_rad(k - 1);
+    z[0] = dt;
+    z[1] = tau1 * tau1 - tau0 * tau0;
+    z[2] = a1 - a0;
+    for (int h = 1; h <= opt_.harmonics; ++h) {
+      z[1 + 2 * h] = std::sin(h * a1) - std::sin(h * a0);
+      z[2 + 2 * h] = std::cos(h * a1) - std::cos(h * a0);
+    }
+  }
+
+  // One pass: whitens every column with the bidiagonal Cholesky factor of the increments'
+  // tridiagonal covariance and accumulates the normal equations; event columns are handled only
+  // where they (or their whitened tails) are non-zero.
+  void accumulate() {
+    const std::size_t ne = columns_.size();
+    const std::size_t p = static_cast<std::size_t>(dense_) + ne;
+    normal_ = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p));
+    rhs_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p));
+    yy_ = 0;
+    increments_ = 0;
+    std::array<double, kMaxDense> z{}, w{}, w_prev{};
+    double wy_prev = 0, d_prev = 0;
+    std::array<double, kMaxDense * kMaxDense> nd{};
+    std::array<double, kMaxDense> bd{};
+    std::vector<std::size_t> active;
+    std::size_t next_event = 0;
+    std::vector<std::size_t> order(ne);
+    for (std::size_t i = 0; i < ne; ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return columns_[a].ramp_first < columns_[b].ramp_first;
+    });
+    std::vector<double> w_event(ne, 0.0);
+    const int pd = dense_;
+    for (std::size_t k = w0_ + 1; k <= w1_; ++k) {
+      const double dt = pts_[k].time_s - pts_[k - 1].time_s;
+      const double r1 = level_moving_[k - w0_] ? noise_.level_var : 0.0;
+      const double r0 = level_moving_[k - 1 - w0_] ? noise_.level_var : 0.0;
+      const double sigma_kk = noise_.rw_var_per_s * dt + r0 + r1;
+      const double l = k > w0_ + 1 ? -r0 / d_prev : 0.0;
+      const double d = std::sqrt(std::max(sigma_kk - l * l, 1e-30));
+      dense_increments(k, z.data());
+      for (int j = 0; j < pd; ++j) w[j] = (z[j] - l * w_prev[j]) / d;
+      const double zy = heading(k) - heading(k - 1);
+      const double wy = (zy - l * wy_prev) / d;
+      for (int a = 0; a < pd; ++a) {
+        for (int b = 0; b <= a; ++b) nd[a * kMaxDense + b] += w[a] * w[b];
+        bd[a] += w[a] * wy;
+      }
+      yy_ += wy * wy;
+      ++increments_;
+
+      while (next_event < ne && columns_[order[next_event]].ramp_first + 1 <= k) {
+        EventColumn& c = columns_[order[next_event]];
+        c.active = true;
+        c.prev_w = 0;
+        c.peak = 0;
+        active.push_back(order[next_event]);
+        ++next_event;
+      }
+      for (std::size_t e : active) {
+        EventColumn& c = columns_[e];
+        const double ze =
+            k <= c.ramp_last ? template_value(c, k) - template_value(c, k - 1) : 0.0;
+        const double we = (ze - l * c.prev_w) / d;
+        c.prev_w = we;
+        c.peak = std::max(c.peak, std::abs(we));
+        w_event[e] = we;
+        const Eigen::Index col = pd + static_cast<Eigen::Index>(e);
+        for (int a = 0; a < pd; ++a) normal_(col, a) += we * w[a];
+        rhs_(col) += we * wy;
+      }
+      for (std::size_t x = 0; x < active.size(); ++x) {
+        for (std::size_t y = 0; y <= x; ++y) {
+          const Eigen::Index cx = pd + static_cast<Eigen::Index>(active[x]);
+          const Eigen::Index cy = pd + static_cast<Eigen::Index>(active[y]);
+          const double v = w_event[active[x]] * w_event[active[y]];
+          normal_(cx, cy) += v;
+          if (cx != cy) normal_(cy, cx) += v;
+        }
+      }
+      // Retire events whose whitened tail has died out.
+      std::erase_if(active, [&](std::size_t e) {
+        const EventColumn& c = columns_[e];
+        return k > c.ramp_last && std::abs(c.prev_w) <= 1e-12 * c.peak;
+      });
+      w_prev = w;
+      wy_prev = wy;
+      d_prev = d;
+    }
+    for (int a = 0; a < pd; ++a) {
+      for (int b = 0; b <= a; ++b) {
+        normal_(a, b) = normal_(b, a) = nd[a * kMaxDense + b];
+      }
+      rhs_(a) = bd[a];
+    }
+    for (std::size_t e = 0; e < ne; ++e) {
+      const Eigen::Index col = pd + static_cast<Eigen::Index>(e);
+      for (int a = 0; a < pd; ++a) normal_(a, col) = normal_(col, a);
+    }
+  }
+
+  // Nuisance slope of the heading model at sample k for inner rate w (deg/s).
+  double nuisance_slope(const Eigen::VectorXd& beta, std::size_t k, double rate) const {
+    const double tau = (pts_[k].time_s - t_mid_) / half_span_;
+    const double w_rad = rate * kDegToRad;
+    const double a = inner_rad(k);
+    double s = beta(0) + beta(1) * 2 * tau / half_span_ + beta(2) * w_rad;
+    for (int h = 1; h <= opt_.harmonics; ++h) {
+      s += w_rad * h * (beta(1 + 2 * h) * std::cos(h * a) - beta(2 + 2 * h) * std::sin(h * a));
+    }
+    return s;
+  }
+
+  FitLine local_line(std::size_t from, std::size_t to, double t_ref, double slope) const {
+    FitLine line;
+    line.from_s = pts_[from].time_s;
+    line.to_s = pts_[to].time_s;
+    line.slope = slope;
+    double sum = 0;
+    for (std::size_t k = from; k <= to; ++k) sum += heading(k) - slope * (pts_[k].time_s - t_ref);
+    line.level = pts_[w0_].heading_deg + sum / static_cast<double>(to - from + 1);
+    return line;
+  }
+
+  void solve(std::vector<InnerEvent>& events_out, HeadingRunFit& fit,
+             const std::vector<int>& hysteresis_change) {
+    const NormalSolution sol = solve_normal(normal_, rhs_);
+
+    const double chi2 =
+        std::max(0.0, yy_ - 2 * sol.beta.dot(rhs_) + sol.beta.dot(normal_ * sol.beta));
+    const int dof = std::max(1, increments_ - sol.rank);
+    const double scale = chi2 / dof;
+    const Eigen::VectorXd& b = sol.beta;
+
+    fit.start_s = pts_[w0_].time_s;
+    fit.end_s = pts_[w1_].time_s;
+    fit.outer_deg = run_.outer_deg;
+    fit.drift_dps = b(0);
+    fit.drift_stderr_dps = std::sqrt(std::max(0.0, sol.covariance(0, 0) * scale));
+    fit.curvature_deg = b(1);
+    fit.scale_factor = b(2);
+    if (opt_.harmonics >= 1) {
+      fit.harmonic1_deg = std::hypot(b(3), b(4));
+      fit.harmonic1_phase_deg = std::atan2(b(4), b(3)) / kDegToRad;
+    }
+    if (opt_.harmonics >= 2) fit.harmonic2_deg = std::hypot(b(5), b(6));
+    fit.arw_dpsh = std::sqrt(noise_.rw_var_per_s) * 60.0;
+    fit.level_noise_deg = std::sqrt(noise_.level_var);
+    fit.chi2_per_dof = scale;
+    fit.increments = increments_;
+
+    for (const EventColumn& c : columns_) {
+      const InnerTransition& tr = seg_.transitions[c.transition];
+      if (!tr.usable) continue;
+      const Eigen::Index col = dense_ + static_cast<Eigen::Index>(c.slot);
+      const double var = sol.covariance(col, col) * scale;
+      if (!(var > 0) || !std::isfinite(var)) continue;
+      InnerEvent ev;
+      ev.kind = transition_name(tr.kind);
+      ev.time_s = pts_[tr.pivot].time_s;
+      ev.ramp_start_s = pts_[c.ramp_first].time_s;
+      ev.ramp_end_s = pts_[c.ramp_last].time_s;
+      ev.window_start_s = fit.start_s;
+      ev.window_end_s = fit.end_s;
+      const double rb = std::abs(tr.rate_before_dps), ra = std::abs(tr.rate_after_dps);
+      ev.rate_dps = tr.kind == TransitionKind::kTurnRound ? 0.5 * (ra + rb)
+                    : tr.kind == TransitionKind::kStart   ? ra
+                                                          : rb;
+      ev.dir_before = tr.dir_before;
+      ev.dir_after = tr.dir_after;
+      ev.outer_deg = run_.outer_deg;
+      ev.cos_outer = cos_outer_;
+      ev.hysteresis_change = hysteresis_change[c.transition];
+      const double d_rate = tr.rate_after_dps - tr.rate_before_dps;
+      ev.hysteresis_coeff = d_rate != 0 ? 2 * ev.rate_dps * ev.hysteresis_change / d_rate : 0;
+      ev.delay_s = b(col);
+      ev.delay_stderr_s = std::sqrt(var);
+      ev.step_deg = b(col) * (c.x_after - c.x_before);
+      ev.step_stderr_deg = ev.delay_stderr_s * std::abs(c.x_after - c.x_before);
+      ev.stair_deg = 2 * ev.rate_dps * ev.delay_s;
+      ev.stair_stderr_deg = 2 * ev.rate_dps * ev.delay_stderr_s;
+
+      const double t_ref = ev.time_s;
+      const double span = opt_.plot_span_s;
+      std::size_t from = c.ramp_first;
+      while (from > w0_ && pts_[c.ramp_first].time_s - pts_[from - 1].time_s <= span) --from;
+      std::size_t to = c.ramp_last;
+      while (to < w1_ && pts_[to + 1].time_s - pts_[c.ramp_last].time_s <= span) ++to;
+      ev.before =
+          local_line(from, c.ramp_first, t_ref, nuisance_slope(b, c.ramp_first, tr.rate_before_dps));
+      ev.after =
+          local_line(c.ramp_last, to, t_ref, nuisance_slope(b, c.ramp_last, tr.rate_after_dps));
+      events_out.push_back(ev);
+    }
+  }
+
+  const std::vector<NavPoint>& pts_;
+  const Segmentation& seg_;
+  const InnerRun& run_;
+  const GyroEncoderOptions& opt_;
+  std::size_t w0_ = 0, w1_ = 0;
+  double cos_outer_ = 1, t_mid_ = 0, half_span_ = 1;
+  double shift_s_ = 0;  // the template is evaluated this much earlier (half the delay)
+  int dense_ = 0;
+  std::vector<double> rel_heading_;
+  std::vector<char> level_moving_;
+  std::vector<EventColumn> columns_;
+  NoiseModel noise_;
+  Eigen::MatrixXd normal_;
+  Eigen::VectorXd rhs_;
+  double yy_ = 0;
+  int increments_ = 0;
+};
+
+}  // namespace
+
+std::optional<GyroEncoderResult> estimate_gyro_encoder(const CaptureSeries& series,
+                                                       const Segmentation& seg,
+                                                       const GyroEncoderOptions& opt,
+                                                       std::string& reason) {
+  GyroEncoderResult result;
+  // Hysteresis state per the ICD: before any motion the encoder behaves as after forward motion;
+  // the state changes when motion starts in the other direction.
+  std::vector<int> change(seg.transitions.size(), 0);
+  int last_dir = 1;
+  for (std::size_t i = 0; i < seg.transitions.size(); ++i) {
+    const int d = seg.transitions[i].dir_after;
+    if (d != 0 && d != last_dir) {
+      change[i] = d;
+      last_dir = d;
+    }
+  }
+  for (const InnerRun& run : seg.inner_runs) {
+    const double c = std::cos(run.outer_deg * kDegToRad);
+    const double t0 = series.points[run.first].time_s;
+    if (std::abs(c) < opt.min_abs_cos_outer) {
+      result.notes.push_back("inner run at t=" + std::to_string(t0) +
+                             " s skipped: inner axis nearly horizontal (outer " +
+                             std::to_string(run.outer_deg) + " deg)");
+      continue;
+    }
+    if (run.window_last <= run.window_first + 10) continue;
+    HeadingRunFit fit;
+    RunFitter fitter(series, seg, run, opt);
+    fitter.fit(result.events, fit, change);
+    result.runs.push_back(fit);
+  }
+  for (const InnerTransition& tr : seg.transitions) {
+    if (!tr.usable) {
+      result.notes.push_back(std::string(transition_name(tr.kind)) + " at t=" +
+                             std::to_string(series.points[tr.pivot].time_s) +
+                             " s skipped: no constant-rate plateau on both sides");
+    }
+  }
+  if (result.events.empty()) {
+    reason = seg.transitions.empty() ? "no inner-axis motion in the capture"
+                                     : "no inner transition between constant-rate plateaus";
+    return std::nullopt;
+  }
+  fit_across_rates(result, opt);
+  return result;
+}
+
+void fit_across_rates(GyroEncoderResult& r, const GyroEncoderOptions& opt) {
+  std::vector<InnerEvent*> ev;
+  for (InnerEvent& e : r.events) {
+    if (e.stair_stderr_deg > 0 && std::isfinite(e.stair_stderr_deg) && e.rate_dps > 0) {
+      ev.push_back(&e);
+    }
+  }
+  if (ev.empty()) return;
+  // Cluster rates.
+  std::vector<InnerEvent*> by_rate = ev;
+  std::sort(by_rate.begin(), by_rate.end(),
+            [](const InnerEvent* a, const InnerEvent* b) { return a->rate_dps < b->rate_dps; });
+  std::vector<std::vector<InnerEvent*>> clusters;
+  for (InnerEvent* e : by_rate) {
+    if (clusters.empty() ||
+        e->rate_dps > clusters.back().front()->rate_dps * (1 + opt.rate_cluster_tolerance)) {
+      clusters.emplace_back();
+    }
+    clusters.back().push_back(e);
+  }
+
+  // Weighted fit over the events: stair_i = 2 w_i dt + c_i h.
+  auto fit = [&](bool with_h) {
+    const int p = with_h ? 2 : 1;
+    Eigen::MatrixXd n = Eigen::MatrixXd::Zero(p, p);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(p);
+    for (const InnerEvent* e : ev) {
+      const double w = 1.0 / (e->stair_stderr_deg * e->stair_stderr_deg);
+      Eigen::Vector2d x(2 * e->rate_dps, e->hysteresis_coeff);
+      n += w * x.head(p) * x.head(p).transpose();
+      b += w * x.head(p) * e->stair_deg;
+    }
+    return solve_normal(n, b);
+  };
+  NormalSolution sol = fit(true);
+  r.hysteresis_estimated = sol.rank == 2;
+  if (!r.hysteresis_estimated) {
+    sol = fit(false);
+    r.notes.push_back(
+        "hysteresis not separable (one rate, no starts or stops): fitted with h = 0");
+  }
+  r.delay_s = sol.beta(0);
+  r.stderr_s = std::sqrt(std::max(0.0, sol.covariance(0, 0)));
+  r.hysteresis_deg = r.hysteresis_estimated ? sol.beta(1) : 0.0;
+  r.hysteresis_stderr_deg =
+      r.hysteresis_estimated ? std::sqrt(std::max(0.0, sol.covariance(1, 1))) : 0.0;
+  r.hysteresis_significant =
+      r.hysteresis_estimated &&
+      std::abs(r.hysteresis_deg) > opt.significance_sigma * r.hysteresis_stderr_deg;
+  auto predict = [&](double rate, double c) {
+    return 2 * rate * r.delay_s + c * r.hysteresis_deg;
+  };
+  for (InnerEvent* e : ev) {
+    e->normalized_residual =
+        (e->stair_deg - predict(e->rate_dps, e->hysteresis_coeff)) / e->stair_stderr_deg;
+  }
+
+  // Per rate and per group (rate, c): weighted means and the chi^2 between groups.
+  r.rates.clear();
+  double chi2 = 0;
+  int groups = 0;
+  for (const auto& cl : clusters) {
+    RateStair rs;
+    double rate_sum = 0;
+    double wt = 0, wy = 0, wh = 0, why = 0;
+    std::vector<std::pair<double, std::pair<double, double>>> by_c;  // c -> (sum w, sum w y)
+    for (const InnerEvent* e : cl) {
+      rate_sum += e->rate_dps;
+      const double w = 1.0 / (e->stair_stderr_deg * e->stair_stderr_deg);
+      if (std::abs(e->hysteresis_coeff - 1.0) < 1e-6) {
+        wt += w;
+        wy += w * e->stair_deg;
+        ++rs.turnrounds;
+      } else {
+        wh += w;
+        why += w * (e->stair_deg - e->hysteresis_coeff * r.hysteresis_deg);
+        ++rs.starts_stops;
+      }
+      auto it = std::find_if(by_c.begin(), by_c.end(), [&](const auto& g) {
+        return std::abs(g.first - e->hysteresis_coeff) < 1e-6;
+      });
+      if (it == by_c.end()) {
+        by_c.push_back({e->hysteresis_coeff, {0.0, 0.0}});
+        it = by_c.end() - 1;
+      }
+      it->second.first += w;
+      it->second.second += w * e->stair_deg;
+    }
+    rs.rate_dps = rate_sum / static_cast<double>(cl.size());
+    rs.fitted_deg = predict(rs.rate_dps, 1.0);
+    if (wh > 0) {
+      rs.half_stair_deg = why / wh;
+      rs.half_stair_stderr_deg = 1.0 / std::sqrt(wh);
+    }
+    if (wt > 0) {
+      rs.stair_deg = wy / wt;
+      rs.stderr_deg = 1.0 / std::sqrt(wt);
+    } else {
+      rs.stair_deg = rs.half_stair_deg + r.hysteresis_deg;
+      rs.stderr_deg = rs.half_stair_stderr_deg;
+    }
+    rs.normalized_residual = (rs.stair_deg - rs.fitted_deg) / rs.stderr_deg;
+    for (const auto& g : by_c) {
+      const double mean = g.second.second / g.second.first;
+      const double res = (mean - predict(rs.rate_dps, g.first)) * std::sqrt(g.second.first);
+      chi2 += res * res;
+      ++groups;
+    }
+    r.rates.push_back(rs);
+  }
+  r.chi2 = chi2;
+  r.dof = groups - sol.rank;
+  r.p_value = chi2_survival(chi2, r.dof);
+  r.linearity_checked = r.rates.size() >= 2 && r.dof >= 1;
+  r.linear = r.linearity_checked && r.p_value >= opt.min_p_value;
+
+  r.r_squared.reset();
+  if (r.rates.size() >= 2) {
+    double sw = 0, swy = 0;
+    for (const RateStair& rs : r.rates) {
+      const double w = 1.0 / (rs.stderr_deg * rs.stderr_deg);
+      sw += w;
+      swy += w * rs.stair_deg;
+    }
+    const double mean = swy / sw;
+    double ss_res = 0, ss_tot = 0;
+    for (const RateStair& rs : r.rates) {
+      const double w = 1.0 / (rs.stderr_deg * rs.stderr_deg);
+      ss_res += w * std::pow(rs.stair_deg - rs.fitted_deg, 2);
+      ss_tot += w * std::pow(rs.stair_deg - mean, 2);
+    }
+    if (ss_tot > 0) r.r_squared = 1.0 - ss_res / ss_tot;
+  }
+}
+
+}  // namespace hilt::estimation

@@ -1,0 +1,287 @@
+#include "estimation/segmentation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "rins_io/messages.hpp"
+
+namespace hilt::estimation {
+namespace {
+
+constexpr double kDegPerCount = 360.0 / rins::kEncoderCountsPerRev;
+constexpr std::int64_t kHalfRev = rins::kEncoderCountsPerRev / 2;
+
+// Signed encoder change between two readings, counts, taking the shorter way round.
+std::int64_t count_delta(std::uint32_t from, std::uint32_t to) noexcept {
+  std::int64_t d = static_cast<std::int64_t>(to % rins::kEncoderCountsPerRev) -
+                   static_cast<std::int64_t>(from % rins::kEncoderCountsPerRev);
+  if (d >= kHalfRev) d -= rins::kEncoderCountsPerRev;
+  if (d < -kHalfRev) d += rins::kEncoderCountsPerRev;
+  return d;
+}
+
+double frames_between(const NavPoint& a, const NavPoint& b) noexcept {
+  return std::max(1.0, std::round((b.time_s - a.time_s) * rins::kNavRateHz));
+}
+
+double wrap360(double deg) noexcept {
+  double w = std::fmod(deg, 360.0);
+  if (w < 0) w += 360.0;
+  return w;
+}
+
+struct Motion {
+  std::size_t first, last;  // rest sample before, last moving sample
+};
+
+// Maximal intervals of motion of one axis; pauses shorter than merge_rest_s are merged.
+std::vector<Motion> find_motion(const std::vector<NavPoint>& pts, const std::vector<double>& deg,
+                                const SegmentationOptions& opt) {
+  std::vector<Motion> out;
+  const double threshold_deg = opt.rest_counts_per_frame * kDegPerCount;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const double frames = frames_between(pts[i - 1], pts[i]);
+    if (std::abs(deg[i] - deg[i - 1]) <= threshold_deg * frames) continue;
+    if (!out.empty() && pts[i - 1].time_s - pts[out.back().last].time_s < opt.merge_rest_s) {
+      out.back().last = i;
+    } else {
+      out.push_back({i - 1, i});
+    }
+  }
+  return out;
+}
+
+double rate_of_interval(const std::vector<NavPoint>& pts, const std::vector<double>& deg,
+                        std::size_t i) noexcept {
+  return (deg[i] - deg[i - 1]) / (pts[i].time_s - pts[i - 1].time_s);
+}
+
+// Median |rate| over the middle half of the intervals (first, last].
+double plateau_rate(const std::vector<NavPoint>& pts, const std::vector<double>& deg,
+                    std::size_t first, std::size_t last) {
+  const std::size_t n = last - first;
+  if (n == 0) return 0;
+  const std::size_t a = first + 1 + n / 4, b = std::max(a + 1, first + 1 + (3 * n) / 4);
+  std::vector<double> rates;
+  rates.reserve(b - a);
+  for (std::size_t i = a; i < b && i <= last; ++i) {
+    rates.push_back(std::abs(rate_of_interval(pts, deg, i)));
+  }
+  if (rates.empty()) return 0;
+  auto mid = rates.begin() + static_cast<std::ptrdiff_t>(rates.size() / 2);
+  std::nth_element(rates.begin(), mid, rates.end());
+  return *mid;
+}
+
+void find_cruise(const std::vector<NavPoint>& pts, const std::vector<double>& deg,
+                 const SegmentationOptions& opt, InnerPass& pass) {
+  pass.rate_dps = plateau_rate(pts, deg, pass.first, pass.last);
+  if (pass.rate_dps <= 0) return;
+  const double tol = std::max(opt.rate_tolerance * pass.rate_dps, opt.rate_tolerance_dps);
+  auto in_band = [&](std::size_t i) {
+    return std::abs(std::abs(rate_of_interval(pts, deg, i)) - pass.rate_dps) <= tol;
+  };
+  std::size_t i0 = pass.first + 1;
+  while (i0 <= pass.last && !in_band(i0)) ++i0;
+  std::size_t i1 = pass.last;
+  while (i1 > i0 && !in_band(i1)) --i1;
+  if (i0 > pass.last) return;
+  const double t0 = pts[i0 - 1].time_s + opt.transient_margin_s;
+  const double t1 = pts[i1].time_s - opt.transient_margin_s;
+  if (t1 - t0 < opt.min_cruise_s) return;
+  std::size_t c0 = i0 - 1;
+  while (pts[c0].time_s < t0) ++c0;
+  std::size_t c1 = i1;
+  while (pts[c1].time_s > t1) --c1;
+  pass.cruise_first = c0;
+  pass.cruise_last = c1;
+  // The mean rate over the cruise is finer than the median of single intervals (quantisation).
+  pass.rate_dps = std::abs(deg[c1] - deg[c0]) / (pts[c1].time_s - pts[c0].time_s);
+}
+
+// Splits an inner motion into passes at its reversals; the apex is the extreme sample between
+// the last clearly moving interval of one sign and the first of the other.
+std::vector<std::size_t> reversal_apexes(const std::vector<NavPoint>& pts,
+                                         const std::vector<double>& deg, const Motion& m,
+                                         const SegmentationOptions& opt) {
+  std::vector<std::size_t> apexes;
+  const double clear_deg = 4.0 * opt.rest_counts_per_frame * kDegPerCount;
+  int sign = 0;
+  std::size_t last_of_sign = m.first;
+  for (std::size_t i = m.first + 1; i <= m.last; ++i) {
+    const double d = deg[i] - deg[i - 1];
+    if (std::abs(d) <= clear_deg * frames_between(pts[i - 1], pts[i])) continue;
+    const int s = d > 0 ? 1 : -1;
+    if (sign != 0 && s != sign) {
+      std::size_t apex = last_of_sign;
+      for (std::size_t k = last_of_sign; k < i; ++k) {
+        if (sign > 0 ? deg[k] > deg[apex] : deg[k] < deg[apex]) apex = k;
+      }
+      apexes.push_back(apex);
+    }
+    sign = s;
+    last_of_sign = i;
+  }
+  return apexes;
+}
+
+}  // namespace
+
+const char* transition_name(TransitionKind kind) noexcept {
+  switch (kind) {
+    case TransitionKind::kTurnRound:
+      return "turn_round";
+    case TransitionKind::kStart:
+      return "start";
+    case TransitionKind::kStop:
+      return "stop";
+  }
+  return "?";
+}
+
+std::string SegmentationOptions::validate() const {
+  if (!(rest_counts_per_frame > 0)) return "rest_counts_per_frame must be > 0";
+  if (!(merge_rest_s >= 0)) return "merge_rest_s must be >= 0";
+  if (!(rate_tolerance > 0 && rate_tolerance < 0.5)) return "rate_tolerance must be in (0, 0.5)";
+  if (!(rate_tolerance_dps >= 0)) return "rate_tolerance_dps must be >= 0";
+  if (!(transient_margin_s >= 0)) return "transient_margin_s must be >= 0";
+  if (!(min_cruise_s > 0)) return "min_cruise_s must be > 0";
+  return {};
+}
+
+EncoderTracks unwrap_encoders(const std::vector<NavPoint>& points) {
+  EncoderTracks tracks;
+  tracks.inner_deg.resize(points.size());
+  tracks.outer_deg.resize(points.size());
+  if (points.empty()) return tracks;
+  std::int64_t inner = points[0].inner_counts % rins::kEncoderCountsPerRev;
+  std::int64_t outer = points[0].outer_counts % rins::kEncoderCountsPerRev;
+  tracks.inner_deg[0] = static_cast<double>(inner) * kDegPerCount;
+  tracks.outer_deg[0] = static_cast<double>(outer) * kDegPerCount;
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    inner += count_delta(points[i - 1].inner_counts, points[i].inner_counts);
+    outer += count_delta(points[i - 1].outer_counts, points[i].outer_counts);
+    tracks.inner_deg[i] = static_cast<double>(inner) * kDegPerCount;
+    tracks.outer_deg[i] = static_cast<double>(outer) * kDegPerCount;
+  }
+  return tracks;
+}
+
+Segmentation segment(const CaptureSeries& series, const SegmentationOptions& opt) {
+  Segmentation seg;
+  const std::vector<NavPoint>& pts = series.points;
+  seg.tracks = unwrap_encoders(pts);
+  if (pts.size() < 3) return seg;
+  const std::vector<double>& inner = seg.tracks.inner_deg;
+  const std::vector<double>& outer = seg.tracks.outer_deg;
+
+  const std::vector<Motion> inner_motion = find_motion(pts, inner, opt);
+  const std::vector<Motion> outer_motion = find_motion(pts, outer, opt);
+
+  for (const Motion& m : outer_motion) {
+    OuterMove move;
+    move.first = m.first;
+    move.last = std::min(m.last, pts.size() - 1);
+    move.angle_deg = outer[move.last] - outer[move.first];
+    move.start_deg = wrap360(outer[move.first]);
+    move.rate_dps = plateau_rate(pts, outer, move.first, move.last);
+    move.inner_deg = wrap360(inner[move.first]);
+    move.mid = move.first;
+    while (move.mid < move.last &&
+           std::abs(outer[move.mid] - outer[move.first]) < std::abs(move.angle_deg) / 2) {
+      ++move.mid;
+    }
+    for (const Motion& im : inner_motion) {
+      if (im.first < move.last && im.last > move.first) move.inner_moved = true;
+    }
+    seg.outer_moves.push_back(move);
+  }
+
+  for (std::size_t r = 0; r < inner_motion.size(); ++r) {
+    const Motion& m = inner_motion[r];
+    InnerRun run;
+    run.first = m.first;
+    run.last = m.last;
+    run.outer_deg = wrap360(outer[m.first]);
+    bool outer_moved = false;
+    for (const OuterMove& om : seg.outer_moves) {
+      if (om.first < m.last && om.last > m.first) outer_moved = true;
+    }
+
+    // Heading window: pad with up to 2 s of rest, never into outer motion or another run.
+    constexpr double kRestPadS = 2.0;
+    std::size_t lo = m.first, hi = m.last;
+    std::size_t lo_limit = r > 0 ? inner_motion[r - 1].last : 0;
+    std::size_t hi_limit = r + 1 < inner_motion.size() ? inner_motion[r + 1].first : pts.size() - 1;
+    for (const OuterMove& om : seg.outer_moves) {
+      if (om.last <= m.first) lo_limit = std::max(lo_limit, om.last);
+      if (om.first >= m.last) hi_limit = std::min(hi_limit, om.first);
+    }
+    while (lo > lo_limit && pts[m.first].time_s - pts[lo - 1].time_s <= kRestPadS) --lo;
+    while (hi < hi_limit && pts[hi + 1].time_s - pts[m.last].time_s <= kRestPadS) ++hi;
+    run.window_first = lo;
+    run.window_last = hi;
+
+    std::vector<std::size_t> bounds{m.first};
+    for (std::size_t apex : reversal_apexes(pts, inner, m, opt)) bounds.push_back(apex);
+    bounds.push_back(m.last);
+    run.first_pass = static_cast<int>(seg.passes.size());
+    for (std::size_t k = 0; k + 1 < bounds.size(); ++k) {
+      InnerPass pass;
+      pass.first = bounds[k];
+      pass.last = bounds[k + 1];
+      pass.direction = inner[pass.last] >= inner[pass.first] ? 1 : -1;
+      pass.outer_deg = run.outer_deg;
+      find_cruise(pts, inner, opt, pass);
+      seg.passes.push_back(pass);
+    }
+    run.pass_count = static_cast<int>(bounds.size() - 1);
+    const std::size_t run_index = seg.inner_runs.size();
+    seg.inner_runs.push_back(run);
+
+    auto signed_rate = [&](int p) {
+      const InnerPass& pass = seg.passes[static_cast<std::size_t>(p)];
+      return pass.direction * pass.rate_dps;
+    };
+    for (int k = 0; k <= run.pass_count; ++k) {
+      InnerTransition t;
+      t.run = run_index;
+      t.pass_before = k > 0 ? run.first_pass + k - 1 : -1;
+      t.pass_after = k < run.pass_count ? run.first_pass + k : -1;
+      t.kind = k == 0                ? TransitionKind::kStart
+               : k == run.pass_count ? TransitionKind::kStop
+                                     : TransitionKind::kTurnRound;
+      t.pivot = bounds[static_cast<std::size_t>(k)];
+      t.usable = !outer_moved;
+      if (t.pass_before >= 0) {
+        const InnerPass& b = seg.passes[static_cast<std::size_t>(t.pass_before)];
+        t.dir_before = b.direction;
+        t.rate_before_dps = signed_rate(t.pass_before);
+        t.ramp_first = b.cruise_last;
+        if (!b.has_cruise()) t.usable = false;
+      } else {
+        t.ramp_first = m.first;
+        if (m.first == 0) t.usable = false;  // the capture starts in motion: no rest before
+      }
+      if (t.pass_after >= 0) {
+        const InnerPass& a = seg.passes[static_cast<std::size_t>(t.pass_after)];
+        t.dir_after = a.direction;
+        t.rate_after_dps = signed_rate(t.pass_after);
+        t.ramp_last = a.cruise_first;
+        if (!a.has_cruise()) t.usable = false;
+      } else {
+        t.ramp_last = m.last;
+        if (m.last + 1 >= pts.size()) t.usable = false;  // the capture ends in motion
+      }
+      if (!t.usable) {
+        t.ramp_first = std::min(t.pivot, t.ramp_first);
+        t.ramp_last = std::max(t.pivot, t.ramp_last == kNoIndex ? t.pivot : t.ramp_last);
+      }
+      seg.transitions.push_back(t);
+    }
+  }
+  return seg;
+}
+
+}  // namespace hilt::estimation

@@ -1,0 +1,71 @@
+#include "estimation/series.hpp"
+
+#include <system_error>
+
+#include "rins_io/capture_reader.hpp"
+
+namespace hilt::estimation {
+
+void SeriesBuilder::add(const rins::NavSample& s) {
+  if (have_last_ && s.counter <= last_counter_) {
+    ++series_.frames.out_of_order;
+    return;
+  }
+  have_last_ = true;
+  last_counter_ = s.counter;
+  NavPoint p;
+  p.time_s = s.time_s;
+  p.heading_deg = s.heading_deg;
+  p.vel_east_mps = s.vel_east_mps;
+  p.vel_north_mps = s.vel_north_mps;
+  p.pitch_deg = static_cast<float>(s.pitch_deg);
+  p.inner_counts = s.inner_counts;
+  p.outer_counts = s.outer_counts;
+  series_.points.push_back(p);
+  lat_sum_ += s.lat_deg;
+  height_sum_ += s.height_m;
+}
+
+CaptureSeries SeriesBuilder::finish(const FrameStats& stats) && {
+  const std::uint64_t out_of_order = series_.frames.out_of_order;
+  series_.frames = stats;
+  series_.frames.out_of_order = out_of_order;
+  if (!series_.points.empty()) {
+    series_.lat_deg = lat_sum_ / static_cast<double>(series_.points.size());
+    series_.height_m = height_sum_ / static_cast<double>(series_.points.size());
+  }
+  return std::move(series_);
+}
+
+CaptureSeries series_from_samples(std::span<const rins::NavSample> samples) {
+  SeriesBuilder builder;
+  builder.reserve(samples.size());
+  for (const rins::NavSample& s : samples) builder.add(s);
+  FrameStats stats;
+  stats.nav = samples.size();
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    if (samples[i].counter != samples[i - 1].counter + 1) ++stats.counter_gaps;
+  }
+  return std::move(builder).finish(stats);
+}
+
+CaptureSeries load_series(const std::filesystem::path& path) {
+  struct Handler : rins::NavSampleHandler {
+    SeriesBuilder builder;
+    void on_nav(const rins::NavSample& s) override { builder.add(s); }
+  };
+  Handler handler;
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec) handler.builder.reserve(static_cast<std::size_t>(size / 90 + 16));
+  const rins::LinkStats link = rins::read_capture(path, handler);
+  FrameStats stats;
+  stats.nav = link.nav;
+  stats.other = link.other;
+  stats.crc_errors = link.crc_errors;
+  stats.bytes_skipped = link.bytes_skipped;
+  stats.counter_gaps = link.counter_gaps;
+  return std::move(handler.builder).finish(stats);
+}
+
+}  // namespace hilt::estimation

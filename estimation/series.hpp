@@ -1,0 +1,53 @@
+#pragma once
+// The compact time series the estimators work on: only the NAV channels they need (about 56 bytes a
+// frame instead of a full NavSample's 136), so a 2 h capture (1.45 M frames) stays near 80 MB.
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <vector>
+
+#include "rins_io/nav_sample.hpp"
+
+namespace hilt::estimation {
+
+struct NavPoint {
+  double time_s = 0;  // unwrapped counter / 200 Hz: robust to dropped frames and counter wrap
+  double heading_deg = 0;
+  double vel_east_mps = 0, vel_north_mps = 0;
+  float pitch_deg = 0;
+  std::uint32_t inner_counts = 0, outer_counts = 0;
+};
+
+// Stream statistics of the capture, as the parser counted them.
+struct FrameStats {
+  std::uint64_t nav = 0, other = 0, crc_errors = 0, bytes_skipped = 0, counter_gaps = 0;
+  std::uint64_t out_of_order = 0;  // NAV frames dropped here because their counter did not advance
+};
+
+struct CaptureSeries {
+  std::vector<NavPoint> points;  // strictly increasing time
+  FrameStats frames;
+  double lat_deg = 0, height_m = 0;  // mean over the capture (site of the local gravity)
+};
+
+// Builds the series from decoded samples; frames whose counter does not advance are dropped and
+// counted (a corrupted counter that passed the CRC must not fold time back).
+class SeriesBuilder {
+ public:
+  void reserve(std::size_t n) { series_.points.reserve(n); }
+  void add(const rins::NavSample& sample);
+  CaptureSeries finish(const FrameStats& stats) &&;
+
+ private:
+  CaptureSeries series_;
+  bool have_last_ = false;
+  std::int64_t last_counter_ = 0;
+  double lat_sum_ = 0, height_sum_ = 0;
+};
+
+CaptureSeries series_from_samples(std::span<const rins::NavSample> samples);
+// Reads a capture file in one streaming pass (no full NavSample vector). Throws hilt::Error naming
+// the file when it cannot be read.
+CaptureSeries load_series(const std::filesystem::path& path);
+
+}  // namespace hilt::estimation
