@@ -43,8 +43,7 @@ AnalysisResult analyze_samples(std::span<const rins::NavSample> samples,
   return analyze_series(series_from_samples(samples), options);
 }
 
-AnalysisResult analyze_capture(const std::filesystem::path& path,
-                               const AnalysisOptions& options) {
+AnalysisResult analyze_capture(const std::filesystem::path& path, const AnalysisOptions& options) {
   const CaptureSeries series = load_series(path);
   if (series.points.empty()) throw InputError(path.string() + ": no NAV frames in the capture");
   return analyze_series(series, options);

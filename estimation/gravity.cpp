@@ -6,8 +6,8 @@
 namespace hilt::estimation {
 
 double wgs84_gravity_mps2(double lat_deg, double height_m) noexcept {
-  constexpr double kGammaEquator = 9.7803253359;        // m/s^2
-  constexpr double kSomiglianaK = 0.00193185265241;     // (b gamma_p) / (a gamma_e) - 1
+  constexpr double kGammaEquator = 9.7803253359;     // m/s^2
+  constexpr double kSomiglianaK = 0.00193185265241;  // (b gamma_p) / (a gamma_e) - 1
   constexpr double kFirstEccentricitySq = 0.00669437999013;
   const double s2 = std::pow(std::sin(lat_deg * std::numbers::pi / 180.0), 2);
   const double gamma0 =

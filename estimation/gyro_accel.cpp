@@ -11,7 +11,7 @@ namespace hilt::estimation {
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
-constexpr int kSideCols = 5;  // tau, tau^2, tau^3, int cos(inner), int sin(inner)
+constexpr int kSideCols = 4;              // tau, tau^2, int cos(inner), int sin(inner)
 constexpr int kCols = 2 * kSideCols + 1;  // + the step
 
 struct Side {
@@ -86,7 +86,7 @@ class FlipFitter {
     accumulate(after, kSideCols, n, b, yy, rows);
     Eigen::Matrix<double, kCols, 1> x = Eigen::Matrix<double, kCols, 1>::Zero();
     const double tau_s = tau(s), tau_m = tau(mv.mid), tau_e = tau(e);
-    for (int j = 1; j <= 3; ++j) {
+    for (int j = 1; j <= 2; ++j) {
       x(j - 1) = std::pow(tau_m, j) - std::pow(tau_s, j);
       x(kSideCols + j - 1) = std::pow(tau_e, j) - std::pow(tau_m, j);
     }
@@ -95,12 +95,12 @@ class FlipFitter {
     const double dt_b = pts_[mv.mid].time_s - pts_[s].time_s;
     const double dt_a = pts_[e].time_s - pts_[mv.mid].time_s;
     if (before.modulation) {
-      x(3) = std::cos(a_s) * dt_b;
-      x(4) = std::sin(a_s) * dt_b;
+      x(2) = std::cos(a_s) * dt_b;
+      x(3) = std::sin(a_s) * dt_b;
     }
     if (after.modulation) {
-      x(kSideCols + 3) = std::cos(a_e) * dt_a;
-      x(kSideCols + 4) = std::sin(a_e) * dt_a;
+      x(kSideCols + 2) = std::cos(a_e) * dt_a;
+      x(kSideCols + 3) = std::sin(a_e) * dt_a;
     }
     x(kCols - 1) = 1.0;
     const double bridge_dt = pts_[e].time_s - pts_[s].time_s;
@@ -153,9 +153,10 @@ class FlipFitter {
   }
 
   // Velocity random walk: increments white with variance proportional to their duration.
-  void accumulate(const Side& side, int offset, Eigen::MatrixXd& n, Eigen::VectorXd& b,
-                  double& yy, int& rows) const {
-    Eigen::Matrix<double, kSideCols, kSideCols> ns = Eigen::Matrix<double, kSideCols, kSideCols>::Zero();
+  void accumulate(const Side& side, int offset, Eigen::MatrixXd& n, Eigen::VectorXd& b, double& yy,
+                  int& rows) const {
+    Eigen::Matrix<double, kSideCols, kSideCols> ns =
+        Eigen::Matrix<double, kSideCols, kSideCols>::Zero();
     Eigen::Matrix<double, kSideCols, 1> bs = Eigen::Matrix<double, kSideCols, 1>::Zero();
     Eigen::Matrix<double, kSideCols, 1> z;
     for (std::size_t k = side.first + 1; k <= side.last; ++k) {
@@ -163,13 +164,13 @@ class FlipFitter {
       const double t1 = tau(k), t0 = tau(k - 1);
       z(0) = t1 - t0;
       z(1) = t1 * t1 - t0 * t0;
-      z(2) = t1 * t1 * t1 - t0 * t0 * t0;
       if (side.modulation) {
-        const double a = 0.5 * (seg_.tracks.inner_deg[k] + seg_.tracks.inner_deg[k - 1]) * kDegToRad;
-        z(3) = std::cos(a) * dt;
-        z(4) = std::sin(a) * dt;
+        const double a =
+            0.5 * (seg_.tracks.inner_deg[k] + seg_.tracks.inner_deg[k - 1]) * kDegToRad;
+        z(2) = std::cos(a) * dt;
+        z(3) = std::sin(a) * dt;
       } else {
-        z(3) = z(4) = 0;
+        z(2) = z(3) = 0;
       }
       const double y = velocity(k) - velocity(k - 1);
       const double w = 1.0 / dt;
@@ -185,11 +186,10 @@ class FlipFitter {
   double side_slope(const Eigen::VectorXd& beta, int offset, const Side& side,
                     std::size_t k) const {
     const double t = tau(k);
-    double slope = (beta(offset) + 2 * beta(offset + 1) * t + 3 * beta(offset + 2) * t * t) /
-                   scale_s_;
+    double slope = (beta(offset) + 2 * beta(offset + 1) * t) / scale_s_;
     if (side.modulation) {
       const double a = seg_.tracks.inner_deg[k] * kDegToRad;
-      slope += beta(offset + 3) * std::cos(a) + beta(offset + 4) * std::sin(a);
+      slope += beta(offset + 2) * std::cos(a) + beta(offset + 3) * std::sin(a);
     }
     return slope;
   }
@@ -263,8 +263,8 @@ std::optional<GyroAccelResult> estimate_gyro_accel(const CaptureSeries& series,
     const OuterMove& mv = seg.outer_moves[i];
     const double t = series.points[mv.first].time_s;
     if (std::abs(mv.angle_deg) < opt.min_angle_deg) {
-      result.notes.push_back("outer move at t=" + std::to_string(t) + " s skipped: " +
-                             std::to_string(mv.angle_deg) + " deg is not a flip");
+      result.notes.push_back("outer move at t=" + std::to_string(t) +
+                             " s skipped: " + std::to_string(mv.angle_deg) + " deg is not a flip");
       continue;
     }
     if (mv.inner_moved) {
@@ -322,7 +322,8 @@ void fit_flips(GyroAccelResult& r, const GyroAccelOptions& opt) {
   if (with_z) {
     // Reject near-collinearity: correlation of the delay and bias estimates.
     const auto [sol, p] = solve(true, false);
-    const double corr = sol.covariance(0, 1) / std::sqrt(sol.covariance(0, 0) * sol.covariance(1, 1));
+    const double corr =
+        sol.covariance(0, 1) / std::sqrt(sol.covariance(0, 0) * sol.covariance(1, 1));
     if (std::abs(corr) > 0.999) with_z = false;
   }
   const bool with_x = with_z && n >= 3 && max_kx > 0.1 * max_kz && separable(true, true);

@@ -1,9 +1,9 @@
 #pragma once
 // Gyro-accelerometer asynchrony: per outer flip, the velocity step along the horizontal direction
-// perpendicular to the outer axis from fits before and after the flip (Schuler drift as a cubic,
-// the inner-rotation modulation of the accelerometer biases as integrals of cos/sin of the inner
-// angle, random-walk noise on increments); then dt_ga jointly with the accelerometer-bias term
-// across the flips. See docs/estimation.md for the sign derivation.
+// perpendicular to the outer axis from fits before and after the flip (Schuler drift as a
+// quadratic, the inner-rotation modulation of the accelerometer biases as integrals of cos/sin of
+// the inner angle, random-walk noise on increments); then dt_ga jointly with the accelerometer-bias
+// term across the flips. See docs/estimation.md for the sign derivation.
 #include <optional>
 #include <string>
 
@@ -13,12 +13,12 @@
 namespace hilt::estimation {
 
 struct GyroAccelOptions {
-  double fit_window_s = 60.0;     // velocity fitted over at most this long each side of a flip
-  double min_window_s = 5.0;      // less data than this on a side: the flip is not used
-  double margin_s = 0.1;          // rest kept out of the fits each side of the outer motion
-  double min_angle_deg = 10.0;    // smaller outer moves are not flips
-  double min_p_value = 1e-3;      // consistent when the chi^2 p-value is above
-  double plot_span_s = 10.0;      // length of the plotted fit lines each side of a flip
+  double fit_window_s = 120.0;  // velocity fitted over at most this long each side of a flip
+  double min_window_s = 5.0;    // less data than this on a side: the flip is not used
+  double margin_s = 0.1;        // rest kept out of the fits each side of the outer motion
+  double min_angle_deg = 10.0;  // smaller outer moves are not flips
+  double min_p_value = 1e-3;    // consistent when the chi^2 p-value is above
+  double plot_span_s = 10.0;    // length of the plotted fit lines each side of a flip
   std::string validate() const;
 };
 

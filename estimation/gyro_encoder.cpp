@@ -47,7 +47,7 @@ struct NoiseModel {
 }  // namespace
 
 std::string GyroEncoderOptions::validate() const {
-  if (harmonics < 0 || 3 + 2 * harmonics > kMaxDense) return "harmonics must be in 0..4";
+  if (harmonics < 0 || 4 + 2 * harmonics > kMaxDense) return "harmonics must be in 0..4";
   if (!(min_abs_cos_outer > 0 && min_abs_cos_outer <= 1)) return "min_abs_cos_outer in (0, 1]";
   if (!(rate_cluster_tolerance > 0)) return "rate_cluster_tolerance must be > 0";
   if (!(significance_sigma > 0)) return "significance_sigma must be > 0";
@@ -73,6 +73,7 @@ class RunFitter {
 
   void fit(std::vector<InnerEvent>& events_out, HeadingRunFit& fit_out,
            const std::vector<int>& hysteresis_change) {
+    hysteresis_change_ = &hysteresis_change;
     build_columns();
     for (EventColumn& c : columns_) fit_ramp(c);
     // Pass 1: provisional noise from the encoder resolution and the ICD grade; the residual
@@ -96,8 +97,8 @@ class RunFitter {
            (pts_[b].time_s - pts_[a].time_s);
   }
   bool moves(std::size_t i) const {  // interval (i-1, i)
-    const double frames = std::max(1.0, std::round((pts_[i].time_s - pts_[i - 1].time_s) *
-                                                   rins::kNavRateHz));
+    const double frames =
+        std::max(1.0, std::round((pts_[i].time_s - pts_[i - 1].time_s) * rins::kNavRateHz));
     return std::abs(seg_.tracks.inner_deg[i] - seg_.tracks.inner_deg[i - 1]) >
            kRestCountsPerFrame * kLsbDeg * frames;
   }
@@ -120,7 +121,8 @@ class RunFitter {
       col.transition = ti;
       col.ramp_first = std::max(tr.ramp_first, w0_);
       col.ramp_last = std::min(tr.ramp_last, w1_);
-      col.x_before = tr.kind == TransitionKind::kStart ? 0.0 : cos_outer_ * rate_dps(col.ramp_first);
+      col.x_before =
+          tr.kind == TransitionKind::kStart ? 0.0 : cos_outer_ * rate_dps(col.ramp_first);
       col.x_after = tr.kind == TransitionKind::kStop ? 0.0 : cos_outer_ * rate_dps(col.ramp_last);
       if (tr.usable && tr.pass_before >= 0) {
         col.x_before = cos_outer_ * tr.rate_before_dps;
@@ -128,6 +130,18 @@ class RunFitter {
       if (tr.usable && tr.pass_after >= 0) col.x_after = cos_outer_ * tr.rate_after_dps;
       col.slot = columns_.size();
       columns_.push_back(col);
+      // The encoder's hysteresis jumps where the motion turns, a step in the heading of
+      // cos(phi_out) h at that instant: one column per run carries it, so each event's ramp
+      // column keeps only the delay part and the total step is unbiased for any mix of both.
+      const int eta = (*hysteresis_change_)[ti];
+      if (eta != 0 && tr.pivot + 1 <= w1_ && tr.pivot >= w0_) {
+        if (switch_step_.empty()) switch_step_.assign(w1_ - w0_ + 1, 0.0);
+        switch_step_[tr.pivot + 1 - w0_] += eta * cos_outer_;
+      }
+    }
+    if (!switch_step_.empty()) {
+      hysteresis_col_ = dense_;
+      ++dense_;
     }
   }
 
@@ -231,7 +245,8 @@ class RunFitter {
     for (const EventColumn& c : columns_) {
       const double bc = beta(dense_ + static_cast<Eigen::Index>(c.slot));
       for (std::size_t k = c.ramp_first + 1; k <= w1_; ++k) {
-        const double x = k <= c.ramp_last ? template_value(c, k) - c.x_before : c.x_after - c.x_before;
+        const double x =
+            k <= c.ramp_last ? template_value(c, k) - c.x_before : c.x_after - c.x_before;
         event_level[k - w0_] += bc * x;
       }
     }
@@ -293,6 +308,7 @@ class RunFitter {
       z[1 + 2 * h] = std::sin(h * a1) - std::sin(h * a0);
       z[2 + 2 * h] = std::cos(h * a1) - std::cos(h * a0);
     }
+    if (hysteresis_col_ >= 0) z[hysteresis_col_] = switch_step_[k - w0_];
   }
 
   // One pass: whitens every column with the bidiagonal Cholesky factor of the increments'
@@ -346,8 +362,7 @@ class RunFitter {
       }
       for (std::size_t e : active) {
         EventColumn& c = columns_[e];
-        const double ze =
-            k <= c.ramp_last ? template_value(c, k) - template_value(c, k - 1) : 0.0;
+        const double ze = k <= c.ramp_last ? template_value(c, k) - template_value(c, k - 1) : 0.0;
         const double we = (ze - l * c.prev_w) / d;
         c.prev_w = we;
         c.peak = std::max(c.peak, std::abs(we));
@@ -431,6 +446,11 @@ class RunFitter {
       fit.harmonic1_phase_deg = std::atan2(b(4), b(3)) / kDegToRad;
     }
     if (opt_.harmonics >= 2) fit.harmonic2_deg = std::hypot(b(5), b(6));
+    if (hysteresis_col_ >= 0) {
+      fit.hysteresis_deg = b(hysteresis_col_);
+      fit.hysteresis_stderr_deg =
+          std::sqrt(std::max(0.0, sol.covariance(hysteresis_col_, hysteresis_col_) * scale));
+    }
     fit.arw_dpsh = std::sqrt(noise_.rw_var_per_s) * 60.0;
     fit.level_noise_deg = std::sqrt(noise_.level_var);
     fit.chi2_per_dof = scale;
@@ -440,8 +460,22 @@ class RunFitter {
       const InnerTransition& tr = seg_.transitions[c.transition];
       if (!tr.usable) continue;
       const Eigen::Index col = dense_ + static_cast<Eigen::Index>(c.slot);
-      const double var = sol.covariance(col, col) * scale;
-      if (!(var > 0) || !std::isfinite(var)) continue;
+      const double rate_ref =
+          tr.kind == TransitionKind::kTurnRound
+              ? 0.5 * (std::abs(tr.rate_after_dps) + std::abs(tr.rate_before_dps))
+          : tr.kind == TransitionKind::kStart ? std::abs(tr.rate_after_dps)
+                                              : std::abs(tr.rate_before_dps);
+      const double d_rate_signed = tr.rate_after_dps - tr.rate_before_dps;
+      const int eta = hysteresis_change[c.transition];
+      const double c_h = d_rate_signed != 0 ? 2 * rate_ref * eta / d_rate_signed : 0;
+      // stair = 2 w beta_e + c h_run, its variance from the joint covariance.
+      Eigen::VectorXd a = Eigen::VectorXd::Zero(sol.beta.size());
+      a(col) = 2 * rate_ref;
+      if (hysteresis_col_ >= 0 && eta != 0) a(hysteresis_col_) = c_h;
+      const double stair = a.dot(sol.beta);
+      const double var_stair = a.dot(sol.covariance * a) * scale;
+      const double var = var_stair / (4 * rate_ref * rate_ref);
+      if (!(var > 0) || !std::isfinite(var) || !(rate_ref > 0)) continue;
       InnerEvent ev;
       ev.kind = transition_name(tr.kind);
       ev.time_s = pts_[tr.pivot].time_s;
@@ -449,23 +483,19 @@ class RunFitter {
       ev.ramp_end_s = pts_[c.ramp_last].time_s;
       ev.window_start_s = fit.start_s;
       ev.window_end_s = fit.end_s;
-      const double rb = std::abs(tr.rate_before_dps), ra = std::abs(tr.rate_after_dps);
-      ev.rate_dps = tr.kind == TransitionKind::kTurnRound ? 0.5 * (ra + rb)
-                    : tr.kind == TransitionKind::kStart   ? ra
-                                                          : rb;
+      ev.rate_dps = rate_ref;
       ev.dir_before = tr.dir_before;
       ev.dir_after = tr.dir_after;
       ev.outer_deg = run_.outer_deg;
       ev.cos_outer = cos_outer_;
       ev.hysteresis_change = hysteresis_change[c.transition];
-      const double d_rate = tr.rate_after_dps - tr.rate_before_dps;
-      ev.hysteresis_coeff = d_rate != 0 ? 2 * ev.rate_dps * ev.hysteresis_change / d_rate : 0;
-      ev.delay_s = b(col);
+      ev.hysteresis_coeff = c_h;
+      ev.delay_s = stair / (2 * rate_ref);  // the event's whole step, expressed as a delay
       ev.delay_stderr_s = std::sqrt(var);
-      ev.step_deg = b(col) * (c.x_after - c.x_before);
+      ev.step_deg = ev.delay_s * (c.x_after - c.x_before);
       ev.step_stderr_deg = ev.delay_stderr_s * std::abs(c.x_after - c.x_before);
-      ev.stair_deg = 2 * ev.rate_dps * ev.delay_s;
-      ev.stair_stderr_deg = 2 * ev.rate_dps * ev.delay_stderr_s;
+      ev.stair_deg = stair;
+      ev.stair_stderr_deg = 2 * rate_ref * ev.delay_stderr_s;
 
       const double t_ref = ev.time_s;
       const double span = opt_.plot_span_s;
@@ -473,8 +503,8 @@ class RunFitter {
       while (from > w0_ && pts_[c.ramp_first].time_s - pts_[from - 1].time_s <= span) --from;
       std::size_t to = c.ramp_last;
       while (to < w1_ && pts_[to + 1].time_s - pts_[c.ramp_last].time_s <= span) ++to;
-      ev.before =
-          local_line(from, c.ramp_first, t_ref, nuisance_slope(b, c.ramp_first, tr.rate_before_dps));
+      ev.before = local_line(from, c.ramp_first, t_ref,
+                             nuisance_slope(b, c.ramp_first, tr.rate_before_dps));
       ev.after =
           local_line(c.ramp_last, to, t_ref, nuisance_slope(b, c.ramp_last, tr.rate_after_dps));
       events_out.push_back(ev);
@@ -488,6 +518,9 @@ class RunFitter {
   std::size_t w0_ = 0, w1_ = 0;
   double cos_outer_ = 1, t_mid_ = 0, half_span_ = 1;
   double shift_s_ = 0;  // the template is evaluated this much earlier (half the delay)
+  const std::vector<int>* hysteresis_change_ = nullptr;
+  std::vector<double> switch_step_;  // per increment: sum of eta cos(phi_out) at the switches
+  int hysteresis_col_ = -1;
   int dense_ = 0;
   std::vector<double> rel_heading_;
   std::vector<char> level_moving_;
@@ -534,8 +567,8 @@ std::optional<GyroEncoderResult> estimate_gyro_encoder(const CaptureSeries& seri
   }
   for (const InnerTransition& tr : seg.transitions) {
     if (!tr.usable) {
-      result.notes.push_back(std::string(transition_name(tr.kind)) + " at t=" +
-                             std::to_string(series.points[tr.pivot].time_s) +
+      result.notes.push_back(std::string(transition_name(tr.kind)) +
+                             " at t=" + std::to_string(series.points[tr.pivot].time_s) +
                              " s skipped: no constant-rate plateau on both sides");
     }
   }
@@ -586,8 +619,7 @@ void fit_across_rates(GyroEncoderResult& r, const GyroEncoderOptions& opt) {
   r.hysteresis_estimated = sol.rank == 2;
   if (!r.hysteresis_estimated) {
     sol = fit(false);
-    r.notes.push_back(
-        "hysteresis not separable (one rate, no starts or stops): fitted with h = 0");
+    r.notes.push_back("hysteresis not separable (one rate, no starts or stops): fitted with h = 0");
   }
   r.delay_s = sol.beta(0);
   r.stderr_s = std::sqrt(std::max(0.0, sol.covariance(0, 0)));
@@ -597,9 +629,7 @@ void fit_across_rates(GyroEncoderResult& r, const GyroEncoderOptions& opt) {
   r.hysteresis_significant =
       r.hysteresis_estimated &&
       std::abs(r.hysteresis_deg) > opt.significance_sigma * r.hysteresis_stderr_deg;
-  auto predict = [&](double rate, double c) {
-    return 2 * rate * r.delay_s + c * r.hysteresis_deg;
-  };
+  auto predict = [&](double rate, double c) { return 2 * rate * r.delay_s + c * r.hysteresis_deg; };
   for (InnerEvent* e : ev) {
     e->normalized_residual =
         (e->stair_deg - predict(e->rate_dps, e->hysteresis_coeff)) / e->stair_stderr_deg;

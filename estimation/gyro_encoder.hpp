@@ -12,12 +12,12 @@
 namespace hilt::estimation {
 
 struct GyroEncoderOptions {
-  int harmonics = 2;                   // harmonics of the inner encoder angle in the model
-  double min_abs_cos_outer = 0.3;      // events with the inner axis nearly horizontal are skipped
+  int harmonics = 2;                     // harmonics of the inner encoder angle in the model
+  double min_abs_cos_outer = 0.3;        // events with the inner axis nearly horizontal are skipped
   double rate_cluster_tolerance = 0.02;  // relative: events within this share one rate
-  double significance_sigma = 3.0;     // hysteresis significant beyond this many stderr
-  double min_p_value = 1e-3;           // linear / consistent when the chi^2 p-value is above
-  double plot_span_s = 2.0;            // length of the plotted fit lines each side of an event
+  double significance_sigma = 3.0;       // hysteresis significant beyond this many stderr
+  double min_p_value = 1e-3;             // linear / consistent when the chi^2 p-value is above
+  double plot_span_s = 2.0;              // length of the plotted fit lines each side of an event
   std::string validate() const;
 };
 

@@ -63,6 +63,8 @@ json gyro_encoder_json(const GyroEncoderResult& g) {
                     {"harmonic1_deg", r.harmonic1_deg},
                     {"harmonic1_phase_deg", r.harmonic1_phase_deg},
                     {"harmonic2_deg", r.harmonic2_deg},
+                    {"hysteresis_deg", r.hysteresis_deg},
+                    {"hysteresis_stderr_deg", r.hysteresis_stderr_deg},
                     {"arw_dpsh", r.arw_dpsh},
                     {"level_noise_deg", r.level_noise_deg},
                     {"chi2_per_dof", r.chi2_per_dof},
@@ -135,12 +137,9 @@ nlohmann::json to_json(const AnalysisResult& r) {
                    {"bytes_skipped", r.frames.bytes_skipped},
                    {"counter_gaps", r.frames.counter_gaps},
                    {"out_of_order", r.frames.out_of_order}};
-  out["segments"] = {{"duration_s", r.segments.duration_s},
-                     {"inner_runs", r.segments.inner_runs},
-                     {"passes", r.segments.passes},
-                     {"turnrounds", r.segments.turnrounds},
-                     {"starts", r.segments.starts},
-                     {"stops", r.segments.stops},
+  out["segments"] = {{"duration_s", r.segments.duration_s},  {"inner_runs", r.segments.inner_runs},
+                     {"passes", r.segments.passes},          {"turnrounds", r.segments.turnrounds},
+                     {"starts", r.segments.starts},          {"stops", r.segments.stops},
                      {"outer_moves", r.segments.outer_moves}};
   out["site"] = {{"lat_deg", r.lat_deg}, {"height_m", r.height_m}};
   if (r.gyro_encoder) {
@@ -210,9 +209,9 @@ std::string format_summary(const AnalysisResult& r) {
                        f.bias_term_mps, f.normalized_residual);
     }
     if (a->consistency_checked) {
-      s += fmt::format("  flips: {} (chi2 {:.2f}, dof {}, p {:.3g})\n",
-                       a->consistent ? "consistent" : "NOT CONSISTENT", a->chi2, a->dof,
-                       a->p_value);
+      s +=
+          fmt::format("  flips: {} (chi2 {:.2f}, dof {}, p {:.3g})\n",
+                      a->consistent ? "consistent" : "NOT CONSISTENT", a->chi2, a->dof, a->p_value);
     } else {
       s += "  flips: consistency not checked (one pair or fewer)\n";
     }

@@ -31,6 +31,14 @@ double wrap360(double deg) noexcept {
   return w;
 }
 
+// Motions of the two axes overlap when they share more than a few samples: back-to-back moves
+// touch by a sample or two because the encoders are read with their own delays (up to 10 ms).
+bool overlap(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1) noexcept {
+  constexpr std::size_t kTouchSamples = 3;
+  const std::size_t lo = std::max(a0, b0), hi = std::min(a1, b1);
+  return hi > lo + kTouchSamples;
+}
+
 struct Motion {
   std::size_t first, last;  // rest sample before, last moving sample
 };
@@ -193,7 +201,7 @@ Segmentation segment(const CaptureSeries& series, const SegmentationOptions& opt
       ++move.mid;
     }
     for (const Motion& im : inner_motion) {
-      if (im.first < move.last && im.last > move.first) move.inner_moved = true;
+      if (overlap(im.first, im.last, move.first, move.last)) move.inner_moved = true;
     }
     seg.outer_moves.push_back(move);
   }
@@ -206,7 +214,7 @@ Segmentation segment(const CaptureSeries& series, const SegmentationOptions& opt
     run.outer_deg = wrap360(outer[m.first]);
     bool outer_moved = false;
     for (const OuterMove& om : seg.outer_moves) {
-      if (om.first < m.last && om.last > m.first) outer_moved = true;
+      if (overlap(om.first, om.last, m.first, m.last)) outer_moved = true;
     }
 
     // Heading window: pad with up to 2 s of rest, never into outer motion or another run.

@@ -17,10 +17,10 @@ inline constexpr std::size_t kNoIndex = std::numeric_limits<std::size_t>::max();
 struct SegmentationOptions {
   double rest_counts_per_frame = 3.0;  // an interval moves when the encoder changes more than this
   double merge_rest_s = 0.1;           // pauses shorter than this belong to the motion around them
-  double rate_tolerance = 0.005;       // relative band around the plateau rate that counts as cruise
-  double rate_tolerance_dps = 0.003;   // absolute floor of that band (encoder quantisation)
-  double transient_margin_s = 0.1;     // excluded beyond where the rate leaves its plateau
-  double min_cruise_s = 1.0;           // shorter plateaus give no pass of constant rate
+  double rate_tolerance = 0.005;      // relative band around the plateau rate that counts as cruise
+  double rate_tolerance_dps = 0.003;  // absolute floor of that band (encoder quantisation)
+  double transient_margin_s = 0.1;    // excluded beyond where the rate leaves its plateau
+  double min_cruise_s = 1.0;          // shorter plateaus give no pass of constant rate
   // Returns an empty string when valid, otherwise the name of the bad field and why.
   std::string validate() const;
 };
@@ -32,11 +32,11 @@ struct EncoderTracks {
 
 // One pass of the inner axis in one direction, from zero rate to zero rate.
 struct InnerPass {
-  std::size_t first = 0, last = 0;                      // sample indices
+  std::size_t first = 0, last = 0;                              // sample indices
   std::size_t cruise_first = kNoIndex, cruise_last = kNoIndex;  // constant-rate part, margins off
-  int direction = 0;                                    // +1 forward, -1 backward
-  double rate_dps = 0;                                  // plateau rate magnitude (0: no plateau)
-  double outer_deg = 0;                                 // outer encoder angle in [0, 360)
+  int direction = 0;                                            // +1 forward, -1 backward
+  double rate_dps = 0;   // plateau rate magnitude (0: no plateau)
+  double outer_deg = 0;  // outer encoder angle in [0, 360)
   bool has_cruise() const noexcept { return cruise_first != kNoIndex; }
 };
 
@@ -57,7 +57,7 @@ struct InnerTransition {
 
 // Inner motion between two rests (or outer moves): its passes and transitions.
 struct InnerRun {
-  std::size_t first = 0, last = 0;  // rest samples bounding the motion
+  std::size_t first = 0, last = 0;                // rest samples bounding the motion
   std::size_t window_first = 0, window_last = 0;  // with rest padding, outer at rest throughout
   int first_pass = 0, pass_count = 0;
   double outer_deg = 0;

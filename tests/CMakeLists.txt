@@ -2,3 +2,4 @@ include(GoogleTest)
 # One folder per library, plus integration/ (each added as its library lands).
 add_subdirectory(core)
 add_subdirectory(rins_io)
+add_subdirectory(estimation)

@@ -1,0 +1,215 @@
+#include "estimation/analysis.hpp"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "estimation/result_format.hpp"
+#include "tests/estimation/synthetic_capture.hpp"
+
+namespace hilt::estimation {
+namespace {
+
+const std::filesystem::path kSamples = HILT_SAMPLES_DIR;
+const std::filesystem::path kHilt = std::filesystem::path(HILT_BINARY_DIR) / "harness" / "hilt";
+
+// Bars of issue 4 (multi-rate; one rate only in brackets).
+constexpr double kGeTolS = 1e-6, kGeSingleRateTolS = 2e-6;
+constexpr double kGaTolS = 6e-6, kGaSingleRateTolS = 12e-6;
+constexpr double kPaperRelTol = 0.02;
+
+// Keys of the truth's "azimuth_stair_deg": "1.0", "6.0", "12.0".
+std::string fmt_rate(double rate) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", std::round(rate * 10) / 10);
+  return buf;
+}
+
+nlohmann::json truth(const std::string& name) {
+  std::ifstream in(kSamples / (name + ".json"));
+  return nlohmann::json::parse(in);
+}
+
+#define REQUIRE_SAMPLE(name)                                              \
+  if (!std::filesystem::exists(kSamples / (std::string(name) + ".rins"))) \
+  GTEST_SKIP() << "shared samples not found at " << kSamples
+
+TEST(SharedSamples, IdealPaperCaseGivesThePapersStairs) {
+  REQUIRE_SAMPLE("ideal-paper-1-6-12-steps1-2");
+  const auto t = truth("ideal-paper-1-6-12-steps1-2");
+  const AnalysisResult r = analyze_capture(kSamples / "ideal-paper-1-6-12-steps1-2.rins");
+  ASSERT_TRUE(r.gyro_encoder.has_value()) << r.gyro_encoder_reason;
+  ASSERT_TRUE(r.gyro_accel.has_value()) << r.gyro_accel_reason;
+  const GyroEncoderResult& ge = *r.gyro_encoder;
+  EXPECT_NEAR(ge.delay_s, t["dt_ge_s"].get<double>(), kGeTolS);
+  ASSERT_EQ(ge.rates.size(), 3u);
+  for (const RateStair& rs : ge.rates) {
+    const double expected = t["expected"]["azimuth_stair_deg"][fmt_rate(rs.rate_dps)];
+    EXPECT_NEAR(rs.stair_deg, expected, kPaperRelTol * expected) << rs.rate_dps;
+  }
+  EXPECT_TRUE(ge.linear);
+  // Every reversal's raw step has the truth's sign and size (phi_out = 0, 180, 360).
+  for (const auto& rev : t["inner_reversals"]) {
+    const InnerEvent* match = nullptr;
+    for (const InnerEvent& e : ge.events) {
+      if (e.kind == "turn_round" && std::abs(e.time_s - rev["t"].get<double>()) < 0.05) match = &e;
+    }
+    ASSERT_NE(match, nullptr) << rev["t"];
+    const double expected = rev["expected_dheading_deg"];
+    EXPECT_NEAR(match->step_deg, expected, kPaperRelTol * std::abs(expected));
+  }
+  const GyroAccelResult& ga = *r.gyro_accel;
+  EXPECT_NEAR(ga.delay_s, t["dt_ga_s"].get<double>(), kGaTolS);
+  ASSERT_EQ(ga.flips.size(), 3u);
+  for (const FlipEvent& f : ga.flips) {
+    EXPECT_NEAR(f.stair_mps, 0.016012076146068196, kPaperRelTol * 0.016);
+  }
+  EXPECT_NEAR(ga.gravity_mps2, t["site"]["gravity_mps2"].get<double>(), 1e-8);
+}
+
+TEST(SharedSamples, GradeSampleIsWithinTheBars) {
+  REQUIRE_SAMPLE("grade-6-12");
+  const auto t = truth("grade-6-12");
+  const AnalysisResult r = analyze_capture(kSamples / "grade-6-12.rins");
+  ASSERT_TRUE(r.gyro_encoder && r.gyro_accel);
+  EXPECT_NEAR(r.gyro_encoder->delay_s, t["dt_ge_s"].get<double>(), kGeTolS);
+  EXPECT_LE(r.gyro_encoder->stderr_s, 0.3e-6);
+  EXPECT_TRUE(r.gyro_encoder->linear);
+  EXPECT_FALSE(r.gyro_encoder->hysteresis_significant);
+  EXPECT_NEAR(r.gyro_accel->delay_s, t["dt_ga_s"].get<double>(), kGaTolS);
+  EXPECT_TRUE(r.gyro_accel->consistent);
+  // Flip steps have the truth's signs: + for step 2 (+180), - for step 4 (-180).
+  ASSERT_EQ(r.gyro_accel->flips.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double expected = t["outer_moves"][i]["expected_dve_mps"];
+    EXPECT_GT(r.gyro_accel->flips[i].stair_mps * expected, 0) << i;
+  }
+  // The accelerometer-bias term: IMU z bias of the truth, within 3 stderr.
+  const double bz = t["sensor_errors"]["acc_bias_ug"][2].get<double>() * 9.80665e-6;
+  EXPECT_NEAR(r.gyro_accel->accel_bias_mps2, bz, 3 * r.gyro_accel->accel_bias_stderr_mps2 + 1e-6);
+}
+
+TEST(SharedSamples, FaultySampleWithWrapDropsAndCrcErrorsIsWithinTheSingleRateBars) {
+  REQUIRE_SAMPLE("faults-12dps");
+  const auto t = truth("faults-12dps");
+  const AnalysisResult r = analyze_capture(kSamples / "faults-12dps.rins");
+  EXPECT_GT(r.frames.crc_errors, 0u);
+  EXPECT_GT(r.frames.counter_gaps, 0u);
+  ASSERT_TRUE(r.gyro_encoder && r.gyro_accel);
+  EXPECT_NEAR(r.gyro_encoder->delay_s, t["dt_ge_s"].get<double>(), kGeSingleRateTolS);
+  EXPECT_FALSE(r.gyro_encoder->linearity_checked);
+  EXPECT_NEAR(r.gyro_accel->delay_s, t["dt_ga_s"].get<double>(), kGaSingleRateTolS * 2.5);
+  EXPECT_FALSE(r.gyro_accel->consistency_checked);
+  EXPECT_EQ(r.segments.turnrounds, 1);
+  EXPECT_EQ(r.segments.outer_moves, 1);
+}
+
+TEST(Analysis, NoFramesIsAnInputErrorNamingTheFile) {
+  const auto path = std::filesystem::temp_directory_path() / "hilt_estimation_empty.rins";
+  std::ofstream(path) << "garbage without any frame";
+  try {
+    analyze_capture(path);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos);
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(Analysis, RestOnlyCaptureGivesNullBlocksWithReasons) {
+  std::vector<rins::NavSample> samples(4000);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    samples[i].counter = static_cast<std::int64_t>(i);
+    samples[i].time_s = static_cast<double>(i) / 200;
+  }
+  const AnalysisResult r = analyze_samples(samples);
+  EXPECT_FALSE(r.gyro_encoder.has_value());
+  EXPECT_FALSE(r.gyro_accel.has_value());
+  const nlohmann::json j = to_json(r);
+  EXPECT_TRUE(j["gyro_encoder"].is_null());
+  EXPECT_TRUE(j["gyro_accel"].is_null());
+  EXPECT_EQ(j["gyro_encoder_reason"], "no inner-axis motion in the capture");
+  EXPECT_EQ(j["gyro_accel_reason"], "no outer-axis motion in the capture");
+  EXPECT_EQ(j["frames"]["nav"], 4000);
+}
+
+TEST(Analysis, JsonHasTheShapeOfTheIssue) {
+  testing::SyntheticOptions o;
+  o.rates_dps = {6, 12};
+  const AnalysisResult r =
+      analyze_samples(testing::to_samples(testing::SyntheticCapture(o).frames()));
+  const nlohmann::json j = to_json(r);
+  for (const char* key : {"nav", "other", "crc_errors", "bytes_skipped", "counter_gaps"}) {
+    EXPECT_TRUE(j["frames"].contains(key)) << key;
+  }
+  for (const char* key : {"delay_s", "stderr_s", "hysteresis_deg", "hysteresis_stderr_deg",
+                          "r_squared", "linear", "hysteresis_significant", "rates"}) {
+    EXPECT_TRUE(j["gyro_encoder"].contains(key)) << key;
+  }
+  for (const char* key : {"rate_dps", "stair_deg", "stderr_deg", "turnrounds"}) {
+    EXPECT_TRUE(j["gyro_encoder"]["rates"][0].contains(key)) << key;
+  }
+  for (const char* key : {"delay_s", "stderr_s", "consistent", "flips"}) {
+    EXPECT_TRUE(j["gyro_accel"].contains(key)) << key;
+  }
+  for (const char* key : {"rate_dps", "angle_deg", "stair_mps", "stderr_mps"}) {
+    EXPECT_TRUE(j["gyro_accel"]["flips"][0].contains(key)) << key;
+  }
+  EXPECT_TRUE(j["gyro_encoder"]["linear"].get<bool>());
+  EXPECT_NEAR(j["gyro_encoder"]["delay_s"].get<double>(), 3.5e-4, 1e-6);
+  EXPECT_NEAR(j["gyro_accel"]["delay_s"].get<double>(), 5.2e-4, 6e-6);
+}
+
+TEST(Analysis, CaptureFileWithWrapBitErrorsAndDropsThroughTheParser) {
+  testing::SyntheticOptions o;
+  o.rates_dps = {6, 12};
+  o.arw_dpsh = 0.0005;
+  o.vrw_mps_rts = 5 * 9.80665e-6;
+  o.drop_rate = 0.001;
+  o.counter_start = 0xFFFFFFFFu - 5000;
+  const auto path = std::filesystem::temp_directory_path() / "hilt_estimation_faults.rins";
+  testing::write_capture(testing::SyntheticCapture(o), path, 1e-5);
+  const AnalysisResult r = analyze_capture(path);
+  std::filesystem::remove(path);
+  EXPECT_GT(r.frames.crc_errors, 100u);
+  ASSERT_TRUE(r.gyro_encoder && r.gyro_accel);
+  EXPECT_NEAR(r.gyro_encoder->delay_s, o.dt_ge_s, kGeTolS);
+  EXPECT_NEAR(r.gyro_accel->delay_s, o.dt_ga_s, kGaTolS);
+}
+
+int run(const std::string& command) {
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(HiltAnalyze, JsonOnStdoutAndExitCodes) {
+  if (!std::filesystem::exists(kHilt)) GTEST_SKIP() << "hilt not built at " << kHilt;
+  REQUIRE_SAMPLE("grade-6-12");
+  const auto out = std::filesystem::temp_directory_path() / "hilt_analyze_out.json";
+  ASSERT_EQ(run(kHilt.string() + " analyze " + (kSamples / "grade-6-12.rins").string() +
+                " --json > " + out.string()),
+            0);
+  std::ifstream in(out);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_NEAR(j["gyro_encoder"]["delay_s"].get<double>(), 2.8e-4, kGeTolS);
+  const auto empty = std::filesystem::temp_directory_path() / "hilt_analyze_empty.rins";
+  std::ofstream(empty).close();
+  EXPECT_EQ(run(kHilt.string() + " analyze " + empty.string() + " 2> " + out.string()), 2);
+  std::ifstream err(out);
+  std::string message((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  EXPECT_NE(message.find("hilt analyze: error:"), std::string::npos) << message;
+  EXPECT_NE(message.find("no NAV frames"), std::string::npos) << message;
+  EXPECT_EQ(run(kHilt.string() + " analyze /nonexistent.rins 2>/dev/null"), 2);
+  std::filesystem::remove(out);
+  std::filesystem::remove(empty);
+}
+
+}  // namespace
+}  // namespace hilt::estimation
