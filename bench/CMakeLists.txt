@@ -1,2 +1,5 @@
 # Google Benchmark programs, one per library that has a performance target.
 hilt_bench(rins_io_bench SOURCES rins_io_bench.cpp LIBS hilt::rins_io)
+hilt_bench(estimation_bench SOURCES estimation_bench.cpp LIBS hilt::estimation)
+target_compile_definitions(estimation_bench PRIVATE HILT_EXE="$<TARGET_FILE:hilt>")
+add_dependencies(estimation_bench hilt)

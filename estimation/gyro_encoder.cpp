@@ -53,6 +53,7 @@ std::string GyroEncoderOptions::validate() const {
   if (!(significance_sigma > 0)) return "significance_sigma must be > 0";
   if (!(min_p_value > 0 && min_p_value < 1)) return "min_p_value must be in (0, 1)";
   if (!(plot_span_s > 0)) return "plot_span_s must be > 0";
+  if (!(fit_window_s <= 0 || fit_window_s >= 1)) return "fit_window_s must be 0 or >= 1";
   return {};
 }
 
@@ -60,11 +61,14 @@ namespace {
 
 class RunFitter {
  public:
+  // Fits the heading over samples [w0, w1] of `run` with the transitions `events` (their ramps
+  // inside the window) as the event columns.
   RunFitter(const CaptureSeries& series, const Segmentation& seg, const InnerRun& run,
-            const GyroEncoderOptions& opt)
-      : pts_(series.points), seg_(seg), run_(run), opt_(opt) {
-    w0_ = run.window_first;
-    w1_ = run.window_last;
+            const GyroEncoderOptions& opt, std::size_t w0, std::size_t w1,
+            std::vector<std::size_t> events)
+      : pts_(series.points), seg_(seg), run_(run), opt_(opt), events_(std::move(events)) {
+    w0_ = w0;
+    w1_ = w1;
     cos_outer_ = std::cos(run.outer_deg * kDegToRad);
     dense_ = 3 + 2 * opt.harmonics;
     t_mid_ = 0.5 * (pts_[w0_].time_s + pts_[w1_].time_s);
@@ -110,13 +114,8 @@ class RunFitter {
       rel_heading_[k - w0_] =
           rel_heading_[k - 1 - w0_] + wrap180(pts_[k].heading_deg - pts_[k - 1].heading_deg);
     }
-    level_moving_.assign(w1_ - w0_ + 1, 0);
-    for (std::size_t k = w0_ + 1; k <= w1_; ++k) {
-      if (moves(k)) level_moving_[k - w0_] = level_moving_[k - 1 - w0_] = 1;
-    }
-    for (std::size_t ti = 0; ti < seg_.transitions.size(); ++ti) {
+    for (std::size_t ti : events_) {
       const InnerTransition& tr = seg_.transitions[ti];
-      if (&seg_.inner_runs[tr.run] != &run_) continue;
       EventColumn col;
       col.transition = ti;
       col.ramp_first = std::max(tr.ramp_first, w0_);
@@ -135,13 +134,48 @@ class RunFitter {
       // column keeps only the delay part and the total step is unbiased for any mix of both.
       const int eta = (*hysteresis_change_)[ti];
       if (eta != 0 && tr.pivot + 1 <= w1_ && tr.pivot >= w0_) {
-        if (switch_step_.empty()) switch_step_.assign(w1_ - w0_ + 1, 0.0);
-        switch_step_[tr.pivot + 1 - w0_] += eta * cos_outer_;
+        switches_.push_back({tr.pivot + 1, eta * cos_outer_});
       }
     }
-    if (!switch_step_.empty()) {
+    select_samples();
+    level_moving_.assign(sel_.size(), 0);
+    for (std::size_t i = 0; i < sel_.size(); ++i) {
+      const std::size_t k = sel_[i];
+      if ((k > w0_ && moves(k)) || (k < w1_ && moves(k + 1))) level_moving_[i] = 1;
+    }
+    // sin and cos of the inner angle once per kept sample (the harmonics come by recurrence).
+    trig_.resize(2 * sel_.size());
+    for (std::size_t i = 0; i < sel_.size(); ++i) {
+      trig_[2 * i] = std::sin(inner_rad(sel_[i]));
+      trig_[2 * i + 1] = std::cos(inner_rad(sel_[i]));
+    }
+    if (!switches_.empty()) {
+      switch_step_.assign(sel_.size(), 0.0);
+      for (const auto& [k, value] : switches_) {
+        const auto it = std::lower_bound(sel_.begin(), sel_.end(), k);
+        if (it != sel_.end() && it != sel_.begin()) switch_step_[it - sel_.begin()] += value;
+      }
       hysteresis_col_ = dense_;
       ++dense_;
+    }
+  }
+
+  // Full frame resolution around the ramps (where the stairs are), every kDecimation-th sample
+  // elsewhere: increments over the skipped frames keep the same noise model (random walk over
+  // their duration, quantisation at their ends), and the smooth nuisances lose nothing.
+  void select_samples() {
+    constexpr std::size_t kDecimation = 20, kRampPad = 64;
+    std::vector<char> keep(w1_ - w0_ + 1, 0);
+    for (std::size_t k = w0_; k <= w1_; k += kDecimation) keep[k - w0_] = 1;
+    keep.back() = 1;
+    for (const EventColumn& c : columns_) {
+      const std::size_t a = c.ramp_first > w0_ + kRampPad ? c.ramp_first - kRampPad : w0_;
+      const std::size_t b = std::min(w1_, c.ramp_last + kRampPad);
+      for (std::size_t k = a; k <= b; ++k) keep[k - w0_] = 1;
+    }
+    sel_.clear();
+    for (std::size_t k = w0_; k <= w1_; ++k) {
+      if (keep[k - w0_]) sel_.push_back(k);
     }
   }
 
@@ -231,39 +265,40 @@ class RunFitter {
   // for random walk s per frame and white level noise q^2 (encoder quantisation), fitted over
   // lags long enough that the quantisation pattern of a steady rate looks white.
   void estimate_noise(const Eigen::VectorXd& beta) {
-    const std::size_t n = w1_ - w0_ + 1;
+    const std::size_t n = sel_.size();
     std::vector<double> level(n, 0.0);
     std::array<double, kMaxDense> z{};
-    for (std::size_t k = w0_ + 1; k <= w1_; ++k) {
-      dense_increments(k, z.data());
-      double r = heading(k) - heading(k - 1);
+    for (std::size_t i = 1; i < n; ++i) {
+      dense_increments(i, z.data());
+      double r = heading(sel_[i]) - heading(sel_[i - 1]);
       for (int j = 0; j < dense_; ++j) r -= z[j] * beta(j);
-      level[k - w0_] = level[k - 1 - w0_] + r;
-    }
-    // Event terms: their increments live on the ramps.
-    std::vector<double> event_level(n, 0.0);
-    for (const EventColumn& c : columns_) {
-      const double bc = beta(dense_ + static_cast<Eigen::Index>(c.slot));
-      for (std::size_t k = c.ramp_first + 1; k <= w1_; ++k) {
-        const double x =
-            k <= c.ramp_last ? template_value(c, k) - c.x_before : c.x_after - c.x_before;
-        event_level[k - w0_] += bc * x;
+      for (const EventColumn& c : columns_) {
+        if (sel_[i] > c.ramp_first && sel_[i - 1] < c.ramp_last) {
+          r -= beta(dense_ + static_cast<Eigen::Index>(c.slot)) *
+               (template_value(c, sel_[i]) - template_value(c, sel_[i - 1]));
+        }
       }
+      level[i] = level[i - 1] + r;
     }
-    constexpr std::array<std::size_t, 5> kLags{8, 16, 32, 64, 128};
-    std::array<double, kLags.size()> sum{};
+    // Lags in kept samples inside the decimated cruise (about 20 frames each).
+    constexpr std::array<std::size_t, 5> kLags{1, 2, 3, 4, 6};
+    std::array<double, kLags.size()> sum{}, frames{};
     std::array<long, kLags.size()> count{};
     for (int p = run_.first_pass; p < run_.first_pass + run_.pass_count; ++p) {
       const InnerPass& pass = seg_.passes[static_cast<std::size_t>(p)];
       if (!pass.has_cruise()) continue;
-      const std::size_t c0 = std::max(pass.cruise_first, w0_), c1 = std::min(pass.cruise_last, w1_);
+      const auto first = std::lower_bound(sel_.begin(), sel_.end(), pass.cruise_first);
+      const auto last = std::upper_bound(sel_.begin(), sel_.end(), pass.cruise_last);
+      const std::size_t i0 = static_cast<std::size_t>(first - sel_.begin());
+      const std::size_t i1 = static_cast<std::size_t>(last - sel_.begin());
       for (std::size_t li = 0; li < kLags.size(); ++li) {
         const std::size_t lag = kLags[li];
-        for (std::size_t k = c0; k + lag <= c1; k += 1) {
-          if (std::abs(pts_[k + lag].time_s - pts_[k].time_s - lag * kFrameS) > 1e-6) continue;
-          const double d = (level[k + lag - w0_] - event_level[k + lag - w0_]) -
-                           (level[k - w0_] - event_level[k - w0_]);
+        for (std::size_t i = i0; i + lag < i1; ++i) {
+          const double f = (pts_[sel_[i + lag]].time_s - pts_[sel_[i]].time_s) * rins::kNavRateHz;
+          if (f < 8) continue;  // quantisation at the two ends no longer correlated
+          const double d = level[i + lag] - level[i];
           sum[li] += d * d;
+          frames[li] += f;
           ++count[li];
         }
       }
@@ -276,7 +311,7 @@ class RunFitter {
       if (count[li] < 100) continue;
       const double v = sum[li] / static_cast<double>(count[li]);
       if (!(v > 0)) continue;
-      const Eigen::Vector2d x(static_cast<double>(kLags[li]), 2.0);
+      const Eigen::Vector2d x(frames[li] / static_cast<double>(count[li]), 2.0);
       nn += x * x.transpose() / (v * v);
       bb += x * v / (v * v);
       ++used;
@@ -296,19 +331,26 @@ class RunFitter {
     noise_.rw_var_per_s = s_frame / kFrameS;
   }
 
-  void dense_increments(std::size_t k, double* z) const {
-    const double dt = pts_[k].time_s - pts_[k - 1].time_s;
+  // Increments of the dense columns between kept samples i-1 and i.
+  void dense_increments(std::size_t i, double* z) const {
+    const std::size_t k = sel_[i], kp = sel_[i - 1];
+    const double dt = pts_[k].time_s - pts_[kp].time_s;
     const double tau1 = (pts_[k].time_s - t_mid_) / half_span_;
-    const double tau0 = (pts_[k - 1].time_s - t_mid_) / half_span_;
-    const double a1 = inner_rad(k), a0 = inner_rad(k - 1);
+    const double tau0 = (pts_[kp].time_s - t_mid_) / half_span_;
     z[0] = dt;
     z[1] = tau1 * tau1 - tau0 * tau0;
-    z[2] = a1 - a0;
+    z[2] = inner_rad(k) - inner_rad(kp);
+    const double s1 = trig_[2 * i], c1 = trig_[2 * i + 1];
+    const double s0 = trig_[2 * (i - 1)], c0 = trig_[2 * (i - 1) + 1];
+    double sh1 = s1, ch1 = c1, sh0 = s0, ch0 = c0;
     for (int h = 1; h <= opt_.harmonics; ++h) {
-      z[1 + 2 * h] = std::sin(h * a1) - std::sin(h * a0);
-      z[2 + 2 * h] = std::cos(h * a1) - std::cos(h * a0);
+      z[1 + 2 * h] = sh1 - sh0;
+      z[2 + 2 * h] = ch1 - ch0;
+      const double n1 = sh1 * c1 + ch1 * s1, m1 = ch1 * c1 - sh1 * s1;
+      const double n0 = sh0 * c0 + ch0 * s0, m0 = ch0 * c0 - sh0 * s0;
+      sh1 = n1, ch1 = m1, sh0 = n0, ch0 = m0;
     }
-    if (hysteresis_col_ >= 0) z[hysteresis_col_] = switch_step_[k - w0_];
+    if (hysteresis_col_ >= 0) z[hysteresis_col_] = switch_step_[i];
   }
 
   // One pass: whitens every column with the bidiagonal Cholesky factor of the increments'
@@ -323,8 +365,12 @@ class RunFitter {
     increments_ = 0;
     std::array<double, kMaxDense> z{}, w{}, w_prev{};
     double wy_prev = 0, d_prev = 0;
-    std::array<double, kMaxDense * kMaxDense> nd{};
-    std::array<double, kMaxDense> bd{};
+    // Dense rows (whitened columns and heading) are buffered and added to the normal matrix a
+    // block at a time (one matrix product instead of a scalar update per sample).
+    constexpr Eigen::Index kBlockRows = 512;
+    Eigen::MatrixXd block(kBlockRows, dense_ + 1);
+    Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(dense_ + 1, dense_ + 1);
+    Eigen::Index rows = 0;
     std::vector<std::size_t> active;
     std::size_t next_event = 0;
     std::vector<std::size_t> order(ne);
@@ -334,22 +380,24 @@ class RunFitter {
     });
     std::vector<double> w_event(ne, 0.0);
     const int pd = dense_;
-    for (std::size_t k = w0_ + 1; k <= w1_; ++k) {
-      const double dt = pts_[k].time_s - pts_[k - 1].time_s;
-      const double r1 = level_moving_[k - w0_] ? noise_.level_var : 0.0;
-      const double r0 = level_moving_[k - 1 - w0_] ? noise_.level_var : 0.0;
+    for (std::size_t i = 1; i < sel_.size(); ++i) {
+      const std::size_t k = sel_[i], kp = sel_[i - 1];
+      const double dt = pts_[k].time_s - pts_[kp].time_s;
+      const double r1 = level_moving_[i] ? noise_.level_var : 0.0;
+      const double r0 = level_moving_[i - 1] ? noise_.level_var : 0.0;
       const double sigma_kk = noise_.rw_var_per_s * dt + r0 + r1;
-      const double l = k > w0_ + 1 ? -r0 / d_prev : 0.0;
+      const double l = i > 1 ? -r0 / d_prev : 0.0;
       const double d = std::sqrt(std::max(sigma_kk - l * l, 1e-30));
-      dense_increments(k, z.data());
+      dense_increments(i, z.data());
       for (int j = 0; j < pd; ++j) w[j] = (z[j] - l * w_prev[j]) / d;
-      const double zy = heading(k) - heading(k - 1);
+      const double zy = heading(k) - heading(kp);
       const double wy = (zy - l * wy_prev) / d;
-      for (int a = 0; a < pd; ++a) {
-        for (int b = 0; b <= a; ++b) nd[a * kMaxDense + b] += w[a] * w[b];
-        bd[a] += w[a] * wy;
+      for (int a = 0; a < pd; ++a) block(rows, a) = w[a];
+      block(rows, pd) = wy;
+      if (++rows == kBlockRows) {
+        augmented.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
+        rows = 0;
       }
-      yy_ += wy * wy;
       ++increments_;
 
       while (next_event < ne && columns_[order[next_event]].ramp_first + 1 <= k) {
@@ -362,7 +410,7 @@ class RunFitter {
       }
       for (std::size_t e : active) {
         EventColumn& c = columns_[e];
-        const double ze = k <= c.ramp_last ? template_value(c, k) - template_value(c, k - 1) : 0.0;
+        const double ze = kp < c.ramp_last ? template_value(c, k) - template_value(c, kp) : 0.0;
         const double we = (ze - l * c.prev_w) / d;
         c.prev_w = we;
         c.peak = std::max(c.peak, std::abs(we));
@@ -389,12 +437,13 @@ class RunFitter {
       wy_prev = wy;
       d_prev = d;
     }
-    for (int a = 0; a < pd; ++a) {
-      for (int b = 0; b <= a; ++b) {
-        normal_(a, b) = normal_(b, a) = nd[a * kMaxDense + b];
-      }
-      rhs_(a) = bd[a];
+    if (rows > 0) {
+      augmented.selfadjointView<Eigen::Lower>().rankUpdate(block.topRows(rows).transpose());
     }
+    const Eigen::MatrixXd full = augmented.selfadjointView<Eigen::Lower>();
+    normal_.topLeftCorner(pd, pd) = full.topLeftCorner(pd, pd);
+    rhs_.head(pd) = full.col(pd).head(pd);
+    yy_ = full(pd, pd);
     for (std::size_t e = 0; e < ne; ++e) {
       const Eigen::Index col = pd + static_cast<Eigen::Index>(e);
       for (int a = 0; a < pd; ++a) normal_(a, col) = normal_(col, a);
@@ -473,7 +522,14 @@ class RunFitter {
       a(col) = 2 * rate_ref;
       if (hysteresis_col_ >= 0 && eta != 0) a(hysteresis_col_) = c_h;
       const double stair = a.dot(sol.beta);
-      const double var_stair = a.dot(sol.covariance * a) * scale;
+      // Floor: the step is a difference of two quantised levels; at a steady rate the
+      // quantisation error is a deterministic pattern that no fit averages away completely.
+      const double step_per_stair = std::abs(c.x_after - c.x_before) / (2 * rate_ref);
+      const double floor_var_stair = step_per_stair > 0
+                                         ? kLsbDeg * kLsbDeg / 6.0 * cos_outer_ * cos_outer_ /
+                                               (step_per_stair * step_per_stair)
+                                         : 0.0;
+      const double var_stair = a.dot(sol.covariance * a) * scale + floor_var_stair;
       const double var = var_stair / (4 * rate_ref * rate_ref);
       if (!(var > 0) || !std::isfinite(var) || !(rate_ref > 0)) continue;
       InnerEvent ev;
@@ -515,11 +571,15 @@ class RunFitter {
   const Segmentation& seg_;
   const InnerRun& run_;
   const GyroEncoderOptions& opt_;
+  std::vector<std::size_t> events_;
+  std::vector<double> trig_;  // sin, cos of the inner angle per sample
   std::size_t w0_ = 0, w1_ = 0;
   double cos_outer_ = 1, t_mid_ = 0, half_span_ = 1;
   double shift_s_ = 0;  // the template is evaluated this much earlier (half the delay)
   const std::vector<int>* hysteresis_change_ = nullptr;
-  std::vector<double> switch_step_;  // per increment: sum of eta cos(phi_out) at the switches
+  std::vector<double> switch_step_;  // per kept increment: sum of eta cos(phi_out) at switches
+  std::vector<std::pair<std::size_t, double>> switches_;  // sample, eta cos(phi_out)
+  std::vector<std::size_t> sel_;                          // kept samples, increasing
   int hysteresis_col_ = -1;
   int dense_ = 0;
   std::vector<double> rel_heading_;
@@ -550,7 +610,8 @@ std::optional<GyroEncoderResult> estimate_gyro_encoder(const CaptureSeries& seri
       last_dir = d;
     }
   }
-  for (const InnerRun& run : seg.inner_runs) {
+  for (std::size_t r = 0; r < seg.inner_runs.size(); ++r) {
+    const InnerRun& run = seg.inner_runs[r];
     const double c = std::cos(run.outer_deg * kDegToRad);
     const double t0 = series.points[run.first].time_s;
     if (std::abs(c) < opt.min_abs_cos_outer) {
@@ -559,11 +620,37 @@ std::optional<GyroEncoderResult> estimate_gyro_encoder(const CaptureSeries& seri
                              std::to_string(run.outer_deg) + " deg)");
       continue;
     }
-    if (run.window_last <= run.window_first + 10) continue;
-    HeadingRunFit fit;
-    RunFitter fitter(series, seg, run, opt);
-    fitter.fit(result.events, fit, change);
-    result.runs.push_back(fit);
+    // One local joint model per transition: the window reaches fit_window_s beyond the ramp on
+    // each side, never into the ramps of the neighbouring transitions.
+    std::vector<std::size_t> in_run;
+    for (std::size_t i = 0; i < seg.transitions.size(); ++i) {
+      if (seg.transitions[i].run == r) in_run.push_back(i);
+    }
+    if (opt.fit_window_s <= 0) {  // one joint model over the whole run
+      if (run.window_last <= run.window_first + 10) continue;
+      HeadingRunFit fit;
+      RunFitter fitter(series, seg, run, opt, run.window_first, run.window_last, in_run);
+      fitter.fit(result.events, fit, change);
+      result.runs.push_back(fit);
+      continue;
+    }
+    for (std::size_t j = 0; j < in_run.size(); ++j) {
+      const InnerTransition& tr = seg.transitions[in_run[j]];
+      if (!tr.usable) continue;
+      std::size_t lo = run.window_first, hi = run.window_last;
+      if (j > 0) lo = std::max(lo, seg.transitions[in_run[j - 1]].ramp_last);
+      if (j + 1 < in_run.size()) hi = std::min(hi, seg.transitions[in_run[j + 1]].ramp_first);
+      const double t_lo = series.points[tr.ramp_first].time_s - opt.fit_window_s;
+      const double t_hi = series.points[tr.ramp_last].time_s + opt.fit_window_s;
+      std::size_t w0 = tr.ramp_first, w1 = tr.ramp_last;
+      while (w0 > lo && series.points[w0 - 1].time_s >= t_lo) --w0;
+      while (w1 < hi && series.points[w1 + 1].time_s <= t_hi) ++w1;
+      if (w1 <= w0 + 10) continue;
+      HeadingRunFit fit;
+      RunFitter fitter(series, seg, run, opt, w0, w1, {in_run[j]});
+      fitter.fit(result.events, fit, change);
+      result.runs.push_back(fit);
+    }
   }
   for (const InnerTransition& tr : seg.transitions) {
     if (!tr.usable) {

@@ -18,6 +18,9 @@ struct GyroEncoderOptions {
   double significance_sigma = 3.0;       // hysteresis significant beyond this many stderr
   double min_p_value = 1e-3;             // linear / consistent when the chi^2 p-value is above
   double plot_span_s = 2.0;              // length of the plotted fit lines each side of an event
+  // 0: one joint model per inner run (all its transitions); > 0: one local model per transition
+  // reaching this far beyond its ramp (faster, but the harmonics are less well separated).
+  double fit_window_s = 0.0;
   std::string validate() const;
 };
 
