@@ -4,12 +4,21 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/harness/vers
 add_executable(hilt
   main.cpp
   command.cpp
+  cmd_history.cpp
+  cmd_show.cpp
+  cmd_export.cpp
+  cmd_db.cpp
+  cmd_capture.cpp
+  cmd_decode.cpp
+  cmd_sim.cpp
   cmd_analyze.cpp
 )
 target_include_directories(hilt PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hilt PRIVATE
   hilt::core
   hilt::rins_io
+  hilt::db
+  hilt::sim
   hilt::estimation
   CLI11::CLI11
   spdlog::spdlog
