@@ -2,3 +2,10 @@ hilt_test(estimation_tests
   SOURCES gravity_test.cpp segmentation_test.cpp gyro_encoder_test.cpp gyro_accel_test.cpp
           analysis_test.cpp
   LIBS hilt::estimation)
+# The issue's accuracy bars on the simulator (label accuracy; HILT_ACCURACY_SEEDS=20 for the full
+# 20-seed suites).
+hilt_test(estimation_sim_tests
+  SOURCES sim_accuracy_test.cpp
+  LIBS hilt::estimation hilt::sim
+  LABELS accuracy
+  TIMEOUT 1200)
