@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "estimation/least_squares.hpp"
@@ -33,6 +34,7 @@ struct EventColumn {
   // between the corners t1, t2); falls back to central differences when it does not fit.
   bool model_ok = false;
   double t1 = 0, t2 = 0, w_before = 0, w_after = 0;
+  std::size_t switch_sample = 0;  // first sample read in the new hysteresis state
   // whitening state
   bool active = false, finished = false;
   double prev_w = 0, peak = 0;
@@ -65,8 +67,13 @@ class RunFitter {
   // inside the window) as the event columns.
   RunFitter(const CaptureSeries& series, const Segmentation& seg, const InnerRun& run,
             const GyroEncoderOptions& opt, std::size_t w0, std::size_t w1,
-            std::vector<std::size_t> events)
-      : pts_(series.points), seg_(seg), run_(run), opt_(opt), events_(std::move(events)) {
+            std::vector<std::size_t> events, double template_delay_s)
+      : pts_(series.points),
+        seg_(seg),
+        run_(run),
+        opt_(opt),
+        events_(std::move(events)),
+        template_delay_s_(template_delay_s) {
     w0_ = w0;
     w1_ = w1;
     cos_outer_ = std::cos(run.outer_deg * kDegToRad);
@@ -79,7 +86,6 @@ class RunFitter {
            const std::vector<int>& hysteresis_change) {
     hysteresis_change_ = &hysteresis_change;
     build_columns();
-    for (EventColumn& c : columns_) fit_ramp(c);
     // Pass 1: provisional noise from the encoder resolution and the ICD grade; the residual
     // levels of that fit give the random walk and the level noise; pass 2 is the GLS.
     noise_.level_var = kLsbDeg * kLsbDeg / 12.0 * cos_outer_ * cos_outer_;
@@ -133,9 +139,9 @@ class RunFitter {
       // cos(phi_out) h at that instant: one column per run carries it, so each event's ramp
       // column keeps only the delay part and the total step is unbiased for any mix of both.
       const int eta = (*hysteresis_change_)[ti];
-      if (eta != 0 && tr.pivot + 1 <= w1_ && tr.pivot >= w0_) {
-        switches_.push_back({tr.pivot + 1, eta * cos_outer_});
-      }
+      fit_ramp(columns_.back(), eta, tr.pivot);
+      const std::size_t sw = columns_.back().switch_sample;
+      if (eta != 0 && sw <= w1_ && sw > w0_) switches_.push_back({sw, eta * cos_outer_});
     }
     select_samples();
     level_moving_.assign(sel_.size(), 0);
@@ -182,7 +188,14 @@ class RunFitter {
   double template_value(const EventColumn& c, std::size_t k) const {
     if (k <= c.ramp_first) return c.x_before;
     if (k >= c.ramp_last) return c.x_after;
-    if (c.model_ok) return cos_outer_ * ramp_rate(c, pts_[k].time_s - shift_s_);
+    if (c.model_ok) {
+      const double t = pts_[k].time_s;
+      if (template_delay_s_ == 0) return cos_outer_ * ramp_rate(c, t);
+      // The heading offset is phi(t + dt) - phi(t): the encoder-time angle model over the delay.
+      return cos_outer_ *
+             (ramp_angle(c, t, t - 1.0) - ramp_angle(c, t - template_delay_s_, t - 1.0)) /
+             template_delay_s_;
+    }
     return cos_outer_ * rate_dps(k);
   }
 
@@ -202,15 +215,20 @@ class RunFitter {
     return v;
   }
 
-  // Gauss-Newton on the corner times; the offset is solved in closed form.
-  void fit_ramp(EventColumn& c) const {
+  // Gauss-Newton on the corner times; offset, a scale (a first-harmonic encoder error is nearly
+  // linear in the angle over a ramp) and, when the hysteresis state changes, the reading's jump are
+  // solved in closed form. The jump's sample is chosen among those next to the pivot: the encoder
+  // switches state when its own reading turns, which a delay of a few ms moves by a sample.
+  void fit_ramp(EventColumn& c, int eta, std::size_t pivot) const {
     const std::size_t a = c.ramp_first, b = c.ramp_last;
+    c.switch_sample = std::min(pivot + 1, w1_);
     if (b < a + 3) return;
     c.w_before = cos_outer_ != 0 ? c.x_before / cos_outer_ : 0;
     c.w_after = cos_outer_ != 0 ? c.x_after / cos_outer_ : 0;
     const double dw = c.w_after - c.w_before;
     if (std::abs(dw) < 1e-6) return;
-    const double t_ref = pts_[a].time_s;
+    const std::size_t fa = a > w0_ + 5 ? a - 5 : w0_, fb = std::min(w1_, b + 5);
+    const double t_ref = pts_[fa].time_s;
     std::size_t j1 = a, j2 = b;
     for (std::size_t j = a + 1; j < b; ++j) {
       if (std::abs(rate_dps(j) - c.w_before) > 0.1 * std::abs(dw)) {
@@ -224,41 +242,73 @@ class RunFitter {
         break;
       }
     }
-    c.t1 = pts_[j1].time_s - kFrameS;
-    c.t2 = std::max(pts_[j2].time_s + kFrameS, c.t1 + 2 * kFrameS);
+    const double t1_0 = pts_[j1].time_s - kFrameS;
+    const double t2_0 = std::max(pts_[j2].time_s + kFrameS, t1_0 + 2 * kFrameS);
     const std::vector<double>& phi = seg_.tracks.inner_deg;
-    const std::size_t n = b - a + 1;
-    auto residuals = [&](const EventColumn& m, Eigen::VectorXd& r) {
+    const std::size_t n = fb - fa + 1;
+    auto residuals = [&](const EventColumn& m, std::size_t sw, Eigen::VectorXd& r) {
       r.resize(static_cast<Eigen::Index>(n));
-      double mean = 0;
-      for (std::size_t j = a; j <= b; ++j) {
-        r(static_cast<Eigen::Index>(j - a)) = phi[j] - ramp_angle(m, pts_[j].time_s, t_ref);
-        mean += r(static_cast<Eigen::Index>(j - a));
+      Eigen::Matrix3d nn = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d bb = Eigen::Vector3d::Zero();
+      Eigen::VectorXd f(static_cast<Eigen::Index>(n));
+      for (std::size_t j = fa; j <= fb; ++j) {
+        f(static_cast<Eigen::Index>(j - fa)) = ramp_angle(m, pts_[j].time_s, t_ref);
       }
-      r.array() -= mean / static_cast<double>(n);
+      const int p = eta != 0 ? 3 : 2;
+      for (std::size_t j = fa; j <= fb; ++j) {
+        const Eigen::Vector3d x(1.0, f(static_cast<Eigen::Index>(j - fa)), j >= sw ? 1.0 : 0.0);
+        nn += x * x.transpose();
+        bb += x * phi[j];
+      }
+      Eigen::Vector3d coef = Eigen::Vector3d::Zero();
+      coef.head(p) = nn.topLeftCorner(p, p).ldlt().solve(bb.head(p));
+      for (std::size_t j = fa; j <= fb; ++j) {
+        const Eigen::Index i = static_cast<Eigen::Index>(j - fa);
+        r(i) = phi[j] - coef(0) - coef(1) * f(i) - (j >= sw ? coef(2) : 0.0);
+      }
     };
-    Eigen::VectorXd r, r1, r2;
-    Eigen::MatrixXd jac(static_cast<Eigen::Index>(n), 2);
-    constexpr double kH = 1e-5;
-    for (int iter = 0; iter < 30; ++iter) {
-      residuals(c, r);
-      EventColumn m1 = c, m2 = c;
-      m1.t1 += kH;
-      m2.t2 += kH;
-      residuals(m1, r1);
-      residuals(m2, r2);
-      jac.col(0) = (r1 - r) / kH;
-      jac.col(1) = (r2 - r) / kH;
-      const Eigen::Vector2d step = -(jac.transpose() * jac).ldlt().solve(jac.transpose() * r);
-      if (!step.allFinite()) return;
-      c.t1 += std::clamp(step(0), -0.05, 0.05);
-      c.t2 += std::clamp(step(1), -0.05, 0.05);
-      if (c.t2 < c.t1 + 1e-4) c.t2 = c.t1 + 1e-4;
-      if (std::abs(step(0)) < 1e-8 && std::abs(step(1)) < 1e-8) break;
+    double best_rms = std::numeric_limits<double>::infinity();
+    EventColumn best = c;
+    const std::size_t lo = std::max(fa + 1, pivot > 1 ? pivot - 1 : 0);
+    const std::size_t hi = eta != 0 ? std::min(fb, pivot + 2) : lo;
+    for (std::size_t sw = lo; sw <= hi; ++sw) {
+      EventColumn m = c;
+      m.t1 = t1_0;
+      m.t2 = t2_0;
+      Eigen::VectorXd r, r1, r2;
+      Eigen::MatrixXd jac(static_cast<Eigen::Index>(n), 2);
+      constexpr double kH = 1e-5;
+      bool ok = true;
+      for (int iter = 0; iter < 30; ++iter) {
+        residuals(m, sw, r);
+        EventColumn m1 = m, m2 = m;
+        m1.t1 += kH;
+        m2.t2 += kH;
+        residuals(m1, sw, r1);
+        residuals(m2, sw, r2);
+        jac.col(0) = (r1 - r) / kH;
+        jac.col(1) = (r2 - r) / kH;
+        const Eigen::Vector2d step = -(jac.transpose() * jac).ldlt().solve(jac.transpose() * r);
+        if (!step.allFinite()) {
+          ok = false;
+          break;
+        }
+        m.t1 += std::clamp(step(0), -0.05, 0.05);
+        m.t2 += std::clamp(step(1), -0.05, 0.05);
+        if (m.t2 < m.t1 + 1e-4) m.t2 = m.t1 + 1e-4;
+        if (std::abs(step(0)) < 1e-8 && std::abs(step(1)) < 1e-8) break;
+      }
+      if (!ok) continue;
+      residuals(m, sw, r);
+      const double rms = std::sqrt(r.squaredNorm() / static_cast<double>(n));
+      if (rms < best_rms) {
+        best_rms = rms;
+        best = m;
+        best.switch_sample = sw;
+      }
     }
-    residuals(c, r);
-    const double rms = std::sqrt(r.squaredNorm() / static_cast<double>(n));
-    c.model_ok = rms < 10 * kLsbDeg && c.t1 >= t_ref && c.t2 <= pts_[b].time_s;
+    c = best;
+    c.model_ok = best_rms < 10 * kLsbDeg && c.t1 >= t_ref && c.t2 <= pts_[fb].time_s;
   }
 
   // Residual heading levels of the first fit over each cruise: var(R(k+L) - R(k)) = s L + 2 q^2
@@ -575,7 +625,7 @@ class RunFitter {
   std::vector<double> trig_;  // sin, cos of the inner angle per sample
   std::size_t w0_ = 0, w1_ = 0;
   double cos_outer_ = 1, t_mid_ = 0, half_span_ = 1;
-  double shift_s_ = 0;  // the template is evaluated this much earlier (half the delay)
+  double template_delay_s_ = 0;  // delay the template integrates over (0: the rate itself)
   const std::vector<int>* hysteresis_change_ = nullptr;
   std::vector<double> switch_step_;  // per kept increment: sum of eta cos(phi_out) at switches
   std::vector<std::pair<std::size_t, double>> switches_;  // sample, eta cos(phi_out)
@@ -610,48 +660,55 @@ std::optional<GyroEncoderResult> estimate_gyro_encoder(const CaptureSeries& seri
       last_dir = d;
     }
   }
-  for (std::size_t r = 0; r < seg.inner_runs.size(); ++r) {
-    const InnerRun& run = seg.inner_runs[r];
-    const double c = std::cos(run.outer_deg * kDegToRad);
-    const double t0 = series.points[run.first].time_s;
-    if (std::abs(c) < opt.min_abs_cos_outer) {
-      result.notes.push_back("inner run at t=" + std::to_string(t0) +
-                             " s skipped: inner axis nearly horizontal (outer " +
-                             std::to_string(run.outer_deg) + " deg)");
-      continue;
+  auto fit_runs = [&](double template_delay_s) {
+    result.events.clear();
+    result.runs.clear();
+    result.notes.clear();
+    for (std::size_t r = 0; r < seg.inner_runs.size(); ++r) {
+      const InnerRun& run = seg.inner_runs[r];
+      const double c = std::cos(run.outer_deg * kDegToRad);
+      const double t0 = series.points[run.first].time_s;
+      if (std::abs(c) < opt.min_abs_cos_outer) {
+        result.notes.push_back("inner run at t=" + std::to_string(t0) +
+                               " s skipped: inner axis nearly horizontal (outer " +
+                               std::to_string(run.outer_deg) + " deg)");
+        continue;
+      }
+      // One local joint model per transition: the window reaches fit_window_s beyond the ramp on
+      // each side, never into the ramps of the neighbouring transitions.
+      std::vector<std::size_t> in_run;
+      for (std::size_t i = 0; i < seg.transitions.size(); ++i) {
+        if (seg.transitions[i].run == r) in_run.push_back(i);
+      }
+      if (opt.fit_window_s <= 0) {  // one joint model over the whole run
+        if (run.window_last <= run.window_first + 10) continue;
+        HeadingRunFit fit;
+        RunFitter fitter(series, seg, run, opt, run.window_first, run.window_last, in_run,
+                         template_delay_s);
+        fitter.fit(result.events, fit, change);
+        result.runs.push_back(fit);
+        continue;
+      }
+      for (std::size_t j = 0; j < in_run.size(); ++j) {
+        const InnerTransition& tr = seg.transitions[in_run[j]];
+        if (!tr.usable) continue;
+        std::size_t lo = run.window_first, hi = run.window_last;
+        if (j > 0) lo = std::max(lo, seg.transitions[in_run[j - 1]].ramp_last);
+        if (j + 1 < in_run.size()) hi = std::min(hi, seg.transitions[in_run[j + 1]].ramp_first);
+        const double t_lo = series.points[tr.ramp_first].time_s - opt.fit_window_s;
+        const double t_hi = series.points[tr.ramp_last].time_s + opt.fit_window_s;
+        std::size_t w0 = tr.ramp_first, w1 = tr.ramp_last;
+        while (w0 > lo && series.points[w0 - 1].time_s >= t_lo) --w0;
+        while (w1 < hi && series.points[w1 + 1].time_s <= t_hi) ++w1;
+        if (w1 <= w0 + 10) continue;
+        HeadingRunFit fit;
+        RunFitter fitter(series, seg, run, opt, w0, w1, {in_run[j]}, template_delay_s);
+        fitter.fit(result.events, fit, change);
+        result.runs.push_back(fit);
+      }
     }
-    // One local joint model per transition: the window reaches fit_window_s beyond the ramp on
-    // each side, never into the ramps of the neighbouring transitions.
-    std::vector<std::size_t> in_run;
-    for (std::size_t i = 0; i < seg.transitions.size(); ++i) {
-      if (seg.transitions[i].run == r) in_run.push_back(i);
-    }
-    if (opt.fit_window_s <= 0) {  // one joint model over the whole run
-      if (run.window_last <= run.window_first + 10) continue;
-      HeadingRunFit fit;
-      RunFitter fitter(series, seg, run, opt, run.window_first, run.window_last, in_run);
-      fitter.fit(result.events, fit, change);
-      result.runs.push_back(fit);
-      continue;
-    }
-    for (std::size_t j = 0; j < in_run.size(); ++j) {
-      const InnerTransition& tr = seg.transitions[in_run[j]];
-      if (!tr.usable) continue;
-      std::size_t lo = run.window_first, hi = run.window_last;
-      if (j > 0) lo = std::max(lo, seg.transitions[in_run[j - 1]].ramp_last);
-      if (j + 1 < in_run.size()) hi = std::min(hi, seg.transitions[in_run[j + 1]].ramp_first);
-      const double t_lo = series.points[tr.ramp_first].time_s - opt.fit_window_s;
-      const double t_hi = series.points[tr.ramp_last].time_s + opt.fit_window_s;
-      std::size_t w0 = tr.ramp_first, w1 = tr.ramp_last;
-      while (w0 > lo && series.points[w0 - 1].time_s >= t_lo) --w0;
-      while (w1 < hi && series.points[w1 + 1].time_s <= t_hi) ++w1;
-      if (w1 <= w0 + 10) continue;
-      HeadingRunFit fit;
-      RunFitter fitter(series, seg, run, opt, w0, w1, {in_run[j]});
-      fitter.fit(result.events, fit, change);
-      result.runs.push_back(fit);
-    }
-  }
+  };
+  fit_runs(0.0);
   for (const InnerTransition& tr : seg.transitions) {
     if (!tr.usable) {
       result.notes.push_back(std::string(transition_name(tr.kind)) +
@@ -665,6 +722,12 @@ std::optional<GyroEncoderResult> estimate_gyro_encoder(const CaptureSeries& seri
     return std::nullopt;
   }
   fit_across_rates(result, opt);
+  // A large delay: the heading offset is phi(t + dt) - phi(t), not dt w(t); refit the templates
+  // with the first estimate (the difference is second order in dt over the ramp's corners).
+  if (std::abs(result.delay_s) > 5e-4) {
+    fit_runs(result.delay_s);
+    if (!result.events.empty()) fit_across_rates(result, opt);
+  }
   return result;
 }
 

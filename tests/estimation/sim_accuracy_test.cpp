@@ -17,7 +17,7 @@
 namespace hilt::estimation {
 namespace {
 
-constexpr double kGeTolS = 1e-6, kGaTolS = 6e-6;             // multi-rate bars
+constexpr double kGeTolS = 1e-6, kGaTolS = 6e-6;  // multi-rate bars
 constexpr double kGeMaxStderrS = 0.3e-6, kGaMaxStderrS = 2.5e-6;
 constexpr double kGeSingleRateTolS = 2e-6, kGaSingleRateTolS = 12e-6;
 constexpr double kHysteresisTolDeg = 2e-5;
@@ -96,11 +96,12 @@ AnalysisResult check_multi_rate(const sim::WorldConfig& c, Tally& tally,
   ++tally.runs;
   tally.ge_within_3sigma += std::abs(e_ge) <= 3 * r.gyro_encoder->stderr_s;
   tally.ga_within_3sigma += std::abs(e_ga) <= 3 * r.gyro_accel->stderr_s;
-  std::printf("seed %3llu  dt_ge err %+7.3f us (stderr %.3f)  dt_ga err %+7.3f us (stderr %.3f)"
-              "  h %+.2e (%.1e)\n",
-              static_cast<unsigned long long>(c.seed), e_ge * 1e6,
-              r.gyro_encoder->stderr_s * 1e6, e_ga * 1e6, r.gyro_accel->stderr_s * 1e6,
-              r.gyro_encoder->hysteresis_deg, r.gyro_encoder->hysteresis_stderr_deg);
+  std::printf(
+      "seed %3llu  dt_ge err %+7.3f us (stderr %.3f)  dt_ga err %+7.3f us (stderr %.3f)"
+      "  h %+.2e (%.1e)\n",
+      static_cast<unsigned long long>(c.seed), e_ge * 1e6, r.gyro_encoder->stderr_s * 1e6,
+      e_ga * 1e6, r.gyro_accel->stderr_s * 1e6, r.gyro_encoder->hysteresis_deg,
+      r.gyro_encoder->hysteresis_stderr_deg);
   return r;
 }
 
