@@ -32,6 +32,7 @@ add_executable(hilt
   cmd_capture.cpp
   cmd_decode.cpp
   cmd_sim.cpp
+  cmd_analyze.cpp
 )
 target_include_directories(hilt PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hilt PRIVATE
@@ -43,6 +44,7 @@ target_link_libraries(hilt PRIVATE
   nlohmann_json::nlohmann_json
   hilt::report
   hilt::sim
+  hilt::estimation
   CLI11::CLI11
   spdlog::spdlog
 )
