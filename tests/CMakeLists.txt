@@ -1,12 +1,11 @@
 include(GoogleTest)
-# One folder per library, plus integration/ (each added as its library lands).
+# One folder per library, plus harness/ (the executable's parts) and integration/.
 add_subdirectory(core)
 add_subdirectory(rins_io)
-add_subdirectory(db)
-add_subdirectory(harness)
 add_subdirectory(sim)
-add_subdirectory(estimation)
 add_subdirectory(turntable)
-add_subdirectory(harness)
+add_subdirectory(estimation)
+add_subdirectory(db)
 add_subdirectory(procedures)
+add_subdirectory(harness)
 add_subdirectory(integration)
