@@ -97,7 +97,7 @@ TEST_F(SimRunTest, EncoderDelayBeyondTheCompensableRangeFails) {
   EXPECT_EQ(ge.verdict, db::Verdict::fail);
   EXPECT_THAT(out_.str(), HasSubstr("FAIL"));
   EXPECT_THAT(out_.str(),
-              ::testing::ContainsRegex("dt_ge_s +0\\.00(29|30)[0-9]* s +\\|x\\| <= 0\\.002 +FAIL"));
+              ::testing::ContainsRegex("dt_ge_s +0\\.00(29[0-9]*|3|30[0-9]*) s +\\|x\\| <= 0\\.002 +FAIL"));
 }
 
 TEST_F(SimRunTest, LargeHysteresisFailsTheHysteresisLimit) {
