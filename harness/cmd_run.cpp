@@ -6,10 +6,7 @@
 
 #include "harness/command.hpp"
 #include "harness/run/run_job.hpp"
-#if __has_include("harness/report.hpp")  // the report engineer's part, once merged
 #include "harness/report.hpp"
-#define HILT_HAVE_REPORT 1
-#endif
 
 namespace hilt::harness {
 namespace {
@@ -75,11 +72,9 @@ Action setup(CLI::App& sub) {
     }
     r.interactive = !*yes && ::isatty(STDIN_FILENO) && ::isatty(STDERR_FILENO);
     r.terminal_progress = ::isatty(STDERR_FILENO);
-#ifdef HILT_HAVE_REPORT
     r.report_writer = [](db::ResultsStore& store, db::RunId run, const std::filesystem::path& dir) {
       return write_run_report(store, run, dir);
     };
-#endif
     return run::run_job(r, std::cout).exit_code;
   };
 }

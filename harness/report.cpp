@@ -15,12 +15,8 @@
 #include "harness/report_plots.hpp"
 #include "harness/version.hpp"
 
-// The estimation library is linked when its target exists (harness/CMakeLists.txt); without it the
-// plots show the report's own display fits and say so.
-#ifdef HILT_REPORT_WITH_ESTIMATION
 #include "estimation/analysis.hpp"
 #include "harness/report_estimation.hpp"
-#endif
 
 namespace hilt::harness {
 namespace {
@@ -95,7 +91,6 @@ ReportTraceability traceability(const db::RunRecord& r) {
   return t;
 }
 
-#ifdef HILT_REPORT_WITH_ESTIMATION
 using EstimatorResults = std::vector<std::optional<estimation::AnalysisResult>>;
 
 std::string micro(double seconds) { return fixed(seconds * 1e6, 2); }
@@ -170,20 +165,6 @@ CaptureSectionOptions section_options(std::string context, const EstimatorResult
   return options;
 }
 
-#else
-using EstimatorResults = std::vector<int>;  // nothing to keep without the estimation library
-
-void apply_estimation(AnalysedCapture& capture, const fs::path&, EstimatorResults&) {
-  capture.turn_round_notes.push_back(
-      "this hilt is built without the estimation library: display fits shown");
-}
-
-CaptureSectionOptions section_options(std::string context, const EstimatorResults&) {
-  CaptureSectionOptions options;
-  options.context = std::move(context);
-  return options;
-}
-#endif
 
 // Loads and analyses the captures of one kind; problems become warnings.
 std::vector<AnalysedCapture> analyse_captures(const db::RunRecord& record, std::string_view kind,

@@ -17,8 +17,4 @@ hilt_library(procedures SOURCES
   engine.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_procedures.cpp
 )
-target_link_libraries(hilt_procedures PUBLIC hilt::core hilt::rins_io PRIVATE yaml-cpp)
-# turntable/turntable.hpp is header-only until the turntable library lands.
-if(TARGET hilt_turntable)
-  target_link_libraries(hilt_procedures PUBLIC hilt::turntable)
-endif()
+target_link_libraries(hilt_procedures PUBLIC hilt::core hilt::rins_io hilt::turntable PRIVATE yaml-cpp)

@@ -1,6 +1,4 @@
-# The harness is an executable; its units are compiled into their tests.
-hilt_test(station_test SOURCES station_test.cpp ${PROJECT_SOURCE_DIR}/harness/station.cpp
-  LIBS hilt::turntable yaml-cpp fmt::fmt)
+hilt_test(station_test SOURCES station_test.cpp LIBS hilt::run fmt::fmt)
 # Runs the hilt executable against the simulated table's Modbus server.
 hilt_test(cmd_turntable_test SOURCES cmd_turntable_test.cpp
   LIBS hilt::turntable hilt::sim nlohmann_json::nlohmann_json)

@@ -8,9 +8,7 @@
 #include <sstream>
 
 #include "core/sha256.hpp"
-#ifdef HILT_REPORT_WITH_ESTIMATION
 #include "estimation/analysis.hpp"
-#endif
 #include "report_test_support.hpp"
 
 namespace hilt::harness {
@@ -117,7 +115,6 @@ TEST(WriteRunReport, WritesEveryBlockAndRecordsItself) {
   EXPECT_EQ(count(html, "<svg"), 2u * (2 + 1 + 4));
   EXPECT_THAT(html, HasSubstr("before compensation"));
   EXPECT_THAT(html, HasSubstr("after compensation (verification)"));
-#ifdef HILT_REPORT_WITH_ESTIMATION
   // The stair line is the estimation library's dt_ge of each capture (its note, 2 decimals in µs).
   const std::size_t first = html.find("dt_ge = ");
   ASSERT_NE(first, std::string::npos);
@@ -142,16 +139,6 @@ TEST(WriteRunReport, WritesEveryBlockAndRecordsItself) {
                 kStairTolMdeg)
         << label;
   }
-#else
-  // The stair lines' notes, before and after compensation (display fits of quantised data).
-  const std::size_t first = html.find("dt_ge = ");
-  ASSERT_NE(first, std::string::npos);
-  const std::size_t second = html.find("dt_ge = ", first + 1);
-  ASSERT_NE(second, std::string::npos);
-  EXPECT_NEAR(std::stod(html.substr(first + 8, 12)), 350.0, kDisplayDtGeTolUs);
-  EXPECT_NEAR(std::stod(html.substr(second + 8, 12)), 22.0, kDisplayDtGeTolUs);
-  EXPECT_THAT(html, HasSubstr("built without the estimation library: display fits shown"));
-#endif
   EXPECT_THAT(html, Not(HasSubstr("Warnings")));
 
   const db::RunRecord record = f.store.run(f.run);

@@ -1,9 +1,5 @@
 # End-to-end tests of hilt run: in-process simulated rig, and `hilt sim` behind real links.
-if(TARGET hilt_run)
-  hilt_test(integration_sim_run_test SOURCES sim_run_test.cpp LIBS hilt::run)
-endif()
-if(TARGET hilt_run)
-  # Drives the hilt executable (hilt sim, hilt run) as separate processes.
-  hilt_test(integration_hilt_sim_run_test SOURCES hilt_sim_run_test.cpp LIBS hilt::run TIMEOUT 600)
-  add_dependencies(integration_hilt_sim_run_test hilt)
-endif()
+hilt_test(integration_sim_run_test SOURCES sim_run_test.cpp LIBS hilt::run)
+# Drives the hilt executable (hilt sim, hilt run) as separate processes.
+hilt_test(integration_hilt_sim_run_test SOURCES hilt_sim_run_test.cpp LIBS hilt::run TIMEOUT 600)
+add_dependencies(integration_hilt_sim_run_test hilt)
