@@ -22,7 +22,6 @@ hilt_library(run SOURCES
   run/hardware_rig.cpp
   run/progress_display.cpp
   run/run_job.cpp
-  run/signals.cpp
   run/sim_rig.cpp
 )
 target_include_directories(hilt_run PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -5,13 +5,13 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <memory>
 #include <optional>
 
 #include "core/error.hpp"
+#include "core/stop_signals.hpp"
 #include "harness/command.hpp"
 #include "rins_io/capture_writer.hpp"
 #include "rins_io/link_receiver.hpp"
@@ -27,33 +27,6 @@ struct CaptureOptions {
   std::string out;
   std::optional<double> duration_s;
   bool force = false;
-};
-
-std::atomic<int> g_stop_signal{0};
-void on_stop_signal(int signal) { g_stop_signal = signal; }
-
-// Installs SIGINT/SIGTERM handlers for the capture's lifetime. SA_RESETHAND: a second Ctrl-C
-// kills at once (the file is still valid up to its last sync).
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = on_stop_signal;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESETHAND;
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  int signal() const noexcept { return g_stop_signal; }
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
 };
 
 struct NoFrames : rins::FrameHandler {
@@ -104,7 +77,8 @@ int run(const CaptureOptions& options) {
   rins::CaptureWriter writer(options.out, link->description(), writer_options);
   NoFrames frames;
   rins::LinkReceiver receiver(*link, frames, &writer);
-  const StopSignals signals;
+  // A second Ctrl-C kills at once (the file is still valid up to its last sync).
+  const ScopedStopSignals signals({.second_signal_kills = true});
   Progress progress;
 
   const auto start = Clock::now();

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/stop_signals.hpp"
 #include "harness/command.hpp"
 #include "sim/capture_program.hpp"
 #include "sim/shared_world.hpp"
@@ -38,8 +39,6 @@
 namespace hilt::harness {
 namespace {
 
-volatile std::sig_atomic_t g_stop_signal = 0;
-extern "C" void on_sim_stop_signal(int sig) { g_stop_signal = sig; }  // unique: C linkage
 
 struct SimOptions {
   // Errors and delays.
@@ -376,18 +375,13 @@ int run_server_mode(const SimOptions& o, const sim::WorldConfig& config) {
     std::cout << "modbus:" << o.modbus_bind << ":" << modbus->port() << std::endl;
   }
 
-  struct sigaction action {};
-  action.sa_handler = on_sim_stop_signal;
-  sigemptyset(&action.sa_mask);
-  ::sigaction(SIGINT, &action, nullptr);
-  ::sigaction(SIGTERM, &action, nullptr);
-  ::signal(SIGPIPE, SIG_IGN);
+  const ScopedStopSignals signals;
 
   sim::VectorSink out;
   const auto wall_start = std::chrono::steady_clock::now();
   std::vector<pollfd> fds;
   double rig_time = 0.0;
-  while (g_stop_signal == 0) {
+  while (signals.signal() == 0) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     rig_time = elapsed * o.time_scale;
@@ -411,7 +405,7 @@ int run_server_mode(const SimOptions& o, const sim::WorldConfig& config) {
   link.service([](std::span<const std::uint8_t>) {});
   const double t_end = shared.with_world([](sim::World& w) { return w.now(); });
   spdlog::info("sim: stopped{} at {:.3f} s of rig time; {} bytes dropped on the link",
-               g_stop_signal ? " by signal" : "", t_end, link.dropped_bytes());
+               signals.signal() ? " by signal" : "", t_end, link.dropped_bytes());
   return kExitOk;
 }
 

@@ -12,7 +12,7 @@
 #include "harness/run/db_recorder.hpp"
 #include "harness/run/hardware_rig.hpp"
 #include "harness/run/progress_display.hpp"
-#include "harness/run/signals.hpp"
+#include "core/stop_signals.hpp"
 #include "harness/station.hpp"
 #include "harness/version.hpp"
 #include "procedures/loader.hpp"

@@ -1,6 +1,7 @@
 // kill -9 of a writer in the middle of a run: the file passes integrity_check, holds every step and
 // measurement the writer had committed (it reports each commit through a pipe as it returns), and
 // the run is marked interrupted at the next open.
+#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -79,11 +80,7 @@ TEST(Crash, KilledWriterLosesNothingCommittedAndIsMarkedInterrupted) {
     Committed committed;
     std::string buffer;
     char chunk[4096];
-    bool killed = false;
-    while (!killed) {
-      const ssize_t n = read(fds[0], chunk, sizeof chunk);
-      ASSERT_GT(n, 0) << "writer child ended early";
-      buffer.append(chunk, static_cast<std::size_t>(n));
+    const auto consume_lines = [&] {
       std::size_t eol;
       while ((eol = buffer.find('\n')) != std::string::npos) {
         std::istringstream line(buffer.substr(0, eol));
@@ -91,15 +88,33 @@ TEST(Crash, KilledWriterLosesNothingCommittedAndIsMarkedInterrupted) {
         char kind = 0;
         std::int64_t id = 0;
         line >> kind >> id;
-        ASSERT_NE(kind, 'E') << line.str();
+        EXPECT_NE(kind, 'E') << line.str();
         if (kind == 'R') committed.run = id;
         if (kind == 'M') committed.measurements.insert(id);
         if (kind == 'S') committed.steps.insert(id);
       }
+    };
+    bool killed = false;
+    while (!killed) {
+      const ssize_t n = read(fds[0], chunk, sizeof chunk);
+      ASSERT_GT(n, 0) << "writer child ended early";
+      buffer.append(chunk, static_cast<std::size_t>(n));
+      consume_lines();
       // Mid-step: some steps done and a few measurements into the next one (the child is busy
       // inserting while the signal lands).
       if (committed.steps.size() >= kStepsBeforeKill + static_cast<std::size_t>(round) &&
           committed.measurements.size() % kMeasurementsPerStep > 5) {
+        // Freeze the writer first and read every report it wrote, so that at most the one commit
+        // in flight is unreported when SIGKILL lands (the child runs on while we read otherwise).
+        ASSERT_EQ(kill(child, SIGSTOP), 0);
+        int stopped = 0;
+        ASSERT_EQ(waitpid(child, &stopped, WUNTRACED), child);
+        ASSERT_EQ(fcntl(fds[0], F_SETFL, O_NONBLOCK), 0);
+        ssize_t more;
+        while ((more = read(fds[0], chunk, sizeof chunk)) > 0) {
+          buffer.append(chunk, static_cast<std::size_t>(more));
+        }
+        consume_lines();
         ASSERT_EQ(kill(child, SIGKILL), 0);
         killed = true;
       }

@@ -1,25 +1,25 @@
-#include "harness/run/signals.hpp"
+#include "core/stop_signals.hpp"
 
-namespace hilt::harness::run {
+namespace hilt {
 
 namespace {
 std::atomic<int> g_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free);
 
-extern "C" void hilt_run_on_stop_signal(int sig) {
+extern "C" void hilt_on_stop_signal(int sig) {
   int expected = 0;
   g_signal.compare_exchange_strong(expected, sig);
 }
 }  // namespace
 
-ScopedStopSignals::ScopedStopSignals() {
+ScopedStopSignals::ScopedStopSignals(StopSignalOptions options) {
   g_signal = 0;
   struct sigaction action {};
-  action.sa_handler = hilt_run_on_stop_signal;
+  action.sa_handler = hilt_on_stop_signal;
   sigemptyset(&action.sa_mask);
+  action.sa_flags = options.second_signal_kills ? SA_RESETHAND : 0;
   sigaction(SIGINT, &action, &old_int_);
   sigaction(SIGTERM, &action, &old_term_);
-  // A link whose peer is gone must give an error on write, not kill the process.
   struct sigaction ignore {};
   ignore.sa_handler = SIG_IGN;
   sigemptyset(&ignore.sa_mask);
@@ -34,4 +34,4 @@ ScopedStopSignals::~ScopedStopSignals() {
 
 const std::atomic<int>& ScopedStopSignals::received() const noexcept { return g_signal; }
 
-}  // namespace hilt::harness::run
+}  // namespace hilt
