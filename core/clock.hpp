@@ -1,7 +1,7 @@
 #pragma once
 // Time as part of the rig (design idea 2). On hardware this is the steady clock and a wait is real;
-// in the in-process simulated rig, waiting *is* advancing the world, so the same procedure code runs
-// in virtual time. Waits are for events with a timeout in rig time (design idea 3): poll the
+// in the in-process simulated rig, waiting *is* advancing the world, so the same procedure code
+// runs in virtual time. Waits are for events with a timeout in rig time (design idea 3): poll the
 // condition, sleep_for a short interval, give up at the deadline.
 #include <chrono>
 #include <thread>
@@ -28,7 +28,8 @@ class SteadyClock final : public Clock {
   }
 };
 
-// Polls `done` every `poll_s` of rig time until it returns true (true) or `timeout_s` passes (false).
+// Polls `done` every `poll_s` of rig time until it returns true (true) or `timeout_s` passes
+// (false).
 template <class Predicate>
 bool wait_until(Clock& clock, Predicate done, double timeout_s, double poll_s = 0.05) {
   const double deadline = clock.now_s() + timeout_s;

@@ -5,8 +5,8 @@
 #include <iostream>
 
 #include "harness/command.hpp"
-#include "harness/run/run_job.hpp"
 #include "harness/report.hpp"
+#include "harness/run/run_job.hpp"
 
 namespace hilt::harness {
 namespace {

@@ -39,7 +39,6 @@
 namespace hilt::harness {
 namespace {
 
-
 struct SimOptions {
   // Errors and delays.
   double encoder_delay_s = 0, accel_delay_s = 0;
@@ -363,8 +362,8 @@ int run_server_mode(const SimOptions& o, const sim::WorldConfig& config) {
     turntable::TurntableServerOptions so;
     so.address = o.modbus_bind;
     so.port = *o.modbus_port;
-    so.word_order = o.modbus_word_order == "CDAB" ? turntable::WordOrder::kCDAB
-                                                   : turntable::WordOrder::kABCD;
+    so.word_order =
+        o.modbus_word_order == "CDAB" ? turntable::WordOrder::kCDAB : turntable::WordOrder::kABCD;
     modbus = std::make_unique<turntable::TurntableServer>(
         [&shared](const turntable::ModelFunction& f) {
           shared.with_world([&](sim::World& w) { f(w.turntable(), w.now()); });

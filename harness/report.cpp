@@ -10,13 +10,12 @@
 
 #include "core/error.hpp"
 #include "core/sha256.hpp"
+#include "estimation/analysis.hpp"
 #include "harness/report_capture.hpp"
+#include "harness/report_estimation.hpp"
 #include "harness/report_html.hpp"
 #include "harness/report_plots.hpp"
 #include "harness/version.hpp"
-
-#include "estimation/analysis.hpp"
-#include "harness/report_estimation.hpp"
 
 namespace hilt::harness {
 namespace {
@@ -164,7 +163,6 @@ CaptureSectionOptions section_options(std::string context, const EstimatorResult
   if (options.line) options.line->source = "weighted fit of the estimator's per-rate stairs";
   return options;
 }
-
 
 // Loads and analyses the captures of one kind; problems become warnings.
 std::vector<AnalysedCapture> analyse_captures(const db::RunRecord& record, std::string_view kind,

@@ -8,11 +8,11 @@
 #include <iostream>
 #include <sstream>
 
+#include "core/stop_signals.hpp"
 #include "harness/run/analysis.hpp"
 #include "harness/run/db_recorder.hpp"
 #include "harness/run/hardware_rig.hpp"
 #include "harness/run/progress_display.hpp"
-#include "core/stop_signals.hpp"
 #include "harness/station.hpp"
 #include "harness/version.hpp"
 #include "procedures/loader.hpp"

@@ -96,8 +96,8 @@ TEST_F(SimRunTest, EncoderDelayBeyondTheCompensableRangeFails) {
   EXPECT_NEAR(ge.value, 3e-3, 10 * kGeTolS);
   EXPECT_EQ(ge.verdict, db::Verdict::fail);
   EXPECT_THAT(out_.str(), HasSubstr("FAIL"));
-  EXPECT_THAT(out_.str(),
-              ::testing::ContainsRegex("dt_ge_s +0\\.00(29[0-9]*|3|30[0-9]*) s +\\|x\\| <= 0\\.002 +FAIL"));
+  EXPECT_THAT(out_.str(), ::testing::ContainsRegex(
+                              "dt_ge_s +0\\.00(29[0-9]*|3|30[0-9]*) s +\\|x\\| <= 0\\.002 +FAIL"));
 }
 
 TEST_F(SimRunTest, LargeHysteresisFailsTheHysteresisLimit) {
