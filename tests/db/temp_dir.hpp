@@ -1,34 +1,13 @@
 #pragma once
-// A real temporary directory for database files, removed with everything in it at scope end.
-#include <stdlib.h>
-
-#include <filesystem>
+// Database test support: the shared TempDir and a sample run.
 #include <string>
-#include <system_error>
 
 #include "db/results_store.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::db::testing {
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "hilt-db-test-XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  const std::filesystem::path& path() const { return path_; }
-  std::filesystem::path file(const std::string& name) const { return path_ / name; }
-
- private:
-  std::filesystem::path path_;
-};
+using hilt::testing::TempDir;
 
 // A unit, station and procedure in the store, ready for begin_run.
 inline RunStart sample_run_start(ResultsStore& store, const std::string& serial = "SN-0001") {

@@ -13,6 +13,7 @@
 #include "rins_io/codec.hpp"
 #include "subprocess.hpp"
 #include "tcp_server.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::rins {
 namespace {
@@ -48,14 +49,8 @@ bool wait_for(const fs::path& p, std::chrono::milliseconds timeout) {
 
 class CaptureCommand : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hilt_capture_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  hilt::testing::TempDir tmp_{"hilt-capture-test"};
+  const fs::path dir_ = tmp_.path();
 
   std::unique_ptr<testing::Subprocess> capture(std::vector<std::string> args) {
     args.insert(args.begin(), {kHilt.string(), "capture"});
@@ -82,7 +77,6 @@ class CaptureCommand : public ::testing::Test {
     }
     ::close(fd);
   }
-  fs::path dir_;
 };
 
 TEST_F(CaptureCommand, RecordsASocatPtyPairForItsDuration) {

@@ -14,6 +14,7 @@
 #include "rins_io/capture_reader.hpp"
 #include "rins_io/codec.hpp"
 #include "rins_io/serial_link.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::rins {
 namespace {
@@ -23,15 +24,8 @@ namespace fs = std::filesystem;
 
 class CaptureWriterTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hilt_capture_writer_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  hilt::testing::TempDir tmp_{"hilt-capture-writer-test"};
+  const fs::path dir_ = tmp_.path();
 };
 
 std::vector<std::uint8_t> read_bytes(const fs::path& p) {
