@@ -36,8 +36,7 @@ class Lease {
 
 std::string or_now(std::string_view utc) { return utc.empty() ? utc_now() : std::string(utc); }
 
-// Columns of the run summary, shared by history() and run(). The verdict counts are kept in runs by
-// triggers (schema version 2).
+// Columns of the run summary, shared by history() and run().
 constexpr std::string_view kSummaryColumns = R"sql(
   r.id, r.start_utc, r.end_utc, u.serial_number, u.model, s.name, p.name, p.version, r.operator,
   r.status, r.reason, r.pass_count, r.fail_count, r.none_count)sql";
@@ -87,6 +86,19 @@ constexpr std::string_view kMeasurementColumns =
 
 struct ResultsStore::Impl {
   Impl(const std::filesystem::path& file, int flags) : db(file, flags) {}
+
+  // The verdict counts of a run are settled in its row when it ends (schema version 3); while it
+  // is running they are counted from its measurements.
+  void count_verdicts(RunSummary& summary) {
+    Lease q(
+        cached("SELECT COALESCE(SUM(verdict = 'pass'), 0), COALESCE(SUM(verdict = 'fail'), 0), "
+               "COALESCE(SUM(verdict = 'none'), 0) FROM measurements WHERE run_id = ?"));
+    q->bind(1, summary.id);
+    q->step();
+    summary.pass_count = q->get_int(0);
+    summary.fail_count = q->get_int(1);
+    summary.none_count = q->get_int(2);
+  }
 
   // Prepared once per connection: the write path runs thousands of times per run.
   Statement& cached(std::string_view sql) {
@@ -277,10 +289,11 @@ std::vector<RunSummary> ResultsStore::history(const HistoryFilter& filter) const
 
 void ResultsStore::for_each_run(const HistoryFilter& filter,
                                 const std::function<void(const RunSummary&)>& sink) const {
-  // Runs only, in the order of the runs_by_start index; unit, station and procedure names come from
-  // small per-call caches filled on first sight (there are far fewer of them than runs, and joining
-  // them for every run was a third of the query time over 100 000 runs). Only the filters that are
-  // set go into the SQL, so SQLite can use the matching index; every value is a bound parameter.
+  // Runs only, in the order of the runs_history index (which covers every column read here); unit,
+  // station and procedure names come from small per-call caches filled on first sight (there are
+  // far fewer of them than runs, and joining them for every run was a third of the query time over
+  // 100 000 runs). Only the filters that are set go into the SQL, so SQLite can use the matching
+  // index; every value is a bound parameter.
   std::string sql =
       "SELECT r.id, r.start_utc, r.end_utc, r.unit_id, r.station_id, r.procedure_id, r.operator, "
       "r.status, r.reason, r.pass_count, r.fail_count, r.none_count FROM runs r WHERE 1";
@@ -332,6 +345,7 @@ void ResultsStore::for_each_run(const HistoryFilter& filter,
     summary.pass_count = q->get_int(9);
     summary.fail_count = q->get_int(10);
     summary.none_count = q->get_int(11);
+    if (summary.status == RunStatus::running) impl_->count_verdicts(summary);
     sink(summary);
   }
 }
@@ -349,6 +363,7 @@ RunRecord ResultsStore::run(RunId run) const {
       throw RunNotFound("database " + path().string() + ": no run " + std::to_string(run));
     }
     read_summary(*q, record.summary);
+    if (record.summary.status == RunStatus::running) impl_->count_verdicts(record.summary);
     record.software_version = q->get_text(14);
     record.git_hash = q->get_text(15);
     record.host = q->get_text(16);

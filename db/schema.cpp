@@ -127,7 +127,56 @@ CREATE TRIGGER measurements_count_update AFTER UPDATE OF run_id, verdict ON meas
 END;
 )sql";
 
-constexpr std::array<std::string_view, 2> kMigrations = {kSchemaV1, kSchemaV2};
+// Version 3, on top of version 2:
+//  - the verdict counts of a run are settled when it leaves 'running', not on every insert.
+//    Updating the run's row in every measurement's commit added a page to each WAL commit and cut
+//    the insert rate by a third (benchmark: 19 k/s -> 27 k/s without it). While a run is running
+//    its counts stay 0 and readers count its measurements (few runs are running); once it ends
+//    they are exact, and hand edits of a finished run's measurements keep them so;
+//  - runs_by_start becomes runs_history, covering every column `hilt history` reads, so the query
+//    walks one index instead of looking up each run's row (78 -> 66 ms over 100 000 runs). With
+//    the counts no longer updated per measurement, keeping it costs one index update per run.
+constexpr std::string_view kSchemaV3 = R"sql(
+DROP INDEX runs_by_start;
+CREATE INDEX runs_history ON runs(start_utc, id, end_utc, unit_id, station_id, procedure_id,
+                                  operator, status, reason, pass_count, fail_count, none_count);
+DROP TRIGGER measurements_count_insert;
+DROP TRIGGER measurements_count_delete;
+DROP TRIGGER measurements_count_update;
+UPDATE runs SET pass_count = 0, fail_count = 0, none_count = 0 WHERE status = 'running';
+CREATE TRIGGER runs_counts_settle AFTER UPDATE OF status ON runs
+  WHEN OLD.status = 'running' AND NEW.status <> 'running' BEGIN
+  UPDATE runs SET
+    pass_count = (SELECT COUNT(*) FROM measurements m WHERE m.run_id = NEW.id AND m.verdict = 'pass'),
+    fail_count = (SELECT COUNT(*) FROM measurements m WHERE m.run_id = NEW.id AND m.verdict = 'fail'),
+    none_count = (SELECT COUNT(*) FROM measurements m WHERE m.run_id = NEW.id AND m.verdict = 'none')
+  WHERE id = NEW.id;
+END;
+CREATE TRIGGER measurements_count_insert AFTER INSERT ON measurements BEGIN
+  UPDATE runs SET pass_count = pass_count + (NEW.verdict = 'pass'),
+                  fail_count = fail_count + (NEW.verdict = 'fail'),
+                  none_count = none_count + (NEW.verdict = 'none')
+  WHERE id = NEW.run_id AND status <> 'running';
+END;
+CREATE TRIGGER measurements_count_delete AFTER DELETE ON measurements BEGIN
+  UPDATE runs SET pass_count = pass_count - (OLD.verdict = 'pass'),
+                  fail_count = fail_count - (OLD.verdict = 'fail'),
+                  none_count = none_count - (OLD.verdict = 'none')
+  WHERE id = OLD.run_id AND status <> 'running';
+END;
+CREATE TRIGGER measurements_count_update AFTER UPDATE OF run_id, verdict ON measurements BEGIN
+  UPDATE runs SET pass_count = pass_count - (OLD.verdict = 'pass'),
+                  fail_count = fail_count - (OLD.verdict = 'fail'),
+                  none_count = none_count - (OLD.verdict = 'none')
+  WHERE id = OLD.run_id AND status <> 'running';
+  UPDATE runs SET pass_count = pass_count + (NEW.verdict = 'pass'),
+                  fail_count = fail_count + (NEW.verdict = 'fail'),
+                  none_count = none_count + (NEW.verdict = 'none')
+  WHERE id = NEW.run_id AND status <> 'running';
+END;
+)sql";
+
+constexpr std::array<std::string_view, 3> kMigrations = {kSchemaV1, kSchemaV2, kSchemaV3};
 
 std::filesystem::path free_backup_path(const std::filesystem::path& db_path, int version) {
   const std::string base = db_path.string() + ".v" + std::to_string(version);

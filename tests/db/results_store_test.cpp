@@ -285,6 +285,7 @@ TEST(ResultsStore, RunsOfDeadWritersBecomeInterruptedAtTheLastCommittedRecord) {
     start.start_utc = "2026-12-01T08:00:00.000Z";
     dead_run = store.begin_run(start);
     const StepId s0 = store.begin_step(dead_run, 0, "attitude", "2026-12-01T08:00:01.000Z");
+    store.add_measurement(dead_run, s0, {.name = "attitude_ok", .verdict = Verdict::pass});
     store.finish_step(s0, StepStatus::done, "", "2026-12-01T08:02:00.000Z");
     store.begin_step(dead_run, 1, "rotation 6 dps", "2026-12-01T08:03:00.000Z");
     live_run = store.begin_run(sample_run_start(store));
@@ -298,6 +299,7 @@ TEST(ResultsStore, RunsOfDeadWritersBecomeInterruptedAtTheLastCommittedRecord) {
         .bind(1, dead_pid())
         .bind(2, dead_run)
         .run();
+    db.exec("UPDATE measurements SET recorded_utc = '2026-12-01T08:01:00.000Z'");
     sqlite::Statement(db, "UPDATE runs SET host = 'another-host' WHERE id = ?")
         .bind(1, other_host_run)
         .run();
@@ -307,6 +309,14 @@ TEST(ResultsStore, RunsOfDeadWritersBecomeInterruptedAtTheLastCommittedRecord) {
   const RunRecord r = store.run(dead_run);
   EXPECT_EQ(r.summary.status, RunStatus::interrupted);
   EXPECT_EQ(r.summary.end_utc, "2026-12-01T08:03:00.000Z");  // start of the unfinished step
+  EXPECT_EQ(r.summary.pass_count, 1);
+  {
+    sqlite::Database db(path, SQLITE_OPEN_READONLY);  // settled in the row, not only counted live
+    sqlite::Statement q(db, "SELECT pass_count FROM runs WHERE id = ?");
+    q.bind(1, dead_run);
+    ASSERT_TRUE(q.step());
+    EXPECT_EQ(q.get_int(0), 1);
+  }
   EXPECT_THAT(r.summary.reason, HasSubstr("writer process"));
   EXPECT_THAT(r.summary.reason, HasSubstr("rotation 6 dps"));
   ASSERT_EQ(r.steps.size(), 2u);

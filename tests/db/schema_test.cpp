@@ -61,8 +61,8 @@ TEST(Schema, NewFileGetsEveryTableAndColumnOfTheCurrentVersion) {
     EXPECT_FALSE(store.open_report().backup.has_value());  // nothing to back up
   }
   sqlite::Database db(path, SQLITE_OPEN_READWRITE);
-  EXPECT_EQ(read_user_version(db), 2);
-  EXPECT_EQ(schema_version(), 2);
+  EXPECT_EQ(read_user_version(db), 3);
+  EXPECT_EQ(schema_version(), 3);
   sqlite::Statement mode(db, "PRAGMA journal_mode");
   mode.step();
   EXPECT_EQ(mode.get_text(0), "wal");  // persistent in the file
@@ -83,7 +83,7 @@ TEST(Schema, NewFileGetsEveryTableAndColumnOfTheCurrentVersion) {
   for (const auto& [table, cols] : expected) EXPECT_EQ(columns_of(db, table), cols) << table;
   EXPECT_EQ(scalar(db,
                    "SELECT COUNT(*) FROM sqlite_master WHERE type = 'index' AND name IN "
-                   "('runs_by_start', 'runs_by_unit', 'measurements_by_run')"),
+                   "('runs_history', 'runs_by_unit', 'measurements_by_run')"),
             3);
 }
 
@@ -100,9 +100,12 @@ TEST(Schema, VerdictCountsFollowEveryChangeToMeasurements) {
     for (int i = 0; i < 30; ++i) {
       store.add_measurement(run_a, step, {.name = "m", .verdict = static_cast<Verdict>(i % 3)});
     }
+    store.finish_run(run_a, RunStatus::passed, "");
+    store.finish_run(run_b, RunStatus::passed, "");
   }
   sqlite::Database db(path, SQLITE_OPEN_READWRITE);
-  // Hand edits with the sqlite3 shell keep the counts right too.
+  // Settled when the runs ended; hand edits with the sqlite3 shell keep them right.
+  EXPECT_EQ(scalar(db, "SELECT pass_count FROM runs WHERE id = " + std::to_string(run_a)), 10);
   db.exec("DELETE FROM measurements WHERE id IN (1, 2)");            // one pass, one fail
   db.exec("UPDATE measurements SET verdict = 'fail' WHERE id = 3");  // none -> fail
   sqlite::Statement move(db, "UPDATE measurements SET run_id = ? WHERE id = 4");  // pass -> run b
@@ -117,6 +120,66 @@ TEST(Schema, VerdictCountsFollowEveryChangeToMeasurements) {
   EXPECT_EQ(scalar(db, "SELECT fail_count FROM runs WHERE id = " + std::to_string(run_a)), 10);
   EXPECT_EQ(scalar(db, "SELECT none_count FROM runs WHERE id = " + std::to_string(run_a)), 9);
   EXPECT_EQ(scalar(db, "SELECT pass_count FROM runs WHERE id = " + std::to_string(run_b)), 1);
+}
+
+TEST(Schema, VerdictCountsOfARunningRunAreCountedLiveAndSettledWhenItEnds) {
+  TempDir dir;
+  const auto path = dir.file("hilt.db");
+  ResultsStore store = ResultsStore::open(path);
+  const RunId run = store.begin_run(testing::sample_run_start(store));
+  const StepId step = store.begin_step(run, 0, "s");
+  for (int i = 0; i < 7; ++i) {
+    store.add_measurement(run, step,
+                          {.name = "m", .verdict = i < 4 ? Verdict::pass : Verdict::fail});
+  }
+  // While running: the stored columns are not touched per insert; readers count.
+  sqlite::Database db(path, SQLITE_OPEN_READONLY);
+  EXPECT_EQ(scalar(db, "SELECT pass_count + fail_count FROM runs"), 0);
+  const RunSummary live = store.run(run).summary;
+  EXPECT_EQ(live.pass_count, 4);
+  EXPECT_EQ(live.fail_count, 3);
+  ASSERT_EQ(store.history({}).size(), 1u);
+  EXPECT_EQ(store.history({})[0].fail_count, 3);
+  store.finish_run(run, RunStatus::failed, "dt_ge_s");
+  EXPECT_EQ(scalar(db, "SELECT pass_count FROM runs"), 4);
+  EXPECT_EQ(scalar(db, "SELECT fail_count FROM runs"), 3);
+  EXPECT_EQ(store.history({})[0].fail_count, 3);
+  // A measurement added after the end (not what hilt does, but possible by hand) is counted.
+  store.add_measurement(run, step, {.name = "late", .verdict = Verdict::none});
+  EXPECT_EQ(scalar(db, "SELECT none_count FROM runs"), 1);
+}
+
+TEST(Schema, Version2FileMigratesWithItsCountsKept) {
+  TempDir dir;
+  const auto path = dir.file("hilt.db");
+  {
+    sqlite::Database db(path, kOpenRw);
+    migrate_to(db, 2);
+    db.exec(R"sql(
+      INSERT INTO units (id, serial_number) VALUES (1, 'SN');
+      INSERT INTO stations (id, name) VALUES (1, 'lab');
+      INSERT INTO procedures (id, name, version, sha256, text) VALUES (1, 'p', '1', 'h', 't');
+      INSERT INTO runs (id, unit_id, station_id, procedure_id, start_utc, status)
+        VALUES (1, 1, 1, 1, '2026-01-01T00:00:00.000Z', 'passed'),
+               (2, 1, 1, 1, '2026-01-02T00:00:00.000Z', 'running');
+      INSERT INTO steps (id, run_id, idx, name, start_utc, status)
+        VALUES (1, 1, 0, 's', '2026-01-01T00:00:00.000Z', 'passed'),
+               (2, 2, 0, 's', '2026-01-02T00:00:00.000Z', 'running');
+      INSERT INTO measurements (run_id, step_id, name, verdict, recorded_utc)
+        VALUES (1, 1, 'a', 'pass', 'x'), (1, 1, 'b', 'fail', 'x'), (2, 2, 'c', 'pass', 'x');
+    )sql");
+    EXPECT_EQ(scalar(db, "SELECT pass_count FROM runs WHERE id = 2"), 1);  // v2: per insert
+  }
+  OpenOptions options;
+  options.recover_interrupted = false;
+  ResultsStore store = ResultsStore::open(path, options);
+  EXPECT_EQ(store.open_report().version_found, 2);
+  EXPECT_EQ(store.open_report().version_now, 3);
+  EXPECT_EQ(store.run(1).summary.pass_count, 1);
+  EXPECT_EQ(store.run(1).summary.fail_count, 1);
+  EXPECT_EQ(store.run(2).summary.pass_count, 1);
+  store.finish_run(2, RunStatus::passed, "");
+  EXPECT_EQ(store.run(2).summary.pass_count, 1);
 }
 
 TEST(Schema, StatusColumnsRejectUnknownValues) {
@@ -140,7 +203,7 @@ TEST(Schema, Version1FileMigratesInPlaceWithBackupFirst) {
     ResultsStore store = ResultsStore::open(path);
     const OpenReport& report = store.open_report();
     EXPECT_EQ(report.version_found, 1);
-    EXPECT_EQ(report.version_now, 2);
+    EXPECT_EQ(report.version_now, schema_version());
     ASSERT_TRUE(report.backup.has_value());
     EXPECT_EQ(*report.backup, std::filesystem::path(path.string() + ".v1.bak"));
     // The old data reads through the new API; the new columns are empty.
@@ -168,7 +231,7 @@ TEST(Schema, Version1FileMigratesInPlaceWithBackupFirst) {
   EXPECT_EQ(scalar(backup, "SELECT COUNT(*) FROM measurements"), 1);
   EXPECT_EQ(columns_of(backup, "measurements").count("expected"), 0u);
   EXPECT_NE(sha256_file_hex(path), v1_sha);
-  // A second open finds version 2: no second backup.
+  // A second open finds the current version: no second backup.
   ResultsStore again = ResultsStore::open(path);
   EXPECT_FALSE(again.open_report().backup.has_value());
   EXPECT_FALSE(std::filesystem::exists(path.string() + ".v1-2.bak"));
@@ -291,7 +354,7 @@ TEST(Schema, CheckFindsDamagedPagesAndPassesAHealthyFile) {
   }  // last connection closed: WAL checkpointed into the main file
   const CheckResult healthy = check_database(path);
   EXPECT_TRUE(healthy.ok) << (healthy.problems.empty() ? "" : healthy.problems[0]);
-  EXPECT_EQ(healthy.version, 2);
+  EXPECT_EQ(healthy.version, schema_version());
   {
     // Overwrite the middle of the file (b-tree pages, not the header) with garbage.
     std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
