@@ -217,14 +217,17 @@ Segmentation segment(const CaptureSeries& series, const SegmentationOptions& opt
       if (overlap(om.first, om.last, m.first, m.last)) outer_moved = true;
     }
 
-    // Heading window: pad with up to 2 s of rest, never into outer motion or another run.
+    // Heading window: pad with up to 2 s of rest, never into outer motion or another run. The
+    // scheme moves one gimbal right after the other, so an outer move may touch the run by a
+    // sample or two (overlap() allows it): it still bounds the window. Padding into the outer
+    // motion let cos(phi_out) change under the inner encoder's error at the stop angle.
     constexpr double kRestPadS = 2.0;
     std::size_t lo = m.first, hi = m.last;
     std::size_t lo_limit = r > 0 ? inner_motion[r - 1].last : 0;
     std::size_t hi_limit = r + 1 < inner_motion.size() ? inner_motion[r + 1].first : pts.size() - 1;
     for (const OuterMove& om : seg.outer_moves) {
-      if (om.last <= m.first) lo_limit = std::max(lo_limit, om.last);
-      if (om.first >= m.last) hi_limit = std::min(hi_limit, om.first);
+      if (om.last < m.last) lo_limit = std::max(lo_limit, om.last);
+      if (om.first > m.first) hi_limit = std::min(hi_limit, om.first);
     }
     while (lo > lo_limit && pts[m.first].time_s - pts[lo - 1].time_s <= kRestPadS) --lo;
     while (hi < hi_limit && pts[hi + 1].time_s - pts[m.last].time_s <= kRestPadS) ++hi;

@@ -4,11 +4,13 @@
 // `HILT_ACCURACY_SEEDS=20 ctest -L accuracy`).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <random>
 
 #include "estimation/analysis.hpp"
+#include "estimation/segmentation.hpp"
 #include "rins_io/codec.hpp"
 #include "rins_io/stream_parser.hpp"
 #include "sim/capture_program.hpp"
@@ -81,25 +83,18 @@ struct Tally {
   int runs = 0, ge_within_3sigma = 0, ga_within_3sigma = 0;
 };
 
-// The issue's multi-rate bars; the harmonic scenario's achieved figures are looser (see below).
-struct Bars {
-  double ge_tol_s = kGeTolS, ga_tol_s = kGaTolS;
-  double ge_max_stderr_s = kGeMaxStderrS, ga_max_stderr_s = kGaMaxStderrS;
-};
-
 AnalysisResult check_multi_rate(const sim::WorldConfig& c, Tally& tally,
-                                const sim::CaptureProgram& program = multi_rate(),
-                                const Bars& bars = Bars{}) {
+                                const sim::CaptureProgram& program = multi_rate()) {
   const AnalysisResult r = analyze_series(simulate(c, program));
   EXPECT_TRUE(r.gyro_encoder.has_value()) << r.gyro_encoder_reason;
   EXPECT_TRUE(r.gyro_accel.has_value()) << r.gyro_accel_reason;
   if (!r.gyro_encoder || !r.gyro_accel) return r;
   const double e_ge = r.gyro_encoder->delay_s - c.encoder_delay_s;
   const double e_ga = r.gyro_accel->delay_s - c.accel_delay_s;
-  EXPECT_LE(std::abs(e_ge), bars.ge_tol_s) << "seed " << c.seed << " dt_ge " << c.encoder_delay_s;
-  EXPECT_LE(std::abs(e_ga), bars.ga_tol_s) << "seed " << c.seed << " dt_ga " << c.accel_delay_s;
-  EXPECT_LE(r.gyro_encoder->stderr_s, bars.ge_max_stderr_s) << "seed " << c.seed;
-  EXPECT_LE(r.gyro_accel->stderr_s, bars.ga_max_stderr_s) << "seed " << c.seed;
+  EXPECT_LE(std::abs(e_ge), kGeTolS) << "seed " << c.seed << " dt_ge " << c.encoder_delay_s;
+  EXPECT_LE(std::abs(e_ga), kGaTolS) << "seed " << c.seed << " dt_ga " << c.accel_delay_s;
+  EXPECT_LE(r.gyro_encoder->stderr_s, kGeMaxStderrS) << "seed " << c.seed;
+  EXPECT_LE(r.gyro_accel->stderr_s, kGaMaxStderrS) << "seed " << c.seed;
   ++tally.runs;
   tally.ge_within_3sigma += std::abs(e_ge) <= 3 * r.gyro_encoder->stderr_s;
   tally.ga_within_3sigma += std::abs(e_ga) <= 3 * r.gyro_accel->stderr_s;
@@ -146,26 +141,63 @@ TEST(SimAccuracy, OneInnerRateOnly) {
   }
 }
 
-void check_first_harmonic(const Bars& bars) {
+// The phase of the error walks round the circle with the seed: its value at the turn-round and stop
+// angle (0 deg) is what a window reaching into the outer flip used to turn into a bias of ~1 us.
+TEST(SimAccuracy, FirstHarmonicEncoderError) {
   Tally t;
   for (int s = 1; s <= seeds(); ++s) {
     sim::WorldConfig c = grade(300 + s);
     c.inner_encoder.harmonic_amp_deg = 0.005;
-    c.inner_encoder.harmonic_phase_deg = 30.0 * s;
-    check_multi_rate(c, t, multi_rate(), bars);
+    c.inner_encoder.harmonic_phase_deg = std::fmod(360.0 * s / std::max(seeds(), 4) + 90.0, 360.0);
+    check_multi_rate(c, t);
   }
   expect_three_sigma(t);
 }
 
-// KNOWN SHORTFALL (docs/estimation.md): with a 0.005 deg first-harmonic encoder error the dt_ge fit
-// misfits at some phases (chi2/dof 2-4), so the stated stderr reaches 0.6 us and the error 1.1 us,
-// beyond the issue's bars (1 us, 0.3 us). This test holds the figures achieved now, so they cannot
-// silently get worse; the issue's bars are the disabled test below
-// (run it with --gtest_also_run_disabled_tests).
-TEST(SimAccuracy, FirstHarmonicEncoderErrorAchieved) {
-  check_first_harmonic(Bars{.ge_tol_s = 1.5e-6, .ge_max_stderr_s = 0.8e-6});
+// The scheme moves the outer gimbal right after the inner one stops (and the reverse): with the
+// encoders leading or lagging by a frame's fraction the two motions touch. No heading window may
+// reach into the outer motion, where cos(phi_out) changes under the inner encoder's error.
+TEST(SimAccuracy, HeadingWindowsStopAtTheOuterMotion) {
+  // The last sample of a stop may already see the outer start (a frame's fraction, ~1e-4 deg);
+  // padding into the flip reached tens of degrees.
+  constexpr double kOuterRestDeg = 0.01;
+  for (const double delay : {2e-3, 6e-4, -5.1e-4, -1.5e-3}) {
+    sim::WorldConfig c;
+    c.make_ideal();
+    c.encoder_delay_s = delay;
+    const CaptureSeries series = simulate(c, multi_rate());
+    const Segmentation seg = segment(series);
+    ASSERT_EQ(seg.inner_runs.size(), 6u) << delay;
+    for (const InnerRun& run : seg.inner_runs) {
+      const double outer0 = seg.tracks.outer_deg[run.first];
+      for (std::size_t k = run.window_first; k <= run.window_last; ++k) {
+        ASSERT_NEAR(seg.tracks.outer_deg[k], outer0, kOuterRestDeg)
+            << "delay " << delay << " t " << series.points[k].time_s;
+      }
+    }
+  }
 }
-TEST(SimAccuracy, DISABLED_FirstHarmonicEncoderErrorIssueBars) { check_first_harmonic(Bars{}); }
+
+// Ideal sensors, so any error is the model's: the harmonic's value at the stop angle (phase 90 or
+// 270 deg) with a 2 ms delay once gave 0.9 us and chi2/dof 5-20.
+TEST(SimAccuracy, FirstHarmonicAtTheStopAngleIdealSensors) {
+  for (const double phase : {90.0, 270.0}) {
+    sim::WorldConfig c;
+    c.make_ideal();
+    c.encoder_delay_s = 2e-3;
+    c.accel_delay_s = 5e-4;
+    c.inner_encoder.harmonic_amp_deg = 0.005;
+    c.inner_encoder.harmonic_phase_deg = phase;
+    const AnalysisResult r = analyze_series(simulate(c, multi_rate()));
+    ASSERT_TRUE(r.gyro_encoder) << r.gyro_encoder_reason;
+    EXPECT_NEAR(r.gyro_encoder->delay_s, 2e-3, 0.1e-6) << phase;
+    EXPECT_LE(r.gyro_encoder->stderr_s, 0.1e-6) << phase;
+    EXPECT_NEAR(r.gyro_encoder->hysteresis_deg, 0.0, 2e-6) << phase;
+    for (const HeadingRunFit& run : r.gyro_encoder->runs) {
+      EXPECT_LT(run.chi2_per_dof, 1.5) << phase << " run at " << run.start_s << " s";
+    }
+  }
+}
 
 TEST(SimAccuracy, HysteresisIsRecoveredAndSignificant) {
   Tally t;
