@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "core/error.hpp"
 #include "core/stop_signals.hpp"
 #include "harness/run/analysis.hpp"
 #include "harness/run/db_recorder.hpp"
@@ -111,6 +112,18 @@ void print_verdict_table(const procedures::RunResult& result, std::ostream& out)
 }
 
 RunOutcome run_job(const RunRequest& request, std::ostream& out) {
+  // Ctrl-C / SIGTERM from the first moment: during the set-up below it cancels the run before
+  // anything is recorded or moves; later the engine sees it at its next poll and stops the rig.
+  // (Installed here, not at the first step: a shell's background job inherits SIGINT ignored,
+  // and a signal that came while it still was would have been lost.)
+  ScopedStopSignals signals;
+  auto cancelled_before_start = [&signals] {
+    if (signals.signal() == 0) return;
+    throw Error(std::string("interrupted by ") +
+                (signals.signal() == SIGINT ? "SIGINT" : "SIGTERM") +
+                " before the run started: nothing recorded, nothing moved");
+  };
+
   // 1. Everything validated before anything moves or is recorded.
   const Station station =
       request.station_file ? load_station(*request.station_file) : default_sim_station();
@@ -131,6 +144,7 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
     rig = HardwareRig::from_station(station);
 
   // 4. The run row, before the first motion.
+  cancelled_before_start();
   const db::StationId station_id =
       store.upsert_station({station.id, station.description, station.sha256});
   std::string serial = request.unit_serial.value_or("");
@@ -157,7 +171,6 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
             << store.path().string() << '\n';
 
   // 5. The procedure.
-  ScopedStopSignals signals;
   procedures::EngineOptions options;
   options.site = {station.site.latitude_deg, station.site.longitude_deg, station.site.height_m,
                   station.site.table_zero_azimuth_deg};

@@ -3,3 +3,6 @@ hilt_test(integration_sim_run_test SOURCES sim_run_test.cpp LIBS hilt::run)
 # Drives the hilt executable (hilt sim, hilt run) as separate processes.
 hilt_test(integration_hilt_sim_run_test SOURCES hilt_sim_run_test.cpp LIBS hilt::run TIMEOUT 600)
 add_dependencies(integration_hilt_sim_run_test hilt)
+# hilt run as a process receiving SIGINT (inherited ignored) and SIGTERM in the middle of a run.
+hilt_test(integration_hilt_run_signal_test SOURCES hilt_run_signal_test.cpp LIBS hilt::db)
+add_dependencies(integration_hilt_run_signal_test hilt)

@@ -18,7 +18,9 @@ namespace hilt::testing {
 
 class ChildProcess {
  public:
-  explicit ChildProcess(const std::vector<std::string>& argv, bool capture_stderr = false) {
+  // ignore_sigint: start with SIGINT ignored, as a non-interactive shell starts a background job.
+  explicit ChildProcess(const std::vector<std::string>& argv, bool capture_stderr = false,
+                        bool ignore_sigint = false) {
     int out[2];
     if (::pipe2(out, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
     pid_ = ::fork();
@@ -26,6 +28,7 @@ class ChildProcess {
     if (pid_ == 0) {
       ::dup2(out[1], STDOUT_FILENO);
       if (capture_stderr) ::dup2(out[1], STDERR_FILENO);
+      if (ignore_sigint) ::signal(SIGINT, SIG_IGN);  // inherited through exec
       int null = ::open("/dev/null", O_RDONLY);
       ::dup2(null, STDIN_FILENO);
       std::vector<char*> args;
