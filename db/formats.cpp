@@ -218,7 +218,8 @@ void write_run_text(std::ostream& out, const RunRecord& run) {
   for (const ArtifactRecord& a : run.artifacts) {
     out << "  " << pad(escape_control(a.artifact.kind), 10) << " "
         << escape_control(a.artifact.path) << "  " << a.artifact.size_bytes << " bytes  sha256 "
-        << a.artifact.sha256 << '\n';
+        << a.artifact.sha256
+        << (a.artifact.complete ? "" : "  (incomplete: its writer stopped first)") << '\n';
   }
 }
 
@@ -257,6 +258,7 @@ void write_run_json(std::ostream& out, const RunRecord& run) {
                          {"path", a.artifact.path},
                          {"size_bytes", a.artifact.size_bytes},
                          {"sha256", a.artifact.sha256},
+                         {"complete", a.artifact.complete},
                          {"recorded_utc", a.recorded_utc}});
   }
   j["artifacts"] = std::move(artifacts);

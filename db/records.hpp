@@ -93,6 +93,9 @@ struct Artifact {
   std::string path{};
   std::int64_t size_bytes = 0;
   std::string sha256{};
+  // false while the file is being written, and for good when its writer died first (size and
+  // sha256 are then those found on disk at the interrupted-run recovery).
+  bool complete = true;
 };
 
 // ---- Query results ----

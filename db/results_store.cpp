@@ -7,6 +7,7 @@
 #include <map>
 #include <unordered_map>
 
+#include "core/sha256.hpp"
 #include "db/process_identity.hpp"
 #include "db/schema.hpp"
 #include "db/sqlite.hpp"
@@ -258,13 +259,33 @@ MeasurementId ResultsStore::add_measurement(RunId run, StepId step, const Measur
 }
 
 ArtifactId ResultsStore::add_artifact(RunId run, const Artifact& artifact) {
-  Lease q(
-      impl_->cached("INSERT INTO artifacts (run_id, kind, path, size_bytes, sha256, recorded_utc) "
-                    "VALUES (?, ?, ?, ?, ?, ?)"));
+  Lease q(impl_->cached(
+      "INSERT INTO artifacts (run_id, kind, path, size_bytes, sha256, complete, recorded_utc) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?)"));
   q->bind(1, run).bind(2, artifact.kind).bind(3, artifact.path).bind(4, artifact.size_bytes);
-  q->bind(5, artifact.sha256).bind(6, utc_now());
+  q->bind(5, artifact.sha256).bind(6, artifact.complete ? 1 : 0).bind(7, utc_now());
   q->run();
   return impl_->db.last_insert_rowid();
+}
+
+ArtifactId ResultsStore::begin_artifact(RunId run, std::string_view kind, std::string_view path) {
+  return add_artifact(run, {.kind = std::string(kind),
+                            .path = std::string(path),
+                            .size_bytes = 0,
+                            .sha256 = {},
+                            .complete = false});
+}
+
+void ResultsStore::finish_artifact(ArtifactId artifact, std::int64_t size_bytes,
+                                   std::string_view sha256) {
+  Lease q(impl_->cached(
+      "UPDATE artifacts SET size_bytes = ?, sha256 = ?, complete = 1, recorded_utc = ? "
+      "WHERE id = ?"));
+  q->bind(1, size_bytes).bind(2, sha256).bind(3, utc_now()).bind(4, artifact);
+  q->run();
+  if (impl_->db.changes() == 0) {
+    throw DbError("database " + path().string() + ": no artifact " + std::to_string(artifact));
+  }
 }
 
 void ResultsStore::finish_run(RunId run, RunStatus status, std::string_view reason,
@@ -407,8 +428,8 @@ RunRecord ResultsStore::run(RunId run) const {
   }
   {
     Lease q(impl_->cached(
-        "SELECT id, kind, path, size_bytes, sha256, recorded_utc FROM artifacts WHERE run_id = ? "
-        "ORDER BY id"));
+        "SELECT id, kind, path, size_bytes, sha256, recorded_utc, complete FROM artifacts "
+        "WHERE run_id = ? ORDER BY id"));
     q->bind(1, run);
     while (q->step()) {
       ArtifactRecord a;
@@ -418,6 +439,7 @@ RunRecord ResultsStore::run(RunId run) const {
       a.artifact.size_bytes = q->get_int64(3);
       a.artifact.sha256 = q->get_text(4);
       a.recorded_utc = q->get_text(5);
+      a.artifact.complete = q->get_int(6) != 0;
       record.artifacts.push_back(std::move(a));
     }
   }
@@ -468,7 +490,36 @@ std::vector<RunId> ResultsStore::recover_interrupted_runs() {
   }
   std::vector<RunId> marked;
   for (const Candidate& c : dead) {
+    // Files the writer was still writing: what is on disk now is what there is (hashed before the
+    // transaction, which should not hold the write lock for that long).
+    struct Partial {
+      ArtifactId id;
+      std::int64_t size;
+      std::string sha256;
+    };
+    std::vector<Partial> partial;
+    {
+      Lease q(impl_->cached("SELECT id, path FROM artifacts WHERE run_id = ? AND complete = 0"));
+      q->bind(1, c.id);
+      while (q->step()) {
+        const std::filesystem::path file = q->get_text(1);
+        std::error_code ec;
+        const auto size = std::filesystem::file_size(file, ec);
+        if (ec) continue;  // gone: the row keeps size 0 and no hash
+        try {
+          partial.push_back(
+              {q->get_int64(0), static_cast<std::int64_t>(size), sha256_file_hex(file)});
+        } catch (const std::exception&) {  // unreadable: same
+        }
+      }
+    }
     Transaction transaction(impl_->db);
+    for (const Partial& p : partial) {
+      Lease q(impl_->cached(
+          "UPDATE artifacts SET size_bytes = ?, sha256 = ? WHERE id = ? AND complete = 0"));
+      q->bind(1, p.size).bind(2, p.sha256).bind(3, p.id);
+      q->run();
+    }
     // The end time is the last thing the writer committed: a step's end or start, a measurement,
     // an artifact, or the run's start. Nothing later is known to have happened.
     std::string last_utc;

@@ -92,6 +92,10 @@ class ResultsStore {
   // The step must belong to the run.
   MeasurementId add_measurement(RunId run, StepId step, const Measurement& measurement);
   ArtifactId add_artifact(RunId run, const Artifact& artifact);
+  // A file that is being written (a capture): recorded at once, incomplete, so that a killed run
+  // still names it; finish_artifact records its final size and sha256.
+  ArtifactId begin_artifact(RunId run, std::string_view kind, std::string_view path);
+  void finish_artifact(ArtifactId artifact, std::int64_t size_bytes, std::string_view sha256);
   // status must not be `running`. Empty end_utc: now.
   void finish_run(RunId run, RunStatus status, std::string_view reason,
                   std::string_view end_utc = {});

@@ -133,10 +133,14 @@ END;
 //    the insert rate by a third (benchmark: 19 k/s -> 27 k/s without it). While a run is running
 //    its counts stay 0 and readers count its measurements (few runs are running); once it ends
 //    they are exact, and hand edits of a finished run's measurements keep them so;
+//  - artifacts.complete: a capture is recorded when it opens (complete = 0) and completed when it
+//    closes, so a killed run still names its raw data; the interrupted-run recovery records the
+//    size and sha256 of what is on disk;
 //  - runs_by_start becomes runs_history, covering every column `hilt history` reads, so the query
 //    walks one index instead of looking up each run's row (78 -> 66 ms over 100 000 runs). With
 //    the counts no longer updated per measurement, keeping it costs one index update per run.
 constexpr std::string_view kSchemaV3 = R"sql(
+ALTER TABLE artifacts ADD COLUMN complete INTEGER NOT NULL DEFAULT 1 CHECK (complete IN (0, 1));
 DROP INDEX runs_by_start;
 CREATE INDEX runs_history ON runs(start_utc, id, end_utc, unit_id, station_id, procedure_id,
                                   operator, status, reason, pass_count, fail_count, none_count);

@@ -317,7 +317,9 @@ class Engine {
     std::string name = verify ? "capture-verify" : "capture";
     if (count > 1) name += "-" + std::to_string(count);
     capture_kind_ = verify ? "capture-verify" : "capture";
-    unit_.open_capture(options_.capture_dir / (name + ".rins"));
+    const std::filesystem::path path = options_.capture_dir / (name + ".rins");
+    unit_.open_capture(path);
+    recorder_.begin_artifact(capture_kind_, path);
   }
 
   std::filesystem::path close_phase_capture(const std::string& end_reason = "complete") {

@@ -29,6 +29,9 @@ class Recorder {
   virtual std::int64_t begin_step(int index, const std::string& name) = 0;
   virtual void finish_step(std::int64_t step, StepStatus status, const std::string& message) = 0;
   virtual void add_measurement(std::int64_t step, const Judged& judged) = 0;
+  // A file is being written (a capture as it opens): recorded at once so that a run killed before
+  // it closes still names its raw data. add_artifact for the same path completes it.
+  virtual void begin_artifact(const std::string& kind, const std::filesystem::path& path) = 0;
   // kind: "capture" (before compensation), "capture-verify" (after); the file is complete.
   virtual void add_artifact(const std::string& kind, const std::filesystem::path& path) = 0;
 };

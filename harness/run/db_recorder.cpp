@@ -76,15 +76,33 @@ void DbRecorder::add_measurement(std::int64_t step, const procedures::Judged& ju
   store_.add_measurement(run_, step, to_db(judged));
 }
 
+namespace {
+std::string recorded_path(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(path, ec);
+  return ec ? path.string() : absolute.string();
+}
+}  // namespace
+
+void DbRecorder::begin_artifact(const std::string& kind, const std::filesystem::path& path) {
+  const std::string recorded = recorded_path(path);
+  begun_[recorded] = store_.begin_artifact(run_, kind, recorded);
+}
+
 void DbRecorder::add_artifact(const std::string& kind, const std::filesystem::path& path) {
   db::Artifact artifact;
   artifact.kind = kind;
+  artifact.path = recorded_path(path);
   std::error_code ec;
-  artifact.path = std::filesystem::absolute(path, ec).string();
-  if (ec) artifact.path = path.string();
   artifact.size_bytes = static_cast<std::int64_t>(std::filesystem::file_size(path, ec));
   artifact.sha256 = sha256_file_hex(path);
-  store_.add_artifact(run_, artifact);
+  const auto begun = begun_.find(artifact.path);
+  if (begun != begun_.end()) {
+    store_.finish_artifact(begun->second, artifact.size_bytes, artifact.sha256);
+    begun_.erase(begun);
+  } else {
+    store_.add_artifact(run_, artifact);
+  }
 }
 
 }  // namespace hilt::harness::run

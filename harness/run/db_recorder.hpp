@@ -1,6 +1,9 @@
 #pragma once
 // The step engine's records into the results database: each step, measurement and artifact is one
 // committed transaction as it completes (a killed run keeps them all).
+#include <map>
+#include <string>
+
 #include "db/results_store.hpp"
 #include "procedures/engine.hpp"
 
@@ -19,12 +22,16 @@ class DbRecorder final : public procedures::Recorder {
   void finish_step(std::int64_t step, procedures::StepStatus status,
                    const std::string& message) override;
   void add_measurement(std::int64_t step, const procedures::Judged& judged) override;
-  // Records the file's size and sha256 as it is now (the capture is complete).
+  // An incomplete artifact row at once (size 0, no hash).
+  void begin_artifact(const std::string& kind, const std::filesystem::path& path) override;
+  // Records the file's size and sha256 as it is now (the capture is complete): completes the row
+  // begun for the same path, or adds one.
   void add_artifact(const std::string& kind, const std::filesystem::path& path) override;
 
  private:
   db::ResultsStore& store_;
   db::RunId run_;
+  std::map<std::string, db::ArtifactId> begun_;  // absolute path -> incomplete row
 };
 
 }  // namespace hilt::harness::run

@@ -6,7 +6,11 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
+#include "core/sha256.hpp"
+#include "db/formats.hpp"
 #include "db/process_identity.hpp"
 #include "db/sqlite.hpp"
 #include "tests/db/temp_dir.hpp"
@@ -326,6 +330,54 @@ TEST(ResultsStore, RunsOfDeadWritersBecomeInterruptedAtTheLastCommittedRecord) {
   EXPECT_EQ(store.run(other_host_run).summary.status, RunStatus::running);
   // A second open has nothing more to do.
   EXPECT_TRUE(ResultsStore::open(path).open_report().interrupted_runs.empty());
+}
+
+TEST(ResultsStore, ArtifactBegunAtOpenIsCompletedOrLeftIncompleteWithWhatIsOnDisk) {
+  TempDir dir;
+  const auto path = dir.file("hilt.db");
+  const auto capture = dir.file("capture.rins");
+  RunId dead_run = 0;
+  {
+    ResultsStore store = ResultsStore::open(path);
+    // A run whose capture completes.
+    const RunId run = store.begin_run(sample_run_start(store));
+    const ArtifactId a = store.begin_artifact(run, "capture", "done.rins");
+    RunRecord r = store.run(run);
+    ASSERT_EQ(r.artifacts.size(), 1u);
+    EXPECT_FALSE(r.artifacts[0].artifact.complete);
+    EXPECT_EQ(r.artifacts[0].artifact.size_bytes, 0);
+    store.finish_artifact(a, 4096, std::string(64, 'f'));
+    r = store.run(run);
+    EXPECT_TRUE(r.artifacts[0].artifact.complete);
+    EXPECT_EQ(r.artifacts[0].artifact.size_bytes, 4096);
+    EXPECT_EQ(r.artifacts[0].artifact.sha256, std::string(64, 'f'));
+    EXPECT_THROW(store.finish_artifact(a + 100, 1, "x"), DbError);
+    // A run whose writer dies while its capture is open.
+    dead_run = store.begin_run(sample_run_start(store));
+    store.begin_artifact(dead_run, "capture", capture.string());
+    store.begin_artifact(dead_run, "capture-verify", dir.file("never-written.rins").string());
+  }
+  { std::ofstream(capture, std::ios::binary) << std::string(1000, 'x'); }
+  {
+    sqlite::Database db(path, SQLITE_OPEN_READWRITE);
+    sqlite::Statement(db, "UPDATE runs SET pid = ?, writer_token = '' WHERE id = ?")
+        .bind(1, dead_pid())
+        .bind(2, dead_run)
+        .run();
+  }
+  ResultsStore store = ResultsStore::open(path);
+  ASSERT_THAT(store.open_report().interrupted_runs, ElementsAre(dead_run));
+  const RunRecord r = store.run(dead_run);
+  ASSERT_EQ(r.artifacts.size(), 2u);
+  EXPECT_FALSE(r.artifacts[0].artifact.complete);
+  EXPECT_EQ(r.artifacts[0].artifact.size_bytes, 1000);
+  EXPECT_EQ(r.artifacts[0].artifact.sha256, sha256_hex(std::string(1000, 'x')));
+  EXPECT_FALSE(r.artifacts[1].artifact.complete);  // no file: nothing to measure
+  EXPECT_EQ(r.artifacts[1].artifact.size_bytes, 0);
+  EXPECT_EQ(r.artifacts[1].artifact.sha256, "");
+  std::ostringstream text;
+  write_run_text(text, r);
+  EXPECT_THAT(text.str(), HasSubstr("incomplete"));
 }
 
 TEST(ProcessIdentity, TellsLiveReusedAndDeadProcessesApart) {

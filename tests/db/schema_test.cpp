@@ -78,7 +78,8 @@ TEST(Schema, NewFileGetsEveryTableAndColumnOfTheCurrentVersion) {
       {"measurements",
        {"id", "run_id", "step_id", "name", "value", "unit", "low_limit", "high_limit", "expected",
         "std_error", "verdict", "recorded_utc"}},
-      {"artifacts", {"id", "run_id", "kind", "path", "size_bytes", "sha256", "recorded_utc"}},
+      {"artifacts",
+       {"id", "run_id", "kind", "path", "size_bytes", "sha256", "recorded_utc", "complete"}},
   };
   for (const auto& [table, cols] : expected) EXPECT_EQ(columns_of(db, table), cols) << table;
   EXPECT_EQ(scalar(db,

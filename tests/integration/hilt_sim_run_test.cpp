@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "child_process.hpp"
+#include "core/sha256.hpp"
 #include "db/results_store.hpp"
 #include "harness/station.hpp"
 #include "turntable/modbus_turntable.hpp"
@@ -171,6 +172,15 @@ TEST_F(HiltSimRunTest, KillNineInASchemeLeavesAnInterruptedRunAndAStoppedTable) 
       dir_ / "hilt-runs" / ("run-" + std::to_string(record.summary.id)) / "capture.rins";
   ASSERT_TRUE(std::filesystem::exists(capture));
   EXPECT_GT(std::filesystem::file_size(capture), 88u * 200 * 10);  // > 10 s of rig time
+  // And the record names it: begun when it opened, marked incomplete, with the size and sha256
+  // of what is on disk as the recovery found it.
+  ASSERT_EQ(record.artifacts.size(), 1u);
+  const db::Artifact& artifact = record.artifacts[0].artifact;
+  EXPECT_EQ(artifact.kind, "capture");
+  EXPECT_EQ(std::filesystem::path(artifact.path), std::filesystem::absolute(capture));
+  EXPECT_FALSE(artifact.complete);
+  EXPECT_EQ(artifact.size_bytes, static_cast<std::int64_t>(std::filesystem::file_size(capture)));
+  EXPECT_EQ(artifact.sha256, sha256_file_hex(capture));
 }
 
 }  // namespace

@@ -111,6 +111,8 @@ TEST_F(EngineTest, PassingRunRecordsEveryStep) {
   ASSERT_EQ(recorder_.artifacts.size(), 2u);
   EXPECT_EQ(recorder_.artifacts[0].first, "capture");
   EXPECT_EQ(recorder_.artifacts[1].first, "capture-verify");
+  // Each was announced when it opened, before anything was written to it.
+  EXPECT_EQ(recorder_.begun_artifacts, recorder_.artifacts);
   ASSERT_EQ(analysed_.size(), 2u);
   EXPECT_EQ(analysed_[0], recorder_.artifacts[0].second);
 }

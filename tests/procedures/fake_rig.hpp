@@ -203,6 +203,9 @@ class MemoryRecorder final : public Recorder {
   void add_measurement(std::int64_t step, const Judged& judged) override {
     steps.at(step).measurements.push_back(judged);
   }
+  void begin_artifact(const std::string& kind, const std::filesystem::path& path) override {
+    begun_artifacts.emplace_back(kind, path);
+  }
   void add_artifact(const std::string& kind, const std::filesystem::path& path) override {
     artifacts.emplace_back(kind, path);
   }
@@ -215,6 +218,7 @@ class MemoryRecorder final : public Recorder {
   }
   std::vector<StepRecord> steps;
   std::vector<std::pair<std::string, std::filesystem::path>> artifacts;
+  std::vector<std::pair<std::string, std::filesystem::path>> begun_artifacts;
 };
 
 }  // namespace hilt::procedures::testing
