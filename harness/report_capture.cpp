@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "core/error.hpp"
+#include "estimation/gravity.hpp"
 #include "rins_io/capture_reader.hpp"
 
 namespace hilt::harness {
@@ -165,12 +166,6 @@ AnalysedCapture analyse_capture(const std::filesystem::path& path, const EventOp
   return capture;
 }
 
-double normal_gravity_mps2(double lat_deg, double height_m) noexcept {
-  const double s2 = std::pow(std::sin(lat_deg * kDegToRad), 2);
-  return 9.7803253359 * (1 + 0.00193185265241 * s2) / std::sqrt(1 - 0.00669437999013 * s2) -
-         3.086e-6 * height_m;
-}
-
 LineFit fit_line(const std::vector<double>& t, const std::vector<double>& y, double t0, double t1,
                  double t_ref) {
   LineFit fit;
@@ -209,7 +204,7 @@ LineFit fit_line(const std::vector<double>& t, const std::vector<double>& y, dou
 
 CaptureEvents find_capture_events(const CaptureSeries& series, const EventOptions& options) {
   CaptureEvents events;
-  events.gravity_mps2 = normal_gravity_mps2(series.lat_deg, series.height_m);
+  events.gravity_mps2 = estimation::wgs84_gravity_mps2(series.lat_deg, series.height_m);
   const std::vector<double>& t = series.time_s;
   if (t.size() < 3) return events;
   const std::vector<Segment> inner = motion_segments(t, series.inner_deg, options);

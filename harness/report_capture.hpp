@@ -110,9 +110,6 @@ struct AnalysedCapture {
 AnalysedCapture analyse_capture(const std::filesystem::path& path,
                                 const EventOptions& options = {});
 
-// Normal gravity (WGS-84 Somigliana with the free-air term), m/s².
-double normal_gravity_mps2(double lat_deg, double height_m) noexcept;
-
 // Fits a line to y over the samples with t in [t0, t1]; n = 0 when there are fewer than two.
 LineFit fit_line(const std::vector<double>& t, const std::vector<double>& y, double t0, double t1,
                  double t_ref);

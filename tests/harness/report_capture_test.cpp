@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <numbers>
 
+#include "estimation/gravity.hpp"
 #include "report_test_support.hpp"
 
 namespace hilt::harness {
@@ -24,10 +25,6 @@ constexpr double kPaperDvMps = 0.016012076146068196;
 constexpr double kIdealStairRelTol = 0.02;  // display fits on ideal data: within 2 %
 constexpr double kIdealFlipRelTol = 0.03;
 constexpr double kEventTimeTolS = 0.05;
-
-TEST(NormalGravity, MatchesTheSampleTruth) {
-  EXPECT_NEAR(normal_gravity_mps2(40.0, 50.0), kPaperGravity, 1e-6);
-}
 
 TEST(FitLine, RecoversAnExactLineAndCountsTheWindow) {
   std::vector<double> t, y;
@@ -49,7 +46,7 @@ TEST(FitLine, RecoversAnExactLineAndCountsTheWindow) {
 std::vector<rins::NavSample> synthetic_scheme(double rate_dps, double dt_ge_s, double dt_ga_s,
                                               double drift_dps) {
   std::vector<rins::NavSample> samples;
-  const double g = normal_gravity_mps2(40.0, 0.0);
+  const double g = estimation::wgs84_gravity_mps2(40.0, 0.0);
   double inner = 0, outer = 0, t = 0;
   auto push = [&](double heading_offset_deg, double vel_east) {
     rins::NavSample s;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "estimation/gravity.hpp"
+
 namespace hilt::harness {
 namespace {
 
@@ -75,7 +77,7 @@ CaptureSeries scheme_series(double rate_dps, double dt_ge_s, double dt_ga_s) {
       push(dir * rate_dps * dt_ge_s);
     }
   }
-  const double g = normal_gravity_mps2(45, 0);
+  const double g = estimation::wgs84_gravity_mps2(45, 0);
   for (double moved = 0; moved < 180.0; moved += 30.0 * kFrameS) {
     outer += 30.0 * kFrameS;
     vel = g * dt_ga_s * outer * kDegToRad;
@@ -121,7 +123,7 @@ TEST(FlipPlots, VelocityStepAndDtGaInTheNote) {
   const std::vector<Plot> plots = flip_plots(scheme(6.0, 3.5e-4, 5.2e-4), "");
   ASSERT_EQ(plots.size(), 1u);
   EXPECT_THAT(plots[0].title, HasSubstr("Flip +180° at 30 °/s"));
-  const double dv_mmps = normal_gravity_mps2(45, 0) * 5.2e-4 * std::numbers::pi * 1e3;
+  const double dv_mmps = estimation::wgs84_gravity_mps2(45, 0) * 5.2e-4 * std::numbers::pi * 1e3;
   EXPECT_NEAR(plots[0].series[0].points.back().y, dv_mmps, 0.01);
   EXPECT_NEAR(plots[0].bands[0].x1 - plots[0].bands[0].x0, 6.0, 0.05);  // 180° at 30 °/s
   EXPECT_THAT(plots[0].note, HasSubstr("dt_ga 520.0 µs"));
