@@ -139,13 +139,64 @@ void write_history_header(std::ostream& out) {
       << pad("PROCEDURE", kProcedureWidth + 2) << pad("STATUS", 12) << "PASS FAIL INFO\n";
 }
 
-void write_history_line(std::ostream& out, const RunSummary& r) {
-  char counts[48];
-  std::snprintf(counts, sizeof counts, "%4d %4d %4d", r.pass_count, r.fail_count, r.none_count);
-  out << pad(std::to_string(r.id), 7) << pad(r.start_utc, 26)
-      << pad(escape_control(r.unit_serial), kUnitWidth + 2)
-      << pad(escape_control(r.procedure_name + " " + r.procedure_version), kProcedureWidth + 2)
-      << pad(std::string(to_string(r.status)), 12) << counts << '\n';
+// Appends `text` with control characters escaped (as escape_control); returns the display columns
+// it takes (UTF-8 continuation bytes take none). Runs without control characters go in whole.
+std::size_t append_escaped(std::string& line, std::string_view text) {
+  std::size_t columns = 0;
+  while (!text.empty()) {
+    std::size_t run = 0;
+    while (run < text.size()) {
+      const auto byte = static_cast<unsigned char>(text[run]);
+      if (byte < 0x20 || byte == 0x7f) break;
+      columns += (byte & 0xC0) != 0x80;
+      ++run;
+    }
+    line.append(text.data(), run);
+    if (run == text.size()) break;
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "\\x%02x", static_cast<unsigned char>(text[run]));
+    line += hex;
+    columns += 4;
+    text.remove_prefix(run + 1);
+  }
+  return columns;
+}
+
+void append_int(std::string& line, long long value, std::size_t width) {
+  char digits[24];
+  const auto end = std::to_chars(digits, digits + sizeof digits, value).ptr;
+  const auto length = static_cast<std::size_t>(end - digits);
+  if (length < width) line.append(width - length, ' ');  // right-aligned
+  line.append(digits, length);
+}
+
+void pad_to(std::string& line, std::size_t columns, std::size_t width) {
+  if (columns < width) line.append(width - columns, ' ');
+}
+
+void append_field(std::string& line, std::string_view text, std::size_t width) {
+  pad_to(line, append_escaped(line, text), width);
+}
+
+// One line per run, appended to a buffer that the caller writes out in large pieces (100 000 runs:
+// a string per field and a stream write per line were half of `hilt history`'s time).
+void append_history_line(std::string& out, const RunSummary& r) {
+  const std::size_t start = out.size();
+  append_int(out, r.id, 0);
+  pad_to(out, out.size() - start, 7);
+  append_field(out, r.start_utc, 26);
+  append_field(out, r.unit_serial, kUnitWidth + 2);
+  std::size_t procedure_columns = append_escaped(out, r.procedure_name);
+  out += ' ';
+  procedure_columns += 1 + append_escaped(out, r.procedure_version);
+  pad_to(out, procedure_columns, kProcedureWidth + 2);
+  append_field(out, to_string(r.status), 12);
+  append_int(out, r.pass_count, 4);
+  out += ' ';
+  append_int(out, r.fail_count, 4);
+  out += ' ';
+  append_int(out, r.none_count, 4);
+  out += '\n';
 }
 
 }  // namespace
@@ -156,7 +207,9 @@ void write_history_text(std::ostream& out, const std::vector<RunSummary>& runs) 
     return;
   }
   write_history_header(out);
-  for (const RunSummary& r : runs) write_history_line(out, r);
+  std::string text;
+  for (const RunSummary& r : runs) append_history_line(text, r);
+  out << text;
 }
 
 void write_history_json(std::ostream& out, const std::vector<RunSummary>& runs) {
@@ -176,10 +229,18 @@ std::size_t write_history(std::ostream& out, bool as_json, const ResultsStore& s
     out << (rows == 0 ? "]\n" : "\n]\n");
     return rows;
   }
+  constexpr std::size_t kFlushBytes = 1 << 16;
+  std::string text;
+  text.reserve(kFlushBytes + 4096);
   store.for_each_run(filter, [&](const RunSummary& r) {
     if (rows++ == 0) write_history_header(out);
-    write_history_line(out, r);
+    append_history_line(text, r);
+    if (text.size() >= kFlushBytes) {
+      out.write(text.data(), static_cast<std::streamsize>(text.size()));
+      text.clear();
+    }
   });
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
   if (rows == 0) out << "no runs\n";
   return rows;
 }
