@@ -8,6 +8,7 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -62,10 +63,25 @@ class HiltSimRunTest : public ::testing::Test {
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
     port_ = free_port();
-    sim_ = std::make_unique<ChildProcess>(std::vector<std::string>{
-        kHilt, "sim", "--rins-pty", "--modbus-port", std::to_string(port_), "--time-scale",
-        std::to_string(kTimeScale), "--lat", "40", "--lon", "116", "--height", "50",
-        "--encoder-delay", "3.5e-4", "--accel-delay", "5.2e-4"});
+    std::vector<std::string> sim_args{kHilt,
+                                      "sim",
+                                      "--rins-pty",
+                                      "--modbus-port",
+                                      std::to_string(port_),
+                                      "--time-scale",
+                                      std::to_string(kTimeScale),
+                                      "--lat",
+                                      "40",
+                                      "--lon",
+                                      "116",
+                                      "--height",
+                                      "50",
+                                      "--encoder-delay",
+                                      "3.5e-4",
+                                      "--accel-delay",
+                                      "5.2e-4"};
+    for (const std::string& a : extra_sim_args()) sim_args.push_back(a);
+    sim_ = std::make_unique<ChildProcess>(sim_args);
     const std::optional<std::string> pty = sim_->read_line(10.0);
     ASSERT_TRUE(pty) << "hilt sim printed no device path";
     pty_ = *pty;
@@ -97,6 +113,8 @@ class HiltSimRunTest : public ::testing::Test {
     sim_.reset();
     std::filesystem::remove_all(dir_);
   }
+
+  virtual std::vector<std::string> extra_sim_args() const { return {}; }
 
   std::vector<std::string> run_args() const {
     return {kHilt,  "run",        "ci-acceptance", "--station", station_.string(),
@@ -181,6 +199,41 @@ TEST_F(HiltSimRunTest, KillNineInASchemeLeavesAnInterruptedRunAndAStoppedTable) 
   EXPECT_FALSE(artifact.complete);
   EXPECT_EQ(artifact.size_bytes, static_cast<std::int64_t>(std::filesystem::file_size(capture)));
   EXPECT_EQ(artifact.sha256, sha256_file_hex(capture));
+}
+
+// A controller that answers every request 0.4 s late makes connecting to the table (at the first
+// step) last seconds. A SIGINT then, with SIGINT inherited ignored as in a shell's background job,
+// is not lost: the run is aborted at that step, recorded, and the table has not moved.
+class HiltSimSlowControllerTest : public HiltSimRunTest {
+ protected:
+  std::vector<std::string> extra_sim_args() const override {
+    return {"--modbus-response-delay", "0.4"};
+  }
+};
+
+TEST_F(HiltSimSlowControllerTest, SigintWhileConnectingAbortsTheFirstStepWithoutMotion) {
+  ChildProcess run(run_args(), /*capture_stderr=*/true, /*ignore_sigint=*/true);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  run.signal(SIGINT);
+  const std::string out = run.read_all(60.0);
+  const std::optional<int> code = run.wait(10.0);
+  ASSERT_TRUE(code) << "hilt run did not end";
+  EXPECT_EQ(*code, 2) << out;
+  EXPECT_THAT(out, HasSubstr("interrupted by SIGINT"));
+  db::ResultsStore store = db::ResultsStore::open(db_);
+  const std::vector<db::RunSummary> runs = store.history();
+  ASSERT_EQ(runs.size(), 1u) << out;
+  EXPECT_EQ(runs[0].status, db::RunStatus::aborted);
+  const db::RunRecord record = store.run(runs[0].id);
+  ASSERT_EQ(record.steps.size(), 1u);
+  EXPECT_EQ(record.steps[0].status, db::StepStatus::aborted);
+  turntable::ModbusTurntable table(harness::modbus_options(harness::load_station(station_)));
+  table.connect();
+  const turntable::TurntableStatus status = table.status();
+  EXPECT_FALSE(status.any_moving);
+  for (const auto& axis : status.axes) {  // still where hilt sim started it
+    EXPECT_LT(std::min(axis.position_deg, 360.0 - axis.position_deg), 1e-6);
+  }
 }
 
 }  // namespace
