@@ -1,12 +1,12 @@
 #include "rins_io/capture_writer.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <thread>
 
 #include "core/sha256.hpp"
@@ -74,8 +74,10 @@ TEST_F(CaptureWriterTest, WritesBytesExactlyAndASidecarThatDescribesThem) {
   EXPECT_EQ(j.at("link").at("spec"), link);
   EXPECT_EQ(j.at("stats").at("frames").at("nav"), 1000);
   EXPECT_EQ(j.at("stats").at("frames").at("bytes_skipped"), 3);
-  EXPECT_TRUE(std::regex_match(j.at("start_utc").get<std::string>(),
-                               std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z)")));
+  // gtest's POSIX regex, not std::regex: GCC 12's <regex> trips -Wmaybe-uninitialized under asan.
+  EXPECT_THAT(j.at("start_utc").get<std::string>(),
+              ::testing::MatchesRegex(
+                  R"([0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9]{2}:[0-9]{2}:[0-9]{2}\.[0-9]{3}Z)"));
   EXPECT_FALSE(fs::exists(dir_ / "run.json.tmp"));
 }
 
