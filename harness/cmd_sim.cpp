@@ -16,6 +16,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -221,6 +222,15 @@ void set_nonblocking(int fd) {
 class UnitLink {
  public:
   static constexpr std::size_t kMaxQueued = 1 << 16;  // about 3.5 s of NAV frames
+  static constexpr double kMaxQueueScale = 256;       // caps the queue at 16 MiB
+
+  // The bound holds about 3.5 s of *wall* time: at --time-scale X the stream is X times denser,
+  // and a bound in bytes would let a host stall of 3.5/X s (70 ms at 50x: one fsync, a busy
+  // CPU) lose frames that the real link, at X = 1, would have kept.
+  void scale_queue_to(double time_scale) {
+    max_queued_ = static_cast<std::size_t>(static_cast<double>(kMaxQueued) *
+                                           std::clamp(time_scale, 1.0, kMaxQueueScale));
+  }
 
   static UnitLink open_pty(const std::string& link_path) {
     UnitLink link;
@@ -282,7 +292,7 @@ class UnitLink {
   std::uint64_t dropped_bytes() const noexcept { return dropped_; }
 
   void queue(const std::vector<std::uint8_t>& bytes) {
-    const std::size_t room = kMaxQueued > queued_.size() ? kMaxQueued - queued_.size() : 0;
+    const std::size_t room = max_queued_ > pending() ? max_queued_ - pending() : 0;
     const std::size_t n = std::min(room, bytes.size());
     queued_.insert(queued_.end(), bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n));
     dropped_ += bytes.size() - n;
@@ -292,7 +302,7 @@ class UnitLink {
   void add_pollfds(std::vector<pollfd>& fds) const {
     if (listen_) fds.push_back({listen_.fd, POLLIN, 0});
     if (data_) {
-      fds.push_back({data_.fd, static_cast<short>(POLLIN | (queued_.empty() ? 0 : POLLOUT)), 0});
+      fds.push_back({data_.fd, static_cast<short>(POLLIN | (pending() == 0 ? 0 : POLLOUT)), 0});
     }
   }
 
@@ -309,8 +319,9 @@ class UnitLink {
       }
     }
     if (!data_) {
-      dropped_ += queued_.size();  // nobody connected: the bytes go nowhere
+      dropped_ += pending();  // nobody connected: the bytes go nowhere
       queued_.clear();
+      sent_ = 0;
       return;
     }
     std::uint8_t buffer[4096];
@@ -329,10 +340,19 @@ class UnitLink {
       }
       break;
     }
-    while (!queued_.empty()) {
-      const ssize_t n = ::write(data_.fd, queued_.data(), queued_.size());
+    while (pending() != 0) {
+      const ssize_t n = ::write(data_.fd, queued_.data() + sent_, pending());
       if (n <= 0) break;
-      queued_.erase(queued_.begin(), queued_.begin() + n);
+      sent_ += static_cast<std::size_t>(n);
+    }
+    // Sent bytes leave the front once they are half the vector: amortised O(1) per byte, where an
+    // erase per write would move the whole (up to 16 MiB) queue each time.
+    if (sent_ == queued_.size()) {
+      queued_.clear();
+      sent_ = 0;
+    } else if (sent_ > queued_.size() / 2) {
+      queued_.erase(queued_.begin(), queued_.begin() + static_cast<std::ptrdiff_t>(sent_));
+      sent_ = 0;
     }
   }
 
@@ -340,7 +360,11 @@ class UnitLink {
   UnitLink() = default;
   Fd listen_, data_, pty_slave_;
   std::string description_, symlink_;
+  std::size_t pending() const noexcept { return queued_.size() - sent_; }
+
   std::vector<std::uint8_t> queued_;
+  std::size_t sent_ = 0;  // bytes at the front of queued_ already written
+  std::size_t max_queued_ = kMaxQueued;
   std::uint64_t dropped_ = 0;
 };
 
@@ -353,6 +377,7 @@ int run_server_mode(const SimOptions& o, const sim::WorldConfig& config) {
   sim::SharedWorld shared(config);
   UnitLink link =
       o.rins_tcp_port ? UnitLink::open_tcp(*o.rins_tcp_port) : UnitLink::open_pty(o.pty_link);
+  link.scale_queue_to(o.time_scale);
   // The device path (or tcp:HOST:PORT) on stdout, as socat prints it; logs go to stderr.
   std::cout << link.description() << std::endl;
   spdlog::info("sim: unit on {}, time scale {}", link.description(), o.time_scale);
