@@ -112,34 +112,8 @@ std::string csv_field(std::string_view text) {
   return quoted;
 }
 
-std::string escape_control(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (byte < 0x20 || byte == 0x7f) {
-      char hex[8];
-      std::snprintf(hex, sizeof hex, "\\x%02x", byte);
-      out += hex;
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 namespace {
-
-// Fixed column widths so that a listing can be streamed; longer values push their line only.
-constexpr std::size_t kUnitWidth = 16;
-constexpr std::size_t kProcedureWidth = 24;
-
-void write_history_header(std::ostream& out) {
-  out << pad("RUN", 7) << pad("START (UTC)", 26) << pad("UNIT", kUnitWidth + 2)
-      << pad("PROCEDURE", kProcedureWidth + 2) << pad("STATUS", 12) << "PASS FAIL INFO\n";
-}
-
-// Appends `text` with control characters escaped (as escape_control); returns the display columns
+// Appends `text` with control characters escaped as \xNN; returns the display columns
 // it takes (UTF-8 continuation bytes take none). Runs without control characters go in whole.
 std::size_t append_escaped(std::string& line, std::string_view text) {
   std::size_t columns = 0;
@@ -160,6 +134,26 @@ std::size_t append_escaped(std::string& line, std::string_view text) {
     text.remove_prefix(run + 1);
   }
   return columns;
+}
+
+}  // namespace
+
+std::string escape_control(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  append_escaped(out, text);
+  return out;
+}
+
+namespace {
+
+// Fixed column widths so that a listing can be streamed; longer values push their line only.
+constexpr std::size_t kUnitWidth = 16;
+constexpr std::size_t kProcedureWidth = 24;
+
+void write_history_header(std::ostream& out) {
+  out << pad("RUN", 7) << pad("START (UTC)", 26) << pad("UNIT", kUnitWidth + 2)
+      << pad("PROCEDURE", kProcedureWidth + 2) << pad("STATUS", 12) << "PASS FAIL INFO\n";
 }
 
 void append_int(std::string& line, long long value, std::size_t width) {

@@ -117,12 +117,6 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
   // (Installed here, not at the first step: a shell's background job inherits SIGINT ignored,
   // and a signal that came while it still was would have been lost.)
   ScopedStopSignals signals;
-  auto cancelled_before_start = [&signals] {
-    if (signals.signal() == 0) return;
-    throw Error(std::string("interrupted by ") +
-                (signals.signal() == SIGINT ? "SIGINT" : "SIGTERM") +
-                " before the run started: nothing recorded, nothing moved");
-  };
 
   // 1. Everything validated before anything moves or is recorded.
   const Station station =
@@ -144,7 +138,11 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
     rig = HardwareRig::from_station(station);
 
   // 4. The run row, before the first motion.
-  cancelled_before_start();
+  if (signals.signal() != 0) {
+    throw Error(std::string("interrupted by ") +
+                (signals.signal() == SIGINT ? "SIGINT" : "SIGTERM") +
+                " before the run started: nothing recorded, nothing moved");
+  }
   const db::StationId station_id =
       store.upsert_station({station.id, station.description, station.sha256});
   std::string serial = request.unit_serial.value_or("");
