@@ -4,7 +4,7 @@
 // behind real links. Its clock is the steady clock; letting time pass reads the unit's link.
 #include <memory>
 
-#include "harness/station.hpp"
+#include "harness/station/station.hpp"
 #include "procedures/rig.hpp"
 #include "rins_io/link.hpp"
 

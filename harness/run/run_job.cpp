@@ -10,12 +10,12 @@
 
 #include "core/error.hpp"
 #include "core/stop_signals.hpp"
+#include "core/version.hpp"
 #include "harness/run/analysis.hpp"
 #include "harness/run/db_recorder.hpp"
 #include "harness/run/hardware_rig.hpp"
 #include "harness/run/progress_display.hpp"
-#include "harness/station.hpp"
-#include "harness/version.hpp"
+#include "harness/station/station.hpp"
 #include "procedures/loader.hpp"
 
 namespace hilt::harness::run {

@@ -3,7 +3,7 @@
 #include <sstream>
 
 #include "sim/byte_sink.hpp"
-#include "turntable/sim_turntable.hpp"
+#include "turntable/sim/sim_turntable.hpp"
 
 namespace hilt::harness::run {
 

@@ -4,7 +4,7 @@
 // acceptance procedure (about 2 h of rig time) runs in seconds, deterministically for a seed.
 #include <memory>
 
-#include "harness/station.hpp"
+#include "harness/station/station.hpp"
 #include "procedures/rig.hpp"
 #include "sim/world.hpp"
 

@@ -1,7 +1,7 @@
-hilt_test(station_test SOURCES station_test.cpp LIBS hilt::run fmt::fmt)
+hilt_test(station_test SOURCES station_test.cpp LIBS hilt::station fmt::fmt)
 # Runs the hilt executable against the simulated table's Modbus server.
 hilt_test(cmd_turntable_test SOURCES cmd_turntable_test.cpp
-  LIBS hilt::turntable hilt::sim nlohmann_json::nlohmann_json)
+  LIBS hilt::turntable_sim nlohmann_json::nlohmann_json)
 add_dependencies(cmd_turntable_test hilt)
 # Runs hilt sim with its Modbus server and reads the unit's NAV frames.
 hilt_test(cmd_sim_modbus_test SOURCES cmd_sim_modbus_test.cpp

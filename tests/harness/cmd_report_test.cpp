@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "db/results_store.hpp"
-#include "harness/report.hpp"
+#include "harness/report/report.hpp"
 
 namespace hilt::harness {
 namespace {

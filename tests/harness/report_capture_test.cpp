@@ -1,4 +1,4 @@
-#include "harness/report_capture.hpp"
+#include "harness/report/report_capture.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

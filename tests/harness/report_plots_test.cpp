@@ -1,4 +1,4 @@
-#include "harness/report_plots.hpp"
+#include "harness/report/report_plots.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

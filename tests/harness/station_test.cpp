@@ -1,6 +1,6 @@
 // Station files: the shipped examples parse to what they say; every kind of bad input is an
 // InputError with FILE:LINE:COL and the field's name.
-#include "harness/station.hpp"
+#include "harness/station/station.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

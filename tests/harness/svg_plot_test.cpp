@@ -1,4 +1,4 @@
-#include "harness/svg_plot.hpp"
+#include "harness/report/svg_plot.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

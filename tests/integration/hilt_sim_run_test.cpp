@@ -16,7 +16,7 @@
 #include "child_process.hpp"
 #include "core/sha256.hpp"
 #include "db/results_store.hpp"
-#include "harness/station.hpp"
+#include "harness/station/station.hpp"
 #include "turntable/modbus_turntable.hpp"
 
 namespace hilt {

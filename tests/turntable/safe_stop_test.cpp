@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "core/clock.hpp"
-#include "turntable/sim_turntable.hpp"
+#include "turntable/sim/sim_turntable.hpp"
 
 namespace hilt::turntable {
 namespace {

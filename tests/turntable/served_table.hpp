@@ -7,7 +7,7 @@
 
 #include "sim/turntable_model.hpp"
 #include "turntable/modbus_config.hpp"
-#include "turntable/turntable_server.hpp"
+#include "turntable/sim/turntable_server.hpp"
 
 namespace hilt::turntable::testing {
 

@@ -1,6 +1,6 @@
 // SimTurntable on the sim model in virtual time: a wait on the rig clock advances the world, the
 // same safety rules as the Modbus backend apply, and the attitude reaches the model's geometry.
-#include "turntable/sim_turntable.hpp"
+#include "turntable/sim/sim_turntable.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // The simulated table's Modbus server, driven by a plain libmodbus client over real loopback TCP:
 // the TT-MB-1 map on the wire, exceptions 1/2/3/4, commands, watchdog, injected faults.
-#include "turntable/turntable_server.hpp"
+#include "turntable/sim/turntable_server.hpp"
 
 #include <gtest/gtest.h>
 #include <modbus/modbus.h>

@@ -1,0 +1,146 @@
+// hilt capture --link SPEC --out FILE [--duration S]: records a unit's byte stream to a capture
+// file with its JSON sidecar, with progress on stderr. Ctrl-C (SIGINT), SIGTERM or the end of
+// --duration close the file cleanly; a link that is lost ends with an error (exit 2) and a file
+// that is complete up to that point.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+#include "core/error.hpp"
+#include "core/stop_signals.hpp"
+#include "harness/cli/command.hpp"
+#include "rins_io/capture_writer.hpp"
+#include "rins_io/link_receiver.hpp"
+#include "rins_io/link_spec.hpp"
+
+namespace hilt::harness {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct CaptureOptions {
+  std::string link;
+  std::string out;
+  std::optional<double> duration_s;
+  bool force = false;
+};
+
+struct NoFrames : rins::FrameHandler {
+  void on_frame(const rins::RawFrame&) override {}
+};
+
+// One line per second on stderr; an updating line when stderr is a terminal.
+class Progress {
+ public:
+  Progress() : tty_(::isatty(STDERR_FILENO) == 1), start_(Clock::now()), last_(start_) {}
+
+  void update(const rins::LinkStats& s, std::uint64_t bytes, bool force = false) {
+    const auto now = Clock::now();
+    const double since_last = std::chrono::duration<double>(now - last_).count();
+    if (!force && since_last < 1.0) return;
+    const double rate = since_last > 0 ? static_cast<double>(s.nav - last_nav_) / since_last : 0;
+    last_ = now;
+    last_nav_ = s.nav;
+    const std::string line = fmt::format(
+        "capture: {:.0f} s, {} NAV frames ({:.1f}/s), {} other, {} CRC errors, {} gaps, {} bytes",
+        std::chrono::duration<double>(now - start_).count(), s.nav, rate, s.other, s.crc_errors,
+        s.counter_gaps, bytes);
+    if (tty_) {
+      std::fprintf(stderr, "\r%s\033[K", line.c_str());
+    } else {
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
+    std::fflush(stderr);
+  }
+  void end_line() {
+    if (tty_) std::fputc('\n', stderr);
+  }
+
+ private:
+  bool tty_;
+  Clock::time_point start_, last_;
+  std::uint64_t last_nav_ = 0;
+};
+
+int run(const CaptureOptions& options) {
+  const rins::LinkSpec spec = rins::parse_link_spec(options.link);
+  if (options.duration_s && !(*options.duration_s > 0)) {
+    throw InputError("--duration must be > 0 s");
+  }
+  const std::unique_ptr<rins::Link> link = rins::open_link(spec);
+  rins::CaptureWriterOptions writer_options;
+  writer_options.overwrite = options.force;
+  rins::CaptureWriter writer(options.out, link->description(), writer_options);
+  NoFrames frames;
+  rins::LinkReceiver receiver(*link, frames, &writer);
+  // A second Ctrl-C kills at once (the file is still valid up to its last sync).
+  const ScopedStopSignals signals({.second_signal_kills = true});
+  Progress progress;
+
+  const auto start = Clock::now();
+  const auto end = options.duration_s
+                       ? start + std::chrono::duration_cast<Clock::duration>(
+                                     std::chrono::duration<double>(*options.duration_s))
+                       : Clock::time_point::max();
+  std::string end_reason;
+  std::optional<std::string> lost;
+  constexpr std::chrono::milliseconds kPoll{100};  // bounds the reaction time to Ctrl-C
+  while (true) {
+    if (signals.signal() != 0) {
+      end_reason = signals.signal() == SIGINT ? "interrupted (SIGINT)" : "terminated (SIGTERM)";
+      break;
+    }
+    const auto now = Clock::now();
+    if (now >= end) {
+      end_reason = "duration reached";
+      break;
+    }
+    const auto left = std::chrono::ceil<std::chrono::milliseconds>(end - now);
+    try {
+      receiver.poll(std::min(kPoll, left));
+    } catch (const rins::LinkError& e) {
+      lost = e.what();
+      end_reason = std::string("link lost: ") + e.what();
+      break;
+    }
+    writer.set_stats(receiver.stats());
+    writer.tick();
+    progress.update(receiver.stats(), writer.bytes());
+  }
+  receiver.finish();
+  writer.set_stats(receiver.stats());
+  writer.close(end_reason);
+  progress.update(receiver.stats(), writer.bytes(), true);
+  progress.end_line();
+  std::fprintf(stderr, "capture: %s: %llu bytes, sidecar %s (%s)\n", options.out.c_str(),
+               static_cast<unsigned long long>(writer.bytes()),
+               writer.sidecar_path().string().c_str(), end_reason.c_str());
+  if (lost) {
+    throw rins::LinkError(*lost + "; " + options.out + " is complete up to that point (" +
+                          std::to_string(writer.bytes()) + " bytes)");
+  }
+  return kExitOk;
+}
+
+Action setup(CLI::App& sub) {
+  auto options = std::make_shared<CaptureOptions>();
+  sub.add_option("--link", options->link,
+                 "serial:/dev/ttyUSB0?baud=460800&parity=none&stop=1&flow=none | tcp:HOST:PORT")
+      ->required();
+  sub.add_option("--out", options->out, "capture file (its sidecar is FILE with .json)")
+      ->required();
+  sub.add_option("--duration", options->duration_s, "seconds to capture (default: until Ctrl-C)");
+  sub.add_flag("--force", options->force, "overwrite an existing capture file");
+  return [options] { return run(*options); };
+}
+
+const RegisterCommand kRegister({"capture",
+                                 "Record a unit's serial stream to a capture file and sidecar",
+                                 setup});
+
+}  // namespace
+}  // namespace hilt::harness

@@ -1,0 +1,49 @@
+// hilt history: one line per run, newest first, from the results database.
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+#include <memory>
+
+#include "db/formats.hpp"
+#include "db/results_store.hpp"
+#include "harness/cli/command.hpp"
+
+namespace hilt::harness {
+namespace {
+
+struct HistoryOptions {
+  std::optional<std::string> db;  // unset: $HILT_DB, then ./hilt.db
+  std::optional<std::string> unit;
+  std::optional<std::string> status;
+  std::optional<std::string> since;
+  std::size_t limit = 0;
+  bool json = false;
+};
+
+Action setup(CLI::App& sub) {
+  auto options = std::make_shared<HistoryOptions>();
+  sub.add_option("--db", options->db, db::kDbOptionHelp);
+  sub.add_option("--unit", options->unit, "only runs of this unit serial number");
+  sub.add_option("--status", options->status,
+                 "only runs with this status: running, passed, failed, aborted, error, "
+                 "interrupted");
+  sub.add_option("--since", options->since, "only runs started at or after this UTC date/time");
+  sub.add_option("--limit", options->limit, "at most N runs (0: all)");
+  sub.add_flag("--json", options->json, "JSON array for scripts");
+  return [options]() {
+    db::HistoryFilter filter;
+    filter.unit_serial = options->unit;
+    if (options->status) filter.status = db::parse_run_status(*options->status);
+    if (options->since) filter.since_utc = db::normalize_utc(*options->since);
+    filter.limit = options->limit;
+    db::ResultsStore store = db::open_existing(db::resolve_database_path(options->db));
+    for (const std::string& line : db::describe_open(store)) spdlog::warn("{}", line);
+    db::write_history(std::cout, options->json, store, filter);
+    return kExitOk;
+  };
+}
+
+const RegisterCommand kRegister{{"history", "list runs, newest first", setup}};
+
+}  // namespace
+}  // namespace hilt::harness

@@ -1,0 +1,12 @@
+# hilt::run: the one run engine behind `hilt run` (and every other face): rigs, recording,
+# progress. A library so that the integration tests and the benchmark drive the same code.
+hilt_library(run SOURCES
+  analysis.cpp
+  db_recorder.cpp
+  hardware_rig.cpp
+  progress_display.cpp
+  run_job.cpp
+  sim_rig.cpp
+)
+target_link_libraries(hilt_run PUBLIC hilt::procedures hilt::db hilt::sim hilt::turntable
+                      hilt::turntable_sim hilt::estimation hilt::rins_io hilt::station)

@@ -1,0 +1,3 @@
+# hilt::station: station files (YAML): turntable map and connection, unit link, site, limits.
+hilt_library(station SOURCES station.cpp)
+target_link_libraries(hilt_station PUBLIC hilt::core hilt::turntable PRIVATE yaml-cpp)

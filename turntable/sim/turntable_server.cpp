@@ -1,0 +1,520 @@
+#include "turntable/sim/turntable_server.hpp"
+
+#include <fmt/format.h>
+#include <netinet/in.h>
+#include <spdlog/spdlog.h>
+#include <sys/select.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+#include "core/error.hpp"
+#include "sim/turntable_model.hpp"
+#include "turntable/modbus_handle.hpp"
+#include "turntable/word_codec.hpp"
+
+namespace hilt::turntable {
+namespace {
+
+// TT-MB-1 layout.
+constexpr int kStatus = 0, kFault = 1, kHeartbeat = 2, kCommand = 3, kAxisCountReg = 4,
+              kFirmware = 5;
+constexpr int kAxisBase = 100, kAxisStride = 20;
+constexpr int kMode = 0, kTargetPos = 2, kTargetRate = 4, kMaxRate = 6, kAccel = 8, kActualPos = 10,
+              kActualRate = 12, kAxisStatus = 14;
+constexpr int kFaultFollowing = 1, kFaultEstop = 3, kFaultAmplifier = 5, kFaultWatchdog = 7;
+constexpr int kExIllegalFunction = 1, kExIllegalAddress = 2, kExIllegalValue = 3,
+              kExDeviceFailure = 4;
+constexpr long kPollUs = 10'000;  // loop tick: watchdog and register refresh
+
+int axis_base(int k) { return kAxisBase + kAxisStride * k; }
+
+// Which axis (0..2) and offset an address belongs to; -1 when it is not an axis register.
+int axis_of(int address, int* offset) {
+  if (address < kAxisBase || address >= kAxisBase + 3 * kAxisStride) return -1;
+  *offset = (address - kAxisBase) % kAxisStride;
+  return (address - kAxisBase) / kAxisStride;
+}
+
+bool readable(int address) {
+  if (address >= 0 && address <= kFirmware) return true;
+  int off = 0;
+  if (axis_of(address, &off) < 0) return false;
+  return off == kMode || (off >= kTargetPos && off <= kAxisStatus);
+}
+
+bool writable(int address) {
+  if (address == kHeartbeat || address == kCommand) return true;
+  int off = 0;
+  if (axis_of(address, &off) < 0) return false;
+  return off == kMode || (off >= kTargetPos && off < kActualPos);
+}
+
+}  // namespace
+
+class TurntableServer::Impl {
+ public:
+  Impl(ModelAccess access, TurntableServerOptions options)
+      : access_(std::move(access)), options_(std::move(options)) {
+    mapping_.reset(modbus_mapping_new(0, 0, kRegisterCount, 0));
+    if (!mapping_) throw Error("turntable server: cannot allocate the register mapping");
+    last_heartbeat_change_ = std::chrono::steady_clock::now();
+    std::lock_guard lock(mutex_);
+    with_model([&] { refresh_locked(); });
+  }
+
+  // Runs `body` with model_ and t_ set, inside the owner's access (mutex_ held by the caller).
+  template <class F>
+  void with_model(F body) {
+    access_([&](sim::TurntableModel& model, double t_s) {
+      model_ = &model;
+      t_ = t_s;
+      body();
+      model_ = nullptr;
+    });
+  }
+
+  ~Impl() { stop(); }
+
+  void start_tcp() {
+    const std::string port = std::to_string(options_.port);
+    ctx_.reset(modbus_new_tcp(options_.address.c_str(), options_.port));
+    if (!ctx_)
+      throw Error(fmt::format("turntable server: {}:{}: {}", options_.address, port,
+                              modbus_strerror(errno)));
+    listen_fd_ = modbus_tcp_listen(ctx_.get(), 8);
+    if (listen_fd_ == -1)
+      throw Error(fmt::format("turntable server: cannot listen on {}:{}: {}", options_.address,
+                              port, modbus_strerror(errno)));
+    sockaddr_in bound{};
+    socklen_t len = sizeof bound;
+    getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&bound), &len);
+    bound_port_ = ntohs(bound.sin_port);
+    thread_ = std::thread([this] { serve_tcp(); });
+    spdlog::info("sim table: Modbus TCP server on {}:{} (TT-MB-1, word order {})", options_.address,
+                 bound_port_, to_string(options_.word_order));
+  }
+
+  void start_rtu(int fd) {
+    ctx_.reset(modbus_new_rtu("/dev/null", 19200, 'E', 8, 1));
+    if (!ctx_) throw Error(std::string("turntable server: RTU context: ") + modbus_strerror(errno));
+    modbus_set_slave(ctx_.get(), options_.unit_id);
+    modbus_set_socket(ctx_.get(), fd);
+    rtu_fd_ = fd;
+    thread_ = std::thread([this] { serve_rtu(); });
+  }
+
+  void stop() noexcept {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+    for (int fd : clients_) {
+      shutdown(fd, SHUT_RDWR);
+      close(fd);
+    }
+    clients_.clear();
+    if (listen_fd_ != -1) close(listen_fd_);
+    listen_fd_ = -1;
+    if (ctx_) modbus_set_socket(ctx_.get(), -1);  // the fds were ours (or the caller's), not its
+    ctx_.reset();
+  }
+
+  // ---- fault injection and inspection (any thread) ----
+  void set_emergency_stop(bool active) {
+    std::lock_guard lock(mutex_);
+    estop_ = active;
+    with_model([&] {
+      if (active) trip_locked(kFaultEstop, -1, "emergency stop");
+      refresh_locked();
+    });
+  }
+  void inject_following_error(int axis) {
+    std::lock_guard lock(mutex_);
+    with_model([&] { trip_locked(kFaultFollowing, axis, "following error (injected)"); });
+  }
+  void inject_amplifier_fault() {
+    std::lock_guard lock(mutex_);
+    with_model([&] { trip_locked(kFaultAmplifier, -1, "amplifier fault (injected)"); });
+  }
+  std::vector<std::uint16_t> registers() const {
+    std::lock_guard lock(mutex_);
+    return {mapping_->tab_registers, mapping_->tab_registers + kRegisterCount};
+  }
+  int fault_code() const {
+    std::lock_guard lock(mutex_);
+    return fault_code_;
+  }
+  bool remote_enabled() const {
+    std::lock_guard lock(mutex_);
+    return enabled_;
+  }
+
+  ModelAccess access_;
+  TurntableServerOptions options_;
+  mutable std::mutex mutex_;  // server state and the register mapping
+  std::atomic<double> response_delay_s_{0};
+  std::atomic<bool> drop_{false};
+  std::atomic<std::uint64_t> writes_{0};
+  std::atomic<std::uint64_t> requests_{0};
+  int bound_port_ = 0;
+
+ private:
+  void serve_tcp() {
+    while (!stop_) {
+      fd_set set;
+      FD_ZERO(&set);
+      FD_SET(listen_fd_, &set);
+      int max_fd = listen_fd_;
+      for (int fd : clients_) {
+        FD_SET(fd, &set);
+        max_fd = std::max(max_fd, fd);
+      }
+      timeval tv{0, kPollUs};
+      const int n = select(max_fd + 1, &set, nullptr, nullptr, &tv);
+      tick();
+      if (n <= 0) continue;
+      if (FD_ISSET(listen_fd_, &set)) {
+        const int fd = accept(listen_fd_, nullptr, nullptr);
+        if (fd != -1) clients_.push_back(fd);
+      }
+      for (auto it = clients_.begin(); it != clients_.end();) {
+        if (!FD_ISSET(*it, &set)) {
+          ++it;
+          continue;
+        }
+        modbus_set_socket(ctx_.get(), *it);
+        std::array<std::uint8_t, MODBUS_TCP_MAX_ADU_LENGTH> query{};
+        const int len = modbus_receive(ctx_.get(), query.data());
+        if (len == -1) {  // peer closed or sent garbage: drop the connection
+          close(*it);
+          it = clients_.erase(it);
+          continue;
+        }
+        if (len > 0) handle(query.data(), len);
+        ++it;
+      }
+    }
+  }
+
+  void serve_rtu() {
+    while (!stop_) {
+      fd_set set;
+      FD_ZERO(&set);
+      FD_SET(rtu_fd_, &set);
+      timeval tv{0, kPollUs};
+      const int n = select(rtu_fd_ + 1, &set, nullptr, nullptr, &tv);
+      tick();
+      if (n <= 0) continue;
+      std::array<std::uint8_t, MODBUS_RTU_MAX_ADU_LENGTH> query{};
+      const int len = modbus_receive(ctx_.get(), query.data());
+      if (len > 0) handle(query.data(), len);
+      if (len == -1) modbus_flush(ctx_.get());  // bad CRC or a partial frame: resynchronise
+    }
+  }
+
+  void tick() {
+    std::lock_guard lock(mutex_);
+    with_model([&] { refresh_locked(); });
+  }
+
+  void handle(const std::uint8_t* q, int len) {
+    ++requests_;
+    if (drop_) return;
+    if (const double delay = response_delay_s_; delay > 0)
+      std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+    const int hl = modbus_get_header_length(ctx_.get());
+    const int function = q[hl];
+    const int address = (q[hl + 1] << 8) | q[hl + 2];
+    std::lock_guard lock(mutex_);
+    with_model([&] { answer_locked(q, len, hl, function, address); });
+  }
+
+  void answer_locked(const std::uint8_t* q, int len, int hl, int function, int address) {
+    refresh_locked();
+    int exception = 0;
+    switch (function) {
+      case MODBUS_FC_READ_HOLDING_REGISTERS: {
+        const int count = (q[hl + 3] << 8) | q[hl + 4];
+        if (count < 1 || count > MODBUS_MAX_READ_REGISTERS) {
+          exception = kExIllegalValue;
+          break;
+        }
+        for (int a = address; a < address + count && exception == 0; ++a)
+          if (!readable(a)) exception = kExIllegalAddress;
+        break;
+      }
+      case MODBUS_FC_WRITE_SINGLE_REGISTER: {
+        ++writes_;
+        const std::uint16_t value = static_cast<std::uint16_t>((q[hl + 3] << 8) | q[hl + 4]);
+        exception = apply_write_locked(address, &value, 1);
+        break;
+      }
+      case MODBUS_FC_WRITE_MULTIPLE_REGISTERS: {
+        ++writes_;
+        const int count = (q[hl + 3] << 8) | q[hl + 4];
+        const int bytes = q[hl + 5];
+        if (count < 1 || count > MODBUS_MAX_WRITE_REGISTERS || bytes != 2 * count ||
+            hl + 6 + bytes > len) {
+          exception = kExIllegalValue;
+          break;
+        }
+        std::vector<std::uint16_t> values(static_cast<std::size_t>(count));
+        for (int i = 0; i < count; ++i)
+          values[static_cast<std::size_t>(i)] =
+              static_cast<std::uint16_t>((q[hl + 6 + 2 * i] << 8) | q[hl + 7 + 2 * i]);
+        exception = apply_write_locked(address, values.data(), count);
+        break;
+      }
+      default:
+        exception = kExIllegalFunction;
+    }
+    if (exception != 0) {
+      modbus_reply_exception(ctx_.get(), q, exception);
+      return;
+    }
+    modbus_reply(ctx_.get(), q, len, mapping_.get());
+    mapping_->tab_registers[kCommand] = 0;  // the command register reads 0
+  }
+
+  float f32(const std::uint16_t* words) const {
+    return decode_f32(std::span<const std::uint16_t, 2>(words, 2), options_.word_order);
+  }
+
+  // Validity of an axis value against the table's limits (exception 3 when not).
+  bool valid_axis_value(int axis, int offset, float v) const {
+    const auto& lim = model_->limits()[static_cast<std::size_t>(axis)];
+    if (!std::isfinite(v)) return false;
+    switch (offset) {
+      case kTargetPos:
+        return v >= 0 && v < 360;
+      case kTargetRate:
+        return std::abs(v) <= lim.max_rate_dps;
+      case kMaxRate:
+        return v > 0 && v <= lim.max_rate_dps;
+      case kAccel:
+        return v > 0 && v <= lim.max_accel_dps2;
+      default:
+        return true;
+    }
+  }
+
+  int apply_write_locked(int address, const std::uint16_t* values, int count) {
+    for (int a = address; a < address + count; ++a)
+      if (!writable(a)) return kExIllegalAddress;
+    std::array<std::uint16_t, kRegisterCount> image{};
+    std::copy(mapping_->tab_registers, mapping_->tab_registers + kRegisterCount, image.begin());
+    for (int i = 0; i < count; ++i) image[static_cast<std::size_t>(address + i)] = values[i];
+    auto written = [&](int a) { return a >= address && a < address + count; };
+    std::array<bool, 3> touched{};
+    for (int k = 0; k < 3; ++k) {
+      const int base = axis_base(k);
+      if (written(base + kMode)) {
+        touched[static_cast<std::size_t>(k)] = true;
+        const int mode = image[static_cast<std::size_t>(base + kMode)];
+        if (mode != 0 && mode != 1) return kExIllegalValue;
+      }
+      for (int off : {kTargetPos, kTargetRate, kMaxRate, kAccel}) {
+        const bool lo = written(base + off), hi = written(base + off + 1);
+        if (!lo && !hi) continue;
+        touched[static_cast<std::size_t>(k)] = true;
+        // Half a float (two single writes) is checked at execute, when both halves are there.
+        if (lo && hi &&
+            !valid_axis_value(k, off, f32(&image[static_cast<std::size_t>(base + off)])))
+          return kExIllegalValue;
+      }
+    }
+    int command = 0;
+    if (written(kCommand)) {
+      command = image[kCommand];
+      if (const int e = check_command_locked(command, image); e != 0) return e;
+    }
+    if (written(kHeartbeat) && image[kHeartbeat] != mapping_->tab_registers[kHeartbeat])
+      last_heartbeat_change_ = std::chrono::steady_clock::now();
+    std::copy(image.begin(), image.end(), mapping_->tab_registers);
+    for (int k = 0; k < 3; ++k)
+      if (touched[static_cast<std::size_t>(k)]) dirty_[static_cast<std::size_t>(k)] = true;
+    if (command != 0) run_command_locked(command);
+    refresh_locked();
+    return 0;
+  }
+
+  int check_command_locked(int command,
+                           const std::array<std::uint16_t, kRegisterCount>& image) const {
+    switch (command) {
+      case 1:
+        return estop_ || fault_code_ != 0 ? kExDeviceFailure : 0;  // enable
+      case 2:
+      case 3:
+        return 0;  // disable, stop all
+      case 4:
+        return estop_ ? kExDeviceFailure : 0;  // clear fault
+      case 5: {                                // execute
+        if (!enabled_ || fault_code_ != 0) return kExDeviceFailure;
+        for (int k = 0; k < 3; ++k) {
+          if (!dirty_[static_cast<std::size_t>(k)] && !dirty_pending(k, image)) continue;
+          const int base = axis_base(k);
+          const bool rate_mode = image[static_cast<std::size_t>(base + kMode)] == 1;
+          const std::vector<int> needed = rate_mode
+                                              ? std::vector<int>{kTargetRate, kAccel}
+                                              : std::vector<int>{kTargetPos, kMaxRate, kAccel};
+          for (int off : needed)
+            if (!valid_axis_value(k, off, f32(&image[static_cast<std::size_t>(base + off)])))
+              return kExIllegalValue;
+        }
+        return 0;
+      }
+      default:
+        return kExIllegalValue;
+    }
+  }
+
+  // An axis whose registers differ in `image` from the mapping (written in the same request).
+  bool dirty_pending(int k, const std::array<std::uint16_t, kRegisterCount>& image) const {
+    const int base = axis_base(k);
+    for (int a = base; a < base + kActualPos; ++a)
+      if (image[static_cast<std::size_t>(a)] != mapping_->tab_registers[a]) return true;
+    return false;
+  }
+
+  void run_command_locked(int command) {
+    const double t = t_;
+    const std::uint16_t* regs = mapping_->tab_registers;
+    switch (command) {
+      case 1:
+        enabled_ = true;
+        last_heartbeat_change_ = std::chrono::steady_clock::now();
+        spdlog::info("sim table: remote control enabled");
+        break;
+      case 2:
+        model_->stop_all(t);
+        dirty_ = {};
+        if (enabled_) spdlog::info("sim table: remote control disabled");
+        enabled_ = false;
+        break;
+      case 3:
+        model_->stop_all(t);
+        dirty_ = {};
+        break;
+      case 4:
+        if (fault_code_ != 0) spdlog::info("sim table: fault {} cleared", fault_code_);
+        fault_code_ = 0;
+        axis_fault_ = {};
+        break;
+      case 5:
+        for (int k = 0; k < 3; ++k) {
+          if (!dirty_[static_cast<std::size_t>(k)]) continue;
+          const int base = axis_base(k);
+          const double accel = f32(&regs[base + kAccel]);
+          try {
+            if (regs[base + kMode] == 1)
+              model_->set_rate(k, f32(&regs[base + kTargetRate]), accel, t);
+            else
+              model_->move_to(k, f32(&regs[base + kTargetPos]), f32(&regs[base + kMaxRate]), accel,
+                              t);
+          } catch (const Error& e) {
+            spdlog::error("sim table: execute axis {}: {}", k, e.what());
+          }
+        }
+        dirty_ = {};
+        break;
+      default:
+        break;
+    }
+  }
+
+  void trip_locked(int code, int axis, const char* what) {
+    model_->stop_all(t_);
+    fault_code_ = code;
+    if (axis >= 0 && axis < 3) axis_fault_[static_cast<std::size_t>(axis)] = true;
+    enabled_ = false;
+    dirty_ = {};
+    spdlog::warn("sim table: {}: all axes stopped, remote control disabled, fault {}", what, code);
+    refresh_locked();
+  }
+
+  void refresh_locked() {
+    if (enabled_ &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - last_heartbeat_change_)
+                .count() > options_.watchdog_s)
+      trip_locked(kFaultWatchdog, -1, "watchdog expired (no heartbeat change)");
+    const double t = t_;
+    std::uint16_t* regs = mapping_->tab_registers;
+    bool all_in_position = true, any_moving = false;
+    for (int k = 0; k < 3; ++k) {
+      const sim::AxisState s = model_->axis(k, t);
+      const int base = axis_base(k);
+      const auto pos = encode_f32(static_cast<float>(s.angle_deg), options_.word_order);
+      const auto rate = encode_f32(static_cast<float>(s.rate_dps), options_.word_order);
+      regs[base + kActualPos] = pos[0];
+      regs[base + kActualPos + 1] = pos[1];
+      regs[base + kActualRate] = rate[0];
+      regs[base + kActualRate + 1] = rate[1];
+      const bool fault = axis_fault_[static_cast<std::size_t>(k)];
+      regs[base + kAxisStatus] = static_cast<std::uint16_t>((s.in_position ? 1 : 0) |
+                                                            (s.moving ? 2 : 0) | (fault ? 8 : 0));
+      all_in_position = all_in_position && s.in_position;
+      any_moving = any_moving || s.moving;
+    }
+    const bool fault = fault_code_ != 0;
+    const bool ready = !estop_ && !fault;
+    regs[kStatus] = static_cast<std::uint16_t>((ready ? 1 : 0) | (all_in_position ? 2 : 0) |
+                                               (any_moving ? 4 : 0) | (fault ? 8 : 0) |
+                                               (estop_ ? 16 : 0) | (enabled_ ? 32 : 0));
+    regs[kFault] = static_cast<std::uint16_t>(fault_code_);
+    regs[kCommand] = 0;
+    regs[kAxisCountReg] = 3;
+    regs[kFirmware] = static_cast<std::uint16_t>(options_.firmware_version);
+  }
+
+  sim::TurntableModel* model_ = nullptr;  // set inside with_model()
+  double t_ = 0;
+  ModbusMapping mapping_;
+  ModbusContext ctx_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  int listen_fd_ = -1;
+  int rtu_fd_ = -1;
+  std::vector<int> clients_;
+  bool enabled_ = false;
+  bool estop_ = false;
+  int fault_code_ = 0;
+  std::array<bool, 3> axis_fault_{};
+  std::array<bool, 3> dirty_{};
+  std::chrono::steady_clock::time_point last_heartbeat_change_;
+};
+
+TurntableServer::TurntableServer(ModelAccess access, TurntableServerOptions options)
+    : impl_(std::make_unique<Impl>(std::move(access), std::move(options))) {}
+
+TurntableServer::TurntableServer(sim::TurntableModel& model, std::function<double()> model_time_s,
+                                 TurntableServerOptions options)
+    : impl_(std::make_unique<Impl>(
+          [this, &model, time = std::move(model_time_s)](const ModelFunction& f) {
+            std::lock_guard lock(model_mutex_);
+            f(model, time());
+          },
+          std::move(options))) {}
+TurntableServer::~TurntableServer() = default;
+
+void TurntableServer::start_tcp() { impl_->start_tcp(); }
+void TurntableServer::start_rtu(int fd) { impl_->start_rtu(fd); }
+void TurntableServer::stop() noexcept { impl_->stop(); }
+int TurntableServer::port() const noexcept { return impl_->bound_port_; }
+std::mutex& TurntableServer::model_mutex() noexcept { return model_mutex_; }
+void TurntableServer::set_emergency_stop(bool active) { impl_->set_emergency_stop(active); }
+void TurntableServer::inject_following_error(int axis) { impl_->inject_following_error(axis); }
+void TurntableServer::inject_amplifier_fault() { impl_->inject_amplifier_fault(); }
+void TurntableServer::set_response_delay(double delay_s) { impl_->response_delay_s_ = delay_s; }
+void TurntableServer::set_drop_responses(bool drop) { impl_->drop_ = drop; }
+std::vector<std::uint16_t> TurntableServer::registers() const { return impl_->registers(); }
+std::uint64_t TurntableServer::write_requests() const noexcept { return impl_->writes_; }
+std::uint64_t TurntableServer::requests() const noexcept { return impl_->requests_; }
+int TurntableServer::fault_code() const { return impl_->fault_code(); }
+bool TurntableServer::remote_enabled() const { return impl_->remote_enabled(); }
+
+}  // namespace hilt::turntable
