@@ -12,6 +12,12 @@ option(HILT_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 set(HILT_SAMPLES_DIR "${CMAKE_SOURCE_DIR}/../shared/samples" CACHE PATH
     "Sample captures of an independent ICD implementation (tests skip when absent)")
 
+# Rebuilds are cheaper with ccache when the machine has it (optional; CI needs none).
+find_program(HILT_CCACHE ccache)
+if(HILT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${HILT_CCACHE})
+endif()
+
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
 include(HiltHelpers)
 
