@@ -4,7 +4,13 @@ hilt_library(db SOURCES
   schema.cpp
   process_identity.cpp
   records.cpp
+  statement_cache.cpp
   results_store.cpp
+  results_store_writes.cpp
+  results_store_queries.cpp
+  results_store_recovery.cpp
+  database_check.cpp
+  utc_time.cpp
   formats.cpp
 )
 # SQLite is used only inside db/ (design rule), but sqlite.hpp is included by the tests.

@@ -21,6 +21,7 @@
 
 #include "core/error.hpp"
 #include "db/records.hpp"
+#include "db/utc_time.hpp"  // utc_now, normalize_utc
 
 namespace hilt::db {
 
@@ -133,11 +134,5 @@ struct CheckResult {
   std::vector<std::string> problems{};  // integrity_check / foreign_key_check lines, version issues
 };
 CheckResult check_database(const std::filesystem::path& path);
-
-// Current UTC time as "YYYY-MM-DDTHH:MM:SS.mmmZ".
-std::string utc_now();
-// Accepts YYYY-MM-DD, YYYY-MM-DDTHH:MM[:SS[.fff]][Z] (or a space for T); returns the prefix form
-// used for comparisons with stored times. Throws hilt::InputError naming the text.
-std::string normalize_utc(std::string_view text);
 
 }  // namespace hilt::db

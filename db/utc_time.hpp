@@ -1,0 +1,14 @@
+#pragma once
+// UTC times as the results database stores them: ISO-8601 text, which sorts as time does.
+#include <string>
+#include <string_view>
+
+namespace hilt::db {
+
+// Current UTC time as "YYYY-MM-DDTHH:MM:SS.mmmZ".
+std::string utc_now();
+// Accepts YYYY-MM-DD, YYYY-MM-DDTHH:MM[:SS[.fff]][Z] (or a space for T); returns the prefix form
+// used for comparisons with stored times. Throws hilt::InputError naming the text.
+std::string normalize_utc(std::string_view text);
+
+}  // namespace hilt::db
