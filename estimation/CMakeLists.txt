@@ -4,6 +4,7 @@ hilt_library(estimation SOURCES
   gravity.cpp
   least_squares.cpp
   segmentation.cpp
+  rate_linearity.cpp
   gyro_encoder.cpp
   gyro_accel.cpp
   analysis.cpp

@@ -27,19 +27,68 @@ class FlipFitter {
   // Returns false (with a note) when the flip cannot be used.
   bool fit(std::size_t move_index, double gravity, FlipEvent& out, std::string& note) {
     const OuterMove& mv = seg_.outer_moves[move_index];
+    Bridge bridge = bridge_ends(mv);
+    Side before, after;
+    side_windows(move_index, bridge, before, after);
+    const double span_before = pts_[before.last].time_s - pts_[before.first].time_s;
+    const double span_after = pts_[after.last].time_s - pts_[after.first].time_s;
+    if (span_before < opt_.min_window_s || span_after < opt_.min_window_s) {
+      note = "flip at t=" + std::to_string(pts_[mv.first].time_s) + " s skipped: less than " +
+             std::to_string(opt_.min_window_s) + " s of data before or after it";
+      return false;
+    }
+    before.modulation = inner_span_deg(before) > 90.0;
+    after.modulation = inner_span_deg(after) > 90.0;
+    const auto [heading, pitch] = step_direction(before);
+    t_ref_ = pts_[mv.mid].time_s;
+    scale_s_ = opt_.fit_window_s;
+
+    // Normal equations: increments of each side, plus the bridge increment over the flip.
+    Eigen::MatrixXd n = Eigen::MatrixXd::Zero(kCols, kCols);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(kCols);
+    double yy = 0;
+    int rows = 0;
+    accumulate(before, 0, n, b, yy, rows);
+    accumulate(after, kSideCols, n, b, yy, rows);
+    add_bridge(bridge, before, after, n, b, yy, rows);
+
+    const NormalSolution sol = solve_normal(n, b);
+    const double chi2 = std::max(0.0, yy - 2 * sol.beta.dot(b) + sol.beta.dot(n * sol.beta));
+    const int dof = std::max(1, rows - sol.rank);
+    const double vrw_var = chi2 / dof;  // (m/s)^2 per second
+    set_flip(mv, heading, sol, vrw_var, out);
+    out.gain_mps_per_s = gravity * std::cos(pitch) * mv.angle_deg * kDegToRad;
+    bias_coefficients(bridge.start, mv.mid, bridge.end, out);
+    const double slope_b = side_slope(sol.beta, 0, before, bridge.start);
+    const double slope_a = side_slope(sol.beta, kSideCols, after, bridge.end);
+    out.before = local_line(before.last, -1, slope_b);
+    out.after = local_line(after.first, +1, slope_a);
+    return true;
+  }
+
+ private:
+  // The samples the bridge increment spans: rest, a margin away from the outer motion.
+  struct Bridge {
+    std::size_t start = 0, mid = 0, end = 0;
+  };
+
+  Bridge bridge_ends(const OuterMove& mv) const {
     const double t_first = pts_[mv.first].time_s, t_last = pts_[mv.last].time_s;
-    // Bridge ends: rest, a margin away from the outer motion.
     std::size_t s = mv.first, e = mv.last;
     while (s > 0 && t_first - pts_[s].time_s < opt_.margin_s) --s;
     while (e + 1 < pts_.size() && pts_[e].time_s - t_last < opt_.margin_s) ++e;
-    // Side windows, never into another outer move.
+    return {s, mv.mid, e};
+  }
+
+  // Up to fit_window_s of data each side of the bridge, never into another outer move.
+  void side_windows(std::size_t move_index, const Bridge& bridge, Side& before, Side& after) const {
     const double lo_t = move_index > 0
                             ? pts_[seg_.outer_moves[move_index - 1].last].time_s + opt_.margin_s
                             : pts_.front().time_s;
     const double hi_t = move_index + 1 < seg_.outer_moves.size()
                             ? pts_[seg_.outer_moves[move_index + 1].first].time_s - opt_.margin_s
                             : pts_.back().time_s;
-    Side before, after;
+    const std::size_t s = bridge.start, e = bridge.end;
     before.last = s;
     before.first = s;
     while (before.first > 0 && pts_[before.first - 1].time_s >= lo_t &&
@@ -52,17 +101,11 @@ class FlipFitter {
            pts_[after.last + 1].time_s - pts_[e].time_s <= opt_.fit_window_s) {
       ++after.last;
     }
-    const double span_before = pts_[before.last].time_s - pts_[before.first].time_s;
-    const double span_after = pts_[after.last].time_s - pts_[after.first].time_s;
-    if (span_before < opt_.min_window_s || span_after < opt_.min_window_s) {
-      note = "flip at t=" + std::to_string(t_first) + " s skipped: less than " +
-             std::to_string(opt_.min_window_s) + " s of data before or after it";
-      return false;
-    }
-    before.modulation = inner_span_deg(before) > 90.0;
-    after.modulation = inner_span_deg(after) > 90.0;
+  }
 
-    // Direction of the step: horizontal, perpendicular to the outer axis (body y).
+  // Direction of the step: horizontal, perpendicular to the outer axis (body y), from the mean
+  // heading before the flip (into ue_, un_); returns that heading and the mean pitch, rad.
+  std::pair<double, double> step_direction(const Side& before) {
     double sin_sum = 0, cos_sum = 0, pitch_sum = 0;
     for (std::size_t k = before.first; k <= before.last; ++k) {
       sin_sum += std::sin(pts_[k].heading_deg * kDegToRad);
@@ -74,26 +117,24 @@ class FlipFitter {
         pitch_sum / static_cast<double>(before.last - before.first + 1) * kDegToRad;
     ue_ = std::cos(heading);
     un_ = -std::sin(heading);
-    t_ref_ = pts_[mv.mid].time_s;
-    scale_s_ = opt_.fit_window_s;
+    return {heading, pitch};
+  }
 
-    // Normal equations: increments of each side, plus the bridge increment over the flip.
-    Eigen::MatrixXd n = Eigen::MatrixXd::Zero(kCols, kCols);
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(kCols);
-    double yy = 0;
-    int rows = 0;
-    accumulate(before, 0, n, b, yy, rows);
-    accumulate(after, kSideCols, n, b, yy, rows);
+  // The bridge increment over the flip: both sides' polynomial and modulated-bias terms from their
+  // ends to mid-flip, and the step.
+  void add_bridge(const Bridge& bridge, const Side& before, const Side& after, Eigen::MatrixXd& n,
+                  Eigen::VectorXd& b, double& yy, int& rows) const {
+    const std::size_t s = bridge.start, mid = bridge.mid, e = bridge.end;
     Eigen::Matrix<double, kCols, 1> x = Eigen::Matrix<double, kCols, 1>::Zero();
-    const double tau_s = tau(s), tau_m = tau(mv.mid), tau_e = tau(e);
+    const double tau_s = tau(s), tau_m = tau(mid), tau_e = tau(e);
     for (int j = 1; j <= 2; ++j) {
       x(j - 1) = std::pow(tau_m, j) - std::pow(tau_s, j);
       x(kSideCols + j - 1) = std::pow(tau_e, j) - std::pow(tau_m, j);
     }
     const double a_s = seg_.tracks.inner_deg[s] * kDegToRad;
     const double a_e = seg_.tracks.inner_deg[e] * kDegToRad;
-    const double dt_b = pts_[mv.mid].time_s - pts_[s].time_s;
-    const double dt_a = pts_[e].time_s - pts_[mv.mid].time_s;
+    const double dt_b = pts_[mid].time_s - pts_[s].time_s;
+    const double dt_a = pts_[e].time_s - pts_[mid].time_s;
     if (before.modulation) {
       x(2) = std::cos(a_s) * dt_b;
       x(3) = std::sin(a_s) * dt_b;
@@ -109,14 +150,13 @@ class FlipFitter {
     b += x * bridge_y / bridge_dt;
     yy += bridge_y * bridge_y / bridge_dt;
     ++rows;
+  }
 
-    const NormalSolution sol = solve_normal(n, b);
-    const double chi2 = std::max(0.0, yy - 2 * sol.beta.dot(b) + sol.beta.dot(n * sol.beta));
-    const int dof = std::max(1, rows - sol.rank);
-    const double vrw_var = chi2 / dof;  // (m/s)^2 per second
-
-    out.start_s = t_first;
-    out.end_s = t_last;
+  // The flip's geometry, step and its error into `out`.
+  void set_flip(const OuterMove& mv, double heading, const NormalSolution& sol, double vrw_var,
+                FlipEvent& out) const {
+    out.start_s = pts_[mv.first].time_s;
+    out.end_s = pts_[mv.last].time_s;
     out.mid_s = t_ref_;
     out.rate_dps = mv.rate_dps;
     out.angle_deg = mv.angle_deg;
@@ -129,18 +169,9 @@ class FlipFitter {
     constexpr double kMinStderrMps = 1e-7;
     out.stderr_mps = std::max(
         kMinStderrMps, std::sqrt(std::max(0.0, sol.covariance(kCols - 1, kCols - 1) * vrw_var)));
-    out.gain_mps_per_s = gravity * std::cos(pitch) * mv.angle_deg * kDegToRad;
     out.vrw_mps_per_rts = std::sqrt(vrw_var);
-    bias_coefficients(s, mv.mid, e, out);
-
-    const double slope_b = side_slope(sol.beta, 0, before, s);
-    const double slope_a = side_slope(sol.beta, kSideCols, after, e);
-    out.before = local_line(before.last, -1, slope_b);
-    out.after = local_line(after.first, +1, slope_a);
-    return true;
   }
 
- private:
   double velocity(std::size_t k) const {
     return pts_[k].vel_east_mps * ue_ + pts_[k].vel_north_mps * un_;
   }

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "estimation/least_squares.hpp"
+#include "estimation/rate_linearity.hpp"
 #include "rins_io/messages.hpp"
 
 namespace hilt::estimation {
@@ -215,6 +216,14 @@ class RunFitter {
     return v;
   }
 
+  // The samples a ramp's model is fitted over: the ramp and 5 samples each side.
+  struct RampWindow {
+    std::size_t first = 0, last = 0;
+    double t_ref = 0;  // the integrals of the rate start here
+    int eta = 0;       // hysteresis change at the ramp: its jump is a third parameter
+    std::size_t size() const { return last - first + 1; }
+  };
+
   // Gauss-Newton on the corner times; offset, a scale (a first-harmonic encoder error is nearly
   // linear in the angle over a ramp) and, when the hysteresis state changes, the reading's jump are
   // solved in closed form. The jump's sample is chosen among those next to the pivot: the encoder
@@ -227,8 +236,38 @@ class RunFitter {
     c.w_after = cos_outer_ != 0 ? c.x_after / cos_outer_ : 0;
     const double dw = c.w_after - c.w_before;
     if (std::abs(dw) < 1e-6) return;
-    const std::size_t fa = a > w0_ + 5 ? a - 5 : w0_, fb = std::min(w1_, b + 5);
-    const double t_ref = pts_[fa].time_s;
+    RampWindow win;
+    win.first = a > w0_ + 5 ? a - 5 : w0_;
+    win.last = std::min(w1_, b + 5);
+    win.t_ref = pts_[win.first].time_s;
+    win.eta = eta;
+    const auto [t1_0, t2_0] = initial_corners(c, dw);
+    double best_rms = std::numeric_limits<double>::infinity();
+    EventColumn best = c;
+    const std::size_t lo = std::max(win.first + 1, pivot > 1 ? pivot - 1 : 0);
+    const std::size_t hi = eta != 0 ? std::min(win.last, pivot + 2) : lo;
+    for (std::size_t sw = lo; sw <= hi; ++sw) {
+      EventColumn m = c;
+      m.t1 = t1_0;
+      m.t2 = t2_0;
+      if (!fit_corners(m, sw, win)) continue;
+      Eigen::VectorXd r;
+      ramp_residuals(m, sw, win, r);
+      const double rms = std::sqrt(r.squaredNorm() / static_cast<double>(win.size()));
+      if (rms < best_rms) {
+        best_rms = rms;
+        best = m;
+        best.switch_sample = sw;
+      }
+    }
+    c = best;
+    c.model_ok = best_rms < 10 * kLsbDeg && c.t1 >= win.t_ref && c.t2 <= pts_[win.last].time_s;
+  }
+
+  // Corners where the rate leaves the plateau before and reaches the one after (10 % of the change
+  // away), a frame outside each.
+  std::pair<double, double> initial_corners(const EventColumn& c, double dw) const {
+    const std::size_t a = c.ramp_first, b = c.ramp_last;
     std::size_t j1 = a, j2 = b;
     for (std::size_t j = a + 1; j < b; ++j) {
       if (std::abs(rate_dps(j) - c.w_before) > 0.1 * std::abs(dw)) {
@@ -244,71 +283,60 @@ class RunFitter {
     }
     const double t1_0 = pts_[j1].time_s - kFrameS;
     const double t2_0 = std::max(pts_[j2].time_s + kFrameS, t1_0 + 2 * kFrameS);
+    return {t1_0, t2_0};
+  }
+
+  // Residuals of the encoder angle over the window about offset + scale * ramp angle (+ the jump
+  // from sample sw), those three solved in closed form for the corners of `m`.
+  void ramp_residuals(const EventColumn& m, std::size_t sw, const RampWindow& win,
+                      Eigen::VectorXd& r) const {
     const std::vector<double>& phi = seg_.tracks.inner_deg;
-    const std::size_t n = fb - fa + 1;
-    auto residuals = [&](const EventColumn& m, std::size_t sw, Eigen::VectorXd& r) {
-      r.resize(static_cast<Eigen::Index>(n));
-      Eigen::Matrix3d nn = Eigen::Matrix3d::Zero();
-      Eigen::Vector3d bb = Eigen::Vector3d::Zero();
-      Eigen::VectorXd f(static_cast<Eigen::Index>(n));
-      for (std::size_t j = fa; j <= fb; ++j) {
-        f(static_cast<Eigen::Index>(j - fa)) = ramp_angle(m, pts_[j].time_s, t_ref);
-      }
-      const int p = eta != 0 ? 3 : 2;
-      for (std::size_t j = fa; j <= fb; ++j) {
-        const Eigen::Vector3d x(1.0, f(static_cast<Eigen::Index>(j - fa)), j >= sw ? 1.0 : 0.0);
-        nn += x * x.transpose();
-        bb += x * phi[j];
-      }
-      Eigen::Vector3d coef = Eigen::Vector3d::Zero();
-      coef.head(p) = nn.topLeftCorner(p, p).ldlt().solve(bb.head(p));
-      for (std::size_t j = fa; j <= fb; ++j) {
-        const Eigen::Index i = static_cast<Eigen::Index>(j - fa);
-        r(i) = phi[j] - coef(0) - coef(1) * f(i) - (j >= sw ? coef(2) : 0.0);
-      }
-    };
-    double best_rms = std::numeric_limits<double>::infinity();
-    EventColumn best = c;
-    const std::size_t lo = std::max(fa + 1, pivot > 1 ? pivot - 1 : 0);
-    const std::size_t hi = eta != 0 ? std::min(fb, pivot + 2) : lo;
-    for (std::size_t sw = lo; sw <= hi; ++sw) {
-      EventColumn m = c;
-      m.t1 = t1_0;
-      m.t2 = t2_0;
-      Eigen::VectorXd r, r1, r2;
-      Eigen::MatrixXd jac(static_cast<Eigen::Index>(n), 2);
-      constexpr double kH = 1e-5;
-      bool ok = true;
-      for (int iter = 0; iter < 30; ++iter) {
-        residuals(m, sw, r);
-        EventColumn m1 = m, m2 = m;
-        m1.t1 += kH;
-        m2.t2 += kH;
-        residuals(m1, sw, r1);
-        residuals(m2, sw, r2);
-        jac.col(0) = (r1 - r) / kH;
-        jac.col(1) = (r2 - r) / kH;
-        const Eigen::Vector2d step = -(jac.transpose() * jac).ldlt().solve(jac.transpose() * r);
-        if (!step.allFinite()) {
-          ok = false;
-          break;
-        }
-        m.t1 += std::clamp(step(0), -0.05, 0.05);
-        m.t2 += std::clamp(step(1), -0.05, 0.05);
-        if (m.t2 < m.t1 + 1e-4) m.t2 = m.t1 + 1e-4;
-        if (std::abs(step(0)) < 1e-8 && std::abs(step(1)) < 1e-8) break;
-      }
-      if (!ok) continue;
-      residuals(m, sw, r);
-      const double rms = std::sqrt(r.squaredNorm() / static_cast<double>(n));
-      if (rms < best_rms) {
-        best_rms = rms;
-        best = m;
-        best.switch_sample = sw;
-      }
+    const std::size_t fa = win.first, fb = win.last;
+    const std::size_t n = win.size();
+    r.resize(static_cast<Eigen::Index>(n));
+    Eigen::Matrix3d nn = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d bb = Eigen::Vector3d::Zero();
+    Eigen::VectorXd f(static_cast<Eigen::Index>(n));
+    for (std::size_t j = fa; j <= fb; ++j) {
+      f(static_cast<Eigen::Index>(j - fa)) = ramp_angle(m, pts_[j].time_s, win.t_ref);
     }
-    c = best;
-    c.model_ok = best_rms < 10 * kLsbDeg && c.t1 >= t_ref && c.t2 <= pts_[fb].time_s;
+    const int p = win.eta != 0 ? 3 : 2;
+    for (std::size_t j = fa; j <= fb; ++j) {
+      const Eigen::Vector3d x(1.0, f(static_cast<Eigen::Index>(j - fa)), j >= sw ? 1.0 : 0.0);
+      nn += x * x.transpose();
+      bb += x * phi[j];
+    }
+    Eigen::Vector3d coef = Eigen::Vector3d::Zero();
+    coef.head(p) = nn.topLeftCorner(p, p).ldlt().solve(bb.head(p));
+    for (std::size_t j = fa; j <= fb; ++j) {
+      const Eigen::Index i = static_cast<Eigen::Index>(j - fa);
+      r(i) = phi[j] - coef(0) - coef(1) * f(i) - (j >= sw ? coef(2) : 0.0);
+    }
+  }
+
+  // Gauss-Newton on m's corners t1, t2 (numeric Jacobian, steps clamped to 50 ms); false when a
+  // step is not finite.
+  bool fit_corners(EventColumn& m, std::size_t sw, const RampWindow& win) const {
+    Eigen::VectorXd r, r1, r2;
+    Eigen::MatrixXd jac(static_cast<Eigen::Index>(win.size()), 2);
+    constexpr double kH = 1e-5;
+    for (int iter = 0; iter < 30; ++iter) {
+      ramp_residuals(m, sw, win, r);
+      EventColumn m1 = m, m2 = m;
+      m1.t1 += kH;
+      m2.t2 += kH;
+      ramp_residuals(m1, sw, win, r1);
+      ramp_residuals(m2, sw, win, r2);
+      jac.col(0) = (r1 - r) / kH;
+      jac.col(1) = (r2 - r) / kH;
+      const Eigen::Vector2d step = -(jac.transpose() * jac).ldlt().solve(jac.transpose() * r);
+      if (!step.allFinite()) return false;
+      m.t1 += std::clamp(step(0), -0.05, 0.05);
+      m.t2 += std::clamp(step(1), -0.05, 0.05);
+      if (m.t2 < m.t1 + 1e-4) m.t2 = m.t1 + 1e-4;
+      if (std::abs(step(0)) < 1e-8 && std::abs(step(1)) < 1e-8) break;
+    }
+    return true;
   }
 
   // Residual heading levels of the first fit over each cruise: var(R(k+L) - R(k)) = s L + 2 q^2
@@ -526,13 +554,26 @@ class RunFitter {
   void solve(std::vector<InnerEvent>& events_out, HeadingRunFit& fit,
              const std::vector<int>& hysteresis_change) {
     const NormalSolution sol = solve_normal(normal_, rhs_);
-
     const double chi2 =
         std::max(0.0, yy_ - 2 * sol.beta.dot(rhs_) + sol.beta.dot(normal_ * sol.beta));
     const int dof = std::max(1, increments_ - sol.rank);
     const double scale = chi2 / dof;
-    const Eigen::VectorXd& b = sol.beta;
+    set_run_fit(sol, scale, fit);
+    for (const EventColumn& c : columns_) {
+      const InnerTransition& tr = seg_.transitions[c.transition];
+      if (!tr.usable) continue;
+      InnerEvent ev;
+      if (!event_stair(c, tr, hysteresis_change[c.transition], sol, scale, ev)) continue;
+      ev.window_start_s = fit.start_s;
+      ev.window_end_s = fit.end_s;
+      set_plot_lines(c, tr, sol.beta, ev);
+      events_out.push_back(ev);
+    }
+  }
 
+  // The run's nuisance parameters; standard errors scaled by chi^2 per degree of freedom.
+  void set_run_fit(const NormalSolution& sol, double scale, HeadingRunFit& fit) const {
+    const Eigen::VectorXd& b = sol.beta;
     fit.start_s = pts_[w0_].time_s;
     fit.end_s = pts_[w1_].time_s;
     fit.outer_deg = run_.outer_deg;
@@ -554,67 +595,66 @@ class RunFitter {
     fit.level_noise_deg = std::sqrt(noise_.level_var);
     fit.chi2_per_dof = scale;
     fit.increments = increments_;
+  }
 
-    for (const EventColumn& c : columns_) {
-      const InnerTransition& tr = seg_.transitions[c.transition];
-      if (!tr.usable) continue;
-      const Eigen::Index col = dense_ + static_cast<Eigen::Index>(c.slot);
-      const double rate_ref =
-          tr.kind == TransitionKind::kTurnRound
-              ? 0.5 * (std::abs(tr.rate_after_dps) + std::abs(tr.rate_before_dps))
-          : tr.kind == TransitionKind::kStart ? std::abs(tr.rate_after_dps)
-                                              : std::abs(tr.rate_before_dps);
-      const double d_rate_signed = tr.rate_after_dps - tr.rate_before_dps;
-      const int eta = hysteresis_change[c.transition];
-      const double c_h = d_rate_signed != 0 ? 2 * rate_ref * eta / d_rate_signed : 0;
-      // stair = 2 w beta_e + c h_run, its variance from the joint covariance.
-      Eigen::VectorXd a = Eigen::VectorXd::Zero(sol.beta.size());
-      a(col) = 2 * rate_ref;
-      if (hysteresis_col_ >= 0 && eta != 0) a(hysteresis_col_) = c_h;
-      const double stair = a.dot(sol.beta);
-      // Floor: the step is a difference of two quantised levels; at a steady rate the
-      // quantisation error is a deterministic pattern that no fit averages away completely.
-      const double step_per_stair = std::abs(c.x_after - c.x_before) / (2 * rate_ref);
-      const double floor_var_stair = step_per_stair > 0
-                                         ? kLsbDeg * kLsbDeg / 6.0 * cos_outer_ * cos_outer_ /
-                                               (step_per_stair * step_per_stair)
-                                         : 0.0;
-      const double var_stair = a.dot(sol.covariance * a) * scale + floor_var_stair;
-      const double var = var_stair / (4 * rate_ref * rate_ref);
-      if (!(var > 0) || !std::isfinite(var) || !(rate_ref > 0)) continue;
-      InnerEvent ev;
-      ev.kind = transition_name(tr.kind);
-      ev.time_s = pts_[tr.pivot].time_s;
-      ev.ramp_start_s = pts_[c.ramp_first].time_s;
-      ev.ramp_end_s = pts_[c.ramp_last].time_s;
-      ev.window_start_s = fit.start_s;
-      ev.window_end_s = fit.end_s;
-      ev.rate_dps = rate_ref;
-      ev.dir_before = tr.dir_before;
-      ev.dir_after = tr.dir_after;
-      ev.outer_deg = run_.outer_deg;
-      ev.cos_outer = cos_outer_;
-      ev.hysteresis_change = hysteresis_change[c.transition];
-      ev.hysteresis_coeff = c_h;
-      ev.delay_s = stair / (2 * rate_ref);  // the event's whole step, expressed as a delay
-      ev.delay_stderr_s = std::sqrt(var);
-      ev.step_deg = ev.delay_s * (c.x_after - c.x_before);
-      ev.step_stderr_deg = ev.delay_stderr_s * std::abs(c.x_after - c.x_before);
-      ev.stair_deg = stair;
-      ev.stair_stderr_deg = 2 * rate_ref * ev.delay_stderr_s;
+  // The event's stair 2 w beta_e + c h_run and its variance from the joint covariance, into `ev`
+  // with its kind, times, rate and directions; false when it has no usable variance.
+  bool event_stair(const EventColumn& c, const InnerTransition& tr, int eta,
+                   const NormalSolution& sol, double scale, InnerEvent& ev) const {
+    const Eigen::Index col = dense_ + static_cast<Eigen::Index>(c.slot);
+    const double rate_ref = tr.kind == TransitionKind::kTurnRound
+                                ? 0.5 * (std::abs(tr.rate_after_dps) + std::abs(tr.rate_before_dps))
+                            : tr.kind == TransitionKind::kStart ? std::abs(tr.rate_after_dps)
+                                                                : std::abs(tr.rate_before_dps);
+    const double d_rate_signed = tr.rate_after_dps - tr.rate_before_dps;
+    const double c_h = d_rate_signed != 0 ? 2 * rate_ref * eta / d_rate_signed : 0;
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(sol.beta.size());
+    a(col) = 2 * rate_ref;
+    if (hysteresis_col_ >= 0 && eta != 0) a(hysteresis_col_) = c_h;
+    const double stair = a.dot(sol.beta);
+    // Floor: the step is a difference of two quantised levels; at a steady rate the
+    // quantisation error is a deterministic pattern that no fit averages away completely.
+    const double step_per_stair = std::abs(c.x_after - c.x_before) / (2 * rate_ref);
+    const double floor_var_stair =
+        step_per_stair > 0
+            ? kLsbDeg * kLsbDeg / 6.0 * cos_outer_ * cos_outer_ / (step_per_stair * step_per_stair)
+            : 0.0;
+    const double var_stair = a.dot(sol.covariance * a) * scale + floor_var_stair;
+    const double var = var_stair / (4 * rate_ref * rate_ref);
+    if (!(var > 0) || !std::isfinite(var) || !(rate_ref > 0)) return false;
+    ev.kind = transition_name(tr.kind);
+    ev.time_s = pts_[tr.pivot].time_s;
+    ev.ramp_start_s = pts_[c.ramp_first].time_s;
+    ev.ramp_end_s = pts_[c.ramp_last].time_s;
+    ev.rate_dps = rate_ref;
+    ev.dir_before = tr.dir_before;
+    ev.dir_after = tr.dir_after;
+    ev.outer_deg = run_.outer_deg;
+    ev.cos_outer = cos_outer_;
+    ev.hysteresis_change = eta;
+    ev.hysteresis_coeff = c_h;
+    ev.delay_s = stair / (2 * rate_ref);  // the event's whole step, expressed as a delay
+    ev.delay_stderr_s = std::sqrt(var);
+    ev.step_deg = ev.delay_s * (c.x_after - c.x_before);
+    ev.step_stderr_deg = ev.delay_stderr_s * std::abs(c.x_after - c.x_before);
+    ev.stair_deg = stair;
+    ev.stair_stderr_deg = 2 * rate_ref * ev.delay_stderr_s;
+    return true;
+  }
 
-      const double t_ref = ev.time_s;
-      const double span = opt_.plot_span_s;
-      std::size_t from = c.ramp_first;
-      while (from > w0_ && pts_[c.ramp_first].time_s - pts_[from - 1].time_s <= span) --from;
-      std::size_t to = c.ramp_last;
-      while (to < w1_ && pts_[to + 1].time_s - pts_[c.ramp_last].time_s <= span) ++to;
-      ev.before = local_line(from, c.ramp_first, t_ref,
-                             nuisance_slope(b, c.ramp_first, tr.rate_before_dps));
-      ev.after =
-          local_line(c.ramp_last, to, t_ref, nuisance_slope(b, c.ramp_last, tr.rate_after_dps));
-      events_out.push_back(ev);
-    }
+  // The heading lines before and after the ramp, over plot_span_s each side, for the report.
+  void set_plot_lines(const EventColumn& c, const InnerTransition& tr, const Eigen::VectorXd& b,
+                      InnerEvent& ev) const {
+    const double t_ref = ev.time_s;
+    const double span = opt_.plot_span_s;
+    std::size_t from = c.ramp_first;
+    while (from > w0_ && pts_[c.ramp_first].time_s - pts_[from - 1].time_s <= span) --from;
+    std::size_t to = c.ramp_last;
+    while (to < w1_ && pts_[to + 1].time_s - pts_[c.ramp_last].time_s <= span) ++to;
+    ev.before =
+        local_line(from, c.ramp_first, t_ref, nuisance_slope(b, c.ramp_first, tr.rate_before_dps));
+    ev.after =
+        local_line(c.ramp_last, to, t_ref, nuisance_slope(b, c.ramp_last, tr.rate_after_dps));
   }
 
   const std::vector<NavPoint>& pts_;
@@ -642,15 +682,15 @@ class RunFitter {
   int increments_ = 0;
 };
 
-}  // namespace
+// Beyond this first estimate of |dt_ge| the templates are refitted with it: the heading offset is
+// phi(t + dt) - phi(t), not dt w(t), and the difference (second order in dt over the ramp's
+// corners) starts to show against the delay's standard error.
+constexpr double kTemplateRefitDelayS = 5e-4;
 
-std::optional<GyroEncoderResult> estimate_gyro_encoder(const CaptureSeries& series,
-                                                       const Segmentation& seg,
-                                                       const GyroEncoderOptions& opt,
-                                                       std::string& reason) {
-  GyroEncoderResult result;
-  // Hysteresis state per the ICD: before any motion the encoder behaves as after forward motion;
-  // the state changes when motion starts in the other direction.
+// Hysteresis state per the ICD: before any motion the encoder behaves as after forward motion;
+// the state changes when motion starts in the other direction. Per transition: the new state
+// (+1, -1) where it changes, else 0.
+std::vector<int> hysteresis_changes(const Segmentation& seg) {
   std::vector<int> change(seg.transitions.size(), 0);
   int last_dir = 1;
   for (std::size_t i = 0; i < seg.transitions.size(); ++i) {
@@ -660,55 +700,87 @@ std::optional<GyroEncoderResult> estimate_gyro_encoder(const CaptureSeries& seri
       last_dir = d;
     }
   }
-  auto fit_runs = [&](double template_delay_s) {
-    result.events.clear();
-    result.runs.clear();
-    result.notes.clear();
-    for (std::size_t r = 0; r < seg.inner_runs.size(); ++r) {
-      const InnerRun& run = seg.inner_runs[r];
-      const double c = std::cos(run.outer_deg * kDegToRad);
-      const double t0 = series.points[run.first].time_s;
-      if (std::abs(c) < opt.min_abs_cos_outer) {
-        result.notes.push_back("inner run at t=" + std::to_string(t0) +
-                               " s skipped: inner axis nearly horizontal (outer " +
-                               std::to_string(run.outer_deg) + " deg)");
-        continue;
-      }
-      // One local joint model per transition: the window reaches fit_window_s beyond the ramp on
-      // each side, never into the ramps of the neighbouring transitions.
-      std::vector<std::size_t> in_run;
-      for (std::size_t i = 0; i < seg.transitions.size(); ++i) {
-        if (seg.transitions[i].run == r) in_run.push_back(i);
-      }
-      if (opt.fit_window_s <= 0) {  // one joint model over the whole run
-        if (run.window_last <= run.window_first + 10) continue;
-        HeadingRunFit fit;
-        RunFitter fitter(series, seg, run, opt, run.window_first, run.window_last, in_run,
-                         template_delay_s);
-        fitter.fit(result.events, fit, change);
-        result.runs.push_back(fit);
-        continue;
-      }
-      for (std::size_t j = 0; j < in_run.size(); ++j) {
-        const InnerTransition& tr = seg.transitions[in_run[j]];
-        if (!tr.usable) continue;
-        std::size_t lo = run.window_first, hi = run.window_last;
-        if (j > 0) lo = std::max(lo, seg.transitions[in_run[j - 1]].ramp_last);
-        if (j + 1 < in_run.size()) hi = std::min(hi, seg.transitions[in_run[j + 1]].ramp_first);
-        const double t_lo = series.points[tr.ramp_first].time_s - opt.fit_window_s;
-        const double t_hi = series.points[tr.ramp_last].time_s + opt.fit_window_s;
-        std::size_t w0 = tr.ramp_first, w1 = tr.ramp_last;
-        while (w0 > lo && series.points[w0 - 1].time_s >= t_lo) --w0;
-        while (w1 < hi && series.points[w1 + 1].time_s <= t_hi) ++w1;
-        if (w1 <= w0 + 10) continue;
-        HeadingRunFit fit;
-        RunFitter fitter(series, seg, run, opt, w0, w1, {in_run[j]}, template_delay_s);
-        fitter.fit(result.events, fit, change);
-        result.runs.push_back(fit);
-      }
-    }
-  };
-  fit_runs(0.0);
+  return change;
+}
+
+std::vector<std::size_t> transitions_of_run(const Segmentation& seg, std::size_t run) {
+  std::vector<std::size_t> in_run;
+  for (std::size_t i = 0; i < seg.transitions.size(); ++i) {
+    if (seg.transitions[i].run == run) in_run.push_back(i);
+  }
+  return in_run;
+}
+
+// What every heading fit of one pass over the capture shares.
+struct FitPass {
+  const CaptureSeries& series;
+  const Segmentation& seg;
+  const GyroEncoderOptions& opt;
+  const std::vector<int>& hysteresis_change;
+  double template_delay_s = 0;  // 0: the templates are the rate itself
+};
+
+// One joint heading model over samples [w0, w1] of `run` with the transitions `events`.
+void fit_window(const FitPass& pass, const InnerRun& run, std::size_t w0, std::size_t w1,
+                std::vector<std::size_t> events, GyroEncoderResult& result) {
+  HeadingRunFit fit;
+  RunFitter fitter(pass.series, pass.seg, run, pass.opt, w0, w1, std::move(events),
+                   pass.template_delay_s);
+  fitter.fit(result.events, fit, pass.hysteresis_change);
+  result.runs.push_back(fit);
+}
+
+// One local model per usable transition of the run: the window reaches fit_window_s beyond the
+// ramp on each side, never into the ramps of the neighbouring transitions.
+void fit_transitions_locally(const FitPass& pass, const InnerRun& run,
+                             const std::vector<std::size_t>& in_run, GyroEncoderResult& result) {
+  const Segmentation& seg = pass.seg;
+  const std::vector<NavPoint>& pts = pass.series.points;
+  for (std::size_t j = 0; j < in_run.size(); ++j) {
+    const InnerTransition& tr = seg.transitions[in_run[j]];
+    if (!tr.usable) continue;
+    std::size_t lo = run.window_first, hi = run.window_last;
+    if (j > 0) lo = std::max(lo, seg.transitions[in_run[j - 1]].ramp_last);
+    if (j + 1 < in_run.size()) hi = std::min(hi, seg.transitions[in_run[j + 1]].ramp_first);
+    const double t_lo = pts[tr.ramp_first].time_s - pass.opt.fit_window_s;
+    const double t_hi = pts[tr.ramp_last].time_s + pass.opt.fit_window_s;
+    std::size_t w0 = tr.ramp_first, w1 = tr.ramp_last;
+    while (w0 > lo && pts[w0 - 1].time_s >= t_lo) --w0;
+    while (w1 < hi && pts[w1 + 1].time_s <= t_hi) ++w1;
+    if (w1 <= w0 + 10) continue;
+    fit_window(pass, run, w0, w1, {in_run[j]}, result);
+  }
+}
+
+void fit_inner_run(const FitPass& pass, std::size_t r, GyroEncoderResult& result) {
+  const InnerRun& run = pass.seg.inner_runs[r];
+  const double c = std::cos(run.outer_deg * kDegToRad);
+  const double t0 = pass.series.points[run.first].time_s;
+  if (std::abs(c) < pass.opt.min_abs_cos_outer) {
+    result.notes.push_back("inner run at t=" + std::to_string(t0) +
+                           " s skipped: inner axis nearly horizontal (outer " +
+                           std::to_string(run.outer_deg) + " deg)");
+    return;
+  }
+  const std::vector<std::size_t> in_run = transitions_of_run(pass.seg, r);
+  if (pass.opt.fit_window_s > 0) {
+    fit_transitions_locally(pass, run, in_run, result);
+    return;
+  }
+  if (run.window_last <= run.window_first + 10) return;
+  fit_window(pass, run, run.window_first, run.window_last, in_run, result);
+}
+
+// Every inner run afresh: events, runs and notes.
+void fit_inner_runs(const FitPass& pass, GyroEncoderResult& result) {
+  result.events.clear();
+  result.runs.clear();
+  result.notes.clear();
+  for (std::size_t r = 0; r < pass.seg.inner_runs.size(); ++r) fit_inner_run(pass, r, result);
+}
+
+void note_unusable_transitions(const CaptureSeries& series, const Segmentation& seg,
+                               GyroEncoderResult& result) {
   for (const InnerTransition& tr : seg.transitions) {
     if (!tr.usable) {
       result.notes.push_back(std::string(transition_name(tr.kind)) +
@@ -716,151 +788,31 @@ std::optional<GyroEncoderResult> estimate_gyro_encoder(const CaptureSeries& seri
                              " s skipped: no constant-rate plateau on both sides");
     }
   }
+}
+
+}  // namespace
+
+std::optional<GyroEncoderResult> estimate_gyro_encoder(const CaptureSeries& series,
+                                                       const Segmentation& seg,
+                                                       const GyroEncoderOptions& opt,
+                                                       std::string& reason) {
+  GyroEncoderResult result;
+  const std::vector<int> change = hysteresis_changes(seg);
+  FitPass pass{series, seg, opt, change, 0.0};
+  fit_inner_runs(pass, result);
+  note_unusable_transitions(series, seg, result);
   if (result.events.empty()) {
     reason = seg.transitions.empty() ? "no inner-axis motion in the capture"
                                      : "no inner transition between constant-rate plateaus";
     return std::nullopt;
   }
   fit_across_rates(result, opt);
-  // A large delay: the heading offset is phi(t + dt) - phi(t), not dt w(t); refit the templates
-  // with the first estimate (the difference is second order in dt over the ramp's corners).
-  if (std::abs(result.delay_s) > 5e-4) {
-    fit_runs(result.delay_s);
+  if (std::abs(result.delay_s) > kTemplateRefitDelayS) {
+    pass.template_delay_s = result.delay_s;
+    fit_inner_runs(pass, result);  // (the notes of the first pass go with it)
     if (!result.events.empty()) fit_across_rates(result, opt);
   }
   return result;
-}
-
-void fit_across_rates(GyroEncoderResult& r, const GyroEncoderOptions& opt) {
-  std::vector<InnerEvent*> ev;
-  for (InnerEvent& e : r.events) {
-    if (e.stair_stderr_deg > 0 && std::isfinite(e.stair_stderr_deg) && e.rate_dps > 0) {
-      ev.push_back(&e);
-    }
-  }
-  if (ev.empty()) return;
-  // Cluster rates.
-  std::vector<InnerEvent*> by_rate = ev;
-  std::sort(by_rate.begin(), by_rate.end(),
-            [](const InnerEvent* a, const InnerEvent* b) { return a->rate_dps < b->rate_dps; });
-  std::vector<std::vector<InnerEvent*>> clusters;
-  for (InnerEvent* e : by_rate) {
-    if (clusters.empty() ||
-        e->rate_dps > clusters.back().front()->rate_dps * (1 + opt.rate_cluster_tolerance)) {
-      clusters.emplace_back();
-    }
-    clusters.back().push_back(e);
-  }
-
-  // Weighted fit over the events: stair_i = 2 w_i dt + c_i h.
-  auto fit = [&](bool with_h) {
-    const int p = with_h ? 2 : 1;
-    Eigen::MatrixXd n = Eigen::MatrixXd::Zero(p, p);
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(p);
-    for (const InnerEvent* e : ev) {
-      const double w = 1.0 / (e->stair_stderr_deg * e->stair_stderr_deg);
-      Eigen::Vector2d x(2 * e->rate_dps, e->hysteresis_coeff);
-      n += w * x.head(p) * x.head(p).transpose();
-      b += w * x.head(p) * e->stair_deg;
-    }
-    return solve_normal(n, b);
-  };
-  NormalSolution sol = fit(true);
-  r.hysteresis_estimated = sol.rank == 2;
-  if (!r.hysteresis_estimated) {
-    sol = fit(false);
-    r.notes.push_back("hysteresis not separable (one rate, no starts or stops): fitted with h = 0");
-  }
-  r.delay_s = sol.beta(0);
-  r.stderr_s = std::sqrt(std::max(0.0, sol.covariance(0, 0)));
-  r.hysteresis_deg = r.hysteresis_estimated ? sol.beta(1) : 0.0;
-  r.hysteresis_stderr_deg =
-      r.hysteresis_estimated ? std::sqrt(std::max(0.0, sol.covariance(1, 1))) : 0.0;
-  r.hysteresis_significant =
-      r.hysteresis_estimated &&
-      std::abs(r.hysteresis_deg) > opt.significance_sigma * r.hysteresis_stderr_deg;
-  auto predict = [&](double rate, double c) { return 2 * rate * r.delay_s + c * r.hysteresis_deg; };
-  for (InnerEvent* e : ev) {
-    e->normalized_residual =
-        (e->stair_deg - predict(e->rate_dps, e->hysteresis_coeff)) / e->stair_stderr_deg;
-  }
-
-  // Per rate and per group (rate, c): weighted means and the chi^2 between groups.
-  r.rates.clear();
-  double chi2 = 0;
-  int groups = 0;
-  for (const auto& cl : clusters) {
-    RateStair rs;
-    double rate_sum = 0;
-    double wt = 0, wy = 0, wh = 0, why = 0;
-    std::vector<std::pair<double, std::pair<double, double>>> by_c;  // c -> (sum w, sum w y)
-    for (const InnerEvent* e : cl) {
-      rate_sum += e->rate_dps;
-      const double w = 1.0 / (e->stair_stderr_deg * e->stair_stderr_deg);
-      if (std::abs(e->hysteresis_coeff - 1.0) < 1e-6) {
-        wt += w;
-        wy += w * e->stair_deg;
-        ++rs.turnrounds;
-      } else {
-        wh += w;
-        why += w * (e->stair_deg - e->hysteresis_coeff * r.hysteresis_deg);
-        ++rs.starts_stops;
-      }
-      auto it = std::find_if(by_c.begin(), by_c.end(), [&](const auto& g) {
-        return std::abs(g.first - e->hysteresis_coeff) < 1e-6;
-      });
-      if (it == by_c.end()) {
-        by_c.push_back({e->hysteresis_coeff, {0.0, 0.0}});
-        it = by_c.end() - 1;
-      }
-      it->second.first += w;
-      it->second.second += w * e->stair_deg;
-    }
-    rs.rate_dps = rate_sum / static_cast<double>(cl.size());
-    rs.fitted_deg = predict(rs.rate_dps, 1.0);
-    if (wh > 0) {
-      rs.half_stair_deg = why / wh;
-      rs.half_stair_stderr_deg = 1.0 / std::sqrt(wh);
-    }
-    if (wt > 0) {
-      rs.stair_deg = wy / wt;
-      rs.stderr_deg = 1.0 / std::sqrt(wt);
-    } else {
-      rs.stair_deg = rs.half_stair_deg + r.hysteresis_deg;
-      rs.stderr_deg = rs.half_stair_stderr_deg;
-    }
-    rs.normalized_residual = (rs.stair_deg - rs.fitted_deg) / rs.stderr_deg;
-    for (const auto& g : by_c) {
-      const double mean = g.second.second / g.second.first;
-      const double res = (mean - predict(rs.rate_dps, g.first)) * std::sqrt(g.second.first);
-      chi2 += res * res;
-      ++groups;
-    }
-    r.rates.push_back(rs);
-  }
-  r.chi2 = chi2;
-  r.dof = groups - sol.rank;
-  r.p_value = chi2_survival(chi2, r.dof);
-  r.linearity_checked = r.rates.size() >= 2 && r.dof >= 1;
-  r.linear = r.linearity_checked && r.p_value >= opt.min_p_value;
-
-  r.r_squared.reset();
-  if (r.rates.size() >= 2) {
-    double sw = 0, swy = 0;
-    for (const RateStair& rs : r.rates) {
-      const double w = 1.0 / (rs.stderr_deg * rs.stderr_deg);
-      sw += w;
-      swy += w * rs.stair_deg;
-    }
-    const double mean = swy / sw;
-    double ss_res = 0, ss_tot = 0;
-    for (const RateStair& rs : r.rates) {
-      const double w = 1.0 / (rs.stderr_deg * rs.stderr_deg);
-      ss_res += w * std::pow(rs.stair_deg - rs.fitted_deg, 2);
-      ss_tot += w * std::pow(rs.stair_deg - mean, 2);
-    }
-    if (ss_tot > 0) r.r_squared = 1.0 - ss_res / ss_tot;
-  }
 }
 
 }  // namespace hilt::estimation

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "estimation/rate_linearity.hpp"
 #include "estimation/result.hpp"
 #include "estimation/segmentation.hpp"
 
@@ -30,8 +31,6 @@ std::optional<GyroEncoderResult> estimate_gyro_encoder(const CaptureSeries& seri
                                                        const GyroEncoderOptions& options,
                                                        std::string& reason);
 
-// The cross-rate part alone: groups result.events by rate, fits stair = 2 w dt_ge + c h weighted
-// by the events' errors and sets rates, delay, hysteresis, R^2 and the verdicts.
-void fit_across_rates(GyroEncoderResult& result, const GyroEncoderOptions& options);
+// The cross-rate part alone, fit_across_rates, is the rate-linearity model (rate_linearity.hpp).
 
 }  // namespace hilt::estimation

@@ -134,6 +134,139 @@ std::vector<std::size_t> reversal_apexes(const std::vector<NavPoint>& pts,
   return apexes;
 }
 
+// One outer motion as a move: angle, start, rate, mid sample, and whether the inner axis moved too.
+OuterMove outer_move(const std::vector<NavPoint>& pts, const EncoderTracks& tracks, const Motion& m,
+                     const std::vector<Motion>& inner_motion) {
+  const std::vector<double>& outer = tracks.outer_deg;
+  OuterMove move;
+  move.first = m.first;
+  move.last = std::min(m.last, pts.size() - 1);
+  move.angle_deg = outer[move.last] - outer[move.first];
+  move.start_deg = wrap360(outer[move.first]);
+  move.rate_dps = plateau_rate(pts, outer, move.first, move.last);
+  move.inner_deg = wrap360(tracks.inner_deg[move.first]);
+  move.mid = move.first;
+  while (move.mid < move.last &&
+         std::abs(outer[move.mid] - outer[move.first]) < std::abs(move.angle_deg) / 2) {
+    ++move.mid;
+  }
+  for (const Motion& im : inner_motion) {
+    if (overlap(im.first, im.last, move.first, move.last)) move.inner_moved = true;
+  }
+  return move;
+}
+
+// Heading window of inner motion r: padded with up to 2 s of rest, never into outer motion or
+// another run. The scheme moves one gimbal right after the other, so an outer move may touch the
+// run by a sample or two (overlap() allows it): it still bounds the window. Padding into the outer
+// motion let cos(phi_out) change under the inner encoder's error at the stop angle.
+void set_heading_window(const std::vector<NavPoint>& pts, const std::vector<Motion>& inner_motion,
+                        std::size_t r, const std::vector<OuterMove>& outer_moves, InnerRun& run) {
+  constexpr double kRestPadS = 2.0;
+  const Motion& m = inner_motion[r];
+  std::size_t lo = m.first, hi = m.last;
+  std::size_t lo_limit = r > 0 ? inner_motion[r - 1].last : 0;
+  std::size_t hi_limit = r + 1 < inner_motion.size() ? inner_motion[r + 1].first : pts.size() - 1;
+  for (const OuterMove& om : outer_moves) {
+    if (om.last < m.last) lo_limit = std::max(lo_limit, om.last);
+    if (om.first > m.first) hi_limit = std::min(hi_limit, om.first);
+  }
+  while (lo > lo_limit && pts[m.first].time_s - pts[lo - 1].time_s <= kRestPadS) --lo;
+  while (hi < hi_limit && pts[hi + 1].time_s - pts[m.last].time_s <= kRestPadS) ++hi;
+  run.window_first = lo;
+  run.window_last = hi;
+}
+
+// The passes between consecutive bounds (motion start, reversal apexes, motion end), appended to
+// seg.passes with their cruise.
+void add_passes(const std::vector<NavPoint>& pts, const std::vector<double>& inner,
+                const std::vector<std::size_t>& bounds, const SegmentationOptions& opt,
+                InnerRun& run, Segmentation& seg) {
+  run.first_pass = static_cast<int>(seg.passes.size());
+  for (std::size_t k = 0; k + 1 < bounds.size(); ++k) {
+    InnerPass pass;
+    pass.first = bounds[k];
+    pass.last = bounds[k + 1];
+    pass.direction = inner[pass.last] >= inner[pass.first] ? 1 : -1;
+    pass.outer_deg = run.outer_deg;
+    find_cruise(pts, inner, opt, pass);
+    seg.passes.push_back(pass);
+  }
+  run.pass_count = static_cast<int>(bounds.size() - 1);
+}
+
+// Transition k of a run (0: the start from rest, pass_count: the stop, else the turn-round between
+// passes k-1 and k); usable only when both sides have a plateau or rest, within the capture and
+// without outer motion.
+InnerTransition transition(const Segmentation& seg, const InnerRun& run, std::size_t run_index,
+                           const std::vector<std::size_t>& bounds, int k, bool outer_moved,
+                           std::size_t sample_count) {
+  auto signed_rate = [&](int p) {
+    const InnerPass& pass = seg.passes[static_cast<std::size_t>(p)];
+    return pass.direction * pass.rate_dps;
+  };
+  InnerTransition t;
+  t.run = run_index;
+  t.pass_before = k > 0 ? run.first_pass + k - 1 : -1;
+  t.pass_after = k < run.pass_count ? run.first_pass + k : -1;
+  t.kind = k == 0                ? TransitionKind::kStart
+           : k == run.pass_count ? TransitionKind::kStop
+                                 : TransitionKind::kTurnRound;
+  t.pivot = bounds[static_cast<std::size_t>(k)];
+  t.usable = !outer_moved;
+  if (t.pass_before >= 0) {
+    const InnerPass& b = seg.passes[static_cast<std::size_t>(t.pass_before)];
+    t.dir_before = b.direction;
+    t.rate_before_dps = signed_rate(t.pass_before);
+    t.ramp_first = b.cruise_last;
+    if (!b.has_cruise()) t.usable = false;
+  } else {
+    t.ramp_first = run.first;
+    if (run.first == 0) t.usable = false;  // the capture starts in motion: no rest before
+  }
+  if (t.pass_after >= 0) {
+    const InnerPass& a = seg.passes[static_cast<std::size_t>(t.pass_after)];
+    t.dir_after = a.direction;
+    t.rate_after_dps = signed_rate(t.pass_after);
+    t.ramp_last = a.cruise_first;
+    if (!a.has_cruise()) t.usable = false;
+  } else {
+    t.ramp_last = run.last;
+    if (run.last + 1 >= sample_count) t.usable = false;  // the capture ends in motion
+  }
+  if (!t.usable) {
+    t.ramp_first = std::min(t.pivot, t.ramp_first);
+    t.ramp_last = std::max(t.pivot, t.ramp_last == kNoIndex ? t.pivot : t.ramp_last);
+  }
+  return t;
+}
+
+// Inner motion r: its run, passes and transitions, appended to seg.
+void add_inner_run(const std::vector<NavPoint>& pts, const std::vector<Motion>& inner_motion,
+                   std::size_t r, const SegmentationOptions& opt, Segmentation& seg) {
+  const std::vector<double>& inner = seg.tracks.inner_deg;
+  const Motion& m = inner_motion[r];
+  InnerRun run;
+  run.first = m.first;
+  run.last = m.last;
+  run.outer_deg = wrap360(seg.tracks.outer_deg[m.first]);
+  bool outer_moved = false;
+  for (const OuterMove& om : seg.outer_moves) {
+    if (overlap(om.first, om.last, m.first, m.last)) outer_moved = true;
+  }
+  set_heading_window(pts, inner_motion, r, seg.outer_moves, run);
+
+  std::vector<std::size_t> bounds{m.first};
+  for (std::size_t apex : reversal_apexes(pts, inner, m, opt)) bounds.push_back(apex);
+  bounds.push_back(m.last);
+  add_passes(pts, inner, bounds, opt, run, seg);
+  const std::size_t run_index = seg.inner_runs.size();
+  seg.inner_runs.push_back(run);
+  for (int k = 0; k <= run.pass_count; ++k) {
+    seg.transitions.push_back(transition(seg, run, run_index, bounds, k, outer_moved, pts.size()));
+  }
+}
+
 }  // namespace
 
 const char* transition_name(TransitionKind kind) noexcept {
@@ -181,117 +314,13 @@ Segmentation segment(const CaptureSeries& series, const SegmentationOptions& opt
   const std::vector<NavPoint>& pts = series.points;
   seg.tracks = unwrap_encoders(pts);
   if (pts.size() < 3) return seg;
-  const std::vector<double>& inner = seg.tracks.inner_deg;
-  const std::vector<double>& outer = seg.tracks.outer_deg;
-
-  const std::vector<Motion> inner_motion = find_motion(pts, inner, opt);
-  const std::vector<Motion> outer_motion = find_motion(pts, outer, opt);
-
+  const std::vector<Motion> inner_motion = find_motion(pts, seg.tracks.inner_deg, opt);
+  const std::vector<Motion> outer_motion = find_motion(pts, seg.tracks.outer_deg, opt);
   for (const Motion& m : outer_motion) {
-    OuterMove move;
-    move.first = m.first;
-    move.last = std::min(m.last, pts.size() - 1);
-    move.angle_deg = outer[move.last] - outer[move.first];
-    move.start_deg = wrap360(outer[move.first]);
-    move.rate_dps = plateau_rate(pts, outer, move.first, move.last);
-    move.inner_deg = wrap360(inner[move.first]);
-    move.mid = move.first;
-    while (move.mid < move.last &&
-           std::abs(outer[move.mid] - outer[move.first]) < std::abs(move.angle_deg) / 2) {
-      ++move.mid;
-    }
-    for (const Motion& im : inner_motion) {
-      if (overlap(im.first, im.last, move.first, move.last)) move.inner_moved = true;
-    }
-    seg.outer_moves.push_back(move);
+    seg.outer_moves.push_back(outer_move(pts, seg.tracks, m, inner_motion));
   }
-
-  for (std::size_t r = 0; r < inner_motion.size(); ++r) {
-    const Motion& m = inner_motion[r];
-    InnerRun run;
-    run.first = m.first;
-    run.last = m.last;
-    run.outer_deg = wrap360(outer[m.first]);
-    bool outer_moved = false;
-    for (const OuterMove& om : seg.outer_moves) {
-      if (overlap(om.first, om.last, m.first, m.last)) outer_moved = true;
-    }
-
-    // Heading window: pad with up to 2 s of rest, never into outer motion or another run. The
-    // scheme moves one gimbal right after the other, so an outer move may touch the run by a
-    // sample or two (overlap() allows it): it still bounds the window. Padding into the outer
-    // motion let cos(phi_out) change under the inner encoder's error at the stop angle.
-    constexpr double kRestPadS = 2.0;
-    std::size_t lo = m.first, hi = m.last;
-    std::size_t lo_limit = r > 0 ? inner_motion[r - 1].last : 0;
-    std::size_t hi_limit = r + 1 < inner_motion.size() ? inner_motion[r + 1].first : pts.size() - 1;
-    for (const OuterMove& om : seg.outer_moves) {
-      if (om.last < m.last) lo_limit = std::max(lo_limit, om.last);
-      if (om.first > m.first) hi_limit = std::min(hi_limit, om.first);
-    }
-    while (lo > lo_limit && pts[m.first].time_s - pts[lo - 1].time_s <= kRestPadS) --lo;
-    while (hi < hi_limit && pts[hi + 1].time_s - pts[m.last].time_s <= kRestPadS) ++hi;
-    run.window_first = lo;
-    run.window_last = hi;
-
-    std::vector<std::size_t> bounds{m.first};
-    for (std::size_t apex : reversal_apexes(pts, inner, m, opt)) bounds.push_back(apex);
-    bounds.push_back(m.last);
-    run.first_pass = static_cast<int>(seg.passes.size());
-    for (std::size_t k = 0; k + 1 < bounds.size(); ++k) {
-      InnerPass pass;
-      pass.first = bounds[k];
-      pass.last = bounds[k + 1];
-      pass.direction = inner[pass.last] >= inner[pass.first] ? 1 : -1;
-      pass.outer_deg = run.outer_deg;
-      find_cruise(pts, inner, opt, pass);
-      seg.passes.push_back(pass);
-    }
-    run.pass_count = static_cast<int>(bounds.size() - 1);
-    const std::size_t run_index = seg.inner_runs.size();
-    seg.inner_runs.push_back(run);
-
-    auto signed_rate = [&](int p) {
-      const InnerPass& pass = seg.passes[static_cast<std::size_t>(p)];
-      return pass.direction * pass.rate_dps;
-    };
-    for (int k = 0; k <= run.pass_count; ++k) {
-      InnerTransition t;
-      t.run = run_index;
-      t.pass_before = k > 0 ? run.first_pass + k - 1 : -1;
-      t.pass_after = k < run.pass_count ? run.first_pass + k : -1;
-      t.kind = k == 0                ? TransitionKind::kStart
-               : k == run.pass_count ? TransitionKind::kStop
-                                     : TransitionKind::kTurnRound;
-      t.pivot = bounds[static_cast<std::size_t>(k)];
-      t.usable = !outer_moved;
-      if (t.pass_before >= 0) {
-        const InnerPass& b = seg.passes[static_cast<std::size_t>(t.pass_before)];
-        t.dir_before = b.direction;
-        t.rate_before_dps = signed_rate(t.pass_before);
-        t.ramp_first = b.cruise_last;
-        if (!b.has_cruise()) t.usable = false;
-      } else {
-        t.ramp_first = m.first;
-        if (m.first == 0) t.usable = false;  // the capture starts in motion: no rest before
-      }
-      if (t.pass_after >= 0) {
-        const InnerPass& a = seg.passes[static_cast<std::size_t>(t.pass_after)];
-        t.dir_after = a.direction;
-        t.rate_after_dps = signed_rate(t.pass_after);
-        t.ramp_last = a.cruise_first;
-        if (!a.has_cruise()) t.usable = false;
-      } else {
-        t.ramp_last = m.last;
-        if (m.last + 1 >= pts.size()) t.usable = false;  // the capture ends in motion
-      }
-      if (!t.usable) {
-        t.ramp_first = std::min(t.pivot, t.ramp_first);
-        t.ramp_last = std::max(t.pivot, t.ramp_last == kNoIndex ? t.pivot : t.ramp_last);
-      }
-      seg.transitions.push_back(t);
-    }
-  }
+  for (std::size_t r = 0; r < inner_motion.size(); ++r)
+    add_inner_run(pts, inner_motion, r, opt, seg);
   return seg;
 }
 
