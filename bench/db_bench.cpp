@@ -149,7 +149,7 @@ void BM_HistoryAll100kRuns(benchmark::State& state) { run_history(state, {}); }
 void BM_HistoryNewest50(benchmark::State& state) { run_history(state, {.limit = 50}); }
 void BM_HistoryOneUnit(benchmark::State& state) { run_history(state, {.unit_serial = "SN-42"}); }
 void BM_HistoryFailedSinceNovember(benchmark::State& state) {
-  run_history(state, {.status = RunStatus::failed, .since_utc = "2026-11-01"});
+  run_history(state, {.status = hilt::RunStatus::kFailed, .since_utc = "2026-11-01"});
 }
 BENCHMARK(BM_HistoryAll100kRuns)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HistoryNewest50)->Unit(benchmark::kMillisecond);

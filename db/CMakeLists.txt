@@ -3,7 +3,6 @@ hilt_library(db SOURCES
   sqlite.cpp
   schema.cpp
   process_identity.cpp
-  records.cpp
   statement_cache.cpp
   results_store.cpp
   results_store_writes.cpp
@@ -11,6 +10,7 @@ hilt_library(db SOURCES
   results_store_recovery.cpp
   database_check.cpp
   utc_time.cpp
+  measurement_text.cpp
   formats.cpp
 )
 # SQLite is used only inside db/ (design rule), but sqlite.hpp is included by the tests.

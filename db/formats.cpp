@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "db/measurement_text.hpp"
 #include "db/results_store.hpp"
 
 namespace hilt::db {
@@ -55,17 +56,12 @@ std::string dump(const json& j, int indent) {
 }
 
 std::string limits_text(const Measurement& m) {
-  std::string text;
-  if (m.expected) text = std::string("== ") + (*m.expected ? "true" : "false");
-  if (m.low && m.high) {
-    text += "[" + format_number(*m.low) + ", " + format_number(*m.high) + "]";
-  } else if (m.low) {
-    text += ">= " + format_number(*m.low);
-  } else if (m.high) {
-    text += "<= " + format_number(*m.high);
-  }
+  const std::string text = format_limit(m.low, m.high, m.expected);
   return text.empty() ? "-" : text;
 }
+
+// An empty CSV cell for a value that could not be computed (as the database stores NULL).
+std::string number_cell(double value) { return std::isnan(value) ? "" : format_number(value); }
 
 // Pads to `width` characters (UTF-8 continuation bytes do not count: "±" is one column).
 std::string pad(std::string text, std::size_t width) {
@@ -92,13 +88,6 @@ std::vector<std::string> describe_open(const ResultsStore& store) {
                     " was left running by a process that is gone; marked interrupted");
   }
   return lines;
-}
-
-std::string format_number(double value) {
-  if (std::isnan(value)) return "";
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
 }
 
 std::string csv_field(std::string_view text) {
@@ -262,7 +251,6 @@ void write_run_text(std::ostream& out, const RunRecord& run) {
     for (const MeasurementRecord& record : step.measurements) {
       const Measurement& m = record.measurement;
       std::string value = m.expected ? (m.value != 0 ? "true" : "false") : format_number(m.value);
-      if (value.empty()) value = "NaN";
       if (m.std_error) value += " ± " + format_number(*m.std_error);
       if (!m.unit.empty()) value += " " + escape_control(m.unit);
       out << "  " << pad(escape_control(m.name), 28) << " " << pad(value, 28) << " "
@@ -329,12 +317,12 @@ std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsSt
     store.export_rows(filter, [&](const ExportRow& r) {
       const Measurement& m = r.measurement;
       auto optional_text = [](const std::optional<double>& v) {
-        return v ? format_number(*v) : std::string();
+        return v ? number_cell(*v) : std::string();
       };
       out << r.run << ',' << csv_field(r.unit_serial) << ',' << csv_field(r.station_name) << ','
           << csv_field(r.procedure_name) << ',' << csv_field(r.procedure_version) << ','
           << r.run_start_utc << ',' << to_string(r.run_status) << ',' << r.step_index << ','
-          << csv_field(r.step_name) << ',' << csv_field(m.name) << ',' << format_number(m.value)
+          << csv_field(r.step_name) << ',' << csv_field(m.name) << ',' << number_cell(m.value)
           << ',' << csv_field(m.unit) << ',' << optional_text(m.low) << ',' << optional_text(m.high)
           << ',' << (m.expected ? (*m.expected ? "true" : "false") : "") << ','
           << optional_text(m.std_error) << ',' << to_string(m.verdict) << '\n';

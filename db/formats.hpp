@@ -31,10 +31,8 @@ std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsSt
 // interrupted), one message per line; empty when nothing happened. For stderr.
 std::vector<std::string> describe_open(const ResultsStore& store);
 
-// One CSV field, quoted when needed.
+// One CSV field, quoted when needed. (Numbers and limits: db/measurement_text.hpp.)
 std::string csv_field(std::string_view text);
-// Shortest text that reads back as the same double; "" for NaN (an empty cell).
-std::string format_number(double value);
 // Control characters (and DEL) as \xNN, so that text output cannot be split or recoloured.
 std::string escape_control(std::string_view text);
 

@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/verdict.hpp"
+
 namespace hilt::db {
 
 using StationId = std::int64_t;
@@ -17,21 +19,8 @@ using StepId = std::int64_t;
 using MeasurementId = std::int64_t;
 using ArtifactId = std::int64_t;
 
-// Status of a run. `running` is written before the first motion; `interrupted` is set at a later
-// open when the writer process is gone (see docs/database.md, "interrupted runs").
-enum class RunStatus { running, passed, failed, aborted, error, interrupted };
-// Status of a step. `done` is a completed step that carries no verdict of its own.
-enum class StepStatus { running, passed, failed, done, skipped, aborted, error, interrupted };
-// Verdict of one measurement against its limits; `none` when it has no limit (data only).
-enum class Verdict { pass, fail, none };
-
-std::string_view to_string(RunStatus status) noexcept;
-std::string_view to_string(StepStatus status) noexcept;
-std::string_view to_string(Verdict verdict) noexcept;
-// Throw hilt::InputError listing the valid names.
-RunStatus parse_run_status(std::string_view text);
-StepStatus parse_step_status(std::string_view text);
-Verdict parse_verdict(std::string_view text);
+// Verdicts and statuses are hilt::Verdict, hilt::StepStatus and hilt::RunStatus (core/verdict.hpp),
+// stored as their text.
 
 // A station as its station file describes it. (name, config_sha256) is unique: editing the station
 // file makes a new station row, so each run points at the exact configuration it ran with.
@@ -77,19 +66,19 @@ struct Measurement {
   std::optional<double> high{};
   std::optional<bool> expected{};
   std::optional<double> std_error{};  // standard error of an estimate, same unit as value
-  Verdict verdict = Verdict::none;
+  Verdict verdict = Verdict::kNone;
 };
 
-// The verdict a measurement's limits give its value: none without limits, fail on NaN with limits.
-Verdict judge(double value, std::optional<double> low, std::optional<double> high,
-              std::optional<bool> expected) noexcept;
+// The verdict its limits give the measurement's value (hilt::judge, also visible here).
+using hilt::judge;
 inline Verdict judge(const Measurement& m) noexcept {
-  return judge(m.value, m.low, m.high, m.expected);
+  return hilt::judge(m.value, m.low, m.high, m.expected);
 }
 
-// A file a run produced (capture, report, log), with its size and hash at the time of recording.
+// A file a run produced (a capture, the report), with its size and hash at the time of recording.
 struct Artifact {
-  std::string kind{};  // "capture", "report", "log", ...
+  // to_string(ArtifactKind::...) for the kinds hilt writes (core/artifact_kind.hpp)
+  std::string kind{};
   std::string path{};
   std::int64_t size_bytes = 0;
   std::string sha256{};
@@ -111,7 +100,7 @@ struct RunSummary {
   std::string procedure_name{};
   std::string procedure_version{};
   std::string operator_name{};
-  RunStatus status = RunStatus::running;
+  RunStatus status = RunStatus::kRunning;
   std::string reason{};
   int pass_count = 0;  // measurements by verdict
   int fail_count = 0;
@@ -131,7 +120,7 @@ struct StepRecord {
   std::string name{};
   std::string start_utc{};
   std::string end_utc{};  // empty while running or when interrupted
-  StepStatus status = StepStatus::running;
+  StepStatus status = StepStatus::kRunning;
   std::string message{};
   std::vector<MeasurementRecord> measurements{};
 };
@@ -172,7 +161,7 @@ struct ExportRow {
   std::string procedure_name{};
   std::string procedure_version{};
   std::string run_start_utc{};
-  RunStatus run_status = RunStatus::running;
+  RunStatus run_status = RunStatus::kRunning;
   int step_index = 0;
   std::string step_name{};
   Measurement measurement{};

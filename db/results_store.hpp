@@ -8,8 +8,8 @@
 //   RunId run = store.begin_run({.unit = store.upsert_unit(unit), .station = ..., ...});
 //   StepId step = store.begin_step(run, 0, "attitude ENU");
 //   store.add_measurement(run, step, {.name = "dt_ge", .value = 3.5e-4, .unit = "s", ...});
-//   store.finish_step(step, StepStatus::passed, "");
-//   store.finish_run(run, RunStatus::passed, "");
+//   store.finish_step(step, StepStatus::kPassed, "");
+//   store.finish_run(run, RunStatus::kPassed, "");
 // Errors throw hilt::db::DbError (a hilt::Error) whose message names the database file.
 #include <filesystem>
 #include <functional>

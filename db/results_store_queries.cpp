@@ -61,7 +61,7 @@ Measurement read_measurement(const Statement& row, int first) {
 // The verdict counts of a run are settled in its row when it ends (schema version 3); while it
 // is running they are counted from its measurements.
 void count_verdicts(StatementCache& cached, RunSummary& summary) {
-  if (summary.status != RunStatus::running) return;
+  if (summary.status != RunStatus::kRunning) return;
   Lease q(
       cached("SELECT COALESCE(SUM(verdict = 'pass'), 0), COALESCE(SUM(verdict = 'fail'), 0), "
              "COALESCE(SUM(verdict = 'none'), 0) FROM measurements WHERE run_id = ?"));

@@ -70,7 +70,7 @@ StepId ResultsStore::begin_step(RunId run, int index, std::string_view name,
 
 void ResultsStore::finish_step(StepId step, StepStatus status, std::string_view message,
                                std::string_view end_utc) {
-  if (status == StepStatus::running) {
+  if (status == StepStatus::kRunning) {
     throw DbError("database " + path().string() + ": finish_step(" + std::to_string(step) +
                   ") with status running");
   }
@@ -136,7 +136,7 @@ void ResultsStore::finish_artifact(ArtifactId artifact, std::int64_t size_bytes,
 
 void ResultsStore::finish_run(RunId run, RunStatus status, std::string_view reason,
                               std::string_view end_utc) {
-  if (status == RunStatus::running) {
+  if (status == RunStatus::kRunning) {
     throw DbError("database " + path().string() + ": finish_run(" + std::to_string(run) +
                   ") with status running");
   }

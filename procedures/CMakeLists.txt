@@ -10,6 +10,7 @@ endforeach()
 configure_file(builtin_procedures.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_procedures.cpp @ONLY)
 
 hilt_library(procedures SOURCES
+  measurement_names.cpp
   measurements.cpp
   loader.cpp
   scheme_timing.cpp

@@ -10,38 +10,6 @@
 
 namespace hilt::procedures {
 
-std::string_view to_string(StepStatus status) noexcept {
-  switch (status) {
-    case StepStatus::kPassed:
-      return "passed";
-    case StepStatus::kFailed:
-      return "failed";
-    case StepStatus::kDone:
-      return "done";
-    case StepStatus::kSkipped:
-      return "skipped";
-    case StepStatus::kAborted:
-      return "aborted";
-    case StepStatus::kError:
-      return "error";
-  }
-  return "error";
-}
-
-std::string_view to_string(RunStatus status) noexcept {
-  switch (status) {
-    case RunStatus::kPassed:
-      return "passed";
-    case RunStatus::kFailed:
-      return "failed";
-    case RunStatus::kAborted:
-      return "aborted";
-    case RunStatus::kError:
-      return "error";
-  }
-  return "error";
-}
-
 namespace {
 
 using turntable::Axis;
@@ -277,12 +245,14 @@ class Engine {
     const double roll = std::atan2(roll_sin, roll_cos) * 180 / M_PI;
     pitch /= static_cast<double>(samples.size());
     MeasuredSet set;
-    set.add("heading_error_deg", wrap180(heading - a.heading_deg), "deg");
-    set.add("pitch_error_deg", pitch - a.pitch_deg, "deg");
-    set.add("roll_error_deg", wrap180(roll - a.roll_deg), "deg");
+    set.add(measurement::kHeadingError, wrap180(heading - a.heading_deg));
+    set.add(measurement::kPitchError, pitch - a.pitch_deg);
+    set.add(measurement::kRollError, wrap180(roll - a.roll_deg));
     std::vector<Limit> limits;
-    for (const char* name : {"heading_error_deg", "pitch_error_deg", "roll_error_deg"})
-      limits.push_back({name, -a.tolerance_deg, a.tolerance_deg, std::nullopt, {}, {}});
+    for (const MeasurementInfo& m :
+         {measurement::kHeadingError, measurement::kPitchError, measurement::kRollError})
+      limits.push_back(
+          {std::string(m.name), -a.tolerance_deg, a.tolerance_deg, std::nullopt, {}, {}});
     result.measurements = judge_all(set, limits);
     result.status =
         overall(result.measurements) == Verdict::kFail ? StepStatus::kFailed : StepStatus::kPassed;
@@ -314,9 +284,9 @@ class Engine {
     const bool verify = compensated_;
     int& count = verify ? verify_captures_ : measure_captures_;
     ++count;
-    std::string name = verify ? "capture-verify" : "capture";
+    capture_kind_ = verify ? ArtifactKind::kVerifyCapture : ArtifactKind::kCapture;
+    std::string name(to_string(capture_kind_));  // capture.rins, capture-verify-2.rins, ...
     if (count > 1) name += "-" + std::to_string(count);
-    capture_kind_ = verify ? "capture-verify" : "capture";
     const std::filesystem::path path = options_.capture_dir / (name + ".rins");
     unit_.open_capture(path);
     recorder_.begin_artifact(capture_kind_, path);
@@ -381,13 +351,13 @@ class Engine {
     // The live link statistics of the phase replace those of the file analysis, which has no
     // notion of frames lost before the first or after the last frame it sees.
     std::erase_if(set.values, [](const Measured& m) {
-      return m.name == "nav_frames" || m.name == "frame_loss_pct" || m.name == "crc_error_pct" ||
-             m.name == "counter_gaps";
+      return m.name == measurement::kNavFrames.name || m.name == measurement::kFrameLossPct.name ||
+             m.name == measurement::kCrcErrorPct.name || m.name == measurement::kCounterGaps.name;
     });
-    set.add("nav_frames", static_cast<double>(stats.nav), "");
-    set.add("frame_loss_pct", stats.frame_loss_pct(), "%");
-    set.add("crc_error_pct", stats.crc_error_pct(), "%");
-    set.add("counter_gaps", static_cast<double>(stats.counter_gaps), "");
+    set.add(measurement::kNavFrames, static_cast<double>(stats.nav));
+    set.add(measurement::kFrameLossPct, stats.frame_loss_pct());
+    set.add(measurement::kCrcErrorPct, stats.crc_error_pct());
+    set.add(measurement::kCounterGaps, static_cast<double>(stats.counter_gaps));
     return set;
   }
 
@@ -409,8 +379,8 @@ class Engine {
   }
 
   void run(const CompensateStep&, StepResult& result) {
-    const Measured* ge = last_estimate_.find("dt_ge_s");
-    const Measured* ga = last_estimate_.find("dt_ga_s");
+    const Measured* ge = last_estimate_.find(measurement::kDtGe.name);
+    const Measured* ga = last_estimate_.find(measurement::kDtGa.name);
     compensated_ = true;
     if (!ge || !ga || std::isnan(ge->value) || std::isnan(ga->value)) {
       result.status = StepStatus::kFailed;
@@ -429,8 +399,8 @@ class Engine {
     command(rins::SetCompensation{ge->value, ga->value});
     compensation_applied_ = true;
     MeasuredSet set;
-    set.add("encoder_delay_s", ge->value, "s");
-    set.add("accel_delay_s", ga->value, "s");
+    set.add(measurement::kEncoderDelay, ge->value);
+    set.add(measurement::kAccelDelay, ga->value);
     result.measurements = judge_all(set, {});
     result.status = StepStatus::kDone;
     std::ostringstream msg;
@@ -483,9 +453,9 @@ class Engine {
   bool compensated_ = false;
   bool compensation_applied_ = false;
   int measure_captures_ = 0, verify_captures_ = 0;
-  std::string capture_kind_;
+  ArtifactKind capture_kind_ = ArtifactKind::kCapture;
   MeasuredSet last_estimate_;
-  std::vector<std::pair<std::string, std::filesystem::path>> new_artifacts_;
+  std::vector<std::pair<ArtifactKind, std::filesystem::path>> new_artifacts_;
 };
 
 }  // namespace

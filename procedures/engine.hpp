@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "core/artifact_kind.hpp"
 #include "core/error.hpp"
+#include "core/verdict.hpp"
 #include "procedures/measurements.hpp"
 #include "procedures/procedure.hpp"
 #include "procedures/rig.hpp"
@@ -16,10 +18,8 @@
 
 namespace hilt::procedures {
 
-enum class StepStatus { kPassed, kFailed, kDone, kSkipped, kAborted, kError };
-enum class RunStatus { kPassed, kFailed, kAborted, kError };
-std::string_view to_string(StepStatus status) noexcept;
-std::string_view to_string(RunStatus status) noexcept;
+// A step ends kPassed, kFailed, kDone, kSkipped, kAborted or kError, a run kPassed, kFailed,
+// kAborted or kError (hilt::StepStatus, hilt::RunStatus in core/verdict.hpp).
 
 // Where the engine's records go (the results database in hilt; a test double in tests). Each call
 // is committed when it returns, so a killed run keeps everything recorded before.
@@ -31,9 +31,9 @@ class Recorder {
   virtual void add_measurement(std::int64_t step, const Judged& judged) = 0;
   // A file is being written (a capture as it opens): recorded at once so that a run killed before
   // it closes still names its raw data. add_artifact for the same path completes it.
-  virtual void begin_artifact(const std::string& kind, const std::filesystem::path& path) = 0;
-  // kind: "capture" (before compensation), "capture-verify" (after); the file is complete.
-  virtual void add_artifact(const std::string& kind, const std::filesystem::path& path) = 0;
+  virtual void begin_artifact(ArtifactKind kind, const std::filesystem::path& path) = 0;
+  // kind: kCapture (before compensation), kVerifyCapture (after); the file is complete.
+  virtual void add_artifact(ArtifactKind kind, const std::filesystem::path& path) = 0;
 };
 
 struct ProgressUpdate {
@@ -95,7 +95,7 @@ struct RunResult {
   RunStatus status = RunStatus::kPassed;
   std::string reason;  // why it failed or aborted
   std::vector<StepResult> steps;
-  std::vector<std::pair<std::string, std::filesystem::path>> artifacts;  // kind, path
+  std::vector<std::pair<ArtifactKind, std::filesystem::path>> artifacts;
 };
 
 // An abort of the run (signal, fault, lost link, timeout, operator): the run ends `aborted`.

@@ -243,7 +243,7 @@ std::optional<Limit> parse_limit(Validator& v, const YAML::Node& node, const std
   const std::optional<std::string> name = v.string(node, "measurement", what, true);
   if (!name) return std::nullopt;
   limit.name = *name;
-  const MeasurementInfo* info = find_analysis_measurement(*name);
+  const MeasurementInfo* info = find_limitable_measurement(*name);
   if (!info) {
     v.problem(node["measurement"],
               what + ": unknown measurement '" + *name + "' (see docs/procedures.md for the list)");

@@ -6,12 +6,11 @@
 #include <string_view>
 #include <vector>
 
+#include "core/verdict.hpp"
+#include "procedures/measurement_names.hpp"
 #include "procedures/procedure.hpp"
 
 namespace hilt::procedures {
-
-enum class Verdict { kPass, kFail, kNone };  // kNone: data only, no limit
-std::string_view to_string(Verdict verdict) noexcept;
 
 struct Measured {
   std::string name;
@@ -38,25 +37,19 @@ struct MeasuredSet {
 
   // Why `name` is absent: its own reason if one was given, else all the general ones.
   std::string why_missing(std::string_view name) const;
-  void set_missing(std::initializer_list<const char*> names, const std::string& reason);
+  void set_missing(std::initializer_list<MeasurementInfo> names, const std::string& reason);
 
   const Measured* find(std::string_view name) const noexcept;
-  void add(std::string name, double value, std::string unit,
+  // A measurement of the table (measurement_names.hpp), in its unit.
+  void add(const MeasurementInfo& info, double value,
            std::optional<double> std_error = std::nullopt);
-  void add_bool(std::string name, bool value);
+  void add_bool(const MeasurementInfo& info, bool value);
+  // Data named outside the table (the per-rate stairs: stair_at_rate_name).
+  void add_data(std::string name, double value, std::string unit,
+                std::optional<double> std_error = std::nullopt);
 };
 
-// Names a limit may refer to, with their units (validated at load time).
-struct MeasurementInfo {
-  std::string_view name;
-  std::string_view unit;
-  bool is_bool;
-  std::string_view meaning;
-};
-const std::vector<MeasurementInfo>& analysis_measurements();
-const MeasurementInfo* find_analysis_measurement(std::string_view name) noexcept;
-
-// Verdict of one value against one limit (NaN fails a numeric limit).
+// Verdict of one value against one limit (hilt::judge: NaN fails any limit).
 Verdict judge_value(const Limit& limit, double value) noexcept;
 
 // Judges `set` against `limits`: every limited measurement gets its verdict (a limit on a missing

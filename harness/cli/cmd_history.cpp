@@ -33,7 +33,7 @@ Action setup(CLI::App& sub) {
   return [options]() {
     db::HistoryFilter filter;
     filter.unit_serial = options->unit;
-    if (options->status) filter.status = db::parse_run_status(*options->status);
+    if (options->status) filter.status = parse_run_status(*options->status);
     if (options->since) filter.since_utc = db::normalize_utc(*options->since);
     filter.limit = options->limit;
     db::ResultsStore store = db::open_existing(db::resolve_database_path(options->db));

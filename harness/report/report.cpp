@@ -38,18 +38,6 @@ std::string now_utc() {
   return buffer;
 }
 
-ReportVerdict to_report_verdict(db::Verdict v) {
-  switch (v) {
-    case db::Verdict::pass:
-      return ReportVerdict::pass;
-    case db::Verdict::fail:
-      return ReportVerdict::fail;
-    case db::Verdict::none:
-      return ReportVerdict::none;
-  }
-  return ReportVerdict::none;
-}
-
 // The file an artifact path names: as given (absolute, or relative to the base directory), else
 // relative to the database's directory. nullopt when neither exists.
 std::optional<fs::path> resolve_artifact(const std::string& recorded, const fs::path& db_path,
@@ -85,7 +73,7 @@ ReportTraceability traceability(const db::RunRecord& r) {
   t.operator_name = r.summary.operator_name;
   t.start_utc = r.summary.start_utc;
   t.end_utc = r.summary.end_utc;
-  t.status = std::string(db::to_string(r.summary.status));
+  t.status = std::string(to_string(r.summary.status));
   t.reason = r.summary.reason;
   return t;
 }
@@ -223,11 +211,11 @@ ReportData build_run_report(const db::ResultsStore& store, db::RunId run,
 
   for (const db::StepRecord& s : record.steps) {
     data.steps.push_back(
-        {s.index, s.name, std::string(db::to_string(s.status)), s.start_utc, s.end_utc, s.message});
+        {s.index, s.name, std::string(to_string(s.status)), s.start_utc, s.end_utc, s.message});
     for (const db::MeasurementRecord& mr : s.measurements) {
       const db::Measurement& m = mr.measurement;
       data.measurements.push_back({s.index, s.name, m.name, m.value, m.std_error, m.unit, m.low,
-                                   m.high, m.expected, to_report_verdict(m.verdict)});
+                                   m.high, m.expected, m.verdict});
     }
   }
   for (const db::ArtifactRecord& a : record.artifacts) {
@@ -236,16 +224,16 @@ ReportData build_run_report(const db::ResultsStore& store, db::RunId run,
   }
 
   switch (record.summary.status) {
-    case db::RunStatus::running:
+    case RunStatus::kRunning:
       data.warnings.push_back(
           "The run is still running (or its process died and no later open of the database has "
           "marked it interrupted yet): this report shows what was committed so far.");
       break;
-    case db::RunStatus::interrupted:
-    case db::RunStatus::aborted:
-    case db::RunStatus::error:
+    case RunStatus::kInterrupted:
+    case RunStatus::kAborted:
+    case RunStatus::kError:
       data.warnings.push_back("The run did not complete (" +
-                              std::string(db::to_string(record.summary.status)) +
+                              std::string(to_string(record.summary.status)) +
                               "): the verdict covers only the steps that finished.");
       break;
     default:
@@ -253,10 +241,12 @@ ReportData build_run_report(const db::ResultsStore& store, db::RunId run,
   }
 
   EstimatorResults before_results, after_results;
-  const std::vector<AnalysedCapture> before = analyse_captures(
-      record, kCaptureArtifact, store.path(), options, data.warnings, before_results);
-  const std::vector<AnalysedCapture> after = analyse_captures(
-      record, kVerifyCaptureArtifact, store.path(), options, data.warnings, after_results);
+  const std::vector<AnalysedCapture> before =
+      analyse_captures(record, to_string(ArtifactKind::kCapture), store.path(), options,
+                       data.warnings, before_results);
+  const std::vector<AnalysedCapture> after =
+      analyse_captures(record, to_string(ArtifactKind::kVerifyCapture), store.path(), options,
+                       data.warnings, after_results);
   if (before.empty() && after.empty()) {
     data.warnings.push_back("No capture of this run could be read: the report has no plots.");
   }
@@ -279,7 +269,9 @@ fs::path default_report_dir(const db::ResultsStore& store, db::RunId run,
                             const ReportOptions& options) {
   const db::RunRecord record = store.run(run);
   for (const db::ArtifactRecord& a : record.artifacts) {
-    if (a.artifact.kind != kCaptureArtifact && a.artifact.kind != kVerifyCaptureArtifact) continue;
+    if (a.artifact.kind != to_string(ArtifactKind::kCapture) &&
+        a.artifact.kind != to_string(ArtifactKind::kVerifyCapture))
+      continue;
     if (auto file = resolve_artifact(a.artifact.path, store.path(), options)) {
       return file->parent_path().empty() ? fs::current_path() : file->parent_path();
     }
@@ -318,10 +310,11 @@ fs::path write_run_report(db::ResultsStore& store, db::RunId run, const fs::path
   const db::RunRecord record = store.run(run);
   const db::ArtifactRecord* newest = nullptr;
   for (const db::ArtifactRecord& a : record.artifacts) {
-    if (a.artifact.kind == kReportArtifact && a.artifact.path == path.string()) newest = &a;
+    if (a.artifact.kind == to_string(ArtifactKind::kReport) && a.artifact.path == path.string())
+      newest = &a;
   }
   if (newest == nullptr || newest->artifact.sha256 != sha) {
-    store.add_artifact(run, {std::string(kReportArtifact), path.string(),
+    store.add_artifact(run, {std::string(to_string(ArtifactKind::kReport)), path.string(),
                              static_cast<std::int64_t>(html.size()), sha});
   }
   return path;

@@ -7,16 +7,11 @@
 #include <string>
 #include <string_view>
 
+#include "core/artifact_kind.hpp"
 #include "db/results_store.hpp"
 #include "harness/report/report_data.hpp"
 
 namespace hilt::harness {
-
-// Artifact kinds (agreed with procedures/): measurement captures before compensation, the
-// verification capture after compensation, and the report itself.
-inline constexpr std::string_view kCaptureArtifact = "capture";
-inline constexpr std::string_view kVerifyCaptureArtifact = "capture-verify";
-inline constexpr std::string_view kReportArtifact = "report";
 
 struct ReportOptions {
   // Relative artifact paths are looked up against this directory (empty: the current one), then

@@ -7,11 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "core/verdict.hpp"
 #include "harness/report/svg_plot.hpp"
 
 namespace hilt::harness {
-
-enum class ReportVerdict { pass, fail, none };
 
 struct ReportMeasurement {
   int step_index = 0;
@@ -23,7 +22,7 @@ struct ReportMeasurement {
   std::optional<double> low;
   std::optional<double> high;
   std::optional<bool> expected;  // boolean limits: value is 1 or 0
-  ReportVerdict verdict = ReportVerdict::none;
+  Verdict verdict = Verdict::kNone;
 };
 
 struct ReportStep {

@@ -1,7 +1,6 @@
 #include "harness/report/report_html.hpp"
 
-#include <cmath>
-#include <cstdio>
+#include "db/measurement_text.hpp"
 
 namespace hilt::harness {
 namespace {
@@ -37,33 +36,13 @@ footer { margin-top: 30px; font-size: 11px; color: #777; }
 
 std::string esc(const std::string& text) { return escape_xml(text); }
 
-std::string format_number(double value, int significant) {
-  if (std::isnan(value)) return "NaN";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.*g", significant, value);
-  return buffer;
-}
-
-const char* verdict_class(ReportVerdict v) {
+const char* verdict_text(Verdict v) {
   switch (v) {
-    case ReportVerdict::pass:
-      return "pass";
-    case ReportVerdict::fail:
-      return "fail";
-    case ReportVerdict::none:
-      return "none";
-  }
-  return "none";
-}
-
-const char* verdict_text(ReportVerdict v) {
-  switch (v) {
-    case ReportVerdict::pass:
+    case Verdict::kPass:
       return "PASS";
-    case ReportVerdict::fail:
+    case Verdict::kFail:
       return "FAIL";
-    case ReportVerdict::none:
+    case Verdict::kNone:
       return "data";
   }
   return "data";
@@ -91,7 +70,7 @@ void render_banner(std::string& out, const ReportData& data) {
     out += "<span class=\"reason\">" + esc(data.trace.reason) + "</span>";
   int pass = 0, fail = 0, none = 0;
   for (const ReportMeasurement& m : data.measurements) {
-    (m.verdict == ReportVerdict::pass ? pass : m.verdict == ReportVerdict::fail ? fail : none)++;
+    (m.verdict == Verdict::kPass ? pass : m.verdict == Verdict::kFail ? fail : none)++;
   }
   out += "<span class=\"reason\">" + std::to_string(pass) + " limits passed, " +
          std::to_string(fail) + " failed, " + std::to_string(none) +
@@ -152,7 +131,7 @@ void render_measurements(std::string& out, const ReportData& data) {
     out += "<tr><td>" + std::to_string(m.step_index) + " " + esc(m.step_name) + "</td><td>" +
            esc(m.name) + "</td><td class=\"num\">" + esc(format_value(m)) + "</td><td>" +
            esc(m.unit) + "</td><td class=\"num\">" + esc(format_limits(m)) + "</td><td class=\"" +
-           verdict_class(m.verdict) + "\">" + verdict_text(m.verdict) + "</td></tr>\n";
+           std::string(to_string(m.verdict)) + "\">" + verdict_text(m.verdict) + "</td></tr>\n";
   }
   out += "</table>\n";
 }
@@ -191,12 +170,7 @@ void render_section(std::string& out, const ReportSection& section) {
 }  // namespace
 
 std::string format_limits(const ReportMeasurement& m) {
-  if (m.expected) return std::string("= ") + (*m.expected ? "true" : "false");
-  if (m.low && m.high)
-    return "[" + format_number(*m.low, 6) + ", " + format_number(*m.high, 6) + "]";
-  if (m.low) return "\u2265 " + format_number(*m.low, 6);
-  if (m.high) return "\u2264 " + format_number(*m.high, 6);
-  return "";
+  return db::format_limit(m.low, m.high, m.expected);
 }
 
 std::string format_value(const ReportMeasurement& m) {
@@ -204,8 +178,8 @@ std::string format_value(const ReportMeasurement& m) {
     if (m.value == 1) return "true";
     if (m.value == 0) return "false";
   }
-  std::string text = format_number(m.value, 6);
-  if (m.std_error) text += " \u00b1 " + format_number(*m.std_error, 2);
+  std::string text = db::format_number(m.value, 6);
+  if (m.std_error) text += " \u00b1 " + db::format_number(*m.std_error, 2);
   return text;
 }
 

@@ -4,52 +4,6 @@
 
 namespace hilt::harness::run {
 
-db::StepStatus to_db(procedures::StepStatus status) noexcept {
-  using S = procedures::StepStatus;
-  switch (status) {
-    case S::kPassed:
-      return db::StepStatus::passed;
-    case S::kFailed:
-      return db::StepStatus::failed;
-    case S::kDone:
-      return db::StepStatus::done;
-    case S::kSkipped:
-      return db::StepStatus::skipped;
-    case S::kAborted:
-      return db::StepStatus::aborted;
-    case S::kError:
-      return db::StepStatus::error;
-  }
-  return db::StepStatus::error;
-}
-
-db::RunStatus to_db(procedures::RunStatus status) noexcept {
-  using S = procedures::RunStatus;
-  switch (status) {
-    case S::kPassed:
-      return db::RunStatus::passed;
-    case S::kFailed:
-      return db::RunStatus::failed;
-    case S::kAborted:
-      return db::RunStatus::aborted;
-    case S::kError:
-      return db::RunStatus::error;
-  }
-  return db::RunStatus::error;
-}
-
-db::Verdict to_db(procedures::Verdict verdict) noexcept {
-  switch (verdict) {
-    case procedures::Verdict::kPass:
-      return db::Verdict::pass;
-    case procedures::Verdict::kFail:
-      return db::Verdict::fail;
-    case procedures::Verdict::kNone:
-      return db::Verdict::none;
-  }
-  return db::Verdict::none;
-}
-
 db::Measurement to_db(const procedures::Judged& j) {
   db::Measurement m;
   m.name = j.measured.name;
@@ -59,7 +13,7 @@ db::Measurement to_db(const procedures::Judged& j) {
   m.high = j.high;
   m.expected = j.expected;
   m.std_error = j.measured.std_error;
-  m.verdict = to_db(j.verdict);
+  m.verdict = j.verdict;
   return m;
 }
 
@@ -67,9 +21,8 @@ std::int64_t DbRecorder::begin_step(int index, const std::string& name) {
   return store_.begin_step(run_, index, name);
 }
 
-void DbRecorder::finish_step(std::int64_t step, procedures::StepStatus status,
-                             const std::string& message) {
-  store_.finish_step(step, to_db(status), message);
+void DbRecorder::finish_step(std::int64_t step, StepStatus status, const std::string& message) {
+  store_.finish_step(step, status, message);
 }
 
 void DbRecorder::add_measurement(std::int64_t step, const procedures::Judged& judged) {
@@ -84,14 +37,14 @@ std::string recorded_path(const std::filesystem::path& path) {
 }
 }  // namespace
 
-void DbRecorder::begin_artifact(const std::string& kind, const std::filesystem::path& path) {
+void DbRecorder::begin_artifact(ArtifactKind kind, const std::filesystem::path& path) {
   const std::string recorded = recorded_path(path);
-  begun_[recorded] = store_.begin_artifact(run_, kind, recorded);
+  begun_[recorded] = store_.begin_artifact(run_, to_string(kind), recorded);
 }
 
-void DbRecorder::add_artifact(const std::string& kind, const std::filesystem::path& path) {
+void DbRecorder::add_artifact(ArtifactKind kind, const std::filesystem::path& path) {
   db::Artifact artifact;
-  artifact.kind = kind;
+  artifact.kind = to_string(kind);
   artifact.path = recorded_path(path);
   std::error_code ec;
   artifact.size_bytes = static_cast<std::int64_t>(std::filesystem::file_size(path, ec));

@@ -9,9 +9,6 @@
 
 namespace hilt::harness::run {
 
-db::StepStatus to_db(procedures::StepStatus status) noexcept;
-db::RunStatus to_db(procedures::RunStatus status) noexcept;
-db::Verdict to_db(procedures::Verdict verdict) noexcept;
 db::Measurement to_db(const procedures::Judged& judged);
 
 class DbRecorder final : public procedures::Recorder {
@@ -19,14 +16,13 @@ class DbRecorder final : public procedures::Recorder {
   DbRecorder(db::ResultsStore& store, db::RunId run) : store_(store), run_(run) {}
 
   std::int64_t begin_step(int index, const std::string& name) override;
-  void finish_step(std::int64_t step, procedures::StepStatus status,
-                   const std::string& message) override;
+  void finish_step(std::int64_t step, StepStatus status, const std::string& message) override;
   void add_measurement(std::int64_t step, const procedures::Judged& judged) override;
   // An incomplete artifact row at once (size 0, no hash).
-  void begin_artifact(const std::string& kind, const std::filesystem::path& path) override;
+  void begin_artifact(ArtifactKind kind, const std::filesystem::path& path) override;
   // Records the file's size and sha256 as it is now (the capture is complete): completes the row
   // begun for the same path, or adds one.
-  void add_artifact(const std::string& kind, const std::filesystem::path& path) override;
+  void add_artifact(ArtifactKind kind, const std::filesystem::path& path) override;
 
  private:
   db::ResultsStore& store_;

@@ -71,12 +71,11 @@ void ProgressDisplay::update(const procedures::ProgressUpdate& u) {
   draw(u);
 }
 
-void ProgressDisplay::step_finished(const procedures::ProgressUpdate& u,
-                                    procedures::StepStatus status, const std::string& message) {
+void ProgressDisplay::step_finished(const procedures::ProgressUpdate& u, StepStatus status,
+                                    const std::string& message) {
   clear_line();
   std::fprintf(out_, "hilt run: step %d/%d: %s: %s (%s rig time)%s%s\n", u.step_index + 1,
-               u.step_count, u.step_name.c_str(),
-               std::string(procedures::to_string(status)).c_str(),
+               u.step_count, u.step_name.c_str(), std::string(to_string(status)).c_str(),
                format_duration(u.done_s).c_str(), message.empty() ? "" : ": ", message.c_str());
   std::fflush(out_);
 }

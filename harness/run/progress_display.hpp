@@ -16,7 +16,7 @@ class ProgressDisplay final : public procedures::Progress {
 
   void step_started(const procedures::ProgressUpdate& u) override;
   void update(const procedures::ProgressUpdate& u) override;
-  void step_finished(const procedures::ProgressUpdate& u, procedures::StepStatus status,
+  void step_finished(const procedures::ProgressUpdate& u, StepStatus status,
                      const std::string& message) override;
   void message(const std::string& text) override;
 

@@ -6,11 +6,11 @@
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
-#include <sstream>
 
 #include "core/error.hpp"
 #include "core/stop_signals.hpp"
 #include "core/version.hpp"
+#include "db/measurement_text.hpp"
 #include "harness/run/analysis.hpp"
 #include "harness/run/db_recorder.hpp"
 #include "harness/run/hardware_rig.hpp"
@@ -35,30 +35,17 @@ bool is_simulated(const Station& station) {
   return station.turntable.kind == TurntableKind::kSimulated || station.unit_link == "sim";
 }
 
+// The table's value: 4 significant digits, as a test engineer reads it (hilt show has them all).
 std::string format_value(const procedures::Judged& j) {
-  std::ostringstream out;
-  if (std::isnan(j.measured.value)) return "-";
-  if (j.measured.is_bool) return j.measured.value != 0 ? "true" : "false";
-  out << std::setprecision(4) << j.measured.value;
-  if (!j.measured.unit.empty()) out << ' ' << j.measured.unit;
-  return out.str();
+  if (j.measured.is_bool && !std::isnan(j.measured.value))
+    return j.measured.value != 0 ? "true" : "false";
+  std::string text = db::format_number(j.measured.value, 4);
+  if (!j.measured.unit.empty()) text += " " + j.measured.unit;
+  return text;
 }
 
 std::string format_limit(const procedures::Judged& j) {
-  std::ostringstream out;
-  out << std::setprecision(3);
-  if (j.expected) {
-    out << "= " << (*j.expected ? "true" : "false");
-  } else if (j.low && j.high && *j.low == -*j.high) {
-    out << "|x| <= " << *j.high;
-  } else if (j.low && j.high) {
-    out << *j.low << " .. " << *j.high;
-  } else if (j.high) {
-    out << "<= " << *j.high;
-  } else if (j.low) {
-    out << ">= " << *j.low;
-  }
-  return out.str();
+  return db::format_limit(j.low, j.high, j.expected);
 }
 
 // Next to the database: hilt.db -> hilt-runs/run-<id>/ (another database, another folder). A
@@ -86,7 +73,7 @@ void print_verdict_table(const procedures::RunResult& result, std::ostream& out)
   std::size_t step_w = 4, name_w = 11, value_w = 5, limit_w = 5;
   for (const procedures::StepResult& s : result.steps)
     for (const procedures::Judged& j : s.measurements) {
-      if (j.verdict == procedures::Verdict::kNone) continue;
+      if (j.verdict == Verdict::kNone) continue;
       step_w = std::max(step_w, s.name.size());
       name_w = std::max(name_w, j.measured.name.size());
       value_w = std::max(value_w, format_value(j).size());
@@ -102,10 +89,9 @@ void print_verdict_table(const procedures::RunResult& result, std::ostream& out)
   row("step", "measurement", "value", "limit", "verdict");
   for (const procedures::StepResult& s : result.steps) {
     for (const procedures::Judged& j : s.measurements) {
-      if (j.verdict == procedures::Verdict::kNone) continue;
-      std::string verdict = j.verdict == procedures::Verdict::kPass ? "pass" : "FAIL";
-      if (!j.note.empty() && j.verdict == procedures::Verdict::kFail)
-        verdict += " (" + j.note + ")";
+      if (j.verdict == Verdict::kNone) continue;
+      std::string verdict = j.verdict == Verdict::kPass ? "pass" : "FAIL";
+      if (!j.note.empty() && j.verdict == Verdict::kFail) verdict += " (" + j.note + ")";
       row(s.name, j.measured.name, format_value(j), format_limit(j), verdict);
     }
   }
@@ -182,10 +168,10 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
     outcome.result = procedures::run_procedure(procedure, *rig, recorder, progress, options);
   } catch (const std::exception& e) {
     // The recorder itself failed (the rig is already safe): record what we can.
-    outcome.result.status = procedures::RunStatus::kError;
+    outcome.result.status = RunStatus::kError;
     outcome.result.reason = e.what();
   }
-  store.finish_run(outcome.run, to_db(outcome.result.status), outcome.result.reason);
+  store.finish_run(outcome.run, outcome.result.status, outcome.result.reason);
 
   // 6. Report and verdict.
   if (request.report_writer) {
@@ -201,25 +187,27 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
   print_verdict_table(outcome.result, out);
   out << '\n';
   switch (outcome.result.status) {
-    case procedures::RunStatus::kPassed:
+    case RunStatus::kPassed:
       out << "PASS\n";
       outcome.exit_code = 0;
       break;
-    case procedures::RunStatus::kFailed:
+    case RunStatus::kFailed:
       out << "FAIL: " << outcome.result.reason << '\n';
       outcome.exit_code = 1;
       break;
-    case procedures::RunStatus::kAborted:
+    case RunStatus::kAborted:
       out << "ABORTED: " << outcome.result.reason << '\n';
       outcome.exit_code = 2;
       break;
-    case procedures::RunStatus::kError:
+    case RunStatus::kError:
+    case RunStatus::kRunning:  // the engine never ends a run running or interrupted
+    case RunStatus::kInterrupted:
       out << "ERROR: " << outcome.result.reason << '\n';
       outcome.exit_code = 2;
       break;
   }
   for (const auto& [kind, path] : outcome.result.artifacts)
-    out << kind << ": " << path.string() << '\n';
+    out << to_string(kind) << ": " << path.string() << '\n';
   if (outcome.report) out << "report: " << outcome.report->string() << '\n';
   out << "database: " << store.path().string() << " (hilt show " << outcome.run << ")\n";
   return outcome;

@@ -1,5 +1,6 @@
 hilt_test(db_tests
   SOURCES sqlite_test.cpp schema_test.cpp results_store_test.cpp formats_test.cpp
+          measurement_text_test.cpp
           concurrency_test.cpp crash_test.cpp cli_test.cpp
   LIBS hilt::db nlohmann_json::nlohmann_json)
 # cli_test runs the hilt executable.

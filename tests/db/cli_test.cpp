@@ -46,9 +46,9 @@ class Cli : public ::testing::Test {
                            .unit = "s",
                            .low = -2e-3,
                            .high = 2e-3,
-                           .verdict = Verdict::pass});
-    store.finish_step(step, StepStatus::passed, "");
-    store.finish_run(run_, RunStatus::passed, "");
+                           .verdict = Verdict::kPass});
+    store.finish_step(step, StepStatus::kPassed, "");
+    store.finish_run(run_, RunStatus::kPassed, "");
   }
 
   // Runs `hilt ARGS` with the given environment prefix; arguments are passed unquoted.

@@ -85,8 +85,8 @@ TEST(Concurrency, ReadersDuringWritesNeverBreakTheWriter) {
     writer.add_measurement(run, step, {.name = "m" + std::to_string(i), .value = i * 0.5});
     ++written;
   }
-  writer.finish_step(step, StepStatus::done, "");
-  writer.finish_run(run, RunStatus::passed, "");
+  writer.finish_step(step, StepStatus::kDone, "");
+  writer.finish_run(run, RunStatus::kPassed, "");
   done = true;
   store_reader.join();
   slow_reader.join();
@@ -115,7 +115,7 @@ TEST(Concurrency, TwoWritersTakeTurnsThroughTheBusyTimeout) {
       const RunId run = store.begin_run(testing::sample_run_start(store, serial));
       const StepId step = store.begin_step(run, 0, "capture");
       for (int i = 0; i < kPerWriter; ++i) store.add_measurement(run, step, {.name = "m"});
-      store.finish_run(run, RunStatus::passed, "");
+      store.finish_run(run, RunStatus::kPassed, "");
     } catch (const std::exception& e) {
       std::fprintf(stderr, "writer %s: %s\n", serial.c_str(), e.what());
       ++errors;
@@ -131,7 +131,7 @@ TEST(Concurrency, TwoWritersTakeTurnsThroughTheBusyTimeout) {
   ASSERT_EQ(runs.size(), 2u);
   for (const RunSummary& r : runs) {
     EXPECT_EQ(r.none_count, kPerWriter) << r.unit_serial;
-    EXPECT_EQ(r.status, RunStatus::passed);
+    EXPECT_EQ(r.status, RunStatus::kPassed);
   }
 }
 

@@ -44,10 +44,10 @@ void write_line(int fd, const std::string& line) {
                                                        .value = 7e-4 * i,
                                                        .unit = "deg",
                                                        .high = 1e-2,
-                                                       .verdict = Verdict::pass});
+                                                       .verdict = Verdict::kPass});
         write_line(fd, "M " + std::to_string(m));
       }
-      store.finish_step(step, StepStatus::passed, "");
+      store.finish_step(step, StepStatus::kPassed, "");
       write_line(fd, "S " + std::to_string(step));
     }
   } catch (const std::exception& e) {
@@ -135,7 +135,7 @@ TEST(Crash, KilledWriterLosesNothingCommittedAndIsMarkedInterrupted) {
   EXPECT_THAT(store.open_report().interrupted_runs, ::testing::ElementsAre(rounds.back().run));
   for (const Committed& committed : rounds) {
     const RunRecord r = store.run(committed.run);
-    EXPECT_EQ(r.summary.status, RunStatus::interrupted);
+    EXPECT_EQ(r.summary.status, RunStatus::kInterrupted);
     EXPECT_THAT(r.summary.reason, HasSubstr("is gone"));
     std::set<MeasurementId> stored;
     std::string last_record;  // the latest step start/end or measurement time
@@ -144,15 +144,15 @@ TEST(Crash, KilledWriterLosesNothingCommittedAndIsMarkedInterrupted) {
     for (const StepRecord& step : r.steps) {
       last_record = std::max({last_record, step.start_utc, step.end_utc});
       if (committed.steps.count(step.id)) {
-        EXPECT_EQ(step.status, StepStatus::passed);
+        EXPECT_EQ(step.status, StepStatus::kPassed);
         EXPECT_EQ(step.measurements.size(), static_cast<std::size_t>(kMeasurementsPerStep));
       } else {
         ++unreported_steps;
         // A step the writer had not reported finished: interrupted, or finished just before the
         // kill landed between the commit and the report.
-        EXPECT_THAT(step.status, ::testing::AnyOf(StepStatus::interrupted, StepStatus::passed));
+        EXPECT_THAT(step.status, ::testing::AnyOf(StepStatus::kInterrupted, StepStatus::kPassed));
       }
-      if (step.status == StepStatus::interrupted) ++interrupted_steps;
+      if (step.status == StepStatus::kInterrupted) ++interrupted_steps;
       for (const MeasurementRecord& m : step.measurements) {
         stored.insert(m.id);
         last_record = std::max(last_record, m.recorded_utc);

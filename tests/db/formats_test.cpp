@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -65,17 +64,6 @@ TEST(CsvField, QuotesOnlyWhatNeedsQuoting) {
   EXPECT_EQ(csv_field("cr\r"), "\"cr\r\"");
 }
 
-TEST(FormatNumber, ShortestRoundTrip) {
-  for (const double v : {3.5e-4, 0.1, -2e-3, 1.0 / 3.0, 720000.0, 5e-324, 1.7976931348623157e308}) {
-    const std::string text = format_number(v);
-    double back = 0;
-    std::from_chars(text.data(), text.data() + text.size(), back);
-    EXPECT_EQ(back, v) << text;
-  }
-  EXPECT_EQ(format_number(3.5e-4), "0.00035");
-  EXPECT_EQ(format_number(std::nan("")), "");
-}
-
 TEST(EscapeControl, KeepsOneRunOnOneLine) {
   EXPECT_EQ(escape_control("a\nb\tc\x1b[31m"), "a\\x0ab\\x09c\\x1b[31m");
   EXPECT_EQ(escape_control("Gr\xc3\xbc\xc3\x9f"), "Gr\xc3\xbc\xc3\x9f");  // UTF-8 untouched
@@ -96,10 +84,10 @@ class ExportFixture : public ::testing::Test {
                              .low = -2e-3,
                              .high = 2e-3,
                              .std_error = 4e-6,
-                             .verdict = Verdict::pass});
+                             .verdict = Verdict::kPass});
     store_->add_measurement(
-        run_, step, {.name = "linear", .value = 1, .expected = true, .verdict = Verdict::pass});
-    store_->finish_run(run_, RunStatus::passed, "");
+        run_, step, {.name = "linear", .value = 1, .expected = true, .verdict = Verdict::kPass});
+    store_->finish_run(run_, RunStatus::kPassed, "");
   }
   static constexpr const char* kSerial = "SN,\"7\"\nx";
   static constexpr const char* kStep = "rotation; 6 \xc2\xb0/s, 'flip'";
@@ -177,8 +165,8 @@ TEST_F(ExportFixture, HistoryAndShowRenderTextAndJson) {
   std::ostringstream show;
   write_run_text(show, store_->run(run_));
   EXPECT_THAT(show.str(), HasSubstr("dt_ge"));
-  EXPECT_THAT(show.str(), HasSubstr("[-0.002, 0.002]"));
-  EXPECT_THAT(show.str(), HasSubstr("== true"));
+  EXPECT_THAT(show.str(), HasSubstr("|x| <= 0.002"));
+  EXPECT_THAT(show.str(), HasSubstr("= true"));
   std::ostringstream show_json;
   write_run_json(show_json, store_->run(run_));
   const auto run = nlohmann::json::parse(show_json.str());
@@ -186,6 +174,32 @@ TEST_F(ExportFixture, HistoryAndShowRenderTextAndJson) {
   ASSERT_EQ(run["steps"].size(), 1u);
   EXPECT_EQ(run["steps"][0]["measurements"][0]["std_error"].get<double>(), 4e-6);
   EXPECT_EQ(run["steps"][0]["measurements"][1]["verdict"], "pass");
+}
+
+// A value that could not be computed reads "NaN" where people read it and is an empty cell
+// (NULL) where programs do.
+TEST(Formats, NotComputedValueIsNaNInShowAndEmptyInCsv) {
+  TempDir dir;
+  ResultsStore store = ResultsStore::open(dir.file("hilt.db"));
+  const RunId run = store.begin_run(testing::sample_run_start(store, "SN-1"));
+  const StepId step = store.begin_step(run, 0, "estimate");
+  store.add_measurement(run, step,
+                        {.name = "dt_ga_s",
+                         .value = std::nan(""),
+                         .unit = "s",
+                         .high = 2e-3,
+                         .verdict = Verdict::kFail});
+  std::ostringstream show;
+  write_run_text(show, store.run(run));
+  EXPECT_THAT(show.str(), HasSubstr("NaN s"));
+  EXPECT_THAT(show.str(), HasSubstr("<= 0.002"));
+  std::ostringstream csv;
+  write_export(csv, ExportFormat::csv, store, {});
+  const auto records = parse_csv(csv.str());
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[1][9], "dt_ga_s");
+  EXPECT_EQ(records[1][10], "");
+  EXPECT_EQ(records[1][13], "0.002");
 }
 
 }  // namespace

@@ -58,10 +58,10 @@ TEST(ResultsStore, HostileStringsAreStoredAndReadBackVerbatim) {
     const StepId step = store.begin_step(run, 0, s);
     store.add_measurement(
         run, step,
-        {.name = s, .value = 1.5, .unit = s, .low = 1, .high = 2, .verdict = Verdict::pass});
+        {.name = s, .value = 1.5, .unit = s, .low = 1, .high = 2, .verdict = Verdict::kPass});
     store.add_artifact(run, {s, s, 12, s});
-    store.finish_step(step, StepStatus::passed, s);
-    store.finish_run(run, RunStatus::failed, s);
+    store.finish_step(step, StepStatus::kPassed, s);
+    store.finish_run(run, RunStatus::kFailed, s);
 
     const RunRecord r = store.run(run);
     EXPECT_EQ(r.summary.unit_serial, s);
@@ -101,13 +101,13 @@ TEST(ResultsStore, RunLifecycleIsRecordedWithLimitsVerdictsAndTraceability) {
   RunStart start = sample_run_start(store);
   start.start_utc = "2026-12-01T08:00:00.000Z";
   const RunId run = store.begin_run(start);
-  EXPECT_EQ(store.run(run).summary.status, RunStatus::running);
+  EXPECT_EQ(store.run(run).summary.status, RunStatus::kRunning);
   EXPECT_EQ(store.run(run).summary.end_utc, "");
   EXPECT_EQ(store.run(run).pid, static_cast<std::int64_t>(getpid()));
   EXPECT_EQ(store.run(run).host, current_process().host);
 
   const StepId attitude = store.begin_step(run, 0, "attitude ENU", "2026-12-01T08:00:01.000Z");
-  store.finish_step(attitude, StepStatus::done, "", "2026-12-01T08:01:00.000Z");
+  store.finish_step(attitude, StepStatus::kDone, "", "2026-12-01T08:01:00.000Z");
   const StepId estimate = store.begin_step(run, 1, "estimate", "2026-12-01T08:01:00.000Z");
   Measurement dt_ge{
       .name = "dt_ge", .value = 3.5e-4, .unit = "s", .low = -2e-3, .high = 2e-3, .std_error = 4e-6};
@@ -118,12 +118,12 @@ TEST(ResultsStore, RunLifecycleIsRecordedWithLimitsVerdictsAndTraceability) {
   store.add_measurement(run, estimate, dt_ge);
   store.add_measurement(run, estimate, linear);
   store.add_measurement(run, estimate, frames);
-  store.finish_step(estimate, StepStatus::failed, "not linear", "2026-12-01T09:00:00.000Z");
+  store.finish_step(estimate, StepStatus::kFailed, "not linear", "2026-12-01T09:00:00.000Z");
   store.add_artifact(run, {"capture", "captures/run1.rins", 123456, std::string(64, 'c')});
-  store.finish_run(run, RunStatus::failed, "limit linear failed", "2026-12-01T09:00:01.000Z");
+  store.finish_run(run, RunStatus::kFailed, "limit linear failed", "2026-12-01T09:00:01.000Z");
 
   const RunRecord r = store.run(run);
-  EXPECT_EQ(r.summary.status, RunStatus::failed);
+  EXPECT_EQ(r.summary.status, RunStatus::kFailed);
   EXPECT_EQ(r.summary.reason, "limit linear failed");
   EXPECT_EQ(r.summary.start_utc, "2026-12-01T08:00:00.000Z");
   EXPECT_EQ(r.summary.end_utc, "2026-12-01T09:00:01.000Z");
@@ -135,8 +135,8 @@ TEST(ResultsStore, RunLifecycleIsRecordedWithLimitsVerdictsAndTraceability) {
   EXPECT_EQ(r.summary.procedure_version, "1.0");
   EXPECT_EQ(r.git_hash, "abcdef012345");
   ASSERT_EQ(r.steps.size(), 2u);
-  EXPECT_EQ(r.steps[0].status, StepStatus::done);
-  EXPECT_EQ(r.steps[1].status, StepStatus::failed);
+  EXPECT_EQ(r.steps[0].status, StepStatus::kDone);
+  EXPECT_EQ(r.steps[1].status, StepStatus::kFailed);
   EXPECT_EQ(r.steps[1].message, "not linear");
   ASSERT_EQ(r.steps[1].measurements.size(), 3u);
   const Measurement& got = r.steps[1].measurements[0].measurement;
@@ -144,11 +144,11 @@ TEST(ResultsStore, RunLifecycleIsRecordedWithLimitsVerdictsAndTraceability) {
   EXPECT_EQ(got.low, -2e-3);
   EXPECT_EQ(got.high, 2e-3);
   EXPECT_EQ(got.std_error, 4e-6);
-  EXPECT_EQ(got.verdict, Verdict::pass);
+  EXPECT_EQ(got.verdict, Verdict::kPass);
   EXPECT_EQ(r.steps[1].measurements[1].measurement.expected, true);
-  EXPECT_EQ(r.steps[1].measurements[1].measurement.verdict, Verdict::fail);
+  EXPECT_EQ(r.steps[1].measurements[1].measurement.verdict, Verdict::kFail);
   EXPECT_FALSE(r.steps[1].measurements[2].measurement.low.has_value());
-  EXPECT_EQ(r.steps[1].measurements[2].measurement.verdict, Verdict::none);
+  EXPECT_EQ(r.steps[1].measurements[2].measurement.verdict, Verdict::kNone);
   ASSERT_EQ(r.artifacts.size(), 1u);
   EXPECT_EQ(r.artifacts[0].artifact.size_bytes, 123456);
 }
@@ -182,9 +182,9 @@ TEST(ResultsStore, RefusesInconsistentWrites) {
   EXPECT_THROW(store.begin_run(bad), DbError);
   // The same step index twice in one run.
   EXPECT_THROW(store.begin_step(run_a, 0, "again"), DbError);
-  EXPECT_THROW(store.finish_step(12345, StepStatus::done, ""), DbError);
-  EXPECT_THROW(store.finish_run(run_a, RunStatus::running, ""), DbError);
-  EXPECT_THROW(store.finish_run(999, RunStatus::passed, ""), RunNotFound);
+  EXPECT_THROW(store.finish_step(12345, StepStatus::kDone, ""), DbError);
+  EXPECT_THROW(store.finish_run(run_a, RunStatus::kRunning, ""), DbError);
+  EXPECT_THROW(store.finish_run(999, RunStatus::kPassed, ""), RunNotFound);
   try {
     store.run(999);
     FAIL() << "unknown run";
@@ -202,11 +202,11 @@ TEST(ResultsStore, NanValuesRoundTripAsNan) {
   const StepId step = store.begin_step(run, 0, "s");
   Measurement m{.name = "dt_ga", .value = std::nan(""), .unit = "s", .high = 2e-3};
   m.verdict = judge(m);
-  EXPECT_EQ(m.verdict, Verdict::fail);
+  EXPECT_EQ(m.verdict, Verdict::kFail);
   store.add_measurement(run, step, m);
   const Measurement got = store.run(run).steps[0].measurements[0].measurement;
   EXPECT_TRUE(std::isnan(got.value));
-  EXPECT_EQ(got.verdict, Verdict::fail);
+  EXPECT_EQ(got.verdict, Verdict::kFail);
 }
 
 TEST(ResultsStore, HistoryIsNewestFirstAndFilters) {
@@ -219,10 +219,10 @@ TEST(ResultsStore, HistoryIsNewestFirstAndFilters) {
     store.finish_run(run, status, "");
     return run;
   };
-  const RunId a = add("SN-1", "2026-11-30T23:59:59.999Z", RunStatus::passed);
-  const RunId b = add("SN-2", "2026-12-01T00:00:00.000Z", RunStatus::failed);
-  const RunId c = add("SN-1", "2026-12-05T10:00:00.000Z", RunStatus::failed);
-  const RunId d = add("SN-1", "2026-12-05T10:00:00.000Z", RunStatus::passed);  // same time: id
+  const RunId a = add("SN-1", "2026-11-30T23:59:59.999Z", RunStatus::kPassed);
+  const RunId b = add("SN-2", "2026-12-01T00:00:00.000Z", RunStatus::kFailed);
+  const RunId c = add("SN-1", "2026-12-05T10:00:00.000Z", RunStatus::kFailed);
+  const RunId d = add("SN-1", "2026-12-05T10:00:00.000Z", RunStatus::kPassed);  // same time: id
   auto ids = [](const std::vector<RunSummary>& runs) {
     std::vector<RunId> out;
     for (const auto& r : runs) out.push_back(r.id);
@@ -230,12 +230,13 @@ TEST(ResultsStore, HistoryIsNewestFirstAndFilters) {
   };
   EXPECT_THAT(ids(store.history()), ElementsAre(d, c, b, a));
   EXPECT_THAT(ids(store.history({.unit_serial = "SN-1"})), ElementsAre(d, c, a));
-  EXPECT_THAT(ids(store.history({.status = RunStatus::failed})), ElementsAre(c, b));
+  EXPECT_THAT(ids(store.history({.status = RunStatus::kFailed})), ElementsAre(c, b));
   EXPECT_THAT(ids(store.history({.since_utc = "2026-12-01"})), ElementsAre(d, c, b));
   EXPECT_THAT(ids(store.history({.since_utc = "2026-12-05T10:00"})), ElementsAre(d, c));
-  EXPECT_THAT(ids(store.history(
-                  {.unit_serial = "SN-1", .status = RunStatus::passed, .since_utc = "2026-12-01"})),
-              ElementsAre(d));
+  EXPECT_THAT(
+      ids(store.history(
+          {.unit_serial = "SN-1", .status = RunStatus::kPassed, .since_utc = "2026-12-01"})),
+      ElementsAre(d));
   EXPECT_THAT(ids(store.history({.limit = 2})), ElementsAre(d, c));
   EXPECT_TRUE(store.history({.unit_serial = "SN-9"}).empty());
 }
@@ -289,8 +290,8 @@ TEST(ResultsStore, RunsOfDeadWritersBecomeInterruptedAtTheLastCommittedRecord) {
     start.start_utc = "2026-12-01T08:00:00.000Z";
     dead_run = store.begin_run(start);
     const StepId s0 = store.begin_step(dead_run, 0, "attitude", "2026-12-01T08:00:01.000Z");
-    store.add_measurement(dead_run, s0, {.name = "attitude_ok", .verdict = Verdict::pass});
-    store.finish_step(s0, StepStatus::done, "", "2026-12-01T08:02:00.000Z");
+    store.add_measurement(dead_run, s0, {.name = "attitude_ok", .verdict = Verdict::kPass});
+    store.finish_step(s0, StepStatus::kDone, "", "2026-12-01T08:02:00.000Z");
     store.begin_step(dead_run, 1, "rotation 6 dps", "2026-12-01T08:03:00.000Z");
     live_run = store.begin_run(sample_run_start(store));
     other_host_run = store.begin_run(sample_run_start(store));
@@ -311,7 +312,7 @@ TEST(ResultsStore, RunsOfDeadWritersBecomeInterruptedAtTheLastCommittedRecord) {
   ResultsStore store = ResultsStore::open(path);
   EXPECT_THAT(store.open_report().interrupted_runs, ElementsAre(dead_run));
   const RunRecord r = store.run(dead_run);
-  EXPECT_EQ(r.summary.status, RunStatus::interrupted);
+  EXPECT_EQ(r.summary.status, RunStatus::kInterrupted);
   EXPECT_EQ(r.summary.end_utc, "2026-12-01T08:03:00.000Z");  // start of the unfinished step
   EXPECT_EQ(r.summary.pass_count, 1);
   {
@@ -324,10 +325,10 @@ TEST(ResultsStore, RunsOfDeadWritersBecomeInterruptedAtTheLastCommittedRecord) {
   EXPECT_THAT(r.summary.reason, HasSubstr("writer process"));
   EXPECT_THAT(r.summary.reason, HasSubstr("rotation 6 dps"));
   ASSERT_EQ(r.steps.size(), 2u);
-  EXPECT_EQ(r.steps[0].status, StepStatus::done);
-  EXPECT_EQ(r.steps[1].status, StepStatus::interrupted);
-  EXPECT_EQ(store.run(live_run).summary.status, RunStatus::running);  // this process: alive
-  EXPECT_EQ(store.run(other_host_run).summary.status, RunStatus::running);
+  EXPECT_EQ(r.steps[0].status, StepStatus::kDone);
+  EXPECT_EQ(r.steps[1].status, StepStatus::kInterrupted);
+  EXPECT_EQ(store.run(live_run).summary.status, RunStatus::kRunning);  // this process: alive
+  EXPECT_EQ(store.run(other_host_run).summary.status, RunStatus::kRunning);
   // A second open has nothing more to do.
   EXPECT_TRUE(ResultsStore::open(path).open_report().interrupted_runs.empty());
 }
@@ -400,33 +401,6 @@ TEST(ProcessIdentity, TellsLiveReusedAndDeadProcessesApart) {
   ProcessIdentity remote = dead;
   remote.host = "another-host";
   EXPECT_TRUE(is_alive(remote));
-}
-
-TEST(Judge, NumericAndBooleanLimits) {
-  EXPECT_EQ(judge(1.0, std::nullopt, std::nullopt, std::nullopt), Verdict::none);
-  EXPECT_EQ(judge(1.0, 0.0, 2.0, std::nullopt), Verdict::pass);
-  EXPECT_EQ(judge(2.0, 0.0, 2.0, std::nullopt), Verdict::pass);  // limits are inclusive
-  EXPECT_EQ(judge(2.0000001, 0.0, 2.0, std::nullopt), Verdict::fail);
-  EXPECT_EQ(judge(-1.0, 0.0, std::nullopt, std::nullopt), Verdict::fail);
-  EXPECT_EQ(judge(1e9, std::nullopt, 2.0, std::nullopt), Verdict::fail);
-  EXPECT_EQ(judge(1.0, std::nullopt, std::nullopt, true), Verdict::pass);
-  EXPECT_EQ(judge(0.0, std::nullopt, std::nullopt, true), Verdict::fail);
-  EXPECT_EQ(judge(0.0, std::nullopt, std::nullopt, false), Verdict::pass);
-  EXPECT_EQ(judge(std::nan(""), std::nullopt, 1.0, std::nullopt), Verdict::fail);
-}
-
-TEST(Records, StatusNamesRoundTripAndUnknownNamesAreInputErrors) {
-  for (const RunStatus s : {RunStatus::running, RunStatus::passed, RunStatus::failed,
-                            RunStatus::aborted, RunStatus::error, RunStatus::interrupted}) {
-    EXPECT_EQ(parse_run_status(to_string(s)), s);
-  }
-  try {
-    parse_run_status("PASS");
-    FAIL() << "unknown status";
-  } catch (const hilt::InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("'PASS'"));
-    EXPECT_THAT(e.what(), HasSubstr("interrupted"));
-  }
 }
 
 TEST(NormalizeUtc, AcceptsDatesAndTimesRejectsTheRest) {

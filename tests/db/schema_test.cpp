@@ -101,8 +101,8 @@ TEST(Schema, VerdictCountsFollowEveryChangeToMeasurements) {
     for (int i = 0; i < 30; ++i) {
       store.add_measurement(run_a, step, {.name = "m", .verdict = static_cast<Verdict>(i % 3)});
     }
-    store.finish_run(run_a, RunStatus::passed, "");
-    store.finish_run(run_b, RunStatus::passed, "");
+    store.finish_run(run_a, RunStatus::kPassed, "");
+    store.finish_run(run_b, RunStatus::kPassed, "");
   }
   sqlite::Database db(path, SQLITE_OPEN_READWRITE);
   // Settled when the runs ended; hand edits with the sqlite3 shell keep them right.
@@ -131,7 +131,7 @@ TEST(Schema, VerdictCountsOfARunningRunAreCountedLiveAndSettledWhenItEnds) {
   const StepId step = store.begin_step(run, 0, "s");
   for (int i = 0; i < 7; ++i) {
     store.add_measurement(run, step,
-                          {.name = "m", .verdict = i < 4 ? Verdict::pass : Verdict::fail});
+                          {.name = "m", .verdict = i < 4 ? Verdict::kPass : Verdict::kFail});
   }
   // While running: the stored columns are not touched per insert; readers count.
   sqlite::Database db(path, SQLITE_OPEN_READONLY);
@@ -141,12 +141,12 @@ TEST(Schema, VerdictCountsOfARunningRunAreCountedLiveAndSettledWhenItEnds) {
   EXPECT_EQ(live.fail_count, 3);
   ASSERT_EQ(store.history({}).size(), 1u);
   EXPECT_EQ(store.history({})[0].fail_count, 3);
-  store.finish_run(run, RunStatus::failed, "dt_ge_s");
+  store.finish_run(run, RunStatus::kFailed, "dt_ge_s");
   EXPECT_EQ(scalar(db, "SELECT pass_count FROM runs"), 4);
   EXPECT_EQ(scalar(db, "SELECT fail_count FROM runs"), 3);
   EXPECT_EQ(store.history({})[0].fail_count, 3);
   // A measurement added after the end (not what hilt does, but possible by hand) is counted.
-  store.add_measurement(run, step, {.name = "late", .verdict = Verdict::none});
+  store.add_measurement(run, step, {.name = "late", .verdict = Verdict::kNone});
   EXPECT_EQ(scalar(db, "SELECT none_count FROM runs"), 1);
 }
 
@@ -179,7 +179,7 @@ TEST(Schema, Version2FileMigratesWithItsCountsKept) {
   EXPECT_EQ(store.run(1).summary.pass_count, 1);
   EXPECT_EQ(store.run(1).summary.fail_count, 1);
   EXPECT_EQ(store.run(2).summary.pass_count, 1);
-  store.finish_run(2, RunStatus::passed, "");
+  store.finish_run(2, RunStatus::kPassed, "");
   EXPECT_EQ(store.run(2).summary.pass_count, 1);
 }
 
@@ -210,7 +210,7 @@ TEST(Schema, Version1FileMigratesInPlaceWithBackupFirst) {
     // The old data reads through the new API; the new columns are empty.
     const RunRecord run = store.run(7);
     EXPECT_EQ(run.summary.unit_serial, "SN-OLD");
-    EXPECT_EQ(run.summary.status, RunStatus::passed);
+    EXPECT_EQ(run.summary.status, RunStatus::kPassed);
     EXPECT_EQ(run.summary.pass_count, 1);
     ASSERT_EQ(run.steps.size(), 1u);
     ASSERT_EQ(run.steps[0].measurements.size(), 1u);

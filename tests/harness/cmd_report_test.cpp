@@ -56,7 +56,7 @@ db::RunId make_run(const fs::path& db_path) {
   const db::RunId run = store.begin_run(
       {store.upsert_unit({"SN-7", "RINS"}), store.upsert_station({"bench", "", ""}),
        store.upsert_procedure({"acceptance", "1", "", ""}), "op", "0.1.0", "abc", ""});
-  store.finish_run(run, db::RunStatus::passed, "");
+  store.finish_run(run, RunStatus::kPassed, "");
   return run;
 }
 

@@ -51,11 +51,11 @@ ReportData synthetic_report() {
              {2, "estimate", "passed", "22:00:03", "22:00:04", ""},
              {3, "verify", "failed", "22:00:04", "22:00:09", "residual too large"}};
   d.measurements = {
-      {2, "estimate", "dt_ge", 3.5012e-4, 1.1e-7, "s", -2e-3, 2e-3, {}, ReportVerdict::pass},
-      {2, "estimate", "linear", 1, {}, "", {}, {}, true, ReportVerdict::pass},
-      {2, "estimate", "hysteresis_deg", 1.2e-6, 3e-6, "deg", {}, 1e-4, {}, ReportVerdict::pass},
-      {3, "verify", "dt_ge_verify", 2.5e-5, 1e-7, "s", -1e-5, 1e-5, {}, ReportVerdict::fail},
-      {3, "verify", "frames", 189932, {}, "", {}, {}, {}, ReportVerdict::none}};
+      {2, "estimate", "dt_ge", 3.5012e-4, 1.1e-7, "s", -2e-3, 2e-3, {}, Verdict::kPass},
+      {2, "estimate", "linear", 1, {}, "", {}, {}, true, Verdict::kPass},
+      {2, "estimate", "hysteresis_deg", 1.2e-6, 3e-6, "deg", {}, 1e-4, {}, Verdict::kPass},
+      {3, "verify", "dt_ge_verify", 2.5e-5, 1e-7, "s", -1e-5, 1e-5, {}, Verdict::kFail},
+      {3, "verify", "frames", 189932, {}, "", {}, {}, {}, Verdict::kNone}};
   d.artifacts = {{"capture", "runs/42/capture.rins", 17093880, std::string(64, 'c')},
                  {"report", "runs/42/report.html", 0, ""}};
 
@@ -124,11 +124,13 @@ TEST(FormatLimits, EveryLimitShape) {
   ReportMeasurement m;
   EXPECT_EQ(format_limits(m), "");
   m.high = 2e-3;
-  EXPECT_EQ(format_limits(m), "\u2264 0.002");
+  EXPECT_EQ(format_limits(m), "<= 0.002");
   m.low = -2e-3;
-  EXPECT_EQ(format_limits(m), "[-0.002, 0.002]");
+  EXPECT_EQ(format_limits(m), "|x| <= 0.002");
+  m.low = 1e-3;
+  EXPECT_EQ(format_limits(m), "[0.001, 0.002]");
   m.high.reset();
-  EXPECT_EQ(format_limits(m), "\u2265 -0.002");
+  EXPECT_EQ(format_limits(m), ">= 0.001");
   m.expected = true;
   EXPECT_EQ(format_limits(m), "= true");
 }
@@ -163,7 +165,7 @@ TEST(RenderReportHtml, HasEveryBlockAndEveryRow) {
   EXPECT_THAT(html, HasSubstr("runs/42/capture.rins"));
   EXPECT_THAT(html, HasSubstr("17093880"));
   EXPECT_THAT(html, HasSubstr("3 limits passed, 1 failed, 1 values without limits"));
-  EXPECT_THAT(html, HasSubstr("[-1e-05, 1e-05]"));
+  EXPECT_THAT(html, HasSubstr("|x| &lt;= 1e-05"));
   EXPECT_THAT(html, HasSubstr("residual too large"));
 }
 

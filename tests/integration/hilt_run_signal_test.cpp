@@ -59,13 +59,13 @@ TEST_P(HiltRunSignalTest, SignalInTheMiddleAbortsTheRunAndKeepsItsSteps) {
   db::ResultsStore store = db::open_existing(db);
   const std::vector<db::RunSummary> runs = store.history({});
   ASSERT_EQ(runs.size(), 1u);
-  EXPECT_EQ(runs[0].status, db::RunStatus::aborted);
+  EXPECT_EQ(runs[0].status, RunStatus::kAborted);
   EXPECT_THAT(runs[0].reason, HasSubstr(sig == SIGINT ? "SIGINT" : "SIGTERM"));
   const db::RunRecord record = store.run(runs[0].id);
   ASSERT_GE(record.steps.size(), 2u);
-  EXPECT_EQ(record.steps.back().status, db::StepStatus::aborted);
+  EXPECT_EQ(record.steps.back().status, StepStatus::kAborted);
   for (std::size_t i = 0; i + 1 < record.steps.size(); ++i) {
-    EXPECT_NE(record.steps[i].status, db::StepStatus::aborted) << record.steps[i].name;
+    EXPECT_NE(record.steps[i].status, StepStatus::kAborted) << record.steps[i].name;
   }
 }
 

@@ -138,7 +138,7 @@ TEST_F(HiltSimRunTest, CiAcceptancePassesOverModbusAndAPty) {
   db::ResultsStore store = db::ResultsStore::open(db_);
   const std::vector<db::RunSummary> runs = store.history();
   ASSERT_EQ(runs.size(), 1u);
-  EXPECT_EQ(runs[0].status, db::RunStatus::passed);
+  EXPECT_EQ(runs[0].status, RunStatus::kPassed);
   EXPECT_EQ(runs[0].unit_serial, "SN-LINK-1");
   EXPECT_EQ(runs[0].station_name, "hilt-sim-test");
   EXPECT_EQ(runs[0].fail_count, 0);
@@ -180,11 +180,11 @@ TEST_F(HiltSimRunTest, KillNineInASchemeLeavesAnInterruptedRunAndAStoppedTable) 
   db::ResultsStore store = db::ResultsStore::open(db_);
   ASSERT_EQ(store.open_report().interrupted_runs.size(), 1u);
   const db::RunRecord record = store.run(store.open_report().interrupted_runs[0]);
-  EXPECT_EQ(record.summary.status, db::RunStatus::interrupted);
+  EXPECT_EQ(record.summary.status, RunStatus::kInterrupted);
   ASSERT_GE(record.steps.size(), 3u);
-  EXPECT_EQ(record.steps[0].status, db::StepStatus::passed);  // attitude, verified
+  EXPECT_EQ(record.steps[0].status, StepStatus::kPassed);  // attitude, verified
   EXPECT_EQ(record.steps[0].measurements.size(), 3u);
-  EXPECT_EQ(record.steps[1].status, db::StepStatus::done);  // navigation reset
+  EXPECT_EQ(record.steps[1].status, StepStatus::kDone);  // navigation reset
   // The capture file of the interrupted scheme is on disk with what arrived before the kill.
   const std::filesystem::path capture =
       dir_ / "hilt-runs" / ("run-" + std::to_string(record.summary.id)) / "capture.rins";
@@ -223,10 +223,10 @@ TEST_F(HiltSimSlowControllerTest, SigintWhileConnectingAbortsTheFirstStepWithout
   db::ResultsStore store = db::ResultsStore::open(db_);
   const std::vector<db::RunSummary> runs = store.history();
   ASSERT_EQ(runs.size(), 1u) << out;
-  EXPECT_EQ(runs[0].status, db::RunStatus::aborted);
+  EXPECT_EQ(runs[0].status, RunStatus::kAborted);
   const db::RunRecord record = store.run(runs[0].id);
   ASSERT_EQ(record.steps.size(), 1u);
-  EXPECT_EQ(record.steps[0].status, db::StepStatus::aborted);
+  EXPECT_EQ(record.steps[0].status, StepStatus::kAborted);
   turntable::ModbusTurntable table(harness::modbus_options(harness::load_station(station_)));
   table.connect();
   const turntable::TurntableStatus status = table.status();

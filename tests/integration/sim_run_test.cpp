@@ -61,7 +61,7 @@ TEST_F(SimRunTest, DefaultUnitPassesAndEverythingIsRecorded) {
   EXPECT_THAT(out_.str(), HasSubstr("\nPASS\n"));
   const db::Measurement ge = measurement(o.run, "estimate", "dt_ge_s");
   EXPECT_NEAR(ge.value, 3.5e-4, kGeTolS);
-  EXPECT_EQ(ge.verdict, db::Verdict::pass);
+  EXPECT_EQ(ge.verdict, Verdict::kPass);
   EXPECT_NEAR(measurement(o.run, "estimate", "dt_ga_s").value, 5.2e-4, kGaTolS);
   // After compensation the residuals are tiny.
   EXPECT_LT(std::abs(measurement(o.run, "verify", "dt_ge_s").value), 10e-6);
@@ -69,7 +69,7 @@ TEST_F(SimRunTest, DefaultUnitPassesAndEverythingIsRecorded) {
 
   db::ResultsStore store = db::ResultsStore::open(dir_ / "hilt.db");
   const db::RunRecord record = store.run(o.run);
-  EXPECT_EQ(record.summary.status, db::RunStatus::passed);
+  EXPECT_EQ(record.summary.status, RunStatus::kPassed);
   EXPECT_EQ(record.summary.procedure_name, "ci-acceptance");
   EXPECT_EQ(record.procedure_sha256, procedures::resolve_procedure("ci-acceptance").sha256);
   EXPECT_EQ(record.summary.unit_serial, "SIM-1");
@@ -94,7 +94,7 @@ TEST_F(SimRunTest, EncoderDelayBeyondTheCompensableRangeFails) {
   EXPECT_EQ(o.exit_code, 1) << out_.str();
   const db::Measurement ge = measurement(o.run, "estimate", "dt_ge_s");
   EXPECT_NEAR(ge.value, 3e-3, 10 * kGeTolS);
-  EXPECT_EQ(ge.verdict, db::Verdict::fail);
+  EXPECT_EQ(ge.verdict, Verdict::kFail);
   EXPECT_THAT(out_.str(), HasSubstr("FAIL"));
   EXPECT_THAT(out_.str(), ::testing::ContainsRegex(
                               "dt_ge_s +0\\.00(29[0-9]*|3|30[0-9]*) s +\\|x\\| <= 0\\.002 +FAIL"));
@@ -104,7 +104,7 @@ TEST_F(SimRunTest, LargeHysteresisFailsTheHysteresisLimit) {
   request_.sim.hysteresis_deg = 1e-3;
   const RunOutcome o = run();
   EXPECT_EQ(o.exit_code, 1) << out_.str();
-  EXPECT_EQ(measurement(o.run, "estimate", "hysteresis_acceptable").verdict, db::Verdict::fail);
+  EXPECT_EQ(measurement(o.run, "estimate", "hysteresis_acceptable").verdict, Verdict::kFail);
   EXPECT_NEAR(measurement(o.run, "estimate", "hysteresis_deg").value, 1e-3, 1e-4);
   // The delay is still measured right: hysteresis is separated from it.
   EXPECT_NEAR(measurement(o.run, "estimate", "dt_ge_s").value, 3.5e-4, 5 * kGeTolS);

@@ -57,9 +57,9 @@ class EngineTest : public ::testing::Test {
       analysed_.push_back(path);
       MeasuredSet set;
       const bool verify = path.filename().string().find("verify") != std::string::npos;
-      set.add("dt_ge_s", verify ? 1e-6 : ge_s_, "s", 1e-7);
-      set.add("dt_ga_s", verify ? -2e-6 : kPaperGaS, "s", 1e-6);
-      set.add_bool("linear", true);
+      set.add(measurement::kDtGe, verify ? 1e-6 : ge_s_, 1e-7);
+      set.add(measurement::kDtGa, verify ? -2e-6 : kPaperGaS, 1e-6);
+      set.add_bool(measurement::kLinear, true);
       return set;
     };
   }
@@ -109,8 +109,10 @@ TEST_F(EngineTest, PassingRunRecordsEveryStep) {
   EXPECT_GE(rig_.table.disables, 1);
   // Two capture phases, recorded as artifacts of their kinds.
   ASSERT_EQ(recorder_.artifacts.size(), 2u);
-  EXPECT_EQ(recorder_.artifacts[0].first, "capture");
-  EXPECT_EQ(recorder_.artifacts[1].first, "capture-verify");
+  EXPECT_EQ(recorder_.artifacts[0].first, ArtifactKind::kCapture);
+  EXPECT_EQ(recorder_.artifacts[0].second.filename(), "capture.rins");
+  EXPECT_EQ(recorder_.artifacts[1].first, ArtifactKind::kVerifyCapture);
+  EXPECT_EQ(recorder_.artifacts[1].second.filename(), "capture-verify.rins");
   // Each was announced when it opened, before anything was written to it.
   EXPECT_EQ(recorder_.begun_artifacts, recorder_.artifacts);
   ASSERT_EQ(analysed_.size(), 2u);

@@ -203,10 +203,10 @@ class MemoryRecorder final : public Recorder {
   void add_measurement(std::int64_t step, const Judged& judged) override {
     steps.at(step).measurements.push_back(judged);
   }
-  void begin_artifact(const std::string& kind, const std::filesystem::path& path) override {
+  void begin_artifact(ArtifactKind kind, const std::filesystem::path& path) override {
     begun_artifacts.emplace_back(kind, path);
   }
-  void add_artifact(const std::string& kind, const std::filesystem::path& path) override {
+  void add_artifact(ArtifactKind kind, const std::filesystem::path& path) override {
     artifacts.emplace_back(kind, path);
   }
   const Judged* find(const std::string& step_prefix, const std::string& name) const {
@@ -217,8 +217,8 @@ class MemoryRecorder final : public Recorder {
     return nullptr;
   }
   std::vector<StepRecord> steps;
-  std::vector<std::pair<std::string, std::filesystem::path>> artifacts;
-  std::vector<std::pair<std::string, std::filesystem::path>> begun_artifacts;
+  std::vector<std::pair<ArtifactKind, std::filesystem::path>> artifacts;
+  std::vector<std::pair<ArtifactKind, std::filesystem::path>> begun_artifacts;
 };
 
 }  // namespace hilt::procedures::testing

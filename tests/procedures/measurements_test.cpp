@@ -42,9 +42,9 @@ TEST(Measurements, BooleanLimits) {
 
 TEST(Measurements, JudgeAllRecordsLimitsThenData) {
   MeasuredSet set;
-  set.add("dt_ge_s", 3.5e-4, "s", 1e-7);
-  set.add("r_squared", 0.99999, "");
-  set.add_bool("linear", true);
+  set.add(measurement::kDtGe, 3.5e-4, 1e-7);
+  set.add(measurement::kRSquared, 0.99999);
+  set.add_bool(measurement::kLinear, true);
   const auto judged = judge_all(set, {numeric("dt_ge_s", -2e-3, 2e-3), boolean("linear", true)});
   ASSERT_EQ(judged.size(), 3u);
   EXPECT_EQ(judged[0].measured.name, "dt_ge_s");
@@ -72,7 +72,7 @@ TEST(Measurements, MissingMeasurementFailsWithTheReason) {
 TEST(Measurements, MissingReasonByNameWinsOverTheGeneralOnes) {
   MeasuredSet set;
   set.missing_reasons.push_back("general");
-  set.set_missing({"linear"}, "not checked (one inner rate only)");
+  set.set_missing({measurement::kLinear}, "not checked (one inner rate only)");
   const auto judged = judge_all(set, {boolean("linear", true), numeric("dt_ge_s", -1, 1)});
   EXPECT_EQ(judged[0].note, "not measured: not checked (one inner rate only)");
   EXPECT_EQ(judged[1].note, "not measured: general");
@@ -85,8 +85,8 @@ TEST(Measurements, AnyOfPassesWhenOneAlternativePasses) {
                  numeric("hysteresis_abs_deg", std::nullopt, 1e-4)};
   auto judge = [&](bool significant, double abs_deg) {
     MeasuredSet set;
-    set.add_bool("hysteresis_significant", significant);
-    set.add("hysteresis_abs_deg", abs_deg, "deg");
+    set.add_bool(measurement::kHysteresisSignificant, significant);
+    set.add(measurement::kHysteresisAbs, abs_deg);
     return judge_all(set, {hyst});
   };
   EXPECT_EQ(judge(false, 5e-4)[0].verdict, Verdict::kPass);  // not significant
@@ -103,7 +103,7 @@ TEST(Measurements, AnyOfPassesWhenOneAlternativePasses) {
 
 TEST(Measurements, OverallOfDataOnlyIsNone) {
   MeasuredSet set;
-  set.add("r_squared", 1.0, "");
+  set.add(measurement::kRSquared, 1.0);
   EXPECT_EQ(overall(judge_all(set, {})), Verdict::kNone);
 }
 
