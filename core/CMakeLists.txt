@@ -1,4 +1,4 @@
 # hilt::core: the project error types and small utilities every library shares.
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.hpp @ONLY)
-hilt_library(core SOURCES sha256.cpp stop_signals.cpp)
+hilt_library(core SOURCES diagnostics.cpp sha256.cpp stop_signals.cpp)
 target_include_directories(hilt_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -11,10 +11,15 @@ configure_file(builtin_procedures.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_pro
 
 hilt_library(procedures SOURCES
   measurements.cpp
+  limit_parser.cpp
+  step_parsers.cpp
   loader.cpp
   scheme_timing.cpp
   unit_session.cpp
   engine.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_procedures.cpp
 )
-target_link_libraries(hilt_procedures PUBLIC hilt::core hilt::rins_io hilt::turntable PRIVATE yaml-cpp)
+target_link_libraries(hilt_procedures
+  PUBLIC hilt::core hilt::rins_io hilt::turntable
+  PRIVATE hilt::yaml_reader fmt::fmt)
+add_subdirectory(yaml_reader)

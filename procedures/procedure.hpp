@@ -7,12 +7,11 @@
 #include <variant>
 #include <vector>
 
+#include "core/diagnostics.hpp"
+
 namespace hilt::procedures {
 
-struct SourcePos {
-  int line = 0;  // 1-based; 0: not from a file
-  int column = 0;
-};
+using hilt::SourcePos;
 
 // One limit on a measurement. Numeric: low <= value <= high (either may be absent; max_abs in the
 // file gives low = -max_abs, high = +max_abs). Boolean: value must equal `expected`.

@@ -22,15 +22,6 @@ namespace hilt::harness::run {
 
 namespace {
 
-procedures::RigLimits rig_limits(const Station& station) {
-  procedures::RigLimits limits;
-  for (int k = 0; k < 3; ++k) {
-    limits.max_rate_dps[k] = station.limits.axes[k].max_rate_dps;
-    limits.max_accel_dps2[k] = station.limits.axes[k].max_accel_dps2;
-  }
-  return limits;
-}
-
 bool is_simulated(const Station& station) {
   return station.turntable.kind == TurntableKind::kSimulated || station.unit_link == "sim";
 }
@@ -122,7 +113,7 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
   const Station station =
       request.station_file ? load_station(*request.station_file) : default_sim_station();
   const procedures::Procedure procedure =
-      procedures::resolve_procedure(request.procedure, rig_limits(station));
+      procedures::resolve_procedure(request.procedure, station.limits);
 
   // 2. The database (runs left running by a dead process become interrupted here).
   db::ResultsStore store = db::ResultsStore::open(db::resolve_database_path(request.db_path));

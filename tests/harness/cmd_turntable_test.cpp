@@ -204,7 +204,7 @@ TEST(CmdTurntable, BadStationFileNamesTheLine) {
   Process p(dir, {"turntable", "--station", (dir.path() / "st.yaml").string(), "status"});
   EXPECT_EQ(p.wait(), 2);
   EXPECT_THAT(p.err(), HasSubstr("st.yaml:2:"));
-  EXPECT_THAT(p.err(), HasSubstr("unknown key 'hots' in turntable"));
+  EXPECT_THAT(p.err(), HasSubstr("unknown field 'hots' in turntable"));
 }
 
 }  // namespace

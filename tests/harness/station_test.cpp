@@ -8,13 +8,17 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/diagnostics.hpp"
 #include "core/error.hpp"
 #include "core/sha256.hpp"
 
 namespace hilt::harness {
 namespace {
 
+using ::testing::ElementsAre;
+using ::testing::EndsWith;
 using ::testing::HasSubstr;
+using ::testing::StartsWith;
 using turntable::Axis;
 using turntable::RegisterType;
 using turntable::WordOrder;
@@ -159,54 +163,102 @@ TEST(Station, MapBasedOnTtMb1OverridesOnlyWhatItSays) {
 TEST(Station, ErrorsNameFileLineColumnAndField) {
   // Unknown key, at its own position.
   EXPECT_THAT(error_of(replace(kMinimalTcp, "  port: 1502", "  port: 1502\n  prot: 3")),
-              HasSubstr("st.yaml:6:3: unknown key 'prot' in turntable"));
+              HasSubstr("st.yaml:6:3: unknown field 'prot' in turntable (known: "));
   // Missing field: reported at the mapping that lacks it.
   EXPECT_THAT(error_of(replace(kMinimalTcp, "  host: 127.0.0.1\n", "")),
-              HasSubstr("st.yaml:3:3: missing field 'turntable.host'"));
+              HasSubstr("st.yaml:3:3: turntable needs the field 'host'"));
   // Mistyped.
   EXPECT_THAT(error_of(replace(kMinimalTcp, "port: 1502", "port: fifteen")),
-              HasSubstr("st.yaml:5:9: turntable.port: expected an integer, got 'fifteen'"));
+              HasSubstr("st.yaml:5:9: turntable.port must be a whole number, not 'fifteen'"));
   // Out of range.
   EXPECT_THAT(error_of(replace(kMinimalTcp, "latitude_deg: 45", "latitude_deg: 95")),
-              HasSubstr("st.yaml:8:22: site.latitude_deg: 95 is out of range [-90, 90]"));
+              HasSubstr("st.yaml:8:22: site.latitude_deg = 95 deg is outside -90 .. 90 deg"));
   EXPECT_THAT(
       error_of(replace(kMinimalTcp, "middle: {max_rate_dps: 30", "middle: {max_rate_dps: -30")),
-      HasSubstr("st.yaml:11:26: limits.middle.max_rate_dps: -30 is out of range"));
+      HasSubstr("st.yaml:11:26: limits.middle.max_rate_dps = -30 deg/s is outside 1e-06 .. "
+                "10000 deg/s"));
   EXPECT_THAT(
       error_of(replace(kMinimalTcp, "  inner: {max_rate_dps: 60, max_accel_dps2: 100}\n", "")),
-      HasSubstr("missing field 'limits.inner'"));
+      HasSubstr("st.yaml:10:3: limits needs the field 'inner'"));
   EXPECT_THAT(error_of(replace(kMinimalTcp, "type: modbus_tcp", "type: modbus_udp")),
-              HasSubstr("st.yaml:3:9: turntable.type: unknown type 'modbus_udp'"));
+              HasSubstr("st.yaml:3:9: turntable.type must be simulated, modbus_tcp or modbus_rtu, "
+                        "not 'modbus_udp'"));
   EXPECT_THAT(error_of(replace(kMinimalTcp, "tcp:127.0.0.1:4001", "tcp:127.0.0.1")),
-              HasSubstr("st.yaml:7:9: unit.link: 'tcp:127.0.0.1' needs a host and a port"));
+              HasSubstr("st.yaml:7:9: unit.link: bad link spec 'tcp:127.0.0.1': expected "
+                        "tcp:HOST:PORT\n"));
   EXPECT_THAT(error_of(replace(kMinimalTcp, "tcp:127.0.0.1:4001", "usb:3")),
-              HasSubstr("is not a link spec"));
+              HasSubstr("st.yaml:7:9: unit.link: bad link spec 'usb:3': expected serial:"));
   EXPECT_THAT(error_of(replace(kMinimalTcp, "station: t1", "station: t1\nstation: t2")),
-              HasSubstr("st.yaml:2:1: duplicate key 'station'"));
+              HasSubstr("st.yaml:2:1: duplicate field 'station' in the station file"));
   // YAML syntax errors keep the parser's position.
   EXPECT_THAT(error_of("station: [unclosed\n"), HasSubstr("st.yaml:"));
   EXPECT_THAT(error_of(""), HasSubstr("st.yaml"));
 }
 
+TEST(Station, ThreeProblemsOnThreeLinesComeInFileOrderWithACount) {
+  // The limits come first in this file but are read last: the report is in file order.
+  constexpr std::string_view kText = R"(station: t1
+limits:
+  outer: {max_rate_dps: 60, max_accel_dps2: 100}
+  middle: {max_rate_dps: 0, max_accel_dps2: 50}
+  inner: {max_rate_dps: 60, max_accel_dps2: 100}
+turntable: {type: modbus_tcp, host: 127.0.0.1, port: fifteen}
+unit:
+  link: usb:3
+site: {latitude_deg: 45, longitude_deg: 7, height_m: 250, table_zero_azimuth_deg: 10}
+)";
+  try {
+    parse_station(kText, "st.yaml");
+    FAIL() << "no error";
+  } catch (const InputFileError& e) {
+    EXPECT_THAT(
+        e.problems(),
+        ElementsAre("st.yaml:4:26: limits.middle.max_rate_dps = 0 deg/s is outside 1e-06 "
+                    ".. 10000 deg/s",
+                    "st.yaml:6:54: turntable.port must be a whole number, not 'fifteen'",
+                    StartsWith("st.yaml:8:9: unit.link: bad link spec 'usb:3': expected ")));
+    EXPECT_THAT(e.what(), EndsWith("\n3 problems in st.yaml"));
+  }
+}
+
+TEST(Station, UnitLinkIsCheckedByTheLinkSpecParser) {
+  // What hilt capture and the hardware rig accept, the station file accepts, and nothing else.
+  EXPECT_EQ(error_of(replace(kMinimalTcp, "tcp:127.0.0.1:4001",
+                             "serial:/dev/ttyUSB0?baud=921600&parity=even&stop=2&flow=hardware")),
+            "");
+  EXPECT_EQ(error_of(replace(kMinimalTcp, "tcp:127.0.0.1:4001", "sim")), "");
+  EXPECT_THAT(
+      error_of(replace(kMinimalTcp, "tcp:127.0.0.1:4001", "serial:/dev/ttyUSB0?baud=12345")),
+      HasSubstr("st.yaml:7:9: unit.link: bad link spec 'serial:/dev/ttyUSB0?baud=12345': "
+                "baud '12345' is not one of 9600"));
+  EXPECT_THAT(error_of(replace(kMinimalTcp, "tcp:127.0.0.1:4001", "tcp:127.0.0.1:4001?retry=2")),
+              HasSubstr("unknown tcp setting 'retry'"));
+  EXPECT_THAT(error_of(replace(kMinimalTcp, "tcp:127.0.0.1:4001", "tcp:127.0.0.1:0")),
+              HasSubstr("port '0' is not a number in 1..65535"));
+}
+
 TEST(Station, MapErrorsNameTheField) {
   EXPECT_THAT(error_of(replace(kMinimalTcp, "  port: 1502\n", "  port: 1502\n  map: TT-MB-9\n")),
-              HasSubstr("turntable.map: unknown built-in map 'TT-MB-9'"));
+              HasSubstr("turntable.map must be TT-MB-1 or a mapping, not 'TT-MB-9'"));
   EXPECT_THAT(error_of(replace(kMinimalTcp, "  port: 1502\n",
                                "  port: 1502\n  map:\n    base: TT-MB-1\n    word_order: ADBC\n")),
-              HasSubstr("st.yaml:8:17: turntable.map.word_order: unknown word order 'ADBC'"));
+              HasSubstr("st.yaml:8:17: turntable.map.word_order must be ABCD, CDAB, BADC or DCBA, "
+                        "not 'ADBC'"));
   EXPECT_THAT(error_of(replace(kMinimalTcp, "  port: 1502\n",
                                "  port: 1502\n  map:\n    base: TT-MB-1\n    axes:\n      outer:\n"
                                "        actual_rate: {address: 111, type: f32}\n")),
               HasSubstr("turntable.map: axes.outer.actual_rate: register 111 overlaps "
                         "axes.outer.actual_position"));
-  EXPECT_THAT(error_of(replace(kMinimalTcp, "  port: 1502\n",
-                               "  port: 1502\n  map:\n    base: TT-MB-1\n    axes:\n      outer:\n"
-                               "        actual_rate: {address: 112, type: f16}\n")),
-              HasSubstr("unknown register type 'f16'"));
+  EXPECT_THAT(
+      error_of(replace(kMinimalTcp, "  port: 1502\n",
+                       "  port: 1502\n  map:\n    base: TT-MB-1\n    axes:\n      outer:\n"
+                       "        actual_rate: {address: 112, type: f16}\n")),
+      HasSubstr("turntable.map.axes.outer.actual_rate.type must be u16, i16, u32, i32 or f32, "
+                "not 'f16'"));
   // A map without base must be complete.
   EXPECT_THAT(
       error_of(replace(kMinimalTcp, "  port: 1502\n", "  port: 1502\n  map:\n    name: X\n")),
-      HasSubstr("missing field 'turntable.map.word_order'"));
+      HasSubstr("turntable.map needs the field 'word_order'"));
 }
 
 TEST(Station, UnreadableFileIsAnInputErrorNamingIt) {

@@ -3,3 +3,4 @@ hilt_test(procedures_loader_test SOURCES loader_test.cpp LIBS ${HILT_PROCEDURES_
 hilt_test(procedures_measurements_test SOURCES measurements_test.cpp LIBS ${HILT_PROCEDURES_TEST_LIBS})
 hilt_test(procedures_scheme_timing_test SOURCES scheme_timing_test.cpp LIBS ${HILT_PROCEDURES_TEST_LIBS})
 hilt_test(procedures_engine_test SOURCES engine_test.cpp LIBS ${HILT_PROCEDURES_TEST_LIBS})
+hilt_test(procedures_yaml_reader_test SOURCES yaml_reader_test.cpp LIBS hilt::yaml_reader)

@@ -15,10 +15,11 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
 // Parses `text` and returns the problems (empty when it validates).
-std::vector<std::string> problems_of(const std::string& text, const RigLimits& limits = {}) {
+std::vector<std::string> problems_of(
+    const std::string& text, const turntable::StationLimits& limits = turntable::tt_mb_1_limits()) {
   try {
     parse_procedure(text, "p.yaml", limits);
-  } catch (const ProcedureError& e) {
+  } catch (const InputFileError& e) {
     return e.problems();
   }
   return {};
@@ -111,12 +112,12 @@ TEST(Loader, ValueOutsideTheIcdRange) {
   EXPECT_EQ(problems[0],
             "p.yaml:5:28: steps[0] (scheme).inner_rates_dps[1] = 90 deg/s is outside 0.1 .. 60 "
             "deg/s (ICD SET_SCHEME)");
-  EXPECT_EQ(problems[1], "p.yaml:6:15: steps[0] (scheme).cycles must be a whole number");
+  EXPECT_EQ(problems[1], "p.yaml:6:15: steps[0] (scheme).cycles must be a whole number, not '2.5'");
 }
 
 TEST(Loader, ValueBeyondTheStationLimits) {
-  RigLimits tight;
-  tight.max_rate_dps = {50, 300, 500};
+  turntable::StationLimits tight = turntable::tt_mb_1_limits();
+  tight.axes[0].max_rate_dps = 50;
   const auto problems = problems_of(
       "procedure: t\nversion: 1\nsteps:\n  - attitude: {enu: true, max_rate_dps: 80}\n", tight);
   ASSERT_EQ(problems.size(), 1u);
@@ -165,6 +166,33 @@ TEST(Loader, EveryProblemIsReported) {
   EXPECT_THAT(problems[1], HasSubstr("p.yaml:5:11:"));
   EXPECT_THAT(problems[2], HasSubstr("p.yaml:6:5: unknown step type 'fly'"));
   EXPECT_THAT(problems[3], HasSubstr("p.yaml:7:13: steps[2] (prompt) needs the field 'message'"));
+}
+
+TEST(Loader, ThreeProblemsOnThreeLinesComeInFileOrderWithACount) {
+  turntable::StationLimits tight = turntable::tt_mb_1_limits();
+  tight.axes[0].max_rate_dps = 50;
+  // Found in the order 5, 6, 4: the step order is checked after every step is read.
+  const std::string text =
+      "procedure: t\nversion: 1\nsteps:\n  - estimate: {}\n  - wait: {duration_s: -1}\n"
+      "  - attitude: {enu: true, max_rate_dps: 80}\n";
+  try {
+    parse_procedure(text, "p.yaml", tight);
+    FAIL() << "no error";
+  } catch (const InputFileError& e) {
+    EXPECT_STREQ(
+        e.what(),
+        "p.yaml:4:5: estimate needs a scheme step before it (nothing captured to analyse)\n"
+        "p.yaml:5:24: steps[1] (wait).duration_s = -1 s is outside 0 .. 86400 s\n"
+        "p.yaml:6:41: steps[2] (attitude).max_rate_dps = 80 deg/s exceeds the station's "
+        "outer-axis limit of 50 deg/s\n"
+        "3 problems in p.yaml");
+  }
+}
+
+TEST(Loader, DuplicateFieldIsAProblem) {
+  EXPECT_THAT(
+      problems_of("procedure: t\nversion: 1\nsteps:\n  - wait: {duration_s: 3, duration_s: 4}\n"),
+      ElementsAre("p.yaml:4:27: duplicate field 'duration_s' in steps[0] (wait)"));
 }
 
 TEST(Loader, YamlSyntaxError) {
