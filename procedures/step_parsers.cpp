@@ -41,8 +41,8 @@ std::vector<std::string> scheme_fields(std::vector<std::string> more) {
 
 void parse_inner_rates(YamlReader& r, const YAML::Node& map, const std::string& path,
                        SchemeParams& s) {
-  const YAML::Node one = map["inner_rate_dps"];
-  const YAML::Node list = map["inner_rates_dps"];
+  const YAML::Node one = r.field(map, "inner_rate_dps", path, Need::kOptional);
+  const YAML::Node list = r.field(map, "inner_rates_dps", path, Need::kOptional);
   if (one && list) r.problem(one, path + ": give inner_rate_dps or inner_rates_dps, not both");
   if (one) {
     s.inner_rates_dps.clear();
@@ -232,6 +232,7 @@ std::optional<Step> parse_step(YamlReader& r, const YAML::Node& item, std::size_
   const std::string path = fmt::format("{} ({})", where, step.type);
   // "- compensate:" (null) has no fields: the same as "- compensate: {}".
   const YAML::Node body = kv.second;
+  r.note_key(kv.first, body);
   if (!body.IsMap() && !body.IsNull()) {
     r.problem(kv.second, path + " must be a mapping of fields");
     return std::nullopt;

@@ -15,18 +15,6 @@ namespace hilt::harness {
 
 using turntable::Axis;
 
-const char* to_string(TurntableKind kind) noexcept {
-  switch (kind) {
-    case TurntableKind::kSimulated:
-      return "simulated";
-    case TurntableKind::kModbusTcp:
-      return "modbus_tcp";
-    case TurntableKind::kModbusRtu:
-      return "modbus_rtu";
-  }
-  return "?";
-}
-
 namespace {
 
 using procedures::Choice;
@@ -150,6 +138,12 @@ void read_station_id(YamlReader& r, const YAML::Node& root, std::string& id) {
 }
 
 }  // namespace
+
+const char* to_string(TurntableKind kind) noexcept {
+  for (const Choice<TurntableKind>& c : kTurntableKinds)
+    if (c.value == kind) return c.name.data();  // the names are literals: NUL-terminated
+  return "?";
+}
 
 Station parse_station(std::string_view text, std::string_view source_name) {
   YamlReader r(std::string(source_name), "the station file");

@@ -1,7 +1,8 @@
 #pragma once
 // Station files (YAML): which turntable (simulated, Modbus TCP or RTU with its register map), the
-// unit's link, the site, the station's motion limits and its id. Validated with file:line:column
-// before anything moves. The format is documented in docs/turntable.md; shipped examples are in
+// unit's link, the site, the station's motion limits and its id. Validated before anything moves,
+// every problem at once with FILE:LINE:COL (by the reader of procedure files,
+// procedures/yaml_reader/). The format is documented in docs/turntable.md; shipped examples are in
 // stations/.
 #include <filesystem>
 #include <string>
@@ -45,9 +46,10 @@ struct Station {
   std::string sha256;
 };
 
-// Reads and validates a station file. Throws hilt::InputError "FILE:LINE:COL: message" for syntax
-// errors, unknown keys, missing or mistyped fields and out-of-range values; hilt::InputError naming
-// the file when it cannot be read.
+// Reads and validates a station file. Throws hilt::InputFileError listing every problem, one
+// "FILE:LINE:COL: message" a line (syntax, unknown or duplicate fields, missing or mistyped fields,
+// out-of-range values, a bad unit link or register map); hilt::InputError naming the file when it
+// cannot be read.
 Station load_station(const std::filesystem::path& path);
 // The same from text; `source_name` stands for the file name in messages.
 Station parse_station(std::string_view text, std::string_view source_name);

@@ -51,7 +51,14 @@ std::optional<YAML::Node> YamlReader::load(std::string_view text) {
 }
 
 void YamlReader::problem(const YAML::Node& at, std::string message) {
+  if (at.IsDefined() && at.IsNull())
+    for (const auto& [value, key_pos] : empty_value_keys_)
+      if (value.is(at)) return problem_at(key_pos, std::move(message));
   problem_at(pos(at), std::move(message));
+}
+
+void YamlReader::note_key(const YAML::Node& key, const YAML::Node& value) {
+  if (value.IsDefined() && value.IsNull()) empty_value_keys_.emplace_back(value, pos(key));
 }
 
 void YamlReader::problem_at(SourcePos at, std::string message) {
@@ -100,6 +107,9 @@ YAML::Node YamlReader::field(const YAML::Node& map, std::string_view key, const 
   // node ("key:" and nothing) is a mapping without fields.
   if (map.IsDefined() && (map.IsMap() || map.IsNull())) {
     const YAML::Node node = map[std::string(key)];
+    if (node && node.IsNull())
+      for (const auto& kv : map)
+        if (kv.first.IsScalar() && kv.first.Scalar() == key) note_key(kv.first, node);
     if (node) return node;
     if (need == Need::kRequired)
       problem(map, fmt::format("{} needs the field '{}'", describe(path), key));

@@ -57,6 +57,8 @@ class YamlReader {
   // The parsed text, or nullopt after recording the syntax error at its position.
   std::optional<YAML::Node> load(std::string_view text);
 
+  // At the node; at its key for an empty value ("key:" and nothing), which yaml-cpp places where
+  // the next token starts, once the key is known (field() and note_key() make it known).
   void problem(const YAML::Node& at, std::string message);
   void problem_at(SourcePos pos, std::string message);
   static SourcePos pos(const YAML::Node& node);
@@ -75,6 +77,8 @@ class YamlReader {
                const std::vector<std::string>& known);
   // The field `key` of `map`, or an undefined node; a missing required field is recorded.
   YAML::Node field(const YAML::Node& map, std::string_view key, const std::string& path, Need need);
+  // Problems at an empty `value` are reported at its `key`.
+  void note_key(const YAML::Node& key, const YAML::Node& value);
 
   // Values: nullopt after recording why. `path` names the value itself.
   std::optional<double> number(const YAML::Node& node, const std::string& path, const Range& range);
@@ -113,6 +117,7 @@ class YamlReader {
 
   Diagnostics diagnostics_;
   std::string document_;
+  std::vector<std::pair<YAML::Node, SourcePos>> empty_value_keys_;  // see note_key()
 };
 
 template <class T, std::size_t N>

@@ -189,6 +189,12 @@ TEST(Loader, ThreeProblemsOnThreeLinesComeInFileOrderWithACount) {
   }
 }
 
+TEST(Loader, StepWithoutFieldsIsNamedAtItsType) {
+  EXPECT_THAT(
+      problems_of("procedure: t\nversion: 1\nsteps:\n  - wait:\n  - prompt: {message: hi}\n"),
+      ElementsAre("p.yaml:4:5: steps[0] (wait) needs the field 'duration_s'"));
+}
+
 TEST(Loader, DuplicateFieldIsAProblem) {
   EXPECT_THAT(
       problems_of("procedure: t\nversion: 1\nsteps:\n  - wait: {duration_s: 3, duration_s: 4}\n"),

@@ -59,11 +59,12 @@ TEST(YamlReader, MissingRequiredFieldAtTheMapping) {
 TEST(YamlReader, KeyWithNothingIsAMappingWithoutFields) {
   YamlReader r("f.yaml", "the file");
   const YAML::Node root = load(r, "a: 1\nsection:\n");
-  EXPECT_TRUE(r.mapping(root["section"], "section", {"b"}));
+  const YAML::Node section = r.field(root, "section", "", Need::kRequired);
+  EXPECT_TRUE(r.mapping(section, "section", {"b"}));
   int value = 0;
-  EXPECT_FALSE(r.read(root["section"], "b", "section", value, {0, 9}, Need::kRequired));
-  // yaml-cpp places an empty value where the next token starts (here the end of the text).
-  EXPECT_THAT(problems_of(r), ElementsAre("f.yaml:3:1: section needs the field 'b'"));
+  EXPECT_FALSE(r.read(section, "b", "section", value, {0, 9}, Need::kRequired));
+  // At the key: yaml-cpp places an empty value where the next token starts (the end, here).
+  EXPECT_THAT(problems_of(r), ElementsAre("f.yaml:2:1: section needs the field 'b'"));
 }
 
 TEST(YamlReader, NumbersWithRangeUnitAndSource) {
