@@ -1,6 +1,6 @@
-// The whole default acceptance procedure (about 2 h 10 min of rig time) on the in-process
-// simulated rig, as `hilt run` with no arguments does it: simulation, capture files, estimation,
-// compensation, verification, SQLite records. Target: at most 10 s wall (issue 7).
+// The whole acceptance procedure of version 1.0 (acceptance-1.0: about 2 h 10 min of rig time) on
+// the in-process simulated rig, as `hilt run acceptance-1.0` does it: simulation, capture files,
+// estimation, compensation, verification, SQLite records. Target: at most 10 s wall (issue 7).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -22,6 +22,7 @@ void BM_AcceptanceOnSimRig(benchmark::State& state) {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     hilt::harness::run::RunRequest request;
+    request.procedure = "acceptance-1.0";
     request.db_path = (dir / "hilt.db").string();
     std::ostringstream out;
     state.ResumeTiming();
@@ -30,7 +31,7 @@ void BM_AcceptanceOnSimRig(benchmark::State& state) {
   std::filesystem::remove_all(dir);
   state.counters["exit_code"] = exit_code;
   double rig_s = 0;
-  for (const auto& step : hilt::procedures::resolve_procedure("acceptance").steps)
+  for (const auto& step : hilt::procedures::resolve_procedure("acceptance-1.0").steps)
     rig_s += hilt::procedures::step_duration_s(step);
   state.counters["rig_s"] = rig_s;
 }

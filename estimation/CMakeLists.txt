@@ -1,4 +1,5 @@
-# hilt::estimation: segmentation, azimuth-stair and velocity-stair estimators, rate-linearity fit.
+# hilt::estimation: segmentation, azimuth-stair and velocity-stair estimators, rate-linearity fit,
+# precision planning.
 hilt_library(estimation SOURCES
   series.cpp
   gravity.cpp
@@ -9,6 +10,8 @@ hilt_library(estimation SOURCES
   gyro_accel.cpp
   analysis.cpp
   result_format.cpp
+  scheme_geometry.cpp
+  precision_plan.cpp
 )
 target_link_libraries(hilt_estimation
   PUBLIC hilt::core hilt::rins_io Eigen3::Eigen nlohmann_json::nlohmann_json

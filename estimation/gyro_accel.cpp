@@ -55,7 +55,9 @@ class FlipFitter {
     const NormalSolution sol = solve_normal(n, b);
     const double chi2 = std::max(0.0, yy - 2 * sol.beta.dot(b) + sol.beta.dot(n * sol.beta));
     const int dof = std::max(1, rows - sol.rank);
-    const double vrw_var = chi2 / dof;  // (m/s)^2 per second
+    const double vrw_var = opt_.assumed_vrw_mps_per_rts > 0  // (m/s)^2 per second
+                               ? opt_.assumed_vrw_mps_per_rts * opt_.assumed_vrw_mps_per_rts
+                               : chi2 / dof;
     set_flip(mv, heading, sol, vrw_var, out);
     out.gain_mps_per_s = gravity * std::cos(pitch) * mv.angle_deg * kDegToRad;
     bias_coefficients(bridge.start, mv.mid, bridge.end, out);
@@ -280,6 +282,8 @@ std::string GyroAccelOptions::validate() const {
   if (!(min_angle_deg > 0)) return "min_angle_deg must be > 0";
   if (!(min_p_value > 0 && min_p_value < 1)) return "min_p_value must be in (0, 1)";
   if (!(plot_span_s > 0)) return "plot_span_s must be > 0";
+  if (!(assumed_vrw_mps_per_rts >= 0 && std::isfinite(assumed_vrw_mps_per_rts)))
+    return "assumed_vrw_mps_per_rts must be >= 0";
   return {};
 }
 

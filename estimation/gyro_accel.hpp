@@ -19,6 +19,9 @@ struct GyroAccelOptions {
   double min_angle_deg = 10.0;  // smaller outer moves are not flips
   double min_p_value = 1e-3;    // consistent when the chi^2 p-value is above
   double plot_span_s = 10.0;    // length of the plotted fit lines each side of a flip
+  // > 0: the velocity random walk ((m/s)/sqrt(s)) is taken as given instead of the side fits'
+  // chi^2 per degree of freedom (the precision plan, estimation/precision_plan.hpp).
+  double assumed_vrw_mps_per_rts = 0.0;
   std::string validate() const;
 };
 

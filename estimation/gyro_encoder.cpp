@@ -57,6 +57,8 @@ std::string GyroEncoderOptions::validate() const {
   if (!(min_p_value > 0 && min_p_value < 1)) return "min_p_value must be in (0, 1)";
   if (!(plot_span_s > 0)) return "plot_span_s must be > 0";
   if (!(fit_window_s <= 0 || fit_window_s >= 1)) return "fit_window_s must be 0 or >= 1";
+  if (!(assumed_arw_dpsh >= 0 && std::isfinite(assumed_arw_dpsh)))
+    return "assumed_arw_dpsh must be >= 0";
   return {};
 }
 
@@ -89,12 +91,16 @@ class RunFitter {
     build_columns();
     // Pass 1: provisional noise from the encoder resolution and the ICD grade; the residual
     // levels of that fit give the random walk and the level noise; pass 2 is the GLS.
+    // With an assumed noise (a prediction) that single pass is the answer.
+    const bool assumed = opt_.assumed_arw_dpsh > 0;
     noise_.level_var = kLsbDeg * kLsbDeg / 12.0 * cos_outer_ * cos_outer_;
-    noise_.rw_var_per_s = std::pow(0.0005 / 60.0, 2);
+    noise_.rw_var_per_s = std::pow((assumed ? opt_.assumed_arw_dpsh : 0.0005) / 60.0, 2);
     accumulate();
-    const NormalSolution first = solve_normal(normal_, rhs_);
-    estimate_noise(first.beta);
-    accumulate();
+    if (!assumed) {
+      const NormalSolution first = solve_normal(normal_, rhs_);
+      estimate_noise(first.beta);
+      accumulate();
+    }
     solve(events_out, fit_out, hysteresis_change);
   }
 
@@ -557,7 +563,7 @@ class RunFitter {
     const double chi2 =
         std::max(0.0, yy_ - 2 * sol.beta.dot(rhs_) + sol.beta.dot(normal_ * sol.beta));
     const int dof = std::max(1, increments_ - sol.rank);
-    const double scale = chi2 / dof;
+    const double scale = opt_.assumed_arw_dpsh > 0 ? 1.0 : chi2 / dof;
     set_run_fit(sol, scale, fit);
     for (const EventColumn& c : columns_) {
       const InnerTransition& tr = seg_.transitions[c.transition];

@@ -22,6 +22,12 @@ struct GyroEncoderOptions {
   // 0: one joint model per inner run (all its transitions); > 0: one local model per transition
   // reaching this far beyond its ramp (faster, but the harmonics are less well separated).
   double fit_window_s = 0.0;
+  // > 0: the heading random walk (deg/sqrt(h)) is taken as given instead of estimated from the
+  // residuals, the level noise is the encoder quantisation, and the covariances are not scaled by
+  // the residuals' chi^2 per degree of freedom. On a noise-free capture of a scheme's geometry the
+  // standard errors are then those the estimator reports for data of that noise (the precision
+  // plan, estimation/precision_plan.hpp).
+  double assumed_arw_dpsh = 0.0;
   std::string validate() const;
 };
 

@@ -1,5 +1,6 @@
-# hilt::procedures: procedure files (YAML), validation, limits and verdicts, the step engine.
-set(HILT_PROCEDURE_FILES acceptance characterisation ci-acceptance)
+# hilt::procedures: procedure files (YAML), validation, limits and verdicts, the step engine, the
+# precision plan of a procedure.
+set(HILT_PROCEDURE_FILES acceptance acceptance-1.0 characterisation ci-acceptance)
 set(HILT_BUILTIN_ENTRIES "")
 foreach(name IN LISTS HILT_PROCEDURE_FILES)
   set(file ${CMAKE_CURRENT_SOURCE_DIR}/files/${name}.yaml)
@@ -18,9 +19,10 @@ hilt_library(procedures SOURCES
   scheme_timing.cpp
   unit_session.cpp
   engine.cpp
+  plan.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_procedures.cpp
 )
 target_link_libraries(hilt_procedures
-  PUBLIC hilt::core hilt::rins_io hilt::turntable
+  PUBLIC hilt::core hilt::rins_io hilt::turntable hilt::estimation
   PRIVATE hilt::yaml_reader fmt::fmt)
 add_subdirectory(yaml_reader)

@@ -312,35 +312,128 @@ class Engine {
     new_artifacts_.clear();
   }
 
+  // One SET_SCHEME + START_SCHEME at `rate` with `cycles`, and the wait for its end.
+  void run_one_scheme(const SchemeParams& s, double rate, int cycles) {
+    rins::SetScheme set;
+    set.inner_rate_dps = static_cast<float>(rate);
+    set.inner_cycles = static_cast<std::uint16_t>(cycles);
+    set.outer_rate_dps = static_cast<float>(s.outer_rate_dps);
+    set.outer_angle_deg = static_cast<float>(s.outer_angle_deg);
+    command(set);
+    command(rins::StartScheme{});
+    std::ostringstream what;
+    what << "the scheme at " << rate << " deg/s";
+    wait_for([&] { return unit_.latest() && unit_.latest()->scheme_step() != 0; },
+             options_.link_timeout_s + 5.0, "the unit to start " + what.str());
+    const double expected = scheme_duration_s(rate, cycles, s.outer_rate_dps, s.outer_angle_deg);
+    wait_for(
+        [&] {
+          const rins::NavSample& n = *unit_.latest();
+          return n.scheme_step() == 0 && !(n.status & rins::kStatusGimbalsMoving);
+        },
+        1.5 * expected + 60.0, "the end of " + what.str());
+  }
+
   void run_scheme(const SchemeParams& s) {
     open_phase_capture();
     for (double rate : s.inner_rates_dps) {
       wait_rig_s(s.rest_s, "the rest before the scheme");
-      rins::SetScheme set;
-      set.inner_rate_dps = static_cast<float>(rate);
-      set.inner_cycles = static_cast<std::uint16_t>(s.cycles);
-      set.outer_rate_dps = static_cast<float>(s.outer_rate_dps);
-      set.outer_angle_deg = static_cast<float>(s.outer_angle_deg);
-      command(set);
-      command(rins::StartScheme{});
-      std::ostringstream what;
-      what << "the scheme at " << rate << " deg/s";
-      wait_for([&] { return unit_.latest() && unit_.latest()->scheme_step() != 0; },
-               options_.link_timeout_s + 5.0, "the unit to start " + what.str());
-      const double expected =
-          scheme_duration_s(rate, s.cycles, s.outer_rate_dps, s.outer_angle_deg);
-      wait_for(
-          [&] {
-            const rins::NavSample& n = *unit_.latest();
-            return n.scheme_step() == 0 && !(n.status & rins::kStatusGimbalsMoving);
-          },
-          1.5 * expected + 60.0, "the end of " + what.str());
+      run_one_scheme(s, rate, s.cycles);
     }
   }
 
+  // The estimate of the open capture phase's data so far (the same analyser as the estimate step,
+  // on the synced file).
+  MeasuredSet estimate_so_far() {
+    const std::filesystem::path path = unit_.sync_capture();
+    if (options_.analyser) return options_.analyser(path);
+    MeasuredSet none;
+    none.missing_reasons.push_back("no analyser configured");
+    return none;
+  }
+
+  // A precision-targeted scheme: blocks of one cycle at every rate, each followed by a rest (the
+  // last flip's data after it, and the next block's first rest) and an estimate of the data so
+  // far, until every target standard error is met or max_cycles blocks have run. The stopping rule
+  // reads standard errors only, never the estimates or their verdicts. Returns the blocks run and
+  // the standard errors reached, judged against the targets.
+  std::vector<Judged> run_targeted_scheme(const SchemeParams& s) {
+    open_phase_capture();
+    std::vector<Judged> judged;
+    for (int block = 1; block <= s.max_cycles; ++block) {
+      for (std::size_t i = 0; i < s.inner_rates_dps.size(); ++i) {
+        if (block == 1 || i > 0) wait_rig_s(s.rest_s, "the rest before the scheme");
+        run_one_scheme(s, s.inner_rates_dps[i], 1);
+      }
+      wait_rig_s(s.rest_s, "the rest after the block");
+      judged = judge_targets(s, estimate_so_far(), block);
+      const bool met = overall(judged) != Verdict::kFail;
+      progress_.message(describe_block(judged, block, s.max_cycles, met));
+      if (met) break;
+    }
+    return judged;
+  }
+
+  // The blocks run (data) and each target's standard error with the target as its limit.
+  static std::vector<Judged> judge_targets(const SchemeParams& s, const MeasuredSet& so_far,
+                                           int blocks) {
+    MeasuredSet set;
+    std::vector<Limit> limits;
+    for (const StderrTarget& t : s.target_stderr) {
+      const MeasurementInfo& info = *stderr_measurement(t.measurement);
+      const Measured* m = so_far.find(t.measurement);
+      if (m && m->std_error && std::isfinite(*m->std_error))
+        set.add(info, *m->std_error);
+      else
+        set.missing_by_name.emplace_back(
+            info.name, m ? "no standard error" : so_far.why_missing(t.measurement));
+      limits.push_back({std::string(info.name), std::nullopt, t.max_stderr, std::nullopt, {}, t.pos});
+    }
+    set.add(measurement::kBlocks, blocks);
+    return judge_all(set, limits);
+  }
+
+  static std::string describe_block(const std::vector<Judged>& judged, int blocks, int max_blocks,
+                                    bool met) {
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << "block " << blocks << " of at most " << max_blocks << ":";
+    const char* sep = " ";
+    for (const Judged& j : judged) {
+      if (!j.high) continue;
+      msg << sep << j.measured.name << ' ';
+      if (std::isnan(j.measured.value))
+        msg << "not measured";
+      else
+        msg << j.measured.value << ' ' << j.measured.unit;
+      msg << " (target " << *j.high << ")";
+      sep = ", ";
+    }
+    msg << (met ? ": targets met" : blocks == max_blocks ? ": targets NOT met at max_cycles" : "");
+    return msg.str();
+  }
+
   void run(const SchemeStep& s, StepResult& result) {
-    run_scheme(s.scheme);
-    result.status = StepStatus::kDone;
+    if (!s.scheme.targeted()) {
+      run_scheme(s.scheme);
+      result.status = StepStatus::kDone;
+      return;
+    }
+    result.measurements = run_targeted_scheme(s.scheme);
+    const bool met = overall(result.measurements) != Verdict::kFail;
+    result.status = met ? StepStatus::kPassed : StepStatus::kFailed;
+    const Measured* blocks = nullptr;
+    for (const Judged& j : result.measurements)
+      if (j.measured.name == measurement::kBlocks.name) blocks = &j.measured;
+    std::ostringstream msg;
+    msg << (met ? "precision targets met after " : "precision targets NOT met after ")
+        << (blocks ? blocks->value : 0) << " of at most " << s.scheme.max_cycles << " blocks";
+    if (!met) {
+      msg << ":";
+      for (const Judged& j : result.measurements)
+        if (j.verdict == Verdict::kFail) msg << ' ' << j.measured.name;
+    }
+    result.message = msg.str();
   }
 
   MeasuredSet analyse_phase() {
@@ -361,8 +454,10 @@ class Engine {
     return set;
   }
 
-  void judge_into(const MeasuredSet& set, const std::vector<Limit>& limits, StepResult& result) {
+  void judge_into(const MeasuredSet& set, const std::vector<Limit>& limits, StepResult& result,
+                  const std::vector<Judged>& more = {}) {
     result.measurements = judge_all(set, limits);
+    result.measurements.insert(result.measurements.end(), more.begin(), more.end());
     const Verdict verdict = overall(result.measurements);
     result.status = verdict == Verdict::kFail   ? StepStatus::kFailed
                     : verdict == Verdict::kPass ? StepStatus::kPassed
@@ -414,8 +509,12 @@ class Engine {
       result.message = "skipped: compensation was not applied";
       return;
     }
-    run_scheme(v.scheme);
-    judge_into(analyse_phase(), v.limits, result);
+    std::vector<Judged> precision;
+    if (v.scheme.targeted())
+      precision = run_targeted_scheme(v.scheme);
+    else
+      run_scheme(v.scheme);
+    judge_into(analyse_phase(), v.limits, result, precision);
   }
 
   void run(const WaitStep& w, StepResult& result) {

@@ -65,8 +65,11 @@ struct Site {
 
 enum class PromptAnswer { kContinue, kAbort };
 using PromptHandler = std::function<PromptAnswer(const std::string& message)>;
-// Analyses a closed capture file (hilt::estimation in hilt). Frame statistics are added by the
-// engine from the live stream; the analyser gives the asynchrony measurements.
+// Analyses a capture file (hilt::estimation in hilt): the closed capture of a phase for the
+// estimate and verify steps, and the open one (synced: the data so far) after each block of a
+// precision-targeted scheme, so one function answers both (an incremental analyser may keep what
+// it read of the same path before). Frame statistics are added by the engine from the live stream;
+// the analyser gives the asynchrony measurements with their standard errors.
 using Analyser = std::function<MeasuredSet(const std::filesystem::path& capture)>;
 
 struct EngineOptions {

@@ -11,17 +11,25 @@ namespace hilt::procedures {
 namespace {
 
 // The order a procedure's steps depend on: an estimate analyses what a scheme captured, a
-// compensation applies an estimate, a verification checks a compensation.
+// compensation applies an estimate, a verification checks a compensation. A precision-targeted
+// scheme judges its targets on the estimate of its capture phase, so it is the only scheme there.
 void check_step_order(YamlReader& r, const std::vector<Step>& steps) {
-  bool have_estimate = false, have_compensate = false, captured = false;
+  bool have_estimate = false, have_compensate = false, captured = false, captured_targeted = false;
   for (const Step& step : steps) {
-    if (step.type == "scheme") captured = true;
+    if (const auto* s = std::get_if<SchemeStep>(&step.params)) {
+      if (captured && (captured_targeted || s->scheme.targeted()))
+        r.problem_at(step.pos,
+                     "a precision-targeted scheme must be the only scheme before its estimate step "
+                     "(its targets are judged on that capture)");
+      captured = true;
+      captured_targeted = captured_targeted || s->scheme.targeted();
+    }
     if (step.type == "estimate") {
       if (!captured)
         r.problem_at(step.pos,
                      "estimate needs a scheme step before it (nothing captured to analyse)");
       have_estimate = true;
-      captured = false;
+      captured = captured_targeted = false;
     }
     if (step.type == "compensate") {
       if (!have_estimate)
@@ -33,6 +41,11 @@ void check_step_order(YamlReader& r, const std::vector<Step>& steps) {
     }
     if (step.type == "verify" && !have_compensate)
       r.problem_at(step.pos, "verify needs a compensate step before it");
+    if (const auto* v = std::get_if<VerifyStep>(&step.params); v && v->scheme.targeted() && captured)
+      r.problem_at(step.pos,
+                   "a precision-targeted verify must not follow a scheme no estimate step has "
+                   "analysed (its targets are judged on its own capture)");
+    if (step.type == "verify") captured = captured_targeted = false;
   }
 }
 

@@ -22,7 +22,8 @@ Procedure parse_procedure(std::string_view text, const std::string& source,
 Procedure load_procedure(const std::filesystem::path& path,
                          const turntable::StationLimits& limits = turntable::tt_mb_1_limits());
 
-// Procedures compiled into the program: "acceptance", "characterisation", "ci-acceptance".
+// Procedures compiled into the program: "acceptance" (1.1), "acceptance-1.0", "characterisation",
+// "ci-acceptance".
 std::vector<std::string> builtin_procedure_names();
 // The text of a built-in procedure; throws InputError listing the names for an unknown one.
 std::string_view builtin_procedure_text(std::string_view name);

@@ -45,4 +45,14 @@ std::string stair_at_rate_name(double rate_dps) {
   return name.str();
 }
 
+const MeasurementInfo* stderr_measurement(std::string_view estimate) noexcept {
+  static constexpr std::array<std::pair<const MeasurementInfo*, const MeasurementInfo*>, 3> kPairs =
+      {{{&m::kDtGe, &m::kDtGeStderr},
+        {&m::kDtGa, &m::kDtGaStderr},
+        {&m::kHysteresis, &m::kHysteresisStderr}}};
+  for (const auto& [value, stderr_info] : kPairs)
+    if (value->name == estimate) return stderr_info;
+  return nullptr;
+}
+
 }  // namespace hilt::procedures

@@ -54,6 +54,15 @@ inline constexpr MeasurementInfo kPitchError{"pitch_error_deg", "deg", false,
                                              "unit pitch minus requested (attitude step)"};
 inline constexpr MeasurementInfo kRollError{"roll_error_deg", "deg", false,
                                             "unit roll minus requested (attitude step)"};
+// A precision-targeted scheme step (its targets are its limits, set by target_stderr).
+inline constexpr MeasurementInfo kBlocks{
+    "blocks", "", false, "blocks of one cycle at every rate the targeted scheme ran"};
+inline constexpr MeasurementInfo kDtGeStderr{"dt_ge_stderr_s", "s", false,
+                                             "standard error of dt_ge reached (targeted scheme)"};
+inline constexpr MeasurementInfo kDtGaStderr{"dt_ga_stderr_s", "s", false,
+                                             "standard error of dt_ga reached (targeted scheme)"};
+inline constexpr MeasurementInfo kHysteresisStderr{
+    "hysteresis_stderr_deg", "deg", false, "standard error of h reached (targeted scheme)"};
 // The compensate step's data (no limits: what was sent to the unit).
 inline constexpr MeasurementInfo kEncoderDelay{"encoder_delay_s", "s", false,
                                                "encoder delay sent with SET_COMPENSATION"};
@@ -61,13 +70,17 @@ inline constexpr MeasurementInfo kAccelDelay{"accel_delay_s", "s", false,
                                              "accelerometer delay sent with SET_COMPENSATION"};
 }  // namespace measurement
 
-// The names a procedure's limits may refer to (every entry above but the compensate step's data),
-// in the order of docs/procedures.md.
+// The names a procedure's limits may refer to (every entry above but the targeted scheme's and the
+// compensate step's), in the order of docs/procedures.md.
 std::span<const MeasurementInfo> limitable_measurements() noexcept;
 const MeasurementInfo* find_limitable_measurement(std::string_view name) noexcept;
 
 // The per-rate stair recorded as data beside kRates: "stair_deg_at_<R>_dps", R the nominal rate
 // in 3 significant digits (5.99957 -> 6), unit deg.
 std::string stair_at_rate_name(double rate_dps);
+
+// What a targeted scheme records for a target on `estimate` (kDtGe -> kDtGeStderr, ...); nullptr
+// for a measurement that cannot be a target.
+const MeasurementInfo* stderr_measurement(std::string_view estimate) noexcept;
 
 }  // namespace hilt::procedures

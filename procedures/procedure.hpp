@@ -26,13 +26,26 @@ struct Limit {
   SourcePos pos;
 };
 
+// A standard error a precision-targeted scheme runs until: the estimate of `measurement` (dt_ge_s,
+// dt_ga_s or hysteresis_deg) with a standard error of at most `max_stderr` (its unit).
+struct StderrTarget {
+  std::string measurement;
+  double max_stderr = 0;
+  SourcePos pos;
+};
+
 // Rotation scheme of the unit's gimbals (ICD SET_SCHEME), run once per inner rate, in turn.
+// Precision-targeted (target_stderr given): blocks of one cycle at every rate, each followed by a
+// rest and an estimate of the data so far, until every target is met or max_cycles blocks have run.
 struct SchemeParams {
   std::vector<double> inner_rates_dps{6.0};
   int cycles = 4;
   double outer_rate_dps = 30.0;
   double outer_angle_deg = 180.0;
   double rest_s = 10.0;  // at rest before each scheme (a clean start for the estimators)
+  std::vector<StderrTarget> target_stderr;
+  int max_cycles = 0;  // most blocks a targeted scheme runs
+  bool targeted() const noexcept { return !target_stderr.empty(); }
 };
 
 // Turntable to a body attitude (ENU: heading = pitch = roll = 0), settle, then verify against the

@@ -21,11 +21,21 @@ double scheme_duration_s(double inner_rate_dps, int cycles, double outer_rate_dp
   return 2.0 * (2.0 * cycles * inner) + 2.0 * outer;  // steps 1 and 3; steps 2 and 4
 }
 
-double scheme_step_duration_s(const SchemeParams& s) noexcept {
+namespace {
+double rounds_s(const SchemeParams& s, int cycles) noexcept {
   double total = 0;
   for (double rate : s.inner_rates_dps)
-    total += s.rest_s + scheme_duration_s(rate, s.cycles, s.outer_rate_dps, s.outer_angle_deg);
+    total += s.rest_s + scheme_duration_s(rate, cycles, s.outer_rate_dps, s.outer_angle_deg);
   return total;
+}
+}  // namespace
+
+double scheme_step_duration_s(const SchemeParams& s) noexcept {
+  return s.targeted() ? targeted_scheme_duration_s(s, s.max_cycles) : rounds_s(s, s.cycles);
+}
+
+double targeted_scheme_duration_s(const SchemeParams& s, int blocks) noexcept {
+  return blocks * rounds_s(s, 1) + s.rest_s;
 }
 
 double step_duration_s(const Step& step) noexcept {

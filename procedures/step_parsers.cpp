@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "procedures/limit_parser.hpp"
+#include "procedures/measurement_names.hpp"
 #include "rins_io/messages.hpp"
 #include "turntable/register_map.hpp"
 
@@ -34,9 +35,46 @@ constexpr Range kSettle{0, 3600, "s"};
 
 std::vector<std::string> scheme_fields(std::vector<std::string> more) {
   for (const char* key : {"inner_rate_dps", "inner_rates_dps", "cycles", "outer_rate_dps",
-                          "outer_angle_deg", "rest_s"})
+                          "outer_angle_deg", "rest_s", "target_stderr", "max_cycles"})
     more.emplace_back(key);
   return more;
+}
+
+// The estimates a precision-targeted scheme may aim at, and the standard errors accepted.
+struct TargetInfo {
+  const MeasurementInfo& measurement;
+  Range range;
+};
+const std::array<TargetInfo, 3> kTargets = {{{measurement::kDtGe, {1e-9, 1e-2, "s"}},
+                                             {measurement::kDtGa, {1e-9, 1e-2, "s"}},
+                                             {measurement::kHysteresis, {1e-9, 1.0, "deg"}}}};
+
+// target_stderr: {dt_ge_s: 0.5e-6, ...} and max_cycles, which go together; `cycles` does not
+// (a targeted scheme runs one cycle per block).
+void parse_targets(YamlReader& r, const YAML::Node& map, const std::string& path,
+                   SchemeParams& s) {
+  const YAML::Node targets = r.field(map, "target_stderr", path, Need::kOptional);
+  const YAML::Node max = r.field(map, "max_cycles", path, Need::kOptional);
+  if (!targets) {
+    if (max) r.problem(max, path + ".max_cycles goes with target_stderr (a targeted scheme)");
+    return;
+  }
+  const std::string where = YamlReader::join(path, "target_stderr");
+  std::vector<std::string> known;
+  for (const TargetInfo& t : kTargets) known.emplace_back(t.measurement.name);
+  if (!r.mapping(targets, where, known)) return;
+  if (targets.IsNull() || targets.size() == 0)
+    r.problem(targets, where + " needs at least one of " + fmt::format("{}", fmt::join(known, ", ")));
+  for (const TargetInfo& t : kTargets) {
+    double value = 0;
+    const YAML::Node node = targets.IsMap() ? targets[std::string(t.measurement.name)] : YAML::Node();
+    if (r.read(targets, t.measurement.name, where, value, t.range))
+      s.target_stderr.push_back({std::string(t.measurement.name), value, YamlReader::pos(node)});
+  }
+  if (map["cycles"])
+    r.problem(map["cycles"], path + ": cycles and target_stderr exclude each other (a targeted " +
+                                 "scheme runs blocks of one cycle, up to max_cycles)");
+  r.read(map, "max_cycles", path, s.max_cycles, kCycles, Need::kRequired);
 }
 
 void parse_inner_rates(YamlReader& r, const YAML::Node& map, const std::string& path,
@@ -70,9 +108,13 @@ void parse_scheme_fields(YamlReader& r, const YAML::Node& map, const std::string
   r.read(map, "outer_rate_dps", path, s.outer_rate_dps, kOuterRate);
   r.read(map, "outer_angle_deg", path, s.outer_angle_deg, kOuterAngle);
   r.read(map, "rest_s", path, s.rest_s, kSettle);
+  parse_targets(r, map, path, s);
 }
 
 std::string describe_scheme(const SchemeParams& s) {
+  if (s.targeted())
+    return fmt::format("scheme {} deg/s, targeted, up to {} cycles",
+                       fmt::join(s.inner_rates_dps, "/"), s.max_cycles);
   return fmt::format("scheme {} deg/s x{}", fmt::join(s.inner_rates_dps, "/"), s.cycles);
 }
 

@@ -120,6 +120,12 @@ std::optional<std::filesystem::path> UnitSession::close_capture(const std::strin
   return capture->path();
 }
 
+std::filesystem::path UnitSession::sync_capture() {
+  if (!capture_) throw hilt::Error("no capture is open");
+  capture_->sync();
+  return capture_->path();
+}
+
 std::vector<rins::NavSample> UnitSession::stop_collecting() {
   collecting_ = false;
   return std::move(collected_);

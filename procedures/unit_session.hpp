@@ -57,6 +57,9 @@ class UnitSession final : public ByteSink, private rins::FrameHandler {
   // if none was open.
   std::optional<std::filesystem::path> close_capture(const std::string& end_reason = "complete");
   bool capturing() const noexcept { return capture_ != nullptr; }
+  // Writes out what the open capture holds and fsyncs it (the data so far, for an interim
+  // estimate); returns its path. Throws hilt::Error when no capture is open.
+  std::filesystem::path sync_capture();
 
   const rins::LinkStats& link_stats() const noexcept { return parser_.stats(); }
   const PhaseStats& phase_stats() const noexcept { return phase_; }

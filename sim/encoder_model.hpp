@@ -15,6 +15,9 @@ struct EncoderErrors {
   double hysteresis_deg = 0.0;    // forward minus backward reading error
   double harmonic_amp_deg = 0.0;  // first-harmonic installation error
   double harmonic_phase_deg = 0.0;
+  // A latency that grows with the speed (a reading of the angle this much later per deg/s of the
+  // axis' rate, on top of dt_ge): the stair 2 w dt_ge is then not proportional to the rate.
+  double delay_per_dps_s = 0.0;
 };
 
 class EncoderModel {

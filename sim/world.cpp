@@ -176,8 +176,13 @@ void World::run_cycle() {
 
   // Encoders: the true angles dt_ge later.
   const double te = t1 + config_.encoder_delay_s;
-  const ProfileSample inner = gimbals_.inner().at(te);
-  const ProfileSample outer = gimbals_.outer().at(te);
+  const auto latency = [t1](const EncoderErrors& e, const AxisProfile& axis) {
+    return e.delay_per_dps_s != 0 ? e.delay_per_dps_s * std::abs(axis.at(t1).rate_dps) : 0.0;
+  };
+  const ProfileSample inner =
+      gimbals_.inner().at(te + latency(config_.inner_encoder, gimbals_.inner()));
+  const ProfileSample outer =
+      gimbals_.outer().at(te + latency(config_.outer_encoder, gimbals_.outer()));
   const std::uint32_t inner_counts = inner_encoder_.read(inner.angle_deg, inner.rate_dps);
   const std::uint32_t outer_counts = outer_encoder_.read(outer.angle_deg, outer.rate_dps);
   const double inner_deg = EncoderModel::counts_to_deg(inner_counts);

@@ -36,6 +36,7 @@ void check_encoder(const std::string& name, const EncoderErrors& e) {
   check_range(name + ".hysteresis_deg", e.hysteresis_deg, -1.0, 1.0);
   check_range(name + ".harmonic_amp_deg", e.harmonic_amp_deg, -1.0, 1.0);
   check_range(name + ".harmonic_phase_deg", e.harmonic_phase_deg, -360.0, 360.0);
+  check_range(name + ".delay_per_dps_s", e.delay_per_dps_s, -1e-4, 1e-4);
 }
 
 }  // namespace
@@ -54,6 +55,9 @@ void WorldConfig::validate() const {
   check_encoder("outer_encoder", outer_encoder);
   check_range("encoder_delay_s", encoder_delay_s, -kMaxDelayS, kMaxDelayS);
   check_range("accel_delay_s", accel_delay_s, -kMaxDelayS, kMaxDelayS);
+  // The world plans at most kMaxDelayS ahead: the latency at the ICD's fastest inner rate too.
+  check_range("encoder_delay_s + 60 deg/s * inner_encoder.delay_per_dps_s",
+              encoder_delay_s + 60.0 * inner_encoder.delay_per_dps_s, -kMaxDelayS, kMaxDelayS);
   check_axes("initial_attitude_error_arcsec", initial_attitude_error_arcsec, -36000.0, 36000.0);
   check_range("table_zero_azimuth_deg", table_zero_azimuth_deg, -360.0, 360.0);
   for (int k = 0; k < 3; ++k) {

@@ -56,6 +56,16 @@ Action setup(CLI::App& sub) {
   sub.add_option("--sim-frame-drop-rate", sim.frame_drop_rate,
                  "simulated link: fraction of NAV frames dropped")
       ->check(CLI::Range(0.0, 0.5));
+  sub.add_option("--sim-encoder-delay-per-dps", sim.encoder_delay_per_dps_s,
+                 "simulated unit: inner encoder latency growing with the rate, s per deg/s (a "
+                 "stair not proportional to the rate)")
+      ->check(CLI::Range(-1e-4, 1e-4));
+  sub.add_option("--sim-gyro-arw", sim.gyro_arw_dpsh,
+                 "simulated unit: gyro angle random walk, deg/sqrt(h) (default 0.0005)")
+      ->check(CLI::Range(0.0, 10.0));
+  sub.add_option("--sim-accel-vrw", sim.accel_vrw_ug_rhz,
+                 "simulated unit: accelerometer velocity random walk, ug/sqrt(Hz) (default 5)")
+      ->check(CLI::Range(0.0, 1e4));
   sub.add_option("--sim-table-zero-error", sim.table_zero_error_deg,
                  "simulated rig: the table zero's true azimuth minus the station's, deg (to "
                  "rehearse a wrong station file)");

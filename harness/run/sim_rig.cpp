@@ -20,6 +20,9 @@ sim::WorldConfig world_config(const SimOptions& options, const Station& station)
   config.inner_encoder.hysteresis_deg = options.hysteresis_deg;
   config.inner_encoder.harmonic_amp_deg = options.harmonic_deg;
   config.inner_encoder.harmonic_phase_deg = options.harmonic_phase_deg;
+  config.inner_encoder.delay_per_dps_s = options.encoder_delay_per_dps_s;
+  if (options.gyro_arw_dpsh) config.imu.gyro_arw_dpsh = *options.gyro_arw_dpsh;
+  if (options.accel_vrw_ug_rhz) config.imu.accel_vrw_ug_rhz = *options.accel_vrw_ug_rhz;
   config.seed = options.seed;
   config.link.bit_error_rate = options.bit_error_rate;
   config.link.frame_drop_rate = options.frame_drop_rate;
@@ -65,6 +68,10 @@ std::string SimRig::description() const {
       << o.encoder_delay_s << " s, accelerometer delay " << o.accel_delay_s << " s";
   if (o.hysteresis_deg != 0) out << ", hysteresis " << o.hysteresis_deg << " deg";
   if (o.harmonic_deg != 0) out << ", encoder harmonic " << o.harmonic_deg << " deg";
+  if (o.encoder_delay_per_dps_s != 0)
+    out << ", encoder latency " << o.encoder_delay_per_dps_s << " s per deg/s";
+  if (o.gyro_arw_dpsh) out << ", gyro ARW " << *o.gyro_arw_dpsh << " deg/sqrt(h)";
+  if (o.accel_vrw_ug_rhz) out << ", accelerometer VRW " << *o.accel_vrw_ug_rhz << " ug/sqrt(Hz)";
   if (o.ideal) out << ", ideal sensors";
   if (o.bit_error_rate != 0) out << ", bit error rate " << o.bit_error_rate;
   if (o.frame_drop_rate != 0) out << ", frame drop rate " << o.frame_drop_rate;

@@ -3,6 +3,7 @@
 // is the world's time, so a wait of 120 s steps the world 120 s and delivers its frames; the whole
 // acceptance procedure (about 2 h of rig time) runs in seconds, deterministically for a seed.
 #include <memory>
+#include <optional>
 
 #include "harness/station/station.hpp"
 #include "procedures/rig.hpp"
@@ -24,6 +25,10 @@ struct SimOptions {
   double frame_drop_rate = 0.0;
   // Where the unit really stands relative to the station's table zero (a wrong station file).
   double table_zero_error_deg = 0.0;
+  // Inner encoder latency growing with the rate, s per deg/s (a stair not proportional to it).
+  double encoder_delay_per_dps_s = 0.0;
+  // Random walks (unset: the ICD grade's, sim/world_config.hpp).
+  std::optional<double> gyro_arw_dpsh, accel_vrw_ug_rhz;
 };
 
 sim::WorldConfig world_config(const SimOptions& options, const Station& station);

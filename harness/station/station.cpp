@@ -87,9 +87,18 @@ StationTurntable read_turntable(YamlReader& r, const YAML::Node& node) {
   return t;
 }
 
+UnitGrade read_unit_grade(YamlReader& r, const YAML::Node& unit) {
+  UnitGrade grade;
+  const YAML::Node node = r.field(unit, "grade", "unit", Need::kOptional);
+  if (!node || !r.mapping(node, "unit.grade", {"gyro_arw_dpsh", "accel_vrw_ug_rhz"})) return grade;
+  r.read(node, "gyro_arw_dpsh", "unit.grade", grade.gyro_arw_dpsh, {1e-7, 10, "deg/sqrt(h)"});
+  r.read(node, "accel_vrw_ug_rhz", "unit.grade", grade.accel_vrw_ug_rhz, {1e-4, 1e4, "ug/sqrt(Hz)"});
+  return grade;
+}
+
 // "sim" (the in-process simulated unit) or a link spec that rins::parse_link_spec accepts.
 std::string read_unit_link(YamlReader& r, const YAML::Node& unit) {
-  r.mapping(unit, "unit", {"link"});
+  r.mapping(unit, "unit", {"link", "grade"});
   std::string link = "sim";
   if (!r.read(unit, "link", "unit", link, Need::kRequired) || link == "sim") return link;
   try {
@@ -158,8 +167,10 @@ Station parse_station(std::string_view text, std::string_view source_name) {
   r.read(*root, "description", "", s.description);
   if (const YAML::Node node = r.field(*root, "turntable", "", Need::kRequired))
     s.turntable = read_turntable(r, node);
-  if (const YAML::Node node = r.field(*root, "unit", "", Need::kRequired))
+  if (const YAML::Node node = r.field(*root, "unit", "", Need::kRequired)) {
     s.unit_link = read_unit_link(r, node);
+    if (node.IsMap()) s.unit_grade = read_unit_grade(r, node);
+  }
   if (const YAML::Node node = r.field(*root, "site", "", Need::kRequired))
     s.site = read_site(r, node);
   if (const YAML::Node node = r.field(*root, "limits", "", Need::kRequired))

@@ -32,12 +32,20 @@ struct Site {
   double table_zero_azimuth_deg = 0.0;
 };
 
+// The grade of the units the station tests: the random walks `hilt plan` assumes (the ICD
+// grade's, as the simulated unit has them, unless the station file says otherwise).
+struct UnitGrade {
+  double gyro_arw_dpsh = 0.0005;  // gyro angle random walk, deg/sqrt(h)
+  double accel_vrw_ug_rhz = 5.0;  // accelerometer velocity random walk, ug/sqrt(Hz)
+};
+
 struct Station {
   std::string id = "sim";
   std::string description;
   StationTurntable turntable;
   // The unit's link spec: "serial:/dev/ttyUSB0?baud=460800", "tcp:HOST:PORT" or "sim".
   std::string unit_link = "sim";
+  UnitGrade unit_grade;
   Site site;
   turntable::StationLimits limits;
   // Traceability: where it came from ("<built-in>" for the default), its exact text and sha256.

@@ -1,11 +1,15 @@
-# Production acceptance of a dual-axis RINS: both asynchronies measured at 1, 6 and 12 deg/s with the
-# scheme's outer flips, compensated and verified. About 2 h of rig time. See docs/procedures.md.
+# Production acceptance of a dual-axis RINS, version 1.1: both asynchronies measured at 1, 6 and 12
+# deg/s with the scheme's outer flips, one cycle at every rate at a time until their standard errors
+# reach what the limits need (at most 4 cycles), compensated and verified. About 40 min of rig time
+# for a unit of the ICD grade (version 1.0, built in as acceptance-1.0: 2 h 10 min). See
+# docs/procedures.md for the rationale.
 procedure: acceptance
-version: "1.0"
+version: "1.1"
 description: >-
-  ENU, navigation reset, rotation scheme at 1, 6 and 12 deg/s (4 cycles, 180 deg flips at 30 deg/s),
-  gyro-encoder and gyro-accelerometer asynchrony with the rate-linearity check, compensation and a
-  verification scheme.
+  ENU, navigation reset, rotation scheme at 1, 6 and 12 deg/s in blocks of one cycle (180 deg flips
+  at 30 deg/s) until dt_ge and dt_ga have standard errors of at most 0.5 us and 4 us (at most 4
+  blocks), gyro-encoder and gyro-accelerometer asynchrony with the rate-linearity check,
+  compensation and a verification scheme.
 steps:
   - attitude:
       name: turntable to East-North-Up
@@ -17,7 +21,8 @@ steps:
   - scheme:
       name: rotation scheme at 1, 6 and 12 deg/s
       inner_rates_dps: [1, 6, 12]
-      cycles: 4
+      target_stderr: {dt_ge_s: 0.5e-6, dt_ga_s: 4.0e-6}
+      max_cycles: 4
       outer_rate_dps: 30
       outer_angle_deg: 180
       rest_s: 10

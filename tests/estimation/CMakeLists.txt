@@ -9,3 +9,8 @@ hilt_test(estimation_sim_tests
   LIBS hilt::estimation hilt::sim
   LABELS accuracy
   TIMEOUT 1200)
+hilt_test(precision_plan_sim_tests
+  SOURCES precision_plan_sim_test.cpp
+  LIBS hilt::estimation hilt::sim
+  LABELS accuracy
+  TIMEOUT 1200)

@@ -1,0 +1,42 @@
+#pragma once
+// Captures made in-process by the simulator (hilt::sim) through the same byte path as a run (codec,
+// stream parser), straight into the estimators' series.
+#include "estimation/series.hpp"
+#include "rins_io/codec.hpp"
+#include "rins_io/stream_parser.hpp"
+#include "sim/capture_program.hpp"
+#include "sim/world.hpp"
+
+namespace hilt::estimation {
+
+// Streams the simulator's bytes through the parser into the estimators' series.
+class SeriesSink : public sim::ByteSink, rins::FrameHandler {
+ public:
+  SeriesSink() : parser_(*this) {}
+  void write(std::span<const std::uint8_t> bytes) override { parser_.feed(bytes); }
+  void on_frame(const rins::RawFrame& f) override {
+    if (f.id != 0x01 || f.payload.size() != 84) return;
+    const rins::NavFrame nav = rins::decode_nav(f.payload.first<84>());
+    builder_.add(rins::to_sample(nav, unwrapper_.unwrap(nav.counter)));
+  }
+  CaptureSeries finish() {
+    parser_.finish();
+    const rins::LinkStats& s = parser_.stats();
+    FrameStats stats{s.nav, s.other, s.crc_errors, s.bytes_skipped, s.counter_gaps, 0};
+    return std::move(builder_).finish(stats);
+  }
+
+ private:
+  rins::StreamParser parser_;
+  rins::CounterUnwrapper unwrapper_;
+  SeriesBuilder builder_;
+};
+
+inline CaptureSeries simulate(const sim::WorldConfig& config, const sim::CaptureProgram& program) {
+  sim::World world(config);
+  SeriesSink sink;
+  sim::run_capture(world, program, sink);
+  return sink.finish();
+}
+
+}  // namespace hilt::estimation
