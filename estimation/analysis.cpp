@@ -1,26 +1,25 @@
 #include "estimation/analysis.hpp"
 
+#include <utility>
+
 #include "core/error.hpp"
 
 namespace hilt::estimation {
+namespace {
 
-std::string AnalysisOptions::validate() const {
-  if (auto m = segmentation.validate(); !m.empty()) return "segmentation." + m;
-  if (auto m = gyro_encoder.validate(); !m.empty()) return "gyro_encoder." + m;
-  if (auto m = gyro_accel.validate(); !m.empty()) return "gyro_accel." + m;
-  return {};
-}
-
-AnalysisResult analyze_series(const CaptureSeries& series, const AnalysisOptions& options) {
+void check_input(const CaptureSeries& series, const AnalysisOptions& options) {
   if (const std::string bad = options.validate(); !bad.empty()) {
     throw InputError("invalid analysis options: " + bad);
   }
   if (series.points.empty()) throw InputError("no NAV frames");
+}
+
+AnalysisResult estimate(const CaptureSeries& series, const Segmentation& seg,
+                        const AnalysisOptions& options) {
   AnalysisResult result;
   result.frames = series.frames;
   result.lat_deg = series.lat_deg;
   result.height_m = series.height_m;
-  const Segmentation seg = segment(series, options.segmentation);
   SegmentSummary& sum = result.segments;
   sum.duration_s = series.points.back().time_s - series.points.front().time_s;
   sum.inner_runs = static_cast<int>(seg.inner_runs.size());
@@ -38,6 +37,20 @@ AnalysisResult analyze_series(const CaptureSeries& series, const AnalysisOptions
   return result;
 }
 
+}  // namespace
+
+std::string AnalysisOptions::validate() const {
+  if (auto m = segmentation.validate(); !m.empty()) return "segmentation." + m;
+  if (auto m = gyro_encoder.validate(); !m.empty()) return "gyro_encoder." + m;
+  if (auto m = gyro_accel.validate(); !m.empty()) return "gyro_accel." + m;
+  return {};
+}
+
+AnalysisResult analyze_series(const CaptureSeries& series, const AnalysisOptions& options) {
+  check_input(series, options);
+  return estimate(series, segment(series, options.segmentation), options);
+}
+
 AnalysisResult analyze_samples(std::span<const rins::NavSample> samples,
                                const AnalysisOptions& options) {
   return analyze_series(series_from_samples(samples), options);
@@ -47,6 +60,15 @@ AnalysisResult analyze_capture(const std::filesystem::path& path, const Analysis
   const CaptureSeries series = load_series(path);
   if (series.points.empty()) throw InputError(path.string() + ": no NAV frames in the capture");
   return analyze_series(series, options);
+}
+
+CaptureAnalysis analyze_series_in_full(CaptureSeries series, const AnalysisOptions& options) {
+  check_input(series, options);
+  CaptureAnalysis analysis;
+  analysis.series = std::move(series);
+  analysis.segmentation = segment(analysis.series, options.segmentation);
+  analysis.result = estimate(analysis.series, analysis.segmentation, options);
+  return analysis;
 }
 
 }  // namespace hilt::estimation

@@ -29,4 +29,15 @@ AnalysisResult analyze_samples(std::span<const rins::NavSample> samples,
 AnalysisResult analyze_capture(const std::filesystem::path& path,
                                const AnalysisOptions& options = {});
 
+// One parse of a capture kept whole: the series, its segmentation and the estimators' result, for
+// a caller that draws what the estimators measured (the run report) without parsing twice.
+struct CaptureAnalysis {
+  CaptureSeries series;
+  Segmentation segmentation;
+  AnalysisResult result;
+};
+
+// As analyze_series (same result, same errors), keeping the series and its segmentation.
+CaptureAnalysis analyze_series_in_full(CaptureSeries series, const AnalysisOptions& options = {});
+
 }  // namespace hilt::estimation

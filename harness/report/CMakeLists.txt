@@ -1,10 +1,11 @@
-# hilt::report: the self-contained HTML run report and its SVG plots.
+# hilt::report: the self-contained HTML run report and its SVG plots, drawn from the estimation
+# library's own series, segmentation and results (one parse of each capture).
 hilt_library(report SOURCES
   svg_plot.cpp
   report_html.cpp
   report_capture.cpp
   report_plots.cpp
-  report_estimation.cpp
+  report_sections.cpp
   report.cpp
 )
-target_link_libraries(hilt_report PUBLIC hilt::core hilt::rins_io hilt::db hilt::estimation)
+target_link_libraries(hilt_report PUBLIC hilt::core hilt::db hilt::estimation)

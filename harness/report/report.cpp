@@ -1,8 +1,6 @@
 #include "harness/report/report.hpp"
 
-#include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -11,22 +9,18 @@
 #include "core/error.hpp"
 #include "core/sha256.hpp"
 #include "core/version.hpp"
-#include "estimation/analysis.hpp"
 #include "harness/report/report_capture.hpp"
-#include "harness/report/report_estimation.hpp"
 #include "harness/report/report_html.hpp"
-#include "harness/report/report_plots.hpp"
+#include "harness/report/report_sections.hpp"
 
 namespace hilt::harness {
 namespace {
 
 namespace fs = std::filesystem;
 
-[[maybe_unused]] std::string fixed(double value, int decimals) {
-  if (std::abs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0;  // no "-0.00"
-  char buffer[48];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-  return buffer;
+template <typename T>
+void append(std::vector<T>& to, std::vector<T> from) {
+  for (T& x : from) to.push_back(std::move(x));
 }
 
 std::string now_utc() {
@@ -90,86 +84,11 @@ ReportTraceability traceability(const db::RunRecord& r) {
   return t;
 }
 
-using EstimatorResults = std::vector<std::optional<estimation::AnalysisResult>>;
-
-std::string micro(double seconds) { return fixed(seconds * 1e6, 2); }
-
-// Re-analyses the capture with the estimation library and plots its events and fits where it has
-// them (the display fits stay where it has none, with its reason); keeps its result (or nullopt)
-// in `results` for the stair line.
-void apply_estimation(AnalysedCapture& capture, const fs::path& file, EstimatorResults& results) {
-  try {
-    estimation::AnalysisResult r = estimation::analyze_capture(file);
-    const CaptureEvents events = events_from_analysis(r);
-    if (r.gyro_encoder) {
-      const estimation::GyroEncoderResult& g = *r.gyro_encoder;
-      capture.events.turn_rounds = events.turn_rounds;
-      capture.estimator_turn_rounds = true;
-      capture.turn_round_notes.push_back(
-          "estimation library: dt_ge " + micro(g.delay_s) + " ± " + micro(g.stderr_s) + " µs, h " +
-          fixed(g.hysteresis_deg * 1e3, 4) + " ± " + fixed(g.hysteresis_stderr_deg * 1e3, 4) +
-          " mdeg" + (g.hysteresis_significant ? " (significant)" : "") + ", linear: " +
-          (g.linearity_checked ? (g.linear ? "yes" : "NO") : "not checked (one rate)"));
-      for (const std::string& note : g.notes) capture.turn_round_notes.push_back(note);
-    } else {
-      capture.turn_round_notes.push_back("estimation library: no gyro-encoder result (" +
-                                         r.gyro_encoder_reason + "); display fits shown");
-    }
-    if (r.gyro_accel) {
-      const estimation::GyroAccelResult& g = *r.gyro_accel;
-      capture.events.flips = events.flips;
-      capture.events.gravity_mps2 = events.gravity_mps2;
-      capture.estimator_flips = true;
-      capture.flip_notes.push_back(
-          "estimation library: dt_ga " + micro(g.delay_s) + " ± " + micro(g.stderr_s) +
-          " µs over " + std::to_string(g.flips.size()) + " flips, consistent: " +
-          (g.consistency_checked ? (g.consistent ? "yes" : "NO") : "not checked"));
-      for (const std::string& note : g.notes) capture.flip_notes.push_back(note);
-    } else {
-      capture.flip_notes.push_back("estimation library: no gyro-accelerometer result (" +
-                                   r.gyro_accel_reason + "); display fits shown");
-    }
-    results.push_back(std::move(r));
-  } catch (const hilt::Error& e) {
-    capture.turn_round_notes.push_back(std::string("estimation library failed: ") + e.what() +
-                                       "; display fits shown");
-    results.push_back(std::nullopt);
-  }
-}
-
-// The estimator's stair line and per-rate stairs over all the captures of a kind, when it has a
-// gyro-encoder result for every one of them: its own line for one capture, a weighted line
-// through all their per-rate stairs for several (e.g. one capture per rate).
-CaptureSectionOptions section_options(std::string context, const EstimatorResults& results) {
-  CaptureSectionOptions options;
-  options.context = std::move(context);
-  const bool all =
-      !results.empty() && std::all_of(results.begin(), results.end(),
-                                      [](const auto& r) { return r && r->gyro_encoder; });
-  if (!all) return options;
-  if (results.size() == 1) {
-    options.line = stair_line_from_analysis(*results[0]);
-    options.rates = rate_stairs_from_analysis(*results[0]);
-    return options;
-  }
-  std::vector<RateStair> rates;
-  for (const auto& r : results) {
-    for (const RateStair& s : rate_stairs_from_analysis(*r)) rates.push_back(s);
-  }
-  std::sort(rates.begin(), rates.end(),
-            [](const RateStair& a, const RateStair& b) { return a.rate_dps < b.rate_dps; });
-  options.rates = rates;
-  options.line = fit_stair_line(rates);
-  if (options.line) options.line->source = "weighted fit of the estimator's per-rate stairs";
-  return options;
-}
-
-// Loads and analyses the captures of one kind; problems become warnings.
-std::vector<AnalysedCapture> analyse_captures(const db::RunRecord& record, std::string_view kind,
-                                              const fs::path& db_path, const ReportOptions& options,
-                                              std::vector<std::string>& warnings,
-                                              EstimatorResults& results) {
-  std::vector<AnalysedCapture> captures;
+// Reads and analyses the captures of one kind, once each; problems become warnings.
+std::vector<ReportCapture> load_captures(const db::RunRecord& record, std::string_view kind,
+                                         const fs::path& db_path, const ReportOptions& options,
+                                         std::vector<std::string>& warnings) {
+  std::vector<ReportCapture> captures;
   for (const db::ArtifactRecord& a : record.artifacts) {
     if (a.artifact.kind != kind) continue;
     const std::string& recorded = a.artifact.path;
@@ -188,20 +107,64 @@ std::vector<AnalysedCapture> analyse_captures(const db::RunRecord& record, std::
                              a.artifact.sha256 + "): plotted anyway, do not trust it");
         }
       }
-      AnalysedCapture capture = analyse_capture(*file);
-      capture.name = recorded;
-      if (capture.series.size() == 0) {
+      captures.push_back(load_report_capture(*file, recorded));
+      if (captures.back().series().points.empty()) {
         warnings.push_back(std::string(kind) + " " + recorded + " holds no NAV frames");
-      } else {
-        apply_estimation(capture, *file, results);
       }
-      captures.push_back(std::move(capture));
     } catch (const hilt::Error& e) {
       warnings.push_back(std::string(kind) + " " + recorded +
                          " could not be analysed: " + e.what());
     }
   }
   return captures;
+}
+
+void add_steps_and_measurements(const db::RunRecord& record, ReportData& data) {
+  for (const db::StepRecord& s : record.steps) {
+    data.steps.push_back(
+        {s.index, s.name, std::string(db::to_string(s.status)), s.start_utc, s.end_utc, s.message});
+    for (const db::MeasurementRecord& mr : s.measurements) {
+      const db::Measurement& m = mr.measurement;
+      data.measurements.push_back({s.index, s.name, m.name, m.value, m.std_error, m.unit, m.low,
+                                   m.high, m.expected, to_report_verdict(m.verdict)});
+    }
+  }
+  for (const db::ArtifactRecord& a : record.artifacts) {
+    data.artifacts.push_back(
+        {a.artifact.kind, a.artifact.path, a.artifact.size_bytes, a.artifact.sha256});
+  }
+}
+
+// A run that is not finished: what the verdict covers.
+std::optional<std::string> status_warning(db::RunStatus status) {
+  switch (status) {
+    case db::RunStatus::running:
+      return "The run is still running (or its process died and no later open of the database has "
+             "marked it interrupted yet): this report shows what was committed so far.";
+    case db::RunStatus::interrupted:
+    case db::RunStatus::aborted:
+    case db::RunStatus::error:
+      return "The run did not complete (" + std::string(db::to_string(status)) +
+             "): the verdict covers only the steps that finished.";
+    default:
+      return std::nullopt;
+  }
+}
+
+// The plots of the captures before compensation, then of the verification captures.
+void add_capture_sections(const db::RunRecord& record, const fs::path& db_path,
+                          const ReportOptions& options, ReportData& data) {
+  const std::vector<ReportCapture> before =
+      load_captures(record, kCaptureArtifact, db_path, options, data.warnings);
+  const std::vector<ReportCapture> after =
+      load_captures(record, kVerifyCaptureArtifact, db_path, options, data.warnings);
+  if (before.empty() && after.empty()) {
+    data.warnings.push_back("No capture of this run could be read: the report has no plots.");
+  }
+  if (!before.empty()) append(data.sections, capture_sections(before, "before compensation"));
+  if (!after.empty()) {
+    append(data.sections, capture_sections(after, "after compensation (verification)"));
+  }
 }
 
 }  // namespace
@@ -220,58 +183,9 @@ ReportData build_run_report(const db::ResultsStore& store, db::RunId run,
                data.trace.procedure_name;
   data.generated_utc = now_utc();
   data.generator = std::string("hilt ") + kVersion + " (" + kGitHash + ")";
-
-  for (const db::StepRecord& s : record.steps) {
-    data.steps.push_back(
-        {s.index, s.name, std::string(db::to_string(s.status)), s.start_utc, s.end_utc, s.message});
-    for (const db::MeasurementRecord& mr : s.measurements) {
-      const db::Measurement& m = mr.measurement;
-      data.measurements.push_back({s.index, s.name, m.name, m.value, m.std_error, m.unit, m.low,
-                                   m.high, m.expected, to_report_verdict(m.verdict)});
-    }
-  }
-  for (const db::ArtifactRecord& a : record.artifacts) {
-    data.artifacts.push_back(
-        {a.artifact.kind, a.artifact.path, a.artifact.size_bytes, a.artifact.sha256});
-  }
-
-  switch (record.summary.status) {
-    case db::RunStatus::running:
-      data.warnings.push_back(
-          "The run is still running (or its process died and no later open of the database has "
-          "marked it interrupted yet): this report shows what was committed so far.");
-      break;
-    case db::RunStatus::interrupted:
-    case db::RunStatus::aborted:
-    case db::RunStatus::error:
-      data.warnings.push_back("The run did not complete (" +
-                              std::string(db::to_string(record.summary.status)) +
-                              "): the verdict covers only the steps that finished.");
-      break;
-    default:
-      break;
-  }
-
-  EstimatorResults before_results, after_results;
-  const std::vector<AnalysedCapture> before = analyse_captures(
-      record, kCaptureArtifact, store.path(), options, data.warnings, before_results);
-  const std::vector<AnalysedCapture> after = analyse_captures(
-      record, kVerifyCaptureArtifact, store.path(), options, data.warnings, after_results);
-  if (before.empty() && after.empty()) {
-    data.warnings.push_back("No capture of this run could be read: the report has no plots.");
-  }
-  if (!before.empty()) {
-    for (ReportSection& s :
-         capture_sections(before, section_options("before compensation", before_results))) {
-      data.sections.push_back(std::move(s));
-    }
-  }
-  if (!after.empty()) {
-    for (ReportSection& s : capture_sections(
-             after, section_options("after compensation (verification)", after_results))) {
-      data.sections.push_back(std::move(s));
-    }
-  }
+  add_steps_and_measurements(record, data);
+  if (auto warning = status_warning(record.summary.status)) data.warnings.push_back(*warning);
+  add_capture_sections(record, store.path(), options, data);
   return data;
 }
 

@@ -2,388 +2,324 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <numbers>
+
+#include "harness/report/report_text.hpp"
 
 namespace hilt::harness {
 namespace {
 
-constexpr double kRateGroupTolerance = 0.02;  // rates within 2 % are one group
-constexpr int kPointsPerEvent = 300;          // decimation of each event's window...
-constexpr int kPointsPerPlot = 1800;          // ...and of a plot overlaying many events
+using estimation::FitLine;
+using estimation::NavPoint;
+
+constexpr int kPointsPerEvent = 300;  // decimation of each event's window...
+constexpr int kPointsPerPlot = 1800;  // ...and of a plot overlaying many events
 constexpr int kMinPointsPerEvent = 80;
 constexpr std::size_t kLabelledEvents = 6;  // legend entries per plot; the rest are summarised
-constexpr double kMaxTurnRoundSideS = 8.0;  // plotted each side of a turn-round at most
-constexpr double kMaxFlipSideS = 12.0;      // and of a flip
 constexpr double kDataPadS = 0.2;           // data shown beyond the ends of the fit lines
+constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kMdegPerDeg = 1e3;
 constexpr double kMmpsPerMps = 1e3;
 constexpr double kUsPerS = 1e6;
-
-std::string fixed(double value, int decimals) {
-  if (std::abs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0;  // no "-0.0000"
-  char buffer[48];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-  return buffer;
-}
+constexpr const char* kRawNote = "raw data, no estimate (the reason is in the notes below)";
 
 const char* dir_name(int dir) { return dir > 0 ? "fwd" : "bwd"; }
 
-// Bin means of y over [t0, t1] (absolute times), mapped to (t − t_ref, scale·(y − y_ref)).
-std::vector<PlotPoint> binned(const std::vector<double>& t, const std::vector<double>& y, double t0,
-                              double t1, double t_ref, double y_ref, double scale,
-                              int points = kPointsPerEvent) {
-  std::vector<PlotPoint> out;
-  const auto i0 = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t0) - t.begin());
-  const auto i1 = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), t1) - t.begin());
-  if (i1 <= i0) return out;
-  const double bin_s = std::max((t1 - t0) / std::max(points, 1), 1e-9);
-  double sum_t = 0, sum_y = 0;
-  int n = 0;
-  double bin_end = t[i0] + bin_s;
-  auto flush = [&] {
-    if (n > 0) out.push_back({sum_t / n - t_ref, scale * (sum_y / n - y_ref)});
-    sum_t = sum_y = 0;
-    n = 0;
-  };
-  for (std::size_t i = i0; i < i1; ++i) {
-    if (t[i] >= bin_end) {
-      flush();
-      bin_end = t[i] + bin_s;
-    }
-    sum_t += t[i];
-    sum_y += y[i];
-    ++n;
-  }
-  flush();
-  return out;
+int points_per_event(std::size_t events) {
+  return std::clamp(kPointsPerPlot / std::max(static_cast<int>(events), 1), kMinPointsPerEvent,
+                    kPointsPerEvent);
 }
 
-// The fit line over [from, to] (absolute times), mapped like the data.
-std::vector<PlotPoint> fit_points(const LineFit& fit, double from, double to, double t_ref,
-                                  double y_ref, double scale) {
-  return {{from - t_ref, scale * (fit.at(from) - y_ref)},
-          {to - t_ref, scale * (fit.at(to) - y_ref)}};
+// ---- turn-rounds ----
+
+struct TurnRound {
+  const ReportCapture* capture;
+  const estimation::InnerEvent* event;
+};
+
+Plot turn_round_frame(double rate_dps, bool raw) {
+  Plot plot;
+  plot.title = "Turn-rounds at " + fixed(rate_dps, rate_dps < 2 ? 2 : 1) + " °/s" +
+               (raw ? " (no estimate)" : "");
+  plot.x_label = "time from turn-round (s)";
+  plot.y_label = "normalised heading change (mdeg)";
+  plot.include_zero_y = true;
+  return plot;
+}
+
+std::string turn_round_label(std::size_t index, double t_s, double outer_deg, int dir_before,
+                             int dir_after) {
+  if (index < kLabelledEvents) {
+    return "t " + fixed(t_s, 0) + " s, φout " + fixed(outer_deg, 0) + "°, " + dir_name(dir_before) +
+           "→" + dir_name(dir_after);
+  }
+  return index == kLabelledEvents ? "and more turn-rounds" : "";
+}
+
+// The heading of the capture over [t0, t1], relative to y_ref and scaled, as points.
+std::vector<PlotPoint> heading_points(const ReportCapture& capture, double t0, double t1,
+                                      double t_s, double y_ref, double scale, int points) {
+  return binned(capture.series().points, t0, t1, t_s, scale, points,
+                [y_ref](const NavPoint& p) { return heading_change_deg(p.heading_deg, y_ref); });
+}
+
+void widen_band(Plot& plot, double x0, double x1) {
+  plot.bands.back().x0 = std::min(plot.bands.back().x0, x0);
+  plot.bands.back().x1 = std::max(plot.bands.back().x1, x1);
+}
+
+// An estimated turn-round: the heading with the estimator's lines before and after.
+void add_turn_round(Plot& plot, const TurnRound& tr, std::size_t index, int points) {
+  const estimation::InnerEvent& e = *tr.event;
+  const double y_ref = line_at(e.before, e.time_s, e.time_s);
+  const double scale = 2.0 / (e.cos_outer * (e.dir_after - e.dir_before)) * kMdegPerDeg;
+  const double from = e.before.from_s, to = e.after.to_s;
+  auto fit = [&](const FitLine& line, double a, double b) {
+    return std::vector<PlotPoint>{
+        {a - e.time_s, scale * heading_change_deg(line_at(line, e.time_s, a), y_ref)},
+        {b - e.time_s, scale * heading_change_deg(line_at(line, e.time_s, b), y_ref)}};
+  };
+  plot.series.push_back({turn_round_label(index, e.time_s, e.outer_deg, e.dir_before, e.dir_after),
+                         SeriesStyle::points,
+                         palette_color(index),
+                         heading_points(*tr.capture, from - kDataPadS, to + kDataPadS, e.time_s,
+                                        y_ref, scale, points),
+                         {}});
+  plot.series.push_back({index == 0 ? "fits before / after (dashed)" : "",
+                         SeriesStyle::dashed_line,
+                         "#000000",
+                         fit(e.before, from, e.time_s),
+                         {}});
+  plot.series.push_back({"", SeriesStyle::dashed_line, "#000000", fit(e.after, e.time_s, to), {}});
+  widen_band(plot, e.ramp_start_s - e.time_s, e.ramp_end_s - e.time_s);
+}
+
+// A raw turn-round: the heading relative to the sample where the ramp starts, no fits, over the
+// estimator's plot span each side of the ramp within the run's window (outer axis at rest).
+void add_raw_turn_round(Plot& plot, const ReportCapture& capture, const RawTurnRound& r,
+                        std::size_t index, int points) {
+  const std::vector<NavPoint>& pts = capture.series().points;
+  const estimation::InnerTransition& t = *r.transition;
+  const estimation::InnerRun& run = capture.analysis.segmentation.inner_runs[t.run];
+  const double t_s = pts[t.pivot].time_s;
+  const double ramp0 = pts[t.ramp_first].time_s, ramp1 = pts[t.ramp_last].time_s;
+  const double span = estimation::GyroEncoderOptions{}.plot_span_s;
+  const double from = std::max(ramp0 - span, pts[run.window_first].time_s);
+  const double to = std::min(ramp1 + span, pts[run.window_last].time_s);
+  plot.series.push_back({turn_round_label(index, t_s, r.outer_deg, t.dir_before, t.dir_after),
+                         SeriesStyle::points,
+                         palette_color(index),
+                         heading_points(capture, from, to, t_s, pts[t.ramp_first].heading_deg,
+                                        r.normaliser * kMdegPerDeg, points),
+                         {}});
+  widen_band(plot, ramp0 - t_s, ramp1 - t_s);
+}
+
+// Index of the rate nearest to rate_dps (rates not empty).
+std::size_t nearest_rate(const std::vector<estimation::RateStair>& rates, double rate_dps) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < rates.size(); ++i) {
+    if (std::abs(rates[i].rate_dps - rate_dps) < std::abs(rates[best].rate_dps - rate_dps))
+      best = i;
+  }
+  return best;
+}
+
+std::string stair_note(const estimation::RateStair& r) {
+  return "stair " + fixed(r.stair_deg * kMdegPerDeg, 4) + " ± " +
+         fixed(r.stderr_deg * kMdegPerDeg, 4) + " mdeg (" + std::to_string(r.turnrounds) +
+         " turn-round" + (r.turnrounds == 1 ? "" : "s") +
+         ") → stair/2ω = " + fixed(r.stair_deg / (2 * r.rate_dps) * kUsPerS, 1) + " µs";
+}
+
+// Raw turn-rounds grouped by rate as the estimator clusters them (relative tolerance).
+std::vector<std::vector<RawTurnRound>> raw_rate_groups(std::vector<RawTurnRound> raw) {
+  std::stable_sort(raw.begin(), raw.end(),
+                   [](const auto& a, const auto& b) { return a.rate_dps < b.rate_dps; });
+  const double tolerance = estimation::GyroEncoderOptions{}.rate_cluster_tolerance;
+  std::vector<std::vector<RawTurnRound>> groups;
+  for (const RawTurnRound& r : raw) {
+    if (groups.empty() || r.rate_dps > groups.back().front().rate_dps * (1 + tolerance)) {
+      groups.emplace_back();
+    }
+    groups.back().push_back(r);
+  }
+  for (auto& g : groups) {
+    std::sort(g.begin(), g.end(), [](const auto& a, const auto& b) {
+      return a.transition->pivot < b.transition->pivot;
+    });
+  }
+  return groups;
+}
+
+// ---- flips ----
+
+Plot flip_frame(double angle_deg, double rate_dps, double t_mid, bool raw) {
+  Plot plot;
+  plot.width_px = 360;
+  plot.height_px = 300;
+  plot.title = std::string("Flip ") + (angle_deg > 0 ? "+" : "") + fixed(angle_deg, 0) + "° at " +
+               fixed(rate_dps, 0) + " °/s, t " + fixed(t_mid, 0) + " s" +
+               (raw ? " (no estimate)" : "");
+  plot.x_label = "time from mid-flip (s)";
+  plot.y_label = "velocity change (mm/s)";
+  plot.include_zero_y = true;
+  return plot;
+}
+
+// The horizontal velocity along (east, north) over [t0, t1], relative to y_ref, in mm/s.
+std::vector<PlotPoint> velocity_points(const ReportCapture& capture, double t0, double t1,
+                                       double t_mid, double east, double north, double y_ref) {
+  return binned(
+      capture.series().points, t0, t1, t_mid, kMmpsPerMps, kPointsPerEvent,
+      [=](const NavPoint& p) { return p.vel_east_mps * east + p.vel_north_mps * north - y_ref; });
+}
+
+Plot flip_plot(const ReportCapture& capture, const estimation::FlipEvent& f) {
+  Plot plot = flip_frame(f.angle_deg, f.rate_dps, f.mid_s, false);
+  const double y_ref = line_at(f.before, f.mid_s, f.mid_s);
+  const double from = f.before.from_s, to = f.after.to_s;
+  auto fit = [&](const FitLine& line, double a, double b) {
+    return std::vector<PlotPoint>{{a - f.mid_s, kMmpsPerMps * (line_at(line, f.mid_s, a) - y_ref)},
+                                  {b - f.mid_s, kMmpsPerMps * (line_at(line, f.mid_s, b) - y_ref)}};
+  };
+  plot.series.push_back({"v across outer axis",
+                         SeriesStyle::line,
+                         palette_color(2),
+                         velocity_points(capture, from - kDataPadS, to + kDataPadS, f.mid_s,
+                                         f.direction_east, f.direction_north, y_ref),
+                         {}});
+  plot.series.push_back(
+      {"fits", SeriesStyle::dashed_line, "#000000", fit(f.before, from, f.mid_s), {}});
+  plot.series.push_back({"", SeriesStyle::dashed_line, "#000000", fit(f.after, f.mid_s, to), {}});
+  plot.bands.push_back({f.start_s - f.mid_s, f.end_s - f.mid_s, "flip"});
+  const double dt_ga_s = f.gain_mps_per_s != 0 ? f.stair_mps / f.gain_mps_per_s : 0;
+  plot.note = "Δv " + fixed(f.stair_mps * kMmpsPerMps, 3) + " mm/s → dt_ga " +
+              fixed(dt_ga_s * kUsPerS, 1) + " µs";
+  return plot;
+}
+
+// A raw outer move: the velocity across the outer axis (the body heading before the move)
+// relative to the sample before it, no fits, over the estimator's plot span each side of the
+// move, never into the next or previous one.
+Plot raw_flip_plot(const ReportCapture& capture, std::size_t move_index) {
+  const std::vector<NavPoint>& pts = capture.series().points;
+  const std::vector<estimation::OuterMove>& moves = capture.analysis.segmentation.outer_moves;
+  const estimation::OuterMove& m = moves[move_index];
+  const double t0 = pts[m.first].time_s, t1 = pts[m.last].time_s, t_mid = pts[m.mid].time_s;
+  const double span = estimation::GyroAccelOptions{}.plot_span_s;
+  const double from =
+      move_index > 0 ? std::max(t0 - span, pts[moves[move_index - 1].last].time_s) : t0 - span;
+  const double to = move_index + 1 < moves.size()
+                        ? std::min(t1 + span, pts[moves[move_index + 1].first].time_s)
+                        : t1 + span;
+  Plot plot = flip_frame(m.angle_deg, m.rate_dps, t_mid, true);
+  const double psi = pts[m.first].heading_deg * kDegToRad;
+  // Body x (right) at heading psi is (cos psi, -sin psi) in (east, north), as the estimator's.
+  const double east = std::cos(psi), north = -std::sin(psi);
+  const double y_ref = pts[m.first].vel_east_mps * east + pts[m.first].vel_north_mps * north;
+  plot.series.push_back({"v across outer axis",
+                         SeriesStyle::line,
+                         palette_color(2),
+                         velocity_points(capture, from, to, t_mid, east, north, y_ref),
+                         {}});
+  plot.bands.push_back({t0 - t_mid, t1 - t_mid, "flip"});
+  plot.note = kRawNote;
+  return plot;
 }
 
 }  // namespace
 
-std::vector<RateStair> stairs_by_rate(const std::vector<TurnRoundEvent>& turn_rounds) {
-  std::vector<const TurnRoundEvent*> sorted;
-  for (const TurnRoundEvent& e : turn_rounds) sorted.push_back(&e);
-  std::stable_sort(sorted.begin(), sorted.end(),
-                   [](const auto* a, const auto* b) { return a->rate_dps < b->rate_dps; });
-  std::vector<std::vector<const TurnRoundEvent*>> groups;
-  for (const TurnRoundEvent* e : sorted) {
-    if (groups.empty() || std::abs(e->rate_dps - groups.back().front()->rate_dps) >
-                              kRateGroupTolerance * groups.back().front()->rate_dps) {
-      groups.emplace_back();
-    }
-    groups.back().push_back(e);
-  }
-  std::vector<RateStair> out;
-  for (const auto& group : groups) {
-    RateStair s;
-    s.events = static_cast<int>(group.size());
-    double sum_rate = 0, sum = 0, sum_fit_var = 0;
-    for (const TurnRoundEvent* e : group) {
-      sum_rate += e->rate_dps;
-      sum += e->stair_deg;
-      sum_fit_var += e->stair_stderr_deg * e->stair_stderr_deg;
-    }
-    const double n = static_cast<double>(group.size());
-    s.rate_dps = sum_rate / n;
-    s.stair_deg = sum / n;
-    const double fit_error = std::sqrt(sum_fit_var) / n;
-    double scatter_error = 0;
-    if (group.size() > 1) {
-      double ss = 0;
-      for (const TurnRoundEvent* e : group) ss += std::pow(e->stair_deg - s.stair_deg, 2);
-      scatter_error = std::sqrt(ss / (n - 1) / n);
-    }
-    s.stderr_deg = std::max(fit_error, scatter_error);
-    out.push_back(s);
+std::vector<estimation::RateStair> turn_round_stairs(const estimation::GyroEncoderResult& result) {
+  std::vector<estimation::RateStair> out;
+  for (const estimation::RateStair& r : result.rates) {
+    if (r.turnrounds > 0) out.push_back(r);
   }
   return out;
 }
 
-std::optional<StairLine> fit_stair_line(const std::vector<RateStair>& stairs) {
-  if (stairs.size() < 2) return std::nullopt;
-  bool weighted = std::all_of(stairs.begin(), stairs.end(),
-                              [](const RateStair& s) { return s.stderr_deg > 0; });
-  // stair = a·x + h with x = 2ω: a is dt_ge.
-  double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (const RateStair& s : stairs) {
-    const double w = weighted ? 1 / (s.stderr_deg * s.stderr_deg) : 1;
-    const double x = 2 * s.rate_dps;
-    sw += w;
-    sx += w * x;
-    sy += w * s.stair_deg;
-    sxx += w * x * x;
-    sxy += w * x * s.stair_deg;
-  }
-  const double det = sw * sxx - sx * sx;
-  if (det <= 0) return std::nullopt;
-  StairLine line;
-  line.dt_ge_s = (sw * sxy - sx * sy) / det;
-  line.h_deg = (sxx * sy - sx * sxy) / det;
-  double chi2 = 0;
-  for (const RateStair& s : stairs) {
-    const double w = weighted ? 1 / (s.stderr_deg * s.stderr_deg) : 1;
-    chi2 += w * std::pow(s.stair_deg - line.dt_ge_s * 2 * s.rate_dps - line.h_deg, 2);
-  }
-  const double dof = static_cast<double>(stairs.size()) - 2;
-  // Formal errors, scaled up when the points scatter more than their errors say.
-  const double scale =
-      weighted ? (dof > 0 ? std::max(1.0, chi2 / dof) : 1.0) : (dof > 0 ? chi2 / dof : 0.0);
-  line.dt_ge_stderr_s = std::sqrt(scale * sw / det);
-  line.h_stderr_deg = std::sqrt(scale * sxx / det);
-  line.source = "display fit of the points";
-  return line;
-}
-
-std::vector<TurnRoundEvent> all_turn_rounds(const std::vector<AnalysedCapture>& captures) {
-  std::vector<TurnRoundEvent> all;
-  for (const AnalysedCapture& c : captures) {
-    all.insert(all.end(), c.events.turn_rounds.begin(), c.events.turn_rounds.end());
-  }
-  return all;
-}
-
-std::vector<Plot> turn_round_plots(const std::vector<AnalysedCapture>& captures,
-                                   const std::string& context) {
-  std::vector<Plot> plots;
-  const std::vector<RateStair> rates = stairs_by_rate(all_turn_rounds(captures));
-  for (const RateStair& rate : rates) {
-    Plot plot;
-    plot.title = "Turn-rounds at " + fixed(rate.rate_dps, rate.rate_dps < 2 ? 2 : 1) + " °/s" +
-                 (context.empty() ? "" : " (" + context + ")");
-    plot.x_label = "time from turn-round (s)";
-    plot.y_label = "normalised heading change (mdeg)";
-    double band0 = 0, band1 = 0;
-    std::size_t index = 0;
-    const int points_per_event =
-        std::clamp(kPointsPerPlot / std::max(rate.events, 1), kMinPointsPerEvent, kPointsPerEvent);
-    for (const AnalysedCapture& capture : captures) {
-      const CaptureSeries& series = capture.series;
-      for (const TurnRoundEvent& e : capture.events.turn_rounds) {
-        if (std::abs(e.rate_dps - rate.rate_dps) > kRateGroupTolerance * rate.rate_dps) continue;
-        const std::string& color = palette_color(index);
-        const double y_ref = e.before.at(e.t_s);
-        const double scale = e.normaliser * kMdegPerDeg;
-        std::string label;
-        if (index < kLabelledEvents) {
-          label = "t " + fixed(e.t_s, 0) + " s, φout " + fixed(e.outer_deg, 0) + "°, " +
-                  dir_name(e.dir_before) + "→" + dir_name(e.dir_after);
-        } else if (index == kLabelledEvents) {
-          label = "and more turn-rounds";
-        }
-        const double from = std::max(e.before.t0, e.ramp_t0 - kMaxTurnRoundSideS);
-        const double to = std::min(e.after.t1, e.ramp_t1 + kMaxTurnRoundSideS);
-        plot.series.push_back({label,
-                               SeriesStyle::points,
-                               color,
-                               binned(series.time_s, series.heading_deg, from - kDataPadS,
-                                      to + kDataPadS, e.t_s, y_ref, scale, points_per_event),
-                               {}});
-        plot.series.push_back({index == 0 ? "fits before / after (dashed)" : "",
-                               SeriesStyle::dashed_line,
-                               "#000000",
-                               fit_points(e.before, from, e.t_s, e.t_s, y_ref, scale),
-                               {}});
-        plot.series.push_back({"",
-                               SeriesStyle::dashed_line,
-                               "#000000",
-                               fit_points(e.after, e.t_s, to, e.t_s, y_ref, scale),
-                               {}});
-        band0 = std::min(band0, e.ramp_t0 - e.t_s);
-        band1 = std::max(band1, e.ramp_t1 - e.t_s);
-        ++index;
-      }
+std::vector<Plot> turn_round_plots(const std::vector<ReportCapture>& captures,
+                                   const estimation::GyroEncoderResult& combined) {
+  const std::vector<estimation::RateStair> rates = turn_round_stairs(combined);
+  if (rates.empty()) return {};
+  std::vector<std::vector<TurnRound>> groups(rates.size());
+  for (const ReportCapture& c : captures) {
+    for (const estimation::InnerEvent* e : estimated_turn_rounds(c)) {
+      groups[nearest_rate(rates, e->rate_dps)].push_back({&c, e});
     }
-    plot.bands.push_back({band0, band1, "turn-round"});
-    plot.include_zero_y = true;
-    plot.note = "stair " + fixed(rate.stair_deg * kMdegPerDeg, 4) + " ± " +
-                fixed(rate.stderr_deg * kMdegPerDeg, 4) + " mdeg (" + std::to_string(rate.events) +
-                " turn-round" + (rate.events == 1 ? "" : "s") +
-                ") → stair/2ω = " + fixed(rate.stair_deg / (2 * rate.rate_dps) * kUsPerS, 1) +
-                " µs";
+  }
+  std::vector<Plot> plots;
+  for (std::size_t i = 0; i < rates.size(); ++i) {
+    if (groups[i].empty()) continue;
+    Plot plot = turn_round_frame(rates[i].rate_dps, false);
+    plot.bands.push_back({0, 0, "turn-round"});
+    const int points = points_per_event(groups[i].size());
+    for (std::size_t k = 0; k < groups[i].size(); ++k)
+      add_turn_round(plot, groups[i][k], k, points);
+    plot.note = stair_note(rates[i]);
     plots.push_back(std::move(plot));
   }
   return plots;
 }
 
-Plot stair_rate_plot(const std::vector<RateStair>& stairs, const std::optional<StairLine>& line,
-                     const std::string& context) {
+std::vector<Plot> raw_turn_round_plots(const ReportCapture& capture) {
+  std::vector<Plot> plots;
+  for (const std::vector<RawTurnRound>& group : raw_rate_groups(raw_turn_rounds(capture))) {
+    double rate_sum = 0;
+    for (const RawTurnRound& r : group) rate_sum += r.rate_dps;
+    Plot plot = turn_round_frame(rate_sum / static_cast<double>(group.size()), true);
+    plot.bands.push_back({0, 0, "turn-round"});
+    const int points = points_per_event(group.size());
+    for (std::size_t k = 0; k < group.size(); ++k) {
+      add_raw_turn_round(plot, capture, group[k], k, points);
+    }
+    plot.note = kRawNote;
+    plots.push_back(std::move(plot));
+  }
+  return plots;
+}
+
+Plot stair_rate_plot(const estimation::GyroEncoderResult* estimate, const std::string& source) {
   Plot plot;
-  plot.title = "Stair against inner rate" + (context.empty() ? "" : " (" + context + ")");
+  plot.title = "Stair against inner rate";
   plot.x_label = "inner rate ω (°/s)";
   plot.y_label = "stair (mdeg)";
   plot.include_zero_x = true;
   plot.include_zero_y = true;
   PlotSeries points{"per-rate stairs ± 1σ", SeriesStyle::error_bars, palette_color(0), {}, {}};
+  if (!estimate) {
+    plot.series.push_back(points);
+    plot.note = "no gyro-encoder estimate: no stairs, no line";
+    return plot;
+  }
   double max_rate = 0;
-  for (const RateStair& s : stairs) {
+  for (const estimation::RateStair& s : turn_round_stairs(*estimate)) {
     points.points.push_back({s.rate_dps, s.stair_deg * kMdegPerDeg});
     points.y_err.push_back(s.stderr_deg * kMdegPerDeg);
     max_rate = std::max(max_rate, s.rate_dps);
   }
   plot.series.push_back(points);
-  if (line) {
-    const double x1 = std::max(max_rate, 1.0) * 1.05;
-    plot.series.push_back({"2·dt_ge·ω + h (" + line->source + ")",
-                           SeriesStyle::line,
-                           palette_color(1),
-                           {{0, line->h_deg * kMdegPerDeg},
-                            {x1, (2 * line->dt_ge_s * x1 + line->h_deg) * kMdegPerDeg}},
-                           {}});
-    plot.note = "dt_ge = " + fixed(line->dt_ge_s * kUsPerS, 2) + " ± " +
-                fixed(line->dt_ge_stderr_s * kUsPerS, 2) +
-                " µs, h = " + fixed(line->h_deg * kMdegPerDeg, 4) + " ± " +
-                fixed(line->h_stderr_deg * kMdegPerDeg, 4) + " mdeg";
-  } else {
-    plot.note = stairs.size() < 2 ? "one rate only: no line fitted" : "no line fitted";
-  }
+  const double x1 = std::max(max_rate, 1.0) * 1.05;
+  const double h_mdeg = estimate->hysteresis_deg * kMdegPerDeg;
+  plot.series.push_back({"2·dt_ge·ω + h (" + source + ")",
+                         SeriesStyle::line,
+                         palette_color(1),
+                         {{0, h_mdeg}, {x1, 2 * estimate->delay_s * x1 * kMdegPerDeg + h_mdeg}},
+                         {}});
+  plot.note = "dt_ge = " + fixed(estimate->delay_s * kUsPerS, 2) + " ± " +
+              fixed(estimate->stderr_s * kUsPerS, 2) + " µs, h = " + fixed(h_mdeg, 4) + " ± " +
+              fixed(estimate->hysteresis_stderr_deg * kMdegPerDeg, 4) + " mdeg";
   return plot;
 }
 
-std::vector<Plot> flip_plots(const std::vector<AnalysedCapture>& captures,
-                             const std::string& context) {
+std::vector<Plot> flip_plots(const ReportCapture& capture) {
   std::vector<Plot> plots;
-  for (const AnalysedCapture& capture : captures) {
-    const CaptureSeries& series = capture.series;
-    for (const FlipEvent& f : capture.events.flips) {
-      Plot plot;
-      plot.width_px = 360;
-      plot.height_px = 300;
-      plot.title = std::string("Flip ") + (f.angle_deg > 0 ? "+" : "") + fixed(f.angle_deg, 0) +
-                   "° at " + fixed(f.rate_dps, 0) + " °/s, t " + fixed(f.t_mid, 0) + " s" +
-                   (context.empty() ? "" : " (" + context + ")");
-      if (plot.title.size() > 52) plot.title = plot.title.substr(0, plot.title.find(" ("));
-      plot.x_label = "time from mid-flip (s)";
-      plot.y_label = "velocity change (mm/s)";
-      const double y_ref = f.before.at(f.t_mid);
-      const double from = std::max(f.before.t0, f.t_start - kMaxFlipSideS);
-      const double to = std::min(f.after.t1, f.t_end + kMaxFlipSideS);
-      plot.series.push_back({"v across outer axis",
-                             SeriesStyle::line,
-                             palette_color(2),
-                             binned(series.time_s, series.vel_cross_mps, from - kDataPadS,
-                                    to + kDataPadS, f.t_mid, y_ref, kMmpsPerMps),
-                             {}});
-      plot.series.push_back({"fits",
-                             SeriesStyle::dashed_line,
-                             "#000000",
-                             fit_points(f.before, from, f.t_mid, f.t_mid, y_ref, kMmpsPerMps),
-                             {}});
-      plot.series.push_back({"",
-                             SeriesStyle::dashed_line,
-                             "#000000",
-                             fit_points(f.after, f.t_mid, to, f.t_mid, y_ref, kMmpsPerMps),
-                             {}});
-      plot.bands.push_back({f.t_start - f.t_mid, f.t_end - f.t_mid, "flip"});
-      plot.include_zero_y = true;
-      plot.note = "Δv " + fixed(f.step_mps * kMmpsPerMps, 3) + " mm/s → dt_ga " +
-                  fixed(f.dt_ga_s * kUsPerS, 1) + " µs";
-      plots.push_back(std::move(plot));
-    }
+  if (const auto& ga = capture.result().gyro_accel) {
+    for (const estimation::FlipEvent& f : ga->flips) plots.push_back(flip_plot(capture, f));
+  } else {
+    for (std::size_t i : raw_flips(capture)) plots.push_back(raw_flip_plot(capture, i));
   }
   return plots;
-}
-
-std::vector<ReportSection> capture_sections(const std::vector<AnalysedCapture>& captures,
-                                            const CaptureSectionOptions& options) {
-  const std::string& ctx = options.context;
-  std::string of_capture;
-  for (const AnalysedCapture& c : captures) {
-    of_capture += (of_capture.empty() ? " Captures: " : ", ") + c.name;
-  }
-  if (!of_capture.empty()) of_capture += ".";
-  std::vector<ReportSection> sections;
-
-  ReportSection heading;
-  heading.title = "Heading around the turn-rounds" + (ctx.empty() ? "" : " — " + ctx);
-  const bool estimator_turn_rounds =
-      !captures.empty() && std::all_of(captures.begin(), captures.end(),
-                                       [](const auto& c) { return c.estimator_turn_rounds; });
-  const bool estimator_flips =
-      !captures.empty() && std::all_of(captures.begin(), captures.end(),
-                                       [](const auto& c) { return c.estimator_flips; });
-  heading.text =
-      "Heading of the body frame around each reversal of the inner axis, relative to the level "
-      "before it and normalised by the reversal's direction and cos φ_out, so that a positive "
-      "step is 2·ω·dt_ge + h for every turn-round. Dashed: " +
-      std::string(estimator_turn_rounds
-                      ? "the estimation library's fitted heading before and after (its joint "
-                        "model, drawn as lines)"
-                      : "straight-line display fits over the windows before and after") +
-      ", extrapolated to the turn-round; the shaded transient is left out." + of_capture;
-  heading.plots = turn_round_plots(captures, "");
-  for (const AnalysedCapture& c : captures) {
-    const rins::LinkStats& st = c.series.stats;
-    const double duration_s =
-        c.series.size() > 1 ? c.series.time_s.back() - c.series.time_s.front() : 0.0;
-    heading.notes.push_back(c.name + ": " + std::to_string(st.nav) + " NAV frames over " +
-                            fixed(duration_s, 1) + " s, " + std::to_string(st.crc_errors) +
-                            " CRC errors, " + std::to_string(st.counter_gaps) + " counter gaps, " +
-                            std::to_string(st.bytes_skipped) + " bytes skipped; " +
-                            std::to_string(c.events.turn_rounds.size()) + " turn-rounds, " +
-                            std::to_string(c.events.flips.size()) + " flips plotted");
-  }
-  for (const AnalysedCapture& c : captures) {
-    for (const std::string& note : c.turn_round_notes)
-      heading.notes.push_back(c.name + ": " + note);
-  }
-  if (heading.plots.empty()) heading.notes.push_back("No turn-rounds of the inner axis found.");
-  sections.push_back(std::move(heading));
-
-  ReportSection stair;
-  stair.title = "Stair against rate" + (ctx.empty() ? "" : " — " + ctx);
-  stair.text =
-      "Mean normalised stair at each inner rate with its standard error, and the line "
-      "stair = 2·dt_ge·ω + h: slope 2·dt_ge, intercept h (encoder hysteresis). A stair that does "
-      "not scale with the rate shows up as points off the line.";
-  const std::vector<RateStair> rates =
-      options.rates ? *options.rates : stairs_by_rate(all_turn_rounds(captures));
-  std::optional<StairLine> line = options.line ? options.line : fit_stair_line(rates);
-  stair.plots.push_back(stair_rate_plot(rates, line, ""));
-  for (const RateStair& r : rates) {
-    stair.notes.push_back(fixed(r.rate_dps, 2) + " °/s: stair " +
-                          fixed(r.stair_deg * kMdegPerDeg, 4) + " ± " +
-                          fixed(r.stderr_deg * kMdegPerDeg, 4) + " mdeg over " +
-                          std::to_string(r.events) + " turn-round(s)");
-  }
-  sections.push_back(std::move(stair));
-
-  ReportSection flips;
-  flips.title = "Velocity around the outer flips" + (ctx.empty() ? "" : " — " + ctx);
-  flips.text =
-      "Horizontal velocity across the outer axis (east at East-North-Up) around each flip, "
-      "relative to the level before it. Dashed: " +
-      std::string(estimator_flips ? "the estimation library's fitted velocity before and after"
-                                  : "straight-line display fits before and after") +
-      ", extrapolated to mid-flip; the step is g·Δθ·dt_ga plus an accelerometer-bias term that "
-      "does not change sign with the flip direction, so flips of both directions are averaged.";
-  flips.plots = flip_plots(captures, "");
-  if (flips.plots.empty()) flips.notes.push_back("No outer flips found.");
-  double up_sum = 0, down_sum = 0;
-  int up = 0, down = 0;
-  for (const AnalysedCapture& capture : captures) {
-    for (const FlipEvent& f : capture.events.flips) {
-      (f.angle_deg > 0 ? up_sum : down_sum) += f.dt_ga_s;
-      (f.angle_deg > 0 ? up : down)++;
-    }
-  }
-  if (up > 0 && down > 0) {
-    flips.notes.push_back("Mean of the up-flip and down-flip means (bias term cancels): dt_ga " +
-                          fixed(0.5 * (up_sum / up + down_sum / down) * kUsPerS, 1) + " µs (" +
-                          (estimator_flips ? "estimator's flips, " : "display fits, ") +
-                          std::to_string(up + down) + " flips).");
-  }
-  for (const AnalysedCapture& c : captures) {
-    for (const std::string& note : c.flip_notes) flips.notes.push_back(c.name + ": " + note);
-  }
-  sections.push_back(std::move(flips));
-  return sections;
 }
 
 }  // namespace hilt::harness

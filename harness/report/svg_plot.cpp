@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
+#include <utility>
 
 namespace hilt::harness {
 namespace {
@@ -149,6 +151,135 @@ void draw_series(std::string& out, const PlotSeries& s, const Frame& f) {
   }
 }
 
+// The data range of a plot (every point and error bar, the bands within it, zero when asked),
+// padded; nullopt without finite data.
+std::optional<std::pair<Range, Range>> data_ranges(const Plot& plot) {
+  Range xr, yr;
+  for (const PlotSeries& s : plot.series) {
+    for (std::size_t i = 0; i < s.points.size(); ++i) {
+      const PlotPoint& p = s.points[i];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+      xr.add(p.x);
+      const double err =
+          s.style == SeriesStyle::error_bars && i < s.y_err.size() && std::isfinite(s.y_err[i])
+              ? s.y_err[i]
+              : 0;
+      yr.add(p.y - err);
+      yr.add(p.y + err);
+    }
+  }
+  if (!xr.valid() || !yr.valid()) return std::nullopt;
+  for (const PlotBand& b : plot.bands) {
+    xr.add(std::max(b.x0, xr.lo));
+    xr.add(std::min(b.x1, xr.hi));
+  }
+  if (plot.include_zero_x) xr.add(0);
+  if (plot.include_zero_y) yr.add(0);
+  xr.pad(0.03);
+  yr.pad(0.08);
+  return std::pair{xr, yr};
+}
+
+// The <svg> start tag, the title and the white background.
+std::string svg_open(const Plot& plot, double width, double total_height) {
+  std::string out = "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\" width=\"" +
+                    num(width) + "\" height=\"" + num(total_height) + "\" viewBox=\"0 0 " +
+                    num(width) + " " + num(total_height) +
+                    "\" font-family=\"sans-serif\" font-size=\"12\" role=\"img\">";
+  out += "<title>" + escape_xml(plot.title) + "</title>";
+  out += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>";
+  out += "<text x=\"" + num(width / 2) + "\" y=\"18\" text-anchor=\"middle\" font-size=\"13\" " +
+         "font-weight=\"bold\">" + escape_xml(plot.title) + "</text>";
+  return out;
+}
+
+void draw_bands(std::string& out, const std::vector<PlotBand>& bands, const Frame& f) {
+  for (const PlotBand& b : bands) {
+    const double a = f.px(std::clamp(b.x0, f.x0, f.x1));
+    const double c = f.px(std::clamp(b.x1, f.x0, f.x1));
+    if (c <= a) continue;
+    out += "<rect x=\"" + num(a) + "\" y=\"" + num(f.top) + "\" width=\"" + num(c - a) +
+           "\" height=\"" + num(f.bottom - f.top) + "\" fill=\"#e8e8e8\"/>";
+    if (!b.label.empty()) {
+      out += "<text x=\"" + num((a + c) / 2) + "\" y=\"" + num(f.top + 12) +
+             "\" text-anchor=\"middle\" font-size=\"10\" fill=\"#666\">" + escape_xml(b.label) +
+             "</text>";
+    }
+  }
+}
+
+// Grid lines at the ticks, the y = 0 line when it is inside, and the tick labels.
+void draw_grid(std::string& out, const Frame& f, const Ticks& xt, const Ticks& yt) {
+  out += "<g stroke=\"#dddddd\" stroke-width=\"1\">";
+  for (double x : xt.values) {
+    out += "<line x1=\"" + num(f.px(x)) + "\" y1=\"" + num(f.top) + "\" x2=\"" + num(f.px(x)) +
+           "\" y2=\"" + num(f.bottom) + "\"/>";
+  }
+  for (double y : yt.values) {
+    out += "<line x1=\"" + num(f.left) + "\" y1=\"" + num(f.py(y)) + "\" x2=\"" + num(f.right) +
+           "\" y2=\"" + num(f.py(y)) + "\"/>";
+  }
+  out += "</g>";
+  if (f.y0 < 0 && f.y1 > 0) {
+    out += "<line x1=\"" + num(f.left) + "\" y1=\"" + num(f.py(0)) + "\" x2=\"" + num(f.right) +
+           "\" y2=\"" + num(f.py(0)) + "\" stroke=\"#999\" stroke-width=\"1\"/>";
+  }
+  out += "<g fill=\"#222\">";
+  for (double x : xt.values) {
+    out += "<text x=\"" + num(f.px(x)) + "\" y=\"" + num(f.bottom + 15) +
+           "\" text-anchor=\"middle\">" + escape_xml(format_tick(x, xt.step)) + "</text>";
+  }
+  for (double y : yt.values) {
+    out += "<text x=\"" + num(f.left - 5) + "\" y=\"" + num(f.py(y) + 4) +
+           "\" text-anchor=\"end\">" + escape_xml(format_tick(y, yt.step)) + "</text>";
+  }
+  out += "</g>";
+}
+
+// Bands, grid, ticks and series inside the box of f, its data range set from `ranges`.
+void draw_data(std::string& out, const Plot& plot, const std::pair<Range, Range>& ranges,
+               Frame& f) {
+  f.x0 = ranges.first.lo;
+  f.x1 = ranges.first.hi;
+  f.y0 = ranges.second.lo;
+  f.y1 = ranges.second.hi;
+  draw_bands(out, plot.bands, f);
+  const Ticks xt = nice_ticks(f.x0, f.x1, std::max(2, static_cast<int>(plot.width_px / 110)));
+  const Ticks yt = nice_ticks(f.y0, f.y1, 5);
+  draw_grid(out, f, xt, yt);
+  // The range covers every point and bar, so nothing is drawn outside the box.
+  for (const PlotSeries& s : plot.series) draw_series(out, s, f);
+}
+
+void draw_axis_labels(std::string& out, const Plot& plot, const Frame& f, double plot_height) {
+  out += "<text x=\"" + num((f.left + f.right) / 2) + "\" y=\"" + num(plot_height - 10) +
+         "\" text-anchor=\"middle\">" + escape_xml(plot.x_label) + "</text>";
+  const double ymid = (f.top + f.bottom) / 2;
+  out += "<text x=\"14\" y=\"" + num(ymid) +
+         "\" text-anchor=\"middle\" transform=\"rotate(-90 14 " + num(ymid) + ")\">" +
+         escape_xml(plot.y_label) + "</text>";
+}
+
+// The legend rows under the plot, then the note.
+void draw_legend_and_note(std::string& out, const std::vector<std::vector<LegendEntry>>& rows,
+                          const std::string& note, const Frame& f, double plot_height) {
+  double y = plot_height + kLegendRowHeight / 2;
+  for (const auto& row : rows) {
+    double x = f.left;
+    for (const LegendEntry& e : row) {
+      draw_swatch(out, e, x, y - 4);
+      out +=
+          "<text x=\"" + num(x + 28) + "\" y=\"" + num(y) + "\">" + escape_xml(e.label) + "</text>";
+      x += 34 + kCharWidth * static_cast<double>(e.label.size());
+    }
+    y += kLegendRowHeight;
+  }
+  if (!note.empty()) {
+    out += "<text x=\"" + num(f.left) + "\" y=\"" + num(y + 2) + "\" fill=\"#333\">" +
+           escape_xml(note) + "</text>";
+  }
+}
+
 }  // namespace
 
 Ticks nice_ticks(double lo, double hi, int target_count) {
@@ -217,32 +348,7 @@ const std::string& palette_color(std::size_t index) {
 }
 
 std::string render_svg(const Plot& plot) {
-  Range xr, yr;
-  for (const PlotSeries& s : plot.series) {
-    for (std::size_t i = 0; i < s.points.size(); ++i) {
-      const PlotPoint& p = s.points[i];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
-      xr.add(p.x);
-      const double err =
-          s.style == SeriesStyle::error_bars && i < s.y_err.size() && std::isfinite(s.y_err[i])
-              ? s.y_err[i]
-              : 0;
-      yr.add(p.y - err);
-      yr.add(p.y + err);
-    }
-  }
-  const bool has_data = xr.valid() && yr.valid();
-  if (has_data) {
-    for (const PlotBand& b : plot.bands) {
-      xr.add(std::max(b.x0, xr.lo));
-      xr.add(std::min(b.x1, xr.hi));
-    }
-    if (plot.include_zero_x) xr.add(0);
-    if (plot.include_zero_y) yr.add(0);
-    xr.pad(0.03);
-    yr.pad(0.08);
-  }
-
+  const auto ranges = data_ranges(plot);
   std::vector<LegendEntry> legend;
   for (const PlotSeries& s : plot.series) {
     if (!s.label.empty()) legend.push_back({s.label, s.style, s.color});
@@ -253,92 +359,19 @@ std::string render_svg(const Plot& plot) {
   const double total_height = plot_height + static_cast<double>(rows.size()) * kLegendRowHeight +
                               (plot.note.empty() ? 0 : kNoteHeight) + 4;
 
-  std::string out;
-  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\" width=\"" + num(width) +
-         "\" height=\"" + num(total_height) + "\" viewBox=\"0 0 " + num(width) + " " +
-         num(total_height) + "\" font-family=\"sans-serif\" font-size=\"12\" role=\"img\">";
-  out += "<title>" + escape_xml(plot.title) + "</title>";
-  out += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>";
-  out += "<text x=\"" + num(width / 2) + "\" y=\"18\" text-anchor=\"middle\" font-size=\"13\" " +
-         "font-weight=\"bold\">" + escape_xml(plot.title) + "</text>";
-
+  std::string out = svg_open(plot, width, total_height);
   Frame f{0, 1, 0, 1, kMarginLeft, width - kMarginRight, kMarginTop, plot_height - kMarginBottom};
   out += "<rect x=\"" + num(f.left) + "\" y=\"" + num(f.top) + "\" width=\"" +
          num(f.right - f.left) + "\" height=\"" + num(f.bottom - f.top) +
          "\" fill=\"#fcfcfc\" stroke=\"#444\"/>";
-
-  if (!has_data) {
+  if (ranges) {
+    draw_data(out, plot, *ranges, f);
+  } else {
     out += "<text x=\"" + num((f.left + f.right) / 2) + "\" y=\"" + num((f.top + f.bottom) / 2) +
            "\" text-anchor=\"middle\" fill=\"#888\">no data</text>";
-  } else {
-    f.x0 = xr.lo;
-    f.x1 = xr.hi;
-    f.y0 = yr.lo;
-    f.y1 = yr.hi;
-    for (const PlotBand& b : plot.bands) {
-      const double a = f.px(std::clamp(b.x0, f.x0, f.x1));
-      const double c = f.px(std::clamp(b.x1, f.x0, f.x1));
-      if (c <= a) continue;
-      out += "<rect x=\"" + num(a) + "\" y=\"" + num(f.top) + "\" width=\"" + num(c - a) +
-             "\" height=\"" + num(f.bottom - f.top) + "\" fill=\"#e8e8e8\"/>";
-      if (!b.label.empty()) {
-        out += "<text x=\"" + num((a + c) / 2) + "\" y=\"" + num(f.top + 12) +
-               "\" text-anchor=\"middle\" font-size=\"10\" fill=\"#666\">" + escape_xml(b.label) +
-               "</text>";
-      }
-    }
-    const Ticks xt = nice_ticks(f.x0, f.x1, std::max(2, static_cast<int>(width / 110)));
-    const Ticks yt = nice_ticks(f.y0, f.y1, 5);
-    out += "<g stroke=\"#dddddd\" stroke-width=\"1\">";
-    for (double x : xt.values) {
-      out += "<line x1=\"" + num(f.px(x)) + "\" y1=\"" + num(f.top) + "\" x2=\"" + num(f.px(x)) +
-             "\" y2=\"" + num(f.bottom) + "\"/>";
-    }
-    for (double y : yt.values) {
-      out += "<line x1=\"" + num(f.left) + "\" y1=\"" + num(f.py(y)) + "\" x2=\"" + num(f.right) +
-             "\" y2=\"" + num(f.py(y)) + "\"/>";
-    }
-    out += "</g>";
-    if (f.y0 < 0 && f.y1 > 0) {
-      out += "<line x1=\"" + num(f.left) + "\" y1=\"" + num(f.py(0)) + "\" x2=\"" + num(f.right) +
-             "\" y2=\"" + num(f.py(0)) + "\" stroke=\"#999\" stroke-width=\"1\"/>";
-    }
-    out += "<g fill=\"#222\">";
-    for (double x : xt.values) {
-      out += "<text x=\"" + num(f.px(x)) + "\" y=\"" + num(f.bottom + 15) +
-             "\" text-anchor=\"middle\">" + escape_xml(format_tick(x, xt.step)) + "</text>";
-    }
-    for (double y : yt.values) {
-      out += "<text x=\"" + num(f.left - 5) + "\" y=\"" + num(f.py(y) + 4) +
-             "\" text-anchor=\"end\">" + escape_xml(format_tick(y, yt.step)) + "</text>";
-    }
-    out += "</g>";
-    // The range covers every point and bar, so nothing is drawn outside the box.
-    for (const PlotSeries& s : plot.series) draw_series(out, s, f);
   }
-
-  out += "<text x=\"" + num((f.left + f.right) / 2) + "\" y=\"" + num(plot_height - 10) +
-         "\" text-anchor=\"middle\">" + escape_xml(plot.x_label) + "</text>";
-  const double ymid = (f.top + f.bottom) / 2;
-  out += "<text x=\"14\" y=\"" + num(ymid) +
-         "\" text-anchor=\"middle\" transform=\"rotate(-90 14 " + num(ymid) + ")\">" +
-         escape_xml(plot.y_label) + "</text>";
-
-  double y = plot_height + kLegendRowHeight / 2;
-  for (const auto& row : rows) {
-    double x = f.left;
-    for (const LegendEntry& e : row) {
-      draw_swatch(out, e, x, y - 4);
-      out +=
-          "<text x=\"" + num(x + 28) + "\" y=\"" + num(y) + "\">" + escape_xml(e.label) + "</text>";
-      x += 34 + kCharWidth * static_cast<double>(e.label.size());
-    }
-    y += kLegendRowHeight;
-  }
-  if (!plot.note.empty()) {
-    out += "<text x=\"" + num(f.left) + "\" y=\"" + num(y + 2) + "\" fill=\"#333\">" +
-           escape_xml(plot.note) + "</text>";
-  }
+  draw_axis_labels(out, plot, f, plot_height);
+  draw_legend_and_note(out, rows, plot.note, f, plot_height);
   out += "</svg>";
   return out;
 }

@@ -9,6 +9,7 @@
 
 #include "core/sha256.hpp"
 #include "estimation/analysis.hpp"
+#include "harness/report/report_text.hpp"
 #include "report_test_support.hpp"
 
 namespace hilt::harness {
@@ -148,6 +149,83 @@ TEST(WriteRunReport, WritesEveryBlockAndRecordsItself) {
   EXPECT_EQ(report.path, path.string());
   EXPECT_EQ(report.size_bytes, static_cast<std::int64_t>(fs::file_size(path)));
   EXPECT_EQ(report.sha256, sha256_file_hex(path));
+}
+
+const ReportSection& section(const ReportData& data, const std::string& title) {
+  for (const ReportSection& s : data.sections) {
+    if (s.title == title) return s;
+  }
+  ADD_FAILURE() << "no section " << title;
+  static const ReportSection none;
+  return none;
+}
+
+TEST(BuildRunReport, PlotsAreTheEstimatorsResultForTheSameCapture) {
+  Fixture f = make_run(test_dir());
+  const ReportData data = build_run_report(f.store, f.run);
+  const estimation::AnalysisResult truth = estimation::analyze_capture(f.dir / "capture.rins");
+  ASSERT_TRUE(truth.gyro_encoder && truth.gyro_accel);
+  const estimation::GyroEncoderResult& ge = *truth.gyro_encoder;
+
+  // Stair against rate: the estimator's per-rate stairs, their errors and its line, exactly.
+  const ReportSection& stair = section(data, "Stair against rate — before compensation");
+  ASSERT_EQ(stair.plots.size(), 1u);
+  const PlotSeries& points = stair.plots[0].series.at(0);
+  ASSERT_EQ(points.points.size(), ge.rates.size());  // 6 and 12 °/s, both with turn-rounds
+  for (std::size_t i = 0; i < ge.rates.size(); ++i) {
+    EXPECT_EQ(points.points[i].x, ge.rates[i].rate_dps) << i;
+    EXPECT_EQ(points.points[i].y, ge.rates[i].stair_deg * 1e3) << i;
+    EXPECT_EQ(points.y_err[i], ge.rates[i].stderr_deg * 1e3) << i;
+  }
+  const PlotSeries& line = stair.plots[0].series.at(1);
+  EXPECT_EQ(line.points[0].y, ge.hysteresis_deg * 1e3);
+  EXPECT_NEAR((line.points[1].y - line.points[0].y) / line.points[1].x, 2 * ge.delay_s * 1e3,
+              1e-12);
+
+  // Heading: one plot per rate, its stair the estimator's; every turn-round it found is drawn.
+  const ReportSection& heading =
+      section(data, "Heading around the turn-rounds — before compensation");
+  ASSERT_EQ(heading.plots.size(), ge.rates.size());
+  std::size_t drawn = 0;
+  for (std::size_t i = 0; i < ge.rates.size(); ++i) {
+    const std::string expected = "stair " + fixed(ge.rates[i].stair_deg * 1e3, 4) + " ± " +
+                                 fixed(ge.rates[i].stderr_deg * 1e3, 4) + " mdeg (" +
+                                 std::to_string(ge.rates[i].turnrounds) + " turn-rounds)";
+    EXPECT_THAT(heading.plots[i].note, HasSubstr(expected));
+    drawn += heading.plots[i].series.size() / 3;  // data, fit before, fit after
+  }
+  std::size_t turn_rounds = 0;
+  for (const estimation::InnerEvent& e : ge.events) turn_rounds += e.kind == "turn_round";
+  EXPECT_EQ(drawn, turn_rounds);
+
+  // Flips: one plot per estimated flip, with its step and the dt_ga it gives.
+  const ReportSection& flips =
+      section(data, "Velocity around the outer flips — before compensation");
+  ASSERT_EQ(flips.plots.size(), truth.gyro_accel->flips.size());
+  for (std::size_t i = 0; i < flips.plots.size(); ++i) {
+    const estimation::FlipEvent& fe = truth.gyro_accel->flips[i];
+    EXPECT_THAT(flips.plots[i].note,
+                HasSubstr("Δv " + fixed(fe.stair_mps * 1e3, 3) + " mm/s → dt_ga " +
+                          fixed(fe.stair_mps / fe.gain_mps_per_s * 1e6, 1) + " µs"));
+  }
+}
+
+TEST(WriteRunReport, CaptureWithoutAnEstimateIsPlottedRawWithTheReason) {
+  const fs::path dir = test_dir();
+  Fixture f = make_run(dir, false);
+  write_synthetic_capture(dir / "short.rins", unestimable_scheme());
+  f.store.add_artifact(f.run, capture_artifact("capture", dir / "short.rins"));
+  const std::string html = read_file(write_run_report(f.store, f.run, dir));
+  // Raw turn-rounds at 6 and 12 °/s, the empty stair plot, four raw flips.
+  EXPECT_EQ(count(html, "<svg"), 2u + 1 + 4);
+  EXPECT_EQ(count(html, "(no estimate)</text>"), 2u + 4);  // the plot titles
+  EXPECT_THAT(html, HasSubstr("no gyro-encoder result (no inner transition between "
+                              "constant-rate plateaus)"));
+  EXPECT_THAT(html, HasSubstr("no gyro-accelerometer result (no outer flip with enough data "
+                              "before and after it)"));
+  EXPECT_THAT(html, HasSubstr("no gyro-encoder estimate"));
+  EXPECT_THAT(html, Not(HasSubstr("dt_ge = ")));
+  EXPECT_THAT(html, Not(HasSubstr("Warnings")));
 }
 
 TEST(WriteRunReport, RecordsTheReportOnceUnlessTheCallerDoes) {

@@ -67,10 +67,11 @@ void write_synthetic_capture(const fs::path& path, const SyntheticScheme& scheme
       states.push_back(now);
     }
   };
-  rest(2000);  // 10 s, as the reference implementation settles before the scheme
+  auto rest_s = [&](double seconds) { rest(static_cast<int>(std::lround(seconds / kFrameS))); };
+  rest_s(scheme.start_rest_s);
   for (double rate : scheme.rates_dps) {
     for (double flip : {180.0, -180.0}) {
-      for (double angle : {360.0, -360.0}) {
+      for (double angle : {scheme.inner_angle_deg, -scheme.inner_angle_deg}) {
         const double start = now.inner;
         move(angle, rate, 50.0, [&](double moved) { now.inner = start + moved; });
       }
@@ -79,10 +80,10 @@ void write_synthetic_capture(const fs::path& path, const SyntheticScheme& scheme
         now.outer = start + moved;
         now.vel = v0 + g * scheme.dt_ga_s * moved * kDegToRad;
       });
-      rest(1000);
+      rest_s(scheme.flip_rest_s);
     }
   }
-  rest(1000);
+  rest_s(scheme.end_rest_s);
 
   // The encoder leads by dt_ge: the reading of frame k is the angle at t_k + dt_ge, which lies in
   // the interval after t_k, so the heading is off by (rate over that interval)·dt_ge·cos φ_out.
@@ -104,6 +105,15 @@ void write_synthetic_capture(const fs::path& path, const SyntheticScheme& scheme
   std::ofstream out(path, std::ios::binary);
   out.write(reinterpret_cast<const char*>(bytes.data()),
             static_cast<std::streamsize>(bytes.size()));
+}
+
+SyntheticScheme unestimable_scheme() {
+  SyntheticScheme scheme;
+  scheme.inner_angle_deg = 4.0;  // 0.7 s at 6 °/s: shorter than the estimator's 1 s plateau
+  scheme.start_rest_s = 1.0;     // with the short passes: < 5 s of data before each flip...
+  scheme.flip_rest_s = 1.0;      // ...and after it
+  scheme.end_rest_s = 1.0;
+  return scheme;
 }
 
 PixelCounts count_pixels(const fs::path& png_path) {

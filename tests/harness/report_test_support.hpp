@@ -11,12 +11,20 @@ struct SyntheticScheme {
   double dt_ge_s = 3.5e-4;
   double dt_ga_s = 5.2e-4;
   double lat_deg = 40.0;
+  double inner_angle_deg = 360.0;  // each inner pass
+  double start_rest_s = 10.0;      // before the scheme, as the reference implementation settles
+  double flip_rest_s = 5.0;        // after each flip
+  double end_rest_s = 5.0;
 };
 
-// Writes the raw bytes of NAV frames (through the codec) for, at each rate: inner +360/-360,
-// outer +180, inner +360/-360, outer -180, with the heading offset ±ω·dt_ge·cos φ_out during the
-// passes and the velocity step g·dt_ga·Δθ over each flip.
+// Writes the raw bytes of NAV frames (through the codec) for, at each rate: inner +A/-A,
+// outer +180, inner +A/-A, outer -180 (A = inner_angle_deg), with the heading offset
+// ±ω·dt_ge·cos φ_out during the passes and the velocity step g·dt_ga·Δθ over each flip.
 void write_synthetic_capture(const std::filesystem::path& path, const SyntheticScheme& scheme);
+
+// A scheme the estimators cannot use (inner passes of 4° with no constant-rate plateau, flips
+// with less than 5 s of data on each side): the report's no-estimate path.
+SyntheticScheme unestimable_scheme();
 
 struct PixelCounts {
   int width = 0;
