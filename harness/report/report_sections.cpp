@@ -15,10 +15,6 @@ constexpr double kUsPerS = 1e6;
 
 std::string micro(double seconds) { return fixed(seconds * kUsPerS, 2); }
 
-std::string titled(const std::string& title, const std::string& context) {
-  return title + (context.empty() ? "" : " — " + context);
-}
-
 template <typename Pred>
 bool any_capture(const std::vector<ReportCapture>& captures, Pred pred) {
   return std::any_of(captures.begin(), captures.end(), pred);
@@ -45,37 +41,47 @@ std::string stream_note(const ReportCapture& c) {
          std::to_string(plotted_flips(c)) + " flips plotted";
 }
 
-// The estimator's gyro-encoder figures and notes for one capture, or why it has none.
+// Why the estimator has no result for a capture, and what is drawn instead.
+std::string no_result_note(const ReportCapture& c, const std::string& estimator,
+                           const std::string& reason, const std::string& events) {
+  return c.name + ": estimation library: no " + estimator + " result (" + reason +
+         "); raw data plotted around its segmentation's " + events;
+}
+
+// The estimator's figures for a capture, then its own notes (events it skipped and why).
+std::vector<std::string> result_notes(const ReportCapture& c, const std::string& figures,
+                                      const std::vector<std::string>& notes) {
+  std::vector<std::string> out{c.name + ": estimation library: " + figures};
+  for (const std::string& note : notes) out.push_back(c.name + ": " + note);
+  return out;
+}
+
 std::vector<std::string> gyro_encoder_notes(const ReportCapture& c) {
   const estimation::AnalysisResult& r = c.result();
-  if (!r.gyro_encoder) {
-    return {c.name + ": estimation library: no gyro-encoder result (" + r.gyro_encoder_reason +
-            "); raw data plotted around its segmentation's turn-rounds"};
-  }
+  if (!r.gyro_encoder)
+    return {no_result_note(c, "gyro-encoder", r.gyro_encoder_reason, "turn-rounds")};
   const estimation::GyroEncoderResult& g = *r.gyro_encoder;
-  std::vector<std::string> notes{
-      c.name + ": estimation library: dt_ge " + micro(g.delay_s) + " ± " + micro(g.stderr_s) +
-      " µs, h " + fixed(g.hysteresis_deg * kMdegPerDeg, 4) + " ± " +
-      fixed(g.hysteresis_stderr_deg * kMdegPerDeg, 4) + " mdeg" +
-      (g.hysteresis_significant ? " (significant)" : "") +
-      ", linear: " + (g.linearity_checked ? (g.linear ? "yes" : "NO") : "not checked (one rate)")};
-  for (const std::string& note : g.notes) notes.push_back(c.name + ": " + note);
-  return notes;
+  return result_notes(
+      c,
+      "dt_ge " + micro(g.delay_s) + " ± " + micro(g.stderr_s) + " µs, h " +
+          fixed(g.hysteresis_deg * kMdegPerDeg, 4) + " ± " +
+          fixed(g.hysteresis_stderr_deg * kMdegPerDeg, 4) + " mdeg" +
+          (g.hysteresis_significant ? " (significant)" : "") + ", linear: " +
+          (g.linearity_checked ? (g.linear ? "yes" : "NO") : "not checked (one rate)"),
+      g.notes);
 }
 
 std::vector<std::string> gyro_accel_notes(const ReportCapture& c) {
   const estimation::AnalysisResult& r = c.result();
   if (!r.gyro_accel) {
-    return {c.name + ": estimation library: no gyro-accelerometer result (" + r.gyro_accel_reason +
-            "); raw data plotted around its segmentation's outer moves"};
+    return {no_result_note(c, "gyro-accelerometer", r.gyro_accel_reason, "outer moves")};
   }
   const estimation::GyroAccelResult& g = *r.gyro_accel;
-  std::vector<std::string> notes{
-      c.name + ": estimation library: dt_ga " + micro(g.delay_s) + " ± " + micro(g.stderr_s) +
-      " µs over " + std::to_string(g.flips.size()) + " flips, consistent: " +
-      (g.consistency_checked ? (g.consistent ? "yes" : "NO") : "not checked")};
-  for (const std::string& note : g.notes) notes.push_back(c.name + ": " + note);
-  return notes;
+  return result_notes(c,
+                      "dt_ga " + micro(g.delay_s) + " ± " + micro(g.stderr_s) + " µs over " +
+                          std::to_string(g.flips.size()) + " flips, consistent: " +
+                          (g.consistency_checked ? (g.consistent ? "yes" : "NO") : "not checked"),
+                      g.notes);
 }
 
 // The mean of the up-flip and down-flip means of the estimator's flips, when there are both.
@@ -96,6 +102,13 @@ std::optional<std::string> flip_mean_note(const std::vector<ReportCapture>& capt
          std::to_string(up + down) + " flips).";
 }
 
+ReportSection new_section(const std::string& title, const std::string& context, std::string text) {
+  ReportSection s;
+  s.title = title + (context.empty() ? "" : " — " + context);
+  s.text = std::move(text);
+  return s;
+}
+
 template <typename T>
 void append(std::vector<T>& to, std::vector<T> from) {
   for (T& x : from) to.push_back(std::move(x));
@@ -104,12 +117,11 @@ void append(std::vector<T>& to, std::vector<T> from) {
 ReportSection heading_section(const std::vector<ReportCapture>& captures,
                               const std::optional<estimation::GyroEncoderResult>& combined,
                               const std::string& context) {
-  ReportSection s;
-  s.title = titled("Heading around the turn-rounds", context);
-  s.text =
+  ReportSection s = new_section(
+      "Heading around the turn-rounds", context,
       "Heading of the body frame around each reversal of the inner axis, relative to the level "
       "before it and normalised by the reversal's direction and cos φ_out, so that a positive "
-      "step is 2·ω·dt_ge + h for every turn-round.";
+      "step is 2·ω·dt_ge + h for every turn-round.");
   if (combined) {
     s.text +=
         " Dashed: the estimation library's fitted heading before and after (its joint model, "
@@ -119,7 +131,8 @@ ReportSection heading_section(const std::vector<ReportCapture>& captures,
   if (any_capture(captures, [](const auto& c) { return !has_gyro_encoder(c); })) {
     s.text +=
         " Plots marked “no estimate” show the raw heading around the estimation library's own "
-        "turn-rounds, relative to the sample before each ramp, without fits.";
+        "turn-rounds, relative to the heading where each ramp starts (at the apex when the passes "
+        "have no constant-rate plateau), without fits.";
     for (const ReportCapture& c : captures) append(s.plots, raw_turn_round_plots(c));
   }
   s.text += capture_list(captures);
@@ -132,12 +145,11 @@ ReportSection heading_section(const std::vector<ReportCapture>& captures,
 ReportSection stair_section(const std::vector<ReportCapture>& captures,
                             const std::optional<estimation::GyroEncoderResult>& combined,
                             const std::string& context) {
-  ReportSection s;
-  s.title = titled("Stair against rate", context);
-  s.text =
+  ReportSection s = new_section(
+      "Stair against rate", context,
       "Mean normalised stair at each inner rate with its standard error, and the line "
       "stair = 2·dt_ge·ω + h: slope 2·dt_ge, intercept h (encoder hysteresis). A stair that does "
-      "not scale with the rate shows up as points off the line.";
+      "not scale with the rate shows up as points off the line.");
   const auto estimated = std::count_if(captures.begin(), captures.end(), has_gyro_encoder);
   const std::string source = estimated > 1 ? "estimation library, cross-rate fit over " +
                                                  std::to_string(estimated) + " captures"
@@ -153,11 +165,10 @@ ReportSection stair_section(const std::vector<ReportCapture>& captures,
 }
 
 ReportSection flip_section(const std::vector<ReportCapture>& captures, const std::string& context) {
-  ReportSection s;
-  s.title = titled("Velocity around the outer flips", context);
-  s.text =
+  ReportSection s = new_section(
+      "Velocity around the outer flips", context,
       "Horizontal velocity across the outer axis (east at East-North-Up) around each flip, "
-      "relative to the level before it.";
+      "relative to the level before it.");
   if (any_capture(captures, has_gyro_accel)) {
     s.text +=
         " Dashed: the estimation library's fitted velocity before and after, extrapolated to "
@@ -167,7 +178,7 @@ ReportSection flip_section(const std::vector<ReportCapture>& captures, const std
   if (any_capture(captures, [](const auto& c) { return !has_gyro_accel(c); })) {
     s.text +=
         " Plots marked “no estimate” show the raw velocity around the estimation library's own "
-        "outer moves, without fits.";
+        "outer moves, relative to the velocity before each move, without fits.";
   }
   for (const ReportCapture& c : captures) append(s.plots, flip_plots(c));
   if (s.plots.empty()) s.notes.push_back("No outer flips found.");

@@ -95,58 +95,70 @@ void draw_swatch(std::string& out, const LegendEntry& e, double x, double y) {
   }
 }
 
-void draw_series(std::string& out, const PlotSeries& s, const Frame& f) {
+// One polyline per run of finite points.
+void draw_lines(std::string& out, const PlotSeries& s, const Frame& f) {
   const std::string color = escape_xml(s.color);
+  std::string pts;
+  auto flush = [&] {
+    if (!pts.empty()) {
+      out += "<polyline fill=\"none\" stroke=\"" + color + "\" stroke-width=\"2\"" +
+             (s.style == SeriesStyle::dashed_line ? " stroke-dasharray=\"6 3\"" : "") +
+             " points=\"" + pts + "\"/>";
+    }
+    pts.clear();
+  };
+  for (const PlotPoint& p : s.points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
+      flush();
+      continue;
+    }
+    if (!pts.empty()) pts += ' ';
+    pts += num(f.px(p.x)) + "," + num(f.py(p.y));
+  }
+  flush();
+}
+
+void draw_points(std::string& out, const PlotSeries& s, const Frame& f) {
+  out += "<g fill=\"" + escape_xml(s.color) + "\" fill-opacity=\"0.75\">";
+  for (const PlotPoint& p : s.points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    out += "<circle cx=\"" + num(f.px(p.x)) + "\" cy=\"" + num(f.py(p.y)) + "\" r=\"2\"/>";
+  }
+  out += "</g>";
+}
+
+void draw_error_bars(std::string& out, const PlotSeries& s, const Frame& f) {
+  const std::string color = escape_xml(s.color);
+  out += "<g stroke=\"" + color + "\" fill=\"" + color + "\" stroke-width=\"1.5\">";
+  for (std::size_t i = 0; i < s.points.size(); ++i) {
+    const PlotPoint& p = s.points[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    const double err = i < s.y_err.size() && std::isfinite(s.y_err[i]) ? s.y_err[i] : 0;
+    const double x = f.px(p.x);
+    const double ya = f.py(p.y - err), yb = f.py(p.y + err);
+    out += "<line x1=\"" + num(x) + "\" y1=\"" + num(ya) + "\" x2=\"" + num(x) + "\" y2=\"" +
+           num(yb) + "\"/>";
+    out += "<line x1=\"" + num(x - 5) + "\" y1=\"" + num(ya) + "\" x2=\"" + num(x + 5) +
+           "\" y2=\"" + num(ya) + "\"/>";
+    out += "<line x1=\"" + num(x - 5) + "\" y1=\"" + num(yb) + "\" x2=\"" + num(x + 5) +
+           "\" y2=\"" + num(yb) + "\"/>";
+    out += "<rect x=\"" + num(x - 3.5) + "\" y=\"" + num(f.py(p.y) - 3.5) +
+           "\" width=\"7\" height=\"7\"/>";
+  }
+  out += "</g>";
+}
+
+void draw_series(std::string& out, const PlotSeries& s, const Frame& f) {
   switch (s.style) {
     case SeriesStyle::line:
-    case SeriesStyle::dashed_line: {
-      // One polyline per run of finite points.
-      std::string pts;
-      auto flush = [&] {
-        if (!pts.empty()) {
-          out += "<polyline fill=\"none\" stroke=\"" + color + "\" stroke-width=\"2\"" +
-                 (s.style == SeriesStyle::dashed_line ? " stroke-dasharray=\"6 3\"" : "") +
-                 " points=\"" + pts + "\"/>";
-        }
-        pts.clear();
-      };
-      for (const PlotPoint& p : s.points) {
-        if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
-          flush();
-          continue;
-        }
-        if (!pts.empty()) pts += ' ';
-        pts += num(f.px(p.x)) + "," + num(f.py(p.y));
-      }
-      flush();
+    case SeriesStyle::dashed_line:
+      draw_lines(out, s, f);
       break;
-    }
     case SeriesStyle::points:
-      out += "<g fill=\"" + color + "\" fill-opacity=\"0.75\">";
-      for (const PlotPoint& p : s.points) {
-        if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
-        out += "<circle cx=\"" + num(f.px(p.x)) + "\" cy=\"" + num(f.py(p.y)) + "\" r=\"2\"/>";
-      }
-      out += "</g>";
+      draw_points(out, s, f);
       break;
     case SeriesStyle::error_bars:
-      out += "<g stroke=\"" + color + "\" fill=\"" + color + "\" stroke-width=\"1.5\">";
-      for (std::size_t i = 0; i < s.points.size(); ++i) {
-        const PlotPoint& p = s.points[i];
-        if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
-        const double err = i < s.y_err.size() && std::isfinite(s.y_err[i]) ? s.y_err[i] : 0;
-        const double x = f.px(p.x);
-        const double ya = f.py(p.y - err), yb = f.py(p.y + err);
-        out += "<line x1=\"" + num(x) + "\" y1=\"" + num(ya) + "\" x2=\"" + num(x) + "\" y2=\"" +
-               num(yb) + "\"/>";
-        out += "<line x1=\"" + num(x - 5) + "\" y1=\"" + num(ya) + "\" x2=\"" + num(x + 5) +
-               "\" y2=\"" + num(ya) + "\"/>";
-        out += "<line x1=\"" + num(x - 5) + "\" y1=\"" + num(yb) + "\" x2=\"" + num(x + 5) +
-               "\" y2=\"" + num(yb) + "\"/>";
-        out += "<rect x=\"" + num(x - 3.5) + "\" y=\"" + num(f.py(p.y) - 3.5) +
-               "\" width=\"7\" height=\"7\"/>";
-      }
-      out += "</g>";
+      draw_error_bars(out, s, f);
       break;
   }
 }
