@@ -29,9 +29,7 @@ fs::path capture_file(const std::string& name, const SyntheticScheme& scheme) {
 }
 
 TEST(LoadReportCapture, OneParseGivesTheSeriesTheSegmentationAndTheEstimatorsResult) {
-  SyntheticScheme scheme;
-  scheme.rates_dps = {1.0, 6.0};
-  const fs::path path = capture_file("one-parse.rins", scheme);
+  const fs::path path = capture_file("one-parse.rins", {});
   const ReportCapture c = load_report_capture(path, "one-parse.rins");
   EXPECT_EQ(c.name, "one-parse.rins");
   EXPECT_EQ(c.series().frames.crc_errors, 0u);
@@ -49,7 +47,6 @@ TEST(LoadReportCapture, OneParseGivesTheSeriesTheSegmentationAndTheEstimatorsRes
 
 TEST(EstimatedTurnRounds, OnePerInnerCycleWithTheSyntheticStair) {
   SyntheticScheme scheme;
-  scheme.rates_dps = {1.0, 6.0};
   scheme.dt_ge_s = 2e-4;
   const ReportCapture c = load_report_capture(capture_file("turn-rounds.rins", scheme), "c");
   const auto turn_rounds = estimated_turn_rounds(c);
@@ -60,8 +57,8 @@ TEST(EstimatedTurnRounds, OnePerInnerCycleWithTheSyntheticStair) {
     EXPECT_NEAR(e->stair_deg, 2 * e->rate_dps * 2e-4, kStairSigmas * e->stair_stderr_deg)
         << e->time_s;
   }
-  EXPECT_NEAR(turn_rounds[0]->rate_dps, 1.0, kRateTol);
-  EXPECT_NEAR(turn_rounds[3]->rate_dps, 6.0, 6 * kRateTol);
+  EXPECT_NEAR(turn_rounds[0]->rate_dps, 6.0, 6 * kRateTol);
+  EXPECT_NEAR(turn_rounds[3]->rate_dps, 12.0, 12 * kRateTol);
   EXPECT_TRUE(raw_turn_rounds(c).empty());  // drawn from the estimate only
   EXPECT_EQ(plotted_turn_rounds(c), 4u);
   EXPECT_EQ(plotted_flips(c), 4u);
