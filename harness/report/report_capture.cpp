@@ -5,6 +5,8 @@
 #include <numbers>
 #include <utility>
 
+#include "estimation/rate_linearity.hpp"
+
 namespace hilt::harness {
 namespace {
 
