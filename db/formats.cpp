@@ -276,6 +276,13 @@ void write_run_text(std::ostream& out, const RunRecord& run) {
         << a.artifact.sha256
         << (a.artifact.complete ? "" : "  (incomplete: its writer stopped first)") << '\n';
   }
+  if (!run.events.empty()) out << "\nevents\n";
+  for (const RunEventRecord& e : run.events) {
+    out << "  " << e.recorded_utc << "  " << pad(escape_control(e.event.kind), 6) << " "
+        << escape_control(e.event.actor) << " (" << escape_control(e.event.client) << ")";
+    if (!e.event.detail.empty()) out << "  " << escape_control(e.event.detail);
+    out << '\n';
+  }
 }
 
 void write_run_json(std::ostream& out, const RunRecord& run) {
@@ -317,6 +324,16 @@ void write_run_json(std::ostream& out, const RunRecord& run) {
                          {"recorded_utc", a.recorded_utc}});
   }
   j["artifacts"] = std::move(artifacts);
+  json events = json::array();
+  for (const RunEventRecord& e : run.events) {
+    events.push_back({{"id", e.id},
+                      {"kind", e.event.kind},
+                      {"actor", e.event.actor},
+                      {"client", e.event.client},
+                      {"detail", e.event.detail},
+                      {"recorded_utc", e.recorded_utc}});
+  }
+  j["events"] = std::move(events);
   out << dump(j, 2) << '\n';
 }
 

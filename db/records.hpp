@@ -98,6 +98,16 @@ struct Artifact {
   bool complete = true;
 };
 
+// Who did something to a run, and from where (schema version 4). kind: "start" (the operator who
+// started it), "prompt" (an operator prompt answered; detail: the prompt and the answer), "abort"
+// (an operator's abort; detail: the reason recorded with the run).
+struct RunEvent {
+  std::string kind{};
+  std::string actor{};   // the operator's name
+  std::string client{};  // "terminal", or the panel client's address ("127.0.0.1:51234")
+  std::string detail{};
+};
+
 // ---- Query results ----
 
 // One line of `hilt history`.
@@ -136,6 +146,12 @@ struct StepRecord {
   std::vector<MeasurementRecord> measurements{};
 };
 
+struct RunEventRecord {
+  std::int64_t id = 0;
+  RunEvent event{};
+  std::string recorded_utc{};
+};
+
 struct ArtifactRecord {
   ArtifactId id = 0;
   Artifact artifact{};
@@ -154,6 +170,7 @@ struct RunRecord {
   std::string procedure_sha256{};
   std::vector<StepRecord> steps{};
   std::vector<ArtifactRecord> artifacts{};
+  std::vector<RunEventRecord> events{};  // in the order they happened
 };
 
 // Filters of `hilt history`; all optional. since_utc is an ISO-8601 date or date-time (UTC).
@@ -161,7 +178,9 @@ struct HistoryFilter {
   std::optional<std::string> unit_serial{};
   std::optional<RunStatus> status{};
   std::optional<std::string> since_utc{};
-  std::size_t limit = 0;  // 0: all runs
+  std::optional<std::string> before_utc{};    // runs that started before this (exclusive)
+  std::optional<std::string> station_name{};  // runs of this station (any of its configurations)
+  std::size_t limit = 0;                      // 0: all runs
 };
 
 // One row of `hilt export`: a measurement with the context a spreadsheet or SPC tool needs.
@@ -180,6 +199,12 @@ struct ExportRow {
 
 struct ExportFilter {
   std::optional<std::string> since_utc{};
+  // The panel's history filters (any may be absent): runs before this time, of this unit, with
+  // this status, of this station.
+  std::optional<std::string> before_utc{};
+  std::optional<std::string> unit_serial{};
+  std::optional<RunStatus> status{};
+  std::optional<std::string> station_name{};
 };
 
 }  // namespace hilt::db

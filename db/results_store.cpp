@@ -302,6 +302,15 @@ void ResultsStore::finish_run(RunId run, RunStatus status, std::string_view reas
   }
 }
 
+void ResultsStore::add_run_event(RunId run, const RunEvent& event) {
+  Lease q(impl_->cached(
+      "INSERT INTO run_events (run_id, kind, actor, client, detail, recorded_utc) "
+      "VALUES (?, ?, ?, ?, ?, ?)"));
+  q->bind(1, run).bind(2, event.kind).bind(3, event.actor).bind(4, event.client);
+  q->bind(5, event.detail).bind(6, utc_now());
+  q->run();
+}
+
 std::vector<RunSummary> ResultsStore::history(const HistoryFilter& filter) const {
   std::vector<RunSummary> runs;
   for_each_run(filter, [&](const RunSummary& run) { runs.push_back(run); });
@@ -322,12 +331,17 @@ void ResultsStore::for_each_run(const HistoryFilter& filter,
     sql += " AND r.unit_id = (SELECT id FROM units WHERE serial_number = :unit)";
   if (filter.status) sql += " AND r.status = :status";
   if (filter.since_utc) sql += " AND r.start_utc >= :since";
+  if (filter.before_utc) sql += " AND r.start_utc < :before";
+  if (filter.station_name)
+    sql += " AND r.station_id IN (SELECT id FROM stations WHERE name = :station)";
   sql += " ORDER BY r.start_utc DESC, r.id DESC LIMIT :limit";
   Lease q(impl_->cached(sql));
   auto bind_named = [&](const char* name, auto value) { q->bind(q->parameter_index(name), value); };
   if (filter.unit_serial) bind_named(":unit", *filter.unit_serial);
   if (filter.status) bind_named(":status", to_string(*filter.status));
   if (filter.since_utc) bind_named(":since", normalize_utc(*filter.since_utc));
+  if (filter.before_utc) bind_named(":before", normalize_utc(*filter.before_utc));
+  if (filter.station_name) bind_named(":station", *filter.station_name);
   bind_named(":limit",
              filter.limit == 0 ? std::int64_t{-1} : static_cast<std::int64_t>(filter.limit));
 
@@ -443,6 +457,19 @@ RunRecord ResultsStore::run(RunId run) const {
       record.artifacts.push_back(std::move(a));
     }
   }
+  {
+    Lease q(impl_->cached(
+        "SELECT id, kind, actor, client, detail, recorded_utc FROM run_events WHERE run_id = ? "
+        "ORDER BY id"));
+    q->bind(1, run);
+    while (q->step()) {
+      RunEventRecord e;
+      e.id = q->get_int64(0);
+      e.event = {q->get_text(1), q->get_text(2), q->get_text(3), q->get_text(4)};
+      e.recorded_utc = q->get_text(5);
+      record.events.push_back(std::move(e));
+    }
+  }
   return record;
 }
 
@@ -455,10 +482,20 @@ void ResultsStore::export_rows(const ExportFilter& filter,
       " FROM measurements m JOIN steps st ON st.id = m.step_id JOIN runs r ON r.id = m.run_id "
       "JOIN units u ON u.id = r.unit_id JOIN stations s ON s.id = r.station_id "
       "JOIN procedures p ON p.id = r.procedure_id";
-  if (filter.since_utc) sql += " WHERE r.start_utc >= ?";
+  sql += " WHERE 1";
+  if (filter.since_utc) sql += " AND r.start_utc >= :since";
+  if (filter.before_utc) sql += " AND r.start_utc < :before";
+  if (filter.unit_serial) sql += " AND u.serial_number = :unit";
+  if (filter.status) sql += " AND r.status = :status";
+  if (filter.station_name) sql += " AND s.name = :station";
   sql += " ORDER BY r.start_utc, r.id, st.idx, m.id";
   Lease q(impl_->cached(sql));
-  if (filter.since_utc) q->bind(1, normalize_utc(*filter.since_utc));
+  auto bind_named = [&](const char* name, auto value) { q->bind(q->parameter_index(name), value); };
+  if (filter.since_utc) bind_named(":since", normalize_utc(*filter.since_utc));
+  if (filter.before_utc) bind_named(":before", normalize_utc(*filter.before_utc));
+  if (filter.unit_serial) bind_named(":unit", *filter.unit_serial);
+  if (filter.status) bind_named(":status", to_string(*filter.status));
+  if (filter.station_name) bind_named(":station", *filter.station_name);
   ExportRow row;
   while (q->step()) {
     row.run = q->get_int64(0);

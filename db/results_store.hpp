@@ -96,6 +96,8 @@ class ResultsStore {
   // still names it; finish_artifact records its final size and sha256.
   ArtifactId begin_artifact(RunId run, std::string_view kind, std::string_view path);
   void finish_artifact(ArtifactId artifact, std::int64_t size_bytes, std::string_view sha256);
+  // Who started, answered a prompt or aborted, and from where (RunEvent); the run must exist.
+  void add_run_event(RunId run, const RunEvent& event);
   // status must not be `running`. Empty end_utc: now.
   void finish_run(RunId run, RunStatus status, std::string_view reason,
                   std::string_view end_utc = {});

@@ -180,7 +180,25 @@ CREATE TRIGGER measurements_count_update AFTER UPDATE OF run_id, verdict ON meas
 END;
 )sql";
 
-constexpr std::array<std::string_view, 3> kMigrations = {kSchemaV1, kSchemaV2, kSchemaV3};
+// Version 4, on top of version 3 (issue 14, the operator's panel): who did what to a run and from
+// where. A run started from the panel or the terminal gets a `start` event with the operator and
+// the client (the browser's address, or "terminal"); each operator prompt answered and an abort
+// asked for by an operator add one. Self-contained: nothing else changes.
+constexpr std::string_view kSchemaV4 = R"sql(
+CREATE TABLE run_events (
+  id           INTEGER PRIMARY KEY,
+  run_id       INTEGER NOT NULL REFERENCES runs(id) ON DELETE CASCADE,
+  kind         TEXT NOT NULL CHECK (kind IN ('start','prompt','abort')),
+  actor        TEXT NOT NULL DEFAULT '',
+  client       TEXT NOT NULL DEFAULT '',
+  detail       TEXT NOT NULL DEFAULT '',
+  recorded_utc TEXT NOT NULL
+);
+CREATE INDEX run_events_by_run ON run_events(run_id);
+)sql";
+
+constexpr std::array<std::string_view, 4> kMigrations = {kSchemaV1, kSchemaV2, kSchemaV3,
+                                                         kSchemaV4};
 
 std::filesystem::path free_backup_path(const std::filesystem::path& db_path, int version) {
   const std::string base = db_path.string() + ".v" + std::to_string(version);

@@ -2,4 +2,5 @@
 add_subdirectory(station)
 add_subdirectory(report)
 add_subdirectory(run)
+add_subdirectory(panel)
 add_subdirectory(cli)

@@ -105,9 +105,12 @@ class Engine {
       StepResult& step_result = result.steps.emplace_back();
       step_result.name = step.name;
       step_result.type = step.type;
-      current_ = {
-          index, static_cast<int>(procedure_.steps.size()), step.name, 0, step_duration_s(step), 0,
-          0};
+      // A new step's counters; the last turntable status is still where the table is.
+      current_.step_index = index;
+      current_.step_count = static_cast<int>(procedure_.steps.size());
+      current_.step_name = step.name;
+      current_.done_s = 0;
+      current_.expected_s = step_duration_s(step);
       step_start_counter_ = unit_.latest() ? unit_.latest()->counter : -1;
       step_start_clock_s_ = rig_.clock().now_s();
       const std::int64_t step_id = recorder_.begin_step(index, step.name);
@@ -164,6 +167,8 @@ class Engine {
       current_.done_s = rig_.clock().now_s() - step_start_clock_s_;
     current_.frames = unit_.link_stats().nav;
     current_.crc_errors = unit_.link_stats().crc_errors;
+    current_.frame_loss_pct = unit_.phase_stats().frame_loss_pct();
+    current_.nav = latest;
     return current_;
   }
 
@@ -188,6 +193,8 @@ class Engine {
                                                              ? "SIGINT (Ctrl-C)"
                                                              : "signal " + std::to_string(sig)));
     }
+    if (options_.abort_request)
+      if (std::optional<std::string> reason = options_.abort_request()) throw AbortError(*reason);
     const double now = rig_.clock().now_s();
     if (now - unit_.last_nav_clock_s() > options_.link_timeout_s)
       throw AbortError("unit link lost: no NAV frame for " +
@@ -197,6 +204,7 @@ class Engine {
     if (now - last_turntable_poll_s_ >= options_.turntable_poll_s) {
       last_turntable_poll_s_ = now;
       const turntable::TurntableStatus status = rig_.turntable().status();
+      current_.table = status;
       if (status.emergency_stop) throw AbortError("turntable emergency stop is active");
       if (status.fault)
         throw AbortError("turntable fault code " + std::to_string(status.fault_code));

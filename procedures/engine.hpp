@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,8 @@
 #include "procedures/procedure.hpp"
 #include "procedures/rig.hpp"
 #include "procedures/unit_session.hpp"
+#include "rins_io/nav_sample.hpp"
+#include "turntable/turntable.hpp"
 
 namespace hilt::procedures {
 
@@ -44,6 +47,9 @@ struct ProgressUpdate {
   double expected_s = 0;  // expected rig time of the step (0: unknown / instant)
   std::uint64_t frames = 0;
   std::uint64_t crc_errors = 0;
+  double frame_loss_pct = 0;  // NAV frames missing from the counter sequence since the phase began
+  std::optional<rins::NavSample> nav;             // the newest NAV frame, once one has arrived
+  std::optional<turntable::TurntableStatus> table;  // the last turntable status polled
 };
 
 // Progress of a run (terminal bar or log lines in hilt; nothing in tests). update() is called at
@@ -76,6 +82,8 @@ struct EngineOptions {
   PromptHandler prompt;  // empty: not interactive, prompts are skipped
   // Set (to the signal number) by a signal handler: the run aborts at the next poll.
   const std::atomic<int>* stop_signal = nullptr;
+  // Polled with the signal: a reason (an operator's abort from a panel) aborts the run with it.
+  std::function<std::optional<std::string>()> abort_request;
   double link_timeout_s = 2.0;      // no NAV frame for this long (clock time): link lost
   double poll_s = 0.05;             // clock time between polls of a wait
   double turntable_poll_s = 0.5;    // clock time between turntable fault checks

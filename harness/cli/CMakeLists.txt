@@ -10,9 +10,11 @@ add_executable(hilt
   cmd_history.cpp
   cmd_report.cpp
   cmd_run.cpp
+  cmd_serve.cpp
   cmd_show.cpp
   cmd_sim.cpp
   cmd_turntable.cpp
+  sim_options.cpp
 )
 target_link_libraries(hilt PRIVATE
   hilt::core
@@ -25,6 +27,7 @@ target_link_libraries(hilt PRIVATE
   hilt::station
   hilt::report
   hilt::run
+  hilt::panel
   nlohmann_json::nlohmann_json
   CLI11::CLI11
   spdlog::spdlog

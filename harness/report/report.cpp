@@ -327,4 +327,9 @@ fs::path write_run_report(db::ResultsStore& store, db::RunId run, const fs::path
   return path;
 }
 
+std::filesystem::path write_end_of_run_report(db::ResultsStore& store, db::RunId run,
+                                              const std::filesystem::path& out_dir) {
+  return write_run_report(store, run, out_dir);
+}
+
 }  // namespace hilt::harness

@@ -53,4 +53,9 @@ std::filesystem::path write_run_report(db::ResultsStore& store, db::RunId run,
                                        const std::filesystem::path& out_dir,
                                        const ReportOptions& options = {});
 
+// The report every run ends with, whichever face started it (`hilt run`, `hilt serve`):
+// write_run_report with the default options (a run::ReportWriter).
+std::filesystem::path write_end_of_run_report(db::ResultsStore& store, db::RunId run,
+                                              const std::filesystem::path& out_dir);
+
 }  // namespace hilt::harness

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 #include <string>
 
 namespace hilt::harness::run {
@@ -32,8 +33,20 @@ std::string progress_line(const procedures::ProgressUpdate& u, int bar_width) {
   return line;
 }
 
-ProgressDisplay::ProgressDisplay(std::FILE* out, bool terminal, double log_interval_s)
-    : out_(out), terminal_(terminal), log_interval_s_(log_interval_s) {}
+ProgressDisplay::ProgressDisplay(std::FILE* out, bool terminal, bool interactive,
+                                 double log_interval_s)
+    : out_(out), terminal_(terminal), interactive_(interactive), log_interval_s_(log_interval_s) {}
+
+PromptReply ProgressDisplay::prompt(const std::string& message) {
+  clear_line();
+  std::fprintf(out_, "\nhilt run: %s\n  [Enter] continue, [a] abort: ", message.c_str());
+  std::fflush(out_);
+  PromptReply reply{procedures::PromptAnswer::kAbort, {operator_name_, "terminal"}};
+  std::string line;
+  if (!std::getline(std::cin, line)) return reply;  // stdin closed: nobody to continue
+  if (line != "a" && line != "A" && line != "abort") reply.answer = procedures::PromptAnswer::kContinue;
+  return reply;
+}
 
 void ProgressDisplay::clear_line() {
   if (line_open_) {

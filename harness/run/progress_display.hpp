@@ -1,19 +1,24 @@
 #pragma once
-// Progress of a run on stderr: on a terminal one live line per step (step, rig time done and
-// expected, frames, CRC errors, a bar), redrawn at most 10 times a second of wall time; otherwise
-// plain log lines (one per step start and end, and one every `log_interval_s` of wall time).
+// The terminal face of a run (`hilt run`'s RunEvents). Progress on stderr: on a terminal one live
+// line per step (step, rig time done and expected, frames, CRC errors, a bar), redrawn at most 10
+// times a second of wall time; otherwise plain log lines (one per step start and end, and one every
+// `log_interval_s` of wall time). When interactive, the procedure's prompts are asked on stdin.
 #include <chrono>
 #include <cstdio>
 
-#include "procedures/engine.hpp"
+#include "harness/run/run_events.hpp"
 
 namespace hilt::harness::run {
 
-class ProgressDisplay final : public procedures::Progress {
+class ProgressDisplay final : public RunEvents {
  public:
-  // terminal: draw the live line; otherwise log lines.
-  ProgressDisplay(std::FILE* out, bool terminal, double log_interval_s = 10.0);
+  // terminal: draw the live line; otherwise log lines. interactive: ask prompts on stdin.
+  ProgressDisplay(std::FILE* out, bool terminal, bool interactive = false,
+                  double log_interval_s = 10.0);
 
+  void run_started(const RunStarted& run) override { operator_name_ = run.operator_name; }
+  bool interactive() const override { return interactive_; }
+  PromptReply prompt(const std::string& message) override;
   void step_started(const procedures::ProgressUpdate& u) override;
   void update(const procedures::ProgressUpdate& u) override;
   void step_finished(const procedures::ProgressUpdate& u, procedures::StepStatus status,
@@ -26,7 +31,9 @@ class ProgressDisplay final : public procedures::Progress {
 
   std::FILE* out_;
   bool terminal_;
+  bool interactive_;
   double log_interval_s_;
+  std::string operator_name_;
   std::chrono::steady_clock::time_point last_draw_{};
   bool line_open_ = false;
 };

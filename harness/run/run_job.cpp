@@ -72,15 +72,46 @@ std::filesystem::path run_directory(const std::filesystem::path& db_path, db::Ru
   return dir;
 }
 
-procedures::PromptAnswer ask_operator(const std::string& message) {
-  std::cerr << "\nhilt run: " << message << "\n  [Enter] continue, [a] abort: " << std::flush;
-  std::string line;
-  if (!std::getline(std::cin, line)) return procedures::PromptAnswer::kAbort;
-  return (line == "a" || line == "A" || line == "abort") ? procedures::PromptAnswer::kAbort
-                                                         : procedures::PromptAnswer::kContinue;
-}
+// The engine's prompt and abort hooks over the face's RunEvents; records who answered and who
+// aborted with the run.
+class OperatorHooks {
+ public:
+  OperatorHooks(RunEvents& events, db::ResultsStore& store, db::RunId run)
+      : events_(events), store_(store), run_(run) {}
+
+  procedures::PromptAnswer prompt(const std::string& message) {
+    const PromptReply reply = events_.prompt(message);
+    const bool abort = reply.answer == procedures::PromptAnswer::kAbort;
+    store_.add_run_event(run_, {"prompt", reply.by.name, reply.by.client,
+                                "\"" + message + "\": " + (abort ? "abort" : "continue")});
+    if (abort) {
+      aborted_ = true;  // the abort is this answer: not recorded twice
+      throw procedures::AbortError(describe(reply.by) + " stopped the run at \"" + message + "\"");
+    }
+    return procedures::PromptAnswer::kContinue;
+  }
+
+  std::optional<std::string> abort_request() {
+    const std::optional<Actor> by = events_.abort_requested();
+    if (!by) return std::nullopt;
+    std::string reason = "aborted by " + describe(*by);
+    if (!aborted_) store_.add_run_event(run_, {"abort", by->name, by->client, reason});
+    aborted_ = true;
+    return reason;
+  }
+
+ private:
+  static std::string describe(const Actor& a) { return "the operator " + a.name + " (" + a.client + ")"; }
+
+  RunEvents& events_;
+  db::ResultsStore& store_;
+  db::RunId run_;
+  bool aborted_ = false;
+};
 
 }  // namespace
+
+void print_verdict_table}  // namespace
 
 void print_verdict_table(const procedures::RunResult& result, std::ostream& out) {
   std::size_t step_w = 4, name_w = 11, value_w = 5, limit_w = 5;
@@ -116,7 +147,12 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
   // anything is recorded or moves; later the engine sees it at its next poll and stops the rig.
   // (Installed here, not at the first step: a shell's background job inherits SIGINT ignored,
   // and a signal that came while it still was would have been lost.)
-  ScopedStopSignals signals;
+  std::optional<ScopedStopSignals> own_signals;
+  if (!request.stop_signal) own_signals.emplace();
+  const std::atomic<int>& stop_signal =
+      request.stop_signal ? *request.stop_signal : own_signals->received();
+  ProgressDisplay terminal(stderr, request.terminal_progress, request.interactive);
+  RunEvents& events = request.events ? *request.events : terminal;
 
   // 1. Everything validated before anything moves or is recorded.
   const Station station =
@@ -138,9 +174,8 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
     rig = HardwareRig::from_station(station);
 
   // 4. The run row, before the first motion.
-  if (signals.signal() != 0) {
-    throw Error(std::string("interrupted by ") +
-                (signals.signal() == SIGINT ? "SIGINT" : "SIGTERM") +
+  if (const int sig = stop_signal.load(); sig != 0) {
+    throw Error(std::string("interrupted by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") +
                 " before the run started: nothing recorded, nothing moved");
   }
   const db::StationId station_id =
@@ -162,6 +197,7 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
   RunOutcome outcome;
   outcome.run = store.begin_run(start);
   outcome.run_dir = run_directory(store.path(), outcome.run);
+  store.add_run_event(outcome.run, {"start", start.operator_name, request.client, ""});
 
   std::cerr << "hilt run: run " << outcome.run << ": " << procedure.name << " " << procedure.version
             << " (" << procedure.source << ", sha256 " << procedure.sha256.substr(0, 12)
@@ -169,17 +205,23 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
             << store.path().string() << '\n';
 
   // 5. The procedure.
+  RunStarted started{outcome.run,         procedure.name, procedure.version, {}, serial,
+                     start.operator_name, station.id};
+  for (const procedures::Step& step : procedure.steps) started.steps.push_back(step.name);
+  events.run_started(started);
+  OperatorHooks hooks(events, store, outcome.run);
   procedures::EngineOptions options;
   options.site = {station.site.latitude_deg, station.site.longitude_deg, station.site.height_m,
                   station.site.table_zero_azimuth_deg};
   options.capture_dir = outcome.run_dir;
   options.analyser = estimation_analyser();
-  if (request.interactive) options.prompt = ask_operator;
-  options.stop_signal = &signals.received();
-  ProgressDisplay progress(stderr, request.terminal_progress);
+  if (events.interactive())
+    options.prompt = [&](const std::string& message) { return hooks.prompt(message); };
+  options.abort_request = [&] { return hooks.abort_request(); };
+  options.stop_signal = &stop_signal;
   DbRecorder recorder(store, outcome.run);
   try {
-    outcome.result = procedures::run_procedure(procedure, *rig, recorder, progress, options);
+    outcome.result = procedures::run_procedure(procedure, *rig, recorder, events, options);
   } catch (const std::exception& e) {
     // The recorder itself failed (the rig is already safe): record what we can.
     outcome.result.status = procedures::RunStatus::kError;
@@ -222,6 +264,7 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
     out << kind << ": " << path.string() << '\n';
   if (outcome.report) out << "report: " << outcome.report->string() << '\n';
   out << "database: " << store.path().string() << " (hilt show " << outcome.run << ")\n";
+  events.run_finished(outcome);
   return outcome;
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "db/results_store.hpp"
+#include "harness/run/run_events.hpp"
 #include "harness/run/sim_rig.hpp"
 #include "procedures/engine.hpp"
 
@@ -32,6 +33,12 @@ struct RunRequest {
   bool interactive = false;        // ask the procedure's prompts on the terminal
   bool terminal_progress = false;  // a live progress line (stderr is a terminal)
   ReportWriter report_writer;      // empty: no report
+  // The face the run reports to and asks (the panel); none: the terminal (progress on stderr,
+  // prompts on stdin when `interactive`).
+  RunEvents* events = nullptr;
+  std::string client = "terminal";  // where the operator started the run from (recorded)
+  // Set by the caller's signal handler; none: run_job catches SIGINT and SIGTERM itself.
+  const std::atomic<int>* stop_signal = nullptr;
 };
 
 struct RunOutcome {

@@ -1,6 +1,9 @@
 #include "harness/run/sim_rig.hpp"
 
+#include <chrono>
+#include <optional>
 #include <sstream>
+#include <thread>
 
 #include "sim/byte_sink.hpp"
 #include "turntable/sim/sim_turntable.hpp"
@@ -35,7 +38,17 @@ struct SimRig::Impl final : Clock, sim::ByteSink {
 
   double now_s() override { return world.now(); }
   void sleep_for(double seconds) override {
-    if (seconds > 0) world.advance_to(world.now() + seconds, *this);
+    if (seconds <= 0) return;
+    world.advance_to(world.now() + seconds, *this);
+    if (options.time_scale > 0) pace();
+  }
+  // Holds the world's time to time_scale x the wall time since the first wait.
+  void pace() {
+    const auto wall_now = std::chrono::steady_clock::now();
+    if (!pace_start) pace_start = {wall_now, world.now()};
+    const std::chrono::duration<double> due((world.now() - pace_start->second) / options.time_scale);
+    const auto wake = pace_start->first + std::chrono::duration_cast<std::chrono::nanoseconds>(due);
+    if (wake > wall_now) std::this_thread::sleep_until(wake);
   }
   void write(std::span<const std::uint8_t> bytes) override {
     if (sink) sink->on_bytes(bytes);
@@ -46,6 +59,7 @@ struct SimRig::Impl final : Clock, sim::ByteSink {
   // The turntable backend on the world's table model, at the world's time (this clock).
   turntable::SimTurntable table;
   procedures::ByteSink* sink = nullptr;
+  std::optional<std::pair<std::chrono::steady_clock::time_point, double>> pace_start;
 };
 
 SimRig::SimRig(const SimOptions& options, const Station& station)
@@ -66,6 +80,7 @@ std::string SimRig::description() const {
   if (o.hysteresis_deg != 0) out << ", hysteresis " << o.hysteresis_deg << " deg";
   if (o.harmonic_deg != 0) out << ", encoder harmonic " << o.harmonic_deg << " deg";
   if (o.ideal) out << ", ideal sensors";
+  if (o.time_scale > 0) out << ", paced at " << o.time_scale << "x real time";
   if (o.bit_error_rate != 0) out << ", bit error rate " << o.bit_error_rate;
   if (o.frame_drop_rate != 0) out << ", frame drop rate " << o.frame_drop_rate;
   return out.str();

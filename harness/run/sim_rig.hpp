@@ -24,6 +24,9 @@ struct SimOptions {
   double frame_drop_rate = 0.0;
   // Where the unit really stands relative to the station's table zero (a wrong station file).
   double table_zero_error_deg = 0.0;
+  // > 0: the virtual time is paced to the wall clock at this many times real time (a run an
+  // operator can watch on the panel); 0: as fast as the world computes.
+  double time_scale = 0.0;
 };
 
 sim::WorldConfig world_config(const SimOptions& options, const Station& station);

@@ -448,6 +448,32 @@ turntable::StationLimits read_limits(const Reader& r, const YAML::Node& node) {
 
 }  // namespace
 
+namespace {
+
+// procedures: {allowed: [NAME, ...], default: NAME}; default: the first allowed.
+StationProcedures read_procedures(const Reader& r, const YAML::Node& node) {
+  r.expect_map(node, "procedures", {"allowed", "default"});
+  const YAML::Node allowed = r.required(node, "allowed", "procedures");
+  if (!allowed.IsSequence() || allowed.size() == 0)
+    r.fail(allowed, "procedures.allowed: expected a non-empty list of procedure names or files");
+  StationProcedures p;
+  p.allowed.clear();
+  for (const YAML::Node& name : allowed) {
+    p.allowed.push_back(r.string(name, "procedures.allowed"));
+    if (p.allowed.back().empty()) r.fail(name, "procedures.allowed: an empty name");
+  }
+  p.default_name = p.allowed.front();
+  if (const YAML::Node d = node["default"]) {
+    p.default_name = r.string(d, "procedures.default");
+    if (std::find(p.allowed.begin(), p.allowed.end(), p.default_name) == p.allowed.end())
+      r.fail(d, fmt::format("procedures.default: '{}' is not in procedures.allowed ({})",
+                            p.default_name, fmt::join(p.allowed, ", ")));
+  }
+  return p;
+}
+
+}  // namespace
+
 Station parse_station(std::string_view text, std::string_view source_name) {
   const Reader r{std::string(source_name)};
   YAML::Node root;
@@ -460,7 +486,7 @@ Station parse_station(std::string_view text, std::string_view source_name) {
   if (!root.IsMap())
     r.fail(root, "a station file is a mapping (station, turntable, unit, site, limits)");
   r.expect_map(root, "the station file",
-               {"station", "description", "turntable", "unit", "site", "limits"});
+               {"station", "description", "turntable", "unit", "site", "limits", "procedures"});
   Station s;
   s.id = r.string(r.required(root, "station", ""), "station");
   if (s.id.empty() ||
@@ -489,6 +515,7 @@ Station parse_station(std::string_view text, std::string_view source_name) {
 
   s.limits = read_limits(r, r.required(root, "limits", ""));
   s.turntable.modbus.limits = s.limits;
+  if (const YAML::Node procedures = root["procedures"]) s.procedures = read_procedures(r, procedures);
   s.source = std::string(source_name);
   s.text = std::string(text);
   s.sha256 = sha256_hex(text);

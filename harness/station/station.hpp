@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "turntable/limits.hpp"
 #include "turntable/modbus_config.hpp"
@@ -31,6 +32,13 @@ struct Site {
   double table_zero_azimuth_deg = 0.0;
 };
 
+// The procedures an operator may choose on this station's panel (`hilt serve`): built-in names or
+// procedure files; `default_name` is preselected and is one of `allowed`.
+struct StationProcedures {
+  std::vector<std::string> allowed = {"acceptance", "ci-acceptance", "characterisation"};
+  std::string default_name = "acceptance";
+};
+
 struct Station {
   std::string id = "sim";
   std::string description;
@@ -39,6 +47,7 @@ struct Station {
   std::string unit_link = "sim";
   Site site;
   turntable::StationLimits limits;
+  StationProcedures procedures;
   // Traceability: where it came from ("<built-in>" for the default), its exact text and sha256.
   std::string source;
   std::string text;

@@ -61,8 +61,8 @@ TEST(Schema, NewFileGetsEveryTableAndColumnOfTheCurrentVersion) {
     EXPECT_FALSE(store.open_report().backup.has_value());  // nothing to back up
   }
   sqlite::Database db(path, SQLITE_OPEN_READWRITE);
-  EXPECT_EQ(read_user_version(db), 3);
-  EXPECT_EQ(schema_version(), 3);
+  EXPECT_EQ(read_user_version(db), 4);
+  EXPECT_EQ(schema_version(), 4);
   sqlite::Statement mode(db, "PRAGMA journal_mode");
   mode.step();
   EXPECT_EQ(mode.get_text(0), "wal");  // persistent in the file
@@ -80,6 +80,7 @@ TEST(Schema, NewFileGetsEveryTableAndColumnOfTheCurrentVersion) {
         "std_error", "verdict", "recorded_utc"}},
       {"artifacts",
        {"id", "run_id", "kind", "path", "size_bytes", "sha256", "recorded_utc", "complete"}},
+      {"run_events", {"id", "run_id", "kind", "actor", "client", "detail", "recorded_utc"}},
   };
   for (const auto& [table, cols] : expected) EXPECT_EQ(columns_of(db, table), cols) << table;
   EXPECT_EQ(scalar(db,
@@ -175,12 +176,56 @@ TEST(Schema, Version2FileMigratesWithItsCountsKept) {
   options.recover_interrupted = false;
   ResultsStore store = ResultsStore::open(path, options);
   EXPECT_EQ(store.open_report().version_found, 2);
-  EXPECT_EQ(store.open_report().version_now, 3);
+  EXPECT_EQ(store.open_report().version_now, schema_version());
   EXPECT_EQ(store.run(1).summary.pass_count, 1);
   EXPECT_EQ(store.run(1).summary.fail_count, 1);
   EXPECT_EQ(store.run(2).summary.pass_count, 1);
   store.finish_run(2, RunStatus::passed, "");
   EXPECT_EQ(store.run(2).summary.pass_count, 1);
+}
+
+TEST(Schema, Version3FileMigratesToRunEventsWithItsRunsKept) {
+  TempDir dir;
+  const auto path = dir.file("hilt.db");
+  {
+    sqlite::Database db(path, kOpenRw);
+    migrate_to(db, 3);
+    db.exec(R"sql(
+      INSERT INTO units (id, serial_number) VALUES (1, 'SN');
+      INSERT INTO stations (id, name) VALUES (1, 'lab');
+      INSERT INTO procedures (id, name, version, sha256, text) VALUES (1, 'p', '1', 'h', 't');
+      INSERT INTO runs (id, unit_id, station_id, procedure_id, operator, start_utc, status, reason)
+        VALUES (1, 1, 1, 1, 'ann', '2026-01-01T00:00:00.000Z', 'aborted', 'by ann');
+    )sql");
+  }
+  OpenOptions options;
+  options.recover_interrupted = false;
+  {
+    ResultsStore store = ResultsStore::open(path, options);
+    EXPECT_EQ(store.open_report().version_found, 3);
+    EXPECT_EQ(store.open_report().version_now, 4);
+    ASSERT_TRUE(store.open_report().backup.has_value());
+    const RunRecord old = store.run(1);
+    EXPECT_EQ(old.summary.operator_name, "ann");
+    EXPECT_EQ(old.summary.status, RunStatus::aborted);
+    EXPECT_TRUE(old.events.empty());  // nothing invented for runs before version 4
+    store.add_run_event(1, {"abort", "bob", "127.0.0.1:50000", "aborted from the panel"});
+    store.add_run_event(1, {"prompt", "bob", "terminal", "continue"});
+  }
+  ResultsStore store = ResultsStore::open(path, options);
+  const RunRecord run = store.run(1);
+  ASSERT_EQ(run.events.size(), 2u);
+  EXPECT_EQ(run.events[0].event.kind, "abort");
+  EXPECT_EQ(run.events[0].event.actor, "bob");
+  EXPECT_EQ(run.events[0].event.client, "127.0.0.1:50000");
+  EXPECT_EQ(run.events[1].event.detail, "continue");
+  // The kinds are checked by the schema, and events go with their run.
+  sqlite::Database db(path, SQLITE_OPEN_READWRITE);
+  EXPECT_THROW(db.exec("INSERT INTO run_events (run_id, kind, recorded_utc) VALUES (1, 'x', 'y')"),
+               DbError);
+  db.exec("PRAGMA foreign_keys = ON");
+  db.exec("DELETE FROM runs WHERE id = 1");
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM run_events"), 0);
 }
 
 TEST(Schema, StatusColumnsRejectUnknownValues) {

@@ -140,6 +140,24 @@ TEST(Station, MinimalTcpStationTakesDefaults) {
   EXPECT_EQ(s.source, "st.yaml");
 }
 
+TEST(Station, ProceduresListTheOperatorsChoicesWithTheDefault) {
+  const Station all = parse_station(kMinimalTcp, "st.yaml");
+  EXPECT_THAT(all.procedures.allowed,
+              ::testing::ElementsAre("acceptance", "ci-acceptance", "characterisation"));
+  EXPECT_EQ(all.procedures.default_name, "acceptance");
+  const Station two = parse_station(
+      std::string(kMinimalTcp) + "procedures: {allowed: [ci-acceptance, acceptance]}\n", "st.yaml");
+  EXPECT_THAT(two.procedures.allowed, ::testing::ElementsAre("ci-acceptance", "acceptance"));
+  EXPECT_EQ(two.procedures.default_name, "ci-acceptance");  // the first, when none is named
+  const Station named = parse_station(
+      std::string(kMinimalTcp) + "procedures: {allowed: [a, b], default: b}\n", "st.yaml");
+  EXPECT_EQ(named.procedures.default_name, "b");
+  EXPECT_THAT(error_of(std::string(kMinimalTcp) + "procedures: {allowed: [a], default: z}\n"),
+              HasSubstr("st.yaml:13:35: procedures.default: 'z' is not in procedures.allowed (a)"));
+  EXPECT_THAT(error_of(std::string(kMinimalTcp) + "procedures: {allowed: []}\n"),
+              HasSubstr("st.yaml:13:23: procedures.allowed: expected a non-empty list"));
+}
+
 TEST(Station, MapBasedOnTtMb1OverridesOnlyWhatItSays) {
   const std::string text =
       replace(kMinimalTcp, "  port: 1502\n",

@@ -1,0 +1,106 @@
+// hilt serve [--station FILE] [--db FILE] [--bind 127.0.0.1:8080] [--sim-...]: the operator's
+// panel of one station (docs/panel.md). Runs started there go through the same run engine as
+// `hilt run`: recorded, reported and safe-stopped the same way.
+#include <iostream>
+
+#include "core/error.hpp"
+#include "core/stop_signals.hpp"
+#include "harness/cli/command.hpp"
+#include "harness/cli/sim_options.hpp"
+#include "harness/panel/panel_server.hpp"
+#include "harness/report/report.hpp"
+
+namespace hilt::harness {
+namespace {
+
+// "127.0.0.1:8080", "0.0.0.0:80", "[::1]:8080", or a port alone (on 127.0.0.1).
+std::pair<std::string, std::uint16_t> parse_bind(const std::string& text) {
+  std::string host = "127.0.0.1";
+  std::string port = text;
+  const auto colon = text.rfind(':');
+  if (colon != std::string::npos) {
+    host = text.substr(0, colon);
+    port = text.substr(colon + 1);
+    if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
+      host = host.substr(1, host.size() - 2);
+  }
+  if (host == "localhost") host = "127.0.0.1";
+  if (port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos ||
+      std::stoi(port) > 65535)
+    throw InputError("--bind " + text + ": expected ADDRESS:PORT (e.g. 127.0.0.1:8080)");
+  return {host, static_cast<std::uint16_t>(std::stoi(port))};
+}
+
+Action setup(CLI::App& sub) {
+  auto station = std::make_shared<std::string>();
+  auto db = std::make_shared<std::string>();
+  auto bind = std::make_shared<std::string>("127.0.0.1:8080");
+  auto hosts = std::make_shared<std::vector<std::string>>();
+  auto sim = std::make_shared<run::SimOptions>();
+  auto require_token = std::make_shared<bool>(false);
+  sub.add_option("--station", *station,
+                 "station file (turntable, unit link, site, limits, procedures); default: the "
+                 "built-in in-process simulated rig");
+  sub.add_option("--db", *db, db::kDbOptionHelp);
+  sub.add_option("--bind", *bind,
+                 "ADDRESS:PORT to serve on (default 127.0.0.1:8080; port 0: any free port). Any "
+                 "address but loopback requires the access token");
+  sub.add_option("--allow-host", *hosts,
+                 "a host name browsers may use for this panel besides its IP addresses and "
+                 "localhost (repeatable)");
+  sub.add_flag("--require-token", *require_token,
+               "require the access token on loopback too (always required on other addresses)");
+  const std::function<void()> apply_sim = add_sim_options(sub, *sim);
+
+  return [=]() {
+    apply_sim();
+    // Signals from the first moment: a run on is aborted safely, then the server stops.
+    ScopedStopSignals signals;
+    panel::PanelSetup setup;
+    setup.station = station->empty() ? default_sim_station() : load_station(*station);
+    if (!station->empty()) setup.station_file = *station;
+    setup.db_path = db::resolve_database_path(db->empty() ? std::nullopt
+                                                          : std::optional<std::string>(*db));
+    setup.sim = *sim;
+    setup.report_writer = write_end_of_run_report;
+    setup.stop_signal = &signals.received();
+
+    panel::ServerOptions options;
+    std::tie(options.bind_address, options.port) = parse_bind(*bind);
+    for (const std::string& h : *hosts) options.access.allowed_hosts.push_back(panel::host_of(h));
+    std::optional<panel::TokenFile> token;
+    const std::filesystem::path token_path = panel::token_path_for(setup.db_path);
+    if (*require_token || !panel::is_loopback_address(options.bind_address)) {
+      token = panel::load_or_create_token(token_path);
+      options.access.token = token->token;
+    }
+    const std::string station_id = setup.station.id;
+    const std::string db_path = setup.db_path.string();
+    panel::PanelServer server(std::move(setup), options);
+    std::string url = server.url();
+    if (options.bind_address == "0.0.0.0" || options.bind_address == "::")
+      std::cerr << "hilt serve: listening on every address; browsers use this machine's address "
+                   "in place of "
+                << options.bind_address << '\n';
+    if (token && token->created) {
+      std::cout << "hilt serve: a new access token was written to " << token_path.string()
+                << " (mode 0600); it is printed this once:\n";
+      url += "?token=" + token->token;
+    } else if (token) {
+      std::cout << "hilt serve: the access token is in " << token_path.string()
+                << ": open the URL with ?token=<it> once\n";
+    }
+    std::cout << "hilt serve: station " << station_id << ", database " << db_path << '\n'
+              << url << std::endl;
+    server.run();
+    return kExitOk;
+  };
+}
+
+const RegisterCommand kRegister{{"serve",
+                                 "serve the station's operator panel: start, watch and abort runs "
+                                 "and look up history in a browser (default 127.0.0.1:8080)",
+                                 setup}};
+
+}  // namespace
+}  // namespace hilt::harness

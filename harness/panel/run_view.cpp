@@ -1,0 +1,81 @@
+#include "harness/panel/run_view.hpp"
+
+#include <cmath>
+
+namespace hilt::harness::panel {
+
+namespace {
+
+using nlohmann::json;
+
+json optional_number(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? json(*v) : json(nullptr);
+}
+
+std::string report_url(db::RunId run) { return "/runs/" + std::to_string(run) + "/report"; }
+
+}  // namespace
+
+json run_view(const db::RunRecord& record) {
+  const db::RunSummary& s = record.summary;
+  json v = {{"id", s.id},
+            {"phase", s.status == db::RunStatus::running ? "running" : "finished"},
+            {"status", db::to_string(s.status)},
+            {"reason", s.reason},
+            {"unit", s.unit_serial},
+            {"operator", s.operator_name},
+            {"procedure", s.procedure_name},
+            {"procedure_version", s.procedure_version},
+            {"station", s.station_name},
+            {"start_utc", s.start_utc},
+            {"end_utc", s.end_utc},
+            {"counts", {{"pass", s.pass_count}, {"fail", s.fail_count}, {"none", s.none_count}}}};
+  json steps = json::array(), failing = json::array();
+  for (const db::StepRecord& step : record.steps) {
+    steps.push_back(
+        {{"name", step.name}, {"status", db::to_string(step.status)}, {"message", step.message}});
+    for (const db::MeasurementRecord& m : step.measurements) {
+      if (m.measurement.verdict != db::Verdict::fail) continue;
+      const db::Measurement& x = m.measurement;
+      failing.push_back({{"step", step.name},
+                         {"name", x.name},
+                         {"value", optional_number(x.value)},
+                         {"unit", x.unit},
+                         {"low", optional_number(x.low)},
+                         {"high", optional_number(x.high)},
+                         {"expected", x.expected ? json(*x.expected) : json(nullptr)}});
+    }
+  }
+  v["steps"] = std::move(steps);
+  v["failing"] = std::move(failing);
+  bool has_report = false;
+  for (const db::ArtifactRecord& a : record.artifacts) has_report |= a.artifact.kind == "report";
+  v["report"] = has_report ? json(report_url(s.id)) : json(nullptr);
+  json events = json::array();
+  for (const db::RunEventRecord& e : record.events)
+    events.push_back({{"kind", e.event.kind},
+                      {"actor", e.event.actor},
+                      {"client", e.event.client},
+                      {"detail", e.event.detail},
+                      {"utc", e.recorded_utc}});
+  v["events"] = std::move(events);
+  return v;
+}
+
+json history_row(const db::RunSummary& s) {
+  return {{"id", s.id},
+          {"start_utc", s.start_utc},
+          {"end_utc", s.end_utc},
+          {"unit", s.unit_serial},
+          {"operator", s.operator_name},
+          {"procedure", s.procedure_name},
+          {"procedure_version", s.procedure_version},
+          {"status", db::to_string(s.status)},
+          {"reason", s.reason},
+          {"pass", s.pass_count},
+          {"fail", s.fail_count},
+          {"none", s.none_count},
+          {"report", report_url(s.id)}};
+}
+
+}  // namespace hilt::harness::panel

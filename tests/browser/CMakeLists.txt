@@ -1,0 +1,16 @@
+# The operator's panel in a real browser (issue 14): Selenium drives headless Chromium against
+# `hilt serve`. Label `browser`; skipped (exit 77) when chromium, chromedriver or python3-selenium
+# is absent. Debian's python3-selenium is for the system python3, so that one is used.
+find_program(HILT_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT HILT_SYSTEM_PYTHON)
+  find_program(HILT_SYSTEM_PYTHON python3)
+endif()
+foreach(case pass_flow abort_stops_the_table failing_unit viewers_and_security
+             restart_after_crash_shows_interrupted)
+  add_test(NAME browser_${case}
+           COMMAND ${HILT_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/panel_browser_test.py
+                   PanelBrowserTest.test_${case})
+  set_tests_properties(browser_${case} PROPERTIES
+    LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 240
+    ENVIRONMENT "HILT_EXE=$<TARGET_FILE:hilt>")
+endforeach()

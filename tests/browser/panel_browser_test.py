@@ -1,0 +1,431 @@
+#!/usr/bin/env python3
+"""The operator's panel (`hilt serve`, issue 14) in a real browser: Selenium drives headless
+Chromium against hilt serve on the simulated rig. Run by ctest (label `browser`), one test case per
+ctest entry: panel_browser_test.py PanelBrowserTest.test_NAME. Exits 77 (ctest: skipped) when
+chromium, chromedriver or python3-selenium is absent; scripts/dev setup installs them.
+
+HILT_EXE: the hilt executable (set by ctest)."""
+import http.client
+import json
+import os
+import shutil
+import socket
+import sqlite3
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+import zlib
+
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+CHROMEDRIVER = shutil.which("chromedriver") or "/usr/bin/chromedriver"
+try:
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.common.keys import Keys
+    from selenium.webdriver.support.ui import Select, WebDriverWait
+    HAVE_SELENIUM = True
+except ImportError:
+    HAVE_SELENIUM = False
+
+HILT = os.environ.get("HILT_EXE", "")
+PASS_GREEN = (0x2E, 0x7D, 0x32)  # .verdict.pass in panel.css
+FAIL_RED = (0xC6, 0x28, 0x28)  # .verdict.fail
+
+
+def missing_tools():
+    missing = [name for name, path in (("chromium", CHROMIUM), ("chromedriver", CHROMEDRIVER))
+               if not os.path.exists(path)]
+    if not HAVE_SELENIUM:
+        missing.append("python3-selenium")
+    return missing
+
+
+def eventually(what, predicate, timeout_s=60.0, poll_s=0.1):
+    """Polls predicate until it returns a true value (returned) or the deadline (AssertionError)."""
+    deadline = time.monotonic() + timeout_s
+    last = None
+    while time.monotonic() < deadline:
+        try:
+            last = predicate()
+            if last:
+                return last
+        except Exception as e:  # an element not there yet
+            last = e
+        time.sleep(poll_s)
+    raise AssertionError(f"timed out after {timeout_s} s waiting for {what} (last: {last!r})")
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def decode_png(data):
+    """(width, height, rows of (r, g, b)) of an 8-bit RGB or RGBA PNG (what Chromium writes)."""
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+    pos, idat, width = 8, b"", 0
+    while pos < len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + length]
+        if kind == b"IHDR":
+            width, height, depth, color, _, _, interlace = struct.unpack(">IIBBBBB", body)
+            assert depth == 8 and color in (2, 6) and interlace == 0, "unexpected PNG format"
+            bpp = 3 if color == 2 else 4
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + length
+    raw = zlib.decompress(idat)
+    stride = width * bpp
+    rows, prev = [], bytearray(stride)
+    for y in range(height):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - bpp] if i >= bpp else 0
+            b = prev[i]
+            c = prev[i - bpp] if i >= bpp else 0
+            if f == 1:
+                line[i] = (line[i] + a) & 255
+            elif f == 2:
+                line[i] = (line[i] + b) & 255
+            elif f == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append([tuple(line[x * bpp:x * bpp + 3]) for x in range(width)])
+        prev = line
+    return width, height, rows
+
+
+def pixel_counts(png, colour):
+    """(non-white pixels, pixels of `colour` within 6 per channel)."""
+    _, _, rows = decode_png(png)
+    non_white = sum(1 for row in rows for p in row if p != (255, 255, 255))
+    near = sum(1 for row in rows for p in row if all(abs(p[k] - colour[k]) <= 6 for k in range(3)))
+    return non_white, near
+
+
+class Serve:
+    """hilt serve on 127.0.0.1 (a free port) with its own database; the URL it prints."""
+
+    def __init__(self, tmp, *args, name="hilt.db"):
+        self.db = os.path.join(tmp, name)
+        self.proc = subprocess.Popen([HILT, "serve", "--bind", "127.0.0.1:0", "--db", self.db, *args],
+                                     stdout=subprocess.PIPE, stderr=open(os.path.join(tmp, "serve.log"), "ab"),
+                                     text=True, cwd=tmp)
+        self.printed = []
+        self.url = None
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline:
+            line = self.proc.stdout.readline()
+            if not line:
+                break
+            self.printed.append(line.rstrip("\n"))
+            if line.startswith("http://"):
+                self.url = line.strip()
+                break
+        assert self.url, f"hilt serve printed no URL: {self.printed}"
+        self.base = self.url.split("?")[0].rstrip("/")
+        self.port = int(self.base.rsplit(":", 1)[1])
+
+    def stop(self):
+        if self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        return self.proc.returncode
+
+    def request(self, method, path, body=None, headers=None):
+        c = http.client.HTTPConnection("127.0.0.1", self.port, timeout=10)
+        c.request(method, path, body=body, headers=headers or {})
+        r = c.getresponse()
+        data = r.read()
+        c.close()
+        return r.status, dict(r.getheaders()), data
+
+
+def browser(tmp, name):
+    options = webdriver.ChromeOptions()
+    options.binary_location = CHROMIUM
+    for flag in ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                 "--window-size=1280,1400", f"--user-data-dir={os.path.join(tmp, 'profile-' + name)}"):
+        options.add_argument(flag)
+    return webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
+
+
+def testid(driver, name):
+    return driver.find_element(By.CSS_SELECTOR, f'[data-testid="{name}"]')
+
+
+def hilt_show(db, run):
+    out = subprocess.run([HILT, "show", str(run), "--json", "--db", db], capture_output=True, text=True,
+                         check=True)
+    return json.loads(out.stdout)
+
+
+class PanelBrowserTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="hilt-browser-")
+        self.cleanups = []
+
+    def tearDown(self):
+        for fn in reversed(self.cleanups):
+            try:
+                fn()
+            except Exception:
+                pass
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def serve(self, *args, **kw):
+        s = Serve(self.tmp, *args, **kw)
+        self.cleanups.append(s.stop)
+        return s
+
+    def open(self, url, name="a"):
+        d = browser(self.tmp, name)
+        self.cleanups.append(d.quit)
+        d.get(url)
+        eventually("the page's live link", lambda: testid(d, "link").text == "live", 20)
+        return d
+
+    def start_run(self, d, serial, operator, procedure="ci-acceptance"):
+        eventually("control of the station",
+                   lambda: "controls" in testid(d, "control").text, 20)
+        testid(d, "operator").clear()
+        testid(d, "operator").send_keys(operator)
+        Select(testid(d, "procedure")).select_by_value(procedure)
+        # A barcode scanner types the serial number and presses Enter.
+        testid(d, "serial").send_keys(serial + Keys.ENTER)
+
+    def verdict(self, d, words, timeout_s=90):
+        return eventually(f"the verdict {words}",
+                          lambda: next((w for w in words if w in testid(d, "verdict").text), None),
+                          timeout_s, 0.2)
+
+    # serial -> Start -> live progress updating -> PASS -> history -> report; db row = hilt show.
+    def test_pass_flow(self):
+        s = self.serve("--sim-time-scale", "200")
+        d = self.open(s.url)
+        self.start_run(d, "SN-PASS-1", "Ann Operator")
+        texts = set()
+
+        def progressing():
+            texts.add(testid(d, "steps").text + "|" + testid(d, "progress-text").text)
+            return len(texts) >= 4
+        eventually("the steps and progress to change while the run is on", progressing, 60, 0.05)
+        live_png = d.get_screenshot_as_png()
+        self.assertEqual(self.verdict(d, ["PASS", "FAIL"]), "PASS", testid(d, "verdict").text)
+        verdict_png = d.get_screenshot_as_png()
+        non_white, _ = pixel_counts(live_png, PASS_GREEN)
+        self.assertGreater(non_white, 50000, "the live page is blank")
+        _, green = pixel_counts(verdict_png, PASS_GREEN)
+        self.assertGreater(green, 20000, "the PASS banner is not green")
+        steps = testid(d, "steps").text
+        self.assertNotIn("running", steps)
+        self.assertIn("passed", steps)
+
+        run_id = int(testid(d, "run-title").text.split(" ")[0])
+        row = eventually("the run in the history",
+                         lambda: d.find_element(By.CSS_SELECTOR, f'[data-testid="history"] tr[data-run="{run_id}"]'))
+        self.assertIn("SN-PASS-1", row.text)
+        self.assertIn("passed", row.text)
+        self.assertIn("Ann Operator", row.text)
+
+        # The database row, as hilt show prints it, is what the panel shows.
+        shown = hilt_show(s.db, run_id)
+        self.assertEqual(shown["status"], "passed")
+        self.assertEqual(shown["unit_serial"], "SN-PASS-1")
+        self.assertEqual(shown["operator"], "Ann Operator")
+        self.assertEqual(shown["procedure"], "ci-acceptance")
+        db = sqlite3.connect(f"file:{s.db}?mode=ro", uri=True)
+        status, operator = db.execute("SELECT status, operator FROM runs WHERE id = ?", (run_id,)).fetchone()
+        self.assertEqual((status, operator), ("passed", "Ann Operator"))
+        events = db.execute("SELECT kind, actor, client FROM run_events WHERE run_id = ?", (run_id,)).fetchall()
+        self.assertEqual(events[0][:2], ("start", "Ann Operator"))
+        self.assertIn("127.0.0.1:", events[0][2])
+        api = json.loads(s.request("GET", f"/api/runs/{run_id}",
+                                   headers={"Host": f"127.0.0.1:{s.port}"})[2])
+        self.assertEqual(api, shown)  # the API's record is hilt show's
+
+        # The report opens.
+        link = testid(d, "report-link")
+        self.assertTrue(link.is_displayed())
+        d.get(link.get_attribute("href"))
+        eventually("the report page", lambda: "SN-PASS-1" in d.find_element(By.TAG_NAME, "body").text, 20)
+        self.assertIn("PASS", d.find_element(By.TAG_NAME, "body").text)
+
+    # Abort mid-run: the table stops (read back from the rig's own Modbus server by pymodbus),
+    # the run is recorded aborted with the operator's name.
+    def test_abort_stops_the_table(self):
+        modbus, rins = free_port(), free_port()
+        sim = subprocess.Popen([HILT, "sim", "--modbus-port", str(modbus), "--rins-tcp", str(rins),
+                                "--time-scale", "10"], stdout=subprocess.DEVNULL,
+                               stderr=open(os.path.join(self.tmp, "sim.log"), "ab"))
+        self.cleanups.append(lambda: (sim.terminate(), sim.wait(10)))
+        station = os.path.join(self.tmp, "station.yaml")
+        with open(station, "w") as f:
+            f.write(f"""station: sim-modbus-browser
+description: hilt sim behind real links, for the browser test
+turntable: {{type: modbus_tcp, host: 127.0.0.1, port: {modbus}, unit_id: 1, timeout_ms: 500, retries: 2, map: TT-MB-1}}
+unit: {{link: "tcp:127.0.0.1:{rins}"}}
+site: {{latitude_deg: 40.0, longitude_deg: 116.0, height_m: 50.0, table_zero_azimuth_deg: 0.0}}
+limits:
+  outer: {{max_rate_dps: 60, max_accel_dps2: 100}}
+  middle: {{max_rate_dps: 60, max_accel_dps2: 100}}
+  inner: {{max_rate_dps: 60, max_accel_dps2: 100}}
+procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
+""")
+        eventually("hilt sim's Modbus server", lambda: socket.create_connection(("127.0.0.1", modbus), 1).close() or True, 20)
+        s = self.serve("--station", station)
+        d = self.open(s.url)
+        self.start_run(d, "SN-ABORT-1", "Bea Night")
+        eventually("the table to move (step 1 running)",
+                   lambda: "running" in testid(d, "steps").text and testid(d, "axes").text.count("\n") >= 3, 60)
+        testid(d, "abort").click()
+        eventually("the confirmation", lambda: testid(d, "abort-dialog").is_displayed(), 10)
+        testid(d, "abort-confirm").click()
+        self.assertEqual(self.verdict(d, ["ABORTED", "PASS", "FAIL"], 60), "ABORTED")
+        self.assertIn("Bea Night", testid(d, "verdict").text)
+
+        # The rig itself, read by a Modbus client hilt did not write.
+        from pymodbus.client import ModbusTcpClient
+        c = ModbusTcpClient("127.0.0.1", port=modbus, timeout=2)
+        self.assertTrue(c.connect())
+        self.cleanups.append(c.close)
+
+        def read(addr, n):
+            try:
+                return c.read_holding_registers(addr, n, slave=1).registers
+            except TypeError:
+                return c.read_holding_registers(addr, n, unit=1).registers
+
+        def stopped():
+            status = read(0, 1)[0]
+            rates = [struct.unpack(">f", struct.pack(">HH", *read(100 + 20 * k + 12, 2)))[0] for k in range(3)]
+            return (status & (1 << 5)) == 0 and (status & (1 << 2)) == 0 and all(abs(r) < 1e-3 for r in rates)
+        eventually("the table stopped and disabled", stopped, 10)
+
+        db = sqlite3.connect(f"file:{s.db}?mode=ro", uri=True)
+        run_id, status, reason = db.execute("SELECT id, status, reason FROM runs").fetchone()
+        self.assertEqual(status, "aborted")
+        self.assertIn("Bea Night", reason)
+        kinds = db.execute("SELECT kind, actor FROM run_events WHERE run_id = ? ORDER BY id", (run_id,)).fetchall()
+        self.assertEqual(kinds, [("start", "Bea Night"), ("abort", "Bea Night")])
+        self.assertEqual(hilt_show(s.db, run_id)["status"], "aborted")
+
+    # A failing unit: FAIL with the failing limit.
+    def test_failing_unit(self):
+        s = self.serve("--sim-encoder-delay", "3e-3")
+        d = self.open(s.url)
+        self.start_run(d, "SN-FAIL-1", "Cy")
+        self.assertEqual(self.verdict(d, ["PASS", "FAIL"]), "FAIL")
+        failing = testid(d, "failing").text
+        self.assertIn("dt_ge_s", failing)
+        self.assertIn("|x| <= 0.002", failing)
+        _, red = pixel_counts(d.get_screenshot_as_png(), FAIL_RED)
+        self.assertGreater(red, 20000, "the FAIL banner is not red")
+
+    # A second browser is read-only; validation at the field; input stays data; GET changes nothing;
+    # the token, Host and Origin checks refuse what they must.
+    def test_viewers_and_security(self):
+        s = self.serve("--require-token")
+        self.assertTrue(any("access token" in line for line in s.printed), s.printed)
+        token_file = os.path.join(self.tmp, "hilt.panel-token")
+        self.assertEqual(os.stat(token_file).st_mode & 0o777, 0o600)
+        host = {"Host": f"127.0.0.1:{s.port}"}
+        # Without the token: refused, page, API and WebSocket.
+        for path in ("/", "/api/state", "/api/session", "/panel.js"):
+            self.assertEqual(s.request("GET", path, headers=host)[0], 401, path)
+        ws = {**host, "Upgrade": "websocket", "Connection": "Upgrade", "Sec-WebSocket-Version": "13",
+              "Sec-WebSocket-Key": "dGhlIHNhbXBsZSBub25jZQ==", "Origin": f"http://127.0.0.1:{s.port}"}
+        self.assertEqual(s.request("GET", "/ws", headers=ws)[0], 401)
+        token = s.url.split("token=")[1]
+        auth = {**host, "Authorization": "Bearer " + token}
+        self.assertEqual(s.request("GET", "/api/state", headers=auth)[0], 200)
+        self.assertEqual(s.request("GET", "/api/state", headers={**auth, "Host": "evil.example"})[0], 421)
+
+        a = self.open(s.url, "a")  # the printed URL: the token becomes a cookie
+        self.assertNotIn("token", a.current_url)
+        eventually("control for the first browser", lambda: "controls" in testid(a, "control").text, 20)
+        b = self.open(s.base + "/?token=" + token, "b")
+        eventually("the second browser a viewer", lambda: "Viewer" in testid(b, "control").text, 20)
+        self.assertFalse(testid(b, "start").is_enabled())
+        # Even a POST the viewer's page makes with its own CSRF token is refused.
+        refused = b.execute_async_script("""
+            const done = arguments[arguments.length - 1];
+            fetch('/api/session').then(r => r.json()).then(s => fetch('/api/runs', {method: 'POST',
+              headers: {'Content-Type': 'application/json', 'X-Hilt-CSRF': s.csrf},
+              body: JSON.stringify({serial: 'SN-B', operator: 'Bob', procedure: 'ci-acceptance'})}))
+              .then(r => done(r.status));""")
+        self.assertEqual(refused, 403)
+        # A foreign Origin on the WebSocket, a POST without CSRF, oversized and GETs: refused.
+        cookie = "hilt_token=" + token
+        self.assertEqual(s.request("GET", "/ws", headers={**ws, "Cookie": cookie, "Origin": "http://evil.example"})[0], 403)
+        self.assertEqual(s.request("POST", "/api/runs", body=json.dumps({"serial": "X", "operator": "Y"}),
+                                   headers={**auth, "Content-Type": "application/json"})[0], 403)
+        self.assertEqual(s.request("POST", "/api/runs", body="x" * 20000,
+                                   headers={**auth, "Content-Type": "application/json"})[0], 413)
+        for path in ("/api/runs?serial=SN-GET&operator=G&procedure=ci-acceptance", "/api/abort",
+                     "/api/control?action=takeover", "/api/prompt?id=1&answer=continue", "/?start=1"):
+            self.assertIn(s.request("GET", path, headers=auth)[0], (200, 404), path)
+        state = json.loads(s.request("GET", "/api/state", headers=auth)[2])
+        self.assertIsNone(state["run"])  # no GET started anything
+        self.assertTrue(state["control"]["held"])
+        db = sqlite3.connect(f"file:{s.db}?mode=ro", uri=True)
+        self.assertEqual(db.execute("SELECT COUNT(*) FROM runs").fetchone()[0], 0)
+
+        # Validation at the field; what an operator types is shown as text, never as HTML.
+        testid(a, "operator").send_keys("<b>Dee</b>")
+        testid(a, "serial").send_keys("SN <1>" + Keys.ENTER)
+        eventually("the serial number refused at its field",
+                   lambda: "only letters" in testid(a, "serial-error").text, 10)
+        testid(a, "serial").clear()
+        testid(a, "serial").send_keys("S" * 65 + Keys.ENTER)
+        eventually("an oversized serial refused", lambda: "at most 64" in testid(a, "serial-error").text, 10)
+        self.assertEqual(db.execute("SELECT COUNT(*) FROM runs").fetchone()[0], 0)
+        testid(a, "serial").clear()
+        Select(testid(a, "procedure")).select_by_value("ci-acceptance")
+        testid(a, "serial").send_keys("SN-DATA-1" + Keys.ENTER)
+        self.assertIn(self.verdict(a, ["PASS", "FAIL"]), ("PASS", "FAIL"))
+        self.assertIn("operator <b>Dee</b>", testid(a, "verdict").text)
+        self.assertEqual(a.find_elements(By.CSS_SELECTOR, '[data-testid="verdict"] b'), [])
+        # The viewer saw it live too, and takes over explicitly.
+        self.assertIn("SN-DATA-1", testid(b, "verdict").text)
+        testid(b, "take-over").click()
+        testid(b, "takeover-confirm").click()
+        eventually("the take-over", lambda: "controls" in testid(b, "control").text, 10)
+        eventually("the first browser a viewer", lambda: "Viewer" in testid(a, "control").text, 10)
+
+    # Restarting after a crash: the run left running is interrupted, and shown.
+    def test_restart_after_crash_shows_interrupted(self):
+        s = self.serve("--sim-time-scale", "20")
+        d = self.open(s.url)
+        self.start_run(d, "SN-CRASH-1", "Eve")
+        eventually("the run on", lambda: "RUNNING" in testid(d, "verdict").text, 30)
+        s.proc.kill()
+        s.proc.wait()
+        s2 = self.serve()
+        d.get(s2.url)
+        self.assertEqual(self.verdict(d, ["INTERRUPTED", "PASS", "FAIL"], 30), "INTERRUPTED")
+        self.assertIn("SN-CRASH-1", testid(d, "verdict").text)
+
+
+if __name__ == "__main__":
+    missing = missing_tools()
+    if missing:
+        print("SKIPPED: the browser tests need " + ", ".join(missing) + " (scripts/dev setup installs them)")
+        sys.exit(77)
+    if not HILT or not os.access(HILT, os.X_OK):
+        print("HILT_EXE must name the hilt executable")
+        sys.exit(2)
+    unittest.main()

@@ -1,0 +1,6 @@
+# The panel without a browser: access checks, the run engine's events interface, the API over the
+# station (real database, real in-process simulated runs), and the HTTP/WebSocket server over real
+# loopback sockets.
+hilt_test(panel_access_test SOURCES access_test.cpp LIBS hilt::panel)
+hilt_test(run_events_test SOURCES run_events_test.cpp LIBS hilt::run)
+hilt_test(panel_api_test SOURCES api_test.cpp LIBS hilt::panel hilt::report)

@@ -1,0 +1,232 @@
+// The panel's API over a real station: a real results database and real runs on the in-process
+// simulated rig through the same run engine as `hilt run`; no HTTP (the server's checks are tested
+// through a browser and raw sockets in tests/browser).
+#include "harness/panel/api.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <thread>
+
+#include "db/formats.hpp"
+#include "harness/report/report.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace hilt::harness::panel {
+namespace {
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+
+class PanelApiTest : public ::testing::Test {
+ protected:
+  PanelApiTest() {
+    setup_.station = default_sim_station();
+    setup_.db_path = dir_.file("hilt.db");
+    setup_.report_writer = write_end_of_run_report;
+    setup_.stop_signal = &no_signal_;
+  }
+
+  void open(double time_scale = 0) {
+    setup_.sim.time_scale = time_scale;
+    panel_ = std::make_unique<StationPanel>(setup_, [](bool) {});
+    api_ = std::make_unique<Api>(*panel_, control_, false);
+  }
+
+  ApiReply call(const std::string& method, const std::string& target, const json& body,
+                Client& client, bool with_csrf = true) {
+    ApiRequest r;
+    r.method = method;
+    const auto q = target.find('?');
+    r.path = target.substr(0, q);
+    r.query = q == std::string::npos ? "" : target.substr(q + 1);
+    r.body = body.is_null() ? "" : body.dump();
+    r.content_type = "application/json";
+    r.csrf = with_csrf ? client.csrf : "";
+    r.client = &client;
+    return api_->handle(r);
+  }
+  json state() { return api_->state(1); }
+
+  void wait_idle(double timeout_s = 120) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (panel_->running() && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_FALSE(panel_->running()) << "the run did not end in " << timeout_s << " s";
+  }
+
+  testing::TempDir dir_;
+  std::atomic<int> no_signal_{0};
+  PanelSetup setup_;
+  Control control_;
+  std::unique_ptr<StationPanel> panel_;
+  std::unique_ptr<Api> api_;
+};
+
+const json kStart = {{"serial", "SN-API-1"}, {"operator", "Ann"}, {"procedure", "ci-acceptance"}};
+
+TEST_F(PanelApiTest, OnlyTheControllingBrowserWithItsCsrfTokenChangesState) {
+  open();
+  Client& a = control_.client(std::nullopt, "127.0.0.1:1001");
+  Client& b = control_.client(std::nullopt, "127.0.0.1:1002");
+  EXPECT_EQ(call("POST", "/api/control", {{"action", "take"}}, a).status, 200);
+  EXPECT_EQ(call("POST", "/api/control", {{"action", "take"}}, b).status, 409);
+  EXPECT_EQ(call("POST", "/api/runs", kStart, b).status, 403);            // a viewer
+  EXPECT_EQ(call("POST", "/api/runs", kStart, a, false).status, 403);     // no CSRF token
+  ApiRequest form;  // what a cross-site form could send
+  form.method = "POST";
+  form.path = "/api/runs";
+  form.content_type = "application/x-www-form-urlencoded";
+  form.csrf = a.csrf;
+  form.client = &a;
+  EXPECT_EQ(api_->handle(form).status, 415);
+  EXPECT_EQ(call("POST", "/api/abort", json::object(), b).status, 403);
+  EXPECT_FALSE(panel_->running());
+  EXPECT_TRUE(panel_->store().history({}).empty());
+  // Explicit take-over moves control; the old controller is a viewer.
+  EXPECT_EQ(call("POST", "/api/control", {{"action", "takeover"}}, b).status, 200);
+  EXPECT_TRUE(control_.controls(b));
+  EXPECT_EQ(call("POST", "/api/runs", kStart, a).status, 403);
+  EXPECT_EQ(state()["control"]["holder"], b.tag);
+  EXPECT_EQ(state()["control"]["holder_address"], "127.0.0.1:1002");
+}
+
+TEST_F(PanelApiTest, StartIsValidatedAtTheFieldAndNothingIsRecorded) {
+  open();
+  Client& a = control_.client(std::nullopt, "127.0.0.1:1001");
+  control_.take(a);
+  auto field_of = [&](json body) {
+    const ApiReply r = call("POST", "/api/runs", body, a);
+    EXPECT_EQ(r.status, 400) << r.body;
+    return json::parse(r.body);
+  };
+  json bad = kStart;
+  bad["serial"] = "SN 1<script>";
+  json e = field_of(bad);
+  EXPECT_EQ(e["field"], "serial");
+  EXPECT_THAT(e["error"].get<std::string>(), HasSubstr("only letters, digits"));
+  bad["serial"] = std::string(65, 'S');
+  EXPECT_THAT(field_of(bad)["error"].get<std::string>(), HasSubstr("at most 64 characters (got 65)"));
+  bad = kStart;
+  bad["operator"] = "  ";
+  EXPECT_EQ(field_of(bad)["field"], "operator");
+  bad["operator"] = "Ann\x01";
+  EXPECT_EQ(field_of(bad)["field"], "operator");
+  bad["operator"] = "\xff\xfe";
+  EXPECT_THAT(field_of(bad)["error"].get<std::string>(), HasSubstr("UTF-8"));
+  bad = kStart;
+  bad["procedure"] = "../etc/passwd";
+  EXPECT_EQ(field_of(bad)["field"], "procedure");
+  bad = kStart;
+  bad["serial"] = 42;
+  EXPECT_EQ(field_of(bad)["field"], "serial");
+  ApiRequest r;
+  r.method = "POST";
+  r.path = "/api/runs";
+  r.body = "{not json";
+  r.content_type = "application/json";
+  r.csrf = a.csrf;
+  r.client = &a;
+  EXPECT_EQ(api_->handle(r).status, 400);
+  EXPECT_TRUE(panel_->store().history({}).empty());
+  EXPECT_FALSE(panel_->running());
+}
+
+TEST_F(PanelApiTest, ARunFromThePanelIsRecordedAndReportedLikeOneFromTheCli) {
+  open();
+  Client& a = control_.client(std::nullopt, "127.0.0.1:1001");
+  control_.take(a);
+  json start = kStart;
+  start["serial"] = "  SN-API-1 \r\n";  // a scanner's blanks are trimmed
+  ASSERT_EQ(call("POST", "/api/runs", start, a).status, 202);
+  EXPECT_EQ(call("POST", "/api/runs", kStart, a).status, 409);  // one run at a time
+  wait_idle();
+  const json run = state()["run"];
+  ASSERT_TRUE(run.is_object()) << state().dump();
+  EXPECT_EQ(run["phase"], "finished");
+  EXPECT_EQ(run["status"], "passed") << run.dump();
+  EXPECT_EQ(run["unit"], "SN-API-1");
+  EXPECT_EQ(run["failing"].size(), 0u);
+  ASSERT_TRUE(run["report"].is_string());
+  const db::RunId id = run["id"].get<db::RunId>();
+  EXPECT_EQ(run["report"], "/runs/" + std::to_string(id) + "/report");
+  const ApiReply report = call("GET", run["report"].get<std::string>(), nullptr, a);
+  EXPECT_EQ(report.status, 200);
+  EXPECT_EQ(report.content_type, "text/html; charset=utf-8");
+  EXPECT_THAT(report.body, HasSubstr("SN-API-1"));
+  // The API's record is `hilt show --json`'s, with who started it and from where.
+  std::ostringstream shown;
+  db::write_run_json(shown, panel_->store().run(id));
+  EXPECT_EQ(call("GET", "/api/runs/" + std::to_string(id), nullptr, a).body, shown.str());
+  const db::RunRecord record = panel_->store().run(id);
+  ASSERT_GE(record.events.size(), 1u);
+  EXPECT_EQ(record.events[0].event.kind, "start");
+  EXPECT_EQ(record.events[0].event.actor, "Ann");
+  EXPECT_EQ(record.events[0].event.client, "127.0.0.1:1001 (panel client " + a.tag + ")");
+  bool has_capture = false;
+  for (const auto& art : record.artifacts) has_capture |= art.artifact.kind == "capture";
+  EXPECT_TRUE(has_capture);
+  // History: this station's runs, filtered; the CSV export has its measurements.
+  const json history = json::parse(call("GET", "/api/history?unit=SN-API-1", nullptr, a).body);
+  ASSERT_EQ(history["runs"].size(), 1u);
+  EXPECT_EQ(history["runs"][0]["status"], "passed");
+  EXPECT_EQ(json::parse(call("GET", "/api/history?status=failed", nullptr, a).body)["runs"].size(),
+            0u);
+  EXPECT_EQ(json::parse(call("GET", "/api/history?before=2000-01-01", nullptr, a).body)["runs"].size(),
+            0u);
+  const ApiReply csv = call("GET", "/api/history.csv?unit=SN-API-1", nullptr, a);
+  EXPECT_EQ(csv.content_type, "text/csv; charset=utf-8");
+  EXPECT_THAT(csv.body, HasSubstr("dt_ge_s"));
+  EXPECT_THAT(csv.body, HasSubstr("SN-API-1"));
+}
+
+TEST_F(PanelApiTest, AbortFromThePanelStopsTheRunAndRecordsWho) {
+  open(/*time_scale=*/20);  // a run that lasts long enough to be aborted mid-way
+  Client& a = control_.client(std::nullopt, "127.0.0.1:1001");
+  control_.take(a);
+  ASSERT_EQ(call("POST", "/api/runs", kStart, a).status, 202);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (std::chrono::steady_clock::now() < deadline &&
+         !(state()["run"]["current"].is_object() && state()["run"]["table"].is_object()))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(state()["run"]["table"].is_object()) << state().dump();
+  EXPECT_EQ(state()["run"]["phase"], "running");
+  EXPECT_EQ(state()["run"]["table"]["axes"].size(), 3u);
+  ASSERT_EQ(call("POST", "/api/abort", {{"operator", "Zoe Supervisor"}}, a).status, 202);
+  wait_idle(30);
+  const json run = state()["run"];
+  EXPECT_EQ(run["status"], "aborted");
+  EXPECT_THAT(run["reason"].get<std::string>(), HasSubstr("aborted by the operator Zoe Supervisor"));
+  const db::RunRecord record = panel_->store().run(run["id"].get<db::RunId>());
+  ASSERT_EQ(record.events.size(), 2u);
+  EXPECT_EQ(record.events[1].event.kind, "abort");
+  EXPECT_EQ(record.events[1].event.actor, "Zoe Supervisor");
+  EXPECT_THAT(record.events[1].event.client, HasSubstr("127.0.0.1:1001"));
+  EXPECT_EQ(call("POST", "/api/abort", json::object(), a).status, 409);  // nothing to abort
+}
+
+TEST_F(PanelApiTest, BadHistoryFiltersAreClearErrorsAndGetsChangeNothing) {
+  open();
+  Client& a = control_.client(std::nullopt, "127.0.0.1:1001");
+  auto error_of = [&](const std::string& target) {
+    const ApiReply r = call("GET", target, nullptr, a);
+    EXPECT_EQ(r.status, 400) << target;
+    return json::parse(r.body)["error"].get<std::string>();
+  };
+  EXPECT_THAT(error_of("/api/history?status=great"), HasSubstr("great"));
+  EXPECT_THAT(error_of("/api/history?since=yesterday"), HasSubstr("yesterday"));
+  EXPECT_THAT(error_of("/api/history?limit=5000"), HasSubstr("limit"));
+  EXPECT_THAT(error_of("/api/history?unit=%zz"), HasSubstr("malformed"));
+  EXPECT_EQ(call("GET", "/api/runs/999", nullptr, a).status, 404);
+  EXPECT_EQ(call("GET", "/runs/999/report", nullptr, a).status, 404);
+  for (const char* get : {"/api/runs", "/api/abort", "/api/control", "/api/prompt"})
+    EXPECT_EQ(call("GET", get, nullptr, a).status, 404) << get;
+  EXPECT_EQ(call("DELETE", "/api/runs/1", nullptr, a).status, 405);
+  EXPECT_FALSE(control_.held());
+  EXPECT_FALSE(panel_->running());
+  EXPECT_TRUE(panel_->store().history({}).empty());
+}
+
+}  // namespace
+}  // namespace hilt::harness::panel
