@@ -303,9 +303,9 @@ void ResultsStore::finish_run(RunId run, RunStatus status, std::string_view reas
 }
 
 void ResultsStore::add_run_event(RunId run, const RunEvent& event) {
-  Lease q(impl_->cached(
-      "INSERT INTO run_events (run_id, kind, actor, client, detail, recorded_utc) "
-      "VALUES (?, ?, ?, ?, ?, ?)"));
+  Lease q(
+      impl_->cached("INSERT INTO run_events (run_id, kind, actor, client, detail, recorded_utc) "
+                    "VALUES (?, ?, ?, ?, ?, ?)"));
   q->bind(1, run).bind(2, event.kind).bind(3, event.actor).bind(4, event.client);
   q->bind(5, event.detail).bind(6, utc_now());
   q->run();

@@ -25,8 +25,8 @@ std::pair<std::string, std::uint16_t> parse_bind(const std::string& text) {
       host = host.substr(1, host.size() - 2);
   }
   if (host == "localhost") host = "127.0.0.1";
-  if (port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos ||
-      std::stoi(port) > 65535)
+  if (port.empty() || port.size() > 5 ||
+      port.find_first_not_of("0123456789") != std::string::npos || std::stoi(port) > 65535)
     throw InputError("--bind " + text + ": expected ADDRESS:PORT (e.g. 127.0.0.1:8080)");
   return {host, static_cast<std::uint16_t>(std::stoi(port))};
 }
@@ -59,8 +59,8 @@ Action setup(CLI::App& sub) {
     panel::PanelSetup setup;
     setup.station = station->empty() ? default_sim_station() : load_station(*station);
     if (!station->empty()) setup.station_file = *station;
-    setup.db_path = db::resolve_database_path(db->empty() ? std::nullopt
-                                                          : std::optional<std::string>(*db));
+    setup.db_path =
+        db::resolve_database_path(db->empty() ? std::nullopt : std::optional<std::string>(*db));
     setup.sim = *sim;
     setup.report_writer = write_end_of_run_report;
     setup.stop_signal = &signals.received();

@@ -62,8 +62,8 @@ TokenFile load_or_create_token(const std::filesystem::path& path) {
     return {token, true};
   }
   if (errno != EEXIST)
-    throw InputError(path.string() + ": cannot create the panel's access token: " +
-                     std::strerror(errno));
+    throw InputError(path.string() +
+                     ": cannot create the panel's access token: " + std::strerror(errno));
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
     throw InputError(path.string() + ": the panel's access token is not a regular file");

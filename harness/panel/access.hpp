@@ -28,7 +28,7 @@ struct TokenFile {
 TokenFile load_or_create_token(const std::filesystem::path& path);
 
 struct AccessPolicy {
-  std::optional<std::string> token;       // required on every request when set
+  std::optional<std::string> token;        // required on every request when set
   std::vector<std::string> allowed_hosts;  // host names besides IP literals and localhost
 };
 

@@ -96,9 +96,9 @@ bool Api::handles(std::string_view path) {
   return path.substr(0, 5) == "/api/" || path.substr(0, 6) == "/runs/";
 }
 
-json Api::state(std::uint64_t seq) {
+json Api::state(std::uint64_t seq, bool push) {
   return {{"seq", seq},
-          {"event_ms", panel_.event_ms()},
+          {"event_ms", push ? panel_.take_event_ms() : panel_.event_ms()},
           {"running", panel_.running()},
           {"run", panel_.run_view()},
           {"control", control_.view()}};
@@ -181,7 +181,8 @@ ApiReply Api::post(const ApiRequest& request) {
     } else {
       throw FieldError("action", "one of take, takeover, release");
     }
-    return json_reply(200, {{"control", control_.view()}, {"you_control", control_.controls(client)}});
+    return json_reply(200,
+                      {{"control", control_.view()}, {"you_control", control_.controls(client)}});
   }
   if (!control_.controls(client))
     return error_reply(403, "this browser is a viewer: take control to start, answer or abort");
@@ -200,8 +201,7 @@ ApiReply Api::post(const ApiRequest& request) {
     if (!body.contains("id") || !body["id"].is_number_integer())
       throw FieldError("id", "the prompt's id");
     const std::string answer = string_field(body, "answer");
-    if (answer != "continue" && answer != "abort")
-      throw FieldError("answer", "continue or abort");
+    if (answer != "continue" && answer != "abort") throw FieldError("answer", "continue or abort");
     panel_.answer(body["id"].get<std::int64_t>(),
                   answer == "continue" ? procedures::PromptAnswer::kContinue
                                        : procedures::PromptAnswer::kAbort,

@@ -2,11 +2,10 @@
 // The panel's JSON API (/api/..., docs/panel.md) and the run pages it links (/runs/N/report), as
 // plain requests and replies: the server (panel_server.cpp) does the HTTP, the access checks and
 // the cookies; this does what the request asks, over the StationPanel and the Control.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "harness/panel/control.hpp"
 #include "harness/panel/station_panel.hpp"
@@ -39,8 +38,9 @@ class Api {
   static bool handles(std::string_view path);
   ApiReply handle(const ApiRequest& request);
 
-  // The state every browser is pushed: { seq, event_ms, run, control } (docs/panel.md).
-  nlohmann::json state(std::uint64_t seq);
+  // The state every browser is pushed: { seq, event_ms, running, run, control } (docs/panel.md).
+  // push: event_ms is the oldest change since the last push (else the newest change).
+  nlohmann::json state(std::uint64_t seq, bool push = false);
 
  private:
   ApiReply get(const ApiRequest& request);

@@ -1,6 +1,7 @@
 #include "harness/panel/live_run.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace hilt::harness::panel {
 
@@ -40,6 +41,7 @@ LiveRun::LiveRun(std::string unit, std::string operator_name, std::string proced
 
 void LiveRun::touch(bool urgent, std::unique_lock<std::mutex>& lock) {
   event_ms_ = wall_ms();
+  if (oldest_unsent_ms_ == 0) oldest_unsent_ms_ = event_ms_;
   lock.unlock();
   if (changed_) changed_(urgent);
 }
@@ -111,8 +113,7 @@ run::PromptReply LiveRun::prompt(const std::string& message) {
   lock.lock();
   prompt_cv_.wait(lock, [&] { return prompt_reply_.has_value() || abort_.has_value(); });
   run::PromptReply reply =
-      prompt_reply_ ? *prompt_reply_
-                    : run::PromptReply{procedures::PromptAnswer::kAbort, *abort_};
+      prompt_reply_ ? *prompt_reply_ : run::PromptReply{procedures::PromptAnswer::kAbort, *abort_};
   prompt_id_ = 0;
   prompt_message_.clear();
   touch(true, lock);
@@ -181,6 +182,11 @@ std::int64_t LiveRun::event_ms() const {
   return event_ms_;
 }
 
+std::int64_t LiveRun::take_event_ms() {
+  std::lock_guard lock(mutex_);
+  return std::exchange(oldest_unsent_ms_, 0);
+}
+
 json LiveRun::view() const {
   std::lock_guard lock(mutex_);
   json v = {{"id", run_ == 0 ? json(nullptr) : json(run_)},
@@ -201,10 +207,14 @@ json LiveRun::view() const {
   v["nav"] = nullptr;
   if (current_) {
     const procedures::ProgressUpdate& u = *current_;
-    v["current"] = {{"index", u.step_index},   {"count", u.step_count},
-                    {"name", u.step_name},     {"done_s", number(u.done_s)},
-                    {"expected_s", number(u.expected_s)}, {"frames", u.frames},
-                    {"crc_errors", u.crc_errors}, {"frame_loss_pct", number(u.frame_loss_pct)}};
+    v["current"] = {{"index", u.step_index},
+                    {"count", u.step_count},
+                    {"name", u.step_name},
+                    {"done_s", number(u.done_s)},
+                    {"expected_s", number(u.expected_s)},
+                    {"frames", u.frames},
+                    {"crc_errors", u.crc_errors},
+                    {"frame_loss_pct", number(u.frame_loss_pct)}};
     if (u.table) {
       json axes = json::array();
       const char* names[] = {"outer", "middle", "inner"};
@@ -218,12 +228,10 @@ json LiveRun::view() const {
                     {"moving", u.table->any_moving}};
     }
     if (u.nav)
-      v["nav"] = {{"heading_deg", number(u.nav->heading_deg)},
-                  {"pitch_deg", number(u.nav->pitch_deg)},
-                  {"roll_deg", number(u.nav->roll_deg)},
-                  {"inner_deg", number(u.nav->inner_deg)},
-                  {"outer_deg", number(u.nav->outer_deg)},
-                  {"scheme_step", u.nav->scheme_step()}};
+      v["nav"] = {
+          {"heading_deg", number(u.nav->heading_deg)}, {"pitch_deg", number(u.nav->pitch_deg)},
+          {"roll_deg", number(u.nav->roll_deg)},       {"inner_deg", number(u.nav->inner_deg)},
+          {"outer_deg", number(u.nav->outer_deg)},     {"scheme_step", u.nav->scheme_step()}};
   }
   json t = json::array(), heading = json::array();
   for (const auto& [time_s, heading_deg] : plot_) {
@@ -231,8 +239,8 @@ json LiveRun::view() const {
     heading.push_back(number(heading_deg));
   }
   v["plot"] = {{"t_s", std::move(t)}, {"heading_deg", std::move(heading)}};
-  v["prompt"] = prompt_id_ == 0 ? json(nullptr)
-                                : json{{"id", prompt_id_}, {"message", prompt_message_}};
+  v["prompt"] =
+      prompt_id_ == 0 ? json(nullptr) : json{{"id", prompt_id_}, {"message", prompt_message_}};
   v["abort"] = abort_ ? json{{"by", abort_->name}, {"client", abort_->client}} : json(nullptr);
   v["log"] = json(std::vector<std::string>(log_.begin(), log_.end()));
   return v;

@@ -9,11 +9,10 @@
 #include <deque>
 #include <functional>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "harness/run/run_job.hpp"
 
@@ -56,6 +55,8 @@ class LiveRun final : public run::RunEvents {
   // plot, prompt, abort, log } (docs/panel.md); event_ms: wall time of the engine event behind it.
   nlohmann::json view() const;
   std::int64_t event_ms() const;
+  // The wall time of the oldest change since the last call (0: none): what a push carries.
+  std::int64_t take_event_ms();
 
  private:
   struct Step {
@@ -82,6 +83,7 @@ class LiveRun final : public run::RunEvents {
   std::optional<run::PromptReply> prompt_reply_;
   std::optional<run::Actor> abort_;
   std::int64_t event_ms_ = 0;
+  std::int64_t oldest_unsent_ms_ = 0;
   std::int64_t prompts_asked_ = 0;
 };
 

@@ -42,6 +42,9 @@ constexpr const char* kPageCsp =
     "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self' data:; "
     "connect-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'";
 
+// Beast 1.74's string_view is Boost's.
+std::string_view sv(beast::string_view s) { return {s.data(), s.size()}; }
+
 using Request = http::request<http::string_body>;
 using Response = http::response<http::string_body>;
 
@@ -88,6 +91,9 @@ struct PanelServer::Impl {
                        ": cannot listen: " + ec.message());
   }
 
+  // The run's thread calls changed() until it ends: it ends first.
+  ~Impl() { panel.stop(); }
+
   // ---- pushing the state ----
   // From any thread (the engine's): something the page shows changed.
   void changed(bool urgent) {
@@ -128,8 +134,8 @@ struct PanelServer::Impl {
     }
   }
 
-  std::shared_ptr<const std::string> state_message() {
-    nlohmann::json state = api.state(++seq);
+  std::shared_ptr<const std::string> state_message(bool push = false) {
+    nlohmann::json state = api.state(++seq, push);
     state["type"] = "state";
     return std::make_shared<const std::string>(
         state.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
@@ -137,7 +143,7 @@ struct PanelServer::Impl {
 
   void publish() {
     if (peers.empty()) return;
-    const auto message = state_message();
+    const auto message = state_message(true);
     for (auto it = peers.begin(); it != peers.end();) {
       std::shared_ptr<WsPeer> peer = it->lock();
       if (!peer || peer->closed) {
@@ -208,7 +214,8 @@ struct PanelServer::Impl {
         std::optional<Response> refusal = check_access(req, true);
         if (!refusal && req.target() != "/ws")
           refusal = plain(req, http::status::not_found, "the WebSocket is at /ws");
-        const std::optional<std::string> id = cookie_value(req[http::field::cookie], kClientCookie);
+        const std::optional<std::string> id =
+            cookie_value(sv(req[http::field::cookie]), kClientCookie);
         if (!refusal && (!id || !control.find(*id)))
           refusal = plain(req, http::status::forbidden, "open the panel's page first");
         if (refusal) {
@@ -218,7 +225,8 @@ struct PanelServer::Impl {
           break;
         }
         stream.expires_never();
-        co_await ws_session(websocket::stream<beast::tcp_stream>(std::move(stream)), std::move(req));
+        co_await ws_session(websocket::stream<beast::tcp_stream>(std::move(stream)),
+                            std::move(req));
         co_return;
       }
       Response res = respond(req, address);
@@ -242,13 +250,13 @@ struct PanelServer::Impl {
   // nullopt: allowed. Host on everything, the token beyond loopback, Origin on a WebSocket and a
   // POST (a browser always sends it there; scripts send none).
   std::optional<Response> check_access(const Request& req, bool websocket) {
-    const std::string host(req[http::field::host]);
+    const std::string host(sv(req[http::field::host]));
     if (!host_allowed(host, options.access))
       return plain(req, http::status::misdirected_request,
                    "Host '" + host + "' is not this panel (use its address or localhost)");
     if (options.access.token) {
       const std::optional<std::string> cookie =
-          cookie_value(req[http::field::cookie], kTokenCookie);
+          cookie_value(sv(req[http::field::cookie]), kTokenCookie);
       const std::string bearer(req[http::field::authorization]);
       const bool ok = (cookie && constant_time_equal(*cookie, *options.access.token)) ||
                       (bearer.size() > 7 && bearer.substr(0, 7) == "Bearer " &&
@@ -260,7 +268,7 @@ struct PanelServer::Impl {
     }
     const auto origin = req.find(http::field::origin);
     if ((websocket || req.method() == http::verb::post) && origin != req.end() &&
-        !origin_allowed(origin->value(), host))
+        !origin_allowed(sv(origin->value()), host))
       return plain(req, http::status::forbidden,
                    "Origin '" + std::string(origin->value()) + "' is not this panel");
     if (websocket && origin == req.end())
@@ -278,7 +286,8 @@ struct PanelServer::Impl {
     const std::string query = qmark == std::string::npos ? "" : target.substr(qmark + 1);
 
     // The printed URL carries the token once: it becomes a cookie and leaves the address bar.
-    if (options.access.token && path == "/" && req.method() == http::verb::get) {
+    if (options.access.token && path == "/" && req.method() == http::verb::get &&
+        host_allowed(sv(req[http::field::host]), options.access)) {
       std::optional<std::string> token;
       try {
         token = query_value(query, "token");
@@ -295,10 +304,10 @@ struct PanelServer::Impl {
     if (std::optional<Response> refusal = check_access(req, false)) return *refusal;
 
     bool created = false;
-    Client& client =
-        control.client(cookie_value(req[http::field::cookie], kClientCookie), address, &created);
-    Response res = Api::handles(path) ? api_response(req, path, query, client)
-                                      : asset_response(req, path);
+    Client& client = control.client(cookie_value(sv(req[http::field::cookie]), kClientCookie),
+                                    address, &created);
+    Response res =
+        Api::handles(path) ? api_response(req, path, query, client) : asset_response(req, path);
     if (created)
       res.set(http::field::set_cookie,
               std::string(kClientCookie) + "=" + client.id + "; Path=/; HttpOnly; SameSite=Strict");
@@ -357,7 +366,8 @@ struct PanelServer::Impl {
       const std::shared_ptr<const std::string> message = std::move(peer->pending);
       peer->pending.reset();
       peer->ws.text(true);
-      co_await peer->ws.async_write(asio::buffer(*message), asio::redirect_error(use_awaitable, ec));
+      co_await peer->ws.async_write(asio::buffer(*message),
+                                    asio::redirect_error(use_awaitable, ec));
       if (ec) break;
     }
     peer->closed = true;

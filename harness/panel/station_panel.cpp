@@ -13,8 +13,8 @@ namespace {
 constexpr std::size_t kMaxFieldChars = 64;
 
 std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r' ||
-                        s.front() == '\n'))
+  while (!s.empty() &&
+         (s.front() == ' ' || s.front() == '\t' || s.front() == '\r' || s.front() == '\n'))
     s.remove_prefix(1);
   while (!s.empty() &&
          (s.back() == ' ' || s.back() == '\t' || s.back() == '\r' || s.back() == '\n'))
@@ -27,7 +27,11 @@ std::optional<std::size_t> utf8_length(std::string_view s) {
   std::size_t n = 0;
   for (std::size_t i = 0; i < s.size(); ++n) {
     const auto c = static_cast<unsigned char>(s[i]);
-    const std::size_t len = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
+    const std::size_t len = c < 0x80         ? 1
+                            : (c >> 5) == 6  ? 2
+                            : (c >> 4) == 14 ? 3
+                            : (c >> 3) == 30 ? 4
+                                             : 0;
     if (len == 0 || i + len > s.size()) return std::nullopt;
     for (std::size_t k = 1; k < len; ++k)
       if ((static_cast<unsigned char>(s[i + k]) >> 6) != 2) return std::nullopt;
@@ -75,7 +79,9 @@ StationPanel::StationPanel(PanelSetup setup, std::function<void(bool urgent)> ch
               << " was left running by a process that is gone: marked interrupted\n";
 }
 
-StationPanel::~StationPanel() {
+StationPanel::~StationPanel() { stop(); }
+
+void StationPanel::stop() {
   if (live_ && !thread_done_) live_->request_abort({"hilt serve", "shutdown"});
   join();
 }
@@ -137,6 +143,7 @@ void StationPanel::answer(std::int64_t prompt_id, procedures::PromptAnswer answe
 std::string StationPanel::phase() const { return live_ ? live_->phase() : "none"; }
 db::RunId StationPanel::run_id() const { return live_ ? live_->run_id() : 0; }
 std::int64_t StationPanel::event_ms() const { return live_ ? live_->event_ms() : 0; }
+std::int64_t StationPanel::take_event_ms() { return live_ ? live_->take_event_ms() : 0; }
 
 nlohmann::json StationPanel::run_view() {
   db::RunId id = 0;

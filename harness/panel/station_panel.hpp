@@ -7,11 +7,10 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <thread>
-
-#include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
 #include "db/results_store.hpp"
@@ -90,9 +89,13 @@ class StationPanel {
   nlohmann::json run_view();
   // Wall time (ms) of the engine event behind the last change.
   std::int64_t event_ms() const;
+  // The oldest change since the last call (LiveRun::take_event_ms).
+  std::int64_t take_event_ms();
 
   // Waits for the engine's thread (after an abort, or at the end of the run).
   void join();
+  // Aborts a run that is on (safe stop, recorded) and waits for it.
+  void stop();
 
  private:
   PanelSetup setup_;

@@ -44,7 +44,8 @@ PromptReply ProgressDisplay::prompt(const std::string& message) {
   PromptReply reply{procedures::PromptAnswer::kAbort, {operator_name_, "terminal"}};
   std::string line;
   if (!std::getline(std::cin, line)) return reply;  // stdin closed: nobody to continue
-  if (line != "a" && line != "A" && line != "abort") reply.answer = procedures::PromptAnswer::kContinue;
+  if (line != "a" && line != "A" && line != "abort")
+    reply.answer = procedures::PromptAnswer::kContinue;
   return reply;
 }
 

@@ -101,7 +101,9 @@ class OperatorHooks {
   }
 
  private:
-  static std::string describe(const Actor& a) { return "the operator " + a.name + " (" + a.client + ")"; }
+  static std::string describe(const Actor& a) {
+    return "the operator " + a.name + " (" + a.client + ")";
+  }
 
   RunEvents& events_;
   db::ResultsStore& store_;
@@ -110,8 +112,6 @@ class OperatorHooks {
 };
 
 }  // namespace
-
-void print_verdict_table}  // namespace
 
 void print_verdict_table(const procedures::RunResult& result, std::ostream& out) {
   std::size_t step_w = 4, name_w = 11, value_w = 5, limit_w = 5;
@@ -205,8 +205,8 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
             << store.path().string() << '\n';
 
   // 5. The procedure.
-  RunStarted started{outcome.run,         procedure.name, procedure.version, {}, serial,
-                     start.operator_name, station.id};
+  RunStarted started{outcome.run, procedure.name,      procedure.version, {},
+                     serial,      start.operator_name, station.id};
   for (const procedures::Step& step : procedure.steps) started.steps.push_back(step.name);
   events.run_started(started);
   OperatorHooks hooks(events, store, outcome.run);

@@ -46,7 +46,8 @@ struct SimRig::Impl final : Clock, sim::ByteSink {
   void pace() {
     const auto wall_now = std::chrono::steady_clock::now();
     if (!pace_start) pace_start = {wall_now, world.now()};
-    const std::chrono::duration<double> due((world.now() - pace_start->second) / options.time_scale);
+    const std::chrono::duration<double> due((world.now() - pace_start->second) /
+                                            options.time_scale);
     const auto wake = pace_start->first + std::chrono::duration_cast<std::chrono::nanoseconds>(due);
     if (wake > wall_now) std::this_thread::sleep_until(wake);
   }

@@ -515,7 +515,8 @@ Station parse_station(std::string_view text, std::string_view source_name) {
 
   s.limits = read_limits(r, r.required(root, "limits", ""));
   s.turntable.modbus.limits = s.limits;
-  if (const YAML::Node procedures = root["procedures"]) s.procedures = read_procedures(r, procedures);
+  if (const YAML::Node procedures = root["procedures"])
+    s.procedures = read_procedures(r, procedures);
   s.source = std::string(source_name);
   s.text = std::string(text);
   s.sha256 = sha256_hex(text);

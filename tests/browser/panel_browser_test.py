@@ -208,15 +208,16 @@ class PanelBrowserTest(unittest.TestCase):
         testid(d, "serial").send_keys(serial + Keys.ENTER)
 
     def verdict(self, d, words, timeout_s=90):
+        """The verdict's word once it is one of `words` (its first line: the rest names the unit)."""
         return eventually(f"the verdict {words}",
-                          lambda: next((w for w in words if w in testid(d, "verdict").text), None),
+                          lambda: next((w for w in words if w == testid(d, "verdict").text.split("\n")[0]), None),
                           timeout_s, 0.2)
 
     # serial -> Start -> live progress updating -> PASS -> history -> report; db row = hilt show.
     def test_pass_flow(self):
-        s = self.serve("--sim-time-scale", "200")
+        s = self.serve("--sim-time-scale", "100")
         d = self.open(s.url)
-        self.start_run(d, "SN-PASS-1", "Ann Operator")
+        self.start_run(d, "SN-1001", "Ann Operator")
         texts = set()
 
         def progressing():
@@ -226,6 +227,10 @@ class PanelBrowserTest(unittest.TestCase):
         live_png = d.get_screenshot_as_png()
         self.assertEqual(self.verdict(d, ["PASS", "FAIL"]), "PASS", testid(d, "verdict").text)
         verdict_png = d.get_screenshot_as_png()
+        if os.environ.get("HILT_SCREENSHOTS"):
+            for name, png in (("live", live_png), ("verdict", verdict_png)):
+                with open(os.path.join(os.environ["HILT_SCREENSHOTS"], f"panel-{name}.png"), "wb") as f:
+                    f.write(png)
         non_white, _ = pixel_counts(live_png, PASS_GREEN)
         self.assertGreater(non_white, 50000, "the live page is blank")
         _, green = pixel_counts(verdict_png, PASS_GREEN)
@@ -237,14 +242,14 @@ class PanelBrowserTest(unittest.TestCase):
         run_id = int(testid(d, "run-title").text.split(" ")[0])
         row = eventually("the run in the history",
                          lambda: d.find_element(By.CSS_SELECTOR, f'[data-testid="history"] tr[data-run="{run_id}"]'))
-        self.assertIn("SN-PASS-1", row.text)
+        self.assertIn("SN-1001", row.text)
         self.assertIn("passed", row.text)
         self.assertIn("Ann Operator", row.text)
 
         # The database row, as hilt show prints it, is what the panel shows.
         shown = hilt_show(s.db, run_id)
         self.assertEqual(shown["status"], "passed")
-        self.assertEqual(shown["unit_serial"], "SN-PASS-1")
+        self.assertEqual(shown["unit"], "SN-1001")
         self.assertEqual(shown["operator"], "Ann Operator")
         self.assertEqual(shown["procedure"], "ci-acceptance")
         db = sqlite3.connect(f"file:{s.db}?mode=ro", uri=True)
@@ -261,15 +266,17 @@ class PanelBrowserTest(unittest.TestCase):
         link = testid(d, "report-link")
         self.assertTrue(link.is_displayed())
         d.get(link.get_attribute("href"))
-        eventually("the report page", lambda: "SN-PASS-1" in d.find_element(By.TAG_NAME, "body").text, 20)
+        eventually("the report page", lambda: "SN-1001" in d.find_element(By.TAG_NAME, "body").text, 20)
         self.assertIn("PASS", d.find_element(By.TAG_NAME, "body").text)
 
-    # Abort mid-run: the table stops (read back from the rig's own Modbus server by pymodbus),
-    # the run is recorded aborted with the operator's name.
+    # Abort mid-run, while the table turns: it stops (read back from the rig's own Modbus server by
+    # pymodbus, software hilt did not write), the run is recorded aborted with the operator's name.
+    # The station's table zero is 270 deg from the rig's, so going to East-North-Up is a 90 deg turn
+    # of the outer axis (4.5 s at 20 deg/s in real time).
     def test_abort_stops_the_table(self):
         modbus, rins = free_port(), free_port()
         sim = subprocess.Popen([HILT, "sim", "--modbus-port", str(modbus), "--rins-tcp", str(rins),
-                                "--time-scale", "10"], stdout=subprocess.DEVNULL,
+                                "--time-scale", "1"], stdout=subprocess.DEVNULL,
                                stderr=open(os.path.join(self.tmp, "sim.log"), "ab"))
         self.cleanups.append(lambda: (sim.terminate(), sim.wait(10)))
         station = os.path.join(self.tmp, "station.yaml")
@@ -278,7 +285,7 @@ class PanelBrowserTest(unittest.TestCase):
 description: hilt sim behind real links, for the browser test
 turntable: {{type: modbus_tcp, host: 127.0.0.1, port: {modbus}, unit_id: 1, timeout_ms: 500, retries: 2, map: TT-MB-1}}
 unit: {{link: "tcp:127.0.0.1:{rins}"}}
-site: {{latitude_deg: 40.0, longitude_deg: 116.0, height_m: 50.0, table_zero_azimuth_deg: 0.0}}
+site: {{latitude_deg: 40.0, longitude_deg: 116.0, height_m: 50.0, table_zero_azimuth_deg: 270.0}}
 limits:
   outer: {{max_rate_dps: 60, max_accel_dps2: 100}}
   middle: {{max_rate_dps: 60, max_accel_dps2: 100}}
@@ -288,9 +295,13 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
         eventually("hilt sim's Modbus server", lambda: socket.create_connection(("127.0.0.1", modbus), 1).close() or True, 20)
         s = self.serve("--station", station)
         d = self.open(s.url)
-        self.start_run(d, "SN-ABORT-1", "Bea Night")
-        eventually("the table to move (step 1 running)",
-                   lambda: "running" in testid(d, "steps").text and testid(d, "axes").text.count("\n") >= 3, 60)
+        self.start_run(d, "SN-3003", "Bea Night")
+        def outer_rate():
+            for line in testid(d, "axes").text.splitlines():
+                if line.startswith("outer "):
+                    return abs(float(line.split()[2]))
+            return 0.0
+        eventually("the outer axis turning", lambda: outer_rate() > 2.0, 60, 0.05)
         testid(d, "abort").click()
         eventually("the confirmation", lambda: testid(d, "abort-dialog").is_displayed(), 10)
         testid(d, "abort-confirm").click()
@@ -327,7 +338,7 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
     def test_failing_unit(self):
         s = self.serve("--sim-encoder-delay", "3e-3")
         d = self.open(s.url)
-        self.start_run(d, "SN-FAIL-1", "Cy")
+        self.start_run(d, "SN-2002", "Cy")
         self.assertEqual(self.verdict(d, ["PASS", "FAIL"]), "FAIL")
         failing = testid(d, "failing").text
         self.assertIn("dt_ge_s", failing)
@@ -389,8 +400,9 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
         testid(a, "serial").send_keys("SN <1>" + Keys.ENTER)
         eventually("the serial number refused at its field",
                    lambda: "only letters" in testid(a, "serial-error").text, 10)
-        testid(a, "serial").clear()
-        testid(a, "serial").send_keys("S" * 65 + Keys.ENTER)
+        # 65 characters (past the field's maxlength, as a script could send them).
+        a.execute_script("arguments[0].value = arguments[1]", testid(a, "serial"), "S" * 65)
+        testid(a, "serial").send_keys(Keys.ENTER)
         eventually("an oversized serial refused", lambda: "at most 64" in testid(a, "serial-error").text, 10)
         self.assertEqual(db.execute("SELECT COUNT(*) FROM runs").fetchone()[0], 0)
         testid(a, "serial").clear()
@@ -410,14 +422,14 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
     def test_restart_after_crash_shows_interrupted(self):
         s = self.serve("--sim-time-scale", "20")
         d = self.open(s.url)
-        self.start_run(d, "SN-CRASH-1", "Eve")
+        self.start_run(d, "SN-4004", "Eve")
         eventually("the run on", lambda: "RUNNING" in testid(d, "verdict").text, 30)
         s.proc.kill()
         s.proc.wait()
         s2 = self.serve()
         d.get(s2.url)
         self.assertEqual(self.verdict(d, ["INTERRUPTED", "PASS", "FAIL"], 30), "INTERRUPTED")
-        self.assertIn("SN-CRASH-1", testid(d, "verdict").text)
+        self.assertIn("SN-4004", testid(d, "verdict").text)
 
 
 if __name__ == "__main__":

@@ -4,3 +4,4 @@
 hilt_test(panel_access_test SOURCES access_test.cpp LIBS hilt::panel)
 hilt_test(run_events_test SOURCES run_events_test.cpp LIBS hilt::run)
 hilt_test(panel_api_test SOURCES api_test.cpp LIBS hilt::panel hilt::report)
+hilt_test(panel_server_test SOURCES server_test.cpp LIBS hilt::panel Boost::boost)

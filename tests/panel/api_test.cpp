@@ -16,8 +16,8 @@
 namespace hilt::harness::panel {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 class PanelApiTest : public ::testing::Test {
  protected:
@@ -50,7 +50,8 @@ class PanelApiTest : public ::testing::Test {
   json state() { return api_->state(1); }
 
   void wait_idle(double timeout_s = 120) {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
     while (panel_->running() && std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     ASSERT_FALSE(panel_->running()) << "the run did not end in " << timeout_s << " s";
@@ -72,8 +73,8 @@ TEST_F(PanelApiTest, OnlyTheControllingBrowserWithItsCsrfTokenChangesState) {
   Client& b = control_.client(std::nullopt, "127.0.0.1:1002");
   EXPECT_EQ(call("POST", "/api/control", {{"action", "take"}}, a).status, 200);
   EXPECT_EQ(call("POST", "/api/control", {{"action", "take"}}, b).status, 409);
-  EXPECT_EQ(call("POST", "/api/runs", kStart, b).status, 403);            // a viewer
-  EXPECT_EQ(call("POST", "/api/runs", kStart, a, false).status, 403);     // no CSRF token
+  EXPECT_EQ(call("POST", "/api/runs", kStart, b).status, 403);         // a viewer
+  EXPECT_EQ(call("POST", "/api/runs", kStart, a, false).status, 403);  // no CSRF token
   ApiRequest form;  // what a cross-site form could send
   form.method = "POST";
   form.path = "/api/runs";
@@ -107,7 +108,8 @@ TEST_F(PanelApiTest, StartIsValidatedAtTheFieldAndNothingIsRecorded) {
   EXPECT_EQ(e["field"], "serial");
   EXPECT_THAT(e["error"].get<std::string>(), HasSubstr("only letters, digits"));
   bad["serial"] = std::string(65, 'S');
-  EXPECT_THAT(field_of(bad)["error"].get<std::string>(), HasSubstr("at most 64 characters (got 65)"));
+  EXPECT_THAT(field_of(bad)["error"].get<std::string>(),
+              HasSubstr("at most 64 characters (got 65)"));
   bad = kStart;
   bad["operator"] = "  ";
   EXPECT_EQ(field_of(bad)["field"], "operator");
@@ -173,8 +175,9 @@ TEST_F(PanelApiTest, ARunFromThePanelIsRecordedAndReportedLikeOneFromTheCli) {
   EXPECT_EQ(history["runs"][0]["status"], "passed");
   EXPECT_EQ(json::parse(call("GET", "/api/history?status=failed", nullptr, a).body)["runs"].size(),
             0u);
-  EXPECT_EQ(json::parse(call("GET", "/api/history?before=2000-01-01", nullptr, a).body)["runs"].size(),
-            0u);
+  EXPECT_EQ(
+      json::parse(call("GET", "/api/history?before=2000-01-01", nullptr, a).body)["runs"].size(),
+      0u);
   const ApiReply csv = call("GET", "/api/history.csv?unit=SN-API-1", nullptr, a);
   EXPECT_EQ(csv.content_type, "text/csv; charset=utf-8");
   EXPECT_THAT(csv.body, HasSubstr("dt_ge_s"));
@@ -197,7 +200,8 @@ TEST_F(PanelApiTest, AbortFromThePanelStopsTheRunAndRecordsWho) {
   wait_idle(30);
   const json run = state()["run"];
   EXPECT_EQ(run["status"], "aborted");
-  EXPECT_THAT(run["reason"].get<std::string>(), HasSubstr("aborted by the operator Zoe Supervisor"));
+  EXPECT_THAT(run["reason"].get<std::string>(),
+              HasSubstr("aborted by the operator Zoe Supervisor"));
   const db::RunRecord record = panel_->store().run(run["id"].get<db::RunId>());
   ASSERT_EQ(record.events.size(), 2u);
   EXPECT_EQ(record.events[1].event.kind, "abort");

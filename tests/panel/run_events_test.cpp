@@ -69,9 +69,7 @@ class RunEventsTest : public ::testing::Test {
     return run_job(request, out);
   }
   std::filesystem::path db_path() const { return dir_.file("hilt.db"); }
-  db::RunRecord record(db::RunId id) {
-    return db::ResultsStore::open(db_path()).run(id);
-  }
+  db::RunRecord record(db::RunId id) { return db::ResultsStore::open(db_path()).run(id); }
 
   testing::TempDir dir_;
   std::atomic<int> no_signal_{0};
@@ -79,8 +77,8 @@ class RunEventsTest : public ::testing::Test {
 
 TEST_F(RunEventsTest, PromptsGoToTheFaceAndWhoAnsweredIsRecorded) {
   ScriptedFace face;
-  const RunOutcome outcome = run(
-      "  - prompt: {message: Unit mounted?}\n  - wait: {duration_s: 3}\n", face);
+  const RunOutcome outcome =
+      run("  - prompt: {message: Unit mounted?}\n  - wait: {duration_s: 3}\n", face);
   EXPECT_EQ(outcome.result.status, procedures::RunStatus::kPassed) << outcome.result.reason;
   ASSERT_EQ(face.prompts.size(), 1u);
   EXPECT_EQ(face.prompts[0], "Unit mounted?");
@@ -108,7 +106,7 @@ TEST_F(RunEventsTest, AnAbortAskedMidStepEndsTheRunAbortedByWhoAskedIt) {
   EXPECT_EQ(outcome.result.status, procedures::RunStatus::kAborted);
   EXPECT_EQ(outcome.exit_code, 2);
   EXPECT_THAT(outcome.result.reason,
-              HasSubstr("step 2 (wait 600 s): aborted by the operator Bob (127.0.0.1:5555 (panel))"));
+              HasSubstr("step 2 (wait): aborted by the operator Bob (127.0.0.1:5555 (panel))"));
   const db::RunRecord r = record(outcome.run);
   EXPECT_EQ(r.summary.status, db::RunStatus::aborted);
   ASSERT_EQ(r.steps.size(), 2u);
@@ -122,8 +120,8 @@ TEST_F(RunEventsTest, AnAbortAskedMidStepEndsTheRunAbortedByWhoAskedIt) {
 TEST_F(RunEventsTest, APromptAnsweredAbortIsOneRecordedAbortByTheOperator) {
   ScriptedFace face;
   face.answer = procedures::PromptAnswer::kAbort;
-  const RunOutcome outcome = run(
-      "  - prompt: {message: Table area clear?}\n  - wait: {duration_s: 3}\n", face);
+  const RunOutcome outcome =
+      run("  - prompt: {message: Table area clear?}\n  - wait: {duration_s: 3}\n", face);
   EXPECT_EQ(outcome.result.status, procedures::RunStatus::kAborted);
   EXPECT_THAT(outcome.result.reason,
               HasSubstr("the operator Ann (bench 7) stopped the run at \"Table area clear?\""));
