@@ -116,9 +116,9 @@ class Serve:
 
     def __init__(self, tmp, *args, name="hilt.db"):
         self.db = os.path.join(tmp, name)
+        self.log = open(os.path.join(tmp, "serve.log"), "ab")
         self.proc = subprocess.Popen([HILT, "serve", "--bind", "127.0.0.1:0", "--db", self.db, *args],
-                                     stdout=subprocess.PIPE, stderr=open(os.path.join(tmp, "serve.log"), "ab"),
-                                     text=True, cwd=tmp)
+                                     stdout=subprocess.PIPE, stderr=self.log, text=True, cwd=tmp)
         self.printed = []
         self.url = None
         deadline = time.monotonic() + 30
@@ -142,6 +142,8 @@ class Serve:
             except subprocess.TimeoutExpired:
                 self.proc.kill()
                 self.proc.wait()
+        self.proc.stdout.close()
+        self.log.close()
         return self.proc.returncode
 
     def request(self, method, path, body=None, headers=None):
@@ -275,10 +277,10 @@ class PanelBrowserTest(unittest.TestCase):
     # of the outer axis (4.5 s at 20 deg/s in real time).
     def test_abort_stops_the_table(self):
         modbus, rins = free_port(), free_port()
+        sim_log = open(os.path.join(self.tmp, "sim.log"), "ab")
         sim = subprocess.Popen([HILT, "sim", "--modbus-port", str(modbus), "--rins-tcp", str(rins),
-                                "--time-scale", "1"], stdout=subprocess.DEVNULL,
-                               stderr=open(os.path.join(self.tmp, "sim.log"), "ab"))
-        self.cleanups.append(lambda: (sim.terminate(), sim.wait(10)))
+                                "--time-scale", "1"], stdout=subprocess.DEVNULL, stderr=sim_log)
+        self.cleanups.append(lambda: (sim.terminate(), sim.wait(10), sim_log.close()))
         station = os.path.join(self.tmp, "station.yaml")
         with open(station, "w") as f:
             f.write(f"""station: sim-modbus-browser
@@ -424,7 +426,7 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
         d = self.open(s.url)
         self.start_run(d, "SN-4004", "Eve")
         eventually("the run on", lambda: "RUNNING" in testid(d, "verdict").text, 30)
-        s.proc.kill()
+        s.proc.kill()  # a crash: nothing of hilt serve runs after this
         s.proc.wait()
         s2 = self.serve()
         d.get(s2.url)

@@ -153,7 +153,7 @@ TEST(Station, ProceduresListTheOperatorsChoicesWithTheDefault) {
       std::string(kMinimalTcp) + "procedures: {allowed: [a, b], default: b}\n", "st.yaml");
   EXPECT_EQ(named.procedures.default_name, "b");
   EXPECT_THAT(error_of(std::string(kMinimalTcp) + "procedures: {allowed: [a], default: z}\n"),
-              HasSubstr("st.yaml:13:35: procedures.default: 'z' is not in procedures.allowed (a)"));
+              HasSubstr("st.yaml:13:37: procedures.default: 'z' is not in procedures.allowed (a)"));
   EXPECT_THAT(error_of(std::string(kMinimalTcp) + "procedures: {allowed: []}\n"),
               HasSubstr("st.yaml:13:23: procedures.allowed: expected a non-empty list"));
 }

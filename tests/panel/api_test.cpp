@@ -115,8 +115,6 @@ TEST_F(PanelApiTest, StartIsValidatedAtTheFieldAndNothingIsRecorded) {
   EXPECT_EQ(field_of(bad)["field"], "operator");
   bad["operator"] = "Ann\x01";
   EXPECT_EQ(field_of(bad)["field"], "operator");
-  bad["operator"] = "\xff\xfe";
-  EXPECT_THAT(field_of(bad)["error"].get<std::string>(), HasSubstr("UTF-8"));
   bad = kStart;
   bad["procedure"] = "../etc/passwd";
   EXPECT_EQ(field_of(bad)["field"], "procedure");
@@ -126,6 +124,14 @@ TEST_F(PanelApiTest, StartIsValidatedAtTheFieldAndNothingIsRecorded) {
   ApiRequest r;
   r.method = "POST";
   r.path = "/api/runs";
+  r.body = R"({"serial": "SN-1", "operator": ")"
+           "\xff\xfe"
+           R"(", "procedure": "ci-acceptance"})";
+  r.content_type = "application/json";
+  r.csrf = a.csrf;
+  r.client = &a;
+  const ApiReply not_utf8 = api_->handle(r);
+  EXPECT_EQ(not_utf8.status, 400) << not_utf8.body;
   r.body = "{not json";
   r.content_type = "application/json";
   r.csrf = a.csrf;

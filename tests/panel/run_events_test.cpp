@@ -78,7 +78,7 @@ class RunEventsTest : public ::testing::Test {
 TEST_F(RunEventsTest, PromptsGoToTheFaceAndWhoAnsweredIsRecorded) {
   ScriptedFace face;
   const RunOutcome outcome =
-      run("  - prompt: {message: Unit mounted?}\n  - wait: {duration_s: 3}\n", face);
+      run("  - prompt: {message: \"Unit mounted?\"}\n  - wait: {duration_s: 3}\n", face);
   EXPECT_EQ(outcome.result.status, procedures::RunStatus::kPassed) << outcome.result.reason;
   ASSERT_EQ(face.prompts.size(), 1u);
   EXPECT_EQ(face.prompts[0], "Unit mounted?");
@@ -121,7 +121,7 @@ TEST_F(RunEventsTest, APromptAnsweredAbortIsOneRecordedAbortByTheOperator) {
   ScriptedFace face;
   face.answer = procedures::PromptAnswer::kAbort;
   const RunOutcome outcome =
-      run("  - prompt: {message: Table area clear?}\n  - wait: {duration_s: 3}\n", face);
+      run("  - prompt: {message: \"Table area clear?\"}\n  - wait: {duration_s: 3}\n", face);
   EXPECT_EQ(outcome.result.status, procedures::RunStatus::kAborted);
   EXPECT_THAT(outcome.result.reason,
               HasSubstr("the operator Ann (bench 7) stopped the run at \"Table area clear?\""));

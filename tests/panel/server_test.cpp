@@ -1,7 +1,5 @@
 // The panel's HTTP and WebSocket server over real loopback sockets (a Beast client): the access
 // checks every request passes, the size limits, the WebSocket's first state.
-#include "harness/panel/panel_server.hpp"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -13,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "harness/panel/panel_server.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace hilt::harness::panel {
@@ -72,8 +71,21 @@ class PanelServerTest : public ::testing::Test {
     return reply;
   }
 
+  // A WebSocket handshake sent as plain HTTP: the status of a refusal.
+  int upgrade_status(const std::string& origin, const std::string& cookie) {
+    std::vector<std::pair<std::string, std::string>> headers = {
+        {"Upgrade", "websocket"},
+        {"Connection", "Upgrade"},
+        {"Sec-WebSocket-Version", "13"},
+        {"Sec-WebSocket-Key", "dGhlIHNhbXBsZSBub25jZQ=="}};
+    if (!origin.empty()) headers.emplace_back("Origin", origin);
+    if (!cookie.empty()) headers.emplace_back("Cookie", cookie);
+    return request(http::verb::get, "/ws", headers).status;
+  }
+
   // A WebSocket handshake: the response status (101 when accepted) and the first message.
-  std::pair<int, std::string> websocket_first(const std::string& origin, const std::string& cookie) {
+  std::pair<int, std::string> websocket_first(const std::string& origin,
+                                              const std::string& cookie) {
     asio::io_context io;
     websocket::stream<beast::tcp_stream> ws(io);
     beast::get_lowest_layer(ws).connect(
@@ -137,9 +149,9 @@ TEST_F(PanelServerTest, AnotherHostNameIsRefused) {
 TEST_F(PanelServerTest, TheWebSocketNeedsThisOriginAndAClientAndSendsTheStateAtOnce) {
   serve();
   const std::string cookie = client_cookie();
-  EXPECT_EQ(websocket_first("http://evil.example", cookie).first, 403);
-  EXPECT_EQ(websocket_first("", cookie).first, 403);
-  EXPECT_EQ(websocket_first("http://" + host_, "").first, 403);  // no page loaded first
+  EXPECT_EQ(upgrade_status("http://evil.example", cookie), 403);
+  EXPECT_EQ(upgrade_status("", cookie), 403);
+  EXPECT_EQ(upgrade_status("http://" + host_, ""), 403);  // no page loaded first
   const auto [status, first] = websocket_first("http://" + host_, cookie);
   ASSERT_EQ(status, 101);
   const nlohmann::json state = nlohmann::json::parse(first);
@@ -152,9 +164,9 @@ TEST_F(PanelServerTest, TheWebSocketNeedsThisOriginAndAClientAndSendsTheStateAtO
 TEST_F(PanelServerTest, OversizedRequestsAreRefusedWithTheirLimit) {
   serve();
   const std::string cookie = client_cookie();
-  const Reply body = request(http::verb::post, "/api/runs",
-                             {{"Content-Type", "application/json"}, {"Cookie", cookie}},
-                             std::string(20000, 'x'));
+  const Reply body =
+      request(http::verb::post, "/api/runs",
+              {{"Content-Type", "application/json"}, {"Cookie", cookie}}, std::string(20000, 'x'));
   EXPECT_EQ(body.status, 413);
   EXPECT_THAT(body.message.body(), HasSubstr("16384 bytes"));
   EXPECT_EQ(request(http::verb::get, "/", {{"X-Filler", std::string(9000, 'y')}}).status, 431);
@@ -187,7 +199,7 @@ TEST_F(PanelServerTest, WithATokenEveryRequestAndTheWebSocketNeedIt) {
             200);
   const std::string set = page.header(http::field::set_cookie);
   const std::string both = token_cookie + "; " + set.substr(0, set.find(';'));
-  EXPECT_EQ(websocket_first("http://" + host_, set.substr(0, set.find(';'))).first, 401);
+  EXPECT_EQ(upgrade_status("http://" + host_, set.substr(0, set.find(';'))), 401);
   EXPECT_EQ(websocket_first("http://" + host_, both).first, 101);
 }
 
