@@ -9,7 +9,8 @@
 3. a simulated run (acceptance, unpaced virtual time: about 2 h of rig time as fast as the machine
    computes, so the viewers compete with it for the CPU) with 0 and with 50 read-only viewers (50
    WebSocket clients reading every state): the run's wall time (db start..end) and the CPU of the
-   hilt serve process; aim within 10 %.
+   hilt serve process; aim within 10 %. The viewers run in a process of their own at nice 19: on a
+   station they are other machines, here they would otherwise take the run's CPU on 2 cores.
 
 Usage: bench/panel_bench.py build/default/harness/hilt [--loads 10] [--repeats 3]
                             [--procedure acceptance] [--time-scale 0]
@@ -113,13 +114,12 @@ def run_once(viewers, procedure, time_scale):
         api = ApiClient(s.port)
         status, _, body = api.call("POST", "/api/control", {"action": "take"})
         assert status == 200, body
-        clients = []
-        for _ in range(viewers):
-            cookie = ApiClient(s.port).cookie
-            v = Viewer(s.port, cookie)
-            v.start()
-            clients.append(v)
-        time.sleep(0.5)  # let the viewers' first states arrive before measuring
+        host = None
+        if viewers:
+            host = subprocess.Popen([sys.executable, os.path.abspath(__file__), "--host-viewers",
+                                     str(s.port), str(viewers)], stdin=subprocess.PIPE,
+                                    stdout=subprocess.PIPE, text=True)
+            assert host.stdout.readline().strip() == "ready"
         cpu0 = cpu_seconds(s.proc.pid)
         status, _, body = api.call("POST", "/api/runs", {"serial": "SN-BENCH", "operator": "bench",
                                                          "procedure": procedure})
@@ -129,9 +129,11 @@ def run_once(viewers, procedure, time_scale):
         db = sqlite3.connect(f"file:{s.db}?mode=ro", uri=True)
         start, end, st = db.execute("SELECT start_utc, end_utc, status FROM runs").fetchone()
         wall = (datetime.fromisoformat(end.rstrip("Z")) - datetime.fromisoformat(start.rstrip("Z"))).total_seconds()
-        received = min((v.messages for v in clients), default=0)
-        for v in clients:
-            v.stop = True
+        received = 0
+        if host:
+            host.stdin.close()
+            received = int(host.stdout.readline().strip() or 0)
+            host.wait(30)
         s.stop()
         return wall, cpu, st, received
     finally:
@@ -167,19 +169,44 @@ def page_and_delay(hilt, loads):
         shutil.rmtree(tmp, ignore_errors=True)
 
 
+def host_viewers(port, count):
+    """The viewers' process: `count` WebSocket clients; prints "ready", then, when stdin closes, the
+    fewest states any of them received."""
+    os.nice(19)
+    clients = []
+    for _ in range(count):
+        v = Viewer(port, ApiClient(port).cookie)
+        v.start()
+        clients.append(v)
+    time.sleep(0.5)  # their first states
+    print("ready", flush=True)
+    sys.stdin.read()
+    print(min(v.messages for v in clients), flush=True)
+
+
 def main():
+    if len(sys.argv) == 4 and sys.argv[1] == "--host-viewers":
+        host_viewers(int(sys.argv[2]), int(sys.argv[3]))
+        return
     ap = argparse.ArgumentParser()
     ap.add_argument("hilt")
     ap.add_argument("--loads", type=int, default=10)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--procedure", default="acceptance")
     ap.add_argument("--time-scale", type=float, default=0)
+    ap.add_argument("--no-browser", action="store_true", help="only the viewers' part")
     args = ap.parse_args()
     pbt.HILT = os.path.abspath(args.hilt)
     missing = pbt.missing_tools()
     if missing:
         sys.exit("needs " + ", ".join(missing))
 
+    if not args.no_browser:
+        browser_part(args)
+    viewers_part(args)
+
+
+def browser_part(args):
     times, delays = page_and_delay(args.hilt, args.loads)
     load = [t[0] for t in times]
     live = [t[1] for t in times]
@@ -190,6 +217,9 @@ def main():
           f"{statistics.median(delays):.0f} ms, p95 {delays[int(0.95 * (len(delays) - 1))]:.0f} ms, "
           f"max {delays[-1]:.0f} ms")
 
+
+
+def viewers_part(args):
     rows = {0: [], 50: []}
     for _ in range(args.repeats):
         for viewers in (0, 50):

@@ -76,8 +76,15 @@ Action setup(CLI::App& sub) {
     }
     const std::string station_id = setup.station.id;
     const std::string db_path = setup.db_path.string();
-    panel::PanelServer server(std::move(setup), options);
-    std::string url = server.url();
+    std::optional<panel::PanelServer> server;
+    try {
+      server.emplace(std::move(setup), options);
+    } catch (...) {
+      // A token nobody was shown would never be printed again.
+      if (token && token->created) std::filesystem::remove(token_path);
+      throw;
+    }
+    std::string url = server->url();
     if (options.bind_address == "0.0.0.0" || options.bind_address == "::")
       std::cerr << "hilt serve: listening on every address; browsers use this machine's address "
                    "in place of "
@@ -92,7 +99,7 @@ Action setup(CLI::App& sub) {
     }
     std::cout << "hilt serve: station " << station_id << ", database " << db_path << '\n'
               << url << std::endl;
-    server.run();
+    server->run();
     return kExitOk;
   };
 }

@@ -5,7 +5,7 @@ find_program(HILT_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT HILT_SYSTEM_PYTHON)
   find_program(HILT_SYSTEM_PYTHON python3)
 endif()
-foreach(case pass_flow abort_stops_the_table failing_unit viewers_and_security
+foreach(case pass_flow abort_stops_the_table failing_unit viewers_and_security prompt_and_reopen
              restart_after_crash_shows_interrupted)
   add_test(NAME browser_${case}
            COMMAND ${HILT_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/panel_browser_test.py

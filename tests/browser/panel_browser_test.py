@@ -420,6 +420,45 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
         eventually("the take-over", lambda: "controls" in testid(b, "control").text, 10)
         eventually("the first browser a viewer", lambda: "Viewer" in testid(a, "control").text, 10)
 
+    # A procedure's operator prompt is a dialog in the controlling browser; closing that browser does
+    # not stop the run; a browser opened later sees it live, takes over and answers.
+    def test_prompt_and_reopen(self):
+        procedure = os.path.join(self.tmp, "mount-check.yaml")
+        with open(procedure, "w") as f:
+            f.write('procedure: mount-check\nversion: "1"\nsteps:\n'
+                    '  - prompt: {message: "Unit mounted and cabled?"}\n  - wait: {duration_s: 5}\n')
+        station = os.path.join(self.tmp, "station.yaml")
+        with open(station, "w") as f:
+            f.write(f"""station: sim-prompt
+turntable: {{type: simulated}}
+unit: {{link: sim}}
+site: {{latitude_deg: 40.0, longitude_deg: 116.0, height_m: 50.0, table_zero_azimuth_deg: 0.0}}
+limits:
+  outer: {{max_rate_dps: 60, max_accel_dps2: 100}}
+  middle: {{max_rate_dps: 60, max_accel_dps2: 100}}
+  inner: {{max_rate_dps: 60, max_accel_dps2: 100}}
+procedures: {{allowed: ["{procedure}"]}}
+""")
+        s = self.serve("--station", station)
+        a = self.open(s.url, "a")
+        self.start_run(a, "SN-5005", "Fay", procedure)
+        eventually("the prompt dialog", lambda: testid(a, "prompt").is_displayed(), 30)
+        self.assertEqual(testid(a, "prompt-message").text, "Unit mounted and cabled?")
+        a.quit()  # the browser goes; the run waits for its answer
+        c = self.open(s.url, "c")
+        eventually("a viewer of the run", lambda: "Viewer" in testid(c, "control").text, 20)
+        self.assertEqual(testid(c, "verdict").text.split("\n")[0], "RUNNING")
+        self.assertFalse(testid(c, "prompt").is_displayed())  # a viewer answers nothing
+        testid(c, "operator").send_keys("Gus")  # who answers
+        testid(c, "take-over").click()
+        testid(c, "takeover-confirm").click()
+        eventually("the prompt in the new controller", lambda: testid(c, "prompt").is_displayed(), 20)
+        testid(c, "prompt-continue").click()
+        self.assertEqual(self.verdict(c, ["PASS", "FAIL", "ABORTED", "ERROR"], 60), "PASS")
+        db = sqlite3.connect(f"file:{s.db}?mode=ro", uri=True)
+        events = db.execute("SELECT kind, actor, detail FROM run_events ORDER BY id").fetchall()
+        self.assertEqual(events, [("start", "Fay", ""), ("prompt", "Gus", '"Unit mounted and cabled?": continue')])
+
     # Restarting after a crash: the run left running is interrupted, and shown.
     def test_restart_after_crash_shows_interrupted(self):
         s = self.serve("--sim-time-scale", "20")

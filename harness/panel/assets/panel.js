@@ -207,7 +207,9 @@ function render() {
   const running = state.running;
   $('abort').disabled = !running || !iControl() || (run && run.abort !== null && run.abort !== undefined);
   $('start').disabled = running || !iControl();
-  for (const id of ['serial', 'operator', 'procedure']) $(id).disabled = running || !iControl();
+  // The operator field stays open: it names whoever answers a prompt or aborts (a supervisor who
+  // took over types their name).
+  for (const id of ['serial', 'procedure']) $(id).disabled = running || !iControl();
   if (run && run.phase === 'finished' && run.id !== lastFinishedRun) {
     lastFinishedRun = run.id;
     loadHistory();
