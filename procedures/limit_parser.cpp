@@ -78,7 +78,7 @@ std::optional<Limit> parse_limit(YamlReader& r, const YAML::Node& node, const st
   Limit limit;
   limit.pos = YamlReader::pos(node);
   if (!r.read(node, "measurement", path, limit.name, Need::kRequired)) return std::nullopt;
-  const MeasurementInfo* info = find_analysis_measurement(limit.name);
+  const MeasurementInfo* info = find_limitable_measurement(limit.name);
   if (!info) {
     r.problem(node["measurement"], path + ": unknown measurement '" + limit.name +
                                        "' (see docs/procedures.md for the list)");

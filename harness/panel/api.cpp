@@ -70,7 +70,7 @@ db::HistoryFilter history_filter(const std::string& query, const Station& statio
   if (auto unit = query_value(query, "unit"); unit && !unit->empty())
     f.unit_serial = check_serial(*unit);
   if (auto status = query_value(query, "status"); status && !status->empty())
-    f.status = db::parse_run_status(*status);
+    f.status = hilt::parse_run_status(*status);
   if (auto since = query_value(query, "since"); since && !since->empty())
     f.since_utc = db::normalize_utc(*since);
   if (auto before = query_value(query, "before"); before && !before->empty())

@@ -84,12 +84,12 @@ void LiveRun::update(const procedures::ProgressUpdate& u) {
   touch(false, lock);
 }
 
-void LiveRun::step_finished(const procedures::ProgressUpdate& u, procedures::StepStatus status,
+void LiveRun::step_finished(const procedures::ProgressUpdate& u, hilt::StepStatus status,
                             const std::string& message) {
   std::unique_lock lock(mutex_);
   if (u.step_index >= 0 && static_cast<std::size_t>(u.step_index) < steps_.size()) {
     Step& step = steps_[static_cast<std::size_t>(u.step_index)];
-    step.status = std::string(procedures::to_string(status));
+    step.status = std::string(hilt::to_string(status));
     step.message = message;
   }
   record(u);

@@ -29,7 +29,7 @@ class LiveRun final : public run::RunEvents {
   void run_started(const run::RunStarted& run) override;
   void step_started(const procedures::ProgressUpdate& u) override;
   void update(const procedures::ProgressUpdate& u) override;
-  void step_finished(const procedures::ProgressUpdate& u, procedures::StepStatus status,
+  void step_finished(const procedures::ProgressUpdate& u, hilt::StepStatus status,
                      const std::string& message) override;
   void message(const std::string& text) override;
   bool interactive() const override { return true; }

@@ -19,8 +19,8 @@ std::string report_url(db::RunId run) { return "/runs/" + std::to_string(run) + 
 json run_view(const db::RunRecord& record) {
   const db::RunSummary& s = record.summary;
   json v = {{"id", s.id},
-            {"phase", s.status == db::RunStatus::running ? "running" : "finished"},
-            {"status", db::to_string(s.status)},
+            {"phase", s.status == hilt::RunStatus::kRunning ? "running" : "finished"},
+            {"status", hilt::to_string(s.status)},
             {"reason", s.reason},
             {"unit", s.unit_serial},
             {"operator", s.operator_name},
@@ -33,9 +33,9 @@ json run_view(const db::RunRecord& record) {
   json steps = json::array(), failing = json::array();
   for (const db::StepRecord& step : record.steps) {
     steps.push_back(
-        {{"name", step.name}, {"status", db::to_string(step.status)}, {"message", step.message}});
+        {{"name", step.name}, {"status", hilt::to_string(step.status)}, {"message", step.message}});
     for (const db::MeasurementRecord& m : step.measurements) {
-      if (m.measurement.verdict != db::Verdict::fail) continue;
+      if (m.measurement.verdict != hilt::Verdict::kFail) continue;
       const db::Measurement& x = m.measurement;
       failing.push_back({{"step", step.name},
                          {"name", x.name},
@@ -70,7 +70,7 @@ json history_row(const db::RunSummary& s) {
           {"operator", s.operator_name},
           {"procedure", s.procedure_name},
           {"procedure_version", s.procedure_version},
-          {"status", db::to_string(s.status)},
+          {"status", hilt::to_string(s.status)},
           {"reason", s.reason},
           {"pass", s.pass_count},
           {"fail", s.fail_count},

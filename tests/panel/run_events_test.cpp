@@ -79,7 +79,7 @@ TEST_F(RunEventsTest, PromptsGoToTheFaceAndWhoAnsweredIsRecorded) {
   ScriptedFace face;
   const RunOutcome outcome =
       run("  - prompt: {message: \"Unit mounted?\"}\n  - wait: {duration_s: 3}\n", face);
-  EXPECT_EQ(outcome.result.status, procedures::RunStatus::kPassed) << outcome.result.reason;
+  EXPECT_EQ(outcome.result.status, hilt::RunStatus::kPassed) << outcome.result.reason;
   ASSERT_EQ(face.prompts.size(), 1u);
   EXPECT_EQ(face.prompts[0], "Unit mounted?");
   EXPECT_EQ(face.started.run, outcome.run);
@@ -103,14 +103,14 @@ TEST_F(RunEventsTest, AnAbortAskedMidStepEndsTheRunAbortedByWhoAskedIt) {
   face.abort_after_s = 20;
   const RunOutcome outcome =
       run("  - attitude: {enu: true, settle_s: 1}\n  - wait: {duration_s: 600}\n", face);
-  EXPECT_EQ(outcome.result.status, procedures::RunStatus::kAborted);
+  EXPECT_EQ(outcome.result.status, hilt::RunStatus::kAborted);
   EXPECT_EQ(outcome.exit_code, 2);
   EXPECT_THAT(outcome.result.reason,
               HasSubstr("step 2 (wait): aborted by the operator Bob (127.0.0.1:5555 (panel))"));
   const db::RunRecord r = record(outcome.run);
-  EXPECT_EQ(r.summary.status, db::RunStatus::aborted);
+  EXPECT_EQ(r.summary.status, hilt::RunStatus::kAborted);
   ASSERT_EQ(r.steps.size(), 2u);
-  EXPECT_EQ(r.steps[1].status, db::StepStatus::aborted);
+  EXPECT_EQ(r.steps[1].status, hilt::StepStatus::kAborted);
   ASSERT_EQ(r.events.size(), 2u);
   EXPECT_EQ(r.events[1].event.kind, "abort");
   EXPECT_EQ(r.events[1].event.actor, "Bob");
@@ -122,7 +122,7 @@ TEST_F(RunEventsTest, APromptAnsweredAbortIsOneRecordedAbortByTheOperator) {
   face.answer = procedures::PromptAnswer::kAbort;
   const RunOutcome outcome =
       run("  - prompt: {message: \"Table area clear?\"}\n  - wait: {duration_s: 3}\n", face);
-  EXPECT_EQ(outcome.result.status, procedures::RunStatus::kAborted);
+  EXPECT_EQ(outcome.result.status, hilt::RunStatus::kAborted);
   EXPECT_THAT(outcome.result.reason,
               HasSubstr("the operator Ann (bench 7) stopped the run at \"Table area clear?\""));
   const db::RunRecord r = record(outcome.run);
