@@ -84,6 +84,9 @@ std::string history_sql(const HistoryFilter& filter) {
     sql += " AND r.unit_id = (SELECT id FROM units WHERE serial_number = :unit)";
   if (filter.status) sql += " AND r.status = :status";
   if (filter.since_utc) sql += " AND r.start_utc >= :since";
+  if (filter.before_utc) sql += " AND r.start_utc < :before";
+  if (filter.station_name)
+    sql += " AND r.station_id IN (SELECT id FROM stations WHERE name = :station)";
   sql += " ORDER BY r.start_utc DESC, r.id DESC LIMIT :limit";
   return sql;
 }
@@ -93,6 +96,8 @@ void bind_history_filter(Statement& q, const HistoryFilter& filter) {
   if (filter.unit_serial) bind_named(":unit", *filter.unit_serial);
   if (filter.status) bind_named(":status", to_string(*filter.status));
   if (filter.since_utc) bind_named(":since", normalize_utc(*filter.since_utc));
+  if (filter.before_utc) bind_named(":before", normalize_utc(*filter.before_utc));
+  if (filter.station_name) bind_named(":station", *filter.station_name);
   bind_named(":limit",
              filter.limit == 0 ? std::int64_t{-1} : static_cast<std::int64_t>(filter.limit));
 }
@@ -236,6 +241,23 @@ std::vector<ArtifactRecord> read_artifacts(StatementCache& cached, RunId run) {
   return artifacts;
 }
 
+// Who did what to the run, in order (schema version 4).
+std::vector<RunEventRecord> read_events(StatementCache& cached, RunId run) {
+  std::vector<RunEventRecord> events;
+  Lease q(cached(
+      "SELECT id, kind, actor, client, detail, recorded_utc FROM run_events WHERE run_id = ? "
+      "ORDER BY id"));
+  q->bind(1, run);
+  while (q->step()) {
+    RunEventRecord e;
+    e.id = q->get_int64(0);
+    e.event = {q->get_text(1), q->get_text(2), q->get_text(3), q->get_text(4)};
+    e.recorded_utc = q->get_text(5);
+    events.push_back(std::move(e));
+  }
+  return events;
+}
+
 // ---- export ----
 
 std::string export_sql(const ExportFilter& filter) {
@@ -246,9 +268,23 @@ std::string export_sql(const ExportFilter& filter) {
       " FROM measurements m JOIN steps st ON st.id = m.step_id JOIN runs r ON r.id = m.run_id "
       "JOIN units u ON u.id = r.unit_id JOIN stations s ON s.id = r.station_id "
       "JOIN procedures p ON p.id = r.procedure_id";
-  if (filter.since_utc) sql += " WHERE r.start_utc >= ?";
+  sql += " WHERE 1";
+  if (filter.since_utc) sql += " AND r.start_utc >= :since";
+  if (filter.before_utc) sql += " AND r.start_utc < :before";
+  if (filter.unit_serial) sql += " AND u.serial_number = :unit";
+  if (filter.status) sql += " AND r.status = :status";
+  if (filter.station_name) sql += " AND s.name = :station";
   sql += " ORDER BY r.start_utc, r.id, st.idx, m.id";
   return sql;
+}
+
+void bind_export_filter(Statement& q, const ExportFilter& filter) {
+  auto bind_named = [&](const char* name, auto value) { q.bind(q.parameter_index(name), value); };
+  if (filter.since_utc) bind_named(":since", normalize_utc(*filter.since_utc));
+  if (filter.before_utc) bind_named(":before", normalize_utc(*filter.before_utc));
+  if (filter.unit_serial) bind_named(":unit", *filter.unit_serial);
+  if (filter.status) bind_named(":status", to_string(*filter.status));
+  if (filter.station_name) bind_named(":station", *filter.station_name);
 }
 
 void read_export_row(const Statement& q, ExportRow& row) {
@@ -294,13 +330,14 @@ RunRecord ResultsStore::run(RunId run) const {
   const std::map<StepId, std::size_t> step_position = read_steps(impl_->cached, run, record.steps);
   read_measurements(impl_->cached, run, step_position, record.steps);
   record.artifacts = read_artifacts(impl_->cached, run);
+  record.events = read_events(impl_->cached, run);
   return record;
 }
 
 void ResultsStore::export_rows(const ExportFilter& filter,
                                const std::function<void(const ExportRow&)>& sink) const {
   Lease q(impl_->cached(export_sql(filter)));
-  if (filter.since_utc) q->bind(1, normalize_utc(*filter.since_utc));
+  bind_export_filter(*q, filter);
   ExportRow row;
   while (q->step()) {
     read_export_row(*q, row);
