@@ -1,6 +1,9 @@
 #include "harness/run/sim_rig.hpp"
 
+#include <chrono>
+#include <optional>
 #include <sstream>
+#include <thread>
 
 #include "sim/byte_sink.hpp"
 #include "turntable/sim/sim_turntable.hpp"
@@ -38,7 +41,18 @@ struct SimRig::Impl final : Clock, sim::ByteSink {
 
   double now_s() override { return world.now(); }
   void sleep_for(double seconds) override {
-    if (seconds > 0) world.advance_to(world.now() + seconds, *this);
+    if (seconds <= 0) return;
+    world.advance_to(world.now() + seconds, *this);
+    if (options.time_scale > 0) pace();
+  }
+  // Holds the world's time to time_scale x the wall time since the first wait.
+  void pace() {
+    const auto wall_now = std::chrono::steady_clock::now();
+    if (!pace_start) pace_start = {wall_now, world.now()};
+    const std::chrono::duration<double> due((world.now() - pace_start->second) /
+                                            options.time_scale);
+    const auto wake = pace_start->first + std::chrono::duration_cast<std::chrono::nanoseconds>(due);
+    if (wake > wall_now) std::this_thread::sleep_until(wake);
   }
   void write(std::span<const std::uint8_t> bytes) override {
     if (sink) sink->on_bytes(bytes);
@@ -49,6 +63,7 @@ struct SimRig::Impl final : Clock, sim::ByteSink {
   // The turntable backend on the world's table model, at the world's time (this clock).
   turntable::SimTurntable table;
   procedures::ByteSink* sink = nullptr;
+  std::optional<std::pair<std::chrono::steady_clock::time_point, double>> pace_start;
 };
 
 SimRig::SimRig(const SimOptions& options, const Station& station)
@@ -73,6 +88,7 @@ std::string SimRig::description() const {
   if (o.gyro_arw_dpsh) out << ", gyro ARW " << *o.gyro_arw_dpsh << " deg/sqrt(h)";
   if (o.accel_vrw_ug_rhz) out << ", accelerometer VRW " << *o.accel_vrw_ug_rhz << " ug/sqrt(Hz)";
   if (o.ideal) out << ", ideal sensors";
+  if (o.time_scale > 0) out << ", paced at " << o.time_scale << "x real time";
   if (o.bit_error_rate != 0) out << ", bit error rate " << o.bit_error_rate;
   if (o.frame_drop_rate != 0) out << ", frame drop rate " << o.frame_drop_rate;
   return out.str();

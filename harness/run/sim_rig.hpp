@@ -29,6 +29,9 @@ struct SimOptions {
   double encoder_delay_per_dps_s = 0.0;
   // Random walks (unset: the ICD grade's, sim/world_config.hpp).
   std::optional<double> gyro_arw_dpsh, accel_vrw_ug_rhz;
+  // > 0: the virtual time is paced to the wall clock at this many times real time (a run an
+  // operator can watch on the panel); 0: as fast as the world computes.
+  double time_scale = 0.0;
 };
 
 sim::WorldConfig world_config(const SimOptions& options, const Station& station);

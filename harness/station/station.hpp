@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "turntable/limits.hpp"
 #include "turntable/modbus_config.hpp"
@@ -39,6 +40,13 @@ struct UnitGrade {
   double accel_vrw_ug_rhz = 5.0;  // accelerometer velocity random walk, ug/sqrt(Hz)
 };
 
+// The procedures an operator may choose on this station's panel (`hilt serve`): built-in names or
+// procedure files; `default_name` is preselected and is one of `allowed`.
+struct StationProcedures {
+  std::vector<std::string> allowed = {"acceptance", "ci-acceptance", "characterisation"};
+  std::string default_name = "acceptance";
+};
+
 struct Station {
   std::string id = "sim";
   std::string description;
@@ -48,6 +56,7 @@ struct Station {
   UnitGrade unit_grade;
   Site site;
   turntable::StationLimits limits;
+  StationProcedures procedures;
   // Traceability: where it came from ("<built-in>" for the default), its exact text and sha256.
   std::string source;
   std::string text;
