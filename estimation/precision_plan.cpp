@@ -12,7 +12,7 @@
 namespace hilt::estimation {
 namespace {
 
-constexpr double kMicroG = 9.80665e-6;  // m/s^2
+constexpr double kMicroG = 9.80665e-6;   // m/s^2
 constexpr double kPatternDelayS = 1e-6;  // scale of the non-linearity pattern (any: chi^2 ~ d^2)
 
 double median(std::vector<double> v) {
@@ -68,7 +68,8 @@ std::vector<BlockEvents> split_by_block(const AnalysisResult& a,
     return b;
   };
   if (a.gyro_encoder)
-    for (const InnerEvent& e : a.gyro_encoder->events) blocks[block_of(e.time_s)].events.push_back(e);
+    for (const InnerEvent& e : a.gyro_encoder->events)
+      blocks[block_of(e.time_s)].events.push_back(e);
   if (a.gyro_accel)
     for (const FlipEvent& f : a.gyro_accel->flips) blocks[block_of(f.mid_s)].flips.push_back(f);
   return blocks;
@@ -150,7 +151,8 @@ std::optional<double> min_detectable_nonlinearity_s(const GyroEncoderResult& res
     e.stair_deg = 2 * e.rate_dps * kPatternDelayS * (e.rate_dps - w_lo) / (w_hi - w_lo);
   fit_across_rates(pattern, options);
   if (!pattern.linearity_checked || !(pattern.chi2 > 0)) return std::nullopt;
-  // The chi^2 beyond which `linear` is false, and the non-centrality that exceeds it with the power.
+  // The chi^2 beyond which `linear` is false, and the non-centrality that exceeds it with the
+  // power.
   namespace bm = boost::math;
   const double dof = pattern.dof;
   const double critical = bm::quantile(bm::complement(bm::chi_squared(dof), options.min_p_value));

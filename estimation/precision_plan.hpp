@@ -32,9 +32,9 @@ UnitNoise noise_from_analysis(const AnalysisResult& result, const UnitNoise& fal
 
 struct PrecisionPrediction {
   int blocks = 1;
-  double rig_time_s = 0;                       // of the geometry
-  std::optional<double> dt_ge_stderr_s;        // none: no usable inner event
-  std::optional<double> hysteresis_stderr_deg; // none: h not separable
+  double rig_time_s = 0;                        // of the geometry
+  std::optional<double> dt_ge_stderr_s;         // none: no usable inner event
+  std::optional<double> hysteresis_stderr_deg;  // none: h not separable
   // The smallest change of the apparent delay from the lowest to the highest rate (a stair that
   // does not grow in proportion to the rate) that fails `linear` with `kDetectionPower`
   // probability; none: the linearity is not checked (one rate).

@@ -51,7 +51,8 @@ class AxisTimeline {
     end_deg_ += distance_deg;
   }
   double angle(double t_s) {
-    while (next_ < moves_.size() && moves_[next_].end_s() <= t_s) rest_deg_ = moves_[next_++].to_deg();
+    while (next_ < moves_.size() && moves_[next_].end_s() <= t_s)
+      rest_deg_ = moves_[next_++].to_deg();
     if (next_ < moves_.size() && moves_[next_].t0_s < t_s) return moves_[next_].angle_at(t_s);
     return rest_deg_;
   }

@@ -395,7 +395,8 @@ class Engine {
       else
         set.missing_by_name.emplace_back(
             info.name, m ? "no standard error" : so_far.why_missing(t.measurement));
-      limits.push_back({std::string(info.name), std::nullopt, t.max_stderr, std::nullopt, {}, t.pos});
+      limits.push_back(
+          {std::string(info.name), std::nullopt, t.max_stderr, std::nullopt, {}, t.pos});
     }
     set.add(measurement::kBlocks, blocks);
     return judge_all(set, limits);

@@ -41,7 +41,8 @@ void check_step_order(YamlReader& r, const std::vector<Step>& steps) {
     }
     if (step.type == "verify" && !have_compensate)
       r.problem_at(step.pos, "verify needs a compensate step before it");
-    if (const auto* v = std::get_if<VerifyStep>(&step.params); v && v->scheme.targeted() && captured)
+    if (const auto* v = std::get_if<VerifyStep>(&step.params);
+        v && v->scheme.targeted() && captured)
       r.problem_at(step.pos,
                    "a precision-targeted verify must not follow a scheme no estimate step has "
                    "analysed (its targets are judged on its own capture)");

@@ -61,8 +61,8 @@ inline constexpr MeasurementInfo kDtGeStderr{"dt_ge_stderr_s", "s", false,
                                              "standard error of dt_ge reached (targeted scheme)"};
 inline constexpr MeasurementInfo kDtGaStderr{"dt_ga_stderr_s", "s", false,
                                              "standard error of dt_ga reached (targeted scheme)"};
-inline constexpr MeasurementInfo kHysteresisStderr{
-    "hysteresis_stderr_deg", "deg", false, "standard error of h reached (targeted scheme)"};
+inline constexpr MeasurementInfo kHysteresisStderr{"hysteresis_stderr_deg", "deg", false,
+                                                   "standard error of h reached (targeted scheme)"};
 // The compensate step's data (no limits: what was sent to the unit).
 inline constexpr MeasurementInfo kEncoderDelay{"encoder_delay_s", "s", false,
                                                "encoder delay sent with SET_COMPENSATION"};

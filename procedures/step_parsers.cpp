@@ -51,8 +51,7 @@ const std::array<TargetInfo, 3> kTargets = {{{measurement::kDtGe, {1e-9, 1e-2, "
 
 // target_stderr: {dt_ge_s: 0.5e-6, ...} and max_cycles, which go together; `cycles` does not
 // (a targeted scheme runs one cycle per block).
-void parse_targets(YamlReader& r, const YAML::Node& map, const std::string& path,
-                   SchemeParams& s) {
+void parse_targets(YamlReader& r, const YAML::Node& map, const std::string& path, SchemeParams& s) {
   const YAML::Node targets = r.field(map, "target_stderr", path, Need::kOptional);
   const YAML::Node max = r.field(map, "max_cycles", path, Need::kOptional);
   if (!targets) {
@@ -64,10 +63,12 @@ void parse_targets(YamlReader& r, const YAML::Node& map, const std::string& path
   for (const TargetInfo& t : kTargets) known.emplace_back(t.measurement.name);
   if (!r.mapping(targets, where, known)) return;
   if (targets.IsNull() || targets.size() == 0)
-    r.problem(targets, where + " needs at least one of " + fmt::format("{}", fmt::join(known, ", ")));
+    r.problem(targets,
+              where + " needs at least one of " + fmt::format("{}", fmt::join(known, ", ")));
   for (const TargetInfo& t : kTargets) {
     double value = 0;
-    const YAML::Node node = targets.IsMap() ? targets[std::string(t.measurement.name)] : YAML::Node();
+    const YAML::Node node =
+        targets.IsMap() ? targets[std::string(t.measurement.name)] : YAML::Node();
     if (r.read(targets, t.measurement.name, where, value, t.range))
       s.target_stderr.push_back({std::string(t.measurement.name), value, YamlReader::pos(node)});
   }

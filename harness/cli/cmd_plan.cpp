@@ -23,8 +23,8 @@ namespace hilt::harness {
 namespace {
 
 using procedures::ProcedurePlan;
-using procedures::StepPlan;
 using procedures::StderrTarget;
+using procedures::StepPlan;
 
 struct PlanArgs {
   std::string procedure = "acceptance";
@@ -43,7 +43,8 @@ StderrTarget parse_target(const std::string& text) {
     try {
       std::size_t used = 0;
       t.max_stderr = std::stod(text.substr(eq + 1), &used);
-      if (used == text.size() - eq - 1 && t.max_stderr > 0 && procedures::stderr_measurement(t.measurement))
+      if (used == text.size() - eq - 1 && t.max_stderr > 0 &&
+          procedures::stderr_measurement(t.measurement))
         return t;
     } catch (const std::exception&) {
     }
@@ -94,8 +95,9 @@ nlohmann::json measurements_json(const estimation::PrecisionPrediction& p) {
   return {{"dt_ge_s", {{"stderr_s", optional_json(p.dt_ge_stderr_s)}}},
           {"dt_ga_s", {{"stderr_s", optional_json(p.dt_ga_stderr_s)}}},
           {"hysteresis_deg", {{"stderr_deg", optional_json(p.hysteresis_stderr_deg)}}},
-          {"linear", {{"min_detectable_delay_change_s", optional_json(p.min_nonlinearity_s)},
-                      {"power", estimation::kDetectionPower}}},
+          {"linear",
+           {{"min_detectable_delay_change_s", optional_json(p.min_nonlinearity_s)},
+            {"power", estimation::kDetectionPower}}},
           {"inner_events", p.inner_events},
           {"flips", p.flips}};
 }
@@ -118,10 +120,8 @@ nlohmann::json plan_json(const procedures::Procedure& proc, const Noise& noise,
   }
   j["steps"] = nlohmann::json::array();
   for (const StepPlan& s : plan.steps) {
-    nlohmann::json step = {{"step", s.index + 1},
-                           {"name", s.name},
-                           {"type", s.type},
-                           {"rig_time_s", s.rig_time_s}};
+    nlohmann::json step = {
+        {"step", s.index + 1}, {"name", s.name}, {"type", s.type}, {"rig_time_s", s.rig_time_s}};
     if (s.prediction) {
       step["measurements"] = measurements_json(*s.prediction);
       step["blocks"] = s.prediction->blocks;
@@ -154,18 +154,21 @@ void print_plan(const procedures::Procedure& proc, const Station& station, const
                 const ProcedurePlan& plan, std::ostream& out) {
   out << fmt::format("plan: {} {} ({}) on station {}\n", proc.name, proc.version, proc.source,
                      station.id);
-  out << fmt::format("noise: gyro ARW {:.3g} deg/sqrt(h), accelerometer VRW {:.3g} ug/sqrt(Hz) ({})\n",
-                     noise.values.gyro_arw_dpsh, noise.values.accel_vrw_ug_rhz, noise.source);
+  out << fmt::format(
+      "noise: gyro ARW {:.3g} deg/sqrt(h), accelerometer VRW {:.3g} ug/sqrt(Hz) ({})\n",
+      noise.values.gyro_arw_dpsh, noise.values.accel_vrw_ug_rhz, noise.source);
   for (const std::string& note : noise.notes) out << "  note: " << note << '\n';
   out << '\n';
   std::size_t name_w = 4;
   for (const StepPlan& s : plan.steps) name_w = std::max(name_w, s.name.size());
-  const std::string row = "{:<3} {:<" + std::to_string(name_w) + "}  {:>8}  {:>7}  {:>12}  {:>12}  {:>14}  {:>12}\n";
+  const std::string row =
+      "{:<3} {:<" + std::to_string(name_w) + "}  {:>8}  {:>7}  {:>12}  {:>12}  {:>14}  {:>12}\n";
   out << fmt::format(fmt::runtime(row), "", "step", "rig time", "blocks", "dt_ge stderr",
                      "dt_ga stderr", "h stderr", "non-linearity");
   for (const StepPlan& s : plan.steps) {
     std::string blocks;
-    if (s.prediction && s.targeted) blocks = fmt::format("{}/{}", s.prediction->blocks, s.max_cycles);
+    if (s.prediction && s.targeted)
+      blocks = fmt::format("{}/{}", s.prediction->blocks, s.max_cycles);
     const estimation::PrecisionPrediction none;
     const estimation::PrecisionPrediction& p = s.prediction ? *s.prediction : none;
     out << fmt::format(fmt::runtime(row), s.index + 1, s.name,
@@ -213,9 +216,10 @@ Action setup(CLI::App& sub) {
                  "that reach it for the steps without targets of their own (repeatable)");
   sub.add_flag("--json", args->json, "print the plan as JSON on stdout");
   return [args]() {
-    const Station station = args->station.empty() ? default_sim_station()
-                                                  : load_station(args->station);
-    const procedures::Procedure proc = procedures::resolve_procedure(args->procedure, station.limits);
+    const Station station =
+        args->station.empty() ? default_sim_station() : load_station(args->station);
+    const procedures::Procedure proc =
+        procedures::resolve_procedure(args->procedure, station.limits);
     procedures::PlanOptions options;
     for (const std::string& t : args->targets) options.targets.push_back(parse_target(t));
     const Noise noise = unit_noise(*args, station);

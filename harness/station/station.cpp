@@ -93,7 +93,8 @@ UnitGrade read_unit_grade(YamlReader& r, const YAML::Node& unit) {
   const YAML::Node node = r.field(unit, "grade", "unit", Need::kOptional);
   if (!node || !r.mapping(node, "unit.grade", {"gyro_arw_dpsh", "accel_vrw_ug_rhz"})) return grade;
   r.read(node, "gyro_arw_dpsh", "unit.grade", grade.gyro_arw_dpsh, {1e-7, 10, "deg/sqrt(h)"});
-  r.read(node, "accel_vrw_ug_rhz", "unit.grade", grade.accel_vrw_ug_rhz, {1e-4, 1e4, "ug/sqrt(Hz)"});
+  r.read(node, "accel_vrw_ug_rhz", "unit.grade", grade.accel_vrw_ug_rhz,
+         {1e-4, 1e4, "ug/sqrt(Hz)"});
   return grade;
 }
 

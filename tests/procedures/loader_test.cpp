@@ -35,8 +35,14 @@ TEST(Loader, ShippedFilesValidate) {
   for (const std::string& name : builtin_procedure_names()) {
     SCOPED_TRACE(name);
     const Procedure p = resolve_procedure(name);
-    EXPECT_EQ(p.name, name);
-    EXPECT_EQ(p.version, "1.0");
+    // acceptance-1.0 is the acceptance procedure's version 1.0, kept built in.
+    if (name == "acceptance-1.0") {
+      EXPECT_EQ(p.name, "acceptance");
+      EXPECT_EQ(p.version, "1.0");
+    } else {
+      EXPECT_EQ(p.name, name);
+      EXPECT_EQ(p.version, name == "acceptance" ? "1.1" : "1.0");
+    }
     EXPECT_EQ(p.sha256.size(), 64u);
     EXPECT_FALSE(p.steps.empty());
     // The built-in text is the file in procedures/files/, byte for byte.
@@ -46,8 +52,8 @@ TEST(Loader, ShippedFilesValidate) {
   }
 }
 
-TEST(Loader, AcceptanceHasTheIssueLimits) {
-  const Procedure p = resolve_procedure("acceptance");
+TEST(Loader, Acceptance10HasTheIssueLimits) {
+  const Procedure p = resolve_procedure("acceptance-1.0");
   ASSERT_EQ(p.steps.size(), 7u);
   const auto& scheme = std::get<SchemeStep>(p.steps[2].params).scheme;
   EXPECT_THAT(scheme.inner_rates_dps, ElementsAre(1.0, 6.0, 12.0));
@@ -68,6 +74,51 @@ TEST(Loader, AcceptanceHasTheIssueLimits) {
   EXPECT_DOUBLE_EQ(*verify.limits[3].high, 20e-6);
   EXPECT_EQ(p.steps[2].pos.line, 17);
   EXPECT_EQ(p.steps[2].pos.column, 5);
+}
+
+// Version 1.1: the same steps and limits, the scheme precision-targeted (issue 16).
+TEST(Loader, Acceptance11IsTheTargetedSchemeWithTheSameLimits) {
+  const Procedure p = resolve_procedure("acceptance");
+  const Procedure old = resolve_procedure("acceptance-1.0");
+  ASSERT_EQ(p.steps.size(), old.steps.size());
+  const auto& scheme = std::get<SchemeStep>(p.steps[2].params).scheme;
+  EXPECT_THAT(scheme.inner_rates_dps, ElementsAre(1.0, 6.0, 12.0));
+  ASSERT_TRUE(scheme.targeted());
+  ASSERT_EQ(scheme.target_stderr.size(), 2u);
+  EXPECT_EQ(scheme.target_stderr[0].measurement, "dt_ge_s");
+  EXPECT_DOUBLE_EQ(scheme.target_stderr[0].max_stderr, 0.5e-6);
+  EXPECT_EQ(scheme.target_stderr[1].measurement, "dt_ga_s");
+  EXPECT_DOUBLE_EQ(scheme.target_stderr[1].max_stderr, 4e-6);
+  EXPECT_EQ(scheme.max_cycles, 4);
+  const auto& limits = std::get<EstimateStep>(p.steps[3].params).limits;
+  const auto& old_limits = std::get<EstimateStep>(old.steps[3].params).limits;
+  ASSERT_EQ(limits.size(), old_limits.size());
+  for (std::size_t i = 0; i < limits.size(); ++i) {
+    EXPECT_EQ(limits[i].name, old_limits[i].name);
+    EXPECT_EQ(limits[i].low, old_limits[i].low);
+    EXPECT_EQ(limits[i].high, old_limits[i].high);
+  }
+  EXPECT_EQ(std::get<VerifyStep>(p.steps[5].params).limits.size(),
+            std::get<VerifyStep>(old.steps[5].params).limits.size());
+}
+
+TEST(Loader, TargetedSchemeFieldsAreChecked) {
+  const std::string head = "procedure: t\nversion: 1\nsteps:\n  - scheme:\n";
+  EXPECT_THAT(problems_of(head + "      target_stderr: {dt_ge_s: 1.0e-6}\n"),
+              ElementsAre(HasSubstr("p.yaml:5:7: steps[0] (scheme) needs the field 'max_cycles'")));
+  EXPECT_THAT(problems_of(head + "      max_cycles: 3\n"),
+              ElementsAre(HasSubstr("p.yaml:5:19: steps[0] (scheme).max_cycles goes with "
+                                    "target_stderr")));
+  EXPECT_THAT(problems_of(head + "      target_stderr: {dt_gee_s: 1.0e-6}\n      max_cycles: 3\n"),
+              ElementsAre(HasSubstr("unknown field 'dt_gee_s'")));
+  EXPECT_THAT(problems_of(head + "      target_stderr: {dt_ge_s: 1.0e-6}\n      max_cycles: 3\n"
+                                 "      cycles: 2\n"),
+              ElementsAre(HasSubstr("cycles and target_stderr exclude each other")));
+  EXPECT_THAT(problems_of(head + "      target_stderr: {dt_ga_s: -1}\n      max_cycles: 3\n"),
+              ElementsAre(HasSubstr("target_stderr.dt_ga_s")));
+  EXPECT_THAT(problems_of(head + "      target_stderr: {dt_ga_s: 1.0e-6}\n      max_cycles: 3\n"
+                                 "  - scheme: {inner_rate_dps: 6}\n  - estimate: {}\n"),
+              ElementsAre(HasSubstr("must be the only scheme before its estimate step")));
 }
 
 TEST(Loader, MinimalDefaultsAndNames) {
@@ -212,7 +263,8 @@ TEST(Loader, MissingFileAndUnknownBuiltin) {
     resolve_procedure("acceptanse");
     FAIL();
   } catch (const hilt::InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("built-in: acceptance, characterisation, ci-acceptance"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("built-in: acceptance, acceptance-1.0, characterisation, ci-acceptance"));
   }
 }
 
