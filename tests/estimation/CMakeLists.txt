@@ -1,6 +1,6 @@
 hilt_test(estimation_tests
   SOURCES gravity_test.cpp segmentation_test.cpp gyro_encoder_test.cpp gyro_accel_test.cpp
-          analysis_test.cpp
+          analysis_test.cpp precision_plan_test.cpp
   LIBS hilt::estimation)
 # The issue's accuracy bars on the simulator (label accuracy; HILT_ACCURACY_SEEDS=20 for the full
 # 20-seed suites).
