@@ -48,6 +48,7 @@ def main():
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--grades", default="1,3,10")
     args = ap.parse_args()
+    args.hilt = os.path.abspath(args.hilt)
     print("| grade | version | pass/runs | rig time per unit (median) | dt_ge stderr | "
           "dt_ga stderr | blocks (min..max) |")
     print("|---|---|---|---|---|---|---|")
