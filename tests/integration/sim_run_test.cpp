@@ -131,6 +131,61 @@ TEST_F(SimRunTest, WrongTableZeroInTheStationFailsAtTheAttitudeCheck) {
   EXPECT_THAT(out_.str(), HasSubstr("table_zero_azimuth_deg"));
 }
 
+// A precision-targeted scheme (issue 16) at 6 and 12 deg/s, then the estimate step.
+std::string targeted_procedure(const std::string& targets, int max_cycles) {
+  return "procedure: targeted\nversion: \"1\"\nsteps:\n  - nav_reset: {settle_s: 1}\n"
+         "  - scheme:\n      name: targeted scheme\n      inner_rates_dps: [6, 12]\n"
+         "      target_stderr: " +
+         targets + "\n      max_cycles: " + std::to_string(max_cycles) +
+         "\n  - estimate:\n      limits:\n        - {measurement: dt_ge_s, max_abs: 2.0e-3}\n";
+}
+
+const procedures::StepResult& step_of(const RunOutcome& o, const std::string& type) {
+  for (const procedures::StepResult& s : o.result.steps)
+    if (s.type == type) return s;
+  throw std::runtime_error("no step " + type);
+}
+
+TEST_F(SimRunTest, TargetedSchemeStopsAtTheFirstBlockThatMeetsItsTargets) {
+  const std::filesystem::path file = dir_ / "targeted.yaml";
+  std::ofstream(file) << targeted_procedure("{dt_ge_s: 1.0e-6, dt_ga_s: 10.0e-6}", 3);
+  request_.procedure = file.string();
+  const RunOutcome o = run();
+  EXPECT_EQ(o.exit_code, 0) << out_.str();
+  const procedures::StepResult& scheme = step_of(o, "scheme");
+  EXPECT_EQ(scheme.status, StepStatus::kPassed);
+  EXPECT_THAT(scheme.message, HasSubstr("precision targets met after 1 of at most 3 blocks"));
+  EXPECT_EQ(measurement(o.run, "targeted", "blocks").value, 1.0);
+  const db::Measurement ga = measurement(o.run, "targeted", "dt_ga_stderr_s");
+  EXPECT_EQ(ga.verdict, Verdict::kPass);
+  EXPECT_GT(ga.value, 0.5e-6);
+  EXPECT_LT(ga.value, 10e-6);
+  // The stopping rule read the estimate of the same data the estimate step analyses.
+  const db::Measurement ge = measurement(o.run, "targeted", "dt_ge_stderr_s");
+  const db::Measurement estimated = measurement(o.run, "estimate", "dt_ge_s");
+  ASSERT_TRUE(estimated.std_error);
+  EXPECT_NEAR(*estimated.std_error / ge.value, 1.0, 0.01);
+  EXPECT_NEAR(estimated.value, 3.5e-4, kGeTolS);
+}
+
+TEST_F(SimRunTest, TargetedSchemeRunsToMaxCyclesAndRecordsTheTargetNotMet) {
+  const std::filesystem::path file = dir_ / "targeted.yaml";
+  std::ofstream(file) << targeted_procedure("{dt_ga_s: 0.1e-6}", 2);
+  request_.procedure = file.string();
+  const RunOutcome o = run();
+  EXPECT_EQ(o.exit_code, 1) << out_.str();
+  const procedures::StepResult& scheme = step_of(o, "scheme");
+  EXPECT_EQ(scheme.status, StepStatus::kFailed);
+  EXPECT_THAT(scheme.message,
+              HasSubstr("precision targets NOT met after 2 of at most 2 blocks: dt_ga_stderr_s"));
+  EXPECT_EQ(measurement(o.run, "targeted", "blocks").value, 2.0);
+  const db::Measurement ga = measurement(o.run, "targeted", "dt_ga_stderr_s");
+  EXPECT_EQ(ga.verdict, Verdict::kFail);
+  EXPECT_GT(ga.value, 0.1e-6);
+  db::ResultsStore store = db::ResultsStore::open(dir_ / "hilt.db");
+  EXPECT_EQ(store.run(o.run).summary.status, RunStatus::kFailed);
+}
+
 TEST_F(SimRunTest, InvalidProcedureRecordsNothing) {
   const std::filesystem::path bad = dir_ / "bad.yaml";
   std::ofstream(bad) << "procedure: bad\nversion: 1\nsteps:\n  - scheme: {cycles: 500}\n";
