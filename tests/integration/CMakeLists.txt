@@ -6,3 +6,7 @@ add_dependencies(integration_hilt_sim_run_test hilt)
 # hilt run as a process receiving SIGINT (inherited ignored) and SIGTERM in the middle of a run.
 hilt_test(integration_hilt_run_signal_test SOURCES hilt_run_signal_test.cpp LIBS hilt::db)
 add_dependencies(integration_hilt_run_signal_test hilt)
+# Issue 16: acceptance 1.1 against 1.0 over seeds (label accuracy; HILT_ACCURACY_SEEDS=20 for the
+# issue's 20 seeds).
+hilt_test(integration_acceptance_versions_test SOURCES acceptance_versions_test.cpp LIBS hilt::run
+  LABELS accuracy TIMEOUT 1800)
