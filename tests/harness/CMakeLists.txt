@@ -22,3 +22,6 @@ hilt_test(report_sections_test SOURCES report_sections_test.cpp LIBS hilt::repor
 hilt_test(report_test SOURCES report_test.cpp LIBS hilt::report hilt::db hilt_report_test_support)
 hilt_test(cmd_report_test SOURCES cmd_report_test.cpp LIBS hilt::report hilt::db)
 add_dependencies(cmd_report_test hilt)  # runs the real executable
+# Runs `hilt plan` (and `hilt run` for a capture to take the noise from).
+hilt_test(cmd_plan_test SOURCES cmd_plan_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(cmd_plan_test hilt)
