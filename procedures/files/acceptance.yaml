@@ -1,7 +1,7 @@
 # Production acceptance of a dual-axis RINS, version 1.1: both asynchronies measured at 1, 6 and 12
 # deg/s with the scheme's outer flips, one cycle at every rate at a time until their standard errors
-# reach what the limits need (at most 4 cycles), compensated and verified. About 40 min of rig time
-# for a unit of the ICD grade (version 1.0, built in as acceptance-1.0: 2 h 10 min). See
+# reach what the limits need (at most 4 cycles), compensated and verified. About 38 min of rig time
+# for a unit of the ICD grade (version 1.0, built in as acceptance-1.0: 2 h 8 min). See
 # docs/procedures.md for the rationale.
 procedure: acceptance
 version: "1.1"
