@@ -1,4 +1,4 @@
-# hilt::core: the project error types and small utilities every library shares.
+# hilt::core: what every library shares: errors, Clock, angle wrapping, the site, stop signals, sha256.
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.hpp @ONLY)
 hilt_library(core SOURCES sha256.cpp stop_signals.cpp)
 target_include_directories(hilt_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -1,5 +1,7 @@
 #include "core/stop_signals.hpp"
 
+#include <string.h>  // sigabbrev_np (GNU)
+
 namespace hilt {
 
 namespace {
@@ -11,6 +13,13 @@ extern "C" void hilt_on_stop_signal(int sig) {
   g_signal.compare_exchange_strong(expected, sig);
 }
 }  // namespace
+
+std::string signal_name(int number) {
+  if (const char* abbrev = ::sigabbrev_np(number)) return std::string("SIG") + abbrev;
+  return "signal " + std::to_string(number);
+}
+
+std::string interrupted_by(int number) { return "interrupted by " + signal_name(number); }
 
 ScopedStopSignals::ScopedStopSignals(StopSignalOptions options) {
   g_signal = 0;
@@ -33,5 +42,11 @@ ScopedStopSignals::~ScopedStopSignals() {
 }
 
 const std::atomic<int>& ScopedStopSignals::received() const noexcept { return g_signal; }
+
+void ScopedStopSignals::throw_if_requested() const {
+  if (const int number = signal(); number != 0) throw Interrupted(interrupted_by(number));
+}
+
+void ScopedStopSignals::request(int number) noexcept { hilt_on_stop_signal(number); }
 
 }  // namespace hilt

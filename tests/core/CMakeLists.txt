@@ -1,1 +1,1 @@
-hilt_test(core_tests SOURCES sha256_test.cpp LIBS hilt::core)
+hilt_test(core_tests SOURCES sha256_test.cpp angles_test.cpp stop_signals_test.cpp LIBS hilt::core)
