@@ -26,7 +26,7 @@ void BM_DefaultScheme(benchmark::State& state) {
   double rig_s = 0;
   for (auto _ : state) {
     World world(paper_config());
-    NullSink sink;
+    hilt::rins::NullSink sink;
     world.command(hilt::rins::SetScheme{});  // inner 6 deg/s, 4 cycles, outer 30 deg/s, 180 deg
     world.command(hilt::rins::StartScheme{});
     world.advance_to(world.gimbals().scheme_end_s() + World::kCycleS, sink);

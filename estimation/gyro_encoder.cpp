@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 
+#include "core/angles.hpp"
 #include "estimation/least_squares.hpp"
 #include "rins_io/messages.hpp"
 
@@ -17,12 +18,6 @@ constexpr double kFrameS = 1.0 / rins::kNavRateHz;
 constexpr double kLsbDeg = 360.0 / rins::kEncoderCountsPerRev;
 constexpr int kMaxDense = 12;
 constexpr double kRestCountsPerFrame = 3.0;
-
-double wrap180(double deg) noexcept {
-  double w = std::fmod(deg + 180.0, 360.0);
-  if (w < 0) w += 360.0;
-  return w - 180.0;
-}
 
 // Template of one transition: x(k) = cos(phi_out) * w(t_k), the heading offset per second of
 // dt_ge; constant outside the ramp, so its increments live on the ramp only.
@@ -118,7 +113,7 @@ class RunFitter {
     rel_heading_[0] = 0;
     for (std::size_t k = w0_ + 1; k <= w1_; ++k) {
       rel_heading_[k - w0_] =
-          rel_heading_[k - 1 - w0_] + wrap180(pts_[k].heading_deg - pts_[k - 1].heading_deg);
+          rel_heading_[k - 1 - w0_] + wrap_180(pts_[k].heading_deg - pts_[k - 1].heading_deg);
     }
     for (std::size_t ti : events_) {
       const InnerTransition& tr = seg_.transitions[ti];

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/angles.hpp"
 #include "rins_io/messages.hpp"
 
 namespace hilt::estimation {
@@ -23,12 +24,6 @@ std::int64_t count_delta(std::uint32_t from, std::uint32_t to) noexcept {
 
 double frames_between(const NavPoint& a, const NavPoint& b) noexcept {
   return std::max(1.0, std::round((b.time_s - a.time_s) * rins::kNavRateHz));
-}
-
-double wrap360(double deg) noexcept {
-  double w = std::fmod(deg, 360.0);
-  if (w < 0) w += 360.0;
-  return w;
 }
 
 // Motions of the two axes overlap when they share more than a few samples: back-to-back moves
@@ -192,9 +187,9 @@ Segmentation segment(const CaptureSeries& series, const SegmentationOptions& opt
     move.first = m.first;
     move.last = std::min(m.last, pts.size() - 1);
     move.angle_deg = outer[move.last] - outer[move.first];
-    move.start_deg = wrap360(outer[move.first]);
+    move.start_deg = wrap_360(outer[move.first]);
     move.rate_dps = plateau_rate(pts, outer, move.first, move.last);
-    move.inner_deg = wrap360(inner[move.first]);
+    move.inner_deg = wrap_360(inner[move.first]);
     move.mid = move.first;
     while (move.mid < move.last &&
            std::abs(outer[move.mid] - outer[move.first]) < std::abs(move.angle_deg) / 2) {
@@ -211,7 +206,7 @@ Segmentation segment(const CaptureSeries& series, const SegmentationOptions& opt
     InnerRun run;
     run.first = m.first;
     run.last = m.last;
-    run.outer_deg = wrap360(outer[m.first]);
+    run.outer_deg = wrap_360(outer[m.first]);
     bool outer_moved = false;
     for (const OuterMove& om : seg.outer_moves) {
       if (overlap(om.first, om.last, m.first, m.last)) outer_moved = true;

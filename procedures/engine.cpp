@@ -5,8 +5,13 @@
 #include <cstring>
 #include <sstream>
 
+#include "core/angles.hpp"
+#include "core/stop_signals.hpp"
 #include "procedures/scheme_timing.hpp"
 #include "rins_io/messages.hpp"
+#include "turntable/faults.hpp"
+#include "turntable/in_position.hpp"
+#include "turntable/safe_stop.hpp"
 
 namespace hilt::procedures {
 
@@ -46,43 +51,12 @@ namespace {
 
 using turntable::Axis;
 
-double wrap360(double deg) noexcept {
-  double r = std::fmod(deg, 360.0);
-  if (r < 0) r += 360.0;
-  return r >= 360.0 ? 0.0 : r;
-}
-
-double wrap180(double deg) noexcept {
-  double r = wrap360(deg);
-  return r > 180.0 ? r - 360.0 : r;
-}
-
 std::string format_s(double s) {
   std::ostringstream out;
   out.precision(3);
   out << s << " s";
   return out.str();
 }
-
-// Stops and disables the turntable and sends STOP to the unit; never throws. Runs on every exit
-// path of run_procedure, also when an exception escapes it.
-class SafeStop {
- public:
-  SafeStop(Rig& rig, UnitSession& unit) : rig_(rig), unit_(unit) {}
-  ~SafeStop() { stop(); }
-  void stop() noexcept {
-    if (done_) return;
-    done_ = true;
-    rig_.turntable().stop_all();
-    rig_.turntable().disable();
-    unit_.send_no_wait(rins::Stop{});
-  }
-
- private:
-  Rig& rig_;
-  UnitSession& unit_;
-  bool done_ = false;
-};
 
 class Engine {
  public:
@@ -96,7 +70,10 @@ class Engine {
         unit_(rig, options.command) {}
 
   RunResult run() {
-    SafeStop safe_stop(rig_, unit_);
+    // Stops and disables the turntable and sends STOP to the unit on every exit path of
+    // run_procedure, also when an exception escapes it.
+    turntable::SafeStopGuard safe_stop(rig_.turntable(), "run",
+                                       [this] { unit_.send_no_wait(rins::Stop{}); });
     RunResult result;
     int index = 0;
     bool stop_early = false;
@@ -121,7 +98,7 @@ class Engine {
         step_result.message = e.what();
         result.status = abort ? RunStatus::kAborted : RunStatus::kError;
         result.reason = "step " + std::to_string(index + 1) + " (" + step.name + "): " + e.what();
-        safe_stop.stop();
+        safe_stop.stop_now("run " + std::string(to_string(result.status)));
         close_capture_after_abort(result);
         record_measurements(step_id, step_result);
         recorder_.finish_step(step_id, step_result.status, step_result.message);
@@ -144,7 +121,7 @@ class Engine {
       }
       ++index;
     }
-    safe_stop.stop();
+    safe_stop.stop_now("end of run");
     // A capture left open by a procedure that ends with a scheme is still kept and referenced.
     close_capture_after_abort(result);
     bool failed = false;
@@ -181,13 +158,8 @@ class Engine {
 
   // Abort checks, run at every poll of every wait.
   void poll() {
-    if (options_.stop_signal && options_.stop_signal->load() != 0) {
-      const int sig = options_.stop_signal->load();
-      throw AbortError(std::string("interrupted by ") + (sig == SIGTERM ? "SIGTERM"
-                                                         : sig == SIGINT
-                                                             ? "SIGINT (Ctrl-C)"
-                                                             : "signal " + std::to_string(sig)));
-    }
+    if (options_.stop_signal && options_.stop_signal->load() != 0)
+      throw AbortError(interrupted_by(options_.stop_signal->load()));
     const double now = rig_.clock().now_s();
     if (now - unit_.last_nav_clock_s() > options_.link_timeout_s)
       throw AbortError("unit link lost: no NAV frame for " +
@@ -196,10 +168,7 @@ class Engine {
       throw AbortError("the unit reports a fault (NAV status bit 15)");
     if (now - last_turntable_poll_s_ >= options_.turntable_poll_s) {
       last_turntable_poll_s_ = now;
-      const turntable::TurntableStatus status = rig_.turntable().status();
-      if (status.emergency_stop) throw AbortError("turntable emergency stop is active");
-      if (status.fault)
-        throw AbortError("turntable fault code " + std::to_string(status.fault_code));
+      turntable::check_no_fault(rig_.turntable().status(), "turntable");
     }
     progress_.update(update());
   }
@@ -243,23 +212,20 @@ class Engine {
     }
     // Heading of the body y axis, positive east; the outer axis turns clockwise from the table
     // zero, whose azimuth the station knows. Pitch and roll map to the middle and inner axes.
-    const double outer = wrap360(a.heading_deg - options_.site.table_zero_azimuth_deg);
-    const double middle = wrap360(a.pitch_deg);
-    const double inner = wrap360(a.roll_deg);
+    const double outer = wrap_360(a.heading_deg - options_.site.table_zero_azimuth_deg);
+    const double middle = wrap_360(a.pitch_deg);
+    const double inner = wrap_360(a.roll_deg);
     const std::array<double, 3> target = {outer, middle, inner};
     // One simultaneous move (one execute); every axis is checked against the station's limits
     // before anything is written.
     table.move_axes(target, {a.max_rate_dps, a.max_rate_dps, a.max_rate_dps},
                     {a.accel_dps2, a.accel_dps2, a.accel_dps2});
-    wait_for(
-        [&] {
-          const turntable::TurntableStatus s = table.status();
-          if (!s.all_in_position) return false;
-          for (int k = 0; k < 3; ++k)
-            if (std::abs(wrap180(s.axes[k].position_deg - target[k])) > 0.01) return false;
-          return true;
-        },
-        a.timeout_s, "the turntable in position");
+    turntable::InPositionWait in_position;
+    in_position.poll_s = options_.poll_s;
+    in_position.on_status = [this](const turntable::TurntableStatus&) { poll(); };
+    if (!turntable::wait_in_position(table, rig_.clock(), target, a.timeout_s, in_position))
+      throw AbortError("timed out after " + format_s(a.timeout_s) +
+                       " waiting for the turntable in position");
     wait_rig_s(a.settle_s, "the attitude to settle");
     unit_.start_collecting();
     wait_rig_s(options_.attitude_average_s, "NAV frames for the attitude check");
@@ -277,9 +243,9 @@ class Engine {
     const double roll = std::atan2(roll_sin, roll_cos) * 180 / M_PI;
     pitch /= static_cast<double>(samples.size());
     MeasuredSet set;
-    set.add("heading_error_deg", wrap180(heading - a.heading_deg), "deg");
+    set.add("heading_error_deg", wrap_180(heading - a.heading_deg), "deg");
     set.add("pitch_error_deg", pitch - a.pitch_deg, "deg");
-    set.add("roll_error_deg", wrap180(roll - a.roll_deg), "deg");
+    set.add("roll_error_deg", wrap_180(roll - a.roll_deg), "deg");
     std::vector<Limit> limits;
     for (const char* name : {"heading_error_deg", "pitch_error_deg", "roll_error_deg"})
       limits.push_back({name, -a.tolerance_deg, a.tolerance_deg, std::nullopt, {}, {}});
@@ -288,9 +254,9 @@ class Engine {
         overall(result.measurements) == Verdict::kFail ? StepStatus::kFailed : StepStatus::kPassed;
     if (result.status == StepStatus::kFailed) {
       std::ostringstream msg;
-      msg << "unit reports heading " << wrap360(heading) << ", pitch " << pitch << ", roll " << roll
-          << " deg; requested " << a.heading_deg << ", " << a.pitch_deg << ", " << a.roll_deg
-          << " within " << a.tolerance_deg << " deg";
+      msg << "unit reports heading " << wrap_360(heading) << ", pitch " << pitch << ", roll "
+          << roll << " deg; requested " << a.heading_deg << ", " << a.pitch_deg << ", "
+          << a.roll_deg << " within " << a.tolerance_deg << " deg";
       result.message = msg.str();
     }
   }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/site.hpp"
 #include "procedures/measurements.hpp"
 #include "procedures/procedure.hpp"
 #include "procedures/rig.hpp"
@@ -57,12 +58,6 @@ class Progress {
   virtual void message(const std::string&) {}
 };
 
-// Where the rig stands: NAV_RESET position and the azimuth of the table zero (from the station).
-struct Site {
-  double lat_deg = 40.0, lon_deg = 116.0, height_m = 50.0;
-  double table_zero_azimuth_deg = 0.0;
-};
-
 enum class PromptAnswer { kContinue, kAbort };
 using PromptHandler = std::function<PromptAnswer(const std::string& message)>;
 // Analyses a closed capture file (hilt::estimation in hilt). Frame statistics are added by the
@@ -70,7 +65,7 @@ using PromptHandler = std::function<PromptAnswer(const std::string& message)>;
 using Analyser = std::function<MeasuredSet(const std::filesystem::path& capture)>;
 
 struct EngineOptions {
-  Site site;
+  Site site;  // NAV_RESET position and the table zero's azimuth (from the station)
   std::filesystem::path capture_dir = ".";
   Analyser analyser;
   PromptHandler prompt;  // empty: not interactive, prompts are skipped

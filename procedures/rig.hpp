@@ -10,16 +10,12 @@
 #include <string>
 
 #include "core/clock.hpp"
+#include "rins_io/byte_sink.hpp"
 #include "turntable/turntable.hpp"
 
 namespace hilt::procedures {
 
-// Receives the unit's bytes exactly as they arrive (capture file, stream parser).
-class ByteSink {
- public:
-  virtual ~ByteSink() = default;
-  virtual void on_bytes(std::span<const std::uint8_t> bytes) = 0;
-};
+using ByteSink = rins::ByteSink;  // receives the unit's bytes exactly as they arrive
 
 class Rig {
  public:

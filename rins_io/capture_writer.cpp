@@ -125,7 +125,7 @@ CaptureWriter::~CaptureWriter() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-void CaptureWriter::on_bytes(std::span<const std::uint8_t> bytes, SteadyTime) {
+void CaptureWriter::on_bytes(std::span<const std::uint8_t> bytes) {
   write(bytes);
   tick();
 }

@@ -33,7 +33,7 @@ class CaptureWriter final : public ByteSink {
   CaptureWriter(const CaptureWriter&) = delete;
   CaptureWriter& operator=(const CaptureWriter&) = delete;
 
-  void on_bytes(std::span<const std::uint8_t> bytes, SteadyTime received_at) override;
+  void on_bytes(std::span<const std::uint8_t> bytes) override;
   void write(std::span<const std::uint8_t> bytes);
   // Syncs if the sync interval has passed since the last sync; call it regularly (e.g. after
   // each poll) so that buffered bytes reach the disk even when the link falls silent.

@@ -6,21 +6,17 @@
 #include <cstdint>
 #include <span>
 
+#include "rins_io/byte_sink.hpp"
 #include "rins_io/link.hpp"
 #include "rins_io/stream_parser.hpp"
 
 namespace hilt::rins {
 
-// Sees every received byte, exactly as received, before parsing.
-class ByteSink {
- public:
-  virtual ~ByteSink() = default;
-  virtual void on_bytes(std::span<const std::uint8_t> bytes, SteadyTime received_at) = 0;
-};
-
 class LinkReceiver {
  public:
-  // `frames` is called from inside poll() and must not throw (the parser is noexcept).
+  // `raw` sees every received byte, exactly as received, before parsing (its reception time is
+  // last_received_at()). `frames` is called from inside poll() and must not throw (the parser is
+  // noexcept).
   LinkReceiver(Link& link, FrameHandler& frames, ByteSink* raw = nullptr) noexcept
       : link_(link), raw_(raw), parser_(frames) {}
 

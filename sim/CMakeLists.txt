@@ -1,5 +1,6 @@
 # hilt::sim: the simulated world (site, turntable dynamics, unit gimbals, IMU, encoders, the
-# unit's navigation computer). See docs/simulator.md.
+# unit's navigation computer), the options that describe it (hilt sim, hilt run --sim-...), and the
+# unit's stream server paced to the wall clock. See docs/simulator.md.
 hilt_library(sim SOURCES
   axis_profile.cpp
   turntable_model.cpp
@@ -11,5 +12,9 @@ hilt_library(sim SOURCES
   world_config.cpp
   world.cpp
   capture_program.cpp
+  sim_options.cpp
+  unit_stream_server.cpp
+  paced_world.cpp
 )
-target_link_libraries(hilt_sim PUBLIC hilt::core hilt::rins_io Eigen3::Eigen)
+target_link_libraries(hilt_sim PUBLIC hilt::core hilt::rins_io Eigen3::Eigen
+                      PRIVATE spdlog::spdlog util)

@@ -64,7 +64,7 @@ double CaptureProgram::duration_s() const {
   return t;
 }
 
-CaptureSummary run_capture(World& world, const CaptureProgram& program, ByteSink& sink,
+CaptureSummary run_capture(World& world, const CaptureProgram& program, rins::ByteSink& sink,
                            const std::function<void(double, double)>& progress) {
   program.validate();
   const double total = program.duration_s();
@@ -128,7 +128,7 @@ FileSink::FileSink(const std::filesystem::path& path) : path_(path) {
 
 FileSink::~FileSink() = default;
 
-void FileSink::write(std::span<const std::uint8_t> bytes) {
+void FileSink::on_bytes(std::span<const std::uint8_t> bytes) {
   if (!file_) throw Error("capture file " + path_.string() + " is closed");
   if (std::fwrite(bytes.data(), 1, bytes.size(), file_.get()) != bytes.size()) {
     throw Error("cannot write capture file " + path_.string() + ": " + std::strerror(errno));

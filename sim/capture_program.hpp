@@ -10,7 +10,7 @@
 #include <optional>
 #include <vector>
 
-#include "sim/byte_sink.hpp"
+#include "rins_io/byte_sink.hpp"
 #include "sim/world.hpp"
 
 namespace hilt::sim {
@@ -45,17 +45,17 @@ struct CaptureSummary {
 };
 
 // progress(t_now_s, t_total_s) is called about every 60 s of rig time when given.
-CaptureSummary run_capture(World& world, const CaptureProgram& program, ByteSink& sink,
+CaptureSummary run_capture(World& world, const CaptureProgram& program, rins::ByteSink& sink,
                            const std::function<void(double, double)>& progress = {});
 
 // A capture file: buffered, throws hilt::Error naming the file on any write error.
-class FileSink : public ByteSink {
+class FileSink final : public rins::ByteSink {
  public:
   explicit FileSink(const std::filesystem::path& path);
   ~FileSink() override;
   FileSink(const FileSink&) = delete;
   FileSink& operator=(const FileSink&) = delete;
-  void write(std::span<const std::uint8_t> bytes) override;
+  void on_bytes(std::span<const std::uint8_t> bytes) override;
   void close();  // flushes and closes; throws on error (the destructor does not throw)
   std::uint64_t bytes() const noexcept { return bytes_; }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/angles.hpp"
 #include "sim/rotations.hpp"
 
 namespace hilt::sim {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/angles.hpp"
 #include "sim/rotations.hpp"
 
 namespace hilt::sim {

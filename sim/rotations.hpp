@@ -47,14 +47,4 @@ inline Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   return m;
 }
 
-// Wraps an angle in degrees into [0, 360).
-inline double wrap_360(double deg) noexcept {
-  double w = std::fmod(deg, 360.0);
-  if (w < 0) w += 360.0;
-  if (w >= 360.0) w -= 360.0;
-  return w;
-}
-// Wraps an angle in degrees into [-180, 180).
-inline double wrap_180(double deg) noexcept { return wrap_360(deg + 180.0) - 180.0; }
-
 }  // namespace hilt::sim

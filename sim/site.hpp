@@ -1,8 +1,11 @@
 #pragma once
 // The test site on the WGS-84 ellipsoid: normal gravity (Somigliana with the second-order
 // free-air term), earth rate, radii of curvature. Shared by the true world and the unit's
-// navigation computer, so at rest with ideal sensors they agree to rounding.
+// navigation computer, so at rest with ideal sensors they agree to rounding. Where the site is
+// (hilt::Site) is core's: the station file, the procedures' engine and the world share it.
 #include <Eigen/Core>
+
+#include "core/site.hpp"
 
 namespace hilt::sim {
 
@@ -11,12 +14,6 @@ inline constexpr double kWgs84A = 6378137.0;
 inline constexpr double kWgs84F = 1.0 / 298.257223563;
 inline constexpr double kWgs84E2 = 0.00669437999013;
 inline constexpr double kStandardGravity = 9.80665;  // for ug and ug/sqrt(Hz)
-
-struct Site {
-  double lat_deg = 40.0;
-  double lon_deg = 116.0;
-  double height_m = 50.0;
-};
 
 // WGS-84 normal gravity, m/s^2, at geodetic latitude and ellipsoidal height.
 double normal_gravity_mps2(double lat_rad, double height_m) noexcept;

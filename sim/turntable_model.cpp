@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/angles.hpp"
 #include "core/error.hpp"
 #include "sim/rotations.hpp"
 

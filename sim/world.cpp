@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/angles.hpp"
 #include "rins_io/byte_order.hpp"
 #include "rins_io/codec.hpp"
 #include "sim/rotations.hpp"
@@ -37,7 +38,7 @@ bool finite_all(std::initializer_list<double> values) {
 
 World::World(const WorldConfig& config)
     : config_((config.validate(), config)),
-      table_(config.table_limits, config.table_zero_azimuth_deg),
+      table_(config.table_limits, config.site.table_zero_azimuth_deg),
       motion_(table_, gimbals_, config.site),
       inner_encoder_(config.inner_encoder),
       outer_encoder_(config.outer_encoder),
@@ -157,35 +158,34 @@ double World::compensated_encoder_deg(const std::array<double, 4>& history) cons
   return history[i] + frac * (history[i + 1] - history[i]);
 }
 
-void World::run_cycle() {
-  const double t0 = static_cast<double>(cycles_) * kCycleS;
-  const double t1 = static_cast<double>(cycles_ + 1) * kCycleS;
-
-  // Sensors: the gyro over [t0, t1]; the accelerometer dt_ga earlier.
+// Sensors: the gyro increment over [t0, t1], the accelerometer's dt_ga earlier, with the grade's
+// errors (noise drawn gyro first, then accelerometer: the seed's sequence).
+World::Increments World::sense_imu(double t0, double t1) {
   const double dga = config_.accel_delay_s;
-  Eigen::Vector3d dtheta = motion_.gyro_increment(t0, t1);
-  Eigen::Vector3d dv = motion_.accel_increment(t0 - dga, t1 - dga);
-  dtheta = gyro_scale_.cwiseProduct(dtheta) + gyro_bias_rps_ * kCycleS;
-  dv = accel_scale_.cwiseProduct(dv) + accel_bias_mps2_ * kCycleS;
+  Increments inc{motion_.gyro_increment(t0, t1), motion_.accel_increment(t0 - dga, t1 - dga)};
+  inc.dtheta = gyro_scale_.cwiseProduct(inc.dtheta) + gyro_bias_rps_ * kCycleS;
+  inc.dv = accel_scale_.cwiseProduct(inc.dv) + accel_bias_mps2_ * kCycleS;
   if (gyro_sigma_rad_ > 0) {
-    for (int i = 0; i < 3; ++i) dtheta[i] += gyro_sigma_rad_ * noise_rng_.normal();
+    for (int i = 0; i < 3; ++i) inc.dtheta[i] += gyro_sigma_rad_ * noise_rng_.normal();
   }
   if (accel_sigma_mps_ > 0) {
-    for (int i = 0; i < 3; ++i) dv[i] += accel_sigma_mps_ * noise_rng_.normal();
+    for (int i = 0; i < 3; ++i) inc.dv[i] += accel_sigma_mps_ * noise_rng_.normal();
   }
+  return inc;
+}
 
-  // Encoders: the true angles dt_ge later.
+// Encoders: the true gimbal angles dt_ge after t1; the unwrapped readings join the histories.
+World::EncoderCounts World::read_encoders(double t1) {
   const double te = t1 + config_.encoder_delay_s;
   const ProfileSample inner = gimbals_.inner().at(te);
   const ProfileSample outer = gimbals_.outer().at(te);
-  const std::uint32_t inner_counts = inner_encoder_.read(inner.angle_deg, inner.rate_dps);
-  const std::uint32_t outer_counts = outer_encoder_.read(outer.angle_deg, outer.rate_dps);
-  const double inner_deg = EncoderModel::counts_to_deg(inner_counts);
-  const double outer_deg = EncoderModel::counts_to_deg(outer_counts);
+  const EncoderCounts counts{inner_encoder_.read(inner.angle_deg, inner.rate_dps),
+                             outer_encoder_.read(outer.angle_deg, outer.rate_dps)};
+  const double inner_deg = EncoderModel::counts_to_deg(counts.inner);
+  const double outer_deg = EncoderModel::counts_to_deg(counts.outer);
   if (!have_history_) {
     inner_history_deg_.fill(inner_deg);
     outer_history_deg_.fill(outer_deg);
-    prev_dv_ = dv;
     have_history_ = true;
   }
   for (int i = 3; i > 0; --i) {
@@ -194,15 +194,21 @@ void World::run_cycle() {
   }
   inner_history_deg_[0] = unwrap_near(inner_deg, inner_history_deg_[1]);
   outer_history_deg_[0] = unwrap_near(outer_deg, outer_history_deg_[1]);
+  return counts;
+}
 
-  // Navigation with the unit's compensation: accelerometer advanced, encoders delayed.
-  const Eigen::Vector3d dv_used = dv + (comp_ga_s_ / kCycleS) * (dv - prev_dv_);
-  prev_dv_ = dv;
-  nav_.update(dtheta, dv_used, kCycleS);
+// Navigation with the unit's compensation (accelerometer advanced, encoders delayed); returns the
+// reported body attitude C_b_n.
+Eigen::Matrix3d World::navigate(const Increments& inc) {
+  const Eigen::Vector3d dv_used = inc.dv + (comp_ga_s_ / kCycleS) * (inc.dv - prev_dv_);
+  prev_dv_ = inc.dv;
+  nav_.update(inc.dtheta, dv_used, kCycleS);
   const double phi_in = compensated_encoder_deg(inner_history_deg_) * kDegToRad;
   const double phi_out = compensated_encoder_deg(outer_history_deg_) * kDegToRad;
-  const Eigen::Matrix3d C_b_n = nav_.C_u_n() * sim::C_b_u(phi_in, phi_out);
+  return nav_.C_u_n() * sim::C_b_u(phi_in, phi_out);
+}
 
+void World::fill_nav_frame(const Eigen::Matrix3d& C_b_n, const EncoderCounts& counts, double t1) {
   rins::NavFrame& f = last_nav_;
   f.counter = static_cast<std::uint32_t>(config_.counter_start + cycles_);
   const int step = gimbals_.step(t1);
@@ -218,22 +224,37 @@ void World::run_cycle() {
   f.lat_deg = nav_.lat_rad() * kRadToDeg;
   f.lon_deg = nav_.lon_rad() * kRadToDeg;
   f.height_m = static_cast<float>(nav_.height_m());
-  f.inner_counts = inner_counts;
-  f.outer_counts = outer_counts;
+  f.inner_counts = counts.inner;
+  f.outer_counts = counts.outer;
+}
 
+// The cycle's NAV frame, then its IMU frame (raw increments) when enabled; each may be dropped by
+// the link (drawn NAV first, then IMU: the link seed's sequence).
+void World::send_frames(const Increments& inc) {
   const double drop = config_.link.frame_drop_rate;
   if (drop == 0.0 || link_rng_.uniform() >= drop) {
     const std::size_t start = out_.size();
-    rins::encode(f, out_);
+    rins::encode(last_nav_, out_);
     emit(start);
   }
   if (config_.imu_frames && (drop == 0.0 || link_rng_.uniform() >= drop)) {
+    const Eigen::Vector3d& dt = inc.dtheta;
     const rins::ImuFrame imu{
-        f.counter, {dtheta.x(), dtheta.y(), dtheta.z()}, {dv.x(), dv.y(), dv.z()}};
+        last_nav_.counter, {dt.x(), dt.y(), dt.z()}, {inc.dv.x(), inc.dv.y(), inc.dv.z()}};
     const std::size_t start = out_.size();
     rins::encode(imu, out_);
     emit(start);
   }
+}
+
+void World::run_cycle() {
+  const double t0 = static_cast<double>(cycles_) * kCycleS;
+  const double t1 = static_cast<double>(cycles_ + 1) * kCycleS;
+  const Increments inc = sense_imu(t0, t1);
+  if (!have_history_) prev_dv_ = inc.dv;  // the first cycle has no earlier increment
+  const EncoderCounts counts = read_encoders(t1);
+  fill_nav_frame(navigate(inc), counts, t1);
+  send_frames(inc);
   ++cycles_;
   if (cycles_ % kForgetEveryCycles == 0) {
     table_.forget_before(now() - kKeepHistoryS);
@@ -253,18 +274,18 @@ void World::emit(std::size_t frame_start) {
   bits_to_next_error_ -= bits;
 }
 
-void World::advance_to(double t_s, ByteSink& sink) {
+void World::advance_to(double t_s, rins::ByteSink& sink) {
   // Cycle j runs when its end (j+1)T <= t_s (with a little slack for rounding of t_s).
   const double target_cycles = std::floor(t_s / kCycleS + 1e-9);
   while (static_cast<double>(cycles_) < target_cycles) {
     run_cycle();
     if (out_.size() >= kFlushBytes) {
-      sink.write(out_);
+      sink.on_bytes(out_);
       out_.clear();
     }
   }
   if (!out_.empty()) {
-    sink.write(out_);
+    sink.on_bytes(out_);
     out_.clear();
   }
 }

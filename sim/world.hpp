@@ -19,9 +19,9 @@
 #include <span>
 #include <vector>
 
+#include "rins_io/byte_sink.hpp"
 #include "rins_io/messages.hpp"
 #include "rins_io/stream_parser.hpp"
-#include "sim/byte_sink.hpp"
 #include "sim/gimbal_model.hpp"
 #include "sim/nav_computer.hpp"
 #include "sim/random.hpp"
@@ -41,7 +41,7 @@ class World {
   World& operator=(const World&) = delete;
 
   // Runs every cycle that ends at or before t_s and delivers the bytes (queued ACKs first).
-  void advance_to(double t_s, ByteSink& sink);
+  void advance_to(double t_s, rins::ByteSink& sink);
   // Bytes from the host, in chunks of any size: each complete command frame is executed at now()
   // and its ACK queued for the stream. Frames with a bad CRC are ignored, as the unit would.
   void receive(std::span<const std::uint8_t> bytes);
@@ -73,9 +73,24 @@ class World {
     World& world;
   };
 
+  // The IMU's increments of one cycle, errors included.
+  struct Increments {
+    Eigen::Vector3d dtheta;  // rad
+    Eigen::Vector3d dv;      // m/s
+  };
+  struct EncoderCounts {
+    std::uint32_t inner, outer;
+  };
+
   rins::AckResult execute(std::uint8_t id, std::span<const std::uint8_t> payload);
   void reset_navigation(double lat_rad, double lon_rad, double height_m);
+  // One navigation cycle, in the order below (which fixes the random streams' sequence).
   void run_cycle();
+  Increments sense_imu(double t0, double t1);
+  EncoderCounts read_encoders(double t1);
+  Eigen::Matrix3d navigate(const Increments& inc);
+  void fill_nav_frame(const Eigen::Matrix3d& C_b_n, const EncoderCounts& counts, double t1);
+  void send_frames(const Increments& inc);
   void emit(std::size_t frame_start);  // link faults on the bytes from frame_start on
   double compensated_encoder_deg(const std::array<double, 4>& history) const noexcept;
 

@@ -55,7 +55,7 @@ void WorldConfig::validate() const {
   check_range("encoder_delay_s", encoder_delay_s, -kMaxDelayS, kMaxDelayS);
   check_range("accel_delay_s", accel_delay_s, -kMaxDelayS, kMaxDelayS);
   check_axes("initial_attitude_error_arcsec", initial_attitude_error_arcsec, -36000.0, 36000.0);
-  check_range("table_zero_azimuth_deg", table_zero_azimuth_deg, -360.0, 360.0);
+  check_range("site.table_zero_azimuth_deg", site.table_zero_azimuth_deg, -360.0, 360.0);
   for (int k = 0; k < 3; ++k) {
     const std::string axis = "table_limits[" + std::to_string(k) + "]";
     check_range(axis + ".max_rate_dps", table_limits[k].max_rate_dps, 1e-6, 1e4);

@@ -28,7 +28,7 @@ struct LinkFaults {
 };
 
 struct WorldConfig {
-  Site site;
+  Site site;  // position and the table zero's azimuth
   ImuErrors imu;
   EncoderErrors inner_encoder;
   EncoderErrors outer_encoder;
@@ -42,7 +42,6 @@ struct WorldConfig {
   std::uint64_t seed = 1;
   bool imu_frames = false;          // also emit the optional IMU frame each cycle
   std::uint32_t counter_start = 0;  // cycle counter of the first frame (wraps at 2^32)
-  double table_zero_azimuth_deg = 0.0;
   std::array<AxisLimits, 3> table_limits = TurntableModel::reference_limits();
   LinkFaults link;
 

@@ -1,12 +1,15 @@
 # hilt::turntable: the Turntable interface, register maps (data), the 32-bit word codec, attitude
-# kinematics, station limits, safe stop and the Modbus client (libmodbus). The simulated table and
-# its Modbus server are the separate target in sim/.
+# kinematics, station limits, the one fault check and "move is done" rule, the stop guard and the
+# Modbus client (libmodbus). The simulated table and its Modbus server are the separate target in
+# sim/.
 hilt_library(turntable SOURCES
   register_map.cpp
   word_codec.cpp
   limits.cpp
   modbus_config.cpp
   attitude.cpp
+  faults.cpp
+  in_position.cpp
   safe_stop.cpp
   modbus_turntable.cpp
 )

@@ -1,10 +1,9 @@
 #include "turntable/attitude.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include "turntable/limits.hpp"
 
 namespace hilt::turntable {
 namespace {
@@ -63,14 +62,15 @@ Attitude attitude_for_axes(const AxisAngles& axes, double table_zero_azimuth_deg
   return attitude_from_C_b_n(C_b_n_from_axes(axes, table_zero_azimuth_deg));
 }
 
-void set_attitude(Turntable& table, const Attitude& attitude, double table_zero_azimuth_deg,
-                  const MoveProfile& profile) {
+AxisAngles set_attitude(Turntable& table, const Attitude& attitude, double table_zero_azimuth_deg,
+                        const MoveProfile& profile) {
   const AxisAngles target = axes_for_attitude(attitude, table_zero_azimuth_deg);
   table.move_axes(target, profile.max_rate_dps, profile.accel_dps2);
+  return target;
 }
 
-void set_enu(Turntable& table, double table_zero_azimuth_deg, const MoveProfile& profile) {
-  set_attitude(table, Attitude{}, table_zero_azimuth_deg, profile);
+AxisAngles set_enu(Turntable& table, double table_zero_azimuth_deg, const MoveProfile& profile) {
+  return set_attitude(table, Attitude{}, table_zero_azimuth_deg, profile);
 }
 
 }  // namespace hilt::turntable

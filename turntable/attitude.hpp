@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <array>
 
+#include "core/angles.hpp"
 #include "turntable/turntable.hpp"
 
 namespace hilt::turntable {
@@ -41,11 +42,13 @@ struct MoveProfile {
   std::array<double, kAxisCount> accel_dps2{20, 20, 20};
 };
 
-// Commands the three axes (one simultaneous move) to put the body at `attitude`. Does not wait:
-// follow with Turntable::wait_in_position. Refused by the station limits like any move.
-void set_attitude(Turntable& table, const Attitude& attitude, double table_zero_azimuth_deg,
-                  const MoveProfile& profile = {});
+// Commands the three axes (one simultaneous move) to put the body at `attitude`; returns the axis
+// targets. Does not wait: follow with turntable::wait_in_position (in_position.hpp) on them.
+// Refused by the station limits like any move.
+AxisAngles set_attitude(Turntable& table, const Attitude& attitude, double table_zero_azimuth_deg,
+                        const MoveProfile& profile = {});
 // East-North-Up: heading 0, pitch 0, roll 0.
-void set_enu(Turntable& table, double table_zero_azimuth_deg, const MoveProfile& profile = {});
+AxisAngles set_enu(Turntable& table, double table_zero_azimuth_deg,
+                   const MoveProfile& profile = {});
 
 }  // namespace hilt::turntable

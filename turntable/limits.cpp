@@ -59,16 +59,4 @@ void check_rate(const StationLimits& limits, Axis axis, double rate_dps, double 
   check_accel(lim, axis, accel_dps2, "rate");
 }
 
-double wrap_360(double angle_deg) noexcept {
-  double a = std::fmod(angle_deg, 360.0);
-  if (a < 0) a += 360.0;
-  if (a >= 360.0) a -= 360.0;  // fmod of tiny negatives rounds to 360
-  return a;
-}
-
-double wrap_180(double angle_deg) noexcept {
-  double a = wrap_360(angle_deg + 180.0) - 180.0;
-  return a;
-}
-
 }  // namespace hilt::turntable

@@ -32,9 +32,4 @@ void check_move(const StationLimits& limits, Axis axis, double position_deg, dou
                 double accel_dps2);
 void check_rate(const StationLimits& limits, Axis axis, double rate_dps, double accel_dps2);
 
-// Angle wrapped to [0, 360).
-double wrap_360(double angle_deg) noexcept;
-// Angle wrapped to [-180, 180).
-double wrap_180(double angle_deg) noexcept;
-
 }  // namespace hilt::turntable

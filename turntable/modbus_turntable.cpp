@@ -17,6 +17,8 @@
 #include <thread>
 #include <vector>
 
+#include "core/angles.hpp"
+#include "turntable/faults.hpp"
 #include "turntable/limits.hpp"
 #include "turntable/modbus_handle.hpp"
 #include "turntable/word_codec.hpp"
@@ -25,9 +27,6 @@ namespace hilt::turntable {
 namespace asio = boost::asio;
 
 namespace {
-// An axis counts as arrived when its reading is this close to the commanded target (besides the
-// controller's in-position bit, which may lag a fresh command on some controllers).
-constexpr double kTargetTolDeg = 0.002;
 // Readings a real table cannot give: what a wrong word order or register type produces.
 constexpr double kTinyNonZero = 1e-20;  // no encoder or ramp reads this close to 0
 constexpr double kMaxPlausibleRateDps = 1e5;
@@ -129,6 +128,7 @@ class ModbusTurntable::Impl {
     const StatusBits& b = map.status_bits;
     s.ready = b.ready < 0 || bit(st, b.ready);
     s.fault_code = regs[map.fault_code_address];
+    if (s.fault_code != 0) s.fault_name = fault_name(map, s.fault_code);
     s.fault = b.fault >= 0 ? bit(st, b.fault) : s.fault_code != 0;
     s.emergency_stop = bit(st, b.emergency_stop);
     s.remote_enabled = b.remote_enabled >= 0 ? bit(st, b.remote_enabled) : enabled_.load();
@@ -177,10 +177,13 @@ class ModbusTurntable::Impl {
       if (e.exception_code() == 0) throw;
       std::string why;
       try {
+        TurntableStatus fault;
         std::uint16_t code = 0;
         read_registers("read fault code", options_.map.fault_code_address, 1, &code);
-        if (code != 0)
-          why = fmt::format(" (controller fault {}: {})", code, fault_name(options_.map, code));
+        fault.fault = code != 0;
+        fault.fault_code = code;
+        if (code != 0) fault.fault_name = fault_name(options_.map, code);
+        if (fault.fault) why = "; " + fault_description(fault);
       } catch (const Error&) {
       }
       throw ModbusError(e.what() + why, e.address(), e.errnum(), e.exception_code());
@@ -227,8 +230,6 @@ class ModbusTurntable::Impl {
   std::string description_;
   std::atomic<bool> enabled_{false};
   std::atomic<std::uint64_t> heartbeats_{0};
-  // Commanded position targets (geometric), for the in-position check; NaN in rate mode.
-  std::array<double, kAxisCount> targets_deg_{NAN, NAN, NAN};
 
  private:
   void plan_status_reads() {
@@ -437,23 +438,18 @@ Identity ModbusTurntable::identify() {
 void ModbusTurntable::enable() {
   const TurntableStatus s = impl_->call([this] { return impl_->read_status(); });
   const RegisterMap& map = impl_->options_.map;
-  if (s.emergency_stop)
-    throw Error(
-        fmt::format("enable refused: emergency stop active ({}); release it, then clear "
-                    "the fault",
-                    impl_->description_));
-  if (s.fault)
-    throw Error(
-        fmt::format("enable refused: fault {} ({}) active ({}); clear it once its cause "
-                    "is gone (hilt turntable clear-fault)",
-                    s.fault_code, fault_name(map, s.fault_code), impl_->description_));
+  if (s.emergency_stop || s.fault)
+    throw FaultError(fmt::format("enable refused: {} ({}); {}", fault_description(s),
+                                 impl_->description_,
+                                 s.emergency_stop ? "release it, then clear the fault"
+                                                  : "clear it once its cause is gone (hilt "
+                                                    "turntable clear-fault)"));
   if (!s.ready)
     throw Error(fmt::format("enable refused: controller not ready ({})", impl_->description_));
   impl_->call([this] {
     impl_->write_heartbeat();
     impl_->command("enable", impl_->options_.map.commands.enable);
     impl_->enabled_ = true;
-    impl_->targets_deg_ = {NAN, NAN, NAN};
     impl_->start_heartbeat();
   });
   for (int poll = 0; poll < kEnableConfirmPolls; ++poll) {
@@ -510,7 +506,6 @@ void ModbusTurntable::move_to(Axis axis, double position_deg, double max_rate_dp
   impl_->call([&] {
     impl_->write_move(axis, position_deg, max_rate_dps, accel_dps2);
     impl_->execute();
-    impl_->targets_deg_[static_cast<std::size_t>(axis)] = wrap_360(position_deg);
   });
 }
 
@@ -529,9 +524,6 @@ void ModbusTurntable::move_axes(const std::array<double, kAxisCount>& positions_
       impl_->write_move(static_cast<Axis>(k), positions_deg[i], max_rate_dps[i], accel_dps2[i]);
     }
     impl_->execute();
-    for (int k = 0; k < kAxisCount; ++k)
-      impl_->targets_deg_[static_cast<std::size_t>(k)] =
-          wrap_360(positions_deg[static_cast<std::size_t>(k)]);
   });
 }
 
@@ -543,16 +535,12 @@ void ModbusTurntable::set_rate(Axis axis, double rate_dps, double accel_dps2) {
   impl_->call([&] {
     impl_->write_rate(axis, rate_dps, accel_dps2);
     impl_->execute();
-    impl_->targets_deg_[static_cast<std::size_t>(axis)] = NAN;
   });
 }
 
 void ModbusTurntable::stop_all() noexcept {
   try {
-    impl_->call([this] {
-      impl_->command("stop all", impl_->options_.map.commands.stop_all);
-      for (double& t : impl_->targets_deg_) t = NAN;  // holds where it comes to rest
-    });
+    impl_->call([this] { impl_->command("stop all", impl_->options_.map.commands.stop_all); });
   } catch (const std::exception& e) {
     spdlog::error("turntable: stop all failed: {}", e.what());
   }
@@ -562,37 +550,13 @@ void ModbusTurntable::clear_fault() {
   impl_->call([this] { impl_->command("clear fault", impl_->options_.map.commands.clear_fault); });
   const TurntableStatus s = status();
   if (s.fault)
-    throw Error(fmt::format("clear fault: fault {} ({}) persists: its cause is still present",
-                            s.fault_code, fault_name(impl_->options_.map, s.fault_code)));
+    throw FaultError("clear fault: " + fault_description(s) +
+                     " persists: its cause is still present");
   spdlog::info("turntable: fault cleared ({})", impl_->description_);
 }
 
 TurntableStatus ModbusTurntable::status() {
   return impl_->call([this] { return impl_->read_status(); });
-}
-
-bool ModbusTurntable::wait_in_position(Clock& clock, double timeout_s) {
-  const RegisterMap& map = impl_->options_.map;
-  return wait_until(
-      clock,
-      [&] {
-        const TurntableStatus s = status();
-        if (s.emergency_stop) throw Error("wait in position: emergency stop active");
-        if (s.fault)
-          throw Error(fmt::format("wait in position: controller fault {} ({})", s.fault_code,
-                                  fault_name(map, s.fault_code)));
-        if (!s.all_in_position) return false;
-        const auto targets = impl_->call([this] { return impl_->targets_deg_; });
-        for (int k = 0; k < kAxisCount; ++k) {
-          const double target = targets[static_cast<std::size_t>(k)];
-          if (std::isnan(target)) continue;
-          if (std::abs(wrap_180(s.axes[static_cast<std::size_t>(k)].position_deg - target)) >
-              kTargetTolDeg)
-            return false;
-        }
-        return true;
-      },
-      timeout_s);
 }
 
 const ModbusOptions& ModbusTurntable::options() const noexcept { return impl_->options_; }

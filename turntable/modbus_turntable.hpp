@@ -54,7 +54,6 @@ class ModbusTurntable final : public Turntable {
   void stop_all() noexcept override;
   void clear_fault() override;
   TurntableStatus status() override;
-  bool wait_in_position(Clock& clock, double timeout_s) override;
 
   const ModbusOptions& options() const noexcept;
   bool enabled() const noexcept;

@@ -74,94 +74,121 @@ RegisterMap tt_mb_1_map() {
 
 std::string fault_name(const RegisterMap& map, int code) {
   const auto it = map.fault_names.find(code);
-  if (it != map.fault_names.end()) return it->second;
-  return "fault code " + std::to_string(code);
+  return it != map.fault_names.end() ? it->second : "";
 }
 
 namespace {
+
 struct Span {
   std::string name;
   int first;
   int count;
 };
-}  // namespace
 
-std::string validate(const RegisterMap& map) {
-  std::vector<Span> spans;
-  auto add_single = [&](const std::string& name, int address, bool required) -> std::string {
-    if (address < 0) return required ? name + ": register address required" : "";
-    if (address > 65535) return name + ": register address " + std::to_string(address) + " > 65535";
-    spans.push_back({name, address, 1});
-    return "";
-  };
-  auto add_value = [&](const std::string& name, const ValueRegister& reg) -> std::string {
-    if (reg.address < 0) return name + ": register address required";
+// The map's register spans, and the first problem found with them, in the order checked.
+class AddressCheck {
+ public:
+  void problem(std::string text) {
+    if (first_problem_.empty()) first_problem_ = std::move(text);
+  }
+
+  void single(const std::string& name, int address, bool required) {
+    if (address < 0) {
+      if (required) problem(name + ": register address required");
+      return;
+    }
+    if (address > 65535)
+      return problem(name + ": register address " + std::to_string(address) + " > 65535");
+    spans_.push_back({name, address, 1});
+  }
+
+  void value(const std::string& name, const ValueRegister& reg) {
+    if (reg.address < 0) return problem(name + ": register address required");
     if (reg.address + register_count(reg.type) - 1 > 65535)
-      return name + ": register address " + std::to_string(reg.address) + " out of range";
+      return problem(name + ": register address " + std::to_string(reg.address) + " out of range");
     if (reg.type != RegisterType::kF32 && !(reg.scale > 0 || reg.scale < 0))
-      return name + ": scale must be non-zero";
-    spans.push_back({name, reg.address, register_count(reg.type)});
+      return problem(name + ": scale must be non-zero");
+    spans_.push_back({name, reg.address, register_count(reg.type)});
+  }
+
+  // The first problem, else the first two spans that overlap, else "".
+  std::string result() const {
+    if (!first_problem_.empty()) return first_problem_;
+    for (std::size_t i = 0; i < spans_.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j) {
+        const Span& a = spans_[i];
+        const Span& b = spans_[j];
+        if (a.first < b.first + b.count && b.first < a.first + a.count)
+          return a.name + ": register " + std::to_string(a.first) + " overlaps " + b.name;
+      }
     return "";
-  };
-  std::vector<std::string> errors;
-  auto note = [&](std::string e) {
-    if (!e.empty()) errors.push_back(std::move(e));
-  };
-  note(add_single("registers.status", map.status_address, true));
-  note(add_single("registers.fault_code", map.fault_code_address, true));
-  note(add_single("registers.heartbeat", map.heartbeat_address, true));
-  note(add_single("registers.command", map.command_address, true));
-  note(add_single("registers.axis_count", map.axis_count_address, false));
-  note(add_single("registers.firmware_version", map.firmware_address, false));
+  }
+
+ private:
+  std::vector<Span> spans_;
+  std::string first_problem_;
+};
+
+std::string check_addresses(const RegisterMap& map) {
+  AddressCheck check;
+  check.single("registers.status", map.status_address, true);
+  check.single("registers.fault_code", map.fault_code_address, true);
+  check.single("registers.heartbeat", map.heartbeat_address, true);
+  check.single("registers.command", map.command_address, true);
+  check.single("registers.axis_count", map.axis_count_address, false);
+  check.single("registers.firmware_version", map.firmware_address, false);
   for (int k = 0; k < kAxisCount; ++k) {
     const AxisMap& a = map.axes[static_cast<std::size_t>(k)];
     const std::string p = std::string("axes.") + axis_name(static_cast<Axis>(k)) + ".";
-    if (a.sign != 1 && a.sign != -1) note(p + "sign: must be 1 or -1");
-    note(add_single(p + "mode", a.mode_address, true));
-    note(add_value(p + "target_position", a.target_position));
-    note(add_value(p + "target_rate", a.target_rate));
-    note(add_value(p + "max_rate", a.max_rate));
-    note(add_value(p + "accel", a.accel));
-    note(add_value(p + "actual_position", a.actual_position));
-    note(add_value(p + "actual_rate", a.actual_rate));
-    note(add_single(p + "status", a.status_address, true));
+    if (a.sign != 1 && a.sign != -1) check.problem(p + "sign: must be 1 or -1");
+    check.single(p + "mode", a.mode_address, true);
+    check.value(p + "target_position", a.target_position);
+    check.value(p + "target_rate", a.target_rate);
+    check.value(p + "max_rate", a.max_rate);
+    check.value(p + "accel", a.accel);
+    check.value(p + "actual_position", a.actual_position);
+    check.value(p + "actual_rate", a.actual_rate);
+    check.single(p + "status", a.status_address, true);
   }
-  if (!errors.empty()) return errors.front();
-  for (std::size_t i = 0; i < spans.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j) {
-      const Span& a = spans[i];
-      const Span& b = spans[j];
-      if (a.first < b.first + b.count && b.first < a.first + a.count)
-        return a.name + ": register " + std::to_string(a.first) + " overlaps " + b.name;
-    }
-  auto bit_ok = [](int bit, bool optional) {
-    return (optional && bit == -1) || (bit >= 0 && bit < 16);
-  };
+  return check.result();
+}
+
+using NamedValues = std::vector<std::pair<const char*, int>>;
+
+// Bit numbers 0..15, or -1 where the controller has no such bit.
+std::string check_bits(const NamedValues& bits) {
+  for (const auto& [name, bit] : bits)
+    if (bit != -1 && (bit < 0 || bit >= 16))
+      return std::string(name) + ": bit must be 0..15 (or -1: none)";
+  return "";
+}
+
+std::string check_status_bits(const RegisterMap& map) {
   const StatusBits& s = map.status_bits;
-  const std::vector<std::pair<const char*, int>> status_bits = {
-      {"status_bits.ready", s.ready},
-      {"status_bits.all_in_position", s.all_in_position},
-      {"status_bits.any_moving", s.any_moving},
-      {"status_bits.fault", s.fault},
-      {"status_bits.emergency_stop", s.emergency_stop},
-      {"status_bits.remote_enabled", s.remote_enabled}};
-  for (const auto& [name, bit] : status_bits)
-    if (!bit_ok(bit, true)) return std::string(name) + ": bit must be 0..15 (or -1: none)";
   const AxisStatusBits& x = map.axis_status_bits;
-  const std::vector<std::pair<const char*, int>> axis_bits = {
-      {"axis_status_bits.in_position", x.in_position},
-      {"axis_status_bits.moving", x.moving},
-      {"axis_status_bits.limit", x.limit},
-      {"axis_status_bits.fault", x.fault}};
-  for (const auto& [name, bit] : axis_bits)
-    if (!bit_ok(bit, true)) return std::string(name) + ": bit must be 0..15 (or -1: none)";
-  if (x.in_position < 0) return "axis_status_bits.in_position: required";
+  std::string problem = check_bits({{"status_bits.ready", s.ready},
+                                    {"status_bits.all_in_position", s.all_in_position},
+                                    {"status_bits.any_moving", s.any_moving},
+                                    {"status_bits.fault", s.fault},
+                                    {"status_bits.emergency_stop", s.emergency_stop},
+                                    {"status_bits.remote_enabled", s.remote_enabled}});
+  if (problem.empty())
+    problem = check_bits({{"axis_status_bits.in_position", x.in_position},
+                          {"axis_status_bits.moving", x.moving},
+                          {"axis_status_bits.limit", x.limit},
+                          {"axis_status_bits.fault", x.fault}});
+  if (problem.empty() && x.in_position < 0) problem = "axis_status_bits.in_position: required";
+  return problem;
+}
+
+// Command codes 0..65535, all different; position and rate modes different.
+std::string check_codes(const RegisterMap& map) {
   const CommandCodes& c = map.commands;
-  const std::vector<std::pair<const char*, int>> codes = {{"commands.enable", c.enable},
-                                                          {"commands.disable", c.disable},
-                                                          {"commands.stop_all", c.stop_all},
-                                                          {"commands.clear_fault", c.clear_fault},
-                                                          {"commands.execute", c.execute}};
+  const NamedValues codes = {{"commands.enable", c.enable},
+                             {"commands.disable", c.disable},
+                             {"commands.stop_all", c.stop_all},
+                             {"commands.clear_fault", c.clear_fault},
+                             {"commands.execute", c.execute}};
   std::set<int> seen;
   for (const auto& [name, code] : codes) {
     if (code < 0 || code > 65535) return std::string(name) + ": command code must be 0..65535";
@@ -169,6 +196,14 @@ std::string validate(const RegisterMap& map) {
       return std::string(name) + ": command code " + std::to_string(code) + " used twice";
   }
   if (map.modes.position == map.modes.rate) return "modes: position and rate codes must differ";
+  return "";
+}
+
+}  // namespace
+
+std::string validate(const RegisterMap& map) {
+  for (auto* check : {check_addresses, check_status_bits, check_codes})
+    if (std::string problem = check(map); !problem.empty()) return problem;
   if (!(map.heartbeat_period_s > 0 && map.heartbeat_period_s <= 0.2))
     return "heartbeat_period_ms: must be in (0, 200] ms";
   return "";

@@ -104,7 +104,7 @@ RegisterMap tt_mb_1_map();
 std::string validate(const RegisterMap& map);
 
 const char* axis_name(Axis axis) noexcept;  // "outer", "middle", "inner"
-// The map's text for a fault code ("watchdog expired"), or "fault code N".
+// The map's text for a fault code ("watchdog expired"), "" when the map does not name it.
 std::string fault_name(const RegisterMap& map, int code);
 
 }  // namespace hilt::turntable

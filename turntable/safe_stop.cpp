@@ -2,18 +2,15 @@
 
 #include <spdlog/spdlog.h>
 
-#include <boost/asio/io_context.hpp>
-#include <boost/asio/signal_set.hpp>
-#include <csignal>
-#include <cstring>
 #include <exception>
-#include <thread>
 
 namespace hilt::turntable {
 
-SafeStopGuard::SafeStopGuard(Turntable& table, std::string context) noexcept
+SafeStopGuard::SafeStopGuard(Turntable& table, std::string context,
+                             std::function<void()> also_stop) noexcept
     : table_(table),
       context_(std::move(context)),
+      also_stop_(std::move(also_stop)),
       exceptions_at_start_(std::uncaught_exceptions()) {}
 
 SafeStopGuard::~SafeStopGuard() {
@@ -32,6 +29,15 @@ void SafeStopGuard::stop_now(const std::string& reason) noexcept {
   }
   table_.stop_all();
   table_.disable();
+  if (!also_stop_) return;
+  try {
+    also_stop_();
+  } catch (const std::exception& e) {
+    try {
+      spdlog::error("safe stop ({}): {}", reason, e.what());
+    } catch (...) {
+    }
+  }
 }
 
 void SafeStopGuard::release() noexcept {
@@ -41,67 +47,6 @@ void SafeStopGuard::release() noexcept {
     spdlog::warn("turntable: left as it is at the end of {} (released)", context_);
   } catch (...) {
   }
-}
-
-std::string signal_name(int number) {
-  switch (number) {
-    case SIGINT:
-      return "SIGINT";
-    case SIGTERM:
-      return "SIGTERM";
-    default:
-      return strsignal(number);
-  }
-}
-
-class StopSignals::Impl {
- public:
-  explicit Impl(std::function<void(int)> on_signal)
-      : on_signal_(std::move(on_signal)), signals_(io_, SIGINT, SIGTERM) {
-    wait();
-    thread_ = std::thread([this] { io_.run(); });
-  }
-  ~Impl() {
-    io_.stop();
-    thread_.join();
-  }
-  void wait() {
-    signals_.async_wait([this](const boost::system::error_code& ec, int number) {
-      if (ec) return;
-      request(number);
-      wait();  // a second signal is logged again, the stop is already under way
-    });
-  }
-  void request(int number) noexcept {
-    const bool first = signal_.exchange(number) == 0;
-    try {
-      spdlog::warn("{} received: stopping the turntable{}", signal_name(number),
-                   first ? "" : " (again)");
-      if (on_signal_) on_signal_(number);
-    } catch (const std::exception& e) {
-      spdlog::error("stop on signal: {}", e.what());
-    }
-  }
-  std::atomic<int> signal_{0};
-
- private:
-  std::function<void(int)> on_signal_;
-  boost::asio::io_context io_;
-  boost::asio::signal_set signals_;
-  std::thread thread_;
-};
-
-StopSignals::StopSignals(std::function<void(int)> on_signal)
-    : impl_(std::make_unique<Impl>(std::move(on_signal))) {}
-StopSignals::~StopSignals() = default;
-bool StopSignals::requested() const noexcept { return impl_->signal_ != 0; }
-int StopSignals::signal_number() const noexcept { return impl_->signal_; }
-void StopSignals::request(int signal_number) noexcept { impl_->request(signal_number); }
-void StopSignals::throw_if_requested() const {
-  if (const int n = impl_->signal_; n != 0)
-    throw Interrupted(std::string("interrupted by ") + (n == SIGINT    ? "SIGINT"
-                                                        : n == SIGTERM ? "SIGTERM"
-                                                                       : strsignal(n)));
 }
 
 }  // namespace hilt::turntable

@@ -6,8 +6,6 @@
 #include <array>
 #include <string>
 
-#include "core/clock.hpp"
-
 namespace hilt::turntable {
 
 enum class Axis : int { kOuter = 0, kMiddle = 1, kInner = 2 };  // azimuth, pitch, roll
@@ -29,7 +27,8 @@ struct TurntableStatus {
   bool fault = false;
   bool emergency_stop = false;
   bool remote_enabled = false;
-  int fault_code = 0;  // TT-MB-1 fault codes (0 none, 1 following error, ..., 7 watchdog)
+  int fault_code = 0;      // TT-MB-1 fault codes (0 none, 1 following error, ..., 7 watchdog)
+  std::string fault_name;  // the register map's text for fault_code ("" for none or unknown)
   std::array<AxisStatus, kAxisCount> axes{};
 };
 
@@ -61,10 +60,8 @@ class Turntable {
   virtual void stop_all() noexcept = 0;
   // Clears a latched fault (e.g. the watchdog's) once its cause is gone.
   virtual void clear_fault() = 0;
+  // To wait for a move, use turntable::wait_in_position (in_position.hpp): the one rule.
   virtual TurntableStatus status() = 0;
-  // Waits (in rig time of `clock`) until every axis is in position; false on timeout. Throws
-  // hilt::Error when the table reports a fault or an emergency stop while waiting.
-  virtual bool wait_in_position(Clock& clock, double timeout_s) = 0;
 };
 
 }  // namespace hilt::turntable

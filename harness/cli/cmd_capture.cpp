@@ -91,7 +91,7 @@ int run(const CaptureOptions& options) {
   constexpr std::chrono::milliseconds kPoll{100};  // bounds the reaction time to Ctrl-C
   while (true) {
     if (signals.signal() != 0) {
-      end_reason = signals.signal() == SIGINT ? "interrupted (SIGINT)" : "terminated (SIGTERM)";
+      end_reason = interrupted_by(signals.signal());
       break;
     }
     const auto now = Clock::now();

@@ -11,6 +11,34 @@
 namespace hilt::harness {
 namespace {
 
+// The in-process simulated rig's unit: the same sim::SimOptions as `hilt sim` (its site is the
+// station's).
+void add_sim_options(CLI::App& sub, sim::SimOptions& sim) {
+  sub.add_option("--sim-encoder-delay", sim.encoder_delay_s,
+                 "simulated unit: gyro-encoder asynchrony dt_ge, s (default 3.5e-4)")
+      ->check(CLI::Range(-0.01, 0.01));
+  sub.add_option("--sim-accel-delay", sim.accel_delay_s,
+                 "simulated unit: gyro-accelerometer asynchrony dt_ga, s (default 5.2e-4)")
+      ->check(CLI::Range(-0.01, 0.01));
+  sub.add_option("--sim-hysteresis", sim.hysteresis_deg,
+                 "simulated unit: inner encoder hysteresis (forward minus backward), deg");
+  sub.add_option("--sim-encoder-harmonic", sim.encoder_harmonic,
+                 "simulated unit: inner encoder first-harmonic error DEG[,PHASE_DEG]")
+      ->delimiter(',')
+      ->expected(1, 2);
+  sub.add_option("--sim-seed", sim.seed, "simulated unit: noise seed (default 1)");
+  sub.add_flag("--sim-ideal", sim.ideal,
+               "simulated unit: every sensor error off (only the delays and quantisation)");
+  sub.add_option("--sim-bit-error-rate", sim.bit_error_rate, "simulated link: bit error rate")
+      ->check(CLI::Range(0.0, 1e-2));
+  sub.add_option("--sim-frame-drop-rate", sim.frame_drop_rate,
+                 "simulated link: fraction of NAV frames dropped")
+      ->check(CLI::Range(0.0, 0.5));
+  sub.add_option("--sim-table-zero-error", sim.table_zero_error_deg,
+                 "simulated rig: the table zero's true azimuth minus the station's, deg (to "
+                 "rehearse a wrong station file)");
+}
+
 Action setup(CLI::App& sub) {
   auto request = std::make_shared<run::RunRequest>();
   auto unit = std::make_shared<std::string>();
@@ -18,7 +46,6 @@ Action setup(CLI::App& sub) {
   auto db = std::make_shared<std::string>();
   auto station = std::make_shared<std::string>();
   auto yes = std::make_shared<bool>(false);
-  auto harmonic = std::make_shared<std::vector<double>>();
 
   sub.add_option("procedure", request->procedure,
                  "procedure file, or a built-in: acceptance (default), characterisation, "
@@ -35,30 +62,7 @@ Action setup(CLI::App& sub) {
   sub.add_flag("--yes,--non-interactive", *yes,
                "do not ask the procedure's operator prompts (skipped; also when stdin is not a "
                "terminal)");
-  run::SimOptions& sim = request->sim;
-  sub.add_option("--sim-encoder-delay", sim.encoder_delay_s,
-                 "simulated unit: gyro-encoder asynchrony dt_ge, s (default 3.5e-4)")
-      ->check(CLI::Range(-0.01, 0.01));
-  sub.add_option("--sim-accel-delay", sim.accel_delay_s,
-                 "simulated unit: gyro-accelerometer asynchrony dt_ga, s (default 5.2e-4)")
-      ->check(CLI::Range(-0.01, 0.01));
-  sub.add_option("--sim-hysteresis", sim.hysteresis_deg,
-                 "simulated unit: inner encoder hysteresis (forward minus backward), deg");
-  sub.add_option("--sim-encoder-harmonic", *harmonic,
-                 "simulated unit: inner encoder first-harmonic error DEG[,PHASE_DEG]")
-      ->delimiter(',')
-      ->expected(1, 2);
-  sub.add_option("--sim-seed", sim.seed, "simulated unit: noise seed (default 1)");
-  sub.add_flag("--sim-ideal", sim.ideal,
-               "simulated unit: every sensor error off (only the delays and quantisation)");
-  sub.add_option("--sim-bit-error-rate", sim.bit_error_rate, "simulated link: bit error rate")
-      ->check(CLI::Range(0.0, 1e-2));
-  sub.add_option("--sim-frame-drop-rate", sim.frame_drop_rate,
-                 "simulated link: fraction of NAV frames dropped")
-      ->check(CLI::Range(0.0, 0.5));
-  sub.add_option("--sim-table-zero-error", sim.table_zero_error_deg,
-                 "simulated rig: the table zero's true azimuth minus the station's, deg (to "
-                 "rehearse a wrong station file)");
+  add_sim_options(sub, request->sim);
 
   return [=]() {
     run::RunRequest r = *request;
@@ -66,10 +70,6 @@ Action setup(CLI::App& sub) {
     if (!unit->empty()) r.unit_serial = *unit;
     if (!operator_name->empty()) r.operator_name = *operator_name;
     if (!db->empty()) r.db_path = *db;
-    if (!harmonic->empty()) {
-      r.sim.harmonic_deg = (*harmonic)[0];
-      if (harmonic->size() > 1) r.sim.harmonic_phase_deg = (*harmonic)[1];
-    }
     r.interactive = !*yes && ::isatty(STDIN_FILENO) && ::isatty(STDERR_FILENO);
     r.terminal_progress = ::isatty(STDERR_FILENO);
     r.report_writer = [](db::ResultsStore& store, db::RunId run, const std::filesystem::path& dir) {

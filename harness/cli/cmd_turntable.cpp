@@ -3,40 +3,43 @@
 // otherwise) goes to stderr; `status` prints to stdout (--json for scripts).
 //
 // Exit paths: every command that enables stops all axes and disables remote control when it ends,
-// on an error, an exception or Ctrl-C/SIGTERM (SafeStopGuard + StopSignals). `enu` and `move` end
-// at rest at the target with remote control disabled; with --hold they keep holding it under
-// remote control (heartbeat running) until Ctrl-C or --duration. `enable` and `rate` run until
-// Ctrl-C or --duration. `stop` stops and disables; `status` changes nothing.
+// on an error, an exception or Ctrl-C/SIGTERM (SafeStopGuard + ScopedStopSignals, polled every
+// 0.1 s). `enu` and `move` end at rest at the target (turntable::wait_in_position, the one rule)
+// with remote control disabled; with --hold they keep holding it under remote control (heartbeat
+// running) until Ctrl-C or --duration. `enable` and `rate` run until Ctrl-C or --duration. `stop`
+// stops and disables; `status` changes nothing.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <optional>
 
+#include "core/angles.hpp"
 #include "core/clock.hpp"
 #include "core/error.hpp"
+#include "core/stop_signals.hpp"
 #include "harness/cli/command.hpp"
+#include "harness/run/station_turntable.hpp"
 #include "harness/station/station.hpp"
 #include "turntable/attitude.hpp"
+#include "turntable/faults.hpp"
+#include "turntable/in_position.hpp"
 #include "turntable/limits.hpp"
-#include "turntable/modbus_turntable.hpp"
 #include "turntable/register_map.hpp"
 #include "turntable/safe_stop.hpp"
-#include "turntable/sim/sim_turntable.hpp"
 
 namespace hilt::harness {
 namespace {
 
 using turntable::Axis;
+using turntable::AxisTargets;
 using turntable::TurntableStatus;
 
-constexpr double kPollS = 0.1;
+constexpr double kPollS = 0.1;  // status reads; also bounds the reaction to Ctrl-C
 constexpr double kPlainLineEveryS = 1.0;
 
 struct Options {
@@ -59,22 +62,23 @@ Axis parse_axis(const std::string& name) {
   throw InputError("unknown axis '" + name + "' (expected outer, middle, inner or 0, 1, 2)");
 }
 
-std::string status_line(const TurntableStatus& s, const turntable::RegisterMap& map) {
+const char* axis_state(const turntable::AxisStatus& a) {
+  if (a.fault) return "FLT";
+  if (a.in_position) return "POS";
+  return a.moving ? "MOV" : "---";
+}
+
+std::string status_line(const TurntableStatus& s) {
   std::string line;
   for (int k = 0; k < turntable::kAxisCount; ++k) {
     const auto& a = s.axes[static_cast<std::size_t>(k)];
     line += fmt::format("{} {:9.4f}° {:+8.3f}°/s {} | ", turntable::axis_name(static_cast<Axis>(k)),
-                        a.position_deg, a.rate_dps,
-                        a.fault         ? "FLT"
-                        : a.in_position ? "POS"
-                        : a.moving      ? "MOV"
-                                        : "---");
+                        a.position_deg, a.rate_dps, axis_state(a));
   }
   line += s.remote_enabled ? "enabled" : "disabled";
   if (!s.ready) line += " NOT-READY";
-  if (s.emergency_stop) line += " E-STOP";
-  if (s.fault)
-    line += fmt::format(" FAULT {} ({})", s.fault_code, turntable::fault_name(map, s.fault_code));
+  if (const std::string fault = turntable::fault_description(s); !fault.empty())
+    line += ", " + fault;
   return line;
 }
 
@@ -103,13 +107,12 @@ nlohmann::json status_json(const TurntableStatus& s) {
 // The live status line: rewritten in place on a terminal, a plain line a second otherwise.
 class StatusPrinter {
  public:
-  explicit StatusPrinter(const turntable::RegisterMap& map)
-      : map_(map), tty_(isatty(STDERR_FILENO) != 0) {}
+  StatusPrinter() : tty_(isatty(STDERR_FILENO) != 0) {}
   ~StatusPrinter() {
     if (tty_ && printed_) std::fputs("\n", stderr);
   }
   void show(const TurntableStatus& s, double now_s) {
-    const std::string line = status_line(s, map_);
+    const std::string line = status_line(s);
     if (tty_) {
       std::fprintf(stderr, "\r%s\x1b[K", line.c_str());
       printed_ = true;
@@ -121,165 +124,171 @@ class StatusPrinter {
   }
 
  private:
-  const turntable::RegisterMap& map_;
   bool tty_;
   bool printed_ = false;
   double last_s_ = -1e9;
 };
 
-struct Rig {
+std::unique_ptr<turntable::Turntable> connected(std::unique_ptr<turntable::Turntable> table,
+                                                const Station& station) {
+  table->connect();
+  const turntable::Identity id = table->identify();
+  spdlog::info("station {}: {} ({} axes, firmware {:#06x})", station.id, id.description,
+               id.axis_count, id.firmware_version);
+  return table;
+}
+
+// The station's table for one command, connected; Ctrl-C and SIGTERM are recorded from then on
+// (while connecting they still end the process at once: nothing is enabled yet).
+struct Session {
+  explicit Session(const Options& o)
+      : station(o.station_file.empty() ? default_sim_station() : load_station(o.station_file)),
+        table(connected(run::make_turntable(station, clock), station)) {}
+
   Station station;
-  turntable::RegisterMap map = turntable::tt_mb_1_map();
   SteadyClock clock;
   std::unique_ptr<turntable::Turntable> table;
-  bool thread_safe_stop = false;  // the Modbus backend may be stopped from the signal thread
+  ScopedStopSignals signals;
 };
 
-Rig open_rig(const Options& o) {
-  Rig rig;
-  rig.station = o.station_file.empty() ? default_sim_station() : load_station(o.station_file);
-  if (rig.station.turntable.kind == TurntableKind::kSimulated) {
-    rig.table = std::make_unique<turntable::SimTurntable>(rig.clock, rig.station.limits,
-                                                          rig.station.site.table_zero_azimuth_deg);
-  } else {
-    const turntable::ModbusOptions mo = modbus_options(rig.station);
-    rig.map = mo.map;
-    rig.table = std::make_unique<turntable::ModbusTurntable>(mo);
-    rig.thread_safe_stop = true;
-  }
-  rig.table->connect();
-  const turntable::Identity id = rig.table->identify();
-  spdlog::info("station {}: {} ({} axes, firmware {:#06x})", rig.station.id, id.description,
-               id.axis_count, id.firmware_version);
-  return rig;
-}
-
-// Shows the live status until `done` (or the duration, or a signal); returns false on a signal.
-template <class Done>
-bool watch(Rig& rig, turntable::StopSignals& signals, double duration_s, Done done,
-           bool fail_on_fault = true) {
-  StatusPrinter printer(rig.map);
-  const double start = rig.clock.now_s();
+// Shows the live status for `duration_s` (0: until a signal); false when a signal ended it. A
+// fault or an emergency stop throws unless `during` is empty.
+bool watch(Session& s, double duration_s, const std::string& during) {
+  StatusPrinter printer;
+  const double start = s.clock.now_s();
   while (true) {
-    const TurntableStatus s = rig.table->status();
-    const double now = rig.clock.now_s();
-    printer.show(s, now);
-    if (signals.requested()) return false;
-    if (fail_on_fault && s.emergency_stop) throw Error("emergency stop active");
-    if (fail_on_fault && s.fault)
-      throw Error(fmt::format("controller fault {} ({})", s.fault_code,
-                              turntable::fault_name(rig.map, s.fault_code)));
-    if (done(s)) return true;
+    const TurntableStatus status = s.table->status();
+    const double now = s.clock.now_s();
+    printer.show(status, now);
+    if (s.signals.requested()) return false;
+    if (!during.empty()) turntable::check_no_fault(status, during);
     if (duration_s > 0 && now - start >= duration_s) return true;
-    rig.clock.sleep_for(kPollS);
+    s.clock.sleep_for(kPollS);
   }
 }
 
-int run(const std::string& command, const Options& o) {
-  if (command == "move" || command == "rate") parse_axis(o.axis);  // bad input before any I/O
-  Rig rig = open_rig(o);
-  turntable::Turntable& table = *rig.table;
-  turntable::StopSignals signals([&rig](int) {
-    if (rig.thread_safe_stop) rig.table->stop_all();
-  });
+// Keeps the table as it is under remote control until --duration or a signal; a signal ends it
+// normally (exit 0), after the safe stop has said why.
+int hold(Session& s, turntable::SafeStopGuard& guard, const std::string& command,
+         double duration_s) {
+  if (!watch(s, duration_s, command)) guard.stop_now(signal_name(s.signals.signal()));
+  return kExitOk;
+}
 
-  if (command == "status") {
-    if (o.watch) {
-      watch(
-          rig, signals, o.duration_s, [](const TurntableStatus&) { return false; }, false);
-      return kExitOk;
-    }
-    const TurntableStatus s = table.status();
-    if (o.json)
-      std::cout << status_json(s).dump(2) << '\n';
-    else
-      std::cout << status_line(s, rig.map) << '\n';
+int print_status(Session& s, const Options& o) {
+  if (o.watch) {
+    watch(s, o.duration_s, "");
     return kExitOk;
   }
-  if (command == "stop") {
-    table.stop_all();
-    table.disable();
-    std::cout << status_line(table.status(), rig.map) << '\n';
-    return kExitOk;
-  }
-  if (command == "clear-fault") {
-    table.clear_fault();
-    std::cout << status_line(table.status(), rig.map) << '\n';
-    return kExitOk;
-  }
+  const TurntableStatus status = s.table->status();
+  std::cout << (o.json ? status_json(status).dump(2) : status_line(status)) << '\n';
+  return kExitOk;
+}
 
-  // Station limits before a single register is written (enable included).
-  const turntable::StationLimits& limits = rig.station.limits;
+int stop_and_disable(Session& s) {
+  s.table->stop_all();
+  s.table->disable();
+  std::cout << status_line(s.table->status()) << '\n';
+  return kExitOk;
+}
+
+int clear_fault(Session& s) {
+  s.table->clear_fault();
+  std::cout << status_line(s.table->status()) << '\n';
+  return kExitOk;
+}
+
+// The station's limits before a single register is written (enable included).
+void check_limits_first(const std::string& command, const Options& o,
+                        const turntable::StationLimits& limits) {
   if (command == "move")
     turntable::check_move(limits, parse_axis(o.axis), o.value, o.rate_dps, o.accel_dps2);
   if (command == "enu")
     for (int k = 0; k < turntable::kAxisCount; ++k)
       turntable::check_move(limits, static_cast<Axis>(k), 0, o.rate_dps, o.accel_dps2);
   if (command == "rate") turntable::check_rate(limits, parse_axis(o.axis), o.value, o.accel_dps2);
+}
 
-  turntable::SafeStopGuard guard(table, "hilt turntable " + command);
-  auto never = [](const TurntableStatus&) { return false; };
-  // A signal ends enable/rate/--hold normally (exit 0), after the safe stop says why.
-  auto ended_by = [&](bool finished) {
-    if (!finished) guard.stop_now(turntable::signal_name(signals.signal_number()));
-  };
-  if (command == "enable") {
-    table.enable();
-    ended_by(watch(rig, signals, o.duration_s, never));
-    return kExitOk;
-  }
-  if (command == "rate") {
-    const Axis axis = parse_axis(o.axis);
-    table.enable();
-    table.set_rate(axis, o.value, o.accel_dps2);
-    ended_by(watch(rig, signals, o.duration_s, never));
-    return kExitOk;
-  }
-  if (command == "enu" || command == "move") {
-    const TurntableStatus before = table.status();
-    std::array<double, 3> targets{};
+int enable_and_hold(Session& s, const Options& o) {
+  turntable::SafeStopGuard guard(*s.table, "hilt turntable enable");
+  s.table->enable();
+  return hold(s, guard, "enable", o.duration_s);
+}
+
+int run_at_rate(Session& s, const Options& o) {
+  turntable::SafeStopGuard guard(*s.table, "hilt turntable rate");
+  s.table->enable();
+  s.table->set_rate(parse_axis(o.axis), o.value, o.accel_dps2);
+  return hold(s, guard, "rate", o.duration_s);
+}
+
+// Commands the move (enabled already); returns its targets, the axes it does not move at rest.
+AxisTargets command_move(Session& s, const std::string& command, const Options& o) {
+  if (command == "enu") {
     turntable::MoveProfile profile;
     profile.max_rate_dps = {o.rate_dps, o.rate_dps, o.rate_dps};
     profile.accel_dps2 = {o.accel_dps2, o.accel_dps2, o.accel_dps2};
-    table.enable();
-    if (command == "enu") {
-      targets = turntable::axes_for_attitude({}, rig.station.site.table_zero_azimuth_deg);
-      turntable::set_enu(table, rig.station.site.table_zero_azimuth_deg, profile);
-    } else {
-      const Axis axis = parse_axis(o.axis);
-      for (int k = 0; k < 3; ++k)
-        targets[static_cast<std::size_t>(k)] =
-            before.axes[static_cast<std::size_t>(k)].position_deg;
-      targets[static_cast<std::size_t>(axis)] = turntable::wrap_360(o.value);
-      table.move_to(axis, o.value, o.rate_dps, o.accel_dps2);
-    }
-    double longest = 0;
-    for (int k = 0; k < 3; ++k)
-      longest = std::max(
-          longest,
-          std::abs(turntable::wrap_180(targets[static_cast<std::size_t>(k)] -
-                                       before.axes[static_cast<std::size_t>(k)].position_deg)));
-    const double timeout_s = o.timeout_s > 0
-                                 ? o.timeout_s
-                                 : 10.0 + 2.0 * (longest / o.rate_dps + o.rate_dps / o.accel_dps2);
-    const double start = rig.clock.now_s();
-    bool arrived = false;
-    const bool finished = watch(rig, signals, 0, [&](const TurntableStatus& s) {
-      arrived = s.all_in_position;
-      return arrived || rig.clock.now_s() - start > timeout_s;
-    });
-    if (signals.requested()) guard.stop_now(turntable::signal_name(signals.signal_number()));
-    signals.throw_if_requested();
-    if (finished && !arrived)
-      throw Error(fmt::format("{}: not in position after {:.0f} s", command, timeout_s));
-    spdlog::info("in position: {}", status_line(table.status(), rig.map));
-    if (o.hold) {
-      spdlog::info("holding under remote control until Ctrl-C{}",
-                   o.duration_s > 0 ? fmt::format(" or {} s", o.duration_s) : "");
-      ended_by(watch(rig, signals, o.duration_s, never));
-    }
-    return kExitOk;
+    return turntable::set_enu(*s.table, s.station.site.table_zero_azimuth_deg, profile);
   }
+  const Axis axis = parse_axis(o.axis);
+  s.table->move_to(axis, o.value, o.rate_dps, o.accel_dps2);
+  AxisTargets targets{turntable::kAnyPosition, turntable::kAnyPosition, turntable::kAnyPosition};
+  targets[static_cast<std::size_t>(axis)] = wrap_360(o.value);
+  return targets;
+}
+
+// --timeout, else twice the longest axis' travel time plus its ramps, plus 10 s.
+double move_timeout_s(const Options& o, const TurntableStatus& before, const AxisTargets& targets) {
+  if (o.timeout_s > 0) return o.timeout_s;
+  double longest_deg = 0;
+  for (int k = 0; k < turntable::kAxisCount; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (std::isnan(targets[i])) continue;
+    longest_deg =
+        std::max(longest_deg, std::abs(wrap_180(targets[i] - before.axes[i].position_deg)));
+  }
+  return 10.0 + 2.0 * (longest_deg / o.rate_dps + o.rate_dps / o.accel_dps2);
+}
+
+// Waits for the move with the live status line; a signal safe-stops and throws Interrupted.
+void wait_arrival(Session& s, turntable::SafeStopGuard& guard, const std::string& command,
+                  const AxisTargets& targets, double timeout_s) {
+  StatusPrinter printer;
+  turntable::InPositionWait wait;
+  wait.poll_s = kPollS;
+  wait.on_status = [&](const TurntableStatus& status) {
+    printer.show(status, s.clock.now_s());
+    if (!s.signals.requested()) return;
+    guard.stop_now(signal_name(s.signals.signal()));
+    s.signals.throw_if_requested();
+  };
+  if (!turntable::wait_in_position(*s.table, s.clock, targets, timeout_s, wait))
+    throw Error(fmt::format("{}: not in position after {:.0f} s", command, timeout_s));
+}
+
+int move_and_wait(Session& s, const std::string& command, const Options& o) {
+  turntable::SafeStopGuard guard(*s.table, "hilt turntable " + command);
+  const TurntableStatus before = s.table->status();
+  s.table->enable();
+  const AxisTargets targets = command_move(s, command, o);
+  wait_arrival(s, guard, command, targets, move_timeout_s(o, before, targets));
+  spdlog::info("in position: {}", status_line(s.table->status()));
+  if (!o.hold) return kExitOk;
+  spdlog::info("holding under remote control until Ctrl-C{}",
+               o.duration_s > 0 ? fmt::format(" or {} s", o.duration_s) : "");
+  return hold(s, guard, command, o.duration_s);
+}
+
+int run(const std::string& command, const Options& o) {
+  if (command == "move" || command == "rate") parse_axis(o.axis);  // bad input before any I/O
+  Session s(o);
+  if (command == "status") return print_status(s, o);
+  if (command == "stop") return stop_and_disable(s);
+  if (command == "clear-fault") return clear_fault(s);
+  check_limits_first(command, o, s.station.limits);
+  if (command == "enable") return enable_and_hold(s, o);
+  if (command == "rate") return run_at_rate(s, o);
+  if (command == "enu" || command == "move") return move_and_wait(s, command, o);
   throw InputError("unknown turntable command " + command);
 }
 

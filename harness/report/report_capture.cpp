@@ -5,6 +5,7 @@
 #include <numbers>
 #include <optional>
 
+#include "core/angles.hpp"
 #include "core/error.hpp"
 #include "estimation/gravity.hpp"
 #include "rins_io/capture_reader.hpp"
@@ -17,14 +18,6 @@ constexpr double kMinSegmentAngleDeg = 1.0;  // shorter "motions" are encoder no
 constexpr double kMinFlipAngleDeg = 90.0;    // smaller outer moves are not flips
 constexpr double kMinHeadingCosine = 0.5;    // below, the heading barely sees the inner encoder
 
-// Wraps a difference of angles to (-180, 180].
-double wrap180(double deg) noexcept {
-  deg = std::fmod(deg, 360.0);
-  if (deg > 180) deg -= 360;
-  if (deg <= -180) deg += 360;
-  return deg;
-}
-
 class Unwrapper {
  public:
   double unwrap(double deg) noexcept {
@@ -34,7 +27,7 @@ class Unwrapper {
       last_ = deg;
       return deg;
     }
-    last_ += wrap180(deg - last_raw_);
+    last_ += wrap_180(deg - last_raw_);
     last_raw_ = deg;
     return last_;
   }

@@ -7,6 +7,7 @@ hilt_library(run SOURCES
   progress_display.cpp
   run_job.cpp
   sim_rig.cpp
+  station_turntable.cpp
 )
 target_link_libraries(hilt_run PUBLIC hilt::procedures hilt::db hilt::sim hilt::turntable
                       hilt::turntable_sim hilt::estimation hilt::rins_io hilt::station)

@@ -5,8 +5,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "harness/run/station_turntable.hpp"
 #include "rins_io/link_spec.hpp"
-#include "turntable/modbus_turntable.hpp"
 
 namespace hilt::harness::run {
 
@@ -34,7 +34,7 @@ struct HardwareRig::Impl final : Clock {
   SteadyClock steady;
   std::unique_ptr<turntable::Turntable> table;
   std::unique_ptr<rins::Link> link;
-  procedures::ByteSink* sink = nullptr;
+  rins::ByteSink* sink = nullptr;
   std::array<std::uint8_t, 1 << 14> buffer{};
 };
 
@@ -52,15 +52,15 @@ std::unique_ptr<HardwareRig> HardwareRig::from_station(const Station& station) {
                            ": unit link 'sim' needs the simulated turntable; give a serial: or "
                            "tcp: link for a Modbus turntable");
   auto link = rins::open_link(rins::parse_link_spec(station.unit_link));
-  auto table = std::make_unique<turntable::ModbusTurntable>(modbus_options(station));
-  return std::make_unique<HardwareRig>(std::move(table), std::move(link));
+  static SteadyClock unused;  // the Modbus backend keeps no clock
+  return std::make_unique<HardwareRig>(make_turntable(station, unused), std::move(link));
 }
 
 HardwareRig::~HardwareRig() = default;
 
 turntable::Turntable& HardwareRig::turntable() { return *impl_->table; }
 Clock& HardwareRig::clock() { return *impl_; }
-void HardwareRig::set_unit_sink(procedures::ByteSink* sink) { impl_->sink = sink; }
+void HardwareRig::set_unit_sink(rins::ByteSink* sink) { impl_->sink = sink; }
 void HardwareRig::send_to_unit(std::span<const std::uint8_t> frame) { impl_->link->write(frame); }
 std::string HardwareRig::description() const {
   return "unit on " + impl_->link->description() + ", turntable " +

@@ -15,13 +15,13 @@ class HardwareRig final : public procedures::Rig {
   // Opens the unit's link (throws rins::LinkError naming it); the turntable connects when the
   // engine calls connect(). The turntable may be any backend (tests pass their own).
   HardwareRig(std::unique_ptr<turntable::Turntable> table, std::unique_ptr<rins::Link> link);
-  // From a Modbus station file.
+  // From a Modbus station file (the turntable from make_turntable, station_turntable.hpp).
   static std::unique_ptr<HardwareRig> from_station(const Station& station);
   ~HardwareRig() override;
 
   turntable::Turntable& turntable() override;
   Clock& clock() override;
-  void set_unit_sink(procedures::ByteSink* sink) override;
+  void set_unit_sink(rins::ByteSink* sink) override;
   void send_to_unit(std::span<const std::uint8_t> frame) override;
   std::string description() const override;
 

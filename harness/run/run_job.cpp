@@ -15,6 +15,7 @@
 #include "harness/run/db_recorder.hpp"
 #include "harness/run/hardware_rig.hpp"
 #include "harness/run/progress_display.hpp"
+#include "harness/run/sim_rig.hpp"
 #include "harness/station/station.hpp"
 #include "procedures/loader.hpp"
 
@@ -111,6 +112,101 @@ void print_verdict_table(const procedures::RunResult& result, std::ostream& out)
   }
 }
 
+namespace {
+
+// The in-process simulated rig, or Modbus + serial/TCP links (opening the unit's link may fail:
+// nothing is recorded yet).
+std::unique_ptr<procedures::Rig> make_rig(const RunRequest& request, const Station& station) {
+  if (!is_simulated(station)) return HardwareRig::from_station(station);
+  sim::SimOptions sim = request.sim;
+  sim.site = station.site;
+  return std::make_unique<SimRig>(sim, station.limits);
+}
+
+std::string unit_serial(const RunRequest& request, const Station& station) {
+  if (request.unit_serial && !request.unit_serial->empty()) return *request.unit_serial;
+  return is_simulated(station) ? "SIM-" + std::to_string(request.sim.seed) : "UNKNOWN";
+}
+
+// The run's row, before the first motion.
+db::RunId begin_run(db::ResultsStore& store, const RunRequest& request, const Station& station,
+                    const procedures::Procedure& procedure, const std::string& serial) {
+  db::RunStart start;
+  start.station = store.upsert_station({station.id, station.description, station.sha256});
+  start.unit = store.upsert_unit({serial, request.unit_model});
+  start.procedure =
+      store.upsert_procedure({procedure.name, procedure.version, procedure.sha256, procedure.text});
+  const char* user = std::getenv("USER");
+  start.operator_name = request.operator_name.value_or(user ? user : "unknown");
+  start.software_version = kVersion;
+  start.git_hash = kGitHash;
+  return store.begin_run(start);
+}
+
+procedures::RunResult run_recorded(const RunRequest& request, const Station& station,
+                                   const procedures::Procedure& procedure, procedures::Rig& rig,
+                                   db::ResultsStore& store, const RunOutcome& outcome,
+                                   const ScopedStopSignals& signals) {
+  procedures::EngineOptions options;
+  options.site = station.site;
+  options.capture_dir = outcome.run_dir;
+  options.analyser = estimation_analyser();
+  if (request.interactive) options.prompt = ask_operator;
+  options.stop_signal = &signals.received();
+  ProgressDisplay progress(stderr, request.terminal_progress);
+  DbRecorder recorder(store, outcome.run);
+  try {
+    return procedures::run_procedure(procedure, rig, recorder, progress, options);
+  } catch (const std::exception& e) {
+    // The recorder itself failed (the rig is already safe): record what we can.
+    procedures::RunResult result;
+    result.status = procedures::RunStatus::kError;
+    result.reason = e.what();
+    return result;
+  }
+}
+
+// The writer records the report as the run's `report` artifact; a failure is logged, not fatal.
+std::optional<std::filesystem::path> write_report(const RunRequest& request,
+                                                  db::ResultsStore& store,
+                                                  const RunOutcome& outcome) {
+  if (!request.report_writer) return std::nullopt;
+  try {
+    return request.report_writer(store, outcome.run, outcome.run_dir);
+  } catch (const std::exception& e) {
+    std::cerr << "hilt run: the report could not be written: " << e.what() << '\n';
+    return std::nullopt;
+  }
+}
+
+// 0 pass, 1 fail, 2 abort or error; the verdict line says which and why.
+int print_verdict_line(const procedures::RunResult& result, std::ostream& out) {
+  switch (result.status) {
+    case procedures::RunStatus::kPassed:
+      out << "PASS\n";
+      return 0;
+    case procedures::RunStatus::kFailed:
+      out << "FAIL: " << result.reason << '\n';
+      return 1;
+    case procedures::RunStatus::kAborted:
+      out << "ABORTED: " << result.reason << '\n';
+      return 2;
+    case procedures::RunStatus::kError:
+      break;
+  }
+  out << "ERROR: " << result.reason << '\n';
+  return 2;
+}
+
+void print_paths(const RunOutcome& outcome, const db::ResultsStore& store, std::ostream& out) {
+  for (const auto& [kind, path] : outcome.result.artifacts)
+    out << kind << ": " << path.string() << '\n';
+  if (outcome.report) out << "report: " << outcome.report->string() << '\n';
+  out << "database: " << store.path().string() << " (hilt show " << outcome.run << ")\n";
+}
+
+}  // namespace
+
 RunOutcome run_job(const RunRequest& request, std::ostream& out) {
   // Ctrl-C / SIGTERM from the first moment: during the set-up below it cancels the run before
   // anything is recorded or moves; later the engine sees it at its next poll and stops the rig.
@@ -130,98 +226,30 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
     std::cerr << "hilt run: run " << id
               << " was left running by a process that is gone: marked interrupted\n";
 
-  // 3. The rig (opening the unit's link may fail: still nothing recorded).
-  std::unique_ptr<procedures::Rig> rig;
-  if (is_simulated(station))
-    rig = std::make_unique<SimRig>(request.sim, station);
-  else
-    rig = HardwareRig::from_station(station);
-
-  // 4. The run row, before the first motion.
-  if (signals.signal() != 0) {
-    throw Error(std::string("interrupted by ") +
-                (signals.signal() == SIGINT ? "SIGINT" : "SIGTERM") +
-                " before the run started: nothing recorded, nothing moved");
-  }
-  const db::StationId station_id =
-      store.upsert_station({station.id, station.description, station.sha256});
-  std::string serial = request.unit_serial.value_or("");
-  if (serial.empty())
-    serial = is_simulated(station) ? "SIM-" + std::to_string(request.sim.seed) : "UNKNOWN";
-  const db::UnitId unit_id = store.upsert_unit({serial, request.unit_model});
-  const db::ProcedureId procedure_id =
-      store.upsert_procedure({procedure.name, procedure.version, procedure.sha256, procedure.text});
-  db::RunStart start;
-  start.unit = unit_id;
-  start.station = station_id;
-  start.procedure = procedure_id;
-  const char* user = std::getenv("USER");
-  start.operator_name = request.operator_name.value_or(user ? user : "unknown");
-  start.software_version = kVersion;
-  start.git_hash = kGitHash;
+  // 3. The rig, 4. the run row before the first motion.
+  const std::unique_ptr<procedures::Rig> rig = make_rig(request, station);
+  if (signals.requested())
+    throw Interrupted(interrupted_by(signals.signal()) +
+                      " before the run started: nothing recorded, nothing moved");
+  const std::string serial = unit_serial(request, station);
   RunOutcome outcome;
-  outcome.run = store.begin_run(start);
+  outcome.run = begin_run(store, request, station, procedure, serial);
   outcome.run_dir = run_directory(store.path(), outcome.run);
-
   std::cerr << "hilt run: run " << outcome.run << ": " << procedure.name << " " << procedure.version
             << " (" << procedure.source << ", sha256 " << procedure.sha256.substr(0, 12)
             << ") on station " << station.id << ", unit " << serial << ", database "
             << store.path().string() << '\n';
 
-  // 5. The procedure.
-  procedures::EngineOptions options;
-  options.site = {station.site.latitude_deg, station.site.longitude_deg, station.site.height_m,
-                  station.site.table_zero_azimuth_deg};
-  options.capture_dir = outcome.run_dir;
-  options.analyser = estimation_analyser();
-  if (request.interactive) options.prompt = ask_operator;
-  options.stop_signal = &signals.received();
-  ProgressDisplay progress(stderr, request.terminal_progress);
-  DbRecorder recorder(store, outcome.run);
-  try {
-    outcome.result = procedures::run_procedure(procedure, *rig, recorder, progress, options);
-  } catch (const std::exception& e) {
-    // The recorder itself failed (the rig is already safe): record what we can.
-    outcome.result.status = procedures::RunStatus::kError;
-    outcome.result.reason = e.what();
-  }
+  // 5. The procedure, 6. report and verdict.
+  outcome.result = run_recorded(request, station, procedure, *rig, store, outcome, signals);
   store.finish_run(outcome.run, to_db(outcome.result.status), outcome.result.reason);
-
-  // 6. Report and verdict.
-  if (request.report_writer) {
-    try {
-      // The writer records the report as the run's `report` artifact.
-      outcome.report = request.report_writer(store, outcome.run, outcome.run_dir);
-    } catch (const std::exception& e) {
-      std::cerr << "hilt run: the report could not be written: " << e.what() << '\n';
-    }
-  }
+  outcome.report = write_report(request, store, outcome);
   out << "run " << outcome.run << ": " << procedure.name << " " << procedure.version << ", unit "
       << serial << ", station " << station.id << "\n\n";
   print_verdict_table(outcome.result, out);
   out << '\n';
-  switch (outcome.result.status) {
-    case procedures::RunStatus::kPassed:
-      out << "PASS\n";
-      outcome.exit_code = 0;
-      break;
-    case procedures::RunStatus::kFailed:
-      out << "FAIL: " << outcome.result.reason << '\n';
-      outcome.exit_code = 1;
-      break;
-    case procedures::RunStatus::kAborted:
-      out << "ABORTED: " << outcome.result.reason << '\n';
-      outcome.exit_code = 2;
-      break;
-    case procedures::RunStatus::kError:
-      out << "ERROR: " << outcome.result.reason << '\n';
-      outcome.exit_code = 2;
-      break;
-  }
-  for (const auto& [kind, path] : outcome.result.artifacts)
-    out << kind << ": " << path.string() << '\n';
-  if (outcome.report) out << "report: " << outcome.report->string() << '\n';
-  out << "database: " << store.path().string() << " (hilt show " << outcome.run << ")\n";
+  outcome.exit_code = print_verdict_line(outcome.result, out);
+  print_paths(outcome, store, out);
   return outcome;
 }
 

@@ -12,8 +12,8 @@
 #include <string>
 
 #include "db/results_store.hpp"
-#include "harness/run/sim_rig.hpp"
 #include "procedures/engine.hpp"
+#include "sim/sim_options.hpp"
 
 namespace hilt::harness::run {
 
@@ -28,10 +28,10 @@ struct RunRequest {
   std::string unit_model = "reference dual-axis RINS (ICD RINS-SER-1)";
   std::optional<std::string> operator_name;  // none: $USER
   std::optional<std::string> db_path;        // none: $HILT_DB, else ./hilt.db
-  SimOptions sim;
-  bool interactive = false;        // ask the procedure's prompts on the terminal
-  bool terminal_progress = false;  // a live progress line (stderr is a terminal)
-  ReportWriter report_writer;      // empty: no report
+  sim::SimOptions sim;                       // the simulated rig's unit (its site is the station's)
+  bool interactive = false;                  // ask the procedure's prompts on the terminal
+  bool terminal_progress = false;            // a live progress line (stderr is a terminal)
+  ReportWriter report_writer;                // empty: no report
 };
 
 struct RunOutcome {

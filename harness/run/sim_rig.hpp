@@ -4,38 +4,23 @@
 // acceptance procedure (about 2 h of rig time) runs in seconds, deterministically for a seed.
 #include <memory>
 
-#include "harness/station/station.hpp"
 #include "procedures/rig.hpp"
+#include "sim/sim_options.hpp"
 #include "sim/world.hpp"
+#include "turntable/limits.hpp"
 
 namespace hilt::harness::run {
 
-// The simulated unit's error sources, from `hilt run --sim-...`. Defaults: the reference paper's
-// delays and the ICD's sensor grade.
-struct SimOptions {
-  double encoder_delay_s = 3.5e-4;
-  double accel_delay_s = 5.2e-4;
-  double hysteresis_deg = 0.0;  // inner encoder, forward minus backward
-  double harmonic_deg = 0.0;    // inner encoder first-harmonic installation error
-  double harmonic_phase_deg = 0.0;
-  std::uint64_t seed = 1;
-  bool ideal = false;  // every sensor error off except the delays and quantisation
-  double bit_error_rate = 0.0;
-  double frame_drop_rate = 0.0;
-  // Where the unit really stands relative to the station's table zero (a wrong station file).
-  double table_zero_error_deg = 0.0;
-};
-
-sim::WorldConfig world_config(const SimOptions& options, const Station& station);
-
 class SimRig final : public procedures::Rig {
  public:
-  SimRig(const SimOptions& options, const Station& station);
+  // The world of `options` (`hilt run --sim-...`, the site from the station); the turntable
+  // backend on its table model, refusing what the station's limits refuse.
+  SimRig(const sim::SimOptions& options, const turntable::StationLimits& limits);
   ~SimRig() override;
 
   turntable::Turntable& turntable() override;
   Clock& clock() override;
-  void set_unit_sink(procedures::ByteSink* sink) override;
+  void set_unit_sink(rins::ByteSink* sink) override;
   void send_to_unit(std::span<const std::uint8_t> frame) override;
   std::string description() const override;
 

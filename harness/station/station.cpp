@@ -479,9 +479,8 @@ Station parse_station(std::string_view text, std::string_view source_name) {
   const YAML::Node site = r.required(root, "site", "");
   r.expect_map(site, "site",
                {"latitude_deg", "longitude_deg", "height_m", "table_zero_azimuth_deg"});
-  s.site.latitude_deg =
-      r.number(r.required(site, "latitude_deg", "site"), "site.latitude_deg", -90, 90);
-  s.site.longitude_deg =
+  s.site.lat_deg = r.number(r.required(site, "latitude_deg", "site"), "site.latitude_deg", -90, 90);
+  s.site.lon_deg =
       r.number(r.required(site, "longitude_deg", "site"), "site.longitude_deg", -180, 360);
   s.site.height_m = r.number(r.required(site, "height_m", "site"), "site.height_m", -1000, 10000);
   s.site.table_zero_azimuth_deg = r.number(r.required(site, "table_zero_azimuth_deg", "site"),

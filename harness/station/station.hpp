@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "core/site.hpp"
 #include "turntable/limits.hpp"
 #include "turntable/modbus_config.hpp"
 #include "turntable/register_map.hpp"
@@ -23,21 +24,13 @@ struct StationTurntable {
   turntable::ModbusOptions modbus;
 };
 
-struct Site {
-  double latitude_deg = 45.0;
-  double longitude_deg = 7.0;
-  double height_m = 250.0;
-  // Azimuth of the table's zero (from north, positive towards east), measured at installation.
-  double table_zero_azimuth_deg = 0.0;
-};
-
 struct Station {
   std::string id = "sim";
   std::string description;
   StationTurntable turntable;
   // The unit's link spec: "serial:/dev/ttyUSB0?baud=460800", "tcp:HOST:PORT" or "sim".
   std::string unit_link = "sim";
-  Site site;
+  Site site;  // the file's site: latitude_deg, longitude_deg, height_m, table_zero_azimuth_deg
   turntable::StationLimits limits;
   // Traceability: where it came from ("<built-in>" for the default), its exact text and sha256.
   std::string source;

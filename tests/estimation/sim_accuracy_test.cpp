@@ -32,10 +32,10 @@ int seeds() {
 }
 
 // Streams the simulator's bytes through the parser into the estimators' series.
-class SeriesSink : public sim::ByteSink, rins::FrameHandler {
+class SeriesSink : public rins::ByteSink, rins::FrameHandler {
  public:
   SeriesSink() : parser_(*this) {}
-  void write(std::span<const std::uint8_t> bytes) override { parser_.feed(bytes); }
+  void on_bytes(std::span<const std::uint8_t> bytes) override { parser_.feed(bytes); }
   void on_frame(const rins::RawFrame& f) override {
     if (f.id != 0x01 || f.payload.size() != 84) return;
     const rins::NavFrame nav = rins::decode_nav(f.payload.first<84>());

@@ -18,10 +18,12 @@
 #include <string>
 #include <vector>
 
+#include "core/angles.hpp"
 #include "rins_io/codec.hpp"
 #include "rins_io/nav_sample.hpp"
 #include "rins_io/stream_parser.hpp"
 #include "turntable/attitude.hpp"
+#include "turntable/in_position.hpp"
 #include "turntable/limits.hpp"
 #include "turntable/modbus_turntable.hpp"
 
@@ -157,15 +159,15 @@ TEST(CmdSimModbus, TheUnitReportsTheAttitudeTheServedTableWasCommandedTo) {
   p.max_rate_dps = {60, 60, 60};
   p.accel_dps2 = {100, 100, 100};
   for (const double heading : {0.0, 90.0, 250.0}) {
-    turntable::set_attitude(table, {heading, 0, 0}, kZeroAzimuthDeg, p);
-    ASSERT_TRUE(table.wait_in_position(clock, 10.0));
+    const auto targets = turntable::set_attitude(table, {heading, 0, 0}, kZeroAzimuthDeg, p);
+    ASSERT_TRUE(turntable::wait_in_position(table, clock, targets, 10.0));
     const auto s = nav.last_after(0.3);
     ASSERT_TRUE(s.has_value());
-    EXPECT_NEAR(turntable::wrap_180(s->heading_deg - heading), 0, kHeadingTolDeg) << heading;
+    EXPECT_NEAR(wrap_180(s->heading_deg - heading), 0, kHeadingTolDeg) << heading;
     EXPECT_NEAR(s->pitch_deg, 0, kHeadingTolDeg);
   }
-  turntable::set_attitude(table, {0, 30, 0}, kZeroAzimuthDeg, p);
-  ASSERT_TRUE(table.wait_in_position(clock, 10.0));
+  const auto targets = turntable::set_attitude(table, {0, 30, 0}, kZeroAzimuthDeg, p);
+  ASSERT_TRUE(turntable::wait_in_position(table, clock, targets, 10.0));
   const auto s = nav.last_after(0.3);
   ASSERT_TRUE(s.has_value());
   EXPECT_NEAR(s->pitch_deg, 30, kHeadingTolDeg);

@@ -222,7 +222,7 @@ TEST_F(EngineTest, TurntableFaultAborts) {
   };
   const RunResult result = run(kShort);
   EXPECT_EQ(result.status, RunStatus::kAborted);
-  EXPECT_THAT(result.reason, HasSubstr("turntable fault code 7"));
+  EXPECT_THAT(result.reason, HasSubstr("turntable: controller fault 7"));
 }
 
 TEST_F(EngineTest, RefusedCommandAbortsWithTheReason) {

@@ -55,10 +55,6 @@ class FakeTurntable final : public turntable::Turntable {
     ++status_reads;
     return s;
   }
-  bool wait_in_position(Clock& clock, double timeout_s) override {
-    return wait_until(
-        clock, [&] { return position == target; }, timeout_s);
-  }
   void advance(double dt) {
     for (int k = 0; k < 3; ++k) {
       const double step = rate[k] * dt;

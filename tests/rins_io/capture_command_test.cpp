@@ -117,7 +117,7 @@ TEST_F(CaptureCommand, CtrlCClosesTheFileCleanly) {
   EXPECT_TRUE(read_bytes(out) == frames);
   const auto j = read_json(dir_ / "int.json");
   EXPECT_EQ(j.at("complete"), true);
-  EXPECT_EQ(j.at("end_reason"), "interrupted (SIGINT)");
+  EXPECT_EQ(j.at("end_reason"), "interrupted by SIGINT");
   EXPECT_EQ(j.at("sha256").get<std::string>(), sha256_file_hex(out));
 }
 

@@ -11,14 +11,16 @@ namespace {
 
 using namespace std::chrono_literals;
 
-// Records the raw bytes and, for each frame, how many raw bytes had been seen when it arrived.
+// Records the raw bytes with their reception times and, for each frame, how many raw bytes had
+// been seen when it arrived.
 struct Recorder : ByteSink, FrameHandler {
+  const LinkReceiver* receiver = nullptr;
   std::vector<std::uint8_t> raw;
   std::vector<SteadyTime> times;
   std::vector<std::size_t> raw_seen_at_frame;
-  void on_bytes(std::span<const std::uint8_t> bytes, SteadyTime t) override {
+  void on_bytes(std::span<const std::uint8_t> bytes) override {
     raw.insert(raw.end(), bytes.begin(), bytes.end());
-    times.push_back(t);
+    times.push_back(receiver->last_received_at());
   }
   void on_frame(const RawFrame&) override { raw_seen_at_frame.push_back(raw.size()); }
 };
@@ -28,6 +30,7 @@ TEST(LinkReceiver, RawSinkSeesEveryByteBeforeTheParserAndFramesAreCounted) {
   SerialLink link(SerialSettings{.device = pty.slave_path()});
   Recorder rec;
   LinkReceiver receiver(link, rec, &rec);
+  rec.receiver = &receiver;
   std::vector<std::uint8_t> bytes{0x00, 0xAA, 0x13};  // garbage first
   for (std::uint32_t i = 0; i < 100; ++i) encode(NavFrame{.counter = i}, bytes);
   encode(Ack{0x12, AckResult::kOk}, bytes);

@@ -9,6 +9,8 @@ hilt_test(sim_tests
     nav_computer_test.cpp
     world_test.cpp
     capture_program_test.cpp
+    sim_options_test.cpp
+    unit_stream_server_test.cpp
   LIBS hilt::sim nlohmann_json::nlohmann_json)
 
 # `hilt sim` as a process over a real pty and loopback TCP.

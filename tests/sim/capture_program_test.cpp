@@ -76,7 +76,7 @@ TEST(CaptureProgram, WritesEveryFrameToTheFileAsTheUnitSendsThem) {
   EXPECT_EQ(capture.stats.counter_gaps, 0u);
   // The same program on the same seed in memory gives the same bytes.
   World w(c);
-  VectorSink memory;
+  rins::VectorSink memory;
   run_capture(w, p, memory);
   std::ifstream in(path, std::ios::binary);
   const std::vector<std::uint8_t> file_bytes((std::istreambuf_iterator<char>(in)), {});
@@ -98,7 +98,7 @@ std::vector<rins::NavFrame> parse_file(const std::string& name) {
   std::ifstream in(std::filesystem::path(HILT_SAMPLES_DIR) / name, std::ios::binary);
   const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
   ParsingSink sink;
-  sink.write(bytes);
+  sink.on_bytes(bytes);
   return std::move(sink.frames.nav);
 }
 

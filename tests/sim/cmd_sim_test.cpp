@@ -114,7 +114,7 @@ void pump(int fd, test::ParsingSink& sink, std::chrono::milliseconds duration) {
     if (::poll(&p, 1, 20) <= 0) continue;
     const ssize_t n = ::read(fd, buf, sizeof buf);
     if (n <= 0) break;
-    sink.write(std::span<const std::uint8_t>(buf, static_cast<std::size_t>(n)));
+    sink.on_bytes(std::span<const std::uint8_t>(buf, static_cast<std::size_t>(n)));
   }
 }
 

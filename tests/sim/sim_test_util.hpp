@@ -5,9 +5,10 @@
 #include <span>
 #include <vector>
 
+#include "core/angles.hpp"
+#include "rins_io/byte_sink.hpp"
 #include "rins_io/codec.hpp"
 #include "rins_io/stream_parser.hpp"
-#include "sim/byte_sink.hpp"
 #include "sim/rotations.hpp"
 #include "sim/world.hpp"
 
@@ -27,9 +28,9 @@ struct Frames : rins::FrameHandler {
 };
 
 // Parses everything written to it.
-class ParsingSink : public ByteSink {
+class ParsingSink final : public rins::ByteSink {
  public:
-  void write(std::span<const std::uint8_t> bytes) override { parser_.feed(bytes); }
+  void on_bytes(std::span<const std::uint8_t> bytes) override { parser_.feed(bytes); }
   Frames frames;
   const rins::LinkStats& stats() const { return parser_.stats(); }
 

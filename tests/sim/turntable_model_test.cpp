@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/angles.hpp"
 #include "core/error.hpp"
 #include "sim/rotations.hpp"
 

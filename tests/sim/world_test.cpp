@@ -43,7 +43,7 @@ struct SchemeTimes {
   double start, end;
 };
 
-SchemeTimes start_scheme(World& w, ByteSink& sink, double inner_rate, int cycles,
+SchemeTimes start_scheme(World& w, rins::ByteSink& sink, double inner_rate, int cycles,
                          double rest_s = 10.0) {
   w.advance_to(w.now() + rest_s, sink);
   EXPECT_EQ(w.command(rins::SetScheme{static_cast<float>(inner_rate),
@@ -215,9 +215,9 @@ TEST(VelocityStair, SetCompensationRemovesIt) {
 TEST(Rest, IdealSensorsStayAtTruthForAnHour) {
   WorldConfig c;
   c.make_ideal();
-  c.table_zero_azimuth_deg = 30.0;  // heading 30: the rest is not a special case of identity
+  c.site.table_zero_azimuth_deg = 30.0;  // heading 30: the rest is not a special case of identity
   World w(c);
-  NullSink sink;
+  rins::NullSink sink;
   double max_att = 0, max_vel = 0;
   for (int minute = 1; minute <= 60; ++minute) {
     w.advance_to(minute * 60.0, sink);
@@ -292,7 +292,7 @@ TEST(Rest, DefaultBiasesGiveTheSchulerPeriod) {
   c.imu.gyro_arw_dpsh = 0.0;
   c.imu.accel_vrw_ug_rhz = 0.0;
   World w(c);
-  NullSink sink;
+  rins::NullSink sink;
   std::vector<double> t, v_north, v_east;
   const double duration = 2.0 * kSchulerPeriodS;
   for (double s = 10.0; s <= duration; s += 10.0) {
@@ -323,7 +323,7 @@ TEST(Determinism, SameSeedSameBytesOtherSeedOtherBytes) {
     c.accel_delay_s = 3e-4;
     c.imu_frames = true;
     World w(c);
-    VectorSink sink;
+    rins::VectorSink sink;
     w.advance_to(1.0, sink);
     w.command(rins::SetScheme{60.0f, 1, 60.0f, 90.0f});
     w.command(rins::StartScheme{});
@@ -421,7 +421,7 @@ TEST(Commands, StepsFollowTheSchemeAndCountersAreConsecutive) {
 TEST(Commands, NavResetRestartsAtRestAtTheGivenPosition) {
   WorldConfig c;
   World w(c);
-  NullSink sink;
+  rins::NullSink sink;
   w.advance_to(600.0, sink);  // biases have built up some velocity
   EXPECT_GT(std::abs(w.last_nav_frame().vel_north_mps) + std::abs(w.last_nav_frame().vel_east_mps),
             1e-3);
@@ -512,7 +512,7 @@ TEST(Turntable, ReportedAttitudeFollowsTheTable) {
   WorldConfig c;
   c.make_ideal();
   World w(c);
-  NullSink sink;
+  rins::NullSink sink;
   w.advance_to(1.0, sink);
   w.turntable().move_to(TurntableModel::kOuter, 90.0, 30.0, 100.0, w.now());
   w.advance_to(10.0, sink);

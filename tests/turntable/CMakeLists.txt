@@ -6,4 +6,5 @@ hilt_test(modbus_turntable_test SOURCES modbus_turntable_test.cpp
   LIBS hilt::turntable_sim util)
 hilt_test(sim_turntable_test SOURCES sim_turntable_test.cpp LIBS hilt::turntable_sim)
 hilt_test(safe_stop_test SOURCES safe_stop_test.cpp LIBS hilt::turntable_sim)
+hilt_test(in_position_test SOURCES in_position_test.cpp LIBS hilt::turntable_sim)
 hilt_test(third_party_client_test SOURCES third_party_client_test.cpp LIBS hilt::turntable_sim)

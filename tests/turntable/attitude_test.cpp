@@ -9,6 +9,7 @@
 #include <numbers>
 #include <random>
 
+#include "core/angles.hpp"
 #include "turntable/limits.hpp"
 
 namespace hilt::turntable {

@@ -14,6 +14,7 @@
 
 #include "served_table.hpp"
 #include "turntable/attitude.hpp"
+#include "turntable/in_position.hpp"
 #include "turntable/limits.hpp"
 
 namespace hilt::turntable {
@@ -70,7 +71,7 @@ TEST(ModbusTurntable, MoveWaitInPositionAndHeartbeat) {
   tt.move_to(Axis::kOuter, 90, 50, 100);
   tt.move_to(Axis::kMiddle, -30, 50, 100);  // negative wraps to 330
   EXPECT_FALSE(tt.status().all_in_position);
-  ASSERT_TRUE(tt.wait_in_position(clock, kWaitS));
+  ASSERT_TRUE(wait_in_position(tt, clock, {90, 330, kAnyPosition}, kWaitS));
   const TurntableStatus s = tt.status();
   EXPECT_NEAR(s.axes[0].position_deg, 90, kAngleTolDeg);
   EXPECT_NEAR(s.axes[1].position_deg, 330, kAngleTolDeg);
@@ -97,14 +98,12 @@ TEST(ModbusTurntable, EnuAndAttitudesMatchTheModelGeometry) {
   MoveProfile fast;
   fast.max_rate_dps = {100, 100, 100};
   fast.accel_dps2 = {200, 200, 200};
-  set_enu(tt, zero_az, fast);
-  ASSERT_TRUE(tt.wait_in_position(clock, kWaitS));
+  ASSERT_TRUE(wait_in_position(tt, clock, set_enu(tt, zero_az, fast), kWaitS));
   EXPECT_NEAR((table.C_b_n() - Eigen::Matrix3d::Identity()).norm(), 0, kAttitudeTol);
   EXPECT_NEAR(tt.status().axes[0].position_deg, 330, kAngleTolDeg);
   for (const Attitude want :
        {Attitude{100, 20, -30}, Attitude{271.5, -45, 170}, Attitude{5, 80, 10}}) {
-    set_attitude(tt, want, zero_az, fast);
-    ASSERT_TRUE(tt.wait_in_position(clock, kWaitS));
+    ASSERT_TRUE(wait_in_position(tt, clock, set_attitude(tt, want, zero_az, fast), kWaitS));
     EXPECT_NEAR((table.C_b_n() - C_b_n_from_attitude(want)).norm(), 0, kAttitudeTol)
         << want.heading_deg;
   }
@@ -137,7 +136,7 @@ TEST(ModbusTurntable, WatchdogTripsWhenHeartbeatsStop) {
   tt.move_to(Axis::kOuter, 180, 2, 100);  // 90 s of model time: still moving when it trips
   tt.suspend_heartbeat();
   try {
-    tt.wait_in_position(clock, kWaitS);
+    wait_in_position(tt, clock, {180, kAnyPosition, kAnyPosition}, kWaitS);
     FAIL() << "no watchdog";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("fault 7 (watchdog expired)"));
@@ -152,7 +151,7 @@ TEST(ModbusTurntable, WatchdogTripsWhenHeartbeatsStop) {
     tt.enable();
     FAIL();
   } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("enable refused: fault 7 (watchdog expired) active"));
+    EXPECT_THAT(e.what(), HasSubstr("enable refused: controller fault 7 (watchdog expired)"));
   }
   tt.clear_fault();
   tt.enable();
@@ -260,7 +259,7 @@ TEST(ModbusTurntable, EmergencyStopAndAxisFaults) {
   tt.move_to(Axis::kMiddle, 90, 10, 10);
   table.server().inject_following_error(1);
   try {
-    tt.wait_in_position(clock, kWaitS);
+    wait_in_position(tt, clock, {kAnyPosition, 90, kAnyPosition}, kWaitS);
     FAIL();
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("controller fault 1 (axis following error)"));
@@ -271,7 +270,7 @@ TEST(ModbusTurntable, EmergencyStopAndAxisFaults) {
     FAIL();
   } catch (const ModbusError& e) {
     EXPECT_EQ(e.exception_code(), 4);
-    EXPECT_THAT(e.what(), HasSubstr("(controller fault 1: axis following error)"));
+    EXPECT_THAT(e.what(), HasSubstr("; controller fault 1 (axis following error)"));
   }
 }
 
@@ -354,7 +353,7 @@ TEST(ModbusTurntable, CdabMapAgainstCdabServer) {
   ModbusTurntable tt(o);
   tt.enable();
   tt.move_to(Axis::kOuter, 24.2, 50, 100);
-  ASSERT_TRUE(tt.wait_in_position(clock, kWaitS));
+  ASSERT_TRUE(wait_in_position(tt, clock, {24.2, kAnyPosition, kAnyPosition}, kWaitS));
   EXPECT_NEAR(tt.status().axes[0].position_deg, 24.2, kAngleTolDeg);
   const auto regs = table.server().registers();
   EXPECT_EQ(regs[102], 0x999A);  // the target as written, CDAB
@@ -404,7 +403,7 @@ TEST(ModbusTurntable, RtuOverAPseudoTerminalPair) {
                 HasSubstr("Modbus RTU " + std::string(name) + " 19200 8E1 unit 1"));
     tt.enable();
     tt.move_to(Axis::kInner, 45, 50, 100);
-    ASSERT_TRUE(tt.wait_in_position(clock, kWaitS));
+    ASSERT_TRUE(wait_in_position(tt, clock, {kAnyPosition, kAnyPosition, 45}, kWaitS));
     EXPECT_NEAR(tt.status().axes[2].position_deg, 45, kAngleTolDeg);
     tt.disable();
   }

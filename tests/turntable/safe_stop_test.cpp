@@ -1,20 +1,18 @@
-// SafeStopGuard stops and disables on every exit path; StopSignals turns SIGINT/SIGTERM into a
-// callback and a flag (real signals, raised in this process).
+// SafeStopGuard, the one stop guard, stops and disables on every exit path and then runs its
+// owner's stop (the signals themselves are core/stop_signals.hpp's, tested in tests/core).
 #include "turntable/safe_stop.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <csignal>
-#include <thread>
+#include <string>
+#include <vector>
 
 #include "core/clock.hpp"
 #include "turntable/sim/sim_turntable.hpp"
 
 namespace hilt::turntable {
 namespace {
-
-using ::testing::HasSubstr;
 
 // Records the calls a guard makes (the part under test is the guard, not a backend).
 class CountingTable final : public Turntable {
@@ -33,7 +31,6 @@ class CountingTable final : public Turntable {
   void stop_all() noexcept override { ++stops; }
   void clear_fault() override {}
   TurntableStatus status() override { return {}; }
-  bool wait_in_position(Clock&, double) override { return true; }
   bool enabled = false;
   int stops = 0;
   int disables = 0;
@@ -95,26 +92,19 @@ TEST(SafeStopGuard, RealSimTableIsAtRestAfterAnException) {
   EXPECT_EQ(tt.status().axes[0].rate_dps, 0);
 }
 
-TEST(StopSignals, SigintAndSigtermRunTheCallbackAndSetTheFlag) {
-  for (int number : {SIGINT, SIGTERM}) {
-    std::atomic<int> seen{0};
-    StopSignals signals([&](int n) { seen = n; });
-    EXPECT_FALSE(signals.requested());
-    EXPECT_NO_THROW(signals.throw_if_requested());
-    std::raise(number);
-    SteadyClock clock;
-    ASSERT_TRUE(wait_until(
-        clock, [&] { return signals.requested(); }, 2.0, 0.005));
-    EXPECT_EQ(seen.load(), number);
-    EXPECT_EQ(signals.signal_number(), number);
-    try {
-      signals.throw_if_requested();
-      FAIL();
-    } catch (const Interrupted& e) {
-      EXPECT_THAT(e.what(),
-                  HasSubstr(number == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM"));
-    }
+TEST(SafeStopGuard, RunsTheOwnersStopAfterTheTablesOnceAndSurvivesItsFailure) {
+  CountingTable t;
+  std::vector<std::string> order;
+  {
+    SafeStopGuard guard(t, "run", [&] {
+      order.push_back(t.stops == 1 && t.disables == 1 ? "after the table" : "too early");
+      throw Error("unit link lost");  // logged; the guard is noexcept
+    });
+    guard.stop_now("abort");
+    guard.stop_now("again");
   }
+  EXPECT_EQ(order, std::vector<std::string>{"after the table"});
+  EXPECT_EQ(t.stops, 1);
 }
 
 }  // namespace

@@ -7,28 +7,17 @@
 
 #include "sim/turntable_model.hpp"
 #include "turntable/attitude.hpp"
+#include "turntable/in_position.hpp"
+#include "virtual_clock.hpp"
 
 namespace hilt::turntable {
 namespace {
 
+using testing::limits_60;
+using testing::VirtualClock;
+
 using ::testing::HasSubstr;
 constexpr double kAngleTolDeg = 1e-9;
-
-// A virtual clock: sleeping advances time instantly (what the in-process rig's clock does).
-class VirtualClock final : public Clock {
- public:
-  double now_s() override { return t_; }
-  void sleep_for(double s) override { t_ += s; }
-
- private:
-  double t_ = 0;
-};
-
-StationLimits limits_60() {
-  StationLimits l;
-  l.axes = {AxisLimits{60, 100}, AxisLimits{60, 100}, AxisLimits{60, 100}};
-  return l;
-}
 
 TEST(SimTurntable, MovesInVirtualTimeOnTheWorldsModel) {
   VirtualClock clock;
@@ -37,13 +26,14 @@ TEST(SimTurntable, MovesInVirtualTimeOnTheWorldsModel) {
   tt.enable();
   tt.move_to(Axis::kOuter, 180, 10, 10);  // 18 s + 1 s of ramps
   EXPECT_FALSE(tt.status().all_in_position);
-  ASSERT_TRUE(tt.wait_in_position(clock, 60));
-  EXPECT_NEAR(clock.now_s(), 19.0, 0.06);  // the wait advanced the world, polling at 50 ms
+  ASSERT_TRUE(wait_in_position(tt, clock, {180, kAnyPosition, kAnyPosition}, 60));
+  // The wait advanced the world: the 19 s profile, then the 0.1 s dwell, polling at 50 ms.
+  EXPECT_NEAR(clock.now_s(), 19.1, 0.06);
   EXPECT_NEAR(tt.status().axes[0].position_deg, 180, kAngleTolDeg);
   EXPECT_NEAR(model.axis(0, clock.now_s()).angle_deg, 180, kAngleTolDeg);
   // A too short wait gives false, not an exception.
   tt.move_to(Axis::kOuter, 0, 10, 10);
-  EXPECT_FALSE(tt.wait_in_position(clock, 1.0));
+  EXPECT_FALSE(wait_in_position(tt, clock, {0, kAnyPosition, kAnyPosition}, 1.0));
 }
 
 TEST(SimTurntable, SetAttitudeReachesTheModelsGeometry) {
@@ -55,8 +45,7 @@ TEST(SimTurntable, SetAttitudeReachesTheModelsGeometry) {
   p.max_rate_dps = {60, 60, 60};
   p.accel_dps2 = {100, 100, 100};
   for (const Attitude a : {Attitude{0, 0, 0}, Attitude{123, 45, -60}, Attitude{300, -80, 179}}) {
-    set_attitude(tt, a, 42.0, p);
-    ASSERT_TRUE(tt.wait_in_position(clock, 60));
+    ASSERT_TRUE(wait_in_position(tt, clock, set_attitude(tt, a, 42.0, p), 60));
     EXPECT_NEAR((model.C_b_n(clock.now_s()) - C_b_n_from_attitude(a)).norm(), 0, 1e-9);
   }
 }

@@ -3,11 +3,20 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "core/angles.hpp"
 #include "core/error.hpp"
 #include "sim/turntable_model.hpp"
+#include "turntable/faults.hpp"
 #include "turntable/register_map.hpp"
 
 namespace hilt::turntable {
+namespace {
+// The simulated table is a TT-MB-1: its fault texts.
+const RegisterMap& reference_map() {
+  static const RegisterMap map = tt_mb_1_map();
+  return map;
+}
+}  // namespace
 
 SimTurntable::SimTurntable(sim::TurntableModel& model, Clock& clock, StationLimits limits)
     : model_(model), clock_(clock), limits_(limits) {}
@@ -30,10 +39,9 @@ Identity SimTurntable::identify() {
 }
 
 void SimTurntable::enable() {
-  if (estop_) throw Error("enable refused: emergency stop active (simulated turntable)");
-  if (fault_code_ != 0)
-    throw Error(fmt::format("enable refused: fault {} ({}) active (simulated turntable)",
-                            fault_code_, fault_name(tt_mb_1_map(), fault_code_)));
+  const TurntableStatus s = status();
+  if (s.emergency_stop || s.fault)
+    throw FaultError("enable refused: " + fault_description(s) + " (simulated turntable)");
   enabled_ = true;
 }
 
@@ -93,6 +101,7 @@ TurntableStatus SimTurntable::status() {
   TurntableStatus s;
   s.emergency_stop = estop_;
   s.fault_code = fault_code_;
+  if (fault_code_ != 0) s.fault_name = fault_name(reference_map(), fault_code_);
   s.fault = fault_code_ != 0;
   s.ready = !estop_ && !s.fault;
   s.remote_enabled = enabled_;
@@ -108,19 +117,6 @@ TurntableStatus SimTurntable::status() {
     s.any_moving = s.any_moving || a.moving;
   }
   return s;
-}
-
-bool SimTurntable::wait_in_position(Clock& clock, double timeout_s) {
-  return wait_until(
-      clock,
-      [&] {
-        const TurntableStatus s = status();
-        if (s.fault || s.emergency_stop)
-          throw Error(
-              fmt::format("wait in position: fault {} (simulated turntable)", s.fault_code));
-        return s.all_in_position;
-      },
-      timeout_s);
 }
 
 void SimTurntable::set_emergency_stop(bool active) noexcept {

@@ -1,8 +1,8 @@
 #pragma once
 // The Turntable on the in-process simulated world: commands go straight to a sim::TurntableModel
 // at the rig Clock's time. In the in-process simulated rig the world's clock is passed in, so a
-// wait_in_position() on that clock advances the world (virtual time); standalone (e.g. `hilt
-// turntable` with a simulated station) it owns its model and runs on the steady clock.
+// turntable::wait_in_position() on that clock advances the world (virtual time); standalone (e.g.
+// `hilt turntable` with a simulated station) it owns its model and runs on the steady clock.
 // Same safety rules as the Modbus backend: station limits checked first, enable required.
 #include <memory>
 
@@ -36,7 +36,6 @@ class SimTurntable final : public Turntable {
   void stop_all() noexcept override;
   void clear_fault() override;
   TurntableStatus status() override;
-  bool wait_in_position(Clock& clock, double timeout_s) override;
 
   // Fault drills: an emergency stop stops the axes, disables and latches fault 3.
   void set_emergency_stop(bool active) noexcept;

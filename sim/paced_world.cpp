@@ -1,0 +1,51 @@
+#include "sim/paced_world.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+namespace hilt::sim {
+namespace {
+
+// The host's bytes, executed by the world between its steps.
+class WorldCommands final : public rins::ByteSink {
+ public:
+  explicit WorldCommands(SharedWorld& shared) : shared_(shared) {}
+  void on_bytes(std::span<const std::uint8_t> bytes) override {
+    shared_.with_world([&](World& w) { w.receive(bytes); });
+  }
+
+ private:
+  SharedWorld& shared_;
+};
+
+// Wake at least once per navigation cycle of wall time, within 1..5 ms.
+std::chrono::milliseconds wake_interval(double time_scale) {
+  return std::chrono::milliseconds(std::clamp(static_cast<int>(5.0 / time_scale), 1, 5));
+}
+
+}  // namespace
+
+double run_paced(SharedWorld& shared, UnitStreamServer& stream, const PacingOptions& options,
+                 const std::atomic<int>& stop) {
+  WorldCommands to_world(shared);
+  rins::VectorSink out;
+  const auto wall_start = std::chrono::steady_clock::now();
+  const auto wake = wake_interval(options.time_scale);
+  while (stop.load() == 0) {
+    const double elapsed_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    double rig_time_s = elapsed_s * options.time_scale;
+    if (options.duration_s) rig_time_s = std::min(rig_time_s, *options.duration_s);
+    shared.with_world([&](World& w) { w.advance_to(rig_time_s, out); });
+    stream.send(out.bytes());
+    out.bytes().clear();
+    stream.service(to_world);
+    if (options.duration_s && rig_time_s >= *options.duration_s) break;
+    stream.wait_for_io(wake);
+  }
+  rins::NullSink ignored;  // the last bytes out (best effort); what the host sends now is dropped
+  stream.service(ignored);
+  return shared.with_world([](World& w) { return w.now(); });
+}
+
+}  // namespace hilt::sim

@@ -1,0 +1,162 @@
+// The simulated unit's stream server over a real loopback TCP socket and a real pseudo-terminal:
+// bytes both ways exactly, one host at a time, the bounded queue drops and counts what does not
+// fit.
+#include "sim/unit_stream_server.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <numeric>
+#include <vector>
+
+namespace hilt::sim {
+namespace {
+
+using namespace std::chrono_literals;
+constexpr auto kDeadline = 5s;
+
+std::vector<std::uint8_t> counting_bytes(std::size_t n) {
+  std::vector<std::uint8_t> v(n);
+  std::iota(v.begin(), v.end(), std::uint8_t{0});
+  return v;
+}
+
+UnitStreamOptions tcp(double time_scale = 1.0) {
+  UnitStreamOptions o;
+  o.transport = UnitStreamOptions::Transport::kTcp;
+  o.time_scale = time_scale;
+  return o;
+}
+
+int tcp_port(const UnitStreamServer& server) {
+  const std::string& d = server.description();
+  return std::stoi(d.substr(d.rfind(':') + 1));
+}
+
+int connect_to(int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  EXPECT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  return fd;
+}
+
+// Services the server until `want` bytes have arrived on `fd` (or the deadline); returns them.
+std::vector<std::uint8_t> read_served(UnitStreamServer& server, int fd, std::size_t want,
+                                      rins::ByteSink& from_host) {
+  std::vector<std::uint8_t> got;
+  const auto deadline = std::chrono::steady_clock::now() + kDeadline;
+  while (got.size() < want && std::chrono::steady_clock::now() < deadline) {
+    server.service(from_host);
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 10) <= 0) continue;
+    std::uint8_t buf[4096];
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n <= 0) break;
+    got.insert(got.end(), buf, buf + n);
+  }
+  return got;
+}
+
+// Services the server until `sink` holds `want` bytes (or the deadline).
+void service_until(UnitStreamServer& server, rins::VectorSink& sink, std::size_t want) {
+  const auto deadline = std::chrono::steady_clock::now() + kDeadline;
+  while (sink.bytes().size() < want && std::chrono::steady_clock::now() < deadline) {
+    server.wait_for_io(10ms);
+    server.service(sink);
+  }
+}
+
+TEST(UnitStreamServer, TcpCarriesBytesBothWaysAndDropsWhatNoHostReads) {
+  UnitStreamServer server(tcp());
+  ASSERT_EQ(server.description().rfind("tcp:127.0.0.1:", 0), 0u) << server.description();
+  rins::VectorSink from_host;
+  const std::vector<std::uint8_t> early = counting_bytes(1000);
+  server.send(early);
+  server.service(from_host);  // nobody connected: the bytes go nowhere, counted
+  EXPECT_EQ(server.dropped_bytes(), 1000u);
+  EXPECT_EQ(server.queued_bytes(), 0u);
+
+  const int host = connect_to(tcp_port(server));
+  const std::vector<std::uint8_t> bytes = counting_bytes(200000);  // more than a socket buffer
+  std::size_t offered = 0;
+  std::vector<std::uint8_t> got;
+  while (offered < bytes.size()) {  // offered in chunks that fit under the queue's bound
+    const std::size_t n = std::min<std::size_t>(50000, bytes.size() - offered);
+    server.send(std::span(bytes).subspan(offered, n));
+    offered += n;
+    const std::vector<std::uint8_t> chunk = read_served(server, host, n, from_host);
+    got.insert(got.end(), chunk.begin(), chunk.end());
+  }
+  EXPECT_TRUE(got == bytes);
+  EXPECT_EQ(server.dropped_bytes(), 1000u);
+
+  const std::vector<std::uint8_t> command{0xAA, 0x55, 0x12, 0x00};
+  ASSERT_EQ(::write(host, command.data(), command.size()), 4);
+  service_until(server, from_host, command.size());
+  EXPECT_TRUE(from_host.bytes() == command);
+  ::close(host);
+}
+
+TEST(UnitStreamServer, ANewHostReplacesTheOldOne) {
+  UnitStreamServer server(tcp());
+  rins::NullSink ignored;
+  const int first = connect_to(tcp_port(server));
+  server.send(counting_bytes(10));
+  ASSERT_EQ(read_served(server, first, 10, ignored).size(), 10u);
+  const int second = connect_to(tcp_port(server));
+  const std::vector<std::uint8_t> bytes = counting_bytes(20);
+  server.send(bytes);
+  EXPECT_TRUE(read_served(server, second, 20, ignored) == bytes);
+  std::uint8_t c;
+  EXPECT_EQ(::read(first, &c, 1), 0);  // the first host was hung up on
+  ::close(first);
+  ::close(second);
+}
+
+TEST(UnitStreamServer, TheQueueHoldsAboutThreeAndAHalfSecondsOfWallTimeAtAnyScale) {
+  for (const double scale : {1.0, 50.0, 1000.0}) {
+    UnitStreamServer server(tcp(scale));
+    const auto bound = static_cast<std::size_t>(UnitStreamServer::kMaxQueuedBytes *
+                                                std::min(scale, UnitStreamServer::kMaxQueueScale));
+    server.send(counting_bytes(bound + 1234));
+    EXPECT_EQ(server.queued_bytes(), bound) << scale;
+    EXPECT_EQ(server.dropped_bytes(), 1234u) << scale;
+  }
+}
+
+TEST(UnitStreamServer, PtyCarriesBytesBothWaysBehindItsSymlink) {
+  const std::filesystem::path link =
+      std::filesystem::temp_directory_path() / ("hilt-unit-pty-" + std::to_string(::getpid()));
+  {
+    UnitStreamOptions pty;
+    pty.pty_symlink = link.string();
+    UnitStreamServer server(pty);
+    ASSERT_EQ(server.description().rfind("/dev/pts/", 0), 0u) << server.description();
+    ASSERT_EQ(std::filesystem::read_symlink(link), server.description());
+    const int host = ::open(link.c_str(), O_RDWR | O_NOCTTY);
+    ASSERT_GE(host, 0);
+    rins::VectorSink from_host;
+    const std::vector<std::uint8_t> bytes = counting_bytes(3000);
+    server.send(bytes);
+    EXPECT_TRUE(read_served(server, host, bytes.size(), from_host) == bytes);
+    const std::vector<std::uint8_t> command{0xAA, 0x55, 0x13, 0x00, 0x0D, 0x0A};
+    ASSERT_EQ(::write(host, command.data(), command.size()), 6);
+    service_until(server, from_host, command.size());
+    EXPECT_TRUE(from_host.bytes() == command);  // raw mode: CR/LF untouched
+    ::close(host);
+  }
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::symlink_status(link)));
+}
+
+}  // namespace
+}  // namespace hilt::sim
