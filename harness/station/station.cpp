@@ -105,8 +105,8 @@ std::string read_unit_link(YamlReader& r, const YAML::Node& unit) {
 Site read_site(YamlReader& r, const YAML::Node& node) {
   Site site;
   r.mapping(node, "site", {"latitude_deg", "longitude_deg", "height_m", "table_zero_azimuth_deg"});
-  r.read(node, "latitude_deg", "site", site.latitude_deg, {-90, 90, "deg"}, Need::kRequired);
-  r.read(node, "longitude_deg", "site", site.longitude_deg, {-180, 360, "deg"}, Need::kRequired);
+  r.read(node, "latitude_deg", "site", site.lat_deg, {-90, 90, "deg"}, Need::kRequired);
+  r.read(node, "longitude_deg", "site", site.lon_deg, {-180, 360, "deg"}, Need::kRequired);
   r.read(node, "height_m", "site", site.height_m, {-1000, 10000, "m"}, Need::kRequired);
   r.read(node, "table_zero_azimuth_deg", "site", site.table_zero_azimuth_deg, {-360, 360, "deg"},
          Need::kRequired);

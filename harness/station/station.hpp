@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/site.hpp"
 #include "turntable/limits.hpp"
 #include "turntable/modbus_config.hpp"
 #include "turntable/register_map.hpp"
@@ -25,14 +26,6 @@ struct StationTurntable {
   turntable::ModbusOptions modbus;
 };
 
-struct Site {
-  double latitude_deg = 45.0;
-  double longitude_deg = 7.0;
-  double height_m = 250.0;
-  // Azimuth of the table's zero (from north, positive towards east), measured at installation.
-  double table_zero_azimuth_deg = 0.0;
-};
-
 // The procedures an operator may choose on this station's panel (`hilt serve`): built-in names or
 // procedure files; `default_name` is preselected and is one of `allowed`.
 struct StationProcedures {
@@ -46,7 +39,7 @@ struct Station {
   StationTurntable turntable;
   // The unit's link spec: "serial:/dev/ttyUSB0?baud=460800", "tcp:HOST:PORT" or "sim".
   std::string unit_link = "sim";
-  Site site;
+  Site site;  // the file's site: latitude_deg, longitude_deg, height_m, table_zero_azimuth_deg
   turntable::StationLimits limits;
   StationProcedures procedures;
   // Traceability: where it came from ("<built-in>" for the default), its exact text and sha256.

@@ -174,8 +174,8 @@ TEST(LoadReportCapture, PaperSampleDrawsTheTruthsTurnRoundsAndFlips) {
 TEST(HeadingChange, TakesTheShorterWayRoundNorth) {
   EXPECT_NEAR(heading_change_deg(0.001, 359.999), 0.002, 1e-9);
   EXPECT_NEAR(heading_change_deg(359.999, 0.001), -0.002, 1e-9);
-  EXPECT_DOUBLE_EQ(heading_change_deg(180.0, 0.0), 180.0);  // (-180, 180]
-  EXPECT_DOUBLE_EQ(heading_change_deg(0.0, 180.0), 180.0);
+  EXPECT_DOUBLE_EQ(heading_change_deg(180.0, 0.0), -180.0);  // [-180, 180): core/angles.hpp
+  EXPECT_DOUBLE_EQ(heading_change_deg(0.0, 180.0), -180.0);
   EXPECT_DOUBLE_EQ(line_at({0, 10, 2.0, -0.5}, 4.0, 6.0), 1.0);
 }
 

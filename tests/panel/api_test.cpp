@@ -29,7 +29,7 @@ class PanelApiTest : public ::testing::Test {
   }
 
   void open(double time_scale = 0) {
-    setup_.sim.time_scale = time_scale;
+    setup_.sim_time_scale = time_scale;
     panel_ = std::make_unique<StationPanel>(setup_, [](bool) {});
     api_ = std::make_unique<Api>(*panel_, control_, false);
   }
