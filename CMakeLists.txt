@@ -9,8 +9,6 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HILT_BUILD_TESTS "Build the tests" ON)
 option(HILT_BUILD_BENCH "Build the benchmarks" ON)
 option(HILT_FUZZ "Build the libFuzzer targets (clang only)" OFF)
-set(HILT_SAMPLES_DIR "${CMAKE_SOURCE_DIR}/../shared/samples" CACHE PATH
-    "Sample captures of an independent ICD implementation (tests skip when absent)")
 
 # Rebuilds are cheaper with ccache when the machine has it (optional; CI needs none).
 find_program(HILT_CCACHE ccache)
@@ -52,6 +50,13 @@ add_subdirectory(db)
 add_subdirectory(procedures)
 add_subdirectory(harness)
 
+# The reference captures the tests and benchmarks read: carried in the repository, extracted into
+# the build tree (cmake/HiltHelpers.cmake).
+if(HILT_BUILD_TESTS OR HILT_BUILD_BENCH)
+  set(HILT_SAMPLES_DIR ${PROJECT_BINARY_DIR}/reference-samples)
+  hilt_extract_reference_samples(${PROJECT_SOURCE_DIR}/tests/data/reference-samples.tar.xz
+                                 ${HILT_SAMPLES_DIR})
+endif()
 if(HILT_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()

@@ -1,5 +1,7 @@
 include(GoogleTest)
-# One folder per library, plus harness/ (the executable's parts) and integration/.
+# One folder per library, plus harness/ (the executable's parts) and integration/; support/ is
+# hilt::test_support, which every test links.
+add_subdirectory(support)
 add_subdirectory(core)
 add_subdirectory(rins_io)
 add_subdirectory(sim)

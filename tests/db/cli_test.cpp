@@ -1,16 +1,15 @@
 // The database commands of the hilt executable, run as a user would: exit codes and output.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "core/sha256.hpp"
 #include "db/results_store.hpp"
 #include "db/schema.hpp"
 #include "tests/db/temp_dir.hpp"
+#include "tests/support/child_process.hpp"
 
 namespace hilt::db {
 namespace {
@@ -18,23 +17,11 @@ namespace {
 using ::testing::HasSubstr;
 using testing::TempDir;
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string read_all(const std::filesystem::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using Result = hilt::testing::ProgramResult;
 
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(kHilt)) GTEST_SKIP() << "hilt executable not built: " << kHilt;
     ResultsStore store = ResultsStore::open(db_);
     RunStart start = testing::sample_run_start(store, "SN-42");
     start.start_utc = "2026-12-01T08:00:00.000Z";
@@ -51,18 +38,15 @@ class Cli : public ::testing::Test {
     store.finish_run(run_, RunStatus::passed, "");
   }
 
-  // Runs `hilt ARGS` with the given environment prefix; arguments are passed unquoted.
+  // Runs `hilt ARGS` through the shell with the given environment prefix; arguments are passed
+  // unquoted.
   Result hilt(const std::string& args, const std::string& env = "") {
-    const auto out = dir_.file("out.txt");
-    const auto err = dir_.file("err.txt");
-    const std::string command = env + " '" + std::string(kHilt) + "' " + args + " >'" +
-                                out.string() + "' 2>'" + err.string() + "'";
-    const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_all(out), read_all(err)};
+    const std::string command = env + " '" + std::string(kHilt) + "' " + args;
+    return hilt::testing::run_program({"/bin/sh", "-c", command});
   }
   std::string db_arg() const { return "--db '" + db_.string() + "'"; }
 
-  static constexpr const char* kHilt = HILT_BINARY_DIR "/harness/hilt";
+  static constexpr const char* kHilt = HILT_EXE;
   TempDir dir_;
   std::filesystem::path db_ = dir_.file("hilt.db");
   RunId run_ = 0;

@@ -11,6 +11,8 @@
 #include "db/results_store.hpp"
 #include "db/sqlite.hpp"
 #include "tests/db/temp_dir.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/eventually.hpp"
 
 namespace hilt::db {
 namespace {
@@ -61,7 +63,7 @@ TEST(Concurrency, ReadersDuringWritesNeverBreakTheWriter) {
       sqlite::Database db(path, SQLITE_OPEN_READONLY);
       db.exec("BEGIN");
       snapshot_before = count_measurements(db);
-      while (!done) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      EXPECT_TRUE(hilt::testing::eventually([&] { return done.load(); }, std::chrono::minutes(2)));
       snapshot_after = count_measurements(db);  // same snapshot: isolation holds
       db.exec("COMMIT");
     } catch (const std::exception&) {
@@ -72,10 +74,10 @@ TEST(Concurrency, ReadersDuringWritesNeverBreakTheWriter) {
   std::atomic<int> shell_runs{0};
   std::atomic<int> shell_failures{0};
   std::thread shell_reader([&] {
-    const std::string command =
-        "sqlite3 -readonly '" + path.string() + "' 'SELECT COUNT(*) FROM measurements' >/dev/null";
     while (!done) {
-      if (std::system(command.c_str()) != 0) ++shell_failures;
+      const auto shell = hilt::testing::run_program(
+          {"sqlite3", "-readonly", path.string(), "SELECT COUNT(*) FROM measurements"});
+      if (shell.exit_code != 0) ++shell_failures;
       ++shell_runs;
     }
   });

@@ -14,6 +14,7 @@
 #include "db/process_identity.hpp"
 #include "db/sqlite.hpp"
 #include "tests/db/temp_dir.hpp"
+#include "tests/support/eventually.hpp"
 
 namespace hilt::db {
 namespace {
@@ -394,8 +395,8 @@ TEST(ProcessIdentity, TellsLiveReusedAndDeadProcessesApart) {
   const pid_t child = fork();
   if (child == 0) _exit(0);
   ProcessIdentity zombie{self.host, child, ""};
-  for (int i = 0; i < 200 && is_alive(zombie); ++i) usleep(5000);
-  EXPECT_FALSE(is_alive(zombie));
+  EXPECT_TRUE(
+      hilt::testing::eventually([&] { return !is_alive(zombie); }, std::chrono::seconds(1)));
   waitpid(child, nullptr, 0);
   ProcessIdentity remote = dead;
   remote.host = "another-host";

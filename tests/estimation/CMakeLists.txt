@@ -1,7 +1,9 @@
+# HiltAnalyze runs `hilt analyze` (kind cli).
 hilt_test(estimation_tests
   SOURCES gravity_test.cpp segmentation_test.cpp gyro_encoder_test.cpp gyro_accel_test.cpp
           analysis_test.cpp
-  LIBS hilt::estimation)
+  LIBS hilt::estimation
+  LABELS unit KIND_OF "cli=HiltAnalyze.*" RUNS_HILT)
 # The issue's accuracy bars on the simulator (label accuracy; HILT_ACCURACY_SEEDS=20 for the full
 # 20-seed suites).
 hilt_test(estimation_sim_tests

@@ -1,11 +1,10 @@
 #include "estimation/analysis.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -13,12 +12,16 @@
 #include "core/error.hpp"
 #include "estimation/result_format.hpp"
 #include "tests/estimation/synthetic_capture.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/reference_samples.hpp"
+#include "tests/support/std_errors_matcher.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::estimation {
 namespace {
 
-const std::filesystem::path kSamples = HILT_SAMPLES_DIR;
-const std::filesystem::path kHilt = std::filesystem::path(HILT_BINARY_DIR) / "harness" / "hilt";
+using hilt::testing::IsWithinStdErrors;
+using hilt::testing::reference_sample;
 
 // Bars of issue 4 (multi-rate; one rate only in brackets).
 constexpr double kGeTolS = 1e-6, kGeSingleRateTolS = 2e-6;
@@ -32,19 +35,11 @@ std::string fmt_rate(double rate) {
   return buf;
 }
 
-nlohmann::json truth(const std::string& name) {
-  std::ifstream in(kSamples / (name + ".json"));
-  return nlohmann::json::parse(in);
-}
-
-#define REQUIRE_SAMPLE(name)                                              \
-  if (!std::filesystem::exists(kSamples / (std::string(name) + ".rins"))) \
-  GTEST_SKIP() << "shared samples not found at " << kSamples
+nlohmann::json truth(const std::string& name) { return hilt::testing::reference_truth(name); }
 
 TEST(SharedSamples, IdealPaperCaseGivesThePapersStairs) {
-  REQUIRE_SAMPLE("ideal-paper-1-6-12-steps1-2");
   const auto t = truth("ideal-paper-1-6-12-steps1-2");
-  const AnalysisResult r = analyze_capture(kSamples / "ideal-paper-1-6-12-steps1-2.rins");
+  const AnalysisResult r = analyze_capture(reference_sample("ideal-paper-1-6-12-steps1-2.rins"));
   ASSERT_TRUE(r.gyro_encoder.has_value()) << r.gyro_encoder_reason;
   ASSERT_TRUE(r.gyro_accel.has_value()) << r.gyro_accel_reason;
   const GyroEncoderResult& ge = *r.gyro_encoder;
@@ -75,9 +70,8 @@ TEST(SharedSamples, IdealPaperCaseGivesThePapersStairs) {
 }
 
 TEST(SharedSamples, GradeSampleIsWithinTheBars) {
-  REQUIRE_SAMPLE("grade-6-12");
   const auto t = truth("grade-6-12");
-  const AnalysisResult r = analyze_capture(kSamples / "grade-6-12.rins");
+  const AnalysisResult r = analyze_capture(reference_sample("grade-6-12.rins"));
   ASSERT_TRUE(r.gyro_encoder && r.gyro_accel);
   EXPECT_NEAR(r.gyro_encoder->delay_s, t["dt_ge_s"].get<double>(), kGeTolS);
   EXPECT_LE(r.gyro_encoder->stderr_s, 0.3e-6);
@@ -93,13 +87,13 @@ TEST(SharedSamples, GradeSampleIsWithinTheBars) {
   }
   // The accelerometer-bias term: IMU z bias of the truth, within 3 stderr.
   const double bz = t["sensor_errors"]["acc_bias_ug"][2].get<double>() * 9.80665e-6;
-  EXPECT_NEAR(r.gyro_accel->accel_bias_mps2, bz, 3 * r.gyro_accel->accel_bias_stderr_mps2 + 1e-6);
+  EXPECT_THAT(r.gyro_accel->accel_bias_mps2,
+              IsWithinStdErrors(bz, r.gyro_accel->accel_bias_stderr_mps2, 3, 1e-6));
 }
 
 TEST(SharedSamples, FaultySampleWithWrapDropsAndCrcErrorsIsWithinTheSingleRateBars) {
-  REQUIRE_SAMPLE("faults-12dps");
   const auto t = truth("faults-12dps");
-  const AnalysisResult r = analyze_capture(kSamples / "faults-12dps.rins");
+  const AnalysisResult r = analyze_capture(reference_sample("faults-12dps.rins"));
   EXPECT_GT(r.frames.crc_errors, 0u);
   EXPECT_GT(r.frames.counter_gaps, 0u);
   ASSERT_TRUE(r.gyro_encoder && r.gyro_accel);
@@ -184,31 +178,21 @@ TEST(Analysis, CaptureFileWithWrapBitErrorsAndDropsThroughTheParser) {
   EXPECT_NEAR(r.gyro_accel->delay_s, o.dt_ga_s, kGaTolS);
 }
 
-int run(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 TEST(HiltAnalyze, JsonOnStdoutAndExitCodes) {
-  if (!std::filesystem::exists(kHilt)) GTEST_SKIP() << "hilt not built at " << kHilt;
-  REQUIRE_SAMPLE("grade-6-12");
-  const auto out = std::filesystem::temp_directory_path() / "hilt_analyze_out.json";
-  ASSERT_EQ(run(kHilt.string() + " analyze " + (kSamples / "grade-6-12.rins").string() +
-                " --json > " + out.string()),
-            0);
-  std::ifstream in(out);
-  const nlohmann::json j = nlohmann::json::parse(in);
+  using hilt::testing::run_program;
+  const hilt::testing::ProgramResult ok =
+      run_program({HILT_EXE, "analyze", reference_sample("grade-6-12.rins").string(), "--json"});
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  const nlohmann::json j = nlohmann::json::parse(ok.out);
   EXPECT_NEAR(j["gyro_encoder"]["delay_s"].get<double>(), 2.8e-4, kGeTolS);
-  const auto empty = std::filesystem::temp_directory_path() / "hilt_analyze_empty.rins";
+  const hilt::testing::TempDir dir("hilt-analyze");
+  const auto empty = dir.file("empty.rins");
   std::ofstream(empty).close();
-  EXPECT_EQ(run(kHilt.string() + " analyze " + empty.string() + " 2> " + out.string()), 2);
-  std::ifstream err(out);
-  std::string message((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
-  EXPECT_NE(message.find("hilt analyze: error:"), std::string::npos) << message;
-  EXPECT_NE(message.find("no NAV frames"), std::string::npos) << message;
-  EXPECT_EQ(run(kHilt.string() + " analyze /nonexistent.rins 2>/dev/null"), 2);
-  std::filesystem::remove(out);
-  std::filesystem::remove(empty);
+  const hilt::testing::ProgramResult bad = run_program({HILT_EXE, "analyze", empty.string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("hilt analyze: error:"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("no NAV frames"), std::string::npos) << bad.err;
+  EXPECT_EQ(run_program({HILT_EXE, "analyze", "/nonexistent.rins"}).exit_code, 2);
 }
 
 }  // namespace

@@ -14,7 +14,7 @@ TEST(Wgs84Gravity, EquatorAndPoleAtTheEllipsoid) {
 }
 
 TEST(Wgs84Gravity, AgreesWithTheSharedSamplesSite) {
-  // ../shared/samples/*.json "site": 40 deg N, 50 m.
+  // The reference samples' truth (tests/data), "site": 40 deg N, 50 m.
   EXPECT_NEAR(wgs84_gravity_mps2(40, 50), 9.801542568502226, 1e-8);
 }
 

@@ -1,14 +1,17 @@
 #include "estimation/gyro_accel.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "tests/estimation/synthetic_capture.hpp"
+#include "tests/support/std_errors_matcher.hpp"
 
 namespace hilt::estimation {
 namespace {
 
+using hilt::testing::IsWithinStdErrors;
 using testing::SyntheticCapture;
 using testing::SyntheticOptions;
 
@@ -44,14 +47,15 @@ TEST(GyroAccel, GradeFlipsOfBothDirectionsMeetTheBarsAndFindTheBias) {
   EXPECT_NEAR(r.delay_s, o.dt_ga_s, kDelayTolS);
   EXPECT_LE(r.stderr_s, kMaxStderrS);
   EXPECT_TRUE(r.bias_estimated);
-  EXPECT_NEAR(r.accel_bias_mps2, o.accel_bias_mps2[2], 3 * r.accel_bias_stderr_mps2);
+  EXPECT_THAT(r.accel_bias_mps2,
+              IsWithinStdErrors(o.accel_bias_mps2[2], r.accel_bias_stderr_mps2, 3));
   EXPECT_TRUE(r.consistency_checked);
   EXPECT_TRUE(r.consistent) << r.chi2;
   for (const FlipEvent& f : r.flips) {
     // dv = g dt_ga dtheta along x_b horizontal, + the bias term 2 b_z / w.
     const double expected = o.gravity_mps2 * o.dt_ga_s * f.angle_deg * std::numbers::pi / 180 +
                             2 * o.accel_bias_mps2[2] / (30 * std::numbers::pi / 180);
-    EXPECT_NEAR(f.stair_mps, expected, 4 * f.stderr_mps);
+    EXPECT_THAT(f.stair_mps, IsWithinStdErrors(expected, f.stderr_mps, 4));
     EXPECT_NEAR(f.bias_coeff_z_s, 2 / (30 * std::numbers::pi / 180), 0.05);
   }
 }

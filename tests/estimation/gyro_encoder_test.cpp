@@ -1,14 +1,17 @@
 #include "estimation/gyro_encoder.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "tests/estimation/synthetic_capture.hpp"
+#include "tests/support/std_errors_matcher.hpp"
 
 namespace hilt::estimation {
 namespace {
 
+using hilt::testing::IsWithinStdErrors;
 using testing::SyntheticCapture;
 using testing::SyntheticOptions;
 
@@ -45,7 +48,7 @@ TEST(GyroEncoder, MultiRateGradeWithNuisancesMeetsTheBars) {
   const GyroEncoderResult r = estimate(o);
   EXPECT_NEAR(r.delay_s, o.dt_ge_s, kDelayTolS);
   EXPECT_LE(r.stderr_s, kMaxStderrS);
-  EXPECT_LE(std::abs(r.delay_s - o.dt_ge_s), 3 * r.stderr_s + 1e-8);
+  EXPECT_THAT(r.delay_s, IsWithinStdErrors(o.dt_ge_s, r.stderr_s, 3, 1e-8));
   EXPECT_TRUE(r.linearity_checked);
   EXPECT_TRUE(r.linear) << "chi2 " << r.chi2 << " dof " << r.dof;
   EXPECT_LT(std::abs(r.hysteresis_deg), 0.25 * kHysteresisTolDeg);
@@ -53,7 +56,8 @@ TEST(GyroEncoder, MultiRateGradeWithNuisancesMeetsTheBars) {
   for (const RateStair& rs : r.rates) {
     EXPECT_EQ(rs.turnrounds, 2);
     EXPECT_EQ(rs.starts_stops, 4);
-    EXPECT_NEAR(rs.stair_deg, 2 * rs.rate_dps * o.dt_ge_s, 4 * rs.stderr_deg + 1e-7);
+    EXPECT_THAT(rs.stair_deg,
+                IsWithinStdErrors(2 * rs.rate_dps * o.dt_ge_s, rs.stderr_deg, 4, 1e-7));
   }
   ASSERT_TRUE(r.r_squared.has_value());
   EXPECT_GT(*r.r_squared, 0.999);
@@ -166,8 +170,8 @@ TEST(FitAcrossRates, ProportionalStairsAreLinearWithTheirDelay) {
   }
   fit_across_rates(r, GyroEncoderOptions{});
   EXPECT_TRUE(r.linear);
-  EXPECT_NEAR(r.delay_s, 3.5e-4, 3 * r.stderr_s);
-  EXPECT_NEAR(r.hysteresis_deg, 1e-4, 3 * r.hysteresis_stderr_deg);
+  EXPECT_THAT(r.delay_s, IsWithinStdErrors(3.5e-4, r.stderr_s, 3));
+  EXPECT_THAT(r.hysteresis_deg, IsWithinStdErrors(1e-4, r.hysteresis_stderr_deg, 3));
   EXPECT_TRUE(r.hysteresis_significant);
   EXPECT_EQ(r.dof, 4);
 }

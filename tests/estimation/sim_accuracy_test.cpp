@@ -2,6 +2,7 @@
 // same byte path (codec, stream parser) and analysed with nothing but the NAV data.
 // Seeds per scenario: HILT_ACCURACY_SEEDS (default 3; the bars are stated for 20:
 // `HILT_ACCURACY_SEEDS=20 ctest -L accuracy`).
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,9 +16,12 @@
 #include "rins_io/stream_parser.hpp"
 #include "sim/capture_program.hpp"
 #include "sim/world.hpp"
+#include "tests/support/std_errors_matcher.hpp"
 
 namespace hilt::estimation {
 namespace {
+
+using hilt::testing::IsWithinStdErrors;
 
 constexpr double kGeTolS = 1e-6, kGaTolS = 6e-6;  // multi-rate bars
 constexpr double kGeMaxStderrS = 0.3e-6, kGaMaxStderrS = 2.5e-6;
@@ -96,8 +100,10 @@ AnalysisResult check_multi_rate(const sim::WorldConfig& c, Tally& tally,
   EXPECT_LE(r.gyro_encoder->stderr_s, kGeMaxStderrS) << "seed " << c.seed;
   EXPECT_LE(r.gyro_accel->stderr_s, kGaMaxStderrS) << "seed " << c.seed;
   ++tally.runs;
-  tally.ge_within_3sigma += std::abs(e_ge) <= 3 * r.gyro_encoder->stderr_s;
-  tally.ga_within_3sigma += std::abs(e_ga) <= 3 * r.gyro_accel->stderr_s;
+  tally.ge_within_3sigma += ::testing::Value(
+      r.gyro_encoder->delay_s, IsWithinStdErrors(c.encoder_delay_s, r.gyro_encoder->stderr_s, 3));
+  tally.ga_within_3sigma += ::testing::Value(
+      r.gyro_accel->delay_s, IsWithinStdErrors(c.accel_delay_s, r.gyro_accel->stderr_s, 3));
   std::printf(
       "seed %3llu  dt_ge err %+7.3f us (stderr %.3f)  dt_ga err %+7.3f us (stderr %.3f)"
       "  h %+.2e (%.1e)\n",

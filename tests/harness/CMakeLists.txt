@@ -1,12 +1,10 @@
-hilt_test(station_test SOURCES station_test.cpp LIBS hilt::station fmt::fmt)
+hilt_test(station_test SOURCES station_test.cpp LIBS hilt::station fmt::fmt LABELS unit)
 # Runs the hilt executable against the simulated table's Modbus server.
 hilt_test(cmd_turntable_test SOURCES cmd_turntable_test.cpp
-  LIBS hilt::turntable_sim nlohmann_json::nlohmann_json)
-add_dependencies(cmd_turntable_test hilt)
+  LIBS hilt::turntable_sim nlohmann_json::nlohmann_json LABELS cli RUNS_HILT)
 # Runs hilt sim with its Modbus server and reads the unit's NAV frames.
 hilt_test(cmd_sim_modbus_test SOURCES cmd_sim_modbus_test.cpp
-  LIBS hilt::turntable hilt::rins_io)
-add_dependencies(cmd_sim_modbus_test hilt)
+  LIBS hilt::turntable hilt::rins_io LABELS cli RUNS_HILT)
 # Test support: synthetic capture files and the headless-Chromium screenshot with its pixel counts
 # (libpng decodes the PNG).
 find_package(PNG REQUIRED)
@@ -14,10 +12,14 @@ add_library(hilt_report_test_support STATIC report_test_support.cpp)
 target_link_libraries(hilt_report_test_support PUBLIC hilt::rins_io GTest::gtest PNG::PNG)
 hilt_warnings(hilt_report_test_support)
 
-hilt_test(svg_plot_test SOURCES svg_plot_test.cpp LIBS hilt::report)
-hilt_test(report_html_test SOURCES report_html_test.cpp LIBS hilt::report hilt_report_test_support)
-hilt_test(report_capture_test SOURCES report_capture_test.cpp LIBS hilt::report hilt_report_test_support)
-hilt_test(report_plots_test SOURCES report_plots_test.cpp LIBS hilt::report)
-hilt_test(report_test SOURCES report_test.cpp LIBS hilt::report hilt::db hilt_report_test_support)
-hilt_test(cmd_report_test SOURCES cmd_report_test.cpp LIBS hilt::report hilt::db)
-add_dependencies(cmd_report_test hilt)  # runs the real executable
+# The Chromium screenshot tests are of kind browser.
+hilt_test(svg_plot_test SOURCES svg_plot_test.cpp LIBS hilt::report LABELS unit)
+hilt_test(report_html_test SOURCES report_html_test.cpp LIBS hilt::report hilt_report_test_support
+  LABELS unit KIND_OF "browser=*Chromium*")
+hilt_test(report_capture_test SOURCES report_capture_test.cpp
+  LIBS hilt::report hilt_report_test_support LABELS unit)
+hilt_test(report_plots_test SOURCES report_plots_test.cpp LIBS hilt::report LABELS unit)
+hilt_test(report_test SOURCES report_test.cpp LIBS hilt::report hilt::db hilt_report_test_support
+  LABELS unit KIND_OF "browser=*Chromium*")
+hilt_test(cmd_report_test SOURCES cmd_report_test.cpp LIBS hilt::report hilt::db
+  LABELS cli RUNS_HILT)

@@ -1,27 +1,23 @@
 // `hilt report` as a user runs it: the real executable, a real database file.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "db/results_store.hpp"
 #include "harness/report/report.hpp"
+#include "tests/support/child_process.hpp"
 
 namespace hilt::harness {
 namespace {
 
 namespace fs = std::filesystem;
+using namespace std::chrono_literals;
 using ::testing::HasSubstr;
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using Result = hilt::testing::ProgramResult;
 
 std::string read_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -30,17 +26,10 @@ std::string read_file(const fs::path& path) {
   return ss.str();
 }
 
+// `hilt ARGS` through the shell, in `dir`; arguments are passed unquoted.
 Result run_hilt(const std::string& args, const fs::path& dir) {
-  const fs::path hilt = fs::path(HILT_BINARY_DIR) / "harness" / "hilt";
-  const std::string command = "cd '" + dir.string() + "' && '" + hilt.string() + "' " + args +
-                              " >'" + (dir / "stdout").string() + "' 2>'" +
-                              (dir / "stderr").string() + "'";
-  const int status = std::system(command.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_file(dir / "stdout");
-  r.err = read_file(dir / "stderr");
-  return r;
+  return hilt::testing::run_program({"/bin/sh", "-c", "'" HILT_EXE "' " + args}, 120s,
+                                    {.cwd = dir});
 }
 
 fs::path test_dir() {

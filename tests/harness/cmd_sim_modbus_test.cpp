@@ -2,15 +2,12 @@
 // the table over real loopback TCP and the unit's own NAV frames (read from its TCP link) report
 // the attitude the table was commanded to.
 #include <arpa/inet.h>
-#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -21,77 +18,34 @@
 #include "rins_io/codec.hpp"
 #include "rins_io/nav_sample.hpp"
 #include "rins_io/stream_parser.hpp"
+#include "tests/support/child_process.hpp"
 #include "turntable/attitude.hpp"
 #include "turntable/limits.hpp"
 #include "turntable/modbus_turntable.hpp"
 
-extern char** environ;
-
 namespace hilt::harness {
 namespace {
 
-constexpr const char* kHilt = HILT_BINARY_DIR "/harness/hilt";
+using namespace std::chrono_literals;
 constexpr double kZeroAzimuthDeg = 20.0;
 constexpr double kHeadingTolDeg = 0.05;  // the unit's navigation error over a few rig minutes
 
-// hilt sim as a child process with its stdout on a pipe.
-class SimProcess {
+// hilt sim as a child process.
+class SimProcess : public hilt::testing::ChildProcess {
  public:
-  explicit SimProcess(std::vector<std::string> args) {
-    args.insert(args.begin(), {kHilt, "sim"});
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    int out[2];
-    EXPECT_EQ(pipe(out), 0);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, out[1], 1);
-    posix_spawn_file_actions_addclose(&actions, out[0]);
-    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-    EXPECT_EQ(posix_spawn(&pid_, kHilt, &actions, nullptr, argv.data(), environ), 0);
-    posix_spawn_file_actions_destroy(&actions);
-    close(out[1]);
-    out_ = out[0];
-  }
-  ~SimProcess() {
-    if (pid_ > 0) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    close(out_);
-  }
+  explicit SimProcess(std::vector<std::string> args) : ChildProcess(sim_args(std::move(args))) {}
   // The next stdout line (empty on timeout or end).
-  std::string line(double timeout_s = 10) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (true) {
-      if (const auto nl = buffer_.find('\n'); nl != std::string::npos) {
-        std::string l = buffer_.substr(0, nl);
-        buffer_.erase(0, nl + 1);
-        return l;
-      }
-      pollfd p{out_, POLLIN, 0};
-      if (std::chrono::steady_clock::now() > end || poll(&p, 1, 100) < 0) return "";
-      if (p.revents & (POLLIN | POLLHUP)) {
-        char chunk[256];
-        const ssize_t n = read(out_, chunk, sizeof chunk);
-        if (n <= 0) return "";
-        buffer_.append(chunk, static_cast<std::size_t>(n));
-      }
-    }
-  }
+  std::string line() { return read_line(10s).value_or(""); }
   int terminate() {
-    kill(pid_, SIGTERM);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    signal(SIGTERM);
+    return wait(30s).value_or(-1);
   }
 
  private:
-  pid_t pid_ = -1;
-  int out_ = -1;
-  std::string buffer_;
+  static std::vector<std::string> sim_args(std::vector<std::string> args) {
+    args.insert(args.begin(), {HILT_EXE, "sim"});
+    return args;
+  }
 };
 
 int port_of(const std::string& line) { return std::stoi(line.substr(line.rfind(':') + 1)); }

@@ -1,54 +1,32 @@
 // `hilt turntable` as a process against the simulated table's Modbus server over loopback TCP:
 // moves, JSON status, limits refused before any write, Ctrl-C stops and disables, kill -9 leaves
 // the table to its watchdog, a dead controller is a clear error.
-#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
-#include <thread>
 
 #include "../turntable/served_table.hpp"
-
-extern char** environ;
+#include "tests/support/child_process.hpp"
+#include "tests/support/eventually.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::harness {
 namespace {
 
+using hilt::testing::eventually;
 using ::testing::HasSubstr;
 using turntable::testing::ServedTable;
 namespace fs = std::filesystem;
+using namespace std::chrono_literals;
 
-constexpr const char* kHilt = HILT_BINARY_DIR "/harness/hilt";
 constexpr double kAngleTolDeg = 2e-3;
 
-class Dir {
- public:
-  Dir() {
-    char tmpl[] = "/tmp/hilt-cmd-turntable-XXXXXX";
-    path_ = mkdtemp(tmpl);
-  }
-  ~Dir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using hilt::testing::TempDir;
 
 std::string station_for(int port,
                         const std::string& limits = "{max_rate_dps: 100, max_accel_dps2: 200}") {
@@ -60,58 +38,24 @@ std::string station_for(int port,
          limits + "\n  middle: " + limits + "\n  inner: " + limits + "\n";
 }
 
-class Process {
- public:
-  Process(const Dir& dir, std::vector<std::string> args)
-      : out_(dir.path() / "out"), err_(dir.path() / "err") {
-    args.insert(args.begin(), kHilt);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, 2, err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    EXPECT_EQ(posix_spawn(&pid_, kHilt, &actions, nullptr, argv.data(), environ), 0);
-    posix_spawn_file_actions_destroy(&actions);
-  }
-  ~Process() {
-    if (pid_ > 0) {
-      kill(pid_, SIGKILL);
-      wait();
-    }
-  }
-  int wait() {
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-  void signal(int number) { kill(pid_, number); }
-  std::string out() const { return read_file(out_); }
-  std::string err() const { return read_file(err_); }
-
- private:
-  fs::path out_, err_;
-  pid_t pid_ = -1;
-};
-
-template <class F>
-bool eventually(F f, double timeout_s = 5.0) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < end) {
-    if (f()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return f();
+std::vector<std::string> hilt_args(std::vector<std::string> args) {
+  args.insert(args.begin(), HILT_EXE);
+  return args;
 }
+
+// `hilt ARGS` as a child process; wait() gives its exit code (-1: still running after 30 s).
+class Process : public hilt::testing::ChildProcess {
+ public:
+  explicit Process(std::vector<std::string> args) : ChildProcess(hilt_args(std::move(args))) {}
+  int wait() { return ChildProcess::wait(30s).value_or(-1); }
+};
 
 TEST(CmdTurntable, MoveThenStopsAndDisables) {
   ServedTable table;
-  Dir dir;
+  TempDir dir;
   std::ofstream(dir.path() / "st.yaml") << station_for(table.server().port());
-  Process p(dir, {"turntable", "--station", (dir.path() / "st.yaml").string(), "move", "outer",
-                  "30", "--rate", "50", "--accel", "100"});
+  Process p({"turntable", "--station", (dir.path() / "st.yaml").string(), "move", "outer", "30",
+             "--rate", "50", "--accel", "100"});
   ASSERT_EQ(p.wait(), 0) << p.err();
   EXPECT_NEAR(table.axis(0).angle_deg, 30, kAngleTolDeg);
   EXPECT_FALSE(table.server().remote_enabled());
@@ -121,13 +65,13 @@ TEST(CmdTurntable, MoveThenStopsAndDisables) {
 
 TEST(CmdTurntable, EnuUsesTheTableZeroAzimuthAndStatusJson) {
   ServedTable table({}, 10.0, 20.0);
-  Dir dir;
+  TempDir dir;
   std::ofstream(dir.path() / "st.yaml") << station_for(table.server().port());
   const std::string st = (dir.path() / "st.yaml").string();
-  Process p(dir, {"turntable", "--station", st, "enu", "--rate", "50", "--accel", "100"});
+  Process p({"turntable", "--station", st, "enu", "--rate", "50", "--accel", "100"});
   ASSERT_EQ(p.wait(), 0) << p.err();
   EXPECT_NEAR((table.C_b_n() - Eigen::Matrix3d::Identity()).norm(), 0, 1e-4);
-  Process s(dir, {"turntable", "--station", st, "status", "--json"});
+  Process s({"turntable", "--station", st, "status", "--json"});
   ASSERT_EQ(s.wait(), 0) << s.err();
   const auto j = nlohmann::json::parse(s.out());
   EXPECT_NEAR(j["axes"][0]["position_deg"].get<double>(), 340.0, kAngleTolDeg);
@@ -137,11 +81,11 @@ TEST(CmdTurntable, EnuUsesTheTableZeroAzimuthAndStatusJson) {
 
 TEST(CmdTurntable, LimitsRefusedBeforeAnyWrite) {
   ServedTable table;
-  Dir dir;
+  TempDir dir;
   std::ofstream(dir.path() / "st.yaml")
       << station_for(table.server().port(), "{max_rate_dps: 20, max_accel_dps2: 20}");
-  Process p(dir, {"turntable", "--station", (dir.path() / "st.yaml").string(), "move", "outer",
-                  "30", "--rate", "50"});
+  Process p({"turntable", "--station", (dir.path() / "st.yaml").string(), "move", "outer", "30",
+             "--rate", "50"});
   EXPECT_EQ(p.wait(), 2);
   EXPECT_THAT(p.err(), HasSubstr("hilt turntable: error: move axis outer: rate 50 deg/s exceeds "
                                  "the station limit 20 deg/s"));
@@ -150,15 +94,15 @@ TEST(CmdTurntable, LimitsRefusedBeforeAnyWrite) {
 
 TEST(CmdTurntable, CtrlCStopsAndDisables) {
   ServedTable table;
-  Dir dir;
+  TempDir dir;
   std::ofstream(dir.path() / "st.yaml") << station_for(table.server().port());
-  Process p(dir, {"turntable", "--station", (dir.path() / "st.yaml").string(), "rate", "inner",
-                  "20", "--accel", "100"});
-  ASSERT_TRUE(eventually([&] { return std::abs(table.axis(2).rate_dps - 20) < 1e-6; }));
+  Process p({"turntable", "--station", (dir.path() / "st.yaml").string(), "rate", "inner", "20",
+             "--accel", "100"});
+  ASSERT_TRUE(eventually([&] { return std::abs(table.axis(2).rate_dps - 20) < 1e-6; })) << p.err();
   p.signal(SIGINT);
   EXPECT_EQ(p.wait(), 0);
   EXPECT_FALSE(table.server().remote_enabled());
-  EXPECT_TRUE(eventually([&] { return table.axis(2).rate_dps == 0; }, 1.0));
+  EXPECT_TRUE(eventually([&] { return table.axis(2).rate_dps == 0; }, 1s));
   EXPECT_EQ(table.server().fault_code(), 0);  // stopped by the harness, not by the watchdog
   EXPECT_THAT(p.err(), HasSubstr("SIGINT"));
   EXPECT_THAT(p.err(), HasSubstr("remote control disabled"));
@@ -166,19 +110,19 @@ TEST(CmdTurntable, CtrlCStopsAndDisables) {
 
 TEST(CmdTurntable, KillNineLeavesTheTableToItsWatchdog) {
   ServedTable table;
-  Dir dir;
+  TempDir dir;
   std::ofstream(dir.path() / "st.yaml") << station_for(table.server().port());
-  Process p(dir, {"turntable", "--station", (dir.path() / "st.yaml").string(), "rate", "outer",
-                  "10", "--accel", "100"});
+  Process p({"turntable", "--station", (dir.path() / "st.yaml").string(), "rate", "outer", "10",
+             "--accel", "100"});
   ASSERT_TRUE(eventually([&] { return std::abs(table.axis(0).rate_dps - 10) < 1e-6; }));
   p.signal(SIGKILL);
   p.wait();
   const auto t0 = std::chrono::steady_clock::now();
-  ASSERT_TRUE(eventually([&] { return table.server().fault_code() == 7; }, 3.0));
+  ASSERT_TRUE(eventually([&] { return table.server().fault_code() == 7; }, 3s));
   const double trip_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(trip_s, 1.3);
-  EXPECT_TRUE(eventually([&] { return table.axis(0).rate_dps == 0; }, 1.0));
+  EXPECT_TRUE(eventually([&] { return table.axis(0).rate_dps == 0; }, 1s));
 }
 
 TEST(CmdTurntable, DeadControllerIsAClearErrorWithinSeconds) {
@@ -187,10 +131,10 @@ TEST(CmdTurntable, DeadControllerIsAClearErrorWithinSeconds) {
     ServedTable gone;
     port = gone.server().port();
   }
-  Dir dir;
+  TempDir dir;
   std::ofstream(dir.path() / "st.yaml") << station_for(port);
   const auto t0 = std::chrono::steady_clock::now();
-  Process p(dir, {"turntable", "--station", (dir.path() / "st.yaml").string(), "status"});
+  Process p({"turntable", "--station", (dir.path() / "st.yaml").string(), "status"});
   EXPECT_EQ(p.wait(), 2);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 3.0);
   EXPECT_THAT(
@@ -199,9 +143,9 @@ TEST(CmdTurntable, DeadControllerIsAClearErrorWithinSeconds) {
 }
 
 TEST(CmdTurntable, BadStationFileNamesTheLine) {
-  Dir dir;
+  TempDir dir;
   std::ofstream(dir.path() / "st.yaml") << "station: x\nturntable: {type: modbus_tcp, hots: a}\n";
-  Process p(dir, {"turntable", "--station", (dir.path() / "st.yaml").string(), "status"});
+  Process p({"turntable", "--station", (dir.path() / "st.yaml").string(), "status"});
   EXPECT_EQ(p.wait(), 2);
   EXPECT_THAT(p.err(), HasSubstr("st.yaml:2:"));
   EXPECT_THAT(p.err(), HasSubstr("unknown key 'hots' in turntable"));

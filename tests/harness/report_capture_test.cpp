@@ -9,6 +9,7 @@
 
 #include "estimation/gravity.hpp"
 #include "report_test_support.hpp"
+#include "tests/support/reference_samples.hpp"
 
 namespace hilt::harness {
 namespace {
@@ -139,11 +140,10 @@ TEST(FindCaptureEvents, SyntheticCaptureFileThroughTheParser) {
   for (const FlipEvent& f : c.events.flips) EXPECT_NEAR(f.dt_ga_s, -3e-4, 3e-6) << f.t_mid;
 }
 
-fs::path sample(const char* name) { return fs::path(HILT_SAMPLES_DIR) / name; }
+fs::path sample(const char* name) { return hilt::testing::reference_sample(name); }
 
 TEST(FindCaptureEvents, PaperSampleGivesThePapersStairsAndFlips) {
   const fs::path path = sample("ideal-paper-1-6-12-steps1-2.rins");
-  if (!fs::exists(path)) GTEST_SKIP() << "shared sample not found: " << path;
   const CaptureSeries series = load_capture_series(path);
   EXPECT_EQ(series.stats.nav, 189932u);
   const CaptureEvents events = find_capture_events(series);
@@ -177,7 +177,6 @@ TEST(FindCaptureEvents, GradeSampleDisplayFitsAreCloseToTheTruth) {
   constexpr double kDisplayDtGeTolS = 5e-6;   // straight-line fits over 5 s, no nuisance model
   constexpr double kDisplayDtGaTolS = 25e-6;  // mean of an up and a down flip (bias term cancels)
   const fs::path path = sample("grade-6-12.rins");
-  if (!fs::exists(path)) GTEST_SKIP() << "shared sample not found: " << path;
   const CaptureEvents events = find_capture_events(load_capture_series(path));
   ASSERT_EQ(events.turn_rounds.size(), 4u);  // one per inner step and rate
   for (const TurnRoundEvent& e : events.turn_rounds) {

@@ -1,8 +1,8 @@
 # End-to-end tests of hilt run: in-process simulated rig, and `hilt sim` behind real links.
-hilt_test(integration_sim_run_test SOURCES sim_run_test.cpp LIBS hilt::run)
+hilt_test(integration_sim_run_test SOURCES sim_run_test.cpp LIBS hilt::run LABELS integration)
 # Drives the hilt executable (hilt sim, hilt run) as separate processes.
-hilt_test(integration_hilt_sim_run_test SOURCES hilt_sim_run_test.cpp LIBS hilt::run TIMEOUT 600)
-add_dependencies(integration_hilt_sim_run_test hilt)
+hilt_test(integration_hilt_sim_run_test SOURCES hilt_sim_run_test.cpp LIBS hilt::run
+  LABELS integration RUNS_HILT TIMEOUT 600)
 # hilt run as a process receiving SIGINT (inherited ignored) and SIGTERM in the middle of a run.
-hilt_test(integration_hilt_run_signal_test SOURCES hilt_run_signal_test.cpp LIBS hilt::db)
-add_dependencies(integration_hilt_run_signal_test hilt)
+hilt_test(integration_hilt_run_signal_test SOURCES hilt_run_signal_test.cpp LIBS hilt::db
+  LABELS integration RUNS_HILT)

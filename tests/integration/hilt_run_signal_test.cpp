@@ -3,43 +3,35 @@
 // the rig stopped, the steps done so far kept, and the exit code is 2.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 
-#include "child_process.hpp"
 #include "db/results_store.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt {
 namespace {
 
 using testing::ChildProcess;
 using ::testing::HasSubstr;
-
-const std::string kHilt = std::string(HILT_BINARY_DIR) + "/harness/hilt";
+using namespace std::chrono_literals;
 
 class HiltRunSignalTest : public ::testing::TestWithParam<int> {
  protected:
-  void SetUp() override {
-    if (!std::filesystem::exists(kHilt)) GTEST_SKIP() << "no hilt executable at " << kHilt;
-    dir_ = std::filesystem::temp_directory_path() /
-           ("hilt_run_signal_" + std::to_string(::getpid()) + "_" + std::to_string(GetParam()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::filesystem::path dir_;
+  testing::TempDir tmp_{"hilt-run-signal"};
+  const std::filesystem::path dir_ = tmp_.path();
 };
 
 TEST_P(HiltRunSignalTest, SignalInTheMiddleAbortsTheRunAndKeepsItsSteps) {
   const int sig = GetParam();
   const std::string db = (dir_ / "hilt.db").string();
   // The full acceptance procedure on the in-process simulated rig: several seconds of wall time.
-  ChildProcess run({kHilt, "run", "--yes", "--db", db}, /*capture_stderr=*/true,
-                   /*ignore_sigint=*/true);
+  ChildProcess run({HILT_EXE, "run", "--yes", "--db", db},
+                   {.merge_stderr = true, .ignore_sigint = true});
   bool in_scheme = false;
   std::string seen;
-  while (auto line = run.read_line(60)) {
+  while (auto line = run.read_line(60s)) {
     seen += *line + '\n';
     // The first capture step is under way: the table is turning.
     if (line->find("step 2/") != std::string::npos) {
@@ -49,8 +41,8 @@ TEST_P(HiltRunSignalTest, SignalInTheMiddleAbortsTheRunAndKeepsItsSteps) {
   }
   ASSERT_TRUE(in_scheme) << seen;
   run.signal(sig);
-  const std::string rest = run.read_all(60);
-  const std::optional<int> code = run.wait(30);
+  const std::string rest = run.read_all(60s);
+  const std::optional<int> code = run.wait(30s);
   ASSERT_TRUE(code.has_value()) << "hilt run did not end after the signal";
   EXPECT_EQ(*code, 2) << seen << rest;
   EXPECT_THAT(rest, HasSubstr(sig == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM"));

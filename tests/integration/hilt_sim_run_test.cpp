@@ -13,19 +13,23 @@
 #include <fstream>
 #include <thread>
 
-#include "child_process.hpp"
 #include "core/sha256.hpp"
 #include "db/results_store.hpp"
 #include "harness/station/station.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/eventually.hpp"
+#include "tests/support/temp_dir.hpp"
 #include "turntable/modbus_turntable.hpp"
 
 namespace hilt {
 namespace {
 
 using testing::ChildProcess;
+using testing::eventually;
 using ::testing::HasSubstr;
+using namespace std::chrono_literals;
 
-const std::string kHilt = std::string(HILT_BINARY_DIR) + "/harness/hilt";
+const std::string kHilt = HILT_EXE;
 constexpr double kTimeScale = 50;  // rig seconds per wall second in hilt sim
 constexpr int kWatchdogFault = 7;  // TT-MB-1 fault code
 
@@ -53,15 +57,26 @@ bool port_open(int port) {
   return ok;
 }
 
+// The run's steps recorded so far (nullopt while the database or the run is not there yet), read
+// as an engineer would during a run: without creating the file or recovering anything.
+std::optional<std::size_t> steps_recorded(const std::filesystem::path& db) {
+  if (!std::filesystem::exists(db)) return std::nullopt;
+  try {
+    db::OpenOptions options;
+    options.create_if_missing = false;
+    options.recover_interrupted = false;
+    db::ResultsStore store = db::ResultsStore::open(db, options);
+    const std::vector<db::RunSummary> runs = store.history();
+    if (runs.empty()) return std::nullopt;
+    return store.run(runs[0].id).steps.size();
+  } catch (const db::DbError&) {
+    return std::nullopt;
+  }
+}
+
 class HiltSimRunTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(kHilt)) GTEST_SKIP() << "no hilt executable at " << kHilt;
-    dir_ = std::filesystem::temp_directory_path() /
-           ("hilt_sim_link_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
     port_ = free_port();
     std::vector<std::string> sim_args{kHilt,
                                       "sim",
@@ -82,13 +97,12 @@ class HiltSimRunTest : public ::testing::Test {
                                       "5.2e-4"};
     for (const std::string& a : extra_sim_args()) sim_args.push_back(a);
     sim_ = std::make_unique<ChildProcess>(sim_args);
-    const std::optional<std::string> pty = sim_->read_line(10.0);
-    ASSERT_TRUE(pty) << "hilt sim printed no device path";
+    const std::optional<std::string> pty = sim_->read_line(10s);
+    ASSERT_TRUE(pty) << "hilt sim printed no device path: " << sim_->err();
     pty_ = *pty;
     ASSERT_THAT(pty_, HasSubstr("/dev/pts/"));
-    for (int i = 0; i < 200 && !port_open(port_); ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    ASSERT_TRUE(port_open(port_)) << "no Modbus server on port " << port_;
+    ASSERT_TRUE(eventually([&] { return port_open(port_); }, 5s))
+        << "no Modbus server on port " << port_;
     station_ = dir_ / "station.yaml";
     std::ofstream(station_) << "station: hilt-sim-test\n"
                                "description: hilt sim over Modbus TCP and a pty\n"
@@ -108,10 +122,9 @@ class HiltSimRunTest : public ::testing::Test {
   void TearDown() override {
     if (sim_) {
       sim_->signal(SIGTERM);
-      sim_->wait(5.0);
+      sim_->wait(5s);
     }
     sim_.reset();
-    std::filesystem::remove_all(dir_);
   }
 
   virtual std::vector<std::string> extra_sim_args() const { return {}; }
@@ -122,7 +135,9 @@ class HiltSimRunTest : public ::testing::Test {
             "ci",   "--yes"};
   }
 
-  std::filesystem::path dir_, station_, db_;
+  testing::TempDir tmp_{"hilt-sim-link"};
+  const std::filesystem::path dir_ = tmp_.path();
+  std::filesystem::path station_, db_;
   int port_ = 0;
   std::string pty_;
   std::unique_ptr<ChildProcess> sim_;
@@ -130,8 +145,8 @@ class HiltSimRunTest : public ::testing::Test {
 
 TEST_F(HiltSimRunTest, CiAcceptancePassesOverModbusAndAPty) {
   ChildProcess run(run_args());
-  const std::string out = run.read_all(240.0);
-  const std::optional<int> code = run.wait(10.0);
+  const std::optional<int> code = run.wait(240s);
+  const std::string out = run.out();
   ASSERT_TRUE(code) << "hilt run did not finish";
   EXPECT_EQ(*code, 0) << out;
   EXPECT_THAT(out, HasSubstr("\nPASS\n"));
@@ -146,35 +161,34 @@ TEST_F(HiltSimRunTest, CiAcceptancePassesOverModbusAndAPty) {
 
 TEST_F(HiltSimRunTest, KillNineInASchemeLeavesAnInterruptedRunAndAStoppedTable) {
   ChildProcess run(run_args());
-  // Wait until the scheme step (index 2) is running, then a little more.
-  bool in_scheme = false;
-  for (int i = 0; i < 600 && !in_scheme; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (!std::filesystem::exists(db_)) continue;
-    try {
-      db::OpenOptions options;
-      options.create_if_missing = false;
-      options.recover_interrupted = false;
-      db::ResultsStore store = db::ResultsStore::open(db_, options);
-      const std::vector<db::RunSummary> runs = store.history();
-      if (runs.empty()) continue;
-      in_scheme = store.run(runs[0].id).steps.size() >= 3;
-    } catch (const db::DbError&) {
-    }
-  }
-  ASSERT_TRUE(in_scheme) << "the run never reached its scheme step";
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  // Wait until the scheme step (index 2) is running and its capture file (the first run's) holds
+  // more than 10 s of rig time.
+  ASSERT_TRUE(eventually([&] { return steps_recorded(db_).value_or(0) >= 3; }, 30s, 50ms))
+      << "the run never reached its scheme step: " << run.err();
+  const std::filesystem::path first_capture = dir_ / "hilt-runs" / "run-1" / "capture.rins";
+  constexpr std::uintmax_t kTenRigSeconds = 88u * 200 * 10;
+  ASSERT_TRUE(eventually(
+      [&] {
+        std::error_code ec;
+        return std::filesystem::file_size(first_capture, ec) > kTenRigSeconds && !ec;
+      },
+      30s, 20ms))
+      << first_capture;
   run.signal(SIGKILL);
-  ASSERT_EQ(run.wait(5.0), 128 + SIGKILL);
+  ASSERT_EQ(run.wait(5s), 128 + SIGKILL);
 
   // The table of hilt sim stops on its watchdog once the heartbeats stop.
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   const harness::Station station = harness::load_station(station_);
   turntable::ModbusTurntable table(harness::modbus_options(station));
   table.connect();
-  const turntable::TurntableStatus status = table.status();
-  EXPECT_EQ(status.fault_code, kWatchdogFault);
-  EXPECT_FALSE(status.any_moving);
+  turntable::TurntableStatus status;
+  EXPECT_TRUE(eventually(
+      [&] {
+        status = table.status();
+        return status.fault_code == kWatchdogFault && !status.any_moving;
+      },
+      5s, 20ms))
+      << "fault " << status.fault_code << ", moving " << status.any_moving;
 
   // At the next open the run is interrupted, with its completed steps and measurements.
   db::ResultsStore store = db::ResultsStore::open(db_);
@@ -189,7 +203,7 @@ TEST_F(HiltSimRunTest, KillNineInASchemeLeavesAnInterruptedRunAndAStoppedTable) 
   const std::filesystem::path capture =
       dir_ / "hilt-runs" / ("run-" + std::to_string(record.summary.id)) / "capture.rins";
   ASSERT_TRUE(std::filesystem::exists(capture));
-  EXPECT_GT(std::filesystem::file_size(capture), 88u * 200 * 10);  // > 10 s of rig time
+  EXPECT_GT(std::filesystem::file_size(capture), kTenRigSeconds);
   // And the record names it: begun when it opened, marked incomplete, with the size and sha256
   // of what is on disk as the recovery found it.
   ASSERT_EQ(record.artifacts.size(), 1u);
@@ -212,11 +226,13 @@ class HiltSimSlowControllerTest : public HiltSimRunTest {
 };
 
 TEST_F(HiltSimSlowControllerTest, SigintWhileConnectingAbortsTheFirstStepWithoutMotion) {
-  ChildProcess run(run_args(), /*capture_stderr=*/true, /*ignore_sigint=*/true);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ChildProcess run(run_args(), {.merge_stderr = true, .ignore_sigint = true});
+  // The first step (connecting to the table, seconds at 0.4 s per request) has begun.
+  ASSERT_TRUE(eventually([&] { return steps_recorded(db_).value_or(0) >= 1; }, 30s, 10ms))
+      << run.out();
   run.signal(SIGINT);
-  const std::string out = run.read_all(60.0);
-  const std::optional<int> code = run.wait(10.0);
+  const std::optional<int> code = run.wait(60s);
+  const std::string out = run.out();
   ASSERT_TRUE(code) << "hilt run did not end";
   EXPECT_EQ(*code, 2) << out;
   EXPECT_THAT(out, HasSubstr("interrupted by SIGINT"));

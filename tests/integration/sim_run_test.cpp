@@ -3,7 +3,6 @@
 // acceptance procedure runs in the benchmark and in hilt_run_process_test).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -12,6 +11,7 @@
 #include "db/results_store.hpp"
 #include "harness/run/run_job.hpp"
 #include "procedures/loader.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::harness::run {
 namespace {
@@ -24,15 +24,9 @@ constexpr double kGaTolS = 30e-6;
 class SimRunTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("hilt_sim_run_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
     request_.procedure = "ci-acceptance";
     request_.db_path = (dir_ / "hilt.db").string();
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
 
   RunOutcome run() {
     out_.str("");
@@ -50,7 +44,8 @@ class SimRunTest : public ::testing::Test {
     return {};
   }
 
-  std::filesystem::path dir_;
+  hilt::testing::TempDir tmp_{"hilt-sim-run"};
+  const std::filesystem::path dir_ = tmp_.path();
   RunRequest request_;
   std::ostringstream out_;
 };

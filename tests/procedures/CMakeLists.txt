@@ -1,5 +1,9 @@
 set(HILT_PROCEDURES_TEST_LIBS hilt::procedures hilt::rins_io)
-hilt_test(procedures_loader_test SOURCES loader_test.cpp LIBS ${HILT_PROCEDURES_TEST_LIBS})
-hilt_test(procedures_measurements_test SOURCES measurements_test.cpp LIBS ${HILT_PROCEDURES_TEST_LIBS})
-hilt_test(procedures_scheme_timing_test SOURCES scheme_timing_test.cpp LIBS ${HILT_PROCEDURES_TEST_LIBS})
-hilt_test(procedures_engine_test SOURCES engine_test.cpp LIBS ${HILT_PROCEDURES_TEST_LIBS})
+hilt_test(procedures_loader_test SOURCES loader_test.cpp LIBS ${HILT_PROCEDURES_TEST_LIBS}
+  LABELS unit)
+hilt_test(procedures_measurements_test SOURCES measurements_test.cpp
+  LIBS ${HILT_PROCEDURES_TEST_LIBS} LABELS unit)
+hilt_test(procedures_scheme_timing_test SOURCES scheme_timing_test.cpp
+  LIBS ${HILT_PROCEDURES_TEST_LIBS} LABELS unit)
+hilt_test(procedures_engine_test SOURCES engine_test.cpp LIBS ${HILT_PROCEDURES_TEST_LIBS}
+  LABELS unit)

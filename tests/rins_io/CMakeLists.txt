@@ -3,9 +3,10 @@ hilt_test(rins_io_tests
           serial_link_test.cpp tcp_link_test.cpp
           command_client_test.cpp capture_writer_test.cpp
           link_receiver_test.cpp
-  LIBS hilt::rins_io util)
+  LIBS hilt::rins_io util
+  LABELS unit)
 # End-to-end tests of `hilt capture` and `hilt decode`: they run the hilt binary.
 hilt_test(rins_io_cli_tests
   SOURCES decode_command_test.cpp capture_command_test.cpp
-  LIBS hilt::rins_io)
-add_dependencies(rins_io_cli_tests hilt)
+  LIBS hilt::rins_io
+  LABELS cli RUNS_HILT)

@@ -11,16 +11,18 @@
 #include "core/sha256.hpp"
 #include "rins_io/capture_reader.hpp"
 #include "rins_io/codec.hpp"
-#include "subprocess.hpp"
 #include "tcp_server.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/eventually.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace hilt::rins {
 namespace {
 
 using namespace std::chrono_literals;
+using hilt::testing::ChildProcess;
+using hilt::testing::eventually;
 namespace fs = std::filesystem;
-const fs::path kHilt = HILT_BINARY_DIR "/harness/hilt";
 
 std::vector<std::uint8_t> nav_frames(std::uint32_t first, int count) {
   std::vector<std::uint8_t> out;
@@ -38,13 +40,13 @@ nlohmann::json read_json(const fs::path& p) {
   std::ifstream in(p);
   return nlohmann::json::parse(in);
 }
-bool wait_for(const fs::path& p, std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!fs::exists(p)) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(10ms);
-  }
-  return true;
+::testing::AssertionResult appears(const fs::path& p) {
+  return eventually([&] { return fs::exists(p); }, 5s);
+}
+// hilt capture has received `bytes` bytes: its progress line (once a second on stderr) says so.
+::testing::AssertionResult received(const ChildProcess& hilt, std::size_t bytes) {
+  const std::string progress = ", " + std::to_string(bytes) + " bytes\n";
+  return eventually([&] { return hilt.err().find(progress) != std::string::npos; }, 10s);
 }
 
 class CaptureCommand : public ::testing::Test {
@@ -52,40 +54,38 @@ class CaptureCommand : public ::testing::Test {
   hilt::testing::TempDir tmp_{"hilt-capture-test"};
   const fs::path dir_ = tmp_.path();
 
-  std::unique_ptr<testing::Subprocess> capture(std::vector<std::string> args) {
-    args.insert(args.begin(), {kHilt.string(), "capture"});
-    return std::make_unique<testing::Subprocess>(args, dir_ / "hilt");
+  std::unique_ptr<ChildProcess> capture(std::vector<std::string> args) {
+    args.insert(args.begin(), {HILT_EXE, "capture"});
+    return std::make_unique<ChildProcess>(args);
   }
   // socat -d -d pty,raw,echo=0 pty,raw,echo=0, with the two ends linked at known paths.
-  std::unique_ptr<testing::Subprocess> socat_pair() {
-    auto socat = std::make_unique<testing::Subprocess>(
-        std::vector<std::string>{"socat", "-d", "-d",
-                                 "pty,raw,echo=0,link=" + (dir_ / "unit").string(),
-                                 "pty,raw,echo=0,link=" + (dir_ / "host").string()},
-        dir_ / "socat");
-    EXPECT_TRUE(wait_for(dir_ / "unit", 5s) && wait_for(dir_ / "host", 5s)) << socat->err();
+  std::unique_ptr<ChildProcess> socat_pair() {
+    auto socat = std::make_unique<ChildProcess>(std::vector<std::string>{
+        "socat", "-d", "-d", "pty,raw,echo=0,link=" + (dir_ / "unit").string(),
+        "pty,raw,echo=0,link=" + (dir_ / "host").string()});
+    EXPECT_TRUE(appears(dir_ / "unit") && appears(dir_ / "host")) << socat->err();
     return socat;
   }
-  // The unit's side of the pty pair: writes frames the way a unit would.
+  // The unit's side of the pty pair: writes frames the way a unit would, a few at a time (a pty
+  // write blocks while the other side has not read; nothing is lost).
   static void write_unit(const fs::path& unit, std::span<const std::uint8_t> bytes) {
     const int fd = ::open(unit.c_str(), O_RDWR | O_NOCTTY);
     ASSERT_GE(fd, 0);
     for (std::size_t at = 0; at < bytes.size(); at += 900) {
       const auto n = std::min<std::size_t>(900, bytes.size() - at);
       ASSERT_EQ(::write(fd, bytes.data() + at, n), static_cast<ssize_t>(n));
-      std::this_thread::sleep_for(1ms);
     }
     ::close(fd);
   }
 };
 
 TEST_F(CaptureCommand, RecordsASocatPtyPairForItsDuration) {
-  if (!testing::program_on_path("socat")) GTEST_SKIP() << "socat is not installed";
+  if (!hilt::testing::program_on_path("socat")) GTEST_SKIP() << "socat is not installed";
   auto socat = socat_pair();
   const fs::path out = dir_ / "cap.rins";
   auto hilt = capture({"--link", "serial:" + (dir_ / "host").string() + "?baud=460800", "--out",
                        out.string(), "--duration", "2"});
-  ASSERT_TRUE(wait_for(dir_ / "cap.json", 5s)) << hilt->err();  // link open, file created
+  ASSERT_TRUE(appears(dir_ / "cap.json")) << hilt->err();  // link open, file created
   const auto frames = nav_frames(1000, 600);
   write_unit(dir_ / "unit", frames);
   ASSERT_EQ(hilt->wait(10s), 0) << hilt->err();
@@ -104,14 +104,14 @@ TEST_F(CaptureCommand, RecordsASocatPtyPairForItsDuration) {
 }
 
 TEST_F(CaptureCommand, CtrlCClosesTheFileCleanly) {
-  if (!testing::program_on_path("socat")) GTEST_SKIP() << "socat is not installed";
+  if (!hilt::testing::program_on_path("socat")) GTEST_SKIP() << "socat is not installed";
   auto socat = socat_pair();
   const fs::path out = dir_ / "int.rins";
   auto hilt = capture({"--link", "serial:" + (dir_ / "host").string(), "--out", out.string()});
-  ASSERT_TRUE(wait_for(dir_ / "int.json", 5s)) << hilt->err();
+  ASSERT_TRUE(appears(dir_ / "int.json")) << hilt->err();
   const auto frames = nav_frames(0, 200);
   write_unit(dir_ / "unit", frames);
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(received(*hilt, frames.size())) << hilt->err();
   hilt->signal(SIGINT);
   ASSERT_EQ(hilt->wait(5s), 0) << hilt->err();
   EXPECT_TRUE(read_bytes(out) == frames);
@@ -122,15 +122,15 @@ TEST_F(CaptureCommand, CtrlCClosesTheFileCleanly) {
 }
 
 TEST_F(CaptureCommand, VanishedPtyEndsWithExitCode2AndACompleteFile) {
-  if (!testing::program_on_path("socat")) GTEST_SKIP() << "socat is not installed";
+  if (!hilt::testing::program_on_path("socat")) GTEST_SKIP() << "socat is not installed";
   auto socat = socat_pair();
   const fs::path out = dir_ / "gone.rins";
   auto hilt = capture(
       {"--link", "serial:" + (dir_ / "host").string(), "--out", out.string(), "--duration", "20"});
-  ASSERT_TRUE(wait_for(dir_ / "gone.json", 5s)) << hilt->err();
+  ASSERT_TRUE(appears(dir_ / "gone.json")) << hilt->err();
   const auto frames = nav_frames(0, 300);
   write_unit(dir_ / "unit", frames);
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(received(*hilt, frames.size())) << hilt->err();
   socat->signal(SIGTERM);  // the ptys disappear
   ASSERT_EQ(hilt->wait(5s), 2) << hilt->err();
   EXPECT_NE(hilt->err().find("hilt capture: error: lost "), std::string::npos) << hilt->err();
@@ -150,7 +150,7 @@ TEST_F(CaptureCommand, RecordsATcpPortAndEndsCleanlyWhenThePeerCloses) {
   ASSERT_TRUE(server.accept(5000)) << hilt->err();
   const auto frames = nav_frames(7, 3000);
   server.send(frames);
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(received(*hilt, frames.size())) << hilt->err();
   server.drop();
   ASSERT_EQ(hilt->wait(5s), 2) << hilt->err();
   EXPECT_NE(hilt->err().find("hilt capture: error: lost " + spec + ": connection closed by peer; " +

@@ -11,11 +11,13 @@
 
 #include "core/error.hpp"
 #include "rins_io/codec.hpp"
+#include "tests/support/reference_samples.hpp"
 
 namespace hilt::rins {
 namespace {
 
-const std::filesystem::path kSamples = HILT_SAMPLES_DIR;
+using hilt::testing::reference_sample;
+using hilt::testing::reference_truth;
 
 TEST(CounterUnwrapper, ContinuesPastTheWrap) {
   CounterUnwrapper u;
@@ -34,20 +36,13 @@ TEST(CaptureReader, MissingFileNamesIt) {
 }
 
 TEST(CaptureReader, GradeSampleHasEveryFrame) {
-  const auto file = kSamples / "grade-6-12.rins";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << "shared samples not found at " << kSamples;
-  const NavCapture capture = read_nav_capture(file);
+  const NavCapture capture = read_nav_capture(reference_sample("grade-6-12.rins"));
   EXPECT_EQ(capture.samples.size(), 82328u);  // truth: nav_sent, no faults injected
   EXPECT_EQ(capture.stats.crc_errors, 0u);
   EXPECT_EQ(capture.stats.bytes_skipped, 0u);
   EXPECT_EQ(capture.stats.counter_gaps, 0u);
   EXPECT_EQ(capture.samples.front().counter, 0);
   EXPECT_EQ(capture.samples.back().counter, 82327);
-}
-
-nlohmann::json read_truth(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  return nlohmann::json::parse(in);
 }
 
 // The NAV counters that arrived intact according to the truth: every cycle from counter_first,
@@ -71,12 +66,8 @@ std::vector<std::uint32_t> intact_nav_counters(const nlohmann::json& truth) {
 }
 
 TEST(CaptureReader, FaultsSampleGivesExactlyTheIntactNavFramesOfItsTruth) {
-  const auto file = kSamples / "faults-12dps.rins";
-  const auto truth_file = kSamples / "faults-12dps.json";
-  if (!std::filesystem::exists(file) || !std::filesystem::exists(truth_file)) {
-    GTEST_SKIP() << "shared samples not found at " << kSamples;
-  }
-  const nlohmann::json truth = read_truth(truth_file);
+  const auto file = reference_sample("faults-12dps.rins");
+  const nlohmann::json truth = reference_truth("faults-12dps");
   const auto expected = intact_nav_counters(truth);
   const auto& stream = truth.at("stream");
   // Consistency of the truth itself: what was sent is what was not dropped or truncated.
@@ -114,12 +105,8 @@ TEST(CaptureReader, FaultsSampleGivesExactlyTheIntactNavFramesOfItsTruth) {
 }
 
 TEST(CaptureReader, FaultsSampleOtherFramesAreTheIntactImuAckAndUnknownFrames) {
-  const auto file = kSamples / "faults-12dps.rins";
-  const auto truth_file = kSamples / "faults-12dps.json";
-  if (!std::filesystem::exists(file) || !std::filesystem::exists(truth_file)) {
-    GTEST_SKIP() << "shared samples not found at " << kSamples;
-  }
-  const nlohmann::json truth = read_truth(truth_file);
+  const auto file = reference_sample("faults-12dps.rins");
+  const nlohmann::json truth = reference_truth("faults-12dps");
   const auto& stream = truth.at("stream");
   struct Count : NavSampleHandler {
     std::uint64_t imu = 0, ack = 0, unknown = 0;
@@ -150,13 +137,8 @@ TEST(CaptureReader, FaultsSampleOtherFramesAreTheIntactImuAckAndUnknownFrames) {
 
 TEST(CaptureReader, CleanSamplesHaveEveryFrameAndNothingSkipped) {
   for (const char* name : {"grade-6-12", "ideal-paper-1-6-12-steps1-2"}) {
-    const auto file = kSamples / (std::string(name) + ".rins");
-    const auto truth_file = kSamples / (std::string(name) + ".json");
-    if (!std::filesystem::exists(file) || !std::filesystem::exists(truth_file)) {
-      GTEST_SKIP() << "shared samples not found at " << kSamples;
-    }
-    const nlohmann::json truth = read_truth(truth_file);
-    const NavCapture capture = read_nav_capture(file);
+    const nlohmann::json truth = reference_truth(name);
+    const NavCapture capture = read_nav_capture(reference_sample(std::string(name) + ".rins"));
     const auto sent = truth.at("stream").at("nav_sent").get<std::size_t>();
     EXPECT_EQ(capture.samples.size(), sent) << name;
     EXPECT_EQ(capture.stats.nav, sent) << name;

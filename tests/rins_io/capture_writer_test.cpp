@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,7 @@
 #include "rins_io/capture_reader.hpp"
 #include "rins_io/codec.hpp"
 #include "rins_io/serial_link.hpp"
+#include "tests/support/eventually.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace hilt::rins {
@@ -90,8 +92,13 @@ TEST_F(CaptureWriterTest, SyncPutsBytesOnDiskAndUpdatesTheSidecarWhileRunning) {
   const auto bytes = nav_frames(10);
   writer.write(bytes);
   EXPECT_EQ(fs::file_size(file), 0u);  // buffered until the next sync
-  std::this_thread::sleep_for(60ms);
-  writer.tick();  // the interval has passed: sync
+  writer.tick();                       // the interval has not passed: nothing written yet
+  EXPECT_EQ(fs::file_size(file), 0u);
+  // Once the interval has passed, tick() syncs.
+  ASSERT_TRUE(hilt::testing::eventually([&] {
+    writer.tick();
+    return fs::file_size(file) == bytes.size();
+  }));
   EXPECT_TRUE(read_bytes(file) == bytes);
   const auto j = read_json(dir_ / "live.json");
   EXPECT_EQ(j.at("bytes"), bytes.size());
@@ -150,17 +157,20 @@ TEST_F(CaptureWriterTest, VanishedSerialDeviceLeavesAFileCompleteUpToThatPoint) 
   } ignore;
   LinkReceiver receiver(link, ignore, &writer);
   const auto bytes = nav_frames(400);
+  std::atomic<bool> drained = false;  // the reader has every byte: the unit may be unplugged
   std::thread unit([&] {
     for (std::size_t at = 0; at < bytes.size(); at += 900) {
       pty.write(std::span(bytes).subspan(at, std::min<std::size_t>(900, bytes.size() - at)));
-      std::this_thread::sleep_for(2ms);
     }
-    std::this_thread::sleep_for(100ms);  // let the reader drain before unplugging
+    EXPECT_TRUE(hilt::testing::eventually([&] { return drained.load(); }, 10s));
     pty.close_master();
   });
   std::string error;
   try {
-    for (int i = 0; i < 200; ++i) receiver.poll(50ms);
+    for (int i = 0; i < 200; ++i) {
+      receiver.poll(50ms);
+      drained = writer.bytes() == bytes.size();
+    }
   } catch (const LinkError& e) {
     error = e.what();
   }

@@ -1,6 +1,5 @@
-// `hilt decode` end to end: the hilt binary on the shared samples and on bad files.
+// `hilt decode` end to end: the hilt binary on the reference samples and on bad files.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -9,33 +8,29 @@
 
 #include "rins_io/capture_reader.hpp"
 #include "rins_io/codec.hpp"
-#include "subprocess.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/reference_samples.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::rins {
 namespace {
 
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
-const fs::path kHilt = HILT_BINARY_DIR "/harness/hilt";
-const fs::path kSamples = HILT_SAMPLES_DIR;
+using hilt::testing::reference_sample;
 
 class DecodeCommand : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hilt_decode_test_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
+  hilt::testing::ChildProcess run(std::vector<std::string> args) {
+    args.insert(args.begin(), {HILT_EXE, "decode"});
+    return hilt::testing::ChildProcess(args);
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  testing::Subprocess run(std::vector<std::string> args) {
-    args.insert(args.begin(), {kHilt.string(), "decode"});
-    return testing::Subprocess(args, dir_ / "decode");
-  }
-  fs::path dir_;
+  hilt::testing::TempDir tmp_{"hilt-decode-test"};
+  const fs::path dir_ = tmp_.path();
 };
 
 TEST_F(DecodeCommand, JsonStatisticsOfTheFaultsSample) {
-  const auto file = kSamples / "faults-12dps.rins";
-  if (!fs::exists(file)) GTEST_SKIP() << "shared samples not found at " << kSamples;
+  const auto file = reference_sample("faults-12dps.rins");
   auto p = run({file.string(), "--json"});
   ASSERT_EQ(p.wait(30s), 0) << p.err();
   const auto j = nlohmann::json::parse(p.out());
@@ -55,8 +50,7 @@ TEST_F(DecodeCommand, JsonStatisticsOfTheFaultsSample) {
 }
 
 TEST_F(DecodeCommand, HumanSummary) {
-  const auto file = kSamples / "grade-6-12.rins";
-  if (!fs::exists(file)) GTEST_SKIP() << "shared samples not found at " << kSamples;
+  const auto file = reference_sample("grade-6-12.rins");
   auto p = run({file.string()});
   ASSERT_EQ(p.wait(30s), 0) << p.err();
   EXPECT_NE(p.out().find("NAV frames     82328 (counters 0 .. 82327, 411.640 s)"),
@@ -66,8 +60,7 @@ TEST_F(DecodeCommand, HumanSummary) {
 }
 
 TEST_F(DecodeCommand, CsvHasAHeaderAndOneExactRowPerNavFrame) {
-  const auto file = kSamples / "grade-6-12.rins";
-  if (!fs::exists(file)) GTEST_SKIP() << "shared samples not found at " << kSamples;
+  const auto file = reference_sample("grade-6-12.rins");
   auto p = run({file.string(), "--csv"});
   ASSERT_EQ(p.wait(60s), 0) << p.err();
   const NavCapture capture = read_nav_capture(file);

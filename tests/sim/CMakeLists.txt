@@ -9,8 +9,8 @@ hilt_test(sim_tests
     nav_computer_test.cpp
     world_test.cpp
     capture_program_test.cpp
-  LIBS hilt::sim nlohmann_json::nlohmann_json)
+  LIBS hilt::sim nlohmann_json::nlohmann_json
+  LABELS unit)
 
 # `hilt sim` as a process over a real pty and loopback TCP.
-hilt_test(sim_cli_tests SOURCES cmd_sim_test.cpp LIBS hilt::sim TIMEOUT 120)
-add_dependencies(sim_cli_tests hilt)
+hilt_test(sim_cli_tests SOURCES cmd_sim_test.cpp LIBS hilt::sim LABELS cli RUNS_HILT TIMEOUT 120)

@@ -1,4 +1,4 @@
-// Captures at full speed, and agreement in kind with the shared samples of an independent ICD
+// Captures at full speed, and agreement in kind with the reference samples of an independent ICD
 // implementation: same stairs (sizes and signs) for the same delays at the same moments.
 #include "sim/capture_program.hpp"
 
@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "rins_io/capture_reader.hpp"
 #include "sim_test_util.hpp"
+#include "tests/support/reference_samples.hpp"
 
 namespace hilt::sim {
 namespace {
@@ -85,17 +86,14 @@ TEST(CaptureProgram, WritesEveryFrameToTheFileAsTheUnitSendsThem) {
   EXPECT_THROW(FileSink("/nonexistent-dir/x.rins"), Error);
 }
 
-// ---- agreement with the shared samples ------------------------------------------------------
+// ---- agreement with the reference samples ---------------------------------------------------
 
 std::optional<nlohmann::json> load_truth(const std::string& name) {
-  const std::filesystem::path path = std::filesystem::path(HILT_SAMPLES_DIR) / name;
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  return nlohmann::json::parse(in);
+  return hilt::testing::reference_truth(std::filesystem::path(name).stem().string());
 }
 
 std::vector<rins::NavFrame> parse_file(const std::string& name) {
-  std::ifstream in(std::filesystem::path(HILT_SAMPLES_DIR) / name, std::ios::binary);
+  std::ifstream in(hilt::testing::reference_sample(name), std::ios::binary);
   const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
   ParsingSink sink;
   sink.write(bytes);
@@ -132,7 +130,6 @@ std::vector<rins::NavFrame> own_capture(const nlohmann::json& truth, std::vector
 
 TEST(SharedSamples, GradeSampleStairsAgreeInSizeAndSign) {
   const auto truth = load_truth("grade-6-12.json");
-  if (!truth) GTEST_SKIP() << "no shared samples at " << HILT_SAMPLES_DIR;
   const std::vector<rins::NavFrame> ours = own_capture(*truth, {6.0, 12.0});
   const std::vector<rins::NavFrame> theirs = parse_file("grade-6-12.rins");
   EXPECT_EQ(ours.size(), truth->at("n_cycles").get<std::size_t>());
@@ -156,7 +153,6 @@ TEST(SharedSamples, GradeSampleStairsAgreeInSizeAndSign) {
 
 TEST(SharedSamples, IdealPaperSampleFirstBlockAgrees) {
   const auto truth = load_truth("ideal-paper-1-6-12-steps1-2.json");
-  if (!truth) GTEST_SKIP() << "no shared samples at " << HILT_SAMPLES_DIR;
   // Its block at 1 deg/s runs steps 1-2 from the start status, as our first scheme does.
   const std::vector<rins::NavFrame> ours = own_capture(*truth, {1.0});
   const std::vector<rins::NavFrame> theirs = parse_file("ideal-paper-1-6-12-steps1-2.rins");

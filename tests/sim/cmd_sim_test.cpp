@@ -6,110 +6,52 @@
 #include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "rins_io/capture_reader.hpp"
 #include "rins_io/codec.hpp"
 #include "sim_test_util.hpp"
-
-extern char** environ;
+#include "tests/support/child_process.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::sim {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
 constexpr auto kStartTimeout = std::chrono::seconds(10);
 
-std::string hilt_path() { return std::string(HILT_BINARY_DIR) + "/harness/hilt"; }
+std::vector<std::string> hilt_args(std::vector<std::string> args) {
+  args.insert(args.begin(), HILT_EXE);
+  return args;
+}
 
-// A child process with its stdout and stderr on pipes.
-class Process {
+// `hilt ARGS` as a child process.
+class Process : public hilt::testing::ChildProcess {
  public:
-  explicit Process(std::vector<std::string> args) {
-    int out[2], err[2];
-    EXPECT_EQ(::pipe(out), 0);
-    EXPECT_EQ(::pipe(err), 0);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, out[1], 1);
-    posix_spawn_file_actions_adddup2(&actions, err[1], 2);
-    posix_spawn_file_actions_addclose(&actions, out[0]);
-    posix_spawn_file_actions_addclose(&actions, err[0]);
-    args.insert(args.begin(), hilt_path());
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    EXPECT_EQ(::posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ), 0);
-    posix_spawn_file_actions_destroy(&actions);
-    ::close(out[1]);
-    ::close(err[1]);
-    out_ = out[0];
-    err_ = err[0];
-  }
-  ~Process() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-    ::close(out_);
-    ::close(err_);
-  }
-
-  // First line of stdout (the device path or tcp:HOST:PORT).
-  std::string read_line() {
-    std::string line;
-    const auto deadline = Clock::now() + kStartTimeout;
-    char c;
-    while (Clock::now() < deadline) {
-      pollfd p{out_, POLLIN, 0};
-      if (::poll(&p, 1, 100) <= 0) continue;
-      if (::read(out_, &c, 1) != 1) break;
-      if (c == '\n') return line;
-      line += c;
-    }
-    return line;
-  }
-  std::string read_stderr() {
-    std::string s;
-    char buf[4096];
-    ssize_t n;
-    while ((n = ::read(err_, buf, sizeof buf)) > 0) s.append(buf, static_cast<std::size_t>(n));
-    return s;
-  }
+  explicit Process(std::vector<std::string> args) : ChildProcess(hilt_args(std::move(args))) {}
+  // First line of stdout (the device path or tcp:HOST:PORT); "" if none came.
+  std::string read_line() { return ChildProcess::read_line(kStartTimeout).value_or(""); }
+  std::string read_stderr() const { return err(); }
   // Exit code, or -1 when it did not exit within the timeout.
-  int wait(std::chrono::milliseconds timeout) {
-    const auto deadline = Clock::now() + timeout;
-    while (Clock::now() < deadline) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      ::usleep(10000);
-    }
-    return -1;
-  }
-  void signal(int sig) { ::kill(pid_, sig); }
-
- private:
-  pid_t pid_ = -1;
-  int out_ = -1, err_ = -1;
+  int wait(std::chrono::milliseconds timeout) { return ChildProcess::wait(timeout).value_or(-1); }
 };
 
-// Reads from fd for a wall duration into the parser.
-void pump(int fd, test::ParsingSink& sink, std::chrono::milliseconds duration) {
-  const auto deadline = Clock::now() + duration;
+// Reads from fd into the parser until `done` holds, the stream ends or the timeout passes.
+void pump(int fd, test::ParsingSink& sink, const std::function<bool()>& done,
+          std::chrono::milliseconds timeout = 10s) {
+  const auto deadline = Clock::now() + timeout;
   std::uint8_t buf[8192];
-  while (Clock::now() < deadline) {
+  while (!done() && Clock::now() < deadline) {
     pollfd p{fd, POLLIN, 0};
     if (::poll(&p, 1, 20) <= 0) continue;
     const ssize_t n = ::read(fd, buf, sizeof buf);
@@ -139,8 +81,7 @@ TEST(HiltSim, ServesTheUnitOnLoopbackTcpPacedByTheTimeScale) {
   send(fd, rins::StartScheme{});
   send(fd, rins::SetScheme{0.01f, 1, 60.0f, 90.0f});  // out of range
   test::ParsingSink sink;
-  const auto t0 = Clock::now();
-  pump(fd, sink, std::chrono::milliseconds(1500));  // 30 s of rig time take 0.6 s of wall
+  pump(fd, sink, [] { return false; });  // to the end: 30 s of rig time take 0.6 s of wall
   ::close(fd);
   EXPECT_EQ(sim.wait(std::chrono::seconds(5)), 0) << sim.read_stderr();
   const auto& f = sink.frames;
@@ -154,7 +95,6 @@ TEST(HiltSim, ServesTheUnitOnLoopbackTcpPacedByTheTimeScale) {
   bool saw_step_1 = false;
   for (const auto& n : f.nav) saw_step_1 |= n.scheme_step() == 1;
   EXPECT_TRUE(saw_step_1);
-  (void)t0;
 }
 
 TEST(HiltSim, ServesTheUnitOnAPseudoTerminalAndStopsCleanlyOnSigterm) {
@@ -170,7 +110,11 @@ TEST(HiltSim, ServesTheUnitOnAPseudoTerminalAndStopsCleanlyOnSigterm) {
   send(fd, rins::SetCompensation{0.02, 0.0});  // out of range
   send(fd, rins::NavReset{30.0, 100.0, 0.0f});
   test::ParsingSink sink;
-  pump(fd, sink, std::chrono::milliseconds(1000));  // about 20 s of rig time
+  // Both answers, more than 1000 NAV frames (5 s of rig time, 0.25 s of wall) and the reset seen.
+  pump(fd, sink, [&] {
+    const auto& f = sink.frames;
+    return f.acks.size() >= 2 && f.nav.size() > 1000 && std::abs(f.nav.back().lat_deg - 30) < 1e-3;
+  });
   sim.signal(SIGTERM);
   EXPECT_EQ(sim.wait(std::chrono::seconds(3)), 0);
   ::close(fd);
@@ -186,13 +130,12 @@ TEST(HiltSim, ServesTheUnitOnAPseudoTerminalAndStopsCleanlyOnSigterm) {
 }
 
 TEST(HiltSim, WritesACaptureWithTheStairs) {
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / ("hilt_cmd_sim_" + std::to_string(::getpid()));
+  const hilt::testing::TempDir dir("hilt-cmd-sim");
+  const std::filesystem::path path = dir.file("capture.rins");
   Process sim({"sim", "--capture", path.string(), "--rates", "60", "--cycles", "1", "--ideal",
                "--encoder-delay", "3.5e-4", "--accel-delay", "5.2e-4", "--imu-frames"});
   EXPECT_EQ(sim.wait(std::chrono::seconds(20)), 0) << sim.read_stderr();
   const rins::NavCapture capture = rins::read_nav_capture(path);
-  std::filesystem::remove(path);
   const double expected_frames = (10 + 2 * 14.4 + 2 * 6.3 + 10) / World::kCycleS;
   EXPECT_NEAR(static_cast<double>(capture.samples.size()), expected_frames, 2.0);
   EXPECT_GT(capture.stats.other, capture.samples.size());  // IMU frames and the ACKs

@@ -13,14 +13,17 @@
 #include <thread>
 
 #include "served_table.hpp"
+#include "tests/support/eventually.hpp"
 #include "turntable/attitude.hpp"
 #include "turntable/limits.hpp"
 
 namespace hilt::turntable {
 namespace {
 
+using hilt::testing::eventually;
 using ::testing::HasSubstr;
 using testing::ServedTable;
+using namespace std::chrono_literals;
 
 constexpr double kAngleTolDeg = 2e-3;        // f32 on the wire + the in-position window
 constexpr double kAttitudeTol = 1e-4;        // |C - C_want| (rad-ish): f32 positions
@@ -77,10 +80,12 @@ TEST(ModbusTurntable, MoveWaitInPositionAndHeartbeat) {
   EXPECT_NEAR(table.axis(0).angle_deg, 90, kAngleTolDeg);
   EXPECT_NEAR(table.axis(1).angle_deg, 330, kAngleTolDeg);
   EXPECT_TRUE(s.axes[0].in_position);
-  // Heartbeats keep the watchdog (1 s) quiet: 1.5 s enabled without a fault.
+  // Heartbeats keep the watchdog (1 s) quiet: 7 more beats, every 200 ms, span 6 periods
+  // (1.2 s), longer than the watchdog, enabled without a fault.
   const auto beats0 = tt.heartbeats_written();
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  EXPECT_GE(tt.heartbeats_written() - beats0, 6u);  // every 200 ms
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(eventually([&] { return tt.heartbeats_written() - beats0 >= 7; }, 5s));
+  EXPECT_GE(seconds_since(t0), 1.0);
   EXPECT_EQ(table.server().fault_code(), 0);
   EXPECT_TRUE(tt.status().remote_enabled);
   tt.disable();
@@ -115,17 +120,21 @@ TEST(ModbusTurntable, RateModeAndStop) {
   ModbusTurntable tt(options_for(table));
   tt.enable();
   tt.set_rate(Axis::kInner, -12, 100);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // 3 s of model time
-  TurntableStatus s = tt.status();
-  EXPECT_NEAR(s.axes[2].rate_dps, -12, 1e-4);
+  // At speed after 0.12 s of model time (12 ms at time scale 10).
+  TurntableStatus s;
+  EXPECT_TRUE(eventually([&] {
+    s = tt.status();
+    return std::abs(s.axes[2].rate_dps + 12) < 1e-4;
+  })) << s.axes[2].rate_dps;
   EXPECT_TRUE(s.axes[2].moving);
   EXPECT_TRUE(s.any_moving);
   EXPECT_FALSE(s.all_in_position);
   tt.stop_all();
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  s = tt.status();
+  EXPECT_TRUE(eventually([&] {
+    s = tt.status();
+    return !s.any_moving;
+  }));
   EXPECT_EQ(s.axes[2].rate_dps, 0);
-  EXPECT_FALSE(s.any_moving);
   EXPECT_TRUE(tt.status().remote_enabled);  // stop holds, stays enabled
 }
 
@@ -145,8 +154,7 @@ TEST(ModbusTurntable, WatchdogTripsWhenHeartbeatsStop) {
   const TurntableStatus s = tt.status();
   EXPECT_EQ(s.fault_code, 7);
   EXPECT_FALSE(s.remote_enabled);
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_EQ(tt.status().axes[0].rate_dps, 0);  // stopped
+  EXPECT_TRUE(eventually([&] { return tt.status().axes[0].rate_dps == 0; }));  // stopped
   EXPECT_LT(tt.status().axes[0].position_deg, 90);
   try {
     tt.enable();
@@ -165,7 +173,6 @@ TEST(ModbusTurntable, StationLimitsRefuseBeforeAnyRegisterIsWritten) {
   tight.axes = {AxisLimits{10, 20}, AxisLimits{5, 10}, AxisLimits{12, 50}};
   ModbusTurntable tt(options_for(table, tight));
   tt.enable();
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
   tt.suspend_heartbeat();  // heartbeats are writes too: keep them out of the count
   const auto before = table.server().registers();
   const auto writes = table.server().write_requests();
@@ -280,7 +287,7 @@ TEST(ModbusTurntable, ServerKilledMidMoveIsReportedWithinTheTimeout) {
   ModbusTurntable tt(options_for(*table));
   tt.enable();
   tt.move_to(Axis::kOuter, 180, 2, 10);
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(eventually([&] { return table->axis(0).moving; }));  // under way
   table->server().stop();
   const auto t0 = std::chrono::steady_clock::now();
   try {
@@ -367,7 +374,7 @@ TEST(ModbusTurntable, WrongWordOrderIsDetectedAsImplausible) {
   ServedTable table(so);
   table.move_model(0, 24.2);
   table.move_model(2, 90.0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_TRUE(eventually([&] { return !table.axis(0).moving && !table.axis(2).moving; }));
   ModbusTurntable tt(options_for(table));  // ABCD map
   try {
     tt.status();

@@ -9,13 +9,16 @@
 #include <thread>
 
 #include "served_table.hpp"
+#include "tests/support/eventually.hpp"
 #include "turntable/modbus_handle.hpp"
 #include "turntable/word_codec.hpp"
 
 namespace hilt::turntable {
 namespace {
 
+using hilt::testing::eventually;
 using testing::ServedTable;
+using namespace std::chrono_literals;
 constexpr double kAngleTolDeg = 1e-3;
 
 class RawClient {
@@ -97,11 +100,14 @@ TEST(TurntableServer, CommandsAndAPositionMoveByTheMap) {
   ASSERT_EQ(c.write_f32(128, 200.0f), 0);
   ASSERT_EQ(c.write(3, 5), 0);
   EXPECT_EQ(c.read1(0) & 2, 0);  // no longer all in position
-  for (int i = 0; i < 100 && (c.read1(134) & 1) == 0; ++i) {
-    c.write(2, static_cast<std::uint16_t>(i + 2));
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  EXPECT_EQ(c.read1(134) & 1, 1);  // middle axis in position
+  std::uint16_t beat = 2;
+  EXPECT_TRUE(eventually(
+      [&] {
+        c.write(2, beat++);  // a changing heartbeat keeps the watchdog quiet
+        return (c.read1(134) & 1) == 1;
+      },
+      5s, 20ms))
+      << "middle axis never in position";
   EXPECT_NEAR(c.read_f32(130), 45.0, kAngleTolDeg);
   EXPECT_NEAR(table.axis(1).angle_deg, 45.0, kAngleTolDeg);
   EXPECT_NEAR(table.axis(0).angle_deg, 0.0, kAngleTolDeg);  // untouched axes stay
@@ -139,19 +145,21 @@ TEST(TurntableServer, WatchdogStopsAxesAndLatchesFault7) {
   ASSERT_EQ(c.write_f32(144, 30.0f), 0);
   ASSERT_EQ(c.write_f32(148, 1000.0f), 0);
   ASSERT_EQ(c.write(3, 5), 0);
-  // Rewriting the same heartbeat value is not a change.
-  for (int i = 0; i < 14; ++i) {
-    c.write(2, 1);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  EXPECT_EQ(c.read1(1), 7);
+  // Rewriting the same heartbeat value is not a change: the watchdog trips after its 1 s.
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(eventually(
+      [&] {
+        c.write(2, 1);
+        return c.read1(1) == 7;
+      },
+      5s, 50ms));
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 900ms);  // not before its time
   const std::uint16_t status = c.read1(0);
   EXPECT_EQ(status & 0x08, 0x08);  // fault
   EXPECT_EQ(status & 0x20, 0);     // remote control dropped
   EXPECT_EQ(c.write(3, 1), 4);     // enable refused while the fault is latched
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // deceleration (x10 time scale)
-  EXPECT_EQ(table.axis(2).rate_dps, 0.0);
-  EXPECT_EQ(c.write(3, 4), 0);  // clear fault
+  EXPECT_TRUE(eventually([&] { return table.axis(2).rate_dps == 0.0; }));  // decelerated
+  EXPECT_EQ(c.write(3, 4), 0);                                             // clear fault
   EXPECT_EQ(c.read1(1), 0);
   EXPECT_EQ(c.write(3, 1), 0);
 }
@@ -179,7 +187,7 @@ TEST(TurntableServer, CdabWordOrderOnTheWire) {
   options.word_order = WordOrder::kCDAB;
   ServedTable table(options);
   table.move_model(0, 24.2);
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  ASSERT_TRUE(eventually([&] { return !table.axis(0).moving; }));
   RawClient c(table.server().port());
   std::array<std::uint16_t, 2> w{};
   ASSERT_EQ(c.read(110, 2, w.data()), 0);
