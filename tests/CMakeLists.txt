@@ -1,6 +1,7 @@
 include(GoogleTest)
-# One folder per library, plus harness/ (the executable's parts) and integration/; support/ is
-# hilt::test_support, which every test links.
+# One folder per library, plus harness/ (the executable's parts), integration/ and architecture/
+# (docs/architecture.md against the sources); support/ is hilt::test_support, which every test
+# links.
 add_subdirectory(support)
 add_subdirectory(core)
 add_subdirectory(rins_io)
@@ -11,3 +12,4 @@ add_subdirectory(db)
 add_subdirectory(procedures)
 add_subdirectory(harness)
 add_subdirectory(integration)
+add_subdirectory(architecture)
