@@ -1,7 +1,7 @@
 #pragma once
 // A turntable maker's Modbus register map as plain data (design idea 7: hardware differences are
-// data). TT-MB-1 (../shared/icd/turntable-modbus.md) is the built-in default; another maker's table
-// is described by a station file (parsed in harness/station.cpp), not by a new class.
+// data). TT-MB-1 (the customer's ICD turntable-modbus.md) is the built-in default; another maker's
+// table is described by a station file (parsed in harness/station.cpp), not by a new class.
 #include <array>
 #include <map>
 #include <string>
@@ -96,7 +96,7 @@ struct RegisterMap {
   std::map<int, std::string> fault_names;  // fault code -> text
 };
 
-// The reference controller of ../shared/icd/turntable-modbus.md.
+// The reference controller of ICD TT-MB-1 (turntable-modbus.md).
 RegisterMap tt_mb_1_map();
 
 // Checks addresses, bits, overlaps and codes; returns "" when valid, else a message naming the
