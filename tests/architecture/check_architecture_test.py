@@ -108,6 +108,9 @@ class CheckArchitecture(unittest.TestCase):
         self.write("docs/architecture.md", doc.replace("| `b` | `hilt::b` | `core` `a` |",
                                                        "| `b` | `hilt::b` | `core` |"))
         self.assert_fails_with("the picture of the arrows is not what the table says")
+        code, out = self.run_check("--write-diagram")
+        self.assertEqual(code, 0, out)
+        self.assertNotIn("picture", self.run_check()[1])  # redrawn (b's include of a still fails)
 
 
 if __name__ == "__main__":

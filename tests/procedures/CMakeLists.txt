@@ -7,3 +7,5 @@ hilt_test(procedures_scheme_timing_test SOURCES scheme_timing_test.cpp
   LIBS ${HILT_PROCEDURES_TEST_LIBS} LABELS unit)
 hilt_test(procedures_engine_test SOURCES engine_test.cpp LIBS ${HILT_PROCEDURES_TEST_LIBS}
   LABELS unit)
+hilt_test(procedures_yaml_reader_test SOURCES yaml_reader_test.cpp LIBS hilt::yaml_reader
+  LABELS unit)
