@@ -38,15 +38,10 @@ std::string station_for(int port,
          limits + "\n  middle: " + limits + "\n  inner: " + limits + "\n";
 }
 
-std::vector<std::string> hilt_args(std::vector<std::string> args) {
-  args.insert(args.begin(), HILT_EXE);
-  return args;
-}
-
 // `hilt ARGS` as a child process; wait() gives its exit code (-1: still running after 30 s).
 class Process : public hilt::testing::ChildProcess {
  public:
-  explicit Process(std::vector<std::string> args) : ChildProcess(hilt_args(std::move(args))) {}
+  explicit Process(std::vector<std::string> args) : ChildProcess(HILT_EXE, std::move(args)) {}
   int wait() { return ChildProcess::wait(30s).value_or(-1); }
 };
 

@@ -30,15 +30,10 @@ using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 constexpr auto kStartTimeout = std::chrono::seconds(10);
 
-std::vector<std::string> hilt_args(std::vector<std::string> args) {
-  args.insert(args.begin(), HILT_EXE);
-  return args;
-}
-
 // `hilt ARGS` as a child process.
 class Process : public hilt::testing::ChildProcess {
  public:
-  explicit Process(std::vector<std::string> args) : ChildProcess(hilt_args(std::move(args))) {}
+  explicit Process(std::vector<std::string> args) : ChildProcess(HILT_EXE, std::move(args)) {}
   // First line of stdout (the device path or tcp:HOST:PORT); "" if none came.
   std::string read_line() { return ChildProcess::read_line(kStartTimeout).value_or(""); }
   std::string read_stderr() const { return err(); }

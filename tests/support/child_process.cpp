@@ -53,6 +53,11 @@ std::vector<char*> c_strings(std::vector<std::string>& strings) {
   return out;
 }
 
+std::vector<std::string> prepend(const std::string& first, std::vector<std::string> rest) {
+  rest.insert(rest.begin(), first);
+  return rest;
+}
+
 void make_pipe(int fds[2]) {
   if (::pipe2(fds, O_CLOEXEC) != 0) {
     throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
@@ -113,6 +118,10 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, ChildOptions options) 
   }
   reader_ = std::thread([this] { read_until_end(); });
 }
+
+ChildProcess::ChildProcess(const std::string& program, std::vector<std::string> args,
+                           ChildOptions options)
+    : ChildProcess(prepend(program, std::move(args)), std::move(options)) {}
 
 ChildProcess::~ChildProcess() {
   if (pid_ > 0 && !exit_code_) {

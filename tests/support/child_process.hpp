@@ -34,6 +34,9 @@ class ChildProcess {
  public:
   // argv[0] is a path or a name looked up on PATH. Throws std::runtime_error when it cannot start.
   explicit ChildProcess(std::vector<std::string> argv, ChildOptions options = {});
+  // `program` with `args`: ChildProcess(HILT_EXE, {"sim", "--rins-tcp", "0"}).
+  ChildProcess(const std::string& program, std::vector<std::string> args,
+               ChildOptions options = {});
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;

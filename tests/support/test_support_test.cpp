@@ -37,7 +37,7 @@ TEST(ChildProcess, ReadLineWhileRunningThenASignalEndsIt) {
 }
 
 TEST(ChildProcess, ReadAllReturnsWhatReadLineLeft) {
-  ChildProcess p({"sh", "-c", "echo a; echo b; echo c"});
+  ChildProcess p("sh", {"-c", "echo a; echo b; echo c"});  // program, then its arguments
   EXPECT_EQ(p.read_line(10s), "a");
   EXPECT_EQ(p.read_all(10s), "b\nc\n");
   EXPECT_EQ(p.wait(10s), 0);
