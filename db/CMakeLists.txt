@@ -3,8 +3,14 @@ hilt_library(db SOURCES
   sqlite.cpp
   schema.cpp
   process_identity.cpp
-  records.cpp
+  statement_cache.cpp
   results_store.cpp
+  results_store_writes.cpp
+  results_store_queries.cpp
+  results_store_recovery.cpp
+  database_check.cpp
+  utc_time.cpp
+  measurement_text.cpp
   formats.cpp
 )
 # SQLite is used only inside db/ (design rule), but sqlite.hpp is included by the tests.

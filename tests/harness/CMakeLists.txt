@@ -18,7 +18,10 @@ hilt_test(report_html_test SOURCES report_html_test.cpp LIBS hilt::report hilt_r
   LABELS unit KIND_OF "browser=*Chromium*")
 hilt_test(report_capture_test SOURCES report_capture_test.cpp
   LIBS hilt::report hilt_report_test_support LABELS unit)
-hilt_test(report_plots_test SOURCES report_plots_test.cpp LIBS hilt::report LABELS unit)
+hilt_test(report_plots_test SOURCES report_plots_test.cpp
+  LIBS hilt::report hilt_report_test_support LABELS unit)
+hilt_test(report_sections_test SOURCES report_sections_test.cpp
+  LIBS hilt::report hilt_report_test_support LABELS unit)
 hilt_test(report_test SOURCES report_test.cpp LIBS hilt::report hilt::db hilt_report_test_support
   LABELS unit KIND_OF "browser=*Chromium*")
 hilt_test(cmd_report_test SOURCES cmd_report_test.cpp LIBS hilt::report hilt::db

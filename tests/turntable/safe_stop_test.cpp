@@ -103,8 +103,9 @@ TEST(StopSignals, SigintAndSigtermRunTheCallbackAndSetTheFlag) {
     EXPECT_NO_THROW(signals.throw_if_requested());
     std::raise(number);
     SteadyClock clock;
+    // The flag is set before the callback runs (on the signal thread): wait for both.
     ASSERT_TRUE(wait_until(
-        clock, [&] { return signals.requested(); }, 2.0, 0.005));
+        clock, [&] { return signals.requested() && seen.load() != 0; }, 2.0, 0.005));
     EXPECT_EQ(seen.load(), number);
     EXPECT_EQ(signals.signal_number(), number);
     try {
