@@ -160,7 +160,7 @@ db::RunId begin_run(db::ResultsStore& store, const RunRequest& request, const St
 // The face's run_started: the steps to come, who and what.
 void announce(RunEvents& events, const RunRequest& request, const Station& station,
               const procedures::Procedure& procedure, const std::string& serial, db::RunId run) {
-  RunStarted started{run,    procedure.name,          procedure.version, {},
+  RunStarted started{run,    procedure.name,         procedure.version, {},
                      serial, operator_name(request), station.id};
   for (const procedures::Step& step : procedure.steps) started.steps.push_back(step.name);
   events.run_started(started);

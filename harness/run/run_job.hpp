@@ -30,8 +30,8 @@ struct RunRequest {
   std::string unit_model = "reference dual-axis RINS (ICD RINS-SER-1)";
   std::optional<std::string> operator_name;  // none: $USER
   std::optional<std::string> db_path;        // none: $HILT_DB, else ./hilt.db
-  sim::SimOptions sim;          // the simulated rig's unit (its site is the station's)
-  double sim_time_scale = 0.0;  // > 0: the simulated rig paced at this many times real time
+  sim::SimOptions sim;                       // the simulated rig's unit (its site is the station's)
+  double sim_time_scale = 0.0;     // > 0: the simulated rig paced at this many times real time
   bool interactive = false;        // ask the procedure's prompts on the terminal
   bool terminal_progress = false;  // a live progress line (stderr is a terminal)
   ReportWriter report_writer;      // empty: no report

@@ -1,10 +1,10 @@
 #include "core/sha256.hpp"
 
-#include "core/error.hpp"
-
 #include <gtest/gtest.h>
 
 #include <string>
+
+#include "core/error.hpp"
 
 namespace hilt {
 namespace {
@@ -20,7 +20,8 @@ TEST(Sha256, IncrementalEqualsOneShot) {
   std::string text(1000, 'x');
   for (std::size_t i = 0; i < text.size(); ++i) text[i] = static_cast<char>(i * 7);
   Sha256 pieces;
-  for (std::size_t i = 0; i < text.size(); i += 13) pieces.update(std::string_view(text).substr(i, 13));
+  for (std::size_t i = 0; i < text.size(); i += 13)
+    pieces.update(std::string_view(text).substr(i, 13));
   EXPECT_EQ(pieces.hex_digest(), sha256_hex(text));
 }
 
