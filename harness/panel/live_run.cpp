@@ -3,6 +3,8 @@
 #include <cmath>
 #include <utility>
 
+#include "core/angles.hpp"
+
 namespace hilt::harness::panel {
 
 namespace {
@@ -19,12 +21,6 @@ std::int64_t wall_ms() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(
              std::chrono::system_clock::now().time_since_epoch())
       .count();
-}
-
-double wrap180(double deg) {
-  double r = std::fmod(deg + 180.0, 360.0);
-  if (r < 0) r += 360.0;
-  return r - 180.0;
 }
 
 // NaN and infinities are not JSON: null.
@@ -63,7 +59,7 @@ void LiveRun::run_started(const run::RunStarted& run) {
 void LiveRun::record(const procedures::ProgressUpdate& u) {
   if (u.nav) {
     if (plot_.empty() || u.done_s - plot_.back().first >= kPlotStepS)
-      plot_.emplace_back(u.done_s, wrap180(u.nav->heading_deg));
+      plot_.emplace_back(u.done_s, wrap_180(u.nav->heading_deg));
     while (!plot_.empty() && plot_.front().first < u.done_s - kPlotWindowS) plot_.pop_front();
   }
   current_ = u;

@@ -11,6 +11,7 @@
 
 #include "db/formats.hpp"
 #include "harness/report/report.hpp"
+#include "tests/support/eventually.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace hilt::harness::panel {
@@ -49,12 +50,10 @@ class PanelApiTest : public ::testing::Test {
   }
   json state() { return api_->state(1); }
 
-  void wait_idle(double timeout_s = 120) {
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (panel_->running() && std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    ASSERT_FALSE(panel_->running()) << "the run did not end in " << timeout_s << " s";
+  void wait_idle(int timeout_s = 120) {
+    ASSERT_TRUE(testing::eventually([&] { return !panel_->running(); },
+                                    std::chrono::seconds(timeout_s), std::chrono::milliseconds(20)))
+        << "the run did not end";
   }
 
   testing::TempDir dir_;
@@ -195,10 +194,9 @@ TEST_F(PanelApiTest, AbortFromThePanelStopsTheRunAndRecordsWho) {
   Client& a = control_.client(std::nullopt, "127.0.0.1:1001");
   control_.take(a);
   ASSERT_EQ(call("POST", "/api/runs", kStart, a).status, 202);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (std::chrono::steady_clock::now() < deadline &&
-         !(state()["run"]["current"].is_object() && state()["run"]["table"].is_object()))
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_TRUE(testing::eventually(
+      [&] { return state()["run"]["current"].is_object() && state()["run"]["table"].is_object(); },
+      std::chrono::seconds(30), std::chrono::milliseconds(20)));
   ASSERT_TRUE(state()["run"]["table"].is_object()) << state().dump();
   EXPECT_EQ(state()["run"]["phase"], "running");
   EXPECT_EQ(state()["run"]["table"]["axes"].size(), 3u);
