@@ -224,7 +224,7 @@ Action setup(CLI::App& sub) {
     for (const std::string& t : args->targets) options.targets.push_back(parse_target(t));
     const Noise noise = unit_noise(*args, station);
     options.noise = noise.values;
-    options.lat_deg = station.site.latitude_deg;
+    options.lat_deg = station.site.lat_deg;
     options.height_m = station.site.height_m;
     const ProcedurePlan plan = procedures::plan_procedure(proc, options);
     if (args->json)

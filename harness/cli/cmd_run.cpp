@@ -35,10 +35,9 @@ Action setup(CLI::App& sub) {
   sub.add_flag("--yes,--non-interactive", *yes,
                "do not ask the procedure's operator prompts (skipped; also when stdin is not a "
                "terminal)");
-  const std::function<void()> apply_sim = add_sim_options(sub, request->sim);
+  add_sim_options(sub, request->sim, request->sim_time_scale);
 
   return [=]() {
-    apply_sim();
     run::RunRequest r = *request;
     if (!station->empty()) r.station_file = *station;
     if (!unit->empty()) r.unit_serial = *unit;

@@ -108,6 +108,7 @@ void StationPanel::start(const StartForm& form, const run::Actor& by) {
   request.operator_name = operator_name;
   request.db_path = setup_.db_path.string();
   request.sim = setup_.sim;
+  request.sim_time_scale = setup_.sim_time_scale;
   request.report_writer = setup_.report_writer;
   request.client = by.client;
   request.stop_signal = setup_.stop_signal;

@@ -24,7 +24,8 @@ struct PanelSetup {
   Station station;
   std::optional<std::filesystem::path> station_file;  // none: the built-in simulated rig
   std::filesystem::path db_path;
-  run::SimOptions sim;
+  sim::SimOptions sim;          // the simulated rig's unit
+  double sim_time_scale = 0.0;  // > 0: its virtual time paced at this many times real time
   run::ReportWriter report_writer;
   const std::atomic<int>* stop_signal = nullptr;  // the server's SIGINT/SIGTERM
 };

@@ -5,20 +5,13 @@
 #include <numbers>
 #include <utility>
 
+#include "core/angles.hpp"
 #include "estimation/rate_linearity.hpp"
 
 namespace hilt::harness {
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
-
-// Wraps an angle difference to (-180, 180]. (To be replaced by core's angle wrap when it lands.)
-double wrap180(double deg) noexcept {
-  deg = std::fmod(deg, 360.0);
-  if (deg > 180) deg -= 360;
-  if (deg <= -180) deg += 360;
-  return deg;
-}
 
 bool is_turn_round(const estimation::InnerEvent& e) noexcept {
   return e.kind == estimation::transition_name(estimation::TransitionKind::kTurnRound) &&
@@ -112,7 +105,7 @@ double line_at(const estimation::FitLine& line, double t_ref, double t) noexcept
 }
 
 double heading_change_deg(double heading_deg, double ref_deg) noexcept {
-  return wrap180(heading_deg - ref_deg);
+  return wrap_180(heading_deg - ref_deg);
 }
 
 std::vector<PlotPoint> binned(const std::vector<estimation::NavPoint>& points, double t0, double t1,

@@ -4,6 +4,7 @@
 // the first motion, runs the procedure on the station's rig (the in-process simulated rig, or
 // Modbus + serial/TCP links), finishes the run with its verdict or abort reason, writes the report
 // and prints the verdict table.
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -13,8 +14,8 @@
 
 #include "db/results_store.hpp"
 #include "harness/run/run_events.hpp"
-#include "harness/run/sim_rig.hpp"
 #include "procedures/engine.hpp"
+#include "sim/sim_options.hpp"
 
 namespace hilt::harness::run {
 
@@ -29,7 +30,8 @@ struct RunRequest {
   std::string unit_model = "reference dual-axis RINS (ICD RINS-SER-1)";
   std::optional<std::string> operator_name;  // none: $USER
   std::optional<std::string> db_path;        // none: $HILT_DB, else ./hilt.db
-  SimOptions sim;
+  sim::SimOptions sim;                       // the simulated rig's unit (its site is the station's)
+  double sim_time_scale = 0.0;     // > 0: the simulated rig paced at this many times real time
   bool interactive = false;        // ask the procedure's prompts on the terminal
   bool terminal_progress = false;  // a live progress line (stderr is a terminal)
   ReportWriter report_writer;      // empty: no report

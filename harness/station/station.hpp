@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/site.hpp"
 #include "turntable/limits.hpp"
 #include "turntable/modbus_config.hpp"
 #include "turntable/register_map.hpp"
@@ -23,14 +24,6 @@ struct StationTurntable {
   // Endpoint, unit id, response timeout, retries and register map (Modbus kinds only; the limits
   // inside are overwritten by Station::limits, see modbus_options()).
   turntable::ModbusOptions modbus;
-};
-
-struct Site {
-  double latitude_deg = 45.0;
-  double longitude_deg = 7.0;
-  double height_m = 250.0;
-  // Azimuth of the table's zero (from north, positive towards east), measured at installation.
-  double table_zero_azimuth_deg = 0.0;
 };
 
 // The grade of the units the station tests: the random walks `hilt plan` assumes (the ICD
@@ -54,7 +47,7 @@ struct Station {
   // The unit's link spec: "serial:/dev/ttyUSB0?baud=460800", "tcp:HOST:PORT" or "sim".
   std::string unit_link = "sim";
   UnitGrade unit_grade;
-  Site site;
+  Site site;  // the file's site: latitude_deg, longitude_deg, height_m, table_zero_azimuth_deg
   turntable::StationLimits limits;
   StationProcedures procedures;
   // Traceability: where it came from ("<built-in>" for the default), its exact text and sha256.

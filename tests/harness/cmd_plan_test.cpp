@@ -3,14 +3,14 @@
 // bad input (exit 2, naming what).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "../support/temp_dir.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::harness {
 namespace {
@@ -18,26 +18,13 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code = -1;
-  std::string out, err;
-};
+using Result = hilt::testing::ProgramResult;
+using namespace std::chrono_literals;
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
+// `hilt ARGS` through the shell, in `dir`.
 Result run_hilt(const std::string& args, const fs::path& dir) {
-  const fs::path hilt = fs::path(HILT_BINARY_DIR) / "harness" / "hilt";
-  const std::string command = "cd '" + dir.string() + "' && '" + hilt.string() + "' " + args +
-                              " >'" + (dir / "stdout").string() + "' 2>'" +
-                              (dir / "stderr").string() + "'";
-  const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(dir / "stdout"),
-          read_file(dir / "stderr")};
+  return hilt::testing::run_program({"/bin/sh", "-c", "'" HILT_EXE "' " + args}, 120s,
+                                    {.cwd = dir});
 }
 
 // The built-in simulated station with the unit grade's random walks `scale` times the ICD's.

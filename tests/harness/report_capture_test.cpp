@@ -8,6 +8,7 @@
 
 #include "estimation/analysis.hpp"
 #include "report_test_support.hpp"
+#include "tests/support/reference_samples.hpp"
 
 namespace hilt::harness {
 namespace {
@@ -146,8 +147,7 @@ TEST(CombinedGyroEncoder, OwnResultForOneCaptureCrossRateFitForSeveral) {
 TEST(LoadReportCapture, PaperSampleDrawsTheTruthsTurnRoundsAndFlips) {
   constexpr double kEventTimeTolS = 0.05;
   constexpr double kIdealRelTol = 0.02;  // ideal data: the estimator's steps within 2 %
-  const fs::path path = fs::path(HILT_SAMPLES_DIR) / "ideal-paper-1-6-12-steps1-2.rins";
-  if (!fs::exists(path)) GTEST_SKIP() << "shared sample not found: " << path;
+  const fs::path path = hilt::testing::reference_sample("ideal-paper-1-6-12-steps1-2.rins");
   const ReportCapture c = load_report_capture(path, "paper");
   EXPECT_EQ(c.series().frames.nav, 189932u);
   const auto turn_rounds = estimated_turn_rounds(c);
@@ -174,8 +174,8 @@ TEST(LoadReportCapture, PaperSampleDrawsTheTruthsTurnRoundsAndFlips) {
 TEST(HeadingChange, TakesTheShorterWayRoundNorth) {
   EXPECT_NEAR(heading_change_deg(0.001, 359.999), 0.002, 1e-9);
   EXPECT_NEAR(heading_change_deg(359.999, 0.001), -0.002, 1e-9);
-  EXPECT_DOUBLE_EQ(heading_change_deg(180.0, 0.0), 180.0);  // (-180, 180]
-  EXPECT_DOUBLE_EQ(heading_change_deg(0.0, 180.0), 180.0);
+  EXPECT_DOUBLE_EQ(heading_change_deg(180.0, 0.0), -180.0);  // [-180, 180): core/angles.hpp
+  EXPECT_DOUBLE_EQ(heading_change_deg(0.0, 180.0), -180.0);
   EXPECT_DOUBLE_EQ(line_at({0, 10, 2.0, -0.5}, 4.0, 6.0), 1.0);
 }
 

@@ -37,7 +37,7 @@ class AcceptanceVersionsTest : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
-  RunOutcome run(const std::string& procedure, const SimOptions& sim) {
+  RunOutcome run(const std::string& procedure, const sim::SimOptions& sim) {
     RunRequest request;
     request.procedure = procedure;
     request.db_path = (dir_ / "hilt.db").string();
@@ -86,7 +86,7 @@ TEST_F(AcceptanceVersionsTest, GoodUnitsGetTheSameVerdictsInAThirdOfTheRigTime) 
   for (int seed = 1; seed <= seeds(); ++seed) {
     SCOPED_TRACE(::testing::Message() << "seed " << seed);
     // A good unit: the ICD grade, delays anywhere within +-1.5 ms (compensable).
-    SimOptions sim;
+    sim::SimOptions sim;
     sim.seed = static_cast<std::uint64_t>(seed);
     std::mt19937_64 rng(static_cast<std::uint64_t>(seed) * 104729 + 7);
     std::uniform_real_distribution<double> delay(-1.5e-3, 1.5e-3);
@@ -105,7 +105,7 @@ TEST_F(AcceptanceVersionsTest, GoodUnitsGetTheSameVerdictsInAThirdOfTheRigTime) 
 }
 
 TEST_F(AcceptanceVersionsTest, EncoderDelayBeyondTheCompensableRangeFailsBoth) {
-  SimOptions sim;
+  sim::SimOptions sim;
   sim.encoder_delay_s = 3e-3;
   const RunOutcome v10 = run("acceptance-1.0", sim), v11 = run("acceptance", sim);
   EXPECT_EQ(v11.result.status, RunStatus::kFailed);
@@ -114,7 +114,7 @@ TEST_F(AcceptanceVersionsTest, EncoderDelayBeyondTheCompensableRangeFailsBoth) {
 }
 
 TEST_F(AcceptanceVersionsTest, LargeHysteresisFailsBoth) {
-  SimOptions sim;
+  sim::SimOptions sim;
   sim.hysteresis_deg = 1e-3;
   const RunOutcome v10 = run("acceptance-1.0", sim), v11 = run("acceptance", sim);
   EXPECT_EQ(v11.result.status, RunStatus::kFailed);
@@ -125,7 +125,7 @@ TEST_F(AcceptanceVersionsTest, LargeHysteresisFailsBoth) {
 TEST_F(AcceptanceVersionsTest, NonLinearStairFailsBoth) {
   // The apparent delay grows 1 us per deg/s: 11 us more at 12 deg/s than at 1 deg/s (1.1 detects
   // 2.7 us with 90 % probability after one block, `hilt plan`).
-  SimOptions sim;
+  sim::SimOptions sim;
   sim.encoder_delay_per_dps_s = 1e-6;
   const RunOutcome v10 = run("acceptance-1.0", sim), v11 = run("acceptance", sim);
   EXPECT_EQ(v11.result.status, RunStatus::kFailed);
@@ -134,7 +134,7 @@ TEST_F(AcceptanceVersionsTest, NonLinearStairFailsBoth) {
 }
 
 TEST_F(AcceptanceVersionsTest, TenTimesNoisierUnitRunsToMaxCyclesAndRecordsTheTargetsNotMet) {
-  SimOptions sim;
+  sim::SimOptions sim;
   sim.gyro_arw_dpsh = 0.005;
   sim.accel_vrw_ug_rhz = 50;
   const RunOutcome v11 = run("acceptance", sim);

@@ -13,14 +13,18 @@
 #include <thread>
 
 #include "served_table.hpp"
+#include "tests/support/eventually.hpp"
 #include "turntable/attitude.hpp"
+#include "turntable/in_position.hpp"
 #include "turntable/limits.hpp"
 
 namespace hilt::turntable {
 namespace {
 
+using hilt::testing::eventually;
 using ::testing::HasSubstr;
 using testing::ServedTable;
+using namespace std::chrono_literals;
 
 constexpr double kAngleTolDeg = 2e-3;        // f32 on the wire + the in-position window
 constexpr double kAttitudeTol = 1e-4;        // |C - C_want| (rad-ish): f32 positions
@@ -70,17 +74,19 @@ TEST(ModbusTurntable, MoveWaitInPositionAndHeartbeat) {
   tt.move_to(Axis::kOuter, 90, 50, 100);
   tt.move_to(Axis::kMiddle, -30, 50, 100);  // negative wraps to 330
   EXPECT_FALSE(tt.status().all_in_position);
-  ASSERT_TRUE(tt.wait_in_position(clock, kWaitS));
+  ASSERT_TRUE(wait_in_position(tt, clock, {90, 330, kAnyPosition}, kWaitS));
   const TurntableStatus s = tt.status();
   EXPECT_NEAR(s.axes[0].position_deg, 90, kAngleTolDeg);
   EXPECT_NEAR(s.axes[1].position_deg, 330, kAngleTolDeg);
   EXPECT_NEAR(table.axis(0).angle_deg, 90, kAngleTolDeg);
   EXPECT_NEAR(table.axis(1).angle_deg, 330, kAngleTolDeg);
   EXPECT_TRUE(s.axes[0].in_position);
-  // Heartbeats keep the watchdog (1 s) quiet: 1.5 s enabled without a fault.
+  // Heartbeats keep the watchdog (1 s) quiet: 7 more beats, every 200 ms, span 6 periods
+  // (1.2 s), longer than the watchdog, enabled without a fault.
   const auto beats0 = tt.heartbeats_written();
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  EXPECT_GE(tt.heartbeats_written() - beats0, 6u);  // every 200 ms
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(eventually([&] { return tt.heartbeats_written() - beats0 >= 7; }, 5s));
+  EXPECT_GE(seconds_since(t0), 1.0);
   EXPECT_EQ(table.server().fault_code(), 0);
   EXPECT_TRUE(tt.status().remote_enabled);
   tt.disable();
@@ -97,14 +103,12 @@ TEST(ModbusTurntable, EnuAndAttitudesMatchTheModelGeometry) {
   MoveProfile fast;
   fast.max_rate_dps = {100, 100, 100};
   fast.accel_dps2 = {200, 200, 200};
-  set_enu(tt, zero_az, fast);
-  ASSERT_TRUE(tt.wait_in_position(clock, kWaitS));
+  ASSERT_TRUE(wait_in_position(tt, clock, set_enu(tt, zero_az, fast), kWaitS));
   EXPECT_NEAR((table.C_b_n() - Eigen::Matrix3d::Identity()).norm(), 0, kAttitudeTol);
   EXPECT_NEAR(tt.status().axes[0].position_deg, 330, kAngleTolDeg);
   for (const Attitude want :
        {Attitude{100, 20, -30}, Attitude{271.5, -45, 170}, Attitude{5, 80, 10}}) {
-    set_attitude(tt, want, zero_az, fast);
-    ASSERT_TRUE(tt.wait_in_position(clock, kWaitS));
+    ASSERT_TRUE(wait_in_position(tt, clock, set_attitude(tt, want, zero_az, fast), kWaitS));
     EXPECT_NEAR((table.C_b_n() - C_b_n_from_attitude(want)).norm(), 0, kAttitudeTol)
         << want.heading_deg;
   }
@@ -115,17 +119,21 @@ TEST(ModbusTurntable, RateModeAndStop) {
   ModbusTurntable tt(options_for(table));
   tt.enable();
   tt.set_rate(Axis::kInner, -12, 100);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // 3 s of model time
-  TurntableStatus s = tt.status();
-  EXPECT_NEAR(s.axes[2].rate_dps, -12, 1e-4);
+  // At speed after 0.12 s of model time (12 ms at time scale 10).
+  TurntableStatus s;
+  EXPECT_TRUE(eventually([&] {
+    s = tt.status();
+    return std::abs(s.axes[2].rate_dps + 12) < 1e-4;
+  })) << s.axes[2].rate_dps;
   EXPECT_TRUE(s.axes[2].moving);
   EXPECT_TRUE(s.any_moving);
   EXPECT_FALSE(s.all_in_position);
   tt.stop_all();
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  s = tt.status();
+  EXPECT_TRUE(eventually([&] {
+    s = tt.status();
+    return !s.any_moving;
+  }));
   EXPECT_EQ(s.axes[2].rate_dps, 0);
-  EXPECT_FALSE(s.any_moving);
   EXPECT_TRUE(tt.status().remote_enabled);  // stop holds, stays enabled
 }
 
@@ -137,7 +145,7 @@ TEST(ModbusTurntable, WatchdogTripsWhenHeartbeatsStop) {
   tt.move_to(Axis::kOuter, 180, 2, 100);  // 90 s of model time: still moving when it trips
   tt.suspend_heartbeat();
   try {
-    tt.wait_in_position(clock, kWaitS);
+    wait_in_position(tt, clock, {180, kAnyPosition, kAnyPosition}, kWaitS);
     FAIL() << "no watchdog";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("fault 7 (watchdog expired)"));
@@ -145,14 +153,13 @@ TEST(ModbusTurntable, WatchdogTripsWhenHeartbeatsStop) {
   const TurntableStatus s = tt.status();
   EXPECT_EQ(s.fault_code, 7);
   EXPECT_FALSE(s.remote_enabled);
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_EQ(tt.status().axes[0].rate_dps, 0);  // stopped
+  EXPECT_TRUE(eventually([&] { return tt.status().axes[0].rate_dps == 0; }));  // stopped
   EXPECT_LT(tt.status().axes[0].position_deg, 90);
   try {
     tt.enable();
     FAIL();
   } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("enable refused: fault 7 (watchdog expired) active"));
+    EXPECT_THAT(e.what(), HasSubstr("enable refused: controller fault 7 (watchdog expired)"));
   }
   tt.clear_fault();
   tt.enable();
@@ -165,7 +172,6 @@ TEST(ModbusTurntable, StationLimitsRefuseBeforeAnyRegisterIsWritten) {
   tight.axes = {AxisLimits{10, 20}, AxisLimits{5, 10}, AxisLimits{12, 50}};
   ModbusTurntable tt(options_for(table, tight));
   tt.enable();
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
   tt.suspend_heartbeat();  // heartbeats are writes too: keep them out of the count
   const auto before = table.server().registers();
   const auto writes = table.server().write_requests();
@@ -260,7 +266,7 @@ TEST(ModbusTurntable, EmergencyStopAndAxisFaults) {
   tt.move_to(Axis::kMiddle, 90, 10, 10);
   table.server().inject_following_error(1);
   try {
-    tt.wait_in_position(clock, kWaitS);
+    wait_in_position(tt, clock, {kAnyPosition, 90, kAnyPosition}, kWaitS);
     FAIL();
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("controller fault 1 (axis following error)"));
@@ -271,7 +277,7 @@ TEST(ModbusTurntable, EmergencyStopAndAxisFaults) {
     FAIL();
   } catch (const ModbusError& e) {
     EXPECT_EQ(e.exception_code(), 4);
-    EXPECT_THAT(e.what(), HasSubstr("(controller fault 1: axis following error)"));
+    EXPECT_THAT(e.what(), HasSubstr("; controller fault 1 (axis following error)"));
   }
 }
 
@@ -280,7 +286,7 @@ TEST(ModbusTurntable, ServerKilledMidMoveIsReportedWithinTheTimeout) {
   ModbusTurntable tt(options_for(*table));
   tt.enable();
   tt.move_to(Axis::kOuter, 180, 2, 10);
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(eventually([&] { return table->axis(0).moving; }));  // under way
   table->server().stop();
   const auto t0 = std::chrono::steady_clock::now();
   try {
@@ -354,7 +360,7 @@ TEST(ModbusTurntable, CdabMapAgainstCdabServer) {
   ModbusTurntable tt(o);
   tt.enable();
   tt.move_to(Axis::kOuter, 24.2, 50, 100);
-  ASSERT_TRUE(tt.wait_in_position(clock, kWaitS));
+  ASSERT_TRUE(wait_in_position(tt, clock, {24.2, kAnyPosition, kAnyPosition}, kWaitS));
   EXPECT_NEAR(tt.status().axes[0].position_deg, 24.2, kAngleTolDeg);
   const auto regs = table.server().registers();
   EXPECT_EQ(regs[102], 0x999A);  // the target as written, CDAB
@@ -367,7 +373,7 @@ TEST(ModbusTurntable, WrongWordOrderIsDetectedAsImplausible) {
   ServedTable table(so);
   table.move_model(0, 24.2);
   table.move_model(2, 90.0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_TRUE(eventually([&] { return !table.axis(0).moving && !table.axis(2).moving; }));
   ModbusTurntable tt(options_for(table));  // ABCD map
   try {
     tt.status();
@@ -404,7 +410,7 @@ TEST(ModbusTurntable, RtuOverAPseudoTerminalPair) {
                 HasSubstr("Modbus RTU " + std::string(name) + " 19200 8E1 unit 1"));
     tt.enable();
     tt.move_to(Axis::kInner, 45, 50, 100);
-    ASSERT_TRUE(tt.wait_in_position(clock, kWaitS));
+    ASSERT_TRUE(wait_in_position(tt, clock, {kAnyPosition, kAnyPosition, 45}, kWaitS));
     EXPECT_NEAR(tt.status().axes[2].position_deg, 45, kAngleTolDeg);
     tt.disable();
   }
