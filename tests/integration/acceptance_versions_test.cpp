@@ -46,6 +46,8 @@ class AcceptanceVersionsTest : public ::testing::Test {
     return run_job(request, out);
   }
 
+  void expect_both_fail(const sim::SimOptions& sim, const std::string& measurement);
+
   std::filesystem::path dir_;
 };
 
@@ -104,22 +106,26 @@ TEST_F(AcceptanceVersionsTest, GoodUnitsGetTheSameVerdictsInAThirdOfTheRigTime) 
   EXPECT_LT(procedures::targeted_scheme_duration_s(scheme, 1), 32 * 60.0);
 }
 
+// A known failure case: both versions fail the run and `measurement` of the estimate step.
+void AcceptanceVersionsTest::expect_both_fail(const sim::SimOptions& sim,
+                                              const std::string& measurement) {
+  const RunOutcome v10 = run("acceptance-1.0", sim), v11 = run("acceptance", sim);
+  EXPECT_EQ(v11.result.status, RunStatus::kFailed);
+  EXPECT_EQ(verdicts(v11, "estimate").at(measurement), Verdict::kFail);
+  EXPECT_EQ(verdicts(v10, "estimate").at(measurement), Verdict::kFail);
+  EXPECT_EQ(v10.result.status, v11.result.status);
+}
+
 TEST_F(AcceptanceVersionsTest, EncoderDelayBeyondTheCompensableRangeFailsBoth) {
   sim::SimOptions sim;
   sim.encoder_delay_s = 3e-3;
-  const RunOutcome v10 = run("acceptance-1.0", sim), v11 = run("acceptance", sim);
-  EXPECT_EQ(v11.result.status, RunStatus::kFailed);
-  EXPECT_EQ(verdicts(v11, "estimate").at("dt_ge_s"), Verdict::kFail);
-  expect_same_verdicts(v10, v11);
+  expect_both_fail(sim, "dt_ge_s");
 }
 
 TEST_F(AcceptanceVersionsTest, LargeHysteresisFailsBoth) {
   sim::SimOptions sim;
   sim.hysteresis_deg = 1e-3;
-  const RunOutcome v10 = run("acceptance-1.0", sim), v11 = run("acceptance", sim);
-  EXPECT_EQ(v11.result.status, RunStatus::kFailed);
-  EXPECT_EQ(verdicts(v11, "estimate").at("hysteresis_acceptable"), Verdict::kFail);
-  expect_same_verdicts(v10, v11);
+  expect_both_fail(sim, "hysteresis_acceptable");
 }
 
 TEST_F(AcceptanceVersionsTest, NonLinearStairFailsBoth) {
@@ -127,10 +133,7 @@ TEST_F(AcceptanceVersionsTest, NonLinearStairFailsBoth) {
   // 2.7 us with 90 % probability after one block, `hilt plan`).
   sim::SimOptions sim;
   sim.encoder_delay_per_dps_s = 1e-6;
-  const RunOutcome v10 = run("acceptance-1.0", sim), v11 = run("acceptance", sim);
-  EXPECT_EQ(v11.result.status, RunStatus::kFailed);
-  EXPECT_EQ(verdicts(v11, "estimate").at("linear"), Verdict::kFail);
-  EXPECT_EQ(verdicts(v10, "estimate").at("linear"), Verdict::kFail);
+  expect_both_fail(sim, "linear");
 }
 
 TEST_F(AcceptanceVersionsTest, TenTimesNoisierUnitRunsToMaxCyclesAndRecordsTheTargetsNotMet) {
