@@ -49,6 +49,7 @@ void set_encoders(const SimOptions& o, WorldConfig& c) {
   if (o.outer_hysteresis_deg) c.outer_encoder.hysteresis_deg = *o.outer_hysteresis_deg;
   set_harmonic(o.encoder_harmonic, "encoder_harmonic", c.inner_encoder);
   set_harmonic(o.outer_encoder_harmonic, "outer_encoder_harmonic", c.outer_encoder);
+  c.inner_encoder.delay_per_dps_s = o.encoder_delay_per_dps_s;
 }
 
 }  // namespace
@@ -85,6 +86,10 @@ std::string describe(const SimOptions& o) {
   if (o.hysteresis_deg.value_or(0) != 0) out << ", hysteresis " << *o.hysteresis_deg << " deg";
   if (!o.encoder_harmonic.empty() && o.encoder_harmonic[0] != 0)
     out << ", encoder harmonic " << o.encoder_harmonic[0] << " deg";
+  if (o.encoder_delay_per_dps_s != 0)
+    out << ", encoder latency " << o.encoder_delay_per_dps_s << " s per deg/s";
+  if (o.gyro_arw_dpsh) out << ", gyro ARW " << *o.gyro_arw_dpsh << " deg/sqrt(h)";
+  if (o.accel_vrw_ug_rhz) out << ", accelerometer VRW " << *o.accel_vrw_ug_rhz << " ug/sqrt(Hz)";
   if (o.ideal) out << ", ideal sensors";
   if (o.bit_error_rate != 0) out << ", bit error rate " << o.bit_error_rate;
   if (o.frame_drop_rate != 0) out << ", frame drop rate " << o.frame_drop_rate;

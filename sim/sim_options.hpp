@@ -24,6 +24,8 @@ struct SimOptions {
   std::optional<double> outer_hysteresis_deg;  // outer encoder
   std::vector<double> encoder_harmonic;        // inner encoder AMP_DEG[,PHASE_DEG]
   std::vector<double> outer_encoder_harmonic;  // outer encoder AMP_DEG[,PHASE_DEG]
+  // Inner encoder latency growing with the rate, s per deg/s (a stair not proportional to it).
+  double encoder_delay_per_dps_s = 0.0;
   // IMU errors: one value for all three axes, or x,y,z; empty: the grade's.
   std::vector<double> gyro_bias_dph, gyro_scale_ppm, accel_bias_ug, accel_scale_ppm;
   std::optional<double> gyro_arw_dpsh, accel_vrw_ug_rhz;

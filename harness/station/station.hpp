@@ -26,6 +26,13 @@ struct StationTurntable {
   turntable::ModbusOptions modbus;
 };
 
+// The grade of the units the station tests: the random walks `hilt plan` assumes (the ICD
+// grade's, as the simulated unit has them, unless the station file says otherwise).
+struct UnitGrade {
+  double gyro_arw_dpsh = 0.0005;  // gyro angle random walk, deg/sqrt(h)
+  double accel_vrw_ug_rhz = 5.0;  // accelerometer velocity random walk, ug/sqrt(Hz)
+};
+
 // The procedures an operator may choose on this station's panel (`hilt serve`): built-in names or
 // procedure files; `default_name` is preselected and is one of `allowed`.
 struct StationProcedures {
@@ -39,6 +46,7 @@ struct Station {
   StationTurntable turntable;
   // The unit's link spec: "serial:/dev/ttyUSB0?baud=460800", "tcp:HOST:PORT" or "sim".
   std::string unit_link = "sim";
+  UnitGrade unit_grade;
   Site site;  // the file's site: latitude_deg, longitude_deg, height_m, table_zero_azimuth_deg
   turntable::StationLimits limits;
   StationProcedures procedures;

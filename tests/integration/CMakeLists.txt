@@ -6,3 +6,6 @@ hilt_test(integration_hilt_sim_run_test SOURCES hilt_sim_run_test.cpp LIBS hilt:
 # hilt run as a process receiving SIGINT (inherited ignored) and SIGTERM in the middle of a run.
 hilt_test(integration_hilt_run_signal_test SOURCES hilt_run_signal_test.cpp LIBS hilt::db
   LABELS integration RUNS_HILT)
+# Issue 16: acceptance 1.1 against 1.0 over seeds (HILT_ACCURACY_SEEDS=20 for the issue's 20).
+hilt_test(integration_acceptance_versions_test SOURCES acceptance_versions_test.cpp LIBS hilt::run
+  LABELS accuracy TIMEOUT 1800)
