@@ -1,7 +1,11 @@
 #include "turntable/modbus_turntable.hpp"
 
 #include <fmt/format.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <spdlog/spdlog.h>
+#include <sys/select.h>
+#include <sys/socket.h>
 
 #include <algorithm>
 #include <atomic>
@@ -12,6 +16,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <future>
 #include <map>
 #include <thread>
@@ -33,6 +38,47 @@ constexpr double kMaxPlausibleRateDps = 1e5;
 constexpr double kRangeSlackDeg = 1e-3;
 constexpr int kEnableConfirmPolls = 10;
 constexpr double kEnableConfirmPollS = 0.05;
+// A controller answering "busy" (exception 6) is asked again for this long, this often.
+constexpr double kBusyRetryForS = 2.0;
+constexpr double kBusyRetryEveryS = 0.05;
+// RTU, after a failed request: the line is read and dropped until it has been quiet for one
+// response timeout (a late reply must not be taken as the next request's), at most this many.
+constexpr int kRtuDrainMaxTimeouts = 4;
+// TCP: a controller gone silent without an RST (half-open) is noticed by the kernel within
+// ~2.5 s even between requests (keepalive probes after 1 s idle, TCP_USER_TIMEOUT on unacked
+// data); the response timeout notices it sooner at the next request.
+constexpr int kKeepIdleS = 1, kKeepIntervalS = 1, kKeepCount = 2;
+constexpr unsigned kTcpUserTimeoutMs = 2500;
+
+// Half-open detection on a connected Modbus TCP socket (best effort: failures only logged).
+void set_keepalive(int fd) noexcept {
+  const int on = 1;
+  bool ok = setsockopt(fd, SOL_SOCKET, SO_KEEPALIVE, &on, sizeof on) == 0;
+  ok = ok && setsockopt(fd, IPPROTO_TCP, TCP_KEEPIDLE, &kKeepIdleS, sizeof kKeepIdleS) == 0;
+  ok =
+      ok && setsockopt(fd, IPPROTO_TCP, TCP_KEEPINTVL, &kKeepIntervalS, sizeof kKeepIntervalS) == 0;
+  ok = ok && setsockopt(fd, IPPROTO_TCP, TCP_KEEPCNT, &kKeepCount, sizeof kKeepCount) == 0;
+  ok = ok && setsockopt(fd, IPPROTO_TCP, TCP_USER_TIMEOUT, &kTcpUserTimeoutMs,
+                        sizeof kTcpUserTimeoutMs) == 0;
+  if (!ok) spdlog::debug("turntable: TCP keepalive not set: {}", std::strerror(errno));
+}
+
+// Reads and drops what arrives on `fd` until it has been quiet for `quiet_s` or `max_s` passed.
+void drain_until_quiet(int fd, double quiet_s, double max_s) noexcept {
+  if (fd < 0) return;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(max_s);
+  std::uint8_t junk[256];
+  while (std::chrono::steady_clock::now() < deadline) {
+    fd_set set;
+    FD_ZERO(&set);
+    FD_SET(fd, &set);
+    timeval tv{static_cast<time_t>(quiet_s),
+               static_cast<suseconds_t>((quiet_s - static_cast<time_t>(quiet_s)) * 1e6)};
+    const int n = select(fd + 1, &set, nullptr, nullptr, &tv);
+    if (n <= 0) return;  // quiet (or an error: nothing more to read)
+    if (read(fd, junk, sizeof junk) <= 0) return;
+  }
+}
 
 bool bit(std::uint16_t value, int bit_number) noexcept {
   return bit_number >= 0 && ((value >> bit_number) & 1u) != 0;
@@ -343,12 +389,17 @@ class ModbusTurntable::Impl {
       modbus_close(ctx_.get());
       return false;
     }
+    if (options_.endpoint.transport == ModbusTransport::kTcp)
+      set_keepalive(modbus_get_socket(ctx_.get()));
     connected_ = true;
     return true;
   }
 
   // After a failed request: TCP reconnects (a late reply would leave the transaction ids
-  // mismatched for good); RTU drops whatever arrived late.
+  // mismatched for good); RTU, which has no transaction id, drops what arrives until the line has
+  // been quiet for a response timeout, so that a late answer to this request is never read as the
+  // answer to the next (the three axis blocks of TT-MB-1 have the same size: nothing else would
+  // tell them apart).
   void recover() noexcept {
     if (!ctx_) return;
     if (options_.endpoint.transport == ModbusTransport::kTcp) {
@@ -356,18 +407,37 @@ class ModbusTurntable::Impl {
       connected_ = false;
     } else {
       modbus_flush(ctx_.get());
+      const double t = options_.response_timeout_s;
+      drain_until_quiet(modbus_get_socket(ctx_.get()), t, kRtuDrainMaxTimeouts * t);
     }
   }
 
+  // One request with the retry policy: a link failure (timeout, reset, a reply that does not match)
+  // is retried `retries` times after recover(); "busy" (exception 6) is asked again for
+  // kBusyRetryForS; any other exception is the controller's answer and is not retried. Every write
+  // hilt makes is absolute (targets, mode, a command code, the next heartbeat value), so a write
+  // whose reply was lost is safe to repeat.
   template <class Op>
   void transact(const std::string& what, int address, Op op) {
     int errnum = 0;
     const int attempts = options_.retries + 1;
+    const auto busy_until =
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(kBusyRetryForS);
+    bool busy = false;
     for (int attempt = 1; attempt <= attempts; ++attempt) {
-      if (attempt > 1) recover();
+      if (attempt > 1 && !busy) recover();
+      busy = false;
       if (!connected_ && !try_connect(errnum)) continue;
       if (op(ctx_.get()) != -1) return;
       errnum = errno;
+      busy = modbus_exception_code(errnum) == MODBUS_EXCEPTION_SLAVE_OR_SERVER_BUSY;
+      if (busy &&
+          std::chrono::steady_clock::now() < busy_until) {
+        spdlog::debug("turntable: {} (register {}): busy, asking again", what, address);
+        std::this_thread::sleep_for(std::chrono::duration<double>(kBusyRetryEveryS));
+        --attempt;  // busy is not a link failure
+        continue;
+      }
       if (const int code = modbus_exception_code(errnum))
         throw ModbusError(
             fmt::format("{} (register {}): {}", what, address, modbus_error_text(errnum)), address,

@@ -15,6 +15,7 @@ add_executable(hilt
   cmd_sim.cpp
   cmd_turntable.cpp
   sim_options.cpp
+  controller_drill_options.cpp
 )
 target_link_libraries(hilt PRIVATE
   hilt::core

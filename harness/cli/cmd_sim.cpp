@@ -16,6 +16,7 @@
 #include "core/error.hpp"
 #include "core/stop_signals.hpp"
 #include "harness/cli/command.hpp"
+#include "harness/cli/controller_drill_options.hpp"
 #include "sim/capture_program.hpp"
 #include "sim/paced_world.hpp"
 #include "sim/shared_world.hpp"
@@ -39,6 +40,7 @@ struct ServeOptions {
   std::string modbus_bind = "127.0.0.1";
   std::string modbus_word_order = "ABCD";
   double modbus_response_delay_s = 0.0;
+  turntable::ControllerDrills controller = default_sim_controller();
 };
 
 struct CliOptions {
@@ -106,6 +108,7 @@ std::unique_ptr<turntable::TurntableServer> start_modbus(const ServeOptions& o,
   so.port = *o.modbus_port;
   so.word_order =
       o.modbus_word_order == "CDAB" ? turntable::WordOrder::kCDAB : turntable::WordOrder::kABCD;
+  so.drills = o.controller;
   auto server = std::make_unique<turntable::TurntableServer>(
       [&shared](const turntable::ModelFunction& f) {
         shared.with_world([&](sim::World& w) { f(w.turntable(), w.now()); });
@@ -143,6 +146,7 @@ int run(const CliOptions& o) {
     throw InputError("--modbus-port: port must be within 0..65535");
   if (!(s.modbus_response_delay_s >= 0 && s.modbus_response_delay_s <= kMaxModbusResponseDelayS))
     throw InputError("--modbus-response-delay: must be within [0, 60] s");
+  check_controller_drills(s.controller);
   const sim::WorldConfig config = sim::world_config(o.rig);
   if (o.capture_path.empty()) return run_server_mode(s, config);
   if (s.rins_pty || s.rins_tcp_port)
@@ -233,6 +237,7 @@ void add_serve_options(CLI::App& sub, ServeOptions& s) {
       ->check(CLI::IsMember({"ABCD", "CDAB"}));
   sub.add_option("--modbus-response-delay", s.modbus_response_delay_s,
                  "answer every Modbus request this late, s (fault drill)");
+  add_controller_drill_options(sub, s.controller);
 }
 
 Action setup(CLI::App& sub) {

@@ -7,6 +7,8 @@ hilt_test(modbus_turntable_test SOURCES modbus_turntable_test.cpp
 hilt_test(sim_turntable_test SOURCES sim_turntable_test.cpp LIBS hilt::turntable_sim LABELS unit)
 hilt_test(safe_stop_test SOURCES safe_stop_test.cpp LIBS hilt::turntable_sim LABELS unit)
 hilt_test(in_position_test SOURCES in_position_test.cpp LIBS hilt::turntable_sim LABELS unit)
+hilt_test(controller_drills_test SOURCES controller_drills_test.cpp LIBS hilt::turntable_sim
+  LABELS unit)
 # pymodbus (software hilt did not write) drives the simulated table: kind integration.
 hilt_test(third_party_client_test SOURCES third_party_client_test.cpp LIBS hilt::turntable_sim
   LABELS integration)

@@ -212,3 +212,143 @@ TEST(TurntableServer, DroppedAndSlowResponses) {
 
 }  // namespace
 }  // namespace hilt::turntable
+
+// ---- fault drills (ControllerDrills): the server misbehaves as real controllers do -------------
+
+namespace hilt::turntable {
+namespace {
+
+TurntableServerOptions with_drills(const ControllerDrills& d) {
+  TurntableServerOptions o;
+  o.drills = d;
+  return o;
+}
+
+// Enables remote control and moves the inner axis to `target_deg` at 100 deg/s.
+void command_inner_move(RawClient& c, float target_deg) {
+  ASSERT_EQ(c.write(2, 1), 0);  // heartbeat
+  ASSERT_EQ(c.write(3, 1), 0);  // enable
+  ASSERT_EQ(c.write(140, 0), 0);
+  ASSERT_EQ(c.write_f32(142, target_deg), 0);
+  ASSERT_EQ(c.write_f32(146, 100.0f), 0);
+  ASSERT_EQ(c.write_f32(148, 200.0f), 0);
+  ASSERT_EQ(c.write(3, 5), 0);  // execute
+}
+
+TEST(TurntableServerDrills, AScanCycleShowsACommandsEffectOnlyAtTheNextScan) {
+  ControllerDrills d;
+  d.scan_s = 0.3;  // long enough to see from a test
+  ServedTable table(with_drills(d));
+  RawClient c(table.server().port());
+  ASSERT_TRUE(eventually([&] { return (c.read1(0) & 32) == 0; }));  // a scan has passed
+  ASSERT_EQ(c.write(2, 1), 0);
+  ASSERT_EQ(c.write(3, 1), 0);  // enable
+  // Right after the command the status still says "remote off" (the scan before it) ...
+  const auto t0 = std::chrono::steady_clock::now();
+  int stale_reads = 0;
+  while ((c.read1(0) & 32) == 0) ++stale_reads;
+  const double shown_after_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // ... and "remote on" within one scan.
+  EXPECT_GE(stale_reads, 1);
+  EXPECT_LE(shown_after_s, d.scan_s + 0.1);
+  EXPECT_TRUE(table.server().remote_enabled());  // the command itself took effect at once
+}
+
+TEST(TurntableServerDrills, AMoveRingsDownPastItsTargetBeforeInPosition) {
+  ControllerDrills d;
+  d.settle_s = 0.5;
+  d.overshoot_deg = 0.05;
+  ServedTable table(with_drills(d), /*time_scale=*/10);
+  RawClient c(table.server().port());
+  command_inner_move(c, 20.0f);
+  // The model's profile ends (~0.02 s of wall time at 10x); the controller keeps the axis
+  // "moving" and off target while it rings down.
+  ASSERT_TRUE(eventually([&] { return table.axis(2).in_position; }));
+  double worst_deg = 0;
+  int in_position_reads_while_off = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 0.3) {
+    ASSERT_EQ(c.write(2, 2), 0);  // keep the watchdog fed
+    const double off = std::abs(c.read_f32(150) - 20.0);
+    worst_deg = std::max(worst_deg, off);
+    if ((c.read1(154) & 1) != 0 && off > 1e-3) ++in_position_reads_while_off;
+  }
+  EXPECT_GT(worst_deg, 0.01);
+  EXPECT_LE(worst_deg, d.overshoot_deg + 1e-4);
+  EXPECT_EQ(in_position_reads_while_off, 0);
+  ASSERT_TRUE(eventually([&] { return (c.read1(154) & 1) != 0; }, 2s));  // settled
+  EXPECT_NEAR(c.read_f32(150), 20.0, kAngleTolDeg);
+}
+
+TEST(TurntableServerDrills, EveryNthReplyIsLate) {
+  ControllerDrills d;
+  d.late_every = 3;
+  d.late_s = 0.2;
+  ServedTable table(with_drills(d));
+  RawClient c(table.server().port());
+  int late = 0;
+  for (int i = 0; i < 9; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    c.read1(4);
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > 0.15) ++late;
+  }
+  EXPECT_EQ(late, 3);
+}
+
+TEST(TurntableServerDrills, AWriteCanBeExecutedWithItsReplyLost) {
+  ControllerDrills d;
+  d.lose_write_reply_every = 2;
+  ServedTable table(with_drills(d));
+  RawClient c(table.server().port());
+  EXPECT_EQ(c.write(2, 7), 0);           // write 1: answered
+  EXPECT_EQ(c.write(2, 8), -ETIMEDOUT);  // write 2: executed, no reply
+  EXPECT_EQ(c.read1(2), 8);
+  EXPECT_EQ(table.server().write_requests(), 2u);
+}
+
+TEST(TurntableServerDrills, BusyAnswersException6ThenWorksAndAFailingEnableAnswers4) {
+  ControllerDrills d;
+  d.busy_count = 2;
+  ServedTable busy(with_drills(d));
+  RawClient c(busy.server().port());
+  ASSERT_EQ(c.write(2, 1), 0);
+  EXPECT_EQ(c.write(3, 1), 6);
+  EXPECT_EQ(c.write(140, 0), 6);  // a mode write
+  EXPECT_EQ(c.write(3, 1), 0);
+  EXPECT_TRUE(busy.server().remote_enabled());
+  ControllerDrills f;
+  f.enable_fails = true;
+  ServedTable failing(with_drills(f));
+  RawClient c2(failing.server().port());
+  EXPECT_EQ(c2.write(3, 1), 4);
+  EXPECT_FALSE(failing.server().remote_enabled());
+}
+
+TEST(TurntableServerDrills, ARebootResetsTheConnectionAndComesBackAtPowerUpValues) {
+  ControllerDrills d;
+  d.reboot_at_s = 2.0;  // model time: 0.2 s of wall time at 10x
+  d.reboot_s = 0.3;
+  ServedTable table(with_drills(d));
+  RawClient c(table.server().port());
+  command_inner_move(c, 90.0f);
+  EXPECT_EQ(c.read1(140), 0);
+  ASSERT_TRUE(eventually([&] { return table.server().reboots() == 1; }));
+  std::uint16_t v = 0;
+  EXPECT_LT(c.read(0, 1, &v), 0);  // the connection was reset
+  EXPECT_FALSE(table.server().remote_enabled());
+  EXPECT_FALSE(table.axis(2).moving && table.axis(2).rate_dps > 50);  // the axes were stopped
+  RawClient again(table.server().port());  // back after reboot_s, at power-up values
+  ASSERT_TRUE(eventually(
+      [&] {
+        std::uint16_t st = 0;
+        return again.read(0, 1, &st) == 0 && (st & 1) != 0;
+      },
+      3s));
+  EXPECT_EQ(again.read1(1), 0);       // no fault
+  EXPECT_EQ(again.read1(2), 0);       // heartbeat at power-up
+  EXPECT_EQ(again.read1(0) & 32, 0);  // remote control off
+}
+
+}  // namespace
+}  // namespace hilt::turntable

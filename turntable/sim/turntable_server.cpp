@@ -12,6 +12,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <optional>
+#include <random>
 #include <thread>
 
 #include "core/error.hpp"
@@ -30,7 +32,20 @@ constexpr int kMode = 0, kTargetPos = 2, kTargetRate = 4, kMaxRate = 6, kAccel =
               kActualRate = 12, kAxisStatus = 14;
 constexpr int kFaultFollowing = 1, kFaultEstop = 3, kFaultAmplifier = 5, kFaultWatchdog = 7;
 constexpr int kExIllegalFunction = 1, kExIllegalAddress = 2, kExIllegalValue = 3,
-              kExDeviceFailure = 4;
+              kExDeviceFailure = 4, kExBusy = 6;
+constexpr int kCmdEnable = 1, kCmdExecute = 5;
+using WallClock = std::chrono::steady_clock;
+
+double seconds_since(WallClock::time_point t) {
+  return std::chrono::duration<double>(WallClock::now() - t).count();
+}
+
+// Closes a socket with an RST (SO_LINGER 0), as a rebooting device's stack does.
+void reset_connection(int fd) {
+  const linger hard{1, 0};
+  setsockopt(fd, SOL_SOCKET, SO_LINGER, &hard, sizeof hard);
+  close(fd);
+}
 constexpr long kPollUs = 10'000;  // loop tick: watchdog and register refresh
 
 int axis_base(int k) { return kAxisBase + kAxisStride * k; }
@@ -61,7 +76,7 @@ bool writable(int address) {
 class TurntableServer::Impl {
  public:
   Impl(ModelAccess access, TurntableServerOptions options)
-      : access_(std::move(access)), options_(std::move(options)) {
+      : access_(std::move(access)), options_(std::move(options)), rng_(options_.drills.seed) {
     mapping_.reset(modbus_mapping_new(0, 0, kRegisterCount, 0));
     if (!mapping_) throw Error("turntable server: cannot allocate the register mapping");
     last_heartbeat_change_ = std::chrono::steady_clock::now();
@@ -118,6 +133,8 @@ class TurntableServer::Impl {
       close(fd);
     }
     clients_.clear();
+    for (int fd : silent_clients_) close(fd);
+    silent_clients_.clear();
     if (listen_fd_ != -1) close(listen_fd_);
     listen_fd_ = -1;
     if (ctx_) modbus_set_socket(ctx_.get(), -1);  // the fds were ours (or the caller's), not its
@@ -141,6 +158,11 @@ class TurntableServer::Impl {
     std::lock_guard lock(mutex_);
     with_model([&] { trip_locked(kFaultAmplifier, -1, "amplifier fault (injected)"); });
   }
+  void set_drills(const ControllerDrills& drills) {
+    std::lock_guard lock(mutex_);
+    options_.drills = drills;
+    busy_left_ = drills.busy_count;
+  }
   std::vector<std::uint16_t> registers() const {
     std::lock_guard lock(mutex_);
     return {mapping_->tab_registers, mapping_->tab_registers + kRegisterCount};
@@ -161,11 +183,18 @@ class TurntableServer::Impl {
   std::atomic<bool> drop_{false};
   std::atomic<std::uint64_t> writes_{0};
   std::atomic<std::uint64_t> requests_{0};
+  std::atomic<std::uint64_t> executes_{0};
+  std::atomic<std::uint64_t> reboots_{0};
   int bound_port_ = 0;
 
  private:
   void serve_tcp() {
     while (!stop_) {
+      if (down()) {  // rebooting: nothing accepted, nothing read, nothing answered
+        std::this_thread::sleep_for(std::chrono::microseconds(kPollUs));
+        tick();
+        continue;
+      }
       fd_set set;
       FD_ZERO(&set);
       FD_SET(listen_fd_, &set);
@@ -177,7 +206,7 @@ class TurntableServer::Impl {
       timeval tv{0, kPollUs};
       const int n = select(max_fd + 1, &set, nullptr, nullptr, &tv);
       tick();
-      if (n <= 0) continue;
+      if (n <= 0 || down()) continue;
       if (FD_ISSET(listen_fd_, &set)) {
         const int fd = accept(listen_fd_, nullptr, nullptr);
         if (fd != -1) clients_.push_back(fd);
@@ -210,6 +239,10 @@ class TurntableServer::Impl {
       const int n = select(rtu_fd_ + 1, &set, nullptr, nullptr, &tv);
       tick();
       if (n <= 0) continue;
+      if (down()) {  // rebooting: what arrives is lost
+        modbus_flush(ctx_.get());
+        continue;
+      }
       std::array<std::uint8_t, MODBUS_RTU_MAX_ADU_LENGTH> query{};
       const int len = modbus_receive(ctx_.get(), query.data());
       if (len > 0) handle(query.data(), len);
@@ -219,13 +252,70 @@ class TurntableServer::Impl {
 
   void tick() {
     std::lock_guard lock(mutex_);
-    with_model([&] { refresh_locked(); });
+    with_model([&] {
+      run_scheduled_drills_locked();
+      refresh_locked();
+    });
+    if (down_until_ && WallClock::now() >= *down_until_) {
+      down_until_.reset();
+      // Back from a half-open reboot: the old connections are unknown to the new stack.
+      for (int fd : silent_clients_) reset_connection(fd);
+      silent_clients_.clear();
+      spdlog::warn("sim table: back after the reboot (power-up state, remote control off)");
+    }
+  }
+
+  bool down() const {
+    std::lock_guard lock(mutex_);
+    return down_until_.has_value();
+  }
+
+  // The drills scheduled at model time (ControllerDrills::*_at_s), each once.
+  void run_scheduled_drills_locked() {
+    const ControllerDrills& d = options_.drills;
+    auto due = [&](double at_s, bool& done) {
+      if (done || at_s < 0 || t_ < at_s) return false;
+      return done = true;
+    };
+    if (due(d.fault_at_s, fault_fired_))
+      trip_locked(kFaultAmplifier, -1, "amplifier fault (drill)");
+    if (due(d.estop_at_s, estop_fired_)) {
+      estop_ = true;
+      trip_locked(kFaultEstop, -1, "emergency stop (drill)");
+    }
+    if (due(d.reboot_at_s, reboot_fired_)) reboot_locked(false);
+    if (due(d.half_open_at_s, half_open_fired_)) reboot_locked(true);
+  }
+
+  // Power-up values, remote control off, axes stopped; the connections reset (RST) or, half-open,
+  // left silent until the controller is back.
+  void reboot_locked(bool half_open) {
+    model_->stop_all(t_);
+    enabled_ = false;
+    fault_code_ = 0;
+    axis_fault_ = {};
+    dirty_ = {};
+    settle_ = {};
+    std::fill(mapping_->tab_registers, mapping_->tab_registers + kRegisterCount, 0);
+    down_until_ = WallClock::now() + std::chrono::duration_cast<WallClock::duration>(
+                                         std::chrono::duration<double>(options_.drills.reboot_s));
+    if (half_open) {
+      silent_clients_.insert(silent_clients_.end(), clients_.begin(), clients_.end());
+    } else {
+      for (int fd : clients_) reset_connection(fd);
+    }
+    clients_.clear();
+    ++reboots_;
+    spdlog::warn("sim table: rebooting ({}), {} s",
+                 half_open ? "connections left half-open" : "connections reset",
+                 options_.drills.reboot_s);
+    scan_locked();
   }
 
   void handle(const std::uint8_t* q, int len) {
     ++requests_;
     if (drop_) return;
-    if (const double delay = response_delay_s_; delay > 0)
+    if (const double delay = reply_delay_s(); delay > 0)
       std::this_thread::sleep_for(std::chrono::duration<double>(delay));
     const int hl = modbus_get_header_length(ctx_.get());
     const int function = q[hl];
@@ -234,9 +324,22 @@ class TurntableServer::Impl {
     with_model([&] { answer_locked(q, len, hl, function, address); });
   }
 
+  // The slow-response option, the drill's one-in-N late reply and its jitter.
+  double reply_delay_s() {
+    std::lock_guard lock(mutex_);
+    const ControllerDrills& d = options_.drills;
+    double delay = response_delay_s_;
+    ++replies_;
+    if (d.late_every > 0 && replies_ % static_cast<std::uint64_t>(d.late_every) == 0)
+      delay += d.late_s;
+    if (d.jitter_s > 0) delay += std::uniform_real_distribution<double>(0, d.jitter_s)(rng_);
+    return delay;
+  }
+
   void answer_locked(const std::uint8_t* q, int len, int hl, int function, int address) {
     refresh_locked();
     int exception = 0;
+    bool lose_reply = false;
     switch (function) {
       case MODBUS_FC_READ_HOLDING_REGISTERS: {
         const int count = (q[hl + 3] << 8) | q[hl + 4];
@@ -249,13 +352,13 @@ class TurntableServer::Impl {
         break;
       }
       case MODBUS_FC_WRITE_SINGLE_REGISTER: {
-        ++writes_;
+        lose_reply = lose_this_write();
         const std::uint16_t value = static_cast<std::uint16_t>((q[hl + 3] << 8) | q[hl + 4]);
         exception = apply_write_locked(address, &value, 1);
         break;
       }
       case MODBUS_FC_WRITE_MULTIPLE_REGISTERS: {
-        ++writes_;
+        lose_reply = lose_this_write();
         const int count = (q[hl + 3] << 8) | q[hl + 4];
         const int bytes = q[hl + 5];
         if (count < 1 || count > MODBUS_MAX_WRITE_REGISTERS || bytes != 2 * count ||
@@ -277,8 +380,19 @@ class TurntableServer::Impl {
       modbus_reply_exception(ctx_.get(), q, exception);
       return;
     }
-    modbus_reply(ctx_.get(), q, len, mapping_.get());
+    if (lose_reply) {
+      spdlog::debug("sim table: write to register {} executed, its reply lost (drill)", address);
+    } else {
+      modbus_reply(ctx_.get(), q, len, mapping_.get());
+    }
     mapping_->tab_registers[kCommand] = 0;  // the command register reads 0
+  }
+
+  // Counts a write; true for the drill's every N-th, which is executed but not answered.
+  bool lose_this_write() {
+    const std::uint64_t n = ++writes_;
+    const int every = options_.drills.lose_write_reply_every;
+    return every > 0 && n % static_cast<std::uint64_t>(every) == 0;
   }
 
   float f32(const std::uint16_t* words) const {
@@ -310,6 +424,7 @@ class TurntableServer::Impl {
     std::copy(mapping_->tab_registers, mapping_->tab_registers + kRegisterCount, image.begin());
     for (int i = 0; i < count; ++i) image[static_cast<std::size_t>(address + i)] = values[i];
     auto written = [&](int a) { return a >= address && a < address + count; };
+    if (const int e = busy_or_failing_locked(written, image); e != 0) return e;
     std::array<bool, 3> touched{};
     for (int k = 0; k < 3; ++k) {
       const int base = axis_base(k);
@@ -340,6 +455,21 @@ class TurntableServer::Impl {
       if (touched[static_cast<std::size_t>(k)]) dirty_[static_cast<std::size_t>(k)] = true;
     if (command != 0) run_command_locked(command);
     refresh_locked();
+    return 0;
+  }
+
+  // The drills' exception 6 on enable and mode writes (while busy_left_ lasts), 4 on enable.
+  template <class Written>
+  int busy_or_failing_locked(const Written& written,
+                             const std::array<std::uint16_t, kRegisterCount>& image) {
+    const bool enable = written(kCommand) && image[kCommand] == kCmdEnable;
+    bool mode = false;
+    for (int k = 0; k < 3; ++k) mode = mode || written(axis_base(k) + kMode);
+    if (enable && options_.drills.enable_fails) return kExDeviceFailure;
+    if ((enable || mode) && busy_left_ > 0) {
+      --busy_left_;
+      return kExBusy;
+    }
     return 0;
   }
 
@@ -406,9 +536,12 @@ class TurntableServer::Impl {
         axis_fault_ = {};
         break;
       case 5:
+        ++executes_;
         for (int k = 0; k < 3; ++k) {
           if (!dirty_[static_cast<std::size_t>(k)]) continue;
           const int base = axis_base(k);
+          // A new profile: it will ring down again once it ends (position mode).
+          settle_[static_cast<std::size_t>(k)] = {regs[base + kMode] != 1, std::nullopt};
           const double accel = f32(&regs[base + kAccel]);
           try {
             if (regs[base + kMode] == 1)
@@ -437,16 +570,50 @@ class TurntableServer::Impl {
     refresh_locked();
   }
 
+  // The watchdog at every call; the status and actual values once per scan (every call when the
+  // scan is 0), so a command's effect shows at the next scan as on a real controller.
   void refresh_locked() {
     if (enabled_ &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_heartbeat_change_)
                 .count() > options_.watchdog_s)
       trip_locked(kFaultWatchdog, -1, "watchdog expired (no heartbeat change)");
-    const double t = t_;
+    const double scan_s = options_.drills.scan_s;
+    if (scan_s > 0 && last_scan_ && seconds_since(*last_scan_) < scan_s) return;
+    last_scan_ = WallClock::now();
+    scan_locked();
+  }
+
+  // What the controller reports of an axis: the model's motion, and after a position profile
+  // ends the drill's ring-down (overshoot_deg decaying over settle_s) before in-position.
+  sim::AxisState reported_axis_locked(int k) {
+    sim::AxisState s = model_->axis(k, t_);
+    const ControllerDrills& d = options_.drills;
+    Settle& settle = settle_[static_cast<std::size_t>(k)];
+    if (!settle.armed || d.settle_s <= 0 || !s.in_position) return s;
+    if (!settle.since) settle.since = WallClock::now();
+    const double x = seconds_since(*settle.since) / d.settle_s;
+    if (x >= 1) {
+      settle.armed = false;
+      return s;
+    }
+    constexpr double kPi = 3.14159265358979323846;
+    constexpr double kDecay = 4.0, kHalfCycles = 3.0;  // rings 1.5 times, down to 2 % of it
+    const double envelope = d.overshoot_deg * std::exp(-kDecay * x);
+    s.angle_deg =
+        std::fmod(s.angle_deg + envelope * std::cos(kHalfCycles * kPi * x) + 360.0, 360.0);
+    s.rate_dps = -envelope / d.settle_s *
+                 (kDecay * std::cos(kHalfCycles * kPi * x) +
+                  kHalfCycles * kPi * std::sin(kHalfCycles * kPi * x));
+    s.in_position = false;
+    s.moving = true;
+    return s;
+  }
+
+  void scan_locked() {
     std::uint16_t* regs = mapping_->tab_registers;
     bool all_in_position = true, any_moving = false;
     for (int k = 0; k < 3; ++k) {
-      const sim::AxisState s = model_->axis(k, t);
+      const sim::AxisState s = reported_axis_locked(k);
       const int base = axis_base(k);
       const auto pos = encode_f32(static_cast<float>(s.angle_deg), options_.word_order);
       const auto rate = encode_f32(static_cast<float>(s.rate_dps), options_.word_order);
@@ -486,6 +653,19 @@ class TurntableServer::Impl {
   std::array<bool, 3> axis_fault_{};
   std::array<bool, 3> dirty_{};
   std::chrono::steady_clock::time_point last_heartbeat_change_;
+  // Drills.
+  struct Settle {
+    bool armed = false;                          // a position profile that has not rung down yet
+    std::optional<WallClock::time_point> since;  // when its profile ended
+  };
+  std::array<Settle, 3> settle_{};
+  std::optional<WallClock::time_point> last_scan_;
+  std::optional<WallClock::time_point> down_until_;  // rebooting until then
+  std::vector<int> silent_clients_;                  // half-open: never read, never answered
+  std::mt19937_64 rng_;
+  std::uint64_t replies_ = 0;
+  int busy_left_ = options_.drills.busy_count;
+  bool fault_fired_ = false, estop_fired_ = false, reboot_fired_ = false, half_open_fired_ = false;
 };
 
 TurntableServer::TurntableServer(ModelAccess access, TurntableServerOptions options)
@@ -511,9 +691,14 @@ void TurntableServer::inject_following_error(int axis) { impl_->inject_following
 void TurntableServer::inject_amplifier_fault() { impl_->inject_amplifier_fault(); }
 void TurntableServer::set_response_delay(double delay_s) { impl_->response_delay_s_ = delay_s; }
 void TurntableServer::set_drop_responses(bool drop) { impl_->drop_ = drop; }
+void TurntableServer::set_drills_for_test(const ControllerDrills& drills) {
+  impl_->set_drills(drills);
+}
 std::vector<std::uint16_t> TurntableServer::registers() const { return impl_->registers(); }
 std::uint64_t TurntableServer::write_requests() const noexcept { return impl_->writes_; }
 std::uint64_t TurntableServer::requests() const noexcept { return impl_->requests_; }
+std::uint64_t TurntableServer::executes() const noexcept { return impl_->executes_; }
+std::uint64_t TurntableServer::reboots() const noexcept { return impl_->reboots_; }
 int TurntableServer::fault_code() const { return impl_->fault_code(); }
 bool TurntableServer::remote_enabled() const { return impl_->remote_enabled(); }
 

@@ -7,7 +7,8 @@
 // table's limits answer exception 3, unknown addresses (and writes to read-only registers)
 // exception 2; commands 1..5; the watchdog stops all axes, disables remote control and latches
 // fault 7 when the heartbeat has not changed for 1 s of wall time while enabled. Faults can be
-// injected: emergency stop, following error, amplifier fault, slow and dropped responses.
+// injected: emergency stop, following error, amplifier fault, slow and dropped responses; and the
+// drills of ControllerDrills (scan cycle, settling, late and lost replies, busy, reboots).
 //
 // Threading: the server runs on its own thread and touches the model only inside the owner's
 // ModelAccess (in `hilt sim`: sim::SharedWorld::with_world, time = the world's now()). With the
@@ -22,6 +23,7 @@
 #include <vector>
 
 #include "turntable/register_map.hpp"
+#include "turntable/sim/controller_drills.hpp"
 
 namespace hilt::sim {
 class TurntableModel;
@@ -36,6 +38,7 @@ struct TurntableServerOptions {
   int unit_id = 1;          // RTU: the address it answers (TCP ignores the unit id)
   double watchdog_s = 1.0;  // wall time without a heartbeat change before fault 7
   int firmware_version = 0x0100;
+  ControllerDrills drills;  // how a real controller misbehaves; defaults: not at all
 };
 
 // Runs the given function with exclusive access to the model and the model's present time.
@@ -70,11 +73,15 @@ class TurntableServer {
   void inject_amplifier_fault();
   void set_response_delay(double delay_s);  // answer every request this late (wall time)
   void set_drop_responses(bool drop);       // read requests but never answer them
+  // Replaces the drills of the options while serving (a test that sets up the table first).
+  void set_drills_for_test(const ControllerDrills& drills);
 
   // Inspection (tests, `hilt sim` status line).
   std::vector<std::uint16_t> registers() const;   // holding registers 0..kRegisterCount-1
   std::uint64_t write_requests() const noexcept;  // accepted or refused
   std::uint64_t requests() const noexcept;
+  std::uint64_t executes() const noexcept;  // execute commands carried out
+  std::uint64_t reboots() const noexcept;   // drill reboots so far
   int fault_code() const;
   bool remote_enabled() const;
 
