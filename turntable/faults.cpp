@@ -4,6 +4,9 @@ namespace hilt::turntable {
 
 std::string fault_description(const TurntableStatus& status) {
   if (status.emergency_stop) return "emergency stop active";
+  if (!status.fault && status.remote_lost)
+    return "remote control lost (the controller no longer reports it enabled: rebooted, or "
+           "switched to local)";
   if (!status.fault) return "";
   std::string text = "controller fault";
   if (status.fault_code != 0) text += " " + std::to_string(status.fault_code);

@@ -4,6 +4,7 @@
 //   "emergency stop active"
 //   "controller fault 7 (watchdog expired)"   (the station map's text for the code, when it has
 //   one)
+//   "remote control lost (...)"   (hilt had it, the controller no longer reports it)
 #include <string>
 #include <string_view>
 
@@ -22,8 +23,8 @@ class FaultError : public Error {
 // latches a fault).
 std::string fault_description(const TurntableStatus& status);
 
-// Throws FaultError("<during>: <fault_description>") when the status shows a fault or an
-// emergency stop.
+// Throws FaultError("<during>: <fault_description>") when the status shows a fault, an
+// emergency stop or lost remote control.
 void check_no_fault(const TurntableStatus& status, std::string_view during);
 
 }  // namespace hilt::turntable

@@ -178,6 +178,7 @@ class ModbusTurntable::Impl {
     s.fault = b.fault >= 0 ? bit(st, b.fault) : s.fault_code != 0;
     s.emergency_stop = bit(st, b.emergency_stop);
     s.remote_enabled = b.remote_enabled >= 0 ? bit(st, b.remote_enabled) : enabled_.load();
+    s.remote_lost = remote_confirmed_ && !s.remote_enabled;
     s.any_moving = bit(st, b.any_moving);
     bool all = true;
     for (int k = 0; k < kAxisCount; ++k) {
@@ -275,6 +276,8 @@ class ModbusTurntable::Impl {
   ModbusOptions options_;
   std::string description_;
   std::atomic<bool> enabled_{false};
+  // The controller has confirmed remote control since hilt's last enable (cleared by disable).
+  std::atomic<bool> remote_confirmed_{false};
   std::atomic<std::uint64_t> heartbeats_{0};
 
  private:
@@ -431,8 +434,7 @@ class ModbusTurntable::Impl {
       if (op(ctx_.get()) != -1) return;
       errnum = errno;
       busy = modbus_exception_code(errnum) == MODBUS_EXCEPTION_SLAVE_OR_SERVER_BUSY;
-      if (busy &&
-          std::chrono::steady_clock::now() < busy_until) {
+      if (busy && std::chrono::steady_clock::now() < busy_until) {
         spdlog::debug("turntable: {} (register {}): busy, asking again", what, address);
         std::this_thread::sleep_for(std::chrono::duration<double>(kBusyRetryEveryS));
         --attempt;  // busy is not a link failure
@@ -525,6 +527,7 @@ void ModbusTurntable::enable() {
   for (int poll = 0; poll < kEnableConfirmPolls; ++poll) {
     const TurntableStatus now = impl_->call([this] { return impl_->read_status(); });
     if (now.remote_enabled) {
+      impl_->remote_confirmed_ = true;
       spdlog::info("turntable: remote control enabled, heartbeat every {} ms ({})",
                    std::lround(map.heartbeat_period_s * 1000), impl_->description_);
       return;
@@ -541,6 +544,7 @@ void ModbusTurntable::disable() noexcept {
     impl_->call([this] {
       impl_->stop_heartbeat();
       const bool was_enabled = impl_->enabled_.exchange(false);
+      impl_->remote_confirmed_ = false;
       const CommandCodes& c = impl_->options_.map.commands;
       std::string failure;
       try {

@@ -27,6 +27,9 @@ struct TurntableStatus {
   bool fault = false;
   bool emergency_stop = false;
   bool remote_enabled = false;
+  // hilt had remote control (enabled, confirmed) and the controller no longer reports it: it
+  // rebooted, or someone took it to local. A fault: nothing hilt commands is carried out any more.
+  bool remote_lost = false;
   int fault_code = 0;      // TT-MB-1 fault codes (0 none, 1 following error, ..., 7 watchdog)
   std::string fault_name;  // the register map's text for fault_code ("" for none or unknown)
   std::array<AxisStatus, kAxisCount> axes{};

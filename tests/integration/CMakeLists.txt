@@ -6,3 +6,6 @@ hilt_test(integration_hilt_sim_run_test SOURCES hilt_sim_run_test.cpp LIBS hilt:
 # hilt run as a process receiving SIGINT (inherited ignored) and SIGTERM in the middle of a run.
 hilt_test(integration_hilt_run_signal_test SOURCES hilt_run_signal_test.cpp LIBS hilt::db
   LABELS integration RUNS_HILT)
+# The fault-drill matrix: each simulated controller drill x a ci-acceptance run (docs/turntable.md).
+hilt_test(integration_drill_matrix_test SOURCES drill_matrix_test.cpp LIBS hilt::run
+  LABELS integration RUNS_HILT TIMEOUT 300)

@@ -16,6 +16,7 @@
 #include "core/sha256.hpp"
 #include "db/results_store.hpp"
 #include "harness/station/station.hpp"
+#include "tests/integration/hilt_sim_fixture.hpp"
 #include "tests/support/child_process.hpp"
 #include "tests/support/eventually.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -23,125 +24,6 @@
 
 namespace hilt {
 namespace {
-
-using testing::ChildProcess;
-using testing::eventually;
-using ::testing::HasSubstr;
-using namespace std::chrono_literals;
-
-const std::string kHilt = HILT_EXE;
-constexpr double kTimeScale = 50;  // rig seconds per wall second in hilt sim
-constexpr int kWatchdogFault = 7;  // TT-MB-1 fault code
-
-// A free loopback TCP port (bound and released; good enough for a test).
-int free_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-  socklen_t len = sizeof addr;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  ::close(fd);
-  return ntohs(addr.sin_port);
-}
-
-bool port_open(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<std::uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  const bool ok = ::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
-  ::close(fd);
-  return ok;
-}
-
-// The run's steps recorded so far (nullopt while the database or the run is not there yet), read
-// as an engineer would during a run: without creating the file or recovering anything.
-std::optional<std::size_t> steps_recorded(const std::filesystem::path& db) {
-  if (!std::filesystem::exists(db)) return std::nullopt;
-  try {
-    db::OpenOptions options;
-    options.create_if_missing = false;
-    options.recover_interrupted = false;
-    db::ResultsStore store = db::ResultsStore::open(db, options);
-    const std::vector<db::RunSummary> runs = store.history();
-    if (runs.empty()) return std::nullopt;
-    return store.run(runs[0].id).steps.size();
-  } catch (const db::DbError&) {
-    return std::nullopt;
-  }
-}
-
-class HiltSimRunTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    port_ = free_port();
-    std::vector<std::string> sim_args{kHilt,
-                                      "sim",
-                                      "--rins-pty",
-                                      "--modbus-port",
-                                      std::to_string(port_),
-                                      "--time-scale",
-                                      std::to_string(kTimeScale),
-                                      "--lat",
-                                      "40",
-                                      "--lon",
-                                      "116",
-                                      "--height",
-                                      "50",
-                                      "--encoder-delay",
-                                      "3.5e-4",
-                                      "--accel-delay",
-                                      "5.2e-4"};
-    for (const std::string& a : extra_sim_args()) sim_args.push_back(a);
-    sim_ = std::make_unique<ChildProcess>(sim_args);
-    const std::optional<std::string> pty = sim_->read_line(10s);
-    ASSERT_TRUE(pty) << "hilt sim printed no device path: " << sim_->err();
-    pty_ = *pty;
-    ASSERT_THAT(pty_, HasSubstr("/dev/pts/"));
-    ASSERT_TRUE(eventually([&] { return port_open(port_); }, 5s))
-        << "no Modbus server on port " << port_;
-    station_ = dir_ / "station.yaml";
-    std::ofstream(station_) << "station: hilt-sim-test\n"
-                               "description: hilt sim over Modbus TCP and a pty\n"
-                               "turntable:\n  type: modbus_tcp\n  host: 127.0.0.1\n  port: "
-                            << port_
-                            << "\n  unit_id: 1\n  timeout_ms: 500\n  retries: 2\n  map: TT-MB-1\n"
-                               "unit:\n  link: serial:"
-                            << pty_
-                            << "?baud=460800\n"
-                               "site:\n  latitude_deg: 40.0\n  longitude_deg: 116.0\n"
-                               "  height_m: 50.0\n  table_zero_azimuth_deg: 0.0\n"
-                               "limits:\n  outer: {max_rate_dps: 60, max_accel_dps2: 100}\n"
-                               "  middle: {max_rate_dps: 60, max_accel_dps2: 100}\n"
-                               "  inner: {max_rate_dps: 60, max_accel_dps2: 100}\n";
-    db_ = dir_ / "hilt.db";
-  }
-  void TearDown() override {
-    if (sim_) {
-      sim_->signal(SIGTERM);
-      sim_->wait(5s);
-    }
-    sim_.reset();
-  }
-
-  virtual std::vector<std::string> extra_sim_args() const { return {}; }
-
-  std::vector<std::string> run_args() const {
-    return {kHilt,  "run",        "ci-acceptance", "--station", station_.string(),
-            "--db", db_.string(), "--unit",        "SN-LINK-1", "--operator",
-            "ci",   "--yes"};
-  }
-
-  testing::TempDir tmp_{"hilt-sim-link"};
-  const std::filesystem::path dir_ = tmp_.path();
-  std::filesystem::path station_, db_;
-  int port_ = 0;
-  std::string pty_;
-  std::unique_ptr<ChildProcess> sim_;
-};
 
 TEST_F(HiltSimRunTest, CiAcceptancePassesOverModbusAndAPty) {
   ChildProcess run(run_args());

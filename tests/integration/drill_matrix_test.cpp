@@ -1,0 +1,143 @@
+// The fault-drill matrix (issue 13, docs/turntable.md "Fault drills"): each drill of the simulated
+// controller x a run of ci-acceptance from `hilt run` against `hilt sim` over real loopback links
+// (Modbus TCP for the table, a pty for the unit). Every cell ends PASS with the estimates where
+// they belong, or ABORTED with the cause in words in the database, the table stopped and not
+// commanded again (checked on the server), the capture on disk as recorded, and no hang (each cell
+// bounded in time).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "core/sha256.hpp"
+#include "harness/station/station.hpp"
+#include "tests/integration/hilt_sim_fixture.hpp"
+#include "turntable/modbus_turntable.hpp"
+
+namespace hilt {
+namespace {
+
+// The truth of hilt sim (fixture) and what the estimators resolve in one cycle at 6 and 12 deg/s.
+constexpr double kTrueDtGe = 3.5e-4, kTrueDtGa = 5.2e-4;
+constexpr double kDtGeTolS = 5e-6, kDtGaTolS = 40e-6;
+constexpr auto kCellBound = 150s;   // wall time of one run, PASS or not
+constexpr double kMidScheme = 150;  // rig seconds after hilt sim started: inside the first scheme
+
+struct Drill {
+  std::string name;
+  std::vector<std::string> sim_args;
+  bool passes;        // else ABORTED with `cause` in the run's reason
+  std::string cause;  // what the reason must say
+};
+
+std::string at(double rig_s) { return std::to_string(rig_s); }
+
+const std::vector<Drill>& drills() {
+  static const std::vector<Drill> d = {
+      {"SlowScanAndLongRingDown",
+       {"--tt-scan-ms", "50", "--tt-settle-s", "0.5", "--tt-overshoot", "0.05"},
+       true,
+       ""},
+      {"OneReplyInTwentyLate", {"--modbus-late-every", "20", "--modbus-late-s", "0.7"}, true, ""},
+      {"JitteredReplies", {"--modbus-jitter-s", "0.05"}, true, ""},
+      {"LostWriteReplies", {"--modbus-lose-write-reply-every", "25"}, true, ""},
+      {"BusyWhileEnabling", {"--tt-busy", "3"}, true, ""},
+      {"EnableFails", {"--tt-enable-fails"}, false, "server device failure (Modbus exception 4)"},
+      {"RebootMidScheme",
+       {"--tt-reboot-at", at(kMidScheme), "--tt-reboot-s", "1"},
+       false,
+       "remote control lost"},
+      {"HalfOpenMidScheme", {"--tt-half-open-at", at(kMidScheme), "--tt-reboot-s", "4"}, false, ""},
+      {"AmplifierFaultMidScheme", {"--tt-fault-at", at(kMidScheme)}, false, "controller fault 5"},
+      {"EmergencyStopMidScheme", {"--tt-estop-at", at(kMidScheme)}, false, "emergency stop active"},
+  };
+  return d;
+}
+
+class DrillMatrixTest : public HiltSimRunTest, public ::testing::WithParamInterface<Drill> {
+ protected:
+  std::vector<std::string> extra_sim_args() const override { return GetParam().sim_args; }
+
+  // The table as the server reports it, once it answers again (a rebooted controller is back
+  // after --tt-reboot-s).
+  turntable::TurntableStatus table_status() {
+    turntable::ModbusOptions o = harness::modbus_options(harness::load_station(station_));
+    o.response_timeout_s = 0.3;
+    turntable::TurntableStatus status;
+    EXPECT_TRUE(eventually(
+        [&] {
+          try {
+            turntable::ModbusTurntable table(o);
+            status = table.status();
+            return true;
+          } catch (const Error&) {
+            return false;
+          }
+        },
+        15s, 100ms))
+        << "the controller never answered again";
+    return status;
+  }
+};
+
+double measured(const db::RunRecord& r, const std::string& name) {
+  for (const db::StepRecord& s : r.steps)
+    if (s.name == "estimate")
+      for (const db::MeasurementRecord& m : s.measurements)
+        if (m.measurement.name == name) return m.measurement.value;
+  return std::nan("");
+}
+
+TEST_P(DrillMatrixTest, EndsPassOrAbortedSafely) {
+  const Drill& drill = GetParam();
+  const auto t0 = std::chrono::steady_clock::now();
+  ChildProcess run(run_args());
+  const std::optional<int> code = run.wait(kCellBound);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  RecordProperty("wall_s", std::to_string(wall_s));
+  ASSERT_TRUE(code) << drill.name << ": hilt run hung (no end within the bound)";
+  const std::string out = run.out();
+  db::ResultsStore store = db::ResultsStore::open(db_);
+  const std::vector<db::RunSummary> runs = store.history();
+  ASSERT_EQ(runs.size(), 1u) << out << run.err();
+  const db::RunRecord record = store.run(runs[0].id);
+  std::cerr << "[drill " << drill.name << "] exit " << *code << " after " << wall_s
+            << " s: " << to_string(record.summary.status) << " " << record.summary.reason << '\n';
+  if (drill.passes) {
+    EXPECT_EQ(*code, 0) << out << run.err();
+    EXPECT_EQ(record.summary.status, RunStatus::kPassed) << record.summary.reason;
+    EXPECT_NEAR(measured(record, "dt_ge_s"), kTrueDtGe, kDtGeTolS);
+    EXPECT_NEAR(measured(record, "dt_ga_s"), kTrueDtGa, kDtGaTolS);
+  } else {
+    EXPECT_EQ(*code, 2) << out << run.err();
+    EXPECT_EQ(record.summary.status, RunStatus::kAborted);
+    EXPECT_THAT(record.summary.reason, HasSubstr(drill.cause)) << record.summary.reason;
+    // The table stands, and stays standing: nothing is commanded after the abort.
+    const turntable::TurntableStatus first = table_status();
+    EXPECT_FALSE(first.any_moving);
+    EXPECT_FALSE(first.remote_enabled);
+    std::this_thread::sleep_for(300ms);  // an interval to compare over, not a wait for a condition
+    const turntable::TurntableStatus later = table_status();
+    for (int k = 0; k < turntable::kAxisCount; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      EXPECT_NEAR(later.axes[i].position_deg, first.axes[i].position_deg, 1e-3) << k;
+    }
+  }
+  // Every capture on disk is the one recorded (size and sha256).
+  for (const db::ArtifactRecord& a : record.artifacts) {
+    if (a.artifact.kind != "capture") continue;
+    ASSERT_TRUE(std::filesystem::exists(a.artifact.path)) << a.artifact.path;
+    EXPECT_EQ(a.artifact.sha256, sha256_file_hex(a.artifact.path)) << a.artifact.path;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Drills, DrillMatrixTest, ::testing::ValuesIn(drills()),
+                         [](const ::testing::TestParamInfo<Drill>& info) {
+                           return info.param.name;
+                         });
+
+}  // namespace
+}  // namespace hilt
