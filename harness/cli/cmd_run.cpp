@@ -44,6 +44,7 @@ Action setup(CLI::App& sub) {
     if (!operator_name->empty()) r.operator_name = *operator_name;
     if (!db->empty()) r.db_path = *db;
     r.interactive = !*yes && ::isatty(STDIN_FILENO) && ::isatty(STDERR_FILENO);
+    r.skip_prompts = *yes;
     r.terminal_progress = ::isatty(STDERR_FILENO);
     r.report_writer = write_end_of_run_report;
     return run::run_job(r, std::cout).exit_code;

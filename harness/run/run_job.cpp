@@ -166,10 +166,19 @@ void announce(RunEvents& events, const RunRequest& request, const Station& stati
   events.run_started(started);
 }
 
-procedures::RunResult run_recorded(const Station& station, const procedures::Procedure& procedure,
-                                   procedures::Rig& rig, db::ResultsStore& store,
-                                   const RunOutcome& outcome, RunEvents& events,
-                                   const std::atomic<int>& stop_signal) {
+// A prompt nobody can answer: on a hardware station it stops the run (an operator step, such as
+// mounting the unit, must not be assumed done) unless --yes said to skip prompts; on the
+// simulated rig there is nothing to do by hand and prompts are skipped.
+procedures::PromptAnswer refuse_unaskable_prompt(const std::string& message) {
+  throw procedures::AbortError("the operator prompt \"" + message +
+                               "\" cannot be asked (stdin is not a terminal) on a hardware "
+                               "station: answer it at a terminal, or give --yes to skip prompts");
+}
+
+procedures::RunResult run_recorded(const RunRequest& request, const Station& station,
+                                   const procedures::Procedure& procedure, procedures::Rig& rig,
+                                   db::ResultsStore& store, const RunOutcome& outcome,
+                                   RunEvents& events, const std::atomic<int>& stop_signal) {
   OperatorHooks hooks(events, store, outcome.run);
   procedures::EngineOptions options;
   options.site = station.site;
@@ -177,6 +186,8 @@ procedures::RunResult run_recorded(const Station& station, const procedures::Pro
   options.analyser = estimation_analyser();
   if (events.interactive())
     options.prompt = [&](const std::string& message) { return hooks.prompt(message); };
+  else if (!is_simulated(station) && !request.skip_prompts)
+    options.prompt = refuse_unaskable_prompt;
   options.abort_request = [&] { return hooks.abort_request(); };
   options.stop_signal = &stop_signal;
   DbRecorder recorder(store, outcome.run);
@@ -275,7 +286,8 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
 
   // 5. The procedure, 6. report and verdict.
   announce(events, request, station, procedure, serial, outcome.run);
-  outcome.result = run_recorded(station, procedure, *rig, store, outcome, events, stop_signal);
+  outcome.result =
+      run_recorded(request, station, procedure, *rig, store, outcome, events, stop_signal);
   store.finish_run(outcome.run, outcome.result.status, outcome.result.reason);
   outcome.report = write_report(request, store, outcome);
   out << "run " << outcome.run << ": " << procedure.name << " " << procedure.version << ", unit "

@@ -31,8 +31,11 @@ struct RunRequest {
   std::optional<std::string> operator_name;  // none: $USER
   std::optional<std::string> db_path;        // none: $HILT_DB, else ./hilt.db
   sim::SimOptions sim;                       // the simulated rig's unit (its site is the station's)
-  double sim_time_scale = 0.0;     // > 0: the simulated rig paced at this many times real time
-  bool interactive = false;        // ask the procedure's prompts on the terminal
+  double sim_time_scale = 0.0;  // > 0: the simulated rig paced at this many times real time
+  bool interactive = false;     // ask the procedure's prompts on the terminal
+  // --yes: skip the prompts when not interactive. Without it a prompt that cannot be asked stops
+  // a run on a hardware station (the simulated rig skips them anyway).
+  bool skip_prompts = false;
   bool terminal_progress = false;  // a live progress line (stderr is a terminal)
   ReportWriter report_writer;      // empty: no report
   // The face the run reports to and asks (the panel); none: the terminal (progress on stderr,
