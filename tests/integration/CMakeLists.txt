@@ -9,3 +9,6 @@ hilt_test(integration_hilt_run_signal_test SOURCES hilt_run_signal_test.cpp LIBS
 # Issue 16: acceptance 1.1 against 1.0 over seeds (HILT_ACCURACY_SEEDS=20 for the issue's 20).
 hilt_test(integration_acceptance_versions_test SOURCES acceptance_versions_test.cpp LIBS hilt::run
   LABELS accuracy TIMEOUT 1800)
+# The fault-drill matrix: each simulated controller drill x a ci-acceptance run (docs/turntable.md).
+hilt_test(integration_drill_matrix_test SOURCES drill_matrix_test.cpp LIBS hilt::run
+  LABELS integration RUNS_HILT TIMEOUT 300)
