@@ -42,6 +42,7 @@ endif()
 
 # Libraries, in dependency order (see docs/architecture.md).
 add_subdirectory(core)
+add_subdirectory(modbus)
 add_subdirectory(rins_io)
 add_subdirectory(sim)
 add_subdirectory(turntable)

@@ -1,12 +1,11 @@
 # hilt::turntable: the Turntable interface, register maps (data), the 32-bit word codec, attitude
 # kinematics, station limits, the one fault check and "move is done" rule, the stop guard and the
-# Modbus client (libmodbus). The simulated table and its Modbus server are the separate target in
+# Modbus client (over hilt::modbus). The simulated table and its Modbus server are the separate target in
 # sim/.
 hilt_library(turntable SOURCES
   register_map.cpp
   word_codec.cpp
   limits.cpp
-  modbus_config.cpp
   attitude.cpp
   faults.cpp
   in_position.cpp
@@ -14,6 +13,6 @@ hilt_library(turntable SOURCES
   modbus_turntable.cpp
 )
 target_link_libraries(hilt_turntable
-  PUBLIC hilt::core Eigen3::Eigen
+  PUBLIC hilt::core hilt::modbus Eigen3::Eigen
   PRIVATE PkgConfig::MODBUS Boost::headers spdlog::spdlog fmt::fmt Threads::Threads)
 add_subdirectory(sim)

@@ -3,23 +3,15 @@
 // (harness/station.cpp); no libmodbus here.
 #include <string>
 
+#include "modbus/endpoint.hpp"
 #include "turntable/limits.hpp"
 #include "turntable/register_map.hpp"
 
 namespace hilt::turntable {
 
-enum class ModbusTransport { kTcp, kRtu };
-
-struct ModbusEndpoint {
-  ModbusTransport transport = ModbusTransport::kTcp;
-  std::string host = "127.0.0.1";  // TCP
-  int port = 502;                  // TCP
-  std::string device;              // RTU, e.g. /dev/ttyUSB0
-  int baud = 19200;                // RTU (TT-MB-1 default 19200 8E1)
-  char parity = 'E';               // 'N', 'E' or 'O'
-  int data_bits = 8;
-  int stop_bits = 1;
-};
+// The endpoint is modbus/'s; TT-MB-1's RTU default is 19200 baud 8E1.
+using ModbusTransport = modbus::Transport;
+using ModbusEndpoint = modbus::Endpoint;
 
 struct ModbusOptions {
   ModbusEndpoint endpoint;
@@ -30,7 +22,6 @@ struct ModbusOptions {
   StationLimits limits = tt_mb_1_limits();
 };
 
-// "Modbus TCP 127.0.0.1:1502 unit 1" / "Modbus RTU /dev/ttyUSB0 19200 8E1 unit 1".
-std::string describe(const ModbusEndpoint& endpoint, int unit_id);
+using modbus::describe;
 
 }  // namespace hilt::turntable

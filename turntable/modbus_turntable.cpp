@@ -18,9 +18,9 @@
 #include <vector>
 
 #include "core/angles.hpp"
+#include "modbus/client.hpp"
 #include "turntable/faults.hpp"
 #include "turntable/limits.hpp"
-#include "turntable/modbus_handle.hpp"
 #include "turntable/word_codec.hpp"
 
 namespace hilt::turntable {
@@ -43,6 +43,17 @@ struct ReadBlock {
   int count;
   std::string what;
 };
+
+modbus::ClientOptions client_options(const ModbusOptions& o) {
+  modbus::ClientOptions c;
+  c.endpoint = o.endpoint;
+  c.unit_id = o.unit_id;
+  c.response_timeout_s = o.response_timeout_s;
+  c.retries = o.retries;
+  c.tcp_recovery = modbus::Recovery::kReconnect;
+  c.log_name = "turntable";
+  return c;
+}
 }  // namespace
 
 class ModbusTurntable::Impl {
@@ -51,11 +62,10 @@ class ModbusTurntable::Impl {
       : options_(std::move(options)),
         description_(describe(options_.endpoint, options_.unit_id)),
         work_(asio::make_work_guard(io_)),
-        heartbeat_timer_(io_) {
+        heartbeat_timer_(io_),
+        client_(client_options(options_)) {
     if (const std::string problem = validate(options_.map); !problem.empty())
       throw InputError("register map " + options_.map.name + ": " + problem);
-    if (!(options_.response_timeout_s > 0)) throw InputError("Modbus response timeout must be > 0");
-    if (options_.retries < 0) throw InputError("Modbus retries must be >= 0");
     plan_status_reads();
     thread_ = std::thread([this] { io_.run(); });
   }
@@ -64,7 +74,7 @@ class ModbusTurntable::Impl {
     asio::post(io_, [this] {
       heartbeat_running_ = false;
       heartbeat_timer_.cancel();
-      ctx_.reset();
+      client_.close();
     });
     work_.reset();
     thread_.join();
@@ -295,92 +305,27 @@ class ModbusTurntable::Impl {
   void beat() noexcept {
     heartbeat_value_ = static_cast<std::uint16_t>(heartbeat_value_ + 1);
     int errnum = 0;
-    if (connected_ || try_connect(errnum)) {
-      if (modbus_write_register(ctx_.get(), options_.map.heartbeat_address, heartbeat_value_) !=
-          -1) {
-        ++heartbeats_;
-        if (heartbeat_failing_) spdlog::info("turntable: heartbeat restored ({})", description_);
-        heartbeat_failing_ = false;
-        return;
-      }
-      errnum = errno;
-      recover();
+    const int address = options_.map.heartbeat_address;
+    const std::uint16_t value = heartbeat_value_;
+    if (client_.attempt([&](modbus_t* c) { return modbus_write_register(c, address, value); },
+                        errnum)) {
+      ++heartbeats_;
+      if (heartbeat_failing_) spdlog::info("turntable: heartbeat restored ({})", description_);
+      heartbeat_failing_ = false;
+      return;
     }
+    if (client_.connected() && modbus::exception_code(errnum) != 0) client_.recover();
     if (!heartbeat_failing_)
       spdlog::warn(
           "turntable: write heartbeat (register {}) failed: {} ({}); the controller's watchdog "
           "will stop the table",
-          options_.map.heartbeat_address, modbus_error_text(errnum), description_);
+          options_.map.heartbeat_address, modbus::error_text(errnum), description_);
     heartbeat_failing_ = true;
-  }
-
-  bool try_connect(int& errnum) noexcept {
-    if (!ctx_) {
-      const ModbusEndpoint& e = options_.endpoint;
-      modbus_t* raw = nullptr;
-      if (e.transport == ModbusTransport::kTcp) {
-        const std::string port = std::to_string(e.port);
-        raw = modbus_new_tcp_pi(e.host.c_str(), port.c_str());
-      } else {
-        raw = modbus_new_rtu(e.device.c_str(), e.baud, e.parity, e.data_bits, e.stop_bits);
-      }
-      if (raw == nullptr) {
-        errnum = errno;
-        return false;
-      }
-      ctx_.reset(raw);
-      const double t = options_.response_timeout_s;
-      const auto sec = static_cast<std::uint32_t>(t);
-      const auto usec = static_cast<std::uint32_t>(std::lround((t - sec) * 1e6));
-      modbus_set_response_timeout(ctx_.get(), sec, usec);
-      modbus_set_byte_timeout(ctx_.get(), sec, usec);
-      modbus_set_error_recovery(ctx_.get(), MODBUS_ERROR_RECOVERY_NONE);
-      modbus_set_slave(ctx_.get(), options_.unit_id);
-    }
-    if (modbus_connect(ctx_.get()) == -1) {
-      // libmodbus 3.1.6 leaves EINPROGRESS when the TCP connect times out.
-      errnum = errno == EINPROGRESS ? ETIMEDOUT : errno;
-      modbus_close(ctx_.get());
-      return false;
-    }
-    connected_ = true;
-    return true;
-  }
-
-  // After a failed request: TCP reconnects (a late reply would leave the transaction ids
-  // mismatched for good); RTU drops whatever arrived late.
-  void recover() noexcept {
-    if (!ctx_) return;
-    if (options_.endpoint.transport == ModbusTransport::kTcp) {
-      modbus_close(ctx_.get());
-      connected_ = false;
-    } else {
-      modbus_flush(ctx_.get());
-    }
   }
 
   template <class Op>
   void transact(const std::string& what, int address, Op op) {
-    int errnum = 0;
-    const int attempts = options_.retries + 1;
-    for (int attempt = 1; attempt <= attempts; ++attempt) {
-      if (attempt > 1) recover();
-      if (!connected_ && !try_connect(errnum)) continue;
-      if (op(ctx_.get()) != -1) return;
-      errnum = errno;
-      if (const int code = modbus_exception_code(errnum))
-        throw ModbusError(
-            fmt::format("{} (register {}): {}", what, address, modbus_error_text(errnum)), address,
-            errnum, code);
-      spdlog::debug("turntable: {} (register {}) attempt {}/{} failed: {}", what, address, attempt,
-                    attempts, modbus_error_text(errnum));
-    }
-    recover();
-    throw ModbusError(
-        fmt::format("{} (register {}): {} (after {} attempt{}, response timeout {} ms, {})", what,
-                    address, modbus_error_text(errnum), attempts, attempts == 1 ? "" : "s",
-                    std::lround(options_.response_timeout_s * 1000), description_),
-        address, errnum, 0);
+    client_.transact(what, address, op);
   }
 
   void read_registers(const std::string& what, int address, int count, std::uint16_t* dest) {
@@ -408,8 +353,7 @@ class ModbusTurntable::Impl {
   asio::executor_work_guard<asio::io_context::executor_type> work_;
   asio::steady_timer heartbeat_timer_;
   std::thread thread_;
-  ModbusContext ctx_;
-  bool connected_ = false;
+  modbus::Client client_;
   std::uint16_t heartbeat_value_ = 0;
   bool heartbeat_running_ = false;
   bool heartbeat_failing_ = false;

@@ -9,30 +9,19 @@
 // Faults: each request has the response timeout (default 0.5 s); a failed request is retried
 // `retries` times, each after a reconnect (TCP: a late reply would otherwise leave transaction ids
 // mismatched) or a flush (RTU); then ModbusError names the operation, the register and the
-// libmodbus error. A Modbus exception answer is not retried.
+// libmodbus error. A Modbus exception answer is not retried. (The policy is modbus::Client's,
+// modbus/client.hpp, shared with the unit's Modbus link.)
 #include <cstdint>
 #include <memory>
 
 #include "core/error.hpp"
+#include "modbus/error.hpp"
 #include "turntable/modbus_config.hpp"
 #include "turntable/turntable.hpp"
 
 namespace hilt::turntable {
 
-class ModbusError : public Error {
- public:
-  ModbusError(const std::string& message, int address, int errnum, int exception_code)
-      : Error(message), address_(address), errnum_(errnum), exception_code_(exception_code) {}
-  int address() const noexcept { return address_; }
-  int errnum() const noexcept { return errnum_; }
-  // 1..11 when the controller answered a Modbus exception, 0 for link errors (timeout, reset...).
-  int exception_code() const noexcept { return exception_code_; }
-
- private:
-  int address_;
-  int errnum_;
-  int exception_code_;
-};
+using modbus::ModbusError;
 
 class ModbusTurntable final : public Turntable {
  public:

@@ -8,9 +8,9 @@
 #include <cerrno>
 #include <thread>
 
+#include "modbus/handle.hpp"
 #include "served_table.hpp"
 #include "tests/support/eventually.hpp"
-#include "turntable/modbus_handle.hpp"
 #include "turntable/word_codec.hpp"
 
 namespace hilt::turntable {
@@ -56,10 +56,10 @@ class RawClient {
  private:
   static int result(int rc) {
     if (rc != -1) return 0;
-    const int code = modbus_exception_code(errno);
+    const int code = modbus::exception_code(errno);
     return code != 0 ? code : -errno;
   }
-  ModbusContext ctx_;
+  modbus::Context ctx_;
 };
 
 TEST(TurntableServer, IdentityRegistersAndUnknownAddresses) {

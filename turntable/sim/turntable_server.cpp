@@ -15,8 +15,8 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "modbus/handle.hpp"
 #include "sim/turntable_model.hpp"
-#include "turntable/modbus_handle.hpp"
 #include "turntable/word_codec.hpp"
 
 namespace hilt::turntable {
@@ -473,8 +473,8 @@ class TurntableServer::Impl {
 
   sim::TurntableModel* model_ = nullptr;  // set inside with_model()
   double t_ = 0;
-  ModbusMapping mapping_;
-  ModbusContext ctx_;
+  modbus::Mapping mapping_;
+  modbus::Context ctx_;
   std::thread thread_;
   std::atomic<bool> stop_{false};
   int listen_fd_ = -1;

@@ -1,34 +1,35 @@
 #pragma once
-// RAII owners of libmodbus handles and error texts (internal to turntable/: libmodbus stays here).
+// RAII owners of libmodbus handles and the error texts every Modbus user of hilt prints (the
+// turntable client, the unit link, the simulated servers).
 #include <modbus/modbus.h>
 
 #include <memory>
 #include <string>
 
-namespace hilt::turntable {
+namespace hilt::modbus {
 
-struct ModbusContextDeleter {
+struct ContextDeleter {
   void operator()(modbus_t* ctx) const noexcept {
     modbus_close(ctx);
     modbus_free(ctx);
   }
 };
-using ModbusContext = std::unique_ptr<modbus_t, ModbusContextDeleter>;
+using Context = std::unique_ptr<modbus_t, ContextDeleter>;
 
-struct ModbusMappingDeleter {
+struct MappingDeleter {
   void operator()(modbus_mapping_t* mapping) const noexcept { modbus_mapping_free(mapping); }
 };
-using ModbusMapping = std::unique_ptr<modbus_mapping_t, ModbusMappingDeleter>;
+using Mapping = std::unique_ptr<modbus_mapping_t, MappingDeleter>;
 
 // 1..11 for a Modbus exception answered by the server, else 0.
-inline int modbus_exception_code(int errnum) noexcept {
+inline int exception_code(int errnum) noexcept {
   const int code = errnum - MODBUS_ENOBASE;
   return code >= MODBUS_EXCEPTION_ILLEGAL_FUNCTION && code < MODBUS_EXCEPTION_MAX ? code : 0;
 }
 
-// "illegal data value" for exceptions (the ICD's words), libmodbus' text otherwise.
-inline std::string modbus_error_text(int errnum) {
-  switch (modbus_exception_code(errnum)) {
+// "illegal data value (Modbus exception 3)" for exceptions, libmodbus' text otherwise.
+inline std::string error_text(int errnum) {
+  switch (exception_code(errnum)) {
     case MODBUS_EXCEPTION_ILLEGAL_FUNCTION:
       return "illegal function (Modbus exception 1)";
     case MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS:
@@ -46,4 +47,4 @@ inline std::string modbus_error_text(int errnum) {
   }
 }
 
-}  // namespace hilt::turntable
+}  // namespace hilt::modbus

@@ -1,0 +1,6 @@
+# hilt::modbus: the one careful use of libmodbus as a client (RAII, endpoints, error texts, the
+# request helper with its recovery policy and statistics), shared by turntable/ and rins_io/.
+hilt_library(modbus SOURCES client.cpp)
+target_link_libraries(hilt_modbus
+  PUBLIC hilt::core PkgConfig::MODBUS
+  PRIVATE spdlog::spdlog fmt::fmt)

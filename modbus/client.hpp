@@ -1,0 +1,123 @@
+#pragma once
+// One libmodbus client context with hilt's careful use of it: opened from an Endpoint, a response
+// timeout per request, retries, and one recovery policy after a failed request, with statistics.
+// The turntable client (turntable/modbus_turntable.cpp) and the unit link
+// (rins_io/modbus_unit_link.cpp) both use it.
+//
+// Threading: none of its own and not thread-safe; one thread owns a Client (the turntable's I/O
+// thread, the capture loop).
+//
+// Failure model: a request that fails (timeout, reset, bad CRC, a reply with the wrong transaction
+// id) leaves the context recovered before the next one:
+//  - TCP, Recovery::kReconnect: the connection is closed and the next request reconnects. A reply
+//    that arrives after the timeout would otherwise stay in the socket and be read as the answer
+//    to the next request (libmodbus only reports the transaction id mismatch, for good).
+//  - RTU (and TCP with Recovery::kDrain): the input is flushed, then read and discarded until the
+//    line has been silent for `drain_silence_s` (bounded by the response timeout), so a late reply
+//    is not taken for the next request's. RTU has no transaction id: a caller that can check a
+//    reply against its request (an echoed counter, a block size) should still do so.
+// A Modbus exception answer is the server's word, not a link fault: it is never retried.
+// TCP connections use keepalive and TCP_USER_TIMEOUT so that a peer that vanished (cable pulled)
+// is noticed within seconds instead of hanging on the kernel's retransmission timer.
+#include <cerrno>
+#include <cstdint>
+#include <string>
+
+#include "modbus/endpoint.hpp"
+#include "modbus/error.hpp"
+#include "modbus/handle.hpp"
+
+namespace hilt::modbus {
+
+enum class Recovery { kReconnect, kDrain };
+
+struct ClientOptions {
+  Endpoint endpoint;
+  int unit_id = 1;
+  double response_timeout_s = 0.5;
+  int retries = 2;  // attempts after the first one (transact())
+  Recovery tcp_recovery = Recovery::kReconnect;
+  double drain_silence_s = 0.0;     // 0: flush only (no wait for silence)
+  double tcp_user_timeout_s = 5.0;  // unacknowledged data: the peer is gone
+  std::string log_name = "modbus";  // prefix of its debug log lines
+};
+
+struct ClientStats {
+  std::uint64_t requests = 0;    // attempts made
+  std::uint64_t failures = 0;    // attempts that failed on the link (timeout, reset, bad reply)
+  std::uint64_t exceptions = 0;  // attempts answered with a Modbus exception
+  std::uint64_t connects = 0;    // successful connections (the first one included)
+  std::uint64_t recoveries = 0;  // reconnections or drains after a failure
+  std::uint64_t bytes_drained = 0;
+};
+
+class Client {
+ public:
+  // Validates the options (InputError); connects lazily.
+  explicit Client(ClientOptions options);
+  Client(const Client&) = delete;
+  Client& operator=(const Client&) = delete;
+
+  // Connects when not connected; false with `errnum` set when it cannot.
+  bool try_connect(int& errnum) noexcept;
+  // After a failed request: reconnect (TCP, kReconnect) or flush and drain (see above).
+  void recover() noexcept;
+  void close() noexcept;
+
+  // One attempt of `op(modbus_t*)` (a libmodbus call returning -1 on failure), connecting first
+  // when needed. True when it succeeded; else false with `errnum`, and the context recovered
+  // unless the server answered an exception.
+  template <class Op>
+  bool attempt(Op op, int& errnum) noexcept {
+    if (!connected_ && !try_connect(errnum)) return false;
+    ++stats_.requests;
+    if (op(ctx_.get()) != -1) return true;
+    errnum = errno;
+    if (exception_code(errnum) != 0) {
+      ++stats_.exceptions;
+      return false;
+    }
+    ++stats_.failures;
+    recover();
+    return false;
+  }
+
+  // `op` with up to `retries` further attempts; throws ModbusError "WHAT (register A): ..." at
+  // once for an exception answer, else after the last attempt with the attempts, the timeout
+  // and the endpoint.
+  template <class Op>
+  void transact(const std::string& what, int address, Op op) {
+    int errnum = 0;
+    const int attempts = options_.retries + 1;
+    for (int n = 1; n <= attempts; ++n) {
+      if (attempt(op, errnum)) return;
+      if (exception_code(errnum) != 0) throw_exception(what, address, errnum);
+      log_failed_attempt(what, address, n, attempts, errnum);
+    }
+    throw_failed(what, address, errnum, attempts);
+  }
+
+  modbus_t* context() noexcept { return ctx_.get(); }
+  bool connected() const noexcept { return connected_; }
+  const ClientOptions& options() const noexcept { return options_; }
+  const ClientStats& stats() const noexcept { return stats_; }
+  // describe(endpoint, unit_id).
+  const std::string& description() const noexcept { return description_; }
+
+ private:
+  [[noreturn]] void throw_exception(const std::string& what, int address, int errnum) const;
+  [[noreturn]] void throw_failed(const std::string& what, int address, int errnum,
+                                 int attempts) const;
+  void log_failed_attempt(const std::string& what, int address, int n, int attempts,
+                          int errnum) const;
+  void drain() noexcept;
+  void set_tcp_options() noexcept;
+
+  ClientOptions options_;
+  std::string description_;
+  Context ctx_;
+  bool connected_ = false;
+  ClientStats stats_;
+};
+
+}  // namespace hilt::modbus
