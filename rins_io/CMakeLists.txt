@@ -1,4 +1,5 @@
-# hilt::rins_io: ICD RINS-SER-1 codec, stream parser, links, capture files, command client.
+# hilt::rins_io: ICD RINS-SER-1 codec, stream parser, links (serial, TCP, the RINS-MB-1 Modbus
+# unit link), capture files, command client.
 hilt_library(rins_io SOURCES
   codec.cpp
   stream_parser.cpp
@@ -8,10 +9,12 @@ hilt_library(rins_io SOURCES
   link_spec.cpp
   serial_link.cpp
   tcp_link.cpp
+  rins_mb1.cpp
+  modbus_unit_link.cpp
   link_receiver.cpp
   command_client.cpp
 )
 # Asio stays private to rins_io's .cpp files (pimpl); the sidecar and stats use nlohmann-json.
 target_link_libraries(hilt_rins_io
   PUBLIC hilt::core nlohmann_json::nlohmann_json
-  PRIVATE Boost::headers Threads::Threads)
+  PRIVATE hilt::modbus Boost::headers Threads::Threads spdlog::spdlog fmt::fmt)

@@ -56,6 +56,19 @@ nlohmann::ordered_json link_json(const std::string& link) {
       j["flow"] = s->flow == FlowControl::kNone       ? "none"
                   : s->flow == FlowControl::kHardware ? "hardware"
                                                       : "software";
+    } else if (const auto* m = std::get_if<ModbusSettings>(&spec)) {
+      const bool tcp = m->endpoint.transport == modbus::Transport::kTcp;
+      j["type"] = tcp ? "modbus-tcp" : "modbus-rtu";
+      j["icd"] = "RINS-MB-1";
+      if (tcp) {
+        j["host"] = m->endpoint.host;
+        j["port"] = m->endpoint.port;
+      } else {
+        j["device"] = m->endpoint.device;
+        j["baud"] = m->endpoint.baud;
+        j["parity"] = std::string(1, m->endpoint.parity);
+      }
+      j["unit_id"] = m->unit_id;
     } else {
       const auto& t = std::get<TcpSettings>(spec);
       j["type"] = "tcp";
@@ -190,6 +203,15 @@ void CaptureWriter::write_sidecar(bool complete, const std::string& end_reason) 
   stats["frames"] = frames_json(stats_);
   stats["bytes_parsed"] = stats_.bytes;
   j["stats"] = stats;
+  if (!link_report_.counters.empty() || !link_report_.events.empty()) {
+    nlohmann::ordered_json counters = nlohmann::ordered_json::object();
+    for (const auto& [name, value] : link_report_.counters) counters[name] = value;
+    j["link_stats"] = counters;
+    nlohmann::ordered_json events = nlohmann::ordered_json::array();
+    for (const LinkEvent& e : link_report_.events)
+      events.push_back({{"byte_offset", e.byte_offset}, {"kind", e.kind}, {"detail", e.detail}});
+    j["link_events"] = events;
+  }
   for (const auto& [key, value] : options_.extra) j[key] = value;
 
   const std::string text = j.dump(2) + "\n";

@@ -2,9 +2,11 @@
 // Capture file writer: the received bytes exactly as received (any ICD reader can re-read the
 // file), flushed and fsynced at least once per sync interval, with a JSON sidecar (the capture's
 // path with extension .json: run.rins -> run.json) that records the link, start time (UTC), byte
-// count, sha256 and link statistics. The sidecar is rewritten atomically at every sync with
-// "complete": false, and a last time by close() with "complete": true, so a capture cut short by
-// a crash or power loss still has a consistent sidecar up to its last sync.
+// count, sha256 and link statistics (and what the link counted itself, e.g. the Modbus unit
+// link's polls, records lost in the unit's FIFO and unit restarts with their byte offsets). The
+// sidecar is rewritten atomically at every sync with "complete": false, and a last time by close()
+// with "complete": true, so a capture cut short by a crash or power loss still has a consistent
+// sidecar up to its last sync.
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -42,6 +44,8 @@ class CaptureWriter final : public ByteSink {
   void sync();
   // The statistics the sidecar records (the caller's parser has them).
   void set_stats(const LinkStats& stats) { stats_ = stats; }
+  // What the link counted itself (Link::report()): the sidecar's "link_stats" and "link_events".
+  void set_link_report(LinkReport report) { link_report_ = std::move(report); }
   // Final sync and sidecar with "complete": true and the reason the capture ended.
   void close(const std::string& end_reason);
 
@@ -63,6 +67,7 @@ class CaptureWriter final : public ByteSink {
   std::uint64_t bytes_ = 0;
   Sha256 sha_;
   LinkStats stats_;
+  LinkReport link_report_;
   std::string start_utc_;
   std::chrono::system_clock::time_point start_wall_;
   std::chrono::steady_clock::time_point last_sync_;

@@ -16,6 +16,8 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/error.hpp"
 
@@ -34,6 +36,22 @@ struct ReadResult {
   SteadyTime received_at{};  // steady clock when they were received
 };
 
+// Something a link noticed at a place in the stream it delivered (the Modbus unit link: a unit
+// restart); byte_offset counts the bytes read_some() had returned before it.
+struct LinkEvent {
+  std::uint64_t byte_offset = 0;
+  std::string kind;    // "unit_restart", "counter_jump", "fifo_overflow"
+  std::string detail;  // for people: "boot id 0x1234 -> 0x9abc, counter 1399 then 70000"
+};
+
+// What a link counts itself, beyond the bytes (the stream parser counts those): polls, retries,
+// records the unit's FIFO discarded... Empty for the byte-stream links. The capture sidecar
+// records it ("link_stats", "link_events").
+struct LinkReport {
+  std::vector<std::pair<std::string, std::uint64_t>> counters;
+  std::vector<LinkEvent> events;
+};
+
 class Link {
  public:
   virtual ~Link() = default;
@@ -44,6 +62,7 @@ class Link {
   // The link spec it was opened with, e.g.
   // "serial:/dev/ttyUSB0?baud=460800&parity=none&stop=1&flow=none".
   virtual std::string description() const = 0;
+  virtual LinkReport report() const { return {}; }
 };
 
 }  // namespace hilt::rins

@@ -6,18 +6,6 @@
 namespace hilt::sim {
 namespace {
 
-// The host's bytes, executed by the world between its steps.
-class WorldCommands final : public rins::ByteSink {
- public:
-  explicit WorldCommands(SharedWorld& shared) : shared_(shared) {}
-  void on_bytes(std::span<const std::uint8_t> bytes) override {
-    shared_.with_world([&](World& w) { w.receive(bytes); });
-  }
-
- private:
-  SharedWorld& shared_;
-};
-
 // Wake at least once per navigation cycle of wall time, within 1..5 ms.
 std::chrono::milliseconds wake_interval(double time_scale) {
   return std::chrono::milliseconds(std::clamp(static_cast<int>(5.0 / time_scale), 1, 5));
@@ -26,8 +14,8 @@ std::chrono::milliseconds wake_interval(double time_scale) {
 }  // namespace
 
 double run_paced(SharedWorld& shared, UnitStreamServer& stream, const PacingOptions& options,
-                 const std::atomic<int>& stop) {
-  WorldCommands to_world(shared);
+                 const std::atomic<int>& stop, rins::ByteSink* also) {
+  WorldInput to_world(shared);
   rins::VectorSink out;
   const auto wall_start = std::chrono::steady_clock::now();
   const auto wake = wake_interval(options.time_scale);
@@ -38,6 +26,7 @@ double run_paced(SharedWorld& shared, UnitStreamServer& stream, const PacingOpti
     if (options.duration_s) rig_time_s = std::min(rig_time_s, *options.duration_s);
     shared.with_world([&](World& w) { w.advance_to(rig_time_s, out); });
     stream.send(out.bytes());
+    if (also != nullptr && !out.bytes().empty()) also->on_bytes(out.bytes());
     out.bytes().clear();
     stream.service(to_world);
     if (options.duration_s && rig_time_s >= *options.duration_s) break;

@@ -17,8 +17,9 @@ struct PacingOptions {
 };
 
 // Returns the rig time reached. `stop` is polled at least every 5 ms of wall time (a signal's
-// number from ScopedStopSignals, or any non-zero value).
+// number from ScopedStopSignals, or any non-zero value). `also` (the unit's Modbus server, when
+// it has one) gets the unit's bytes too.
 double run_paced(SharedWorld& shared, UnitStreamServer& stream, const PacingOptions& options,
-                 const std::atomic<int>& stop);
+                 const std::atomic<int>& stop, rins::ByteSink* also = nullptr);
 
 }  // namespace hilt::sim

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <utility>
 
+#include "rins_io/byte_sink.hpp"
 #include "sim/world.hpp"
 
 namespace hilt::sim {
@@ -24,6 +25,19 @@ class SharedWorld {
  private:
   std::mutex mutex_;
   World world_;
+};
+
+// The host's bytes (commands), executed by the shared world between its steps: the input of the
+// unit's stream server and of its Modbus server.
+class WorldInput final : public rins::ByteSink {
+ public:
+  explicit WorldInput(SharedWorld& shared) : shared_(shared) {}
+  void on_bytes(std::span<const std::uint8_t> bytes) override {
+    shared_.with_world([&](World& w) { w.receive(bytes); });
+  }
+
+ private:
+  SharedWorld& shared_;
 };
 
 }  // namespace hilt::sim

@@ -108,11 +108,13 @@ int run(const CaptureOptions& options) {
       break;
     }
     writer.set_stats(receiver.stats());
+    writer.set_link_report(link->report());
     writer.tick();
     progress.update(receiver.stats(), writer.bytes());
   }
   receiver.finish();
   writer.set_stats(receiver.stats());
+  writer.set_link_report(link->report());
   writer.close(end_reason);
   progress.update(receiver.stats(), writer.bytes(), true);
   progress.end_line();
@@ -129,7 +131,8 @@ int run(const CaptureOptions& options) {
 Action setup(CLI::App& sub) {
   auto options = std::make_shared<CaptureOptions>();
   sub.add_option("--link", options->link,
-                 "serial:/dev/ttyUSB0?baud=460800&parity=none&stop=1&flow=none | tcp:HOST:PORT")
+                 "serial:/dev/ttyUSB0?baud=460800&parity=none&stop=1&flow=none | tcp:HOST:PORT | "
+                 "modbus-tcp:HOST:PORT?unit=1 | modbus-rtu:DEVICE?baud=460800&unit=1")
       ->required();
   sub.add_option("--out", options->out, "capture file (its sidecar is FILE with .json)")
       ->required();

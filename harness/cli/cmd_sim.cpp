@@ -20,6 +20,7 @@
 #include "sim/paced_world.hpp"
 #include "sim/shared_world.hpp"
 #include "sim/sim_options.hpp"
+#include "sim/unit_modbus_server.hpp"
 #include "sim/unit_stream_server.hpp"
 #include "turntable/sim/turntable_server.hpp"
 
@@ -39,6 +40,12 @@ struct ServeOptions {
   std::string modbus_bind = "127.0.0.1";
   std::string modbus_word_order = "ABCD";
   double modbus_response_delay_s = 0.0;
+  // The unit's RINS-MB-1 Modbus server (sim/unit_modbus_server.hpp), beside its serial stream.
+  std::optional<int> unit_modbus_port;
+  bool unit_modbus_rtu = false;
+  std::string unit_modbus_pty_link;
+  sim::UnitModbusOptions unit_modbus;
+  std::vector<double> unit_modbus_delay;  // S[,FRACTION]
 };
 
 struct CliOptions {
@@ -116,6 +123,25 @@ std::unique_ptr<turntable::TurntableServer> start_modbus(const ServeOptions& o,
   return server;
 }
 
+sim::UnitModbusOptions unit_modbus_options(const ServeOptions& o, const sim::WorldConfig& config) {
+  sim::UnitModbusOptions m = o.unit_modbus;
+  if (o.unit_modbus_rtu) {
+    m.transport = sim::UnitModbusOptions::Transport::kPty;
+    m.pty_symlink = o.unit_modbus_pty_link;
+  } else {
+    m.tcp_port = o.unit_modbus_port.value_or(0);
+  }
+  if (!o.unit_modbus_delay.empty()) {
+    m.reply_delay_s = o.unit_modbus_delay[0];
+    if (o.unit_modbus_delay.size() > 1) m.delay_fraction = o.unit_modbus_delay[1];
+  }
+  m.imu_available = config.imu_frames;
+  m.counter_start = config.counter_start;
+  m.seed = config.seed;
+  m.validate();
+  return m;
+}
+
 int run_server_mode(const ServeOptions& o, const sim::WorldConfig& config) {
   check_serve_options(o);
   sim::SharedWorld shared(config);
@@ -123,13 +149,20 @@ int run_server_mode(const ServeOptions& o, const sim::WorldConfig& config) {
   // The device path (or tcp:HOST:PORT) on stdout, as socat prints it; logs go to stderr.
   std::cout << unit->description() << std::endl;
   spdlog::info("sim: unit on {}, time scale {}", unit->description(), o.pacing.time_scale);
+  sim::WorldInput to_world(shared);
+  std::unique_ptr<sim::UnitModbusServer> unit_modbus;
+  if (o.unit_modbus_port || o.unit_modbus_rtu) {
+    unit_modbus = std::make_unique<sim::UnitModbusServer>(unit_modbus_options(o, config), to_world);
+    std::cout << unit_modbus->link_spec() << std::endl;  // what `hilt capture --link` takes
+  }
   std::unique_ptr<turntable::TurntableServer> modbus;
   if (o.modbus_port) {
     modbus = start_modbus(o, shared);
     std::cout << "modbus:" << o.modbus_bind << ":" << modbus->port() << std::endl;
   }
   const ScopedStopSignals signals;
-  const double t_end = sim::run_paced(shared, *unit, o.pacing, signals.received());
+  const double t_end =
+      sim::run_paced(shared, *unit, o.pacing, signals.received(), unit_modbus.get());
   spdlog::info("sim: stopped{} at {:.3f} s of rig time; {} bytes dropped on the link",
                signals.requested() ? " by signal" : "", t_end, unit->dropped_bytes());
   return kExitOk;
@@ -148,6 +181,8 @@ int run(const CliOptions& o) {
   if (s.rins_pty || s.rins_tcp_port)
     throw InputError("--capture runs with no link: drop --rins-pty/--rins-tcp");
   if (s.modbus_port) throw InputError("--capture runs with no link: drop --modbus-port");
+  if (s.unit_modbus_port || s.unit_modbus_rtu)
+    throw InputError("--capture runs with no link: drop --unit-modbus-port/--unit-modbus-rtu");
   return run_capture_mode(o, config);
 }
 
@@ -233,6 +268,29 @@ void add_serve_options(CLI::App& sub, ServeOptions& s) {
       ->check(CLI::IsMember({"ABCD", "CDAB"}));
   sub.add_option("--modbus-response-delay", s.modbus_response_delay_s,
                  "answer every Modbus request this late, s (fault drill)");
+  sim::UnitModbusOptions& m = s.unit_modbus;
+  auto* mb_tcp = sub.add_option("--unit-modbus-port", s.unit_modbus_port,
+                                "the unit also serves RINS-MB-1 over Modbus TCP on 127.0.0.1:PORT "
+                                "(0: any free port; its link spec is printed)");
+  auto* mb_rtu = sub.add_flag("--unit-modbus-rtu", s.unit_modbus_rtu,
+                              "the unit also serves RINS-MB-1 over Modbus RTU on a pty (its link "
+                              "spec is printed)");
+  mb_tcp->excludes(mb_rtu);
+  sub.add_option("--unit-modbus-pty-link", s.unit_modbus_pty_link,
+                 "also make PATH a symlink to the unit's Modbus RTU pty");
+  sub.add_option("--unit-modbus-unit-id", m.unit_id, "Modbus unit id of the unit (1)")
+      ->check(CLI::Range(1, 247));
+  sub.add_option("--unit-modbus-fifo", m.fifo_depth, "the unit's FIFO depth, records (4000)");
+  sub.add_option("--unit-modbus-drop-replies", m.drop_replies,
+                 "leave this fraction of Modbus requests unanswered (executed, reply lost; drill)");
+  add_list(sub, "--unit-modbus-reply-delay", s.unit_modbus_delay,
+           "answer Modbus requests S seconds late (wall time), optionally only a FRACTION of them: "
+           "S[,FRACTION] (drill)",
+           1, 2);
+  sub.add_option("--unit-restart-at", m.restart_at_s,
+                 "the unit reboots S s of rig time after its first record: FIFO emptied, exception "
+                 "6 while it boots, new boot id, counter restarted (drill)");
+  sub.add_option("--unit-boot-time", m.boot_s, "rig seconds the restarted unit boots (1)");
 }
 
 Action setup(CLI::App& sub) {

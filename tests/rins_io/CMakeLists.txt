@@ -5,6 +5,9 @@ hilt_test(rins_io_tests
           link_receiver_test.cpp
   LIBS hilt::rins_io util
   LABELS unit)
+# The RINS-MB-1 unit link against the simulated unit's Modbus server (loopback TCP, a pty).
+hilt_test(modbus_unit_link_test SOURCES modbus_unit_link_test.cpp
+  LIBS hilt::rins_io hilt::sim PkgConfig::MODBUS LABELS unit)
 # End-to-end tests of `hilt capture` and `hilt decode`: they run the hilt binary.
 hilt_test(rins_io_cli_tests
   SOURCES decode_command_test.cpp capture_command_test.cpp

@@ -1,8 +1,11 @@
 #include "rins_io/link_spec.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <string>
+
+#include "rins_io/rins_mb1.hpp"
 
 namespace hilt::rins {
 namespace {
@@ -53,7 +56,8 @@ TEST(LinkSpec, Tcp) {
 TEST(LinkSpec, BadSpecsSayWhatIsWrong) {
   EXPECT_EQ(error_of("/dev/ttyUSB0"),
             "bad link spec '/dev/ttyUSB0': expected "
-            "serial:DEVICE[?baud=460800&parity=none&stop=1&flow=none] or tcp:HOST:PORT");
+            "serial:DEVICE[?baud=460800&parity=none&stop=1&flow=none], tcp:HOST:PORT, "
+            "modbus-tcp:HOST:PORT?unit=1 or modbus-rtu:DEVICE?baud=460800&unit=1");
   EXPECT_EQ(error_of("serial:"),
             "bad link spec 'serial:': no device (expected serial:/dev/ttyUSB0?baud=460800)");
   EXPECT_EQ(error_of("serial:/dev/ttyS0?baud=12345"),
@@ -88,6 +92,87 @@ TEST(LinkSpec, BadSpecsSayWhatIsWrong) {
   EXPECT_EQ(error_of("tcp:host:4001?retry=1"),
             "bad link spec 'tcp:host:4001?retry=1': unknown tcp setting 'retry' (reconnect, "
             "connect_timeout)");
+}
+
+}  // namespace
+}  // namespace hilt::rins
+
+namespace hilt::rins {
+namespace {
+
+TEST(LinkSpec, ModbusTcpWithTheIcdDefaults) {
+  const auto m = std::get<ModbusSettings>(parse_link_spec("modbus-tcp:10.0.0.5"));
+  EXPECT_EQ(m.endpoint.transport, modbus::Transport::kTcp);
+  EXPECT_EQ(m.endpoint.host, "10.0.0.5");
+  EXPECT_EQ(m.endpoint.port, 502);
+  EXPECT_EQ(m.unit_id, 1);
+  EXPECT_EQ(to_string(LinkSpec{m}), "modbus-tcp:10.0.0.5:502?unit=1&timeout=0.05");
+  const auto n = std::get<ModbusSettings>(
+      parse_link_spec("modbus-tcp:127.0.0.1:1502?unit=7&timeout=0.2&imu=on"));
+  EXPECT_EQ(n.endpoint.port, 1502);
+  EXPECT_EQ(n.unit_id, 7);
+  EXPECT_DOUBLE_EQ(n.timeout_s, 0.2);
+  EXPECT_EQ(n.imu, std::optional<bool>(true));
+  EXPECT_EQ(parse_link_spec(to_string(LinkSpec{n})), LinkSpec{n});
+}
+
+TEST(LinkSpec, ModbusRtuWithTheIcdDefaults) {
+  const auto m = std::get<ModbusSettings>(parse_link_spec("modbus-rtu:/dev/ttyUSB0?unit=2"));
+  EXPECT_EQ(m.endpoint.transport, modbus::Transport::kRtu);
+  EXPECT_EQ(m.endpoint.device, "/dev/ttyUSB0");
+  EXPECT_EQ(m.endpoint.baud, 460800);
+  EXPECT_EQ(m.endpoint.parity, 'E');
+  EXPECT_EQ(m.unit_id, 2);
+  EXPECT_EQ(to_string(LinkSpec{m}),
+            "modbus-rtu:/dev/ttyUSB0?baud=460800&parity=even&stop=1&unit=2&timeout=0.05");
+  EXPECT_EQ(
+      std::get<ModbusSettings>(parse_link_spec("modbus-rtu:/dev/x?baud=921600")).endpoint.baud,
+      921600);
+}
+
+TEST(LinkSpec, ModbusRtuTooSlowFor200HzIsRefusedWithWhyAndWhatBaudWould) {
+  // ICD RINS-MB-1, Throughput: 17 + 181 bytes of 11 bits at 230400 baud, plus 2 x 1.75 ms.
+  EXPECT_EQ(error_of("modbus-rtu:/dev/ttyUSB0?baud=230400"),
+            "bad link spec 'modbus-rtu:/dev/ttyUSB0?baud=230400': at 230400 baud a 2-record FC 23 "
+            "poll takes 12.95 ms (17 + 181 bytes of 11 bits, plus 2 x 1.75 ms of silence): at "
+            "most 154 records/s, less than the unit's 200 Hz NAV (ICD RINS-MB-1, Throughput); use "
+            "baud=460800 (243 records/s)");
+  EXPECT_THAT(error_of("modbus-rtu:/dev/ttyUSB0?baud=115200"),
+              ::testing::HasSubstr("use baud=460800"));
+}
+
+TEST(LinkSpec, TheRtuBudgetIsTheIcds) {
+  const mb1::RtuBudget b = mb1::rtu_budget(460800, 11, mb1::kNavRecord);
+  EXPECT_EQ(b.request_bytes, 17);
+  EXPECT_EQ(b.response_bytes, 181);
+  EXPECT_NEAR(b.poll_s - 3.5e-3, 4.73e-3, 0.01e-3);  // "about 4.7 ms on the wire"
+  EXPECT_NEAR(b.records_per_s, 243, 1);              // "about 120 polls/s: 240 records/s"
+  EXPECT_NEAR(mb1::rtu_budget(230400, 11, mb1::kNavRecord).records_per_s, 154, 1);  // "150"
+  // NAV followed by IMU (68 registers, 1 per window) cannot carry 200 Hz on any RTU baud rate.
+  EXPECT_THAT(mb1::rtu_budget_problem(921600, 11, mb1::kNavImuRecord, 200),
+              ::testing::HasSubstr("use Modbus TCP, or NAV records only (imu=off)"));
+}
+
+TEST(LinkSpec, BadModbusSpecsSayWhatIsWrong) {
+  EXPECT_EQ(error_of("modbus-tcp:"),
+            "bad link spec 'modbus-tcp:': no host (expected modbus-tcp:HOST[:PORT])");
+  EXPECT_EQ(error_of("modbus-tcp:host:0"),
+            "bad link spec 'modbus-tcp:host:0': port '0' is not a number in 1..65535");
+  EXPECT_EQ(error_of("modbus-tcp:host?unit=0"),
+            "bad link spec 'modbus-tcp:host?unit=0': unit '0' is not a Modbus unit id in 1..247");
+  EXPECT_EQ(error_of("modbus-tcp:host?baud=9600"),
+            "bad link spec 'modbus-tcp:host?baud=9600': unknown modbus-tcp setting 'baud' (unit, "
+            "timeout, imu)");
+  EXPECT_EQ(error_of("modbus-rtu:?baud=460800"),
+            "bad link spec 'modbus-rtu:?baud=460800': no device (expected "
+            "modbus-rtu:/dev/ttyUSB0?baud=460800&unit=1)");
+  EXPECT_EQ(
+      error_of("modbus-rtu:/dev/x?parity=mark"),
+      "bad link spec 'modbus-rtu:/dev/x?parity=mark': parity 'mark' is not none, odd or even");
+  EXPECT_EQ(error_of("modbus-rtu:/dev/x?imu=yes"),
+            "bad link spec 'modbus-rtu:/dev/x?imu=yes': imu 'yes' is not on or off");
+  EXPECT_EQ(error_of("modbus-rtu:/dev/x?timeout=0"),
+            "bad link spec 'modbus-rtu:/dev/x?timeout=0': timeout '0' is not seconds in 0.001..10");
 }
 
 }  // namespace
