@@ -355,7 +355,9 @@ struct ModbusUnitLink::Impl {
       ++stats.full_windows;
       next_poll = now;
     } else {
-      next_poll = now + seconds((per_window - n) / rate());
+      // Half a period more than the missing records need: the next window is then mostly full
+      // (about 100 polls/s at 200 Hz) rather than one record short (about 200).
+      next_poll = now + seconds((per_window - n + 0.5) / rate());
     }
   }
 

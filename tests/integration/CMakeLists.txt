@@ -6,3 +6,6 @@ hilt_test(integration_hilt_sim_run_test SOURCES hilt_sim_run_test.cpp LIBS hilt:
 # hilt run as a process receiving SIGINT (inherited ignored) and SIGTERM in the middle of a run.
 hilt_test(integration_hilt_run_signal_test SOURCES hilt_run_signal_test.cpp LIBS hilt::db
   LABELS integration RUNS_HILT)
+# A Modbus unit (RINS-MB-1) end to end: hilt sim, hilt capture and hilt run as processes.
+hilt_test(integration_hilt_modbus_unit_test SOURCES hilt_modbus_unit_test.cpp
+  LIBS hilt::station hilt::rins_io LABELS integration RUNS_HILT TIMEOUT 600)
