@@ -177,8 +177,13 @@ World::Increments World::sense_imu(double t0, double t1) {
 // Encoders: the true gimbal angles dt_ge after t1; the unwrapped readings join the histories.
 World::EncoderCounts World::read_encoders(double t1) {
   const double te = t1 + config_.encoder_delay_s;
-  const ProfileSample inner = gimbals_.inner().at(te);
-  const ProfileSample outer = gimbals_.outer().at(te);
+  const auto latency = [t1](const EncoderErrors& e, const AxisProfile& axis) {
+    return e.delay_per_dps_s != 0 ? e.delay_per_dps_s * std::abs(axis.at(t1).rate_dps) : 0.0;
+  };
+  const ProfileSample inner =
+      gimbals_.inner().at(te + latency(config_.inner_encoder, gimbals_.inner()));
+  const ProfileSample outer =
+      gimbals_.outer().at(te + latency(config_.outer_encoder, gimbals_.outer()));
   const EncoderCounts counts{inner_encoder_.read(inner.angle_deg, inner.rate_dps),
                              outer_encoder_.read(outer.angle_deg, outer.rate_dps)};
   const double inner_deg = EncoderModel::counts_to_deg(counts.inner);

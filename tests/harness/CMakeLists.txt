@@ -26,3 +26,6 @@ hilt_test(report_test SOURCES report_test.cpp LIBS hilt::report hilt::db hilt_re
   LABELS unit KIND_OF "browser=*Chromium*")
 hilt_test(cmd_report_test SOURCES cmd_report_test.cpp LIBS hilt::report hilt::db
   LABELS cli RUNS_HILT)
+# Runs `hilt plan` (and `hilt run` for a capture to take the noise from).
+hilt_test(cmd_plan_test SOURCES cmd_plan_test.cpp LIBS nlohmann_json::nlohmann_json
+  LABELS cli RUNS_HILT)

@@ -9,3 +9,6 @@ hilt_test(integration_hilt_run_signal_test SOURCES hilt_run_signal_test.cpp LIBS
 # A Modbus unit (RINS-MB-1) end to end: hilt sim, hilt capture and hilt run as processes.
 hilt_test(integration_hilt_modbus_unit_test SOURCES hilt_modbus_unit_test.cpp
   LIBS hilt::station hilt::rins_io LABELS integration RUNS_HILT TIMEOUT 600)
+# Issue 16: acceptance 1.1 against 1.0 over seeds (HILT_ACCURACY_SEEDS=20 for the issue's 20).
+hilt_test(integration_acceptance_versions_test SOURCES acceptance_versions_test.cpp LIBS hilt::run
+  LABELS accuracy TIMEOUT 1800)
