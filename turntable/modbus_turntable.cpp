@@ -1,11 +1,7 @@
 #include "turntable/modbus_turntable.hpp"
 
 #include <fmt/format.h>
-#include <netinet/in.h>
-#include <netinet/tcp.h>
 #include <spdlog/spdlog.h>
-#include <sys/select.h>
-#include <sys/socket.h>
 
 #include <algorithm>
 #include <atomic>
@@ -16,16 +12,15 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <future>
 #include <map>
 #include <thread>
 #include <vector>
 
 #include "core/angles.hpp"
+#include "modbus/client.hpp"
 #include "turntable/faults.hpp"
 #include "turntable/limits.hpp"
-#include "turntable/modbus_handle.hpp"
 #include "turntable/word_codec.hpp"
 
 namespace hilt::turntable {
@@ -41,44 +36,9 @@ constexpr double kEnableConfirmPollS = 0.05;
 // A controller answering "busy" (exception 6) is asked again for this long, this often.
 constexpr double kBusyRetryForS = 2.0;
 constexpr double kBusyRetryEveryS = 0.05;
-// RTU, after a failed request: the line is read and dropped until it has been quiet for one
-// response timeout (a late reply must not be taken as the next request's), at most this many.
-constexpr int kRtuDrainMaxTimeouts = 4;
-// TCP: a controller gone silent without an RST (half-open) is noticed by the kernel within
-// ~2.5 s even between requests (keepalive probes after 1 s idle, TCP_USER_TIMEOUT on unacked
-// data); the response timeout notices it sooner at the next request.
-constexpr int kKeepIdleS = 1, kKeepIntervalS = 1, kKeepCount = 2;
-constexpr unsigned kTcpUserTimeoutMs = 2500;
-
-// Half-open detection on a connected Modbus TCP socket (best effort: failures only logged).
-void set_keepalive(int fd) noexcept {
-  const int on = 1;
-  bool ok = setsockopt(fd, SOL_SOCKET, SO_KEEPALIVE, &on, sizeof on) == 0;
-  ok = ok && setsockopt(fd, IPPROTO_TCP, TCP_KEEPIDLE, &kKeepIdleS, sizeof kKeepIdleS) == 0;
-  ok =
-      ok && setsockopt(fd, IPPROTO_TCP, TCP_KEEPINTVL, &kKeepIntervalS, sizeof kKeepIntervalS) == 0;
-  ok = ok && setsockopt(fd, IPPROTO_TCP, TCP_KEEPCNT, &kKeepCount, sizeof kKeepCount) == 0;
-  ok = ok && setsockopt(fd, IPPROTO_TCP, TCP_USER_TIMEOUT, &kTcpUserTimeoutMs,
-                        sizeof kTcpUserTimeoutMs) == 0;
-  if (!ok) spdlog::debug("turntable: TCP keepalive not set: {}", std::strerror(errno));
-}
-
-// Reads and drops what arrives on `fd` until it has been quiet for `quiet_s` or `max_s` passed.
-void drain_until_quiet(int fd, double quiet_s, double max_s) noexcept {
-  if (fd < 0) return;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(max_s);
-  std::uint8_t junk[256];
-  while (std::chrono::steady_clock::now() < deadline) {
-    fd_set set;
-    FD_ZERO(&set);
-    FD_SET(fd, &set);
-    timeval tv{static_cast<time_t>(quiet_s),
-               static_cast<suseconds_t>((quiet_s - static_cast<time_t>(quiet_s)) * 1e6)};
-    const int n = select(fd + 1, &set, nullptr, nullptr, &tv);
-    if (n <= 0) return;  // quiet (or an error: nothing more to read)
-    if (read(fd, junk, sizeof junk) <= 0) return;
-  }
-}
+// A half-open TCP connection (the controller rebooted without an RST) is noticed by the kernel
+// within this much unacknowledged time even between requests.
+constexpr double kTcpUserTimeoutS = 2.5;
 
 bool bit(std::uint16_t value, int bit_number) noexcept {
   return bit_number >= 0 && ((value >> bit_number) & 1u) != 0;
@@ -89,6 +49,22 @@ struct ReadBlock {
   int count;
   std::string what;
 };
+
+modbus::ClientOptions client_options(const ModbusOptions& o) {
+  modbus::ClientOptions c;
+  c.endpoint = o.endpoint;
+  c.unit_id = o.unit_id;
+  c.response_timeout_s = o.response_timeout_s;
+  c.retries = o.retries;
+  c.tcp_recovery = modbus::Recovery::kReconnect;
+  // RTU has no transaction id: after a failure the line is drained until it has been quiet for a
+  // response timeout, so a late answer to one axis's read is never taken as the answer to the
+  // next axis's read of the same size.
+  c.drain_silence_s = o.response_timeout_s;
+  c.tcp_user_timeout_s = kTcpUserTimeoutS;
+  c.log_name = "turntable";
+  return c;
+}
 }  // namespace
 
 class ModbusTurntable::Impl {
@@ -97,11 +73,10 @@ class ModbusTurntable::Impl {
       : options_(std::move(options)),
         description_(describe(options_.endpoint, options_.unit_id)),
         work_(asio::make_work_guard(io_)),
-        heartbeat_timer_(io_) {
+        heartbeat_timer_(io_),
+        client_(client_options(options_)) {
     if (const std::string problem = validate(options_.map); !problem.empty())
       throw InputError("register map " + options_.map.name + ": " + problem);
-    if (!(options_.response_timeout_s > 0)) throw InputError("Modbus response timeout must be > 0");
-    if (options_.retries < 0) throw InputError("Modbus retries must be >= 0");
     plan_status_reads();
     thread_ = std::thread([this] { io_.run(); });
   }
@@ -110,7 +85,7 @@ class ModbusTurntable::Impl {
     asio::post(io_, [this] {
       heartbeat_running_ = false;
       heartbeat_timer_.cancel();
-      ctx_.reset();
+      client_.close();
     });
     work_.reset();
     thread_.join();
@@ -344,115 +319,43 @@ class ModbusTurntable::Impl {
   void beat() noexcept {
     heartbeat_value_ = static_cast<std::uint16_t>(heartbeat_value_ + 1);
     int errnum = 0;
-    if (connected_ || try_connect(errnum)) {
-      if (modbus_write_register(ctx_.get(), options_.map.heartbeat_address, heartbeat_value_) !=
-          -1) {
-        ++heartbeats_;
-        if (heartbeat_failing_) spdlog::info("turntable: heartbeat restored ({})", description_);
-        heartbeat_failing_ = false;
-        return;
-      }
-      errnum = errno;
-      recover();
+    const int address = options_.map.heartbeat_address;
+    const std::uint16_t value = heartbeat_value_;
+    if (client_.attempt([&](modbus_t* c) { return modbus_write_register(c, address, value); },
+                        errnum)) {
+      ++heartbeats_;
+      if (heartbeat_failing_) spdlog::info("turntable: heartbeat restored ({})", description_);
+      heartbeat_failing_ = false;
+      return;
     }
+    if (client_.connected() && modbus::exception_code(errnum) != 0) client_.recover();
     if (!heartbeat_failing_)
       spdlog::warn(
           "turntable: write heartbeat (register {}) failed: {} ({}); the controller's watchdog "
           "will stop the table",
-          options_.map.heartbeat_address, modbus_error_text(errnum), description_);
+          options_.map.heartbeat_address, modbus::error_text(errnum), description_);
     heartbeat_failing_ = true;
   }
 
-  bool try_connect(int& errnum) noexcept {
-    if (!ctx_) {
-      const ModbusEndpoint& e = options_.endpoint;
-      modbus_t* raw = nullptr;
-      if (e.transport == ModbusTransport::kTcp) {
-        const std::string port = std::to_string(e.port);
-        raw = modbus_new_tcp_pi(e.host.c_str(), port.c_str());
-      } else {
-        raw = modbus_new_rtu(e.device.c_str(), e.baud, e.parity, e.data_bits, e.stop_bits);
-      }
-      if (raw == nullptr) {
-        errnum = errno;
-        return false;
-      }
-      ctx_.reset(raw);
-      const double t = options_.response_timeout_s;
-      const auto sec = static_cast<std::uint32_t>(t);
-      const auto usec = static_cast<std::uint32_t>(std::lround((t - sec) * 1e6));
-      modbus_set_response_timeout(ctx_.get(), sec, usec);
-      modbus_set_byte_timeout(ctx_.get(), sec, usec);
-      modbus_set_error_recovery(ctx_.get(), MODBUS_ERROR_RECOVERY_NONE);
-      modbus_set_slave(ctx_.get(), options_.unit_id);
-    }
-    if (modbus_connect(ctx_.get()) == -1) {
-      // libmodbus 3.1.6 leaves EINPROGRESS when the TCP connect times out.
-      errnum = errno == EINPROGRESS ? ETIMEDOUT : errno;
-      modbus_close(ctx_.get());
-      return false;
-    }
-    if (options_.endpoint.transport == ModbusTransport::kTcp)
-      set_keepalive(modbus_get_socket(ctx_.get()));
-    connected_ = true;
-    return true;
-  }
-
-  // After a failed request: TCP reconnects (a late reply would leave the transaction ids
-  // mismatched for good); RTU, which has no transaction id, drops what arrives until the line has
-  // been quiet for a response timeout, so that a late answer to this request is never read as the
-  // answer to the next (the three axis blocks of TT-MB-1 have the same size: nothing else would
-  // tell them apart).
-  void recover() noexcept {
-    if (!ctx_) return;
-    if (options_.endpoint.transport == ModbusTransport::kTcp) {
-      modbus_close(ctx_.get());
-      connected_ = false;
-    } else {
-      modbus_flush(ctx_.get());
-      const double t = options_.response_timeout_s;
-      drain_until_quiet(modbus_get_socket(ctx_.get()), t, kRtuDrainMaxTimeouts * t);
-    }
-  }
-
-  // One request with the retry policy: a link failure (timeout, reset, a reply that does not match)
-  // is retried `retries` times after recover(); "busy" (exception 6) is asked again for
-  // kBusyRetryForS; any other exception is the controller's answer and is not retried. Every write
-  // hilt makes is absolute (targets, mode, a command code, the next heartbeat value), so a write
-  // whose reply was lost is safe to repeat.
+  // The client's retry policy, and "busy" (exception 6) asked again for kBusyRetryForS. Every
+  // write hilt makes is absolute (targets, mode, a command code, the next heartbeat value), so a
+  // write executed whose reply was lost is safe to repeat.
   template <class Op>
   void transact(const std::string& what, int address, Op op) {
-    int errnum = 0;
-    const int attempts = options_.retries + 1;
     const auto busy_until =
         std::chrono::steady_clock::now() + std::chrono::duration<double>(kBusyRetryForS);
-    bool busy = false;
-    for (int attempt = 1; attempt <= attempts; ++attempt) {
-      if (attempt > 1 && !busy) recover();
-      busy = false;
-      if (!connected_ && !try_connect(errnum)) continue;
-      if (op(ctx_.get()) != -1) return;
-      errnum = errno;
-      busy = modbus_exception_code(errnum) == MODBUS_EXCEPTION_SLAVE_OR_SERVER_BUSY;
-      if (busy && std::chrono::steady_clock::now() < busy_until) {
+    while (true) {
+      try {
+        client_.transact(what, address, op);
+        return;
+      } catch (const ModbusError& e) {
+        if (e.exception_code() != MODBUS_EXCEPTION_SLAVE_OR_SERVER_BUSY ||
+            std::chrono::steady_clock::now() >= busy_until)
+          throw;
         spdlog::debug("turntable: {} (register {}): busy, asking again", what, address);
         std::this_thread::sleep_for(std::chrono::duration<double>(kBusyRetryEveryS));
-        --attempt;  // busy is not a link failure
-        continue;
       }
-      if (const int code = modbus_exception_code(errnum))
-        throw ModbusError(
-            fmt::format("{} (register {}): {}", what, address, modbus_error_text(errnum)), address,
-            errnum, code);
-      spdlog::debug("turntable: {} (register {}) attempt {}/{} failed: {}", what, address, attempt,
-                    attempts, modbus_error_text(errnum));
     }
-    recover();
-    throw ModbusError(
-        fmt::format("{} (register {}): {} (after {} attempt{}, response timeout {} ms, {})", what,
-                    address, modbus_error_text(errnum), attempts, attempts == 1 ? "" : "s",
-                    std::lround(options_.response_timeout_s * 1000), description_),
-        address, errnum, 0);
   }
 
   void read_registers(const std::string& what, int address, int count, std::uint16_t* dest) {
@@ -480,8 +383,7 @@ class ModbusTurntable::Impl {
   asio::executor_work_guard<asio::io_context::executor_type> work_;
   asio::steady_timer heartbeat_timer_;
   std::thread thread_;
-  ModbusContext ctx_;
-  bool connected_ = false;
+  modbus::Client client_;
   std::uint16_t heartbeat_value_ = 0;
   bool heartbeat_running_ = false;
   bool heartbeat_failing_ = false;

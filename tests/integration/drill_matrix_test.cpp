@@ -32,6 +32,8 @@ struct Drill {
   std::string cause;  // what the reason must say
 };
 
+void PrintTo(const Drill& d, std::ostream* os) { *os << d.name; }
+
 std::string at(double rig_s) { return std::to_string(rig_s); }
 
 const std::vector<Drill>& drills() {
