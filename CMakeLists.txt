@@ -32,6 +32,7 @@ find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus>=3.1.6)
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq>=15)
 
 # Software identity recorded with every run.
 execute_process(COMMAND git rev-parse --short=12 HEAD

@@ -14,10 +14,12 @@ function(hilt_library name)
   hilt_warnings(hilt_${name})
 endfunction()
 
-# hilt_test(NAME SOURCES ... LIBS ...): one gtest executable, discovered by CTest.
+# hilt_test(NAME SOURCES ... LIBS ... [LABELS ...] [TIMEOUT S] [ONE_PROCESS]): one gtest
+# executable, each test discovered by CTest; ONE_PROCESS registers the executable as one CTest
+# test instead (for tests that share an expensive fixture, e.g. a PostgreSQL server).
 # Tests get HILT_SAMPLES_DIR and HILT_SOURCE_DIR as compile definitions.
 function(hilt_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "ONE_PROCESS" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -28,8 +30,13 @@ function(hilt_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+  if(ARG_ONE_PROCESS)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+      PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+  endif()
 endfunction()
 
 # hilt_bench(NAME SOURCES ... LIBS ...): a Google Benchmark program.

@@ -9,9 +9,16 @@ hilt_library(db SOURCES
   results_store_writes.cpp
   results_store_queries.cpp
   results_store_recovery.cpp
+  results_store_outbox.cpp
+  results_store_trend.cpp
+  trend.cpp
+  trend_formats.cpp
   database_check.cpp
   utc_time.cpp
+  uuid.cpp
   formats.cpp
+  json_records.cpp
 )
 # SQLite is used only inside db/ (design rule), but sqlite.hpp is included by the tests.
 target_link_libraries(hilt_db PUBLIC hilt::core SQLite::SQLite3 PRIVATE nlohmann_json::nlohmann_json)
+add_subdirectory(fleet)

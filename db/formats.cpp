@@ -5,54 +5,13 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "db/json_records.hpp"
 #include "db/results_store.hpp"
 
 namespace hilt::db {
 namespace {
 
 using nlohmann::json;
-
-json optional_number(const std::optional<double>& value) {
-  if (!value || std::isnan(*value)) return nullptr;
-  return *value;
-}
-
-json number_or_null(double value) {
-  if (std::isnan(value)) return nullptr;
-  return value;
-}
-
-json to_json(const RunSummary& r) {
-  return json{
-      {"id", r.id},
-      {"start_utc", r.start_utc},
-      {"end_utc", r.end_utc.empty() ? json(nullptr) : json(r.end_utc)},
-      {"unit", r.unit_serial},
-      {"unit_model", r.unit_model},
-      {"station", r.station_name},
-      {"procedure", r.procedure_name},
-      {"procedure_version", r.procedure_version},
-      {"operator", r.operator_name},
-      {"status", to_string(r.status)},
-      {"reason", r.reason},
-      {"verdicts", {{"pass", r.pass_count}, {"fail", r.fail_count}, {"none", r.none_count}}}};
-}
-
-json to_json(const Measurement& m) {
-  return json{{"name", m.name},
-              {"value", number_or_null(m.value)},
-              {"unit", m.unit},
-              {"low", optional_number(m.low)},
-              {"high", optional_number(m.high)},
-              {"expected", m.expected ? json(*m.expected) : json(nullptr)},
-              {"std_error", optional_number(m.std_error)},
-              {"verdict", to_string(m.verdict)}};
-}
-
-// Strict UTF-8 would throw on invalid bytes: replace them instead (the database keeps the bytes).
-std::string dump(const json& j, int indent) {
-  return j.dump(indent, ' ', false, json::error_handler_t::replace);
-}
 
 std::string limits_text(const Measurement& m) {
   std::string text;
@@ -76,6 +35,38 @@ std::string pad(std::string text, std::size_t width) {
 }
 
 }  // namespace
+
+void write_sync_status_text(std::ostream& out, const FleetSyncStatus& s) {
+  out << "station " << s.station_uuid << '\n';
+  out << "  pending       " << s.pending << (s.pending == 1 ? " run" : " runs");
+  if (s.pending > 0) out << " (oldest started " << s.oldest_pending_utc << ")";
+  out << "\n  server        " << (s.target.empty() ? "(no sync tried yet)" : s.target);
+  out << "\n  last success  "
+      << (s.last_success_utc.empty() ? std::string("never") : s.last_success_utc);
+  if (s.last_attempt_ok()) out << " (" << s.last_uploaded << " runs uploaded)";
+  out << "\n  last error    ";
+  if (s.last_error.empty()) {
+    out << "none";
+  } else {
+    out << s.last_error_utc << ": " << escape_control(s.last_error);
+    if (s.last_attempt_ok()) out << " (since resolved)";
+  }
+  out << '\n';
+}
+
+std::string sync_status_json(const FleetSyncStatus& s) {
+  return dump_json(json{{"station_uuid", s.station_uuid},
+                        {"pending", s.pending},
+                        {"oldest_pending_utc", time_or_null(s.oldest_pending_utc)},
+                        {"target", s.target},
+                        {"ok", s.last_attempt_ok()},
+                        {"last_attempt_utc", time_or_null(s.last_attempt_utc)},
+                        {"last_success_utc", time_or_null(s.last_success_utc)},
+                        {"last_uploaded", s.last_uploaded},
+                        {"last_error", s.last_error},
+                        {"last_error_utc", time_or_null(s.last_error_utc)}},
+                   -1);
+}
 
 std::vector<std::string> describe_open(const ResultsStore& store) {
   const OpenReport& report = store.open_report();
@@ -151,10 +142,9 @@ namespace {
 constexpr std::size_t kUnitWidth = 16;
 constexpr std::size_t kProcedureWidth = 24;
 
-void write_history_header(std::ostream& out) {
-  out << pad("RUN", 7) << pad("START (UTC)", 26) << pad("UNIT", kUnitWidth + 2)
-      << pad("PROCEDURE", kProcedureWidth + 2) << pad("STATUS", 12) << "PASS FAIL INFO\n";
-}
+constexpr std::size_t kStationWidth = 14;
+
+void write_history_header(std::ostream& out) { out << history_header(false); }
 
 void append_int(std::string& line, long long value, std::size_t width) {
   char digits[24];
@@ -172,9 +162,18 @@ void append_field(std::string& line, std::string_view text, std::size_t width) {
   pad_to(line, append_escaped(line, text), width);
 }
 
+}  // namespace
+
+std::string history_header(bool with_station) {
+  return (with_station ? pad("STATION", kStationWidth + 2) : std::string()) + pad("RUN", 7) +
+         pad("START (UTC)", 26) + pad("UNIT", kUnitWidth + 2) +
+         pad("PROCEDURE", kProcedureWidth + 2) + pad("STATUS", 12) + "PASS FAIL INFO\n";
+}
+
 // One line per run, appended to a buffer that the caller writes out in large pieces (100 000 runs:
 // a string per field and a stream write per line were half of `hilt history`'s time).
-void append_history_line(std::string& out, const RunSummary& r) {
+void append_history_line(std::string& out, const RunSummary& r, bool with_station) {
+  if (with_station) append_field(out, r.station_name, kStationWidth + 2);
   const std::size_t start = out.size();
   append_int(out, r.id, 0);
   pad_to(out, out.size() - start, 7);
@@ -193,8 +192,6 @@ void append_history_line(std::string& out, const RunSummary& r) {
   out += '\n';
 }
 
-}  // namespace
-
 void write_history_text(std::ostream& out, const std::vector<RunSummary>& runs) {
   if (runs.empty()) {
     out << "no runs\n";
@@ -202,14 +199,14 @@ void write_history_text(std::ostream& out, const std::vector<RunSummary>& runs) 
   }
   write_history_header(out);
   std::string text;
-  for (const RunSummary& r : runs) append_history_line(text, r);
+  for (const RunSummary& r : runs) append_history_line(text, r, false);
   out << text;
 }
 
 void write_history_json(std::ostream& out, const std::vector<RunSummary>& runs) {
   json list = json::array();
   for (const RunSummary& r : runs) list.push_back(to_json(r));
-  out << dump(list, 2) << '\n';
+  out << dump_json(list, 2) << '\n';
 }
 
 std::size_t write_history(std::ostream& out, bool as_json, const ResultsStore& store,
@@ -218,7 +215,7 @@ std::size_t write_history(std::ostream& out, bool as_json, const ResultsStore& s
   if (as_json) {
     out << "[";
     store.for_each_run(filter, [&](const RunSummary& r) {
-      out << (rows++ == 0 ? "\n" : ",\n") << dump(to_json(r), -1);
+      out << (rows++ == 0 ? "\n" : ",\n") << dump_json(to_json(r), -1);
     });
     out << (rows == 0 ? "]\n" : "\n]\n");
     return rows;
@@ -228,7 +225,7 @@ std::size_t write_history(std::ostream& out, bool as_json, const ResultsStore& s
   text.reserve(kFlushBytes + 4096);
   store.for_each_run(filter, [&](const RunSummary& r) {
     if (rows++ == 0) write_history_header(out);
-    append_history_line(text, r);
+    append_history_line(text, r, false);
     if (text.size() >= kFlushBytes) {
       out.write(text.data(), static_cast<std::streamsize>(text.size()));
       text.clear();
@@ -251,8 +248,13 @@ void write_run_text(std::ostream& out, const RunRecord& run) {
       << "\n  operator   " << escape_control(s.operator_name) << "\n  software   "
       << escape_control(run.software_version) << " (" << escape_control(run.git_hash) << ")  host "
       << escape_control(run.host) << " pid " << run.pid << "\n  time       " << s.start_utc
-      << " .. " << (s.end_utc.empty() ? "(running)" : s.end_utc) << "\n  verdicts   pass "
-      << s.pass_count << ", fail " << s.fail_count << ", info " << s.none_count << '\n';
+      << " .. " << (s.end_utc.empty() ? "(running)" : s.end_utc) << "\n  uuid       " << run.uuid
+      << "  fleet: "
+      << (!run.fleet_synced_utc.empty()    ? "acknowledged " + run.fleet_synced_utc
+          : s.status == RunStatus::running ? std::string("not yet (running)")
+                                           : std::string("pending"))
+      << "\n  verdicts   pass " << s.pass_count << ", fail " << s.fail_count << ", info "
+      << s.none_count << '\n';
   for (const StepRecord& step : run.steps) {
     out << "\nstep " << step.index << " " << escape_control(step.name) << ": "
         << to_string(step.status) << "  " << step.start_utc << " .. "
@@ -287,6 +289,8 @@ void write_run_json(std::ostream& out, const RunRecord& run) {
   j["station_description"] = run.station_description;
   j["station_config_sha256"] = run.station_config_sha256;
   j["procedure_sha256"] = run.procedure_sha256;
+  j["uuid"] = run.uuid;
+  j["fleet_synced_utc"] = run.fleet_synced_utc.empty() ? json(nullptr) : json(run.fleet_synced_utc);
   json steps = json::array();
   for (const StepRecord& step : run.steps) {
     json measurements = json::array();
@@ -317,7 +321,7 @@ void write_run_json(std::ostream& out, const RunRecord& run) {
                          {"recorded_utc", a.recorded_utc}});
   }
   j["artifacts"] = std::move(artifacts);
-  out << dump(j, 2) << '\n';
+  out << dump_json(j, 2) << '\n';
 }
 
 std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsStore& store,
@@ -358,7 +362,7 @@ std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsSt
     j["run_status"] = to_string(r.run_status);
     j["step_index"] = r.step_index;
     j["step"] = r.step_name;
-    out << (rows == 0 ? "\n" : ",\n") << dump(j, -1);
+    out << (rows == 0 ? "\n" : ",\n") << dump_json(j, -1);
     ++rows;
   });
   out << (rows == 0 ? "]\n" : "\n]\n");

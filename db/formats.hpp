@@ -19,6 +19,10 @@ void write_history_json(std::ostream& out, const std::vector<RunSummary>& runs);
 // `hilt history`: streams the runs (text lines or a JSON array); returns how many.
 std::size_t write_history(std::ostream& out, bool as_json, const ResultsStore& store,
                           const HistoryFilter& filter);
+// The listing's header line and one run's line appended to `out`; with_station adds a STATION
+// column first (`hilt history --fleet`).
+std::string history_header(bool with_station);
+void append_history_line(std::string& out, const RunSummary& run, bool with_station);
 void write_run_text(std::ostream& out, const RunRecord& run);
 void write_run_json(std::ostream& out, const RunRecord& run);
 
@@ -26,6 +30,11 @@ enum class ExportFormat { csv, json };
 // Streams the export table; returns the number of rows written.
 std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsStore& store,
                          const ExportFilter& filter);
+
+// `hilt sync --status`: the outbox and the outcome of the last attempts. The JSON object (one
+// line) is also what the operator panel shows: pending, last_success_utc, last_error, ...
+void write_sync_status_text(std::ostream& out, const FleetSyncStatus& status);
+std::string sync_status_json(const FleetSyncStatus& status);
 
 // What an open did that the user should hear about (migration and its backup, runs marked
 // interrupted), one message per line; empty when nothing happened. For stderr.

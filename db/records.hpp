@@ -145,6 +145,8 @@ struct ArtifactRecord {
 // Everything `hilt show` prints: the summary, the traceability block, steps and artifacts.
 struct RunRecord {
   RunSummary summary{};
+  std::string uuid{};              // the run's UUID (version 7), its name on the fleet server
+  std::string fleet_synced_utc{};  // when the fleet server acknowledged it; empty: not (yet)
   std::string software_version{};
   std::string git_hash{};
   std::string host{};
@@ -180,6 +182,24 @@ struct ExportRow {
 
 struct ExportFilter {
   std::optional<std::string> since_utc{};
+};
+
+// ---- Fleet replication: the outbox of runs for the central server ----
+
+// What the station's database knows of its replication (`hilt sync --status`, the panel).
+struct FleetSyncStatus {
+  std::string station_uuid{};
+  std::size_t pending = 0;           // runs that ended and are not acknowledged by the server
+  std::string oldest_pending_utc{};  // start of the oldest of them; empty when none
+  std::string target{};              // the server of the last attempt, without any password
+  std::string last_attempt_utc{};    // empty: never tried
+  std::string last_success_utc{};    // empty: never succeeded
+  std::string last_error{};          // of the last failed attempt (kept after a later success)
+  std::string last_error_utc{};
+  std::int64_t last_uploaded = 0;  // runs the last attempt sent (and the server acknowledged)
+  bool last_attempt_ok() const {
+    return !last_attempt_utc.empty() && last_attempt_utc == last_success_utc;
+  }
 };
 
 }  // namespace hilt::db

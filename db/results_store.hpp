@@ -21,6 +21,7 @@
 
 #include "core/error.hpp"
 #include "db/records.hpp"
+#include "db/trend.hpp"
 #include "db/utc_time.hpp"  // utc_now, normalize_utc
 
 namespace hilt::db {
@@ -113,8 +114,28 @@ class ResultsStore {
   void export_rows(const ExportFilter& filter,
                    const std::function<void(const ExportRow&)>& sink) const;
 
+  // One measurement's values (NaN left out) over the runs in time order, for `hilt trend`.
+  std::vector<TrendPoint> trend_points(const TrendFilter& filter) const;
+  // Every measurement name in the database, sorted (to name them when a trend finds none).
+  std::vector<std::string> measurement_names() const;
+
   // Marks runs of dead writers interrupted (also done at open); returns the runs it marked.
   std::vector<RunId> recover_interrupted_runs();
+
+  // ---- Fleet replication (the uploader is hilt::fleet; see docs/fleet.md) ----
+  // This database's station UUID (made when the file was created or migrated to version 4).
+  std::string station_uuid() const;
+  // Up to `limit` runs that have ended and that the fleet server has not acknowledged, in id
+  // order, after run `after`. Running runs are never in it.
+  std::vector<RunId> outbox(std::size_t limit, RunId after = 0) const;
+  // The procedure a run ran with, text included.
+  Procedure procedure_of(RunId run) const;
+  // Records the server's acknowledgement of these runs (one transaction).
+  void acknowledge_synced(const std::vector<RunId>& runs, std::string_view acknowledged_utc = {});
+  // Records the outcome of a sync attempt: an empty error is a success. `target` names the
+  // server without a password; `uploaded` counts the runs the server acknowledged in it.
+  void record_sync_attempt(std::string_view target, std::string_view error, std::int64_t uploaded);
+  FleetSyncStatus fleet_sync_status() const;
 
  private:
   struct Impl;

@@ -158,7 +158,7 @@ class HistoryReader {
 void read_run_header(StatementCache& cached, RunId run, RunRecord& record) {
   const std::string sql = "SELECT " + std::string(kSummaryColumns) +
                           ", r.software_version, r.git_hash, r.host, r.pid, s.description, "
-                          "s.config_sha256, p.sha256 " +
+                          "s.config_sha256, p.sha256, r.uuid, r.fleet_synced_utc " +
                           std::string(kSummaryFrom) + " WHERE r.id = ?";
   Lease q(cached(sql));
   q->bind(1, run);
@@ -174,6 +174,8 @@ void read_run_header(StatementCache& cached, RunId run, RunRecord& record) {
   record.station_description = q->get_text(18);
   record.station_config_sha256 = q->get_text(19);
   record.procedure_sha256 = q->get_text(20);
+  record.uuid = q->get_text(21);
+  record.fleet_synced_utc = q->get_text(22);
 }
 
 // The run's steps in order; returns each step's position in `steps` by id.

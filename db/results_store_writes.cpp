@@ -2,6 +2,7 @@
 #include "db/results_store.hpp"
 #include "db/results_store_impl.hpp"
 #include "db/utc_time.hpp"
+#include "db/uuid.hpp"
 
 namespace hilt::db {
 namespace {
@@ -48,13 +49,13 @@ ProcedureId ResultsStore::upsert_procedure(const Procedure& procedure) {
 RunId ResultsStore::begin_run(const RunStart& start) {
   Lease q(impl_->cached(
       "INSERT INTO runs (unit_id, station_id, procedure_id, operator, software_version, git_hash, "
-      "host, pid, writer_token, start_utc, status) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'running')"));
+      "host, pid, writer_token, start_utc, uuid, status) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'running')"));
   const ProcessIdentity& self = impl_->self;
   q->bind(1, start.unit).bind(2, start.station).bind(3, start.procedure);
   q->bind(4, start.operator_name).bind(5, start.software_version).bind(6, start.git_hash);
   q->bind(7, self.host).bind(8, self.pid).bind(9, self.start_token);
-  q->bind(10, or_now(start.start_utc));
+  q->bind(10, or_now(start.start_utc)).bind(11, uuid_v7());
   q->run();
   return impl_->db.last_insert_rowid();
 }

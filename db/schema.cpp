@@ -180,7 +180,59 @@ CREATE TRIGGER measurements_count_update AFTER UPDATE OF run_id, verdict ON meas
 END;
 )sql";
 
-constexpr std::array<std::string_view, 3> kMigrations = {kSchemaV1, kSchemaV2, kSchemaV3};
+// Version 4, on top of version 3 (issue 15, fleet results in a central PostgreSQL):
+//  - runs.uuid: a version-7 UUID (Unix milliseconds, then random bits) that names the run on
+//    every server. New runs get it from hilt at begin_run; runs already in the file get one here,
+//    from their start time and SQLite's randomblob(), so they sort with the others;
+//  - station_identity: this database's station UUID (one row), made here;
+//  - runs.fleet_synced_utc: when the central server acknowledged the run (NULL: not yet). The
+//    outbox is every run that is not running and not acknowledged (runs_fleet_pending); an
+//    artifact added to or completed in an acknowledged run (a report written later) puts the run
+//    back in the outbox, and the upload adds what the server does not have yet;
+//  - fleet_sync: the outcome of the last sync (for `hilt sync --status` and the panel).
+constexpr std::string_view kSchemaV4 = R"sql(
+ALTER TABLE runs ADD COLUMN uuid TEXT NOT NULL DEFAULT '';
+ALTER TABLE runs ADD COLUMN fleet_synced_utc TEXT;
+UPDATE runs SET uuid =
+     substr(printf('%012x', CAST((julianday(start_utc) - 2440587.5) * 86400000.0 + 0.5 AS INTEGER)), 1, 8)
+  || '-' || substr(printf('%012x', CAST((julianday(start_utc) - 2440587.5) * 86400000.0 + 0.5 AS INTEGER)), 9, 4)
+  || '-7' || substr(lower(hex(randomblob(2))), 1, 3)
+  || '-' || substr('89ab', 1 + abs(random() % 4), 1) || substr(lower(hex(randomblob(2))), 1, 3)
+  || '-' || lower(hex(randomblob(6)));
+CREATE UNIQUE INDEX runs_uuid ON runs(uuid);
+CREATE INDEX runs_fleet_pending ON runs(id) WHERE fleet_synced_utc IS NULL AND status <> 'running';
+CREATE TABLE station_identity (
+  id          INTEGER PRIMARY KEY CHECK (id = 1),
+  uuid        TEXT NOT NULL,
+  created_utc TEXT NOT NULL
+);
+INSERT INTO station_identity (id, uuid, created_utc) VALUES (1,
+     substr(printf('%012x', CAST((julianday('now') - 2440587.5) * 86400000.0 AS INTEGER)), 1, 8)
+  || '-' || substr(printf('%012x', CAST((julianday('now') - 2440587.5) * 86400000.0 AS INTEGER)), 9, 4)
+  || '-7' || substr(lower(hex(randomblob(2))), 1, 3)
+  || '-' || substr('89ab', 1 + abs(random() % 4), 1) || substr(lower(hex(randomblob(2))), 1, 3)
+  || '-' || lower(hex(randomblob(6))),
+  strftime('%Y-%m-%dT%H:%M:%fZ', 'now'));
+CREATE TABLE fleet_sync (
+  id               INTEGER PRIMARY KEY CHECK (id = 1),
+  target           TEXT NOT NULL DEFAULT '',
+  last_attempt_utc TEXT,
+  last_success_utc TEXT,
+  last_error       TEXT NOT NULL DEFAULT '',
+  last_error_utc   TEXT,
+  last_uploaded    INTEGER NOT NULL DEFAULT 0
+);
+INSERT INTO fleet_sync (id) VALUES (1);
+CREATE TRIGGER artifacts_insert_resync AFTER INSERT ON artifacts BEGIN
+  UPDATE runs SET fleet_synced_utc = NULL WHERE id = NEW.run_id AND fleet_synced_utc IS NOT NULL;
+END;
+CREATE TRIGGER artifacts_update_resync AFTER UPDATE ON artifacts BEGIN
+  UPDATE runs SET fleet_synced_utc = NULL WHERE id = NEW.run_id AND fleet_synced_utc IS NOT NULL;
+END;
+)sql";
+
+constexpr std::array<std::string_view, 4> kMigrations = {kSchemaV1, kSchemaV2, kSchemaV3,
+                                                         kSchemaV4};
 
 std::filesystem::path free_backup_path(const std::filesystem::path& db_path, int version) {
   const std::string base = db_path.string() + ".v" + std::to_string(version);

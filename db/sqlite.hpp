@@ -72,6 +72,7 @@ class Statement {
   void reset() noexcept;
 
   // Columns are 0-based, as in SQLite.
+  int column_count() const noexcept { return sqlite3_column_count(stmt_.get()); }
   bool is_null(int column) const noexcept;
   std::int64_t get_int64(int column) const noexcept;
   int get_int(int column) const noexcept { return static_cast<int>(get_int64(column)); }

@@ -12,6 +12,8 @@ add_executable(hilt
   cmd_run.cpp
   cmd_show.cpp
   cmd_sim.cpp
+  cmd_sync.cpp
+  cmd_trend.cpp
   cmd_turntable.cpp
 )
 target_link_libraries(hilt PRIVATE
@@ -22,6 +24,7 @@ target_link_libraries(hilt PRIVATE
   hilt::turntable_sim
   hilt::estimation
   hilt::db
+  hilt::fleet
   hilt::station
   hilt::report
   hilt::run

@@ -1,9 +1,12 @@
-// hilt history: one line per run, newest first, from the results database.
+// hilt history [--fleet]: one line per run, newest first, from the results database or the
+// fleet's central server.
 #include <spdlog/spdlog.h>
 
 #include <iostream>
 #include <memory>
 
+#include "db/fleet/central_schema.hpp"
+#include "db/fleet/fleet_formats.hpp"
 #include "db/formats.hpp"
 #include "db/results_store.hpp"
 #include "harness/cli/command.hpp"
@@ -18,7 +21,23 @@ struct HistoryOptions {
   std::optional<std::string> since;
   std::size_t limit = 0;
   bool json = false;
+  bool fleet = false;
+  std::optional<std::string> fleet_url;
+  std::optional<std::string> station;
 };
+
+int fleet_history(const HistoryOptions& o) {
+  fleet::FleetHistoryFilter filter;
+  filter.station = o.station;
+  filter.unit_serial = o.unit;
+  if (o.status) filter.status = db::parse_run_status(*o.status);
+  if (o.since) filter.since_utc = db::normalize_utc(*o.since);
+  filter.limit = o.limit;
+  fleet::pg::Connection connection(fleet::require_fleet_target(o.fleet_url));
+  fleet::ensure_central_schema(connection, fleet::SchemaUse::read);
+  fleet::write_fleet_history(std::cout, o.json, fleet::fleet_history(connection, filter));
+  return kExitOk;
+}
 
 Action setup(CLI::App& sub) {
   auto options = std::make_shared<HistoryOptions>();
@@ -30,7 +49,15 @@ Action setup(CLI::App& sub) {
   sub.add_option("--since", options->since, "only runs started at or after this UTC date/time");
   sub.add_option("--limit", options->limit, "at most N runs (0: all)");
   sub.add_flag("--json", options->json, "JSON array for scripts");
+  CLI::Option* fleet = sub.add_flag(
+      "--fleet", options->fleet,
+      "every station's runs from the central server (newest first on the server's time scale)");
+  sub.add_option("--fleet-url", options->fleet_url, "the central server (default $HILT_FLEET_URL)")
+      ->needs(fleet);
+  sub.add_option("--station", options->station, "only runs of this station (name or UUID)")
+      ->needs(fleet);
   return [options]() {
+    if (options->fleet) return fleet_history(*options);
     db::HistoryFilter filter;
     filter.unit_serial = options->unit;
     if (options->status) filter.status = db::parse_run_status(*options->status);

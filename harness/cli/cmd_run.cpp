@@ -32,6 +32,10 @@ Action setup(CLI::App& sub) {
   sub.add_option("--operator", *operator_name,
                  "operator name recorded with the run (default $USER)");
   sub.add_option("--db", *db, "results database (default $HILT_DB, else ./hilt.db)");
+  auto fleet_url = std::make_shared<std::string>();
+  sub.add_option("--fleet-url", *fleet_url,
+                 "upload to this central PostgreSQL after the run (default $HILT_FLEET_URL, else "
+                 "the station file's fleet url)");
   sub.add_flag("--yes,--non-interactive", *yes,
                "do not ask the procedure's operator prompts (skipped; also when stdin is not a "
                "terminal)");
@@ -66,6 +70,7 @@ Action setup(CLI::App& sub) {
     if (!unit->empty()) r.unit_serial = *unit;
     if (!operator_name->empty()) r.operator_name = *operator_name;
     if (!db->empty()) r.db_path = *db;
+    if (!fleet_url->empty()) r.fleet_url = *fleet_url;
     if (!harmonic->empty()) {
       r.sim.harmonic_deg = (*harmonic)[0];
       if (harmonic->size() > 1) r.sim.harmonic_phase_deg = (*harmonic)[1];

@@ -6,5 +6,6 @@ hilt_library(report SOURCES
   report_plots.cpp
   report_estimation.cpp
   report.cpp
+  trend_chart.cpp
 )
 target_link_libraries(hilt_report PUBLIC hilt::core hilt::rins_io hilt::db hilt::estimation)

@@ -3,10 +3,11 @@
 hilt_library(run SOURCES
   analysis.cpp
   db_recorder.cpp
+  fleet_after_run.cpp
   hardware_rig.cpp
   progress_display.cpp
   run_job.cpp
   sim_rig.cpp
 )
-target_link_libraries(hilt_run PUBLIC hilt::procedures hilt::db hilt::sim hilt::turntable
+target_link_libraries(hilt_run PUBLIC hilt::procedures hilt::db hilt::fleet hilt::sim hilt::turntable
                       hilt::turntable_sim hilt::estimation hilt::rins_io hilt::station)

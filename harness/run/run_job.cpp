@@ -13,6 +13,7 @@
 #include "core/version.hpp"
 #include "harness/run/analysis.hpp"
 #include "harness/run/db_recorder.hpp"
+#include "harness/run/fleet_after_run.hpp"
 #include "harness/run/hardware_rig.hpp"
 #include "harness/run/progress_display.hpp"
 #include "harness/station/station.hpp"
@@ -213,6 +214,12 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
     out << kind << ": " << path.string() << '\n';
   if (outcome.report) out << "report: " << outcome.report->string() << '\n';
   out << "database: " << store.path().string() << " (hilt show " << outcome.run << ")\n";
+  out.flush();
+
+  // 7. The fleet, once everything is recorded and printed: the run never waits for the network.
+  sync_after_run(store,
+                 fleet::resolve_fleet_target(request.fleet_url, station.fleet_url, station.source),
+                 outcome.run, std::cerr);
   return outcome;
 }
 

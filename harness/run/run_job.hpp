@@ -28,6 +28,8 @@ struct RunRequest {
   std::string unit_model = "reference dual-axis RINS (ICD RINS-SER-1)";
   std::optional<std::string> operator_name;  // none: $USER
   std::optional<std::string> db_path;        // none: $HILT_DB, else ./hilt.db
+  // The fleet server to upload to after the run; none: $HILT_FLEET_URL, else the station file's.
+  std::optional<std::string> fleet_url;
   SimOptions sim;
   bool interactive = false;        // ask the procedure's prompts on the terminal
   bool terminal_progress = false;  // a live progress line (stderr is a terminal)

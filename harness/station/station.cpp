@@ -137,6 +137,34 @@ void read_station_id(YamlReader& r, const YAML::Node& root, std::string& id) {
               fmt::format("station must be letters, digits, '_', '.' or '-', not '{}'", id));
 }
 
+// fleet: {url: postgresql://USER@HOST:PORT/DB}: a PostgreSQL URL without a password.
+std::string read_fleet(YamlReader& r, const YAML::Node& node) {
+  std::string url;
+  r.mapping(node, "fleet", {"url"});
+  if (!r.read(node, "url", "fleet", url, Need::kRequired)) return url;
+  const YAML::Node at = node["url"];
+  const std::string_view scheme = url.starts_with("postgresql://") ? "postgresql://"
+                                  : url.starts_with("postgres://") ? "postgres://"
+                                                                   : "";
+  if (scheme.empty()) {
+    r.problem(at, "fleet.url must be a PostgreSQL URL, postgresql://USER@HOST:PORT/DATABASE");
+    return url;
+  }
+  const std::string_view rest = std::string_view(url).substr(scheme.size());
+  const std::size_t at_sign = rest.find('@');
+  const std::size_t host_end = rest.find_first_of("/?");
+  const bool user_password = at_sign != std::string_view::npos &&
+                             (host_end == std::string_view::npos || at_sign < host_end) &&
+                             rest.substr(0, at_sign).find(':') != std::string_view::npos;
+  if (user_password || url.find("password=") != std::string::npos) {
+    // The message must not repeat the URL: it holds the password.
+    r.problem(at,
+              "fleet.url must not carry a password (the station file's text and sha256 are "
+              "recorded with every run): put it in ~/.pgpass (or PGPASSFILE) or PGPASSWORD");
+  }
+  return url;
+}
+
 }  // namespace
 
 const char* to_string(TurntableKind kind) noexcept {
@@ -153,7 +181,7 @@ Station parse_station(std::string_view text, std::string_view source_name) {
   r.throw_if_problems();  // nothing more to check without a mapping
 
   Station s;
-  r.mapping(*root, "", {"station", "description", "turntable", "unit", "site", "limits"});
+  r.mapping(*root, "", {"station", "description", "turntable", "unit", "site", "limits", "fleet"});
   read_station_id(r, *root, s.id);
   r.read(*root, "description", "", s.description);
   if (const YAML::Node node = r.field(*root, "turntable", "", Need::kRequired))
@@ -164,6 +192,8 @@ Station parse_station(std::string_view text, std::string_view source_name) {
     s.site = read_site(r, node);
   if (const YAML::Node node = r.field(*root, "limits", "", Need::kRequired))
     s.limits = read_limits(r, node);
+  if (const YAML::Node node = r.field(*root, "fleet", "", Need::kOptional))
+    s.fleet_url = read_fleet(r, node);
   r.throw_if_problems();
 
   s.turntable.modbus.limits = s.limits;

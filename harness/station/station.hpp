@@ -40,6 +40,10 @@ struct Station {
   std::string unit_link = "sim";
   Site site;
   turntable::StationLimits limits;
+  // The fleet's central PostgreSQL (postgresql://USER@HOST:PORT/DB), empty: none. Never with a
+  // password (it would be in the file's text and hash): libpq takes it from ~/.pgpass or
+  // PGPASSWORD.
+  std::string fleet_url;
   // Traceability: where it came from ("<built-in>" for the default), its exact text and sha256.
   std::string source;
   std::string text;

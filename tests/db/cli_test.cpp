@@ -115,7 +115,7 @@ TEST_F(Cli, ExportNeedsAFormatAndWritesCsv) {
 TEST_F(Cli, DbCheckMigrateAndPath) {
   const Result ok = hilt("db check " + db_arg());
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
-  EXPECT_THAT(ok.out, HasSubstr(": ok (schema version 3)"));
+  EXPECT_THAT(ok.out, HasSubstr(": ok (schema version 4)"));
 
   const auto garbage = dir_.file("garbage.db");
   std::ofstream(garbage, std::ios::binary) << std::string(5000, '\x17');
@@ -135,7 +135,7 @@ TEST_F(Cli, DbCheckMigrateAndPath) {
   }
   const Result migrate = hilt("db migrate --db '" + old.string() + "'");
   EXPECT_EQ(migrate.exit_code, 0) << migrate.err;
-  EXPECT_THAT(migrate.out, HasSubstr("migrated from schema version 1 to 3"));
+  EXPECT_THAT(migrate.out, HasSubstr("migrated from schema version 1 to 4"));
   EXPECT_TRUE(std::filesystem::exists(old.string() + ".v1.bak"));
   EXPECT_THAT(hilt("db migrate --db '" + old.string() + "'").out, HasSubstr("already at"));
 

@@ -9,6 +9,7 @@
 
 #include "core/sha256.hpp"
 #include "db/results_store.hpp"
+#include "db/uuid.hpp"
 #include "tests/db/temp_dir.hpp"
 
 namespace hilt::db {
@@ -61,8 +62,8 @@ TEST(Schema, NewFileGetsEveryTableAndColumnOfTheCurrentVersion) {
     EXPECT_FALSE(store.open_report().backup.has_value());  // nothing to back up
   }
   sqlite::Database db(path, SQLITE_OPEN_READWRITE);
-  EXPECT_EQ(read_user_version(db), 3);
-  EXPECT_EQ(schema_version(), 3);
+  EXPECT_EQ(read_user_version(db), 4);
+  EXPECT_EQ(schema_version(), 4);
   sqlite::Statement mode(db, "PRAGMA journal_mode");
   mode.step();
   EXPECT_EQ(mode.get_text(0), "wal");  // persistent in the file
@@ -73,19 +74,24 @@ TEST(Schema, NewFileGetsEveryTableAndColumnOfTheCurrentVersion) {
       {"runs",
        {"id", "unit_id", "station_id", "procedure_id", "operator", "software_version", "git_hash",
         "host", "pid", "writer_token", "start_utc", "end_utc", "status", "reason", "pass_count",
-        "fail_count", "none_count"}},
+        "fail_count", "none_count", "uuid", "fleet_synced_utc"}},
       {"steps", {"id", "run_id", "idx", "name", "start_utc", "end_utc", "status", "message"}},
       {"measurements",
        {"id", "run_id", "step_id", "name", "value", "unit", "low_limit", "high_limit", "expected",
         "std_error", "verdict", "recorded_utc"}},
       {"artifacts",
        {"id", "run_id", "kind", "path", "size_bytes", "sha256", "recorded_utc", "complete"}},
+      {"station_identity", {"id", "uuid", "created_utc"}},
+      {"fleet_sync",
+       {"id", "target", "last_attempt_utc", "last_success_utc", "last_error", "last_error_utc",
+        "last_uploaded"}},
   };
   for (const auto& [table, cols] : expected) EXPECT_EQ(columns_of(db, table), cols) << table;
   EXPECT_EQ(scalar(db,
                    "SELECT COUNT(*) FROM sqlite_master WHERE type = 'index' AND name IN "
-                   "('runs_history', 'runs_by_unit', 'measurements_by_run')"),
-            3);
+                   "('runs_history', 'runs_by_unit', 'measurements_by_run', 'runs_uuid', "
+                   "'runs_fleet_pending')"),
+            5);
 }
 
 TEST(Schema, VerdictCountsFollowEveryChangeToMeasurements) {
@@ -175,12 +181,73 @@ TEST(Schema, Version2FileMigratesWithItsCountsKept) {
   options.recover_interrupted = false;
   ResultsStore store = ResultsStore::open(path, options);
   EXPECT_EQ(store.open_report().version_found, 2);
-  EXPECT_EQ(store.open_report().version_now, 3);
+  EXPECT_EQ(store.open_report().version_now, schema_version());
   EXPECT_EQ(store.run(1).summary.pass_count, 1);
   EXPECT_EQ(store.run(1).summary.fail_count, 1);
   EXPECT_EQ(store.run(2).summary.pass_count, 1);
   store.finish_run(2, RunStatus::passed, "");
   EXPECT_EQ(store.run(2).summary.pass_count, 1);
+}
+
+// Version 7 UUID text: its first 48 bits are the Unix milliseconds.
+std::int64_t uuid_ms(const std::string& uuid) {
+  return std::stoll(uuid.substr(0, 8) + uuid.substr(9, 4), nullptr, 16);
+}
+
+TEST(Schema, Version4GivesEveryExistingRunAUuidFromItsStartAndTheStationOne) {
+  for (const int from : {1, 2, 3}) {
+    TempDir dir;
+    const auto path = dir.file("hilt.db");
+    {
+      sqlite::Database db(path, kOpenRw);
+      migrate_to(db, from);
+      db.exec(R"sql(
+        INSERT INTO units (id, serial_number) VALUES (1, 'SN');
+        INSERT INTO stations (id, name) VALUES (1, 'lab');
+        INSERT INTO procedures (id, name, version, sha256, text) VALUES (1, 'p', '1', 'h', 't');
+        INSERT INTO runs (id, unit_id, station_id, procedure_id, start_utc, end_utc, status)
+          VALUES (1, 1, 1, 1, '2026-01-02T03:04:05.678Z', '2026-01-02T04:00:00.000Z', 'passed'),
+                 (2, 1, 1, 1, '2026-01-02T03:04:05.678Z', '2026-01-02T04:00:00.000Z', 'failed'),
+                 (3, 1, 1, 1, '2027-06-30T23:59:59.999Z', NULL, 'running');
+      )sql");
+    }
+    OpenOptions options;
+    options.recover_interrupted = false;
+    ResultsStore store = ResultsStore::open(path, options);
+    EXPECT_EQ(store.open_report().version_found, from);
+    std::set<std::string> uuids;
+    for (const RunId run : {1, 2, 3}) {
+      const std::string uuid = store.run(run).uuid;
+      EXPECT_TRUE(is_uuid(uuid)) << uuid;
+      EXPECT_EQ(uuid[14], '7') << "version 7: " << uuid;
+      EXPECT_NE(std::string("89ab").find(uuid[19]), std::string::npos) << "variant: " << uuid;
+      uuids.insert(uuid);
+    }
+    EXPECT_EQ(uuids.size(), 3u) << "same start, different UUIDs";
+    EXPECT_EQ(uuid_ms(store.run(1).uuid), 1767323045678);  // 2026-01-02T03:04:05.678Z
+    EXPECT_EQ(uuid_ms(store.run(3).uuid), 1814399999999);  // 2027-06-30T23:59:59.999Z
+    EXPECT_TRUE(is_uuid(store.station_uuid()));
+    // Every finished run is in the outbox, the running one is not.
+    EXPECT_EQ(store.outbox(10), (std::vector<RunId>{1, 2}));
+    EXPECT_EQ(store.fleet_sync_status().pending, 2u);
+    EXPECT_EQ(store.fleet_sync_status().last_attempt_utc, "");
+  }
+}
+
+TEST(Schema, NewRunsGetDistinctTimeOrderedUuids) {
+  TempDir dir;
+  ResultsStore store = ResultsStore::open(dir.file("hilt.db"));
+  const std::string station = store.station_uuid();
+  std::string previous;
+  for (int i = 0; i < 20; ++i) {
+    const std::string uuid = store.run(store.begin_run(testing::sample_run_start(store))).uuid;
+    EXPECT_TRUE(is_uuid(uuid));
+    EXPECT_NE(uuid, previous);
+    EXPECT_GE(uuid_ms(uuid), previous.empty() ? 0 : uuid_ms(previous));
+    previous = uuid;
+  }
+  EXPECT_EQ(ResultsStore::open(dir.file("hilt.db")).station_uuid(), station);  // kept
+  EXPECT_NE(station, previous);
 }
 
 TEST(Schema, StatusColumnsRejectUnknownValues) {

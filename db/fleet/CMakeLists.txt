@@ -1,0 +1,12 @@
+# hilt::fleet: replication of the station's finished runs to a central PostgreSQL (libpq), the
+# central schema and its migrations, and the fleet's queries (history, trend). libpq stays here.
+hilt_library(fleet SOURCES
+  fleet_target.cpp
+  pg.cpp
+  central_schema.cpp
+  sync.cpp
+  fleet_queries.cpp
+  fleet_formats.cpp
+)
+target_link_libraries(hilt_fleet PUBLIC hilt::db PkgConfig::LIBPQ
+                      PRIVATE nlohmann_json::nlohmann_json)

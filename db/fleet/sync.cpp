@@ -1,0 +1,330 @@
+#include "db/fleet/sync.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <tuple>
+
+#include "core/version.hpp"
+#include "db/fleet/central_schema.hpp"
+#include "db/json_records.hpp"
+
+namespace hilt::fleet {
+namespace {
+
+using db::number_or_null;
+using db::optional_number;
+using db::time_or_null;
+using nlohmann::json;
+
+// ---- The batch: the runs of one transaction as JSON arrays, one per central table ----
+
+// PostgreSQL text cannot hold NUL; invalid UTF-8 becomes U+FFFD when the batch is serialised.
+// The station's database keeps the original bytes.
+std::string text_of(std::string_view text) {
+  std::string out(text);
+  for (std::size_t at = out.find('\0'); at != std::string::npos; at = out.find('\0', at))
+    out.replace(at, 1, "\xEF\xBF\xBD");
+  return out;
+}
+
+using ProcedureKey = std::tuple<std::string, std::string, std::string>;
+
+struct Batch {
+  std::vector<db::RunId> ids;
+  std::vector<std::string> uuids;
+  std::set<ProcedureKey> procedure_keys;  // the procedures this batch sends
+  json procedures = json::array();
+  json runs = json::array();
+  json steps = json::array();
+  json measurements = json::array();
+  json artifacts = json::array();
+};
+
+// Adds a run to the batch, with its procedure unless the server has it from an earlier batch.
+void add_run(Batch& batch, db::ResultsStore& store, db::RunId id,
+             const std::set<ProcedureKey>& procedures_committed) {
+  const db::RunRecord run = store.run(id);
+  const db::RunSummary& s = run.summary;
+  ProcedureKey key{s.procedure_name, s.procedure_version, run.procedure_sha256};
+  if (!procedures_committed.contains(key) && batch.procedure_keys.insert(key).second) {
+    const db::Procedure p = store.procedure_of(id);
+    batch.procedures.push_back({{"name", text_of(p.name)},
+                                {"version", text_of(p.version)},
+                                {"sha256", text_of(p.sha256)},
+                                {"text", text_of(p.text)}});
+  }
+  batch.runs.push_back({{"uuid", run.uuid},
+                        {"station_run_id", s.id},
+                        {"station_name", text_of(s.station_name)},
+                        {"station_description", text_of(run.station_description)},
+                        {"station_config_sha256", text_of(run.station_config_sha256)},
+                        {"unit_serial", text_of(s.unit_serial)},
+                        {"unit_model", text_of(s.unit_model)},
+                        {"procedure_name", text_of(s.procedure_name)},
+                        {"procedure_version", text_of(s.procedure_version)},
+                        {"procedure_sha256", text_of(run.procedure_sha256)},
+                        {"operator", text_of(s.operator_name)},
+                        {"software_version", text_of(run.software_version)},
+                        {"git_hash", text_of(run.git_hash)},
+                        {"host", text_of(run.host)},
+                        {"pid", run.pid},
+                        {"start_utc", s.start_utc},
+                        {"end_utc", time_or_null(s.end_utc)},
+                        {"status", db::to_string(s.status)},
+                        {"reason", text_of(s.reason)},
+                        {"pass_count", s.pass_count},
+                        {"fail_count", s.fail_count},
+                        {"none_count", s.none_count}});
+  for (const db::StepRecord& step : run.steps) {
+    batch.steps.push_back({{"run_uuid", run.uuid},
+                           {"idx", step.index},
+                           {"name", text_of(step.name)},
+                           {"start_utc", step.start_utc},
+                           {"end_utc", time_or_null(step.end_utc)},
+                           {"status", db::to_string(step.status)},
+                           {"message", text_of(step.message)}});
+    for (const db::MeasurementRecord& record : step.measurements) {
+      const db::Measurement& m = record.measurement;
+      batch.measurements.push_back({{"run_uuid", run.uuid},
+                                    {"local_id", record.id},
+                                    {"step_idx", step.index},
+                                    {"name", text_of(m.name)},
+                                    {"value", number_or_null(m.value)},
+                                    {"unit", text_of(m.unit)},
+                                    {"low_limit", optional_number(m.low)},
+                                    {"high_limit", optional_number(m.high)},
+                                    {"expected", m.expected ? json(*m.expected) : json(nullptr)},
+                                    {"std_error", optional_number(m.std_error)},
+                                    {"verdict", db::to_string(m.verdict)},
+                                    {"recorded_utc", record.recorded_utc}});
+    }
+  }
+  for (const db::ArtifactRecord& a : run.artifacts) {
+    batch.artifacts.push_back({{"run_uuid", run.uuid},
+                               {"local_id", a.id},
+                               {"kind", text_of(a.artifact.kind)},
+                               {"path", text_of(a.artifact.path)},
+                               {"size_bytes", a.artifact.size_bytes},
+                               {"sha256", text_of(a.artifact.sha256)},
+                               {"complete", a.artifact.complete},
+                               {"recorded_utc", a.recorded_utc}});
+  }
+  batch.ids.push_back(id);
+  batch.uuids.push_back(run.uuid);
+}
+
+std::string dump(const json& j) { return db::dump_json(j, -1); }
+
+// ---- The statements: json_to_recordset turns each array into rows; ordered inserts take their
+// row locks in one order, so two stations sending the same procedure wait, never deadlock ----
+
+constexpr const char* kInsertProcedures = R"sql(
+INSERT INTO hilt.procedures (name, version, sha256, text)
+SELECT name, version, sha256, text
+FROM json_to_recordset($1::json) AS p(name text, version text, sha256 text, text text)
+ORDER BY name, version, sha256
+ON CONFLICT (name, version, sha256) DO NOTHING)sql";
+
+constexpr const char* kInsertRuns = R"sql(
+INSERT INTO hilt.runs (uuid, station_uuid, station_run_id, station_name, station_description,
+  station_config_sha256, unit_serial, unit_model, procedure_id, operator, software_version,
+  git_hash, host, pid, start_utc, end_utc, clock_offset_s, start_at, status, reason, pass_count,
+  fail_count, none_count)
+SELECT r.uuid, $2::uuid, r.station_run_id, r.station_name, r.station_description,
+  r.station_config_sha256, r.unit_serial, r.unit_model, p.id, r.operator, r.software_version,
+  r.git_hash, r.host, r.pid, r.start_utc, r.end_utc, $3::float8,
+  r.start_utc + $3::float8 * interval '1 second', r.status, r.reason, r.pass_count,
+  r.fail_count, r.none_count
+FROM json_to_recordset($1::json) AS r(uuid uuid, station_run_id bigint, station_name text,
+  station_description text, station_config_sha256 text, unit_serial text, unit_model text,
+  procedure_name text, procedure_version text, procedure_sha256 text, operator text,
+  software_version text, git_hash text, host text, pid bigint, start_utc timestamptz,
+  end_utc timestamptz, status text, reason text, pass_count integer, fail_count integer,
+  none_count integer)
+JOIN hilt.procedures p ON p.name = r.procedure_name AND p.version = r.procedure_version
+  AND p.sha256 = r.procedure_sha256
+ORDER BY r.uuid
+ON CONFLICT (uuid) DO NOTHING
+RETURNING uuid)sql";
+
+constexpr const char* kInsertSteps = R"sql(
+INSERT INTO hilt.steps (run_uuid, idx, name, start_utc, end_utc, status, message)
+SELECT run_uuid, idx, name, start_utc, end_utc, status, message
+FROM json_to_recordset($1::json) AS s(run_uuid uuid, idx integer, name text,
+  start_utc timestamptz, end_utc timestamptz, status text, message text)
+ORDER BY run_uuid, idx
+ON CONFLICT (run_uuid, idx) DO NOTHING)sql";
+
+constexpr const char* kInsertMeasurements = R"sql(
+INSERT INTO hilt.measurements (run_uuid, local_id, step_idx, name, value, unit, low_limit,
+  high_limit, expected, std_error, verdict, recorded_utc)
+SELECT run_uuid, local_id, step_idx, name, value, unit, low_limit, high_limit, expected,
+  std_error, verdict, recorded_utc
+FROM json_to_recordset($1::json) AS m(run_uuid uuid, local_id bigint, step_idx integer,
+  name text, value float8, unit text, low_limit float8, high_limit float8, expected boolean,
+  std_error float8, verdict text, recorded_utc timestamptz)
+ORDER BY run_uuid, local_id
+ON CONFLICT (run_uuid, local_id) DO NOTHING)sql";
+
+constexpr const char* kInsertArtifacts = R"sql(
+INSERT INTO hilt.artifacts (run_uuid, local_id, kind, path, size_bytes, sha256, complete,
+  recorded_utc)
+SELECT run_uuid, local_id, kind, path, size_bytes, sha256, complete, recorded_utc
+FROM json_to_recordset($1::json) AS a(run_uuid uuid, local_id bigint, kind text, path text,
+  size_bytes bigint, sha256 text, complete boolean, recorded_utc timestamptz)
+ORDER BY run_uuid, local_id
+ON CONFLICT (run_uuid, local_id) DO NOTHING)sql";
+
+constexpr const char* kUpsertStation = R"sql(
+INSERT INTO hilt.stations (uuid, name, host, hilt_version, clock_offset_s)
+VALUES ($1::uuid, $2, $3, $4, $5::float8)
+ON CONFLICT (uuid) DO UPDATE SET name = excluded.name, host = excluded.host,
+  hilt_version = excluded.hilt_version, clock_offset_s = excluded.clock_offset_s,
+  last_sync_at = now())sql";
+
+// Uploads one batch in one transaction; returns how many of its runs were new on the server.
+std::size_t upload(pg::Connection& connection, const Batch& batch, const std::string& station,
+                   const std::string& offset) {
+  const std::string what = batch.ids.size() == 1
+                               ? "uploading run " + std::to_string(batch.ids[0])
+                               : "uploading runs " + std::to_string(batch.ids.front()) + ".." +
+                                     std::to_string(batch.ids.back());
+  pg::Transaction transaction(connection);
+  connection.exec(kInsertProcedures, {dump(batch.procedures)}, what);
+  const pg::Result inserted =
+      connection.exec(kInsertRuns, {dump(batch.runs), station, offset}, what);
+  connection.exec(kInsertSteps, {dump(batch.steps)}, what);
+  connection.exec(kInsertMeasurements, {dump(batch.measurements)}, what);
+  connection.exec(kInsertArtifacts, {dump(batch.artifacts)}, what);
+  // Every run of the batch is on the server now (new or from before) before it is acknowledged:
+  // a run whose procedure row were missing would have been left out by the join above.
+  std::string uuids = "{";
+  for (const std::string& uuid : batch.uuids) uuids += (uuids.size() > 1 ? "," : "") + uuid;
+  uuids += "}";
+  const pg::Result present =
+      connection.exec("SELECT count(*) FROM hilt.runs WHERE uuid = ANY($1::uuid[])", {uuids}, what);
+  if (present.get_int64(0, 0) != static_cast<std::int64_t>(batch.uuids.size())) {
+    throw FleetError("fleet server " + connection.display() + ": " + what + ": only " +
+                         std::to_string(present.get_int64(0, 0)) + " of " +
+                         std::to_string(batch.uuids.size()) + " runs arrived; nothing committed",
+                     "", false);
+  }
+  transaction.commit();
+  return static_cast<std::size_t>(inserted.rows());
+}
+
+std::string host_name() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof name - 1) != 0) return "";
+  return name;
+}
+
+// The station's station name for the server's stations table: that of its newest run.
+std::string station_name_of(const db::ResultsStore& store) {
+  db::HistoryFilter newest;
+  newest.limit = 1;
+  const std::vector<db::RunSummary> runs = store.history(newest);
+  return runs.empty() ? std::string() : runs[0].station_name;
+}
+
+double unix_seconds(std::chrono::system_clock::time_point t) {
+  return std::chrono::duration<double>(t.time_since_epoch()).count();
+}
+
+std::string offset_text(double seconds) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.6f", seconds);
+  return text;
+}
+
+// Server minus station clock, from one query: the server's time against the middle of the
+// station's times before and after it (uncertain by half the round trip).
+double measure_clock_offset(pg::Connection& connection, const SyncOptions& options) {
+  const double before = unix_seconds(options.station_clock());
+  const double server = connection.server_time_s();
+  const double after = unix_seconds(options.station_clock());
+  return server - 0.5 * (before + after);
+}
+
+}  // namespace
+
+SyncReport sync(db::ResultsStore& store, const FleetTarget& target, const SyncOptions& options) {
+  SyncReport report;
+  report.target = target.display();
+  try {
+    pg::Connection connection(target, options.connect);
+    ensure_central_schema(connection, SchemaUse::write);
+    report.clock_offset_s = measure_clock_offset(connection, options);
+    report.clock_offset_applied_s =
+        std::abs(report.clock_offset_s) <= kClockToleranceS ? 0.0 : report.clock_offset_s;
+    const std::string station = store.station_uuid();
+    const std::string offset = offset_text(report.clock_offset_applied_s);
+    connection.exec(
+        kUpsertStation,
+        {station, station_name_of(store), host_name(),
+         std::string(kVersion) + " (" + kGitHash + ")", offset_text(report.clock_offset_s)},
+        "registering the station");
+
+    const std::size_t total = store.fleet_sync_status().pending;
+    std::set<ProcedureKey> procedures_committed;
+    // Uploads a batch and acknowledges it; false (reason kept) when the server refused it.
+    auto send = [&](const Batch& batch) {
+      report.already_there += batch.ids.size() - upload(connection, batch, station, offset);
+      store.acknowledge_synced(batch.ids);
+      report.uploaded += batch.ids.size();
+      procedures_committed.insert(batch.procedure_keys.begin(), batch.procedure_keys.end());
+    };
+    db::RunId after = 0;
+    while (true) {
+      const std::vector<db::RunId> ids = store.outbox(options.runs_per_transaction, after);
+      if (ids.empty()) break;
+      after = ids.back();
+      Batch batch;
+      for (const db::RunId id : ids) add_run(batch, store, id, procedures_committed);
+      try {
+        send(batch);
+      } catch (const FleetError& e) {
+        if (e.connection_problem() || ids.size() == 1) {
+          if (e.connection_problem()) throw;
+          report.refused.push_back(e.what());
+        } else {
+          // One run the server refuses must not hold back the others: one at a time.
+          for (const db::RunId id : ids) {
+            Batch one;
+            add_run(one, store, id, procedures_committed);
+            try {
+              send(one);
+            } catch (const FleetError& single) {
+              if (single.connection_problem()) throw;
+              report.refused.push_back(single.what());
+            }
+          }
+        }
+      }
+      if (options.progress) options.progress(report.uploaded, total);
+    }
+    report.pending = store.fleet_sync_status().pending;
+    if (!report.refused.empty()) {
+      std::string message = std::to_string(report.refused.size()) +
+                            " run(s) refused by the server, left pending: " + report.refused[0];
+      if (report.refused.size() > 1) message += " (and more)";
+      store.record_sync_attempt(report.target, message, static_cast<std::int64_t>(report.uploaded));
+    } else {
+      store.record_sync_attempt(report.target, "", static_cast<std::int64_t>(report.uploaded));
+    }
+    return report;
+  } catch (const FleetError& e) {
+    const std::size_t pending = store.fleet_sync_status().pending;
+    std::string message = e.what();
+    message += "; " + std::to_string(report.uploaded) + " run(s) uploaded before, " +
+               std::to_string(pending) + " pending (a later `hilt sync` sends them)";
+    store.record_sync_attempt(report.target, message, static_cast<std::int64_t>(report.uploaded));
+    throw FleetError(message, e.sqlstate(), e.connection_problem());
+  }
+}
+
+}  // namespace hilt::fleet

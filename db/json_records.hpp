@@ -1,0 +1,21 @@
+#pragma once
+// The JSON form of the records, shared by the formats of hilt::db and hilt::fleet (internal: the
+// users of this header link nlohmann_json themselves). Absent and NaN numbers are null.
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "db/records.hpp"
+
+namespace hilt::db {
+
+nlohmann::json optional_number(const std::optional<double>& value);
+nlohmann::json number_or_null(double value);
+nlohmann::json time_or_null(const std::string& utc);  // "" (not set) is null
+nlohmann::json to_json(const RunSummary& run);
+nlohmann::json to_json(const Measurement& measurement);
+// Strict UTF-8 would throw on invalid bytes: they become U+FFFD instead (the database keeps the
+// bytes). indent -1: one line.
+std::string dump_json(const nlohmann::json& j, int indent);
+
+}  // namespace hilt::db

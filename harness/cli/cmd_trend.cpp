@@ -1,0 +1,105 @@
+// hilt trend MEASUREMENT [--fleet]: one measurement over units in time order, as an individuals
+// control chart (mean, +-3 sigma limits, out-of-control points) in text, JSON, SVG or HTML.
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "db/fleet/central_schema.hpp"
+#include "db/fleet/fleet_queries.hpp"
+#include "db/results_store.hpp"
+#include "db/trend.hpp"
+#include "harness/cli/command.hpp"
+#include "harness/report/trend_chart.hpp"
+
+namespace hilt::harness {
+namespace {
+
+struct TrendOptions {
+  db::TrendFilter filter;
+  std::optional<std::string> db;
+  bool fleet = false;
+  std::optional<std::string> fleet_url;
+  bool json = false;
+  std::optional<std::string> svg;
+  std::optional<std::string> html;
+};
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& n : names) text += (text.empty() ? "" : ", ") + n;
+  return text.empty() ? "none" : text;
+}
+
+std::string unknown_measurement(const std::string& name, const std::vector<std::string>& names) {
+  return "no measurement named '" + name + "' in " +
+         "any run; measurements recorded: " + joined(names);
+}
+
+db::Trend load(const TrendOptions& o) {
+  if (o.fleet) {
+    fleet::pg::Connection connection(fleet::require_fleet_target(o.fleet_url));
+    fleet::ensure_central_schema(connection, fleet::SchemaUse::read);
+    std::vector<db::TrendPoint> points = fleet::fleet_trend_points(connection, o.filter);
+    if (points.empty()) {
+      const std::vector<std::string> names = fleet::fleet_measurement_names(connection);
+      if (std::find(names.begin(), names.end(), o.filter.measurement) == names.end())
+        throw InputError(unknown_measurement(o.filter.measurement, names));
+    }
+    return db::make_trend(std::move(points), o.filter, "fleet server " + connection.display());
+  }
+  const db::ResultsStore store = db::open_existing(db::resolve_database_path(o.db));
+  std::vector<db::TrendPoint> points = store.trend_points(o.filter);
+  if (points.empty()) {
+    const std::vector<std::string> names = store.measurement_names();
+    if (std::find(names.begin(), names.end(), o.filter.measurement) == names.end())
+      throw InputError(unknown_measurement(o.filter.measurement, names));
+  }
+  return db::make_trend(std::move(points), o.filter, "database " + store.path().string());
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  file << text;
+  if (!file.flush()) throw Error("cannot write " + path);
+  std::cerr << "hilt trend: wrote " << path << '\n';
+}
+
+Action setup(CLI::App& sub) {
+  auto o = std::make_shared<TrendOptions>();
+  sub.add_option("MEASUREMENT", o->filter.measurement, "measurement name, e.g. dt_ge_s")
+      ->required();
+  sub.add_option("--step", o->filter.step,
+                 "the step it is taken in, when several steps take it (dt_ge_s: 'estimate "
+                 "asynchronies' or 'verify after compensation')");
+  sub.add_option("--unit-model", o->filter.unit_model, "only units of this model");
+  sub.add_option("--since", o->filter.since_utc, "only runs started at or after this UTC date");
+  sub.add_option("--station", o->filter.station,
+                 "only runs of this station (name; fleet: or UUID)");
+  sub.add_option("--procedure", o->filter.procedure, "only runs of this procedure (name)");
+  sub.add_option("--db", o->db, db::kDbOptionHelp);
+  CLI::Option* fleet =
+      sub.add_flag("--fleet", o->fleet, "every station's runs from the central server");
+  sub.add_option("--fleet-url", o->fleet_url, "the central server (default $HILT_FLEET_URL)")
+      ->needs(fleet);
+  sub.add_flag("--json", o->json, "every point with the chart's numbers, for scripts");
+  sub.add_option("--svg", o->svg, "also write the control chart as an SVG file");
+  sub.add_option("--html", o->html, "also write a self-contained HTML page with the chart");
+  return [o]() {
+    if (o->filter.since_utc) o->filter.since_utc = db::normalize_utc(*o->filter.since_utc);
+    const db::Trend trend = load(*o);
+    if (o->json) {
+      db::write_trend_json(std::cout, trend);
+    } else {
+      db::write_trend_text(std::cout, trend);
+    }
+    if (o->svg) write_file(*o->svg, render_trend_svg(trend));
+    if (o->html) write_file(*o->html, render_trend_html(trend));
+    return kExitOk;
+  };
+}
+
+const RegisterCommand kRegister{
+    {"trend", "one measurement over units in time order, with +-3 sigma control limits", setup}};
+
+}  // namespace
+}  // namespace hilt::harness

@@ -1,0 +1,28 @@
+#include "harness/run/fleet_after_run.hpp"
+
+#include <ostream>
+
+#include "db/fleet/sync.hpp"
+
+namespace hilt::harness::run {
+
+void sync_after_run(db::ResultsStore& store, const std::optional<fleet::FleetTarget>& target,
+                    db::RunId run, std::ostream& log) {
+  if (!target) return;
+  try {
+    fleet::SyncOptions options;
+    options.connect.connect_timeout_s = kAfterRunConnectTimeoutS;
+    options.connect.application_name = "hilt run";
+    const fleet::SyncReport report = fleet::sync(store, *target, options);
+    log << "hilt run: fleet: run " << run << " uploaded to " << report.target;
+    if (report.uploaded > 1) log << " (with " << report.uploaded - 1 << " earlier runs)";
+    if (report.pending > 0) log << "; " << report.pending << " runs still pending";
+    log << '\n';
+  } catch (const std::exception& e) {
+    log << "hilt run: fleet: warning: not uploaded now (the run is recorded here and stays "
+           "pending; the next run or `hilt sync` sends it): "
+        << e.what() << '\n';
+  }
+}
+
+}  // namespace hilt::harness::run
