@@ -3,7 +3,6 @@ hilt_library(db SOURCES
   sqlite.cpp
   schema.cpp
   process_identity.cpp
-  records.cpp
   statement_cache.cpp
   results_store.cpp
   results_store_writes.cpp
@@ -16,6 +15,7 @@ hilt_library(db SOURCES
   database_check.cpp
   utc_time.cpp
   uuid.cpp
+  measurement_text.cpp
   formats.cpp
   json_records.cpp
 )

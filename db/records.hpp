@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/verdict.hpp"
+
 namespace hilt::db {
 
 using StationId = std::int64_t;
@@ -17,21 +19,8 @@ using StepId = std::int64_t;
 using MeasurementId = std::int64_t;
 using ArtifactId = std::int64_t;
 
-// Status of a run. `running` is written before the first motion; `interrupted` is set at a later
-// open when the writer process is gone (see docs/database.md, "interrupted runs").
-enum class RunStatus { running, passed, failed, aborted, error, interrupted };
-// Status of a step. `done` is a completed step that carries no verdict of its own.
-enum class StepStatus { running, passed, failed, done, skipped, aborted, error, interrupted };
-// Verdict of one measurement against its limits; `none` when it has no limit (data only).
-enum class Verdict { pass, fail, none };
-
-std::string_view to_string(RunStatus status) noexcept;
-std::string_view to_string(StepStatus status) noexcept;
-std::string_view to_string(Verdict verdict) noexcept;
-// Throw hilt::InputError listing the valid names.
-RunStatus parse_run_status(std::string_view text);
-StepStatus parse_step_status(std::string_view text);
-Verdict parse_verdict(std::string_view text);
+// Verdicts and statuses are hilt::Verdict, hilt::StepStatus and hilt::RunStatus (core/verdict.hpp),
+// stored as their text.
 
 // A station as its station file describes it. (name, config_sha256) is unique: editing the station
 // file makes a new station row, so each run points at the exact configuration it ran with.
@@ -77,25 +66,35 @@ struct Measurement {
   std::optional<double> high{};
   std::optional<bool> expected{};
   std::optional<double> std_error{};  // standard error of an estimate, same unit as value
-  Verdict verdict = Verdict::none;
+  Verdict verdict = Verdict::kNone;
 };
 
-// The verdict a measurement's limits give its value: none without limits, fail on NaN with limits.
-Verdict judge(double value, std::optional<double> low, std::optional<double> high,
-              std::optional<bool> expected) noexcept;
+// The verdict its limits give the measurement's value (hilt::judge, also visible here).
+using hilt::judge;
 inline Verdict judge(const Measurement& m) noexcept {
-  return judge(m.value, m.low, m.high, m.expected);
+  return hilt::judge(m.value, m.low, m.high, m.expected);
 }
 
-// A file a run produced (capture, report, log), with its size and hash at the time of recording.
+// A file a run produced (a capture, the report), with its size and hash at the time of recording.
 struct Artifact {
-  std::string kind{};  // "capture", "report", "log", ...
+  // to_string(ArtifactKind::...) for the kinds hilt writes (core/artifact_kind.hpp)
+  std::string kind{};
   std::string path{};
   std::int64_t size_bytes = 0;
   std::string sha256{};
   // false while the file is being written, and for good when its writer died first (size and
   // sha256 are then those found on disk at the interrupted-run recovery).
   bool complete = true;
+};
+
+// Who did something to a run, and from where (schema version 4). kind: "start" (the operator who
+// started it), "prompt" (an operator prompt answered; detail: the prompt and the answer), "abort"
+// (an operator's abort; detail: the reason recorded with the run).
+struct RunEvent {
+  std::string kind{};
+  std::string actor{};   // the operator's name
+  std::string client{};  // "terminal", or the panel client's address ("127.0.0.1:51234")
+  std::string detail{};
 };
 
 // ---- Query results ----
@@ -111,7 +110,7 @@ struct RunSummary {
   std::string procedure_name{};
   std::string procedure_version{};
   std::string operator_name{};
-  RunStatus status = RunStatus::running;
+  RunStatus status = RunStatus::kRunning;
   std::string reason{};
   int pass_count = 0;  // measurements by verdict
   int fail_count = 0;
@@ -131,9 +130,15 @@ struct StepRecord {
   std::string name{};
   std::string start_utc{};
   std::string end_utc{};  // empty while running or when interrupted
-  StepStatus status = StepStatus::running;
+  StepStatus status = StepStatus::kRunning;
   std::string message{};
   std::vector<MeasurementRecord> measurements{};
+};
+
+struct RunEventRecord {
+  std::int64_t id = 0;
+  RunEvent event{};
+  std::string recorded_utc{};
 };
 
 struct ArtifactRecord {
@@ -156,6 +161,7 @@ struct RunRecord {
   std::string procedure_sha256{};
   std::vector<StepRecord> steps{};
   std::vector<ArtifactRecord> artifacts{};
+  std::vector<RunEventRecord> events{};  // in the order they happened
 };
 
 // Filters of `hilt history`; all optional. since_utc is an ISO-8601 date or date-time (UTC).
@@ -163,7 +169,9 @@ struct HistoryFilter {
   std::optional<std::string> unit_serial{};
   std::optional<RunStatus> status{};
   std::optional<std::string> since_utc{};
-  std::size_t limit = 0;  // 0: all runs
+  std::optional<std::string> before_utc{};    // runs that started before this (exclusive)
+  std::optional<std::string> station_name{};  // runs of this station (any of its configurations)
+  std::size_t limit = 0;                      // 0: all runs
 };
 
 // One row of `hilt export`: a measurement with the context a spreadsheet or SPC tool needs.
@@ -174,7 +182,7 @@ struct ExportRow {
   std::string procedure_name{};
   std::string procedure_version{};
   std::string run_start_utc{};
-  RunStatus run_status = RunStatus::running;
+  RunStatus run_status = RunStatus::kRunning;
   int step_index = 0;
   std::string step_name{};
   Measurement measurement{};
@@ -182,6 +190,12 @@ struct ExportRow {
 
 struct ExportFilter {
   std::optional<std::string> since_utc{};
+  // The panel's history filters (any may be absent): runs before this time, of this unit, with
+  // this status, of this station.
+  std::optional<std::string> before_utc{};
+  std::optional<std::string> unit_serial{};
+  std::optional<RunStatus> status{};
+  std::optional<std::string> station_name{};
 };
 
 // ---- Fleet replication: the outbox of runs for the central server ----

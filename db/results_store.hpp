@@ -8,8 +8,8 @@
 //   RunId run = store.begin_run({.unit = store.upsert_unit(unit), .station = ..., ...});
 //   StepId step = store.begin_step(run, 0, "attitude ENU");
 //   store.add_measurement(run, step, {.name = "dt_ge", .value = 3.5e-4, .unit = "s", ...});
-//   store.finish_step(step, StepStatus::passed, "");
-//   store.finish_run(run, RunStatus::passed, "");
+//   store.finish_step(step, StepStatus::kPassed, "");
+//   store.finish_run(run, RunStatus::kPassed, "");
 // Errors throw hilt::db::DbError (a hilt::Error) whose message names the database file.
 #include <filesystem>
 #include <functional>
@@ -98,6 +98,8 @@ class ResultsStore {
   // still names it; finish_artifact records its final size and sha256.
   ArtifactId begin_artifact(RunId run, std::string_view kind, std::string_view path);
   void finish_artifact(ArtifactId artifact, std::int64_t size_bytes, std::string_view sha256);
+  // Who started, answered a prompt or aborted, and from where (RunEvent); the run must exist.
+  void add_run_event(RunId run, const RunEvent& event);
   // status must not be `running`. Empty end_utc: now.
   void finish_run(RunId run, RunStatus status, std::string_view reason,
                   std::string_view end_utc = {});

@@ -180,7 +180,12 @@ CREATE TRIGGER measurements_count_update AFTER UPDATE OF run_id, verdict ON meas
 END;
 )sql";
 
-// Version 4, on top of version 3 (issue 15, fleet results in a central PostgreSQL):
+// Version 4, on top of version 3: one migration for two issues.
+// Issue 14, the operator's panel: who did what to a run and from
+// where. A run started from the panel or the terminal gets a `start` event with the operator and
+// the client (the browser's address, or "terminal"); each operator prompt answered and an abort
+// asked for by an operator add one (run_events).
+// Issue 15, fleet results in a central PostgreSQL:
 //  - runs.uuid: a version-7 UUID (Unix milliseconds, then random bits) that names the run on
 //    every server. New runs get it from hilt at begin_run; runs already in the file get one here,
 //    from their start time and SQLite's randomblob(), so they sort with the others;
@@ -191,6 +196,16 @@ END;
 //    back in the outbox, and the upload adds what the server does not have yet;
 //  - fleet_sync: the outcome of the last sync (for `hilt sync --status` and the panel).
 constexpr std::string_view kSchemaV4 = R"sql(
+CREATE TABLE run_events (
+  id           INTEGER PRIMARY KEY,
+  run_id       INTEGER NOT NULL REFERENCES runs(id) ON DELETE CASCADE,
+  kind         TEXT NOT NULL CHECK (kind IN ('start','prompt','abort')),
+  actor        TEXT NOT NULL DEFAULT '',
+  client       TEXT NOT NULL DEFAULT '',
+  detail       TEXT NOT NULL DEFAULT '',
+  recorded_utc TEXT NOT NULL
+);
+CREATE INDEX run_events_by_run ON run_events(run_id);
 ALTER TABLE runs ADD COLUMN uuid TEXT NOT NULL DEFAULT '';
 ALTER TABLE runs ADD COLUMN fleet_synced_utc TEXT;
 UPDATE runs SET uuid =

@@ -5,21 +5,24 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/artifact_kind.hpp"
 #include "core/error.hpp"
+#include "core/verdict.hpp"
 #include "procedures/measurements.hpp"
 #include "procedures/procedure.hpp"
 #include "procedures/rig.hpp"
 #include "procedures/unit_session.hpp"
+#include "rins_io/nav_sample.hpp"
+#include "turntable/turntable.hpp"
 
 namespace hilt::procedures {
 
-enum class StepStatus { kPassed, kFailed, kDone, kSkipped, kAborted, kError };
-enum class RunStatus { kPassed, kFailed, kAborted, kError };
-std::string_view to_string(StepStatus status) noexcept;
-std::string_view to_string(RunStatus status) noexcept;
+// A step ends kPassed, kFailed, kDone, kSkipped, kAborted or kError, a run kPassed, kFailed,
+// kAborted or kError (hilt::StepStatus, hilt::RunStatus in core/verdict.hpp).
 
 // Where the engine's records go (the results database in hilt; a test double in tests). Each call
 // is committed when it returns, so a killed run keeps everything recorded before.
@@ -31,9 +34,9 @@ class Recorder {
   virtual void add_measurement(std::int64_t step, const Judged& judged) = 0;
   // A file is being written (a capture as it opens): recorded at once so that a run killed before
   // it closes still names its raw data. add_artifact for the same path completes it.
-  virtual void begin_artifact(const std::string& kind, const std::filesystem::path& path) = 0;
-  // kind: "capture" (before compensation), "capture-verify" (after); the file is complete.
-  virtual void add_artifact(const std::string& kind, const std::filesystem::path& path) = 0;
+  virtual void begin_artifact(ArtifactKind kind, const std::filesystem::path& path) = 0;
+  // kind: kCapture (before compensation), kVerifyCapture (after); the file is complete.
+  virtual void add_artifact(ArtifactKind kind, const std::filesystem::path& path) = 0;
 };
 
 struct ProgressUpdate {
@@ -44,6 +47,9 @@ struct ProgressUpdate {
   double expected_s = 0;  // expected rig time of the step (0: unknown / instant)
   std::uint64_t frames = 0;
   std::uint64_t crc_errors = 0;
+  double frame_loss_pct = 0;  // NAV frames missing from the counter sequence since the phase began
+  std::optional<rins::NavSample> nav;               // the newest NAV frame, once one has arrived
+  std::optional<turntable::TurntableStatus> table;  // the last turntable status polled
 };
 
 // Progress of a run (terminal bar or log lines in hilt; nothing in tests). update() is called at
@@ -76,6 +82,8 @@ struct EngineOptions {
   PromptHandler prompt;  // empty: not interactive, prompts are skipped
   // Set (to the signal number) by a signal handler: the run aborts at the next poll.
   const std::atomic<int>* stop_signal = nullptr;
+  // Polled with the signal: a reason (an operator's abort from a panel) aborts the run with it.
+  std::function<std::optional<std::string>()> abort_request;
   double link_timeout_s = 2.0;      // no NAV frame for this long (clock time): link lost
   double poll_s = 0.05;             // clock time between polls of a wait
   double turntable_poll_s = 0.5;    // clock time between turntable fault checks
@@ -95,7 +103,7 @@ struct RunResult {
   RunStatus status = RunStatus::kPassed;
   std::string reason;  // why it failed or aborted
   std::vector<StepResult> steps;
-  std::vector<std::pair<std::string, std::filesystem::path>> artifacts;  // kind, path
+  std::vector<std::pair<ArtifactKind, std::filesystem::path>> artifacts;
 };
 
 // An abort of the run (signal, fault, lost link, timeout, operator): the run ends `aborted`.

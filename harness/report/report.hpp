@@ -7,16 +7,11 @@
 #include <string>
 #include <string_view>
 
+#include "core/artifact_kind.hpp"
 #include "db/results_store.hpp"
 #include "harness/report/report_data.hpp"
 
 namespace hilt::harness {
-
-// Artifact kinds (agreed with procedures/): measurement captures before compensation, the
-// verification capture after compensation, and the report itself.
-inline constexpr std::string_view kCaptureArtifact = "capture";
-inline constexpr std::string_view kVerifyCaptureArtifact = "capture-verify";
-inline constexpr std::string_view kReportArtifact = "report";
 
 struct ReportOptions {
   // Relative artifact paths are looked up against this directory (empty: the current one), then
@@ -52,5 +47,10 @@ std::filesystem::path default_report_dir(const db::ResultsStore& store, db::RunI
 std::filesystem::path write_run_report(db::ResultsStore& store, db::RunId run,
                                        const std::filesystem::path& out_dir,
                                        const ReportOptions& options = {});
+
+// The report every run ends with, whichever face started it (`hilt run`, `hilt serve`):
+// write_run_report with the default options (a run::ReportWriter).
+std::filesystem::path write_end_of_run_report(db::ResultsStore& store, db::RunId run,
+                                              const std::filesystem::path& out_dir);
 
 }  // namespace hilt::harness

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -128,6 +129,33 @@ turntable::StationLimits read_limits(YamlReader& r, const YAML::Node& node) {
   return limits;
 }
 
+// procedures: {allowed: [NAME, ...], default: NAME}: what the panel offers (hilt serve); the
+// default is the first allowed unless named.
+StationProcedures read_procedures(YamlReader& r, const YAML::Node& node) {
+  StationProcedures p;
+  if (!r.mapping(node, "procedures", {"allowed", "default"})) return p;
+  const YAML::Node allowed = r.field(node, "allowed", "procedures", Need::kRequired);
+  if (!allowed) return p;
+  if (!allowed.IsSequence() || allowed.size() == 0) {
+    r.problem(allowed, "procedures.allowed must be a non-empty list of procedure names or files");
+    return p;
+  }
+  p.allowed.clear();
+  for (const YAML::Node& name : allowed) {
+    const std::optional<std::string> text = r.text(name, "procedures.allowed");
+    if (text && text->empty()) r.problem(name, "procedures.allowed has an empty name");
+    if (text) p.allowed.push_back(*text);
+  }
+  if (p.allowed.empty()) return p;
+  p.default_name = p.allowed.front();
+  if (r.read(node, "default", "procedures", p.default_name) &&
+      std::find(p.allowed.begin(), p.allowed.end(), p.default_name) == p.allowed.end())
+    r.problem(node["default"],
+              fmt::format("procedures.default '{}' is not in procedures.allowed ({})",
+                          p.default_name, fmt::join(p.allowed, ", ")));
+  return p;
+}
+
 // Letters, digits, '_', '.' and '-': the id goes into file names and the results database.
 void read_station_id(YamlReader& r, const YAML::Node& root, std::string& id) {
   if (!r.read(root, "station", "", id, Need::kRequired)) return;
@@ -181,7 +209,8 @@ Station parse_station(std::string_view text, std::string_view source_name) {
   r.throw_if_problems();  // nothing more to check without a mapping
 
   Station s;
-  r.mapping(*root, "", {"station", "description", "turntable", "unit", "site", "limits", "fleet"});
+  r.mapping(*root, "",
+            {"station", "description", "turntable", "unit", "site", "limits", "procedures", "fleet"});
   read_station_id(r, *root, s.id);
   r.read(*root, "description", "", s.description);
   if (const YAML::Node node = r.field(*root, "turntable", "", Need::kRequired))
@@ -192,6 +221,8 @@ Station parse_station(std::string_view text, std::string_view source_name) {
     s.site = read_site(r, node);
   if (const YAML::Node node = r.field(*root, "limits", "", Need::kRequired))
     s.limits = read_limits(r, node);
+  if (const YAML::Node node = r.field(*root, "procedures", "", Need::kOptional))
+    s.procedures = read_procedures(r, node);
   if (const YAML::Node node = r.field(*root, "fleet", "", Need::kOptional))
     s.fleet_url = read_fleet(r, node);
   r.throw_if_problems();

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "turntable/limits.hpp"
 #include "turntable/modbus_config.hpp"
@@ -32,6 +33,13 @@ struct Site {
   double table_zero_azimuth_deg = 0.0;
 };
 
+// The procedures an operator may choose on this station's panel (`hilt serve`): built-in names or
+// procedure files; `default_name` is preselected and is one of `allowed`.
+struct StationProcedures {
+  std::vector<std::string> allowed = {"acceptance", "ci-acceptance", "characterisation"};
+  std::string default_name = "acceptance";
+};
+
 struct Station {
   std::string id = "sim";
   std::string description;
@@ -40,6 +48,7 @@ struct Station {
   std::string unit_link = "sim";
   Site site;
   turntable::StationLimits limits;
+  StationProcedures procedures;
   // The fleet's central PostgreSQL (postgresql://USER@HOST:PORT/DB), empty: none. Never with a
   // password (it would be in the file's text and hash): libpq takes it from ~/.pgpass or
   // PGPASSWORD.

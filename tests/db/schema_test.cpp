@@ -85,6 +85,7 @@ TEST(Schema, NewFileGetsEveryTableAndColumnOfTheCurrentVersion) {
       {"fleet_sync",
        {"id", "target", "last_attempt_utc", "last_success_utc", "last_error", "last_error_utc",
         "last_uploaded"}},
+      {"run_events", {"id", "run_id", "kind", "actor", "client", "detail", "recorded_utc"}},
   };
   for (const auto& [table, cols] : expected) EXPECT_EQ(columns_of(db, table), cols) << table;
   EXPECT_EQ(scalar(db,
@@ -107,8 +108,8 @@ TEST(Schema, VerdictCountsFollowEveryChangeToMeasurements) {
     for (int i = 0; i < 30; ++i) {
       store.add_measurement(run_a, step, {.name = "m", .verdict = static_cast<Verdict>(i % 3)});
     }
-    store.finish_run(run_a, RunStatus::passed, "");
-    store.finish_run(run_b, RunStatus::passed, "");
+    store.finish_run(run_a, RunStatus::kPassed, "");
+    store.finish_run(run_b, RunStatus::kPassed, "");
   }
   sqlite::Database db(path, SQLITE_OPEN_READWRITE);
   // Settled when the runs ended; hand edits with the sqlite3 shell keep them right.
@@ -137,7 +138,7 @@ TEST(Schema, VerdictCountsOfARunningRunAreCountedLiveAndSettledWhenItEnds) {
   const StepId step = store.begin_step(run, 0, "s");
   for (int i = 0; i < 7; ++i) {
     store.add_measurement(run, step,
-                          {.name = "m", .verdict = i < 4 ? Verdict::pass : Verdict::fail});
+                          {.name = "m", .verdict = i < 4 ? Verdict::kPass : Verdict::kFail});
   }
   // While running: the stored columns are not touched per insert; readers count.
   sqlite::Database db(path, SQLITE_OPEN_READONLY);
@@ -147,12 +148,12 @@ TEST(Schema, VerdictCountsOfARunningRunAreCountedLiveAndSettledWhenItEnds) {
   EXPECT_EQ(live.fail_count, 3);
   ASSERT_EQ(store.history({}).size(), 1u);
   EXPECT_EQ(store.history({})[0].fail_count, 3);
-  store.finish_run(run, RunStatus::failed, "dt_ge_s");
+  store.finish_run(run, RunStatus::kFailed, "dt_ge_s");
   EXPECT_EQ(scalar(db, "SELECT pass_count FROM runs"), 4);
   EXPECT_EQ(scalar(db, "SELECT fail_count FROM runs"), 3);
   EXPECT_EQ(store.history({})[0].fail_count, 3);
   // A measurement added after the end (not what hilt does, but possible by hand) is counted.
-  store.add_measurement(run, step, {.name = "late", .verdict = Verdict::none});
+  store.add_measurement(run, step, {.name = "late", .verdict = Verdict::kNone});
   EXPECT_EQ(scalar(db, "SELECT none_count FROM runs"), 1);
 }
 
@@ -185,7 +186,7 @@ TEST(Schema, Version2FileMigratesWithItsCountsKept) {
   EXPECT_EQ(store.run(1).summary.pass_count, 1);
   EXPECT_EQ(store.run(1).summary.fail_count, 1);
   EXPECT_EQ(store.run(2).summary.pass_count, 1);
-  store.finish_run(2, RunStatus::passed, "");
+  store.finish_run(2, RunStatus::kPassed, "");
   EXPECT_EQ(store.run(2).summary.pass_count, 1);
 }
 
@@ -250,6 +251,50 @@ TEST(Schema, NewRunsGetDistinctTimeOrderedUuids) {
   EXPECT_NE(station, previous);
 }
 
+TEST(Schema, Version3FileMigratesToRunEventsWithItsRunsKept) {
+  TempDir dir;
+  const auto path = dir.file("hilt.db");
+  {
+    sqlite::Database db(path, kOpenRw);
+    migrate_to(db, 3);
+    db.exec(R"sql(
+      INSERT INTO units (id, serial_number) VALUES (1, 'SN');
+      INSERT INTO stations (id, name) VALUES (1, 'lab');
+      INSERT INTO procedures (id, name, version, sha256, text) VALUES (1, 'p', '1', 'h', 't');
+      INSERT INTO runs (id, unit_id, station_id, procedure_id, operator, start_utc, status, reason)
+        VALUES (1, 1, 1, 1, 'ann', '2026-01-01T00:00:00.000Z', 'aborted', 'by ann');
+    )sql");
+  }
+  OpenOptions options;
+  options.recover_interrupted = false;
+  {
+    ResultsStore store = ResultsStore::open(path, options);
+    EXPECT_EQ(store.open_report().version_found, 3);
+    EXPECT_EQ(store.open_report().version_now, 4);
+    ASSERT_TRUE(store.open_report().backup.has_value());
+    const RunRecord old = store.run(1);
+    EXPECT_EQ(old.summary.operator_name, "ann");
+    EXPECT_EQ(old.summary.status, RunStatus::kAborted);
+    EXPECT_TRUE(old.events.empty());  // nothing invented for runs before version 4
+    store.add_run_event(1, {"abort", "bob", "127.0.0.1:50000", "aborted from the panel"});
+    store.add_run_event(1, {"prompt", "bob", "terminal", "continue"});
+  }
+  ResultsStore store = ResultsStore::open(path, options);
+  const RunRecord run = store.run(1);
+  ASSERT_EQ(run.events.size(), 2u);
+  EXPECT_EQ(run.events[0].event.kind, "abort");
+  EXPECT_EQ(run.events[0].event.actor, "bob");
+  EXPECT_EQ(run.events[0].event.client, "127.0.0.1:50000");
+  EXPECT_EQ(run.events[1].event.detail, "continue");
+  // The kinds are checked by the schema, and events go with their run.
+  sqlite::Database db(path, SQLITE_OPEN_READWRITE);
+  EXPECT_THROW(db.exec("INSERT INTO run_events (run_id, kind, recorded_utc) VALUES (1, 'x', 'y')"),
+               DbError);
+  db.exec("PRAGMA foreign_keys = ON");
+  db.exec("DELETE FROM runs WHERE id = 1");
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM run_events"), 0);
+}
+
 TEST(Schema, StatusColumnsRejectUnknownValues) {
   TempDir dir;
   { ResultsStore store = ResultsStore::open(dir.file("hilt.db")); }
@@ -277,7 +322,7 @@ TEST(Schema, Version1FileMigratesInPlaceWithBackupFirst) {
     // The old data reads through the new API; the new columns are empty.
     const RunRecord run = store.run(7);
     EXPECT_EQ(run.summary.unit_serial, "SN-OLD");
-    EXPECT_EQ(run.summary.status, RunStatus::passed);
+    EXPECT_EQ(run.summary.status, RunStatus::kPassed);
     EXPECT_EQ(run.summary.pass_count, 1);
     ASSERT_EQ(run.steps.size(), 1u);
     ASSERT_EQ(run.steps[0].measurements.size(), 1u);
