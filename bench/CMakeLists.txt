@@ -6,3 +6,4 @@ target_compile_definitions(estimation_bench PRIVATE HILT_EXE="$<TARGET_FILE:hilt
 add_dependencies(estimation_bench hilt)
 hilt_bench(db_bench SOURCES db_bench.cpp LIBS hilt::db)
 hilt_bench(run_bench SOURCES run_bench.cpp LIBS hilt::run)
+hilt_bench(fleet_bench SOURCES fleet_bench.cpp ../tests/support/postgres_server.cpp LIBS hilt::fleet)

@@ -240,7 +240,7 @@ void write_run_text(std::ostream& out, const RunRecord& run) {
       << " .. " << (s.end_utc.empty() ? "(running)" : s.end_utc) << "\n  uuid       " << run.uuid
       << "  fleet: "
       << (!run.fleet_synced_utc.empty()    ? "acknowledged " + run.fleet_synced_utc
-          : s.status == RunStatus::running ? std::string("not yet (running)")
+          : s.status == RunStatus::kRunning ? std::string("not yet (running)")
                                            : std::string("pending"))
       << "\n  verdicts   pass " << s.pass_count << ", fail " << s.fail_count << ", info "
       << s.none_count << '\n';

@@ -35,7 +35,7 @@ struct TrendPoint {
   std::string unit{};
   std::optional<double> low{};
   std::optional<double> high{};
-  Verdict verdict = Verdict::none;
+  Verdict verdict = Verdict::kNone;
   bool out_of_control = false;  // outside mean +- 3 sigma
 };
 

@@ -3,6 +3,7 @@
 
 #include "db/formats.hpp"
 #include "db/json_records.hpp"
+#include "db/measurement_text.hpp"
 #include "db/trend.hpp"
 
 namespace hilt::db {

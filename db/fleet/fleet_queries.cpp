@@ -38,7 +38,7 @@ std::vector<FleetRunSummary> fleet_history(pg::Connection& connection,
                   *filter.station);
   if (filter.unit_serial) add_condition(sql, params, "r.unit_serial = $", *filter.unit_serial);
   if (filter.status)
-    add_condition(sql, params, "r.status = $", std::string(db::to_string(*filter.status)));
+    add_condition(sql, params, "r.status = $", std::string(hilt::to_string(*filter.status)));
   if (filter.since_utc)
     add_condition(sql, params, "r.start_at >= ($::timestamp AT TIME ZONE 'UTC')",
                   db::normalize_utc(*filter.since_utc));
@@ -59,7 +59,7 @@ std::vector<FleetRunSummary> fleet_history(pg::Connection& connection,
     s.procedure_name = rows.get_text(i, 6);
     s.procedure_version = rows.get_text(i, 7);
     s.operator_name = rows.get_text(i, 8);
-    s.status = db::parse_run_status(rows.text(i, 9));
+    s.status = hilt::parse_run_status(rows.text(i, 9));
     s.reason = rows.get_text(i, 10);
     s.pass_count = static_cast<int>(rows.get_int64(i, 11));
     s.fail_count = static_cast<int>(rows.get_int64(i, 12));
@@ -111,7 +111,7 @@ std::vector<db::TrendPoint> fleet_trend_points(pg::Connection& connection,
     p.unit = rows.get_text(i, 8);
     p.low = rows.get_optional_double(i, 9);
     p.high = rows.get_optional_double(i, 10);
-    p.verdict = db::parse_verdict(rows.text(i, 11));
+    p.verdict = hilt::parse_verdict(rows.text(i, 11));
     points.push_back(std::move(p));
   }
   return points;

@@ -14,7 +14,7 @@ namespace hilt::fleet {
 struct FleetHistoryFilter {
   std::optional<std::string> station{};  // station name or UUID
   std::optional<std::string> unit_serial{};
-  std::optional<db::RunStatus> status{};
+  std::optional<RunStatus> status{};
   std::optional<std::string> since_utc{};  // compared with start_at
   std::size_t limit = 0;                   // 0: all
 };

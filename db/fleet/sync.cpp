@@ -74,7 +74,7 @@ void add_run(Batch& batch, db::ResultsStore& store, db::RunId id,
                         {"pid", run.pid},
                         {"start_utc", s.start_utc},
                         {"end_utc", time_or_null(s.end_utc)},
-                        {"status", db::to_string(s.status)},
+                        {"status", hilt::to_string(s.status)},
                         {"reason", text_of(s.reason)},
                         {"pass_count", s.pass_count},
                         {"fail_count", s.fail_count},
@@ -85,7 +85,7 @@ void add_run(Batch& batch, db::ResultsStore& store, db::RunId id,
                            {"name", text_of(step.name)},
                            {"start_utc", step.start_utc},
                            {"end_utc", time_or_null(step.end_utc)},
-                           {"status", db::to_string(step.status)},
+                           {"status", hilt::to_string(step.status)},
                            {"message", text_of(step.message)}});
     for (const db::MeasurementRecord& record : step.measurements) {
       const db::Measurement& m = record.measurement;
@@ -99,7 +99,7 @@ void add_run(Batch& batch, db::ResultsStore& store, db::RunId id,
                                     {"high_limit", optional_number(m.high)},
                                     {"expected", m.expected ? json(*m.expected) : json(nullptr)},
                                     {"std_error", optional_number(m.std_error)},
-                                    {"verdict", db::to_string(m.verdict)},
+                                    {"verdict", hilt::to_string(m.verdict)},
                                     {"recorded_utc", record.recorded_utc}});
     }
   }

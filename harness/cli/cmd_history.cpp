@@ -30,7 +30,7 @@ int fleet_history(const HistoryOptions& o) {
   fleet::FleetHistoryFilter filter;
   filter.station = o.station;
   filter.unit_serial = o.unit;
-  if (o.status) filter.status = db::parse_run_status(*o.status);
+  if (o.status) filter.status = hilt::parse_run_status(*o.status);
   if (o.since) filter.since_utc = db::normalize_utc(*o.since);
   filter.limit = o.limit;
   fleet::pg::Connection connection(fleet::require_fleet_target(o.fleet_url));

@@ -21,6 +21,7 @@ configure_file(assets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/assets.cpp @ONLY)
 hilt_library(panel SOURCES
   access.cpp
   control.cpp
+  fleet_view.cpp
   live_run.cpp
   run_view.cpp
   station_panel.cpp

@@ -6,6 +6,7 @@
 #include "core/version.hpp"
 #include "db/formats.hpp"
 #include "harness/panel/access.hpp"
+#include "harness/panel/fleet_view.hpp"
 #include "harness/panel/run_view.hpp"
 
 namespace hilt::harness::panel {
@@ -101,7 +102,8 @@ json Api::state(std::uint64_t seq, bool push) {
           {"event_ms", push ? panel_.take_event_ms() : panel_.event_ms()},
           {"running", panel_.running()},
           {"run", panel_.run_view()},
-          {"control", control_.view()}};
+          {"control", control_.view()},
+          {"fleet", fleet_view(panel_.store(), panel_.station())}};
 }
 
 ApiReply Api::handle(const ApiRequest& request) {
@@ -139,6 +141,7 @@ ApiReply Api::get(const ApiRequest& request) {
                               {"default_procedure", st.procedures.default_name}}}});
   }
   if (path == "/api/state") return json_reply(200, state(0));
+  if (path == "/api/fleet") return json_reply(200, fleet_view(panel_.store(), panel_.station()));
   if (path == "/api/history") return history(request, false);
   if (path == "/api/history.csv") return history(request, true);
   if (db::RunId run = run_in_path(path, "/api/runs/", ""); run != 0) {

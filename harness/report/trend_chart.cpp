@@ -105,7 +105,7 @@ std::string render_trend_html(const db::Trend& t) {
               "</td><td class=\"num\">" + std::to_string(p.station_run_id) + "</td><td>" +
               escape_xml(p.unit_serial) + "</td><td>" + escape_xml(p.unit_model) +
               "</td><td class=\"num\">" + number(p.value) + "</td><td>" +
-              std::string(db::to_string(p.verdict)) + "</td></tr>\n";
+              std::string(hilt::to_string(p.verdict)) + "</td></tr>\n";
     }
     html += "</table>\n";
   }

@@ -52,13 +52,13 @@ db::RunId LocalStation::add_run(const RunSpec& spec) {
   for (int i = 0; i < spec.extra_measurements; ++i)
     store_.add_measurement(
         run, estimate, {.name = "stair_" + std::to_string(i), .value = i * 1e-3, .unit = "deg"});
-  store_.finish_step(estimate, db::StepStatus::passed, "", t);
+  store_.finish_step(estimate, StepStatus::kPassed, "", t);
   const db::StepId verify = store_.begin_step(run, 1, "verify after compensation", t);
   add(verify, "dt_ge_s", spec.dt_ge_s * 0.01, 1e-5);
-  store_.finish_step(verify, db::StepStatus::passed, "", t);
+  store_.finish_step(verify, StepStatus::kPassed, "", t);
   store_.add_artifact(run, {"capture", "hilt-runs/run-" + std::to_string(run) + "/capture.rins",
                             123456, std::string(64, 'e')});
-  if (spec.status != db::RunStatus::running) store_.finish_run(run, spec.status, "", t);
+  if (spec.status != RunStatus::kRunning) store_.finish_run(run, spec.status, "", t);
   return run;
 }
 

@@ -20,7 +20,7 @@ struct RunSpec {
   std::string model = "RINS-2A";
   int extra_measurements = 3;  // besides dt_ge_s (twice) and dt_ga_s
   double dt_ge_s = 3.5e-4;
-  db::RunStatus status = db::RunStatus::passed;
+  RunStatus status = RunStatus::kPassed;
   std::string start_utc{};  // empty: now
   std::string station = "lab-1";
 };

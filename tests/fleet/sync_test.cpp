@@ -67,7 +67,7 @@ Rows local_rows(db::ResultsStore& store) {
                                   m.measurement.high,
                                   m.measurement.std_error,
                                   m.measurement.expected,
-                                  std::string(db::to_string(m.measurement.verdict)),
+                                  std::string(hilt::to_string(m.measurement.verdict)),
                                   step.index};
   }
   return rows;
@@ -103,7 +103,7 @@ TEST_F(Sync, TwoStationsCentralCountsAreTheSumMeasurementByMeasurement) {
   for (int i = 0; i < 5; ++i)
     b.add_run({.serial = "SN-B" + std::to_string(i),
                .extra_measurements = 10 + i,
-               .status = i == 4 ? db::RunStatus::failed : db::RunStatus::passed,
+               .status = i == 4 ? RunStatus::kFailed : RunStatus::kPassed,
                .station = "lab-2"});
   SyncOptions options;
   options.runs_per_transaction = 3;  // several transactions per station
@@ -182,7 +182,7 @@ TEST_F(Sync, AReUploadChangesNothing) {
 TEST_F(Sync, RunningRunsWaitAndAReportAddedLaterFollows) {
   LocalStation a;
   const db::RunId done = a.add_run();
-  const db::RunId running = a.add_run({.status = db::RunStatus::running});
+  const db::RunId running = a.add_run({.status = RunStatus::kRunning});
   EXPECT_EQ(sync(a.store(), target_).uploaded, 1u);
   EXPECT_EQ(central("SELECT count(*) FROM hilt.runs"), 1);
   const std::string received =
@@ -191,7 +191,7 @@ TEST_F(Sync, RunningRunsWaitAndAReportAddedLaterFollows) {
   // the new artifact; the run's rows stay as they were.
   a.store().add_artifact(done, {"report", "run-1-report.html", 999, std::string(64, 'f')});
   EXPECT_EQ(a.store().fleet_sync_status().pending, 1u);
-  a.store().finish_run(running, db::RunStatus::interrupted, "interrupted: writer gone");
+  a.store().finish_run(running, RunStatus::kInterrupted, "interrupted: writer gone");
   const SyncReport second = sync(a.store(), target_);
   EXPECT_EQ(second.uploaded, 2u);
   EXPECT_EQ(second.already_there, 1u);

@@ -6,11 +6,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <sstream>
 #include <thread>
 
+#include "db/fleet/sync.hpp"
 #include "db/formats.hpp"
 #include "harness/report/report.hpp"
+#include "tests/db/temp_dir.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace hilt::harness::panel {
@@ -236,6 +239,39 @@ TEST_F(PanelApiTest, BadHistoryFiltersAreClearErrorsAndGetsChangeNothing) {
   EXPECT_FALSE(control_.held());
   EXPECT_FALSE(panel_->running());
   EXPECT_TRUE(panel_->store().history({}).empty());
+}
+
+// The outbox of fleet replication, as `hilt sync --status --json` prints it, in the pushed state
+// and at /api/fleet: a real sync to a closed port fails and the panel shows why.
+TEST_F(PanelApiTest, FleetSyncStatusShowsPendingRunsAndTheLastError) {
+  ::unsetenv("HILT_FLEET_URL");
+  open();
+  EXPECT_EQ(state().at("fleet").at("configured"), false);
+  EXPECT_EQ(state().at("fleet").at("pending"), 0);
+  EXPECT_TRUE(state().at("fleet").at("last_attempt_utc").is_null());
+  panel_.reset();
+
+  setup_.station.fleet_url = "postgresql://hilt@127.0.0.1:1/fleet";
+  open();
+  db::ResultsStore& store = panel_->store();
+  const db::RunId run = store.begin_run(db::testing::sample_run_start(store));
+  store.finish_run(run, RunStatus::kPassed, "");
+  const fleet::FleetTarget target{setup_.station.fleet_url, "station file"};
+  fleet::SyncOptions options;
+  options.connect.connect_timeout_s = 2;
+  EXPECT_THROW(fleet::sync(store, target, options), fleet::FleetError);
+
+  Client& a = control_.client(std::nullopt, "127.0.0.1:1001");
+  const ApiReply reply = call("GET", "/api/fleet", nullptr, a);
+  ASSERT_EQ(reply.status, 200) << reply.body;
+  const json fleet = json::parse(reply.body);
+  EXPECT_EQ(fleet.at("configured"), true);
+  EXPECT_EQ(fleet.at("server"), "postgresql://hilt@127.0.0.1:1/fleet");
+  EXPECT_EQ(fleet.at("pending"), 1);
+  EXPECT_EQ(fleet.at("ok"), false);
+  EXPECT_TRUE(fleet.at("last_success_utc").is_null());
+  EXPECT_THAT(fleet.at("last_error").get<std::string>(), HasSubstr("cannot connect"));
+  EXPECT_EQ(state().at("fleet"), fleet);
 }
 
 }  // namespace

@@ -195,9 +195,24 @@ function renderPrompt(run) {
   }
 }
 
+// Fleet replication (docs/fleet.md): the outbox as `hilt sync --status` shows it.
+function renderFleet() {
+  const f = state.fleet;
+  const el = $('fleet');
+  el.hidden = !f || (!f.configured && f.last_attempt_utc === null);
+  if (el.hidden) return;
+  let text = `Fleet: ${f.pending} pending`;
+  text += f.last_success_utc ? ` · last sync ${f.last_success_utc}` : ' · never synced';
+  if (f.last_error && !f.ok) text += ` · last error: ${f.last_error}`;
+  el.textContent = text;
+  el.title = f.server ? `central server ${f.server}` : 'no central server configured';
+  el.className = f.ok || f.last_attempt_utc === null ? 'fleet' : 'fleet fleet-error';
+}
+
 function render() {
   const run = state.run;
   renderControl();
+  renderFleet();
   renderVerdict(run);
   renderSteps(run);
   renderProgress(run);

@@ -1,0 +1,16 @@
+#pragma once
+// What the panel shows of fleet replication (issue 15): whether a central server is configured,
+// and the station's outbox as `hilt sync --status --json` prints it (pending runs, last success,
+// last error). Read from the station's database: showing it never touches the network.
+#include <nlohmann/json.hpp>
+
+#include "db/results_store.hpp"
+#include "harness/station/station.hpp"
+
+namespace hilt::harness::panel {
+
+// { configured, server, pending, oldest_pending_utc, ok, last_attempt_utc, last_success_utc,
+//   last_uploaded, last_error, last_error_utc, station_uuid, target } (docs/panel.md).
+nlohmann::json fleet_view(const db::ResultsStore& store, const Station& station);
+
+}  // namespace hilt::harness::panel
