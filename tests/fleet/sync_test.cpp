@@ -293,6 +293,68 @@ TEST_F(Sync, ServerStoppedDuringASyncKeepsWhatWasCommittedAndTheRestPending) {
             a.count("SELECT count(*) FROM measurements"));
 }
 
+// Two stations syncing into a new central database at the same moment: both create the schema
+// (one wins, the other waits on the migration lock), both send the same procedure, no deadlock,
+// every run once.
+TEST_F(Sync, TwoStationsSyncingAtTheSameTimeEachRunArrivesOnce) {
+  LocalStation a, b;
+  for (int i = 0; i < 40; ++i) {
+    a.add_run({.serial = "A" + std::to_string(i)});
+    b.add_run({.serial = "B" + std::to_string(i), .station = "lab-2"});
+  }
+  SyncOptions options;
+  options.runs_per_transaction = 4;  // many small transactions interleave
+  std::atomic<int> ready{0};
+  SyncReport ra, rb;
+  std::string error;
+  auto sync_when_both_ready = [&](LocalStation& station, SyncReport& report) {
+    try {
+      ++ready;
+      while (ready.load() < 2) std::this_thread::yield();
+      report = sync(station.store(), target_, options);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  };
+  std::thread ta(sync_when_both_ready, std::ref(a), std::ref(ra));
+  std::thread tb(sync_when_both_ready, std::ref(b), std::ref(rb));
+  ta.join();
+  tb.join();
+  EXPECT_EQ(error, "");
+  EXPECT_EQ(ra.uploaded + rb.uploaded, 80u);
+  EXPECT_EQ(central("SELECT count(*) FROM hilt.runs"), 80);
+  EXPECT_EQ(central("SELECT count(*) FROM hilt.procedures"), 1);
+  EXPECT_EQ(central("SELECT count(*) FROM hilt.schema_version"), 1);
+  EXPECT_EQ(
+      central("SELECT count(*) FROM hilt.measurements"),
+      a.count("SELECT count(*) FROM measurements") + b.count("SELECT count(*) FROM measurements"));
+}
+
+// The same station's outbox sent by two processes at once (hilt run's upload and a `hilt sync`):
+// each run is on the server once, and both end with nothing pending.
+TEST_F(Sync, OneStationSyncedTwiceAtOnceHasNoDuplicate) {
+  LocalStation a;
+  for (int i = 0; i < 30; ++i) a.add_run();
+  db::ResultsStore second = db::ResultsStore::open(a.path());
+  SyncOptions options;
+  options.runs_per_transaction = 3;
+  std::string error;
+  std::thread other([&] {
+    try {
+      sync(second, target_, options);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  });
+  sync(a.store(), target_, options);
+  other.join();
+  EXPECT_EQ(error, "");
+  EXPECT_EQ(central("SELECT count(*) FROM hilt.runs"), 30);
+  EXPECT_EQ(central("SELECT count(*) FROM hilt.measurements"),
+            a.count("SELECT count(*) FROM measurements"));
+  EXPECT_EQ(a.store().fleet_sync_status().pending, 0u);
+}
+
 TEST_F(Sync, AStationClockHoursWrongIsOrderedOnTheServersTimeScale) {
   using clock = std::chrono::system_clock;
   const auto now = clock::now();
