@@ -8,5 +8,6 @@ hilt_library(fleet SOURCES
   fleet_queries.cpp
   fleet_formats.cpp
 )
-target_link_libraries(hilt_fleet PUBLIC hilt::db PkgConfig::LIBPQ
-                      PRIVATE nlohmann_json::nlohmann_json)
+# libpq is PRIVATE: its header never reaches the users of hilt::fleet (pg.hpp declares its handles).
+target_link_libraries(hilt_fleet PUBLIC hilt::db
+                      PRIVATE PkgConfig::LIBPQ nlohmann_json::nlohmann_json)

@@ -84,6 +84,7 @@ CREATE TABLE hilt.measurements (
   run_uuid     uuid NOT NULL,
   local_id     bigint NOT NULL,
   step_idx     integer NOT NULL,
+  step_name    text NOT NULL,
   name         text NOT NULL,
   value        double precision,
   unit         text NOT NULL,
@@ -96,7 +97,11 @@ CREATE TABLE hilt.measurements (
   PRIMARY KEY (run_uuid, local_id),
   FOREIGN KEY (run_uuid, step_idx) REFERENCES hilt.steps (run_uuid, idx)
 );
-CREATE INDEX measurements_by_name ON hilt.measurements (name, run_uuid);
+-- The trend's index (a measurement in one step over every run): the query reads these entries
+-- only (an index-only scan), not the measurements' rows. step_name is the step's, kept here
+-- for it (a run never changes).
+CREATE INDEX measurements_trend ON hilt.measurements (name, step_name)
+  INCLUDE (run_uuid, local_id, value, unit, low_limit, high_limit, verdict);
 CREATE TABLE hilt.artifacts (
   run_uuid     uuid NOT NULL REFERENCES hilt.runs(uuid),
   local_id     bigint NOT NULL,

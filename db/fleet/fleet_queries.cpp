@@ -76,14 +76,15 @@ std::vector<FleetRunSummary> fleet_history(pg::Connection& connection,
 
 std::vector<db::TrendPoint> fleet_trend_points(pg::Connection& connection,
                                                const db::TrendFilter& filter) {
-  std::string sql = "SELECT " + utc_text("r.start_at") +
-                    ", r.uuid, r.station_run_id, r.station_name, r.unit_serial, r.unit_model, "
-                    "st.name, m.value, m.unit, m.low_limit, m.high_limit, m.verdict "
-                    "FROM hilt.measurements m JOIN hilt.runs r ON r.uuid = m.run_uuid "
-                    "JOIN hilt.steps st ON st.run_uuid = m.run_uuid AND st.idx = m.step_idx "
-                    "WHERE m.name = $1 AND m.value IS NOT NULL";
+  // Reads the index measurements_trend (name, step_name, ...) and hashes the runs; the start
+  // comes as Unix milliseconds and is formatted here (cheaper than to_char on the server).
+  std::string sql =
+      "SELECT floor(extract(epoch FROM r.start_at) * 1000)::bigint, r.uuid, r.station_run_id, "
+      "r.station_name, r.unit_serial, r.unit_model, m.step_name, m.value, m.unit, m.low_limit, "
+      "m.high_limit, m.verdict FROM hilt.measurements m JOIN hilt.runs r ON r.uuid = m.run_uuid "
+      "WHERE m.name = $1 AND m.value IS NOT NULL";
   pg::Params params{filter.measurement};
-  if (filter.step) add_condition(sql, params, "st.name = $", *filter.step);
+  if (filter.step) add_condition(sql, params, "m.step_name = $", *filter.step);
   if (filter.unit_model) add_condition(sql, params, "r.unit_model = $", *filter.unit_model);
   if (filter.since_utc)
     add_condition(sql, params, "r.start_at >= ($::timestamp AT TIME ZONE 'UTC')",
@@ -95,12 +96,16 @@ std::vector<db::TrendPoint> fleet_trend_points(pg::Connection& connection,
     add_condition(sql, params, "r.procedure_id IN (SELECT id FROM hilt.procedures WHERE name = $)",
                   *filter.procedure);
   sql += " ORDER BY r.start_at, r.uuid, m.local_id";
+  // 100 000 points sort in memory with room to spare (the default 4 MB spills to disk).
+  pg::Transaction transaction(connection);
+  connection.exec("SET LOCAL work_mem = '64MB'", {}, "reading the trend");
   const pg::Result rows = connection.exec(sql, params, "reading the trend");
+  transaction.commit();
   std::vector<db::TrendPoint> points;
   points.reserve(static_cast<std::size_t>(rows.rows()));
   for (int i = 0; i < rows.rows(); ++i) {
     db::TrendPoint p;
-    p.time_utc = rows.get_text(i, 0);
+    p.time_utc = db::utc_text_from_unix_ms(rows.get_int64(i, 0));
     p.run = rows.get_text(i, 1);
     p.station_run_id = rows.get_int64(i, 2);
     p.station = rows.get_text(i, 3);

@@ -1,5 +1,7 @@
 #include "db/fleet/pg.hpp"
 
+#include <libpq-fe.h>
+
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -28,6 +30,18 @@ bool is_connection_state(std::string_view state) {
 }
 
 }  // namespace
+
+void ConnectionDeleter::operator()(pg_conn* connection) const noexcept { PQfinish(connection); }
+void ResultDeleter::operator()(pg_result* result) const noexcept { PQclear(result); }
+
+int Result::rows() const noexcept { return PQntuples(result_.get()); }
+bool Result::is_null(int row, int column) const noexcept {
+  return PQgetisnull(result_.get(), row, column) != 0;
+}
+std::string_view Result::text(int row, int column) const noexcept {
+  return {PQgetvalue(result_.get(), row, column),
+          static_cast<std::size_t>(PQgetlength(result_.get(), row, column))};
+}
 
 std::int64_t Result::get_int64(int row, int column) const {
   const std::string_view t = text(row, column);
@@ -60,16 +74,23 @@ Connection::Connection(const FleetTarget& target, const ConnectOptions& options)
   const std::string server_options =
       "-c lock_timeout=" + std::to_string(options.lock_timeout_s * 1000);
   // Defaults first: what the URL itself says wins (expand_dbname processes it in place).
-  const char* keywords[] = {"connect_timeout",  "keepalives",
-                            "keepalives_idle",  "keepalives_interval",
-                            "keepalives_count", "client_encoding",
-                            "options",          "fallback_application_name",
-                            "dbname",           nullptr};
+  const char* keywords[] = {"connect_timeout",
+                            "keepalives",
+                            "keepalives_idle",
+                            "keepalives_interval",
+                            "keepalives_count",
+                            "tcp_user_timeout",
+                            "client_encoding",
+                            "options",
+                            "fallback_application_name",
+                            "dbname",
+                            nullptr};
   const char* values[] = {timeout.c_str(),
                           "1",
                           "10",
                           "5",
                           "3",
+                          "60000",  // ms unacknowledged on a dead link: a sync never hangs
                           "UTF8",
                           server_options.c_str(),
                           options.application_name.c_str(),
@@ -84,7 +105,7 @@ Connection::Connection(const FleetTarget& target, const ConnectOptions& options)
   }
 }
 
-void Connection::fail(std::string_view what, const PGresult* result) const {
+void Connection::fail(std::string_view what, const pg_result* result) const {
   const char* state = result != nullptr ? PQresultErrorField(result, PG_DIAG_SQLSTATE) : nullptr;
   const std::string sqlstate = state != nullptr ? state : "";
   const bool lost = PQstatus(connection_.get()) == CONNECTION_BAD || is_connection_state(sqlstate);

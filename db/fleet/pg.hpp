@@ -2,8 +2,7 @@
 // Small RAII layer over libpq (internal to hilt::fleet, as db/sqlite.hpp is over SQLite): a
 // move-only Connection owning the PGconn*, a Result owning the PGresult*, text parameters bound
 // with PQexecParams. Every failure is a FleetError naming the server (without its password).
-#include <libpq-fe.h>
-
+// libpq's header stays in the .cpp files of db/fleet (design rule): its handles are declared here.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -14,13 +13,19 @@
 #include "db/fleet/fleet_error.hpp"
 #include "db/fleet/fleet_target.hpp"
 
+// libpq's PGconn and PGresult.
+extern "C" {
+struct pg_conn;
+struct pg_result;
+}
+
 namespace hilt::fleet::pg {
 
 struct ConnectionDeleter {
-  void operator()(PGconn* connection) const noexcept { PQfinish(connection); }
+  void operator()(pg_conn* connection) const noexcept;
 };
 struct ResultDeleter {
-  void operator()(PGresult* result) const noexcept { PQclear(result); }
+  void operator()(pg_result* result) const noexcept;
 };
 
 // Text parameters ($1, $2, ...); nullopt is SQL NULL.
@@ -28,23 +33,18 @@ using Params = std::vector<std::optional<std::string>>;
 
 class Result {
  public:
-  explicit Result(PGresult* result) : result_(result) {}
-  int rows() const noexcept { return PQntuples(result_.get()); }
-  bool is_null(int row, int column) const noexcept {
-    return PQgetisnull(result_.get(), row, column) != 0;
-  }
+  explicit Result(pg_result* result) : result_(result) {}
+  int rows() const noexcept;
+  bool is_null(int row, int column) const noexcept;
   // NULL reads as "".
-  std::string_view text(int row, int column) const noexcept {
-    return {PQgetvalue(result_.get(), row, column),
-            static_cast<std::size_t>(PQgetlength(result_.get(), row, column))};
-  }
+  std::string_view text(int row, int column) const noexcept;
   std::string get_text(int row, int column) const { return std::string(text(row, column)); }
   std::int64_t get_int64(int row, int column) const;
   double get_double(int row, int column) const;  // NULL reads as NaN
   std::optional<double> get_optional_double(int row, int column) const;
 
  private:
-  std::unique_ptr<PGresult, ResultDeleter> result_;
+  std::unique_ptr<pg_result, ResultDeleter> result_;
 };
 
 struct ConnectOptions {
@@ -67,14 +67,14 @@ class Connection {
 
   const std::string& display() const noexcept { return display_; }
   const FleetTarget& target() const noexcept { return target_; }
-  PGconn* handle() const noexcept { return connection_.get(); }
+  pg_conn* handle() const noexcept { return connection_.get(); }
 
  private:
-  [[noreturn]] void fail(std::string_view what, const PGresult* result) const;
+  [[noreturn]] void fail(std::string_view what, const pg_result* result) const;
 
   FleetTarget target_;
   std::string display_;
-  std::unique_ptr<PGconn, ConnectionDeleter> connection_;
+  std::unique_ptr<pg_conn, ConnectionDeleter> connection_;
 };
 
 // BEGIN on construction; ROLLBACK in the (non-throwing) destructor unless commit() ran.

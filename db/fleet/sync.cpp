@@ -92,6 +92,7 @@ void add_run(Batch& batch, db::ResultsStore& store, db::RunId id,
       batch.measurements.push_back({{"run_uuid", run.uuid},
                                     {"local_id", record.id},
                                     {"step_idx", step.index},
+                                    {"step_name", text_of(step.name)},
                                     {"name", text_of(m.name)},
                                     {"value", number_or_null(m.value)},
                                     {"unit", text_of(m.unit)},
@@ -160,12 +161,12 @@ ORDER BY run_uuid, idx
 ON CONFLICT (run_uuid, idx) DO NOTHING)sql";
 
 constexpr const char* kInsertMeasurements = R"sql(
-INSERT INTO hilt.measurements (run_uuid, local_id, step_idx, name, value, unit, low_limit,
-  high_limit, expected, std_error, verdict, recorded_utc)
-SELECT run_uuid, local_id, step_idx, name, value, unit, low_limit, high_limit, expected,
-  std_error, verdict, recorded_utc
+INSERT INTO hilt.measurements (run_uuid, local_id, step_idx, step_name, name, value, unit,
+  low_limit, high_limit, expected, std_error, verdict, recorded_utc)
+SELECT run_uuid, local_id, step_idx, step_name, name, value, unit, low_limit, high_limit,
+  expected, std_error, verdict, recorded_utc
 FROM json_to_recordset($1::json) AS m(run_uuid uuid, local_id bigint, step_idx integer,
-  name text, value float8, unit text, low_limit float8, high_limit float8, expected boolean,
+  step_name text, name text, value float8, unit text, low_limit float8, high_limit float8, expected boolean,
   std_error float8, verdict text, recorded_utc timestamptz)
 ORDER BY run_uuid, local_id
 ON CONFLICT (run_uuid, local_id) DO NOTHING)sql";
@@ -263,11 +264,16 @@ SyncReport sync(db::ResultsStore& store, const FleetTarget& target, const SyncOp
         std::abs(report.clock_offset_s) <= kClockToleranceS ? 0.0 : report.clock_offset_s;
     const std::string station = store.station_uuid();
     const std::string offset = offset_text(report.clock_offset_applied_s);
+    // The station's row is a heartbeat (name, host, version, clock): it need not wait for the
+    // server's disk, so a sync with nothing to send costs no fsync. The runs' commits do wait.
+    pg::Transaction heartbeat(connection);
+    connection.exec("SET LOCAL synchronous_commit = off");
     connection.exec(
         kUpsertStation,
         {station, station_name_of(store), host_name(),
          std::string(kVersion) + " (" + kGitHash + ")", offset_text(report.clock_offset_s)},
         "registering the station");
+    heartbeat.commit();
 
     const std::size_t total = store.fleet_sync_status().pending;
     std::set<ProcedureKey> procedures_committed;

@@ -42,7 +42,7 @@ TEST_F(CentralSchema, AnEmptyDatabaseGetsEveryTableAndIndexOnce) {
   EXPECT_EQ(central_count(database_,
                           "SELECT count(*) FROM pg_indexes WHERE schemaname = 'hilt' AND indexname "
                           "IN ('runs_by_start', 'runs_by_unit', 'runs_by_station', "
-                          "'runs_by_station_name', 'runs_by_model', 'measurements_by_name')"),
+                          "'runs_by_station_name', 'runs_by_model', 'measurements_trend')"),
             6);
   EXPECT_THAT(c.exec("SELECT applied_by FROM hilt.schema_version").get_text(0, 0),
               HasSubstr("hilt "));

@@ -1,22 +1,13 @@
 #include "tests/fleet/local_station.hpp"
 
-#include <ctime>
-
+#include "db/utc_time.hpp"
 #include "tests/fleet/fleet_server.hpp"
 
 namespace hilt::fleet::testing {
 
 std::string utc_text(std::chrono::system_clock::time_point t) {
   using namespace std::chrono;
-  const auto ms = duration_cast<milliseconds>(t.time_since_epoch()).count();
-  const std::time_t seconds = static_cast<std::time_t>(ms / 1000);
-  std::tm tm{};
-  gmtime_r(&seconds, &tm);
-  char text[96];
-  std::snprintf(text, sizeof text, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
-                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
-                static_cast<int>(ms % 1000));
-  return text;
+  return db::utc_text_from_unix_ms(duration_cast<milliseconds>(t.time_since_epoch()).count());
 }
 
 LocalStation::LocalStation() : store_(db::ResultsStore::open(path_)) {}
