@@ -155,10 +155,12 @@ fleet::FleetTarget trend_central() {
       INSERT INTO hilt.steps (run_uuid, idx, name, start_utc, status, message)
         SELECT uuid, s, CASE s WHEN 0 THEN 'estimate' ELSE 'verify' END, start_utc, 'passed', ''
         FROM hilt.runs, generate_series(0, 1) s;
-      INSERT INTO hilt.measurements (run_uuid, local_id, step_idx, step_name, name, value, unit,
-          low_limit, high_limit, std_error, verdict, recorded_utc)
+      INSERT INTO hilt.measurements (run_uuid, local_id, step_idx, step_name, start_at,
+          station_name, unit_serial, unit_model, station_run_id, name, value, unit, low_limit,
+          high_limit, std_error, verdict, recorded_utc)
         SELECT uuid, station_run_id * 100 + m, CASE WHEN m = 11 THEN 1 ELSE 0 END,
-          CASE WHEN m = 11 THEN 'verify' ELSE 'estimate' END,
+          CASE WHEN m = 11 THEN 'verify' ELSE 'estimate' END, start_at, station_name,
+          unit_serial, unit_model, station_run_id,
           CASE WHEN m IN (0, 11) THEN 'dt_ge_s' ELSE 'm' || m END,
           3e-4 + 1e-6 * sin(station_run_id), 's', -2e-3, 2e-3, 1e-6, 'pass', start_utc
         FROM hilt.runs, generate_series(0, 11) m;

@@ -85,6 +85,11 @@ CREATE TABLE hilt.measurements (
   local_id     bigint NOT NULL,
   step_idx     integer NOT NULL,
   step_name    text NOT NULL,
+  start_at     timestamptz NOT NULL,
+  station_name text NOT NULL,
+  unit_serial  text NOT NULL,
+  unit_model   text NOT NULL,
+  station_run_id bigint NOT NULL,
   name         text NOT NULL,
   value        double precision,
   unit         text NOT NULL,
@@ -97,11 +102,13 @@ CREATE TABLE hilt.measurements (
   PRIMARY KEY (run_uuid, local_id),
   FOREIGN KEY (run_uuid, step_idx) REFERENCES hilt.steps (run_uuid, idx)
 );
--- The trend's index (a measurement in one step over every run): the query reads these entries
--- only (an index-only scan), not the measurements' rows. step_name is the step's, kept here
--- for it (a run never changes).
-CREATE INDEX measurements_trend ON hilt.measurements (name, step_name)
-  INCLUDE (run_uuid, local_id, value, unit, low_limit, high_limit, verdict);
+-- The trend's index (a measurement in one step over the runs in time order): the query reads these
+-- entries only, in order (an index-only scan: no join, no sort). step_name, start_at and the
+-- run's station_name, unit_serial, unit_model and station_run_id are copies kept here for it
+-- (a run never changes).
+CREATE INDEX measurements_trend ON hilt.measurements (name, step_name, start_at, run_uuid, local_id)
+  INCLUDE (value, unit, low_limit, high_limit, verdict, station_name, unit_serial, unit_model,
+           station_run_id);
 CREATE TABLE hilt.artifacts (
   run_uuid     uuid NOT NULL REFERENCES hilt.runs(uuid),
   local_id     bigint NOT NULL,

@@ -76,27 +76,32 @@ std::vector<FleetRunSummary> fleet_history(pg::Connection& connection,
 
 std::vector<db::TrendPoint> fleet_trend_points(pg::Connection& connection,
                                                const db::TrendFilter& filter) {
-  // Reads the index measurements_trend (name, step_name, ...) and hashes the runs; the start
-  // comes as Unix milliseconds and is formatted here (cheaper than to_char on the server).
+  // One index-only range scan of measurements_trend, in its order (no join, no sort when the step
+  // is given); the start comes as Unix milliseconds (date_part is float8, cheaper than numeric
+  // extract or to_char on the server) and is formatted here.
   std::string sql =
-      "SELECT floor(extract(epoch FROM r.start_at) * 1000)::bigint, r.uuid, r.station_run_id, "
-      "r.station_name, r.unit_serial, r.unit_model, m.step_name, m.value, m.unit, m.low_limit, "
-      "m.high_limit, m.verdict FROM hilt.measurements m JOIN hilt.runs r ON r.uuid = m.run_uuid "
+      "SELECT (date_part('epoch', m.start_at) * 1000)::bigint, m.run_uuid, m.station_run_id, "
+      "m.station_name, m.unit_serial, m.unit_model, m.step_name, m.value, m.unit, m.low_limit, "
+      "m.high_limit, m.verdict FROM hilt.measurements m "
       "WHERE m.name = $1 AND m.value IS NOT NULL";
   pg::Params params{filter.measurement};
   if (filter.step) add_condition(sql, params, "m.step_name = $", *filter.step);
-  if (filter.unit_model) add_condition(sql, params, "r.unit_model = $", *filter.unit_model);
+  if (filter.unit_model) add_condition(sql, params, "m.unit_model = $", *filter.unit_model);
   if (filter.since_utc)
-    add_condition(sql, params, "r.start_at >= ($::timestamp AT TIME ZONE 'UTC')",
+    add_condition(sql, params, "m.start_at >= ($::timestamp AT TIME ZONE 'UTC')",
                   db::normalize_utc(*filter.since_utc));
   if (filter.station)
-    add_condition(sql, params, "(r.station_name = $ OR r.station_uuid::text = lower($))",
+    add_condition(sql, params,
+                  "(m.station_name = $ OR m.run_uuid IN (SELECT uuid FROM hilt.runs WHERE "
+                  "station_uuid::text = lower($)))",
                   *filter.station);
   if (filter.procedure)
-    add_condition(sql, params, "r.procedure_id IN (SELECT id FROM hilt.procedures WHERE name = $)",
+    add_condition(sql, params,
+                  "m.run_uuid IN (SELECT r.uuid FROM hilt.runs r JOIN hilt.procedures p ON "
+                  "p.id = r.procedure_id WHERE p.name = $)",
                   *filter.procedure);
-  sql += " ORDER BY r.start_at, r.uuid, m.local_id";
-  // 100 000 points sort in memory with room to spare (the default 4 MB spills to disk).
+  sql += " ORDER BY m.start_at, m.run_uuid, m.local_id";
+  // Without a step, the points of several steps are sorted: in memory (the default 4 MB spills).
   pg::Transaction transaction(connection);
   connection.exec("SET LOCAL work_mem = '64MB'", {}, "reading the trend");
   const pg::Result rows = connection.exec(sql, params, "reading the trend");

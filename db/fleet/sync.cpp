@@ -160,15 +160,22 @@ FROM json_to_recordset($1::json) AS s(run_uuid uuid, idx integer, name text,
 ORDER BY run_uuid, idx
 ON CONFLICT (run_uuid, idx) DO NOTHING)sql";
 
+// The run's columns the trend index keeps come from the batch's runs ($2, the same JSON as for
+// the runs) with the same start_at as theirs ($3: the clock offset).
 constexpr const char* kInsertMeasurements = R"sql(
-INSERT INTO hilt.measurements (run_uuid, local_id, step_idx, step_name, name, value, unit,
-  low_limit, high_limit, expected, std_error, verdict, recorded_utc)
-SELECT run_uuid, local_id, step_idx, step_name, name, value, unit, low_limit, high_limit,
-  expected, std_error, verdict, recorded_utc
+INSERT INTO hilt.measurements (run_uuid, local_id, step_idx, step_name, start_at, station_name,
+  unit_serial, unit_model, station_run_id, name, value, unit, low_limit, high_limit, expected,
+  std_error, verdict, recorded_utc)
+SELECT m.run_uuid, m.local_id, m.step_idx, m.step_name,
+  r.start_utc + $3::float8 * interval '1 second', r.station_name, r.unit_serial, r.unit_model,
+  r.station_run_id, m.name, m.value, m.unit, m.low_limit, m.high_limit, m.expected, m.std_error,
+  m.verdict, m.recorded_utc
 FROM json_to_recordset($1::json) AS m(run_uuid uuid, local_id bigint, step_idx integer,
-  step_name text, name text, value float8, unit text, low_limit float8, high_limit float8, expected boolean,
-  std_error float8, verdict text, recorded_utc timestamptz)
-ORDER BY run_uuid, local_id
+  step_name text, name text, value float8, unit text, low_limit float8, high_limit float8,
+  expected boolean, std_error float8, verdict text, recorded_utc timestamptz)
+JOIN json_to_recordset($2::json) AS r(uuid uuid, start_utc timestamptz, station_name text,
+  unit_serial text, unit_model text, station_run_id bigint) ON r.uuid = m.run_uuid
+ORDER BY m.run_uuid, m.local_id
 ON CONFLICT (run_uuid, local_id) DO NOTHING)sql";
 
 constexpr const char* kInsertArtifacts = R"sql(
@@ -194,12 +201,12 @@ std::size_t upload(pg::Connection& connection, const Batch& batch, const std::st
                                ? "uploading run " + std::to_string(batch.ids[0])
                                : "uploading runs " + std::to_string(batch.ids.front()) + ".." +
                                      std::to_string(batch.ids.back());
+  const std::string runs = dump(batch.runs);
   pg::Transaction transaction(connection);
   connection.exec(kInsertProcedures, {dump(batch.procedures)}, what);
-  const pg::Result inserted =
-      connection.exec(kInsertRuns, {dump(batch.runs), station, offset}, what);
+  const pg::Result inserted = connection.exec(kInsertRuns, {runs, station, offset}, what);
   connection.exec(kInsertSteps, {dump(batch.steps)}, what);
-  connection.exec(kInsertMeasurements, {dump(batch.measurements)}, what);
+  connection.exec(kInsertMeasurements, {dump(batch.measurements), runs, offset}, what);
   connection.exec(kInsertArtifacts, {dump(batch.artifacts)}, what);
   // Every run of the batch is on the server now (new or from before) before it is acknowledged:
   // a run whose procedure row were missing would have been left out by the join above.
