@@ -1,4 +1,5 @@
-# hilt::core: the project error types and small utilities every library shares.
+# hilt::core: what every library shares: errors, Diagnostics, Clock, angle wrapping, the site, stop
+# signals, sha256.
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.hpp @ONLY)
 hilt_library(core SOURCES diagnostics.cpp sha256.cpp stop_signals.cpp verdict.cpp)
 target_include_directories(hilt_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)

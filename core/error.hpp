@@ -1,7 +1,7 @@
 #pragma once
 // The one project error type. Every library throws hilt::Error (or a type derived from it) with a
-// message that names what failed and where (device, register, file:line), so a test engineer can act
-// on it without a debugger.
+// message that names what failed and where (device, register, file:line), so a test engineer can
+// act on it without a debugger.
 #include <stdexcept>
 #include <string>
 

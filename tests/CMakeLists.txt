@@ -1,5 +1,8 @@
 include(GoogleTest)
-# One folder per library, plus harness/ (the executable's parts) and integration/.
+# One folder per library, plus harness/ (the executable's parts), integration/ and architecture/
+# (docs/architecture.md against the sources); support/ is hilt::test_support, which every test
+# links.
+add_subdirectory(support)
 add_subdirectory(core)
 add_subdirectory(rins_io)
 add_subdirectory(sim)
@@ -12,3 +15,4 @@ add_subdirectory(harness)
 add_subdirectory(panel)
 add_subdirectory(integration)
 add_subdirectory(browser)
+add_subdirectory(architecture)

@@ -1,7 +1,7 @@
 #pragma once
 // A turntable maker's Modbus register map as plain data (design idea 7: hardware differences are
-// data). TT-MB-1 (../shared/icd/turntable-modbus.md) is the built-in default; another maker's table
-// is described by a station file (parsed in harness/station.cpp), not by a new class.
+// data). TT-MB-1 (the customer's ICD turntable-modbus.md) is the built-in default; another maker's
+// table is described by a station file (parsed in harness/station.cpp), not by a new class.
 #include <array>
 #include <map>
 #include <string>
@@ -96,7 +96,7 @@ struct RegisterMap {
   std::map<int, std::string> fault_names;  // fault code -> text
 };
 
-// The reference controller of ../shared/icd/turntable-modbus.md.
+// The reference controller of ICD TT-MB-1 (turntable-modbus.md).
 RegisterMap tt_mb_1_map();
 
 // Checks addresses, bits, overlaps and codes; returns "" when valid, else a message naming the
@@ -104,7 +104,7 @@ RegisterMap tt_mb_1_map();
 std::string validate(const RegisterMap& map);
 
 const char* axis_name(Axis axis) noexcept;  // "outer", "middle", "inner"
-// The map's text for a fault code ("watchdog expired"), or "fault code N".
+// The map's text for a fault code ("watchdog expired"), "" when the map does not name it.
 std::string fault_name(const RegisterMap& map, int code);
 
 }  // namespace hilt::turntable

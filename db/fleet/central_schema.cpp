@@ -99,8 +99,9 @@ CREATE TABLE hilt.measurements (
   std_error    double precision,
   verdict      text NOT NULL CHECK (verdict IN ('pass','fail','none')),
   recorded_utc timestamptz NOT NULL,
-  PRIMARY KEY (run_uuid, local_id),
-  FOREIGN KEY (run_uuid, step_idx) REFERENCES hilt.steps (run_uuid, idx)
+  -- (run_uuid, step_idx) is its step in hilt.steps, written in the same transaction; not a
+  -- FOREIGN KEY: a trigger check per measurement (40 a run) slows the upload.
+  PRIMARY KEY (run_uuid, local_id)
 );
 -- The trend's index (a measurement in one step over the runs in time order): the query reads these
 -- entries only, in order (an index-only scan: no join, no sort). step_name, start_at and the

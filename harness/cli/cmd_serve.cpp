@@ -36,7 +36,8 @@ Action setup(CLI::App& sub) {
   auto db = std::make_shared<std::string>();
   auto bind = std::make_shared<std::string>("127.0.0.1:8080");
   auto hosts = std::make_shared<std::vector<std::string>>();
-  auto sim = std::make_shared<run::SimOptions>();
+  auto sim = std::make_shared<sim::SimOptions>();
+  auto sim_time_scale = std::make_shared<double>(0.0);
   auto require_token = std::make_shared<bool>(false);
   sub.add_option("--station", *station,
                  "station file (turntable, unit link, site, limits, procedures); default: the "
@@ -50,10 +51,9 @@ Action setup(CLI::App& sub) {
                  "localhost (repeatable)");
   sub.add_flag("--require-token", *require_token,
                "require the access token on loopback too (always required on other addresses)");
-  const std::function<void()> apply_sim = add_sim_options(sub, *sim);
+  add_sim_options(sub, *sim, *sim_time_scale);
 
   return [=]() {
-    apply_sim();
     // Signals from the first moment: a run on is aborted safely, then the server stops.
     ScopedStopSignals signals;
     panel::PanelSetup setup;
@@ -62,6 +62,7 @@ Action setup(CLI::App& sub) {
     setup.db_path =
         db::resolve_database_path(db->empty() ? std::nullopt : std::optional<std::string>(*db));
     setup.sim = *sim;
+    setup.sim_time_scale = *sim_time_scale;
     setup.report_writer = write_end_of_run_report;
     setup.stop_signal = &signals.received();
 

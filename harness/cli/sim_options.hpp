@@ -1,15 +1,13 @@
 #pragma once
-// The simulated rig's --sim-... options, the same for `hilt run` and `hilt serve`.
+// The in-process simulated rig's --sim-... options, the same for `hilt run` and `hilt serve`: the
+// same sim::SimOptions as `hilt sim` (its site is the station's).
 #include <CLI/CLI.hpp>
-#include <memory>
-#include <vector>
 
-#include "harness/run/sim_rig.hpp"
+#include "sim/sim_options.hpp"
 
 namespace hilt::harness {
 
-// Adds the options to `sub`, filling `sim`; call the returned function once the command line is
-// parsed (it applies what needs more than one value).
-std::function<void()> add_sim_options(CLI::App& sub, run::SimOptions& sim);
+// Adds the options to `sub`, filling `sim` and the rig's pacing `time_scale`.
+void add_sim_options(CLI::App& sub, sim::SimOptions& sim, double& time_scale);
 
 }  // namespace hilt::harness

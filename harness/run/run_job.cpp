@@ -16,6 +16,7 @@
 #include "harness/run/fleet_after_run.hpp"
 #include "harness/run/hardware_rig.hpp"
 #include "harness/run/progress_display.hpp"
+#include "harness/run/sim_rig.hpp"
 #include "harness/station/station.hpp"
 #include "procedures/loader.hpp"
 
@@ -120,11 +121,126 @@ void print_verdict_table(const procedures::RunResult& result, std::ostream& out)
   }
 }
 
+namespace {
+
+// The in-process simulated rig, or Modbus + serial/TCP links (opening the unit's link may fail:
+// nothing is recorded yet).
+std::unique_ptr<procedures::Rig> make_rig(const RunRequest& request, const Station& station) {
+  if (!is_simulated(station)) return HardwareRig::from_station(station);
+  sim::SimOptions sim = request.sim;
+  sim.site = station.site;
+  return std::make_unique<SimRig>(sim, station.limits, request.sim_time_scale);
+}
+
+std::string unit_serial(const RunRequest& request, const Station& station) {
+  if (request.unit_serial && !request.unit_serial->empty()) return *request.unit_serial;
+  return is_simulated(station) ? "SIM-" + std::to_string(request.sim.seed) : "UNKNOWN";
+}
+
+std::string operator_name(const RunRequest& request) {
+  const char* user = std::getenv("USER");
+  return request.operator_name.value_or(user ? user : "unknown");
+}
+
+// The run's row and its start event (who, from where), before the first motion.
+db::RunId begin_run(db::ResultsStore& store, const RunRequest& request, const Station& station,
+                    const procedures::Procedure& procedure, const std::string& serial) {
+  db::RunStart start;
+  start.station = store.upsert_station({station.id, station.description, station.sha256});
+  start.unit = store.upsert_unit({serial, request.unit_model});
+  start.procedure =
+      store.upsert_procedure({procedure.name, procedure.version, procedure.sha256, procedure.text});
+  start.operator_name = operator_name(request);
+  start.software_version = kVersion;
+  start.git_hash = kGitHash;
+  const db::RunId run = store.begin_run(start);
+  store.add_run_event(run, {"start", start.operator_name, request.client, ""});
+  return run;
+}
+
+// The face's run_started: the steps to come, who and what.
+void announce(RunEvents& events, const RunRequest& request, const Station& station,
+              const procedures::Procedure& procedure, const std::string& serial, db::RunId run) {
+  RunStarted started{run,    procedure.name,         procedure.version, {},
+                     serial, operator_name(request), station.id};
+  for (const procedures::Step& step : procedure.steps) started.steps.push_back(step.name);
+  events.run_started(started);
+}
+
+procedures::RunResult run_recorded(const Station& station, const procedures::Procedure& procedure,
+                                   procedures::Rig& rig, db::ResultsStore& store,
+                                   const RunOutcome& outcome, RunEvents& events,
+                                   const std::atomic<int>& stop_signal) {
+  OperatorHooks hooks(events, store, outcome.run);
+  procedures::EngineOptions options;
+  options.site = station.site;
+  options.capture_dir = outcome.run_dir;
+  options.analyser = estimation_analyser();
+  if (events.interactive())
+    options.prompt = [&](const std::string& message) { return hooks.prompt(message); };
+  options.abort_request = [&] { return hooks.abort_request(); };
+  options.stop_signal = &stop_signal;
+  DbRecorder recorder(store, outcome.run);
+  try {
+    return procedures::run_procedure(procedure, rig, recorder, events, options);
+  } catch (const std::exception& e) {
+    // The recorder itself failed (the rig is already safe): record what we can.
+    procedures::RunResult result;
+    result.status = RunStatus::kError;
+    result.reason = e.what();
+    return result;
+  }
+}
+
+// The writer records the report as the run's `report` artifact; a failure is logged, not fatal.
+std::optional<std::filesystem::path> write_report(const RunRequest& request,
+                                                  db::ResultsStore& store,
+                                                  const RunOutcome& outcome) {
+  if (!request.report_writer) return std::nullopt;
+  try {
+    return request.report_writer(store, outcome.run, outcome.run_dir);
+  } catch (const std::exception& e) {
+    std::cerr << "hilt run: the report could not be written: " << e.what() << '\n';
+    return std::nullopt;
+  }
+}
+
+// 0 pass, 1 fail, 2 abort or error; the verdict line says which and why.
+int print_verdict_line(const procedures::RunResult& result, std::ostream& out) {
+  switch (result.status) {
+    case RunStatus::kPassed:
+      out << "PASS\n";
+      return 0;
+    case RunStatus::kFailed:
+      out << "FAIL: " << result.reason << '\n';
+      return 1;
+    case RunStatus::kAborted:
+      out << "ABORTED: " << result.reason << '\n';
+      return 2;
+    case RunStatus::kError:
+    case RunStatus::kRunning:  // the engine never ends a run running or interrupted
+    case RunStatus::kInterrupted:
+      break;
+  }
+  out << "ERROR: " << result.reason << '\n';
+  return 2;
+}
+
+void print_paths(const RunOutcome& outcome, const db::ResultsStore& store, std::ostream& out) {
+  for (const auto& [kind, path] : outcome.result.artifacts)
+    out << to_string(kind) << ": " << path.string() << '\n';
+  if (outcome.report) out << "report: " << outcome.report->string() << '\n';
+  out << "database: " << store.path().string() << " (hilt show " << outcome.run << ")\n";
+}
+
+}  // namespace
+
 RunOutcome run_job(const RunRequest& request, std::ostream& out) {
   // Ctrl-C / SIGTERM from the first moment: during the set-up below it cancels the run before
   // anything is recorded or moves; later the engine sees it at its next poll and stops the rig.
   // (Installed here, not at the first step: a shell's background job inherits SIGINT ignored,
   // and a signal that came while it still was would have been lost.)
+  // A caller with its own handler (the panel's server) passes its flag instead.
   std::optional<ScopedStopSignals> own_signals;
   if (!request.stop_signal) own_signals.emplace();
   const std::atomic<int>& stop_signal =
@@ -144,106 +260,31 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
     std::cerr << "hilt run: run " << id
               << " was left running by a process that is gone: marked interrupted\n";
 
-  // 3. The rig (opening the unit's link may fail: still nothing recorded).
-  std::unique_ptr<procedures::Rig> rig;
-  if (is_simulated(station))
-    rig = std::make_unique<SimRig>(request.sim, station);
-  else
-    rig = HardwareRig::from_station(station);
-
-  // 4. The run row, before the first motion.
-  if (const int sig = stop_signal.load(); sig != 0) {
-    throw Error(std::string("interrupted by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") +
-                " before the run started: nothing recorded, nothing moved");
-  }
-  const db::StationId station_id =
-      store.upsert_station({station.id, station.description, station.sha256});
-  std::string serial = request.unit_serial.value_or("");
-  if (serial.empty())
-    serial = is_simulated(station) ? "SIM-" + std::to_string(request.sim.seed) : "UNKNOWN";
-  const db::UnitId unit_id = store.upsert_unit({serial, request.unit_model});
-  const db::ProcedureId procedure_id =
-      store.upsert_procedure({procedure.name, procedure.version, procedure.sha256, procedure.text});
-  db::RunStart start;
-  start.unit = unit_id;
-  start.station = station_id;
-  start.procedure = procedure_id;
-  const char* user = std::getenv("USER");
-  start.operator_name = request.operator_name.value_or(user ? user : "unknown");
-  start.software_version = kVersion;
-  start.git_hash = kGitHash;
+  // 3. The rig, 4. the run row before the first motion.
+  const std::unique_ptr<procedures::Rig> rig = make_rig(request, station);
+  if (const int sig = stop_signal.load(); sig != 0)
+    throw Interrupted(interrupted_by(sig) +
+                      " before the run started: nothing recorded, nothing moved");
+  const std::string serial = unit_serial(request, station);
   RunOutcome outcome;
-  outcome.run = store.begin_run(start);
+  outcome.run = begin_run(store, request, station, procedure, serial);
   outcome.run_dir = run_directory(store.path(), outcome.run);
-  store.add_run_event(outcome.run, {"start", start.operator_name, request.client, ""});
-
   std::cerr << "hilt run: run " << outcome.run << ": " << procedure.name << " " << procedure.version
             << " (" << procedure.source << ", sha256 " << procedure.sha256.substr(0, 12)
             << ") on station " << station.id << ", unit " << serial << ", database "
             << store.path().string() << '\n';
 
-  // 5. The procedure.
-  RunStarted started{outcome.run, procedure.name,      procedure.version, {},
-                     serial,      start.operator_name, station.id};
-  for (const procedures::Step& step : procedure.steps) started.steps.push_back(step.name);
-  events.run_started(started);
-  OperatorHooks hooks(events, store, outcome.run);
-  procedures::EngineOptions options;
-  options.site = {station.site.latitude_deg, station.site.longitude_deg, station.site.height_m,
-                  station.site.table_zero_azimuth_deg};
-  options.capture_dir = outcome.run_dir;
-  options.analyser = estimation_analyser();
-  if (events.interactive())
-    options.prompt = [&](const std::string& message) { return hooks.prompt(message); };
-  options.abort_request = [&] { return hooks.abort_request(); };
-  options.stop_signal = &stop_signal;
-  DbRecorder recorder(store, outcome.run);
-  try {
-    outcome.result = procedures::run_procedure(procedure, *rig, recorder, events, options);
-  } catch (const std::exception& e) {
-    // The recorder itself failed (the rig is already safe): record what we can.
-    outcome.result.status = RunStatus::kError;
-    outcome.result.reason = e.what();
-  }
+  // 5. The procedure, 6. report and verdict.
+  announce(events, request, station, procedure, serial, outcome.run);
+  outcome.result = run_recorded(station, procedure, *rig, store, outcome, events, stop_signal);
   store.finish_run(outcome.run, outcome.result.status, outcome.result.reason);
-
-  // 6. Report and verdict.
-  if (request.report_writer) {
-    try {
-      // The writer records the report as the run's `report` artifact.
-      outcome.report = request.report_writer(store, outcome.run, outcome.run_dir);
-    } catch (const std::exception& e) {
-      std::cerr << "hilt run: the report could not be written: " << e.what() << '\n';
-    }
-  }
+  outcome.report = write_report(request, store, outcome);
   out << "run " << outcome.run << ": " << procedure.name << " " << procedure.version << ", unit "
       << serial << ", station " << station.id << "\n\n";
   print_verdict_table(outcome.result, out);
   out << '\n';
-  switch (outcome.result.status) {
-    case RunStatus::kPassed:
-      out << "PASS\n";
-      outcome.exit_code = 0;
-      break;
-    case RunStatus::kFailed:
-      out << "FAIL: " << outcome.result.reason << '\n';
-      outcome.exit_code = 1;
-      break;
-    case RunStatus::kAborted:
-      out << "ABORTED: " << outcome.result.reason << '\n';
-      outcome.exit_code = 2;
-      break;
-    case RunStatus::kError:
-    case RunStatus::kRunning:  // the engine never ends a run running or interrupted
-    case RunStatus::kInterrupted:
-      out << "ERROR: " << outcome.result.reason << '\n';
-      outcome.exit_code = 2;
-      break;
-  }
-  for (const auto& [kind, path] : outcome.result.artifacts)
-    out << to_string(kind) << ": " << path.string() << '\n';
-  if (outcome.report) out << "report: " << outcome.report->string() << '\n';
-  out << "database: " << store.path().string() << " (hilt show " << outcome.run << ")\n";
+  outcome.exit_code = print_verdict_line(outcome.result, out);
+  print_paths(outcome, store, out);
   events.run_finished(outcome);
   out.flush();
 

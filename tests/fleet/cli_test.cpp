@@ -29,7 +29,7 @@ using ::testing::Not;
 using testing::server;
 using namespace std::chrono_literals;
 
-constexpr const char* kHilt = HILT_BINARY_DIR "/harness/hilt";
+constexpr const char* kHilt = HILT_EXE;
 
 struct Result {
   int exit_code = -1;
@@ -48,7 +48,6 @@ class FleetCli : public ::testing::Test {
  protected:
   void SetUp() override {
     HILT_NEED_POSTGRES();
-    if (!std::filesystem::exists(kHilt)) GTEST_SKIP() << "hilt executable not built: " << kHilt;
     database_ = testing::fresh_database();
     url_ = server()->url(database_);
   }

@@ -14,6 +14,7 @@
 #include "db/fleet/fleet_queries.hpp"
 #include "tests/fleet/fleet_server.hpp"
 #include "tests/fleet/local_station.hpp"
+#include "tests/support/eventually.hpp"
 
 namespace hilt::fleet {
 namespace {
@@ -231,17 +232,6 @@ TEST_F(Sync, ServerDownBeforeTheSyncIsAClearErrorAndALaterSyncSendsEverythingOnc
   EXPECT_TRUE(a.store().fleet_sync_status().last_attempt_ok());
 }
 
-// Polls `condition` every 10 ms for up to `timeout`.
-template <class Condition>
-bool eventually(Condition condition, std::chrono::milliseconds timeout = 20s) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (condition()) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return condition();
-}
-
 TEST_F(Sync, ServerStoppedDuringASyncKeepsWhatWasCommittedAndTheRestPending) {
   LocalStation a;
   for (int i = 0; i < 10; ++i) a.add_run();
@@ -268,13 +258,15 @@ TEST_F(Sync, ServerStoppedDuringASyncKeepsWhatWasCommittedAndTheRestPending) {
     }
   });
   pg::Connection watcher = connect(database_);
-  const bool waiting = eventually([&] {
-    return watcher
-               .exec(
-                   "SELECT count(*) FROM pg_stat_activity WHERE application_name = "
-                   "'hilt sync under test' AND wait_event_type = 'Lock'")
-               .get_int64(0, 0) == 1;
-  });
+  const bool waiting = hilt::testing::eventually(
+      [&] {
+        return watcher
+                   .exec(
+                       "SELECT count(*) FROM pg_stat_activity WHERE application_name = "
+                       "'hilt sync under test' AND wait_event_type = 'Lock'")
+                   .get_int64(0, 0) == 1;
+      },
+      20s);
   EXPECT_TRUE(waiting) << "the second transaction never waited for the lock";
   server()->stop();
   syncing.join();
