@@ -17,14 +17,16 @@ endfunction()
 # The kinds of test, as ctest labels (DEVELOPERS.md, "Tests"): every test has exactly one.
 set(HILT_TEST_KINDS unit cli integration accuracy browser)
 
-# hilt_test(NAME SOURCES ... LIBS ... LABELS KIND [RUNS_HILT] [TIMEOUT S]
+# hilt_test(NAME SOURCES ... LIBS ... LABELS KIND [RUNS_HILT] [ONE_PROCESS] [TIMEOUT S]
 #           [KIND_OF "KIND=GTEST_FILTER" ...]): one gtest executable linked with
 # hilt::test_support, its tests discovered by CTest and labelled KIND. KIND_OF labels the tests
 # that match a gtest filter (e.g. "cli=HiltAnalyze.*") with another kind, without splitting the
 # source file. RUNS_HILT: the tests run the hilt executable, which they find as HILT_EXE and
-# which is built before them. Tests also get HILT_SOURCE_DIR and HILT_BINARY_DIR.
+# which is built before them. ONE_PROCESS registers the executable as one CTest test instead of
+# one per gtest test (for tests that share an expensive fixture, e.g. a PostgreSQL server that
+# the binary starts once). Tests also get HILT_SOURCE_DIR and HILT_BINARY_DIR.
 function(hilt_test name)
-  cmake_parse_arguments(ARG "RUNS_HILT" "TIMEOUT;LABELS" "SOURCES;LIBS;KIND_OF" ${ARGN})
+  cmake_parse_arguments(ARG "RUNS_HILT;ONE_PROCESS" "TIMEOUT;LABELS" "SOURCES;LIBS;KIND_OF" ${ARGN})
   if(NOT ARG_LABELS IN_LIST HILT_TEST_KINDS)
     message(FATAL_ERROR "hilt_test(${name}): LABELS must be one of ${HILT_TEST_KINDS}")
   endif()
@@ -41,6 +43,11 @@ function(hilt_test name)
   hilt_warnings(${name})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
+  endif()
+  if(ARG_ONE_PROCESS)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${ARG_LABELS})
+    return()
   endif()
   set(others "")
   foreach(kind_filter IN LISTS ARG_KIND_OF)

@@ -14,6 +14,8 @@ add_executable(hilt
   cmd_serve.cpp
   cmd_show.cpp
   cmd_sim.cpp
+  cmd_sync.cpp
+  cmd_trend.cpp
   cmd_turntable.cpp
   sim_options.cpp
   controller_drill_options.cpp
@@ -26,6 +28,7 @@ target_link_libraries(hilt PRIVATE
   hilt::turntable_sim
   hilt::estimation
   hilt::db
+  hilt::fleet
   hilt::station
   hilt::report
   hilt::run

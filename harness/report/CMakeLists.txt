@@ -7,5 +7,6 @@ hilt_library(report SOURCES
   report_plots.cpp
   report_sections.cpp
   report.cpp
+  trend_chart.cpp
 )
 target_link_libraries(hilt_report PUBLIC hilt::core hilt::db hilt::estimation)

@@ -13,6 +13,7 @@
 #include "db/measurement_text.hpp"
 #include "harness/run/analysis.hpp"
 #include "harness/run/db_recorder.hpp"
+#include "harness/run/fleet_after_run.hpp"
 #include "harness/run/hardware_rig.hpp"
 #include "harness/run/progress_display.hpp"
 #include "harness/run/sim_rig.hpp"
@@ -297,6 +298,12 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
   outcome.exit_code = print_verdict_line(outcome.result, out);
   print_paths(outcome, store, out);
   events.run_finished(outcome);
+  out.flush();
+
+  // 7. The fleet, once everything is recorded and printed: the run never waits for the network.
+  sync_after_run(store,
+                 fleet::resolve_fleet_target(request.fleet_url, station.fleet_url, station.source),
+                 outcome.run, std::cerr);
   return outcome;
 }
 
