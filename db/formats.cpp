@@ -239,9 +239,9 @@ void write_run_text(std::ostream& out, const RunRecord& run) {
       << escape_control(run.host) << " pid " << run.pid << "\n  time       " << s.start_utc
       << " .. " << (s.end_utc.empty() ? "(running)" : s.end_utc) << "\n  uuid       " << run.uuid
       << "  fleet: "
-      << (!run.fleet_synced_utc.empty()    ? "acknowledged " + run.fleet_synced_utc
+      << (!run.fleet_synced_utc.empty()     ? "acknowledged " + run.fleet_synced_utc
           : s.status == RunStatus::kRunning ? std::string("not yet (running)")
-                                           : std::string("pending"))
+                                            : std::string("pending"))
       << "\n  verdicts   pass " << s.pass_count << ", fail " << s.fail_count << ", info "
       << s.none_count << '\n';
   for (const StepRecord& step : run.steps) {

@@ -32,7 +32,7 @@ struct RunRequest {
   std::optional<std::string> db_path;        // none: $HILT_DB, else ./hilt.db
   // The fleet server to upload to after the run; none: $HILT_FLEET_URL, else the station file's.
   std::optional<std::string> fleet_url;
-  sim::SimOptions sim;                       // the simulated rig's unit (its site is the station's)
+  sim::SimOptions sim;          // the simulated rig's unit (its site is the station's)
   double sim_time_scale = 0.0;  // > 0: the simulated rig paced at this many times real time
   bool interactive = false;     // ask the procedure's prompts on the terminal
   // --yes: skip the prompts when not interactive. Without it a prompt that cannot be asked stops

@@ -219,8 +219,9 @@ Station parse_station(std::string_view text, std::string_view source_name) {
   r.throw_if_problems();  // nothing more to check without a mapping
 
   Station s;
-  r.mapping(*root, "",
-            {"station", "description", "turntable", "unit", "site", "limits", "procedures", "fleet"});
+  r.mapping(
+      *root, "",
+      {"station", "description", "turntable", "unit", "site", "limits", "procedures", "fleet"});
   read_station_id(r, *root, s.id);
   r.read(*root, "description", "", s.description);
   if (const YAML::Node node = r.field(*root, "turntable", "", Need::kRequired))
