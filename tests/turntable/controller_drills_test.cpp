@@ -19,7 +19,9 @@ namespace hilt::turntable {
 namespace {
 
 using hilt::testing::eventually;
+using testing::generous_limits;
 using ::testing::HasSubstr;
+using testing::seconds_since;
 using testing::ServedTable;
 using namespace std::chrono_literals;
 
@@ -27,19 +29,9 @@ constexpr double kAngleTolDeg = 2e-3;  // f32 on the wire + the in-position wind
 constexpr double kWaitS = 10.0;
 constexpr double kHalfOpenDetectMaxS = 3.0;  // the bound
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 double angle_error(double a, double b) {
   const double d = std::fmod(std::abs(a - b), 360.0);
   return std::min(d, 360.0 - d);
-}
-
-StationLimits generous_limits() {
-  StationLimits l;
-  l.axes = {AxisLimits{100, 200}, AxisLimits{100, 200}, AxisLimits{100, 200}};
-  return l;
 }
 
 TurntableServerOptions with_drills(const ControllerDrills& d) {

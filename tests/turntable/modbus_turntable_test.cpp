@@ -22,7 +22,9 @@ namespace hilt::turntable {
 namespace {
 
 using hilt::testing::eventually;
+using testing::generous_limits;
 using ::testing::HasSubstr;
+using testing::seconds_since;
 using testing::ServedTable;
 using namespace std::chrono_literals;
 
@@ -30,16 +32,6 @@ constexpr double kAngleTolDeg = 2e-3;        // f32 on the wire + the in-positio
 constexpr double kAttitudeTol = 1e-4;        // |C - C_want| (rad-ish): f32 positions
 constexpr double kWaitS = 5.0;               // wall seconds: moves take ~0.3 s at time scale 10
 constexpr double kDeadControllerMaxS = 3.0;  // the "within a few seconds"
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-StationLimits generous_limits() {
-  StationLimits l;
-  l.axes = {AxisLimits{100, 200}, AxisLimits{100, 200}, AxisLimits{100, 200}};
-  return l;
-}
 
 ModbusOptions options_for(const ServedTable& table, StationLimits limits = generous_limits()) {
   ModbusOptions o = table.client_options();

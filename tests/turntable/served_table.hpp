@@ -6,10 +6,23 @@
 #include <memory>
 
 #include "sim/turntable_model.hpp"
+#include "turntable/limits.hpp"
 #include "turntable/modbus_config.hpp"
 #include "turntable/sim/turntable_server.hpp"
 
 namespace hilt::turntable::testing {
+
+// Wall seconds since t0.
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Station limits well inside the table's, so the client tests move briskly.
+inline StationLimits generous_limits() {
+  StationLimits l;
+  l.axes = {AxisLimits{100, 200}, AxisLimits{100, 200}, AxisLimits{100, 200}};
+  return l;
+}
 
 class ServedTable {
  public:
