@@ -20,8 +20,10 @@
 // TCP connections use keepalive and TCP_USER_TIMEOUT so that a peer that vanished (cable pulled)
 // is noticed within seconds instead of hanging on the kernel's retransmission timer.
 #include <cerrno>
+#include <chrono>
 #include <cstdint>
 #include <string>
+#include <thread>
 
 #include "modbus/endpoint.hpp"
 #include "modbus/error.hpp"
@@ -96,6 +98,29 @@ class Client {
     }
     throw_failed(what, address, errnum, attempts);
   }
+
+  // transact(), with "busy" (exception 6: the server is booting or occupied) asked again every
+  // kBusyRetryEvery for `busy_for_s`, calling `on_busy()` at each busy answer; then the busy
+  // exception is thrown like any other.
+  template <class Op, class OnBusy>
+  void transact_through_busy(const std::string& what, int address, Op op, double busy_for_s,
+                             OnBusy on_busy) {
+    const auto give_up =
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(busy_for_s);
+    for (;;) {
+      try {
+        transact(what, address, op);
+        return;
+      } catch (const ModbusError& e) {
+        if (e.exception_code() != MODBUS_EXCEPTION_SLAVE_OR_SERVER_BUSY ||
+            std::chrono::steady_clock::now() >= give_up)
+          throw;
+        on_busy();
+        std::this_thread::sleep_for(kBusyRetryEvery);
+      }
+    }
+  }
+  static constexpr std::chrono::milliseconds kBusyRetryEvery{50};
 
   modbus_t* context() noexcept { return ctx_.get(); }
   bool connected() const noexcept { return connected_; }

@@ -100,21 +100,13 @@ struct ModbusUnitLink::Impl {
 
   // A read for the handshake, with the client's retries; exception 6 (booting) is waited out.
   void read(const std::string& what, int address, int count, std::uint16_t* dest) {
-    const auto give_up = Clock::now() + seconds(kBusyForS);
-    for (;;) {
-      try {
-        client.transact(what, address, [&](modbus_t* c) {
-          return modbus_read_registers(c, address, count, dest);
-        });
-        return;
-      } catch (const modbus::ModbusError& e) {
-        if (e.exception_code() == MODBUS_EXCEPTION_SLAVE_OR_SERVER_BUSY && Clock::now() < give_up) {
-          ++stats.busy_replies;
-          std::this_thread::sleep_for(kBusyRetry);
-          continue;
-        }
-        fail(e.what());
-      }
+    try {
+      client.transact_through_busy(
+          what, address,
+          [&](modbus_t* c) { return modbus_read_registers(c, address, count, dest); }, kBusyForS,
+          [&] { ++stats.busy_replies; });
+    } catch (const modbus::ModbusError& e) {
+      fail(e.what());
     }
   }
 

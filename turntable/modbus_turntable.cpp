@@ -33,9 +33,8 @@ constexpr double kMaxPlausibleRateDps = 1e5;
 constexpr double kRangeSlackDeg = 1e-3;
 constexpr int kEnableConfirmPolls = 10;
 constexpr double kEnableConfirmPollS = 0.05;
-// A controller answering "busy" (exception 6) is asked again for this long, this often.
+// A controller answering "busy" (exception 6) is asked again for this long.
 constexpr double kBusyRetryForS = 2.0;
-constexpr double kBusyRetryEveryS = 0.05;
 // A half-open TCP connection (the controller rebooted without an RST) is noticed by the kernel
 // within this much unacknowledged time even between requests.
 constexpr double kTcpUserTimeoutS = 2.5;
@@ -342,20 +341,9 @@ class ModbusTurntable::Impl {
   // write executed whose reply was lost is safe to repeat.
   template <class Op>
   void transact(const std::string& what, int address, Op op) {
-    const auto busy_until =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(kBusyRetryForS);
-    while (true) {
-      try {
-        client_.transact(what, address, op);
-        return;
-      } catch (const ModbusError& e) {
-        if (e.exception_code() != MODBUS_EXCEPTION_SLAVE_OR_SERVER_BUSY ||
-            std::chrono::steady_clock::now() >= busy_until)
-          throw;
-        spdlog::debug("turntable: {} (register {}): busy, asking again", what, address);
-        std::this_thread::sleep_for(std::chrono::duration<double>(kBusyRetryEveryS));
-      }
-    }
+    client_.transact_through_busy(what, address, op, kBusyRetryForS, [&] {
+      spdlog::debug("turntable: {} (register {}): busy, asking again", what, address);
+    });
   }
 
   void read_registers(const std::string& what, int address, int count, std::uint16_t* dest) {
