@@ -2,6 +2,7 @@
 # precision planning.
 hilt_library(estimation SOURCES
   series.cpp
+  stream_breaks.cpp
   gravity.cpp
   least_squares.cpp
   segmentation.cpp

@@ -11,6 +11,7 @@ void check_input(const CaptureSeries& series, const AnalysisOptions& options) {
   if (const std::string bad = options.validate(); !bad.empty()) {
     throw InputError("invalid analysis options: " + bad);
   }
+  refuse_stream_breaks(series.breaks, "the capture");
   if (series.points.empty()) throw InputError("no NAV frames");
 }
 
@@ -58,6 +59,7 @@ AnalysisResult analyze_samples(std::span<const rins::NavSample> samples,
 
 AnalysisResult analyze_capture(const std::filesystem::path& path, const AnalysisOptions& options) {
   const CaptureSeries series = load_series(path);
+  refuse_stream_breaks(series.breaks, path.string());
   if (series.points.empty()) throw InputError(path.string() + ": no NAV frames in the capture");
   return analyze_series(series, options);
 }

@@ -7,12 +7,24 @@
 namespace hilt::estimation {
 
 void SeriesBuilder::add(const rins::NavSample& s) {
-  if (have_last_ && s.counter <= last_counter_) {
+  const rins::CounterStep step = continuity_.step(static_cast<std::uint32_t>(s.counter));
+  if (step == rins::CounterStep::kRestart) {
+    restarted_ = true;
+    series_.breaks.push_back(
+        {series_.points.size(), continuity_.restart_before(), continuity_.restart_first()});
+  }
+  if (restarted_) {
+    ++series_.frames.after_restart;
+    return;
+  }
+  if (step == rins::CounterStep::kStale) {
     ++series_.frames.out_of_order;
     return;
   }
-  have_last_ = true;
-  last_counter_ = s.counter;
+  if ((s.status & rins::kStatusNavValid) == 0) {
+    ++series_.frames.nav_invalid;
+    return;
+  }
   NavPoint p;
   p.time_s = s.time_s;
   p.heading_deg = s.heading_deg;
@@ -27,9 +39,11 @@ void SeriesBuilder::add(const rins::NavSample& s) {
 }
 
 CaptureSeries SeriesBuilder::finish(const FrameStats& stats) && {
-  const std::uint64_t out_of_order = series_.frames.out_of_order;
+  const FrameStats mine = series_.frames;
   series_.frames = stats;
-  series_.frames.out_of_order = out_of_order;
+  series_.frames.out_of_order = mine.out_of_order;
+  series_.frames.nav_invalid = mine.nav_invalid;
+  series_.frames.after_restart = mine.after_restart;
   if (!series_.points.empty()) {
     series_.lat_deg = lat_sum_ / static_cast<double>(series_.points.size());
     series_.height_m = height_sum_ / static_cast<double>(series_.points.size());

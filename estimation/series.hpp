@@ -6,6 +6,8 @@
 #include <span>
 #include <vector>
 
+#include "estimation/stream_breaks.hpp"
+#include "rins_io/counter_continuity.hpp"
 #include "rins_io/nav_sample.hpp"
 
 namespace hilt::estimation {
@@ -22,16 +24,20 @@ struct NavPoint {
 struct FrameStats {
   std::uint64_t nav = 0, other = 0, crc_errors = 0, bytes_skipped = 0, counter_gaps = 0;
   std::uint64_t out_of_order = 0;  // NAV frames dropped here because their counter did not advance
+  std::uint64_t nav_invalid = 0;   // NAV frames dropped here: status bit 0 (navigation valid) off
+  std::uint64_t after_restart = 0;  // NAV frames after a unit restart, not in the series
 };
 
 struct CaptureSeries {
   std::vector<NavPoint> points;  // strictly increasing time
   FrameStats frames;
   double lat_deg = 0, height_m = 0;  // mean over the capture (site of the local gravity)
+  std::vector<StreamBreak> breaks;    // unit restarts; the series ends at the first
 };
 
 // Builds the series from decoded samples; frames whose counter does not advance are dropped and
-// counted (a corrupted counter that passed the CRC must not fold time back).
+// counted (a corrupted counter that passed the CRC must not fold time back), and so are NAV-invalid
+// frames; a unit restart (rins::CounterContinuity) ends the series and is recorded in `breaks`.
 class SeriesBuilder {
  public:
   void reserve(std::size_t n) { series_.points.reserve(n); }
@@ -40,8 +46,8 @@ class SeriesBuilder {
 
  private:
   CaptureSeries series_;
-  bool have_last_ = false;
-  std::int64_t last_counter_ = 0;
+  rins::CounterContinuity continuity_;
+  bool restarted_ = false;
   double lat_sum_ = 0, height_sum_ = 0;
 };
 

@@ -1,6 +1,8 @@
 #include "procedures/unit_session.hpp"
 
+#include <cstdio>
 #include <string>
+#include <utility>
 
 #include "core/error.hpp"
 #include "rins_io/codec.hpp"
@@ -29,6 +31,7 @@ UnitSession::~UnitSession() { rig_.set_unit_sink(nullptr); }
 
 void UnitSession::on_bytes(std::span<const std::uint8_t> bytes) {
   if (capture_) {
+    chunk_start_ = capture_->bytes();
     capture_->write(bytes);
     capture_->tick();
   }
@@ -39,11 +42,48 @@ void UnitSession::on_bytes(std::span<const std::uint8_t> bytes) {
     phase_.crc_errors += now.crc_errors - before.crc_errors;
     phase_.counter_gaps += now.counter_gaps - before.counter_gaps;
   }
+  if (!fault_.empty()) throw hilt::Error(std::exchange(fault_, std::string()));
+}
+
+std::string UnitSession::unit_time_text() const {
+  if (!latest_) return "before the first NAV frame";
+  char text[96];
+  std::snprintf(text, sizeof text, "at unit time %.3f s (counter %lld)", latest_->time_s,
+                static_cast<long long>(latest_->counter));
+  return text;
+}
+
+void UnitSession::note_in_capture(std::uint64_t byte_offset, const std::string& kind,
+                                  const std::string& detail) {
+  if (!capture_) return;
+  capture_events_.events.push_back({byte_offset, kind, detail});
+  capture_->set_link_report(capture_events_);  // in the sidecar at the next sync or the close
+}
+
+void UnitSession::on_link_event(const rins::LinkEvent& event) {
+  note_in_capture(capture_ ? capture_->bytes() : 0, event.kind, event.detail);
+  if (event.kind == "link_lost" && capture_) {
+    throw hilt::Error("unit link lost " + unit_time_text() + " (" + event.detail +
+                      ") while capturing " + capture_->path().filename().string() +
+                      ": the capture has lost data from there (it is kept up to that point)");
+  }
 }
 
 void UnitSession::on_frame(const rins::RawFrame& frame) {
   if (frame.id == static_cast<std::uint8_t>(rins::MessageId::kNav) && frame.payload.size() == 84) {
     const rins::NavFrame nav = rins::decode_nav(frame.payload.first<84>());
+    if (continuity_.step(nav.counter) == rins::CounterStep::kRestart && fault_.empty()) {
+      const std::uint32_t before = continuity_.restart_before();
+      char where[128];
+      std::snprintf(where, sizeof where, "after counter %u (unit time %.3f s), counting again from %u",
+                    before, before / rins::kNavRateHz, continuity_.restart_first());
+      note_in_capture(chunk_start_, "unit_restart", std::string("cycle counter began again ") + where);
+      fault_ = std::string("the unit restarted ") + where +
+               ": its navigation, compensation and scheme began again, so nothing measured "
+               "across the restart holds" +
+               (capture_ ? " (" + capture_->path().filename().string() + " is kept up to there)"
+                         : std::string());
+    }
     latest_ = rins::to_sample(nav, unwrapper_.unwrap(nav.counter));
     last_nav_clock_s_ = rig_.clock().now_s();
     if (capture_) {
@@ -101,6 +141,7 @@ void UnitSession::open_capture(const std::filesystem::path& path) {
     throw hilt::Error("cannot create directory " + path.parent_path().string() + ": " +
                       ec.message());
   capture_ = std::make_unique<rins::CaptureWriter>(path, rig_.description());
+  capture_events_ = {};
   phase_ = {};
   phase_start_stats_ = parser_.stats();
 }

@@ -2,6 +2,14 @@
 // The run's side of the unit link: every byte the unit sends goes through the one stream parser
 // (design idea 1) and, while a capture phase is open, into its capture file. Keeps the live
 // statistics, the newest NAV sample and the ACKs, and sends commands with ACK, timeout and retries.
+//
+// Faults of the unit's side it stops the run for (hilt::Error from on_bytes/on_link_event, so from
+// the rig's clock; docs/turntable.md "Fault drills", drills 9 and 10):
+//  - the link lost while a capture is open: that capture has lost data (outside a capture the
+//    link re-opens or reconnects on its own and the run carries on);
+//  - the unit restarted (rins::CounterContinuity): its navigation, compensation and scheme
+//    began again, so nothing measured across it holds.
+// Both are recorded in the open capture's sidecar as link_events at their byte offsets.
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -12,6 +20,8 @@
 
 #include "procedures/rig.hpp"
 #include "rins_io/capture_writer.hpp"
+#include "rins_io/counter_continuity.hpp"
+#include "rins_io/link.hpp"
 #include "rins_io/messages.hpp"
 #include "rins_io/nav_sample.hpp"
 #include "rins_io/stream_parser.hpp"
@@ -43,6 +53,7 @@ class UnitSession final : public ByteSink, private rins::FrameHandler {
   UnitSession& operator=(const UnitSession&) = delete;
 
   void on_bytes(std::span<const std::uint8_t> bytes) override;
+  void on_link_event(const rins::LinkEvent& event) override;
 
   // Sends the command and waits for its ACK (clock time), retrying; throws hilt::Error naming the
   // command and the ACK's reason, or the missing ACK. `poll` runs between polls (abort checks).
@@ -79,11 +90,18 @@ class UnitSession final : public ByteSink, private rins::FrameHandler {
 
  private:
   void on_frame(const rins::RawFrame& frame) override;
+  // Adds an event to the open capture's sidecar at `byte_offset` of the capture.
+  void note_in_capture(std::uint64_t byte_offset, const std::string& kind, const std::string& detail);
+  std::string unit_time_text() const;
 
   Rig& rig_;
   CommandOptions options_;
   rins::StreamParser parser_;
   rins::CounterUnwrapper unwrapper_;
+  rins::CounterContinuity continuity_;
+  std::string fault_;  // set by on_frame (the parser cannot throw), thrown by on_bytes
+  std::uint64_t chunk_start_ = 0;  // capture bytes before the chunk being parsed
+  rins::LinkReport capture_events_;
   std::unique_ptr<rins::CaptureWriter> capture_;
   PhaseStats phase_;
   rins::LinkStats phase_start_stats_;

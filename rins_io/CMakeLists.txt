@@ -4,6 +4,7 @@ hilt_library(rins_io SOURCES
   codec.cpp
   stream_parser.cpp
   nav_sample.cpp
+  counter_continuity.cpp
   capture_reader.cpp
   capture_writer.cpp
   link_spec.cpp

@@ -8,11 +8,16 @@
 
 namespace hilt::rins {
 
+struct LinkEvent;  // link.hpp
+
 class ByteSink {
  public:
   virtual ~ByteSink() = default;
   // The next bytes of the stream, in order. May throw (a full disk, a lost link).
   virtual void on_bytes(std::span<const std::uint8_t> bytes) = 0;
+  // Something the link noticed after the bytes delivered so far (Link::report(): the line lost
+  // and back, a unit restart). May throw (the run's side: a capture that lost data).
+  virtual void on_link_event(const LinkEvent& /*event*/) {}
 };
 
 // Keeps every byte (tests, a buffer between two loops).

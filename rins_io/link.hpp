@@ -40,13 +40,14 @@ struct ReadResult {
 // restart); byte_offset counts the bytes read_some() had returned before it.
 struct LinkEvent {
   std::uint64_t byte_offset = 0;
-  std::string kind;    // "unit_restart", "counter_jump", "fifo_overflow"
+  std::string kind;    // "unit_restart", "counter_jump", "fifo_overflow", "link_lost", ...
   std::string detail;  // for people: "boot id 0x1234 -> 0x9abc, counter 1399 then 70000"
 };
 
 // What a link counts itself, beyond the bytes (the stream parser counts those): polls, retries,
-// records the unit's FIFO discarded... Empty for the byte-stream links. The capture sidecar
-// records it ("link_stats", "link_events").
+// records the unit's FIFO discarded... The byte-stream links (serial, TCP) report only a lost
+// line: "link_lost" and "link_restored" events and a "reconnects" counter, empty until then. The
+// capture sidecar records it ("link_stats", "link_events").
 struct LinkReport {
   std::vector<std::pair<std::string, std::uint64_t>> counters;
   std::vector<LinkEvent> events;

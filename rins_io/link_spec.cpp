@@ -86,8 +86,13 @@ SerialSettings parse_serial(std::string_view spec, std::string_view rest) {
         s.flow = FlowControl::kSoftware;
       else
         bad(spec, "flow '" + value + "' is not none, hardware or software");
+    } else if (key == "reconnect") {
+      double seconds = 0;
+      if (!parse_number(value, seconds) || !std::isfinite(seconds) || seconds < 0)
+        bad(spec, "reconnect '" + value + "' is not a number of seconds >= 0");
+      s.reconnect_s = seconds;
     } else {
-      bad(spec, "unknown serial setting '" + key + "' (baud, parity, stop, flow)");
+      bad(spec, "unknown serial setting '" + key + "' (baud, parity, stop, flow, reconnect)");
     }
   }
   return s;
@@ -259,7 +264,11 @@ std::string to_string(const LinkSpec& spec) {
                        : s->flow == FlowControl::kHardware ? "hardware"
                                                            : "software";
     return "serial:" + s->device + "?baud=" + std::to_string(s->baud) + "&parity=" + parity +
-           "&stop=" + (s->stop_bits == StopBits::kOne ? "1" : "2") + "&flow=" + flow;
+           "&stop=" + (s->stop_bits == StopBits::kOne ? "1" : "2") + "&flow=" + flow +
+           // Only when not the default: the canonical spec of every existing station stays.
+           (s->reconnect_s != SerialSettings{}.reconnect_s
+                ? "&reconnect=" + seconds_text(s->reconnect_s)
+                : std::string());
   }
   if (const auto* m = std::get_if<ModbusSettings>(&spec)) {
     const modbus::Endpoint& e = m->endpoint;

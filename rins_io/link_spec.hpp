@@ -1,6 +1,7 @@
 #pragma once
 // Link specs: one string names a link and its settings (docs/rins-link.md).
-//   serial:DEVICE[?baud=460800&parity=none|odd|even&stop=1|2&flow=none|hardware|software]
+//   serial:DEVICE[?baud=460800&parity=none|odd|even&stop=1|2&flow=none|hardware|software
+//                 &reconnect=SECONDS]                (re-open the same path after a loss; 0 = off)
 //   tcp:HOST:PORT[?reconnect=SECONDS]      (a serial device server in raw mode; reconnect 0 = off)
 //   modbus-tcp:HOST[:PORT][?unit=1&timeout=0.05&imu=on|off]              (RINS-MB-1, port 502)
 //   modbus-rtu:DEVICE[?baud=460800&parity=even&stop=1&unit=1&timeout=0.05&imu=on|off]
@@ -26,6 +27,9 @@ struct SerialSettings {
   Parity parity = Parity::kNone;
   StopBits stop_bits = StopBits::kOne;
   FlowControl flow = FlowControl::kNone;
+  // After the device is lost (unplugged adapter), re-open the same path for this long; a
+  // /dev/serial/by-id/ path finds a replugged adapter under its new ttyUSBn name.
+  double reconnect_s = 5.0;
   bool operator==(const SerialSettings&) const = default;
 };
 

@@ -1,7 +1,10 @@
 #pragma once
 // Serial port link (RS-422 adapter, USB serial, or a pseudo-terminal) through Boost.Asio.
 // Opened exclusively (TIOCEXCL and flock), so a second program gets "device busy" instead of
-// stealing bytes. Not thread-safe: one thread reads and writes.
+// stealing bytes. When the device is lost (EIO, end of file: an adapter unplugged) it re-opens the
+// same path for up to SerialSettings::reconnect_s, one attempt per read_some() call (which still
+// returns within its timeout), then throws LinkError; report() lists "link_lost" and
+// "link_restored" events at their byte offsets. Not thread-safe: one thread reads and writes.
 #include <memory>
 
 #include "rins_io/link.hpp"
@@ -21,6 +24,7 @@ class SerialLink final : public Link {
   void write(std::span<const std::uint8_t> bytes) override;
   void close() noexcept override;
   std::string description() const override;
+  LinkReport report() const override;
 
   // How long write() waits for the port (hardware flow control may hold it) before LinkError.
   static constexpr std::chrono::milliseconds kWriteTimeout{2000};

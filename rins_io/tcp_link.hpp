@@ -2,7 +2,8 @@
 // TCP client link to a serial device server in raw mode (the same byte stream as the serial line).
 // When the peer is lost it reconnects for up to TcpSettings::reconnect_s, one attempt per
 // read_some() call, so read_some() still returns within its timeout; after that it throws
-// LinkError. Not thread-safe: one thread reads and writes.
+// LinkError. report() lists "link_lost" and "link_restored" events at their byte offsets.
+// Not thread-safe: one thread reads and writes.
 #include <memory>
 
 #include "rins_io/link.hpp"
@@ -22,6 +23,7 @@ class TcpLink final : public Link {
   void write(std::span<const std::uint8_t> bytes) override;
   void close() noexcept override;
   std::string description() const override;
+  LinkReport report() const override;
 
   // Successful reconnections since the link was opened.
   int reconnects() const noexcept;

@@ -14,6 +14,7 @@ hilt_library(sim SOURCES
   capture_program.cpp
   sim_options.cpp
   unit_stream_server.cpp
+  unit_stream_drills.cpp
   unit_modbus_server.cpp
   paced_world.cpp
 )

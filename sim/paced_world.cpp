@@ -14,9 +14,11 @@ std::chrono::milliseconds wake_interval(double time_scale) {
 }  // namespace
 
 double run_paced(SharedWorld& shared, UnitStreamServer& stream, const PacingOptions& options,
-                 const std::atomic<int>& stop, rins::ByteSink* also) {
+                 const std::atomic<int>& stop, rins::ByteSink* also,
+                 UnitStreamDrillFilter* drills) {
   WorldInput to_world(shared);
   rins::VectorSink out;
+  std::vector<std::uint8_t> drilled;
   const auto wall_start = std::chrono::steady_clock::now();
   const auto wake = wake_interval(options.time_scale);
   while (stop.load() == 0) {
@@ -25,7 +27,14 @@ double run_paced(SharedWorld& shared, UnitStreamServer& stream, const PacingOpti
     double rig_time_s = elapsed_s * options.time_scale;
     if (options.duration_s) rig_time_s = std::min(rig_time_s, *options.duration_s);
     shared.with_world([&](World& w) { w.advance_to(rig_time_s, out); });
-    stream.send(out.bytes());
+    if (drills != nullptr) {
+      drilled.clear();
+      drills->apply(out.bytes(), drilled);
+      stream.set_line_up(drills->line_up(rig_time_s));
+      stream.send(drilled);
+    } else {
+      stream.send(out.bytes());
+    }
     if (also != nullptr && !out.bytes().empty()) also->on_bytes(out.bytes());
     out.bytes().clear();
     stream.service(to_world);

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "sim/shared_world.hpp"
+#include "sim/unit_stream_drills.hpp"
 #include "sim/unit_stream_server.hpp"
 
 namespace hilt::sim {
@@ -18,8 +19,10 @@ struct PacingOptions {
 
 // Returns the rig time reached. `stop` is polled at least every 5 ms of wall time (a signal's
 // number from ScopedStopSignals, or any non-zero value). `also` (the unit's Modbus server, when
-// it has one) gets the unit's bytes too.
+// it has one) gets the unit's bytes too, as the world made them; the stream gets them through
+// `drills` (the stream's fault drills, when given), which also says when its line is up.
 double run_paced(SharedWorld& shared, UnitStreamServer& stream, const PacingOptions& options,
-                 const std::atomic<int>& stop, rins::ByteSink* also = nullptr);
+                 const std::atomic<int>& stop, rins::ByteSink* also = nullptr,
+                 UnitStreamDrillFilter* drills = nullptr);
 
 }  // namespace hilt::sim

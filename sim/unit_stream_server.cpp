@@ -66,6 +66,8 @@ struct UnitStreamServer::Impl {
   std::size_t sent = 0;  // bytes at the front of `queued` already written
   std::size_t max_queued = kMaxQueuedBytes;
   std::uint64_t dropped = 0;
+  bool tcp = false, up = true;
+  int port = 0;  // the TCP port, kept for the line coming back
 
   ~Impl() {
     if (symlink.empty()) return;
@@ -91,30 +93,42 @@ struct UnitStreamServer::Impl {
     set_nonblocking(master);
     description = name;
     if (link_path.empty()) return;
+    // A new link beside, renamed over the old: the path never dangles for a host re-opening it.
     std::error_code ec;
-    std::filesystem::remove(link_path, ec);
-    std::filesystem::create_symlink(name, link_path, ec);
+    const std::string tmp = link_path + ".new";
+    std::filesystem::remove(tmp, ec);
+    std::filesystem::create_symlink(name, tmp, ec);
+    if (!ec) std::filesystem::rename(tmp, link_path, ec);
     if (ec)
       throw Error("cannot create the link " + link_path + " to " + name + ": " + ec.message());
     symlink = link_path;
   }
 
-  void open_tcp(int port) {
+  void open_tcp(int wanted_port) {
     listen = Fd(::socket(AF_INET, SOCK_STREAM, 0));
     if (!listen) sys_error("socket");
     const int one = 1;
     ::setsockopt(listen.get(), SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
-    addr.sin_port = htons(static_cast<std::uint16_t>(port));
+    addr.sin_port = htons(static_cast<std::uint16_t>(wanted_port));
     addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     if (::bind(listen.get(), reinterpret_cast<sockaddr*>(&addr), sizeof addr) < 0)
-      sys_error("--rins-tcp: cannot bind 127.0.0.1:" + std::to_string(port));
+      sys_error("--rins-tcp: cannot bind 127.0.0.1:" + std::to_string(wanted_port));
     if (::listen(listen.get(), 1) < 0) sys_error("listen");
     socklen_t len = sizeof addr;
     ::getsockname(listen.get(), reinterpret_cast<sockaddr*>(&addr), &len);
     set_nonblocking(listen.get());
-    description = "tcp:127.0.0.1:" + std::to_string(ntohs(addr.sin_port));
+    port = ntohs(addr.sin_port);
+    description = "tcp:127.0.0.1:" + std::to_string(port);
+  }
+
+  // The connection reset (RST, as a device server that reboots), not closed in order.
+  void reset_connection() {
+    if (!data) return;
+    const linger hard{1, 0};
+    ::setsockopt(data.get(), SOL_SOCKET, SO_LINGER, &hard, sizeof hard);
+    data.reset();
   }
 
   void accept_host() {
@@ -166,7 +180,8 @@ struct UnitStreamServer::Impl {
 
 UnitStreamServer::UnitStreamServer(const UnitStreamOptions& options)
     : impl_(std::make_unique<Impl>()) {
-  if (options.transport == UnitStreamOptions::Transport::kTcp)
+  impl_->tcp = options.transport == UnitStreamOptions::Transport::kTcp;
+  if (impl_->tcp)
     impl_->open_tcp(options.tcp_port);
   else
     impl_->open_pty(options.pty_symlink);
@@ -186,6 +201,30 @@ void UnitStreamServer::send(std::span<const std::uint8_t> bytes) {
   const std::size_t n = std::min(room, bytes.size());
   m.queued.insert(m.queued.end(), bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n));
   m.dropped += bytes.size() - n;
+}
+
+bool UnitStreamServer::line_up() const noexcept { return impl_->up; }
+
+void UnitStreamServer::set_line_up(bool up) {
+  Impl& m = *impl_;
+  if (up == m.up) return;
+  m.up = up;
+  if (!up) {
+    spdlog::info("sim: unit line down ({})", m.description);
+    if (m.tcp) {
+      m.reset_connection();
+      m.listen.reset();
+    } else {
+      m.data.reset();
+      m.pty_slave.reset();
+    }
+    return;
+  }
+  if (m.tcp)
+    m.open_tcp(m.port);
+  else
+    m.open_pty(m.symlink);
+  spdlog::info("sim: unit line back ({})", m.description);
 }
 
 void UnitStreamServer::wait_for_io(std::chrono::milliseconds timeout) {

@@ -49,6 +49,13 @@ class UnitStreamServer {
   void send(std::span<const std::uint8_t> bytes);
   // Waits at most `timeout` for a connection, the host's bytes or room to write.
   void wait_for_io(std::chrono::milliseconds timeout);
+  // Drill 9 (unit_stream_drills.hpp): the line lost and back. Down: a pty's master and slave are
+  // closed (the host reads EIO, the device node goes, as a USB adapter unplugged); a TCP host's
+  // connection is reset (RST) and the port refuses connections. Up: a new pty (its device name may
+  // differ; the --pty-link symlink is pointed at it) or the port listens again. Bytes sent while
+  // down are dropped and counted.
+  void set_line_up(bool up);
+  bool line_up() const noexcept;
   // Accepts a new host, passes what the host sent to `from_host`, writes what the host can take;
   // never blocks.
   void service(rins::ByteSink& from_host);

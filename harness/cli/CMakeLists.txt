@@ -19,6 +19,7 @@ add_executable(hilt
   cmd_turntable.cpp
   sim_options.cpp
   controller_drill_options.cpp
+  unit_drill_options.cpp
 )
 target_link_libraries(hilt PRIVATE
   hilt::core

@@ -17,11 +17,13 @@
 #include "core/stop_signals.hpp"
 #include "harness/cli/command.hpp"
 #include "harness/cli/controller_drill_options.hpp"
+#include "harness/cli/unit_drill_options.hpp"
 #include "sim/capture_program.hpp"
 #include "sim/paced_world.hpp"
 #include "sim/shared_world.hpp"
 #include "sim/sim_options.hpp"
 #include "sim/unit_modbus_server.hpp"
+#include "sim/unit_stream_drills.hpp"
 #include "sim/unit_stream_server.hpp"
 #include "turntable/sim/turntable_server.hpp"
 
@@ -48,6 +50,8 @@ struct ServeOptions {
   std::string unit_modbus_pty_link;
   sim::UnitModbusOptions unit_modbus;
   std::vector<double> unit_modbus_delay;  // S[,FRACTION]
+  // The unit's serial-stream drills (sim/unit_stream_drills.hpp); the restart drives both servers.
+  sim::UnitStreamDrills unit_stream;
 };
 
 struct CliOptions {
@@ -138,6 +142,8 @@ sim::UnitModbusOptions unit_modbus_options(const ServeOptions& o, const sim::Wor
     m.reply_delay_s = o.unit_modbus_delay[0];
     if (o.unit_modbus_delay.size() > 1) m.delay_fraction = o.unit_modbus_delay[1];
   }
+  m.restart_at_s = o.unit_stream.restart_at_s;
+  m.boot_s = o.unit_stream.boot_s;
   m.imu_available = config.imu_frames;
   m.counter_start = config.counter_start;
   m.seed = config.seed;
@@ -163,9 +169,13 @@ int run_server_mode(const ServeOptions& o, const sim::WorldConfig& config) {
     modbus = start_modbus(o, shared);
     std::cout << "modbus:" << o.modbus_bind << ":" << modbus->port() << std::endl;
   }
+  std::unique_ptr<sim::UnitStreamDrillFilter> drills;
+  if (o.unit_stream.any())
+    drills = std::make_unique<sim::UnitStreamDrillFilter>(
+        o.unit_stream, static_cast<std::uint32_t>(config.counter_start), config.seed);
   const ScopedStopSignals signals;
-  const double t_end =
-      sim::run_paced(shared, *unit, o.pacing, signals.received(), unit_modbus.get());
+  const double t_end = sim::run_paced(shared, *unit, o.pacing, signals.received(),
+                                      unit_modbus.get(), drills.get());
   spdlog::info("sim: stopped{} at {:.3f} s of rig time; {} bytes dropped on the link",
                signals.requested() ? " by signal" : "", t_end, unit->dropped_bytes());
   return kExitOk;
@@ -180,6 +190,7 @@ int run(const CliOptions& o) {
   if (!(s.modbus_response_delay_s >= 0 && s.modbus_response_delay_s <= kMaxModbusResponseDelayS))
     throw InputError("--modbus-response-delay: must be within [0, 60] s");
   check_controller_drills(s.controller);
+  s.unit_stream.validate();
   const sim::WorldConfig config = sim::world_config(o.rig);
   if (o.capture_path.empty()) return run_server_mode(s, config);
   if (s.rins_pty || s.rins_tcp_port)
@@ -187,6 +198,8 @@ int run(const CliOptions& o) {
   if (s.modbus_port) throw InputError("--capture runs with no link: drop --modbus-port");
   if (s.unit_modbus_port || s.unit_modbus_rtu)
     throw InputError("--capture runs with no link: drop --unit-modbus-port/--unit-modbus-rtu");
+  if (s.unit_stream.any())
+    throw InputError("--capture runs with no link: the --unit-... drills need one");
   return run_capture_mode(o, config);
 }
 
@@ -292,10 +305,7 @@ void add_serve_options(CLI::App& sub, ServeOptions& s) {
            "answer Modbus requests S seconds late (wall time), optionally only a FRACTION of them: "
            "S[,FRACTION] (drill)",
            1, 2);
-  sub.add_option("--unit-restart-at", m.restart_at_s,
-                 "the unit reboots S s of rig time after its first record: FIFO emptied, exception "
-                 "6 while it boots, new boot id, counter restarted (drill)");
-  sub.add_option("--unit-boot-time", m.boot_s, "rig seconds the restarted unit boots (1)");
+  add_unit_drill_options(sub, s.unit_stream);
 }
 
 Action setup(CLI::App& sub) {

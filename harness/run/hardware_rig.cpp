@@ -28,13 +28,22 @@ struct HardwareRig::Impl final : Clock {
       const rins::ReadResult r = link->read_some(
           buffer, std::chrono::milliseconds(static_cast<long>(std::ceil(remaining * 1000))));
       if (r.size > 0 && sink) sink->on_bytes(std::span<const std::uint8_t>(buffer.data(), r.size));
+      forward_link_events();
     } while (steady.now_s() < deadline);
+  }
+
+  // The link's new events (a line lost and back) to the sink, after the bytes before them.
+  void forward_link_events() {
+    const rins::LinkReport report = link->report();
+    for (; events_seen < report.events.size(); ++events_seen)
+      if (sink) sink->on_link_event(report.events[events_seen]);
   }
 
   SteadyClock steady;
   std::unique_ptr<turntable::Turntable> table;
   std::unique_ptr<rins::Link> link;
   rins::ByteSink* sink = nullptr;
+  std::size_t events_seen = 0;
   std::array<std::uint8_t, 1 << 14> buffer{};
 };
 

@@ -1,7 +1,7 @@
 # HiltAnalyze runs `hilt analyze` (kind cli).
 hilt_test(estimation_tests
   SOURCES gravity_test.cpp segmentation_test.cpp gyro_encoder_test.cpp gyro_accel_test.cpp
-          analysis_test.cpp precision_plan_test.cpp
+          analysis_test.cpp precision_plan_test.cpp stream_breaks_test.cpp
   LIBS hilt::estimation
   LABELS unit KIND_OF "cli=HiltAnalyze.*" RUNS_HILT)
 # The issue's accuracy bars on the simulator (label accuracy; HILT_ACCURACY_SEEDS=20 for the full

@@ -122,6 +122,7 @@ TEST(Analysis, RestOnlyCaptureGivesNullBlocksWithReasons) {
   for (std::size_t i = 0; i < samples.size(); ++i) {
     samples[i].counter = static_cast<std::int64_t>(i);
     samples[i].time_s = static_cast<double>(i) / 200;
+    samples[i].status = rins::kStatusNavValid;  // NAV-invalid frames are not estimated from
   }
   const AnalysisResult r = analyze_samples(samples);
   EXPECT_FALSE(r.gyro_encoder.has_value());

@@ -1,6 +1,7 @@
 // The fault-drill matrix (issue 13, docs/turntable.md "Fault drills"): each drill of the simulated
-// controller x a run of ci-acceptance from `hilt run` against `hilt sim` over real loopback links
-// (Modbus TCP for the table, a pty for the unit). Every cell ends PASS with the estimates where
+// controller and of the unit's stream x a run of ci-acceptance from `hilt run` against `hilt sim`
+// over real loopback links (Modbus TCP for the table; for the unit a pty, the stable symlink to
+// it, or loopback TCP). Every cell ends PASS with the estimates where
 // they belong, or ABORTED with the cause in words in the database, the table stopped and not
 // commanded again (checked on the server), the capture on disk as recorded, and no hang (each cell
 // bounded in time).
@@ -9,6 +10,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <thread>
 
 #include "core/sha256.hpp"
@@ -30,6 +34,9 @@ struct Drill {
   std::vector<std::string> sim_args;
   bool passes;        // else ABORTED with `cause` in the run's reason
   std::string cause;  // what the reason must say
+  UnitLine line = UnitLine::kPty;
+  std::string event;        // a link_events kind some capture's sidecar must record
+  bool crc_errors = false;  // the sidecars must count CRC errors and skipped bytes
 };
 
 void PrintTo(const Drill& d, std::ostream* os) { *os << d.name; }
@@ -54,6 +61,36 @@ const std::vector<Drill>& drills() {
       {"HalfOpenMidScheme", {"--tt-half-open-at", at(kMidScheme), "--tt-reboot-s", "4"}, false, ""},
       {"AmplifierFaultMidScheme", {"--tt-fault-at", at(kMidScheme)}, false, "controller fault 5"},
       {"EmergencyStopMidScheme", {"--tt-estop-at", at(kMidScheme)}, false, "emergency stop active"},
+      // The unit's side (drills 9-11).
+      {"UnitLineLostPtyMidScheme",
+       {"--unit-line-drop-at", at(kMidScheme), "--unit-line-down-s", "2"},
+       false,
+       "unit link lost",
+       UnitLine::kPtyByIdLink,
+       "link_lost"},
+      {"UnitLineLostTcpMidScheme",
+       {"--unit-line-drop-at", at(kMidScheme), "--unit-line-down-s", "2"},
+       false,
+       "unit link lost",
+       UnitLine::kTcp,
+       "link_lost"},
+      {"UnitRestartMidScheme",
+       {"--unit-restart-at", at(kMidScheme)},
+       false,
+       "the unit restarted",
+       UnitLine::kPty,
+       "unit_restart"},
+      {"GarbageBurstMidScheme",
+       {"--unit-garbage-at", at(kMidScheme), "--unit-garbage-bytes", "32"},
+       true,
+       "",
+       UnitLine::kPty,
+       "",
+       true},
+      {"NavInvalidMidScheme",
+       {"--unit-nav-invalid-at", at(kMidScheme), "--unit-nav-invalid-s", "1"},
+       true,
+       ""},
   };
   return d;
 }
@@ -61,6 +98,7 @@ const std::vector<Drill>& drills() {
 class DrillMatrixTest : public HiltSimRunTest, public ::testing::WithParamInterface<Drill> {
  protected:
   std::vector<std::string> extra_sim_args() const override { return GetParam().sim_args; }
+  UnitLine unit_line() const override { return GetParam().line; }
 
   // The table as the server reports it, once it answers again (a rebooted controller is back
   // after --tt-reboot-s).
@@ -128,11 +166,24 @@ TEST_P(DrillMatrixTest, EndsPassOrAbortedSafely) {
       EXPECT_NEAR(later.axes[i].position_deg, first.axes[i].position_deg, 1e-3) << k;
     }
   }
-  // Every capture on disk is the one recorded (size and sha256).
+  // Every capture on disk is the one recorded (size and sha256); the sidecars say what happened.
+  std::set<std::string> events;
+  std::uint64_t crc_errors = 0, bytes_skipped = 0;
   for (const db::ArtifactRecord& a : record.artifacts) {
     if (a.artifact.kind != "capture") continue;
     ASSERT_TRUE(std::filesystem::exists(a.artifact.path)) << a.artifact.path;
     EXPECT_EQ(a.artifact.sha256, sha256_file_hex(a.artifact.path)) << a.artifact.path;
+    const auto sidecar = std::filesystem::path(a.artifact.path).replace_extension(".json");
+    const nlohmann::json j = nlohmann::json::parse(std::ifstream(sidecar));
+    for (const nlohmann::json& e : j.value("link_events", nlohmann::json::array()))
+      events.insert(e.at("kind").get<std::string>());
+    crc_errors += j.at("stats").at("frames").at("crc_errors").get<std::uint64_t>();
+    bytes_skipped += j.at("stats").at("frames").at("bytes_skipped").get<std::uint64_t>();
+  }
+  if (!drill.event.empty()) EXPECT_TRUE(events.count(drill.event)) << drill.event;
+  if (drill.crc_errors) {
+    EXPECT_GE(crc_errors, 1u);
+    EXPECT_GE(bytes_skipped, 32u);
   }
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // Test fixture: `hilt sim` as separate hardware (the table over real Modbus TCP on loopback, the
-// unit on a real pseudo-terminal), a station file that reaches it, and the database of the runs.
-// Subclasses add hilt sim options (fault drills).
+// unit on a real pseudo-terminal, or behind the stable path of a symlink to it as
+// /dev/serial/by-id/ gives, or on a loopback TCP port as a serial device server), a station file
+// that reaches it, and the database of the runs. Subclasses add hilt sim options (fault drills).
 #include <arpa/inet.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -72,13 +73,17 @@ inline std::optional<std::size_t> steps_recorded(const std::filesystem::path& db
   }
 }
 
+// How the unit's stream reaches hilt.
+enum class UnitLine { kPty, kPtyByIdLink, kTcp };
+
 class HiltSimRunTest : public ::testing::Test {
  protected:
   void SetUp() override {
     port_ = free_port();
+    const UnitLine line = unit_line();
     std::vector<std::string> sim_args{kHilt,
                                       "sim",
-                                      "--rins-pty",
+                                      line == UnitLine::kTcp ? "--rins-tcp=0" : "--rins-pty",
                                       "--modbus-port",
                                       std::to_string(port_),
                                       "--time-scale",
@@ -93,12 +98,24 @@ class HiltSimRunTest : public ::testing::Test {
                                       "3.5e-4",
                                       "--accel-delay",
                                       "5.2e-4"};
+    const std::filesystem::path by_id = dir_ / "usb-RINS_SN-LINK-1-if00-port0";
+    if (line == UnitLine::kPtyByIdLink) {
+      sim_args.push_back("--pty-link");
+      sim_args.push_back(by_id.string());
+    }
     for (const std::string& a : extra_sim_args()) sim_args.push_back(a);
     sim_ = std::make_unique<ChildProcess>(sim_args);
     const std::optional<std::string> pty = sim_->read_line(10s);
     ASSERT_TRUE(pty) << "hilt sim printed no device path: " << sim_->err();
     pty_ = *pty;
-    ASSERT_THAT(pty_, HasSubstr("/dev/pts/"));
+    std::string unit_link = "serial:" + pty_ + "?baud=460800";
+    if (line == UnitLine::kTcp) {
+      ASSERT_THAT(pty_, HasSubstr("tcp:127.0.0.1:"));
+      unit_link = pty_;
+    } else {
+      ASSERT_THAT(pty_, HasSubstr("/dev/pts/"));
+    }
+    if (line == UnitLine::kPtyByIdLink) unit_link = "serial:" + by_id.string() + "?baud=460800";
     ASSERT_TRUE(eventually([&] { return port_open(port_); }, 5s))
         << "no Modbus server on port " << port_;
     station_ = dir_ / "station.yaml";
@@ -107,9 +124,9 @@ class HiltSimRunTest : public ::testing::Test {
                                "turntable:\n  type: modbus_tcp\n  host: 127.0.0.1\n  port: "
                             << port_
                             << "\n  unit_id: 1\n  timeout_ms: 500\n  retries: 2\n  map: TT-MB-1\n"
-                               "unit:\n  link: serial:"
-                            << pty_
-                            << "?baud=460800\n"
+                               "unit:\n  link: "
+                            << unit_link
+                            << "\n"
                                "site:\n  latitude_deg: 40.0\n  longitude_deg: 116.0\n"
                                "  height_m: 50.0\n  table_zero_azimuth_deg: 0.0\n"
                                "limits:\n  outer: {max_rate_dps: 60, max_accel_dps2: 100}\n"
@@ -126,6 +143,7 @@ class HiltSimRunTest : public ::testing::Test {
   }
 
   virtual std::vector<std::string> extra_sim_args() const { return {}; }
+  virtual UnitLine unit_line() const { return UnitLine::kPty; }
 
   std::vector<std::string> run_args() const {
     return {kHilt,  "run",        "ci-acceptance", "--station", station_.string(),

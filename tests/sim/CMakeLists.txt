@@ -11,6 +11,7 @@ hilt_test(sim_tests
     capture_program_test.cpp
     sim_options_test.cpp
     unit_stream_server_test.cpp
+    unit_stream_drills_test.cpp
   LIBS hilt::sim nlohmann_json::nlohmann_json
   LABELS unit)
 
