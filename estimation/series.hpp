@@ -23,8 +23,8 @@ struct NavPoint {
 // Stream statistics of the capture, as the parser counted them.
 struct FrameStats {
   std::uint64_t nav = 0, other = 0, crc_errors = 0, bytes_skipped = 0, counter_gaps = 0;
-  std::uint64_t out_of_order = 0;  // NAV frames dropped here because their counter did not advance
-  std::uint64_t nav_invalid = 0;   // NAV frames dropped here: status bit 0 (navigation valid) off
+  std::uint64_t out_of_order = 0;   // NAV frames dropped here because their counter did not advance
+  std::uint64_t nav_invalid = 0;    // NAV frames dropped here: status bit 0 (navigation valid) off
   std::uint64_t after_restart = 0;  // NAV frames after a unit restart, not in the series
 };
 
@@ -32,7 +32,7 @@ struct CaptureSeries {
   std::vector<NavPoint> points;  // strictly increasing time
   FrameStats frames;
   double lat_deg = 0, height_m = 0;  // mean over the capture (site of the local gravity)
-  std::vector<StreamBreak> breaks;    // unit restarts; the series ends at the first
+  std::vector<StreamBreak> breaks;   // unit restarts; the series ends at the first
 };
 
 // Builds the series from decoded samples; frames whose counter does not advance are dropped and

@@ -75,9 +75,11 @@ void UnitSession::on_frame(const rins::RawFrame& frame) {
     if (continuity_.step(nav.counter) == rins::CounterStep::kRestart && fault_.empty()) {
       const std::uint32_t before = continuity_.restart_before();
       char where[128];
-      std::snprintf(where, sizeof where, "after counter %u (unit time %.3f s), counting again from %u",
-                    before, before / rins::kNavRateHz, continuity_.restart_first());
-      note_in_capture(chunk_start_, "unit_restart", std::string("cycle counter began again ") + where);
+      std::snprintf(where, sizeof where,
+                    "after counter %u (unit time %.3f s), counting again from %u", before,
+                    before / rins::kNavRateHz, continuity_.restart_first());
+      note_in_capture(chunk_start_, "unit_restart",
+                      std::string("cycle counter began again ") + where);
       fault_ = std::string("the unit restarted ") + where +
                ": its navigation, compensation and scheme began again, so nothing measured "
                "across the restart holds" +

@@ -91,7 +91,8 @@ class UnitSession final : public ByteSink, private rins::FrameHandler {
  private:
   void on_frame(const rins::RawFrame& frame) override;
   // Adds an event to the open capture's sidecar at `byte_offset` of the capture.
-  void note_in_capture(std::uint64_t byte_offset, const std::string& kind, const std::string& detail);
+  void note_in_capture(std::uint64_t byte_offset, const std::string& kind,
+                       const std::string& detail);
   std::string unit_time_text() const;
 
   Rig& rig_;
@@ -99,7 +100,7 @@ class UnitSession final : public ByteSink, private rins::FrameHandler {
   rins::StreamParser parser_;
   rins::CounterUnwrapper unwrapper_;
   rins::CounterContinuity continuity_;
-  std::string fault_;  // set by on_frame (the parser cannot throw), thrown by on_bytes
+  std::string fault_;              // set by on_frame (the parser cannot throw), thrown by on_bytes
   std::uint64_t chunk_start_ = 0;  // capture bytes before the chunk being parsed
   rins::LinkReport capture_events_;
   std::unique_ptr<rins::CaptureWriter> capture_;

@@ -90,11 +90,10 @@ struct SerialLink::Impl {
                "baud " + std::to_string(settings.baud));
     set_option(port, serial_port_base::character_size(8), device, "8 data bits");
     set_option(port,
-               serial_port_base::parity(settings.parity == Parity::kNone
-                                            ? serial_port_base::parity::none
-                                        : settings.parity == Parity::kOdd
-                                            ? serial_port_base::parity::odd
-                                            : serial_port_base::parity::even),
+               serial_port_base::parity(
+                   settings.parity == Parity::kNone  ? serial_port_base::parity::none
+                   : settings.parity == Parity::kOdd ? serial_port_base::parity::odd
+                                                     : serial_port_base::parity::even),
                device, "parity");
     set_option(port,
                serial_port_base::stop_bits(settings.stop_bits == StopBits::kOne

@@ -20,7 +20,8 @@ void check(const std::optional<double>& at_s, const char* option) {
     throw InputError(std::string(option) + ": must be a rig time >= 0 s");
 }
 void check_duration(double s, const char* option) {
-  if (!(s >= 0 && s <= 3600)) throw InputError(std::string(option) + ": must be within [0, 3600] s");
+  if (!(s >= 0 && s <= 3600))
+    throw InputError(std::string(option) + ": must be within [0, 3600] s");
 }
 
 // A complete frame with a valid CRC at data[0, size)? Its size, else 0.
@@ -59,7 +60,8 @@ bool UnitStreamDrillFilter::line_up(double rig_s) const noexcept {
   return rig_s < *drills_.line_drop_at_s || rig_s >= *drills_.line_drop_at_s + drills_.line_down_s;
 }
 
-void UnitStreamDrillFilter::apply(std::span<const std::uint8_t> in, std::vector<std::uint8_t>& out) {
+void UnitStreamDrillFilter::apply(std::span<const std::uint8_t> in,
+                                  std::vector<std::uint8_t>& out) {
   std::size_t i = 0;
   while (i < in.size()) {
     const std::size_t n = valid_frame_at(in.data() + i, in.size() - i);

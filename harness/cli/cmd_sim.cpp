@@ -3,7 +3,10 @@
 // (--capture FILE). The parts are sim/'s and turntable/sim/'s; this file maps options onto them:
 // sim::SimOptions (the rig, shared with `hilt run --sim-...`), sim::CaptureProgram,
 // sim::UnitStreamOptions with sim::PacingOptions, turntable::TurntableServerOptions.
+#include <pty.h>
 #include <spdlog/spdlog.h>
+#include <termios.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -40,6 +43,7 @@ struct ServeOptions {
   sim::PacingOptions pacing;
   // The turntable's Modbus TCP server (turntable/sim/turntable_server.hpp).
   std::optional<int> modbus_port;
+  bool modbus_rtu = false;  // the table over Modbus RTU on a pty instead
   std::string modbus_bind = "127.0.0.1";
   std::string modbus_word_order = "ABCD";
   double modbus_response_delay_s = 0.0;
@@ -111,12 +115,30 @@ std::unique_ptr<sim::UnitStreamServer> open_unit_stream(const ServeOptions& o) {
   return std::make_unique<sim::UnitStreamServer>(so);
 }
 
-// The turntable's Modbus server, in its own thread, commanding the world's turntable at w.now().
-std::unique_ptr<turntable::TurntableServer> start_modbus(const ServeOptions& o,
-                                                         sim::SharedWorld& shared) {
+// The turntable's Modbus server and, over RTU, the pty it serves (the server stops before the
+// pty closes).
+struct ServedTable {
+  std::unique_ptr<turntable::TurntableServer> server;
+  int pty_master = -1, pty_slave = -1;
+  std::string line;  // what stdout prints: modbus:ADDR:PORT or modbus-rtu:DEVICE
+  ServedTable() = default;
+  ServedTable(const ServedTable&) = delete;
+  ServedTable& operator=(const ServedTable&) = delete;
+  ~ServedTable() {
+    if (server) server->stop();
+    server.reset();
+    if (pty_master >= 0) ::close(pty_master);
+    if (pty_slave >= 0) ::close(pty_slave);  // kept open meanwhile: no hang-up between clients
+  }
+};
+
+// The turntable's Modbus server, in its own thread, commanding the world's turntable at w.now():
+// over TCP, or over RTU on a pty (libmodbus serves the master; clients open the slave path).
+std::unique_ptr<ServedTable> start_modbus(const ServeOptions& o, sim::SharedWorld& shared) {
+  auto table = std::make_unique<ServedTable>();
   turntable::TurntableServerOptions so;
   so.address = o.modbus_bind;
-  so.port = *o.modbus_port;
+  so.port = o.modbus_port.value_or(0);
   so.word_order =
       o.modbus_word_order == "CDAB" ? turntable::WordOrder::kCDAB : turntable::WordOrder::kABCD;
   so.drills = o.controller;
@@ -125,9 +147,24 @@ std::unique_ptr<turntable::TurntableServer> start_modbus(const ServeOptions& o,
         shared.with_world([&](sim::World& w) { f(w.turntable(), w.now()); });
       },
       so);
-  server->start_tcp();
   server->set_response_delay(o.modbus_response_delay_s);
-  return server;
+  if (o.modbus_rtu) {
+    char name[256] = {};
+    if (::openpty(&table->pty_master, &table->pty_slave, name, nullptr, nullptr) < 0)
+      throw Error("--modbus-rtu: openpty failed");
+    termios tio{};
+    if (::tcgetattr(table->pty_slave, &tio) == 0) {
+      ::cfmakeraw(&tio);
+      ::tcsetattr(table->pty_slave, TCSANOW, &tio);
+    }
+    server->start_rtu(table->pty_master);
+    table->line = std::string("modbus-rtu:") + name;
+  } else {
+    server->start_tcp();
+    table->line = "modbus:" + o.modbus_bind + ":" + std::to_string(server->port());
+  }
+  table->server = std::move(server);
+  return table;
 }
 
 sim::UnitModbusOptions unit_modbus_options(const ServeOptions& o, const sim::WorldConfig& config) {
@@ -164,18 +201,18 @@ int run_server_mode(const ServeOptions& o, const sim::WorldConfig& config) {
     unit_modbus = std::make_unique<sim::UnitModbusServer>(unit_modbus_options(o, config), to_world);
     std::cout << unit_modbus->link_spec() << std::endl;  // what `hilt capture --link` takes
   }
-  std::unique_ptr<turntable::TurntableServer> modbus;
-  if (o.modbus_port) {
+  std::unique_ptr<ServedTable> modbus;
+  if (o.modbus_port || o.modbus_rtu) {
     modbus = start_modbus(o, shared);
-    std::cout << "modbus:" << o.modbus_bind << ":" << modbus->port() << std::endl;
+    std::cout << modbus->line << std::endl;
   }
   std::unique_ptr<sim::UnitStreamDrillFilter> drills;
   if (o.unit_stream.any())
     drills = std::make_unique<sim::UnitStreamDrillFilter>(
         o.unit_stream, static_cast<std::uint32_t>(config.counter_start), config.seed);
   const ScopedStopSignals signals;
-  const double t_end = sim::run_paced(shared, *unit, o.pacing, signals.received(),
-                                      unit_modbus.get(), drills.get());
+  const double t_end =
+      sim::run_paced(shared, *unit, o.pacing, signals.received(), unit_modbus.get(), drills.get());
   spdlog::info("sim: stopped{} at {:.3f} s of rig time; {} bytes dropped on the link",
                signals.requested() ? " by signal" : "", t_end, unit->dropped_bytes());
   return kExitOk;
@@ -195,7 +232,8 @@ int run(const CliOptions& o) {
   if (o.capture_path.empty()) return run_server_mode(s, config);
   if (s.rins_pty || s.rins_tcp_port)
     throw InputError("--capture runs with no link: drop --rins-pty/--rins-tcp");
-  if (s.modbus_port) throw InputError("--capture runs with no link: drop --modbus-port");
+  if (s.modbus_port || s.modbus_rtu)
+    throw InputError("--capture runs with no link: drop --modbus-port/--modbus-rtu");
   if (s.unit_modbus_port || s.unit_modbus_rtu)
     throw InputError("--capture runs with no link: drop --unit-modbus-port/--unit-modbus-rtu");
   if (s.unit_stream.any())
@@ -279,6 +317,10 @@ void add_serve_options(CLI::App& sub, ServeOptions& s) {
   sub.add_option("--modbus-port", s.modbus_port,
                  "serve the turntable over Modbus TCP (TT-MB-1) on PORT (0: any free port; printed "
                  "as modbus:ADDR:PORT)");
+  sub.add_flag("--modbus-rtu", s.modbus_rtu,
+               "serve the turntable over Modbus RTU (TT-MB-1, unit 1) on a pseudo-terminal "
+               "instead (printed as modbus-rtu:DEVICE; any baud and parity on the client side)")
+      ->excludes("--modbus-port");
   sub.add_option("--modbus-bind", s.modbus_bind, "address of the Modbus server (127.0.0.1)");
   sub.add_option("--modbus-word-order", s.modbus_word_order,
                  "32-bit word order of the Modbus server: ABCD (default) or CDAB")

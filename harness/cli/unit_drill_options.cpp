@@ -8,10 +8,11 @@ void add_unit_drill_options(CLI::App& sub, sim::UnitStreamDrills& d) {
                  "follows it; TCP connection reset and refused) (drill 9)");
   sub.add_option("--unit-line-down-s", d.line_down_s,
                  "unit: how long the line stays lost, rig seconds (2)");
-  sub.add_option("--unit-restart-at", d.restart_at_s,
-                 "unit: reboots at rig time S: silent for --unit-boot-time, then the cycle counter "
-                 "restarts at 0 with NAV invalid for --unit-align-s; the Modbus server also empties "
-                 "its FIFO, answers exception 6 while it boots and takes a new boot id (drill 10)");
+  sub.add_option(
+      "--unit-restart-at", d.restart_at_s,
+      "unit: reboots at rig time S: silent for --unit-boot-time, then the cycle counter "
+      "restarts at 0 with NAV invalid for --unit-align-s; the Modbus server also empties "
+      "its FIFO, answers exception 6 while it boots and takes a new boot id (drill 10)");
   sub.add_option("--unit-boot-time", d.boot_s, "unit: rig seconds the restarted unit boots (1)");
   sub.add_option("--unit-align-s", d.align_s,
                  "unit: rig seconds of NAV invalid after the boot (1; the ICD names none)");

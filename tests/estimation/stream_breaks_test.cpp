@@ -50,7 +50,8 @@ TEST(StreamBreaks, TheEstimatorsRefuseAStreamWithARestartNamingWhere) {
     analyze_samples(all, AnalysisOptions{});
     FAIL() << "a capture with a restart was estimated as one stream";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("the unit restarted after NAV point 2000 (counter 31999 then 0)"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("the unit restarted after NAV point 2000 (counter 31999 then 0)"));
     EXPECT_THAT(e.what(), HasSubstr("separate streams"));
   }
 }

@@ -30,13 +30,25 @@ constexpr auto kCellBound = 150s;   // wall time of one run, PASS or not
 constexpr double kMidScheme = 150;  // rig seconds after hilt sim started: inside the first scheme
 
 struct Drill {
+  Drill(std::string n, std::vector<std::string> args, bool pass, std::string why,
+        UnitLine unit_line = UnitLine::kPty, std::string sidecar_event = {}, bool crc = false,
+        bool over_rtu = false)
+      : name(std::move(n)),
+        sim_args(std::move(args)),
+        passes(pass),
+        cause(std::move(why)),
+        line(unit_line),
+        event(std::move(sidecar_event)),
+        crc_errors(crc),
+        rtu(over_rtu) {}
   std::string name;
   std::vector<std::string> sim_args;
   bool passes;        // else ABORTED with `cause` in the run's reason
   std::string cause;  // what the reason must say
-  UnitLine line = UnitLine::kPty;
-  std::string event;        // a link_events kind some capture's sidecar must record
-  bool crc_errors = false;  // the sidecars must count CRC errors and skipped bytes
+  UnitLine line;
+  std::string event;  // a link_events kind some capture's sidecar must record
+  bool crc_errors;    // the sidecars must count CRC errors and skipped bytes
+  bool rtu;           // the table over Modbus RTU on a pty
 };
 
 void PrintTo(const Drill& d, std::ostream* os) { *os << d.name; }
@@ -61,6 +73,16 @@ const std::vector<Drill>& drills() {
       {"HalfOpenMidScheme", {"--tt-half-open-at", at(kMidScheme), "--tt-reboot-s", "4"}, false, ""},
       {"AmplifierFaultMidScheme", {"--tt-fault-at", at(kMidScheme)}, false, "controller fault 5"},
       {"EmergencyStopMidScheme", {"--tt-estop-at", at(kMidScheme)}, false, "emergency stop active"},
+      // The controller over Modbus RTU on a pty, where RTU has its own failure (no transaction
+      // id: a late reply must never be taken for the next request's).
+      {"RtuAmplifierFaultMidScheme",
+       {"--tt-fault-at", at(kMidScheme)},
+       false,
+       "controller fault 5",
+       UnitLine::kPty,
+       "",
+       false,
+       true},
       // The unit's side (drills 9-11).
       {"UnitLineLostPtyMidScheme",
        {"--unit-line-drop-at", at(kMidScheme), "--unit-line-down-s", "2"},
@@ -99,6 +121,7 @@ class DrillMatrixTest : public HiltSimRunTest, public ::testing::WithParamInterf
  protected:
   std::vector<std::string> extra_sim_args() const override { return GetParam().sim_args; }
   UnitLine unit_line() const override { return GetParam().line; }
+  bool table_over_rtu() const override { return GetParam().rtu; }
 
   // The table as the server reports it, once it answers again (a rebooted controller is back
   // after --tt-reboot-s).
@@ -180,12 +203,47 @@ TEST_P(DrillMatrixTest, EndsPassOrAbortedSafely) {
     crc_errors += j.at("stats").at("frames").at("crc_errors").get<std::uint64_t>();
     bytes_skipped += j.at("stats").at("frames").at("bytes_skipped").get<std::uint64_t>();
   }
-  if (!drill.event.empty()) EXPECT_TRUE(events.count(drill.event)) << drill.event;
+  if (!drill.event.empty()) {
+    EXPECT_TRUE(events.count(drill.event)) << drill.event;
+  }
   if (drill.crc_errors) {
     EXPECT_GE(crc_errors, 1u);
     EXPECT_GE(bytes_skipped, 32u);
   }
 }
+
+// Over RTU these two end ABORTED where Modbus TCP passes (docs/turntable.md, "Fault drills"):
+// late replies abort the enable ("the controller did not report remote control enabled"), lost
+// write replies let the controller's 1 s watchdog expire mid-scheme (fault 7). Defects of the
+// turntable client over RTU, reported, not fixed here; run them with
+// --gtest_also_run_disabled_tests.
+const std::vector<Drill>& rtu_known_defects() {
+  static const std::vector<Drill> d = {
+      {"RtuOneReplyInTwentyLate",
+       {"--modbus-late-every", "20", "--modbus-late-s", "0.7"},
+       true,
+       "",
+       UnitLine::kPty,
+       "",
+       false,
+       true},
+      {"RtuLostWriteReplies",
+       {"--modbus-lose-write-reply-every", "25"},
+       true,
+       "",
+       UnitLine::kPty,
+       "",
+       false,
+       true},
+  };
+  return d;
+}
+
+INSTANTIATE_TEST_SUITE_P(DISABLED_RtuKnownDefects, DrillMatrixTest,
+                         ::testing::ValuesIn(rtu_known_defects()),
+                         [](const ::testing::TestParamInfo<Drill>& info) {
+                           return info.param.name;
+                         });
 
 INSTANTIATE_TEST_SUITE_P(Drills, DrillMatrixTest, ::testing::ValuesIn(drills()),
                          [](const ::testing::TestParamInfo<Drill>& info) {

@@ -81,23 +81,24 @@ class HiltSimRunTest : public ::testing::Test {
   void SetUp() override {
     port_ = free_port();
     const UnitLine line = unit_line();
-    std::vector<std::string> sim_args{kHilt,
-                                      "sim",
-                                      line == UnitLine::kTcp ? "--rins-tcp=0" : "--rins-pty",
-                                      "--modbus-port",
-                                      std::to_string(port_),
-                                      "--time-scale",
-                                      std::to_string(kTimeScale),
-                                      "--lat",
-                                      "40",
-                                      "--lon",
-                                      "116",
-                                      "--height",
-                                      "50",
-                                      "--encoder-delay",
-                                      "3.5e-4",
-                                      "--accel-delay",
-                                      "5.2e-4"};
+    const bool rtu = table_over_rtu();
+    std::vector<std::string> sim_args{
+        kHilt,
+        "sim",
+        line == UnitLine::kTcp ? "--rins-tcp=0" : "--rins-pty",
+        rtu ? "--modbus-rtu" : "--modbus-port=" + std::to_string(port_),
+        "--time-scale",
+        std::to_string(kTimeScale),
+        "--lat",
+        "40",
+        "--lon",
+        "116",
+        "--height",
+        "50",
+        "--encoder-delay",
+        "3.5e-4",
+        "--accel-delay",
+        "5.2e-4"};
     const std::filesystem::path by_id = dir_ / "usb-RINS_SN-LINK-1-if00-port0";
     if (line == UnitLine::kPtyByIdLink) {
       sim_args.push_back("--pty-link");
@@ -116,13 +117,21 @@ class HiltSimRunTest : public ::testing::Test {
       ASSERT_THAT(pty_, HasSubstr("/dev/pts/"));
     }
     if (line == UnitLine::kPtyByIdLink) unit_link = "serial:" + by_id.string() + "?baud=460800";
-    ASSERT_TRUE(eventually([&] { return port_open(port_); }, 5s))
-        << "no Modbus server on port " << port_;
+    std::string table = "  type: modbus_tcp\n  host: 127.0.0.1\n  port: " + std::to_string(port_);
+    if (rtu) {
+      const std::optional<std::string> spec = sim_->read_line(10s);
+      ASSERT_TRUE(spec && spec->starts_with("modbus-rtu:/dev/pts/")) << sim_->err();
+      table = "  type: modbus_rtu\n  device: " + spec->substr(11) +
+              "\n  baud: 115200\n  parity: E\n  data_bits: 8\n  stop_bits: 1";
+    } else {
+      ASSERT_TRUE(eventually([&] { return port_open(port_); }, 5s))
+          << "no Modbus server on port " << port_;
+    }
     station_ = dir_ / "station.yaml";
     std::ofstream(station_) << "station: hilt-sim-test\n"
-                               "description: hilt sim over Modbus TCP and a pty\n"
-                               "turntable:\n  type: modbus_tcp\n  host: 127.0.0.1\n  port: "
-                            << port_
+                               "description: hilt sim over Modbus and a pty\n"
+                               "turntable:\n"
+                            << table
                             << "\n  unit_id: 1\n  timeout_ms: 500\n  retries: 2\n  map: TT-MB-1\n"
                                "unit:\n  link: "
                             << unit_link
@@ -144,6 +153,8 @@ class HiltSimRunTest : public ::testing::Test {
 
   virtual std::vector<std::string> extra_sim_args() const { return {}; }
   virtual UnitLine unit_line() const { return UnitLine::kPty; }
+  // The table over Modbus RTU on hilt sim's pty (--modbus-rtu) instead of Modbus TCP.
+  virtual bool table_over_rtu() const { return false; }
 
   std::vector<std::string> run_args() const {
     return {kHilt,  "run",        "ci-acceptance", "--station", station_.string(),

@@ -40,7 +40,8 @@ std::vector<std::uint8_t> nav_frames(std::uint32_t first, int n) {
 }
 
 nlohmann::json sidecar(const std::filesystem::path& capture) {
-  return nlohmann::json::parse(std::ifstream(std::filesystem::path(capture).replace_extension(".json")));
+  return nlohmann::json::parse(
+      std::ifstream(std::filesystem::path(capture).replace_extension(".json")));
 }
 
 class UnitSessionFaults : public ::testing::Test {

@@ -145,7 +145,8 @@ std::size_t read_for(rins::Link& link, UnitStreamServer& server, std::size_t wan
 }
 
 TEST(UnitStreamLineDrop, PtyComesBackUnderTheSymlinkAndSerialLinkReopensIt) {
-  const auto dir = std::filesystem::temp_directory_path() / ("hilt-line-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("hilt-line-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   UnitStreamOptions o;
   o.pty_symlink = (dir / "usb-RINS_SN1-if00").string();
@@ -183,7 +184,8 @@ TEST(UnitStreamLineDrop, PtyComesBackUnderTheSymlinkAndSerialLinkReopensIt) {
 }
 
 TEST(UnitStreamLineDrop, SerialLinkGivesUpAfterItsReconnectWindowNamingTheDevice) {
-  const auto dir = std::filesystem::temp_directory_path() / ("hilt-gone-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("hilt-gone-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   UnitStreamOptions o;
   o.pty_symlink = (dir / "unit").string();
