@@ -17,11 +17,6 @@ constexpr double kKeepHistoryS = 1.0;  // > the largest delay, for samples at sh
 
 Eigen::Vector3d to_vector(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
-// Unwrapped reading: the new reading taken as the nearest turn to the previous one.
-double unwrap_near(double reading_deg, double previous_deg) {
-  return previous_deg + wrap_180(reading_deg - previous_deg);
-}
-
 Eigen::Matrix3d attitude_error(const std::array<double, 3>& error_arcsec) {
   const Eigen::Vector3d psi = to_vector(error_arcsec) * kArcsecToRad;
   return rotation_vector_to_quaternion(psi).toRotationMatrix();
@@ -42,6 +37,8 @@ World::World(const WorldConfig& config)
       motion_(table_, gimbals_, config.site),
       inner_encoder_(config.inner_encoder),
       outer_encoder_(config.outer_encoder),
+      nav_inner_encoder_(config.inner_encoder),
+      nav_outer_encoder_(config.outer_encoder),
       noise_rng_(config.seed),
       link_rng_(config.seed ^ 0x6C696E6B6C696E6Bull),
       parser_(std::make_unique<rins::StreamParser>(handler_)) {
@@ -148,16 +145,6 @@ rins::AckResult World::execute(std::uint8_t id, std::span<const std::uint8_t> pa
   return AckResult::kUnknownCommand;
 }
 
-double World::compensated_encoder_deg(const std::array<double, 4>& history) const noexcept {
-  // The reading of time t - comp_ge, from the readings of the last cycles (linear; beyond the
-  // newest it extrapolates with the newest rate).
-  const double back = comp_ge_s_ / kCycleS;  // in cycles, within [-2, 2]
-  if (back <= 0.0) return history[0] - back * (history[0] - history[1]);
-  const int i = std::min(2, static_cast<int>(back));
-  const double frac = back - i;
-  return history[i] + frac * (history[i + 1] - history[i]);
-}
-
 // Sensors: the gyro increment over [t0, t1], the accelerometer's dt_ga earlier, with the grade's
 // errors (noise drawn gyro first, then accelerometer: the seed's sequence).
 World::Increments World::sense_imu(double t0, double t1) {
@@ -174,42 +161,43 @@ World::Increments World::sense_imu(double t0, double t1) {
   return inc;
 }
 
-// Encoders: the true gimbal angles dt_ge after t1; the unwrapped readings join the histories.
-World::EncoderCounts World::read_encoders(double t1) {
-  const double te = t1 + config_.encoder_delay_s;
-  const auto latency = [t1](const EncoderErrors& e, const AxisProfile& axis) {
-    return e.delay_per_dps_s != 0 ? e.delay_per_dps_s * std::abs(axis.at(t1).rate_dps) : 0.0;
+// Encoders: the true gimbal angles dt_ge (plus any rate-dependent latency) after t.
+World::EncoderCounts World::encoders_at(double t, EncoderModel& inner_model,
+                                        EncoderModel& outer_model) const {
+  const double te = t + config_.encoder_delay_s;
+  const auto latency = [t](const EncoderErrors& e, const AxisProfile& axis) {
+    return e.delay_per_dps_s != 0 ? e.delay_per_dps_s * std::abs(axis.at(t).rate_dps) : 0.0;
   };
   const ProfileSample inner =
       gimbals_.inner().at(te + latency(config_.inner_encoder, gimbals_.inner()));
   const ProfileSample outer =
       gimbals_.outer().at(te + latency(config_.outer_encoder, gimbals_.outer()));
-  const EncoderCounts counts{inner_encoder_.read(inner.angle_deg, inner.rate_dps),
-                             outer_encoder_.read(outer.angle_deg, outer.rate_dps)};
-  const double inner_deg = EncoderModel::counts_to_deg(counts.inner);
-  const double outer_deg = EncoderModel::counts_to_deg(counts.outer);
-  if (!have_history_) {
-    inner_history_deg_.fill(inner_deg);
-    outer_history_deg_.fill(outer_deg);
-    have_history_ = true;
-  }
-  for (int i = 3; i > 0; --i) {
-    inner_history_deg_[i] = inner_history_deg_[i - 1];
-    outer_history_deg_[i] = outer_history_deg_[i - 1];
-  }
-  inner_history_deg_[0] = unwrap_near(inner_deg, inner_history_deg_[1]);
-  outer_history_deg_[0] = unwrap_near(outer_deg, outer_history_deg_[1]);
-  return counts;
+  return {inner_model.read(inner.angle_deg, inner.rate_dps),
+          outer_model.read(outer.angle_deg, outer.rate_dps)};
+}
+
+World::EncoderCounts World::read_encoders(double t1) {
+  return encoders_at(t1, inner_encoder_, outer_encoder_);
 }
 
 // Navigation with the unit's compensation (accelerometer advanced, encoders delayed); returns the
 // reported body attitude C_b_n.
-Eigen::Matrix3d World::navigate(const Increments& inc) {
+Eigen::Matrix3d World::navigate(const Increments& inc, const EncoderCounts& reported, double t1) {
   const Eigen::Vector3d dv_used = inc.dv + (comp_ga_s_ / kCycleS) * (inc.dv - prev_dv_);
   prev_dv_ = inc.dv;
   nav_.update(inc.dtheta, dv_used, kCycleS);
-  const double phi_in = compensated_encoder_deg(inner_history_deg_) * kDegToRad;
-  const double phi_out = compensated_encoder_deg(outer_history_deg_) * kDegToRad;
+  // Delaying the encoder by dt_comp: the reading of t1 - dt_comp, exact (an interpolation of the
+  // 200 Hz readings erred over every acceleration ramp, which the estimators measured as a 2 us
+  // residual delay after compensation). Without compensation that is the reported reading.
+  EncoderCounts nav_counts = reported;
+  if (comp_ge_s_ != 0.0) {
+    nav_counts = encoders_at(t1 - comp_ge_s_, nav_inner_encoder_, nav_outer_encoder_);
+  } else {
+    nav_inner_encoder_ = inner_encoder_;  // the same direction memory, should compensation start
+    nav_outer_encoder_ = outer_encoder_;
+  }
+  const double phi_in = EncoderModel::counts_to_deg(nav_counts.inner) * kDegToRad;
+  const double phi_out = EncoderModel::counts_to_deg(nav_counts.outer) * kDegToRad;
   return nav_.C_u_n() * sim::C_b_u(phi_in, phi_out);
 }
 
@@ -256,9 +244,12 @@ void World::run_cycle() {
   const double t0 = static_cast<double>(cycles_) * kCycleS;
   const double t1 = static_cast<double>(cycles_ + 1) * kCycleS;
   const Increments inc = sense_imu(t0, t1);
-  if (!have_history_) prev_dv_ = inc.dv;  // the first cycle has no earlier increment
+  if (!have_prev_dv_) {  // the first cycle has no earlier increment
+    prev_dv_ = inc.dv;
+    have_prev_dv_ = true;
+  }
   const EncoderCounts counts = read_encoders(t1);
-  fill_nav_frame(navigate(inc), counts, t1);
+  fill_nav_frame(navigate(inc, counts, t1), counts, t1);
   send_frames(inc);
   ++cycles_;
   if (cycles_ % kForgetEveryCycles == 0) {

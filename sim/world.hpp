@@ -9,8 +9,9 @@
 // The asynchronies are physics, never added to an output: the encoder reading of cycle j is the
 // true gimbal angle at (j+1)T + dt_ge, and the accelerometer increment is the integral of the true
 // specific force over [jT - dt_ga, (j+1)T - dt_ga]. SET_COMPENSATION acts inside the navigation
-// computation only (encoder angle delayed by interpolation of the readings, accelerometer
-// increment advanced by extrapolation); the reported encoder counts stay raw.
+// computation only (the navigation reads its encoders dt_comp later than the reported reading, as
+// a unit that shifts its latch strobe; the accelerometer increment advanced by extrapolation);
+// the reported encoder counts stay raw.
 //
 // Not thread-safe: see SharedWorld for use from several threads.
 #include <array>
@@ -88,11 +89,12 @@ class World {
   void run_cycle();
   Increments sense_imu(double t0, double t1);
   EncoderCounts read_encoders(double t1);
-  Eigen::Matrix3d navigate(const Increments& inc);
+  Eigen::Matrix3d navigate(const Increments& inc, const EncoderCounts& reported, double t1);
   void fill_nav_frame(const Eigen::Matrix3d& C_b_n, const EncoderCounts& counts, double t1);
   void send_frames(const Increments& inc);
   void emit(std::size_t frame_start);  // link faults on the bytes from frame_start on
-  double compensated_encoder_deg(const std::array<double, 4>& history) const noexcept;
+  // The encoder readings of instant t (the true angles dt_ge later) through the given models.
+  EncoderCounts encoders_at(double t, EncoderModel& inner, EncoderModel& outer) const;
 
   WorldConfig config_;
   TurntableModel table_;
@@ -100,6 +102,9 @@ class World {
   TrueMotion motion_;
   NavComputer nav_;
   EncoderModel inner_encoder_, outer_encoder_;
+  // The same encoders read by the navigation at the compensated instant (their own direction
+  // memory: hysteresis switches where the motion at that instant turns).
+  EncoderModel nav_inner_encoder_, nav_outer_encoder_;
   Random noise_rng_;
   Random link_rng_;
 
@@ -110,10 +115,8 @@ class World {
   std::uint64_t cycles_ = 0;
   SchemeParams scheme_{};
   double comp_ge_s_ = 0.0, comp_ga_s_ = 0.0;
-  // Unwrapped encoder readings of the last cycles, newest first (for the compensation).
-  std::array<double, 4> inner_history_deg_{}, outer_history_deg_{};
   Eigen::Vector3d prev_dv_ = Eigen::Vector3d::Zero();
-  bool have_history_ = false;
+  bool have_prev_dv_ = false;
 
   rins::NavFrame last_nav_{};
   std::vector<std::uint8_t> out_;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -245,6 +246,30 @@ TEST(SimAccuracy, PapersCaseWithSensorGrade) {
   double sum = 0;
   for (const FlipEvent& f : r.gyro_accel->flips) sum += std::abs(f.stair_mps);
   EXPECT_NEAR(sum / static_cast<double>(r.gyro_accel->flips.size()), 0.016, kPaperRelTol * 0.016);
+}
+
+// The verify step's premise: compensated with the true delays, the unit shows no stair left, so
+// what the estimators find is noise about zero (the simulated unit's encoder interpolation once
+// left a 4-sigma residual of 2 us that the estimators faithfully reported).
+TEST(SimAccuracy, CompensatedWithTheTruthLeavesOnlyNoise) {
+  Tally t;
+  for (int s = 1; s <= seeds(); ++s) {
+    sim::WorldConfig c = grade(300 + s);
+    sim::CaptureProgram p = multi_rate();
+    p.compensation_s = std::array<double, 2>{c.encoder_delay_s, c.accel_delay_s};
+    const AnalysisResult r = analyze_series(simulate(c, p));
+    ASSERT_TRUE(r.gyro_encoder && r.gyro_accel) << "seed " << s;
+    ++t.runs;
+    t.ge_within_3sigma += ::testing::Value(r.gyro_encoder->delay_s,
+                                           IsWithinStdErrors(0.0, r.gyro_encoder->stderr_s, 3));
+    t.ga_within_3sigma +=
+        ::testing::Value(r.gyro_accel->delay_s, IsWithinStdErrors(0.0, r.gyro_accel->stderr_s, 3));
+    EXPECT_TRUE(r.gyro_encoder->linear) << "seed " << s << " p " << r.gyro_encoder->p_value;
+    std::printf("seed %d  dt_ge %.3e (stderr %.1e)  dt_ga %.3e (stderr %.1e)  delays %.2e %.2e\n",
+                s, r.gyro_encoder->delay_s, r.gyro_encoder->stderr_s, r.gyro_accel->delay_s,
+                r.gyro_accel->stderr_s, c.encoder_delay_s, c.accel_delay_s);
+  }
+  expect_three_sigma(t);
 }
 
 TEST(SimAccuracy, StairNotScalingWithRateIsNotLinear) {
