@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "rins_io/asio_timed.hpp"
+#include "rins_io/line_events.hpp"
 
 namespace hilt::rins {
 
@@ -48,11 +49,8 @@ struct SerialLink::Impl {
   asio::steady_timer timer{io};
   bool closed = false;
   bool lost = false;  // the device went; re-opening it for settings.reconnect_s
-  Clock::time_point lost_at{};
   std::string lost_reason, last_error;
-  std::uint64_t delivered = 0;  // bytes read_some() returned (the events' byte offsets)
-  std::uint64_t reconnects = 0;
-  std::vector<LinkEvent> events;
+  detail::LineEvents line;
 
   // Opens and configures the device; throws LinkError naming it.
   void open() {
@@ -120,16 +118,15 @@ struct SerialLink::Impl {
     error_code ignored;
     port.close(ignored);
     lost = true;
-    lost_at = Clock::now();
     lost_reason = reason;
     last_error = reason;
-    events.push_back({delivered, "link_lost", settings.device + ": " + reason});
+    line.lost(settings.device + ": " + reason);
   }
 
   // While lost: one re-open attempt; throws once reconnect_s has passed. A failed attempt waits
   // out at most `budget` (50 ms at most) so that a caller's loop does not spin.
   bool reopen(Clock::duration budget) {
-    if (Clock::now() - lost_at >= std::chrono::duration<double>(settings.reconnect_s))
+    if (line.since_lost() >= std::chrono::duration<double>(settings.reconnect_s))
       throw LinkError(lost_message());
     try {
       open();
@@ -139,10 +136,7 @@ struct SerialLink::Impl {
       return false;
     }
     lost = false;
-    ++reconnects;
-    const double gap_s = std::chrono::duration<double>(Clock::now() - lost_at).count();
-    events.push_back({delivered, "link_restored",
-                      settings.device + " re-opened after " + seconds_text(gap_s) + " s"});
+    line.restored(settings.device + " re-opened");
     return true;
   }
 };
@@ -170,7 +164,7 @@ ReadResult SerialLink::read_some(std::span<std::uint8_t> buffer,
         port.cancel(ignored);
       });
   if (r.size > 0) {
-    impl_->delivered += r.size;
+    impl_->line.delivered(r.size);
     return {r.size, r.done_at};
   }
   if (r.timed_out || r.ec == asio::error::operation_aborted) return {0, Clock::now()};
@@ -212,12 +206,6 @@ void SerialLink::close() noexcept {
 
 std::string SerialLink::description() const { return impl_->spec; }
 
-LinkReport SerialLink::report() const {
-  LinkReport r;  // empty while the link was never lost (the sidecar then has no link_stats)
-  if (impl_->events.empty()) return r;
-  r.counters.emplace_back("reconnects", impl_->reconnects);
-  r.events = impl_->events;
-  return r;
-}
+LinkReport SerialLink::report() const { return impl_->line.report(); }
 
 }  // namespace hilt::rins

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "rins_io/asio_timed.hpp"
+#include "rins_io/line_events.hpp"
 
 namespace hilt::rins {
 
@@ -35,8 +36,7 @@ struct TcpLink::Impl {
   Clock::time_point lost_at{};
   std::string lost_reason;
   std::string last_error;
-  std::uint64_t delivered = 0;  // bytes read_some() returned (the events' byte offsets)
-  std::vector<LinkEvent> events;
+  detail::LineEvents line;
 
   // One connection attempt bounded by `timeout`; false with last_error set on failure.
   bool try_connect(Clock::duration timeout) {
@@ -72,7 +72,7 @@ struct TcpLink::Impl {
     connected = false;
     lost_at = Clock::now();
     lost_reason = reason;
-    events.push_back({delivered, "link_lost", spec + ": " + reason});
+    line.lost(spec + ": " + reason);
   }
 
   // While lost: one reconnection attempt within `budget`; throws once reconnect_s has passed.
@@ -90,10 +90,7 @@ struct TcpLink::Impl {
     const auto start = Clock::now();
     if (try_connect(std::min(budget, connect_timeout))) {
       ++reconnects;
-      const double gap_s = std::chrono::duration<double>(Clock::now() - lost_at).count();
-      char gap[32];
-      std::snprintf(gap, sizeof gap, "%.3g", gap_s);
-      events.push_back({delivered, "link_restored", spec + " reconnected after " + gap + " s"});
+      line.restored(spec + " reconnected");
       return true;
     }
     // Refused at once: wait out the budget so that a caller's loop does not spin.
@@ -133,7 +130,7 @@ ReadResult TcpLink::read_some(std::span<std::uint8_t> buffer, std::chrono::milli
         socket.cancel(ignored);
       });
   if (r.size > 0) {
-    impl_->delivered += r.size;
+    impl_->line.delivered(r.size);
     return {r.size, r.done_at};
   }
   if (r.timed_out || r.ec == asio::error::operation_aborted) return {0, Clock::now()};
@@ -178,12 +175,6 @@ std::string TcpLink::description() const { return to_string(LinkSpec{impl_->sett
 int TcpLink::reconnects() const noexcept { return impl_->reconnects; }
 bool TcpLink::connected() const noexcept { return impl_->connected; }
 
-LinkReport TcpLink::report() const {
-  LinkReport r;  // empty while the link was never lost (the sidecar then has no link_stats)
-  if (impl_->events.empty()) return r;
-  r.counters.emplace_back("reconnects", static_cast<std::uint64_t>(impl_->reconnects));
-  r.events = impl_->events;
-  return r;
-}
+LinkReport TcpLink::report() const { return impl_->line.report(); }
 
 }  // namespace hilt::rins

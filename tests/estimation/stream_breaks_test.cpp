@@ -4,10 +4,15 @@
 // capture without a word; NAV-invalid frames were used as valid.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "core/error.hpp"
 #include "estimation/analysis.hpp"
 #include "estimation/series.hpp"
+#include "rins_io/codec.hpp"
 
 namespace hilt::estimation {
 namespace {
@@ -54,6 +59,29 @@ TEST(StreamBreaks, TheEstimatorsRefuseAStreamWithARestartNamingWhere) {
                 HasSubstr("the unit restarted after NAV point 2000 (counter 31999 then 0)"));
     EXPECT_THAT(e.what(), HasSubstr("separate streams"));
   }
+}
+
+TEST(StreamBreaks, AnalyzingACaptureFileWithARestartRefusesNamingTheFile) {
+  std::vector<std::uint8_t> bytes;
+  for (std::uint32_t k = 0; k < 600; ++k) {
+    rins::NavFrame f{};
+    f.counter = k < 400 ? 5000 + k : k - 400;  // the unit restarted after counter 5399
+    f.status = rins::kStatusNavValid;
+    rins::encode(f, bytes);
+  }
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("hilt-restart-" + std::to_string(::getpid()) + ".rins");
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
+  try {
+    analyze_capture(path, AnalysisOptions{});
+    FAIL() << "estimated across the restart";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(path.string() + ": the unit restarted after NAV point 400 "
+                                                    "(counter 5399 then 0)"));
+  }
+  std::filesystem::remove(path);
 }
 
 TEST(StreamBreaks, OneCorruptedCounterIsDroppedAndIsNoRestart) {

@@ -212,6 +212,8 @@ TEST_P(DrillMatrixTest, EndsPassOrAbortedSafely) {
   }
 }
 
+std::string drill_name(const ::testing::TestParamInfo<Drill>& info) { return info.param.name; }
+
 // Over RTU these two end ABORTED where Modbus TCP passes (docs/turntable.md, "Fault drills"):
 // late replies abort the enable ("the controller did not report remote control enabled"), lost
 // write replies let the controller's 1 s watchdog expire mid-scheme (fault 7). Defects of the
@@ -240,15 +242,9 @@ const std::vector<Drill>& rtu_known_defects() {
 }
 
 INSTANTIATE_TEST_SUITE_P(DISABLED_RtuKnownDefects, DrillMatrixTest,
-                         ::testing::ValuesIn(rtu_known_defects()),
-                         [](const ::testing::TestParamInfo<Drill>& info) {
-                           return info.param.name;
-                         });
+                         ::testing::ValuesIn(rtu_known_defects()), drill_name);
 
-INSTANTIATE_TEST_SUITE_P(Drills, DrillMatrixTest, ::testing::ValuesIn(drills()),
-                         [](const ::testing::TestParamInfo<Drill>& info) {
-                           return info.param.name;
-                         });
+INSTANTIATE_TEST_SUITE_P(Drills, DrillMatrixTest, ::testing::ValuesIn(drills()), drill_name);
 
 }  // namespace
 }  // namespace hilt
