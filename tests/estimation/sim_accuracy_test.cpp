@@ -298,7 +298,7 @@ TEST(SimAccuracy, StairNotScalingWithRateIsNotLinear) {
     lat = part.lat_deg;
     height = part.height_m;
   }
-  CaptureSeries joined{std::move(points), frames, lat, height};
+  CaptureSeries joined{std::move(points), frames, lat, height, {}};
   const AnalysisResult r = analyze_series(joined);
   ASSERT_TRUE(r.gyro_encoder);
   EXPECT_TRUE(r.gyro_encoder->linearity_checked);
