@@ -125,8 +125,8 @@ TEST_F(CaptureCommand, VanishedPtyEndsWithExitCode2AndACompleteFile) {
   if (!hilt::testing::program_on_path("socat")) GTEST_SKIP() << "socat is not installed";
   auto socat = socat_pair();
   const fs::path out = dir_ / "gone.rins";
-  auto hilt = capture(
-      {"--link", "serial:" + (dir_ / "host").string(), "--out", out.string(), "--duration", "20"});
+  auto hilt = capture({"--link", "serial:" + (dir_ / "host").string() + "?reconnect=0", "--out",
+                       out.string(), "--duration", "20"});
   ASSERT_TRUE(appears(dir_ / "gone.json")) << hilt->err();
   const auto frames = nav_frames(0, 300);
   write_unit(dir_ / "unit", frames);

@@ -149,7 +149,7 @@ TEST_F(CaptureWriterTest, DestructorWithoutCloseLeavesACompleteAbortedCapture) {
 // A device that vanishes mid-capture: a clean LinkError and a file complete up to that point.
 TEST_F(CaptureWriterTest, VanishedSerialDeviceLeavesAFileCompleteUpToThatPoint) {
   testing::PtyPair pty;
-  SerialLink link(SerialSettings{.device = pty.slave_path()});
+  SerialLink link(SerialSettings{.device = pty.slave_path(), .reconnect_s = 0});
   const fs::path file = dir_ / "vanish.rins";
   CaptureWriter writer(file, link.description());
   struct Ignore : FrameHandler {

@@ -73,7 +73,7 @@ TEST(LinkSpec, BadSpecsSayWhatIsWrong) {
             "software");
   EXPECT_EQ(error_of("serial:/dev/ttyS0?speed=9600"),
             "bad link spec 'serial:/dev/ttyS0?speed=9600': unknown serial setting 'speed' (baud, "
-            "parity, stop, flow)");
+            "parity, stop, flow, reconnect)");
   EXPECT_EQ(error_of("serial:/dev/ttyS0?baud"),
             "bad link spec 'serial:/dev/ttyS0?baud': expected KEY=VALUE, got 'baud'");
   EXPECT_EQ(error_of("serial:/dev/ttyS0?baud=9600&baud=9600"),

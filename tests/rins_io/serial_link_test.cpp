@@ -116,7 +116,9 @@ TEST(SerialLink, SecondOpenOfTheSameDeviceIsBusy) {
 
 TEST(SerialLink, VanishedDeviceGivesAllBytesThenAClearError) {
   PtyPair pty;
-  SerialLink link(settings_for(pty));
+  SerialSettings settings = settings_for(pty);
+  settings.reconnect_s = 0;  // no re-opening (tests/sim/unit_stream_drills_test.cpp has that)
+  SerialLink link(settings);
   const auto frames = nav_frames(50);
   pty.write(frames);
   const auto got = read_all(link, frames.size(), 5s);
