@@ -8,6 +8,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -76,27 +77,23 @@ void Client::set_tcp_options() noexcept {
 void Client::recover() noexcept {
   if (!ctx_) return;
   ++stats_.recoveries;
-  if (options_.endpoint.transport == Transport::kTcp &&
-      options_.tcp_recovery == Recovery::kReconnect) {
+  const bool tcp = options_.endpoint.transport == Transport::kTcp;
+  if (tcp && options_.tcp_recovery == Recovery::kReconnect) {
     close();
     return;
   }
-  drain();
+  if (!tcp && options_.resync_register >= 0 && resync()) return;
+  drain(options_.drain_silence_s, deadline_after(options_.response_timeout_s));
 }
 
-// Flush, then discard what arrives until `drain_silence_s` passes without a byte (at most one
-// response timeout in all).
-void Client::drain() noexcept {
+void Client::drain(double silence_s, std::chrono::steady_clock::time_point limit) noexcept {
   const int flushed = modbus_flush(ctx_.get());
   if (flushed > 0) stats_.bytes_drained += static_cast<std::uint64_t>(flushed);
-  if (!(options_.drain_silence_s > 0)) return;
+  if (!(silence_s > 0)) return;
   const int fd = modbus_get_socket(ctx_.get());
   if (fd < 0) return;
-  using Clock = std::chrono::steady_clock;
-  const auto limit = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                        std::chrono::duration<double>(options_.response_timeout_s));
-  const int silence_ms = std::max(1, static_cast<int>(std::lround(options_.drain_silence_s * 1e3)));
-  while (Clock::now() < limit) {
+  const int silence_ms = std::max(1, static_cast<int>(std::lround(silence_s * 1e3)));
+  while (std::chrono::steady_clock::now() < limit) {
     pollfd p{fd, POLLIN, 0};
     if (::poll(&p, 1, silence_ms) <= 0) return;  // silent (or an error: the next request tells)
     std::uint8_t buffer[512];
@@ -104,6 +101,41 @@ void Client::drain() noexcept {
     if (n <= 0) return;
     stats_.bytes_drained += static_cast<std::uint64_t>(n);
   }
+}
+
+// Writes fresh values to the resync register until one's echo comes back, within one response
+// timeout; false when none did (the caller then drains).
+bool Client::resync() noexcept {
+  const auto limit = deadline_after(options_.response_timeout_s);
+  const auto address = static_cast<std::uint16_t>(options_.resync_register);
+  while (std::chrono::steady_clock::now() < limit) {
+    drain(kResyncQuietS, limit);  // what is arriving right now: an answer being sent
+    const std::uint16_t value = options_.resync_value ? options_.resync_value() : 0;
+    const std::uint8_t request[6] = {
+        static_cast<std::uint8_t>(options_.unit_id), MODBUS_FC_WRITE_SINGLE_REGISTER,
+        static_cast<std::uint8_t>(address >> 8),     static_cast<std::uint8_t>(address & 0xFF),
+        static_cast<std::uint8_t>(value >> 8),       static_cast<std::uint8_t>(value & 0xFF)};
+    ++stats_.requests;
+    if (modbus_send_raw_request(ctx_.get(), request, sizeof request) == -1) return false;
+    std::uint8_t reply[MODBUS_RTU_MAX_ADU_LENGTH];
+    const int n = modbus_receive_confirmation(ctx_.get(), reply);
+    if (n == -1) {
+      ++stats_.failures;
+      return false;
+    }
+    if (n >= 6 && std::equal(request, request + 6, reply)) {
+      ++stats_.resyncs;
+      return true;
+    }
+    ++stats_.stale_replies;  // an earlier request's answer, now consumed: ask again
+  }
+  return false;
+}
+
+std::chrono::steady_clock::time_point Client::deadline_after(double seconds) noexcept {
+  return std::chrono::steady_clock::now() +
+         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+             std::chrono::duration<double>(seconds));
 }
 
 void Client::close() noexcept {

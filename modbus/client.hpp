@@ -16,12 +16,19 @@
 //    line has been silent for `drain_silence_s` (bounded by the response timeout), so a late reply
 //    is not taken for the next request's. RTU has no transaction id: a caller that can check a
 //    reply against its request (an echoed counter, a block size) should still do so.
+//  - RTU with a resync register: instead of that long silence, a write of a fresh value to the
+//    register (FC 6, whose answer echoes register and value, so no earlier late answer can pass
+//    for it) until the echo comes back: a half-duplex server answers in order, so the line is
+//    then in step. The turntable writes its heartbeat this way, which also feeds the
+//    controller's watchdog while a request is being recovered (waiting a response timeout of
+//    silence outlasted a 1 s watchdog).
 // A Modbus exception answer is the server's word, not a link fault: it is never retried.
 // TCP connections use keepalive and TCP_USER_TIMEOUT so that a peer that vanished (cable pulled)
 // is noticed within seconds instead of hanging on the kernel's retransmission timer.
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <thread>
 
@@ -39,9 +46,11 @@ struct ClientOptions {
   double response_timeout_s = 0.5;
   int retries = 2;  // attempts after the first one (transact())
   Recovery tcp_recovery = Recovery::kReconnect;
-  double drain_silence_s = 0.0;     // 0: flush only (no wait for silence)
-  double tcp_user_timeout_s = 5.0;  // unacknowledged data: the peer is gone
-  std::string log_name = "modbus";  // prefix of its debug log lines
+  double drain_silence_s = 0.0;                 // 0: flush only (no wait for silence)
+  double tcp_user_timeout_s = 5.0;              // unacknowledged data: the peer is gone
+  std::string log_name = "modbus";              // prefix of its debug log lines
+  int resync_register = -1;                     // RTU: see above; -1: drain only
+  std::function<std::uint16_t()> resync_value;  // the next value to write there
 };
 
 struct ClientStats {
@@ -51,6 +60,8 @@ struct ClientStats {
   std::uint64_t connects = 0;    // successful connections (the first one included)
   std::uint64_t recoveries = 0;  // reconnections or drains after a failure
   std::uint64_t bytes_drained = 0;
+  std::uint64_t resyncs = 0;        // RTU recoveries ended by the resync register's echo
+  std::uint64_t stale_replies = 0;  // answers to earlier requests met while resyncing
 };
 
 class Client {
@@ -135,7 +146,11 @@ class Client {
                                  int attempts) const;
   void log_failed_attempt(const std::string& what, int address, int n, int attempts,
                           int errnum) const;
-  void drain() noexcept;
+  // Flush, then discard what arrives until `silence_s` passes without a byte or `limit` is reached.
+  void drain(double silence_s, std::chrono::steady_clock::time_point limit) noexcept;
+  bool resync() noexcept;
+  static std::chrono::steady_clock::time_point deadline_after(double seconds) noexcept;
+  static constexpr double kResyncQuietS = 0.02;
   void set_tcp_options() noexcept;
 
   ClientOptions options_;

@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <future>
 #include <map>
 #include <thread>
@@ -49,17 +50,21 @@ struct ReadBlock {
   std::string what;
 };
 
-modbus::ClientOptions client_options(const ModbusOptions& o) {
+modbus::ClientOptions client_options(const ModbusOptions& o,
+                                     std::function<std::uint16_t()> next_heartbeat) {
   modbus::ClientOptions c;
   c.endpoint = o.endpoint;
   c.unit_id = o.unit_id;
   c.response_timeout_s = o.response_timeout_s;
   c.retries = o.retries;
   c.tcp_recovery = modbus::Recovery::kReconnect;
-  // RTU has no transaction id: after a failure the line is drained until it has been quiet for a
-  // response timeout, so a late answer to one axis's read is never taken as the answer to the
-  // next axis's read of the same size.
+  // RTU has no transaction id: after a failure a late answer to one axis's read must never be
+  // taken as the answer to the next axis's read of the same size. The client writes the next
+  // heartbeat until its echo comes back (which also feeds the watchdog meanwhile); when none
+  // does, it drains the line until it has been quiet for a response timeout.
   c.drain_silence_s = o.response_timeout_s;
+  c.resync_register = o.map.heartbeat_address;
+  c.resync_value = std::move(next_heartbeat);
   c.tcp_user_timeout_s = kTcpUserTimeoutS;
   c.log_name = "turntable";
   return c;
@@ -73,7 +78,7 @@ class ModbusTurntable::Impl {
         description_(describe(options_.endpoint, options_.unit_id)),
         work_(asio::make_work_guard(io_)),
         heartbeat_timer_(io_),
-        client_(client_options(options_)) {
+        client_(client_options(options_, [this] { return next_heartbeat_value(); })) {
     if (const std::string problem = validate(options_.map); !problem.empty())
       throw InputError("register map " + options_.map.name + ": " + problem);
     plan_status_reads();
@@ -180,9 +185,13 @@ class ModbusTurntable::Impl {
     return s;
   }
 
-  void write_heartbeat() {
+  std::uint16_t next_heartbeat_value() noexcept {
     heartbeat_value_ = static_cast<std::uint16_t>(heartbeat_value_ + 1);
-    write_register("write heartbeat", options_.map.heartbeat_address, heartbeat_value_);
+    return heartbeat_value_;
+  }
+
+  void write_heartbeat() {
+    write_register("write heartbeat", options_.map.heartbeat_address, next_heartbeat_value());
   }
 
   void command(const char* what, int code) {
@@ -316,10 +325,9 @@ class ModbusTurntable::Impl {
 
   // One attempt only: the heartbeat must not hold the I/O thread through retries.
   void beat() noexcept {
-    heartbeat_value_ = static_cast<std::uint16_t>(heartbeat_value_ + 1);
     int errnum = 0;
     const int address = options_.map.heartbeat_address;
-    const std::uint16_t value = heartbeat_value_;
+    const std::uint16_t value = next_heartbeat_value();
     if (client_.attempt([&](modbus_t* c) { return modbus_write_register(c, address, value); },
                         errnum)) {
       ++heartbeats_;

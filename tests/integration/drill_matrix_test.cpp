@@ -214,12 +214,11 @@ TEST_P(DrillMatrixTest, EndsPassOrAbortedSafely) {
 
 std::string drill_name(const ::testing::TestParamInfo<Drill>& info) { return info.param.name; }
 
-// Over RTU these two end ABORTED where Modbus TCP passes (docs/turntable.md, "Fault drills"):
-// late replies abort the enable ("the controller did not report remote control enabled"), lost
-// write replies let the controller's 1 s watchdog expire mid-scheme (fault 7). Defects of the
-// turntable client over RTU, reported, not fixed here; run them with
-// --gtest_also_run_disabled_tests.
-const std::vector<Drill>& rtu_known_defects() {
+// Over RTU these two ended ABORTED where Modbus TCP passed, until the client resynchronised the
+// line with an echoed heartbeat write instead of a response timeout of silence: late replies
+// aborted the enable ("the controller did not report remote control enabled"), lost write
+// replies let the controller's 1 s watchdog expire mid-scheme (fault 7).
+const std::vector<Drill>& rtu_recovery_drills() {
   static const std::vector<Drill> d = {
       {"RtuOneReplyInTwentyLate",
        {"--modbus-late-every", "20", "--modbus-late-s", "0.7"},
@@ -241,8 +240,8 @@ const std::vector<Drill>& rtu_known_defects() {
   return d;
 }
 
-INSTANTIATE_TEST_SUITE_P(DISABLED_RtuKnownDefects, DrillMatrixTest,
-                         ::testing::ValuesIn(rtu_known_defects()), drill_name);
+INSTANTIATE_TEST_SUITE_P(RtuRecovery, DrillMatrixTest, ::testing::ValuesIn(rtu_recovery_drills()),
+                         drill_name);
 
 INSTANTIATE_TEST_SUITE_P(Drills, DrillMatrixTest, ::testing::ValuesIn(drills()), drill_name);
 
