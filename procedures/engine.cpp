@@ -136,9 +136,12 @@ class Engine {
     if (options_.abort_request)
       if (std::optional<std::string> reason = options_.abort_request()) throw AbortError(*reason);
     const double now = rig_.clock().now_s();
+    for (const rins::LinkEvent& e : unit_.take_link_events())
+      progress_.message("unit link: " + e.kind + " at byte " + std::to_string(e.byte_offset) +
+                        " of the unit's stream: " + e.detail);
     if (now - unit_.last_nav_clock_s() > options_.link_timeout_s)
       throw AbortError("unit link lost: no NAV frame for " +
-                       format_s(now - unit_.last_nav_clock_s()));
+                       format_s(now - unit_.last_nav_clock_s()) + " (" + rig_.description() + ")");
     if (unit_.latest() && (unit_.latest()->status & rins::kStatusFault))
       throw AbortError("the unit reports a fault (NAV status bit 15)");
     if (now - last_turntable_poll_s_ >= options_.turntable_poll_s) {

@@ -11,6 +11,7 @@
 
 #include "core/clock.hpp"
 #include "rins_io/byte_sink.hpp"
+#include "rins_io/link.hpp"
 #include "turntable/turntable.hpp"
 
 namespace hilt::procedures {
@@ -31,6 +32,10 @@ class Rig {
   virtual void send_to_unit(std::span<const std::uint8_t> frame) = 0;
   // One line for logs and records ("in-process simulated rig, seed 1", "Modbus TCP ...").
   virtual std::string description() const = 0;
+  // What the unit's link counted itself since it was opened (the Modbus unit link: polls, records
+  // lost in the unit's FIFO, restarts at their byte offsets in the stream delivered to the sink).
+  // Empty for byte-stream links and the in-process rig.
+  virtual rins::LinkReport unit_link_report() const { return {}; }
 };
 
 }  // namespace hilt::procedures

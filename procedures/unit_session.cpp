@@ -1,5 +1,6 @@
 #include "procedures/unit_session.hpp"
 
+#include <algorithm>
 #include <string>
 
 #include "core/error.hpp"
@@ -8,10 +9,12 @@
 namespace hilt::procedures {
 
 double PhaseStats::frame_loss_pct() const noexcept {
-  if (first_counter < 0 || last_counter < first_counter) return 0;
-  const double expected = static_cast<double>(last_counter - first_counter + 1);
-  const double lost = expected - static_cast<double>(nav);
-  return lost > 0 ? 100.0 * lost / expected : 0.0;
+  std::uint64_t expected = earlier_streams_expected;
+  if (first_counter >= 0 && last_counter >= first_counter)
+    expected += static_cast<std::uint64_t>(last_counter - first_counter + 1);
+  if (expected == 0) return 0;
+  const double lost = static_cast<double>(expected) - static_cast<double>(nav);
+  return lost > 0 ? 100.0 * lost / static_cast<double>(expected) : 0.0;
 }
 
 double PhaseStats::crc_error_pct() const noexcept {
@@ -28,10 +31,30 @@ UnitSession::UnitSession(Rig& rig, CommandOptions options)
 UnitSession::~UnitSession() { rig_.set_unit_sink(nullptr); }
 
 void UnitSession::on_bytes(std::span<const std::uint8_t> bytes) {
+  const rins::LinkReport link = rig_.unit_link_report();
   if (capture_) {
     capture_->write(bytes);
+    capture_->set_stats(phase_frame_stats());
+    capture_->set_link_report(phase_link_report(link));
     capture_->tick();
   }
+  // The link's events sit at byte offsets of the stream: a unit restart (or a counter jump)
+  // starts a new stream right there, so the chunk is parsed in pieces around them.
+  const std::uint64_t start = parser_.stats().bytes, end = start + bytes.size();
+  std::size_t done = 0;
+  for (; link_events_seen_ < link.events.size(); ++link_events_seen_) {
+    const rins::LinkEvent& e = link.events[link_events_seen_];
+    if (e.byte_offset > end) break;  // its bytes come in a later chunk
+    const std::size_t cut = static_cast<std::size_t>(std::max(e.byte_offset, start + done) - start);
+    feed(bytes.subspan(done, cut - done));
+    done = cut;
+    link_events_.push_back(e);
+    if (e.kind == "unit_restart" || e.kind == "counter_jump") new_stream();
+  }
+  feed(bytes.subspan(done));
+}
+
+void UnitSession::feed(std::span<const std::uint8_t> bytes) {
   const rins::LinkStats before = parser_.stats();
   parser_.feed(bytes);
   if (capture_) {
@@ -41,6 +64,46 @@ void UnitSession::on_bytes(std::span<const std::uint8_t> bytes) {
   }
 }
 
+void UnitSession::new_stream() {
+  if (phase_.first_counter >= 0 && phase_.last_counter >= phase_.first_counter)
+    phase_.earlier_streams_expected +=
+        static_cast<std::uint64_t>(phase_.last_counter - phase_.first_counter + 1);
+  phase_.first_counter = phase_.last_counter = -1;
+}
+
+std::vector<rins::LinkEvent> UnitSession::take_link_events() {
+  std::vector<rins::LinkEvent> events(
+      link_events_.begin() + static_cast<std::ptrdiff_t>(link_events_taken_), link_events_.end());
+  link_events_taken_ = link_events_.size();
+  return events;
+}
+
+rins::LinkStats UnitSession::phase_frame_stats() const {
+  rins::LinkStats stats = parser_.stats();
+  stats.nav -= phase_start_stats_.nav;
+  stats.other -= phase_start_stats_.other;
+  stats.crc_errors -= phase_start_stats_.crc_errors;
+  stats.bytes_skipped -= phase_start_stats_.bytes_skipped;
+  stats.counter_gaps -= phase_start_stats_.counter_gaps;
+  stats.bytes -= phase_start_stats_.bytes;
+  return stats;
+}
+
+// The link's counters since the capture opened, and its events in the capture's byte offsets.
+rins::LinkReport UnitSession::phase_link_report(const rins::LinkReport& now) const {
+  rins::LinkReport phase;
+  for (const auto& [name, value] : now.counters) {
+    std::uint64_t before = 0;
+    for (const auto& [n, v] : phase_start_link_.counters)
+      if (n == name) before = v;
+    phase.counters.emplace_back(name, value - before);
+  }
+  const std::uint64_t start = phase_start_stats_.bytes;
+  for (const rins::LinkEvent& e : now.events)
+    if (e.byte_offset >= start) phase.events.push_back({e.byte_offset - start, e.kind, e.detail});
+  return phase;
+}
+
 void UnitSession::on_frame(const rins::RawFrame& frame) {
   if (frame.id == static_cast<std::uint8_t>(rins::MessageId::kNav) && frame.payload.size() == 84) {
     const rins::NavFrame nav = rins::decode_nav(frame.payload.first<84>());
@@ -48,7 +111,10 @@ void UnitSession::on_frame(const rins::RawFrame& frame) {
     last_nav_clock_s_ = rig_.clock().now_s();
     if (capture_) {
       ++phase_.nav;
-      if (phase_.first_counter < 0) phase_.first_counter = latest_->counter;
+      if (phase_.first_counter < 0) {
+        phase_.first_counter = latest_->counter;
+        ++phase_.streams;
+      }
       phase_.last_counter = latest_->counter;
     }
     if (collecting_) collected_.push_back(*latest_);
@@ -103,19 +169,15 @@ void UnitSession::open_capture(const std::filesystem::path& path) {
   capture_ = std::make_unique<rins::CaptureWriter>(path, rig_.description());
   phase_ = {};
   phase_start_stats_ = parser_.stats();
+  phase_start_link_ = rig_.unit_link_report();
+  capture_->set_link_report(phase_link_report(phase_start_link_));
 }
 
 std::optional<std::filesystem::path> UnitSession::close_capture(const std::string& end_reason) {
   if (!capture_) return std::nullopt;
   std::unique_ptr<rins::CaptureWriter> capture = std::move(capture_);
-  rins::LinkStats stats = parser_.stats();  // of the phase
-  stats.nav -= phase_start_stats_.nav;
-  stats.other -= phase_start_stats_.other;
-  stats.crc_errors -= phase_start_stats_.crc_errors;
-  stats.bytes_skipped -= phase_start_stats_.bytes_skipped;
-  stats.counter_gaps -= phase_start_stats_.counter_gaps;
-  stats.bytes -= phase_start_stats_.bytes;
-  capture->set_stats(stats);
+  capture->set_stats(phase_frame_stats());
+  capture->set_link_report(phase_link_report(rig_.unit_link_report()));
   capture->close(end_reason);
   return capture->path();
 }

@@ -23,8 +23,13 @@ struct PhaseStats {
   std::uint64_t nav = 0;
   std::uint64_t crc_errors = 0;
   std::uint64_t counter_gaps = 0;
+  // Of the current stream: a unit restart the link reports (the Modbus unit link) starts a new
+  // one, whose counters have nothing to do with the old ones.
   std::int64_t first_counter = -1, last_counter = -1;
-  // NAV frames missing from the counter sequence between the first and the last frame, percent.
+  std::uint64_t earlier_streams_expected = 0;  // counter spans of the streams before
+  std::uint64_t streams = 0;                   // streams with NAV frames in the phase
+  // NAV frames missing from the counter sequence between the first and the last frame of each
+  // stream, percent.
   double frame_loss_pct() const noexcept;
   // CRC failures per candidate frame (valid NAV + failed), percent.
   double crc_error_pct() const noexcept;
@@ -52,6 +57,9 @@ class UnitSession final : public ByteSink, private rins::FrameHandler {
 
   // Opens a capture phase: bytes from now on go to `path` too (rins_io's capture writer: the bytes
   // as received, fsynced at least once a second, a JSON sidecar); phase statistics restart.
+  // The link's own counters (LinkReport, the Modbus unit link) go into the sidecar as the
+  // phase's "link_stats" and "link_events" (counted from the capture's start, byte offsets in the
+  // capture file), as in `hilt capture`'s sidecar.
   void open_capture(const std::filesystem::path& path);
   // Closes the capture (fsync, complete sidecar with `end_reason`); returns its path, or nothing
   // if none was open.
@@ -68,6 +76,9 @@ class UnitSession final : public ByteSink, private rins::FrameHandler {
   const std::optional<rins::NavSample>& latest() const noexcept { return latest_; }
   // Clock time at which the last NAV frame arrived.
   double last_nav_clock_s() const noexcept { return last_nav_clock_s_; }
+  // What the link noticed (unit restarts, FIFO overflow, counter jumps) since the last call, for
+  // the run's messages; byte offsets in the stream since the session began.
+  std::vector<rins::LinkEvent> take_link_events();
 
   // Collects NAV samples until `frames` more have arrived (for attitude averaging); stop() returns
   // them.
@@ -79,6 +90,10 @@ class UnitSession final : public ByteSink, private rins::FrameHandler {
 
  private:
   void on_frame(const rins::RawFrame& frame) override;
+  void feed(std::span<const std::uint8_t> bytes);
+  void new_stream();
+  rins::LinkStats phase_frame_stats() const;
+  rins::LinkReport phase_link_report(const rins::LinkReport& now) const;
 
   Rig& rig_;
   CommandOptions options_;
@@ -87,6 +102,10 @@ class UnitSession final : public ByteSink, private rins::FrameHandler {
   std::unique_ptr<rins::CaptureWriter> capture_;
   PhaseStats phase_;
   rins::LinkStats phase_start_stats_;
+  rins::LinkReport phase_start_link_;
+  std::size_t link_events_seen_ = 0;          // of the link's events, placed in the stream
+  std::size_t link_events_taken_ = 0;         // ... and handed to take_link_events()
+  std::vector<rins::LinkEvent> link_events_;  // all the link's events so far
   std::optional<rins::NavSample> latest_;
   double last_nav_clock_s_ = 0;
   std::array<std::optional<rins::AckResult>, 256> acks_{};

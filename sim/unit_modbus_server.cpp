@@ -64,6 +64,9 @@ void UnitModbusOptions::validate() const {
   if (!(delay_fraction > 0 && delay_fraction <= 1))
     throw InputError("--unit-modbus-reply-delay: the fraction must be within (0, 1]");
   if (restart_at_s && !(*restart_at_s > 0)) throw InputError("--unit-restart-at: must be > 0 s");
+  if (fail_at_s && !(*fail_at_s > 0)) throw InputError("--unit-modbus-fail-at: must be > 0 s");
+  if (silent_at_s && !(*silent_at_s > 0))
+    throw InputError("--unit-modbus-silent-at: must be > 0 s");
   if (fifo_depth < 2 || fifo_depth > 65535)
     throw InputError("--unit-modbus-fifo: must be within 2..65535 records");
   if (tcp_port < 0 || tcp_port > 65535)
@@ -99,6 +102,7 @@ struct UnitModbusServer::Impl final : rins::FrameHandler {
   std::optional<std::pair<std::uint8_t, std::uint16_t>> pending_command;  // id, sequence
   std::optional<std::uint32_t> first_counter;  // the world's, for the restart drill
   bool restarted = false;
+  bool failed = false, silent = false;         // the fail drills, once their time has come
   std::optional<std::uint32_t> booting_until;  // world counter at the end of the boot
   std::uint32_t counter_offset = 0;            // added to the world's counter after a restart
   std::uint32_t next_counter = 0;              // of the next record (register 100 when empty)
@@ -138,6 +142,15 @@ struct UnitModbusServer::Impl final : rins::FrameHandler {
     const double rig_s = (world_counter - *first_counter) / rins::kNavRateHz;
     if (options.restart_at_s && !restarted && rig_s >= *options.restart_at_s)
       restart(world_counter);
+    if (options.fail_at_s && !failed && rig_s >= *options.fail_at_s) {
+      failed = true;
+      spdlog::info("sim unit: failing at {:.3f} s of rig time: exception 4 to every request",
+                   rig_s);
+    }
+    if (options.silent_at_s && !silent && rig_s >= *options.silent_at_s) {
+      silent = true;
+      spdlog::info("sim unit: silent at {:.3f} s of rig time: no reply to any request", rig_s);
+    }
     if (booting_until) {
       if (static_cast<std::int32_t>(world_counter - *booting_until) < 0) return;
       booting_until.reset();
@@ -307,9 +320,11 @@ struct UnitModbusServer::Impl final : rins::FrameHandler {
     {
       std::lock_guard lock(mutex);
       ++counters.requests;
-      drop = options.drop_replies > 0 && random.uniform() < options.drop_replies;
+      drop = silent || (options.drop_replies > 0 && random.uniform() < options.drop_replies);
       delay = options.reply_delay_s > 0 && random.uniform() < options.delay_fraction;
-      if (booting_until) {
+      if (failed) {
+        exception = MODBUS_EXCEPTION_SLAVE_OR_SERVER_FAILURE;
+      } else if (booting_until) {
         exception = MODBUS_EXCEPTION_SLAVE_OR_SERVER_BUSY;
       } else if (fc == MODBUS_FC_READ_HOLDING_REGISTERS) {
         exception = check_read(be16(body), be16(body + 2));

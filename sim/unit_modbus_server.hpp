@@ -8,9 +8,10 @@
 // the serial payload bytes unchanged (until a restart drill renumbers the counters).
 //
 // Fault drills: a fraction of replies dropped (the request is executed, the reply never sent), a
-// fraction of replies delayed by S seconds (wall time), and a restart at S seconds of rig time
-// (the FIFO emptied, exception 6 for `boot_s` of rig time, a new boot id, the counter restarting
-// at an arbitrary value, the overflow count 0).
+// fraction of replies delayed by S seconds (wall time), a restart at S seconds of rig time (the
+// FIFO emptied, exception 6 for `boot_s` of rig time, a new boot id, the counter restarting at an
+// arbitrary value, the overflow count 0), and a unit that fails for good at S seconds of rig time:
+// every request answered with exception 4 (server device failure), or none answered at all.
 //
 // Threading: one server thread of its own answers requests; on_bytes() is called by the loop that
 // advances the world (another thread); the FIFO and registers are behind one mutex. Commands go to
@@ -41,6 +42,8 @@ struct UnitModbusOptions {
   double delay_fraction = 1.0;         // ... for this fraction of replies
   std::optional<double> restart_at_s;  // rig seconds after the first record
   double boot_s = 1.0;                 // rig seconds of exception 6 after the restart
+  std::optional<double> fail_at_s;     // rig seconds after the first record: exception 4 from then
+  std::optional<double> silent_at_s;   // rig seconds after the first record: no reply from then
   std::uint64_t seed = 1;
   void validate() const;  // InputError naming the option
 };

@@ -1,7 +1,7 @@
 include(GoogleTest)
 # One folder per library, plus harness/ (the executable's parts), integration/ and architecture/
-# (docs/architecture.md against the sources); support/ is hilt::test_support, which every test
-# links.
+# (docs/architecture.md against the sources), interop/ (third-party Modbus peers); support/ is
+# hilt::test_support, which every test links.
 add_subdirectory(support)
 add_subdirectory(core)
 add_subdirectory(rins_io)
@@ -14,5 +14,6 @@ add_subdirectory(procedures)
 add_subdirectory(harness)
 add_subdirectory(panel)
 add_subdirectory(integration)
+add_subdirectory(interop)
 add_subdirectory(browser)
 add_subdirectory(architecture)

@@ -296,6 +296,12 @@ void add_serve_options(CLI::App& sub, ServeOptions& s) {
                  "the unit reboots S s of rig time after its first record: FIFO emptied, exception "
                  "6 while it boots, new boot id, counter restarted (drill)");
   sub.add_option("--unit-boot-time", m.boot_s, "rig seconds the restarted unit boots (1)");
+  sub.add_option("--unit-modbus-fail-at", m.fail_at_s,
+                 "the unit fails S s of rig time after its first record: every Modbus request "
+                 "answers exception 4 (server device failure) from then on (drill)");
+  sub.add_option("--unit-modbus-silent-at", m.silent_at_s,
+                 "the unit's Modbus port falls silent S s of rig time after its first record: no "
+                 "request answered from then on (drill)");
 }
 
 Action setup(CLI::App& sub) {

@@ -8,10 +8,13 @@ hilt_test(integration_hilt_run_signal_test SOURCES hilt_run_signal_test.cpp LIBS
   LABELS integration RUNS_HILT)
 # A Modbus unit (RINS-MB-1) end to end: hilt sim, hilt capture and hilt run as processes.
 hilt_test(integration_hilt_modbus_unit_test SOURCES hilt_modbus_unit_test.cpp
-  LIBS hilt::station hilt::rins_io LABELS integration RUNS_HILT TIMEOUT 600)
+  LIBS hilt::station hilt::rins_io hilt::db LABELS integration RUNS_HILT TIMEOUT 600)
 # Issue 16: acceptance 1.1 against 1.0 over seeds (HILT_ACCURACY_SEEDS=20 for the issue's 20).
 hilt_test(integration_acceptance_versions_test SOURCES acceptance_versions_test.cpp LIBS hilt::run
   LABELS accuracy TIMEOUT 1800)
 # The fault-drill matrix: each simulated controller drill x a ci-acceptance run (docs/turntable.md).
 hilt_test(integration_drill_matrix_test SOURCES drill_matrix_test.cpp LIBS hilt::run
   LABELS integration RUNS_HILT TIMEOUT 300)
+# A Modbus unit that fails mid-scheme (exception 4, silence): the run aborts, the table stops.
+hilt_test(integration_modbus_unit_drill_test SOURCES modbus_unit_drill_test.cpp LIBS hilt::run
+  LABELS integration RUNS_HILT TIMEOUT 400)

@@ -12,9 +12,7 @@
 #include <thread>
 
 #include "core/sha256.hpp"
-#include "harness/station/station.hpp"
 #include "tests/integration/hilt_sim_fixture.hpp"
-#include "turntable/modbus_turntable.hpp"
 
 namespace hilt {
 namespace {
@@ -61,27 +59,6 @@ const std::vector<Drill>& drills() {
 class DrillMatrixTest : public HiltSimRunTest, public ::testing::WithParamInterface<Drill> {
  protected:
   std::vector<std::string> extra_sim_args() const override { return GetParam().sim_args; }
-
-  // The table as the server reports it, once it answers again (a rebooted controller is back
-  // after --tt-reboot-s).
-  turntable::TurntableStatus table_status() {
-    turntable::ModbusOptions o = harness::modbus_options(harness::load_station(station_));
-    o.response_timeout_s = 0.3;
-    turntable::TurntableStatus status;
-    EXPECT_TRUE(eventually(
-        [&] {
-          try {
-            turntable::ModbusTurntable table(o);
-            status = table.status();
-            return true;
-          } catch (const Error&) {
-            return false;
-          }
-        },
-        15s, 100ms))
-        << "the controller never answered again";
-    return status;
-  }
 };
 
 double measured(const db::RunRecord& r, const std::string& name) {

@@ -3,7 +3,8 @@
 // and `hilt run` reading it. The Modbus capture of a CI-sized acceptance run holds the NAV frames
 // of a serial capture of the same run byte for byte and `hilt analyze` gives identical estimates;
 // dropped and late replies lose nothing; a unit restart is noted in the sidecar; 230400 baud RTU
-// is refused before anything is opened.
+// is refused before anything is opened. The captures of `hilt run` carry the link's counters and
+// events in their sidecars as `hilt capture`'s do.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "db/results_store.hpp"
 #include "harness/station/station.hpp"
 #include "rins_io/capture_reader.hpp"
 #include "rins_io/codec.hpp"
@@ -195,6 +197,99 @@ TEST(HiltModbusUnit, AUnitRestartIsNotedInTheSidecarAndTheCaptureStaysReadable) 
   EXPECT_EQ(decoded.exit_code, 0) << decoded.err;
   EXPECT_EQ(side["stats"]["frames"]["crc_errors"], 0);
   EXPECT_EQ(side["stats"]["frames"]["counter_gaps"], 1);  // the new stream
+}
+
+// A short procedure for the runs with drills: one fast scheme (about 27 s of rig time) captured,
+// its link statistics judged.
+const char* kShortProcedure = R"(procedure: modbus-unit-drill
+version: "1.0"
+description: one fast scheme, captured; the link's frame loss judged
+steps:
+  - scheme:
+      inner_rates_dps: [60]
+      cycles: 1
+      outer_rate_dps: 60
+      outer_angle_deg: 30
+      rest_s: 1
+  - estimate:
+      limits:
+        - {measurement: frame_loss_pct, high: 0.1}
+)";
+
+// `hilt run` of kShortProcedure against `sim`, in `dir`; its exit code, output and run record.
+struct ShortRun {
+  ShortRun(const Sim& sim, const std::filesystem::path& dir) {
+    std::ofstream(dir / "station.yaml") << station_text(sim.table_port(), sim.lines[1]);
+    std::ofstream(dir / "drill.yaml") << kShortProcedure;
+    ChildProcess run(
+        {kHilt, "run", (dir / "drill.yaml").string(), "--station", (dir / "station.yaml").string(),
+         "--db", (dir / "hilt.db").string(), "--unit", "SN-MB-2", "--operator", "ci", "--yes"},
+        {.cwd = dir});
+    code = run.wait(240s);
+    out = run.out() + run.err();
+    db::ResultsStore store = db::ResultsStore::open(dir / "hilt.db");
+    record = store.run(store.history().at(0).id);
+    side = read_json(dir / "hilt-runs" / "run-1" / "capture.json");
+  }
+  double measured(const std::string& name) const {
+    for (const db::StepRecord& s : record.steps)
+      for (const db::MeasurementRecord& m : s.measurements)
+        if (m.measurement.name == name) return m.measurement.value;
+    return -1;
+  }
+  std::optional<int> code;
+  std::string out;
+  db::RunRecord record;
+  nlohmann::json side;
+};
+
+TEST(HiltModbusUnit, ARunsCaptureSidecarHasTheLinksCountersThroughDroppedAndLateReplies) {
+  testing::TempDir tmp("hilt-mb-run-drills");
+  Sim sim({"--unit-modbus-port", "0", "--unit-modbus-drop-replies", "0.1",
+           "--unit-modbus-reply-delay", "0.08,0.05"},
+          true);
+  const ShortRun run(sim, tmp.path());
+  ASSERT_TRUE(run.code) << "hilt run did not finish";
+  EXPECT_EQ(*run.code, 0) << run.out;
+  const nlohmann::json& side = run.side;
+  EXPECT_EQ(side["link"]["type"], "modbus-tcp");
+  EXPECT_GT(side["stats"]["frames"]["nav"].get<int>(), 20 * 200);
+  EXPECT_EQ(side["stats"]["frames"]["counter_gaps"], 0);
+  EXPECT_EQ(side["link_stats"]["records"], side["stats"]["frames"]["nav"]);  // of the capture
+  EXPECT_EQ(side["link_stats"]["records_lost"], 0);
+  EXPECT_GT(side["link_stats"]["failed_polls"].get<int>(), 50);  // 10 % of about 100 polls/s
+  EXPECT_TRUE(side["link_events"].empty()) << side["link_events"];
+  EXPECT_EQ(run.measured("frame_loss_pct"), 0.0);
+}
+
+TEST(HiltModbusUnit, AUnitRestartInARunIsInItsCaptureSidecarAndItsMessages) {
+  testing::TempDir tmp("hilt-mb-run-restart");
+  Sim sim({"--unit-modbus-port", "0", "--unit-restart-at", "12", "--time-scale", "10"}, true);
+  const ShortRun run(sim, tmp.path());
+  ASSERT_TRUE(run.code) << "hilt run did not finish";
+  std::cerr << "[restart] hilt run exit " << *run.code << ": "
+            << to_string(run.record.summary.status) << " " << run.record.summary.reason << '\n';
+  const nlohmann::json& side = run.side;
+  EXPECT_EQ(side["link_stats"]["restarts"], 1);
+  ASSERT_EQ(side["link_events"].size(), 1u) << side["link_events"];
+  const nlohmann::json& restart = side["link_events"][0];
+  EXPECT_EQ(restart["kind"], "unit_restart");
+  // Inside the capture, on a frame boundary: the bytes before it are whole frames.
+  const auto offset = restart["byte_offset"].get<std::uint64_t>();
+  EXPECT_GT(offset, 0u);
+  ASSERT_LT(offset, side["bytes"].get<std::uint64_t>());
+  const std::vector<std::uint8_t> bytes = read_bytes(tmp.path() / "hilt-runs/run-1/capture.rins");
+  Navs before;
+  rins::StreamParser parser(before);
+  parser.feed(std::span(bytes).first(offset));
+  parser.finish();
+  EXPECT_EQ(parser.stats().bytes_skipped, 0u);
+  EXPECT_GT(parser.stats().nav, 200u);
+  EXPECT_EQ(side["stats"]["frames"]["counter_gaps"], 1);  // the new stream
+  // The run says so, and does not count the restart's counter jump as frames lost: only the
+  // records the unit dropped while it booted (1 s of its 200 Hz) are missing.
+  EXPECT_THAT(run.out, HasSubstr("unit link: unit_restart at byte"));
+  EXPECT_LT(run.measured("frame_loss_pct"), 5.0);
 }
 
 TEST(HiltModbusUnit, RtuOverAPtyAt460800CarriesTheStreamAnd230400IsRefused) {

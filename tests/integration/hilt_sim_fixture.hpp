@@ -16,9 +16,11 @@
 #include <vector>
 
 #include "db/results_store.hpp"
+#include "harness/station/station.hpp"
 #include "tests/support/child_process.hpp"
 #include "tests/support/eventually.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "turntable/modbus_turntable.hpp"
 
 namespace hilt {
 
@@ -126,6 +128,27 @@ class HiltSimRunTest : public ::testing::Test {
   }
 
   virtual std::vector<std::string> extra_sim_args() const { return {}; }
+
+  // The table as the server reports it, once it answers again (a rebooted controller is back
+  // after --tt-reboot-s).
+  turntable::TurntableStatus table_status() {
+    turntable::ModbusOptions o = harness::modbus_options(harness::load_station(station_));
+    o.response_timeout_s = 0.3;
+    turntable::TurntableStatus status;
+    EXPECT_TRUE(eventually(
+        [&] {
+          try {
+            turntable::ModbusTurntable table(o);
+            status = table.status();
+            return true;
+          } catch (const Error&) {
+            return false;
+          }
+        },
+        15s, 100ms))
+        << "the controller never answered again";
+    return status;
+  }
 
   std::vector<std::string> run_args() const {
     return {kHilt,  "run",        "ci-acceptance", "--station", station_.string(),

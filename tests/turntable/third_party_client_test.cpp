@@ -6,22 +6,13 @@
 
 #include "served_table.hpp"
 #include "tests/support/child_process.hpp"
+#include "tests/support/pymodbus.hpp"
 
 namespace hilt::turntable {
 namespace {
 
+using hilt::testing::python_with_pymodbus;
 using hilt::testing::run_program;
-
-// The first interpreter that has pymodbus ("" when none).
-std::string python_with_pymodbus() {
-  for (const char* python : {"/usr/bin/python3", "python3"}) {
-    if (hilt::testing::program_on_path(python) &&
-        run_program({python, "-c", "import pymodbus"}).exit_code == 0) {
-      return python;
-    }
-  }
-  return "";
-}
 
 TEST(ThirdPartyClient, PymodbusDrivesTheSimulatedTable) {
   const std::string python = python_with_pymodbus();
