@@ -32,6 +32,9 @@ class Rig {
   virtual void send_to_unit(std::span<const std::uint8_t> frame) = 0;
   // One line for logs and records ("in-process simulated rig, seed 1", "Modbus TCP ...").
   virtual std::string description() const = 0;
+  // The unit's link alone, as its spec ("modbus-tcp:127.0.0.1:1503?unit=1&timeout=0.05"): the
+  // captures' sidecars record it. The rig's description when the rig has no such link.
+  virtual std::string unit_link_description() const { return description(); }
   // What the unit's link counted itself since it was opened (the Modbus unit link: polls, records
   // lost in the unit's FIFO, restarts at their byte offsets in the stream delivered to the sink).
   // Empty for byte-stream links and the in-process rig.

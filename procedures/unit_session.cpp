@@ -166,7 +166,7 @@ void UnitSession::open_capture(const std::filesystem::path& path) {
   if (ec)
     throw hilt::Error("cannot create directory " + path.parent_path().string() + ": " +
                       ec.message());
-  capture_ = std::make_unique<rins::CaptureWriter>(path, rig_.description());
+  capture_ = std::make_unique<rins::CaptureWriter>(path, rig_.unit_link_description());
   phase_ = {};
   phase_start_stats_ = parser_.stats();
   phase_start_link_ = rig_.unit_link_report();

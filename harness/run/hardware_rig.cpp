@@ -62,6 +62,7 @@ turntable::Turntable& HardwareRig::turntable() { return *impl_->table; }
 Clock& HardwareRig::clock() { return *impl_; }
 void HardwareRig::set_unit_sink(rins::ByteSink* sink) { impl_->sink = sink; }
 void HardwareRig::send_to_unit(std::span<const std::uint8_t> frame) { impl_->link->write(frame); }
+std::string HardwareRig::unit_link_description() const { return impl_->link->description(); }
 rins::LinkReport HardwareRig::unit_link_report() const { return impl_->link->report(); }
 std::string HardwareRig::description() const {
   return "unit on " + impl_->link->description() + ", turntable " +

@@ -24,6 +24,7 @@ class HardwareRig final : public procedures::Rig {
   void set_unit_sink(rins::ByteSink* sink) override;
   void send_to_unit(std::span<const std::uint8_t> frame) override;
   std::string description() const override;
+  std::string unit_link_description() const override;
   rins::LinkReport unit_link_report() const override;
 
  private:

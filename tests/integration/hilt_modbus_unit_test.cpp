@@ -288,7 +288,10 @@ TEST(HiltModbusUnit, AUnitRestartInARunIsInItsCaptureSidecarAndItsMessages) {
   EXPECT_EQ(side["stats"]["frames"]["counter_gaps"], 1);  // the new stream
   // The run says so, and does not count the restart's counter jump as frames lost: only the
   // records the unit dropped while it booted (1 s of its 200 Hz) are missing.
-  EXPECT_THAT(run.out, HasSubstr("unit link: unit_restart at byte"));
+  const std::size_t said = run.out.find("unit link: unit_restart at byte");
+  ASSERT_NE(said, std::string::npos) << run.out;
+  std::cerr << "[restart] " << run.out.substr(said, run.out.find('\n', said) - said) << '\n'
+            << "[restart] frame_loss_pct " << run.measured("frame_loss_pct") << '\n';
   EXPECT_LT(run.measured("frame_loss_pct"), 5.0);
 }
 
