@@ -9,3 +9,5 @@ hilt_test(procedures_engine_test SOURCES engine_test.cpp LIBS ${HILT_PROCEDURES_
   LABELS unit)
 hilt_test(procedures_yaml_reader_test SOURCES yaml_reader_test.cpp LIBS hilt::yaml_reader
   LABELS unit)
+hilt_test(procedures_unit_session_test SOURCES unit_session_test.cpp
+  LIBS ${HILT_PROCEDURES_TEST_LIBS} LABELS unit)

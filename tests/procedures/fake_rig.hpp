@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "procedures/engine.hpp"
 #include "procedures/rig.hpp"
 #include "procedures/scheme_timing.hpp"
 #include "rins_io/codec.hpp"
