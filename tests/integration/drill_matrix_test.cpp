@@ -9,7 +9,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <thread>
 
 #include "core/sha256.hpp"
 #include "tests/integration/hilt_sim_fixture.hpp"
@@ -95,15 +94,7 @@ TEST_P(DrillMatrixTest, EndsPassOrAbortedSafely) {
     EXPECT_EQ(record.summary.status, RunStatus::kAborted);
     EXPECT_THAT(record.summary.reason, HasSubstr(drill.cause)) << record.summary.reason;
     // The table stands, and stays standing: nothing is commanded after the abort.
-    const turntable::TurntableStatus first = table_status();
-    EXPECT_FALSE(first.any_moving);
-    EXPECT_FALSE(first.remote_enabled);
-    std::this_thread::sleep_for(300ms);  // an interval to compare over, not a wait for a condition
-    const turntable::TurntableStatus later = table_status();
-    for (int k = 0; k < turntable::kAxisCount; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      EXPECT_NEAR(later.axes[i].position_deg, first.axes[i].position_deg, 1e-3) << k;
-    }
+    expect_table_stopped_for_good();
   }
   // Every capture on disk is the one recorded (size and sha256).
   for (const db::ArtifactRecord& a : record.artifacts) {

@@ -21,6 +21,7 @@
 #include "rins_io/link_spec.hpp"
 #include "rins_io/stream_parser.hpp"
 #include "tests/support/child_process.hpp"
+#include "tests/support/file_contents.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace hilt {
@@ -28,20 +29,12 @@ namespace {
 
 using testing::ChildProcess;
 using ::testing::HasSubstr;
+using testing::read_bytes;
+using testing::read_json;
 using testing::run_program;
 using namespace std::chrono_literals;
 
 const std::string kHilt = HILT_EXE;
-
-std::vector<std::uint8_t> read_bytes(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
-nlohmann::json read_json(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
 
 // NAV payloads by counter, in the order of the file.
 struct Navs final : rins::FrameHandler {

@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "db/results_store.hpp"
@@ -148,6 +149,19 @@ class HiltSimRunTest : public ::testing::Test {
         15s, 100ms))
         << "the controller never answered again";
     return status;
+  }
+
+  // After an abort: the table stands, and stays standing (nothing is commanded afterwards).
+  void expect_table_stopped_for_good() {
+    const turntable::TurntableStatus first = table_status();
+    EXPECT_FALSE(first.any_moving);
+    EXPECT_FALSE(first.remote_enabled);
+    std::this_thread::sleep_for(300ms);  // an interval to compare over, not a wait for a condition
+    const turntable::TurntableStatus later = table_status();
+    for (int k = 0; k < turntable::kAxisCount; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      EXPECT_NEAR(later.axes[i].position_deg, first.axes[i].position_deg, 1e-3) << k;
+    }
   }
 
   std::vector<std::string> run_args() const {

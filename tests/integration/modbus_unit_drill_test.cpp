@@ -10,7 +10,6 @@
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "core/sha256.hpp"
 #include "tests/integration/hilt_sim_fixture.hpp"
@@ -100,15 +99,7 @@ TEST_P(ModbusUnitDrillTest, TheRunAbortsWithTheTableStoppedAndTheCaptureIntact) 
   std::cerr << "[unit drill " << drill.name << "] " << record.summary.reason << '\n';
 
   // The table stands, and stays standing: nothing is commanded after the abort.
-  const turntable::TurntableStatus first = table_status();
-  EXPECT_FALSE(first.any_moving);
-  EXPECT_FALSE(first.remote_enabled);
-  std::this_thread::sleep_for(300ms);  // an interval to compare over, not a wait for a condition
-  const turntable::TurntableStatus later = table_status();
-  for (int k = 0; k < turntable::kAxisCount; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    EXPECT_NEAR(later.axes[i].position_deg, first.axes[i].position_deg, 1e-3) << k;
-  }
+  expect_table_stopped_for_good();
 
   // The capture: recorded, intact, contiguous up to the failure.
   int captures = 0;

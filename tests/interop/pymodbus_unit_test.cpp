@@ -11,7 +11,6 @@
 
 #include <csignal>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "rins_io/codec.hpp"
@@ -20,6 +19,7 @@
 #include "rins_io/modbus_unit_link.hpp"
 #include "rins_io/stream_parser.hpp"
 #include "tests/support/child_process.hpp"
+#include "tests/support/file_contents.hpp"
 #include "tests/support/pymodbus.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -28,22 +28,14 @@ namespace {
 
 using testing::ChildProcess;
 using ::testing::HasSubstr;
+using testing::read_bytes;
+using testing::read_json;
 using testing::run_program;
 using namespace std::chrono_literals;
 
 const std::string kHilt = HILT_EXE;
 const std::string kHere = HILT_SOURCE_DIR "/tests/interop/";
 constexpr std::size_t kNav = 84;
-
-std::vector<std::uint8_t> read_bytes(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
-nlohmann::json read_json(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
 
 // The NAV payloads of a capture, in file order.
 struct NavPayloads final : rins::FrameHandler {

@@ -5,6 +5,7 @@
 #   std_errors_matcher.hpp IsWithinStdErrors(truth, stderr, k): accuracy checks that explain
 #   reference_samples.hpp  the reference captures of an independent ICD implementation
 #   postgres_server.hpp    PostgresServer: a real PostgreSQL 15 in a temporary directory
+#   file_contents.hpp      read_bytes(), read_json(): a capture file's bytes, its sidecar
 #   pymodbus.hpp           python_with_pymodbus(): the interpreter for third-party Modbus peers
 add_library(hilt_test_support STATIC child_process.cpp reference_samples.cpp postgres_server.cpp)
 add_library(hilt::test_support ALIAS hilt_test_support)
