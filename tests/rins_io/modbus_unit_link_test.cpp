@@ -410,5 +410,39 @@ TEST(ModbusUnitLink, ABusyUnitIsWaitedForThenNamed) {
   EXPECT_GE(waited, ModbusUnitLink::kBusyForS);  // longer than the ICD's 2 s boot
 }
 
+TEST(ModbusUnitLink, AUnitThatFailsForGoodIsALinkErrorAfterEveryRecordBeforeIt) {
+  sim::UnitModbusOptions o;
+  o.fail_at_s = 1.0;  // rig seconds: 200 records, then exception 4 to everything
+  SimUnit unit(o);
+  ModbusUnitLink link(settings_for(unit.server().link_spec()));
+  NavLog log;
+  LinkReceiver receiver(link, log);
+  try {
+    receive(receiver, log, 1000);
+    FAIL() << "no error; " << log.counters.size() << " records";
+  } catch (const LinkError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("write registers 300-301, read 200-287"));
+    EXPECT_THAT(e.what(), HasSubstr("server device failure (Modbus exception 4)"));
+  }
+  // Records 0..199 were made before the failure (the one at 1 s found the unit failed); those
+  // still in its FIFO then are never served. What came is contiguous from the first.
+  ASSERT_FALSE(log.counters.empty());
+  EXPECT_EQ(log.counters.front(), 0u);
+  EXPECT_LE(log.counters.back(), 199u);
+  EXPECT_GE(log.counters.size(), 180u);
+  EXPECT_EQ(breaks(log.counters), 0u);
+}
+
+TEST(ModbusUnitLink, TheFailDrillsRefuseTimesThatAreNotPositive) {
+  sim::UnitModbusOptions o;
+  o.fail_at_s = 0.0;
+  EXPECT_THROW(o.validate(), InputError);
+  o.fail_at_s.reset();
+  o.silent_at_s = -1.0;
+  EXPECT_THROW(o.validate(), InputError);
+  o.silent_at_s = 2.0;
+  EXPECT_NO_THROW(o.validate());
+}
+
 }  // namespace
 }  // namespace hilt::rins
