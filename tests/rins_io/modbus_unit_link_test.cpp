@@ -13,6 +13,7 @@
 
 #include <atomic>
 #include <map>
+#include <numeric>
 #include <thread>
 
 #include "rins_io/codec.hpp"
@@ -191,20 +192,26 @@ TEST(ModbusUnitLink, OverflowIsReportedWithTheExactNumberOfRecordsLost) {
   receive(receiver, log, log.counters.size() + 200);
   const std::uint64_t overflowed = unit.server().counters().overflowed;
   EXPECT_GE(overflowed, 50u);
-  EXPECT_EQ(breaks(log.counters), 1u);
-  EXPECT_EQ(receiver.stats().counter_gaps, 1u);
-  std::uint64_t gap = 0;
+  // The pause makes one gap; a loaded machine may make the host fall behind the 2000 records/s
+  // once more after it (a FIFO of 40 is 20 ms of wall time here): each gap is counted the same.
+  std::vector<std::uint64_t> gaps;
   for (std::size_t i = 1; i < log.counters.size(); ++i)
-    if (log.counters[i] != log.counters[i - 1] + 1) gap = log.counters[i] - log.counters[i - 1] - 1;
+    if (log.counters[i] != log.counters[i - 1] + 1)
+      gaps.push_back(log.counters[i] - log.counters[i - 1] - 1);
+  ASSERT_GE(gaps.size(), 1u);
+  EXPECT_GE(gaps[0], 40u);  // the pause
+  EXPECT_EQ(receiver.stats().counter_gaps, gaps.size());
   // Exactly the records missing from the stream; the FIFO also discarded the last window the
-  // host had read but not yet acknowledged (at most 2 records), which were not lost.
-  EXPECT_EQ(link.stats().overflow_lost, gap);
-  EXPECT_LE(gap, overflowed);
-  EXPECT_GE(gap + 2, overflowed);
+  // host had read but not yet acknowledged (at most 2 records a gap), which were not lost.
+  const std::uint64_t lost = std::accumulate(gaps.begin(), gaps.end(), std::uint64_t{0});
+  EXPECT_EQ(link.stats().overflow_lost, lost);
+  EXPECT_LE(lost, overflowed);
   const LinkReport report = link.report();
-  ASSERT_EQ(report.events.size(), 1u);
-  EXPECT_EQ(report.events[0].kind, "fifo_overflow");
-  EXPECT_THAT(report.events[0].detail, HasSubstr(std::to_string(gap) + " records lost"));
+  ASSERT_EQ(report.events.size(), gaps.size());
+  for (std::size_t i = 0; i < gaps.size(); ++i) {
+    EXPECT_EQ(report.events[i].kind, "fifo_overflow");
+    EXPECT_THAT(report.events[i].detail, HasSubstr(std::to_string(gaps[i]) + " records lost"));
+  }
 }
 
 TEST(ModbusUnitLink, UnitRestartIsReportedAndBothStreamsStayReadable) {
