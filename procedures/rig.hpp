@@ -39,6 +39,8 @@ class Rig {
   // lost in the unit's FIFO, restarts at their byte offsets in the stream delivered to the sink).
   // Empty for byte-stream links and the in-process rig.
   virtual rins::LinkReport unit_link_report() const { return {}; }
+  // How many events unit_link_report() would hold (cheap; the report is a copy).
+  virtual std::size_t unit_link_events_noted() const noexcept { return 0; }
 };
 
 }  // namespace hilt::procedures

@@ -31,11 +31,21 @@ UnitSession::UnitSession(Rig& rig, CommandOptions options)
 UnitSession::~UnitSession() { rig_.set_unit_sink(nullptr); }
 
 void UnitSession::on_bytes(std::span<const std::uint8_t> bytes) {
-  const rins::LinkReport link = rig_.unit_link_report();
+  // The link's report is a copy that grows with its events: taken when it has new events, and
+  // for the open capture's sidecar a few times a second (it is written once a second).
+  constexpr double kReportPeriodS = 0.25;
+  const bool new_events = rig_.unit_link_events_noted() > link_events_seen_;
+  const double now = rig_.clock().now_s();
+  const bool refresh = capture_ && now - link_report_clock_s_ >= kReportPeriodS;
+  const rins::LinkReport link =
+      new_events || refresh ? rig_.unit_link_report() : rins::LinkReport{};
   if (capture_) {
     capture_->write(bytes);
-    capture_->set_stats(phase_frame_stats());
-    capture_->set_link_report(phase_link_report(link));
+    if (new_events || refresh) {
+      capture_->set_stats(phase_frame_stats());
+      capture_->set_link_report(phase_link_report(link));
+      link_report_clock_s_ = now;
+    }
     capture_->tick();
   }
   // The link's events sit at byte offsets of the stream: a unit restart (or a counter jump)

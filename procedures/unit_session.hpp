@@ -106,6 +106,7 @@ class UnitSession final : public ByteSink, private rins::FrameHandler {
   std::size_t link_events_seen_ = 0;          // of the link's events, placed in the stream
   std::size_t link_events_taken_ = 0;         // ... and handed to take_link_events()
   std::vector<rins::LinkEvent> link_events_;  // all the link's events so far
+  double link_report_clock_s_ = -1e300;       // when the capture's link report was last set
   std::optional<rins::NavSample> latest_;
   double last_nav_clock_s_ = 0;
   std::array<std::optional<rins::AckResult>, 256> acks_{};

@@ -63,6 +63,8 @@ class Link {
   // "serial:/dev/ttyUSB0?baud=460800&parity=none&stop=1&flow=none".
   virtual std::string description() const = 0;
   virtual LinkReport report() const { return {}; }
+  // How many events report() holds (cheap: callers copy the report only when it grew).
+  virtual std::size_t events_noted() const noexcept { return 0; }
 };
 
 }  // namespace hilt::rins

@@ -487,6 +487,8 @@ LinkReport ModbusUnitLink::report() const {
   return r;
 }
 
+std::size_t ModbusUnitLink::events_noted() const noexcept { return impl_->events.size(); }
+
 const ModbusUnitStats& ModbusUnitLink::stats() const noexcept { return impl_->stats; }
 const ModbusUnitIdentity& ModbusUnitLink::identity() const noexcept { return impl_->identity; }
 

@@ -76,6 +76,7 @@ class ModbusUnitLink final : public Link {
   void close() noexcept override;
   std::string description() const override;
   LinkReport report() const override;
+  std::size_t events_noted() const noexcept override;
 
   const ModbusUnitStats& stats() const noexcept;
   const ModbusUnitIdentity& identity() const noexcept;

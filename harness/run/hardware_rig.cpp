@@ -64,6 +64,9 @@ void HardwareRig::set_unit_sink(rins::ByteSink* sink) { impl_->sink = sink; }
 void HardwareRig::send_to_unit(std::span<const std::uint8_t> frame) { impl_->link->write(frame); }
 std::string HardwareRig::unit_link_description() const { return impl_->link->description(); }
 rins::LinkReport HardwareRig::unit_link_report() const { return impl_->link->report(); }
+std::size_t HardwareRig::unit_link_events_noted() const noexcept {
+  return impl_->link->events_noted();
+}
 std::string HardwareRig::description() const {
   return "unit on " + impl_->link->description() + ", turntable " +
          impl_->table->identify().description;

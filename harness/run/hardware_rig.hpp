@@ -26,6 +26,7 @@ class HardwareRig final : public procedures::Rig {
   std::string description() const override;
   std::string unit_link_description() const override;
   rins::LinkReport unit_link_report() const override;
+  std::size_t unit_link_events_noted() const noexcept override;
 
  private:
   struct Impl;

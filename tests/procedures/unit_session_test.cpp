@@ -41,6 +41,7 @@ class ChunkRig final : public Rig, private Clock {
   std::string description() const override { return "chunk rig"; }
   std::string unit_link_description() const override { return "modbus-tcp:127.0.0.1:1503?unit=1"; }
   rins::LinkReport unit_link_report() const override { return report; }
+  std::size_t unit_link_events_noted() const noexcept override { return report.events.size(); }
   double now_s() override { return now_; }
   void sleep_for(double s) override {
     now_ += s;
