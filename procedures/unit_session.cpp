@@ -1,5 +1,6 @@
 #include "procedures/unit_session.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <utility>
@@ -10,10 +11,12 @@
 namespace hilt::procedures {
 
 double PhaseStats::frame_loss_pct() const noexcept {
-  if (first_counter < 0 || last_counter < first_counter) return 0;
-  const double expected = static_cast<double>(last_counter - first_counter + 1);
-  const double lost = expected - static_cast<double>(nav);
-  return lost > 0 ? 100.0 * lost / expected : 0.0;
+  std::uint64_t expected = earlier_streams_expected;
+  if (first_counter >= 0 && last_counter >= first_counter)
+    expected += static_cast<std::uint64_t>(last_counter - first_counter + 1);
+  if (expected == 0) return 0;
+  const double lost = static_cast<double>(expected) - static_cast<double>(nav);
+  return lost > 0 ? 100.0 * lost / static_cast<double>(expected) : 0.0;
 }
 
 double PhaseStats::crc_error_pct() const noexcept {
@@ -30,11 +33,42 @@ UnitSession::UnitSession(Rig& rig, CommandOptions options)
 UnitSession::~UnitSession() { rig_.set_unit_sink(nullptr); }
 
 void UnitSession::on_bytes(std::span<const std::uint8_t> bytes) {
+  // The link's report is a copy that grows with its events: taken when it has new events, and
+  // for the open capture's sidecar a few times a second (it is written once a second).
+  constexpr double kReportPeriodS = 0.25;
+  const bool new_events = rig_.unit_link_events_noted() > link_events_seen_;
+  const double now = rig_.clock().now_s();
+  const bool refresh = capture_ && now - link_report_clock_s_ >= kReportPeriodS;
+  const rins::LinkReport link =
+      new_events || refresh ? rig_.unit_link_report() : rins::LinkReport{};
   if (capture_) {
     chunk_start_ = capture_->bytes();
     capture_->write(bytes);
+    if (new_events || refresh) {
+      capture_->set_stats(phase_frame_stats());
+      set_capture_report(link);
+      link_report_clock_s_ = now;
+    }
     capture_->tick();
   }
+  // The link's events sit at byte offsets of the stream: a unit restart (or a counter jump)
+  // starts a new stream right there, so the chunk is parsed in pieces around them.
+  const std::uint64_t start = parser_.stats().bytes, end = start + bytes.size();
+  std::size_t done = 0;
+  for (; link_events_seen_ < link.events.size(); ++link_events_seen_) {
+    const rins::LinkEvent& e = link.events[link_events_seen_];
+    if (e.byte_offset > end) break;  // its bytes come in a later chunk
+    const std::size_t cut = static_cast<std::size_t>(std::max(e.byte_offset, start + done) - start);
+    feed(bytes.subspan(done, cut - done));
+    done = cut;
+    link_events_.push_back(e);
+    if (e.kind == "unit_restart") link_saw_restart_ = true;
+    if (e.kind == "unit_restart" || e.kind == "counter_jump") new_stream();
+  }
+  feed(bytes.subspan(done));
+}
+
+void UnitSession::feed(std::span<const std::uint8_t> bytes) {
   const rins::LinkStats before = parser_.stats();
   parser_.feed(bytes);
   if (capture_) {
@@ -57,16 +91,73 @@ void UnitSession::note_in_capture(std::uint64_t byte_offset, const std::string& 
                                   const std::string& detail) {
   if (!capture_) return;
   capture_events_.events.push_back({byte_offset, kind, detail});
-  capture_->set_link_report(capture_events_);  // in the sidecar at the next sync or the close
+  set_capture_report(last_link_);  // in the sidecar at the next sync or the close
 }
 
+// The sidecar's link report: the link's own since the capture opened (a line lost and back, the
+// Modbus link's counters and restarts) and what the session saw in the stream (a counter restart).
+void UnitSession::set_capture_report(const rins::LinkReport& link_now) {
+  last_link_ = link_now;
+  rins::LinkReport report = phase_link_report(link_now);
+  report.events.insert(report.events.end(), capture_events_.events.begin(),
+                       capture_events_.events.end());
+  std::stable_sort(report.events.begin(), report.events.end(),
+                   [](const rins::LinkEvent& a, const rins::LinkEvent& b) {
+                     return a.byte_offset < b.byte_offset;
+                   });
+  capture_->set_link_report(report);
+}
+
+// The link's report holds the event (its sidecar entry); here the run stops if it cost data.
 void UnitSession::on_link_event(const rins::LinkEvent& event) {
-  note_in_capture(capture_ ? capture_->bytes() : 0, event.kind, event.detail);
   if (event.kind == "link_lost" && capture_) {
     throw hilt::Error("unit link lost " + unit_time_text() + " (" + event.detail +
                       ") while capturing " + capture_->path().filename().string() +
                       ": the capture has lost data from there (it is kept up to that point)");
   }
+}
+
+void UnitSession::new_stream() {
+  if (phase_.first_counter >= 0 && phase_.last_counter >= phase_.first_counter)
+    phase_.earlier_streams_expected +=
+        static_cast<std::uint64_t>(phase_.last_counter - phase_.first_counter + 1);
+  phase_.first_counter = phase_.last_counter = -1;
+}
+
+std::vector<rins::LinkEvent> UnitSession::take_link_events() {
+  std::vector<rins::LinkEvent> events(
+      link_events_.begin() + static_cast<std::ptrdiff_t>(link_events_taken_), link_events_.end());
+  link_events_taken_ = link_events_.size();
+  return events;
+}
+
+rins::LinkStats UnitSession::phase_frame_stats() const {
+  rins::LinkStats stats = parser_.stats();
+  stats.nav -= phase_start_stats_.nav;
+  stats.other -= phase_start_stats_.other;
+  stats.crc_errors -= phase_start_stats_.crc_errors;
+  stats.bytes_skipped -= phase_start_stats_.bytes_skipped;
+  stats.counter_gaps -= phase_start_stats_.counter_gaps;
+  stats.bytes -= phase_start_stats_.bytes;
+  return stats;
+}
+
+// The link's counters since the capture opened, and its events in the capture's byte offsets.
+rins::LinkReport UnitSession::phase_link_report(const rins::LinkReport& now) const {
+  rins::LinkReport phase;
+  for (const auto& [name, value] : now.counters) {
+    std::uint64_t before = 0;
+    for (const auto& [n, v] : phase_start_link_.counters)
+      if (n == name) before = v;
+    phase.counters.emplace_back(name, value - before);
+  }
+  // The link's events only grow: the phase's are those after the ones it had at the start.
+  const std::uint64_t start = phase_start_stats_.bytes;
+  for (std::size_t i = phase_start_link_.events.size(); i < now.events.size(); ++i) {
+    const rins::LinkEvent& e = now.events[i];
+    phase.events.push_back({e.byte_offset - std::min(e.byte_offset, start), e.kind, e.detail});
+  }
+  return phase;
 }
 
 void UnitSession::on_frame(const rins::RawFrame& frame) {
@@ -78,8 +169,9 @@ void UnitSession::on_frame(const rins::RawFrame& frame) {
       std::snprintf(where, sizeof where,
                     "after counter %u (unit time %.3f s), counting again from %u", before,
                     before / rins::kNavRateHz, continuity_.restart_first());
-      note_in_capture(chunk_start_, "unit_restart",
-                      std::string("cycle counter began again ") + where);
+      if (!std::exchange(link_saw_restart_, false))  // the Modbus link reports it itself
+        note_in_capture(chunk_start_, "unit_restart",
+                        std::string("cycle counter began again ") + where);
       fault_ = std::string("the unit restarted ") + where +
                ": its navigation, compensation and scheme began again, so nothing measured "
                "across the restart holds" +
@@ -90,7 +182,10 @@ void UnitSession::on_frame(const rins::RawFrame& frame) {
     last_nav_clock_s_ = rig_.clock().now_s();
     if (capture_) {
       ++phase_.nav;
-      if (phase_.first_counter < 0) phase_.first_counter = latest_->counter;
+      if (phase_.first_counter < 0) {
+        phase_.first_counter = latest_->counter;
+        ++phase_.streams;
+      }
       phase_.last_counter = latest_->counter;
     }
     if (collecting_) collected_.push_back(*latest_);
@@ -142,23 +237,19 @@ void UnitSession::open_capture(const std::filesystem::path& path) {
   if (ec)
     throw hilt::Error("cannot create directory " + path.parent_path().string() + ": " +
                       ec.message());
-  capture_ = std::make_unique<rins::CaptureWriter>(path, rig_.description());
+  capture_ = std::make_unique<rins::CaptureWriter>(path, rig_.unit_link_description());
   capture_events_ = {};
   phase_ = {};
   phase_start_stats_ = parser_.stats();
+  phase_start_link_ = rig_.unit_link_report();
+  set_capture_report(phase_start_link_);
 }
 
 std::optional<std::filesystem::path> UnitSession::close_capture(const std::string& end_reason) {
   if (!capture_) return std::nullopt;
+  capture_->set_stats(phase_frame_stats());
+  set_capture_report(rig_.unit_link_report());
   std::unique_ptr<rins::CaptureWriter> capture = std::move(capture_);
-  rins::LinkStats stats = parser_.stats();  // of the phase
-  stats.nav -= phase_start_stats_.nav;
-  stats.other -= phase_start_stats_.other;
-  stats.crc_errors -= phase_start_stats_.crc_errors;
-  stats.bytes_skipped -= phase_start_stats_.bytes_skipped;
-  stats.counter_gaps -= phase_start_stats_.counter_gaps;
-  stats.bytes -= phase_start_stats_.bytes;
-  capture->set_stats(stats);
   capture->close(end_reason);
   return capture->path();
 }

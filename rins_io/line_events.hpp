@@ -29,6 +29,7 @@ class LineEvents {
   }
   Clock::duration since_lost() const noexcept { return Clock::now() - lost_at_; }
 
+  std::size_t count() const noexcept { return events_.size(); }
   LinkReport report() const {
     LinkReport r;
     if (events_.empty()) return r;  // never lost: the sidecar then has no link_stats

@@ -207,5 +207,6 @@ void SerialLink::close() noexcept {
 std::string SerialLink::description() const { return impl_->spec; }
 
 LinkReport SerialLink::report() const { return impl_->line.report(); }
+std::size_t SerialLink::events_noted() const noexcept { return impl_->line.count(); }
 
 }  // namespace hilt::rins

@@ -25,6 +25,7 @@ class SerialLink final : public Link {
   void close() noexcept override;
   std::string description() const override;
   LinkReport report() const override;
+  std::size_t events_noted() const noexcept override;
 
   // How long write() waits for the port (hardware flow control may hold it) before LinkError.
   static constexpr std::chrono::milliseconds kWriteTimeout{2000};

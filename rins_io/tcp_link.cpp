@@ -176,5 +176,6 @@ int TcpLink::reconnects() const noexcept { return impl_->reconnects; }
 bool TcpLink::connected() const noexcept { return impl_->connected; }
 
 LinkReport TcpLink::report() const { return impl_->line.report(); }
+std::size_t TcpLink::events_noted() const noexcept { return impl_->line.count(); }
 
 }  // namespace hilt::rins

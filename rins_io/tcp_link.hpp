@@ -24,6 +24,7 @@ class TcpLink final : public Link {
   void close() noexcept override;
   std::string description() const override;
   LinkReport report() const override;
+  std::size_t events_noted() const noexcept override;
 
   // Successful reconnections since the link was opened.
   int reconnects() const noexcept;

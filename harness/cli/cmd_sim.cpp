@@ -348,6 +348,12 @@ void add_serve_options(CLI::App& sub, ServeOptions& s) {
            "S[,FRACTION] (drill)",
            1, 2);
   add_unit_drill_options(sub, s.unit_stream);
+  sub.add_option("--unit-modbus-fail-at", m.fail_at_s,
+                 "the unit fails S s of rig time after its first record: every Modbus request "
+                 "answers exception 4 (server device failure) from then on (drill)");
+  sub.add_option("--unit-modbus-silent-at", m.silent_at_s,
+                 "the unit's Modbus port falls silent S s of rig time after its first record: no "
+                 "request answered from then on (drill)");
 }
 
 Action setup(CLI::App& sub) {

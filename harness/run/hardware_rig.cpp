@@ -34,6 +34,7 @@ struct HardwareRig::Impl final : Clock {
 
   // The link's new events (a line lost and back) to the sink, after the bytes before them.
   void forward_link_events() {
+    if (link->events_noted() <= events_seen) return;  // the report is a copy: only when it grew
     const rins::LinkReport report = link->report();
     for (; events_seen < report.events.size(); ++events_seen)
       if (sink) sink->on_link_event(report.events[events_seen]);
@@ -71,6 +72,11 @@ turntable::Turntable& HardwareRig::turntable() { return *impl_->table; }
 Clock& HardwareRig::clock() { return *impl_; }
 void HardwareRig::set_unit_sink(rins::ByteSink* sink) { impl_->sink = sink; }
 void HardwareRig::send_to_unit(std::span<const std::uint8_t> frame) { impl_->link->write(frame); }
+std::string HardwareRig::unit_link_description() const { return impl_->link->description(); }
+rins::LinkReport HardwareRig::unit_link_report() const { return impl_->link->report(); }
+std::size_t HardwareRig::unit_link_events_noted() const noexcept {
+  return impl_->link->events_noted();
+}
 std::string HardwareRig::description() const {
   return "unit on " + impl_->link->description() + ", turntable " +
          impl_->table->identify().description;

@@ -13,12 +13,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <thread>
 
 #include "core/sha256.hpp"
-#include "harness/station/station.hpp"
 #include "tests/integration/hilt_sim_fixture.hpp"
-#include "turntable/modbus_turntable.hpp"
 
 namespace hilt {
 namespace {
@@ -122,27 +119,6 @@ class DrillMatrixTest : public HiltSimRunTest, public ::testing::WithParamInterf
   std::vector<std::string> extra_sim_args() const override { return GetParam().sim_args; }
   UnitLine unit_line() const override { return GetParam().line; }
   bool table_over_rtu() const override { return GetParam().rtu; }
-
-  // The table as the server reports it, once it answers again (a rebooted controller is back
-  // after --tt-reboot-s).
-  turntable::TurntableStatus table_status() {
-    turntable::ModbusOptions o = harness::modbus_options(harness::load_station(station_));
-    o.response_timeout_s = 0.3;
-    turntable::TurntableStatus status;
-    EXPECT_TRUE(eventually(
-        [&] {
-          try {
-            turntable::ModbusTurntable table(o);
-            status = table.status();
-            return true;
-          } catch (const Error&) {
-            return false;
-          }
-        },
-        15s, 100ms))
-        << "the controller never answered again";
-    return status;
-  }
 };
 
 double measured(const db::RunRecord& r, const std::string& name) {
@@ -179,15 +155,7 @@ TEST_P(DrillMatrixTest, EndsPassOrAbortedSafely) {
     EXPECT_EQ(record.summary.status, RunStatus::kAborted);
     EXPECT_THAT(record.summary.reason, HasSubstr(drill.cause)) << record.summary.reason;
     // The table stands, and stays standing: nothing is commanded after the abort.
-    const turntable::TurntableStatus first = table_status();
-    EXPECT_FALSE(first.any_moving);
-    EXPECT_FALSE(first.remote_enabled);
-    std::this_thread::sleep_for(300ms);  // an interval to compare over, not a wait for a condition
-    const turntable::TurntableStatus later = table_status();
-    for (int k = 0; k < turntable::kAxisCount; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      EXPECT_NEAR(later.axes[i].position_deg, first.axes[i].position_deg, 1e-3) << k;
-    }
+    expect_table_stopped_for_good();
   }
   // Every capture on disk is the one recorded (size and sha256); the sidecars say what happened.
   std::set<std::string> events;

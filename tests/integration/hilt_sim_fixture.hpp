@@ -14,12 +14,15 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "db/results_store.hpp"
+#include "harness/station/station.hpp"
 #include "tests/support/child_process.hpp"
 #include "tests/support/eventually.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "turntable/modbus_turntable.hpp"
 
 namespace hilt {
 
@@ -155,6 +158,40 @@ class HiltSimRunTest : public ::testing::Test {
   virtual UnitLine unit_line() const { return UnitLine::kPty; }
   // The table over Modbus RTU on hilt sim's pty (--modbus-rtu) instead of Modbus TCP.
   virtual bool table_over_rtu() const { return false; }
+
+  // The table as the server reports it, once it answers again (a rebooted controller is back
+  // after --tt-reboot-s).
+  turntable::TurntableStatus table_status() {
+    turntable::ModbusOptions o = harness::modbus_options(harness::load_station(station_));
+    o.response_timeout_s = 0.3;
+    turntable::TurntableStatus status;
+    EXPECT_TRUE(eventually(
+        [&] {
+          try {
+            turntable::ModbusTurntable table(o);
+            status = table.status();
+            return true;
+          } catch (const Error&) {
+            return false;
+          }
+        },
+        15s, 100ms))
+        << "the controller never answered again";
+    return status;
+  }
+
+  // After an abort: the table stands, and stays standing (nothing is commanded afterwards).
+  void expect_table_stopped_for_good() {
+    const turntable::TurntableStatus first = table_status();
+    EXPECT_FALSE(first.any_moving);
+    EXPECT_FALSE(first.remote_enabled);
+    std::this_thread::sleep_for(300ms);  // an interval to compare over, not a wait for a condition
+    const turntable::TurntableStatus later = table_status();
+    for (int k = 0; k < turntable::kAxisCount; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      EXPECT_NEAR(later.axes[i].position_deg, first.axes[i].position_deg, 1e-3) << k;
+    }
+  }
 
   std::vector<std::string> run_args() const {
     return {kHilt,  "run",        "ci-acceptance", "--station", station_.string(),

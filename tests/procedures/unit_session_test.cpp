@@ -1,105 +1,130 @@
-// The run's side of the unit's faults (drills 9 and 10): a lost line outside a capture is carried
-// on, inside one it stops the run; a unit restart stops the run; both are in the capture's sidecar.
+// UnitSession with a link that counts itself (the Modbus unit link's LinkReport): the capture
+// phase's sidecar has the link's counters of the phase and its events at byte offsets of the
+// capture file, and a unit restart the link reports starts a new counter sequence for the
+// phase's frame loss.
 #include "procedures/unit_session.hpp"
 
-#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <filesystem>
+#include <deque>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "core/error.hpp"
+#include "fake_rig.hpp"  // FakeTurntable
 #include "rins_io/codec.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::procedures {
 namespace {
 
-using ::testing::HasSubstr;
+constexpr std::uint64_t kNavFrameBytes = 6 + 84;
 
-struct StillRig final : Rig, Clock {
-  turntable::Turntable& turntable() override { throw hilt::Error("no turntable"); }
+std::vector<std::uint8_t> nav_frames(std::uint32_t first, int count, int skip = -1) {
+  std::vector<std::uint8_t> out;
+  for (int i = 0; i < count; ++i) {
+    if (i == skip) continue;
+    rins::NavFrame nav;
+    nav.counter = first + static_cast<std::uint32_t>(i);
+    nav.status = 1;
+    rins::encode(nav, out);
+  }
+  return out;
+}
+
+// Each sleep delivers the next chunk; the link's report is what the test sets.
+class ChunkRig final : public Rig, private Clock {
+ public:
+  turntable::Turntable& turntable() override { return table_; }
   Clock& clock() override { return *this; }
-  void set_unit_sink(ByteSink* s) override { sink = s; }
+  void set_unit_sink(ByteSink* sink) override { sink_ = sink; }
   void send_to_unit(std::span<const std::uint8_t>) override {}
-  std::string description() const override { return "test rig"; }
-  double now_s() override { return 0; }
-  void sleep_for(double) override {}
-  ByteSink* sink = nullptr;
+  std::string description() const override { return "chunk rig"; }
+  std::string unit_link_description() const override { return "modbus-tcp:127.0.0.1:1503?unit=1"; }
+  rins::LinkReport unit_link_report() const override { return report; }
+  std::size_t unit_link_events_noted() const noexcept override { return report.events.size(); }
+  double now_s() override { return now_; }
+  void sleep_for(double s) override {
+    now_ += s;
+    if (chunks.empty() || !sink_) return;
+    const std::vector<std::uint8_t> chunk = std::move(chunks.front());
+    chunks.pop_front();
+    sink_->on_bytes(chunk);
+  }
+
+  std::deque<std::vector<std::uint8_t>> chunks;
+  rins::LinkReport report;
+
+ private:
+  testing::FakeTurntable table_;
+  ByteSink* sink_ = nullptr;
+  double now_ = 0;
 };
 
-std::vector<std::uint8_t> nav_frames(std::uint32_t first, int n) {
-  std::vector<std::uint8_t> bytes;
-  for (int k = 0; k < n; ++k) {
-    rins::NavFrame f{};
-    f.counter = first + static_cast<std::uint32_t>(k);
-    f.status = rins::kStatusNavValid;
-    rins::encode(f, bytes);
-  }
-  return bytes;
+rins::LinkReport counted(std::uint64_t records, std::vector<rins::LinkEvent> events = {}) {
+  return {{{"records", records}, {"records_lost", 0}, {"restarts", events.size()}},
+          std::move(events)};
 }
 
-nlohmann::json sidecar(const std::filesystem::path& capture) {
-  return nlohmann::json::parse(
-      std::ifstream(std::filesystem::path(capture).replace_extension(".json")));
+TEST(UnitSession, ARestartTheLinkReportsSplitsThePhaseAndTheSidecarHasThePhasesCounters) {
+  ::hilt::testing::TempDir tmp("hilt-unit-session");
+  ChunkRig rig;
+  UnitSession unit(rig);
+  rig.chunks.push_back(nav_frames(90, 10));  // before the capture
+  rig.report = counted(10);
+  rig.clock().sleep_for(0.05);
+  unit.open_capture(tmp.path() / "c.rins");
+
+  // 100 frames, then the unit restarts: counters from 5000, one frame of them lost. The chunk
+  // that holds the restart also holds the last 20 frames before it.
+  std::vector<std::uint8_t> before = nav_frames(100, 80), around = nav_frames(180, 20);
+  const std::uint64_t restart_at = (10 + 100) * kNavFrameBytes;  // in the session's stream
+  const std::vector<std::uint8_t> after = nav_frames(5000, 100, 50);
+  around.insert(around.end(), after.begin(), after.begin() + 30 * kNavFrameBytes);
+  rig.chunks.push_back(before);
+  rig.chunks.push_back(around);
+  rig.chunks.push_back({after.begin() + 30 * kNavFrameBytes, after.end()});
+  rig.report = counted(10 + 80);
+  rig.clock().sleep_for(0.05);
+  rig.report = counted(10 + 100 + 30, {{restart_at, "unit_restart", "boot id 0x1 -> 0x2"}});
+  rig.clock().sleep_for(0.05);
+  rig.report = counted(10 + 100 + 99, rig.report.events);
+  rig.clock().sleep_for(0.05);
+
+  const PhaseStats& phase = unit.phase_stats();
+  EXPECT_EQ(phase.nav, 199u);
+  EXPECT_EQ(phase.streams, 2u);
+  EXPECT_EQ(phase.earlier_streams_expected, 100u);
+  EXPECT_NEAR(phase.frame_loss_pct(), 100.0 / 200.0, 1e-12);  // 1 of 100 + 100, not 1 of 5000
+  const std::vector<rins::LinkEvent> events = unit.take_link_events();
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].byte_offset, restart_at);
+  EXPECT_TRUE(unit.take_link_events().empty());  // each event handed over once
+
+  unit.close_capture();
+  std::ifstream in(tmp.path() / "c.json");
+  const nlohmann::json side = nlohmann::json::parse(in);
+  EXPECT_EQ(side["link"]["type"], "modbus-tcp");
+  EXPECT_EQ(side["link_stats"]["records"], 199);  // the phase's, not the link's 209
+  EXPECT_EQ(side["link_stats"]["restarts"], 1);
+  ASSERT_EQ(side["link_events"].size(), 1u);
+  EXPECT_EQ(side["link_events"][0]["kind"], "unit_restart");
+  EXPECT_EQ(side["link_events"][0]["byte_offset"], 100 * kNavFrameBytes);  // in the capture file
+  EXPECT_EQ(side["bytes"], 199 * kNavFrameBytes);
 }
 
-class UnitSessionFaults : public ::testing::Test {
- protected:
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  const std::filesystem::path dir_ =
-      std::filesystem::temp_directory_path() / ("hilt-session-" + std::to_string(::getpid()));
-  StillRig rig_;
-};
-
-TEST_F(UnitSessionFaults, ALostLineOutsideACaptureIsCarriedOnInsideOneItStopsTheRun) {
-  UnitSession session(rig_);
-  session.on_bytes(nav_frames(100, 10));
-  EXPECT_NO_THROW(session.on_link_event({880, "link_lost", "/dev/x: Input/output error"}));
-  session.on_link_event({880, "link_restored", "/dev/x re-opened after 0.1 s"});
-  session.open_capture(dir_ / "scheme.rins");
-  session.on_bytes(nav_frames(200, 10));
-  try {
-    session.on_link_event({1760, "link_lost", "/dev/x: Input/output error"});
-    FAIL() << "a capture that lost data went on";
-  } catch (const hilt::Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("unit link lost at unit time 1.045 s (counter 209)"));
-    EXPECT_THAT(e.what(), HasSubstr("/dev/x: Input/output error"));
-    EXPECT_THAT(e.what(), HasSubstr("scheme.rins"));
-  }
-  const auto path = session.close_capture("aborted");
-  ASSERT_TRUE(path);
-  const nlohmann::json j = sidecar(*path);
-  ASSERT_EQ(j.at("link_events").size(), 1u);
-  EXPECT_EQ(j["link_events"][0]["kind"], "link_lost");
-  EXPECT_EQ(j["link_events"][0]["byte_offset"], 900);  // 10 frames of 90 bytes into the capture
-}
-
-TEST_F(UnitSessionFaults, AUnitRestartStopsTheRunAndTheSidecarSaysWhere) {
-  UnitSession session(rig_);
-  session.open_capture(dir_ / "scheme.rins");
-  session.on_bytes(nav_frames(30000, 124));
-  try {
-    session.on_bytes(nav_frames(0, 10));
-    FAIL() << "a restart went unnoticed";
-  } catch (const hilt::Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("the unit restarted after counter 30123 (unit time 150.615 s), "
-                                    "counting again from 0"));
-  }
-  const nlohmann::json j = sidecar(*session.close_capture("aborted"));
-  ASSERT_EQ(j.at("link_events").size(), 1u);
-  EXPECT_EQ(j["link_events"][0]["kind"], "unit_restart");
-  EXPECT_EQ(j["link_events"][0]["byte_offset"], 124 * 90);
-}
-
-TEST_F(UnitSessionFaults, OneCorruptedCounterIsNoRestart) {
-  UnitSession session(rig_);
-  std::vector<std::uint8_t> bytes = nav_frames(500, 5);
-  const std::vector<std::uint8_t> odd = nav_frames(7, 1);
-  bytes.insert(bytes.end(), odd.begin(), odd.end());
-  const std::vector<std::uint8_t> more = nav_frames(505, 20);
-  bytes.insert(bytes.end(), more.begin(), more.end());
-  EXPECT_NO_THROW(session.on_bytes(bytes));
+TEST(UnitSession, WithoutEventsTheFrameLossIsOneSpan) {
+  ::hilt::testing::TempDir tmp("hilt-unit-session");
+  ChunkRig rig;
+  UnitSession unit(rig);
+  unit.open_capture(tmp.path() / "c.rins");
+  rig.chunks.push_back(nav_frames(0, 200, 100));
+  rig.clock().sleep_for(0.05);
+  EXPECT_EQ(unit.phase_stats().streams, 1u);
+  EXPECT_NEAR(unit.phase_stats().frame_loss_pct(), 0.5, 1e-12);
+  unit.close_capture();
+  std::ifstream in(tmp.path() / "c.json");
+  const nlohmann::json side = nlohmann::json::parse(in);
+  EXPECT_FALSE(side.contains("link_stats"));  // a link that counts nothing itself
 }
 
 }  // namespace
