@@ -2,6 +2,7 @@
 # precision planning.
 hilt_library(estimation SOURCES
   series.cpp
+  huge_pages.cpp
   gravity.cpp
   least_squares.cpp
   segmentation.cpp
@@ -15,4 +16,4 @@ hilt_library(estimation SOURCES
 )
 target_link_libraries(hilt_estimation
   PUBLIC hilt::core hilt::rins_io Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE Boost::headers fmt::fmt)
+  PRIVATE Boost::headers fmt::fmt Threads::Threads)

@@ -1,5 +1,6 @@
 #include "estimation/analysis.hpp"
 
+#include <future>
 #include <utility>
 
 #include "core/error.hpp"
@@ -30,10 +31,14 @@ AnalysisResult estimate(const CaptureSeries& series, const Segmentation& seg,
     if (t.kind == TransitionKind::kStart) ++sum.starts;
     if (t.kind == TransitionKind::kStop) ++sum.stops;
   }
+  // The two estimators only read the series and its segmentation: the gyro-accelerometer one runs
+  // on a second thread while the gyro-encoder one runs here (same results, both cores busy).
+  auto gyro_accel = std::async(std::launch::async, [&] {
+    return estimate_gyro_accel(series, seg, options.gyro_accel, result.gyro_accel_reason);
+  });
   result.gyro_encoder =
       estimate_gyro_encoder(series, seg, options.gyro_encoder, result.gyro_encoder_reason);
-  result.gyro_accel =
-      estimate_gyro_accel(series, seg, options.gyro_accel, result.gyro_accel_reason);
+  result.gyro_accel = gyro_accel.get();
   return result;
 }
 
@@ -68,6 +73,18 @@ CaptureAnalysis analyze_series_in_full(CaptureSeries series, const AnalysisOptio
   analysis.series = std::move(series);
   analysis.segmentation = segment(analysis.series, options.segmentation);
   analysis.result = estimate(analysis.series, analysis.segmentation, options);
+  return analysis;
+}
+
+void AnalysedCaptures::keep(const std::filesystem::path& path, CaptureAnalysis analysis) {
+  by_path_.insert_or_assign(std::filesystem::weakly_canonical(path), std::move(analysis));
+}
+
+std::optional<CaptureAnalysis> AnalysedCaptures::take(const std::filesystem::path& path) {
+  const auto it = by_path_.find(std::filesystem::weakly_canonical(path));
+  if (it == by_path_.end()) return std::nullopt;
+  std::optional<CaptureAnalysis> analysis(std::move(it->second));
+  by_path_.erase(it);
   return analysis;
 }
 

@@ -2,6 +2,8 @@
 // The whole analysis of one capture: segmentation, gyro-encoder and gyro-accelerometer estimators.
 // `hilt analyze` and `hilt run` call these; they need nothing but the NAV data (design idea 4).
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -39,5 +41,19 @@ struct CaptureAnalysis {
 
 // As analyze_series (same result, same errors), keeping the series and its segmentation.
 CaptureAnalysis analyze_series_in_full(CaptureSeries series, const AnalysisOptions& options = {});
+
+// Analyses of capture files made earlier in this process, by path, for a later reader of the same
+// file: a run's report takes its estimate steps' analyses instead of reading the files again (a
+// 2 h capture is 130 MB to parse and 90 MB of series to build).
+class AnalysedCaptures {
+ public:
+  // Replaces what was kept for `path` (an interim analysis of a capture still being written).
+  void keep(const std::filesystem::path& path, CaptureAnalysis analysis);
+  // The analysis kept for `path`, handed over (nothing is kept for it afterwards).
+  std::optional<CaptureAnalysis> take(const std::filesystem::path& path);
+
+ private:
+  std::map<std::filesystem::path, CaptureAnalysis> by_path_;
+};
 
 }  // namespace hilt::estimation

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "core/angles.hpp"
+#include "estimation/huge_pages.hpp"
 #include "rins_io/messages.hpp"
 
 namespace hilt::estimation {
@@ -288,6 +289,8 @@ std::string SegmentationOptions::validate() const {
 
 EncoderTracks unwrap_encoders(const std::vector<NavPoint>& points) {
   EncoderTracks tracks;
+  reserve_on_huge_pages(tracks.inner_deg, points.size());
+  reserve_on_huge_pages(tracks.outer_deg, points.size());
   tracks.inner_deg.resize(points.size());
   tracks.outer_deg.resize(points.size());
   if (points.empty()) return tracks;

@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "estimation/huge_pages.hpp"
 #include "rins_io/nav_sample.hpp"
 
 namespace hilt::estimation {
@@ -34,7 +35,7 @@ struct CaptureSeries {
 // counted (a corrupted counter that passed the CRC must not fold time back).
 class SeriesBuilder {
  public:
-  void reserve(std::size_t n) { series_.points.reserve(n); }
+  void reserve(std::size_t n) { reserve_on_huge_pages(series_.points, n); }
   void add(const rins::NavSample& sample);
   CaptureSeries finish(const FrameStats& stats) &&;
 

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <ctime>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "rins_io/link_spec.hpp"
 #include "rins_io/stats_json.hpp"
@@ -15,7 +16,8 @@
 namespace hilt::rins {
 namespace {
 
-constexpr std::size_t kBufferBytes = 1 << 16;
+constexpr std::size_t kBufferBytes = 1 << 18;
+constexpr std::size_t kMaxPending = 4;
 
 std::string errno_text() { return std::strerror(errno); }
 
@@ -123,6 +125,7 @@ CaptureWriter::CaptureWriter(std::filesystem::path path, std::string link,
   }
   fsync_directory_of(path_);
   buffer_.reserve(kBufferBytes);
+  thread_ = std::thread([this] { write_blocks(); });
   start_wall_ = std::chrono::system_clock::now();
   start_utc_ = utc_iso8601(start_wall_);
   last_sync_ = std::chrono::steady_clock::now();
@@ -130,11 +133,13 @@ CaptureWriter::CaptureWriter(std::filesystem::path path, std::string link,
 }
 
 CaptureWriter::~CaptureWriter() {
-  if (closed_) return;
-  try {
-    close("aborted");
-  } catch (...) {  // never throw from a destructor; the bytes written so far stay on disk
+  if (!closed_) {
+    try {
+      close("aborted");
+    } catch (...) {  // never throw from a destructor; the bytes written so far stay on disk
+    }
   }
+  stop_thread();
   if (fd_ >= 0) ::close(fd_);
 }
 
@@ -145,20 +150,66 @@ void CaptureWriter::on_bytes(std::span<const std::uint8_t> bytes) {
 
 void CaptureWriter::write(std::span<const std::uint8_t> bytes) {
   if (closed_) throw Error("capture " + path_.string() + " is closed");
-  sha_.update(bytes);
   bytes_ += bytes.size();
-  if (buffer_.size() + bytes.size() > kBufferBytes) flush_buffer();
-  if (bytes.size() >= kBufferBytes) {
-    write_all(fd_, bytes.data(), bytes.size(), path_.string());
-  } else {
-    buffer_.insert(buffer_.end(), bytes.begin(), bytes.end());
-  }
+  buffer_.insert(buffer_.end(), bytes.begin(), bytes.end());
+  if (buffer_.size() >= kBufferBytes) flush_buffer();
 }
 
 void CaptureWriter::flush_buffer() {
   if (buffer_.empty()) return;
-  write_all(fd_, buffer_.data(), buffer_.size(), path_.string());
-  buffer_.clear();
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [this] { return pending_.size() < kMaxPending || error_; });
+  if (error_) std::rethrow_exception(error_);
+  Block next;
+  if (!spare_.empty()) {
+    next = std::move(spare_.back());
+    spare_.pop_back();
+  }
+  next.clear();
+  next.reserve(kBufferBytes);
+  pending_.push_back(std::exchange(buffer_, std::move(next)));
+  changed_.notify_all();
+}
+
+void CaptureWriter::drain() {
+  flush_buffer();
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [this] { return (pending_.empty() && !writing_) || error_; });
+  if (error_) std::rethrow_exception(error_);
+}
+
+void CaptureWriter::write_blocks() {
+  std::unique_lock lock(mutex_);
+  while (true) {
+    changed_.wait(lock, [this] { return quit_ || !pending_.empty(); });
+    if (pending_.empty()) return;  // quit_ with nothing left to write
+    Block block = std::move(pending_.front());
+    pending_.pop_front();
+    writing_ = true;
+    lock.unlock();
+    std::exception_ptr error;
+    try {
+      sha_.update(block);
+      write_all(fd_, block.data(), block.size(), path_.string());
+    } catch (...) {
+      error = std::current_exception();
+    }
+    lock.lock();
+    writing_ = false;
+    spare_.push_back(std::move(block));
+    if (error && !error_) error_ = error;
+    changed_.notify_all();
+  }
+}
+
+void CaptureWriter::stop_thread() noexcept {
+  if (!thread_.joinable()) return;
+  {
+    std::lock_guard lock(mutex_);
+    quit_ = true;
+    changed_.notify_all();
+  }
+  thread_.join();
 }
 
 void CaptureWriter::tick() {
@@ -167,7 +218,7 @@ void CaptureWriter::tick() {
 
 void CaptureWriter::sync() {
   if (closed_) return;
-  flush_buffer();
+  drain();
   if (::fdatasync(fd_) != 0) throw Error("cannot sync " + path_.string() + ": " + errno_text());
   last_sync_ = std::chrono::steady_clock::now();
   write_sidecar(false, "");
@@ -175,7 +226,8 @@ void CaptureWriter::sync() {
 
 void CaptureWriter::close(const std::string& end_reason) {
   if (closed_) return;
-  flush_buffer();
+  drain();
+  stop_thread();
   if (::fsync(fd_) != 0) throw Error("cannot sync " + path_.string() + ": " + errno_text());
   write_sidecar(true, end_reason);
   closed_ = true;

@@ -7,11 +7,20 @@
 // sidecar is rewritten atomically at every sync with "complete": false, and a last time by close()
 // with "complete": true, so a capture cut short by a crash or power loss still has a consistent
 // sidecar up to its last sync.
+//
+// The bytes are hashed and written on the writer's own thread, in blocks of 256 KiB: the caller
+// only copies them (a simulated run produces 130 MB in a few seconds, next to the simulation on
+// the other core). A write error shows at the next write, sync or close.
 #include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/sha256.hpp"
@@ -55,7 +64,13 @@ class CaptureWriter final : public ByteSink {
   static std::filesystem::path sidecar_path_for(const std::filesystem::path& capture);
 
  private:
+  using Block = std::vector<std::uint8_t>;
+  // Hands the filled buffer to the writer thread (waiting while kMaxPending blocks are queued).
   void flush_buffer();
+  // Waits until the writer thread has written and hashed every block; rethrows its error.
+  void drain();
+  void write_blocks();  // the writer thread
+  void stop_thread() noexcept;
   void write_sidecar(bool complete, const std::string& end_reason);
 
   std::filesystem::path path_;
@@ -63,9 +78,16 @@ class CaptureWriter final : public ByteSink {
   std::string link_;
   CaptureWriterOptions options_;
   int fd_ = -1;
-  std::vector<std::uint8_t> buffer_;
+  Block buffer_;  // the caller's, being filled
   std::uint64_t bytes_ = 0;
-  Sha256 sha_;
+  Sha256 sha_;  // the writer thread's while it runs; read after drain()
+  std::thread thread_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Block> pending_;  // filled blocks, oldest first
+  std::vector<Block> spare_;   // written blocks for reuse (no allocation per block)
+  bool writing_ = false, quit_ = false;
+  std::exception_ptr error_;
   LinkStats stats_;
   LinkReport link_report_;
   std::string start_utc_;

@@ -9,4 +9,4 @@ hilt_library(report SOURCES
   report.cpp
   trend_chart.cpp
 )
-target_link_libraries(hilt_report PUBLIC hilt::core hilt::db hilt::estimation)
+target_link_libraries(hilt_report PUBLIC hilt::core hilt::db hilt::estimation PRIVATE Threads::Threads)

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <future>
 #include <system_error>
 
 #include "core/error.hpp"
@@ -87,15 +88,24 @@ std::vector<ReportCapture> load_captures(const db::RunRecord& record, std::strin
       continue;
     }
     try {
-      if (options.verify_capture_hashes && !a.artifact.sha256.empty()) {
-        const std::string sha = sha256_file_hex(*file);
-        if (sha != a.artifact.sha256) {
+      // The file is hashed on a second thread while this one parses it.
+      std::future<std::string> sha;
+      if (options.verify_capture_hashes && !a.artifact.sha256.empty())
+        sha = std::async(std::launch::async, [&file] { return sha256_file_hex(*file); });
+      std::optional<estimation::CaptureAnalysis> known;
+      if (options.analysed) known = options.analysed->take(*file);
+      ReportCapture capture =
+          known ? ReportCapture{recorded, std::move(*known)} : load_report_capture(*file, recorded);
+      if (sha.valid()) {
+        const std::string hex = sha.get();
+        if (hex != a.artifact.sha256) {
+          if (known) capture = load_report_capture(*file, recorded);  // plot what the file holds
           warnings.push_back(std::string(kind) + " " + file->string() +
-                             " has changed since it was recorded (sha256 " + sha + ", recorded " +
+                             " has changed since it was recorded (sha256 " + hex + ", recorded " +
                              a.artifact.sha256 + "): plotted anyway, do not trust it");
         }
       }
-      captures.push_back(load_report_capture(*file, recorded));
+      captures.push_back(std::move(capture));
       if (captures.back().series().points.empty()) {
         warnings.push_back(std::string(kind) + " " + recorded + " holds no NAV frames");
       }
@@ -233,8 +243,11 @@ fs::path write_run_report(db::ResultsStore& store, db::RunId run, const fs::path
 }
 
 std::filesystem::path write_end_of_run_report(db::ResultsStore& store, db::RunId run,
-                                              const std::filesystem::path& out_dir) {
-  return write_run_report(store, run, out_dir);
+                                              const std::filesystem::path& out_dir,
+                                              estimation::AnalysedCaptures& analysed) {
+  ReportOptions options;
+  options.analysed = &analysed;
+  return write_run_report(store, run, out_dir, options);
 }
 
 }  // namespace hilt::harness

@@ -9,6 +9,7 @@
 
 #include "core/artifact_kind.hpp"
 #include "db/results_store.hpp"
+#include "estimation/analysis.hpp"
 #include "harness/report/report_data.hpp"
 
 namespace hilt::harness {
@@ -18,12 +19,15 @@ struct ReportOptions {
   // against the database file's directory.
   std::filesystem::path artifact_base_dir;
   // Check each capture's sha256 against the recorded one before plotting (a changed file becomes
-  // a warning). `hilt run`, which has just recorded the hashes, may skip it: it costs about 1 s
-  // per 100 MB.
+  // a warning). It reads each file once more (about 0.1 s per 100 MB, on a second thread while the
+  // capture is parsed).
   bool verify_capture_hashes = true;
   // Record the written report as a `report` artifact of the run (write_run_report only). A caller
   // that records it itself sets this to false, so the run does not list it twice.
   bool record_artifact = true;
+  // Analyses of capture files at hand (a run's own, kept by its estimate steps): taken instead of
+  // reading those files again.
+  estimation::AnalysedCaptures* analysed = nullptr;
 };
 
 // Everything the page shows for `run`. A missing, changed or unreadable capture becomes a warning
@@ -49,8 +53,9 @@ std::filesystem::path write_run_report(db::ResultsStore& store, db::RunId run,
                                        const ReportOptions& options = {});
 
 // The report every run ends with, whichever face started it (`hilt run`, `hilt serve`):
-// write_run_report with the default options (a run::ReportWriter).
+// write_run_report with the default options and the run's own analyses (a run::ReportWriter).
 std::filesystem::path write_end_of_run_report(db::ResultsStore& store, db::RunId run,
-                                              const std::filesystem::path& out_dir);
+                                              const std::filesystem::path& out_dir,
+                                              estimation::AnalysedCaptures& analysed);
 
 }  // namespace hilt::harness

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/error.hpp"
 #include "estimation/analysis.hpp"
 
 namespace hilt::harness::run {
@@ -43,9 +44,16 @@ procedures::MeasuredSet measurements_from(const estimation::AnalysisResult& resu
   return set;
 }
 
-procedures::Analyser estimation_analyser() {
-  return [](const std::filesystem::path& capture) {
-    return measurements_from(estimation::analyze_capture(capture));
+procedures::Analyser estimation_analyser(estimation::AnalysedCaptures* keep) {
+  return [keep](const std::filesystem::path& capture) {
+    if (!keep) return measurements_from(estimation::analyze_capture(capture));
+    estimation::CaptureSeries series = estimation::load_series(capture);
+    if (series.points.empty())  // analyze_capture's error
+      throw InputError(capture.string() + ": no NAV frames in the capture");
+    estimation::CaptureAnalysis analysis = estimation::analyze_series_in_full(std::move(series));
+    procedures::MeasuredSet set = measurements_from(analysis.result);
+    keep->keep(capture, std::move(analysis));
+    return set;
   };
 }
 

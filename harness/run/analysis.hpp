@@ -1,6 +1,7 @@
 #pragma once
 // The estimate steps' analyser: hilt::estimation on the closed capture file (the same analysis as
 // `hilt analyze`, so a live run and a re-analysis give the same numbers), as named measurements.
+#include "estimation/analysis.hpp"
 #include "estimation/result.hpp"
 #include "procedures/engine.hpp"
 #include "procedures/measurements.hpp"
@@ -11,6 +12,7 @@ namespace hilt::harness::run {
 // produce leave their measurements out and say why in missing_reasons.
 procedures::MeasuredSet measurements_from(const estimation::AnalysisResult& result);
 
-procedures::Analyser estimation_analyser();
+// Each analysis is also kept in `keep` (when given) for the run's report.
+procedures::Analyser estimation_analyser(estimation::AnalysedCaptures* keep = nullptr);
 
 }  // namespace hilt::harness::run

@@ -179,12 +179,13 @@ procedures::PromptAnswer refuse_unaskable_prompt(const std::string& message) {
 procedures::RunResult run_recorded(const RunRequest& request, const Station& station,
                                    const procedures::Procedure& procedure, procedures::Rig& rig,
                                    db::ResultsStore& store, const RunOutcome& outcome,
-                                   RunEvents& events, const std::atomic<int>& stop_signal) {
+                                   RunEvents& events, const std::atomic<int>& stop_signal,
+                                   estimation::AnalysedCaptures& analysed) {
   OperatorHooks hooks(events, store, outcome.run);
   procedures::EngineOptions options;
   options.site = station.site;
   options.capture_dir = outcome.run_dir;
-  options.analyser = estimation_analyser();
+  options.analyser = estimation_analyser(&analysed);
   if (events.interactive())
     options.prompt = [&](const std::string& message) { return hooks.prompt(message); };
   else if (!is_simulated(station) && !request.skip_prompts)
@@ -206,10 +207,11 @@ procedures::RunResult run_recorded(const RunRequest& request, const Station& sta
 // The writer records the report as the run's `report` artifact; a failure is logged, not fatal.
 std::optional<std::filesystem::path> write_report(const RunRequest& request,
                                                   db::ResultsStore& store,
-                                                  const RunOutcome& outcome) {
+                                                  const RunOutcome& outcome,
+                                                  estimation::AnalysedCaptures& analysed) {
   if (!request.report_writer) return std::nullopt;
   try {
-    return request.report_writer(store, outcome.run, outcome.run_dir);
+    return request.report_writer(store, outcome.run, outcome.run_dir, analysed);
   } catch (const std::exception& e) {
     std::cerr << "hilt run: the report could not be written: " << e.what() << '\n';
     return std::nullopt;
@@ -287,10 +289,12 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
 
   // 5. The procedure, 6. report and verdict.
   announce(events, request, station, procedure, serial, outcome.run);
-  outcome.result =
-      run_recorded(request, station, procedure, *rig, store, outcome, events, stop_signal);
+  // The estimate steps' analyses, kept for the report (which then reads no capture again).
+  estimation::AnalysedCaptures analysed;
+  outcome.result = run_recorded(request, station, procedure, *rig, store, outcome, events,
+                                stop_signal, analysed);
   store.finish_run(outcome.run, outcome.result.status, outcome.result.reason);
-  outcome.report = write_report(request, store, outcome);
+  outcome.report = write_report(request, store, outcome, analysed);
   out << "run " << outcome.run << ": " << procedure.name << " " << procedure.version << ", unit "
       << serial << ", station " << station.id << "\n\n";
   print_verdict_table(outcome.result, out);

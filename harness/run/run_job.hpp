@@ -13,15 +13,18 @@
 #include <string>
 
 #include "db/results_store.hpp"
+#include "estimation/analysis.hpp"
 #include "harness/run/run_events.hpp"
 #include "procedures/engine.hpp"
 #include "sim/sim_options.hpp"
 
 namespace hilt::harness::run {
 
-// Writes the HTML report of a finished run into out_dir; returns its path.
+// Writes the HTML report of a finished run into out_dir; returns its path. `analysed` holds the
+// run's own analyses of its captures (the writer may take them instead of reading the files).
 using ReportWriter = std::function<std::filesystem::path(db::ResultsStore& store, db::RunId run,
-                                                         const std::filesystem::path& out_dir)>;
+                                                         const std::filesystem::path& out_dir,
+                                                         estimation::AnalysedCaptures& analysed)>;
 
 struct RunRequest {
   std::string procedure = "acceptance";               // a file, or a built-in name
