@@ -1,5 +1,7 @@
 // hilt analyze of a 2 h capture (4 cycles at 1, 6 and 12 deg/s: 1.45 M NAV frames, ~130 MB).
-// Targets (issue 4): <= 0.5 s wall and <= 256 MB peak RSS for the whole `hilt analyze` process.
+// Targets (issue 17; issue 4 had 0.5 s and 256 MB): <= 0.2 s wall and <= 128 MB peak RSS for the
+// whole `hilt analyze` process (BM_HiltAnalyzeProcess2h; bench/cli_targets.py measures the same on
+// a run's own capture, median of 5).
 // The capture is made once by the synthetic generator of the tests, in the system temp folder.
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
@@ -97,6 +99,8 @@ void BM_HiltAnalyzeProcess2h(benchmark::State& state) {
     max_rss_kb = std::max(max_rss_kb, usage.ru_maxrss);
   }
   state.counters["peak_rss_MB"] = static_cast<double>(max_rss_kb) / 1024.0;
+  state.counters["target_MB"] = 128;
+  state.counters["target_ms"] = 200;
 }
 BENCHMARK(BM_HiltAnalyzeProcess2h)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(3);
 

@@ -1,6 +1,6 @@
-// Simulator throughput. Targets (issue 3):
-//  - BM_DefaultScheme: the ICD's default scheme (972 s of rig time) in-process at >= 2000x real
-//    time on one core (counter x_realtime; <= 0.49 s per iteration).
+// Simulator throughput. Targets (issue 3, raised by issue 17):
+//  - BM_DefaultScheme: the ICD's default scheme (972 s of rig time) in-process at >= 5000x real
+//    time on one core (counter x_realtime per CPU second, next to target_x_realtime).
 //  - BM_Capture2h: 4 cycles at each of 1, 6 and 12 deg/s (about 2 h of rig time, 1.45 M NAV
 //    frames) written to a capture file in under 4 s.
 #include <benchmark/benchmark.h>
@@ -34,6 +34,7 @@ void BM_DefaultScheme(benchmark::State& state) {
     benchmark::DoNotOptimize(sink.bytes());
   }
   state.counters["x_realtime"] = benchmark::Counter(rig_s, benchmark::Counter::kIsRate);
+  state.counters["target_x_realtime"] = 5000;
   state.counters["cycles/s"] =
       benchmark::Counter(rig_s / World::kCycleS, benchmark::Counter::kIsRate);
 }

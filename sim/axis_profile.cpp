@@ -10,12 +10,6 @@ namespace hilt::sim {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-ProfileSample evaluate(const ProfileSegment& s, double t_s) noexcept {
-  const double dt = t_s - s.t_start_s;
-  return {s.angle_deg + dt * (s.rate_dps + 0.5 * s.accel_dps2 * dt), s.rate_dps + s.accel_dps2 * dt,
-          s.accel_dps2};
-}
-
 void require_positive(double value, const char* what) {
   if (!(value > 0.0) || !std::isfinite(value)) {
     throw InputError(std::string("axis profile: ") + what + " must be positive and finite, got " +
@@ -26,26 +20,12 @@ void require_positive(double value, const char* what) {
 
 AxisProfile::AxisProfile(double angle_deg) { segments_.push_back({-kInf, angle_deg, 0.0, 0.0}); }
 
-std::size_t AxisProfile::index_at(double t_s) const noexcept {
-  const std::size_t n = segments_.size();
-  std::size_t h = hint_ < n ? hint_ : 0;
-  for (int step = 0; step < 2 && h < n; ++step, ++h) {
-    if (segments_[h].t_start_s <= t_s && (h + 1 == n || t_s < segments_[h + 1].t_start_s)) {
-      hint_ = h;
-      return h;
-    }
-  }
+std::size_t AxisProfile::search(double t_s) const noexcept {
   // Last segment with t_start_s <= t_s (the first one starts at -inf).
   auto it = std::upper_bound(segments_.begin(), segments_.end(), t_s,
                              [](double t, const ProfileSegment& s) { return t < s.t_start_s; });
   hint_ = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, (it - segments_.begin()) - 1));
   return hint_;
-}
-
-ProfileSample AxisProfile::at(double t_s) const noexcept {
-  const ProfileSegment& s = segments_[index_at(t_s)];
-  if (s.t_start_s == -kInf) return {s.angle_deg, s.rate_dps, s.accel_dps2};
-  return evaluate(s, t_s);
 }
 
 void AxisProfile::truncate_at(double t_s) {

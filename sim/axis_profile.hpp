@@ -2,6 +2,9 @@
 // One rotary axis as a piecewise-constant-acceleration profile: angle, rate and acceleration are
 // exact (analytic) at any time, past or future, so sensors can be sampled at shifted times
 // (t + dt_ge, t - dt_ga) without interpolation. Angles are unwrapped (continuous) degrees.
+#include <algorithm>
+#include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace hilt::sim {
@@ -23,7 +26,15 @@ class AxisProfile {
  public:
   explicit AxisProfile(double angle_deg = 0.0);
 
-  ProfileSample at(double t_s) const noexcept;
+  // Inline: the simulator asks about 30 times per 5 ms cycle.
+  ProfileSample at(double t_s) const noexcept {
+    const ProfileSegment& s = segments_[index_at(t_s)];
+    if (s.t_start_s == -std::numeric_limits<double>::infinity())
+      return {s.angle_deg, s.rate_dps, s.accel_dps2};
+    const double dt = t_s - s.t_start_s;
+    return {s.angle_deg + dt * (s.rate_dps + 0.5 * s.accel_dps2 * dt),
+            s.rate_dps + s.accel_dps2 * dt, s.accel_dps2};
+  }
 
   // Commands replace the plan from t_s on (the past is kept for samples at earlier times).
   // Trapezoidal move by delta_deg (signed) that ends at rest; if the axis is moving at t_s it
@@ -49,7 +60,18 @@ class AxisProfile {
   const std::vector<ProfileSegment>& segments() const noexcept { return segments_; }
 
  private:
-  std::size_t index_at(double t_s) const noexcept;
+  // The segment holding t_s: the hint's or the next one, else a binary search.
+  std::size_t index_at(double t_s) const noexcept {
+    const std::size_t n = segments_.size();
+    for (std::size_t h = hint_ < n ? hint_ : 0, end = std::min(n, h + 2); h < end; ++h) {
+      if (segments_[h].t_start_s <= t_s && (h + 1 == n || t_s < segments_[h + 1].t_start_s)) {
+        hint_ = h;
+        return h;
+      }
+    }
+    return search(t_s);
+  }
+  std::size_t search(double t_s) const noexcept;
   void truncate_at(double t_s);  // the plan after t_s is dropped; a segment starts at t_s
   double append_trapezoid(double t_s, double angle_deg, double delta_deg, double max_rate_dps,
                           double accel_dps2);

@@ -19,13 +19,14 @@ struct GimbalTerms {
   Eigen::Vector3d w_bu_u;
 };
 
-GimbalTerms gimbal_terms(const GimbalModel& g, double t_s) {
+template <class GimbalTrig>
+GimbalTerms gimbal_terms(const GimbalModel& g, double t_s, GimbalTrig& trig) {
   const ProfileSample in = g.inner().at(t_s);
   const ProfileSample out = g.outer().at(t_s);
-  const double phi_in = in.angle_deg * kDegToRad;
-  const double phi_out = out.angle_deg * kDegToRad;
-  const double ci = std::cos(phi_in), si = std::sin(phi_in);
-  const double co = std::cos(phi_out), so = std::sin(phi_out);
+  trig.inner.set(in.angle_deg * kDegToRad);
+  trig.outer.set(out.angle_deg * kDegToRad);
+  const double ci = trig.inner.cos, si = trig.inner.sin;
+  const double co = trig.outer.cos, so = trig.outer.sin;
   GimbalTerms terms;
   // C_b^u = R_z(phi_in) R_y(phi_out), passive matrices of the ICD, multiplied out.
   terms.C_b_u << ci * co, si, -ci * so,  //
@@ -61,15 +62,17 @@ const TrueMotion::TableTerms& TrueMotion::table_terms_at_rest(double t_s) const 
 }
 
 Eigen::Vector3d TrueMotion::w_iu_u(double t_s) const {
-  const GimbalTerms g = gimbal_terms(gimbals_, t_s);
+  const GimbalTerms g = gimbal_terms(gimbals_, t_s, trig_);
   return g.C_b_u * table_terms(t_s).w_ib_b + g.w_bu_u;
 }
 
 Eigen::Vector3d TrueMotion::f_u(double t_s) const {
-  return gimbal_terms(gimbals_, t_s).C_b_u * table_terms(t_s).f_b;
+  return gimbal_terms(gimbals_, t_s, trig_).C_b_u * table_terms(t_s).f_b;
 }
 
-Eigen::Matrix3d TrueMotion::C_b_u(double t_s) const { return gimbal_terms(gimbals_, t_s).C_b_u; }
+Eigen::Matrix3d TrueMotion::C_b_u(double t_s) const {
+  return gimbal_terms(gimbals_, t_s, trig_).C_b_u;
+}
 
 Eigen::Matrix3d TrueMotion::C_u_n(double t_s) const {
   return table_.C_b_n(t_s) * C_b_u(t_s).transpose();
@@ -95,11 +98,11 @@ Eigen::Vector3d TrueMotion::gyro_increment(double t0_s, double t1_s) const {
   if (table_at_rest) {
     const TableTerms& table = table_terms_at_rest(t0_s);
     if (gimbals_.at_rest_during(t0_s, t1_s)) {
-      const GimbalTerms g = gimbal_terms(gimbals_, t0_s);
+      const GimbalTerms g = gimbal_terms(gimbals_, t0_s, trig_);
       return (g.C_b_u * table.w_ib_b) * (t1_s - t0_s);
     }
     return integrate(t0_s, t1_s, [&](double t) {
-      const GimbalTerms g = gimbal_terms(gimbals_, t);
+      const GimbalTerms g = gimbal_terms(gimbals_, t, trig_);
       return Eigen::Vector3d(g.C_b_u * table.w_ib_b + g.w_bu_u);
     });
   }
@@ -111,10 +114,10 @@ Eigen::Vector3d TrueMotion::accel_increment(double t0_s, double t1_s) const {
   if (table_at_rest) {
     const TableTerms& table = table_terms_at_rest(t0_s);
     if (gimbals_.at_rest_during(t0_s, t1_s)) {
-      return (gimbal_terms(gimbals_, t0_s).C_b_u * table.f_b) * (t1_s - t0_s);
+      return (gimbal_terms(gimbals_, t0_s, trig_).C_b_u * table.f_b) * (t1_s - t0_s);
     }
     return integrate(t0_s, t1_s, [&](double t) {
-      return Eigen::Vector3d(gimbal_terms(gimbals_, t).C_b_u * table.f_b);
+      return Eigen::Vector3d(gimbal_terms(gimbals_, t, trig_).C_b_u * table.f_b);
     });
   }
   return integrate(t0_s, t1_s, [&](double t) { return f_u(t); });

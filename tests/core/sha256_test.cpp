@@ -25,6 +25,16 @@ TEST(Sha256, IncrementalEqualsOneShot) {
   EXPECT_EQ(pieces.hex_digest(), sha256_hex(text));
 }
 
+TEST(Sha256, ACopyIsTheHashSoFarAndTheOriginalRunsOn) {
+  Sha256 running;
+  running.update(std::string_view("abc"));
+  Sha256 so_far = running;
+  running.update(std::string_view("dbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"));
+  EXPECT_EQ(so_far.hex_digest(), sha256_hex("abc"));
+  EXPECT_EQ(running.hex_digest(),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+}
+
 TEST(Sha256, MissingFileNamesThePath) {
   try {
     sha256_file_hex("/nonexistent/capture.rins");

@@ -105,6 +105,24 @@ TEST(SharedSamples, FaultySampleWithWrapDropsAndCrcErrorsIsWithinTheSingleRateBa
   EXPECT_EQ(r.segments.outer_moves, 1);
 }
 
+TEST(AnalysedCaptures, TakesWhatWasKeptForTheSameFileOnce) {
+  const hilt::testing::TempDir dir("hilt-analysed");
+  const auto file = dir.path() / "capture.rins";
+  testing::SyntheticOptions o;
+  o.rates_dps = {6.0};
+  o.cycles = 1;
+  testing::write_capture(testing::SyntheticCapture(o), file);
+  AnalysedCaptures analysed;
+  analysed.keep(file, analyze_series_in_full(load_series(file)));
+  EXPECT_FALSE(analysed.take(dir.path() / "other.rins").has_value());
+  // The same file by another spelling of its path.
+  const std::optional<CaptureAnalysis> taken = analysed.take(dir.path() / "." / "capture.rins");
+  ASSERT_TRUE(taken.has_value());
+  EXPECT_EQ(taken->series.points.size(), taken->series.frames.nav);
+  EXPECT_GT(taken->segmentation.passes.size(), 0u);
+  EXPECT_FALSE(analysed.take(file).has_value());  // handed over
+}
+
 TEST(Analysis, NoFramesIsAnInputErrorNamingTheFile) {
   const auto path = std::filesystem::temp_directory_path() / "hilt_estimation_empty.rins";
   std::ofstream(path) << "garbage without any frame";

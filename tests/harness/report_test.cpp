@@ -272,6 +272,36 @@ TEST(WriteRunReport, MissingAndChangedCapturesAreWarningsNotErrors) {
   EXPECT_THAT(unchecked.warnings, Not(::testing::Contains(HasSubstr("has changed"))));
 }
 
+// A run hands its own analyses to its report, which then reads no capture again: a kept analysis
+// is used for its file, unless the file's sha256 is no longer the recorded one (then the file is
+// read: the report plots what it holds). The files here no longer hold frames after their analysis.
+TEST(WriteRunReport, TakesTheRunsOwnAnalysisOfAnUnchangedCapture) {
+  const fs::path dir = test_dir();
+  Fixture f = make_run(dir, false);
+  estimation::AnalysedCaptures analysed;
+  auto analyse_then_empty = [&](const fs::path& file) {
+    write_synthetic_capture(file, {});
+    f.store.add_artifact(f.run, capture_artifact("capture", file));
+    analysed.keep(file, estimation::analyze_series_in_full(estimation::load_series(file)));
+    std::ofstream(file, std::ios::trunc) << "not a capture";
+  };
+  analyse_then_empty(dir / "kept.rins");
+
+  ReportOptions trusting;  // the recorded hash is the former file's: not checked here
+  trusting.verify_capture_hashes = false;
+  trusting.analysed = &analysed;
+  const ReportData kept = build_run_report(f.store, f.run, trusting);
+  EXPECT_THAT(kept.warnings, Not(::testing::Contains(HasSubstr("holds no NAV frames"))));
+  EXPECT_FALSE(analysed.take(dir / "kept.rins").has_value());  // taken by the report
+
+  analyse_then_empty(dir / "changed.rins");
+  ReportOptions checking;
+  checking.analysed = &analysed;
+  const ReportData changed = build_run_report(f.store, f.run, checking);
+  EXPECT_THAT(changed.warnings, ::testing::Contains(HasSubstr("changed.rins has changed")));
+  EXPECT_THAT(changed.warnings, ::testing::Contains(HasSubstr("changed.rins holds no NAV frames")));
+}
+
 TEST(WriteRunReport, RelativeCapturePathsResolveBesideTheDatabase) {
   const fs::path dir = test_dir();
   Fixture f = make_run(dir, false);

@@ -104,6 +104,21 @@ TEST(CaptureReader, FaultsSampleGivesExactlyTheIntactNavFramesOfItsTruth) {
       kTimeTolS);
 }
 
+// The file is parsed on a second thread, several 1 MiB chunks ahead: a handler that throws stops
+// it (no hang, no frame delivered after the throw) and its exception reaches the caller.
+TEST(CaptureReader, AHandlerThatThrowsStopsTheReadWithItsError) {
+  const auto file = reference_sample("grade-6-12.rins");
+  ASSERT_GT(std::filesystem::file_size(file), 3u << 20);  // several chunks and blocks
+  struct Throws : NavSampleHandler {
+    std::uint64_t seen = 0;
+    void on_nav(const NavSample&) override {
+      if (++seen == 20000) throw Error("enough");
+    }
+  } handler;
+  EXPECT_THROW(read_capture(file, handler), Error);
+  EXPECT_EQ(handler.seen, 20000u);
+}
+
 TEST(CaptureReader, FaultsSampleOtherFramesAreTheIntactImuAckAndUnknownFrames) {
   const auto file = reference_sample("faults-12dps.rins");
   const nlohmann::json truth = reference_truth("faults-12dps");
