@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include "core/error.hpp"
 #include "core/stop_signals.hpp"
@@ -89,6 +90,12 @@ int run(const CaptureOptions& options) {
   std::string end_reason;
   std::optional<std::string> lost;
   constexpr std::chrono::milliseconds kPoll{100};  // bounds the reaction time to Ctrl-C
+  // A serial or TCP link is read at most every 20 ms: the unit sends its frames every 5 ms, and
+  // reading them as they came woke the process 200 times a second (1 % of a core); the kernel
+  // holds what arrives meanwhile (1.8 KB at 921600 baud). A Modbus link keeps its own polling.
+  const bool byte_stream = !std::holds_alternative<rins::ModbusSettings>(spec);
+  constexpr std::chrono::milliseconds kReadEvery{20};
+  auto last_read = Clock::now() - kReadEvery;
   while (true) {
     if (signals.signal() != 0) {
       end_reason = interrupted_by(signals.signal());
@@ -99,9 +106,13 @@ int run(const CaptureOptions& options) {
       end_reason = "duration reached";
       break;
     }
+    if (byte_stream && now < last_read + kReadEvery) {
+      std::this_thread::sleep_until(std::min(last_read + kReadEvery, end));
+      continue;
+    }
     const auto left = std::chrono::ceil<std::chrono::milliseconds>(end - now);
     try {
-      receiver.poll(std::min(kPoll, left));
+      if (receiver.poll(std::min(kPoll, left)) > 0) last_read = Clock::now();
     } catch (const rins::LinkError& e) {
       lost = e.what();
       end_reason = std::string("link lost: ") + e.what();
@@ -111,6 +122,15 @@ int run(const CaptureOptions& options) {
     writer.set_link_report(link->report());
     writer.tick();
     progress.update(receiver.stats(), writer.bytes());
+  }
+  // What arrived before the end is kept: the bytes the kernel holds (up to 20 ms of frames) are
+  // read out first.
+  if (byte_stream && !lost) {
+    try {
+      while (receiver.poll(std::chrono::milliseconds{1}) > 0) {
+      }
+    } catch (const rins::LinkError&) {  // the link ended too: what was read is kept
+    }
   }
   receiver.finish();
   writer.set_stats(receiver.stats());
