@@ -289,20 +289,19 @@ std::string SegmentationOptions::validate() const {
 
 EncoderTracks unwrap_encoders(const std::vector<NavPoint>& points) {
   EncoderTracks tracks;
+  // Appended, not resized and overwritten: 23 MB for a 2 h capture, written once.
   reserve_on_huge_pages(tracks.inner_deg, points.size());
   reserve_on_huge_pages(tracks.outer_deg, points.size());
-  tracks.inner_deg.resize(points.size());
-  tracks.outer_deg.resize(points.size());
   if (points.empty()) return tracks;
   std::int64_t inner = points[0].inner_counts % rins::kEncoderCountsPerRev;
   std::int64_t outer = points[0].outer_counts % rins::kEncoderCountsPerRev;
-  tracks.inner_deg[0] = static_cast<double>(inner) * kDegPerCount;
-  tracks.outer_deg[0] = static_cast<double>(outer) * kDegPerCount;
+  tracks.inner_deg.push_back(static_cast<double>(inner) * kDegPerCount);
+  tracks.outer_deg.push_back(static_cast<double>(outer) * kDegPerCount);
   for (std::size_t i = 1; i < points.size(); ++i) {
     inner += count_delta(points[i - 1].inner_counts, points[i].inner_counts);
     outer += count_delta(points[i - 1].outer_counts, points[i].outer_counts);
-    tracks.inner_deg[i] = static_cast<double>(inner) * kDegPerCount;
-    tracks.outer_deg[i] = static_cast<double>(outer) * kDegPerCount;
+    tracks.inner_deg.push_back(static_cast<double>(inner) * kDegPerCount);
+    tracks.outer_deg.push_back(static_cast<double>(outer) * kDegPerCount);
   }
   return tracks;
 }

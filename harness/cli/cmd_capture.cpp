@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
-#include <thread>
 
 #include "core/error.hpp"
 #include "core/stop_signals.hpp"
@@ -90,12 +89,9 @@ int run(const CaptureOptions& options) {
   std::string end_reason;
   std::optional<std::string> lost;
   constexpr std::chrono::milliseconds kPoll{100};  // bounds the reaction time to Ctrl-C
-  // A serial or TCP link is read at most every 20 ms: the unit sends its frames every 5 ms, and
-  // reading them as they came woke the process 200 times a second (1 % of a core); the kernel
-  // holds what arrives meanwhile (1.8 KB at 921600 baud). A Modbus link keeps its own polling.
+  // A Modbus link keeps its own polling; a serial or TCP link's kernel buffer is read out at the
+  // end.
   const bool byte_stream = !std::holds_alternative<rins::ModbusSettings>(spec);
-  constexpr std::chrono::milliseconds kReadEvery{20};
-  auto last_read = Clock::now() - kReadEvery;
   while (true) {
     if (signals.signal() != 0) {
       end_reason = interrupted_by(signals.signal());
@@ -106,13 +102,9 @@ int run(const CaptureOptions& options) {
       end_reason = "duration reached";
       break;
     }
-    if (byte_stream && now < last_read + kReadEvery) {
-      std::this_thread::sleep_until(std::min(last_read + kReadEvery, end));
-      continue;
-    }
     const auto left = std::chrono::ceil<std::chrono::milliseconds>(end - now);
     try {
-      if (receiver.poll(std::min(kPoll, left)) > 0) last_read = Clock::now();
+      receiver.poll(std::min(kPoll, left));
     } catch (const rins::LinkError& e) {
       lost = e.what();
       end_reason = std::string("link lost: ") + e.what();
@@ -123,11 +115,12 @@ int run(const CaptureOptions& options) {
     writer.tick();
     progress.update(receiver.stats(), writer.bytes());
   }
-  // What arrived before the end is kept: the bytes the kernel holds (up to 20 ms of frames) are
-  // read out first.
+  // What arrived before the end is kept: the bytes the kernel still holds are read out first (for
+  // at most 100 ms: a unit that goes on sending must not hold up the end).
   if (byte_stream && !lost) {
     try {
-      while (receiver.poll(std::chrono::milliseconds{1}) > 0) {
+      const auto stop = Clock::now() + std::chrono::milliseconds{100};
+      while (Clock::now() < stop && receiver.poll(std::chrono::milliseconds{1}) > 0) {
       }
     } catch (const rins::LinkError&) {  // the link ended too: what was read is kept
     }
