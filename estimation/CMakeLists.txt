@@ -3,6 +3,7 @@
 hilt_library(estimation SOURCES
   series.cpp
   huge_pages.cpp
+  stream_breaks.cpp
   gravity.cpp
   least_squares.cpp
   segmentation.cpp
