@@ -63,10 +63,15 @@ AnalysisResult analyze_samples(std::span<const rins::NavSample> samples,
 }
 
 AnalysisResult analyze_capture(const std::filesystem::path& path, const AnalysisOptions& options) {
-  const CaptureSeries series = load_series(path);
+  return analyze_capture_in_full(path, options).result;
+}
+
+CaptureAnalysis analyze_capture_in_full(const std::filesystem::path& path,
+                                        const AnalysisOptions& options) {
+  CaptureSeries series = load_series(path);
   refuse_stream_breaks(series.breaks, path.string());
   if (series.points.empty()) throw InputError(path.string() + ": no NAV frames in the capture");
-  return analyze_series(series, options);
+  return analyze_series_in_full(std::move(series), options);
 }
 
 CaptureAnalysis analyze_series_in_full(CaptureSeries series, const AnalysisOptions& options) {

@@ -41,6 +41,9 @@ struct CaptureAnalysis {
 
 // As analyze_series (same result, same errors), keeping the series and its segmentation.
 CaptureAnalysis analyze_series_in_full(CaptureSeries series, const AnalysisOptions& options = {});
+// As analyze_capture (same result, same errors), keeping the series and its segmentation.
+CaptureAnalysis analyze_capture_in_full(const std::filesystem::path& path,
+                                        const AnalysisOptions& options = {});
 
 // Analyses of capture files made earlier in this process, by path, for a later reader of the same
 // file: a run's report takes its estimate steps' analyses instead of reading the files again (a

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "core/error.hpp"
 #include "estimation/analysis.hpp"
 
 namespace hilt::harness::run {
@@ -47,10 +46,7 @@ procedures::MeasuredSet measurements_from(const estimation::AnalysisResult& resu
 procedures::Analyser estimation_analyser(estimation::AnalysedCaptures* keep) {
   return [keep](const std::filesystem::path& capture) {
     if (!keep) return measurements_from(estimation::analyze_capture(capture));
-    estimation::CaptureSeries series = estimation::load_series(capture);
-    if (series.points.empty())  // analyze_capture's error
-      throw InputError(capture.string() + ": no NAV frames in the capture");
-    estimation::CaptureAnalysis analysis = estimation::analyze_series_in_full(std::move(series));
+    estimation::CaptureAnalysis analysis = estimation::analyze_capture_in_full(capture);
     procedures::MeasuredSet set = measurements_from(analysis.result);
     keep->keep(capture, std::move(analysis));
     return set;
