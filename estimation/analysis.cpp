@@ -1,5 +1,6 @@
 #include "estimation/analysis.hpp"
 
+#include <future>
 #include <utility>
 
 #include "core/error.hpp"
@@ -31,10 +32,14 @@ AnalysisResult estimate(const CaptureSeries& series, const Segmentation& seg,
     if (t.kind == TransitionKind::kStart) ++sum.starts;
     if (t.kind == TransitionKind::kStop) ++sum.stops;
   }
+  // The two estimators only read the series and its segmentation: the gyro-accelerometer one runs
+  // on a second thread while the gyro-encoder one runs here (same results, both cores busy).
+  auto gyro_accel = std::async(std::launch::async, [&] {
+    return estimate_gyro_accel(series, seg, options.gyro_accel, result.gyro_accel_reason);
+  });
   result.gyro_encoder =
       estimate_gyro_encoder(series, seg, options.gyro_encoder, result.gyro_encoder_reason);
-  result.gyro_accel =
-      estimate_gyro_accel(series, seg, options.gyro_accel, result.gyro_accel_reason);
+  result.gyro_accel = gyro_accel.get();
   return result;
 }
 
@@ -58,10 +63,15 @@ AnalysisResult analyze_samples(std::span<const rins::NavSample> samples,
 }
 
 AnalysisResult analyze_capture(const std::filesystem::path& path, const AnalysisOptions& options) {
-  const CaptureSeries series = load_series(path);
+  return analyze_capture_in_full(path, options).result;
+}
+
+CaptureAnalysis analyze_capture_in_full(const std::filesystem::path& path,
+                                        const AnalysisOptions& options) {
+  CaptureSeries series = load_series(path);
   refuse_stream_breaks(series.breaks, path.string());
   if (series.points.empty()) throw InputError(path.string() + ": no NAV frames in the capture");
-  return analyze_series(series, options);
+  return analyze_series_in_full(std::move(series), options);
 }
 
 CaptureAnalysis analyze_series_in_full(CaptureSeries series, const AnalysisOptions& options) {
@@ -70,6 +80,18 @@ CaptureAnalysis analyze_series_in_full(CaptureSeries series, const AnalysisOptio
   analysis.series = std::move(series);
   analysis.segmentation = segment(analysis.series, options.segmentation);
   analysis.result = estimate(analysis.series, analysis.segmentation, options);
+  return analysis;
+}
+
+void AnalysedCaptures::keep(const std::filesystem::path& path, CaptureAnalysis analysis) {
+  by_path_.insert_or_assign(std::filesystem::weakly_canonical(path), std::move(analysis));
+}
+
+std::optional<CaptureAnalysis> AnalysedCaptures::take(const std::filesystem::path& path) {
+  const auto it = by_path_.find(std::filesystem::weakly_canonical(path));
+  if (it == by_path_.end()) return std::nullopt;
+  std::optional<CaptureAnalysis> analysis(std::move(it->second));
+  by_path_.erase(it);
   return analysis;
 }
 

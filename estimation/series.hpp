@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "estimation/huge_pages.hpp"
 #include "estimation/stream_breaks.hpp"
 #include "rins_io/counter_continuity.hpp"
 #include "rins_io/nav_sample.hpp"
@@ -40,7 +41,7 @@ struct CaptureSeries {
 // frames; a unit restart (rins::CounterContinuity) ends the series and is recorded in `breaks`.
 class SeriesBuilder {
  public:
-  void reserve(std::size_t n) { series_.points.reserve(n); }
+  void reserve(std::size_t n) { reserve_on_huge_pages(series_.points, n); }
   void add(const rins::NavSample& sample);
   CaptureSeries finish(const FrameStats& stats) &&;
 

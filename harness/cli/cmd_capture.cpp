@@ -89,6 +89,9 @@ int run(const CaptureOptions& options) {
   std::string end_reason;
   std::optional<std::string> lost;
   constexpr std::chrono::milliseconds kPoll{100};  // bounds the reaction time to Ctrl-C
+  // A Modbus link keeps its own polling; a serial or TCP link's kernel buffer is read out at the
+  // end.
+  const bool byte_stream = !std::holds_alternative<rins::ModbusSettings>(spec);
   while (true) {
     if (signals.signal() != 0) {
       end_reason = interrupted_by(signals.signal());
@@ -111,6 +114,16 @@ int run(const CaptureOptions& options) {
     writer.set_link_report(link->report());
     writer.tick();
     progress.update(receiver.stats(), writer.bytes());
+  }
+  // What arrived before the end is kept: the bytes the kernel still holds are read out first (for
+  // at most 100 ms: a unit that goes on sending must not hold up the end).
+  if (byte_stream && !lost) {
+    try {
+      const auto stop = Clock::now() + std::chrono::milliseconds{100};
+      while (Clock::now() < stop && receiver.poll(std::chrono::milliseconds{1}) > 0) {
+      }
+    } catch (const rins::LinkError&) {  // the link ended too: what was read is kept
+    }
   }
   receiver.finish();
   writer.set_stats(receiver.stats());

@@ -43,9 +43,13 @@ procedures::MeasuredSet measurements_from(const estimation::AnalysisResult& resu
   return set;
 }
 
-procedures::Analyser estimation_analyser() {
-  return [](const std::filesystem::path& capture) {
-    return measurements_from(estimation::analyze_capture(capture));
+procedures::Analyser estimation_analyser(estimation::AnalysedCaptures* keep) {
+  return [keep](const std::filesystem::path& capture) {
+    if (!keep) return measurements_from(estimation::analyze_capture(capture));
+    estimation::CaptureAnalysis analysis = estimation::analyze_capture_in_full(capture);
+    procedures::MeasuredSet set = measurements_from(analysis.result);
+    keep->keep(capture, std::move(analysis));
+    return set;
   };
 }
 
