@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""A RINS-MB-1 unit written from the ICD alone (../shared/icd/rins-modbus.md) on pymodbus' Modbus
+"""A RINS-MB-1 unit written from the customer's ICD alone (rins-modbus.md) on pymodbus' Modbus
 TCP server: hilt did not write it, so it checks hilt's reading of the ICD.
 
 It makes RECORDS NAV records of its own at 200 Hz (the RINS-SER-1 NAV payload: counter, status,
