@@ -13,6 +13,7 @@ hilt_library(sim SOURCES
   world.cpp
   capture_program.cpp
   sim_options.cpp
+  raw_pty.cpp
   unit_stream_server.cpp
   unit_stream_drills.cpp
   unit_modbus_server.cpp

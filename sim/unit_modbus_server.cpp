@@ -29,6 +29,7 @@
 #include "rins_io/rins_mb1.hpp"
 #include "rins_io/stream_parser.hpp"
 #include "sim/random.hpp"
+#include "sim/raw_pty.hpp"
 
 namespace hilt::sim {
 namespace mb1 = rins::mb1;
@@ -383,18 +384,10 @@ struct UnitModbusServer::Impl final : rins::FrameHandler {
   }
 
   void start_pty() {
-    int master = -1, slave = -1;
-    char name[256] = {};
-    if (::openpty(&master, &slave, name, nullptr, nullptr) < 0)
-      throw Error(std::string("unit Modbus server: openpty: ") + std::strerror(errno));
-    pty_slave = slave;  // kept open: the master never sees a hang-up between hosts
-    termios tio{};
-    if (::tcgetattr(slave, &tio) == 0) {
-      ::cfmakeraw(&tio);
-      ::cfsetispeed(&tio, B460800);
-      ::cfsetospeed(&tio, B460800);
-      ::tcsetattr(slave, TCSANOW, &tio);
-    }
+    const RawPty pty = open_raw_pty("unit Modbus server");
+    const int master = pty.master;
+    const char* name = pty.name.c_str();
+    pty_slave = pty.slave;
     ctx.reset(modbus_new_rtu(name, 460800, 'E', 8, 1));
     if (!ctx)
       throw Error(std::string("unit Modbus server: RTU context: ") + modbus_strerror(errno));
@@ -403,12 +396,7 @@ struct UnitModbusServer::Impl final : rins::FrameHandler {
     spec =
         std::string("modbus-rtu:") + name + "?baud=460800&unit=" + std::to_string(options.unit_id);
     if (!options.pty_symlink.empty()) {
-      std::error_code ec;
-      std::filesystem::remove(options.pty_symlink, ec);
-      std::filesystem::create_symlink(name, options.pty_symlink, ec);
-      if (ec)
-        throw Error("cannot create the link " + options.pty_symlink + " to " + name + ": " +
-                    ec.message());
+      point_symlink(options.pty_symlink, pty.name);
       symlink = options.pty_symlink;
     }
     thread = std::thread([this, master] { serve_rtu(master); });

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "sim/raw_pty.hpp"
 
 namespace hilt::sim {
 namespace {
@@ -78,29 +79,13 @@ struct UnitStreamServer::Impl {
   std::size_t pending() const noexcept { return queued.size() - sent; }
 
   void open_pty(const std::string& link_path) {
-    int master = -1, slave = -1;
-    char name[256] = {};
-    if (::openpty(&master, &slave, name, nullptr, nullptr) < 0) sys_error("openpty");
-    data = Fd(master);
-    pty_slave = Fd(slave);  // kept open: the master never sees a hang-up between hosts
-    termios tio{};
-    if (::tcgetattr(slave, &tio) == 0) {
-      ::cfmakeraw(&tio);
-      ::cfsetispeed(&tio, B460800);
-      ::cfsetospeed(&tio, B460800);
-      ::tcsetattr(slave, TCSANOW, &tio);
-    }
-    set_nonblocking(master);
-    description = name;
+    const RawPty pty = open_raw_pty("the unit's pty");
+    data = Fd(pty.master);
+    pty_slave = Fd(pty.slave);
+    set_nonblocking(pty.master);
+    description = pty.name;
     if (link_path.empty()) return;
-    // A new link beside, renamed over the old: the path never dangles for a host re-opening it.
-    std::error_code ec;
-    const std::string tmp = link_path + ".new";
-    std::filesystem::remove(tmp, ec);
-    std::filesystem::create_symlink(name, tmp, ec);
-    if (!ec) std::filesystem::rename(tmp, link_path, ec);
-    if (ec)
-      throw Error("cannot create the link " + link_path + " to " + name + ": " + ec.message());
+    point_symlink(link_path, pty.name);
     symlink = link_path;
   }
 
