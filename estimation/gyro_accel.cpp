@@ -22,7 +22,11 @@ struct Side {
 class FlipFitter {
  public:
   FlipFitter(const CaptureSeries& series, const Segmentation& seg, const GyroAccelOptions& opt)
-      : pts_(series.points), seg_(seg), opt_(opt) {}
+      : pts_(series.points),
+        enc_(series.encoders),
+        pitch_(series.pitch_deg),
+        seg_(seg),
+        opt_(opt) {}
 
   // Returns false (with a note) when the flip cannot be used.
   bool fit(std::size_t move_index, double gravity, FlipEvent& out, std::string& note) {
@@ -112,7 +116,7 @@ class FlipFitter {
     for (std::size_t k = before.first; k <= before.last; ++k) {
       sin_sum += std::sin(pts_[k].heading_deg * kDegToRad);
       cos_sum += std::cos(pts_[k].heading_deg * kDegToRad);
-      pitch_sum += pts_[k].pitch_deg;
+      pitch_sum += pitch_[k];
     }
     const double heading = std::atan2(sin_sum, cos_sum);
     const double pitch =
@@ -133,8 +137,8 @@ class FlipFitter {
       x(j - 1) = std::pow(tau_m, j) - std::pow(tau_s, j);
       x(kSideCols + j - 1) = std::pow(tau_e, j) - std::pow(tau_m, j);
     }
-    const double a_s = seg_.tracks.inner_deg[s] * kDegToRad;
-    const double a_e = seg_.tracks.inner_deg[e] * kDegToRad;
+    const double a_s = enc_.inner_deg[s] * kDegToRad;
+    const double a_e = enc_.inner_deg[e] * kDegToRad;
     const double dt_b = pts_[mid].time_s - pts_[s].time_s;
     const double dt_a = pts_[e].time_s - pts_[mid].time_s;
     if (before.modulation) {
@@ -179,8 +183,8 @@ class FlipFitter {
   }
   double tau(std::size_t k) const { return (pts_[k].time_s - t_ref_) / scale_s_; }
   double inner_span_deg(const Side& side) const {
-    const auto first = seg_.tracks.inner_deg.begin() + static_cast<std::ptrdiff_t>(side.first);
-    const auto last = seg_.tracks.inner_deg.begin() + static_cast<std::ptrdiff_t>(side.last) + 1;
+    const auto first = enc_.inner_deg.begin() + static_cast<std::ptrdiff_t>(side.first);
+    const auto last = enc_.inner_deg.begin() + static_cast<std::ptrdiff_t>(side.last) + 1;
     const auto [lo, hi] = std::minmax_element(first, last);
     return *hi - *lo;
   }
@@ -198,8 +202,7 @@ class FlipFitter {
       z(0) = t1 - t0;
       z(1) = t1 * t1 - t0 * t0;
       if (side.modulation) {
-        const double a =
-            0.5 * (seg_.tracks.inner_deg[k] + seg_.tracks.inner_deg[k - 1]) * kDegToRad;
+        const double a = 0.5 * (enc_.inner_deg[k] + enc_.inner_deg[k - 1]) * kDegToRad;
         z(2) = std::cos(a) * dt;
         z(3) = std::sin(a) * dt;
       } else {
@@ -221,7 +224,7 @@ class FlipFitter {
     const double t = tau(k);
     double slope = (beta(offset) + 2 * beta(offset + 1) * t) / scale_s_;
     if (side.modulation) {
-      const double a = seg_.tracks.inner_deg[k] * kDegToRad;
+      const double a = enc_.inner_deg[k] * kDegToRad;
       slope += beta(offset + 2) * std::cos(a) + beta(offset + 3) * std::sin(a);
     }
     return slope;
@@ -231,7 +234,7 @@ class FlipFitter {
   // the bias b' in the outer-rotating frame, the velocity error rate along x_b is
   // b'_x cos(theta) + b'_z sin(theta) (theta the outer angle).
   void bias_coefficients(std::size_t s, std::size_t mid, std::size_t e, FlipEvent& out) const {
-    const std::vector<double>& outer = seg_.tracks.outer_deg;
+    const std::vector<double>& outer = enc_.outer_deg;
     double int_cos = 0, int_sin = 0;
     for (std::size_t k = s + 1; k <= e; ++k) {
       const double dt = pts_[k].time_s - pts_[k - 1].time_s;
@@ -266,6 +269,8 @@ class FlipFitter {
   }
 
   const std::vector<NavPoint>& pts_;
+  const EncoderTracks& enc_;
+  const std::vector<float>& pitch_;
   const Segmentation& seg_;
   const GyroAccelOptions& opt_;
   double ue_ = 1, un_ = 0, t_ref_ = 0, scale_s_ = 60;

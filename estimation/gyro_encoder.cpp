@@ -67,6 +67,7 @@ class RunFitter {
             const GyroEncoderOptions& opt, std::size_t w0, std::size_t w1,
             std::vector<std::size_t> events, double template_delay_s)
       : pts_(series.points),
+        enc_(series.encoders),
         seg_(seg),
         run_(run),
         opt_(opt),
@@ -101,17 +102,16 @@ class RunFitter {
 
  private:
   double heading(std::size_t k) const { return rel_heading_[k - w0_]; }
-  double inner_rad(std::size_t k) const { return seg_.tracks.inner_deg[k] * kDegToRad; }
+  double inner_rad(std::size_t k) const { return enc_.inner_deg[k] * kDegToRad; }
   double rate_dps(std::size_t k) const {
     const std::size_t a = k > w0_ ? k - 1 : k, b = k < w1_ ? k + 1 : k;
     if (a == b) return 0;
-    return (seg_.tracks.inner_deg[b] - seg_.tracks.inner_deg[a]) /
-           (pts_[b].time_s - pts_[a].time_s);
+    return (enc_.inner_deg[b] - enc_.inner_deg[a]) / (pts_[b].time_s - pts_[a].time_s);
   }
   bool moves(std::size_t i) const {  // interval (i-1, i)
     const double frames =
         std::max(1.0, std::round((pts_[i].time_s - pts_[i - 1].time_s) * rins::kNavRateHz));
-    return std::abs(seg_.tracks.inner_deg[i] - seg_.tracks.inner_deg[i - 1]) >
+    return std::abs(enc_.inner_deg[i] - enc_.inner_deg[i - 1]) >
            kRestCountsPerFrame * kLsbDeg * frames;
   }
 
@@ -291,7 +291,7 @@ class RunFitter {
   // from sample sw), those three solved in closed form for the corners of `m`.
   void ramp_residuals(const EventColumn& m, std::size_t sw, const RampWindow& win,
                       Eigen::VectorXd& r) const {
-    const std::vector<double>& phi = seg_.tracks.inner_deg;
+    const std::vector<double>& phi = enc_.inner_deg;
     const std::size_t fa = win.first, fb = win.last;
     const std::size_t n = win.size();
     r.resize(static_cast<Eigen::Index>(n));
@@ -659,6 +659,7 @@ class RunFitter {
   }
 
   const std::vector<NavPoint>& pts_;
+  const EncoderTracks& enc_;
   const Segmentation& seg_;
   const InnerRun& run_;
   const GyroEncoderOptions& opt_;

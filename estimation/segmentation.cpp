@@ -2,27 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 
 #include "core/angles.hpp"
-#include "estimation/huge_pages.hpp"
 #include "rins_io/messages.hpp"
 
 namespace hilt::estimation {
 namespace {
 
 constexpr double kDegPerCount = 360.0 / rins::kEncoderCountsPerRev;
-constexpr std::int64_t kHalfRev = rins::kEncoderCountsPerRev / 2;
-
-// Signed encoder change between two readings, counts, taking the shorter way round.
-std::int64_t count_delta(std::uint32_t from, std::uint32_t to) noexcept {
-  std::int64_t d = static_cast<std::int64_t>(to % rins::kEncoderCountsPerRev) -
-                   static_cast<std::int64_t>(from % rins::kEncoderCountsPerRev);
-  if (d >= kHalfRev) d -= rins::kEncoderCountsPerRev;
-  if (d < -kHalfRev) d += rins::kEncoderCountsPerRev;
-  return d;
-}
-
 double frames_between(const NavPoint& a, const NavPoint& b) noexcept {
   return std::max(1.0, std::round((b.time_s - a.time_s) * rins::kNavRateHz));
 }
@@ -238,14 +225,15 @@ InnerTransition transition(const Segmentation& seg, const InnerRun& run, std::si
 }
 
 // Inner motion r: its run, passes and transitions, appended to seg.
-void add_inner_run(const std::vector<NavPoint>& pts, const std::vector<Motion>& inner_motion,
-                   std::size_t r, const SegmentationOptions& opt, Segmentation& seg) {
-  const std::vector<double>& inner = seg.tracks.inner_deg;
+void add_inner_run(const std::vector<NavPoint>& pts, const EncoderTracks& tracks,
+                   const std::vector<Motion>& inner_motion, std::size_t r,
+                   const SegmentationOptions& opt, Segmentation& seg) {
+  const std::vector<double>& inner = tracks.inner_deg;
   const Motion& m = inner_motion[r];
   InnerRun run;
   run.first = m.first;
   run.last = m.last;
-  run.outer_deg = wrap_360(seg.tracks.outer_deg[m.first]);
+  run.outer_deg = wrap_360(tracks.outer_deg[m.first]);
   bool outer_moved = false;
   for (const OuterMove& om : seg.outer_moves) {
     if (overlap(om.first, om.last, m.first, m.last)) outer_moved = true;
@@ -287,37 +275,18 @@ std::string SegmentationOptions::validate() const {
   return {};
 }
 
-EncoderTracks unwrap_encoders(const std::vector<NavPoint>& points) {
-  EncoderTracks tracks;
-  // Appended, not resized and overwritten: 23 MB for a 2 h capture, written once.
-  reserve_on_huge_pages(tracks.inner_deg, points.size());
-  reserve_on_huge_pages(tracks.outer_deg, points.size());
-  if (points.empty()) return tracks;
-  std::int64_t inner = points[0].inner_counts % rins::kEncoderCountsPerRev;
-  std::int64_t outer = points[0].outer_counts % rins::kEncoderCountsPerRev;
-  tracks.inner_deg.push_back(static_cast<double>(inner) * kDegPerCount);
-  tracks.outer_deg.push_back(static_cast<double>(outer) * kDegPerCount);
-  for (std::size_t i = 1; i < points.size(); ++i) {
-    inner += count_delta(points[i - 1].inner_counts, points[i].inner_counts);
-    outer += count_delta(points[i - 1].outer_counts, points[i].outer_counts);
-    tracks.inner_deg.push_back(static_cast<double>(inner) * kDegPerCount);
-    tracks.outer_deg.push_back(static_cast<double>(outer) * kDegPerCount);
-  }
-  return tracks;
-}
-
 Segmentation segment(const CaptureSeries& series, const SegmentationOptions& opt) {
   Segmentation seg;
   const std::vector<NavPoint>& pts = series.points;
-  seg.tracks = unwrap_encoders(pts);
+  const EncoderTracks& tracks = series.encoders;
   if (pts.size() < 3) return seg;
-  const std::vector<Motion> inner_motion = find_motion(pts, seg.tracks.inner_deg, opt);
-  const std::vector<Motion> outer_motion = find_motion(pts, seg.tracks.outer_deg, opt);
+  const std::vector<Motion> inner_motion = find_motion(pts, tracks.inner_deg, opt);
+  const std::vector<Motion> outer_motion = find_motion(pts, tracks.outer_deg, opt);
   for (const Motion& m : outer_motion) {
-    seg.outer_moves.push_back(outer_move(pts, seg.tracks, m, inner_motion));
+    seg.outer_moves.push_back(outer_move(pts, tracks, m, inner_motion));
   }
   for (std::size_t r = 0; r < inner_motion.size(); ++r)
-    add_inner_run(pts, inner_motion, r, opt, seg);
+    add_inner_run(pts, tracks, inner_motion, r, opt, seg);
   return seg;
 }
 

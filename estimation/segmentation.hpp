@@ -25,11 +25,6 @@ struct SegmentationOptions {
   std::string validate() const;
 };
 
-// Encoder angles unwrapped across 0/360, degrees, one per NavPoint.
-struct EncoderTracks {
-  std::vector<double> inner_deg, outer_deg;
-};
-
 // One pass of the inner axis in one direction, from zero rate to zero rate.
 struct InnerPass {
   std::size_t first = 0, last = 0;                              // sample indices
@@ -73,15 +68,14 @@ struct OuterMove {
   bool inner_moved = false;         // the inner axis moved during the flip (not a clean flip)
 };
 
+// Sample indices are those of the series' points (and its encoder tracks).
 struct Segmentation {
-  EncoderTracks tracks;
   std::vector<InnerPass> passes;
   std::vector<InnerTransition> transitions;
   std::vector<InnerRun> inner_runs;
   std::vector<OuterMove> outer_moves;
 };
 
-EncoderTracks unwrap_encoders(const std::vector<NavPoint>& points);
 Segmentation segment(const CaptureSeries& series, const SegmentationOptions& options = {});
 
 }  // namespace hilt::estimation

@@ -2,9 +2,32 @@
 
 #include <system_error>
 
+#include "estimation/huge_pages.hpp"
 #include "rins_io/capture_reader.hpp"
 
 namespace hilt::estimation {
+namespace {
+
+constexpr double kDegPerCount = 360.0 / rins::kEncoderCountsPerRev;
+constexpr std::int64_t kHalfRev = rins::kEncoderCountsPerRev / 2;
+
+// Signed encoder change between two readings, counts, taking the shorter way round.
+std::int64_t count_delta(std::uint32_t from, std::uint32_t to) noexcept {
+  std::int64_t d = static_cast<std::int64_t>(to % rins::kEncoderCountsPerRev) -
+                   static_cast<std::int64_t>(from % rins::kEncoderCountsPerRev);
+  if (d >= kHalfRev) d -= rins::kEncoderCountsPerRev;
+  if (d < -kHalfRev) d += rins::kEncoderCountsPerRev;
+  return d;
+}
+
+}  // namespace
+
+void SeriesBuilder::reserve(std::size_t n) {
+  reserve_on_huge_pages(series_.points, n);
+  reserve_on_huge_pages(series_.encoders.inner_deg, n);
+  reserve_on_huge_pages(series_.encoders.outer_deg, n);
+  reserve_on_huge_pages(series_.pitch_deg, n);
+}
 
 void SeriesBuilder::add(const rins::NavSample& s) {
   const rins::CounterStep step = continuity_.step(static_cast<std::uint32_t>(s.counter));
@@ -25,15 +48,19 @@ void SeriesBuilder::add(const rins::NavSample& s) {
     ++series_.frames.nav_invalid;
     return;
   }
-  NavPoint p;
-  p.time_s = s.time_s;
-  p.heading_deg = s.heading_deg;
-  p.vel_east_mps = s.vel_east_mps;
-  p.vel_north_mps = s.vel_north_mps;
-  p.pitch_deg = static_cast<float>(s.pitch_deg);
-  p.inner_counts = s.inner_counts;
-  p.outer_counts = s.outer_counts;
-  series_.points.push_back(p);
+  if (series_.points.empty()) {
+    inner_unwrapped_ = s.inner_counts % rins::kEncoderCountsPerRev;
+    outer_unwrapped_ = s.outer_counts % rins::kEncoderCountsPerRev;
+  } else {
+    inner_unwrapped_ += count_delta(inner_counts_, s.inner_counts);
+    outer_unwrapped_ += count_delta(outer_counts_, s.outer_counts);
+  }
+  inner_counts_ = s.inner_counts;
+  outer_counts_ = s.outer_counts;
+  series_.points.push_back({s.time_s, s.heading_deg, s.vel_east_mps, s.vel_north_mps});
+  series_.encoders.inner_deg.push_back(static_cast<double>(inner_unwrapped_) * kDegPerCount);
+  series_.encoders.outer_deg.push_back(static_cast<double>(outer_unwrapped_) * kDegPerCount);
+  series_.pitch_deg.push_back(static_cast<float>(s.pitch_deg));
   lat_sum_ += s.lat_deg;
   height_sum_ += s.height_m;
 }

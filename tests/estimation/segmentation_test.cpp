@@ -84,14 +84,24 @@ TEST(Segmentation, DroppedFramesAndCounterWrapLeaveTheSegmentsAlone) {
 }
 
 TEST(Segmentation, EncoderWrapAt360IsUnwrapped) {
-  std::vector<NavPoint> pts(3);
-  pts[0].inner_counts = rins::kEncoderCountsPerRev - 10;
-  pts[1].inner_counts = 5;
-  pts[2].inner_counts = rins::kEncoderCountsPerRev - 2;
-  const EncoderTracks tracks = unwrap_encoders(pts);
+  std::vector<rins::NavSample> samples(3);
+  const std::uint32_t counts[] = {rins::kEncoderCountsPerRev - 10, 5,
+                                  rins::kEncoderCountsPerRev - 2};
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    samples[k].counter = static_cast<std::int64_t>(k);
+    samples[k].time_s = static_cast<double>(k) / rins::kNavRateHz;
+    samples[k].status = rins::kStatusNavValid;
+    samples[k].inner_counts = counts[k];
+    samples[k].outer_counts = counts[2 - k];
+  }
+  const EncoderTracks tracks = series_from_samples(samples).encoders;
   const double lsb = 360.0 / rins::kEncoderCountsPerRev;
+  ASSERT_EQ(tracks.inner_deg.size(), 3u);
+  EXPECT_NEAR(tracks.inner_deg[0], 360 - 10 * lsb, 1e-9);
   EXPECT_NEAR(tracks.inner_deg[1] - tracks.inner_deg[0], 15 * lsb, 1e-12);
   EXPECT_NEAR(tracks.inner_deg[2] - tracks.inner_deg[1], -7 * lsb, 1e-12);
+  EXPECT_NEAR(tracks.outer_deg[1] - tracks.outer_deg[0], 7 * lsb, 1e-12);
+  EXPECT_NEAR(tracks.outer_deg[2] - tracks.outer_deg[1], -15 * lsb, 1e-12);
 }
 
 TEST(Segmentation, CaptureStartingInMotionMarksThatStartUnusable) {

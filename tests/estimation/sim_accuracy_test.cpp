@@ -143,9 +143,9 @@ TEST(SimAccuracy, HeadingWindowsStopAtTheOuterMotion) {
     const Segmentation seg = segment(series);
     ASSERT_EQ(seg.inner_runs.size(), 6u) << delay;
     for (const InnerRun& run : seg.inner_runs) {
-      const double outer0 = seg.tracks.outer_deg[run.first];
+      const double outer0 = series.encoders.outer_deg[run.first];
       for (std::size_t k = run.window_first; k <= run.window_last; ++k) {
-        ASSERT_NEAR(seg.tracks.outer_deg[k], outer0, kOuterRestDeg)
+        ASSERT_NEAR(series.encoders.outer_deg[k], outer0, kOuterRestDeg)
             << "delay " << delay << " t " << series.points[k].time_s;
       }
     }
@@ -275,12 +275,16 @@ TEST(SimAccuracy, CompensatedWithTheTruthLeavesOnlyNoise) {
 TEST(SimAccuracy, StairNotScalingWithRateIsNotLinear) {
   // Three captures joined in time: the 12 deg/s one with half the delay, so its stair equals the
   // 6 deg/s stair instead of doubling.
-  std::vector<NavPoint> points;
-  FrameStats frames;
+  CaptureSeries joined;
+  std::vector<NavPoint>& points = joined.points;
+  // Each part's encoder angles continue the last part's by the shorter way round, as one capture.
+  const auto append_track = [](std::vector<double>& to, const std::vector<double>& from) {
+    const double turns = to.empty() ? 0.0 : std::round((to.back() - from.front()) / 360.0);
+    for (const double deg : from) to.push_back(deg + 360.0 * turns);
+  };
   double t0 = 0;
   const double delays[] = {3.5e-4, 3.5e-4, 1.75e-4};
   const double rates[] = {1, 6, 12};
-  double lat = 0, height = 0;
   for (int i = 0; i < 3; ++i) {
     sim::WorldConfig c;
     c.encoder_delay_s = delays[i];
@@ -293,12 +297,14 @@ TEST(SimAccuracy, StairNotScalingWithRateIsNotLinear) {
       pt.time_s += t0;
       points.push_back(pt);
     }
+    append_track(joined.encoders.inner_deg, part.encoders.inner_deg);
+    append_track(joined.encoders.outer_deg, part.encoders.outer_deg);
+    joined.pitch_deg.insert(joined.pitch_deg.end(), part.pitch_deg.begin(), part.pitch_deg.end());
     t0 = points.back().time_s + 1.0 / rins::kNavRateHz;
-    frames.nav += part.frames.nav;
-    lat = part.lat_deg;
-    height = part.height_m;
+    joined.frames.nav += part.frames.nav;
+    joined.lat_deg = part.lat_deg;
+    joined.height_m = part.height_m;
   }
-  CaptureSeries joined{std::move(points), frames, lat, height, {}};
   const AnalysisResult r = analyze_series(joined);
   ASSERT_TRUE(r.gyro_encoder);
   EXPECT_TRUE(r.gyro_encoder->linearity_checked);

@@ -35,7 +35,7 @@ TEST(LoadReportCapture, OneParseGivesTheSeriesTheSegmentationAndTheEstimatorsRes
   EXPECT_EQ(c.name, "one-parse.rins");
   EXPECT_EQ(c.series().frames.crc_errors, 0u);
   EXPECT_EQ(c.series().points.size(), c.series().frames.nav);
-  EXPECT_EQ(c.analysis.segmentation.tracks.inner_deg.size(), c.series().points.size());
+  EXPECT_EQ(c.series().encoders.inner_deg.size(), c.series().points.size());
   EXPECT_EQ(c.analysis.segmentation.outer_moves.size(), 4u);
   // The same numbers as `hilt analyze` (estimation::analyze_capture) on the same file.
   const estimation::AnalysisResult direct = estimation::analyze_capture(path);
