@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <future>
+#include <iterator>
 #include <limits>
 #include <numbers>
 
@@ -722,9 +725,16 @@ struct FitPass {
   double template_delay_s = 0;  // 0: the templates are the rate itself
 };
 
+// What the fits of one inner run give: its events, heading fits and notes, in time order.
+struct RunOutput {
+  std::vector<InnerEvent> events;
+  std::vector<HeadingRunFit> runs;
+  std::vector<std::string> notes;
+};
+
 // One joint heading model over samples [w0, w1] of `run` with the transitions `events`.
 void fit_window(const FitPass& pass, const InnerRun& run, std::size_t w0, std::size_t w1,
-                std::vector<std::size_t> events, GyroEncoderResult& result) {
+                std::vector<std::size_t> events, RunOutput& result) {
   HeadingRunFit fit;
   RunFitter fitter(pass.series, pass.seg, run, pass.opt, w0, w1, std::move(events),
                    pass.template_delay_s);
@@ -735,7 +745,7 @@ void fit_window(const FitPass& pass, const InnerRun& run, std::size_t w0, std::s
 // One local model per usable transition of the run: the window reaches fit_window_s beyond the
 // ramp on each side, never into the ramps of the neighbouring transitions.
 void fit_transitions_locally(const FitPass& pass, const InnerRun& run,
-                             const std::vector<std::size_t>& in_run, GyroEncoderResult& result) {
+                             const std::vector<std::size_t>& in_run, RunOutput& result) {
   const Segmentation& seg = pass.seg;
   const std::vector<NavPoint>& pts = pass.series.points;
   for (std::size_t j = 0; j < in_run.size(); ++j) {
@@ -754,7 +764,7 @@ void fit_transitions_locally(const FitPass& pass, const InnerRun& run,
   }
 }
 
-void fit_inner_run(const FitPass& pass, std::size_t r, GyroEncoderResult& result) {
+void fit_inner_run(const FitPass& pass, std::size_t r, RunOutput& result) {
   const InnerRun& run = pass.seg.inner_runs[r];
   const double c = std::cos(run.outer_deg * kDegToRad);
   const double t0 = pass.series.points[run.first].time_s;
@@ -773,12 +783,27 @@ void fit_inner_run(const FitPass& pass, std::size_t r, GyroEncoderResult& result
   fit_window(pass, run, run.window_first, run.window_last, in_run, result);
 }
 
-// Every inner run afresh: events, runs and notes.
+// Every inner run afresh: events, runs and notes. The runs' fits are independent of each other:
+// two threads take them in turn, each run's output has its own slot, and the slots are joined in
+// the order of the runs (the same result whichever thread fitted a run).
 void fit_inner_runs(const FitPass& pass, GyroEncoderResult& result) {
+  const std::size_t n = pass.seg.inner_runs.size();
+  std::vector<RunOutput> outputs(n);
+  std::atomic<std::size_t> next{0};
+  const auto fit_some = [&] {
+    for (std::size_t r = next++; r < n; r = next++) fit_inner_run(pass, r, outputs[r]);
+  };
+  auto helper = std::async(std::launch::async, fit_some);
+  fit_some();
+  helper.get();
   result.events.clear();
   result.runs.clear();
   result.notes.clear();
-  for (std::size_t r = 0; r < pass.seg.inner_runs.size(); ++r) fit_inner_run(pass, r, result);
+  for (RunOutput& out : outputs) {
+    std::move(out.events.begin(), out.events.end(), std::back_inserter(result.events));
+    std::move(out.runs.begin(), out.runs.end(), std::back_inserter(result.runs));
+    std::move(out.notes.begin(), out.notes.end(), std::back_inserter(result.notes));
+  }
 }
 
 void note_unusable_transitions(const CaptureSeries& series, const Segmentation& seg,
