@@ -52,9 +52,9 @@ void BM_Crc(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes.size()));
 }
 void BM_CrcBoost(benchmark::State& state) { BM_Crc<hilt::rins::crc16_ccitt_false_boost>(state); }
-void BM_CrcSlicing8(benchmark::State& state) { BM_Crc<hilt::rins::crc16_ccitt_false>(state); }
+void BM_Crc16(benchmark::State& state) { BM_Crc<hilt::rins::crc16_ccitt_false>(state); }
 BENCHMARK(BM_CrcBoost)->Arg(86)->Arg(1 << 16);
-BENCHMARK(BM_CrcSlicing8)->Arg(86)->Arg(1 << 16);
+BENCHMARK(BM_Crc16)->Arg(86)->Arg(1 << 16);
 
 void BM_ParseNavStream(benchmark::State& state) {
   constexpr std::uint32_t kFrames = 20000;

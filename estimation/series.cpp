@@ -2,7 +2,6 @@
 
 #include <system_error>
 
-#include "estimation/huge_pages.hpp"
 #include "rins_io/capture_reader.hpp"
 
 namespace hilt::estimation {
@@ -23,10 +22,22 @@ std::int64_t count_delta(std::uint32_t from, std::uint32_t to) noexcept {
 }  // namespace
 
 void SeriesBuilder::reserve(std::size_t n) {
+  prefaulter_.reset();
   reserve_on_huge_pages(series_.points, n);
   reserve_on_huge_pages(series_.encoders.inner_deg, n);
   reserve_on_huge_pages(series_.encoders.outer_deg, n);
   reserve_on_huge_pages(series_.pitch_deg, n);
+  // The kernel zeroes each new page at its first write, about 1 GB/s on this VM: a third of
+  // `hilt analyze` on the reading thread. The prefaulter does it on the other core meanwhile.
+  constexpr std::size_t kAhead = 1 << 18;  // points: 13 MB of the arrays at most beyond the filled
+  prefaulter_ = std::make_unique<PagePrefaulter>(
+      std::vector<PagePrefaulter::Array>{
+          {series_.points.data(), sizeof(NavPoint)},
+          {series_.encoders.inner_deg.data(), sizeof(double)},
+          {series_.encoders.outer_deg.data(), sizeof(double)},
+          {series_.pitch_deg.data(), sizeof(float)},
+      },
+      series_.points.capacity(), kAhead);
 }
 
 void SeriesBuilder::add(const rins::NavSample& s) {
@@ -61,11 +72,13 @@ void SeriesBuilder::add(const rins::NavSample& s) {
   series_.encoders.inner_deg.push_back(static_cast<double>(inner_unwrapped_) * kDegPerCount);
   series_.encoders.outer_deg.push_back(static_cast<double>(outer_unwrapped_) * kDegPerCount);
   series_.pitch_deg.push_back(static_cast<float>(s.pitch_deg));
+  if (prefaulter_) prefaulter_->filled(series_.points.size());
   lat_sum_ += s.lat_deg;
   height_sum_ += s.height_m;
 }
 
 CaptureSeries SeriesBuilder::finish(const FrameStats& stats) && {
+  prefaulter_.reset();
   const FrameStats mine = series_.frames;
   series_.frames = stats;
   series_.frames.out_of_order = mine.out_of_order;

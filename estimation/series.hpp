@@ -4,9 +4,11 @@
 // unwrapped as the series is built: no second pass over it, and no raw counts kept.
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <span>
 #include <vector>
 
+#include "estimation/huge_pages.hpp"
 #include "estimation/stream_breaks.hpp"
 #include "rins_io/counter_continuity.hpp"
 #include "rins_io/nav_sample.hpp"
@@ -48,7 +50,7 @@ struct CaptureSeries {
 // Each encoder reading is unwrapped from the previous point's by the shorter way round.
 class SeriesBuilder {
  public:
-  // Room for n points, on huge pages.
+  // Room for n points, on huge pages faulted in ahead of add() on a helper thread.
   void reserve(std::size_t n);
   void add(const rins::NavSample& sample);
   CaptureSeries finish(const FrameStats& stats) &&;
@@ -60,6 +62,7 @@ class SeriesBuilder {
   double lat_sum_ = 0, height_sum_ = 0;
   std::uint32_t inner_counts_ = 0, outer_counts_ = 0;  // of the last point
   std::int64_t inner_unwrapped_ = 0, outer_unwrapped_ = 0;
+  std::unique_ptr<PagePrefaulter> prefaulter_;
 };
 
 CaptureSeries series_from_samples(std::span<const rins::NavSample> samples);

@@ -2,6 +2,7 @@
 # unit link), capture files, command client.
 hilt_library(rins_io SOURCES
   codec.cpp
+  crc16.cpp
   stream_parser.cpp
   nav_sample.cpp
   counter_continuity.cpp

@@ -1,56 +1,11 @@
 #include "rins_io/codec.hpp"
 
 #include <array>
-#include <boost/crc.hpp>
 #include <cstring>
 
 #include "rins_io/byte_order.hpp"
 
 namespace hilt::rins {
-
-std::uint16_t crc16_ccitt_false_boost(std::span<const std::uint8_t> bytes) noexcept {
-  boost::crc_optimal<16, 0x1021, 0xFFFF, 0, false, false> crc;
-  crc.process_bytes(bytes.data(), bytes.size());
-  return static_cast<std::uint16_t>(crc.checksum());
-}
-
-namespace {
-
-// kCrcTable[k][b]: the CRC register contribution of byte b followed by k zero bytes (MSB first).
-using CrcTables = std::array<std::array<std::uint16_t, 256>, 8>;
-constexpr CrcTables make_crc_tables() {
-  CrcTables t{};
-  for (unsigned b = 0; b < 256; ++b) {
-    unsigned crc = b << 8;
-    for (int bit = 0; bit < 8; ++bit) crc = (crc & 0x8000) ? (crc << 1) ^ 0x1021 : crc << 1;
-    t[0][b] = static_cast<std::uint16_t>(crc);
-  }
-  for (std::size_t k = 1; k < 8; ++k) {
-    for (unsigned b = 0; b < 256; ++b) {
-      const unsigned prev = t[k - 1][b];
-      t[k][b] = static_cast<std::uint16_t>((prev << 8) ^ t[0][prev >> 8]);
-    }
-  }
-  return t;
-}
-constexpr CrcTables kCrcTable = make_crc_tables();
-
-}  // namespace
-
-std::uint16_t crc16_ccitt_false(std::span<const std::uint8_t> bytes) noexcept {
-  unsigned crc = 0xFFFF;
-  const std::uint8_t* p = bytes.data();
-  std::size_t n = bytes.size();
-  // Eight bytes per step: the 16-bit register is folded into the first two, the other six enter
-  // through their own table, so the eight lookups are independent of each other.
-  for (; n >= 8; n -= 8, p += 8) {
-    crc = kCrcTable[7][(crc >> 8) ^ p[0]] ^ kCrcTable[6][(crc & 0xFF) ^ p[1]] ^ kCrcTable[5][p[2]] ^
-          kCrcTable[4][p[3]] ^ kCrcTable[3][p[4]] ^ kCrcTable[2][p[5]] ^ kCrcTable[1][p[6]] ^
-          kCrcTable[0][p[7]];
-  }
-  for (; n > 0; --n, ++p) crc = ((crc << 8) & 0xFFFF) ^ kCrcTable[0][(crc >> 8) ^ *p];
-  return static_cast<std::uint16_t>(crc);
-}
 
 void append_frame(std::uint8_t id, std::span<const std::uint8_t> payload,
                   std::vector<std::uint8_t>& out) {

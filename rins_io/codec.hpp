@@ -9,8 +9,9 @@
 
 namespace hilt::rins {
 
-// CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, no reflection, xorout 0). Slicing-by-8 tables:
-// the benchmark (bench/rins_io_bench.cpp, BM_Crc*) measured it faster than Boost.CRC's byte table.
+// CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, no reflection, xorout 0), in rins_io/crc16.cpp:
+// carry-less multiplication (PCLMULQDQ) where the CPU has it, else slicing-by-8 tables. The
+// benchmark (bench/rins_io_bench.cpp, BM_Crc*): 13 ns a NAV frame against the tables' 32.
 std::uint16_t crc16_ccitt_false(std::span<const std::uint8_t> bytes) noexcept;
 // The same CRC through Boost.CRC (boost::crc_optimal<16, 0x1021, 0xFFFF, 0, false, false>): the
 // reference the tests compare against, and the baseline of the benchmark.

@@ -65,7 +65,7 @@ TEST(Segmentation, CruiseExcludesTheTransientsWithTheMargin) {
   EXPECT_LE(cruise_start, 10.12 + opt.transient_margin_s + 0.011);
   // Every interval inside the cruise is within the rate band.
   for (std::size_t k = p.cruise_first + 1; k <= p.cruise_last; ++k) {
-    const double rate = (seg.tracks.inner_deg[k] - seg.tracks.inner_deg[k - 1]) /
+    const double rate = (series.encoders.inner_deg[k] - series.encoders.inner_deg[k - 1]) /
                         (series.points[k].time_s - series.points[k - 1].time_s);
     ASSERT_NEAR(rate, 6.0, 0.01) << k;
   }

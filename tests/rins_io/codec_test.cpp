@@ -91,14 +91,22 @@ TEST(Codec, WrongLengthAndUnknownIdAreReported) {
 namespace hilt::rins {
 namespace {
 
-TEST(Crc16CcittFalse, SlicingBy8MatchesBoostAtEveryLength) {
-  std::vector<std::uint8_t> bytes(600);
+// Every length takes its own path through the folding (16-byte blocks after a first partial one;
+// tables below 16 bytes and beyond 1024), and every start its own alignment.
+TEST(Crc16CcittFalse, MatchesBoostAtEveryLengthAndAlignment) {
+  std::vector<std::uint8_t> bytes(1300);
   std::uint32_t x = 12345;
   for (auto& b : bytes) b = static_cast<std::uint8_t>((x = x * 1664525u + 1013904223u) >> 24);
-  for (std::size_t n = 0; n <= bytes.size(); ++n) {
-    const auto span = std::span(bytes).first(n);
-    ASSERT_EQ(crc16_ccitt_false(span), crc16_ccitt_false_boost(span)) << "length " << n;
+  for (std::size_t start = 0; start < 17; ++start) {
+    for (std::size_t n = 0; start + n <= bytes.size(); ++n) {
+      const auto span = std::span(bytes).subspan(start, n);
+      ASSERT_EQ(crc16_ccitt_false(span), crc16_ccitt_false_boost(span))
+          << "length " << n << " start " << start;
+    }
   }
+  const std::vector<std::uint8_t> ones(300, 0xFF), zeros(300, 0);
+  EXPECT_EQ(crc16_ccitt_false(ones), crc16_ccitt_false_boost(ones));
+  EXPECT_EQ(crc16_ccitt_false(zeros), crc16_ccitt_false_boost(zeros));
   constexpr std::string_view kCheck = "123456789";
   EXPECT_EQ(crc16_ccitt_false_boost(
                 std::span(reinterpret_cast<const std::uint8_t*>(kCheck.data()), kCheck.size())),
