@@ -13,6 +13,7 @@ hilt_library(rins_io SOURCES
   rins_mb1.cpp
   modbus_unit_link.cpp
   link_receiver.cpp
+  read_pacer.cpp
   command_client.cpp
 )
 # Asio stays private to rins_io's .cpp files (pimpl); the sidecar and stats use nlohmann-json.

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include "core/error.hpp"
 #include "core/stop_signals.hpp"
@@ -16,6 +17,7 @@
 #include "rins_io/capture_writer.hpp"
 #include "rins_io/link_receiver.hpp"
 #include "rins_io/link_spec.hpp"
+#include "rins_io/read_pacer.hpp"
 
 namespace hilt::harness {
 namespace {
@@ -89,9 +91,10 @@ int run(const CaptureOptions& options) {
   std::string end_reason;
   std::optional<std::string> lost;
   constexpr std::chrono::milliseconds kPoll{100};  // bounds the reaction time to Ctrl-C
-  // A Modbus link keeps its own polling; a serial or TCP link's kernel buffer is read out at the
-  // end.
+  // A serial or TCP link is read when about 1 KiB has gathered (ReadPacer), not frame by frame,
+  // and what its kernel buffer holds is read out at the end. A Modbus link keeps its own polling.
   const bool byte_stream = !std::holds_alternative<rins::ModbusSettings>(spec);
+  rins::ReadPacer pacer;
   while (true) {
     if (signals.signal() != 0) {
       end_reason = interrupted_by(signals.signal());
@@ -102,9 +105,14 @@ int run(const CaptureOptions& options) {
       end_reason = "duration reached";
       break;
     }
+    if (byte_stream && now < pacer.next_read()) {
+      std::this_thread::sleep_until(std::min(pacer.next_read(), end));
+      continue;
+    }
     const auto left = std::chrono::ceil<std::chrono::milliseconds>(end - now);
     try {
-      receiver.poll(std::min(kPoll, left));
+      const std::size_t n = receiver.poll(std::min(kPoll, left));
+      pacer.on_read(n, Clock::now());
     } catch (const rins::LinkError& e) {
       lost = e.what();
       end_reason = std::string("link lost: ") + e.what();
