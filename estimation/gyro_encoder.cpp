@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "core/angles.hpp"
+#include "estimation/frame_periods.hpp"
 #include "estimation/least_squares.hpp"
 #include "estimation/rate_linearity.hpp"
 #include "rins_io/messages.hpp"
@@ -112,8 +113,7 @@ class RunFitter {
     return (enc_.inner_deg[b] - enc_.inner_deg[a]) / (pts_[b].time_s - pts_[a].time_s);
   }
   bool moves(std::size_t i) const {  // interval (i-1, i)
-    const double frames =
-        std::max(1.0, std::round((pts_[i].time_s - pts_[i - 1].time_s) * rins::kNavRateHz));
+    const double frames = frame_periods(pts_[i].time_s - pts_[i - 1].time_s);
     return std::abs(enc_.inner_deg[i] - enc_.inner_deg[i - 1]) >
            kRestCountsPerFrame * kLsbDeg * frames;
   }

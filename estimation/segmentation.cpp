@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/angles.hpp"
+#include "estimation/frame_periods.hpp"
 #include "rins_io/messages.hpp"
 
 namespace hilt::estimation {
@@ -11,7 +12,7 @@ namespace {
 
 constexpr double kDegPerCount = 360.0 / rins::kEncoderCountsPerRev;
 double frames_between(const NavPoint& a, const NavPoint& b) noexcept {
-  return std::max(1.0, std::round((b.time_s - a.time_s) * rins::kNavRateHz));
+  return frame_periods(b.time_s - a.time_s);
 }
 
 // Motions of the two axes overlap when they share more than a few samples: back-to-back moves

@@ -81,7 +81,15 @@ void StreamParser::feed(std::span<const std::uint8_t> bytes) noexcept {
       buffered_ = bytes.size();
       return;
     }
-    const std::size_t take = std::min(bytes.size(), buffer_.size() - buffered_);
+    // Only what the buffered candidate still needs (its length is in its header): once it is
+    // parsed the buffer is empty and the rest takes the fast path, not a copy of every chunk.
+    std::size_t take = std::min(bytes.size(), buffer_.size() - buffered_);
+    if (buffered_ > 0 && buffered_ < kHeaderBytes) {
+      take = std::min(take, kHeaderBytes - buffered_);
+    } else if (buffered_ >= kHeaderBytes) {
+      const std::size_t total = kHeaderBytes + buffer_[3] + kCrcBytes;
+      if (total > buffered_) take = std::min(take, total - buffered_);
+    }
     std::memcpy(buffer_.data() + buffered_, bytes.data(), take);
     buffered_ += take;
     bytes = bytes.subspan(take);

@@ -248,7 +248,7 @@ TEST(StreamParser, UniformRandomBytesAreAllAccountedAndChunkingDoesNotMatter) {
   Accounting whole;
   const LinkStats reference = parse_all(bytes, whole);
   EXPECT_GE(reference.nav, 290u);  // a false candidate may swallow a few frames' starts, rarely
-  for (std::size_t chunk : {1u, 2u, 7u, 90u, 261u, 4096u}) {
+  for (std::size_t chunk : {1u, 2u, 7u, 90u, 261u, 262u, 1000u, 4096u, 10007u}) {
     Accounting a;
     EXPECT_EQ(parse_all(bytes, a, chunk), reference) << "chunk " << chunk;
     EXPECT_EQ(a.nav_counters, whole.nav_counters);
