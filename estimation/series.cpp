@@ -27,9 +27,11 @@ void SeriesBuilder::reserve(std::size_t n) {
   reserve_on_huge_pages(series_.encoders.inner_deg, n);
   reserve_on_huge_pages(series_.encoders.outer_deg, n);
   reserve_on_huge_pages(series_.pitch_deg, n);
-  // The kernel zeroes each new page at its first write, about 1 GB/s on this VM: a third of
-  // `hilt analyze` on the reading thread. The prefaulter does it on the other core meanwhile.
+  // The kernel zeroes each new page at its first write, about 1 GB/s on this VM: the largest cost
+  // of `hilt analyze` on the reading thread. The prefaulter does it on the other core meanwhile
+  // (not worth a thread for a series of a few minutes).
   constexpr std::size_t kAhead = 1 << 18;  // points: 13 MB of the arrays at most beyond the filled
+  if (n < (1 << 16)) return;
   prefaulter_ = std::make_unique<PagePrefaulter>(
       std::vector<PagePrefaulter::Array>{
           {series_.points.data(), sizeof(NavPoint)},
