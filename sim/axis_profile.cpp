@@ -130,16 +130,11 @@ double AxisProfile::end_of_motion_s() const noexcept {
   return -kInf;
 }
 
-double AxisProfile::next_breakpoint_after(double t_s) const noexcept {
-  const std::size_t i = index_at(t_s);
-  return i + 1 < segments_.size() ? segments_[i + 1].t_start_s : kInf;
-}
-
-bool AxisProfile::at_rest_during(double t0_s, double t1_s) const noexcept {
+bool AxisProfile::at_rest_across(double t0_s, double t1_s) const noexcept {
   const std::size_t i0 = index_at(t0_s);
   const std::size_t i1 = index_at(t1_s);
   for (std::size_t i = i0; i <= i1; ++i) {
-    if (segments_[i].rate_dps != 0.0 || segments_[i].accel_dps2 != 0.0) return false;
+    if (!at_rest(segments_[i])) return false;
   }
   return true;
 }

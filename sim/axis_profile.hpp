@@ -26,14 +26,29 @@ class AxisProfile {
  public:
   explicit AxisProfile(double angle_deg = 0.0);
 
-  // Inline: the simulator asks about 30 times per 5 ms cycle.
-  ProfileSample at(double t_s) const noexcept {
-    const ProfileSegment& s = segments_[index_at(t_s)];
+  ProfileSample at(double t_s) const noexcept { return sample(segments_[index_at(t_s)], t_s); }
+
+  // The segment holding t_s and the time it ends (the next one's start; +infinity for the last):
+  // the simulator looks a segment up once per integration piece and samples it at every node.
+  struct Span {
+    const ProfileSegment* segment;
+    double end_s;
+  };
+  Span span_at(double t_s) const noexcept {
+    const std::size_t i = index_at(t_s);
+    return {&segments_[i], i + 1 < segments_.size() ? segments_[i + 1].t_start_s
+                                                    : std::numeric_limits<double>::infinity()};
+  }
+  // The segment's motion at t_s (at() for the segment that holds t_s).
+  static ProfileSample sample(const ProfileSegment& s, double t_s) noexcept {
     if (s.t_start_s == -std::numeric_limits<double>::infinity())
       return {s.angle_deg, s.rate_dps, s.accel_dps2};
     const double dt = t_s - s.t_start_s;
     return {s.angle_deg + dt * (s.rate_dps + 0.5 * s.accel_dps2 * dt),
             s.rate_dps + s.accel_dps2 * dt, s.accel_dps2};
+  }
+  static bool at_rest(const ProfileSegment& s) noexcept {
+    return s.rate_dps == 0.0 && s.accel_dps2 == 0.0;
   }
 
   // Commands replace the plan from t_s on (the past is kept for samples at earlier times).
@@ -51,9 +66,15 @@ class AxisProfile {
   // Time from which the axis is at rest for good; +infinity in rate mode.
   double end_of_motion_s() const noexcept;
   // Start of the first segment strictly after t_s; +infinity if none.
-  double next_breakpoint_after(double t_s) const noexcept;
-  // True when rate and acceleration are zero over all of [t0_s, t1_s].
-  bool at_rest_during(double t0_s, double t1_s) const noexcept;
+  double next_breakpoint_after(double t_s) const noexcept { return span_at(t_s).end_s; }
+  // True when rate and acceleration are zero over all of [t0_s, t1_s] (t0_s <= t1_s).
+  bool at_rest_during(double t0_s, double t1_s) const noexcept {
+    return at_rest_during(span_at(t0_s), t0_s, t1_s);
+  }
+  // The same from the span at t0_s: one lookup when [t0_s, t1_s] lies in one segment.
+  bool at_rest_during(const Span& at_t0, double t0_s, double t1_s) const noexcept {
+    return t1_s < at_t0.end_s ? at_rest(*at_t0.segment) : at_rest_across(t0_s, t1_s);
+  }
   // Drops segments that ended before t_s (bounded memory in long runs).
   void forget_before(double t_s);
 
@@ -72,6 +93,7 @@ class AxisProfile {
     return search(t_s);
   }
   std::size_t search(double t_s) const noexcept;
+  bool at_rest_across(double t0_s, double t1_s) const noexcept;  // over several segments
   void truncate_at(double t_s);  // the plan after t_s is dropped; a segment starts at t_s
   double append_trapezoid(double t_s, double angle_deg, double delta_deg, double max_rate_dps,
                           double accel_dps2);

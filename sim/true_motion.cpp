@@ -19,10 +19,12 @@ struct GimbalTerms {
   Eigen::Vector3d w_bu_u;
 };
 
+// The gimbal terms at t_s from the segments that hold t_s.
 template <class GimbalTrig>
-GimbalTerms gimbal_terms(const GimbalModel& g, double t_s, GimbalTrig& trig) {
-  const ProfileSample in = g.inner().at(t_s);
-  const ProfileSample out = g.outer().at(t_s);
+GimbalTerms gimbal_terms(const ProfileSegment& inner, const ProfileSegment& outer, double t_s,
+                         GimbalTrig& trig) {
+  const ProfileSample in = AxisProfile::sample(inner, t_s);
+  const ProfileSample out = AxisProfile::sample(outer, t_s);
   trig.inner.set(in.angle_deg * kDegToRad);
   trig.outer.set(out.angle_deg * kDegToRad);
   const double ci = trig.inner.cos, si = trig.inner.sin;
@@ -51,9 +53,34 @@ TrueMotion::TableTerms TrueMotion::table_terms(double t_s) const {
   return {C_n_b * w_ie_n_ + table_.w_nb_b(t_s), C_n_b.col(2) * gravity_};
 }
 
-const TrueMotion::TableTerms& TrueMotion::table_terms_at_rest(double t_s) const {
-  const Eigen::Vector3d angles(table_.sample(0, t_s).angle_deg, table_.sample(1, t_s).angle_deg,
-                               table_.sample(2, t_s).angle_deg);
+TrueMotion::Spans TrueMotion::spans_at(double t_s) const noexcept {
+  Spans s{{table_.profile(0).span_at(t_s), table_.profile(1).span_at(t_s),
+           table_.profile(2).span_at(t_s)},
+          gimbals_.inner().span_at(t_s),
+          gimbals_.outer().span_at(t_s),
+          0.0};
+  s.end_s = std::min(
+      {s.table[0].end_s, s.table[1].end_s, s.table[2].end_s, s.inner.end_s, s.outer.end_s});
+  return s;
+}
+
+bool TrueMotion::table_at_rest_during(const Spans& at_t0, double t0_s, double t1_s) const noexcept {
+  for (int k = 0; k < TurntableModel::kAxes; ++k) {
+    if (!table_.profile(k).at_rest_during(at_t0.table[k], t0_s, t1_s)) return false;
+  }
+  return true;
+}
+
+bool TrueMotion::gimbals_at_rest_during(const Spans& at_t0, double t0_s,
+                                        double t1_s) const noexcept {
+  return gimbals_.inner().at_rest_during(at_t0.inner, t0_s, t1_s) &&
+         gimbals_.outer().at_rest_during(at_t0.outer, t0_s, t1_s);
+}
+
+const TrueMotion::TableTerms& TrueMotion::table_terms_at_rest(const Spans& at_t, double t_s) const {
+  const Eigen::Vector3d angles(AxisProfile::sample(*at_t.table[0].segment, t_s).angle_deg,
+                               AxisProfile::sample(*at_t.table[1].segment, t_s).angle_deg,
+                               AxisProfile::sample(*at_t.table[2].segment, t_s).angle_deg);
   if (angles != rest_angles_deg_) {
     rest_terms_ = table_terms(t_s);
     rest_angles_deg_ = angles;
@@ -62,16 +89,19 @@ const TrueMotion::TableTerms& TrueMotion::table_terms_at_rest(double t_s) const 
 }
 
 Eigen::Vector3d TrueMotion::w_iu_u(double t_s) const {
-  const GimbalTerms g = gimbal_terms(gimbals_, t_s, trig_);
+  const Spans s = spans_at(t_s);
+  const GimbalTerms g = gimbal_terms(*s.inner.segment, *s.outer.segment, t_s, trig_);
   return g.C_b_u * table_terms(t_s).w_ib_b + g.w_bu_u;
 }
 
 Eigen::Vector3d TrueMotion::f_u(double t_s) const {
-  return gimbal_terms(gimbals_, t_s, trig_).C_b_u * table_terms(t_s).f_b;
+  const Spans s = spans_at(t_s);
+  return gimbal_terms(*s.inner.segment, *s.outer.segment, t_s, trig_).C_b_u * table_terms(t_s).f_b;
 }
 
 Eigen::Matrix3d TrueMotion::C_b_u(double t_s) const {
-  return gimbal_terms(gimbals_, t_s, trig_).C_b_u;
+  const Spans s = spans_at(t_s);
+  return gimbal_terms(*s.inner.segment, *s.outer.segment, t_s, trig_).C_b_u;
 }
 
 Eigen::Matrix3d TrueMotion::C_u_n(double t_s) const {
@@ -79,48 +109,59 @@ Eigen::Matrix3d TrueMotion::C_u_n(double t_s) const {
 }
 
 template <class F>
-Eigen::Vector3d TrueMotion::integrate(double t0_s, double t1_s, F&& integrand) const {
+Eigen::Vector3d TrueMotion::integrate(double t0_s, double t1_s, const Spans& at_t0,
+                                      F&& integrand) const {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Spans piece = at_t0;
   double a = t0_s;
   while (a < t1_s) {
-    const double next =
-        std::min(table_.next_breakpoint_after(a), gimbals_.next_breakpoint_after(a));
-    const double b = std::min(next, t1_s);
+    if (a != t0_s) piece = spans_at(a);
+    const double b = std::min(piece.end_s, t1_s);
     const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
-    for (int i = 0; i < 4; ++i) sum += (kWeight[i] * half) * integrand(mid + half * kNode[i]);
+    for (int i = 0; i < 4; ++i)
+      sum += (kWeight[i] * half) * integrand(piece, mid + half * kNode[i]);
     a = b;
   }
   return sum;
 }
 
 Eigen::Vector3d TrueMotion::gyro_increment(double t0_s, double t1_s) const {
-  const bool table_at_rest = table_.at_rest_during(t0_s, t1_s);
-  if (table_at_rest) {
-    const TableTerms& table = table_terms_at_rest(t0_s);
-    if (gimbals_.at_rest_during(t0_s, t1_s)) {
-      const GimbalTerms g = gimbal_terms(gimbals_, t0_s, trig_);
+  const Spans at_t0 = spans_at(t0_s);
+  if (table_at_rest_during(at_t0, t0_s, t1_s)) {
+    const TableTerms& table = table_terms_at_rest(at_t0, t0_s);
+    if (gimbals_at_rest_during(at_t0, t0_s, t1_s)) {
+      const GimbalTerms g = gimbal_terms(*at_t0.inner.segment, *at_t0.outer.segment, t0_s, trig_);
       return (g.C_b_u * table.w_ib_b) * (t1_s - t0_s);
     }
-    return integrate(t0_s, t1_s, [&](double t) {
-      const GimbalTerms g = gimbal_terms(gimbals_, t, trig_);
+    return integrate(t0_s, t1_s, at_t0, [&](const Spans& s, double t) {
+      const GimbalTerms g = gimbal_terms(*s.inner.segment, *s.outer.segment, t, trig_);
       return Eigen::Vector3d(g.C_b_u * table.w_ib_b + g.w_bu_u);
     });
   }
-  return integrate(t0_s, t1_s, [&](double t) { return w_iu_u(t); });
+  return integrate(t0_s, t1_s, at_t0, [&](const Spans& s, double t) {
+    const GimbalTerms g = gimbal_terms(*s.inner.segment, *s.outer.segment, t, trig_);
+    return Eigen::Vector3d(g.C_b_u * table_terms(t).w_ib_b + g.w_bu_u);
+  });
 }
 
 Eigen::Vector3d TrueMotion::accel_increment(double t0_s, double t1_s) const {
-  const bool table_at_rest = table_.at_rest_during(t0_s, t1_s);
-  if (table_at_rest) {
-    const TableTerms& table = table_terms_at_rest(t0_s);
-    if (gimbals_.at_rest_during(t0_s, t1_s)) {
-      return (gimbal_terms(gimbals_, t0_s, trig_).C_b_u * table.f_b) * (t1_s - t0_s);
+  const Spans at_t0 = spans_at(t0_s);
+  if (table_at_rest_during(at_t0, t0_s, t1_s)) {
+    const TableTerms& table = table_terms_at_rest(at_t0, t0_s);
+    if (gimbals_at_rest_during(at_t0, t0_s, t1_s)) {
+      return (gimbal_terms(*at_t0.inner.segment, *at_t0.outer.segment, t0_s, trig_).C_b_u *
+              table.f_b) *
+             (t1_s - t0_s);
     }
-    return integrate(t0_s, t1_s, [&](double t) {
-      return Eigen::Vector3d(gimbal_terms(gimbals_, t, trig_).C_b_u * table.f_b);
+    return integrate(t0_s, t1_s, at_t0, [&](const Spans& s, double t) {
+      return Eigen::Vector3d(gimbal_terms(*s.inner.segment, *s.outer.segment, t, trig_).C_b_u *
+                             table.f_b);
     });
   }
-  return integrate(t0_s, t1_s, [&](double t) { return f_u(t); });
+  return integrate(t0_s, t1_s, at_t0, [&](const Spans& s, double t) {
+    return Eigen::Vector3d(gimbal_terms(*s.inner.segment, *s.outer.segment, t, trig_).C_b_u *
+                           table_terms(t).f_b);
+  });
 }
 
 }  // namespace hilt::sim

@@ -9,6 +9,7 @@
 // smooth piece is integrated by 4-point Gauss-Legendre, so the result does not depend on a
 // sub-step and is exact to rounding for the motions of a scheme.
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 
 #include "sim/gimbal_model.hpp"
@@ -38,10 +39,23 @@ class TrueMotion {
     Eigen::Vector3d f_b;     // C_n^b (0, 0, g)
   };
   TableTerms table_terms(double t_s) const;
-  // The same for a table at rest, cached while its three angles stay the same.
-  const TableTerms& table_terms_at_rest(double t_s) const;
+  // The segments of the five axes at one instant (the table's outer, middle and inner, the
+  // gimbals' inner and outer) and the first time one of them ends: the motion is smooth until
+  // then. Looked up once per integration piece, not at every node.
+  struct Spans {
+    std::array<AxisProfile::Span, 3> table;
+    AxisProfile::Span inner, outer;
+    double end_s;
+  };
+  Spans spans_at(double t_s) const noexcept;
+  bool table_at_rest_during(const Spans& at_t0, double t0_s, double t1_s) const noexcept;
+  bool gimbals_at_rest_during(const Spans& at_t0, double t0_s, double t1_s) const noexcept;
+  // The table terms of a table at rest, cached while its three angles stay the same.
+  const TableTerms& table_terms_at_rest(const Spans& at_t, double t_s) const;
+  // Gauss-Legendre over each smooth piece of [t0_s, t1_s]; integrand(spans, t) with the spans of
+  // the piece that holds t.
   template <class F>
-  Eigen::Vector3d integrate(double t0_s, double t1_s, F&& integrand) const;
+  Eigen::Vector3d integrate(double t0_s, double t1_s, const Spans& at_t0, F&& integrand) const;
 
   const TurntableModel& table_;
   const GimbalModel& gimbals_;

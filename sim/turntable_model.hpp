@@ -69,6 +69,7 @@ class TurntableModel {
   Eigen::Matrix3d C_b_n(double t_s) const;   // body (mounting plate) to ENU
   Eigen::Vector3d w_nb_b(double t_s) const;  // rate of the body relative to ENU, body axes, rad/s
 
+  const AxisProfile& profile(int axis) const noexcept { return profiles_[axis]; }  // 0..2
   const std::array<AxisLimits, 3>& limits() const noexcept { return limits_; }
   double table_zero_azimuth_deg() const noexcept { return zero_azimuth_deg_; }
   // Bounded memory in long runs: history older than t_s is dropped.
