@@ -13,6 +13,7 @@
 #include <cmath>
 
 #include "sim/gimbal_model.hpp"
+#include "sim/rotations.hpp"
 #include "sim/site.hpp"
 #include "sim/turntable_model.hpp"
 
@@ -63,20 +64,9 @@ class TrueMotion {
   Eigen::Vector3d w_ie_n_;
   mutable TableTerms rest_terms_{};
   mutable Eigen::Vector3d rest_angles_deg_{NAN, NAN, NAN};
-  // Sine and cosine of each gimbal's last angle: an axis at rest (the outer one during every inner
-  // pass) keeps its angle, and they are then not computed again (a quarter of the simulator's time
-  // went to them).
-  struct AngleTrig {
-    double angle_rad = NAN, sin = 0.0, cos = 1.0;
-    void set(double a) noexcept {
-      if (a == angle_rad) return;
-      angle_rad = a;
-      sin = std::sin(a);
-      cos = std::cos(a);
-    }
-  };
+  // The gimbals' last angles' sine and cosine (the outer one stays through every inner pass).
   struct GimbalTrig {
-    AngleTrig inner, outer;
+    CachedSinCos inner, outer;
   };
   mutable GimbalTrig trig_;
 };

@@ -196,9 +196,9 @@ Eigen::Matrix3d World::navigate(const Increments& inc, const EncoderCounts& repo
     nav_inner_encoder_ = inner_encoder_;  // the same direction memory, should compensation start
     nav_outer_encoder_ = outer_encoder_;
   }
-  const double phi_in = EncoderModel::counts_to_deg(nav_counts.inner) * kDegToRad;
-  const double phi_out = EncoderModel::counts_to_deg(nav_counts.outer) * kDegToRad;
-  return nav_.C_u_n() * sim::C_b_u(phi_in, phi_out);
+  nav_inner_trig_.set(EncoderModel::counts_to_deg(nav_counts.inner) * kDegToRad);
+  nav_outer_trig_.set(EncoderModel::counts_to_deg(nav_counts.outer) * kDegToRad);
+  return nav_.C_u_n() * sim::C_b_u(nav_inner_trig_, nav_outer_trig_);
 }
 
 void World::fill_nav_frame(const Eigen::Matrix3d& C_b_n, const EncoderCounts& counts, double t1) {

@@ -26,6 +26,7 @@
 #include "sim/gimbal_model.hpp"
 #include "sim/nav_computer.hpp"
 #include "sim/random.hpp"
+#include "sim/rotations.hpp"
 #include "sim/true_motion.hpp"
 #include "sim/turntable_model.hpp"
 #include "sim/world_config.hpp"
@@ -105,6 +106,7 @@ class World {
   // The same encoders read by the navigation at the compensated instant (their own direction
   // memory: hysteresis switches where the motion at that instant turns).
   EncoderModel nav_inner_encoder_, nav_outer_encoder_;
+  CachedSinCos nav_inner_trig_, nav_outer_trig_;  // of the angles the navigation reads
   Random noise_rng_;
   Random link_rng_;
 
