@@ -9,6 +9,7 @@
 namespace hilt {
 
 inline double wrap_360(double deg) noexcept {
+  if (deg >= 0.0 && deg < 360.0) return deg;  // what fmod returns, without its cost
   double w = std::fmod(deg, 360.0);
   if (w < 0) w += 360.0;
   if (w >= 360.0) w -= 360.0;  // a tiny negative w rounds to 360 above

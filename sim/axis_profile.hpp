@@ -83,12 +83,10 @@ class AxisProfile {
  private:
   // The segment holding t_s: the hint's or the next one, else a binary search.
   std::size_t index_at(double t_s) const noexcept {
-    const std::size_t n = segments_.size();
-    for (std::size_t h = hint_ < n ? hint_ : 0, end = std::min(n, h + 2); h < end; ++h) {
-      if (segments_[h].t_start_s <= t_s && (h + 1 == n || t_s < segments_[h + 1].t_start_s)) {
-        hint_ = h;
-        return h;
-      }
+    const std::size_t n = segments_.size(), h = hint_;
+    if (h < n && segments_[h].t_start_s <= t_s) {
+      if (h + 1 == n || t_s < segments_[h + 1].t_start_s) return h;
+      if (h + 2 == n || t_s < segments_[h + 2].t_start_s) return hint_ = h + 1;
     }
     return search(t_s);
   }
