@@ -19,12 +19,11 @@ struct GimbalTerms {
   Eigen::Vector3d w_bu_u;
 };
 
-// The gimbal terms at t_s from the segments that hold t_s.
-template <class GimbalTrig>
-GimbalTerms gimbal_terms(const ProfileSegment& inner, const ProfileSegment& outer, double t_s,
-                         GimbalTrig& trig) {
-  const ProfileSample in = AxisProfile::sample(inner, t_s);
-  const ProfileSample out = AxisProfile::sample(outer, t_s);
+// The gimbal terms at t_s from the piece's segments (TrueMotion::Spans at or before t_s).
+template <class Spans, class GimbalTrig>
+GimbalTerms gimbal_terms(const Spans& piece, double t_s, GimbalTrig& trig) {
+  const ProfileSample in = AxisProfile::sample(*piece.inner.segment, t_s);
+  const ProfileSample out = AxisProfile::sample(*piece.outer.segment, t_s);
   trig.inner.set(in.angle_deg * kDegToRad);
   trig.outer.set(out.angle_deg * kDegToRad);
   const double ci = trig.inner.cos, si = trig.inner.sin;
@@ -90,18 +89,18 @@ const TrueMotion::TableTerms& TrueMotion::table_terms_at_rest(const Spans& at_t,
 
 Eigen::Vector3d TrueMotion::w_iu_u(double t_s) const {
   const Spans s = spans_at(t_s);
-  const GimbalTerms g = gimbal_terms(*s.inner.segment, *s.outer.segment, t_s, trig_);
+  const GimbalTerms g = gimbal_terms(s, t_s, trig_);
   return g.C_b_u * table_terms(t_s).w_ib_b + g.w_bu_u;
 }
 
 Eigen::Vector3d TrueMotion::f_u(double t_s) const {
   const Spans s = spans_at(t_s);
-  return gimbal_terms(*s.inner.segment, *s.outer.segment, t_s, trig_).C_b_u * table_terms(t_s).f_b;
+  return gimbal_terms(s, t_s, trig_).C_b_u * table_terms(t_s).f_b;
 }
 
 Eigen::Matrix3d TrueMotion::C_b_u(double t_s) const {
   const Spans s = spans_at(t_s);
-  return gimbal_terms(*s.inner.segment, *s.outer.segment, t_s, trig_).C_b_u;
+  return gimbal_terms(s, t_s, trig_).C_b_u;
 }
 
 Eigen::Matrix3d TrueMotion::C_u_n(double t_s) const {
@@ -130,16 +129,16 @@ Eigen::Vector3d TrueMotion::gyro_increment(double t0_s, double t1_s) const {
   if (table_at_rest_during(at_t0, t0_s, t1_s)) {
     const TableTerms& table = table_terms_at_rest(at_t0, t0_s);
     if (gimbals_at_rest_during(at_t0, t0_s, t1_s)) {
-      const GimbalTerms g = gimbal_terms(*at_t0.inner.segment, *at_t0.outer.segment, t0_s, trig_);
+      const GimbalTerms g = gimbal_terms(at_t0, t0_s, trig_);
       return (g.C_b_u * table.w_ib_b) * (t1_s - t0_s);
     }
     return integrate(t0_s, t1_s, at_t0, [&](const Spans& s, double t) {
-      const GimbalTerms g = gimbal_terms(*s.inner.segment, *s.outer.segment, t, trig_);
+      const GimbalTerms g = gimbal_terms(s, t, trig_);
       return Eigen::Vector3d(g.C_b_u * table.w_ib_b + g.w_bu_u);
     });
   }
   return integrate(t0_s, t1_s, at_t0, [&](const Spans& s, double t) {
-    const GimbalTerms g = gimbal_terms(*s.inner.segment, *s.outer.segment, t, trig_);
+    const GimbalTerms g = gimbal_terms(s, t, trig_);
     return Eigen::Vector3d(g.C_b_u * table_terms(t).w_ib_b + g.w_bu_u);
   });
 }
@@ -149,18 +148,14 @@ Eigen::Vector3d TrueMotion::accel_increment(double t0_s, double t1_s) const {
   if (table_at_rest_during(at_t0, t0_s, t1_s)) {
     const TableTerms& table = table_terms_at_rest(at_t0, t0_s);
     if (gimbals_at_rest_during(at_t0, t0_s, t1_s)) {
-      return (gimbal_terms(*at_t0.inner.segment, *at_t0.outer.segment, t0_s, trig_).C_b_u *
-              table.f_b) *
-             (t1_s - t0_s);
+      return (gimbal_terms(at_t0, t0_s, trig_).C_b_u * table.f_b) * (t1_s - t0_s);
     }
     return integrate(t0_s, t1_s, at_t0, [&](const Spans& s, double t) {
-      return Eigen::Vector3d(gimbal_terms(*s.inner.segment, *s.outer.segment, t, trig_).C_b_u *
-                             table.f_b);
+      return Eigen::Vector3d(gimbal_terms(s, t, trig_).C_b_u * table.f_b);
     });
   }
   return integrate(t0_s, t1_s, at_t0, [&](const Spans& s, double t) {
-    return Eigen::Vector3d(gimbal_terms(*s.inner.segment, *s.outer.segment, t, trig_).C_b_u *
-                           table_terms(t).f_b);
+    return Eigen::Vector3d(gimbal_terms(s, t, trig_).C_b_u * table_terms(t).f_b);
   });
 }
 
