@@ -9,9 +9,11 @@
 // smooth piece is integrated by 4-point Gauss-Legendre, so the result does not depend on a
 // sub-step and is exact to rounding for the motions of a scheme.
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 
 #include "sim/gimbal_model.hpp"
+#include "sim/rotations.hpp"
 #include "sim/site.hpp"
 #include "sim/turntable_model.hpp"
 
@@ -38,10 +40,23 @@ class TrueMotion {
     Eigen::Vector3d f_b;     // C_n^b (0, 0, g)
   };
   TableTerms table_terms(double t_s) const;
-  // The same for a table at rest, cached while its three angles stay the same.
-  const TableTerms& table_terms_at_rest(double t_s) const;
+  // The segments of the five axes at one instant (the table's outer, middle and inner, the
+  // gimbals' inner and outer) and the first time one of them ends: the motion is smooth until
+  // then. Looked up once per integration piece, not at every node.
+  struct Spans {
+    std::array<AxisProfile::Span, 3> table;
+    AxisProfile::Span inner, outer;
+    double end_s;
+  };
+  Spans spans_at(double t_s) const noexcept;
+  bool table_at_rest_during(const Spans& at_t0, double t0_s, double t1_s) const noexcept;
+  bool gimbals_at_rest_during(const Spans& at_t0, double t0_s, double t1_s) const noexcept;
+  // The table terms of a table at rest, cached while its three angles stay the same.
+  const TableTerms& table_terms_at_rest(const Spans& at_t, double t_s) const;
+  // Gauss-Legendre over each smooth piece of [t0_s, t1_s]; integrand(spans, t) with the spans of
+  // the piece that holds t.
   template <class F>
-  Eigen::Vector3d integrate(double t0_s, double t1_s, F&& integrand) const;
+  Eigen::Vector3d integrate(double t0_s, double t1_s, const Spans& at_t0, F&& integrand) const;
 
   const TurntableModel& table_;
   const GimbalModel& gimbals_;
@@ -49,20 +64,9 @@ class TrueMotion {
   Eigen::Vector3d w_ie_n_;
   mutable TableTerms rest_terms_{};
   mutable Eigen::Vector3d rest_angles_deg_{NAN, NAN, NAN};
-  // Sine and cosine of each gimbal's last angle: an axis at rest (the outer one during every inner
-  // pass) keeps its angle, and they are then not computed again (a quarter of the simulator's time
-  // went to them).
-  struct AngleTrig {
-    double angle_rad = NAN, sin = 0.0, cos = 1.0;
-    void set(double a) noexcept {
-      if (a == angle_rad) return;
-      angle_rad = a;
-      sin = std::sin(a);
-      cos = std::cos(a);
-    }
-  };
+  // The gimbals' last angles' sine and cosine (the outer one stays through every inner pass).
   struct GimbalTrig {
-    AngleTrig inner, outer;
+    CachedSinCos inner, outer;
   };
   mutable GimbalTrig trig_;
 };
