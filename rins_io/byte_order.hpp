@@ -14,8 +14,12 @@ inline void put_le(std::uint8_t* p, T value) noexcept {
       sizeof(T) == 8, std::uint64_t,
       std::conditional_t<sizeof(T) == 4, std::uint32_t,
                          std::conditional_t<sizeof(T) == 2, std::uint16_t, std::uint8_t>>>;
-  U bits = std::bit_cast<U>(value);
-  for (std::size_t i = 0; i < sizeof(T); ++i) p[i] = static_cast<std::uint8_t>(bits >> (8 * i));
+  const U bits = std::bit_cast<U>(value);
+  if constexpr (std::endian::native == std::endian::little) {
+    std::memcpy(p, &bits, sizeof(U));  // one store, where the loop was one per byte
+  } else {
+    for (std::size_t i = 0; i < sizeof(T); ++i) p[i] = static_cast<std::uint8_t>(bits >> (8 * i));
+  }
 }
 
 template <class T>
