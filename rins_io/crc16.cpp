@@ -1,7 +1,13 @@
 // CRC-16/CCITT-FALSE of codec.hpp: slicing-by-8 tables, and carry-less multiplication (PCLMULQDQ)
 // for messages of 16 bytes or more where the CPU has it. A capture is checked frame by frame (86
-// bytes each): the tables cost about 3.6 instructions a byte, the folding about one.
+// bytes each): the tables cost about 3.6 instructions a byte, the folding about one. Other CPUs
+// (and other architectures, where the x86 part is not compiled) take the tables.
+#if defined(__x86_64__) || defined(__i386__)
+#define HILT_CRC16_CLMUL 1
 #include <immintrin.h>
+#else
+#define HILT_CRC16_CLMUL 0
+#endif
 
 #include <array>
 #include <boost/crc.hpp>
@@ -45,6 +51,7 @@ unsigned crc_by_tables(unsigned crc, const std::uint8_t* p, std::size_t n) noexc
   return crc;
 }
 
+#if HILT_CRC16_CLMUL
 // x^n mod P(x), P = x^16 + 0x1021.
 constexpr std::uint64_t x_pow_mod(int n) {
   unsigned r = 1;
@@ -108,14 +115,17 @@ __attribute__((target("pclmul,ssse3"))) unsigned crc_by_clmul(const std::uint8_t
 bool cpu_has_clmul() noexcept {
   return __builtin_cpu_supports("pclmul") && __builtin_cpu_supports("ssse3");
 }
+#endif  // HILT_CRC16_CLMUL
 
 }  // namespace
 
 std::uint16_t crc16_ccitt_false(std::span<const std::uint8_t> bytes) noexcept {
+#if HILT_CRC16_CLMUL
   static const bool clmul = cpu_has_clmul();
   if (clmul && bytes.size() >= 16 && bytes.size() <= kMaxClmulBytes) {
     return static_cast<std::uint16_t>(crc_by_clmul(bytes.data(), bytes.size()));
   }
+#endif
   return static_cast<std::uint16_t>(crc_by_tables(0xFFFF, bytes.data(), bytes.size()));
 }
 
