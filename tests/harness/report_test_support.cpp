@@ -2,12 +2,14 @@
 
 #include <gtest/gtest.h>
 #include <png.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 
 #include "rins_io/codec.hpp"
@@ -102,9 +104,17 @@ void write_synthetic_capture(const fs::path& path, const SyntheticScheme& scheme
     f.outer_counts = to_counts(s.outer);
     rins::encode(f, bytes);
   }
-  std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
+  // Written aside, then renamed into place: ctest runs each test of a binary as its own process,
+  // and two of them write the same file while a third may be reading it (the bytes are the same,
+  // so whichever rename lands last, a reader sees one whole file).
+  const fs::path aside = path.string() + "." + std::to_string(::getpid()) + ".tmp";
+  {
+    std::ofstream out(aside, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
+    if (!out.flush()) throw std::runtime_error("cannot write " + aside.string());
+  }
+  fs::rename(aside, path);
 }
 
 SyntheticScheme unestimable_scheme() {
