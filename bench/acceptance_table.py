@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Acceptance 1.0 against 1.1 on the simulated rig (issue 16): for each noise grade (the ICD's
+"""Acceptance 1.0 against 1.1 on the simulated rig (docs/procedures.md, precision-targeted schemes): for each noise grade (the ICD's
 random walks times 1, 3 and 10) and seed, `hilt run` of both versions; per grade and version the
 verdicts, the rig time per unit (the steps' rig times, virtual time) and the estimate step's
 standard errors of dt_ge and dt_ga (median over the seeds), and the targeted scheme's blocks.

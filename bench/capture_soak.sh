@@ -1,5 +1,5 @@
 #!/bin/bash
-# Issue 17's capture target: `hilt capture` from a pty at 921600 baud, full-rate NAV + IMU frames
+# The capture target of docs/performance.md: `hilt capture` from a pty at 921600 baud, full-rate NAV + IMU frames
 # (200 Hz each, 29.6 kB/s), uses <= 1 % of one core and loses nothing over 10 minutes of wall
 # time. The unit is `hilt sim` on a pty at --time-scale 1 (real time); the capture's CPU time comes
 # from its own rusage (user + sys, via /usr/bin/time), loss from `hilt decode --json` of the file:

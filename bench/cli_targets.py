@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Issue 17's whole-process targets, as a user's CI script sees them: each command run 5 times,
+"""The whole-process targets of docs/performance.md, as a user's CI script sees them: each command run 5 times,
 the median wall time and the largest peak RSS (wait4's ru_maxrss) printed next to the target.
 
   1. hilt run acceptance-1.0 --yes        <= 3 s wall

@@ -1,4 +1,4 @@
-// Results database performance (issue 6):
+// Results database performance (docs/database.md):
 //  - 10 000 measurements in one run, each committed on its own: >= 20 000/s with the chosen
 //    durability (synchronous=NORMAL in WAL); FULL measured beside it for the record.
 //  - the `hilt history` query over 100 000 runs: < 100 ms.

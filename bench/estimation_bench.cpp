@@ -1,8 +1,8 @@
 // hilt analyze of a 2 h capture (4 cycles at 1, 6 and 12 deg/s: 1.45 M NAV frames, ~130 MB).
-// Targets (issue 17; issue 4 had 0.5 s and 256 MB): <= 0.2 s wall and <= 128 MB peak RSS for the
-// whole `hilt analyze` process (BM_HiltAnalyzeProcess2h; bench/cli_targets.py measures the same on
-// a run's own capture, median of 5).
-// The capture is made once by the synthetic generator of the tests, in the system temp folder.
+// Targets (docs/performance.md; first set at 0.5 s and 256 MB): <= 0.2 s wall and <= 128 MB peak
+// RSS for the whole `hilt analyze` process (BM_HiltAnalyzeProcess2h; bench/cli_targets.py measures
+// the same on a run's own capture, median of 5). The capture is made once by the synthetic
+// generator of the tests, in the system temp folder.
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <spawn.h>

@@ -1,5 +1,5 @@
-// Fleet replication performance (issue 15), against a real PostgreSQL 15 on loopback started here
-// (durable: fsync on, as shipped):
+// Fleet replication performance (docs/fleet.md), against a real PostgreSQL 15 on loopback started
+// here (durable: fsync on, as shipped):
 //  - sync of 10 000 runs x 40 measurements from one station into an empty central database:
 //    runs/s (aim >= 500);
 //  - an already-synced sync (nothing to send: connect, schema check, clock, station row, outbox):

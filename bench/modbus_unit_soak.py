@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Soak of the Modbus unit link (issue 12's measured figure): `hilt sim --unit-modbus-port 0
+"""Soak of the Modbus unit link (docs/rins-link.md): `hilt sim --unit-modbus-port 0
 --time-scale 1` and `hilt capture --link modbus-tcp:...` for N minutes of wall time, then the
 records captured against wall time x 200 Hz, loss, duplicates, failed polls and hilt capture's CPU
 (user + sys, from the child's rusage) as % of one core against the 2 % target. Exit 1 when a

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The operator panel's measurements (issue 14), on loopback against a real `hilt serve`:
+"""The operator panel's measurements (docs/panel.md), on loopback against a real `hilt serve`:
 
 1. first page load in headless Chromium (navigation start to load end: HTML, CSS, JS, the session
    and the first WebSocket state), median of N fresh loads; aim < 300 ms;

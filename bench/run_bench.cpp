@@ -1,6 +1,7 @@
 // The whole acceptance procedure of version 1.0 (acceptance-1.0: about 2 h 10 min of rig time) on
 // the in-process simulated rig, as `hilt run acceptance-1.0` does it: simulation, capture files,
-// estimation, compensation, verification, SQLite records. Target: at most 10 s wall (issue 7).
+// estimation, compensation, verification, SQLite records. Target: at most 10 s wall
+// (docs/performance.md).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 

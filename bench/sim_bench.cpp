@@ -1,4 +1,4 @@
-// Simulator throughput. Targets (issue 3, raised by issue 17):
+// Simulator throughput. Targets (docs/performance.md):
 //  - BM_DefaultScheme: the ICD's default scheme (972 s of rig time) in-process at >= 5000x real
 //    time on one core (counter x_realtime per CPU second, next to target_x_realtime).
 //  - BM_Capture2h: 4 cycles at each of 1, 6 and 12 deg/s (about 2 h of rig time, 1.45 M NAV

@@ -1,8 +1,8 @@
 #pragma once
-// Time as part of the rig (design idea 2). On hardware this is the steady clock and a wait is real;
+// Time as part of the rig. On hardware this is the steady clock and a wait is real;
 // in the in-process simulated rig, waiting *is* advancing the world, so the same procedure code
-// runs in virtual time. Waits are for events with a timeout in rig time (design idea 3): poll the
-// condition, sleep_for a short interval, give up at the deadline.
+// runs in virtual time. Waits are for events with a timeout in rig time, so one procedure works at
+// any time scale: poll the condition, sleep_for a short interval, give up at the deadline.
 #include <chrono>
 #include <thread>
 

@@ -181,11 +181,11 @@ END;
 )sql";
 
 // Version 4, on top of version 3: one migration for two issues.
-// Issue 14, the operator's panel: who did what to a run and from
+// The operator's panel (docs/panel.md): who did what to a run and from
 // where. A run started from the panel or the terminal gets a `start` event with the operator and
 // the client (the browser's address, or "terminal"); each operator prompt answered and an abort
 // asked for by an operator add one (run_events).
-// Issue 15, fleet results in a central PostgreSQL:
+// Fleet results in a central PostgreSQL (docs/fleet.md):
 //  - runs.uuid: a version-7 UUID (Unix milliseconds, then random bits) that names the run on
 //    every server. New runs get it from hilt at begin_run; runs already in the file get one here,
 //    from their start time and SQLite's randomblob(), so they sort with the others;

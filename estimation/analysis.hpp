@@ -1,6 +1,7 @@
 #pragma once
 // The whole analysis of one capture: segmentation, gyro-encoder and gyro-accelerometer estimators.
-// `hilt analyze` and `hilt run` call these; they need nothing but the NAV data (design idea 4).
+// `hilt analyze` and `hilt run` call these; they need nothing but the NAV data, so any capture can
+// be analysed alone.
 #include <filesystem>
 #include <map>
 #include <optional>

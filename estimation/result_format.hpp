@@ -1,6 +1,6 @@
 #pragma once
-// The analysis result as JSON (the shape of issue 4, plus the per-event detail) and as a short
-// readable summary for a test engineer.
+// The analysis result as JSON (the shape docs/estimation.md "Output" gives, with the per-event
+// detail) and as a short readable summary for a test engineer.
 #include <nlohmann/json.hpp>
 #include <string>
 

@@ -1,8 +1,9 @@
 #pragma once
-// Segmentation of a capture from its two encoder channels alone (design idea 4): inner passes at
-// constant rate, the transitions between them (turn-rounds, starts from rest, stops to rest) and
-// the outer moves (flips). Time comes from the unwrapped counter, so dropped frames, frames lost to
-// CRC errors and counter wrap only leave larger time steps.
+// Segmentation of a capture from its two encoder channels alone (no metadata from the procedure, so
+// any capture can be analysed): inner passes at constant rate, the transitions between them
+// (turn-rounds, starts from rest, stops to rest) and the outer moves (flips). Time comes from the
+// unwrapped counter, so dropped frames, frames lost to CRC errors and counter wrap only leave
+// larger time steps.
 #include <cstddef>
 #include <limits>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 // The step engine: runs a validated procedure on a Rig, records every step, measurement and
-// artifact as it completes, and leaves the rig safe on every exit path (design idea 6).
+// artifact as it completes, and leaves the rig safe on every exit path.
 #include <atomic>
 #include <cstdint>
 #include <filesystem>

@@ -1,7 +1,8 @@
 #pragma once
-// A procedure as plain data (design idea 7): what a YAML procedure file declares, validated, with
-// the source position of every step and limit so later errors can still name file:line:column.
-// Nothing in a procedure is code; the step engine (engine.hpp) gives each step type its meaning.
+// A procedure as plain data (hardware and test differences are files, validated before anything
+// moves): what a YAML procedure file declares, validated, with the source position of every step
+// and limit so later errors can still name file:line:column. Nothing in a procedure is code; the
+// step engine (engine.hpp) gives each step type its meaning.
 #include <optional>
 #include <string>
 #include <variant>

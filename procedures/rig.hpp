@@ -1,5 +1,5 @@
 #pragma once
-// The rig a procedure runs on (design idea 2): a turntable, a link to the unit (commands out, the
+// The rig a procedure runs on: a turntable, a link to the unit (commands out, the
 // unit's byte stream in) and a clock. Time is part of the rig: letting time pass on its clock is
 // what delivers the unit's bytes to the sink. On hardware that is a real wait while the link is
 // read; on the in-process simulated rig it steps the simulated world, so the same procedure code

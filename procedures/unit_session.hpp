@@ -1,7 +1,8 @@
 #pragma once
 // The run's side of the unit link: every byte the unit sends goes through the one stream parser
-// (design idea 1) and, while a capture phase is open, into its capture file. Keeps the live
-// statistics, the newest NAV sample and the ACKs, and sends commands with ACK, timeout and retries.
+// (so what CI tests is what runs in the lab) and, while a capture phase is open, into its capture
+// file. Keeps the live statistics, the newest NAV sample and the ACKs, and sends commands with ACK,
+// timeout and retries.
 //
 // Faults of the unit's side it stops the run for (hilt::Error from on_bytes/on_link_event, so from
 // the rig's clock; docs/turntable.md "Fault drills", drills 9 and 10):

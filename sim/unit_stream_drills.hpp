@@ -1,7 +1,8 @@
 #pragma once
-// The unit's serial-stream fault drills of `hilt sim` (issue 13, drills 9-11; docs/simulator.md):
-// between the world and the stream server, the unit's bytes are rewritten as a misbehaving unit or
-// line would deliver them. Times are rig seconds of the world (a frame's time from its counter).
+// The unit's serial-stream fault drills of `hilt sim` (drills 9-11 of docs/turntable.md "Fault
+// drills"; docs/simulator.md): between the world and the stream server, the unit's bytes are
+// rewritten as a misbehaving unit or line would deliver them. Times are rig seconds of the world (a
+// frame's time from its counter).
 //   9  line lost and back: the server drops the line at `line_drop_at_s` for `line_down_s`
 //      (line_up() tells the paced loop when; UnitStreamServer::set_line_up does it);
 //   10 unit restart: at `restart_at_s` the unit falls silent for `boot_s`, then its cycle counter

@@ -1,5 +1,5 @@
 #pragma once
-// A turntable maker's Modbus register map as plain data (design idea 7: hardware differences are
+// A turntable maker's Modbus register map as plain data (hardware differences are
 // data). TT-MB-1 (the customer's ICD turntable-modbus.md) is the built-in default; another maker's
 // table is described by a station file (parsed in harness/station.cpp), not by a new class.
 #include <array>

@@ -1,8 +1,9 @@
 #pragma once
-// Nothing is left moving (design idea 6). SafeStopGuard is the one stop guard: it stops all axes
-// and disables remote control when it goes out of scope, on every path (normal end, error,
-// exception), and then runs the owner's own stop (the engine sends STOP to the unit). Signals are
-// core/stop_signals.hpp's: poll them in every wait loop and unwind; the guard does the rest.
+// Nothing is left moving (on every exit path, whatever ended the run). SafeStopGuard is the one
+// stop guard: it stops all axes and disables remote control when it goes out of scope, on every
+// path (normal end, error, exception), and then runs the owner's own stop (the engine sends STOP to
+// the unit). Signals are core/stop_signals.hpp's: poll them in every wait loop and unwind; the
+// guard does the rest.
 #include <functional>
 #include <string>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Replication of a station's finished runs to the central PostgreSQL (design idea 10: the local
+// Replication of a station's finished runs to the central PostgreSQL (the local
 // record first, the fleet after). Every run that has ended (passed, failed, aborted, error,
 // interrupted) and that the server has not acknowledged is uploaded whole — run, steps,
 // measurements with limits and verdicts, traceability, artifact metadata — in one transaction,

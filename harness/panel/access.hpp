@@ -1,8 +1,8 @@
 #pragma once
-// The panel's access checks (issue 14, security: it moves hardware). Beyond loopback every request
-// and the WebSocket handshake must carry the access token; the Host header must name this server
-// (DNS rebinding); a WebSocket's and a POST's Origin must be this server's; secrets compare in
-// constant time.
+// The panel's access checks (docs/panel.md "Security": it moves hardware). Beyond loopback every
+// request and the WebSocket handshake must carry the access token; the Host header must name this
+// server (DNS rebinding); a WebSocket's and a POST's Origin must be this server's; secrets compare
+// in constant time.
 #include <filesystem>
 #include <optional>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Who is looking at the panel, and which one browser controls the station (issue 14: one
+// Who is looking at the panel, and which one browser controls the station (docs/panel.md: one
 // controlling browser; the others are read-only viewers until control is released or taken over
 // explicitly). A client is a browser (a cookie): its id is a secret (the cookie), its tag is what
 // the others may see; each has its own CSRF token for POSTs. Used on the server's thread only.

@@ -1,7 +1,7 @@
 #pragma once
-// What the panel shows of fleet replication (issue 15): whether a central server is configured,
-// and the station's outbox as `hilt sync --status --json` prints it (pending runs, last success,
-// last error). Read from the station's database: showing it never touches the network.
+// What the panel shows of fleet replication (docs/fleet.md): whether a central server is
+// configured, and the station's outbox as `hilt sync --status --json` prints it (pending runs, last
+// success, last error). Read from the station's database: showing it never touches the network.
 #include <nlohmann/json.hpp>
 
 #include "db/results_store.hpp"

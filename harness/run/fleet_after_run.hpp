@@ -1,8 +1,8 @@
 #pragma once
-// The fleet upload after a run ends (design idea 10): the run is recorded, reported and printed
-// first; then, when a fleet server is named, every run it has not acknowledged is sent. A server
-// that cannot be reached costs a warning and at most the connect timeout, never the run: the run
-// stays pending in the station's database for the next run or `hilt sync`.
+// The fleet upload after a run ends (the local record first): the run is recorded, reported and
+// printed first; then, when a fleet server is named, every run it has not acknowledged is sent. A
+// server that cannot be reached costs a warning and at most the connect timeout, never the run: the
+// run stays pending in the station's database for the next run or `hilt sync`.
 #include <iosfwd>
 #include <optional>
 

@@ -1,9 +1,9 @@
 #pragma once
 // What the run engine tells the face that started a run (the CLI's terminal, the operator's panel)
-// and what it asks of it (design idea 9): progress and step events, the operator's answers to the
-// procedure's prompts, an abort the operator asks for. Called on the engine's thread; the engine
-// knows nothing of terminals or HTTP. Who answered and who aborted, and from where, is recorded
-// with the run (db run_events).
+// and what it asks of it (one engine, many faces: docs/architecture.md): progress and step events,
+// the operator's answers to the procedure's prompts, an abort the operator asks for. Called on the
+// engine's thread; the engine knows nothing of terminals or HTTP. Who answered and who aborted, and
+// from where, is recorded with the run (db run_events).
 #include <optional>
 #include <string>
 #include <vector>

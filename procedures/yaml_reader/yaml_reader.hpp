@@ -1,5 +1,5 @@
 #pragma once
-// The one reader of YAML input files (procedure files and station files, design idea 7): known
+// The one reader of YAML input files (procedure files and station files): known
 // keys, required fields, typed values with their ranges. Every problem is recorded with its
 // FILE:LINE:COL (core/diagnostics.hpp) and reading carries on, so the user sees all of them at
 // once, worded one way in every file:

@@ -1,4 +1,4 @@
-# The operator's panel in a real browser (issue 14): Selenium drives headless Chromium against
+# The operator's panel in a real browser (docs/panel.md): Selenium drives headless Chromium against
 # `hilt serve`. Label `browser`; skipped (exit 77) when chromium, chromedriver or python3-selenium
 # is absent. Debian's python3-selenium is for the system python3, so that one is used. One at a
 # time (RESOURCE_LOCK): each starts its own Chromium.

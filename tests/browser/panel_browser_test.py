@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The operator's panel (`hilt serve`, issue 14) in a real browser: Selenium drives headless
+"""The operator's panel (`hilt serve`, docs/panel.md) in a real browser: Selenium drives headless
 Chromium against hilt serve on the simulated rig. Run by ctest (label `browser`), one test case per
 ctest entry: panel_browser_test.py PanelBrowserTest.test_NAME. Exits 77 (ctest: skipped) when
 chromium, chromedriver or python3-selenium is absent; scripts/dev setup installs them.

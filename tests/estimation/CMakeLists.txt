@@ -4,7 +4,7 @@ hilt_test(estimation_tests
           analysis_test.cpp precision_plan_test.cpp stream_breaks_test.cpp
   LIBS hilt::estimation
   LABELS unit KIND_OF "cli=HiltAnalyze.*" RUNS_HILT)
-# The issue's accuracy bars on the simulator (label accuracy; HILT_ACCURACY_SEEDS=20 for the full
+# The accuracy bars of docs/estimation.md on the simulator (label accuracy; HILT_ACCURACY_SEEDS=20 for the full
 # 20-seed suites).
 hilt_test(estimation_sim_tests
   SOURCES sim_accuracy_test.cpp

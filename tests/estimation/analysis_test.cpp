@@ -23,7 +23,7 @@ namespace {
 using hilt::testing::IsWithinStdErrors;
 using hilt::testing::reference_sample;
 
-// Bars of issue 4 (multi-rate; one rate only in brackets).
+// The accuracy bars of docs/estimation.md (multi-rate; one rate only in brackets).
 constexpr double kGeTolS = 1e-6, kGeSingleRateTolS = 2e-6;
 constexpr double kGaTolS = 6e-6, kGaSingleRateTolS = 12e-6;
 constexpr double kPaperRelTol = 0.02;

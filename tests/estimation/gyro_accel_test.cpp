@@ -15,8 +15,10 @@ using hilt::testing::IsWithinStdErrors;
 using testing::SyntheticCapture;
 using testing::SyntheticOptions;
 
-constexpr double kDelayTolS = 6e-6;     // issue 4: |error of dt_ga| <= 6 us (multi-rate)
-constexpr double kMaxStderrS = 2.5e-6;  // issue 4: stated standard error at most 2.5 us
+constexpr double kDelayTolS =
+    6e-6;  // docs/estimation.md bar: |error of dt_ga| <= 6 us (multi-rate)
+constexpr double kMaxStderrS =
+    2.5e-6;  // docs/estimation.md bar: stated standard error at most 2.5 us
 constexpr double kMicroG = 9.80665e-6;
 
 SyntheticOptions grade() {
@@ -78,7 +80,7 @@ TEST(GyroAccel, OnePairIsNotCheckedForConsistency) {
   const GyroAccelResult r = estimate(o);
   ASSERT_EQ(r.flips.size(), 2u);
   EXPECT_FALSE(r.consistency_checked);
-  EXPECT_NEAR(r.delay_s, o.dt_ga_s, 12e-6);  // issue 4: one rate only
+  EXPECT_NEAR(r.delay_s, o.dt_ga_s, 12e-6);  // docs/estimation.md bar: one rate only
 }
 
 TEST(GyroAccel, IdealFlipsGiveThePapersStep) {

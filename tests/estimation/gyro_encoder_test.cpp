@@ -15,9 +15,11 @@ using hilt::testing::IsWithinStdErrors;
 using testing::SyntheticCapture;
 using testing::SyntheticOptions;
 
-constexpr double kDelayTolS = 1e-6;       // issue 4: |error of dt_ge| <= 1 us (multi-rate)
-constexpr double kSingleRateTolS = 2e-6;  // issue 4: one inner rate only
-constexpr double kMaxStderrS = 0.3e-6;    // issue 4: stated standard error at most 0.3 us
+constexpr double kDelayTolS =
+    1e-6;  // docs/estimation.md bar: |error of dt_ge| <= 1 us (multi-rate)
+constexpr double kSingleRateTolS = 2e-6;  // docs/estimation.md bar: one inner rate only
+constexpr double kMaxStderrS =
+    0.3e-6;  // docs/estimation.md bar: stated standard error at most 0.3 us
 constexpr double kHysteresisTolDeg = 2e-5;
 
 // ICD sensor grade, as the heading sees it.

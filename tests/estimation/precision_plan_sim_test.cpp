@@ -1,7 +1,7 @@
-// Issue 16: the precision plan's standard errors against those the estimators achieve on the
+// The precision plan's standard errors against those the estimators achieve on the
 // simulator, at the ICD grade and at 3x and 10x its random walks, after 1 and 4 blocks of one cycle
 // at 1, 6 and 12 deg/s (the targeted acceptance scheme's geometry).
-// Seeds per case: HILT_ACCURACY_SEEDS (default 2; the issue's check is stated for 20:
+// Seeds per case: HILT_ACCURACY_SEEDS (default 2; the check is stated for 20:
 // `HILT_ACCURACY_SEEDS=20 ctest -L accuracy`).
 #include <gtest/gtest.h>
 
@@ -15,7 +15,8 @@
 namespace hilt::estimation {
 namespace {
 
-constexpr double kWithin = 0.25;  // the issue's bar: predicted within 25 % of achieved
+constexpr double kWithin =
+    0.25;  // the bar of docs/estimation.md: predicted within 25 % of achieved
 
 int seeds() {
   const char* env = std::getenv("HILT_ACCURACY_SEEDS");

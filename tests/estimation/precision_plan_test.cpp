@@ -1,4 +1,4 @@
-// The precision plan on a scheme's geometry (issue 16): how the predicted standard errors follow
+// The precision plan on a scheme's geometry: how the predicted standard errors follow
 // the blocks, the noise and the rates; the shortcut over blocks against a full analysis.
 #include "estimation/precision_plan.hpp"
 
@@ -73,7 +73,7 @@ TEST(PrecisionPlan, MoreBlocksAndLessNoiseGiveSmallerStandardErrors) {
   }
   // The flips' velocity noise alone sets dt_ga: 1/sqrt(blocks).
   EXPECT_NEAR(*p[3].dt_ga_stderr_s / *p[0].dt_ga_stderr_s, 0.5, 0.01);
-  // The ICD grade: about 0.15 us and 2 us after one block (issue 16).
+  // The ICD grade: about 0.15 us and 2 us after one block.
   EXPECT_NEAR(*p[0].dt_ge_stderr_s, 0.15e-6, 0.05e-6);
   EXPECT_NEAR(*p[0].dt_ga_stderr_s, 2e-6, 0.3e-6);
   UnitNoise noisy = noise;

@@ -1,6 +1,6 @@
-// The accuracy bars of issue 4 on the simulator (hilt::sim): captures made in-process through the
-// same byte path (codec, stream parser) and analysed with nothing but the NAV data.
-// Seeds per scenario: HILT_ACCURACY_SEEDS (default 3; the issue's bars are stated for 20:
+// The accuracy bars of docs/estimation.md on the simulator (hilt::sim): captures made in-process
+// through the same byte path (codec, stream parser) and analysed with nothing but the NAV data.
+// Seeds per scenario: HILT_ACCURACY_SEEDS (default 3; the bars are stated for 20:
 // `HILT_ACCURACY_SEEDS=20 ctest -L accuracy`).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

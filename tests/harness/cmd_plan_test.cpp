@@ -1,4 +1,4 @@
-// `hilt plan` as a process (issue 16): the JSON scripts read, the targeted scheme's blocks at the
+// `hilt plan` as a process: the JSON scripts read, the targeted scheme's blocks at the
 // station's unit grade, the inverse (--target), the noise measured in a capture (--noise-from) and
 // bad input (exit 2, naming what).
 #include <gmock/gmock.h>

@@ -9,7 +9,7 @@ hilt_test(integration_hilt_run_signal_test SOURCES hilt_run_signal_test.cpp LIBS
 # A Modbus unit (RINS-MB-1) end to end: hilt sim, hilt capture and hilt run as processes.
 hilt_test(integration_hilt_modbus_unit_test SOURCES hilt_modbus_unit_test.cpp
   LIBS hilt::station hilt::rins_io hilt::db LABELS integration RUNS_HILT TIMEOUT 600)
-# Issue 16: acceptance 1.1 against 1.0 over seeds (HILT_ACCURACY_SEEDS=20 for the issue's 20).
+# Acceptance 1.1 against 1.0 over seeds (HILT_ACCURACY_SEEDS=20 for the full 20 of docs/procedures.md).
 hilt_test(integration_acceptance_versions_test SOURCES acceptance_versions_test.cpp LIBS hilt::run
   LABELS accuracy TIMEOUT 1800)
 # The fault-drill matrix: each simulated controller drill x a ci-acceptance run (docs/turntable.md).

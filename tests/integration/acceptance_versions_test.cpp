@@ -1,8 +1,8 @@
-// Issue 16: the built-in acceptance 1.1 (precision-targeted scheme) against 1.0 (acceptance-1.0,
+// The built-in acceptance 1.1 (precision-targeted scheme) against 1.0 (acceptance-1.0,
 // 4 cycles) on the in-process simulated rig: the same verdicts for good units, the known failure
 // cases still fail on the same measurement, and a unit 10x noisier than the grade runs the
 // targeted scheme to max_cycles and records the targets not met.
-// Seeds: HILT_ACCURACY_SEEDS (default 2; the issue's check is stated for 20:
+// Seeds: HILT_ACCURACY_SEEDS (default 2; the check is stated for 20:
 // `HILT_ACCURACY_SEEDS=20 ctest --preset default -L accuracy`).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

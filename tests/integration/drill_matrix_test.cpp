@@ -1,4 +1,4 @@
-// The fault-drill matrix (issue 13, docs/turntable.md "Fault drills"): each drill of the simulated
+// The fault-drill matrix (docs/turntable.md "Fault drills"): each drill of the simulated
 // controller and of the unit's stream x a run of ci-acceptance from `hilt run` against `hilt sim`
 // over real loopback links (Modbus TCP for the table; for the unit a pty, the stable symlink to
 // it, or loopback TCP). Every cell ends PASS with the estimates where

@@ -1,6 +1,6 @@
 // hilt run end to end on the in-process simulated rig: the real world (sim), the real estimators,
-// a real SQLite file. The acceptance cases of issue 7 on the CI-sized procedure (the full
-// acceptance procedure runs in the benchmark and in hilt_run_process_test).
+// a real SQLite file. The acceptance cases of docs/procedures.md on the CI-sized procedure (the
+// full acceptance procedure runs in the benchmark and in hilt_run_process_test).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -126,7 +126,7 @@ TEST_F(SimRunTest, WrongTableZeroInTheStationFailsAtTheAttitudeCheck) {
   EXPECT_THAT(out_.str(), HasSubstr("table_zero_azimuth_deg"));
 }
 
-// A precision-targeted scheme (issue 16) at 6 and 12 deg/s, then the estimate step.
+// A precision-targeted scheme at 6 and 12 deg/s, then the estimate step.
 std::string targeted_procedure(const std::string& targets, int max_cycles) {
   return "procedure: targeted\nversion: \"1\"\nsteps:\n  - nav_reset: {settle_s: 1}\n"
          "  - scheme:\n      name: targeted scheme\n      inner_rates_dps: [6, 12]\n"

@@ -76,7 +76,7 @@ TEST(Loader, Acceptance10HasTheIssueLimits) {
   EXPECT_EQ(p.steps[2].pos.column, 5);
 }
 
-// Version 1.1: the same steps and limits, the scheme precision-targeted (issue 16).
+// Version 1.1: the same steps and limits, the scheme precision-targeted.
 TEST(Loader, Acceptance11IsTheTargetedSchemeWithTheSameLimits) {
   const Procedure p = resolve_procedure("acceptance");
   const Procedure old = resolve_procedure("acceptance-1.0");

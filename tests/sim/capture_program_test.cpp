@@ -31,7 +31,8 @@ TEST(CaptureProgram, DurationOfTheDefaultProgram) {
   const CaptureProgram p;  // 4 cycles at 1, 6 and 12 deg/s
   const double schemes = (16 * 360.02 + 12.6) + (16 * 60.12 + 12.6) + (16 * 30.24 + 12.6);
   EXPECT_NEAR(p.duration_s(), schemes + 10 + 5 + 5 + 10, 1e-9);
-  EXPECT_NEAR(p.duration_s() / World::kCycleS, 1.4548e6, 0.001e6);  // the 1.45 M frames
+  EXPECT_NEAR(p.duration_s() / World::kCycleS, 1.4548e6,
+              0.001e6);  // 1.45 M frames (docs/simulator.md)
 }
 
 TEST(CaptureProgram, ValidateNamesTheBadField) {

@@ -1,5 +1,5 @@
-// The unit's stream drills (issue 13, drills 9-11): the drill filter on the world's real bytes,
-// read back through the one stream parser; the line lost and back over a real pty (hilt's
+// The unit's stream drills (drills 9-11 of docs/turntable.md): the drill filter on the world's real
+// bytes, read back through the one stream parser; the line lost and back over a real pty (hilt's
 // SerialLink re-opening the --pty-link path) and real loopback TCP (TcpLink reconnecting).
 #include "sim/unit_stream_drills.hpp"
 

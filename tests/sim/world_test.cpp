@@ -23,7 +23,7 @@ using test::mean_over;
 using test::ParsingSink;
 using test::vel_east;
 
-constexpr double kStairRelTol = 0.02;     // the 2 %
+constexpr double kStairRelTol = 0.02;     // 2 % (docs/simulator.md)
 constexpr double kResidualRelTol = 0.02;  // compensated stair vs uncompensated
 constexpr double kRestAttitudeTolDeg = 1e-6;
 constexpr double kRestVelocityTolMps = 1e-6;

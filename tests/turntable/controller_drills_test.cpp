@@ -27,7 +27,7 @@ using namespace std::chrono_literals;
 
 constexpr double kAngleTolDeg = 2e-3;  // f32 on the wire + the in-position window
 constexpr double kWaitS = 10.0;
-constexpr double kHalfOpenDetectMaxS = 3.0;  // the issue's bound
+constexpr double kHalfOpenDetectMaxS = 3.0;  // docs/turntable.md's bound
 
 double angle_error(double a, double b) {
   const double d = std::fmod(std::abs(a - b), 360.0);
@@ -131,7 +131,7 @@ TEST(ControllerDrills, LateRtuRepliesAreDrainedNotTakenForTheNextRequest) {
     tt.disable();
   }
   ControllerDrills d;
-  d.late_every = 4;  // one read in four answered 800 ms late, as in the issue
+  d.late_every = 4;  // one read in four answered 800 ms late, as in the drill's definition
   d.late_s = 0.8;
   server.set_drills_for_test(d);
   {

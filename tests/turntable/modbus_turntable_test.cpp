@@ -31,7 +31,7 @@ using namespace std::chrono_literals;
 constexpr double kAngleTolDeg = 2e-3;        // f32 on the wire + the in-position window
 constexpr double kAttitudeTol = 1e-4;        // |C - C_want| (rad-ish): f32 positions
 constexpr double kWaitS = 5.0;               // wall seconds: moves take ~0.3 s at time scale 10
-constexpr double kDeadControllerMaxS = 3.0;  // the "within a few seconds"
+constexpr double kDeadControllerMaxS = 3.0;  // "within a few seconds" of a dead controller
 
 ModbusOptions options_for(const ServedTable& table, StationLimits limits = generous_limits()) {
   ModbusOptions o = table.client_options();
