@@ -37,7 +37,7 @@ class CheckArchitecture(unittest.TestCase):
         self.write("a/a.hpp", '#pragma once\n#include "core/error.hpp"\n')
         self.write("a/a.cpp", '#include "a/a.hpp"\n#include "detail.hpp"\n')
         self.write("a/detail.hpp", "#pragma once\n")
-        self.write("b/b.cpp", '#include "a/a.hpp"\n#include <yaml-cpp/yaml.h>\n')
+        self.write("b/b.cpp", '#include "a/a.hpp"\n#include "core/error.hpp"\n#include <yaml-cpp/yaml.h>\n')
         self.write("b/sim/b_sim.cpp", '#include "b/b.hpp"\n')
         self.write("b/b.hpp", "#pragma once\n")
         self.write("a/CMakeLists.txt", "target_link_libraries(hilt_a PUBLIC hilt::core)\n")
@@ -93,6 +93,11 @@ class CheckArchitecture(unittest.TestCase):
                    "target_link_libraries(hilt_a\n  PUBLIC hilt::core hilt::b\n  PRIVATE yaml-cpp)\n")
         self.assert_fails_with("a/CMakeLists.txt:2: hilt_a links hilt::b: room a may not use room b")
         self.assert_fails_with("a/CMakeLists.txt:2: hilt_a links yaml-cpp: yaml-cpp is used only in b")
+
+    def test_an_arrow_that_no_include_follows_is_stale(self):
+        self.write("b/b.cpp", '#include "core/error.hpp"\n#include <yaml-cpp/yaml.h>\n')
+        self.assert_fails_with("docs/architecture.md:6: room b may use a, but none of its sources "
+                               "includes a/: remove the arrow")
 
     def test_a_folder_with_sources_must_be_a_room(self):
         self.write("c/c.cpp", "int x;\n")
