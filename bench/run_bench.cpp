@@ -24,10 +24,11 @@ void BM_AcceptanceOnSimRig(benchmark::State& state) {
     std::filesystem::create_directories(dir);
     hilt::harness::run::RunRequest request;
     request.procedure = "acceptance-1.0";
-    request.db_path = (dir / "hilt.db").string();
-    std::ostringstream out;
+    request.db_path = dir / "hilt.db";
+    hilt::harness::run::RunEvents quiet;
     state.ResumeTiming();
-    exit_code = hilt::harness::run::run_job(request, out).exit_code;
+    const auto outcome = hilt::harness::run::run_job(request, quiet);
+    exit_code = outcome.result.status == hilt::RunStatus::kPassed ? 0 : 1;
   }
   std::filesystem::remove_all(dir);
   state.counters["exit_code"] = exit_code;

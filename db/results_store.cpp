@@ -74,10 +74,4 @@ ResultsStore open_existing(const std::filesystem::path& path) {
   return ResultsStore::open(path, options);
 }
 
-std::filesystem::path resolve_database_path(const std::optional<std::string>& flag) {
-  if (flag && !flag->empty()) return *flag;
-  if (const char* env = std::getenv("HILT_DB"); env != nullptr && *env != '\0') return env;
-  return "hilt.db";
-}
-
 }  // namespace hilt::db

@@ -4,7 +4,7 @@
 // killed in the middle of a run loses nothing that a call here has returned from.
 //
 // Typical use by the harness (see docs/database.md):
-//   auto store = hilt::db::ResultsStore::open(hilt::db::resolve_database_path(db_flag));
+//   auto store = hilt::db::ResultsStore::open(path);
 //   RunId run = store.begin_run({.unit = store.upsert_unit(unit), .station = ..., ...});
 //   StepId step = store.begin_step(run, 0, "attitude ENU");
 //   store.add_measurement(run, step, {.name = "dt_ge", .value = 3.5e-4, .unit = "s", ...});
@@ -20,23 +20,12 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "db/db_error.hpp"
 #include "db/records.hpp"
 #include "db/trend.hpp"
 #include "db/utc_time.hpp"  // utc_now, normalize_utc
 
 namespace hilt::db {
-
-// Any database failure: unreadable, corrupt, newer schema, constraint violated, unknown run.
-class DbError : public hilt::Error {
- public:
-  using hilt::Error::Error;
-};
-
-// A run id that is not in the database (`hilt show 999`).
-class RunNotFound : public DbError {
- public:
-  using DbError::DbError;
-};
 
 // synchronous=NORMAL in WAL: a committed transaction survives a killed process; an OS crash or
 // power loss may lose the last few commits (never corrupts). FULL also survives power loss at the
@@ -61,11 +50,6 @@ struct OpenReport {
 
 // The schema version this program writes and reads.
 int schema_version() noexcept;
-
-// --db FILE when given, else $HILT_DB when set and non-empty, else ./hilt.db.
-std::filesystem::path resolve_database_path(const std::optional<std::string>& flag);
-inline constexpr const char* kDbOptionHelp =
-    "results database (default: $HILT_DB when set, else ./hilt.db)";
 
 class ResultsStore {
  public:

@@ -11,7 +11,7 @@
 #include <string>
 #include <string_view>
 
-#include "db/results_store.hpp"
+#include "db/db_error.hpp"
 
 namespace hilt::db::sqlite {
 

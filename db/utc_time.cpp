@@ -1,36 +1,10 @@
 #include "db/utc_time.hpp"
 
 #include <cctype>
-#include <chrono>
-#include <cstdio>
-#include <ctime>
 
 #include "core/error.hpp"
 
 namespace hilt::db {
-
-std::string utc_text_from_unix_ms(std::int64_t ms) {
-  std::int64_t seconds = ms / 1000;
-  std::int64_t millis = ms % 1000;
-  if (millis < 0) {
-    millis += 1000;
-    --seconds;
-  }
-  const std::time_t t = static_cast<std::time_t>(seconds);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char out[96];  // room for any int fields (-Wformat-truncation); 24 characters are used
-  std::snprintf(out, sizeof out, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
-                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
-                static_cast<int>(millis));
-  return out;
-}
-
-std::string utc_now() {
-  using namespace std::chrono;
-  return utc_text_from_unix_ms(
-      duration_cast<milliseconds>(system_clock::now().time_since_epoch()).count());
-}
 
 std::string normalize_utc(std::string_view text) {
   // Shape: YYYY-MM-DD, then optionally [T ]HH:MM, :SS, .f+, Z. Digits where digits belong.

@@ -4,12 +4,14 @@
 #include <string>
 #include <string_view>
 
+#include "core/utc_time.hpp"
+
 namespace hilt::db {
 
-// Current UTC time as "YYYY-MM-DDTHH:MM:SS.mmmZ".
-std::string utc_now();
-// The same text for a time given as milliseconds since 1970 (negative: before).
-std::string utc_text_from_unix_ms(std::int64_t ms);
+// Times are written by core's one formatter ("YYYY-MM-DDTHH:MM:SS.mmmZ").
+using hilt::utc_now;
+using hilt::utc_text_from_unix_ms;
+
 // Accepts YYYY-MM-DD, YYYY-MM-DDTHH:MM[:SS[.fff]][Z] (or a space for T); returns the prefix form
 // used for comparisons with stored times. Throws hilt::InputError naming the text.
 std::string normalize_utc(std::string_view text);

@@ -4,13 +4,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/angles.hpp"
 #include "estimation/gravity.hpp"
 #include "estimation/least_squares.hpp"
 
 namespace hilt::estimation {
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr int kSideCols = 4;              // tau, tau^2, int cos(inner), int sin(inner)
 constexpr int kCols = 2 * kSideCols + 1;  // + the step
 

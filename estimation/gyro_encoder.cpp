@@ -18,7 +18,6 @@
 namespace hilt::estimation {
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kFrameS = 1.0 / rins::kNavRateHz;
 constexpr double kLsbDeg = 360.0 / rins::kEncoderCountsPerRev;
 constexpr int kMaxDense = 12;

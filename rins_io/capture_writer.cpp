@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
+#include "core/utc_time.hpp"
 #include "rins_io/link_spec.hpp"
 #include "rins_io/stats_json.hpp"
 
@@ -87,19 +88,6 @@ nlohmann::ordered_json link_json(const std::string& link) {
 
 }  // namespace
 
-std::string utc_iso8601(std::chrono::system_clock::time_point t) {
-  const auto ms =
-      std::chrono::duration_cast<std::chrono::milliseconds>(t.time_since_epoch()).count();
-  const std::time_t secs = static_cast<std::time_t>(ms / 1000);
-  std::tm tm{};
-  gmtime_r(&secs, &tm);
-  char buf[80];
-  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
-                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
-                static_cast<int>(ms % 1000));
-  return buf;
-}
-
 std::filesystem::path CaptureWriter::sidecar_path_for(const std::filesystem::path& capture) {
   return std::filesystem::path(capture).replace_extension(".json");
 }
@@ -127,7 +115,7 @@ CaptureWriter::CaptureWriter(std::filesystem::path path, std::string link,
   buffer_.reserve(kBufferBytes);
   thread_ = std::thread([this] { write_blocks(); });
   start_wall_ = std::chrono::system_clock::now();
-  start_utc_ = utc_iso8601(start_wall_);
+  start_utc_ = utc_text(start_wall_);
   last_sync_ = std::chrono::steady_clock::now();
   write_sidecar(false, "");
 }
@@ -244,7 +232,7 @@ void CaptureWriter::write_sidecar(bool complete, const std::string& end_reason) 
   j["file"] = path_.filename().string();
   j["link"] = link_json(link_);
   j["start_utc"] = start_utc_;
-  j["end_utc"] = utc_iso8601(now);
+  j["end_utc"] = utc_text(now);
   j["duration_s"] = std::chrono::duration<double>(now - start_wall_).count();
   j["bytes"] = bytes_;
   Sha256 so_far = sha_;  // hash of the bytes so far; the running hash continues

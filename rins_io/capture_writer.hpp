@@ -96,7 +96,4 @@ class CaptureWriter final : public ByteSink {
   bool closed_ = false;
 };
 
-// UTC time as ISO 8601 with milliseconds: 2026-12-12T23:01:02.345Z.
-std::string utc_iso8601(std::chrono::system_clock::time_point t);
-
 }  // namespace hilt::rins

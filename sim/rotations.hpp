@@ -5,12 +5,15 @@
 // a frame that is turned right-handedly by a about the axis.
 #include <Eigen/Core>
 #include <cmath>
+#include <numbers>
+
+#include "core/angles.hpp"
 
 namespace hilt::sim {
 
-inline constexpr double kPi = 3.14159265358979323846;
-inline constexpr double kDegToRad = kPi / 180.0;
-inline constexpr double kRadToDeg = 180.0 / kPi;
+inline constexpr double kPi = std::numbers::pi;
+using hilt::kDegToRad;
+using hilt::kRadToDeg;
 
 // From the angle's cosine and sine, for callers that keep them (CachedSinCos).
 inline Eigen::Matrix3d active_x(double c, double s) {

@@ -67,22 +67,10 @@ std::string FleetTarget::display() const {
   return mask_url_passwords(text);
 }
 
-std::optional<FleetTarget> resolve_fleet_target(const std::optional<std::string>& flag,
-                                                const std::string& station_url,
+std::optional<FleetTarget> station_fleet_target(const std::string& station_url,
                                                 const std::string& station_file) {
-  if (flag && !flag->empty()) return FleetTarget{*flag, "--fleet-url"};
-  if (const char* env = std::getenv(kFleetUrlEnv); env != nullptr && *env != '\0')
-    return FleetTarget{env, kFleetUrlEnv};
-  if (!station_url.empty()) return FleetTarget{station_url, "station file " + station_file};
-  return std::nullopt;
-}
-
-FleetTarget require_fleet_target(const std::optional<std::string>& flag,
-                                 const std::string& station_url, const std::string& station_file) {
-  if (auto target = resolve_fleet_target(flag, station_url, station_file)) return *target;
-  throw InputError(
-      "no fleet server named: give --fleet-url URL, set HILT_FLEET_URL, or name one in the "
-      "station file (fleet: {url: postgresql://USER@HOST/DATABASE}) and pass --station FILE");
+  if (station_url.empty()) return std::nullopt;
+  return FleetTarget{station_url, "station file " + station_file};
 }
 
 std::string without_password(const std::string& text, const FleetTarget& target) {

@@ -34,6 +34,7 @@ target_link_libraries(hilt PRIVATE
   hilt::report
   hilt::run
   hilt::panel
+  hilt::terminal
   nlohmann_json::nlohmann_json
   CLI11::CLI11
   spdlog::spdlog

@@ -5,6 +5,7 @@
 
 #include "db/results_store.hpp"
 #include "harness/cli/command.hpp"
+#include "harness/cli/terminal/defaults.hpp"
 
 namespace hilt::harness {
 namespace {
@@ -48,7 +49,7 @@ int migrate(const std::filesystem::path& path) {
 
 Action setup(CLI::App& sub) {
   auto options = std::make_shared<DbCommandOptions>();
-  sub.add_option("--db", options->db, db::kDbOptionHelp);
+  sub.add_option("--db", options->db, kDbOptionHelp);
   sub.require_subcommand(1);
   CLI::App* check_cmd =
       sub.add_subcommand("check", "PRAGMA integrity_check and foreign_key_check (exit 2: not ok)");
@@ -56,10 +57,10 @@ Action setup(CLI::App& sub) {
       sub.add_subcommand("migrate", "upgrade to this hilt's schema version (backup first)");
   CLI::App* path_cmd = sub.add_subcommand("path", "print the database file this command uses");
   for (CLI::App* nested : {check_cmd, migrate_cmd, path_cmd}) {
-    nested->add_option("--db", options->db, db::kDbOptionHelp);
+    nested->add_option("--db", options->db, kDbOptionHelp);
   }
   return [options, check_cmd, migrate_cmd]() {
-    const std::filesystem::path path = db::resolve_database_path(options->db);
+    const std::filesystem::path path = resolve_database_path(options->db);
     if (check_cmd->parsed()) return check(path);
     if (migrate_cmd->parsed()) return migrate(path);
     std::cout << std::filesystem::absolute(path).string() << '\n';

@@ -7,6 +7,7 @@
 #include "db/formats.hpp"
 #include "db/results_store.hpp"
 #include "harness/cli/command.hpp"
+#include "harness/cli/terminal/defaults.hpp"
 
 namespace hilt::harness {
 namespace {
@@ -20,7 +21,7 @@ struct ExportOptions {
 
 Action setup(CLI::App& sub) {
   auto options = std::make_shared<ExportOptions>();
-  sub.add_option("--db", options->db, db::kDbOptionHelp);
+  sub.add_option("--db", options->db, kDbOptionHelp);
   auto* csv = sub.add_flag("--csv", options->csv, "CSV (RFC 4180 quoting, header line)");
   auto* json = sub.add_flag("--json", options->json, "JSON array of row objects");
   csv->excludes(json);
@@ -29,7 +30,7 @@ Action setup(CLI::App& sub) {
     if (!options->csv && !options->json) throw InputError("choose --csv or --json");
     db::ExportFilter filter;
     if (options->since) filter.since_utc = db::normalize_utc(*options->since);
-    db::ResultsStore store = db::open_existing(db::resolve_database_path(options->db));
+    db::ResultsStore store = db::open_existing(resolve_database_path(options->db));
     for (const std::string& line : db::describe_open(store)) spdlog::warn("{}", line);
     db::write_export(std::cout, options->csv ? db::ExportFormat::csv : db::ExportFormat::json,
                      store, filter);

@@ -10,6 +10,7 @@
 #include "db/formats.hpp"
 #include "db/results_store.hpp"
 #include "harness/cli/command.hpp"
+#include "harness/cli/terminal/defaults.hpp"
 
 namespace hilt::harness {
 namespace {
@@ -33,7 +34,7 @@ int fleet_history(const HistoryOptions& o) {
   if (o.status) filter.status = hilt::parse_run_status(*o.status);
   if (o.since) filter.since_utc = db::normalize_utc(*o.since);
   filter.limit = o.limit;
-  fleet::pg::Connection connection(fleet::require_fleet_target(o.fleet_url));
+  fleet::pg::Connection connection(require_fleet_target(o.fleet_url));
   fleet::ensure_central_schema(connection, fleet::SchemaUse::read);
   fleet::write_fleet_history(std::cout, o.json, fleet::fleet_history(connection, filter));
   return kExitOk;
@@ -41,7 +42,7 @@ int fleet_history(const HistoryOptions& o) {
 
 Action setup(CLI::App& sub) {
   auto options = std::make_shared<HistoryOptions>();
-  sub.add_option("--db", options->db, db::kDbOptionHelp);
+  sub.add_option("--db", options->db, kDbOptionHelp);
   sub.add_option("--unit", options->unit, "only runs of this unit serial number");
   sub.add_option("--status", options->status,
                  "only runs with this status: running, passed, failed, aborted, error, "
@@ -63,7 +64,7 @@ Action setup(CLI::App& sub) {
     if (options->status) filter.status = parse_run_status(*options->status);
     if (options->since) filter.since_utc = db::normalize_utc(*options->since);
     filter.limit = options->limit;
-    db::ResultsStore store = db::open_existing(db::resolve_database_path(options->db));
+    db::ResultsStore store = db::open_existing(resolve_database_path(options->db));
     for (const std::string& line : db::describe_open(store)) spdlog::warn("{}", line);
     db::write_history(std::cout, options->json, store, filter);
     return kExitOk;

@@ -7,6 +7,7 @@
 
 #include "db/results_store.hpp"
 #include "harness/cli/command.hpp"
+#include "harness/cli/terminal/defaults.hpp"
 #include "harness/report/report.hpp"
 
 namespace hilt::harness {
@@ -30,7 +31,7 @@ Action setup_report(CLI::App& sub) {
     db::OpenOptions open;
     open.create_if_missing = false;  // a report never creates a database
     open.migrate = false;            // nor changes its schema: `hilt db migrate` does
-    db::ResultsStore store = db::ResultsStore::open(db::resolve_database_path(args->db_path), open);
+    db::ResultsStore store = db::ResultsStore::open(resolve_database_path(args->db_path), open);
     try {
       const std::filesystem::path out = args->out_dir ? std::filesystem::path(*args->out_dir)
                                                       : default_report_dir(store, args->run);

@@ -6,6 +6,9 @@
 
 #include "harness/cli/command.hpp"
 #include "harness/cli/sim_options.hpp"
+#include "harness/cli/terminal/defaults.hpp"
+#include "harness/cli/terminal/progress_display.hpp"
+#include "harness/cli/terminal/run_output.hpp"
 #include "harness/report/report.hpp"
 #include "harness/run/run_job.hpp"
 
@@ -31,7 +34,7 @@ Action setup(CLI::App& sub) {
                  "simulated rig: SIM-<seed>)");
   sub.add_option("--operator", *operator_name,
                  "operator name recorded with the run (default $USER)");
-  sub.add_option("--db", *db, "results database (default $HILT_DB, else ./hilt.db)");
+  sub.add_option("--db", *db, kDbOptionHelp);
   auto fleet_url = std::make_shared<std::string>();
   sub.add_option("--fleet-url", *fleet_url,
                  "upload to this central PostgreSQL after the run (default $HILT_FLEET_URL, else "
@@ -45,14 +48,14 @@ Action setup(CLI::App& sub) {
     run::RunRequest r = *request;
     if (!station->empty()) r.station_file = *station;
     if (!unit->empty()) r.unit_serial = *unit;
-    if (!operator_name->empty()) r.operator_name = *operator_name;
-    if (!db->empty()) r.db_path = *db;
-    if (!fleet_url->empty()) r.fleet_url = *fleet_url;
-    r.interactive = !*yes && ::isatty(STDIN_FILENO) && ::isatty(STDERR_FILENO);
+    r.operator_name = resolve_operator(*operator_name);
+    r.db_path = resolve_database_path(*db);
+    r.fleet = resolve_fleet_target(*fleet_url);
     r.skip_prompts = *yes;
-    r.terminal_progress = ::isatty(STDERR_FILENO);
     r.report_writer = write_end_of_run_report;
-    return run::run_job(r, std::cout).exit_code;
+    const bool interactive = !*yes && ::isatty(STDIN_FILENO) && ::isatty(STDERR_FILENO);
+    ProgressDisplay terminal(stderr, std::cout, ::isatty(STDERR_FILENO) != 0, interactive);
+    return exit_code_for(run::run_job(r, terminal).result.status);
   };
 }
 

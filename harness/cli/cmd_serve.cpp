@@ -7,6 +7,7 @@
 #include "core/stop_signals.hpp"
 #include "harness/cli/command.hpp"
 #include "harness/cli/sim_options.hpp"
+#include "harness/cli/terminal/defaults.hpp"
 #include "harness/panel/panel_server.hpp"
 #include "harness/report/report.hpp"
 
@@ -42,7 +43,7 @@ Action setup(CLI::App& sub) {
   sub.add_option("--station", *station,
                  "station file (turntable, unit link, site, limits, procedures); default: the "
                  "built-in in-process simulated rig");
-  sub.add_option("--db", *db, db::kDbOptionHelp);
+  sub.add_option("--db", *db, kDbOptionHelp);
   sub.add_option("--bind", *bind,
                  "ADDRESS:PORT to serve on (default 127.0.0.1:8080; port 0: any free port). Any "
                  "address but loopback requires the access token");
@@ -60,11 +61,12 @@ Action setup(CLI::App& sub) {
     setup.station = station->empty() ? default_sim_station() : load_station(*station);
     if (!station->empty()) setup.station_file = *station;
     setup.db_path =
-        db::resolve_database_path(db->empty() ? std::nullopt : std::optional<std::string>(*db));
+        resolve_database_path(db->empty() ? std::nullopt : std::optional<std::string>(*db));
     setup.sim = *sim;
     setup.sim_time_scale = *sim_time_scale;
     setup.report_writer = write_end_of_run_report;
     setup.stop_signal = &signals.received();
+    setup.fleet = resolve_fleet_target(std::nullopt, setup.station.fleet_url, setup.station.source);
 
     panel::ServerOptions options;
     std::tie(options.bind_address, options.port) = parse_bind(*bind);

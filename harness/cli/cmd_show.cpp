@@ -7,6 +7,7 @@
 #include "db/formats.hpp"
 #include "db/results_store.hpp"
 #include "harness/cli/command.hpp"
+#include "harness/cli/terminal/defaults.hpp"
 
 namespace hilt::harness {
 namespace {
@@ -19,11 +20,11 @@ struct ShowOptions {
 
 Action setup(CLI::App& sub) {
   auto options = std::make_shared<ShowOptions>();
-  sub.add_option("--db", options->db, db::kDbOptionHelp);
+  sub.add_option("--db", options->db, kDbOptionHelp);
   sub.add_option("RUN", options->run, "run id (see hilt history)")->required();
   sub.add_flag("--json", options->json, "JSON object for scripts");
   return [options]() {
-    db::ResultsStore store = db::open_existing(db::resolve_database_path(options->db));
+    db::ResultsStore store = db::open_existing(resolve_database_path(options->db));
     for (const std::string& line : db::describe_open(store)) spdlog::warn("{}", line);
     const db::RunRecord run = store.run(options->run);  // RunNotFound: exit 2
     if (options->json) {

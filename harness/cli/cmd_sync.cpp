@@ -8,6 +8,7 @@
 #include "db/formats.hpp"
 #include "db/results_store.hpp"
 #include "harness/cli/command.hpp"
+#include "harness/cli/terminal/defaults.hpp"
 #include "harness/station/station.hpp"
 
 namespace hilt::harness {
@@ -37,7 +38,7 @@ int run_sync(db::ResultsStore& store, const SyncCommandOptions& o) {
   std::string station_url;
   if (o.station) station_url = load_station(*o.station).fleet_url;
   const fleet::FleetTarget target =
-      fleet::require_fleet_target(o.fleet_url, station_url, o.station.value_or(""));
+      require_fleet_target(o.fleet_url, station_url, o.station.value_or(""));
   fleet::SyncOptions options;
   options.connect.connect_timeout_s = o.connect_timeout_s;
   options.connect.application_name = "hilt sync";
@@ -70,7 +71,7 @@ int run_sync(db::ResultsStore& store, const SyncCommandOptions& o) {
 
 Action setup(CLI::App& sub) {
   auto o = std::make_shared<SyncCommandOptions>();
-  sub.add_option("--db", o->db, db::kDbOptionHelp);
+  sub.add_option("--db", o->db, kDbOptionHelp);
   sub.add_option("--station", o->station, "station file whose fleet url names the server");
   sub.add_option("--fleet-url", o->fleet_url,
                  "central PostgreSQL, postgresql://USER@HOST:PORT/DB (default: $HILT_FLEET_URL, "
@@ -81,7 +82,7 @@ Action setup(CLI::App& sub) {
   sub.add_option("--connect-timeout", o->connect_timeout_s, "seconds to wait for the server")
       ->check(CLI::Range(1, 600));
   return [o]() {
-    db::ResultsStore store = db::open_existing(db::resolve_database_path(o->db));
+    db::ResultsStore store = db::open_existing(resolve_database_path(o->db));
     return o->status ? show_status(store, o->json) : run_sync(store, *o);
   };
 }

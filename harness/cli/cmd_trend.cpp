@@ -9,6 +9,7 @@
 #include "db/results_store.hpp"
 #include "db/trend.hpp"
 #include "harness/cli/command.hpp"
+#include "harness/cli/terminal/defaults.hpp"
 #include "harness/report/trend_chart.hpp"
 
 namespace hilt::harness {
@@ -37,7 +38,7 @@ std::string unknown_measurement(const std::string& name, const std::vector<std::
 
 db::Trend load(const TrendOptions& o) {
   if (o.fleet) {
-    fleet::pg::Connection connection(fleet::require_fleet_target(o.fleet_url));
+    fleet::pg::Connection connection(require_fleet_target(o.fleet_url));
     fleet::ensure_central_schema(connection, fleet::SchemaUse::read);
     std::vector<db::TrendPoint> points = fleet::fleet_trend_points(connection, o.filter);
     if (points.empty()) {
@@ -47,7 +48,7 @@ db::Trend load(const TrendOptions& o) {
     }
     return db::make_trend(std::move(points), o.filter, "fleet server " + connection.display());
   }
-  const db::ResultsStore store = db::open_existing(db::resolve_database_path(o.db));
+  const db::ResultsStore store = db::open_existing(resolve_database_path(o.db));
   std::vector<db::TrendPoint> points = store.trend_points(o.filter);
   if (points.empty()) {
     const std::vector<std::string> names = store.measurement_names();
@@ -76,7 +77,7 @@ Action setup(CLI::App& sub) {
   sub.add_option("--station", o->filter.station,
                  "only runs of this station (name; fleet: or UUID)");
   sub.add_option("--procedure", o->filter.procedure, "only runs of this procedure (name)");
-  sub.add_option("--db", o->db, db::kDbOptionHelp);
+  sub.add_option("--db", o->db, kDbOptionHelp);
   CLI::Option* fleet =
       sub.add_flag("--fleet", o->fleet, "every station's runs from the central server");
   sub.add_option("--fleet-url", o->fleet_url, "the central server (default $HILT_FLEET_URL)")

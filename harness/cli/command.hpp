@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "harness/cli/terminal/exit_codes.hpp"
+
 namespace hilt::harness {
 
 // What runs once the command line is parsed; returns the process exit code.
@@ -24,10 +26,5 @@ struct RegisterCommand {
 };
 
 const std::vector<CommandInfo>& registered_commands();
-
-// Exit codes shared by all commands.
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFail = 1;   // a verdict of fail (hilt run)
-inline constexpr int kExitError = 2;  // bad input, error, abort
 
 }  // namespace hilt::harness

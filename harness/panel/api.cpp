@@ -103,7 +103,7 @@ json Api::state(std::uint64_t seq, bool push) {
           {"running", panel_.running()},
           {"run", panel_.run_view()},
           {"control", control_.view()},
-          {"fleet", fleet_view(panel_.store(), panel_.station())}};
+          {"fleet", fleet_view(panel_.store(), panel_.fleet())}};
 }
 
 ApiReply Api::handle(const ApiRequest& request) {
@@ -141,7 +141,7 @@ ApiReply Api::get(const ApiRequest& request) {
                               {"default_procedure", st.procedures.default_name}}}});
   }
   if (path == "/api/state") return json_reply(200, state(0));
-  if (path == "/api/fleet") return json_reply(200, fleet_view(panel_.store(), panel_.station()));
+  if (path == "/api/fleet") return json_reply(200, fleet_view(panel_.store(), panel_.fleet()));
   if (path == "/api/history") return history(request, false);
   if (path == "/api/history.csv") return history(request, true);
   if (db::RunId run = run_in_path(path, "/api/runs/", ""); run != 0) {

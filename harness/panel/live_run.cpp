@@ -1,6 +1,7 @@
 #include "harness/panel/live_run.hpp"
 
 #include <cmath>
+#include <iostream>
 #include <utility>
 
 #include "core/angles.hpp"
@@ -108,8 +109,9 @@ run::PromptReply LiveRun::prompt(const std::string& message) {
   touch(true, lock);
   lock.lock();
   prompt_cv_.wait(lock, [&] { return prompt_reply_.has_value() || abort_.has_value(); });
-  run::PromptReply reply =
-      prompt_reply_ ? *prompt_reply_ : run::PromptReply{procedures::PromptAnswer::kAbort, *abort_};
+  run::PromptReply reply = prompt_reply_
+                               ? *prompt_reply_
+                               : run::PromptReply{procedures::PromptAnswer::kAbort, *abort_, {}};
   prompt_id_ = 0;
   prompt_message_.clear();
   touch(true, lock);
@@ -122,11 +124,16 @@ std::optional<run::Actor> LiveRun::abort_requested() {
 }
 
 void LiveRun::run_finished(const run::RunOutcome& outcome) {
+  log("run " + std::to_string(outcome.run) + " of unit " + outcome.unit_serial + ": " +
+      std::string(to_string(outcome.result.status)) +
+      (outcome.result.reason.empty() ? "" : ": " + outcome.result.reason));
   std::unique_lock lock(mutex_);
   run_ = outcome.run;
   phase_ = "finished";
   touch(true, lock);
 }
+
+void LiveRun::log(const std::string& line) { std::cerr << "hilt serve: " << line << std::endl; }
 
 void LiveRun::start_failed(const std::string& error) {
   std::unique_lock lock(mutex_);
@@ -153,7 +160,7 @@ bool LiveRun::answer_prompt(std::int64_t prompt_id, procedures::PromptAnswer ans
                             const run::Actor& by) {
   std::unique_lock lock(mutex_);
   if (prompt_id == 0 || prompt_id != prompt_id_ || prompt_reply_) return false;
-  prompt_reply_ = run::PromptReply{answer, by};
+  prompt_reply_ = run::PromptReply{answer, by, {}};
   prompt_cv_.notify_all();
   return true;
 }

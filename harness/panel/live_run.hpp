@@ -37,6 +37,8 @@ class LiveRun final : public run::RunEvents {
   run::PromptReply prompt(const std::string& message) override;
   std::optional<run::Actor> abort_requested() override;
   void run_finished(const run::RunOutcome& outcome) override;
+  // The station's log: the server's stderr, as for `hilt run`.
+  void log(const std::string& line) override;
 
   // The engine's thread ended without a recorded run (a rig that could not be opened, a bad file).
   void start_failed(const std::string& error);

@@ -106,20 +106,19 @@ void StationPanel::start(const StartForm& form, const run::Actor& by) {
   request.station_file = setup_.station_file;
   request.unit_serial = serial;
   request.operator_name = operator_name;
-  request.db_path = setup_.db_path.string();
+  request.db_path = setup_.db_path;
+  request.fleet = setup_.fleet;
   request.sim = setup_.sim;
   request.sim_time_scale = setup_.sim_time_scale;
   request.report_writer = setup_.report_writer;
   request.client = by.client;
   request.stop_signal = setup_.stop_signal;
   live_ = std::make_shared<LiveRun>(serial, operator_name, form.procedure, changed_);
-  request.events = live_.get();
   cached_run_ = 0;
   thread_done_ = false;
   thread_ = std::thread([this, request, live = live_] {
     try {
-      // The verdict table goes to stdout as for `hilt run`: the station's log.
-      run::run_job(request, std::cout);
+      run::run_job(request, *live);
     } catch (const std::exception& e) {
       std::cerr << "hilt serve: the run could not start: " << e.what() << '\n';
       live->start_failed(e.what());

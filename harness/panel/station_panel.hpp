@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "db/fleet/fleet_target.hpp"
 #include "db/results_store.hpp"
 #include "harness/panel/live_run.hpp"
 #include "harness/run/run_job.hpp"
@@ -28,6 +29,9 @@ struct PanelSetup {
   double sim_time_scale = 0.0;  // > 0: its virtual time paced at this many times real time
   run::ReportWriter report_writer;
   const std::atomic<int>* stop_signal = nullptr;  // the server's SIGINT/SIGTERM
+  // The fleet server runs upload to, as the face resolved it (hilt serve: $HILT_FLEET_URL, else
+  // the station file's); none: no upload.
+  std::optional<fleet::FleetTarget> fleet;
 };
 
 // A form field that is refused, with the message the operator sees at the field.
@@ -71,6 +75,7 @@ class StationPanel {
   StationPanel& operator=(const StationPanel&) = delete;
 
   const Station& station() const noexcept { return setup_.station; }
+  const std::optional<fleet::FleetTarget>& fleet() const noexcept { return setup_.fleet; }
   db::ResultsStore& store() noexcept { return store_; }
 
   // Validates the form (FieldError) and starts the run (Conflict while one is on).

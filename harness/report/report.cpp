@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/sha256.hpp"
+#include "core/utc_time.hpp"
 #include "core/version.hpp"
 #include "harness/report/report_capture.hpp"
 #include "harness/report/report_html.hpp"
@@ -22,15 +23,6 @@ namespace fs = std::filesystem;
 template <typename T>
 void append(std::vector<T>& to, std::vector<T> from) {
   for (T& x : from) to.push_back(std::move(x));
-}
-
-std::string now_utc() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buffer;
 }
 
 // The file an artifact path names: as given (absolute, or relative to the base directory), else
@@ -179,7 +171,7 @@ ReportData build_run_report(const db::ResultsStore& store, db::RunId run,
   data.title = "hilt run " + data.trace.run_id + " \u2014 unit " +
                (data.trace.unit_serial.empty() ? "?" : data.trace.unit_serial) + " \u2014 " +
                data.trace.procedure_name;
-  data.generated_utc = now_utc();
+  data.generated_utc = utc_now(false);
   data.generator = std::string("hilt ") + kVersion + " (" + kGitHash + ")";
   add_steps_and_measurements(record, data);
   if (auto warning = status_warning(record.summary.status)) data.warnings.push_back(*warning);

@@ -11,8 +11,6 @@
 namespace hilt::harness {
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
-
 bool is_turn_round(const estimation::InnerEvent& e) noexcept {
   return e.kind == estimation::transition_name(estimation::TransitionKind::kTurnRound) &&
          e.dir_after != e.dir_before && e.cos_outer != 0;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/angles.hpp"
 #include "harness/report/report_text.hpp"
 
 namespace hilt::harness {
@@ -17,7 +18,6 @@ constexpr int kPointsPerPlot = 1800;  // ...and of a plot overlaying many events
 constexpr int kMinPointsPerEvent = 80;
 constexpr std::size_t kLabelledEvents = 6;  // legend entries per plot; the rest are summarised
 constexpr double kDataPadS = 0.2;           // data shown beyond the ends of the fit lines
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kMdegPerDeg = 1e3;
 constexpr double kMmpsPerMps = 1e3;
 constexpr double kUsPerS = 1e6;

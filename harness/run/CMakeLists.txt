@@ -5,7 +5,6 @@ hilt_library(run SOURCES
   db_recorder.cpp
   fleet_after_run.cpp
   hardware_rig.cpp
-  progress_display.cpp
   run_job.cpp
   sim_rig.cpp
   station_turntable.cpp

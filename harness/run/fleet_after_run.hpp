@@ -3,8 +3,8 @@
 // printed first; then, when a fleet server is named, every run it has not acknowledged is sent. A
 // server that cannot be reached costs a warning and at most the connect timeout, never the run: the
 // run stays pending in the station's database for the next run or `hilt sync`.
-#include <iosfwd>
 #include <optional>
+#include <string>
 
 #include "db/fleet/fleet_target.hpp"
 #include "db/results_store.hpp"
@@ -14,8 +14,10 @@ namespace hilt::harness::run {
 // How long a run's end waits for an unreachable server (per address).
 inline constexpr int kAfterRunConnectTimeoutS = 5;
 
-// Syncs when `target` is set; one line to `log` either way. Never throws.
-void sync_after_run(db::ResultsStore& store, const std::optional<fleet::FleetTarget>& target,
-                    db::RunId run, std::ostream& log);
+// Syncs when `target` is set and returns the line for the station's log (uploaded, or the warning).
+// Never throws.
+std::optional<std::string> sync_after_run(db::ResultsStore& store,
+                                          const std::optional<fleet::FleetTarget>& target,
+                                          db::RunId run);
 
 }  // namespace hilt::harness::run

@@ -23,6 +23,9 @@ struct Actor {
 struct PromptReply {
   procedures::PromptAnswer answer = procedures::PromptAnswer::kAbort;
   Actor by;
+  // Set when the face could not ask at all (a terminal face without a terminal): the run aborts
+  // with this reason, and no answer is recorded.
+  std::string cannot_ask;
 };
 
 // The run as recorded, before its first step.
@@ -48,7 +51,10 @@ class RunEvents : public procedures::Progress {
   virtual PromptReply prompt(const std::string& /*message*/) { return {}; }
   // Polled at every engine poll: an abort an operator asked for (the run then ends `aborted`).
   virtual std::optional<Actor> abort_requested() { return std::nullopt; }
-  // The run is finished and recorded, its report written.
+  // A line for the station's log, outside any step: the run recorded, runs found interrupted, the
+  // report or the fleet upload failing.
+  virtual void log(const std::string& /*line*/) {}
+  // The run is finished and recorded, its report written (the fleet upload comes after).
   virtual void run_finished(const RunOutcome&) {}
 };
 

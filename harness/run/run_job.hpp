@@ -1,17 +1,18 @@
 #pragma once
-// `hilt run`: the main job. Validates the station and the procedure before anything moves (a bad
-// file is an InputError: exit 2, nothing recorded), records the run in the results database before
-// the first motion, runs the procedure on the station's rig (the in-process simulated rig, or
-// Modbus + serial/TCP links), finishes the run with its verdict or abort reason, writes the report
-// and prints the verdict table.
+// The run engine's one entry: validates the station and the procedure before anything moves (a
+// bad file is an InputError, nothing recorded), records the run in the results database before the
+// first motion, runs the procedure on the station's rig (the in-process simulated rig, or Modbus +
+// serial/TCP links), finishes the run with its verdict or abort reason, writes the report and
+// returns the outcome. It talks to no terminal: progress, log lines and the finished run go to the
+// face's RunEvents (harness/cli renders them on a terminal and chooses the exit code, the panel on
+// its page), and it reads no environment: the face resolves its defaults ($USER, $HILT_DB, ...).
 #include <atomic>
-#include <cstdio>
 #include <filesystem>
 #include <functional>
-#include <iosfwd>
 #include <optional>
 #include <string>
 
+#include "db/fleet/fleet_target.hpp"
 #include "db/results_store.hpp"
 #include "estimation/analysis.hpp"
 #include "harness/run/run_events.hpp"
@@ -31,21 +32,18 @@ struct RunRequest {
   std::optional<std::filesystem::path> station_file;  // none: the built-in simulated rig
   std::optional<std::string> unit_serial;             // none: "SIM-<seed>" on the simulated rig
   std::string unit_model = "reference dual-axis RINS (ICD RINS-SER-1)";
-  std::optional<std::string> operator_name;  // none: $USER
-  std::optional<std::string> db_path;        // none: $HILT_DB, else ./hilt.db
-  // The fleet server to upload to after the run; none: $HILT_FLEET_URL, else the station file's.
-  std::optional<std::string> fleet_url;
+  std::string operator_name = "unknown";  // recorded with the run
+  std::filesystem::path db_path = "hilt.db";
+  // The fleet server to upload to after the run, as the face chose it (a flag, a variable); none:
+  // the station file's, if it names one.
+  std::optional<fleet::FleetTarget> fleet;
   sim::SimOptions sim;          // the simulated rig's unit (its site is the station's)
   double sim_time_scale = 0.0;  // > 0: the simulated rig paced at this many times real time
-  bool interactive = false;     // ask the procedure's prompts on the terminal
-  // --yes: skip the prompts when not interactive. Without it a prompt that cannot be asked stops
-  // a run on a hardware station (the simulated rig skips them anyway).
+  // Skip the procedure's operator prompts. Otherwise, on a hardware station, every prompt goes to
+  // the face (which may refuse it when it cannot ask); on the simulated rig only to an
+  // interactive face (there is nothing to do by hand).
   bool skip_prompts = false;
-  bool terminal_progress = false;  // a live progress line (stderr is a terminal)
-  ReportWriter report_writer;      // empty: no report
-  // The face the run reports to and asks (the panel); none: the terminal (progress on stderr,
-  // prompts on stdin when `interactive`).
-  RunEvents* events = nullptr;
+  ReportWriter report_writer;       // empty: no report
   std::string client = "terminal";  // where the operator started the run from (recorded)
   // Set by the caller's signal handler; none: run_job catches SIGINT and SIGTERM itself.
   const std::atomic<int>* stop_signal = nullptr;
@@ -53,16 +51,18 @@ struct RunRequest {
 
 struct RunOutcome {
   db::RunId run = 0;
-  procedures::RunResult result;
+  procedures::RunResult result;  // status, reason, steps and their judged measurements, artifacts
+  std::string procedure;         // name
+  std::string procedure_version;
+  std::string unit_serial;
+  std::string station;  // id
   std::optional<std::filesystem::path> report;
   std::filesystem::path run_dir;
-  int exit_code = 2;
+  std::filesystem::path db_path;  // the database the run is recorded in
 };
 
-// Runs the job; the verdict table goes to `out`, progress and logs to stderr.
-RunOutcome run_job(const RunRequest& request, std::ostream& out);
-
-// The verdict table of a run: every measurement with a limit, its value, limit and verdict.
-void print_verdict_table(const procedures::RunResult& result, std::ostream& out);
+// Runs the job, telling `events` (the face) what happens. Throws hilt::Error (InputError for a bad
+// station or procedure) when the run cannot start; once it is recorded, it returns its outcome.
+RunOutcome run_job(const RunRequest& request, RunEvents& events);
 
 }  // namespace hilt::harness::run

@@ -1,13 +1,21 @@
 #!/usr/bin/env python3
 """scripts/check-architecture on small made-up trees: it passes a tree that follows its doc and
-names the file, the line and the rule of each thing that does not."""
-import subprocess
+names the file, the line and the rule of each thing that does not. The script is loaded once and
+its main() called in this process (a Python start per check cost most of this test's time); the
+other architecture test runs it as a process on the real tree."""
+import contextlib
+import importlib.machinery
+import importlib.util
+import io
 import sys
 import tempfile
 import unittest
 from pathlib import Path
 
 CHECK = Path(__file__).resolve().parents[2] / "scripts" / "check-architecture"
+_LOADER = importlib.machinery.SourceFileLoader("check_architecture", str(CHECK))
+CHECK_MODULE = importlib.util.module_from_spec(importlib.util.spec_from_loader(_LOADER.name, _LOADER))
+_LOADER.exec_module(CHECK_MODULE)
 
 DOC = """# Architecture
 | folder | target | may use | what |
@@ -52,9 +60,14 @@ class CheckArchitecture(unittest.TestCase):
         path.write_text(text)
 
     def run_check(self, *args):
-        r = subprocess.run([sys.executable, str(CHECK), "--root", str(self.root), *args],
-                           capture_output=True, text=True)
-        return r.returncode, r.stdout
+        out, argv = io.StringIO(), sys.argv
+        sys.argv = [str(CHECK), "--root", str(self.root), *args]
+        try:
+            with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
+                code = CHECK_MODULE.main()
+        finally:
+            sys.argv = argv
+        return code, out.getvalue()
 
     def assert_fails_with(self, expected):
         code, out = self.run_check()
@@ -98,6 +111,18 @@ class CheckArchitecture(unittest.TestCase):
         self.write("b/b.cpp", '#include "core/error.hpp"\n#include <yaml-cpp/yaml.h>\n')
         self.assert_fails_with("docs/architecture.md:6: room b may use a, but none of its sources "
                                "includes a/: remove the arrow")
+
+    def test_a_library_below_the_faces_prints_nothing_and_reads_no_environment(self):
+        self.write("core/log.cpp", '#include <iostream>\n// std::cerr in a comment is fine\n'
+                                   'const char* s = "to stderr";\n'
+                                   'void f() { std::cerr << "x"; }\n'
+                                   'const char* h = getenv("HOME");\n')
+        code, out = self.run_check()
+        self.assertEqual(code, 1, out)
+        self.assertIn("core/log.cpp:4: uses std::cerr: room core talks to no terminal", out)
+        self.assertIn("core/log.cpp:5: uses getenv: room core", out)
+        self.assertNotIn("core/log.cpp:2", out)
+        self.assertNotIn("core/log.cpp:3", out)
 
     def test_a_folder_with_sources_must_be_a_room(self):
         self.write("c/c.cpp", "int x;\n")

@@ -418,14 +418,5 @@ TEST(NormalizeUtc, AcceptsDatesAndTimesRejectsTheRest) {
   EXPECT_EQ(normalize_utc(now) + "Z", now);
 }
 
-TEST(ResolveDatabasePath, FlagThenEnvironmentThenDefault) {
-  unsetenv("HILT_DB");
-  EXPECT_EQ(resolve_database_path(std::nullopt), std::filesystem::path("hilt.db"));
-  setenv("HILT_DB", "/tmp/from-env.db", 1);
-  EXPECT_EQ(resolve_database_path(std::nullopt), std::filesystem::path("/tmp/from-env.db"));
-  EXPECT_EQ(resolve_database_path("x.db"), std::filesystem::path("x.db"));
-  unsetenv("HILT_DB");
-}
-
 }  // namespace
 }  // namespace hilt::db

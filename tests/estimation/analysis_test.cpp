@@ -124,7 +124,8 @@ TEST(AnalysedCaptures, TakesWhatWasKeptForTheSameFileOnce) {
 }
 
 TEST(Analysis, NoFramesIsAnInputErrorNamingTheFile) {
-  const auto path = std::filesystem::temp_directory_path() / "hilt_estimation_empty.rins";
+  const hilt::testing::TempDir dir("hilt-estimation");
+  const auto path = dir.file("empty.rins");
   std::ofstream(path) << "garbage without any frame";
   try {
     analyze_capture(path);
@@ -132,7 +133,6 @@ TEST(Analysis, NoFramesIsAnInputErrorNamingTheFile) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos);
   }
-  std::filesystem::remove(path);
 }
 
 TEST(Analysis, RestOnlyCaptureGivesNullBlocksWithReasons) {
@@ -187,10 +187,10 @@ TEST(Analysis, CaptureFileWithWrapBitErrorsAndDropsThroughTheParser) {
   o.vrw_mps_rts = 5 * 9.80665e-6;
   o.drop_rate = 0.001;
   o.counter_start = 0xFFFFFFFFu - 5000;
-  const auto path = std::filesystem::temp_directory_path() / "hilt_estimation_faults.rins";
+  const hilt::testing::TempDir dir("hilt-estimation");
+  const auto path = dir.file("faults.rins");
   testing::write_capture(testing::SyntheticCapture(o), path, 1e-5);
   const AnalysisResult r = analyze_capture(path);
-  std::filesystem::remove(path);
   EXPECT_GT(r.frames.crc_errors, 100u);
   ASSERT_TRUE(r.gyro_encoder && r.gyro_accel);
   EXPECT_NEAR(r.gyro_encoder->delay_s, o.dt_ge_s, kGeTolS);

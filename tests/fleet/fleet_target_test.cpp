@@ -3,7 +3,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <stdlib.h>
 
 #include "core/error.hpp"
 
@@ -13,37 +12,12 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const char* value) : name_(name) {
-    if (const char* old = std::getenv(name)) old_ = old;
-    value ? ::setenv(name, value, 1) : ::unsetenv(name);
-  }
-  ~ScopedEnv() { old_ ? ::setenv(name_, old_->c_str(), 1) : ::unsetenv(name_); }
-
- private:
-  const char* name_;
-  std::optional<std::string> old_;
-};
-
-TEST(FleetTarget, FlagThenEnvironmentThenStationFile) {
-  ScopedEnv env(kFleetUrlEnv, "postgresql://env@h/db");
-  EXPECT_EQ(
-      resolve_fleet_target("postgresql://flag@h/db", "postgresql://st@h/db", "s.yaml")->source,
-      "--fleet-url");
-  EXPECT_EQ(resolve_fleet_target(std::nullopt, "postgresql://st@h/db", "s.yaml")->url,
-            "postgresql://env@h/db");
-  ScopedEnv unset(kFleetUrlEnv, nullptr);
-  const auto station = resolve_fleet_target(std::nullopt, "postgresql://st@h/db", "s.yaml");
+TEST(FleetTarget, TheStationFilesServerNamesTheFile) {
+  const auto station = station_fleet_target("postgresql://st@h/db", "s.yaml");
   ASSERT_TRUE(station.has_value());
+  EXPECT_EQ(station->url, "postgresql://st@h/db");
   EXPECT_EQ(station->source, "station file s.yaml");
-  EXPECT_FALSE(resolve_fleet_target(std::nullopt, "", "").has_value());
-  try {
-    require_fleet_target(std::nullopt);
-    FAIL() << "no server named must be an error";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("HILT_FLEET_URL"));
-  }
+  EXPECT_FALSE(station_fleet_target("", "s.yaml").has_value());
 }
 
 TEST(FleetTarget, DisplayDropsThePasswordInEveryForm) {

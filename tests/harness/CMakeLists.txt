@@ -29,3 +29,4 @@ hilt_test(cmd_report_test SOURCES cmd_report_test.cpp LIBS hilt::report hilt::db
 # Runs `hilt plan` (and `hilt run` for a capture to take the noise from).
 hilt_test(cmd_plan_test SOURCES cmd_plan_test.cpp LIBS nlohmann_json::nlohmann_json
   LABELS cli RUNS_HILT)
+hilt_test(terminal_defaults_test SOURCES terminal_defaults_test.cpp LIBS hilt::terminal LABELS unit)

@@ -12,9 +12,12 @@
 #include <string>
 
 #include "report_test_support.hpp"
+#include "tests/support/text.hpp"
 
 namespace hilt::harness {
 namespace {
+
+using hilt::testing::occurrences;
 
 namespace fs = std::filesystem;
 using namespace test_support;
@@ -111,15 +114,6 @@ ReportData synthetic_report() {
   return d;
 }
 
-std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t pos = text.find(what); pos != std::string::npos;
-       pos = text.find(what, pos + 1)) {
-    ++n;
-  }
-  return n;
-}
-
 TEST(FormatLimits, EveryLimitShape) {
   ReportMeasurement m;
   EXPECT_EQ(format_limits(m), "");
@@ -153,10 +147,10 @@ TEST(RenderReportHtml, HasEveryBlockAndEveryRow) {
   const ReportData d = synthetic_report();
   const std::string html = render_report_html(d);
   EXPECT_THAT(html, HasSubstr("<!DOCTYPE html>"));
-  EXPECT_EQ(count(html, "<svg"), 5u);  // three heading plots, stair plot, one flip
-  EXPECT_EQ(count(html, "<td class=\"pass\">PASS</td>"), 3u);
-  EXPECT_EQ(count(html, "<td class=\"fail\">FAIL</td>"), 1u);
-  EXPECT_EQ(count(html, "<td class=\"none\">data</td>"), 1u);
+  EXPECT_EQ(occurrences(html, "<svg"), 5u);  // three heading plots, stair plot, one flip
+  EXPECT_EQ(occurrences(html, "<td class=\"pass\">PASS</td>"), 3u);
+  EXPECT_EQ(occurrences(html, "<td class=\"fail\">FAIL</td>"), 1u);
+  EXPECT_EQ(occurrences(html, "<td class=\"none\">data</td>"), 1u);
   EXPECT_THAT(html, HasSubstr("banner failed"));
   EXPECT_THAT(html, HasSubstr("FAILED"));
   EXPECT_THAT(html, HasSubstr(std::string(64, 'b')));  // procedure sha256

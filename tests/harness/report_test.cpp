@@ -11,9 +11,12 @@
 #include "estimation/analysis.hpp"
 #include "harness/report/report_text.hpp"
 #include "report_test_support.hpp"
+#include "tests/support/text.hpp"
 
 namespace hilt::harness {
 namespace {
+
+using hilt::testing::occurrences;
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
@@ -23,15 +26,6 @@ using namespace test_support;
 constexpr double kDisplayDtGeTolUs = 0.05;  // display fits of a noise-free synthetic capture
 constexpr double kNoteTolUs = 0.006;     // the estimator's figure, rounded to 0.01 µs in the note
 constexpr double kStairTolMdeg = 0.002;  // per-rate stairs of a noise-free synthetic capture
-
-std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t pos = text.find(what); pos != std::string::npos;
-       pos = text.find(what, pos + 1)) {
-    ++n;
-  }
-  return n;
-}
 
 std::string read_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -109,11 +103,11 @@ TEST(WriteRunReport, WritesEveryBlockAndRecordsItself) {
         sha256_file_hex(f.dir / "capture.rins")}) {
     EXPECT_THAT(html, HasSubstr(field)) << field;
   }
-  EXPECT_EQ(count(html, "<td class=\"pass\">PASS</td>"), 2u);
-  EXPECT_EQ(count(html, "<td class=\"fail\">FAIL</td>"), 1u);
+  EXPECT_EQ(occurrences(html, "<td class=\"pass\">PASS</td>"), 2u);
+  EXPECT_EQ(occurrences(html, "<td class=\"fail\">FAIL</td>"), 1u);
   EXPECT_THAT(html, HasSubstr("residual dt_ge above 10 µs"));
   // Per capture: a turn-round plot at 6 and at 12 °/s, the stair plot, four flips.
-  EXPECT_EQ(count(html, "<svg"), 2u * (2 + 1 + 4));
+  EXPECT_EQ(occurrences(html, "<svg"), 2u * (2 + 1 + 4));
   EXPECT_THAT(html, HasSubstr("before compensation"));
   EXPECT_THAT(html, HasSubstr("after compensation (verification)"));
   // The stair line is the estimation library's dt_ge of each capture (its note, 2 decimals in µs).
@@ -217,8 +211,8 @@ TEST(WriteRunReport, CaptureWithoutAnEstimateIsPlottedRawWithTheReason) {
   f.store.add_artifact(f.run, capture_artifact("capture", dir / "short.rins"));
   const std::string html = read_file(write_run_report(f.store, f.run, dir));
   // Raw turn-rounds at 6 and 12 °/s, the empty stair plot, four raw flips.
-  EXPECT_EQ(count(html, "<svg"), 2u + 1 + 4);
-  EXPECT_EQ(count(html, "(no estimate)</text>"), 2u + 4);  // the plot titles
+  EXPECT_EQ(occurrences(html, "<svg"), 2u + 1 + 4);
+  EXPECT_EQ(occurrences(html, "(no estimate)</text>"), 2u + 4);  // the plot titles
   EXPECT_THAT(html, HasSubstr("no gyro-encoder result (no inner transition between "
                               "constant-rate plateaus)"));
   EXPECT_THAT(html, HasSubstr("no gyro-accelerometer result (no outer flip with enough data "

@@ -7,22 +7,17 @@
 #include <limits>
 #include <string>
 
+#include "tests/support/text.hpp"
+
 namespace hilt::harness {
 namespace {
+
+using hilt::testing::occurrences;
 
 using ::testing::HasSubstr;
 using ::testing::Not;
 
 constexpr double kTickTol = 1e-12;
-
-std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t pos = text.find(what); pos != std::string::npos;
-       pos = text.find(what, pos + 1)) {
-    ++n;
-  }
-  return n;
-}
 
 TEST(NiceTicks, UnitIntervalInFifths) {
   const Ticks t = nice_ticks(0, 1, 5);
@@ -86,8 +81,8 @@ Plot two_point_plot() {
 
 TEST(RenderSvg, OneSvgElementWithEscapedTexts) {
   const std::string svg = render_svg(two_point_plot());
-  EXPECT_EQ(count(svg, "<svg"), 1u);
-  EXPECT_EQ(count(svg, "</svg>"), 1u);
+  EXPECT_EQ(occurrences(svg, "<svg"), 1u);
+  EXPECT_EQ(occurrences(svg, "</svg>"), 1u);
   EXPECT_THAT(svg, HasSubstr("T &lt;1&gt;"));
   EXPECT_THAT(svg, HasSubstr("data &amp; fit"));
   EXPECT_THAT(svg, HasSubstr("rate (°/s)"));
@@ -115,7 +110,7 @@ TEST(RenderSvg, LineEndsMapInsideThePlotBox) {
 TEST(RenderSvg, NonFinitePointBreaksTheLine) {
   Plot plot = two_point_plot();
   plot.series[0].points = {{0, 0}, {1, 1}, {2, std::nan("")}, {3, 0}, {4, 2}};
-  EXPECT_EQ(count(render_svg(plot), "<polyline"), 2u);
+  EXPECT_EQ(occurrences(render_svg(plot), "<polyline"), 2u);
 }
 
 TEST(RenderSvg, ErrorBarsDrawABarAndTwoCapsEach) {
@@ -126,8 +121,8 @@ TEST(RenderSvg, ErrorBarsDrawABarAndTwoCapsEach) {
   const std::size_t group = svg.find("<g stroke=\"#000\"");
   ASSERT_NE(group, std::string::npos);
   const std::string bars = svg.substr(group, svg.find("</g>", group) - group);
-  EXPECT_EQ(count(bars, "<line"), 9u);
-  EXPECT_EQ(count(bars, "<rect"), 3u);
+  EXPECT_EQ(occurrences(bars, "<line"), 9u);
+  EXPECT_EQ(occurrences(bars, "<rect"), 3u);
 }
 
 TEST(RenderSvg, EmptyPlotSaysNoData) {

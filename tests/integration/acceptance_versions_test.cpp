@@ -16,6 +16,7 @@
 #include "harness/run/run_job.hpp"
 #include "procedures/loader.hpp"
 #include "procedures/scheme_timing.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::harness::run {
 namespace {
@@ -28,27 +29,19 @@ int seeds() {
 
 class AcceptanceVersionsTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("hilt_acceptance_versions_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
   RunOutcome run(const std::string& procedure, const sim::SimOptions& sim) {
     RunRequest request;
     request.procedure = procedure;
-    request.db_path = (dir_ / "hilt.db").string();
+    request.db_path = dir_ / "hilt.db";
     request.sim = sim;
-    std::ostringstream out;
-    return run_job(request, out);
+    RunEvents quiet;
+    return run_job(request, quiet);
   }
 
   void expect_both_fail(const sim::SimOptions& sim, const std::string& measurement);
 
-  std::filesystem::path dir_;
+  hilt::testing::TempDir tmp_{"hilt-acceptance-versions"};
+  const std::filesystem::path dir_ = tmp_.path();
 };
 
 // The verdict of every judged measurement, by step type and name.
@@ -77,7 +70,7 @@ double recorded(const procedures::StepResult& s, const std::string& name) {
 // Both versions: the same run status and the same verdict of every estimate and verify limit.
 void expect_same_verdicts(const RunOutcome& v10, const RunOutcome& v11) {
   EXPECT_EQ(v10.result.status, v11.result.status);
-  EXPECT_EQ(v10.exit_code, v11.exit_code);
+  EXPECT_EQ(v10.result.status, v11.result.status);
   for (const char* type : {"estimate", "verify"}) {
     SCOPED_TRACE(type);
     EXPECT_EQ(verdicts(v10, type), verdicts(v11, type));
@@ -149,7 +142,7 @@ TEST_F(AcceptanceVersionsTest, TenTimesNoisierUnitRunsToMaxCyclesAndRecordsTheTa
   EXPECT_EQ(verdicts(v11, "scheme").at("dt_ga_stderr_s"), Verdict::kFail);
   EXPECT_GT(recorded(scheme, "dt_ga_stderr_s"), 4e-6);
   EXPECT_EQ(v11.result.status, RunStatus::kFailed);
-  EXPECT_NE(v11.exit_code, 0);
+  EXPECT_NE(v11.result.status, RunStatus::kPassed);
 }
 
 }  // namespace

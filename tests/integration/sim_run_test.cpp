@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "db/results_store.hpp"
+#include "harness/cli/terminal/progress_display.hpp"
+#include "harness/cli/terminal/run_output.hpp"
 #include "harness/run/run_job.hpp"
 #include "procedures/loader.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -25,12 +27,16 @@ class SimRunTest : public ::testing::Test {
  protected:
   void SetUp() override {
     request_.procedure = "ci-acceptance";
-    request_.db_path = (dir_ / "hilt.db").string();
+    request_.db_path = dir_ / "hilt.db";
   }
 
+  // As `hilt run` renders it (the verdict table in out_), with its exit code.
   RunOutcome run() {
     out_.str("");
-    return run_job(request_, out_);
+    ProgressDisplay terminal(log_.get(), out_, false);
+    RunOutcome outcome = run_job(request_, terminal);
+    exit_code_ = exit_code_for(outcome.result.status);
+    return outcome;
   }
   // The recorded measurement `name` of the first step whose name starts with `step`.
   db::Measurement measurement(db::RunId run, const std::string& step, const std::string& name) {
@@ -48,11 +54,13 @@ class SimRunTest : public ::testing::Test {
   const std::filesystem::path dir_ = tmp_.path();
   RunRequest request_;
   std::ostringstream out_;
+  int exit_code_ = -1;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> log_{std::tmpfile(), &std::fclose};
 };
 
 TEST_F(SimRunTest, DefaultUnitPassesAndEverythingIsRecorded) {
   const RunOutcome o = run();
-  EXPECT_EQ(o.exit_code, 0) << out_.str();
+  EXPECT_EQ(exit_code_, 0) << out_.str();
   EXPECT_THAT(out_.str(), HasSubstr("\nPASS\n"));
   const db::Measurement ge = measurement(o.run, "estimate", "dt_ge_s");
   EXPECT_NEAR(ge.value, 3.5e-4, kGeTolS);
@@ -86,7 +94,7 @@ TEST_F(SimRunTest, DefaultUnitPassesAndEverythingIsRecorded) {
 TEST_F(SimRunTest, EncoderDelayBeyondTheCompensableRangeFails) {
   request_.sim.encoder_delay_s = 3e-3;
   const RunOutcome o = run();
-  EXPECT_EQ(o.exit_code, 1) << out_.str();
+  EXPECT_EQ(exit_code_, 1) << out_.str();
   const db::Measurement ge = measurement(o.run, "estimate", "dt_ge_s");
   EXPECT_NEAR(ge.value, 3e-3, 10 * kGeTolS);
   EXPECT_EQ(ge.verdict, Verdict::kFail);
@@ -98,7 +106,7 @@ TEST_F(SimRunTest, EncoderDelayBeyondTheCompensableRangeFails) {
 TEST_F(SimRunTest, LargeHysteresisFailsTheHysteresisLimit) {
   request_.sim.hysteresis_deg = 1e-3;
   const RunOutcome o = run();
-  EXPECT_EQ(o.exit_code, 1) << out_.str();
+  EXPECT_EQ(exit_code_, 1) << out_.str();
   EXPECT_EQ(measurement(o.run, "estimate", "hysteresis_acceptable").verdict, Verdict::kFail);
   EXPECT_NEAR(measurement(o.run, "estimate", "hysteresis_deg").value, 1e-3, 1e-4);
   // The delay is still measured right: hysteresis is separated from it.
@@ -110,8 +118,8 @@ TEST_F(SimRunTest, SeedChangesTheNoiseNotTheVerdict) {
   const RunOutcome a = run();
   request_.sim.seed = 7;
   const RunOutcome b = run();
-  EXPECT_EQ(a.exit_code, 0);
-  EXPECT_EQ(b.exit_code, 0);
+  EXPECT_EQ(a.result.status, RunStatus::kPassed);
+  EXPECT_EQ(b.result.status, RunStatus::kPassed);
   const double ge_a = measurement(a.run, "estimate", "dt_ge_s").value;
   const double ge_b = measurement(b.run, "estimate", "dt_ge_s").value;
   EXPECT_NE(ge_a, ge_b);
@@ -121,7 +129,7 @@ TEST_F(SimRunTest, SeedChangesTheNoiseNotTheVerdict) {
 TEST_F(SimRunTest, WrongTableZeroInTheStationFailsAtTheAttitudeCheck) {
   request_.sim.table_zero_error_deg = 0.5;
   const RunOutcome o = run();
-  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_EQ(exit_code_, 1);
   EXPECT_NEAR(measurement(o.run, "attitude", "heading_error_deg").value, 0.5, 0.01);
   EXPECT_THAT(out_.str(), HasSubstr("table_zero_azimuth_deg"));
 }
@@ -146,7 +154,7 @@ TEST_F(SimRunTest, TargetedSchemeStopsAtTheFirstBlockThatMeetsItsTargets) {
   std::ofstream(file) << targeted_procedure("{dt_ge_s: 1.0e-6, dt_ga_s: 10.0e-6}", 3);
   request_.procedure = file.string();
   const RunOutcome o = run();
-  EXPECT_EQ(o.exit_code, 0) << out_.str();
+  EXPECT_EQ(exit_code_, 0) << out_.str();
   const procedures::StepResult& scheme = step_of(o, "scheme");
   EXPECT_EQ(scheme.status, StepStatus::kPassed);
   EXPECT_THAT(scheme.message, HasSubstr("precision targets met after 1 of at most 3 blocks"));
@@ -168,7 +176,7 @@ TEST_F(SimRunTest, TargetedSchemeRunsToMaxCyclesAndRecordsTheTargetNotMet) {
   std::ofstream(file) << targeted_procedure("{dt_ga_s: 0.1e-6}", 2);
   request_.procedure = file.string();
   const RunOutcome o = run();
-  EXPECT_EQ(o.exit_code, 1) << out_.str();
+  EXPECT_EQ(exit_code_, 1) << out_.str();
   const procedures::StepResult& scheme = step_of(o, "scheme");
   EXPECT_EQ(scheme.status, StepStatus::kFailed);
   EXPECT_THAT(scheme.message,

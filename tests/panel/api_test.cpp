@@ -242,19 +242,18 @@ TEST_F(PanelApiTest, BadHistoryFiltersAreClearErrorsAndGetsChangeNothing) {
 // The outbox of fleet replication, as `hilt sync --status --json` prints it, in the pushed state
 // and at /api/fleet: a real sync to a closed port fails and the panel shows why.
 TEST_F(PanelApiTest, FleetSyncStatusShowsPendingRunsAndTheLastError) {
-  ::unsetenv("HILT_FLEET_URL");
   open();
   EXPECT_EQ(state().at("fleet").at("configured"), false);
   EXPECT_EQ(state().at("fleet").at("pending"), 0);
   EXPECT_TRUE(state().at("fleet").at("last_attempt_utc").is_null());
   panel_.reset();
 
-  setup_.station.fleet_url = "postgresql://hilt@127.0.0.1:1/fleet";
+  setup_.fleet = fleet::FleetTarget{"postgresql://hilt@127.0.0.1:1/fleet", "station file"};
   open();
   db::ResultsStore& store = panel_->store();
   const db::RunId run = store.begin_run(db::testing::sample_run_start(store));
   store.finish_run(run, RunStatus::kPassed, "");
-  const fleet::FleetTarget target{setup_.station.fleet_url, "station file"};
+  const fleet::FleetTarget target = *setup_.fleet;
   fleet::SyncOptions options;
   options.connect.connect_timeout_s = 2;
   EXPECT_THROW(fleet::sync(store, target, options), fleet::FleetError);

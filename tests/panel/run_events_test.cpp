@@ -40,7 +40,7 @@ class ScriptedFace final : public RunEvents {
   bool interactive() const override { return true; }
   PromptReply prompt(const std::string& message) override {
     prompts.push_back(message);
-    return {answer, {"Ann", "bench 7"}};
+    return {answer, {"Ann", "bench 7"}, {}};
   }
   std::optional<Actor> abort_requested() override {
     if (abort_) return Actor{"Bob", "127.0.0.1:5555 (panel)"};
@@ -61,12 +61,10 @@ class RunEventsTest : public ::testing::Test {
     request.procedure = file.string();
     request.unit_serial = "SN-EV";
     request.operator_name = "Ann";
-    request.db_path = db_path().string();
-    request.events = &face;
+    request.db_path = db_path();
     request.client = "127.0.0.1:4444 (panel)";
     request.stop_signal = &no_signal_;
-    std::ostringstream out;
-    return run_job(request, out);
+    return run_job(request, face);
   }
   std::filesystem::path db_path() const { return dir_.file("hilt.db"); }
   db::RunRecord record(db::RunId id) { return db::ResultsStore::open(db_path()).run(id); }
@@ -104,7 +102,6 @@ TEST_F(RunEventsTest, AnAbortAskedMidStepEndsTheRunAbortedByWhoAskedIt) {
   const RunOutcome outcome =
       run("  - attitude: {enu: true, settle_s: 1}\n  - wait: {duration_s: 600}\n", face);
   EXPECT_EQ(outcome.result.status, hilt::RunStatus::kAborted);
-  EXPECT_EQ(outcome.exit_code, 2);
   EXPECT_THAT(outcome.result.reason,
               HasSubstr("step 2 (wait): aborted by the operator Bob (127.0.0.1:5555 (panel))"));
   const db::RunRecord r = record(outcome.run);

@@ -12,6 +12,7 @@
 #include "rins_io/capture_reader.hpp"
 #include "sim_test_util.hpp"
 #include "tests/support/reference_samples.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::sim {
 namespace {
@@ -53,8 +54,8 @@ TEST(CaptureProgram, ValidateNamesTheBadField) {
 }
 
 TEST(CaptureProgram, WritesEveryFrameToTheFileAsTheUnitSendsThem) {
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / ("hilt_sim_capture_" + std::to_string(::getpid()));
+  const hilt::testing::TempDir dir("hilt-sim-capture");
+  const std::filesystem::path path = dir.file("capture.rins");
   CaptureProgram p;
   p.inner_rates_dps = {60.0, 30.0};
   p.cycles = 1;
@@ -83,7 +84,6 @@ TEST(CaptureProgram, WritesEveryFrameToTheFileAsTheUnitSendsThem) {
   std::ifstream in(path, std::ios::binary);
   const std::vector<std::uint8_t> file_bytes((std::istreambuf_iterator<char>(in)), {});
   EXPECT_EQ(file_bytes, memory.bytes());
-  std::filesystem::remove(path);
   EXPECT_THROW(FileSink("/nonexistent-dir/x.rins"), Error);
 }
 

@@ -1,35 +1,41 @@
 #pragma once
-// The terminal face of a run (`hilt run`'s RunEvents). Progress on stderr: on a terminal one live
-// line per step (step, rig time done and expected, frames, CRC errors, a bar), redrawn at most 10
-// times a second of wall time; otherwise plain log lines (one per step start and end, and one every
-// `log_interval_s` of wall time). When interactive, the procedure's prompts are asked on stdin.
+// The terminal face of a run (`hilt run`'s RunEvents). Progress and log lines on stderr: on a
+// terminal one live line per step (step, rig time done and expected, frames, CRC errors, a bar),
+// redrawn at most 10 times a second of wall time; otherwise plain log lines (one per step start and
+// end, and one every `log_interval_s` of wall time). When interactive, the procedure's prompts are
+// asked on stdin; otherwise a prompt that reaches it is refused, naming --yes. The finished run's
+// verdict table goes to `verdict` (stdout).
 #include <chrono>
 #include <cstdio>
+#include <ostream>
 
 #include "harness/run/run_events.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::harness {
 
-class ProgressDisplay final : public RunEvents {
+class ProgressDisplay final : public run::RunEvents {
  public:
   // terminal: draw the live line; otherwise log lines. interactive: ask prompts on stdin.
-  ProgressDisplay(std::FILE* out, bool terminal, bool interactive = false,
+  ProgressDisplay(std::FILE* out, std::ostream& verdict, bool terminal, bool interactive = false,
                   double log_interval_s = 10.0);
 
-  void run_started(const RunStarted& run) override { operator_name_ = run.operator_name; }
+  void run_started(const run::RunStarted& run) override { operator_name_ = run.operator_name; }
   bool interactive() const override { return interactive_; }
-  PromptReply prompt(const std::string& message) override;
+  run::PromptReply prompt(const std::string& message) override;
   void step_started(const procedures::ProgressUpdate& u) override;
   void update(const procedures::ProgressUpdate& u) override;
   void step_finished(const procedures::ProgressUpdate& u, StepStatus status,
                      const std::string& message) override;
   void message(const std::string& text) override;
+  void log(const std::string& line) override { message(line); }
+  void run_finished(const run::RunOutcome& outcome) override;
 
  private:
   void draw(const procedures::ProgressUpdate& u);
   void clear_line();
 
   std::FILE* out_;
+  std::ostream& verdict_;
   bool terminal_;
   bool interactive_;
   double log_interval_s_;
@@ -45,4 +51,4 @@ std::string format_duration(double seconds);
 // 744600  crc 0"
 std::string progress_line(const procedures::ProgressUpdate& u, int bar_width);
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::harness

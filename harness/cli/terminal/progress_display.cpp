@@ -1,4 +1,4 @@
-#include "harness/run/progress_display.hpp"
+#include "harness/cli/terminal/progress_display.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,9 @@
 #include <iostream>
 #include <string>
 
-namespace hilt::harness::run {
+#include "harness/cli/terminal/run_output.hpp"
+
+namespace hilt::harness {
 
 std::string format_duration(double seconds) {
   const long total = std::lround(std::max(0.0, seconds));
@@ -33,15 +35,26 @@ std::string progress_line(const procedures::ProgressUpdate& u, int bar_width) {
   return line;
 }
 
-ProgressDisplay::ProgressDisplay(std::FILE* out, bool terminal, bool interactive,
-                                 double log_interval_s)
-    : out_(out), terminal_(terminal), interactive_(interactive), log_interval_s_(log_interval_s) {}
+ProgressDisplay::ProgressDisplay(std::FILE* out, std::ostream& verdict, bool terminal,
+                                 bool interactive, double log_interval_s)
+    : out_(out),
+      verdict_(verdict),
+      terminal_(terminal),
+      interactive_(interactive),
+      log_interval_s_(log_interval_s) {}
 
-PromptReply ProgressDisplay::prompt(const std::string& message) {
+run::PromptReply ProgressDisplay::prompt(const std::string& message) {
+  if (!interactive_) {
+    run::PromptReply refused;
+    refused.cannot_ask = "the operator prompt \"" + message +
+                         "\" cannot be asked (stdin is not a terminal) on a hardware station: "
+                         "answer it at a terminal, or give --yes to skip prompts";
+    return refused;
+  }
   clear_line();
   std::fprintf(out_, "\nhilt run: %s\n  [Enter] continue, [a] abort: ", message.c_str());
   std::fflush(out_);
-  PromptReply reply{procedures::PromptAnswer::kAbort, {operator_name_, "terminal"}};
+  run::PromptReply reply{procedures::PromptAnswer::kAbort, {operator_name_, "terminal"}, {}};
   std::string line;
   if (!std::getline(std::cin, line)) return reply;  // stdin closed: nobody to continue
   if (line != "a" && line != "A" && line != "abort")
@@ -94,10 +107,17 @@ void ProgressDisplay::step_finished(const procedures::ProgressUpdate& u, StepSta
   std::fflush(out_);
 }
 
+void ProgressDisplay::run_finished(const run::RunOutcome& outcome) {
+  clear_line();
+  std::fflush(out_);
+  print_run_outcome(outcome, verdict_);
+  verdict_.flush();
+}
+
 void ProgressDisplay::message(const std::string& text) {
   clear_line();
   std::fprintf(out_, "hilt run: %s\n", text.c_str());
   std::fflush(out_);
 }
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::harness

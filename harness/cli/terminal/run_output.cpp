@@ -1,0 +1,102 @@
+#include "harness/cli/terminal/run_output.hpp"
+
+#include <cmath>
+#include <iomanip>
+
+#include "db/measurement_text.hpp"
+#include "harness/cli/terminal/exit_codes.hpp"
+
+namespace hilt::harness {
+
+namespace {
+
+// The table's value: 4 significant digits, as a test engineer reads it (hilt show has them all).
+std::string format_value(const procedures::Judged& j) {
+  if (j.measured.is_bool && !std::isnan(j.measured.value))
+    return j.measured.value != 0 ? "true" : "false";
+  std::string text = db::format_number(j.measured.value, 4);
+  if (!j.measured.unit.empty()) text += " " + j.measured.unit;
+  return text;
+}
+
+std::string format_limit(const procedures::Judged& j) {
+  return db::format_limit(j.low, j.high, j.expected);
+}
+
+void print_verdict_line(const procedures::RunResult& result, std::ostream& out) {
+  switch (result.status) {
+    case RunStatus::kPassed:
+      out << "PASS\n";
+      return;
+    case RunStatus::kFailed:
+      out << "FAIL: " << result.reason << '\n';
+      return;
+    case RunStatus::kAborted:
+      out << "ABORTED: " << result.reason << '\n';
+      return;
+    case RunStatus::kError:
+    case RunStatus::kRunning:
+    case RunStatus::kInterrupted:
+      break;
+  }
+  out << "ERROR: " << result.reason << '\n';
+}
+
+}  // namespace
+
+int exit_code_for(RunStatus status) noexcept {
+  switch (status) {
+    case RunStatus::kPassed:
+      return kExitOk;
+    case RunStatus::kFailed:
+      return kExitFail;
+    case RunStatus::kAborted:
+    case RunStatus::kError:
+    case RunStatus::kRunning:
+    case RunStatus::kInterrupted:
+      break;
+  }
+  return kExitError;
+}
+
+void print_verdict_table(const procedures::RunResult& result, std::ostream& out) {
+  std::size_t step_w = 4, name_w = 11, value_w = 5, limit_w = 5;
+  for (const procedures::StepResult& s : result.steps)
+    for (const procedures::Judged& j : s.measurements) {
+      if (j.verdict == Verdict::kNone) continue;
+      step_w = std::max(step_w, s.name.size());
+      name_w = std::max(name_w, j.measured.name.size());
+      value_w = std::max(value_w, format_value(j).size());
+      limit_w = std::max(limit_w, format_limit(j).size());
+    }
+  auto row = [&](const std::string& a, const std::string& b, const std::string& c,
+                 const std::string& d, const std::string& e) {
+    out << std::left << std::setw(static_cast<int>(step_w)) << a << "  "
+        << std::setw(static_cast<int>(name_w)) << b << "  " << std::right
+        << std::setw(static_cast<int>(value_w)) << c << "  " << std::left
+        << std::setw(static_cast<int>(limit_w)) << d << "  " << e << '\n';
+  };
+  row("step", "measurement", "value", "limit", "verdict");
+  for (const procedures::StepResult& s : result.steps) {
+    for (const procedures::Judged& j : s.measurements) {
+      if (j.verdict == Verdict::kNone) continue;
+      std::string verdict = j.verdict == Verdict::kPass ? "pass" : "FAIL";
+      if (!j.note.empty() && j.verdict == Verdict::kFail) verdict += " (" + j.note + ")";
+      row(s.name, j.measured.name, format_value(j), format_limit(j), verdict);
+    }
+  }
+}
+
+void print_run_outcome(const run::RunOutcome& outcome, std::ostream& out) {
+  out << "run " << outcome.run << ": " << outcome.procedure << " " << outcome.procedure_version
+      << ", unit " << outcome.unit_serial << ", station " << outcome.station << "\n\n";
+  print_verdict_table(outcome.result, out);
+  out << '\n';
+  print_verdict_line(outcome.result, out);
+  for (const auto& [kind, path] : outcome.result.artifacts)
+    out << to_string(kind) << ": " << path.string() << '\n';
+  if (outcome.report) out << "report: " << outcome.report->string() << '\n';
+  out << "database: " << outcome.db_path.string() << " (hilt show " << outcome.run << ")\n";
+}
+
+}  // namespace hilt::harness
