@@ -239,10 +239,8 @@ struct ShortRun {
 
 TEST(HiltModbusUnit, ARunsCaptureSidecarHasTheLinksCountersThroughDroppedAndLateReplies) {
   testing::TempDir tmp("hilt-mb-run-drills");
-  // At 4 times real time: the polls (about 100 a second of wall time, 10 % of them dropped) then
-  // carry 8 records each, and the run takes a quarter of the time.
   Sim sim({"--unit-modbus-port", "0", "--unit-modbus-drop-replies", "0.1",
-           "--unit-modbus-reply-delay", "0.08,0.05", "--time-scale", "4"},
+           "--unit-modbus-reply-delay", "0.08,0.05"},
           true);
   const ShortRun run(sim, tmp.path());
   ASSERT_TRUE(run.code) << "hilt run did not finish";
