@@ -13,10 +13,11 @@ namespace {
 template <typename Enum, std::size_t N>
 using Names = std::array<std::pair<Enum, std::string_view>, N>;
 
-constexpr Names<Verdict, 3> kVerdictNames = {{
+constexpr Names<Verdict, 4> kVerdictNames = {{
     {Verdict::kPass, "pass"},
     {Verdict::kFail, "fail"},
     {Verdict::kNone, "none"},
+    {Verdict::kMarginal, "marginal"},
 }};
 
 constexpr Names<StepStatus, 8> kStepStatusNames = {{
@@ -79,6 +80,16 @@ Verdict judge(double value, std::optional<double> low, std::optional<double> hig
   if (expected && (value != 0.0) != *expected) return Verdict::kFail;
   if (low && value < *low) return Verdict::kFail;
   if (high && value > *high) return Verdict::kFail;
+  return Verdict::kPass;
+}
+
+Verdict judge(double value, std::optional<double> low, std::optional<double> high,
+              std::optional<bool> expected, std::optional<double> marginal_low,
+              std::optional<double> marginal_high) noexcept {
+  const Verdict verdict = judge(value, low, high, expected);
+  if (verdict != Verdict::kPass) return verdict;
+  if ((marginal_low && value < *marginal_low) || (marginal_high && value > *marginal_high))
+    return Verdict::kMarginal;
   return Verdict::kPass;
 }
 

@@ -8,8 +8,10 @@
 
 namespace hilt {
 
-// A measurement against its limits; kNone when it has no limit (data only).
-enum class Verdict { kPass, kFail, kNone };
+// A measurement against its limits; kNone when it has no limit (data only). kMarginal: inside the
+// pass band but outside the limit's marginal band (docs/procedures.md, "Marginal results"): it
+// passes, and it is flagged.
+enum class Verdict { kPass, kFail, kNone, kMarginal };
 
 // kRunning is written before a step starts; the engine ends it kPassed or kFailed (limits judged),
 // kDone (completed, no verdict of its own), kSkipped, kAborted or kError. kInterrupted is set at a
@@ -29,7 +31,7 @@ enum class StepStatus {
 // kError; kInterrupted as for a step (docs/database.md, "interrupted runs").
 enum class RunStatus { kRunning, kPassed, kFailed, kAborted, kError, kInterrupted };
 
-// "pass", "fail", "none"; "running", "passed", ..., "interrupted".
+// "pass", "fail", "none", "marginal"; "running", "passed", ..., "interrupted".
 std::string_view to_string(Verdict verdict) noexcept;
 std::string_view to_string(StepStatus status) noexcept;
 std::string_view to_string(RunStatus status) noexcept;
@@ -43,5 +45,15 @@ RunStatus parse_run_status(std::string_view text);
 // low <= value <= high (either may be absent).
 Verdict judge(double value, std::optional<double> low, std::optional<double> high,
               std::optional<bool> expected) noexcept;
+// The same with a marginal band inside the pass band: a passing value below marginal_low or above
+// marginal_high (either may be absent) is kMarginal.
+Verdict judge(double value, std::optional<double> low, std::optional<double> high,
+              std::optional<bool> expected, std::optional<double> marginal_low,
+              std::optional<double> marginal_high) noexcept;
+
+// kPass or kMarginal: the value is within its limits.
+constexpr bool passes(Verdict verdict) noexcept {
+  return verdict == Verdict::kPass || verdict == Verdict::kMarginal;
+}
 
 }  // namespace hilt

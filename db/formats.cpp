@@ -15,7 +15,7 @@ namespace {
 using nlohmann::json;
 
 std::string limits_text(const Measurement& m) {
-  const std::string text = format_limit(m.low, m.high, m.expected);
+  const std::string text = format_limit(m.low, m.high, m.expected, m.marginal_low, m.marginal_high);
   return text.empty() ? "-" : text;
 }
 
@@ -156,7 +156,7 @@ void append_field(std::string& line, std::string_view text, std::size_t width) {
 std::string history_header(bool with_station) {
   return (with_station ? pad("STATION", kStationWidth + 2) : std::string()) + pad("RUN", 7) +
          pad("START (UTC)", 26) + pad("UNIT", kUnitWidth + 2) +
-         pad("PROCEDURE", kProcedureWidth + 2) + pad("STATUS", 12) + "PASS FAIL INFO\n";
+         pad("PROCEDURE", kProcedureWidth + 2) + pad("STATUS", 12) + "PASS FAIL INFO MARG\n";
 }
 
 // One line per run, appended to a buffer that the caller writes out in large pieces (100 000 runs:
@@ -178,6 +178,8 @@ void append_history_line(std::string& out, const RunSummary& r, bool with_statio
   append_int(out, r.fail_count, 4);
   out += ' ';
   append_int(out, r.none_count, 4);
+  out += ' ';
+  append_int(out, r.marginal_count, 4);
   out += '\n';
 }
 
@@ -227,7 +229,7 @@ std::size_t write_history(std::ostream& out, bool as_json, const ResultsStore& s
 
 void write_run_text(std::ostream& out, const RunRecord& run) {
   const RunSummary& s = run.summary;
-  out << "run " << s.id << ": " << to_string(s.status);
+  out << "run " << s.id << ": " << to_string(s.status) << (s.marginal() ? " (marginal)" : "");
   if (!s.reason.empty()) out << " (" << escape_control(s.reason) << ")";
   out << "\n  unit       " << escape_control(s.unit_serial);
   if (!s.unit_model.empty()) out << " (" << escape_control(s.unit_model) << ")";
@@ -242,8 +244,8 @@ void write_run_text(std::ostream& out, const RunRecord& run) {
       << (!run.fleet_synced_utc.empty()     ? "acknowledged " + run.fleet_synced_utc
           : s.status == RunStatus::kRunning ? std::string("not yet (running)")
                                             : std::string("pending"))
-      << "\n  verdicts   pass " << s.pass_count << ", fail " << s.fail_count << ", info "
-      << s.none_count << '\n';
+      << "\n  verdicts   pass " << s.pass_count << ", marginal " << s.marginal_count << ", fail "
+      << s.fail_count << ", info " << s.none_count << '\n';
   for (const StepRecord& step : run.steps) {
     out << "\nstep " << step.index << " " << escape_control(step.name) << ": "
         << to_string(step.status) << "  " << step.start_utc << " .. "
@@ -334,7 +336,8 @@ std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsSt
   std::size_t rows = 0;
   if (format == ExportFormat::csv) {
     out << "run_id,unit,station,procedure,procedure_version,run_start_utc,run_status,step_index,"
-           "step,measurement,value,unit_of_value,low,high,expected,std_error,verdict\n";
+           "step,measurement,value,unit_of_value,low,high,expected,std_error,verdict,marginal_low,"
+           "marginal_high\n";
     store.export_rows(filter, [&](const ExportRow& r) {
       const Measurement& m = r.measurement;
       auto optional_text = [](const std::optional<double>& v) {
@@ -346,7 +349,8 @@ std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsSt
           << csv_field(r.step_name) << ',' << csv_field(m.name) << ',' << number_cell(m.value)
           << ',' << csv_field(m.unit) << ',' << optional_text(m.low) << ',' << optional_text(m.high)
           << ',' << (m.expected ? (*m.expected ? "true" : "false") : "") << ','
-          << optional_text(m.std_error) << ',' << to_string(m.verdict) << '\n';
+          << optional_text(m.std_error) << ',' << to_string(m.verdict) << ','
+          << optional_text(m.marginal_low) << ',' << optional_text(m.marginal_high) << '\n';
       ++rows;
     });
     return rows;

@@ -19,19 +19,23 @@ json number_or_null(double value) {
 json time_or_null(const std::string& utc) { return utc.empty() ? json(nullptr) : json(utc); }
 
 json to_json(const RunSummary& r) {
-  return json{
-      {"id", r.id},
-      {"start_utc", r.start_utc},
-      {"end_utc", time_or_null(r.end_utc)},
-      {"unit", r.unit_serial},
-      {"unit_model", r.unit_model},
-      {"station", r.station_name},
-      {"procedure", r.procedure_name},
-      {"procedure_version", r.procedure_version},
-      {"operator", r.operator_name},
-      {"status", to_string(r.status)},
-      {"reason", r.reason},
-      {"verdicts", {{"pass", r.pass_count}, {"fail", r.fail_count}, {"none", r.none_count}}}};
+  return json{{"id", r.id},
+              {"start_utc", r.start_utc},
+              {"end_utc", time_or_null(r.end_utc)},
+              {"unit", r.unit_serial},
+              {"unit_model", r.unit_model},
+              {"station", r.station_name},
+              {"procedure", r.procedure_name},
+              {"procedure_version", r.procedure_version},
+              {"operator", r.operator_name},
+              {"status", to_string(r.status)},
+              {"reason", r.reason},
+              {"marginal", r.marginal()},
+              {"verdicts",
+               {{"pass", r.pass_count},
+                {"fail", r.fail_count},
+                {"none", r.none_count},
+                {"marginal", r.marginal_count}}}};
 }
 
 json to_json(const Measurement& m) {
@@ -42,6 +46,8 @@ json to_json(const Measurement& m) {
               {"high", optional_number(m.high)},
               {"expected", m.expected ? json(*m.expected) : json(nullptr)},
               {"std_error", optional_number(m.std_error)},
+              {"marginal_low", optional_number(m.marginal_low)},
+              {"marginal_high", optional_number(m.marginal_high)},
               {"verdict", to_string(m.verdict)}};
 }
 

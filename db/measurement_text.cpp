@@ -28,4 +28,13 @@ std::string format_limit(std::optional<double> low, std::optional<double> high,
   return "";
 }
 
+std::string format_limit(std::optional<double> low, std::optional<double> high,
+                         std::optional<bool> expected, std::optional<double> marginal_low,
+                         std::optional<double> marginal_high) {
+  std::string text = format_limit(low, high, expected);
+  if (marginal_low || marginal_high)
+    text += ", marginal " + format_limit(marginal_low, marginal_high, std::nullopt);
+  return text;
+}
+
 }  // namespace hilt::db

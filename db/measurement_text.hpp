@@ -23,5 +23,9 @@ std::string format_number(double value, int significant = kShortest);
 //   none                ""
 std::string format_limit(std::optional<double> low, std::optional<double> high,
                          std::optional<bool> expected);
+// The same followed by a marginal band when there is one: "|x| <= 1e-05, marginal |x| <= 7e-06".
+std::string format_limit(std::optional<double> low, std::optional<double> high,
+                         std::optional<bool> expected, std::optional<double> marginal_low,
+                         std::optional<double> marginal_high);
 
 }  // namespace hilt::db

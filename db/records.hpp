@@ -66,13 +66,17 @@ struct Measurement {
   std::optional<double> high{};
   std::optional<bool> expected{};
   std::optional<double> std_error{};  // standard error of an estimate, same unit as value
+  // The marginal band inside [low, high] (schema version 5): a passing value outside it is
+  // Verdict::kMarginal.
+  std::optional<double> marginal_low{};
+  std::optional<double> marginal_high{};
   Verdict verdict = Verdict::kNone;
 };
 
 // The verdict its limits give the measurement's value (hilt::judge, also visible here).
 using hilt::judge;
 inline Verdict judge(const Measurement& m) noexcept {
-  return hilt::judge(m.value, m.low, m.high, m.expected);
+  return hilt::judge(m.value, m.low, m.high, m.expected, m.marginal_low, m.marginal_high);
 }
 
 // A file a run produced (a capture, the report), with its size and hash at the time of recording.
@@ -115,6 +119,9 @@ struct RunSummary {
   int pass_count = 0;  // measurements by verdict
   int fail_count = 0;
   int none_count = 0;
+  int marginal_count = 0;  // they pass too, flagged (schema version 5)
+  // A passed run with a marginal measurement: PASS, marked marginal.
+  bool marginal() const noexcept { return status == RunStatus::kPassed && marginal_count > 0; }
 };
 
 struct MeasurementRecord {
@@ -171,6 +178,7 @@ struct HistoryFilter {
   std::optional<std::string> since_utc{};
   std::optional<std::string> before_utc{};    // runs that started before this (exclusive)
   std::optional<std::string> station_name{};  // runs of this station (any of its configurations)
+  bool marginal_only = false;                 // passed runs with a marginal measurement
   std::size_t limit = 0;                      // 0: all runs
 };
 

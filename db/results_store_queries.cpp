@@ -16,7 +16,7 @@ namespace {
 // Columns of the run summary as run() reads them.
 constexpr std::string_view kSummaryColumns = R"sql(
   r.id, r.start_utc, r.end_utc, u.serial_number, u.model, s.name, p.name, p.version, r.operator,
-  r.status, r.reason, r.pass_count, r.fail_count, r.none_count)sql";
+  r.status, r.reason, r.pass_count, r.fail_count, r.none_count, r.marginal_count)sql";
 constexpr std::string_view kSummaryFrom = R"sql(
 FROM runs r
 JOIN units u ON u.id = r.unit_id
@@ -25,7 +25,8 @@ JOIN procedures p ON p.id = r.procedure_id
 )sql";
 
 constexpr std::string_view kMeasurementColumns =
-    "m.name, m.value, m.unit, m.low_limit, m.high_limit, m.expected, m.std_error, m.verdict";
+    "m.name, m.value, m.unit, m.low_limit, m.high_limit, m.expected, m.std_error, m.verdict, "
+    "m.marginal_low, m.marginal_high";
 
 void read_summary(const Statement& row, RunSummary& summary) {
   summary.id = row.get_int64(0);
@@ -42,6 +43,7 @@ void read_summary(const Statement& row, RunSummary& summary) {
   summary.pass_count = row.get_int(11);
   summary.fail_count = row.get_int(12);
   summary.none_count = row.get_int(13);
+  summary.marginal_count = row.get_int(14);
 }
 
 // Reads the kMeasurementColumns starting at `first`.
@@ -55,6 +57,8 @@ Measurement read_measurement(const Statement& row, int first) {
   if (!row.is_null(first + 5)) m.expected = row.get_int64(first + 5) != 0;
   m.std_error = row.get_optional_double(first + 6);
   m.verdict = parse_verdict(row.get_text(first + 7));
+  m.marginal_low = row.get_optional_double(first + 8);
+  m.marginal_high = row.get_optional_double(first + 9);
   return m;
 }
 
@@ -64,12 +68,14 @@ void count_verdicts(StatementCache& cached, RunSummary& summary) {
   if (summary.status != RunStatus::kRunning) return;
   Lease q(
       cached("SELECT COALESCE(SUM(verdict = 'pass'), 0), COALESCE(SUM(verdict = 'fail'), 0), "
-             "COALESCE(SUM(verdict = 'none'), 0) FROM measurements WHERE run_id = ?"));
+             "COALESCE(SUM(verdict = 'none'), 0), COALESCE(SUM(verdict = 'marginal'), 0) "
+             "FROM measurements WHERE run_id = ?"));
   q->bind(1, summary.id);
   q->step();
   summary.pass_count = q->get_int(0);
   summary.fail_count = q->get_int(1);
   summary.none_count = q->get_int(2);
+  summary.marginal_count = q->get_int(3);
 }
 
 // ---- history ----
@@ -79,7 +85,8 @@ void count_verdicts(StatementCache& cached, RunSummary& summary) {
 std::string history_sql(const HistoryFilter& filter) {
   std::string sql =
       "SELECT r.id, r.start_utc, r.end_utc, r.unit_id, r.station_id, r.procedure_id, r.operator, "
-      "r.status, r.reason, r.pass_count, r.fail_count, r.none_count FROM runs r WHERE 1";
+      "r.status, r.reason, r.pass_count, r.fail_count, r.none_count, r.marginal_count FROM runs r "
+      "WHERE 1";
   if (filter.unit_serial)
     sql += " AND r.unit_id = (SELECT id FROM units WHERE serial_number = :unit)";
   if (filter.status) sql += " AND r.status = :status";
@@ -87,6 +94,7 @@ std::string history_sql(const HistoryFilter& filter) {
   if (filter.before_utc) sql += " AND r.start_utc < :before";
   if (filter.station_name)
     sql += " AND r.station_id IN (SELECT id FROM stations WHERE name = :station)";
+  if (filter.marginal_only) sql += " AND r.status = 'passed' AND r.marginal_count > 0";
   sql += " ORDER BY r.start_utc DESC, r.id DESC LIMIT :limit";
   return sql;
 }
@@ -151,6 +159,7 @@ class HistoryReader {
     summary.pass_count = q.get_int(9);
     summary.fail_count = q.get_int(10);
     summary.none_count = q.get_int(11);
+    summary.marginal_count = q.get_int(12);
   }
 
  private:
@@ -172,15 +181,15 @@ void read_run_header(StatementCache& cached, RunId run, RunRecord& record) {
                       std::to_string(run));
   }
   read_summary(*q, record.summary);
-  record.software_version = q->get_text(14);
-  record.git_hash = q->get_text(15);
-  record.host = q->get_text(16);
-  record.pid = q->get_int64(17);
-  record.station_description = q->get_text(18);
-  record.station_config_sha256 = q->get_text(19);
-  record.procedure_sha256 = q->get_text(20);
-  record.uuid = q->get_text(21);
-  record.fleet_synced_utc = q->get_text(22);
+  record.software_version = q->get_text(15);
+  record.git_hash = q->get_text(16);
+  record.host = q->get_text(17);
+  record.pid = q->get_int64(18);
+  record.station_description = q->get_text(19);
+  record.station_config_sha256 = q->get_text(20);
+  record.procedure_sha256 = q->get_text(21);
+  record.uuid = q->get_text(22);
+  record.fleet_synced_utc = q->get_text(23);
 }
 
 // The run's steps in order; returns each step's position in `steps` by id.

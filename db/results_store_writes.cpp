@@ -87,8 +87,8 @@ MeasurementId ResultsStore::add_measurement(RunId run, StepId step, const Measur
   // INSERT ... SELECT FROM steps: inserts nothing unless the step belongs to the run.
   Lease q(impl_->cached(
       "INSERT INTO measurements (run_id, step_id, name, value, unit, low_limit, high_limit, "
-      "expected, std_error, verdict, recorded_utc) "
-      "SELECT run_id, id, ?, ?, ?, ?, ?, ?, ?, ?, ? FROM steps WHERE id = ? AND run_id = ?"));
+      "expected, std_error, verdict, recorded_utc, marginal_low, marginal_high) "
+      "SELECT run_id, id, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ? FROM steps WHERE id = ? AND run_id = ?"));
   q->bind(1, m.name).bind(2, m.value).bind(3, m.unit).bind(4, m.low).bind(5, m.high);
   if (m.expected) {
     q->bind(6, *m.expected ? 1 : 0);
@@ -96,7 +96,8 @@ MeasurementId ResultsStore::add_measurement(RunId run, StepId step, const Measur
     q->bind_null(6);
   }
   q->bind(7, m.std_error).bind(8, to_string(m.verdict)).bind(9, utc_now());
-  q->bind(10, step).bind(11, run);
+  q->bind(10, m.marginal_low).bind(11, m.marginal_high);
+  q->bind(12, step).bind(13, run);
   q->run();
   if (impl_->db.changes() == 0) {
     throw DbError("database " + path().string() + ": measurement '" + m.name + "': step " +

@@ -246,8 +246,86 @@ CREATE TRIGGER artifacts_update_resync AFTER UPDATE ON artifacts BEGIN
 END;
 )sql";
 
-constexpr std::array<std::string_view, 4> kMigrations = {kSchemaV1, kSchemaV2, kSchemaV3,
-                                                         kSchemaV4};
+// Version 5, on top of version 4: marginal results (docs/procedures.md, "Marginal results").
+//  - measurements: the verdict 'marginal' (inside the pass band, outside the limit's marginal
+//    band: it passes, flagged) and the band itself, marginal_low and marginal_high. SQLite cannot
+//    change a CHECK constraint in place, so the table is rebuilt (same ids, same rows; nothing
+//    references a measurement) with its index and the triggers that count verdicts;
+//  - runs.marginal_count, settled with the other counts when a run ends (0 for the runs already
+//    recorded: they had no marginal bands), and runs_history rebuilt to cover it too.
+constexpr std::string_view kSchemaV5 = R"sql(
+DROP TRIGGER runs_counts_settle;
+DROP TRIGGER measurements_count_insert;
+DROP TRIGGER measurements_count_delete;
+DROP TRIGGER measurements_count_update;
+CREATE TABLE measurements_v5 (
+  id            INTEGER PRIMARY KEY,
+  run_id        INTEGER NOT NULL REFERENCES runs(id) ON DELETE CASCADE,
+  step_id       INTEGER NOT NULL REFERENCES steps(id) ON DELETE CASCADE,
+  name          TEXT NOT NULL,
+  value         REAL,
+  unit          TEXT NOT NULL DEFAULT '',
+  low_limit     REAL,
+  high_limit    REAL,
+  verdict       TEXT NOT NULL CHECK (verdict IN ('pass','fail','none','marginal')),
+  recorded_utc  TEXT NOT NULL,
+  expected      INTEGER CHECK (expected IN (0, 1)),
+  std_error     REAL,
+  marginal_low  REAL,
+  marginal_high REAL
+);
+INSERT INTO measurements_v5 (id, run_id, step_id, name, value, unit, low_limit, high_limit,
+                             verdict, recorded_utc, expected, std_error)
+  SELECT id, run_id, step_id, name, value, unit, low_limit, high_limit, verdict, recorded_utc,
+         expected, std_error FROM measurements;
+DROP TABLE measurements;
+ALTER TABLE measurements_v5 RENAME TO measurements;
+CREATE INDEX measurements_by_run ON measurements(run_id);
+ALTER TABLE runs ADD COLUMN marginal_count INTEGER NOT NULL DEFAULT 0;
+DROP INDEX runs_history;
+CREATE INDEX runs_history ON runs(start_utc, id, end_utc, unit_id, station_id, procedure_id,
+                                  operator, status, reason, pass_count, fail_count, none_count,
+                                  marginal_count);
+CREATE TRIGGER runs_counts_settle AFTER UPDATE OF status ON runs
+  WHEN OLD.status = 'running' AND NEW.status <> 'running' BEGIN
+  UPDATE runs SET
+    pass_count = (SELECT COUNT(*) FROM measurements m WHERE m.run_id = NEW.id AND m.verdict = 'pass'),
+    fail_count = (SELECT COUNT(*) FROM measurements m WHERE m.run_id = NEW.id AND m.verdict = 'fail'),
+    none_count = (SELECT COUNT(*) FROM measurements m WHERE m.run_id = NEW.id AND m.verdict = 'none'),
+    marginal_count = (SELECT COUNT(*) FROM measurements m
+                      WHERE m.run_id = NEW.id AND m.verdict = 'marginal')
+  WHERE id = NEW.id;
+END;
+CREATE TRIGGER measurements_count_insert AFTER INSERT ON measurements BEGIN
+  UPDATE runs SET pass_count = pass_count + (NEW.verdict = 'pass'),
+                  fail_count = fail_count + (NEW.verdict = 'fail'),
+                  none_count = none_count + (NEW.verdict = 'none'),
+                  marginal_count = marginal_count + (NEW.verdict = 'marginal')
+  WHERE id = NEW.run_id AND status <> 'running';
+END;
+CREATE TRIGGER measurements_count_delete AFTER DELETE ON measurements BEGIN
+  UPDATE runs SET pass_count = pass_count - (OLD.verdict = 'pass'),
+                  fail_count = fail_count - (OLD.verdict = 'fail'),
+                  none_count = none_count - (OLD.verdict = 'none'),
+                  marginal_count = marginal_count - (OLD.verdict = 'marginal')
+  WHERE id = OLD.run_id AND status <> 'running';
+END;
+CREATE TRIGGER measurements_count_update AFTER UPDATE OF run_id, verdict ON measurements BEGIN
+  UPDATE runs SET pass_count = pass_count - (OLD.verdict = 'pass'),
+                  fail_count = fail_count - (OLD.verdict = 'fail'),
+                  none_count = none_count - (OLD.verdict = 'none'),
+                  marginal_count = marginal_count - (OLD.verdict = 'marginal')
+  WHERE id = OLD.run_id AND status <> 'running';
+  UPDATE runs SET pass_count = pass_count + (NEW.verdict = 'pass'),
+                  fail_count = fail_count + (NEW.verdict = 'fail'),
+                  none_count = none_count + (NEW.verdict = 'none'),
+                  marginal_count = marginal_count + (NEW.verdict = 'marginal')
+  WHERE id = NEW.run_id AND status <> 'running';
+END;
+)sql";
+
+constexpr std::array<std::string_view, 5> kMigrations = {kSchemaV1, kSchemaV2, kSchemaV3, kSchemaV4,
+                                                         kSchemaV5};
 
 std::filesystem::path free_backup_path(const std::filesystem::path& db_path, int version) {
   const std::string base = db_path.string() + ".v" + std::to_string(version);

@@ -544,4 +544,12 @@ RunResult run_procedure(const Procedure& procedure, Rig& rig, Recorder& recorder
   return engine.run();
 }
 
+std::vector<std::string> RunResult::marginal() const {
+  std::vector<std::string> names;
+  for (const StepResult& step : steps)
+    for (const Judged& j : step.measurements)
+      if (j.verdict == Verdict::kMarginal) names.push_back(step.name + ": " + j.measured.name);
+  return names;
+}
+
 }  // namespace hilt::procedures

@@ -102,6 +102,9 @@ struct RunResult {
   std::string reason;  // why it failed or aborted
   std::vector<StepResult> steps;
   std::vector<std::pair<ArtifactKind, std::filesystem::path>> artifacts;
+  // "STEP: NAME" of every marginal measurement, in order: a passed run with any is PASS, marked
+  // marginal.
+  std::vector<std::string> marginal() const;
 };
 
 // An abort of the run (signal, fault, lost link, timeout, operator): the run ends `aborted`.

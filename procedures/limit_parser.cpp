@@ -1,5 +1,7 @@
 #include "procedures/limit_parser.hpp"
 
+#include <fmt/format.h>
+
 #include <optional>
 
 #include "procedures/measurements.hpp"
@@ -40,9 +42,41 @@ void parse_boolean_bound(YamlReader& r, const YAML::Node& node, const std::strin
   if (node["low"] || node["high"] || node["max_abs"])
     r.problem(node, path + ": " + limit.name +
                         " is true/false: use 'expected: true' or 'expected: false'");
+  if (node["marginal_low"] || node["marginal_high"] || node["marginal_max_abs"])
+    r.problem(node, path + ": " + limit.name + " is true/false: it has no marginal band");
   r.read(node, "expected", path, limit.expected);
   if (!node["expected"])
     r.problem(node, path + ": " + limit.name + " needs 'expected: true' or 'expected: false'");
+}
+
+// The marginal band inside the pass band: marginal_low/marginal_high or marginal_max_abs.
+void parse_marginal_band(YamlReader& r, const YAML::Node& node, const std::string& path,
+                         Limit& limit) {
+  r.read(node, "marginal_low", path, limit.marginal_low, kAnyNumber);
+  r.read(node, "marginal_high", path, limit.marginal_high, kAnyNumber);
+  std::optional<double> max_abs;
+  if (r.read(node, "marginal_max_abs", path, max_abs, kAnyNumber)) {
+    if (limit.marginal_low || limit.marginal_high)
+      r.problem(node["marginal_max_abs"],
+                path + ": give marginal_max_abs or marginal_low/marginal_high, not both");
+    if (*max_abs < 0) {
+      r.problem(node["marginal_max_abs"], path + ".marginal_max_abs must not be negative");
+    } else {
+      limit.marginal_low = -*max_abs;
+      limit.marginal_high = *max_abs;
+    }
+  }
+  if (limit.marginal_low && limit.marginal_high && *limit.marginal_low > *limit.marginal_high)
+    r.problem(node, path + ": marginal_low is above marginal_high");
+  // The band lies inside the pass band: a marginal bound beyond a pass bound could never flag.
+  if (limit.marginal_low && limit.low && *limit.marginal_low < *limit.low)
+    r.problem(node, path + ": the marginal band must lie inside the pass band (marginal low " +
+                        fmt::format("{}", *limit.marginal_low) + " is below low " +
+                        fmt::format("{}", *limit.low) + ")");
+  if (limit.marginal_high && limit.high && *limit.marginal_high > *limit.high)
+    r.problem(node, path + ": the marginal band must lie inside the pass band (marginal high " +
+                        fmt::format("{}", *limit.marginal_high) + " is above high " +
+                        fmt::format("{}", *limit.high) + ")");
 }
 
 // {measurement: dt_ge_s, low: L, high: H} or {measurement: dt_ge_s, max_abs: M}
@@ -65,6 +99,7 @@ void parse_numeric_bounds(YamlReader& r, const YAML::Node& node, const std::stri
     r.problem(node, path + ": " + limit.name + " needs low, high or max_abs");
   if (limit.low && limit.high && *limit.low > *limit.high)
     r.problem(node, path + ": low is above high");
+  parse_marginal_band(r, node, path, limit);
 }
 
 std::optional<Limit> parse_limit(YamlReader& r, const YAML::Node& node, const std::string& path,
@@ -74,7 +109,9 @@ std::optional<Limit> parse_limit(YamlReader& r, const YAML::Node& node, const st
     return std::nullopt;
   }
   if (node["any_of"]) return parse_any_of(r, node, path, nested);
-  r.mapping(node, path, {"measurement", "low", "high", "max_abs", "expected"});
+  r.mapping(node, path,
+            {"measurement", "low", "high", "max_abs", "expected", "marginal_low", "marginal_high",
+             "marginal_max_abs"});
   Limit limit;
   limit.pos = YamlReader::pos(node);
   if (!r.read(node, "measurement", path, limit.name, Need::kRequired)) return std::nullopt;

@@ -40,7 +40,8 @@ void MeasuredSet::add_data(std::string name, double value, std::string unit,
 }
 
 Verdict judge_value(const Limit& limit, double value) noexcept {
-  return judge(value, limit.low, limit.high, limit.expected);
+  return judge(value, limit.low, limit.high, limit.expected, limit.marginal_low,
+               limit.marginal_high);
 }
 
 namespace {
@@ -50,6 +51,8 @@ Judged judge_one(const MeasuredSet& set, const Limit& limit) {
   j.low = limit.low;
   j.high = limit.high;
   j.expected = limit.expected;
+  j.marginal_low = limit.marginal_low;
+  j.marginal_high = limit.marginal_high;
   if (const Measured* m = set.find(limit.name)) {
     j.measured = *m;
     j.verdict = judge_value(limit, m->value);
@@ -76,18 +79,20 @@ std::vector<Judged> judge_all(const MeasuredSet& set, const std::vector<Limit>& 
       limited.insert(limit.name);
       continue;
     }
-    bool any_pass = false;
+    // Passes when one alternative passes; marginal when the only passing ones are marginal.
+    bool any_pass = false, any_marginal = false;
     std::string detail;
     for (const Limit& alternative : limit.any_of) {
       const Judged alt = judge_one(set, alternative);
       any_pass = any_pass || alt.verdict == Verdict::kPass;
+      any_marginal = any_marginal || alt.verdict == Verdict::kMarginal;
       if (!detail.empty()) detail += " or ";
       detail += alternative.name + " " + std::string(to_string(alt.verdict));
     }
     Judged j;
-    j.measured = {limit.name, any_pass ? 1.0 : 0.0, "", std::nullopt, true};
+    j.measured = {limit.name, any_pass || any_marginal ? 1.0 : 0.0, "", std::nullopt, true};
     j.expected = true;
-    j.verdict = any_pass ? Verdict::kPass : Verdict::kFail;
+    j.verdict = any_pass ? Verdict::kPass : any_marginal ? Verdict::kMarginal : Verdict::kFail;
     j.note = "any of: " + detail;
     out.push_back(std::move(j));
     limited.insert(limit.name);
@@ -105,7 +110,7 @@ Verdict overall(const std::vector<Judged>& judged) noexcept {
   bool any_pass = false;
   for (const Judged& j : judged) {
     if (j.verdict == Verdict::kFail) return Verdict::kFail;
-    any_pass = any_pass || j.verdict == Verdict::kPass;
+    any_pass = any_pass || passes(j.verdict);
   }
   return any_pass ? Verdict::kPass : Verdict::kNone;
 }

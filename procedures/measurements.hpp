@@ -24,6 +24,7 @@ struct Judged {
   Measured measured;
   std::optional<double> low, high;
   std::optional<bool> expected;
+  std::optional<double> marginal_low, marginal_high;
   Verdict verdict = Verdict::kNone;
   std::string note;  // why a limit failed without a value ("not measured: ...")
 };
@@ -57,7 +58,7 @@ Verdict judge_value(const Limit& limit, double value) noexcept;
 // measurements are recorded as data (kNone). Order: limits first, in file order, then the data.
 std::vector<Judged> judge_all(const MeasuredSet& set, const std::vector<Limit>& limits);
 
-// kFail if any judged item failed, else kPass if any passed, else kNone.
+// kFail if any judged item failed, else kPass if any passed (or was marginal), else kNone.
 Verdict overall(const std::vector<Judged>& judged) noexcept;
 
 }  // namespace hilt::procedures

@@ -24,6 +24,10 @@ struct Limit {
   std::optional<bool> expected;
   std::vector<Limit> any_of;
   SourcePos pos;
+  // The marginal band inside [low, high] (marginal_low/high, or marginal_max_abs): a passing value
+  // outside it is marginal (docs/procedures.md, "Marginal results").
+  std::optional<double> marginal_low{};
+  std::optional<double> marginal_high{};
 };
 
 // A standard error a precision-targeted scheme runs until: the estimate of `measurement` (dt_ge_s,

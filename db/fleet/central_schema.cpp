@@ -123,7 +123,19 @@ CREATE TABLE hilt.artifacts (
 );
 )sql";
 
-constexpr std::array<std::string_view, 1> kCentralMigrations = {kCentralV1};
+// Version 2: marginal results (docs/procedures.md, "Marginal results"), as the station's schema
+// version 5: the verdict 'marginal', the limit's marginal band, and the run's count of marginal
+// measurements (0 for runs uploaded before, and for runs an older hilt uploads: they have none).
+constexpr std::string_view kCentralV2 = R"sql(
+ALTER TABLE hilt.measurements DROP CONSTRAINT measurements_verdict_check;
+ALTER TABLE hilt.measurements ADD CONSTRAINT measurements_verdict_check
+  CHECK (verdict IN ('pass','fail','none','marginal'));
+ALTER TABLE hilt.measurements ADD COLUMN marginal_low double precision,
+                              ADD COLUMN marginal_high double precision;
+ALTER TABLE hilt.runs ADD COLUMN marginal_count integer NOT NULL DEFAULT 0;
+)sql";
+
+constexpr std::array<std::string_view, 2> kCentralMigrations = {kCentralV1, kCentralV2};
 
 // One lock id for every hilt migrating a server ("hilt" in ASCII).
 constexpr const char* kMigrationLock = "SELECT pg_advisory_xact_lock(1751741556)";

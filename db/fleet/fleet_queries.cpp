@@ -24,14 +24,14 @@ void add_condition(std::string& sql, pg::Params& params, std::string_view condit
 
 std::vector<FleetRunSummary> fleet_history(pg::Connection& connection,
                                            const FleetHistoryFilter& filter) {
-  std::string sql = "SELECT r.station_run_id, " + utc_text("r.start_utc") + ", " +
-                    utc_text("r.end_utc") +
-                    ", r.unit_serial, r.unit_model, r.station_name, p.name, p.version, "
-                    "r.operator, r.status, r.reason, r.pass_count, r.fail_count, r.none_count, "
-                    "r.uuid, r.station_uuid, " +
-                    utc_text("r.start_at") + ", " + utc_text("r.received_at") +
-                    ", r.clock_offset_s FROM hilt.runs r JOIN hilt.procedures p ON "
-                    "p.id = r.procedure_id WHERE true";
+  std::string sql =
+      "SELECT r.station_run_id, " + utc_text("r.start_utc") + ", " + utc_text("r.end_utc") +
+      ", r.unit_serial, r.unit_model, r.station_name, p.name, p.version, "
+      "r.operator, r.status, r.reason, r.pass_count, r.fail_count, r.none_count, "
+      "r.uuid, r.station_uuid, " +
+      utc_text("r.start_at") + ", " + utc_text("r.received_at") +
+      ", r.clock_offset_s, r.marginal_count FROM hilt.runs r JOIN hilt.procedures p ON "
+      "p.id = r.procedure_id WHERE true";
   pg::Params params;
   if (filter.station)
     add_condition(sql, params, "(r.station_name = $ OR r.station_uuid::text = lower($))",
@@ -42,6 +42,7 @@ std::vector<FleetRunSummary> fleet_history(pg::Connection& connection,
   if (filter.since_utc)
     add_condition(sql, params, "r.start_at >= ($::timestamp AT TIME ZONE 'UTC')",
                   db::normalize_utc(*filter.since_utc));
+  if (filter.marginal_only) sql += " AND r.status = 'passed' AND r.marginal_count > 0";
   sql += " ORDER BY r.start_at DESC, r.uuid DESC";
   if (filter.limit > 0) sql += " LIMIT " + std::to_string(filter.limit);
   const pg::Result rows = connection.exec(sql, params, "reading the runs");
@@ -69,6 +70,7 @@ std::vector<FleetRunSummary> fleet_history(pg::Connection& connection,
     run.start_at = rows.get_text(i, 16);
     run.received_at = rows.get_text(i, 17);
     run.clock_offset_s = rows.get_double(i, 18);
+    s.marginal_count = static_cast<int>(rows.get_int64(i, 19));
     runs.push_back(std::move(run));
   }
   return runs;

@@ -16,6 +16,7 @@ struct FleetHistoryFilter {
   std::optional<std::string> unit_serial{};
   std::optional<RunStatus> status{};
   std::optional<std::string> since_utc{};  // compared with start_at
+  bool marginal_only = false;              // passed runs with a marginal measurement
   std::size_t limit = 0;                   // 0: all
 };
 

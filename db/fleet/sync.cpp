@@ -78,7 +78,8 @@ void add_run(Batch& batch, db::ResultsStore& store, db::RunId id,
                         {"reason", text_of(s.reason)},
                         {"pass_count", s.pass_count},
                         {"fail_count", s.fail_count},
-                        {"none_count", s.none_count}});
+                        {"none_count", s.none_count},
+                        {"marginal_count", s.marginal_count}});
   for (const db::StepRecord& step : run.steps) {
     batch.steps.push_back({{"run_uuid", run.uuid},
                            {"idx", step.index},
@@ -100,6 +101,8 @@ void add_run(Batch& batch, db::ResultsStore& store, db::RunId id,
                                     {"high_limit", optional_number(m.high)},
                                     {"expected", m.expected ? json(*m.expected) : json(nullptr)},
                                     {"std_error", optional_number(m.std_error)},
+                                    {"marginal_low", optional_number(m.marginal_low)},
+                                    {"marginal_high", optional_number(m.marginal_high)},
                                     {"verdict", hilt::to_string(m.verdict)},
                                     {"recorded_utc", record.recorded_utc}});
     }
@@ -134,18 +137,18 @@ constexpr const char* kInsertRuns = R"sql(
 INSERT INTO hilt.runs (uuid, station_uuid, station_run_id, station_name, station_description,
   station_config_sha256, unit_serial, unit_model, procedure_id, operator, software_version,
   git_hash, host, pid, start_utc, end_utc, clock_offset_s, start_at, status, reason, pass_count,
-  fail_count, none_count)
+  fail_count, none_count, marginal_count)
 SELECT r.uuid, $2::uuid, r.station_run_id, r.station_name, r.station_description,
   r.station_config_sha256, r.unit_serial, r.unit_model, p.id, r.operator, r.software_version,
   r.git_hash, r.host, r.pid, r.start_utc, r.end_utc, $3::float8,
   r.start_utc + $3::float8 * interval '1 second', r.status, r.reason, r.pass_count,
-  r.fail_count, r.none_count
+  r.fail_count, r.none_count, r.marginal_count
 FROM json_to_recordset($1::json) AS r(uuid uuid, station_run_id bigint, station_name text,
   station_description text, station_config_sha256 text, unit_serial text, unit_model text,
   procedure_name text, procedure_version text, procedure_sha256 text, operator text,
   software_version text, git_hash text, host text, pid bigint, start_utc timestamptz,
   end_utc timestamptz, status text, reason text, pass_count integer, fail_count integer,
-  none_count integer)
+  none_count integer, marginal_count integer)
 JOIN hilt.procedures p ON p.name = r.procedure_name AND p.version = r.procedure_version
   AND p.sha256 = r.procedure_sha256
 ORDER BY r.uuid
@@ -165,14 +168,15 @@ ON CONFLICT (run_uuid, idx) DO NOTHING)sql";
 constexpr const char* kInsertMeasurements = R"sql(
 INSERT INTO hilt.measurements (run_uuid, local_id, step_idx, step_name, start_at, station_name,
   unit_serial, unit_model, station_run_id, name, value, unit, low_limit, high_limit, expected,
-  std_error, verdict, recorded_utc)
+  std_error, verdict, recorded_utc, marginal_low, marginal_high)
 SELECT m.run_uuid, m.local_id, m.step_idx, m.step_name,
   r.start_utc + $3::float8 * interval '1 second', r.station_name, r.unit_serial, r.unit_model,
   r.station_run_id, m.name, m.value, m.unit, m.low_limit, m.high_limit, m.expected, m.std_error,
-  m.verdict, m.recorded_utc
+  m.verdict, m.recorded_utc, m.marginal_low, m.marginal_high
 FROM json_to_recordset($1::json) AS m(run_uuid uuid, local_id bigint, step_idx integer,
   step_name text, name text, value float8, unit text, low_limit float8, high_limit float8,
-  expected boolean, std_error float8, verdict text, recorded_utc timestamptz)
+  expected boolean, std_error float8, verdict text, recorded_utc timestamptz,
+  marginal_low float8, marginal_high float8)
 JOIN json_to_recordset($2::json) AS r(uuid uuid, start_utc timestamptz, station_name text,
   unit_serial text, unit_model text, station_run_id bigint) ON r.uuid = m.run_uuid
 ORDER BY m.run_uuid, m.local_id

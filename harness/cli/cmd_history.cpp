@@ -20,6 +20,7 @@ struct HistoryOptions {
   std::optional<std::string> status;
   std::optional<std::string> since;
   std::size_t limit = 0;
+  bool marginal = false;
   bool json = false;
   bool fleet = false;
   std::optional<std::string> fleet_url;
@@ -32,6 +33,7 @@ int fleet_history(const HistoryOptions& o) {
   filter.unit_serial = o.unit;
   if (o.status) filter.status = hilt::parse_run_status(*o.status);
   if (o.since) filter.since_utc = db::normalize_utc(*o.since);
+  filter.marginal_only = o.marginal;
   filter.limit = o.limit;
   fleet::pg::Connection connection(fleet::require_fleet_target(o.fleet_url));
   fleet::ensure_central_schema(connection, fleet::SchemaUse::read);
@@ -48,6 +50,9 @@ Action setup(CLI::App& sub) {
                  "interrupted");
   sub.add_option("--since", options->since, "only runs started at or after this UTC date/time");
   sub.add_option("--limit", options->limit, "at most N runs (0: all)");
+  sub.add_flag("--marginal", options->marginal,
+               "only passed runs with a marginal measurement (inside its limits, outside its "
+               "marginal band)");
   sub.add_flag("--json", options->json, "JSON array for scripts");
   CLI::Option* fleet = sub.add_flag(
       "--fleet", options->fleet,
@@ -62,6 +67,7 @@ Action setup(CLI::App& sub) {
     filter.unit_serial = options->unit;
     if (options->status) filter.status = parse_run_status(*options->status);
     if (options->since) filter.since_utc = db::normalize_utc(*options->since);
+    filter.marginal_only = options->marginal;
     filter.limit = options->limit;
     db::ResultsStore store = db::open_existing(db::resolve_database_path(options->db));
     for (const std::string& line : db::describe_open(store)) spdlog::warn("{}", line);

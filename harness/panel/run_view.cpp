@@ -29,12 +29,18 @@ json run_view(const db::RunRecord& record) {
             {"station", s.station_name},
             {"start_utc", s.start_utc},
             {"end_utc", s.end_utc},
-            {"counts", {{"pass", s.pass_count}, {"fail", s.fail_count}, {"none", s.none_count}}}};
-  json steps = json::array(), failing = json::array();
+            {"counts",
+             {{"pass", s.pass_count},
+              {"fail", s.fail_count},
+              {"none", s.none_count},
+              {"marginal", s.marginal_count}}}};
+  json steps = json::array(), failing = json::array(), marginal = json::array();
   for (const db::StepRecord& step : record.steps) {
     steps.push_back(
         {{"name", step.name}, {"status", hilt::to_string(step.status)}, {"message", step.message}});
     for (const db::MeasurementRecord& m : step.measurements) {
+      if (m.measurement.verdict == hilt::Verdict::kMarginal)
+        marginal.push_back({{"step", step.name}, {"name", m.measurement.name}});
       if (m.measurement.verdict != hilt::Verdict::kFail) continue;
       const db::Measurement& x = m.measurement;
       failing.push_back({{"step", step.name},
@@ -48,6 +54,7 @@ json run_view(const db::RunRecord& record) {
   }
   v["steps"] = std::move(steps);
   v["failing"] = std::move(failing);
+  v["marginal"] = std::move(marginal);
   bool has_report = false;
   for (const db::ArtifactRecord& a : record.artifacts) has_report |= a.artifact.kind == "report";
   v["report"] = has_report ? json(report_url(s.id)) : json(nullptr);

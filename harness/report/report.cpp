@@ -124,7 +124,7 @@ void add_steps_and_measurements(const db::RunRecord& record, ReportData& data) {
     for (const db::MeasurementRecord& mr : s.measurements) {
       const db::Measurement& m = mr.measurement;
       data.measurements.push_back({s.index, s.name, m.name, m.value, m.std_error, m.unit, m.low,
-                                   m.high, m.expected, m.verdict});
+                                   m.high, m.expected, m.verdict, m.marginal_low, m.marginal_high});
     }
   }
   for (const db::ArtifactRecord& a : record.artifacts) {

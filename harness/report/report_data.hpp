@@ -23,6 +23,8 @@ struct ReportMeasurement {
   std::optional<double> high;
   std::optional<bool> expected;  // boolean limits: value is 1 or 0
   Verdict verdict = Verdict::kNone;
+  std::optional<double> marginal_low{};  // the limit's marginal band, if any
+  std::optional<double> marginal_high{};
 };
 
 struct ReportStep {

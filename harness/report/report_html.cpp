@@ -17,11 +17,14 @@ td.num { text-align: right; font-family: monospace; }
 td.mono, span.mono { font-family: monospace; word-break: break-all; }
 td.pass, span.pass { background: #c8f0c8; color: #0a5a0a; font-weight: bold; }
 td.fail, span.fail { background: #f8c8c8; color: #8a0000; font-weight: bold; }
+td.marginal { background: #ffe9a8; color: #6a4a00; font-weight: bold; }
 td.none { color: #666; }
 .banner { display: inline-block; font-size: 20px; font-weight: bold; padding: 6px 18px; margin: 6px 0 10px 0; border-radius: 4px; }
 .banner.passed { background: #2e9d3a; color: #fff; }
 .banner.failed { background: #c62828; color: #fff; }
 .banner.other { background: #e0a000; color: #000; }
+.banner.marginal { background: #f9a825; color: #000; margin-left: 8px; }
+.marginal-list { color: #6a4a00; font-weight: bold; }
 .reason { font-size: 14px; margin-left: 12px; }
 .warnings { background: #fff4cc; border: 1px solid #e0c060; padding: 6px 12px; font-size: 13px; }
 .plots { display: flex; flex-wrap: wrap; gap: 12px; }
@@ -42,6 +45,8 @@ const char* verdict_text(Verdict v) {
       return "PASS";
     case Verdict::kFail:
       return "FAIL";
+    case Verdict::kMarginal:
+      return "MARGINAL";
     case Verdict::kNone:
       return "data";
   }
@@ -69,12 +74,18 @@ void render_banner(std::string& out, const ReportData& data) {
   if (!data.trace.reason.empty())
     out += "<span class=\"reason\">" + esc(data.trace.reason) + "</span>";
   int pass = 0, fail = 0, none = 0;
+  std::string marginal;
   for (const ReportMeasurement& m : data.measurements) {
-    (m.verdict == Verdict::kPass ? pass : m.verdict == Verdict::kFail ? fail : none)++;
+    (passes(m.verdict) ? pass : m.verdict == Verdict::kFail ? fail : none)++;
+    if (m.verdict == Verdict::kMarginal)
+      marginal += (marginal.empty() ? "" : ", ") + esc(m.name) + " (" + esc(m.step_name) + ")";
   }
+  if (!marginal.empty() && status == "passed")
+    out += "<span class=\"banner marginal\">MARGINAL</span>";
   out += "<span class=\"reason\">" + std::to_string(pass) + " limits passed, " +
          std::to_string(fail) + " failed, " + std::to_string(none) +
          " values without limits</span>";
+  if (!marginal.empty()) out += "<div class=\"marginal-list\">marginal: " + marginal + "</div>";
   out += "</div>\n";
 }
 
@@ -170,7 +181,7 @@ void render_section(std::string& out, const ReportSection& section) {
 }  // namespace
 
 std::string format_limits(const ReportMeasurement& m) {
-  return db::format_limit(m.low, m.high, m.expected);
+  return db::format_limit(m.low, m.high, m.expected, m.marginal_low, m.marginal_high);
 }
 
 std::string format_value(const ReportMeasurement& m) {

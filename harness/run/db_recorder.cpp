@@ -12,6 +12,8 @@ db::Measurement to_db(const procedures::Judged& j) {
   m.low = j.low;
   m.high = j.high;
   m.expected = j.expected;
+  m.marginal_low = j.marginal_low;
+  m.marginal_high = j.marginal_high;
   m.std_error = j.measured.std_error;
   m.verdict = j.verdict;
   return m;

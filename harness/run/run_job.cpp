@@ -38,7 +38,7 @@ std::string format_value(const procedures::Judged& j) {
 }
 
 std::string format_limit(const procedures::Judged& j) {
-  return db::format_limit(j.low, j.high, j.expected);
+  return db::format_limit(j.low, j.high, j.expected, j.marginal_low, j.marginal_high);
 }
 
 // Next to the database: hilt.db -> hilt-runs/run-<id>/ (another database, another folder). A
@@ -114,7 +114,9 @@ void print_verdict_table(const procedures::RunResult& result, std::ostream& out)
   for (const procedures::StepResult& s : result.steps) {
     for (const procedures::Judged& j : s.measurements) {
       if (j.verdict == Verdict::kNone) continue;
-      std::string verdict = j.verdict == Verdict::kPass ? "pass" : "FAIL";
+      std::string verdict = j.verdict == Verdict::kPass       ? "pass"
+                            : j.verdict == Verdict::kMarginal ? "marginal"
+                                                              : "FAIL";
       if (!j.note.empty() && j.verdict == Verdict::kFail) verdict += " (" + j.note + ")";
       row(s.name, j.measured.name, format_value(j), format_limit(j), verdict);
     }
@@ -222,6 +224,11 @@ std::optional<std::filesystem::path> write_report(const RunRequest& request,
 int print_verdict_line(const procedures::RunResult& result, std::ostream& out) {
   switch (result.status) {
     case RunStatus::kPassed:
+      if (const std::vector<std::string> marginal = result.marginal(); !marginal.empty()) {
+        out << "PASS (marginal)\n";
+        for (const std::string& name : marginal) out << "marginal: " << name << '\n';
+        return 0;
+      }
       out << "PASS\n";
       return 0;
     case RunStatus::kFailed:

@@ -41,8 +41,28 @@ TEST(Judge, NaNFailsAnyLimitAndIsDataWithout) {
   EXPECT_EQ(judge(kNaN, std::nullopt, std::nullopt, std::nullopt), Verdict::kNone);
 }
 
+TEST(Judge, MarginalBandInsideThePassBandFlagsButPasses) {
+  // |x| <= 10 passes, |x| <= 7 is not marginal; bounds inclusive on both bands.
+  auto band = [](double x) { return judge(x, -10.0, 10.0, std::nullopt, -7.0, 7.0); };
+  EXPECT_EQ(band(0.0), Verdict::kPass);
+  EXPECT_EQ(band(7.0), Verdict::kPass);
+  EXPECT_EQ(band(-7.0), Verdict::kPass);
+  EXPECT_EQ(band(7.5), Verdict::kMarginal);
+  EXPECT_EQ(band(-9.99), Verdict::kMarginal);
+  EXPECT_EQ(band(10.0), Verdict::kMarginal);
+  EXPECT_EQ(band(10.01), Verdict::kFail);
+  EXPECT_EQ(band(kNaN), Verdict::kFail);
+  // One-sided: only a marginal_high beside a high.
+  EXPECT_EQ(judge(0.08, std::nullopt, 0.1, std::nullopt, std::nullopt, 0.05), Verdict::kMarginal);
+  EXPECT_EQ(judge(0.04, std::nullopt, 0.1, std::nullopt, std::nullopt, 0.05), Verdict::kPass);
+  EXPECT_TRUE(passes(Verdict::kMarginal));
+  EXPECT_TRUE(passes(Verdict::kPass));
+  EXPECT_FALSE(passes(Verdict::kFail));
+  EXPECT_FALSE(passes(Verdict::kNone));
+}
+
 TEST(VerdictText, EveryNameRoundTrips) {
-  for (const Verdict v : {Verdict::kPass, Verdict::kFail, Verdict::kNone})
+  for (const Verdict v : {Verdict::kPass, Verdict::kFail, Verdict::kNone, Verdict::kMarginal})
     EXPECT_EQ(parse_verdict(to_string(v)), v);
   for (const RunStatus s : {RunStatus::kRunning, RunStatus::kPassed, RunStatus::kFailed,
                             RunStatus::kAborted, RunStatus::kError, RunStatus::kInterrupted})
@@ -57,6 +77,7 @@ TEST(VerdictText, EveryNameRoundTrips) {
 TEST(VerdictText, StoredNamesStayAsTheyAre) {
   EXPECT_EQ(to_string(Verdict::kPass), "pass");
   EXPECT_EQ(to_string(Verdict::kNone), "none");
+  EXPECT_EQ(to_string(Verdict::kMarginal), "marginal");
   EXPECT_EQ(to_string(RunStatus::kInterrupted), "interrupted");
   EXPECT_EQ(to_string(StepStatus::kDone), "done");
   EXPECT_EQ(to_string(ArtifactKind::kCapture), "capture");

@@ -102,10 +102,10 @@ TEST_F(ExportFixture, CsvReadsBackFieldForField) {
   const auto records = parse_csv(out.str());
   ASSERT_EQ(records.size(), 3u);
   const std::vector<std::string> header = {
-      "run_id",        "unit",          "station",    "procedure", "procedure_version",
-      "run_start_utc", "run_status",    "step_index", "step",      "measurement",
-      "value",         "unit_of_value", "low",        "high",      "expected",
-      "std_error",     "verdict"};
+      "run_id",        "unit",          "station",      "procedure",    "procedure_version",
+      "run_start_utc", "run_status",    "step_index",   "step",         "measurement",
+      "value",         "unit_of_value", "low",          "high",         "expected",
+      "std_error",     "verdict",       "marginal_low", "marginal_high"};
   EXPECT_EQ(records[0], header);
   const std::vector<std::string> first = {std::to_string(run_),
                                           kSerial,
@@ -123,7 +123,9 @@ TEST_F(ExportFixture, CsvReadsBackFieldForField) {
                                           "0.002",
                                           "",
                                           "4e-06",
-                                          "pass"};
+                                          "pass",
+                                          "",
+                                          ""};
   EXPECT_EQ(records[1], first);
   EXPECT_EQ(records[2][9], "linear");
   EXPECT_EQ(records[2][14], "true");

@@ -62,8 +62,8 @@ TEST(Schema, NewFileGetsEveryTableAndColumnOfTheCurrentVersion) {
     EXPECT_FALSE(store.open_report().backup.has_value());  // nothing to back up
   }
   sqlite::Database db(path, SQLITE_OPEN_READWRITE);
-  EXPECT_EQ(read_user_version(db), 4);
-  EXPECT_EQ(schema_version(), 4);
+  EXPECT_EQ(read_user_version(db), 5);
+  EXPECT_EQ(schema_version(), 5);
   sqlite::Statement mode(db, "PRAGMA journal_mode");
   mode.step();
   EXPECT_EQ(mode.get_text(0), "wal");  // persistent in the file
@@ -72,13 +72,30 @@ TEST(Schema, NewFileGetsEveryTableAndColumnOfTheCurrentVersion) {
       {"units", {"id", "serial_number", "model"}},
       {"procedures", {"id", "name", "version", "sha256", "text"}},
       {"runs",
-       {"id", "unit_id", "station_id", "procedure_id", "operator", "software_version", "git_hash",
-        "host", "pid", "writer_token", "start_utc", "end_utc", "status", "reason", "pass_count",
-        "fail_count", "none_count", "uuid", "fleet_synced_utc"}},
+       {"id",
+        "unit_id",
+        "station_id",
+        "procedure_id",
+        "operator",
+        "software_version",
+        "git_hash",
+        "host",
+        "pid",
+        "writer_token",
+        "start_utc",
+        "end_utc",
+        "status",
+        "reason",
+        "pass_count",
+        "fail_count",
+        "none_count",
+        "uuid",
+        "fleet_synced_utc",
+        "marginal_count"}},
       {"steps", {"id", "run_id", "idx", "name", "start_utc", "end_utc", "status", "message"}},
       {"measurements",
        {"id", "run_id", "step_id", "name", "value", "unit", "low_limit", "high_limit", "expected",
-        "std_error", "verdict", "recorded_utc"}},
+        "std_error", "verdict", "recorded_utc", "marginal_low", "marginal_high"}},
       {"artifacts",
        {"id", "run_id", "kind", "path", "size_bytes", "sha256", "recorded_utc", "complete"}},
       {"station_identity", {"id", "uuid", "created_utc"}},
@@ -270,7 +287,7 @@ TEST(Schema, Version3FileMigratesToRunEventsWithItsRunsKept) {
   {
     ResultsStore store = ResultsStore::open(path, options);
     EXPECT_EQ(store.open_report().version_found, 3);
-    EXPECT_EQ(store.open_report().version_now, 4);
+    EXPECT_EQ(store.open_report().version_now, schema_version());
     ASSERT_TRUE(store.open_report().backup.has_value());
     const RunRecord old = store.run(1);
     EXPECT_EQ(old.summary.operator_name, "ann");
@@ -293,6 +310,105 @@ TEST(Schema, Version3FileMigratesToRunEventsWithItsRunsKept) {
   db.exec("PRAGMA foreign_keys = ON");
   db.exec("DELETE FROM runs WHERE id = 1");
   EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM run_events"), 0);
+}
+
+// Version 5 rebuilds the measurements table (its verdict CHECK gains 'marginal'): every row keeps
+// its id and values, the counts of finished runs stay, and the counting triggers work on the new
+// table, marginal ones included.
+TEST(Schema, Version4FileMigratesToMarginalResultsWithItsMeasurementsKept) {
+  TempDir dir;
+  const auto path = dir.file("hilt.db");
+  {
+    sqlite::Database db(path, kOpenRw);
+    migrate_to(db, 4);
+    db.exec(R"sql(
+      INSERT INTO units (id, serial_number) VALUES (1, 'SN');
+      INSERT INTO stations (id, name) VALUES (1, 'lab');
+      INSERT INTO procedures (id, name, version, sha256, text) VALUES (1, 'p', '1', 'h', 't');
+      INSERT INTO runs (id, unit_id, station_id, procedure_id, operator, start_utc, end_utc,
+                        status, uuid)
+        VALUES (3, 1, 1, 1, 'ann', '2026-01-01T00:00:00.000Z', '2026-01-01T01:00:00.000Z',
+                'running', '01890000-0000-7000-8000-000000000003');
+      INSERT INTO steps (id, run_id, idx, name, start_utc, status)
+        VALUES (1, 3, 0, 'estimate', '2026-01-01T00:00:00.000Z', 'passed');
+      INSERT INTO measurements (id, run_id, step_id, name, value, unit, low_limit, high_limit,
+                                expected, std_error, verdict, recorded_utc)
+        VALUES (11, 3, 1, 'dt_ge_s', 3.5e-4, 's', -2e-3, 2e-3, NULL, 1e-7, 'pass', 't1'),
+               (12, 3, 1, 'linear', 1, '', NULL, NULL, 1, NULL, 'pass', 't2'),
+               (13, 3, 1, 'dt_ga_s', 3e-3, 's', -2e-3, 2e-3, NULL, 2e-6, 'fail', 't3'),
+               (14, 3, 1, 'rates', 3, '', NULL, NULL, NULL, NULL, 'none', 't4');
+      UPDATE runs SET status = 'failed' WHERE id = 3;
+    )sql");
+    EXPECT_EQ(scalar(db, "SELECT pass_count * 100 + fail_count * 10 + none_count FROM runs"), 211);
+  }
+  OpenOptions options;
+  options.recover_interrupted = false;
+  ResultsStore store = ResultsStore::open(path, options);
+  EXPECT_EQ(store.open_report().version_found, 4);
+  EXPECT_EQ(store.open_report().version_now, 5);
+  ASSERT_TRUE(store.open_report().backup.has_value());
+  EXPECT_TRUE(std::filesystem::exists(*store.open_report().backup));
+  const RunRecord old = store.run(3);
+  EXPECT_EQ(old.summary.pass_count, 2);
+  EXPECT_EQ(old.summary.fail_count, 1);
+  EXPECT_EQ(old.summary.none_count, 1);
+  EXPECT_EQ(old.summary.marginal_count, 0);
+  EXPECT_FALSE(old.summary.marginal());
+  ASSERT_EQ(old.steps.size(), 1u);
+  ASSERT_EQ(old.steps[0].measurements.size(), 4u);
+  const MeasurementRecord& dt_ge = old.steps[0].measurements[0];
+  EXPECT_EQ(dt_ge.id, 11);
+  EXPECT_EQ(dt_ge.recorded_utc, "t1");
+  EXPECT_EQ(dt_ge.measurement.value, 3.5e-4);
+  EXPECT_EQ(dt_ge.measurement.low, -2e-3);
+  EXPECT_EQ(dt_ge.measurement.std_error, 1e-7);
+  EXPECT_FALSE(dt_ge.measurement.marginal_high);
+  EXPECT_EQ(old.steps[0].measurements[1].measurement.expected, true);
+  EXPECT_EQ(old.steps[0].measurements[2].measurement.verdict, Verdict::kFail);
+
+  // New runs store marginal verdicts and bands; the counts settle with the run.
+  const RunId run = store.begin_run(testing::sample_run_start(store));
+  const StepId step = store.begin_step(run, 0, "verify");
+  store.add_measurement(run, step,
+                        {.name = "dt_ge_s",
+                         .value = 8e-6,
+                         .unit = "s",
+                         .low = -1e-5,
+                         .high = 1e-5,
+                         .marginal_low = -7e-6,
+                         .marginal_high = 7e-6,
+                         .verdict = Verdict::kMarginal});
+  store.add_measurement(run, step, {.name = "x", .value = 1, .low = 0, .verdict = Verdict::kPass});
+  EXPECT_EQ(store.run(run).summary.marginal_count, 1);  // counted live while running
+  store.finish_run(run, RunStatus::kPassed, "");
+  const RunRecord now = store.run(run);
+  EXPECT_EQ(now.summary.marginal_count, 1);
+  EXPECT_EQ(now.summary.pass_count, 1);
+  EXPECT_TRUE(now.summary.marginal());
+  EXPECT_EQ(now.steps[0].measurements[0].measurement.marginal_low, -7e-6);
+  EXPECT_EQ(now.steps[0].measurements[0].measurement.verdict, Verdict::kMarginal);
+  HistoryFilter marginal_only;
+  marginal_only.marginal_only = true;
+  const std::vector<RunSummary> marginal_runs = store.history(marginal_only);
+  ASSERT_EQ(marginal_runs.size(), 1u);
+  EXPECT_EQ(marginal_runs[0].id, run);
+  EXPECT_EQ(marginal_runs[0].marginal_count, 1);
+
+  sqlite::Database db(path, SQLITE_OPEN_READWRITE);
+  EXPECT_EQ(scalar(db,
+                   "SELECT COUNT(*) FROM sqlite_master WHERE name IN ('measurements_by_run', "
+                   "'runs_history', 'measurements_count_insert', 'measurements_count_delete', "
+                   "'measurements_count_update', 'runs_counts_settle')"),
+            6);
+  db.exec("UPDATE measurements SET verdict = 'pass' WHERE verdict = 'marginal'");
+  EXPECT_EQ(scalar(db, "SELECT marginal_count * 10 + pass_count FROM runs WHERE id = " +
+                           std::to_string(run)),
+            2);
+  EXPECT_THROW(db.exec("UPDATE measurements SET verdict = 'so-so' WHERE id = 11"), DbError);
+  db.exec("PRAGMA foreign_keys = ON");
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM pragma_foreign_key_check"), 0);
+  db.exec("DELETE FROM runs WHERE id = 3");
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM measurements WHERE run_id = 3"), 0);
 }
 
 TEST(Schema, StatusColumnsRejectUnknownValues) {

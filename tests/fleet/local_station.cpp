@@ -25,17 +25,22 @@ db::RunId LocalStation::add_run(const RunSpec& spec) {
   const db::RunId run = store_.begin_run(start);
   const std::string t = spec.start_utc;  // steps at the run's start (or now)
   const db::StepId estimate = store_.begin_step(run, 0, "estimate asynchronies", t);
-  auto add = [&](db::StepId step, std::string name, double value, double limit) {
+  auto add = [&](db::StepId step, std::string name, double value, double limit,
+                 std::optional<double> marginal = std::nullopt) {
     db::Measurement m{.name = std::move(name),
                       .value = value,
                       .unit = "s",
                       .low = -limit,
                       .high = limit,
                       .std_error = 1e-6};
+    if (marginal) {
+      m.marginal_low = -*marginal;
+      m.marginal_high = *marginal;
+    }
     m.verdict = db::judge(m);
     store_.add_measurement(run, step, m);
   };
-  add(estimate, "dt_ge_s", spec.dt_ge_s, 2e-3);
+  add(estimate, "dt_ge_s", spec.dt_ge_s, 2e-3, spec.dt_ge_marginal_s);
   add(estimate, "dt_ga_s", 5.2e-4, 2e-3);
   db::Measurement linear{.name = "linear", .value = 1, .expected = true};
   linear.verdict = db::judge(linear);

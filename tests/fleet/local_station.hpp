@@ -20,6 +20,8 @@ struct RunSpec {
   std::string model = "RINS-2A";
   int extra_measurements = 3;  // besides dt_ge_s (twice) and dt_ga_s
   double dt_ge_s = 3.5e-4;
+  // The estimate's dt_ge_s limit gets the marginal band +-this (judged with it) when set.
+  std::optional<double> dt_ge_marginal_s{};
   RunStatus status = RunStatus::kPassed;
   std::string start_utc{};  // empty: now
   std::string station = "lab-1";

@@ -316,7 +316,8 @@ TEST_F(Sync, TwoStationsSyncingAtTheSameTimeEachRunArrivesOnce) {
   EXPECT_EQ(ra.uploaded + rb.uploaded, 80u);
   EXPECT_EQ(central("SELECT count(*) FROM hilt.runs"), 80);
   EXPECT_EQ(central("SELECT count(*) FROM hilt.procedures"), 1);
-  EXPECT_EQ(central("SELECT count(*) FROM hilt.schema_version"), 1);
+  // Each migration once, though both stations found an empty server.
+  EXPECT_EQ(central("SELECT count(*) FROM hilt.schema_version"), central_schema_version());
   EXPECT_EQ(
       central("SELECT count(*) FROM hilt.measurements"),
       a.count("SELECT count(*) FROM measurements") + b.count("SELECT count(*) FROM measurements"));
@@ -423,6 +424,45 @@ TEST_F(Sync, WrongCredentialsAreAClearErrorWithoutThePassword) {
   EXPECT_EQ(a.store().fleet_sync_status().target,
             "postgresql://hilt@127.0.0.1:" + std::to_string(server()->port()) + "/" + database_);
   EXPECT_EQ(central("SELECT count(*) FROM pg_namespace WHERE nspname = 'hilt'"), 0);
+}
+
+// A server at central version 1 (before marginal results) is upgraded by the first sync of a
+// station that has them: the verdict, the band and the run's count arrive as the station has them.
+TEST_F(Sync, MarginalResultsArriveAndUpgradeAVersion1Server) {
+  {
+    pg::Connection c = connect(database_);
+    migrate_central_to(c, 1);
+    EXPECT_EQ(read_central_version(c), 1);
+  }
+  LocalStation a;
+  a.add_run({.serial = "SN-CLEAN"});
+  const db::RunId marginal = a.add_run({.serial = "SN-EDGE", .dt_ge_marginal_s = 1e-4});
+  ASSERT_TRUE(a.store().run(marginal).summary.marginal());
+  EXPECT_EQ(sync(a.store(), target_).uploaded, 2u);
+  pg::Connection c = connect(database_);
+  EXPECT_EQ(read_central_version(c), central_schema_version());
+  EXPECT_EQ(central("SELECT count(*) FROM hilt.measurements WHERE verdict = 'marginal'"), 1);
+  const pg::Result m = c.exec(
+      "SELECT m.name, m.value, m.marginal_low, m.marginal_high, r.unit_serial, r.marginal_count "
+      "FROM hilt.measurements m JOIN hilt.runs r ON r.uuid = m.run_uuid "
+      "WHERE m.verdict = 'marginal'");
+  ASSERT_EQ(m.rows(), 1);
+  EXPECT_EQ(m.get_text(0, 0), "dt_ge_s");
+  EXPECT_EQ(m.get_double(0, 1), 3.5e-4);
+  EXPECT_EQ(m.get_optional_double(0, 2), -1e-4);
+  EXPECT_EQ(m.get_optional_double(0, 3), 1e-4);
+  EXPECT_EQ(m.get_text(0, 4), "SN-EDGE");
+  EXPECT_EQ(m.get_int64(0, 5), 1);
+  // The fleet's history filters them as the station's does.
+  FleetHistoryFilter filter;
+  filter.marginal_only = true;
+  const std::vector<FleetRunSummary> runs = fleet_history(c, filter);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].summary.unit_serial, "SN-EDGE");
+  EXPECT_TRUE(runs[0].summary.marginal());
+  // Measurement by measurement, as on the station (verdict 'marginal' included).
+  EXPECT_EQ(central_rows(database_, a.store().station_uuid()), local_rows(a.store()));
+  EXPECT_THROW(c.exec("UPDATE hilt.measurements SET verdict = 'so-so'"), FleetError);
 }
 
 TEST_F(Sync, ANewerCentralSchemaIsRefusedAndNothingChangesEitherSide) {

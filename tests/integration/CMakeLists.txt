@@ -18,3 +18,6 @@ hilt_test(integration_drill_matrix_test SOURCES drill_matrix_test.cpp LIBS hilt:
 # A Modbus unit that fails mid-scheme (exception 4, silence): the run aborts, the table stops.
 hilt_test(integration_modbus_unit_drill_test SOURCES modbus_unit_drill_test.cpp LIBS hilt::run
   LABELS integration RUNS_HILT TIMEOUT 400)
+# Marginal results, JUnit XML, control-chart rules and retries, as a production line uses them.
+hilt_test(integration_production_line_test SOURCES production_line_test.cpp
+  LIBS nlohmann_json::nlohmann_json LABELS cli RUNS_HILT TIMEOUT 300)

@@ -200,6 +200,46 @@ TEST(Loader, LimitsAreChecked) {
       ElementsAre(HasSubstr("any_of must be a list of at least two limits")));
 }
 
+TEST(Loader, MarginalBandsAreReadAndChecked) {
+  const std::string head =
+      "procedure: t\nversion: 1\nsteps:\n  - scheme: {}\n  - estimate:\n      limits:\n";
+  const Procedure p = parse_procedure(
+      head +
+          "        - {measurement: dt_ge_s, max_abs: 10.0e-6, marginal_max_abs: 7.0e-6}\n"
+          "        - {measurement: frame_loss_pct, low: 0, high: 0.1, marginal_high: 0.05}\n"
+          "        - {measurement: r_squared, low: 0.99, marginal_low: 0.999}\n",
+      "p.yaml", turntable::tt_mb_1_limits());
+  const auto& limits = std::get<EstimateStep>(p.steps[1].params).limits;
+  ASSERT_EQ(limits.size(), 3u);
+  EXPECT_EQ(limits[0].marginal_low, -7.0e-6);
+  EXPECT_EQ(limits[0].marginal_high, 7.0e-6);
+  EXPECT_FALSE(limits[1].marginal_low);
+  EXPECT_EQ(limits[1].marginal_high, 0.05);
+  EXPECT_EQ(limits[2].marginal_low, 0.999);
+  EXPECT_FALSE(limits[2].marginal_high);
+
+  EXPECT_THAT(problems_of(head + "        - {measurement: dt_ge_s, max_abs: 1e-5, "
+                                 "marginal_max_abs: 2e-5}\n"),
+              ElementsAre(HasSubstr("p.yaml:7:11: steps[1] (estimate).limits[0]: the marginal "
+                                    "band must lie inside the pass band (marginal low -2e-05 is "
+                                    "below low -1e-05)"),
+                          HasSubstr("marginal high 2e-05 is above high 1e-05")));
+  EXPECT_THAT(problems_of(head + "        - {measurement: dt_ge_s, max_abs: 1, marginal_low: 0.5, "
+                                 "marginal_high: 0.1}\n"),
+              ElementsAre(HasSubstr("marginal_low is above marginal_high")));
+  EXPECT_THAT(problems_of(head + "        - {measurement: dt_ge_s, max_abs: 1, marginal_max_abs: "
+                                 "0.5, marginal_high: 0.1}\n"),
+              ElementsAre(HasSubstr("give marginal_max_abs or marginal_low/marginal_high")));
+  EXPECT_THAT(problems_of(head + "        - {measurement: dt_ge_s, max_abs: 1, marginal_max_abs: "
+                                 "-0.5}\n"),
+              ElementsAre(HasSubstr("marginal_max_abs must not be negative")));
+  EXPECT_THAT(
+      problems_of(head + "        - {measurement: linear, expected: true, marginal_high: 1}\n"),
+      ElementsAre(HasSubstr("linear is true/false: it has no marginal band")));
+  EXPECT_THAT(problems_of(head + "        - {measurement: dt_ge_s, max_abs: 1, marginal_max: 1}\n"),
+              ElementsAre(HasSubstr("unknown field 'marginal_max'")));
+}
+
 TEST(Loader, StepOrderIsChecked) {
   EXPECT_THAT(problems_of("procedure: t\nversion: 1\nsteps:\n  - estimate: {}\n"),
               ElementsAre(HasSubstr("p.yaml:4:5: estimate needs a scheme step before it")));

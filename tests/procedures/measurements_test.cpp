@@ -34,6 +34,41 @@ TEST(Measurements, NumericLimitsAreInclusive) {
   EXPECT_EQ(judge_value(numeric("x", std::nullopt, std::nullopt), 1.0), Verdict::kNone);
 }
 
+TEST(Measurements, MarginalBandFlagsPassingValuesAndTheRunStillPasses) {
+  Limit l = numeric("dt_ge_s", -10e-6, 10e-6);
+  l.marginal_low = -7e-6;
+  l.marginal_high = 7e-6;
+  EXPECT_EQ(judge_value(l, 3e-6), Verdict::kPass);
+  EXPECT_EQ(judge_value(l, 8e-6), Verdict::kMarginal);
+  EXPECT_EQ(judge_value(l, -9e-6), Verdict::kMarginal);
+  EXPECT_EQ(judge_value(l, 11e-6), Verdict::kFail);
+
+  MeasuredSet set;
+  set.add(measurement::kDtGe, 8e-6, 1e-7);
+  set.add_bool(measurement::kLinear, true);
+  const auto judged = judge_all(set, {l, boolean("linear", true)});
+  ASSERT_EQ(judged.size(), 2u);
+  EXPECT_EQ(judged[0].verdict, Verdict::kMarginal);
+  EXPECT_EQ(judged[0].marginal_high, 7e-6);
+  EXPECT_EQ(judged[1].verdict, Verdict::kPass);
+  EXPECT_EQ(overall(judged), Verdict::kPass);  // marginal passes
+
+  // any_of: marginal when its only passing alternative is marginal, pass when another passes.
+  Limit h = numeric("hysteresis_abs_deg", std::nullopt, 1e-4);
+  h.marginal_high = 5e-5;
+  Limit any;
+  any.name = "hysteresis_acceptable";
+  any.any_of = {boolean("hysteresis_significant", false), h};
+  MeasuredSet hs;
+  hs.add_bool(measurement::kHysteresisSignificant, true);
+  hs.add(measurement::kHysteresisAbs, 6e-5);
+  EXPECT_EQ(judge_all(hs, {any})[0].verdict, Verdict::kMarginal);
+  MeasuredSet clean;
+  clean.add_bool(measurement::kHysteresisSignificant, false);
+  clean.add(measurement::kHysteresisAbs, 6e-5);
+  EXPECT_EQ(judge_all(clean, {any})[0].verdict, Verdict::kPass);
+}
+
 TEST(Measurements, BooleanLimits) {
   EXPECT_EQ(judge_value(boolean("linear", true), 1.0), Verdict::kPass);
   EXPECT_EQ(judge_value(boolean("linear", true), 0.0), Verdict::kFail);

@@ -81,8 +81,11 @@ function renderVerdict(run) {
   const detail = $('verdict-detail');
   const failing = $('failing');
   const link = $('report-link');
+  const marginal = $('verdict-marginal');
   failing.hidden = true;
   link.hidden = true;
+  marginal.hidden = true;
+  marginal.textContent = '';
   if (!run) {
     v.className = 'verdict none';
     text.textContent = 'NO RUN YET';
@@ -100,8 +103,13 @@ function renderVerdict(run) {
                   error: ['ERROR', 'error'], interrupted: ['INTERRUPTED', 'interrupted'],
                   running: ['RUNNING', 'running'] };
   const [word, cls] = names[run.status] || [run.status.toUpperCase(), 'error'];
-  v.className = 'verdict ' + cls;
+  const marginals = run.status === 'passed' ? (run.marginal || []) : [];
+  v.className = 'verdict ' + (marginals.length > 0 ? 'marginal' : cls);
   text.textContent = word;
+  if (marginals.length > 0) {
+    marginal.textContent = 'marginal: ' + marginals.map(m => m.name).join(', ');
+    marginal.hidden = false;
+  }
   detail.textContent = who + (run.reason ? ' — ' + run.reason : '');
   const body = failing.querySelector('tbody');
   body.replaceChildren();

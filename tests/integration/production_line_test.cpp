@@ -1,0 +1,127 @@
+// What a production test line expects of hilt, run as a user runs it (the hilt executable on the
+// in-process simulated rig, a real SQLite file): marginal results (docs/procedures.md, "Marginal
+// results").
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/child_process.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace hilt {
+namespace {
+
+using nlohmann::json;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using Result = hilt::testing::ProgramResult;
+
+// A short procedure on the simulated unit: its dt_ge (3.5e-4 s) is inside the 2 ms limit and
+// outside a marginal band of 0.1 ms when `marginal` is set.
+std::string short_procedure(bool marginal) {
+  return std::string(R"(procedure: line-check
+version: "1"
+steps:
+  - attitude: {enu: true, settle_s: 1}
+  - nav_reset: {settle_s: 2}
+  - scheme: {name: scheme, inner_rates_dps: [6, 12], cycles: 1, rest_s: 2}
+  - estimate:
+      name: estimate
+      limits:
+        - {measurement: frame_loss_pct, high: 0.1}
+)") + (marginal ? "        - {measurement: dt_ge_s, max_abs: 2.0e-3, marginal_max_abs: 1.0e-4}\n"
+                : "        - {measurement: dt_ge_s, max_abs: 2.0e-3}\n");
+}
+
+class ProductionLine : public ::testing::Test {
+ protected:
+  Result hilt(const std::string& args) {
+    return hilt::testing::run_program(
+        {"/bin/sh", "-c",
+         "'" + std::string(HILT_EXE) + "' " + args + " --db '" + db_.string() + "'"});
+  }
+  std::string write(const std::string& name, const std::string& text) {
+    const std::filesystem::path path = dir_.file(name);
+    std::ofstream(path) << text;
+    return "'" + path.string() + "'";
+  }
+  static json parse(const Result& r) {
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return json::parse(r.out);
+  }
+
+  hilt::testing::TempDir dir_{"hilt-line"};
+  std::filesystem::path db_ = dir_.file("hilt.db");
+};
+
+TEST_F(ProductionLine, AUnitInsideTheMarginalBandPassesMarkedMarginalEverywhere) {
+  const Result run = hilt("run " + write("marginal.yaml", short_procedure(true)));
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_THAT(run.out, HasSubstr("\nPASS (marginal)\nmarginal: estimate: dt_ge_s\n"));
+  EXPECT_THAT(run.out, HasSubstr("|x| <= 0.002, marginal |x| <= 1e-04  marginal"));
+  const Result clean = hilt("run " + write("clean.yaml", short_procedure(false)));
+  ASSERT_EQ(clean.exit_code, 0) << clean.out;
+  EXPECT_THAT(clean.out, HasSubstr("\nPASS\n"));
+
+  const json shown = parse(hilt("show 1 --json"));
+  EXPECT_EQ(shown["status"], "passed");
+  EXPECT_EQ(shown["marginal"], true);
+  EXPECT_EQ(shown["verdicts"]["marginal"], 1);
+  json dt_ge;
+  for (const json& step : shown["steps"])
+    for (const json& m : step["measurements"])
+      if (m["name"] == "dt_ge_s") dt_ge = m;
+  ASSERT_FALSE(dt_ge.is_null());
+  EXPECT_EQ(dt_ge["verdict"], "marginal");
+  EXPECT_NEAR(dt_ge["value"].get<double>(), 3.5e-4, 2e-6);
+  EXPECT_EQ(dt_ge["marginal_low"], -1e-4);
+  EXPECT_EQ(dt_ge["marginal_high"], 1e-4);
+  EXPECT_EQ(parse(hilt("show 2 --json"))["marginal"], false);
+  const Result text = hilt("show 1");
+  EXPECT_THAT(text.out, HasSubstr("run 1: passed (marginal)"));
+  EXPECT_THAT(text.out, HasSubstr("pass 4, marginal 1, fail 0, info 16"));
+
+  // history --marginal: the marginal run only; both runs passed.
+  const json marginal = parse(hilt("history --marginal --json"));
+  ASSERT_EQ(marginal.size(), 1u);
+  EXPECT_EQ(marginal[0]["id"], 1);
+  EXPECT_EQ(parse(hilt("history --status passed --json")).size(), 2u);
+  EXPECT_THAT(hilt("history").out, HasSubstr("PASS FAIL INFO MARG"));
+
+  // The exports carry the verdict and the band.
+  const Result csv = hilt("export --csv");
+  EXPECT_THAT(csv.out, HasSubstr(",verdict,marginal_low,marginal_high\n"));
+  EXPECT_THAT(csv.out, HasSubstr(",marginal,-1e-04,1e-04\n"));
+  int marginal_rows = 0;
+  for (const json& row : parse(hilt("export --json")))
+    marginal_rows += row["verdict"] == "marginal";
+  EXPECT_EQ(marginal_rows, 1);
+
+  // The run's report says so beside its PASSED banner.
+  std::ifstream in(dir_.path() / "hilt-runs" / "run-1" / "run-1-report.html");
+  const std::string html((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_THAT(html, HasSubstr("<span class=\"banner marginal\">MARGINAL</span>"));
+  EXPECT_THAT(html, HasSubstr("marginal: dt_ge_s (estimate)"));
+  EXPECT_THAT(html, HasSubstr("<td class=\"marginal\">MARGINAL</td>"));
+}
+
+TEST_F(ProductionLine, AMarginalBandOutsideThePassBandIsRefusedBeforeAnythingRuns) {
+  const Result bad = hilt("run " + write("bad.yaml", R"(procedure: t
+version: "1"
+steps:
+  - scheme: {}
+  - estimate:
+      limits:
+        - {measurement: dt_ge_s, max_abs: 1.0e-5, marginal_high: 2.0e-5}
+)"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("bad.yaml:7:11: steps[1] (estimate).limits[0]: the marginal band "
+                                 "must lie inside the pass band (marginal high 2e-05 is above "
+                                 "high 1e-05)"));
+  EXPECT_FALSE(std::filesystem::exists(db_));
+}
+
+}  // namespace
+}  // namespace hilt
