@@ -2,15 +2,36 @@
 // the main job. Exit 0 pass, 1 fail, 2 error or abort.
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 #include <iostream>
 
+#include "db/results_store.hpp"
 #include "harness/cli/command.hpp"
 #include "harness/cli/sim_options.hpp"
+#include "harness/report/junit.hpp"
 #include "harness/report/report.hpp"
 #include "harness/run/run_job.hpp"
 
 namespace hilt::harness {
 namespace {
+
+// --junit FILE is opened before anything moves (a path that cannot be written is bad input, not a
+// lost result) and filled from the run's record once it ends.
+std::ofstream open_junit(const std::string& path) {
+  std::ofstream out(path, std::ios::trunc);
+  if (!out) throw InputError("--junit " + path + ": cannot write: " + std::strerror(errno));
+  return out;
+}
+
+void write_run_junit(std::ofstream& out, const std::string& path, const run::RunOutcome& outcome,
+                     const std::optional<std::string>& db_path) {
+  const db::ResultsStore store = db::open_existing(db::resolve_database_path(db_path));
+  write_junit(out, {store.run(outcome.run)});
+  out.flush();
+  if (!out) throw Error("--junit " + path + ": writing failed");
+}
 
 Action setup(CLI::App& sub) {
   auto request = std::make_shared<run::RunRequest>();
@@ -19,6 +40,7 @@ Action setup(CLI::App& sub) {
   auto db = std::make_shared<std::string>();
   auto station = std::make_shared<std::string>();
   auto yes = std::make_shared<bool>(false);
+  auto junit = std::make_shared<std::string>();
 
   sub.add_option("procedure", request->procedure,
                  "procedure file, or a built-in: acceptance (default), characterisation, "
@@ -39,6 +61,9 @@ Action setup(CLI::App& sub) {
   sub.add_flag("--yes,--non-interactive", *yes,
                "do not ask the procedure's operator prompts (skipped; also when stdin is not a "
                "terminal)");
+  sub.add_option("--junit", *junit,
+                 "also write the run as JUnit XML to this file (one testsuite, a testcase per "
+                 "measurement)");
   add_sim_options(sub, request->sim, request->sim_time_scale);
 
   return [=]() {
@@ -52,7 +77,11 @@ Action setup(CLI::App& sub) {
     r.skip_prompts = *yes;
     r.terminal_progress = ::isatty(STDERR_FILENO);
     r.report_writer = write_end_of_run_report;
-    return run::run_job(r, std::cout).exit_code;
+    std::optional<std::ofstream> junit_file;
+    if (!junit->empty()) junit_file = open_junit(*junit);
+    const run::RunOutcome outcome = run::run_job(r, std::cout);
+    if (junit_file) write_run_junit(*junit_file, *junit, outcome, r.db_path);
+    return outcome.exit_code;
   };
 }
 

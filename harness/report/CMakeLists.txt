@@ -8,5 +8,6 @@ hilt_library(report SOURCES
   report_sections.cpp
   report.cpp
   trend_chart.cpp
+  junit.cpp
 )
 target_link_libraries(hilt_report PUBLIC hilt::core hilt::db hilt::estimation PRIVATE Threads::Threads)

@@ -29,3 +29,5 @@ hilt_test(cmd_report_test SOURCES cmd_report_test.cpp LIBS hilt::report hilt::db
 # Runs `hilt plan` (and `hilt run` for a capture to take the noise from).
 hilt_test(cmd_plan_test SOURCES cmd_plan_test.cpp LIBS nlohmann_json::nlohmann_json
   LABELS cli RUNS_HILT)
+# JUnit XML of recorded runs, validated with xmllint against tests/data/junit.xsd.
+hilt_test(junit_test SOURCES junit_test.cpp LIBS hilt::report LABELS unit)

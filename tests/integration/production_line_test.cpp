@@ -1,6 +1,6 @@
 // What a production test line expects of hilt, run as a user runs it (the hilt executable on the
 // in-process simulated rig, a real SQLite file): marginal results (docs/procedures.md, "Marginal
-// results").
+// results") and JUnit XML validated by xmllint against tests/data/junit.xsd (docs/reports.md).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -105,6 +105,79 @@ TEST_F(ProductionLine, AUnitInsideTheMarginalBandPassesMarkedMarginalEverywhere)
   EXPECT_THAT(html, HasSubstr("<span class=\"banner marginal\">MARGINAL</span>"));
   EXPECT_THAT(html, HasSubstr("marginal: dt_ge_s (estimate)"));
   EXPECT_THAT(html, HasSubstr("<td class=\"marginal\">MARGINAL</td>"));
+}
+
+// xmllint's answer to an XPath expression over `file`.
+std::string xpath(const std::filesystem::path& file, const std::string& expression) {
+  std::string out =
+      hilt::testing::run_program({"xmllint", "--xpath", expression, file.string()}).out;
+  if (!out.empty() && out.back() == '\n') out.pop_back();
+  return out;
+}
+
+Result validate(const std::filesystem::path& file) {
+  return hilt::testing::run_program({"xmllint", "--noout", "--schema",
+                                     std::string(HILT_SOURCE_DIR) + "/tests/data/junit.xsd",
+                                     file.string()});
+}
+
+TEST_F(ProductionLine, JunitOfAGoodAndAFailingUnitValidatesAndCountsAsHiltShowDoes) {
+  if (!hilt::testing::program_on_path("xmllint")) GTEST_SKIP() << "xmllint is not installed";
+  const std::string procedure = write("p.yaml", short_procedure(false));
+  const std::filesystem::path good = dir_.file("good.xml"), bad = dir_.file("bad.xml");
+  const Result pass = hilt("run " + procedure + " --junit '" + good.string() + "'");
+  ASSERT_EQ(pass.exit_code, 0) << pass.out << pass.err;
+  // A unit whose gyro-encoder delay is beyond the 2 ms limit.
+  const Result fail =
+      hilt("run " + procedure + " --sim-encoder-delay 3e-3 --unit SN-BAD --junit '" + bad.string() +
+           "'");
+  ASSERT_EQ(fail.exit_code, 1) << fail.out << fail.err;
+  for (const auto& [run, file] : {std::pair{1, good}, std::pair{2, bad}}) {
+    SCOPED_TRACE(file.string());
+    const Result valid = validate(file);
+    ASSERT_EQ(valid.exit_code, 0) << valid.err;
+    const json shown = parse(hilt("show " + std::to_string(run) + " --json"));
+    int measurements = 0, failures = 0;
+    for (const json& step : shown["steps"])
+      for (const json& m : step["measurements"]) {
+        ++measurements;
+        failures += m["verdict"] == "fail";
+      }
+    EXPECT_GT(measurements, 10);
+    EXPECT_EQ(xpath(file, "count(//testcase)"), std::to_string(measurements));
+    EXPECT_EQ(xpath(file, "count(//failure)"), std::to_string(failures));
+    EXPECT_EQ(xpath(file, "string(//testsuite/@failures)"), std::to_string(failures));
+    EXPECT_EQ(xpath(file, "string(//property[@name='procedure_sha256']/@value)"),
+              shown["procedure_sha256"].get<std::string>());
+    EXPECT_EQ(xpath(file, "string(//property[@name='unit_serial']/@value)"),
+              shown["unit"].get<std::string>());
+    EXPECT_EQ(xpath(file, "string(//property[@name='git_hash']/@value)"),
+              shown["git_hash"].get<std::string>());
+  }
+  EXPECT_EQ(xpath(good, "count(//failure)"), "0");
+  EXPECT_EQ(xpath(bad, "count(//failure)"), "1");
+  EXPECT_EQ(xpath(bad, "string(//testsuite/@name)"), "line-check 1 / SN-BAD");
+  EXPECT_THAT(
+      xpath(bad, "string(//testcase[@name='dt_ge_s'][@classname='estimate']/failure/@message)"),
+      ::testing::MatchesRegex("dt_ge_s = 0\\.00[0-9]+ s, limit \\|x\\| <= 0\\.002 \\(s\\)"));
+
+  // hilt export --junit: the runs given, or all of them, one suite each.
+  const Result both = hilt("export --junit");
+  ASSERT_EQ(both.exit_code, 0) << both.err;
+  std::ofstream(dir_.file("all.xml")) << both.out;
+  ASSERT_EQ(validate(dir_.file("all.xml")).exit_code, 0);
+  EXPECT_EQ(xpath(dir_.file("all.xml"), "count(//testsuite)"), "2");
+  EXPECT_EQ(xpath(dir_.file("all.xml"), "string(//testsuites/@failures)"), "1");
+  const Result one = hilt("export --junit 2");
+  std::ofstream(dir_.file("one.xml")) << one.out;
+  EXPECT_EQ(xpath(dir_.file("one.xml"), "count(//testsuite)"), "1");
+  EXPECT_EQ(xpath(dir_.file("one.xml"), "string(//property[@name='run_id']/@value)"), "2");
+  EXPECT_EQ(hilt("export --junit 9").exit_code, 2);
+  // A --junit file that cannot be written stops the run before anything is recorded.
+  const Result unwritable = hilt("run " + procedure + " --junit /nonexistent-dir/r.xml");
+  EXPECT_EQ(unwritable.exit_code, 2);
+  EXPECT_THAT(unwritable.err, HasSubstr("--junit /nonexistent-dir/r.xml: cannot write"));
+  EXPECT_EQ(parse(hilt("history --json")).size(), 2u);
 }
 
 TEST_F(ProductionLine, AMarginalBandOutsideThePassBandIsRefusedBeforeAnythingRuns) {
