@@ -11,6 +11,7 @@ hilt_library(db SOURCES
   results_store_outbox.cpp
   results_store_trend.cpp
   trend.cpp
+  control_rules.cpp
   trend_formats.cpp
   database_check.cpp
   utc_time.cpp

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "db/control_rules.hpp"
 #include "db/records.hpp"
 
 namespace hilt::db {
@@ -36,11 +37,17 @@ struct TrendPoint {
   std::optional<double> low{};
   std::optional<double> high{};
   Verdict verdict = Verdict::kNone;
-  bool out_of_control = false;  // outside mean +- 3 sigma
+  bool out_of_control = false;       // outside mean +- 3 sigma
+  std::vector<std::string> rules{};  // the control-chart rules whose violations involve it
 };
 
-// The moving-range constant d2 for ranges of two consecutive points.
-inline constexpr double kMovingRangeD2 = 1.128;
+// Where the control limits come from and what is judged (docs/fleet.md, "Control-chart rules").
+struct ChartOptions {
+  std::optional<std::size_t> baseline_points{};  // the first N points (of those since the date)
+  std::optional<std::string> baseline_since{};   // points at or after (normalize_utc form)
+  RuleSet rules = RuleSet::kNone;
+  bool capability = false;
+};
 
 struct Trend {
   TrendFilter filter{};
@@ -48,6 +55,14 @@ struct Trend {
   std::string step{};    // the step the points come from
   std::string unit{};
   std::vector<TrendPoint> points{};  // time order
+  // The baseline the limits come from: points[baseline_first, baseline_last) (all by default).
+  ChartOptions chart{};
+  std::size_t baseline_first = 0;
+  std::size_t baseline_last = 0;
+  std::vector<Violation> violations{};  // of chart.rules; point indices into `points`
+  std::optional<Capability> capability{};
+  // The measurement's limits capability is judged against (those of the newest point).
+  std::optional<double> capability_low{}, capability_high{};
   // Control chart; limits need at least two points (has_limits).
   bool has_limits = false;
   double mean = 0;
@@ -58,9 +73,13 @@ struct Trend {
   std::size_t out_of_control = 0;
 };
 
-// Builds the chart from points in time order. A measurement taken in more than one step (dt_ge_s
-// before and after compensation) needs filter.step: hilt::InputError listing the steps.
-Trend make_trend(std::vector<TrendPoint> points, const TrendFilter& filter, std::string source);
+// Builds the chart from points in time order: the limits from the baseline, every point judged
+// against them, the rules applied to the points before the baseline, the baseline and the points
+// after it apart (no window spans two of them). A measurement taken in more than one step
+// (dt_ge_s before and after compensation) needs filter.step: hilt::InputError listing the steps;
+// a baseline of fewer than two points is hilt::InputError too.
+Trend make_trend(std::vector<TrendPoint> points, const TrendFilter& filter, std::string source,
+                 const ChartOptions& chart = {});
 
 // The summary (mean, sigma, limits) and the out-of-control points, for people.
 void write_trend_text(std::ostream& out, const Trend& trend);

@@ -40,7 +40,52 @@ json point_json(const TrendPoint& p) {
               {"low", optional_number(p.low)},
               {"high", optional_number(p.high)},
               {"verdict", to_string(p.verdict)},
-              {"out_of_control", p.out_of_control}};
+              {"out_of_control", p.out_of_control},
+              {"rules", p.rules}};
+}
+
+// The baseline, the rules' violations (points as 1-based numbers in time order, and their runs)
+// and the capability; docs/fleet.md, "Control-chart rules".
+void add_chart_json(json& head, const Trend& t) {
+  head["baseline"] = {
+      {"first_point", t.baseline_first + 1},
+      {"last_point", t.baseline_last},
+      {"n", t.baseline_last - t.baseline_first},
+      {"points", t.chart.baseline_points ? json(*t.chart.baseline_points) : json(nullptr)},
+      {"since", t.chart.baseline_since ? json(*t.chart.baseline_since) : json(nullptr)}};
+  head["rules"] = to_string(t.chart.rules);
+  json violations = json::array();
+  for (const Violation& v : t.violations) {
+    json points = json::array(), runs = json::array();
+    for (const std::size_t i : v.points) {
+      points.push_back(i + 1);
+      runs.push_back(t.points[i].station_run_id);
+    }
+    violations.push_back({{"rule", v.rule},
+                          {"description", v.description},
+                          {"signal_point", v.signal + 1},
+                          {"signal_run", t.points[v.signal].station_run_id},
+                          {"points", std::move(points)},
+                          {"runs", std::move(runs)}});
+  }
+  head["violations"] = std::move(violations);
+  if (!t.capability) {
+    head["capability"] = nullptr;
+    return;
+  }
+  const Capability& c = *t.capability;
+  head["capability"] = {{"n", c.n},
+                        {"mean", c.mean},
+                        {"lsl", optional_number(c.lsl)},
+                        {"usl", optional_number(c.usl)},
+                        {"sigma_within", c.sigma_within},
+                        {"sigma_within_method", "average moving range / 1.128"},
+                        {"sigma_overall", c.sigma_overall},
+                        {"sigma_overall_method", "sample standard deviation (n - 1)"},
+                        {"cp", optional_number(c.cp)},
+                        {"cpk", optional_number(c.cpk)},
+                        {"pp", optional_number(c.pp)},
+                        {"ppk", optional_number(c.ppk)}};
 }
 
 }  // namespace
@@ -102,6 +147,7 @@ void write_trend_json(std::ostream& out, const Trend& t) {
             {"lcl", t.has_limits ? json(t.lcl) : json(nullptr)},
             {"ucl", t.has_limits ? json(t.ucl) : json(nullptr)},
             {"out_of_control", t.out_of_control}};
+  add_chart_json(head, t);
   // The points are written one by one: 100 000 of them never sit in one JSON value.
   std::string text = dump_json(head, -1);
   text.pop_back();  // the closing brace

@@ -16,6 +16,7 @@ add_executable(hilt
   cmd_sim.cpp
   cmd_sync.cpp
   cmd_trend.cpp
+  trend_rules_text.cpp
   cmd_turntable.cpp
   sim_options.cpp
   controller_drill_options.cpp

@@ -9,6 +9,7 @@
 #include "db/results_store.hpp"
 #include "db/trend.hpp"
 #include "harness/cli/command.hpp"
+#include "harness/cli/trend_rules_text.hpp"
 #include "harness/report/trend_chart.hpp"
 
 namespace hilt::harness {
@@ -22,6 +23,10 @@ struct TrendOptions {
   bool json = false;
   std::optional<std::string> svg;
   std::optional<std::string> html;
+  db::ChartOptions chart;
+  std::optional<std::size_t> baseline;
+  std::optional<std::string> baseline_since;
+  std::string rules = "none";
 };
 
 std::string joined(const std::vector<std::string>& names) {
@@ -45,7 +50,8 @@ db::Trend load(const TrendOptions& o) {
       if (std::find(names.begin(), names.end(), o.filter.measurement) == names.end())
         throw InputError(unknown_measurement(o.filter.measurement, names));
     }
-    return db::make_trend(std::move(points), o.filter, "fleet server " + connection.display());
+    return db::make_trend(std::move(points), o.filter, "fleet server " + connection.display(),
+                          o.chart);
   }
   const db::ResultsStore store = db::open_existing(db::resolve_database_path(o.db));
   std::vector<db::TrendPoint> points = store.trend_points(o.filter);
@@ -54,7 +60,7 @@ db::Trend load(const TrendOptions& o) {
     if (std::find(names.begin(), names.end(), o.filter.measurement) == names.end())
       throw InputError(unknown_measurement(o.filter.measurement, names));
   }
-  return db::make_trend(std::move(points), o.filter, "database " + store.path().string());
+  return db::make_trend(std::move(points), o.filter, "database " + store.path().string(), o.chart);
 }
 
 void write_file(const std::string& path, const std::string& text) {
@@ -82,15 +88,31 @@ Action setup(CLI::App& sub) {
   sub.add_option("--fleet-url", o->fleet_url, "the central server (default $HILT_FLEET_URL)")
       ->needs(fleet);
   sub.add_flag("--json", o->json, "every point with the chart's numbers, for scripts");
+  sub.add_option("--baseline", o->baseline,
+                 "control limits from the first N points (default: all points)")
+      ->check(CLI::PositiveNumber);
+  sub.add_option("--baseline-since", o->baseline_since,
+                 "control limits from the points at or after this UTC date (with --baseline: "
+                 "the first N of them)");
+  sub.add_option("--rules", o->rules,
+                 "control-chart rules: we (Western Electric 1-4), nelson (Nelson 1-8), none "
+                 "(default: only points beyond 3 sigma are flagged)");
+  sub.add_flag("--capability", o->chart.capability,
+               "Cp/Cpk (moving-range sigma) and Pp/Ppk (overall sigma) of the baseline against "
+               "the measurement's limits");
   sub.add_option("--svg", o->svg, "also write the control chart as an SVG file");
   sub.add_option("--html", o->html, "also write a self-contained HTML page with the chart");
   return [o]() {
     if (o->filter.since_utc) o->filter.since_utc = db::normalize_utc(*o->filter.since_utc);
+    o->chart.rules = db::parse_rule_set(o->rules);
+    o->chart.baseline_points = o->baseline;
+    if (o->baseline_since) o->chart.baseline_since = db::normalize_utc(*o->baseline_since);
     const db::Trend trend = load(*o);
     if (o->json) {
       db::write_trend_json(std::cout, trend);
     } else {
       db::write_trend_text(std::cout, trend);
+      write_trend_rules_text(std::cout, trend);
     }
     if (o->svg) write_file(*o->svg, render_trend_svg(trend));
     if (o->html) write_file(*o->html, render_trend_html(trend));

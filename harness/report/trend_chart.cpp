@@ -1,5 +1,6 @@
 #include "harness/report/trend_chart.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <optional>
 
@@ -29,6 +30,16 @@ std::optional<double> common(const db::Trend& t, std::optional<double> db::Trend
   return value;
 }
 
+// "WE2, WE4": the rules that flag some point, in order of first appearance.
+std::string rule_names(const db::Trend& t) {
+  std::vector<std::string> names;
+  for (const db::Violation& v : t.violations)
+    if (std::find(names.begin(), names.end(), v.rule) == names.end()) names.push_back(v.rule);
+  std::string text;
+  for (const std::string& n : names) text += (text.empty() ? "" : ", ") + n;
+  return text;
+}
+
 PlotSeries horizontal(std::string label, SeriesStyle style, std::string color, double y,
                       double x_last) {
   return {std::move(label), style, std::move(color), {{1, y}, {x_last, y}}, {}};
@@ -49,13 +60,23 @@ std::string render_trend_svg(const db::Trend& t) {
   plot.height_px = 420;
   PlotSeries in_control{"value", SeriesStyle::points, palette_color(0), {}, {}};
   PlotSeries outside{"out of control", SeriesStyle::points, "#d62728", {}, {}};
+  // Points a control-chart rule flags while inside the limits (a run, a trend, a cluster).
+  PlotSeries flagged{"rule " + rule_names(t), SeriesStyle::points, "#9467bd", {}, {}};
   for (std::size_t i = 0; i < t.points.size(); ++i) {
     const PlotPoint p{static_cast<double>(i + 1), t.points[i].value};
-    (t.points[i].out_of_control ? outside : in_control).points.push_back(p);
+    (t.points[i].out_of_control   ? outside
+     : !t.points[i].rules.empty() ? flagged
+                                  : in_control)
+        .points.push_back(p);
   }
   const double x_last = std::max<double>(2, static_cast<double>(t.points.size()));
   plot.series.push_back(std::move(in_control));
   if (!outside.points.empty()) plot.series.push_back(std::move(outside));
+  if (!flagged.points.empty()) plot.series.push_back(std::move(flagged));
+  // A baseline that is not every point is shaded: the limits come from it.
+  if (t.baseline_last - t.baseline_first < t.points.size() && t.has_limits)
+    plot.bands.push_back({static_cast<double>(t.baseline_first + 1) - 0.5,
+                          static_cast<double>(t.baseline_last) + 0.5, "baseline"});
   if (t.has_limits) {
     plot.series.push_back(horizontal("mean", SeriesStyle::line, "#2ca02c", t.mean, x_last));
     plot.series.push_back(
@@ -64,6 +85,8 @@ std::string render_trend_svg(const db::Trend& t) {
     plot.note = "n " + std::to_string(t.points.size()) + ", mean " + number(t.mean) + ", sigma " +
                 number(t.sigma) + " (moving range), LCL " + number(t.lcl) + ", UCL " +
                 number(t.ucl) + ", out of control " + std::to_string(t.out_of_control);
+    for (const db::Violation& v : t.violations)
+      plot.note += "; " + v.rule + " at point " + std::to_string(v.signal + 1);
   }
   const auto low = common(t, &db::TrendPoint::low);
   const auto high = common(t, &db::TrendPoint::high);
@@ -95,6 +118,33 @@ std::string render_trend_html(const db::Trend& t) {
         "</td></tr></table>\n";
   }
   html += "<div>" + render_trend_svg(t) + "</div>\n";
+  if (!t.violations.empty()) {
+    html += "<h2>Control-chart rules (" + std::string(to_string(t.chart.rules)) +
+            ")</h2>\n<table><tr><th>rule</th><th>what</th><th>first at point</th><th>points</th>"
+            "</tr>\n";
+    for (const db::Violation& v : t.violations) {
+      std::string points;
+      for (const std::size_t i : v.points)
+        points += (points.empty() ? "" : " ") + std::to_string(i + 1);
+      html += "<tr class=\"violation\" data-rule=\"" + escape_xml(v.rule) + "\"><td>" +
+              escape_xml(v.rule) + "</td><td>" + escape_xml(v.description) +
+              "</td><td class=\"num\">" + std::to_string(v.signal + 1) + "</td><td>" + points +
+              "</td></tr>\n";
+    }
+    html += "</table>\n";
+  }
+  if (t.capability) {
+    const db::Capability& c = *t.capability;
+    auto index = [](const std::optional<double>& v) { return v ? number(*v) : std::string("-"); };
+    html +=
+        "<h2>Capability</h2>\n<table><tr><th>n</th><th>Cp</th><th>Cpk</th><th>sigma within "
+        "(average moving range / 1.128)</th><th>Pp</th><th>Ppk</th><th>sigma overall (sample "
+        "standard deviation)</th></tr><tr><td class=\"num\">" +
+        std::to_string(c.n) + "</td><td class=\"num\">" + index(c.cp) + "</td><td class=\"num\">" +
+        index(c.cpk) + "</td><td class=\"num\">" + number(c.sigma_within) +
+        "</td><td class=\"num\">" + index(c.pp) + "</td><td class=\"num\">" + index(c.ppk) +
+        "</td><td class=\"num\">" + number(c.sigma_overall) + "</td></tr></table>\n";
+  }
   if (t.out_of_control > 0) {
     html +=
         "<h2>Out of control</h2>\n<table><tr><th>start (UTC)</th><th>station</th><th>run</th>"

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -178,6 +179,64 @@ TEST_F(ProductionLine, JunitOfAGoodAndAFailingUnitValidatesAndCountsAsHiltShowDo
   EXPECT_EQ(unwritable.exit_code, 2);
   EXPECT_THAT(unwritable.err, HasSubstr("--junit /nonexistent-dir/r.xml: cannot write"));
   EXPECT_EQ(parse(hilt("history --json")).size(), 2u);
+}
+
+// 30 units, each its own seed; the gyro-encoder delay steps up by 5 us from the 21st. With limits
+// from the first 20, the Western Electric rules flag the shift at its first point and nothing
+// before it.
+TEST_F(ProductionLine, TrendRulesFlagAShiftFromItsFirstPointAndNothingBefore) {
+  const std::string procedure = write("p.yaml", short_procedure(false));
+  for (int i = 1; i <= 30; ++i) {
+    const std::string delay = i <= 20 ? "3.50e-4" : "3.55e-4";
+    const Result run = hilt("run " + procedure + " --sim-seed " + std::to_string(i) +
+                            " --sim-encoder-delay " + delay);
+    ASSERT_EQ(run.exit_code, 0) << i << run.out << run.err;
+  }
+  const json trend = parse(hilt("trend dt_ge_s --baseline 20 --rules we --capability --json"));
+  ASSERT_EQ(trend["n"], 30);
+  EXPECT_EQ(trend["baseline"]["n"], 20);
+  EXPECT_EQ(trend["rules"], "we");
+  ASSERT_FALSE(trend["violations"].empty());
+  int first_signal = 1000, first_point = 1000;
+  bool we1_at_21 = false;
+  for (const json& v : trend["violations"]) {
+    first_signal = std::min(first_signal, v["signal_point"].get<int>());
+    for (const json& p : v["points"]) first_point = std::min(first_point, p.get<int>());
+    we1_at_21 = we1_at_21 || (v["rule"] == "WE1" && v["signal_point"] == 21);
+  }
+  EXPECT_EQ(first_signal, 21) << trend["violations"].dump();
+  EXPECT_EQ(first_point, 21) << trend["violations"].dump();
+  EXPECT_TRUE(we1_at_21) << trend["violations"].dump();
+  for (int i = 0; i < 20; ++i) EXPECT_TRUE(trend["points"][i]["rules"].empty()) << i;
+  for (int i = 20; i < 30; ++i)
+    EXPECT_THAT(trend["points"][i]["rules"], ::testing::Contains("WE1")) << i;
+  // The baseline's sigma is the estimator's scatter, far below the 5 us step.
+  EXPECT_LT(trend["sigma"].get<double>(), 1e-6);
+  // Capability of the baseline against the +-2 ms limit, from the points it lists.
+  std::vector<double> x;
+  for (int i = 0; i < 20; ++i) x.push_back(trend["points"][i]["value"].get<double>());
+  double mean = 0, mr = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    mean += x[i] / 20;
+    if (i) mr += std::fabs(x[i] - x[i - 1]);
+  }
+  const double within = mr / 19 / 1.128;
+  const json& c = trend["capability"];
+  EXPECT_EQ(c["n"], 20);
+  EXPECT_EQ(c["sigma_within_method"], "average moving range / 1.128");
+  EXPECT_NEAR(c["cp"].get<double>(), 4e-3 / (6 * within), 1e-9 * c["cp"].get<double>());
+  EXPECT_NEAR(c["cpk"].get<double>(), (2e-3 - mean) / (3 * within), 1e-9 * c["cpk"].get<double>());
+
+  const Result text = hilt("trend dt_ge_s --baseline 20 --rules we --capability --svg '" +
+                           dir_.file("t.svg").string() + "'");
+  EXPECT_THAT(text.out, HasSubstr("baseline: points 1-20 (20 of 30)"));
+  EXPECT_THAT(text.out, HasSubstr("WE1  one point beyond 3 sigma: first at point 21 (run 21"));
+  EXPECT_THAT(text.out, HasSubstr("points 21-30 (runs 21 22 23 24 25 26 27 28 29 30)"));
+  EXPECT_THAT(text.out, HasSubstr("capability over the baseline's 20 points"));
+  std::ifstream svg(dir_.file("t.svg"));
+  EXPECT_THAT(std::string((std::istreambuf_iterator<char>(svg)), {}), HasSubstr("WE1 at point 21"));
+  EXPECT_EQ(hilt("trend dt_ge_s --rules bogus").exit_code, 2);
+  EXPECT_EQ(hilt("trend dt_ge_s --baseline-since 2999-01-01").exit_code, 2);
 }
 
 TEST_F(ProductionLine, AMarginalBandOutsideThePassBandIsRefusedBeforeAnythingRuns) {
