@@ -19,6 +19,9 @@ namespace {
 
 using turntable::Axis;
 
+// How long a retry waits for the unit to talk again and its gimbals to stop (clock time).
+constexpr double kLinkBackTimeoutS = 120.0;
+
 std::string format_s(double s) {
   std::ostringstream out;
   out.precision(3);
@@ -139,9 +142,10 @@ class Engine {
     for (const rins::LinkEvent& e : unit_.take_link_events())
       progress_.message("unit link: " + e.kind + " at byte " + std::to_string(e.byte_offset) +
                         " of the unit's stream: " + e.detail);
-    if (now - unit_.last_nav_clock_s() > options_.link_timeout_s)
-      throw AbortError("unit link lost: no NAV frame for " +
-                       format_s(now - unit_.last_nav_clock_s()) + " (" + rig_.description() + ")");
+    if (!awaiting_link_ && now - unit_.last_nav_clock_s() > options_.link_timeout_s)
+      throw UnitLinkLost("unit link lost: no NAV frame for " +
+                         format_s(now - unit_.last_nav_clock_s()) + " (" + rig_.description() +
+                         ")");
     if (unit_.latest() && (unit_.latest()->status & rins::kStatusFault))
       throw AbortError("the unit reports a fault (NAV status bit 15)");
     if (now - last_turntable_poll_s_ >= options_.turntable_poll_s) {
@@ -249,6 +253,8 @@ class Engine {
     reset.lon_deg = n.lon_deg.value_or(options_.site.lon_deg);
     reset.height_m = static_cast<float>(n.height_m.value_or(options_.site.height_m));
     command(reset);
+    last_nav_reset_ = reset;
+    last_nav_settle_s_ = n.settle_s;
     wait_rig_s(n.settle_s, "the navigation reset to settle");
     std::ostringstream msg;
     msg << "lat " << reset.lat_deg << " deg, lon " << reset.lon_deg << " deg, height "
@@ -394,11 +400,12 @@ class Engine {
 
   void run(const SchemeStep& s, StepResult& result) {
     if (!s.scheme.targeted()) {
-      run_scheme(s.scheme);
+      with_retries(s.scheme, result, [&] { run_scheme(s.scheme); });
       result.status = StepStatus::kDone;
+      note_attempts(result);
       return;
     }
-    result.measurements = run_targeted_scheme(s.scheme);
+    with_retries(s.scheme, result, [&] { result.measurements = run_targeted_scheme(s.scheme); });
     const bool met = overall(result.measurements) != Verdict::kFail;
     result.status = met ? StepStatus::kPassed : StepStatus::kFailed;
     const Measured* blocks = nullptr;
@@ -413,6 +420,89 @@ class Engine {
         if (j.verdict == Verdict::kFail) msg << ' ' << j.measured.name;
     }
     result.message = msg.str();
+    note_attempts(result);
+  }
+
+  // Runs `attempt` (a scheme into the phase's capture) under the step's retry policy: an attempt
+  // that ends with the unit link lost or the unit restarted, when the policy names that reason and
+  // attempts remain, is recorded, its capture closed and kept, the unit brought back to rest, and
+  // the scheme run again into a new capture. Anything else propagates as before.
+  template <class Attempt>
+  void with_retries(const SchemeParams& s, StepResult& result, Attempt attempt) {
+    for (int number = 1;; ++number) {
+      std::string reason;
+      try {
+        attempt();
+        if (s.retry.attempts > 1) add_attempt(result, {number, "", "completed"});
+        return;
+      } catch (const UnitLinkLost& e) {
+        if (number >= s.retry.attempts || !s.retry.retries(kRetryUnitLinkLost)) throw;
+        reason = kRetryUnitLinkLost;
+        add_attempt(result, {number, reason, e.what()});
+      } catch (const UnitRestarted& e) {
+        if (number >= s.retry.attempts || !s.retry.retries(kRetryUnitRestart)) throw;
+        reason = kRetryUnitRestart;
+        add_attempt(result, {number, reason, e.what()});
+      }
+      progress_.message("attempt " + std::to_string(number) + " of at most " +
+                        std::to_string(s.retry.attempts) + " ended (" + reason +
+                        "): running the scheme again");
+      recover_for_retry(number, reason);
+    }
+  }
+
+  void add_attempt(StepResult& result, StepAttempt attempt) {
+    result.attempts.push_back(std::move(attempt));
+  }
+
+  // A step that was retried says so: the data measurement `attempts` and, in its message, why each
+  // attempt but the last ended (recorded with the step, so `hilt show`, the report and JUnit have
+  // them).
+  static void note_attempts(StepResult& result) {
+    if (result.attempts.size() < 2) return;
+    std::string text;
+    for (const StepAttempt& a : result.attempts)
+      if (!a.retried.empty())
+        text += (text.empty() ? "" : "; ") + std::string("attempt ") + std::to_string(a.number) +
+                " retried (" + a.retried + "): " + a.message;
+    result.message += (result.message.empty() ? "" : "; ") + text;
+    Judged attempts;
+    attempts.measured = {"attempts", static_cast<double>(result.attempts.size()), "", std::nullopt,
+                         false};
+    result.measurements.push_back(std::move(attempts));
+  }
+
+  // After an attempt that ended on the unit's side: its capture closed and kept (recorded as an
+  // artifact: the raw data of what happened), the link back (a NAV frame newer than the last),
+  // the unit's scheme stopped and its gimbals at rest; a restarted unit gets its navigation reset
+  // and its compensation again, which the restart lost.
+  void recover_for_retry(int number, const std::string& reason) {
+    if (unit_.capturing())
+      close_phase_capture("attempt " + std::to_string(number) + " ended: " + reason);
+    const double last_frame_s = unit_.last_nav_clock_s();
+    awaiting_link_ = true;
+    try {
+      wait_for([&] { return unit_.last_nav_clock_s() > last_frame_s; },
+               kLinkBackTimeoutS + options_.link_timeout_s, "the unit link to come back");
+    } catch (...) {
+      awaiting_link_ = false;
+      throw;
+    }
+    awaiting_link_ = false;
+    command(rins::Stop{});
+    wait_for(
+        [&] {
+          const rins::NavSample& n = *unit_.latest();
+          return n.scheme_step() == 0 && !(n.status & rins::kStatusGimbalsMoving);
+        },
+        kLinkBackTimeoutS, "the unit's gimbals at rest before the next attempt");
+    if (reason == kRetryUnitRestart) {
+      if (last_nav_reset_) {
+        command(*last_nav_reset_);
+        wait_rig_s(last_nav_settle_s_, "the navigation reset to settle");
+      }
+      if (compensation_applied_ && last_compensation_) command(*last_compensation_);
+    }
   }
 
   MeasuredSet analyse_phase() {
@@ -470,7 +560,8 @@ class Engine {
       compensation_applied_ = false;
       return;
     }
-    command(rins::SetCompensation{ge->value, ga->value});
+    last_compensation_ = rins::SetCompensation{ge->value, ga->value};
+    command(*last_compensation_);
     compensation_applied_ = true;
     MeasuredSet set;
     set.add(measurement::kEncoderDelay, ge->value);
@@ -489,11 +580,14 @@ class Engine {
       return;
     }
     std::vector<Judged> precision;
-    if (v.scheme.targeted())
-      precision = run_targeted_scheme(v.scheme);
-    else
-      run_scheme(v.scheme);
+    with_retries(v.scheme, result, [&] {
+      if (v.scheme.targeted())
+        precision = run_targeted_scheme(v.scheme);
+      else
+        run_scheme(v.scheme);
+    });
     judge_into(analyse_phase(), v.limits, result, precision);
+    note_attempts(result);
   }
 
   void run(const WaitStep& w, StepResult& result) {
@@ -530,6 +624,11 @@ class Engine {
   bool enabled_ = false;
   bool compensated_ = false;
   bool compensation_applied_ = false;
+  // What a retry after a unit restart sends again, and the step the attempts belong to.
+  std::optional<rins::NavReset> last_nav_reset_;
+  double last_nav_settle_s_ = 0;
+  std::optional<rins::SetCompensation> last_compensation_;
+  bool awaiting_link_ = false;  // a retry waits for the link: its silence is expected
   int measure_captures_ = 0, verify_captures_ = 0;
   ArtifactKind capture_kind_ = ArtifactKind::kCapture;
   MeasuredSet last_estimate_;

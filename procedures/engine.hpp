@@ -27,6 +27,15 @@ namespace hilt::procedures {
 
 // Where the engine's records go (the results database in hilt; a test double in tests). Each call
 // is committed when it returns, so a killed run keeps everything recorded before.
+// One attempt of a step with a retry policy (docs/procedures.md, "Retries"): `retried` names the
+// reason it ended and was run again (unit_link_lost, unit_restart); empty for the last attempt,
+// which ended as the step did.
+struct StepAttempt {
+  int number = 1;
+  std::string retried;
+  std::string message;
+};
+
 class Recorder {
  public:
   virtual ~Recorder() = default;
@@ -95,6 +104,7 @@ struct StepResult {
   StepStatus status = StepStatus::kDone;
   std::string message;
   std::vector<Judged> measurements;
+  std::vector<StepAttempt> attempts;  // of a step with a retry policy, in order
 };
 
 struct RunResult {

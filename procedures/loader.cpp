@@ -12,24 +12,31 @@ namespace {
 
 // The order a procedure's steps depend on: an estimate analyses what a scheme captured, a
 // compensation applies an estimate, a verification checks a compensation. A precision-targeted
-// scheme judges its targets on the estimate of its capture phase, so it is the only scheme there.
+// scheme judges its targets on the estimate of its capture phase, so it is the only scheme there;
+// so is a scheme with a retry policy, whose retried attempt captures the phase anew.
 void check_step_order(YamlReader& r, const std::vector<Step>& steps) {
   bool have_estimate = false, have_compensate = false, captured = false, captured_targeted = false;
+  bool captured_retry = false;
   for (const Step& step : steps) {
     if (const auto* s = std::get_if<SchemeStep>(&step.params)) {
       if (captured && (captured_targeted || s->scheme.targeted()))
         r.problem_at(step.pos,
                      "a precision-targeted scheme must be the only scheme before its estimate step "
                      "(its targets are judged on that capture)");
+      else if (captured && (captured_retry || s->scheme.retry.attempts > 1))
+        r.problem_at(step.pos,
+                     "a scheme with a retry policy must be the only scheme before its estimate "
+                     "step (a retried attempt captures the phase anew)");
       captured = true;
       captured_targeted = captured_targeted || s->scheme.targeted();
+      captured_retry = captured_retry || s->scheme.retry.attempts > 1;
     }
     if (step.type == "estimate") {
       if (!captured)
         r.problem_at(step.pos,
                      "estimate needs a scheme step before it (nothing captured to analyse)");
       have_estimate = true;
-      captured = captured_targeted = false;
+      captured = captured_targeted = captured_retry = false;
     }
     if (step.type == "compensate") {
       if (!have_estimate)
@@ -46,7 +53,12 @@ void check_step_order(YamlReader& r, const std::vector<Step>& steps) {
       r.problem_at(step.pos,
                    "a precision-targeted verify must not follow a scheme no estimate step has "
                    "analysed (its targets are judged on its own capture)");
-    if (step.type == "verify") captured = captured_targeted = false;
+    if (const auto* v = std::get_if<VerifyStep>(&step.params);
+        v && v->scheme.retry.attempts > 1 && captured)
+      r.problem_at(step.pos,
+                   "a verify with a retry policy must not follow a scheme no estimate step has "
+                   "analysed (a retried attempt captures the phase anew)");
+    if (step.type == "verify") captured = captured_targeted = captured_retry = false;
   }
 }
 

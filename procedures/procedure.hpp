@@ -4,6 +4,7 @@
 // Nothing in a procedure is code; the step engine (engine.hpp) gives each step type its meaning.
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -38,6 +39,23 @@ struct StderrTarget {
   SourcePos pos;
 };
 
+// Why a scheme attempt may end and be run again (docs/procedures.md, "Retries").
+inline constexpr std::string_view kRetryUnitLinkLost = "unit_link_lost";
+inline constexpr std::string_view kRetryUnitRestart = "unit_restart";
+
+// `retry: {attempts: N, on: [unit_link_lost, unit_restart]}` of a scheme or verify step: an attempt
+// that ends for one of `on` is recorded and the scheme runs again, up to `attempts` attempts in
+// all; anything else ends the run as before. Default: one attempt, no retry.
+struct RetryPolicy {
+  int attempts = 1;
+  std::vector<std::string> on;
+  bool retries(std::string_view reason) const {
+    for (const std::string& r : on)
+      if (r == reason) return true;
+    return false;
+  }
+};
+
 // Rotation scheme of the unit's gimbals (ICD SET_SCHEME), run once per inner rate, in turn.
 // Precision-targeted (target_stderr given): blocks of one cycle at every rate, each followed by a
 // rest and an estimate of the data so far, until every target is met or max_cycles blocks have run.
@@ -49,6 +67,7 @@ struct SchemeParams {
   double rest_s = 10.0;  // at rest before each scheme (a clean start for the estimators)
   std::vector<StderrTarget> target_stderr;
   int max_cycles = 0;  // most blocks a targeted scheme runs
+  RetryPolicy retry;
   bool targeted() const noexcept { return !target_stderr.empty(); }
 };
 

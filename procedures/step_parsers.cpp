@@ -35,7 +35,7 @@ constexpr Range kSettle{0, 3600, "s"};
 
 std::vector<std::string> scheme_fields(std::vector<std::string> more) {
   for (const char* key : {"inner_rate_dps", "inner_rates_dps", "cycles", "outer_rate_dps",
-                          "outer_angle_deg", "rest_s", "target_stderr", "max_cycles"})
+                          "outer_angle_deg", "rest_s", "target_stderr", "max_cycles", "retry"})
     more.emplace_back(key);
   return more;
 }
@@ -101,6 +101,32 @@ void parse_inner_rates(YamlReader& r, const YAML::Node& map, const std::string& 
   }
 }
 
+// retry: {attempts: 2, on: [unit_link_lost, unit_restart]}
+void parse_retry(YamlReader& r, const YAML::Node& map, const std::string& path, SchemeParams& s) {
+  const YAML::Node node = r.field(map, "retry", path, Need::kOptional);
+  if (!node) return;
+  const std::string where = YamlReader::join(path, "retry");
+  if (!r.mapping(node, where, {"attempts", "on"})) return;
+  r.read(node, "attempts", where, s.retry.attempts, {2, 10}, Need::kRequired);
+  const YAML::Node on = r.field(node, "on", where, Need::kRequired);
+  if (!on) return;
+  const std::string known = fmt::format("{}, {}", kRetryUnitLinkLost, kRetryUnitRestart);
+  if (!on.IsSequence() || on.size() == 0) {
+    r.problem(on, where + ".on must be a non-empty list of reasons (" + known + ")");
+    return;
+  }
+  for (std::size_t i = 0; i < on.size(); ++i) {
+    const std::string reason = on[i].IsScalar() ? on[i].Scalar() : std::string();
+    if (reason != kRetryUnitLinkLost && reason != kRetryUnitRestart) {
+      r.problem(on[i], fmt::format("{}.on[{}]: '{}' is not a reason to retry (known: {}; a failed "
+                                   "limit, a turntable fault or an abort is never retried)",
+                                   where, i, reason, known));
+      continue;
+    }
+    if (!s.retry.retries(reason)) s.retry.on.push_back(reason);
+  }
+}
+
 // The SET_SCHEME fields shared by scheme and verify steps.
 void parse_scheme_fields(YamlReader& r, const YAML::Node& map, const std::string& path,
                          SchemeParams& s) {
@@ -110,6 +136,7 @@ void parse_scheme_fields(YamlReader& r, const YAML::Node& map, const std::string
   r.read(map, "outer_angle_deg", path, s.outer_angle_deg, kOuterAngle);
   r.read(map, "rest_s", path, s.rest_s, kSettle);
   parse_targets(r, map, path, s);
+  parse_retry(r, map, path, s);
 }
 
 std::string describe_scheme(const SchemeParams& s) {

@@ -76,7 +76,7 @@ void UnitSession::feed(std::span<const std::uint8_t> bytes) {
     phase_.crc_errors += now.crc_errors - before.crc_errors;
     phase_.counter_gaps += now.counter_gaps - before.counter_gaps;
   }
-  if (!fault_.empty()) throw hilt::Error(std::exchange(fault_, std::string()));
+  if (!fault_.empty()) throw UnitRestarted(std::exchange(fault_, std::string()));
 }
 
 std::string UnitSession::unit_time_text() const {
@@ -111,9 +111,9 @@ void UnitSession::set_capture_report(const rins::LinkReport& link_now) {
 // The link's report holds the event (its sidecar entry); here the run stops if it cost data.
 void UnitSession::on_link_event(const rins::LinkEvent& event) {
   if (event.kind == "link_lost" && capture_) {
-    throw hilt::Error("unit link lost " + unit_time_text() + " (" + event.detail +
-                      ") while capturing " + capture_->path().filename().string() +
-                      ": the capture has lost data from there (it is kept up to that point)");
+    throw UnitLinkLost("unit link lost " + unit_time_text() + " (" + event.detail +
+                       ") while capturing " + capture_->path().filename().string() +
+                       ": the capture has lost data from there (it is kept up to that point)");
   }
 }
 

@@ -28,6 +28,17 @@
 
 namespace hilt::procedures {
 
+// The unit link lost (no NAV frame for the link timeout, or lost while a capture is open) and the
+// unit restarted: the two ends of an attempt a step's retry policy may name (RetryPolicy).
+class UnitLinkLost : public hilt::Error {
+ public:
+  using hilt::Error::Error;
+};
+class UnitRestarted : public hilt::Error {
+ public:
+  using hilt::Error::Error;
+};
+
 // Frame statistics of a span of the stream (a capture phase), for the data-quality limits.
 struct PhaseStats {
   std::uint64_t nav = 0;

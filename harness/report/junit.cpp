@@ -116,6 +116,10 @@ Counts step_cases(std::string& out, const db::StepRecord& step) {
       out += "      <failure type=\"limit\" message=\"" + attr(measurement_text(m)) + "\"/>\n";
     } else if (m.verdict == Verdict::kMarginal) {
       out += "      <system-out>marginal: " + attr(measurement_text(m)) + "</system-out>\n";
+    } else if (m.name == "attempts" && !step.message.empty()) {
+      // A retried step (docs/procedures.md, "Retries"): why each attempt but the last ended.
+      out += "      <system-out>" + attr(measurement_text(m) + ": " + step.message) +
+             "</system-out>\n";
     } else {
       out += "      <system-out>" + attr(measurement_text(m)) + "</system-out>\n";
     }

@@ -146,6 +146,21 @@ TEST_F(Junit, EveryStatusAndVerdictHasItsElementAndTheDocumentValidates) {
     EXPECT_EQ(xpath(file, "string(//property[@name='" + name + "']/@value)"), value) << name;
 }
 
+TEST_F(Junit, ARetriedStepSaysWhyInItsAttemptsTestcase) {
+  db::RunRecord run = every_case();
+  run.steps.resize(1);
+  run.steps[0] = step(0, "scheme", StepStatus::kDone,
+                      "attempt 1 retried (unit_link_lost): unit link lost: no NAV frame for 2 s");
+  measure(run.steps[0], {.name = "attempts", .value = 2});
+  write({run});
+  ASSERT_EQ(validate().exit_code, 0);
+  EXPECT_EQ(xpath(file_, "count(//testcase)"), "1");
+  EXPECT_EQ(xpath(file_, "count(//failure)"), "0");
+  EXPECT_EQ(
+      xpath(file_, "string(//testcase[@name='attempts']/system-out)"),
+      "attempts = 2: attempt 1 retried (unit_link_lost): unit link lost: no NAV frame for 2 s");
+}
+
 TEST_F(Junit, OneSuitePerRunAndAnEmptyListIsAnEmptyDocument) {
   db::RunRecord second = every_case();
   second.summary.id = 5;

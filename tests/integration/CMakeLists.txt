@@ -21,3 +21,6 @@ hilt_test(integration_modbus_unit_drill_test SOURCES modbus_unit_drill_test.cpp 
 # Marginal results, JUnit XML, control-chart rules and retries, as a production line uses them.
 hilt_test(integration_production_line_test SOURCES production_line_test.cpp
   LIBS nlohmann_json::nlohmann_json LABELS cli RUNS_HILT TIMEOUT 300)
+# Retries by policy: hilt sim's unit line cut once mid-scheme, the scheme retried (docs/procedures.md).
+hilt_test(integration_retry_drill_test SOURCES retry_drill_test.cpp
+  LIBS hilt::run LABELS integration RUNS_HILT TIMEOUT 300)

@@ -218,6 +218,102 @@ TEST_F(EngineTest, LostLinkAborts) {
   EXPECT_FALSE(rig_.table.enabled);
 }
 
+// The scheme step of kShort with a retry policy.
+std::string with_retry(const std::string& on) {
+  std::string text = kShort;
+  const std::string scheme = "  - scheme: {inner_rates_dps: [12, 30], cycles: 1, rest_s: 1}\n";
+  text.replace(text.find(scheme), scheme.size(),
+               "  - scheme: {inner_rates_dps: [12, 30], cycles: 1, rest_s: 1, retry: {attempts: 2, "
+               "on: [" +
+                   on + "]}}\n");
+  return text;
+}
+
+// The unit link is cut for 3 s, `seconds` after the n-th START_SCHEME.
+void cut_link_in_scheme(FakeRig& rig, int scheme, double seconds = 5, double down_s = 3) {
+  rig.on_time = [&rig, scheme, seconds, down_s](double now) {
+    int starts = 0;
+    for (const rins::Command& c : rig.received)
+      starts += std::holds_alternative<rins::StartScheme>(c);
+    if (starts == scheme && rig.link_cuts.size() < static_cast<std::size_t>(scheme))
+      rig.link_cuts.push_back({now + seconds, now + seconds + down_s});
+  };
+}
+
+TEST_F(EngineTest, ASchemeWhoseLinkIsCutOnceIsRetriedAndTheRunPasses) {
+  cut_link_in_scheme(rig_, 1);
+  const RunResult result = run(with_retry("unit_link_lost, unit_restart"));
+  ASSERT_EQ(result.status, RunStatus::kPassed) << result.reason;
+  ASSERT_EQ(rig_.link_cuts.size(), 1u);
+  const std::vector<StepAttempt>& attempts = result.steps.at(2).attempts;
+  ASSERT_EQ(attempts.size(), 2u);
+  EXPECT_EQ(attempts[0].number, 1);
+  EXPECT_EQ(attempts[0].retried, "unit_link_lost");
+  EXPECT_THAT(attempts[0].message, HasSubstr("unit link lost: no NAV frame for 2"));
+  EXPECT_EQ(attempts[1].number, 2);
+  EXPECT_EQ(attempts[1].retried, "");
+  // Recorded with the step: the data measurement `attempts` and why the first one ended.
+  const MemoryRecorder::StepRecord& scheme = recorder_.steps.at(2);
+  EXPECT_EQ(scheme.status, StepStatus::kDone);
+  EXPECT_THAT(scheme.message, HasSubstr("attempt 1 retried (unit_link_lost): unit link lost"));
+  const Judged* recorded = recorder_.find(scheme.name, "attempts");
+  ASSERT_NE(recorded, nullptr);
+  EXPECT_EQ(recorded->measured.value, 2.0);
+  EXPECT_EQ(recorded->verdict, Verdict::kNone);
+  // The first attempt's capture is kept; the estimate analyses the second attempt's alone.
+  ASSERT_GE(recorder_.artifacts.size(), 3u);
+  EXPECT_EQ(recorder_.artifacts[0].second.filename(), "capture.rins");
+  EXPECT_EQ(recorder_.artifacts[1].second.filename(), "capture-2.rins");
+  ASSERT_FALSE(analysed_.empty());
+  EXPECT_EQ(analysed_.front().filename(), "capture-2.rins");
+  // The unit's scheme was stopped before the retry and run again from its first rate.
+  int set_schemes = 0;
+  for (const rins::Command& c : rig_.received)
+    set_schemes += std::holds_alternative<rins::SetScheme>(c);
+  EXPECT_GE(set_schemes, 3);  // at least one of the first attempt, both of the second, the verify's
+  EXPECT_GE(rig_.stops_received, 2);  // before the retry, and the safe stop at the end
+}
+
+TEST_F(EngineTest, ALostLinkIsNotRetriedWhenThePolicyNamesOnlyRestarts) {
+  cut_link_in_scheme(rig_, 1);
+  const RunResult result = run(with_retry("unit_restart"));
+  EXPECT_EQ(result.status, RunStatus::kAborted);
+  EXPECT_THAT(result.reason, HasSubstr("unit link lost"));
+  EXPECT_TRUE(result.steps.at(2).attempts.empty());
+  EXPECT_FALSE(rig_.table.enabled);
+}
+
+TEST_F(EngineTest, ASecondCutAfterTheLastAttemptAborts) {
+  procedure_ = parse_procedure(with_retry("unit_link_lost"), "test.yaml");
+  // Cuts in both attempts: the second ends the run (attempts: 2 in all).
+  FakeRig twice;
+  MemoryRecorder recorder;
+  twice.on_time = [&twice](double now) {
+    int starts = 0;
+    for (const rins::Command& c : twice.received)
+      starts += std::holds_alternative<rins::StartScheme>(c);
+    const std::size_t cuts = twice.link_cuts.size();
+    if ((starts == 1 && cuts == 0) || (starts == 3 && cuts == 1))
+      twice.link_cuts.push_back({now + 5, now + 8});
+  };
+  const RunResult result = run_procedure(procedure_, twice, recorder, progress_, options_);
+  EXPECT_EQ(result.status, RunStatus::kAborted);
+  EXPECT_THAT(result.reason, HasSubstr("unit link lost"));
+  ASSERT_EQ(result.steps.at(2).attempts.size(), 1u);
+  EXPECT_EQ(result.steps.at(2).attempts[0].retried, "unit_link_lost");
+  EXPECT_EQ(recorder.steps.at(2).status, StepStatus::kAborted);
+  EXPECT_FALSE(twice.table.enabled);
+}
+
+TEST_F(EngineTest, AFailedLimitIsNeverRetried) {
+  ge_s_ = 3e-3;  // beyond the compensable range: the estimate fails
+  const RunResult result = run(with_retry("unit_link_lost, unit_restart"));
+  EXPECT_EQ(result.status, RunStatus::kFailed);
+  ASSERT_EQ(result.steps.at(2).attempts.size(), 1u);  // the one attempt, completed
+  EXPECT_EQ(result.steps.at(2).attempts[0].retried, "");
+  EXPECT_EQ(recorder_.find(recorder_.steps.at(2).name, "attempts"), nullptr);  // not retried
+}
+
 TEST_F(EngineTest, TurntableFaultAborts) {
   rig_.on_time = [&](double t) {
     if (t > 30) rig_.table.fault_code = 7;

@@ -80,7 +80,8 @@ class FakeRig final : public Rig, private Clock, private rins::FrameHandler {
   Clock& clock() override { return *this; }
   void set_unit_sink(ByteSink* sink) override { sink_ = sink; }
   void send_to_unit(std::span<const std::uint8_t> frame) override {
-    if (link_lost_at_s && now_ >= *link_lost_at_s) throw hilt::Error("fake link: write failed");
+    if ((link_lost_at_s && now_ >= *link_lost_at_s) || in_cut())
+      throw hilt::Error("fake link: write failed");
     command_parser_.feed(frame);
   }
   std::string description() const override { return "fake rig"; }
@@ -102,6 +103,8 @@ class FakeRig final : public Rig, private Clock, private rins::FrameHandler {
   FakeTurntable table;
   double true_zero_azimuth_deg = 0;      // where the table zero really points
   std::optional<double> link_lost_at_s;  // no frames from then on
+  // Link cuts of a while (a drill): no frames and no writes in [from, to).
+  std::vector<std::pair<double, double>> link_cuts;
   std::optional<std::uint8_t> refuse_command;
   bool corrupt_every_100th = false;
   std::function<void(double)> on_time;
@@ -110,6 +113,12 @@ class FakeRig final : public Rig, private Clock, private rins::FrameHandler {
   std::optional<rins::SetCompensation> compensation;
 
  private:
+  bool in_cut() const {
+    for (const auto& [from, to] : link_cuts)
+      if (now_ >= from && now_ < to) return true;
+    return false;
+  }
+
   void on_frame(const rins::RawFrame& frame) override {
     rins::Message m;
     if (rins::decode(frame.id, frame.payload, m) != rins::DecodeStatus::kOk) return;
@@ -141,6 +150,7 @@ class FakeRig final : public Rig, private Clock, private rins::FrameHandler {
   void emit_frame() {
     ++counter_;
     if (link_lost_at_s && now_ >= *link_lost_at_s) return;
+    if (in_cut()) return;
     rins::NavFrame nav;
     nav.counter = static_cast<std::uint32_t>(counter_);
     nav.status = rins::kStatusNavValid;

@@ -240,6 +240,37 @@ TEST(Loader, MarginalBandsAreReadAndChecked) {
               ElementsAre(HasSubstr("unknown field 'marginal_max'")));
 }
 
+TEST(Loader, RetryPoliciesAreReadAndChecked) {
+  const std::string head = "procedure: t\nversion: 1\nsteps:\n";
+  const std::string tail = "  - estimate: {}\n";
+  const Procedure p = parse_procedure(
+      head + "  - scheme: {retry: {attempts: 3, on: [unit_link_lost, unit_restart]}}\n" + tail,
+      "p.yaml", turntable::tt_mb_1_limits());
+  const RetryPolicy& retry = std::get<SchemeStep>(p.steps[0].params).scheme.retry;
+  EXPECT_EQ(retry.attempts, 3);
+  EXPECT_TRUE(retry.retries("unit_link_lost"));
+  EXPECT_TRUE(retry.retries("unit_restart"));
+  EXPECT_EQ(std::get<SchemeStep>(parse_procedure(head + "  - scheme: {}\n" + tail, "p.yaml",
+                                                 turntable::tt_mb_1_limits())
+                                     .steps[0]
+                                     .params)
+                .scheme.retry.attempts,
+            1);  // default: no retry
+  EXPECT_THAT(problems_of(head + "  - scheme: {retry: {attempts: 2, on: [limit_failed]}}\n" + tail),
+              ElementsAre(HasSubstr("p.yaml:4:40: steps[0] (scheme).retry.on[0]: 'limit_failed' is "
+                                    "not a reason to retry (known: unit_link_lost, unit_restart")));
+  EXPECT_THAT(problems_of(head + "  - scheme: {retry: {attempts: 1, on: [unit_restart]}}\n" + tail),
+              ElementsAre(HasSubstr("retry.attempts = 1 is outside 2 .. 10")));
+  EXPECT_THAT(problems_of(head + "  - scheme: {retry: {on: [unit_restart]}}\n" + tail),
+              ElementsAre(HasSubstr("needs the field 'attempts'")));
+  EXPECT_THAT(problems_of(head +
+                          "  - scheme: {}\n  - scheme: {retry: {attempts: 2, on: "
+                          "[unit_restart]}}\n" +
+                          tail),
+              ElementsAre(HasSubstr("p.yaml:5:5: a scheme with a retry policy must be the only "
+                                    "scheme before its estimate step")));
+}
+
 TEST(Loader, StepOrderIsChecked) {
   EXPECT_THAT(problems_of("procedure: t\nversion: 1\nsteps:\n  - estimate: {}\n"),
               ElementsAre(HasSubstr("p.yaml:4:5: estimate needs a scheme step before it")));
