@@ -27,6 +27,15 @@ namespace hilt::procedures {
 
 // Where the engine's records go (the results database in hilt; a test double in tests). Each call
 // is committed when it returns, so a killed run keeps everything recorded before.
+// One attempt of a step with a retry policy (docs/procedures.md, "Retries"): `retried` names the
+// reason it ended and was run again (unit_link_lost, unit_restart); empty for the last attempt,
+// which ended as the step did.
+struct StepAttempt {
+  int number = 1;
+  std::string retried;
+  std::string message;
+};
+
 class Recorder {
  public:
   virtual ~Recorder() = default;
@@ -95,6 +104,7 @@ struct StepResult {
   StepStatus status = StepStatus::kDone;
   std::string message;
   std::vector<Judged> measurements;
+  std::vector<StepAttempt> attempts;  // of a step with a retry policy, in order
 };
 
 struct RunResult {
@@ -102,6 +112,9 @@ struct RunResult {
   std::string reason;  // why it failed or aborted
   std::vector<StepResult> steps;
   std::vector<std::pair<ArtifactKind, std::filesystem::path>> artifacts;
+  // "STEP: NAME" of every marginal measurement, in order: a passed run with any is PASS, marked
+  // marginal.
+  std::vector<std::string> marginal() const;
 };
 
 // An abort of the run (signal, fault, lost link, timeout, operator): the run ends `aborted`.

@@ -5,6 +5,7 @@
 // step engine (engine.hpp) gives each step type its meaning.
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -25,6 +26,10 @@ struct Limit {
   std::optional<bool> expected;
   std::vector<Limit> any_of;
   SourcePos pos;
+  // The marginal band inside [low, high] (marginal_low/high, or marginal_max_abs): a passing value
+  // outside it is marginal (docs/procedures.md, "Marginal results").
+  std::optional<double> marginal_low{};
+  std::optional<double> marginal_high{};
 };
 
 // A standard error a precision-targeted scheme runs until: the estimate of `measurement` (dt_ge_s,
@@ -33,6 +38,23 @@ struct StderrTarget {
   std::string measurement;
   double max_stderr = 0;
   SourcePos pos;
+};
+
+// Why a scheme attempt may end and be run again (docs/procedures.md, "Retries").
+inline constexpr std::string_view kRetryUnitLinkLost = "unit_link_lost";
+inline constexpr std::string_view kRetryUnitRestart = "unit_restart";
+
+// `retry: {attempts: N, on: [unit_link_lost, unit_restart]}` of a scheme or verify step: an attempt
+// that ends for one of `on` is recorded and the scheme runs again, up to `attempts` attempts in
+// all; anything else ends the run as before. Default: one attempt, no retry.
+struct RetryPolicy {
+  int attempts = 1;
+  std::vector<std::string> on;
+  bool retries(std::string_view reason) const {
+    for (const std::string& r : on)
+      if (r == reason) return true;
+    return false;
+  }
 };
 
 // Rotation scheme of the unit's gimbals (ICD SET_SCHEME), run once per inner rate, in turn.
@@ -46,6 +68,7 @@ struct SchemeParams {
   double rest_s = 10.0;  // at rest before each scheme (a clean start for the estimators)
   std::vector<StderrTarget> target_stderr;
   int max_cycles = 0;  // most blocks a targeted scheme runs
+  RetryPolicy retry;
   bool targeted() const noexcept { return !target_stderr.empty(); }
 };
 

@@ -30,3 +30,5 @@ hilt_test(cmd_report_test SOURCES cmd_report_test.cpp LIBS hilt::report hilt::db
 hilt_test(cmd_plan_test SOURCES cmd_plan_test.cpp LIBS nlohmann_json::nlohmann_json
   LABELS cli RUNS_HILT)
 hilt_test(terminal_defaults_test SOURCES terminal_defaults_test.cpp LIBS hilt::terminal LABELS unit)
+# JUnit XML of recorded runs, validated with xmllint against tests/data/junit.xsd.
+hilt_test(junit_test SOURCES junit_test.cpp LIBS hilt::report LABELS unit)
