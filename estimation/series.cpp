@@ -43,11 +43,11 @@ void SeriesBuilder::reserve(std::size_t n) {
 }
 
 void SeriesBuilder::add(const rins::NavSample& s) {
-  const rins::CounterStep step = continuity_.step(static_cast<std::uint32_t>(s.counter));
+  const rins::CounterStep step = restarts_.on_counter(static_cast<std::uint32_t>(s.counter));
   if (step == rins::CounterStep::kRestart) {
     restarted_ = true;
     series_.breaks.push_back(
-        {series_.points.size(), continuity_.restart_before(), continuity_.restart_first()});
+        {series_.points.size(), restarts_.restart_before(), restarts_.restart_first()});
   }
   if (restarted_) {
     ++series_.frames.after_restart;

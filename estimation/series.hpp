@@ -10,8 +10,8 @@
 
 #include "estimation/huge_pages.hpp"
 #include "estimation/stream_breaks.hpp"
-#include "rins_io/counter_continuity.hpp"
 #include "rins_io/nav_sample.hpp"
+#include "rins_io/unit_restart.hpp"
 
 namespace hilt::estimation {
 
@@ -46,7 +46,8 @@ struct CaptureSeries {
 
 // Builds the series from decoded samples; frames whose counter does not advance are dropped and
 // counted (a corrupted counter that passed the CRC must not fold time back), and so are NAV-invalid
-// frames; a unit restart (rins::CounterContinuity) ends the series and is recorded in `breaks`.
+// frames; a unit restart (rins::UnitRestartRule, the pump's rule, from the counters: a file holds
+// bytes only) ends the series and is recorded in `breaks`.
 // Each encoder reading is unwrapped from the previous point's by the shorter way round.
 class SeriesBuilder {
  public:
@@ -57,7 +58,7 @@ class SeriesBuilder {
 
  private:
   CaptureSeries series_;
-  rins::CounterContinuity continuity_;
+  rins::UnitRestartRule restarts_;
   bool restarted_ = false;
   double lat_sum_ = 0, height_sum_ = 0;
   std::uint32_t inner_counts_ = 0, outer_counts_ = 0;  // of the last point

@@ -17,6 +17,7 @@ hilt_library(procedures SOURCES
   step_parsers.cpp
   loader.cpp
   scheme_timing.cpp
+  capture_phase.cpp
   unit_session.cpp
   engine.cpp
   plan.cpp

@@ -137,8 +137,8 @@ class Engine {
       if (std::optional<std::string> reason = options_.abort_request()) throw AbortError(*reason);
     const double now = rig_.clock().now_s();
     for (const rins::LinkEvent& e : unit_.take_link_events())
-      progress_.message("unit link: " + e.kind + " at byte " + std::to_string(e.byte_offset) +
-                        " of the unit's stream: " + e.detail);
+      progress_.message("unit link: " + std::string(rins::to_string(e.kind)) + " at byte " +
+                        std::to_string(e.byte_offset) + " of the unit's stream: " + e.detail);
     if (now - unit_.last_nav_clock_s() > options_.link_timeout_s)
       throw AbortError("unit link lost: no NAV frame for " +
                        format_s(now - unit_.last_nav_clock_s()) + " (" + rig_.description() + ")");
@@ -271,11 +271,11 @@ class Engine {
   }
 
   std::filesystem::path close_phase_capture(const std::string& end_reason = "complete") {
-    const std::optional<std::filesystem::path> path = unit_.close_capture(end_reason);
-    if (!path) throw hilt::Error("nothing was captured for this step");
-    recorder_.add_artifact(capture_kind_, *path);
-    new_artifacts_.emplace_back(capture_kind_, *path);
-    return *path;
+    const std::optional<ClosedCapture> closed = unit_.close_capture(end_reason);
+    if (!closed) throw hilt::Error("nothing was captured for this step");
+    recorder_.add_artifact(capture_kind_, closed->path, closed->digest);
+    new_artifacts_.emplace_back(capture_kind_, closed->path);
+    return closed->path;
   }
 
   void close_capture_after_abort(RunResult& result) noexcept {

@@ -11,6 +11,7 @@
 
 #include "core/artifact_kind.hpp"
 #include "core/error.hpp"
+#include "core/file_digest.hpp"
 #include "core/site.hpp"
 #include "core/verdict.hpp"
 #include "procedures/measurements.hpp"
@@ -36,8 +37,10 @@ class Recorder {
   // A file is being written (a capture as it opens): recorded at once so that a run killed before
   // it closes still names its raw data. add_artifact for the same path completes it.
   virtual void begin_artifact(ArtifactKind kind, const std::filesystem::path& path) = 0;
-  // kind: kCapture (before compensation), kVerifyCapture (after); the file is complete.
-  virtual void add_artifact(ArtifactKind kind, const std::filesystem::path& path) = 0;
+  // kind: kCapture (before compensation), kVerifyCapture (after); the file is complete, `digest`
+  // its size and sha256 as its writer hashed it (nobody reads the file again for them).
+  virtual void add_artifact(ArtifactKind kind, const std::filesystem::path& path,
+                            const FileDigest& digest) = 0;
 };
 
 struct ProgressUpdate {

@@ -13,8 +13,12 @@ hilt_library(rins_io SOURCES
   tcp_link.cpp
   rins_mb1.cpp
   modbus_unit_link.cpp
-  link_receiver.cpp
+  link.cpp
+  unit_restart.cpp
+  link_pump.cpp
   read_pacer.cpp
+  unit_commands.cpp
+  modbus_command_block.cpp
   command_client.cpp
 )
 # Asio stays private to rins_io's .cpp files (pimpl); the sidecar and stats use nlohmann-json.

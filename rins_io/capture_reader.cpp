@@ -24,8 +24,9 @@ class Dispatcher : public FrameHandler {
  public:
   explicit Dispatcher(NavSampleHandler& handler) : handler_(handler) {}
   void on_frame(const RawFrame& frame) override {
-    if (frame.id == static_cast<std::uint8_t>(MessageId::kNav) && frame.payload.size() == 84) {
-      const NavFrame nav = decode_nav(frame.payload.first<84>());
+    if (frame.id == static_cast<std::uint8_t>(MessageId::kNav) &&
+        frame.payload.size() == kNavPayloadBytes) {
+      const NavFrame nav = decode_nav(frame.payload.first<kNavPayloadBytes>());
       handler_.on_nav(to_sample(nav, unwrapper_.unwrap(nav.counter)));
     } else {
       handler_.on_other(frame);

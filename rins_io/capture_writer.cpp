@@ -224,16 +224,18 @@ void CaptureWriter::sync() {
   write_sidecar(false, "");
 }
 
-void CaptureWriter::close(const std::string& end_reason) {
-  if (closed_) return;
+FileDigest CaptureWriter::close(const std::string& end_reason) {
+  if (closed_) return digest_;
   drain();
   stop_thread();
   if (::fsync(fd_) != 0) throw Error("cannot sync " + path_.string() + ": " + errno_text());
   write_sidecar(true, end_reason);
   closed_ = true;
+  digest_ = {bytes_, Sha256(sha_).hex_digest()};
   const int fd = fd_;
   fd_ = -1;
   if (::close(fd) != 0) throw Error("cannot close " + path_.string() + ": " + errno_text());
+  return digest_;
 }
 
 void CaptureWriter::write_sidecar(bool complete, const std::string& end_reason) {
@@ -261,7 +263,9 @@ void CaptureWriter::write_sidecar(bool complete, const std::string& end_reason) 
     j["link_stats"] = counters;
     nlohmann::ordered_json events = nlohmann::ordered_json::array();
     for (const LinkEvent& e : link_report_.events)
-      events.push_back({{"byte_offset", e.byte_offset}, {"kind", e.kind}, {"detail", e.detail}});
+      events.push_back({{"byte_offset", e.byte_offset},
+                        {"kind", std::string(to_string(e.kind))},
+                        {"detail", e.detail}});
     j["link_events"] = events;
   }
   for (const auto& [key, value] : options_.extra) j[key] = value;

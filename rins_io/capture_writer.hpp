@@ -23,8 +23,10 @@
 #include <thread>
 #include <vector>
 
+#include "core/file_digest.hpp"
 #include "core/sha256.hpp"
-#include "rins_io/link_receiver.hpp"
+#include "rins_io/byte_sink.hpp"
+#include "rins_io/link.hpp"
 #include "rins_io/stream_parser.hpp"
 
 namespace hilt::rins {
@@ -45,6 +47,9 @@ class CaptureWriter final : public ByteSink {
   CaptureWriter& operator=(const CaptureWriter&) = delete;
 
   void on_bytes(std::span<const std::uint8_t> bytes) override;
+  // An event of the stream for the sidecar's "link_events" (its offset in this file: a writer
+  // that joined a stream later is handed events with their offsets moved, CapturePhase).
+  void on_link_event(const LinkEvent& event) override { link_report_.events.push_back(event); }
   void write(std::span<const std::uint8_t> bytes);
   // Syncs if the sync interval has passed since the last sync; call it regularly (e.g. after
   // each poll) so that buffered bytes reach the disk even when the link falls silent.
@@ -53,10 +58,11 @@ class CaptureWriter final : public ByteSink {
   void sync();
   // The statistics the sidecar records (the caller's parser has them).
   void set_stats(const LinkStats& stats) { stats_ = stats; }
-  // What the link counted itself (Link::report()): the sidecar's "link_stats" and "link_events".
-  void set_link_report(LinkReport report) { link_report_ = std::move(report); }
-  // Final sync and sidecar with "complete": true and the reason the capture ended.
-  void close(const std::string& end_reason);
+  // What the link counted itself (Link::counters()): the sidecar's "link_stats".
+  void set_link_counters(LinkCounters counters) { link_report_.counters = std::move(counters); }
+  // Final sync and sidecar with "complete": true and the reason the capture ended; returns the
+  // file's size and sha256, hashed as it was written (nobody needs to read the file to know them).
+  FileDigest close(const std::string& end_reason);
 
   std::uint64_t bytes() const noexcept { return bytes_; }
   const std::filesystem::path& path() const noexcept { return path_; }
@@ -94,6 +100,7 @@ class CaptureWriter final : public ByteSink {
   std::chrono::system_clock::time_point start_wall_;
   std::chrono::steady_clock::time_point last_sync_;
   bool closed_ = false;
+  FileDigest digest_;  // once closed
 };
 
 // UTC time as ISO 8601 with milliseconds: 2026-12-12T23:01:02.345Z.

@@ -53,7 +53,7 @@ struct Reader {
 }  // namespace
 
 void encode(const NavFrame& m, std::vector<std::uint8_t>& out) {
-  Payload<84> p;
+  Payload<kNavPayloadBytes> p;
   p.put(m.counter).put(m.status).put(std::uint16_t{0});
   p.put(m.heading_deg).put(m.pitch_deg).put(m.roll_deg);
   p.put(m.vel_east_mps).put(m.vel_north_mps).put(m.vel_up_mps);
@@ -144,7 +144,7 @@ std::uint8_t message_id(const Command& m) noexcept {
 int payload_size(std::uint8_t id) noexcept {
   switch (static_cast<MessageId>(id)) {
     case MessageId::kNav:
-      return 84;
+      return static_cast<int>(kNavPayloadBytes);
     case MessageId::kImu:
       return 52;
     case MessageId::kAck:
@@ -163,7 +163,7 @@ int payload_size(std::uint8_t id) noexcept {
   return -1;
 }
 
-NavFrame decode_nav(std::span<const std::uint8_t, 84> payload) noexcept {
+NavFrame decode_nav(std::span<const std::uint8_t, kNavPayloadBytes> payload) noexcept {
   Reader r{payload.data()};
   NavFrame m;
   m.counter = r.get<std::uint32_t>();
@@ -190,7 +190,7 @@ DecodeStatus decode(std::uint8_t id, std::span<const std::uint8_t> payload, Mess
   Reader r{payload.data()};
   switch (static_cast<MessageId>(id)) {
     case MessageId::kNav:
-      out = decode_nav(payload.first<84>());
+      out = decode_nav(payload.first<kNavPayloadBytes>());
       break;
     case MessageId::kImu: {
       ImuFrame m;

@@ -51,6 +51,6 @@ DecodeStatus decode(std::uint8_t id, std::span<const std::uint8_t> payload, Mess
 int payload_size(std::uint8_t id) noexcept;
 
 // Fast path for the parser's hot loop: NAV payload (84 bytes) to a NavFrame.
-NavFrame decode_nav(std::span<const std::uint8_t, 84> payload) noexcept;
+NavFrame decode_nav(std::span<const std::uint8_t, kNavPayloadBytes> payload) noexcept;
 
 }  // namespace hilt::rins

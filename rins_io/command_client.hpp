@@ -1,23 +1,26 @@
 #pragma once
-// Command client of ICD RINS-SER-1 on any Link: sends a command frame, waits for the unit's ACK
-// with a timeout per attempt and a bounded number of attempts, and keeps delivering every frame
-// that arrives meanwhile (NAV, IMU, the ACK itself) to the caller's handler and raw sink, so a
-// capture running on the same link loses nothing while a command is in flight.
+// Command client on any Link: sends a command through the unit's typed command channel (the serial
+// encoding, or the link's own: the Modbus unit's command block), waits for the unit's reply with a
+// timeout per attempt and a bounded number of attempts, and keeps delivering every frame that
+// arrives meanwhile (NAV, IMU, an ACK) to the caller's handler and raw sink, so a capture running
+// on the same link loses nothing while a command is in flight.
 //
-// The ICD's ACK carries only the command id, so an ACK is matched to the pending command by id;
-// ACKs for other ids (late answers to an abandoned command) are delivered but otherwise ignored.
+// The ICD's ACK carries only the command id, so on a serial link a reply is matched to the pending
+// command by id; ACKs for other ids (late answers to an abandoned command) are delivered but
+// otherwise ignored.
 #include <chrono>
 #include <optional>
 #include <vector>
 
-#include "rins_io/link_receiver.hpp"
+#include "rins_io/link_pump.hpp"
 #include "rins_io/messages.hpp"
+#include "rins_io/unit_commands.hpp"
 
 namespace hilt::rins {
 
 struct CommandOptions {
   std::chrono::milliseconds ack_timeout{250};  // per attempt (the unit answers within a cycle)
-  int attempts = 3;                            // sends of the same frame before giving up
+  int attempts = 3;                            // sends of the same command before giving up
 };
 
 // A command that was refused (result() set) or never answered (result() empty).
@@ -40,31 +43,23 @@ class CommandClient {
   CommandClient(const CommandClient&) = delete;
   CommandClient& operator=(const CommandClient&) = delete;
 
-  // Sends `command` and returns once the unit ACKs it with result 0. Throws CommandError
+  // Sends `command` and returns once the unit replies with result 0. Throws CommandError
   // ("SET_SCHEME refused by unit: value out of range", "STOP: no ACK from unit on ... after 3
   // attempts of 250 ms") or LinkError when the link is lost. A refusal is not retried.
   void send(const Command& command);
   // Receives for at most `timeout` with no command pending (the capture loop between commands).
-  std::size_t poll(std::chrono::milliseconds timeout) { return receiver_.poll(timeout); }
+  std::size_t poll(std::chrono::milliseconds timeout) { return pump_.poll(timeout); }
 
-  const LinkStats& stats() const noexcept { return receiver_.stats(); }
-  LinkReceiver& receiver() noexcept { return receiver_; }
+  const LinkStats& stats() const noexcept { return pump_.stats(); }
+  LinkPump& pump() noexcept { return pump_; }
   const CommandOptions& options() const noexcept { return options_; }
 
  private:
-  // Forwards every frame and notes the ACK of the pending command.
-  struct AckWatcher : FrameHandler {
-    explicit AckWatcher(FrameHandler& next) : next_(next) {}
-    void on_frame(const RawFrame& frame) override;
-    FrameHandler& next_;
-    std::optional<std::uint8_t> pending_id;
-    std::optional<std::uint8_t> result;
-  };
-
   CommandOptions options_;
-  AckWatcher watcher_;
-  LinkReceiver receiver_;
-  std::vector<std::uint8_t> frame_;
+  Link& link_;
+  LinkPump pump_;
+  SerialCommands serial_;
+  UnitCommands& commands_;
 };
 
 }  // namespace hilt::rins

@@ -1,7 +1,7 @@
 #pragma once
 // The one rule for how a NAV frame's cycle counter follows the previous one (ICD RINS-SER-1: +1
-// per cycle, wrapping at 2^32), used live (procedures' UnitSession) and on captures (estimation's
-// series): docs/rins-link.md "Counter continuity".
+// per cycle, wrapping at 2^32), used live (LinkPump's UnitRestartRule) and on captures
+// (estimation's series): docs/rins-link.md "Counter continuity".
 //  - forward by 1: the next frame; forward by more (up to 2^31): frames were lost (a gap);
 //  - backwards or repeated: a stale or corrupted frame, dropped -- unless the frames after it
 //    follow on from it: then the unit restarted (its counter began again). A restart is told

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -36,22 +37,39 @@ struct ReadResult {
   SteadyTime received_at{};  // steady clock when they were received
 };
 
-// Something a link noticed at a place in the stream it delivered (the Modbus unit link: a unit
-// restart); byte_offset counts the bytes read_some() had returned before it.
+// What a link (or the pump, for a unit restart it decides: link_pump.hpp) noticed at a place in the
+// stream; the JSON of a capture sidecar spells the kind as to_string() gives it.
+enum class LinkEventKind {
+  kLinkLost,      // "link_lost": the line went away (serial, TCP)
+  kLinkRestored,  // "link_restored": ... and came back
+  kUnitRestart,   // "unit_restart": the unit began again (boot id, or its counters)
+  kCounterJump,   // "counter_jump": a gap nothing explains (Modbus unit): a new stream
+  kFifoOverflow,  // "fifo_overflow": records the unit's FIFO discarded (Modbus unit)
+  kCommand,       // "command": a command the Modbus unit link wrote to the command block
+  kCommandReply,  // "command_reply": ... and the unit's result
+};
+std::string_view to_string(LinkEventKind kind) noexcept;
+
+// byte_offset counts the bytes read_some() had returned before it.
 struct LinkEvent {
   std::uint64_t byte_offset = 0;
-  std::string kind;    // "unit_restart", "counter_jump", "fifo_overflow", "link_lost", ...
+  LinkEventKind kind = LinkEventKind::kLinkLost;
   std::string detail;  // for people: "boot id 0x1234 -> 0x9abc, counter 1399 then 70000"
 };
 
 // What a link counts itself, beyond the bytes (the stream parser counts those): polls, retries,
-// records the unit's FIFO discarded... The byte-stream links (serial, TCP) report only a lost
-// line: "link_lost" and "link_restored" events and a "reconnects" counter, empty until then. The
-// capture sidecar records it ("link_stats", "link_events").
+// records the unit's FIFO discarded... (the capture sidecar's "link_stats").
+using LinkCounters = std::vector<std::pair<std::string, std::uint64_t>>;
+// Each counter of `now` less its value in `before` (a capture phase's share).
+LinkCounters counted_since(const LinkCounters& before, const LinkCounters& now);
+
+// A sidecar's record of the link: its counters and its events ("link_stats", "link_events").
 struct LinkReport {
-  std::vector<std::pair<std::string, std::uint64_t>> counters;
+  LinkCounters counters;
   std::vector<LinkEvent> events;
 };
+
+class UnitCommands;  // unit_commands.hpp
 
 class Link {
  public:
@@ -63,9 +81,14 @@ class Link {
   // The link spec it was opened with, e.g.
   // "serial:/dev/ttyUSB0?baud=460800&parity=none&stop=1&flow=none".
   virtual std::string description() const = 0;
-  virtual LinkReport report() const { return {}; }
-  // How many events report() holds (cheap: callers copy the report only when it grew).
-  virtual std::size_t events_noted() const noexcept { return 0; }
+  // Its counters so far. The byte-stream links (serial, TCP) count only "reconnects", and only
+  // once the line was first lost (empty until then: the sidecar then has no link_stats).
+  virtual LinkCounters counters() const { return {}; }
+  // The events noticed since the last call, in stream order (LinkPump hands them on).
+  virtual std::vector<LinkEvent> take_events() { return {}; }
+  // A link with a command channel of its own (the Modbus unit's command block); nullptr when
+  // commands are RINS-SER-1 frames written to the link (SerialCommands).
+  virtual UnitCommands* command_channel() noexcept { return nullptr; }
 };
 
 }  // namespace hilt::rins

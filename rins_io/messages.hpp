@@ -13,6 +13,8 @@ inline constexpr std::size_t kHeaderBytes = 4;  // sync, sync, id, length
 inline constexpr std::size_t kCrcBytes = 2;
 inline constexpr std::size_t kMaxFrameBytes = kHeaderBytes + 255 + kCrcBytes;
 inline constexpr double kNavRateHz = 200.0;
+inline constexpr std::size_t kNavPayloadBytes = 84;  // NAV (0x01)
+inline constexpr std::size_t kImuPayloadBytes = 52;  // IMU (0x02)
 inline constexpr std::uint32_t kEncoderCountsPerRev = 1u << 26;
 
 enum class MessageId : std::uint8_t {

@@ -10,20 +10,18 @@
 
 #include "modbus/client.hpp"
 #include "rins_io/codec.hpp"
+#include "rins_io/modbus_command_block.hpp"
 #include "rins_io/rins_mb1.hpp"
-#include "rins_io/stream_parser.hpp"
 
 namespace hilt::rins {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr std::size_t kNavPayload = 84, kImuPayload = 52;
 constexpr auto kBootCheckPeriod = std::chrono::seconds(1);
 constexpr auto kBusyRetry = std::chrono::milliseconds(50);
 constexpr auto kReconnectPause = std::chrono::milliseconds(100);
 constexpr int kStaleBeforeNewStream =
     3;  // the unit keeps answering older records: not a late reply
-constexpr int kCommandAttempts = 3;
 
 Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
@@ -52,23 +50,16 @@ modbus::ClientOptions client_options(const ModbusSettings& s) {
   return c;
 }
 
-// Frames written by the host (CommandClient writes whole frames; a parser also copes with pieces).
-struct Collected : FrameHandler {
-  struct Frame {
-    std::uint8_t id;
-    std::vector<std::uint8_t> payload;
-  };
-  void on_frame(const RawFrame& f) override {
-    frames.push_back({f.id, {f.payload.begin(), f.payload.end()}});
-  }
-  std::vector<Frame> frames;
-};
-
 }  // namespace
 
 struct ModbusUnitLink::Impl {
   explicit Impl(const ModbusSettings& s)
-      : settings(s), spec(to_string(LinkSpec{s})), client(client_options(s)), parser(written) {}
+      : settings(s),
+        spec(to_string(LinkSpec{s})),
+        client(client_options(s)),
+        commands(client, spec, [this](LinkEventKind kind, std::string detail) {
+          note(kind, std::move(detail));
+        }) {}
 
   ModbusSettings settings;
   std::string spec;
@@ -80,19 +71,17 @@ struct ModbusUnitLink::Impl {
   int window_registers = mb1::window_registers(mb1::kNavRecord);
   std::uint32_t ack = 0;  // counter of the last record delivered
   std::uint16_t last_overflow = 0;
-  std::uint16_t sequence = 0;     // of the last command written
+  ModbusCommandBlock commands;    // the command handshake, on the same client
   std::vector<std::uint8_t> out;  // re-framed bytes not yet returned by read_some()
   std::size_t out_pos = 0;
   SteadyTime out_time{};
-  std::uint64_t delivered = 0;  // bytes returned by read_some()
-  std::vector<LinkEvent> events;
+  std::uint64_t delivered = 0;    // bytes returned by read_some()
+  std::vector<LinkEvent> events;  // not yet taken
   Clock::time_point next_poll{}, last_ok{}, next_boot_check{};
   std::optional<Clock::time_point> busy_since;
   bool check_boot = false;
   int stale_in_a_row = 0;
   bool closed = false;
-  Collected written;
-  StreamParser parser;
 
   [[noreturn]] void fail(const std::string& what) const {
     throw LinkError("Modbus unit on " + spec + ": " + what);
@@ -189,7 +178,7 @@ struct ModbusUnitLink::Impl {
     start_stream();
     std::uint16_t seq = 0;
     read("read the last command's sequence number", mb1::kLastSequence, 1, &seq);
-    sequence = seq;
+    commands.start_after(seq);
     last_ok = Clock::now();
     next_boot_check = last_ok + kBootCheckPeriod;
     spdlog::info(
@@ -202,9 +191,11 @@ struct ModbusUnitLink::Impl {
   double rate() const { return identity.rate_hz; }
   std::uint64_t stream_offset() const { return delivered + (out.size() - out_pos); }
 
-  void note(const std::string& kind, const std::string& detail) {
-    events.push_back({stream_offset(), kind, detail});
-    spdlog::warn("unit: {} at byte {}: {}", kind, events.back().byte_offset, detail);
+  void note(LinkEventKind kind, std::string detail) {
+    events.push_back({stream_offset(), kind, std::move(detail)});
+    if (kind == LinkEventKind::kCommand || kind == LinkEventKind::kCommandReply) return;
+    spdlog::warn("unit: {} at byte {}: {}", to_string(kind), events.back().byte_offset,
+                 events.back().detail);
   }
 
   // Exception 6 while polling: the unit boots (a restart); wait, then look at its boot id.
@@ -232,7 +223,7 @@ struct ModbusUnitLink::Impl {
     check_boot = false;
     if (id == identity.boot_id) return false;
     ++stats.restarts;
-    note("unit_restart",
+    note(LinkEventKind::kUnitRestart,
          fmt::format("boot id 0x{:04X} -> 0x{:04X}; the last record before has counter {}; the "
                      "records after are a new stream",
                      identity.boot_id, id, ack));
@@ -303,22 +294,25 @@ struct ModbusUnitLink::Impl {
     }
     if (gap < 0) {
       ++stats.counter_jumps;
-      note("counter_jump", fmt::format("the unit keeps answering records from counter {} after "
-                                       "counter {} was acknowledged; a new stream starts",
-                                       first, ack));
+      note(LinkEventKind::kCounterJump,
+           fmt::format("the unit keeps answering records from counter {} after "
+                       "counter {} was acknowledged; a new stream starts",
+                       first, ack));
     } else if (gap > 0) {
       // The FIFO discards its oldest first: records delivered but not yet acknowledged (the
       // last window) may be among them, so `discarded` may exceed the records lost by those.
       const auto discarded = static_cast<std::uint16_t>(overflow - last_overflow);
       if (discarded >= static_cast<std::uint32_t>(gap)) {
         stats.overflow_lost += static_cast<std::uint64_t>(gap);
-        note("fifo_overflow", fmt::format("{} records lost: the unit's FIFO was full (overflow "
-                                          "count {} -> {}), counter {} then {}",
-                                          gap, last_overflow, overflow, ack, first));
+        note(LinkEventKind::kFifoOverflow,
+             fmt::format("{} records lost: the unit's FIFO was full (overflow "
+                         "count {} -> {}), counter {} then {}",
+                         gap, last_overflow, overflow, ack, first));
       } else if (!boot_id_changed(now)) {
         ++stats.counter_jumps;
-        note("counter_jump", fmt::format("counter {} then {} ({} overflowed); a new stream starts",
-                                         ack, first, discarded));
+        note(LinkEventKind::kCounterJump,
+             fmt::format("counter {} then {} ({} overflowed); a new stream starts", ack, first,
+                         discarded));
       }
     }
     stale_in_a_row = 0;
@@ -331,11 +325,11 @@ struct ModbusUnitLink::Impl {
     for (int i = 0; i < n; ++i) {
       const std::uint16_t* record = reply + mb1::kWindowHeader + i * record_registers;
       payload.clear();
-      append_bytes(record, kNavPayload, payload);
+      append_bytes(record, kNavPayloadBytes, payload);
       append_frame(static_cast<std::uint8_t>(MessageId::kNav), payload, out);
       if (record_registers == mb1::kNavImuRecord) {
         payload.clear();
-        append_bytes(record + kNavPayload / 2, kImuPayload, payload);
+        append_bytes(record + kNavPayloadBytes / 2, kImuPayloadBytes, payload);
         append_frame(static_cast<std::uint8_t>(MessageId::kImu), payload, out);
       }
     }
@@ -351,61 +345,6 @@ struct ModbusUnitLink::Impl {
       // (about 100 polls/s at 200 Hz) rather than one record short (about 200).
       next_poll = now + seconds((per_window - n + 0.5) / rate());
     }
-  }
-
-  // One command through the block at 400 and the handshake on 450/451; the ACK frame queued.
-  void command(std::uint8_t id, const std::vector<std::uint8_t>& payload) {
-    const auto seq = static_cast<std::uint16_t>(sequence + 1);
-    std::vector<std::uint16_t> block{id, seq};
-    for (std::size_t i = 0; i < payload.size(); i += 2) {
-      const std::uint16_t low = i + 1 < payload.size() ? payload[i + 1] : 0;
-      block.push_back(static_cast<std::uint16_t>((payload[i] << 8) | low));
-    }
-    const std::string name(message_name(id));
-    bool done = false;
-    for (int attempt = 0; attempt < kCommandAttempts && !done; ++attempt) {
-      int errnum = 0;
-      done = client.attempt(
-          [&](modbus_t* c) {
-            return modbus_write_registers(c, mb1::kCommand, static_cast<int>(block.size()),
-                                          block.data());
-          },
-          errnum);
-      if (done) break;
-      if (const int code = modbus::exception_code(errnum)) {
-        if (code == MODBUS_EXCEPTION_SLAVE_OR_SERVER_BUSY) return;  // booting: no ACK, resent
-        fail(fmt::format("{}: command block (registers {}-{}): {}", name, mb1::kCommand,
-                         mb1::kCommand + block.size() - 1, modbus::error_text(errnum)));
-      }
-      done = executed(seq).has_value();  // the reply was lost, maybe not the write
-    }
-    sequence = seq;  // even unanswered: the unit may have executed it
-    if (!done) return;
-    const auto deadline = Clock::now() + seconds(4 * mb1::kCommandAnswerS);
-    for (;;) {
-      if (const auto result = executed(seq)) {
-        ++stats.commands;
-        encode(Ack{id, static_cast<AckResult>(*result)}, out);
-        out_time = Clock::now();
-        return;
-      }
-      if (Clock::now() >= deadline) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    spdlog::warn("unit: {}: register {} did not reach sequence {} within {:g} ms", name,
-                 mb1::kLastSequence, seq, 4e3 * mb1::kCommandAnswerS);
-  }
-
-  // The result (451) once 450 holds `seq`.
-  std::optional<std::uint16_t> executed(std::uint16_t seq) {
-    std::uint16_t r[2] = {};
-    int errnum = 0;
-    if (!client.attempt(
-            [&](modbus_t* c) { return modbus_read_registers(c, mb1::kLastSequence, 2, r); },
-            errnum))
-      return std::nullopt;
-    if (r[0] != seq) return std::nullopt;
-    return r[1];
   }
 };
 
@@ -446,18 +385,13 @@ ReadResult ModbusUnitLink::read_some(std::span<std::uint8_t> buffer,
   }
 }
 
-void ModbusUnitLink::write(std::span<const std::uint8_t> bytes) {
-  Impl& m = *impl_;
-  if (m.closed) m.fail("link is closed");
-  m.parser.feed(bytes);
-  std::vector<Collected::Frame> frames;
-  frames.swap(m.written.frames);
-  for (const auto& f : frames) {
-    if (f.id >= static_cast<std::uint8_t>(MessageId::kSetScheme) &&
-        f.id <= static_cast<std::uint8_t>(MessageId::kNavReset))
-      m.command(f.id, f.payload);
-  }
+void ModbusUnitLink::write(std::span<const std::uint8_t>) {
+  impl_->fail(
+      "bytes written to a Modbus unit go nowhere: its commands go to the command block "
+      "(command_channel())");
 }
+
+UnitCommands* ModbusUnitLink::command_channel() noexcept { return &impl_->commands; }
 
 void ModbusUnitLink::close() noexcept {
   if (!impl_) return;
@@ -467,29 +401,29 @@ void ModbusUnitLink::close() noexcept {
 
 std::string ModbusUnitLink::description() const { return impl_->spec; }
 
-LinkReport ModbusUnitLink::report() const {
-  const ModbusUnitStats& s = impl_->stats;
+LinkCounters ModbusUnitLink::counters() const {
+  const ModbusUnitStats& s = stats();
   const modbus::ClientStats& c = impl_->client.stats();
-  LinkReport r;
-  r.counters = {{"records", s.records},
-                {"records_lost", s.overflow_lost},
-                {"polls", s.polls},
-                {"full_windows", s.full_windows},
-                {"failed_polls", s.failed_polls},
-                {"stale_replies", s.stale_replies},
-                {"busy_replies", s.busy_replies},
-                {"counter_jumps", s.counter_jumps},
-                {"restarts", s.restarts},
-                {"commands", s.commands},
-                {"reconnects", c.connects > 0 ? c.connects - 1 : 0},
-                {"bytes_drained", c.bytes_drained}};
-  r.events = impl_->events;
-  return r;
+  return {{"records", s.records},
+          {"records_lost", s.overflow_lost},
+          {"polls", s.polls},
+          {"full_windows", s.full_windows},
+          {"failed_polls", s.failed_polls},
+          {"stale_replies", s.stale_replies},
+          {"busy_replies", s.busy_replies},
+          {"counter_jumps", s.counter_jumps},
+          {"restarts", s.restarts},
+          {"commands", s.commands},
+          {"reconnects", c.connects > 0 ? c.connects - 1 : 0},
+          {"bytes_drained", c.bytes_drained}};
 }
 
-std::size_t ModbusUnitLink::events_noted() const noexcept { return impl_->events.size(); }
+std::vector<LinkEvent> ModbusUnitLink::take_events() { return std::exchange(impl_->events, {}); }
 
-const ModbusUnitStats& ModbusUnitLink::stats() const noexcept { return impl_->stats; }
+const ModbusUnitStats& ModbusUnitLink::stats() const noexcept {
+  impl_->stats.commands = impl_->commands.executed();
+  return impl_->stats;
+}
 const ModbusUnitIdentity& ModbusUnitLink::identity() const noexcept { return impl_->identity; }
 
 }  // namespace hilt::rins

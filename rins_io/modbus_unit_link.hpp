@@ -1,9 +1,10 @@
 #pragma once
 // The unit of ICD RINS-MB-1 over Modbus TCP or RTU, as a Link: read_some() yields the RINS-SER-1
-// frames the records would have been on a serial line (the payload bytes unchanged), write() of a
-// command frame becomes the command block write with its sequence handshake and the unit's result
-// comes back as the ACK frame CommandClient waits for. So the capture file, the parser, decode,
-// analyze and the report see the one byte path of a serial unit.
+// frames the records would have been on a serial line (the payload bytes unchanged), so the capture
+// file, the parser, decode, analyze and the report see the one byte path of a serial unit. Its
+// commands are typed (command_channel(): the command block and its sequence handshake,
+// modbus_command_block.hpp), apart from the polling; each command and its reply is an event of
+// the link, not a frame the line never carried.
 //
 // Polling: one FC 23 transaction writes the acknowledged counter (300-301) and reads the record
 // window (200..); a full window is polled again at once, otherwise the next poll waits until the
@@ -70,13 +71,13 @@ class ModbusUnitLink final : public Link {
   ModbusUnitLink& operator=(const ModbusUnitLink&) = delete;
 
   ReadResult read_some(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) override;
-  // Command frames (SET_SCHEME ... NAV_RESET) go to the command block; the unit's result is
-  // queued as an ACK frame for read_some(). Other bytes are ignored.
+  // Throws LinkError: the unit takes no bytes (its commands go to command_channel()).
   void write(std::span<const std::uint8_t> bytes) override;
   void close() noexcept override;
   std::string description() const override;
-  LinkReport report() const override;
-  std::size_t events_noted() const noexcept override;
+  LinkCounters counters() const override;
+  std::vector<LinkEvent> take_events() override;
+  UnitCommands* command_channel() noexcept override;
 
   const ModbusUnitStats& stats() const noexcept;
   const ModbusUnitIdentity& identity() const noexcept;

@@ -206,7 +206,7 @@ void SerialLink::close() noexcept {
 
 std::string SerialLink::description() const { return impl_->spec; }
 
-LinkReport SerialLink::report() const { return impl_->line.report(); }
-std::size_t SerialLink::events_noted() const noexcept { return impl_->line.count(); }
+LinkCounters SerialLink::counters() const { return impl_->line.counters(); }
+std::vector<LinkEvent> SerialLink::take_events() { return impl_->line.take(); }
 
 }  // namespace hilt::rins

@@ -24,8 +24,8 @@ class SerialLink final : public Link {
   void write(std::span<const std::uint8_t> bytes) override;
   void close() noexcept override;
   std::string description() const override;
-  LinkReport report() const override;
-  std::size_t events_noted() const noexcept override;
+  LinkCounters counters() const override;
+  std::vector<LinkEvent> take_events() override;
 
   // How long write() waits for the port (hardware flow control may hold it) before LinkError.
   static constexpr std::chrono::milliseconds kWriteTimeout{2000};

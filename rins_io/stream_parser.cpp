@@ -11,7 +11,7 @@ namespace hilt::rins {
 void StreamParser::deliver(const std::uint8_t* frame) noexcept {
   const std::uint8_t id = frame[2];
   const std::uint8_t length = frame[3];
-  if (id == static_cast<std::uint8_t>(MessageId::kNav) && length == 84) {
+  if (id == static_cast<std::uint8_t>(MessageId::kNav) && length == kNavPayloadBytes) {
     ++stats_.nav;
     const auto counter = get_le<std::uint32_t>(frame + 4);
     if (have_counter_ && counter != static_cast<std::uint32_t>(last_counter_ + 1)) {

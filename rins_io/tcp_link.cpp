@@ -175,7 +175,7 @@ std::string TcpLink::description() const { return to_string(LinkSpec{impl_->sett
 int TcpLink::reconnects() const noexcept { return impl_->reconnects; }
 bool TcpLink::connected() const noexcept { return impl_->connected; }
 
-LinkReport TcpLink::report() const { return impl_->line.report(); }
-std::size_t TcpLink::events_noted() const noexcept { return impl_->line.count(); }
+LinkCounters TcpLink::counters() const { return impl_->line.counters(); }
+std::vector<LinkEvent> TcpLink::take_events() { return impl_->line.take(); }
 
 }  // namespace hilt::rins

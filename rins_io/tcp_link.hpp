@@ -23,8 +23,8 @@ class TcpLink final : public Link {
   void write(std::span<const std::uint8_t> bytes) override;
   void close() noexcept override;
   std::string description() const override;
-  LinkReport report() const override;
-  std::size_t events_noted() const noexcept override;
+  LinkCounters counters() const override;
+  std::vector<LinkEvent> take_events() override;
 
   // Successful reconnections since the link was opened.
   int reconnects() const noexcept;

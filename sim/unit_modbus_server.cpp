@@ -37,7 +37,7 @@ namespace {
 
 constexpr int kRegisters = mb1::kLastResult + 1;
 constexpr long kTickUs = 10'000;
-constexpr std::size_t kNavBytes = 84, kImuBytes = 52;
+constexpr std::size_t kNavBytes = rins::kNavPayloadBytes, kImuBytes = rins::kImuPayloadBytes;
 constexpr int kMaxCommandParams = 10;  // the longest payload, NAV_RESET, is 20 bytes
 
 struct Record {

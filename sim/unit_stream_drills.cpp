@@ -90,7 +90,8 @@ void UnitStreamDrillFilter::rewrite(std::span<const std::uint8_t> frame,
                                     std::vector<std::uint8_t>& out) {
   const std::uint8_t id = frame[2];
   const auto payload = frame.subspan(kHeader, frame.size() - kHeader - kCrc);
-  const bool nav = id == static_cast<std::uint8_t>(rins::MessageId::kNav) && payload.size() == 84;
+  const bool nav = id == static_cast<std::uint8_t>(rins::MessageId::kNav) &&
+                   payload.size() == rins::kNavPayloadBytes;
   const bool imu = id == static_cast<std::uint8_t>(rins::MessageId::kImu) && payload.size() == 52;
   if (!nav && !imu) {  // an ACK: the booting unit answers nothing
     if (!booting_) out.insert(out.end(), frame.begin(), frame.end());

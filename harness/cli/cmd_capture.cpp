@@ -15,7 +15,7 @@
 #include "core/stop_signals.hpp"
 #include "harness/cli/command.hpp"
 #include "rins_io/capture_writer.hpp"
-#include "rins_io/link_receiver.hpp"
+#include "rins_io/link_pump.hpp"
 #include "rins_io/link_spec.hpp"
 #include "rins_io/read_pacer.hpp"
 
@@ -29,10 +29,6 @@ struct CaptureOptions {
   std::string out;
   std::optional<double> duration_s;
   bool force = false;
-};
-
-struct NoFrames : rins::FrameHandler {
-  void on_frame(const rins::RawFrame&) override {}
 };
 
 // One line per second on stderr; an updating line when stderr is a terminal.
@@ -77,8 +73,10 @@ int run(const CaptureOptions& options) {
   rins::CaptureWriterOptions writer_options;
   writer_options.overwrite = options.force;
   rins::CaptureWriter writer(options.out, link->description(), writer_options);
-  NoFrames frames;
-  rins::LinkReceiver receiver(*link, frames, &writer);
+  // The one pump: the bytes as received and the link's events at their offsets into the file and
+  // its sidecar, the frames through the parser for the statistics.
+  rins::LinkPump pump(link.get());
+  pump.add_sink(writer);
   // A second Ctrl-C kills at once (the file is still valid up to its last sync).
   const ScopedStopSignals signals({.second_signal_kills = true});
   Progress progress;
@@ -111,33 +109,33 @@ int run(const CaptureOptions& options) {
     }
     const auto left = std::chrono::ceil<std::chrono::milliseconds>(end - now);
     try {
-      const std::size_t n = receiver.poll(std::min(kPoll, left));
+      const std::size_t n = pump.poll(std::min(kPoll, left));
       pacer.on_read(n, Clock::now());
     } catch (const rins::LinkError& e) {
       lost = e.what();
       end_reason = std::string("link lost: ") + e.what();
       break;
     }
-    writer.set_stats(receiver.stats());
-    writer.set_link_report(link->report());
+    writer.set_stats(pump.stats());
+    writer.set_link_counters(link->counters());
     writer.tick();
-    progress.update(receiver.stats(), writer.bytes());
+    progress.update(pump.stats(), writer.bytes());
   }
   // What arrived before the end is kept: the bytes the kernel still holds are read out first (for
   // at most 100 ms: a unit that goes on sending must not hold up the end).
   if (byte_stream && !lost) {
     try {
       const auto stop = Clock::now() + std::chrono::milliseconds{100};
-      while (Clock::now() < stop && receiver.poll(std::chrono::milliseconds{1}) > 0) {
+      while (Clock::now() < stop && pump.poll(std::chrono::milliseconds{1}) > 0) {
       }
     } catch (const rins::LinkError&) {  // the link ended too: what was read is kept
     }
   }
-  receiver.finish();
-  writer.set_stats(receiver.stats());
-  writer.set_link_report(link->report());
+  pump.finish();
+  writer.set_stats(pump.stats());
+  writer.set_link_counters(link->counters());
   writer.close(end_reason);
-  progress.update(receiver.stats(), writer.bytes(), true);
+  progress.update(pump.stats(), writer.bytes(), true);
   progress.end_line();
   std::fprintf(stderr, "capture: %s: %llu bytes, sidecar %s (%s)\n", options.out.c_str(),
                static_cast<unsigned long long>(writer.bytes()),

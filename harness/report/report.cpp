@@ -247,6 +247,9 @@ std::filesystem::path write_end_of_run_report(db::ResultsStore& store, db::RunId
                                               estimation::AnalysedCaptures& analysed) {
   ReportOptions options;
   options.analysed = &analysed;
+  // The run's captures were hashed as they were written and recorded with that hash moments ago:
+  // reading them back only to hash them again is the cost this saves (`hilt report RUN` checks).
+  options.verify_capture_hashes = false;
   return write_run_report(store, run, out_dir, options);
 }
 

@@ -1,7 +1,5 @@
 #include "harness/run/db_recorder.hpp"
 
-#include "core/sha256.hpp"
-
 namespace hilt::harness::run {
 
 db::Measurement to_db(const procedures::Judged& j) {
@@ -42,13 +40,13 @@ void DbRecorder::begin_artifact(ArtifactKind kind, const std::filesystem::path& 
   begun_[recorded] = store_.begin_artifact(run_, to_string(kind), recorded);
 }
 
-void DbRecorder::add_artifact(ArtifactKind kind, const std::filesystem::path& path) {
+void DbRecorder::add_artifact(ArtifactKind kind, const std::filesystem::path& path,
+                              const FileDigest& digest) {
   db::Artifact artifact;
   artifact.kind = to_string(kind);
   artifact.path = recorded_path(path);
-  std::error_code ec;
-  artifact.size_bytes = static_cast<std::int64_t>(std::filesystem::file_size(path, ec));
-  artifact.sha256 = sha256_file_hex(path);
+  artifact.size_bytes = static_cast<std::int64_t>(digest.size_bytes);
+  artifact.sha256 = digest.sha256;
   const auto begun = begun_.find(artifact.path);
   if (begun != begun_.end()) {
     store_.finish_artifact(begun->second, artifact.size_bytes, artifact.sha256);

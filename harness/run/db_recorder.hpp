@@ -20,9 +20,10 @@ class DbRecorder final : public procedures::Recorder {
   void add_measurement(std::int64_t step, const procedures::Judged& judged) override;
   // An incomplete artifact row at once (size 0, no hash).
   void begin_artifact(ArtifactKind kind, const std::filesystem::path& path) override;
-  // Records the file's size and sha256 as it is now (the capture is complete): completes the row
-  // begun for the same path, or adds one.
-  void add_artifact(ArtifactKind kind, const std::filesystem::path& path) override;
+  // Records the file's size and sha256 as its writer hashed them (the capture is complete):
+  // completes the row begun for the same path, or adds one.
+  void add_artifact(ArtifactKind kind, const std::filesystem::path& path,
+                    const FileDigest& digest) override;
 
  private:
   db::ResultsStore& store_;

@@ -1,7 +1,6 @@
 #include "harness/run/hardware_rig.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -17,35 +16,28 @@ constexpr double kMaxReadS = 0.02;
 
 struct HardwareRig::Impl final : Clock {
   Impl(std::unique_ptr<turntable::Turntable> t, std::unique_ptr<rins::Link> l)
-      : table(std::move(t)), link(std::move(l)) {}
+      : table(std::move(t)),
+        link(std::move(l)),
+        pump(link.get()),
+        serial([this](std::span<const std::uint8_t> frame) { link->write(frame); }) {
+    if (link->command_channel() == nullptr) pump.add_frames(serial);
+  }
 
   double now_s() override { return steady.now_s(); }
-  // Reads the unit's link until `seconds` have passed, delivering what arrives.
+  // Pumps the unit's link until `seconds` have passed.
   void sleep_for(double seconds) override {
     const double deadline = steady.now_s() + std::max(seconds, 0.0);
     do {
       const double remaining = std::clamp(deadline - steady.now_s(), 0.001, kMaxReadS);
-      const rins::ReadResult r = link->read_some(
-          buffer, std::chrono::milliseconds(static_cast<long>(std::ceil(remaining * 1000))));
-      if (r.size > 0 && sink) sink->on_bytes(std::span<const std::uint8_t>(buffer.data(), r.size));
-      forward_link_events();
+      pump.poll(std::chrono::milliseconds(static_cast<long>(std::ceil(remaining * 1000))));
     } while (steady.now_s() < deadline);
-  }
-
-  // The link's new events (a line lost and back) to the sink, after the bytes before them.
-  void forward_link_events() {
-    if (link->events_noted() <= events_seen) return;  // the report is a copy: only when it grew
-    const rins::LinkReport report = link->report();
-    for (; events_seen < report.events.size(); ++events_seen)
-      if (sink) sink->on_link_event(report.events[events_seen]);
   }
 
   SteadyClock steady;
   std::unique_ptr<turntable::Turntable> table;
   std::unique_ptr<rins::Link> link;
-  rins::ByteSink* sink = nullptr;
-  std::size_t events_seen = 0;
-  std::array<std::uint8_t, 1 << 14> buffer{};
+  rins::LinkPump pump;
+  rins::SerialCommands serial;  // unless the link has a command channel of its own
 };
 
 HardwareRig::HardwareRig(std::unique_ptr<turntable::Turntable> table,
@@ -70,13 +62,12 @@ HardwareRig::~HardwareRig() = default;
 
 turntable::Turntable& HardwareRig::turntable() { return *impl_->table; }
 Clock& HardwareRig::clock() { return *impl_; }
-void HardwareRig::set_unit_sink(rins::ByteSink* sink) { impl_->sink = sink; }
-void HardwareRig::send_to_unit(std::span<const std::uint8_t> frame) { impl_->link->write(frame); }
-std::string HardwareRig::unit_link_description() const { return impl_->link->description(); }
-rins::LinkReport HardwareRig::unit_link_report() const { return impl_->link->report(); }
-std::size_t HardwareRig::unit_link_events_noted() const noexcept {
-  return impl_->link->events_noted();
+rins::LinkPump& HardwareRig::unit_stream() { return impl_->pump; }
+rins::UnitCommands& HardwareRig::unit_commands() {
+  rins::UnitCommands* own = impl_->link->command_channel();
+  return own != nullptr ? *own : impl_->serial;
 }
+std::string HardwareRig::unit_link_description() const { return impl_->link->description(); }
 std::string HardwareRig::description() const {
   return "unit on " + impl_->link->description() + ", turntable " +
          impl_->table->identify().description;

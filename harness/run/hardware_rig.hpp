@@ -1,7 +1,7 @@
 #pragma once
 // A rig of real links: the turntable over Modbus (TCP or RTU, the station's register map) and the
 // unit over a serial port or a TCP serial device server. Used for real hardware and for `hilt sim`
-// behind real links. Its clock is the steady clock; letting time pass reads the unit's link.
+// behind real links. Its clock is the steady clock; letting time pass pumps the unit's link.
 #include <memory>
 
 #include "harness/station/station.hpp"
@@ -21,12 +21,10 @@ class HardwareRig final : public procedures::Rig {
 
   turntable::Turntable& turntable() override;
   Clock& clock() override;
-  void set_unit_sink(rins::ByteSink* sink) override;
-  void send_to_unit(std::span<const std::uint8_t> frame) override;
+  rins::LinkPump& unit_stream() override;
+  rins::UnitCommands& unit_commands() override;
   std::string description() const override;
   std::string unit_link_description() const override;
-  rins::LinkReport unit_link_report() const override;
-  std::size_t unit_link_events_noted() const noexcept override;
 
  private:
   struct Impl;

@@ -13,7 +13,10 @@ struct SimRig::Impl final : Clock, rins::ByteSink {
       : options(o),
         time_scale(scale),
         world(sim::world_config(o)),
-        table(world.turntable(), *this, limits) {}
+        table(world.turntable(), *this, limits),
+        commands([this](std::span<const std::uint8_t> frame) { world.receive(frame); }) {
+    pump.add_frames(commands);
+  }
 
   double now_s() override { return world.now(); }
   void sleep_for(double seconds) override {
@@ -29,16 +32,16 @@ struct SimRig::Impl final : Clock, rins::ByteSink {
     const auto wake = pace_start->first + std::chrono::duration_cast<std::chrono::nanoseconds>(due);
     if (wake > wall_now) std::this_thread::sleep_until(wake);
   }
-  void on_bytes(std::span<const std::uint8_t> bytes) override {
-    if (sink) sink->on_bytes(bytes);
-  }
+  // The world's bytes, in virtual time (no reception time of the steady clock).
+  void on_bytes(std::span<const std::uint8_t> bytes) override { pump.deliver(bytes, {}); }
 
   sim::SimOptions options;
   double time_scale;
   sim::World world;
   // The turntable backend on the world's table model, at the world's time (this clock).
   turntable::SimTurntable table;
-  rins::ByteSink* sink = nullptr;
+  rins::LinkPump pump;
+  rins::SerialCommands commands;  // the unit's RINS-SER-1 input
   std::optional<std::pair<std::chrono::steady_clock::time_point, double>> pace_start;
 };
 
@@ -49,8 +52,8 @@ SimRig::~SimRig() = default;
 
 turntable::Turntable& SimRig::turntable() { return impl_->table; }
 Clock& SimRig::clock() { return *impl_; }
-void SimRig::set_unit_sink(rins::ByteSink* sink) { impl_->sink = sink; }
-void SimRig::send_to_unit(std::span<const std::uint8_t> frame) { impl_->world.receive(frame); }
+rins::LinkPump& SimRig::unit_stream() { return impl_->pump; }
+rins::UnitCommands& SimRig::unit_commands() { return impl_->commands; }
 sim::World& SimRig::world() noexcept { return impl_->world; }
 
 std::string SimRig::description() const {

@@ -23,8 +23,8 @@ class SimRig final : public procedures::Rig {
 
   turntable::Turntable& turntable() override;
   Clock& clock() override;
-  void set_unit_sink(rins::ByteSink* sink) override;
-  void send_to_unit(std::span<const std::uint8_t> frame) override;
+  rins::LinkPump& unit_stream() override;
+  rins::UnitCommands& unit_commands() override;
   std::string description() const override;
 
   sim::World& world() noexcept;

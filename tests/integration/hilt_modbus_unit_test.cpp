@@ -210,6 +210,22 @@ steps:
         - {measurement: frame_loss_pct, high: 0.1}
 )";
 
+// The sidecar's link events other than the run's own commands and their replies (a Modbus unit's
+// commands are events there: its line carries no frame for them).
+nlohmann::json stream_events(const nlohmann::json& side) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const nlohmann::json& e : side.value("link_events", nlohmann::json::array()))
+    if (e["kind"] != "command" && e["kind"] != "command_reply") out.push_back(e);
+  return out;
+}
+
+int events_of_kind(const nlohmann::json& side, const std::string& kind) {
+  int n = 0;
+  for (const nlohmann::json& e : side.value("link_events", nlohmann::json::array()))
+    n += e["kind"] == kind;
+  return n;
+}
+
 // `hilt run` of kShortProcedure against `sim`, in `dir`; its exit code, output and run record.
 struct ShortRun {
   ShortRun(const Sim& sim, const std::filesystem::path& dir) {
@@ -252,7 +268,12 @@ TEST(HiltModbusUnit, ARunsCaptureSidecarHasTheLinksCountersThroughDroppedAndLate
   EXPECT_EQ(side["link_stats"]["records"], side["stats"]["frames"]["nav"]);  // of the capture
   EXPECT_EQ(side["link_stats"]["records_lost"], 0);
   EXPECT_GT(side["link_stats"]["failed_polls"].get<int>(), 50);  // 10 % of about 100 polls/s
-  EXPECT_TRUE(side["link_events"].empty()) << side["link_events"];
+  EXPECT_TRUE(stream_events(side).empty()) << side["link_events"];
+  // SET_SCHEME and START_SCHEME: written to the command block and answered, as sidecar events;
+  // the capture holds the re-framed records only (no ACK frame the line never carried).
+  EXPECT_GE(events_of_kind(side, "command"), 2) << side["link_events"];
+  EXPECT_EQ(events_of_kind(side, "command_reply"), 2) << side["link_events"];
+  EXPECT_EQ(side["stats"]["frames"]["other"], 0);
   EXPECT_EQ(run.measured("frame_loss_pct"), 0.0);
 }
 
@@ -265,13 +286,15 @@ TEST(HiltModbusUnit, AUnitRestartInARunStopsItAndItsCaptureSidecarSaysWhere) {
             << to_string(run.record.summary.status) << " " << run.record.summary.reason << '\n';
   const nlohmann::json& side = run.side;
   EXPECT_EQ(side["link_stats"]["restarts"], 1);
-  ASSERT_EQ(side["link_events"].size(), 1u) << side["link_events"];
-  const nlohmann::json& restart = side["link_events"][0];
+  const nlohmann::json events = stream_events(side);
+  ASSERT_EQ(events.size(), 1u) << side["link_events"];
+  const nlohmann::json& restart = events[0];
   EXPECT_EQ(restart["kind"], "unit_restart");
-  // Inside the capture, on a frame boundary: the bytes before it are whole frames.
+  // The capture ends at the restart (the run stops at its byte), on a frame boundary: the bytes
+  // before it are whole frames.
   const auto offset = restart["byte_offset"].get<std::uint64_t>();
   EXPECT_GT(offset, 0u);
-  ASSERT_LT(offset, side["bytes"].get<std::uint64_t>());
+  ASSERT_EQ(offset, side["bytes"].get<std::uint64_t>());
   const std::vector<std::uint8_t> bytes = read_bytes(tmp.path() / "hilt-runs/run-1/capture.rins");
   Navs before;
   rins::StreamParser parser(before);
@@ -279,11 +302,12 @@ TEST(HiltModbusUnit, AUnitRestartInARunStopsItAndItsCaptureSidecarSaysWhere) {
   parser.finish();
   EXPECT_EQ(parser.stats().bytes_skipped, 0u);
   EXPECT_GT(parser.stats().nav, 200u);
-  EXPECT_EQ(side["stats"]["frames"]["counter_gaps"], 1);  // the new stream
+  EXPECT_EQ(side["stats"]["frames"]["counter_gaps"], 0);  // nothing of the new stream
   // The run stops there (docs/turntable.md, drill 10: nothing measured across a restart holds),
-  // saying where; the link's own event is the only one in the sidecar.
+  // saying where; the link's own event is the only restart in the sidecar (the counters of the
+  // new stream do not decide it again).
   EXPECT_EQ(run.record.summary.status, RunStatus::kAborted);
-  EXPECT_THAT(run.record.summary.reason, HasSubstr("the unit restarted after counter"));
+  EXPECT_THAT(run.record.summary.reason, HasSubstr("the unit restarted: boot id"));
 }
 
 TEST(HiltModbusUnit, RtuOverAPtyAt460800CarriesTheStreamAnd230400IsRefused) {

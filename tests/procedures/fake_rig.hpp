@@ -12,7 +12,9 @@
 #include "procedures/rig.hpp"
 #include "procedures/scheme_timing.hpp"
 #include "rins_io/codec.hpp"
+#include "rins_io/link_pump.hpp"
 #include "rins_io/stream_parser.hpp"
+#include "rins_io/unit_commands.hpp"
 
 namespace hilt::procedures::testing {
 
@@ -74,15 +76,19 @@ class FakeTurntable final : public turntable::Turntable {
 
 class FakeRig final : public Rig, private Clock, private rins::FrameHandler {
  public:
-  FakeRig() : command_parser_(*this) {}
+  FakeRig()
+      : command_parser_(*this), commands_([this](std::span<const std::uint8_t> frame) {
+          if (link_lost_at_s && now_ >= *link_lost_at_s)
+            throw hilt::Error("fake link: write failed");
+          command_parser_.feed(frame);
+        }) {
+    pump_.add_frames(commands_);
+  }
 
   turntable::Turntable& turntable() override { return table; }
   Clock& clock() override { return *this; }
-  void set_unit_sink(ByteSink* sink) override { sink_ = sink; }
-  void send_to_unit(std::span<const std::uint8_t> frame) override {
-    if (link_lost_at_s && now_ >= *link_lost_at_s) throw hilt::Error("fake link: write failed");
-    command_parser_.feed(frame);
-  }
+  rins::LinkPump& unit_stream() override { return pump_; }
+  rins::UnitCommands& unit_commands() override { return commands_; }
   std::string description() const override { return "fake rig"; }
 
   double now_s() override { return now_; }
@@ -161,11 +167,12 @@ class FakeRig final : public Rig, private Clock, private rins::FrameHandler {
     if (corrupt_every_100th && counter_ % 100 == 0) bytes[20] ^= 0xFF;
     bytes.insert(bytes.end(), pending_.begin(), pending_.end());
     pending_.clear();
-    if (sink_) sink_->on_bytes(bytes);
+    pump_.deliver(bytes);
   }
 
   rins::StreamParser command_parser_;
-  ByteSink* sink_ = nullptr;
+  rins::SerialCommands commands_;
+  rins::LinkPump pump_;
   double now_ = 0;
   double next_frame_s_ = 1.0 / rins::kNavRateHz;
   std::int64_t counter_ = 0;
@@ -203,8 +210,10 @@ class MemoryRecorder final : public Recorder {
   void begin_artifact(ArtifactKind kind, const std::filesystem::path& path) override {
     begun_artifacts.emplace_back(kind, path);
   }
-  void add_artifact(ArtifactKind kind, const std::filesystem::path& path) override {
+  void add_artifact(ArtifactKind kind, const std::filesystem::path& path,
+                    const FileDigest& digest) override {
     artifacts.emplace_back(kind, path);
+    digests.push_back(digest);
   }
   const Judged* find(const std::string& step_prefix, const std::string& name) const {
     for (const StepRecord& s : steps)
@@ -216,6 +225,7 @@ class MemoryRecorder final : public Recorder {
   std::vector<StepRecord> steps;
   std::vector<std::pair<ArtifactKind, std::filesystem::path>> artifacts;
   std::vector<std::pair<ArtifactKind, std::filesystem::path>> begun_artifacts;
+  std::vector<FileDigest> digests;  // of `artifacts`, as their writers hashed them
 };
 
 }  // namespace hilt::procedures::testing

@@ -10,31 +10,29 @@
 #include "core/error.hpp"
 #include "procedures/unit_session.hpp"
 #include "rins_io/codec.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::procedures {
 namespace {
 
 using ::testing::HasSubstr;
 
+// The unit's stream is what the test hands the rig's pump.
 struct StillRig final : Rig, Clock {
   turntable::Turntable& turntable() override { throw hilt::Error("no turntable"); }
   Clock& clock() override { return *this; }
-  void set_unit_sink(ByteSink* s) override { sink = s; }
-  void send_to_unit(std::span<const std::uint8_t>) override {}
+  rins::LinkPump& unit_stream() override { return pump; }
+  rins::UnitCommands& unit_commands() override { return commands; }
   std::string description() const override { return "test rig"; }
-  // What the link reports (its line lost and back), as a real link's report() lists them.
-  rins::LinkReport unit_link_report() const override { return report; }
-  std::size_t unit_link_events_noted() const noexcept override { return report.events.size(); }
   double now_s() override { return 0; }
   void sleep_for(double) override {}
-  ByteSink* sink = nullptr;
-  rins::LinkReport report;
+  rins::LinkPump pump;
+  rins::SerialCommands commands{[](std::span<const std::uint8_t>) {}};
 };
 
-// The link noticed `event`: in its report, then pushed to the session (as HardwareRig does).
-void link_event(StillRig& rig, UnitSession& session, const rins::LinkEvent& event) {
-  rig.report.events.push_back(event);
-  session.on_link_event(event);
+// The link noticed `event` (its line lost and back) after the bytes so far.
+void link_event(StillRig& rig, UnitSession&, rins::LinkEvent event) {
+  rig.pump.deliver({}, {}, {std::move(event)});
 }
 
 std::vector<std::uint8_t> nav_frames(std::uint32_t first, int n) {
@@ -55,21 +53,22 @@ nlohmann::json sidecar(const std::filesystem::path& capture) {
 
 class UnitSessionFaults : public ::testing::Test {
  protected:
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  const std::filesystem::path dir_ =
-      std::filesystem::temp_directory_path() / ("hilt-session-" + std::to_string(::getpid()));
+  ::hilt::testing::TempDir tmp_{"hilt-session"};
+  const std::filesystem::path dir_ = tmp_.path();
   StillRig rig_;
 };
 
 TEST_F(UnitSessionFaults, ALostLineOutsideACaptureIsCarriedOnInsideOneItStopsTheRun) {
   UnitSession session(rig_);
-  session.on_bytes(nav_frames(100, 10));
-  EXPECT_NO_THROW(link_event(rig_, session, {900, "link_lost", "/dev/x: Input/output error"}));
-  link_event(rig_, session, {900, "link_restored", "/dev/x re-opened after 0.1 s"});
+  rig_.pump.deliver(nav_frames(100, 10));
+  EXPECT_NO_THROW(link_event(rig_, session,
+                             {900, rins::LinkEventKind::kLinkLost, "/dev/x: Input/output error"}));
+  link_event(rig_, session,
+             {900, rins::LinkEventKind::kLinkRestored, "/dev/x re-opened after 0.1 s"});
   session.open_capture(dir_ / "scheme.rins");
-  session.on_bytes(nav_frames(200, 10));
+  rig_.pump.deliver(nav_frames(200, 10));
   try {
-    link_event(rig_, session, {1800, "link_lost", "/dev/x: Input/output error"});
+    link_event(rig_, session, {1800, rins::LinkEventKind::kLinkLost, "/dev/x: Input/output error"});
     FAIL() << "a capture that lost data went on";
   } catch (const hilt::Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("unit link lost at unit time 1.045 s (counter 209)"));
@@ -78,7 +77,7 @@ TEST_F(UnitSessionFaults, ALostLineOutsideACaptureIsCarriedOnInsideOneItStopsThe
   }
   const auto path = session.close_capture("aborted");
   ASSERT_TRUE(path);
-  const nlohmann::json j = sidecar(*path);
+  const nlohmann::json j = sidecar(path->path);
   ASSERT_EQ(j.at("link_events").size(), 1u);
   EXPECT_EQ(j["link_events"][0]["kind"], "link_lost");
   EXPECT_EQ(j["link_events"][0]["byte_offset"], 900);  // 10 frames of 90 bytes into the capture
@@ -87,15 +86,16 @@ TEST_F(UnitSessionFaults, ALostLineOutsideACaptureIsCarriedOnInsideOneItStopsThe
 TEST_F(UnitSessionFaults, AUnitRestartStopsTheRunAndTheSidecarSaysWhere) {
   UnitSession session(rig_);
   session.open_capture(dir_ / "scheme.rins");
-  session.on_bytes(nav_frames(30000, 124));
+  rig_.pump.deliver(nav_frames(30000, 124));
   try {
-    session.on_bytes(nav_frames(0, 10));
+    rig_.pump.deliver(nav_frames(0, 10));
     FAIL() << "a restart went unnoticed";
   } catch (const hilt::Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("the unit restarted after counter 30123 (unit time 150.615 s), "
-                                    "counting again from 0"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("the unit restarted: cycle counter began again after counter 30123 "
+                          "(unit time 150.615 s), counting again from 0"));
   }
-  const nlohmann::json j = sidecar(*session.close_capture("aborted"));
+  const nlohmann::json j = sidecar(session.close_capture("aborted")->path);
   ASSERT_EQ(j.at("link_events").size(), 1u);
   EXPECT_EQ(j["link_events"][0]["kind"], "unit_restart");
   EXPECT_EQ(j["link_events"][0]["byte_offset"], 124 * 90);
@@ -108,7 +108,7 @@ TEST_F(UnitSessionFaults, OneCorruptedCounterIsNoRestart) {
   bytes.insert(bytes.end(), odd.begin(), odd.end());
   const std::vector<std::uint8_t> more = nav_frames(505, 20);
   bytes.insert(bytes.end(), more.begin(), more.end());
-  EXPECT_NO_THROW(session.on_bytes(bytes));
+  EXPECT_NO_THROW(rig_.pump.deliver(bytes));
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "pty_pair.hpp"
 #include "rins_io/capture_reader.hpp"
 #include "rins_io/codec.hpp"
+#include "rins_io/link_pump.hpp"
 #include "rins_io/serial_link.hpp"
 #include "tests/support/eventually.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -50,6 +51,7 @@ TEST_F(CaptureWriterTest, WritesBytesExactlyAndASidecarThatDescribesThem) {
   auto bytes = nav_frames(1000);
   bytes.insert(bytes.begin(), {0x01, 0xAA, 0x02});  // garbage is kept too: bytes as received
   const std::string link = "serial:/dev/ttyUSB0?baud=460800&parity=none&stop=1&flow=none";
+  FileDigest digest;
   {
     CaptureWriter writer(file, link, {.extra = {{"unit", "SN-0042"}}});
     EXPECT_EQ(writer.sidecar_path(), dir_ / "run.json");
@@ -57,9 +59,15 @@ TEST_F(CaptureWriterTest, WritesBytesExactlyAndASidecarThatDescribesThem) {
       writer.write(std::span(bytes).subspan(at, std::min<std::size_t>(333, bytes.size() - at)));
     }
     writer.set_stats(LinkStats{.nav = 1000, .bytes_skipped = 3, .bytes = bytes.size()});
-    writer.close("duration reached");
+    digest = writer.close("duration reached");
     EXPECT_EQ(writer.bytes(), bytes.size());
+    EXPECT_EQ(writer.close("again").sha256, digest.sha256);  // closed once: the same answer
   }
+  // Hashed while written: the file read back gives the same sha256 (core/sha256).
+  EXPECT_EQ(digest.size_bytes, bytes.size());
+  EXPECT_EQ(digest.sha256, sha256_file_hex(file));
+  EXPECT_EQ(digest.sha256, sha256_hex(std::string_view(reinterpret_cast<const char*>(bytes.data()),
+                                                       bytes.size())));
   EXPECT_TRUE(read_bytes(file) == bytes);
   const auto j = read_json(dir_ / "run.json");
   EXPECT_EQ(j.at("bytes").get<std::size_t>(), bytes.size());
@@ -155,7 +163,7 @@ TEST_F(CaptureWriterTest, VanishedSerialDeviceLeavesAFileCompleteUpToThatPoint) 
   struct Ignore : FrameHandler {
     void on_frame(const RawFrame&) override {}
   } ignore;
-  LinkReceiver receiver(link, ignore, &writer);
+  LinkPump receiver(link, ignore, &writer);
   const auto bytes = nav_frames(400);
   std::atomic<bool> drained = false;  // the reader has every byte: the unit may be unplugged
   std::thread unit([&] {

@@ -18,7 +18,7 @@
 
 #include "rins_io/codec.hpp"
 #include "rins_io/command_client.hpp"
-#include "rins_io/link_receiver.hpp"
+#include "rins_io/link_pump.hpp"
 #include "rins_io/link_spec.hpp"
 #include "rins_io/rins_mb1.hpp"
 #include "sim/paced_world.hpp"
@@ -87,20 +87,30 @@ class SimUnit {
   std::thread thread_;
 };
 
+// The link's events as the pump hands them on.
+struct EventLog final : ByteSink {
+  void on_bytes(std::span<const std::uint8_t>) override {}
+  void on_link_event(const LinkEvent& e) override { events.push_back(e); }
+  std::vector<LinkEvent> events;
+};
+
 // Every NAV payload by counter, and the order they came in.
 struct NavLog final : FrameHandler {
   void on_frame(const RawFrame& f) override {
     if (f.id == static_cast<std::uint8_t>(MessageId::kNav)) {
-      const NavFrame nav = decode_nav(f.payload.first<84>());
+      const NavFrame nav = decode_nav(f.payload.first<kNavPayloadBytes>());
       counters.push_back(nav.counter);
       payloads[nav.counter].assign(f.payload.begin(), f.payload.end());
     } else if (f.id == static_cast<std::uint8_t>(MessageId::kImu)) {
       ++imu;
+    } else {
+      ++other;
     }
   }
   std::vector<std::uint32_t> counters;
   std::map<std::uint32_t, std::vector<std::uint8_t>> payloads;
   int imu = 0;
+  int other = 0;  // neither NAV nor IMU (an ACK frame the line never carried would count here)
 };
 
 ModbusSettings settings_for(const std::string& spec) {
@@ -108,7 +118,7 @@ ModbusSettings settings_for(const std::string& spec) {
 }
 
 // Reads until `records` NAV frames arrived (or 20 s).
-void receive(LinkReceiver& receiver, const NavLog& log, std::size_t records) {
+void receive(LinkPump& receiver, const NavLog& log, std::size_t records) {
   const auto deadline = std::chrono::steady_clock::now() + 20s;
   while (log.counters.size() < records && std::chrono::steady_clock::now() < deadline)
     receiver.poll(20ms);
@@ -128,7 +138,7 @@ TEST(ModbusUnitLink, TcpDeliversEveryRecordOnceWithTheSerialPayloadBytes) {
   EXPECT_EQ(link.identity().record_registers, 42);
   EXPECT_EQ(link.identity().serial_number, "SIM-RINS-MB-1");
   NavLog log;
-  LinkReceiver receiver(link, log);
+  LinkPump receiver(link, log);
   receive(receiver, log, 1000);
   ASSERT_GE(log.counters.size(), 1000u)
       << "failed polls " << link.stats().failed_polls << ", polls " << link.stats().polls
@@ -162,7 +172,7 @@ TEST(ModbusUnitLink, DroppedAndLateRepliesLoseAndDuplicateNothing) {
   SimUnit unit(o, 2.0);
   ModbusUnitLink link(settings_for(unit.server().link_spec()));
   NavLog log;
-  LinkReceiver receiver(link, log);
+  LinkPump receiver(link, log);
   receive(receiver, log, 1000);
   ASSERT_GE(log.counters.size(), 1000u)
       << "failed polls " << link.stats().failed_polls << ", polls " << link.stats().polls
@@ -185,7 +195,8 @@ TEST(ModbusUnitLink, OverflowIsReportedWithTheExactNumberOfRecordsLost) {
   SimUnit unit(o);
   ModbusUnitLink link(settings_for(unit.server().link_spec()));
   NavLog log;
-  LinkReceiver receiver(link, log);
+  EventLog events;
+  LinkPump receiver(link, log, &events);
   receive(receiver, log, 100);
   // The host pauses: the FIFO (40 records, 0.2 s of rig time) overflows.
   ASSERT_TRUE(eventually([&] { return unit.server().counters().overflowed >= 50; }, 10s));
@@ -206,11 +217,10 @@ TEST(ModbusUnitLink, OverflowIsReportedWithTheExactNumberOfRecordsLost) {
   const std::uint64_t lost = std::accumulate(gaps.begin(), gaps.end(), std::uint64_t{0});
   EXPECT_EQ(link.stats().overflow_lost, lost);
   EXPECT_LE(lost, overflowed);
-  const LinkReport report = link.report();
-  ASSERT_EQ(report.events.size(), gaps.size());
+  ASSERT_EQ(events.events.size(), gaps.size());
   for (std::size_t i = 0; i < gaps.size(); ++i) {
-    EXPECT_EQ(report.events[i].kind, "fifo_overflow");
-    EXPECT_THAT(report.events[i].detail, HasSubstr(std::to_string(gaps[i]) + " records lost"));
+    EXPECT_EQ(events.events[i].kind, LinkEventKind::kFifoOverflow);
+    EXPECT_THAT(events.events[i].detail, HasSubstr(std::to_string(gaps[i]) + " records lost"));
   }
 }
 
@@ -222,9 +232,11 @@ TEST(ModbusUnitLink, UnitRestartIsReportedAndBothStreamsStayReadable) {
   ModbusUnitLink link(settings_for(unit.server().link_spec()));
   const std::uint16_t boot_before = link.identity().boot_id;
   NavLog log;
-  LinkReceiver receiver(link, log);
+  LinkPump receiver(link, log);
   VectorSink bytes;
-  LinkReceiver with_bytes(link, log, &bytes);
+  EventLog events;
+  LinkPump with_bytes(link, log, &bytes);
+  with_bytes.add_sink(events);
   const auto deadline = std::chrono::steady_clock::now() + 20s;
   while (link.stats().restarts == 0 && std::chrono::steady_clock::now() < deadline)
     with_bytes.poll(20ms);
@@ -233,11 +245,11 @@ TEST(ModbusUnitLink, UnitRestartIsReportedAndBothStreamsStayReadable) {
   EXPECT_NE(link.identity().boot_id, boot_before);
   EXPECT_GT(link.stats().busy_replies, 0u);
   EXPECT_EQ(breaks(log.counters), 1u);  // one new stream, each contiguous
-  const LinkReport report = link.report();
-  ASSERT_EQ(report.events.size(), 1u);
-  EXPECT_EQ(report.events[0].kind, "unit_restart");
+  // One restart: the link's, and the new stream's counters are not a second one.
+  ASSERT_EQ(events.events.size(), 1u);
+  EXPECT_EQ(events.events[0].kind, LinkEventKind::kUnitRestart);
   // The bytes before and after the restart's offset each parse into whole NAV frames.
-  const auto at = static_cast<std::ptrdiff_t>(report.events[0].byte_offset);
+  const auto at = static_cast<std::ptrdiff_t>(events.events[0].byte_offset);
   ASSERT_GT(at, 0);
   ASSERT_LT(static_cast<std::size_t>(at), bytes.bytes().size());
   NavLog before, after;
@@ -260,7 +272,7 @@ TEST(ModbusUnitLink, RtuOverAPtyAt460800CarriesTheStream) {
   ASSERT_THAT(unit.server().link_spec(), HasSubstr("baud=460800"));
   ModbusUnitLink link(settings_for(unit.server().link_spec()));
   NavLog log;
-  LinkReceiver receiver(link, log);
+  LinkPump receiver(link, log);
   receive(receiver, log, 400);
   ASSERT_GE(log.counters.size(), 400u);
   EXPECT_EQ(breaks(log.counters), 0u);
@@ -275,7 +287,7 @@ TEST(ModbusUnitLink, ImuRecordsCarryBothFrames) {
   ModbusUnitLink link(s);
   EXPECT_EQ(link.identity().record_registers, 68);
   NavLog log;
-  LinkReceiver receiver(link, log);
+  LinkPump receiver(link, log);
   receive(receiver, log, 300);
   ASSERT_GE(log.counters.size(), 300u);
   EXPECT_EQ(breaks(log.counters), 0u);
@@ -283,11 +295,13 @@ TEST(ModbusUnitLink, ImuRecordsCarryBothFrames) {
   EXPECT_EQ(receiver.stats().crc_errors, 0u);
 }
 
-TEST(ModbusUnitLink, CommandsGoThroughTheCommandBlockAndComeBackAsAcks) {
+TEST(ModbusUnitLink, TypedCommandsGoThroughTheCommandBlockAndTheirRepliesAreEventsNotFrames) {
   SimUnit unit({});
   ModbusUnitLink link(settings_for(unit.server().link_spec()));
+  ASSERT_NE(link.command_channel(), nullptr);
   NavLog log;
-  CommandClient client(link, log);
+  EventLog events;
+  CommandClient client(link, log, &events);
   client.send(SetScheme{6.0f, 1, 30.0f, 180.0f});
   client.send(Stop{});
   try {
@@ -299,6 +313,19 @@ TEST(ModbusUnitLink, CommandsGoThroughTheCommandBlockAndComeBackAsAcks) {
   }
   EXPECT_EQ(link.stats().commands, 3u);
   EXPECT_EQ(unit.server().counters().commands, 3u);
+  client.poll(std::chrono::milliseconds(50));  // the events noted since the last read
+  // The capture records what the line carried: records only, the commands and replies as events.
+  EXPECT_EQ(log.other, 0);
+  EXPECT_GT(log.counters.size(), 0u);
+  std::vector<std::string> seen;
+  for (const LinkEvent& e : events.events)
+    seen.push_back(std::string(to_string(e.kind)) + " " + e.detail);
+  EXPECT_THAT(seen, ::testing::ElementsAre(
+                        "command SET_SCHEME sequence 1", "command_reply SET_SCHEME sequence 1: ok",
+                        "command STOP sequence 2", "command_reply STOP sequence 2: ok",
+                        "command SET_SCHEME sequence 3",
+                        "command_reply SET_SCHEME sequence 3: value out of range"));
+  EXPECT_THROW(link.write(std::vector<std::uint8_t>{0xAA, 0x55}), LinkError);  // no bytes go in
 }
 
 // ---- wrong units: a libmodbus server with fixed registers, or one exception for everything ----
@@ -332,6 +359,8 @@ class FakeUnit {
     return "modbus-tcp:127.0.0.1:" + std::to_string(port_) + "?timeout=0.2";
   }
   std::atomic<int> exception_at_window{0};  // answer this exception to polls only
+  // A register as the unit's clients left it (read once they are done).
+  std::uint16_t reg(int address) const { return mapping_->tab_registers[address]; }
 
  private:
   void serve() {
@@ -372,6 +401,27 @@ std::string open_error(const std::string& spec) {
     return e.what();
   }
   return "opened";
+}
+
+// A unit that takes the command block but never executes it (450 stays where it was): each attempt
+// is one write with the next sequence number, and the client gives up after its attempts.
+TEST(ModbusUnitLink, ACommandNeverExecutedTimesOutAfterItsRetriesEachWithTheNextSequence) {
+  FakeUnit unit(std::map<int, std::uint16_t>{{450, 7}});
+  ModbusUnitLink link(settings_for(unit.spec()));
+  NavLog log;
+  CommandClient client(link, log, nullptr, CommandOptions{.ack_timeout = 100ms, .attempts = 3});
+  try {
+    client.send(Stop{});
+    FAIL() << "a reply from a unit that never executes";
+  } catch (const CommandError& e) {
+    EXPECT_FALSE(e.result());
+    EXPECT_THAT(e.what(), HasSubstr("STOP: no ACK from unit on modbus-tcp:127.0.0.1:"));
+    EXPECT_THAT(e.what(), HasSubstr("after 3 attempts of 100 ms"));
+  }
+  link.close();
+  EXPECT_EQ(unit.reg(400), static_cast<std::uint16_t>(MessageId::kStop));
+  EXPECT_EQ(unit.reg(401), 10u);  // 8, 9, 10 after the unit's last sequence 7
+  EXPECT_EQ(link.stats().commands, 0u);
 }
 
 TEST(ModbusUnitLink, AWrongIcdRevisionNamesRegisterZero) {
@@ -423,7 +473,7 @@ TEST(ModbusUnitLink, AUnitThatFailsForGoodIsALinkErrorAfterEveryRecordBeforeIt) 
   SimUnit unit(o);
   ModbusUnitLink link(settings_for(unit.server().link_spec()));
   NavLog log;
-  LinkReceiver receiver(link, log);
+  LinkPump receiver(link, log);
   try {
     receive(receiver, log, 1000);
     FAIL() << "no error; " << log.counters.size() << " records";

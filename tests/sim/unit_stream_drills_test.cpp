@@ -161,22 +161,25 @@ TEST(UnitStreamLineDrop, PtyComesBackUnderTheSymlinkAndSerialLinkReopensIt) {
   server.set_line_up(false);
   const auto lost_from = std::chrono::steady_clock::now();
   std::array<std::uint8_t, 256> buffer{};
-  while (link.report().events.empty() && std::chrono::steady_clock::now() - lost_from < 3s)
+  std::vector<rins::LinkEvent> events;
+  while (events.empty() && std::chrono::steady_clock::now() - lost_from < 3s) {
     link.read_some(buffer, 10ms);
+    for (rins::LinkEvent& e : link.take_events()) events.push_back(std::move(e));
+  }
   const double detect_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - lost_from).count();
-  ASSERT_EQ(link.report().events.size(), 1u);
-  EXPECT_EQ(link.report().events[0].kind, "link_lost");
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].kind, rins::LinkEventKind::kLinkLost);
   EXPECT_LT(detect_s, 0.5);
   RecordProperty("pty_loss_detected_s", std::to_string(detect_s));
   EXPECT_THROW(link.write(std::vector<std::uint8_t>{1}), rins::LinkError);
 
   server.set_line_up(true);
   EXPECT_GE(read_for(link, server, 1000, 5s), 1000u);
-  const rins::LinkReport r = link.report();
-  ASSERT_EQ(r.events.size(), 2u);
-  EXPECT_EQ(r.events[1].kind, "link_restored");
-  EXPECT_EQ(r.counters.at(0), (std::pair<std::string, std::uint64_t>{"reconnects", 1}));
+  for (rins::LinkEvent& e : link.take_events()) events.push_back(std::move(e));
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[1].kind, rins::LinkEventKind::kLinkRestored);
+  EXPECT_EQ(link.counters().at(0), (std::pair<std::string, std::uint64_t>{"reconnects", 1}));
   EXPECT_TRUE(std::filesystem::is_symlink(o.pty_symlink));
   EXPECT_EQ(std::filesystem::read_symlink(o.pty_symlink).string(), server.description());
   std::filesystem::remove_all(dir);
@@ -219,20 +222,23 @@ TEST(UnitStreamLineDrop, TcpConnectionIsResetThenTheLinkReconnects) {
   server.set_line_up(false);
   const auto lost_from = std::chrono::steady_clock::now();
   std::array<std::uint8_t, 256> buffer{};
-  while (link->report().events.empty() && std::chrono::steady_clock::now() - lost_from < 3s)
+  std::vector<rins::LinkEvent> events;
+  while (events.empty() && std::chrono::steady_clock::now() - lost_from < 3s) {
     link->read_some(buffer, 10ms);
+    for (rins::LinkEvent& e : link->take_events()) events.push_back(std::move(e));
+  }
   const double detect_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - lost_from).count();
-  ASSERT_FALSE(link->report().events.empty());
-  EXPECT_EQ(link->report().events[0].kind, "link_lost");
-  EXPECT_NE(link->report().events[0].detail.find("reset"), std::string::npos)
-      << link->report().events[0].detail;
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events[0].kind, rins::LinkEventKind::kLinkLost);
+  EXPECT_NE(events[0].detail.find("reset"), std::string::npos) << events[0].detail;
   EXPECT_LT(detect_s, 0.5);
   RecordProperty("tcp_reset_detected_s", std::to_string(detect_s));
   server.set_line_up(true);
   EXPECT_GE(read_for(*link, server, 1000, 5s), 1000u);
-  ASSERT_EQ(link->report().events.size(), 2u);
-  EXPECT_EQ(link->report().events[1].kind, "link_restored");
+  for (rins::LinkEvent& e : link->take_events()) events.push_back(std::move(e));
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[1].kind, rins::LinkEventKind::kLinkRestored);
 }
 
 }  // namespace
