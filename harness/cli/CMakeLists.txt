@@ -8,6 +8,7 @@ add_executable(hilt
   cmd_decode.cpp
   cmd_export.cpp
   cmd_history.cpp
+  cmd_lock.cpp
   cmd_plan.cpp
   cmd_report.cpp
   cmd_run.cpp

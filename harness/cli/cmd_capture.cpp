@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "core/stop_signals.hpp"
 #include "harness/cli/command.hpp"
+#include "harness/station/station_lock.hpp"
 #include "rins_io/capture_writer.hpp"
 #include "rins_io/link_receiver.hpp"
 #include "rins_io/link_spec.hpp"
@@ -73,6 +74,9 @@ int run(const CaptureOptions& options) {
   if (options.duration_s && !(*options.duration_s > 0)) {
     throw InputError("--duration must be > 0 s");
   }
+  // The link's own endpoint, keyed as a station's unit link is: a run on a station that names
+  // this link holds it, and is not disturbed (docs/turntable.md, "One station, one master").
+  const StationLock lock = StationLock::take({link_resource(spec)});
   const std::unique_ptr<rins::Link> link = rins::open_link(spec);
   rins::CaptureWriterOptions writer_options;
   writer_options.overwrite = options.force;

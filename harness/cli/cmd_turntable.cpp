@@ -7,7 +7,8 @@
 // 0.1 s). `enu` and `move` end at rest at the target (turntable::wait_in_position, the one rule)
 // with remote control disabled; with --hold they keep holding it under remote control (heartbeat
 // running) until Ctrl-C or --duration. `enable` and `rate` run until Ctrl-C or --duration. `stop`
-// stops and disables; `status` changes nothing.
+// stops and disables; `status` changes nothing (and takes no station lock; every other command
+// does).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -25,6 +26,7 @@
 #include "harness/cli/command.hpp"
 #include "harness/run/station_turntable.hpp"
 #include "harness/station/station.hpp"
+#include "harness/station/station_lock.hpp"
 #include "turntable/attitude.hpp"
 #include "turntable/faults.hpp"
 #include "turntable/in_position.hpp"
@@ -140,12 +142,17 @@ std::unique_ptr<turntable::Turntable> connected(std::unique_ptr<turntable::Turnt
 
 // The station's table for one command, connected; Ctrl-C and SIGTERM are recorded from then on
 // (while connecting they still end the process at once: nothing is enabled yet).
+// Every command but `status` takes the station lock on the table's endpoint before connecting
+// (docs/turntable.md, "One station, one master"): a table a run holds is refused at once.
 struct Session {
-  explicit Session(const Options& o)
+  Session(const Options& o, bool exclusive)
       : station(o.station_file.empty() ? default_sim_station() : load_station(o.station_file)),
+        lock(StationLock::take(exclusive ? turntable_resources(station)
+                                         : std::vector<LockedResource>{})),
         table(connected(run::make_turntable(station, clock), station)) {}
 
   Station station;
+  StationLock lock;
   SteadyClock clock;
   std::unique_ptr<turntable::Turntable> table;
   ScopedStopSignals signals;
@@ -281,7 +288,7 @@ int move_and_wait(Session& s, const std::string& command, const Options& o) {
 
 int run(const std::string& command, const Options& o) {
   if (command == "move" || command == "rate") parse_axis(o.axis);  // bad input before any I/O
-  Session s(o);
+  Session s(o, command != "status");
   if (command == "status") return print_status(s, o);
   if (command == "stop") return stop_and_disable(s);
   if (command == "clear-fault") return clear_fault(s);

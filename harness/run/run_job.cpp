@@ -18,6 +18,7 @@
 #include "harness/run/progress_display.hpp"
 #include "harness/run/sim_rig.hpp"
 #include "harness/station/station.hpp"
+#include "harness/station/station_lock.hpp"
 #include "procedures/loader.hpp"
 
 namespace hilt::harness::run {
@@ -266,6 +267,9 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
       request.station_file ? load_station(*request.station_file) : default_sim_station();
   const procedures::Procedure procedure =
       procedures::resolve_procedure(request.procedure, station.limits);
+  // Nothing else on this host may drive the station's table or unit while the run holds it
+  // (refused at once, naming the holder); the lock dies with the process.
+  StationLock lock = StationLock::take(station_resources(station));
 
   // 2. The database (runs left running by a dead process become interrupted here).
   db::ResultsStore store = db::ResultsStore::open(db::resolve_database_path(request.db_path));
@@ -281,6 +285,7 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
   const std::string serial = unit_serial(request, station);
   RunOutcome outcome;
   outcome.run = begin_run(store, request, station, procedure, serial);
+  lock.set_run(outcome.run);
   outcome.run_dir = run_directory(store.path(), outcome.run);
   std::cerr << "hilt run: run " << outcome.run << ": " << procedure.name << " " << procedure.version
             << " (" << procedure.source << ", sha256 " << procedure.sha256.substr(0, 12)

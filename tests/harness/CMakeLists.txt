@@ -1,4 +1,8 @@
 hilt_test(station_test SOURCES station_test.cpp LIBS hilt::station fmt::fmt LABELS unit)
+hilt_test(station_lock_test SOURCES station_lock_test.cpp LIBS hilt::station LABELS unit)
+# Two terminals on one station: the second hilt run and hilt turntable refused, kill -9 frees it.
+hilt_test(cmd_station_lock_test SOURCES cmd_station_lock_test.cpp
+  LIBS hilt::station hilt::turntable hilt::db LABELS cli RUNS_HILT TIMEOUT 400)
 # Runs the hilt executable against the simulated table's Modbus server.
 hilt_test(cmd_turntable_test SOURCES cmd_turntable_test.cpp
   LIBS hilt::turntable_sim nlohmann_json::nlohmann_json LABELS cli RUNS_HILT)
