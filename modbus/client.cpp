@@ -58,6 +58,7 @@ bool Client::try_connect(int& errnum) noexcept {
   }
   if (options_.endpoint.transport == Transport::kTcp) set_tcp_options();
   connected_ = true;
+  answered_ = false;
   ++stats_.connects;
   return true;
 }

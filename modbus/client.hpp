@@ -84,12 +84,18 @@ class Client {
   bool attempt(Op op, int& errnum) noexcept {
     if (!connected_ && !try_connect(errnum)) return false;
     ++stats_.requests;
-    if (op(ctx_.get()) != -1) return true;
+    if (op(ctx_.get()) != -1) {
+      answered_ = true;
+      closed_unanswered_ = false;
+      return true;
+    }
     errnum = errno;
     if (exception_code(errnum) != 0) {
+      answered_ = true;
       ++stats_.exceptions;
       return false;
     }
+    closed_unanswered_ = (errnum == ECONNRESET || errnum == EPIPE) && !answered_;
     ++stats_.failures;
     recover();
     return false;
@@ -135,6 +141,9 @@ class Client {
 
   modbus_t* context() noexcept { return ctx_.get(); }
   bool connected() const noexcept { return connected_; }
+  // The last attempt's connection was closed by the server before it answered anything on it:
+  // what a server that takes one client at a time does to a second one.
+  bool closed_before_answer() const noexcept { return closed_unanswered_; }
   const ClientOptions& options() const noexcept { return options_; }
   const ClientStats& stats() const noexcept { return stats_; }
   // describe(endpoint, unit_id).
@@ -157,6 +166,8 @@ class Client {
   std::string description_;
   Context ctx_;
   bool connected_ = false;
+  bool answered_ = false;  // the server has answered on this connection
+  bool closed_unanswered_ = false;
   ClientStats stats_;
 };
 

@@ -95,6 +95,11 @@ struct ModbusUnitLink::Impl {
   StreamParser parser;
 
   [[noreturn]] void fail(const std::string& what) const {
+    if (client.closed_before_answer())
+      throw LinkError("the unit's line " + spec +
+                      " is in use by another host (the server closed each connection before "
+                      "answering: one host at a time): " +
+                      what);
     throw LinkError("Modbus unit on " + spec + ": " + what);
   }
 

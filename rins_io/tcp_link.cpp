@@ -33,6 +33,8 @@ struct TcpLink::Impl {
   bool connected = false;
   bool closed = false;
   int reconnects = 0;
+  std::uint64_t bytes_this_connection = 0;
+  int connects_without_data = 0;  // connections made since the last byte arrived
   Clock::time_point lost_at{};
   std::string lost_reason;
   std::string last_error;
@@ -63,22 +65,34 @@ struct TcpLink::Impl {
     }
     socket.set_option(tcp::no_delay(true), ec);
     connected = true;
+    bytes_this_connection = 0;
+    ++connects_without_data;
     return true;
   }
 
-  void mark_lost(const std::string& reason) {
+  // A reconnection that the server accepts and closes again before its first byte, like the
+  // connection before it, is a device server that takes one host at a time refusing this one
+  // (docs/rins-link.md): its loss does not restart the reconnect window, so hilt gives up after
+  // reconnect_s instead of connecting and being closed for ever. (One such close alone may be a
+  // server going away: its port then refuses the reconnection.)
+  void mark_lost(const std::string& reason, bool peer_closed = false) {
     error_code ignored;
     socket.close(ignored);
     connected = false;
-    lost_at = Clock::now();
-    lost_reason = reason;
-    line.lost(spec + ": " + reason);
+    const bool refused = peer_closed && bytes_this_connection == 0 && connects_without_data >= 2;
+    if (!refused) lost_at = Clock::now();
+    lost_reason = refused ? "the unit's line " + spec +
+                                " is in use by another host (the server accepts a connection and "
+                                "closes it before sending a byte: one host at a time)"
+                          : reason;
+    line.lost(spec + ": " + lost_reason);
   }
 
   // While lost: one reconnection attempt within `budget`; throws once reconnect_s has passed.
   bool reconnect(Clock::duration budget) {
     const auto window = std::chrono::duration<double>(settings.reconnect_s);
     if (Clock::now() - lost_at >= window) {
+      if (lost_reason.starts_with("the unit's line")) throw LinkError(lost_reason);
       throw LinkError("lost " + spec + ": " + lost_reason +
                       (settings.reconnect_s > 0
                            ? "; reconnecting for " + seconds_text(settings.reconnect_s) +
@@ -130,11 +144,14 @@ ReadResult TcpLink::read_some(std::span<std::uint8_t> buffer, std::chrono::milli
         socket.cancel(ignored);
       });
   if (r.size > 0) {
+    impl_->bytes_this_connection += r.size;
+    impl_->connects_without_data = 0;
     impl_->line.delivered(r.size);
     return {r.size, r.done_at};
   }
   if (r.timed_out || r.ec == asio::error::operation_aborted) return {0, Clock::now()};
-  impl_->mark_lost(r.ec == asio::error::eof ? "connection closed by peer" : r.ec.message());
+  impl_->mark_lost(r.ec == asio::error::eof ? "connection closed by peer" : r.ec.message(),
+                   r.ec == asio::error::eof || r.ec == asio::error::connection_reset);
   if (impl_->settings.reconnect_s <= 0) impl_->reconnect(Clock::duration::zero());  // throws
   return {0, Clock::now()};
 }

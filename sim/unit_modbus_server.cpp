@@ -414,10 +414,6 @@ struct UnitModbusServer::Impl final : rins::FrameHandler {
       }
       timeval tv{0, kTickUs};
       if (::select(max_fd + 1, &set, nullptr, nullptr, &tv) <= 0) continue;
-      if (FD_ISSET(listen_fd, &set)) {
-        const int fd = ::accept(listen_fd, nullptr, nullptr);
-        if (fd != -1) clients.push_back(fd);
-      }
       for (auto it = clients.begin(); it != clients.end();) {
         if (!FD_ISSET(*it, &set)) {
           ++it;
@@ -434,7 +430,22 @@ struct UnitModbusServer::Impl final : rins::FrameHandler {
         if (len > 0) handle(query.data(), len);
         ++it;
       }
+      // After the clients: one that closed is gone before a new one is turned away.
+      if (FD_ISSET(listen_fd, &set)) accept_client();
     }
+  }
+
+  // One host at a time, as a gateway with one connection: a second is accepted and closed at
+  // once (the host reads a closed connection before any reply), and the first keeps its unit.
+  void accept_client() {
+    const int fd = ::accept(listen_fd, nullptr, nullptr);
+    if (fd == -1) return;
+    if (!clients.empty()) {
+      spdlog::warn("sim: a second Modbus host on {} refused: the unit's line is in use", spec);
+      ::close(fd);
+      return;
+    }
+    clients.push_back(fd);
   }
 
   void serve_rtu(int fd) {

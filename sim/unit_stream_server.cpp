@@ -116,11 +116,29 @@ struct UnitStreamServer::Impl {
     data.reset();
   }
 
+  // True while the TCP host is still there (a host that closed is noticed before a new one is
+  // turned away: a host reconnecting after a loss it saw first is not refused).
+  bool host_alive() const {
+    std::uint8_t byte;
+    const ssize_t n = ::recv(data.get(), &byte, 1, MSG_PEEK | MSG_DONTWAIT);
+    return n > 0 || (n < 0 && would_block(errno));
+  }
+
+  // One host at a time, as a device server with one connection in TCP-server mode: a second is
+  // accepted and closed at once, and the first keeps its stream.
   void accept_host() {
     if (!listen) return;
     const int client = ::accept(listen.get(), nullptr, nullptr);
     if (client < 0) return;
-    if (data) spdlog::info("sim: new connection replaces the previous one");
+    if (data && !host_alive()) {
+      spdlog::info("sim: host disconnected");
+      data.reset();
+    }
+    if (data) {
+      spdlog::warn("sim: a second host on {} refused: the unit's line is in use", description);
+      ::close(client);
+      return;
+    }
     data = Fd(client);
     set_nonblocking(client);
     spdlog::info("sim: host connected on {}", description);

@@ -1,6 +1,7 @@
 #pragma once
 // The simulated unit's serial stream as separate hardware (`hilt sim`): a pseudo-terminal in raw
-// mode, or one TCP host at a time on 127.0.0.1:PORT (a new connection replaces the previous one).
+// mode, or one TCP host at a time on 127.0.0.1:PORT (a second host is refused: accepted and closed
+// at once, as a device server with one connection does; the first keeps its stream).
 // The unit's bytes wait in a bounded queue; when the host does not keep up (or no host is
 // connected) the bytes beyond the bound are dropped and counted, as on a real serial line. The
 // host's bytes go to a ByteSink (the world's command parser).

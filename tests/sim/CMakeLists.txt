@@ -17,3 +17,6 @@ hilt_test(sim_tests
 
 # `hilt sim` as a process over a real pty and loopback TCP.
 hilt_test(sim_cli_tests SOURCES cmd_sim_test.cpp LIBS hilt::sim LABELS cli RUNS_HILT TIMEOUT 120)
+# hilt sim's unit lines take one host at a time; hilt, refused, names the line in use.
+hilt_test(sim_unit_line_test SOURCES unit_line_test.cpp LIBS hilt::rins_io LABELS cli RUNS_HILT
+  TIMEOUT 120)
