@@ -5,6 +5,7 @@ hilt_library(fleet SOURCES
   pg.cpp
   central_schema.cpp
   sync.cpp
+  fleet_roles.cpp
   fleet_queries.cpp
   fleet_formats.cpp
 )

@@ -7,6 +7,7 @@ add_executable(hilt
   cmd_db.cpp
   cmd_decode.cpp
   cmd_export.cpp
+  cmd_fleet.cpp
   cmd_history.cpp
   cmd_lock.cpp
   cmd_plan.cpp

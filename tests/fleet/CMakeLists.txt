@@ -4,7 +4,7 @@
 hilt_test(fleet_tests
   SOURCES fleet_server.cpp local_station.cpp
           fleet_target_test.cpp central_schema_test.cpp sync_test.cpp queries_test.cpp
-          cli_test.cpp
+          cli_test.cpp roles_test.cpp
   LIBS hilt::fleet nlohmann_json::nlohmann_json
   LABELS integration
   RUNS_HILT
