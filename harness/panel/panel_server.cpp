@@ -349,7 +349,14 @@ struct PanelServer::Impl {
 
   asio::awaitable<void> ws_session(websocket::stream<beast::tcp_stream> ws, Request req) {
     auto peer = std::make_shared<WsPeer>(std::move(ws));
-    peer->ws.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    // Pings keep a viewer that only listens (a browser sends nothing) connected: without them the
+    // suggested server timeouts close it after 300 s without a byte from it (measured by
+    // bench/serve_soak.py: 10 viewers dropped 5 minutes in). A peer that answers no ping within
+    // the idle timeout is gone.
+    websocket::stream_base::timeout timeouts =
+        websocket::stream_base::timeout::suggested(beast::role_type::server);
+    timeouts.keep_alive_pings = true;
+    peer->ws.set_option(timeouts);
     peer->ws.read_message_max(4096);
     boost::system::error_code ec;
     co_await peer->ws.async_accept(req, asio::redirect_error(use_awaitable, ec));
