@@ -118,6 +118,12 @@ void parse_address(std::string_view spec, std::string_view address, std::string_
     if (colon == std::string_view::npos && default_port == 0) bad(spec, "expected " + form);
     host = address.substr(0, colon);
     port = colon == std::string_view::npos ? std::string_view{} : address.substr(colon + 1);
+    // "a:b:4001" or "1]x:4001" would name no host; the spec's canonical text could not be read
+    // back either (found by tests/fuzz/link_spec_fuzz).
+    if (host.find_first_of("[]:") != std::string_view::npos)
+      bad(spec, "host '" + std::string(host) +
+                    "' is not a name or an IPv4 address (an IPv6 address goes in brackets: " +
+                    std::string(scheme) + ":[ADDRESS]:PORT)");
   }
   if (host.empty()) bad(spec, "no host (expected " + form + ")");
   unsigned port_number = default_port;

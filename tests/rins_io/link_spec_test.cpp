@@ -100,6 +100,16 @@ TEST(LinkSpec, BadSpecsSayWhatIsWrong) {
 namespace hilt::rins {
 namespace {
 
+// Found by tests/fuzz/link_spec_fuzz: a host with ':' or brackets outside [...] named no host,
+// and its canonical text did not parse back.
+TEST(LinkSpec, AHostWithAColonOutsideBracketsIsRefused) {
+  EXPECT_EQ(error_of("tcp:1]7cp:127..0.1:4001"),
+            "bad link spec 'tcp:1]7cp:127..0.1:4001': host '1]7cp:127..0.1' is not a name or an "
+            "IPv4 address (an IPv6 address goes in brackets: tcp:[ADDRESS]:PORT)");
+  EXPECT_THAT(error_of("modbus-tcp:::1:502"), ::testing::HasSubstr("goes in brackets"));
+  EXPECT_EQ(std::get<ModbusSettings>(parse_link_spec("modbus-tcp:[::1]:502")).endpoint.host, "::1");
+}
+
 TEST(LinkSpec, ModbusTcpWithTheIcdDefaults) {
   const auto m = std::get<ModbusSettings>(parse_link_spec("modbus-tcp:10.0.0.5"));
   EXPECT_EQ(m.endpoint.transport, modbus::Transport::kTcp);
