@@ -16,6 +16,13 @@ if(HILT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${HILT_CCACHE})
 endif()
 
+# The fuzz preset instruments every library for libFuzzer's coverage and ASan + UBSan, so that a
+# target linking a room (the station reader, the panel's handlers) is fuzzed inside it too.
+if(HILT_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
 include(HiltHelpers)
 
