@@ -108,6 +108,10 @@ void parse_address(std::string_view spec, std::string_view address, std::string_
     if (close == std::string_view::npos)
       bad(spec, "expected " + std::string(scheme) + ":[ADDRESS]:PORT");
     host = address.substr(1, close - 1);
+    // Brackets hold an IPv6 address only ("[8[]" is none, and its text could not be read back).
+    if (host.find(':') == std::string_view::npos ||
+        host.find_first_of("[]") != std::string_view::npos)
+      bad(spec, "'" + std::string(host) + "' in brackets is not an IPv6 address");
     const std::string_view after = address.substr(close + 1);
     if (after.empty() && default_port == 0)
       bad(spec, "expected " + std::string(scheme) + ":[ADDRESS]:PORT");

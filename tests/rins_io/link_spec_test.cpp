@@ -100,14 +100,18 @@ TEST(LinkSpec, BadSpecsSayWhatIsWrong) {
 namespace hilt::rins {
 namespace {
 
-// Found by tests/fuzz/link_spec_fuzz: a host with ':' or brackets outside [...] named no host,
-// and its canonical text did not parse back.
+// Found by tests/fuzz/link_spec_fuzz: a host with ':' or brackets outside [...], or brackets
+// around something that is no IPv6 address, named no host, and its canonical text did not parse
+// back.
 TEST(LinkSpec, AHostWithAColonOutsideBracketsIsRefused) {
   EXPECT_EQ(error_of("tcp:1]7cp:127..0.1:4001"),
             "bad link spec 'tcp:1]7cp:127..0.1:4001': host '1]7cp:127..0.1' is not a name or an "
             "IPv4 address (an IPv6 address goes in brackets: tcp:[ADDRESS]:PORT)");
   EXPECT_THAT(error_of("modbus-tcp:::1:502"), ::testing::HasSubstr("goes in brackets"));
   EXPECT_EQ(std::get<ModbusSettings>(parse_link_spec("modbus-tcp:[::1]:502")).endpoint.host, "::1");
+  EXPECT_EQ(error_of("modbus-tcp:[8[]"),
+            "bad link spec 'modbus-tcp:[8[]': '8[' in brackets is not an IPv6 address");
+  EXPECT_THAT(error_of("tcp:[localhost]:4001"), ::testing::HasSubstr("not an IPv6 address"));
 }
 
 TEST(LinkSpec, ModbusTcpWithTheIcdDefaults) {
