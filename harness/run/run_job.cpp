@@ -9,6 +9,7 @@
 #include "harness/run/hardware_rig.hpp"
 #include "harness/run/sim_rig.hpp"
 #include "harness/station/station.hpp"
+#include "harness/station/station_lock.hpp"
 #include "procedures/loader.hpp"
 
 namespace hilt::harness::run {
@@ -175,6 +176,9 @@ RunOutcome run_job(const RunRequest& request, RunEvents& events) {
       request.station_file ? load_station(*request.station_file) : default_sim_station();
   const procedures::Procedure procedure =
       procedures::resolve_procedure(request.procedure, station.limits);
+  // Nothing else on this host may drive the station's table or unit while the run holds it
+  // (refused at once, naming the holder); the lock dies with the process.
+  StationLock lock = StationLock::take(station_resources(station));
 
   // 2. The database (runs left running by a dead process become interrupted here).
   db::ResultsStore store = db::ResultsStore::open(request.db_path);
@@ -194,6 +198,7 @@ RunOutcome run_job(const RunRequest& request, RunEvents& events) {
   outcome.station = station.id;
   outcome.db_path = store.path();
   outcome.run = begin_run(store, request, station, procedure, outcome.unit_serial);
+  lock.set_run(outcome.run);
   outcome.run_dir = run_directory(store.path(), outcome.run);
   events.log("run " + std::to_string(outcome.run) + ": " + procedure.name + " " +
              procedure.version + " (" + procedure.source + ", sha256 " +
