@@ -3,15 +3,20 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <iostream>
 #include <map>
 
 #include "core/error.hpp"
 #include "core/version.hpp"
 #include "harness/cli/command.hpp"
+#include "harness/station/station_lock.hpp"
 
 int main(int argc, char** argv) {
   using namespace hilt::harness;
+  // Where station locks live (tests point it at their own directory).
+  if (const char* dir = std::getenv("HILT_LOCK_DIR"); dir != nullptr && *dir != '\0')
+    set_lock_directory(dir);
   CLI::App app{"hilt: hardware-in-the-loop turntable test harness for dual-axis RINS"};
   app.set_version_flag("--version", std::string(hilt::kVersion) + " (" + hilt::kGitHash + ")");
   std::string log_level = "info";

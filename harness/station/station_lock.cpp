@@ -18,6 +18,7 @@
 #include <system_error>
 
 #include "core/sha256.hpp"
+#include "core/utc_time.hpp"
 
 namespace hilt::harness {
 namespace {
@@ -97,17 +98,7 @@ std::string command_line() {
 
 std::string user_name() {
   if (const passwd* pw = ::getpwuid(::geteuid())) return pw->pw_name;
-  if (const char* user = std::getenv("USER")) return user;
-  return std::to_string(::geteuid());
-}
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  ::gmtime_r(&now, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
+  return std::to_string(::geteuid());  // the uid is who holds it, whatever $USER says
 }
 
 std::string serialise(const LockHolder& h) {
@@ -171,8 +162,17 @@ bool is_held(int fd) {
 
 }  // namespace
 
+namespace {
+fs::path& chosen_lock_directory() {
+  static fs::path dir;
+  return dir;
+}
+}  // namespace
+
+void set_lock_directory(const fs::path& dir) { chosen_lock_directory() = dir; }
+
 fs::path lock_directory() {
-  if (const char* dir = std::getenv("HILT_LOCK_DIR"); dir && *dir) return dir;
+  if (!chosen_lock_directory().empty()) return chosen_lock_directory();
   if (writable_dir("/run/lock")) return "/run/lock/hilt";
   return "/tmp/hilt-locks";
 }
@@ -206,7 +206,7 @@ StationLock StationLock::take(const std::vector<LockedResource>& resources) {
   me.command = command_line();
   me.pid = ::getpid();
   me.user = user_name();
-  me.since = utc_now();
+  me.since = hilt::utc_now(false);
   std::vector<LockedResource> sorted = resources;  // one order for every taker
   std::sort(sorted.begin(), sorted.end(),
             [](const auto& a, const auto& b) { return a.key < b.key; });

@@ -45,9 +45,12 @@ class StationBusy : public InputError {
   using InputError::InputError;
 };
 
-// $HILT_LOCK_DIR; else /run/lock/hilt where /run/lock is writable; else /tmp/hilt-locks. Created
-// (mode 1777, so every user of the host shares it) when a lock is first taken.
+// The directory set_lock_directory() named (hilt: $HILT_LOCK_DIR, read by the command line); else
+// /run/lock/hilt where /run/lock is writable; else /tmp/hilt-locks. Created (mode 1777, so every
+// user of the host shares it) when a lock is first taken.
 std::filesystem::path lock_directory();
+// For the whole process, before any lock is taken; empty: the default above.
+void set_lock_directory(const std::filesystem::path& dir);
 
 // The endpoints a station drives: its Modbus turntable's and its unit link's. None for the
 // in-process simulated rig (it drives nothing outside the process).

@@ -33,8 +33,8 @@ std::string station_text(const std::string& name, const std::string& host,
 
 class StationLockTest : public ::testing::Test {
  protected:
-  void SetUp() override { ::setenv("HILT_LOCK_DIR", (tmp_.path() / "locks").c_str(), 1); }
-  void TearDown() override { ::unsetenv("HILT_LOCK_DIR"); }
+  void SetUp() override { set_lock_directory(tmp_.path() / "locks"); }
+  void TearDown() override { set_lock_directory({}); }
   testing::TempDir tmp_{"hilt-lock"};
 };
 
