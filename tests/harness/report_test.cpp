@@ -65,12 +65,13 @@ Fixture make_run(const fs::path& dir, bool with_captures = true) {
   f.run = f.store.begin_run({unit, station, procedure, "Ada O'Neil", "0.1.0", "feedc0ffee12", ""});
   const db::StepId estimate = f.store.begin_step(f.run, 3, "estimate");
   f.store.add_measurement(f.run, estimate,
-                          {"dt_ge", 3.5e-4, "s", -2e-3, 2e-3, {}, 1e-7, Verdict::kPass});
-  f.store.add_measurement(f.run, estimate, {"linear", 1, "", {}, {}, true, {}, Verdict::kPass});
+                          {"dt_ge", 3.5e-4, "s", -2e-3, 2e-3, {}, 1e-7, {}, {}, Verdict::kPass});
+  f.store.add_measurement(f.run, estimate,
+                          {"linear", 1, "", {}, {}, true, {}, {}, {}, Verdict::kPass});
   f.store.finish_step(estimate, StepStatus::kPassed, "");
   const db::StepId verify = f.store.begin_step(f.run, 5, "verify");
-  f.store.add_measurement(f.run, verify,
-                          {"dt_ge_after", 2.2e-5, "s", -1e-5, 1e-5, {}, 1e-7, Verdict::kFail});
+  f.store.add_measurement(
+      f.run, verify, {"dt_ge_after", 2.2e-5, "s", -1e-5, 1e-5, {}, 1e-7, {}, {}, Verdict::kFail});
   f.store.finish_step(verify, StepStatus::kFailed, "residual dt_ge above 10 µs");
   if (with_captures) {
     SyntheticScheme before;
