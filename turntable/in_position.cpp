@@ -22,6 +22,7 @@ bool InPositionTracker::satisfied_by(const TurntableStatus& status) const noexce
     const AxisStatus& axis = status.axes[i];
     if (!(std::abs(axis.rate_dps) <= rule_.rest_rate_dps)) return false;
     if (std::isnan(targets_deg_[i])) continue;
+    if (rule_.controller_done && !axis.in_position) return false;
     if (!(std::abs(wrap_180(axis.position_deg - targets_deg_[i])) <= rule_.tolerance_deg))
       return false;
   }
@@ -44,7 +45,7 @@ bool InPositionTracker::update(const TurntableStatus& status, double now_s) noex
 
 bool wait_in_position(Turntable& table, Clock& clock, const AxisTargets& targets_deg,
                       double timeout_s, const InPositionWait& options) {
-  InPositionTracker tracker(targets_deg, options.rule);
+  InPositionTracker tracker(targets_deg, table.done_rule(options.rule));
   return wait_until(
       clock,
       [&] {

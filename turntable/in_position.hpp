@@ -19,14 +19,7 @@ namespace hilt::turntable {
 using AxisTargets = std::array<double, kAxisCount>;
 inline constexpr double kAnyPosition = std::numeric_limits<double>::quiet_NaN();
 
-struct InPositionRule {
-  // Reading against target: above the ICD's 0.0005 deg window plus f32 rounding at 360 deg.
-  double tolerance_deg = 0.002;
-  // At rest: 0.01 deg/s moves the ICD's 0.0005 deg window in 50 ms.
-  double rest_rate_dps = 0.01;
-  // Held this long: ten scans of a controller that refreshes its status every 10 ms.
-  double dwell_s = 0.1;
-};
+// InPositionRule is in turntable.hpp (a driver adds its part of the rule, Turntable::done_rule).
 
 // Status reads in time order in, "done" out: the rule's state for one move.
 class InPositionTracker {

@@ -9,14 +9,7 @@
 
 namespace hilt::turntable {
 
-struct AxisLimits {
-  double max_rate_dps = 0;
-  double max_accel_dps2 = 0;
-};
-
-struct StationLimits {
-  std::array<AxisLimits, kAxisCount> axes{};
-};
+// AxisLimits and StationLimits are in turntable.hpp (a driver reports its controller's own).
 
 // The reference table's own limits (TT-MB-1: outer 400/500, middle 300/300, inner 500/1000).
 StationLimits tt_mb_1_limits();

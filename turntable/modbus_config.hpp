@@ -18,6 +18,9 @@ struct ModbusOptions {
   int unit_id = 1;
   double response_timeout_s = 0.5;
   int retries = 2;  // attempts after the first one; each preceded by flush/reconnect
+  // Before enabling, the heartbeat register is watched this long for another host writing it:
+  // longer than TT-MB-1's 500 ms heartbeat period (0: not watched).
+  double foreign_master_watch_s = 0.6;
   RegisterMap map = tt_mb_1_map();
   StationLimits limits = tt_mb_1_limits();
 };

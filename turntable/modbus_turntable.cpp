@@ -182,6 +182,17 @@ class ModbusTurntable::Impl {
       s.any_moving = s.any_moving || (b.any_moving < 0 && out.moving);
     }
     s.all_in_position = b.all_in_position >= 0 ? bit(st, b.all_in_position) && all : all;
+    // Another host writing the heartbeat during a run: a value hilt did not write.
+    if (map.heartbeat_address >= 0 && enabled_ && remote_confirmed_ && s.remote_enabled) {
+      const std::uint16_t beat = read_heartbeat();
+      // The last value hilt wrote, or the one before it when that write did not arrive.
+      if (beat != heartbeat_value_ && beat != static_cast<std::uint16_t>(heartbeat_value_ - 1)) {
+        s.fault = true;
+        s.fault_name =
+            fmt::format("heartbeat register {} reads {}, hilt wrote {}: another host is writing it",
+                        map.heartbeat_address, beat, heartbeat_value_);
+      }
+    }
     return s;
   }
 
@@ -192,6 +203,12 @@ class ModbusTurntable::Impl {
 
   void write_heartbeat() {
     write_register("write heartbeat", options_.map.heartbeat_address, next_heartbeat_value());
+  }
+
+  std::uint16_t read_heartbeat() {
+    std::uint16_t v = 0;
+    read_registers("read heartbeat", options_.map.heartbeat_address, 1, &v);
+    return v;
   }
 
   void command(const char* what, int code) {
@@ -416,6 +433,7 @@ void ModbusTurntable::enable() {
                                                     "turntable clear-fault)"));
   if (!s.ready)
     throw Error(fmt::format("enable refused: controller not ready ({})", impl_->description_));
+  refuse_foreign_master(s);
   impl_->call([this] {
     impl_->write_heartbeat();
     impl_->command("enable", impl_->options_.map.commands.enable);
@@ -435,6 +453,41 @@ void ModbusTurntable::enable() {
   disable();
   throw Error(fmt::format("enable: the controller did not report remote control enabled ({})",
                           impl_->description_));
+}
+
+// Another host driving the table (docs/turntable.md "Another host driving the same table"):
+// remote control already enabled, or the heartbeat register changing while hilt writes nothing.
+void ModbusTurntable::refuse_foreign_master(const TurntableStatus& s) {
+  const RegisterMap& map = impl_->options_.map;
+  if (map.status_bits.remote_enabled >= 0 && s.remote_enabled)
+    throw FaultError(fmt::format(
+        "enable refused: remote control is already enabled (status register {} bit {}): another "
+        "host is driving the table ({}); hilt wrote nothing",
+        map.status_address, map.status_bits.remote_enabled, impl_->description_));
+  const double watch_s = impl_->options_.foreign_master_watch_s;
+  if (map.heartbeat_address < 0 || watch_s <= 0) return;
+  auto read_beat = [this] { return impl_->call([this] { return impl_->read_heartbeat(); }); };
+  std::uint16_t first = 0;
+  try {
+    first = read_beat();
+  } catch (const ModbusError& e) {
+    // Not watchable: enable's own heartbeat write reports the problem in its words.
+    spdlog::warn("turntable: cannot watch the heartbeat for another host: {}", e.what());
+    return;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  constexpr auto kPoll = std::chrono::milliseconds(50);
+  while (std::chrono::steady_clock::now() - start < std::chrono::duration<double>(watch_s)) {
+    std::this_thread::sleep_for(kPoll);
+    const std::uint16_t now = read_beat();
+    if (now != first)
+      throw FaultError(fmt::format(
+          "enable refused: the heartbeat register {} changed from {} to {} within {:.2f} s while "
+          "hilt wrote nothing: another host is driving the table ({}); hilt wrote nothing",
+          map.heartbeat_address, first, now,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+          impl_->description_));
+  }
 }
 
 void ModbusTurntable::disable() noexcept {

@@ -53,6 +53,7 @@ class ModbusTurntable final : public Turntable {
   void suspend_heartbeat() noexcept;
 
  private:
+  void refuse_foreign_master(const TurntableStatus& status);
   class Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -1,9 +1,11 @@
 #pragma once
-// The narrow interface every turntable backend implements (ModbusTurntable over libmodbus,
-// SimTurntable on the sim/ world). Procedures talk to this, never to a backend.
+// The narrow interface every turntable driver implements (ModbusTurntable over libmodbus,
+// AclTurntable for ACUTROL3000 controllers, SimTurntable on the sim/ world; docs/turntable.md
+// "Drivers"). Procedures talk to this, never to a backend.
 // All angles in degrees, rates in deg/s, accelerations in deg/s^2. Errors throw hilt::Error
 // (or a derived type) naming the operation, register or device.
 #include <array>
+#include <optional>
 #include <string>
 
 namespace hilt::turntable {
@@ -33,6 +35,28 @@ struct TurntableStatus {
   int fault_code = 0;      // TT-MB-1 fault codes (0 none, 1 following error, ..., 7 watchdog)
   std::string fault_name;  // the register map's text for fault_code ("" for none or unknown)
   std::array<AxisStatus, kAxisCount> axes{};
+};
+
+struct AxisLimits {
+  double max_rate_dps = 0;
+  double max_accel_dps2 = 0;
+};
+
+struct StationLimits {
+  std::array<AxisLimits, kAxisCount> axes{};
+};
+
+// The move-done rule's parameters (turntable/in_position.hpp applies them).
+struct InPositionRule {
+  // Reading against target: above the ICD's 0.0005 deg window plus f32 rounding at 360 deg.
+  double tolerance_deg = 0.002;
+  // At rest: 0.01 deg/s moves the ICD's 0.0005 deg window in 50 ms.
+  double rest_rate_dps = 0.01;
+  // Held this long: ten scans of a controller that refreshes its status every 10 ms.
+  double dwell_s = 0.1;
+  // Also the controller's own done state (AxisStatus::in_position) of every commanded axis, for
+  // drivers whose in_position is the controller's profiler state (ACL), not a settled window.
+  bool controller_done = false;
 };
 
 struct Identity {
@@ -65,6 +89,11 @@ class Turntable {
   virtual void clear_fault() = 0;
   // To wait for a move, use turntable::wait_in_position (in_position.hpp): the one rule.
   virtual TurntableStatus status() = 0;
+  // This driver's move-done rule given the caller's: the station's window and dwell and the
+  // controller's done state where the driver has them (default: the caller's rule unchanged).
+  virtual InPositionRule done_rule(const InPositionRule& requested) const { return requested; }
+  // The controller's own (factory) limits when it reports them (after connect()).
+  virtual std::optional<StationLimits> controller_limits() { return std::nullopt; }
 };
 
 }  // namespace hilt::turntable

@@ -23,11 +23,13 @@
 #include "harness/cli/unit_drill_options.hpp"
 #include "sim/capture_program.hpp"
 #include "sim/paced_world.hpp"
+#include "sim/raw_pty.hpp"
 #include "sim/shared_world.hpp"
 #include "sim/sim_options.hpp"
 #include "sim/unit_modbus_server.hpp"
 #include "sim/unit_stream_drills.hpp"
 #include "sim/unit_stream_server.hpp"
+#include "turntable/sim/acl_server.hpp"
 #include "turntable/sim/turntable_server.hpp"
 
 namespace hilt::harness {
@@ -48,6 +50,16 @@ struct ServeOptions {
   std::string modbus_word_order = "ABCD";
   double modbus_response_delay_s = 0.0;
   turntable::ControllerDrills controller = default_sim_controller();
+  // The turntable as an ACUTROL3000 controller in ACL instead (turntable/sim/acl_server.hpp).
+  std::string tt_protocol = "modbus";
+  std::optional<int> acl_port;  // TCP (9878 when --tt-protocol acl names no link)
+  bool acl_pty = false;         // on a pseudo-terminal (the RS-232 link)
+  std::string acl_pty_link;
+  std::string acl_framing = "prefixed";
+  bool acl_mode_words = false;
+  bool acl_pm180 = false;
+  int acl_fault_axis = 3;
+  std::vector<std::string> acl_factory_rate;  // AXIS:DPS
   // The unit's RINS-MB-1 Modbus server (sim/unit_modbus_server.hpp), beside its serial stream.
   std::optional<int> unit_modbus_port;
   bool unit_modbus_rtu = false;
@@ -167,6 +179,63 @@ std::unique_ptr<ServedTable> start_modbus(const ServeOptions& o, sim::SharedWorl
   return table;
 }
 
+// The turntable as an ACL controller, over TCP or on a pty (the server stops before the pty
+// closes).
+struct ServedAclTable {
+  std::unique_ptr<turntable::AclServer> server;
+  sim::RawPty pty;
+  std::string line;  // what stdout prints: acl:ADDR:PORT or acl-serial:DEVICE
+  ~ServedAclTable() {
+    if (server) server->stop();
+    if (pty.master >= 0) ::close(pty.master);
+    if (pty.slave >= 0) ::close(pty.slave);
+  }
+};
+
+constexpr int kAclDefaultPort = 9878;  // TM-9384C section 1
+
+std::unique_ptr<ServedAclTable> start_acl(const ServeOptions& o, sim::SharedWorld& shared) {
+  auto table = std::make_unique<ServedAclTable>();
+  turntable::AclServerOptions so;
+  so.address = o.modbus_bind;
+  so.port = o.acl_port.value_or(kAclDefaultPort);
+  so.framing =
+      o.acl_framing == "line" ? turntable::AclFraming::kLine : turntable::AclFraming::kPrefixed;
+  so.mode_words = o.acl_mode_words;
+  so.range_pm180 = o.acl_pm180;
+  so.fault_axis = o.acl_fault_axis;
+  so.drills = o.controller;
+  for (const std::string& item : o.acl_factory_rate) {
+    const std::size_t colon = item.find(':');
+    int axis = 0;
+    double dps = 0;
+    try {
+      axis = std::stoi(item.substr(0, colon));
+      dps = std::stod(item.substr(colon + 1));
+    } catch (const std::exception&) {
+      axis = 0;
+    }
+    if (colon == std::string::npos || axis < 1 || axis > 3 || !(dps > 0))
+      throw InputError("--acl-factory-rate " + item + ": expected AXIS:DPS, axis 1..3, DPS > 0");
+    so.factory_rate_dps[static_cast<std::size_t>(axis - 1)] = dps;
+  }
+  table->server = std::make_unique<turntable::AclServer>(
+      [&shared](const turntable::ModelFunction& f) {
+        shared.with_world([&](sim::World& w) { f(w.turntable(), w.now()); });
+      },
+      so);
+  if (o.acl_pty) {
+    table->pty = sim::open_raw_pty("--acl-pty");
+    if (!o.acl_pty_link.empty()) sim::point_symlink(o.acl_pty_link, table->pty.name);
+    table->server->start_serial(table->pty.master);
+    table->line = "acl-serial:" + (o.acl_pty_link.empty() ? table->pty.name : o.acl_pty_link);
+  } else {
+    table->server->start_tcp();
+    table->line = "acl:" + o.modbus_bind + ":" + std::to_string(table->server->port());
+  }
+  return table;
+}
+
 sim::UnitModbusOptions unit_modbus_options(const ServeOptions& o, const sim::WorldConfig& config) {
   sim::UnitModbusOptions m = o.unit_modbus;
   if (o.unit_modbus_rtu) {
@@ -206,6 +275,11 @@ int run_server_mode(const ServeOptions& o, const sim::WorldConfig& config) {
     modbus = start_modbus(o, shared);
     std::cout << modbus->line << std::endl;
   }
+  std::unique_ptr<ServedAclTable> acl;
+  if (o.tt_protocol == "acl") {
+    acl = start_acl(o, shared);
+    std::cout << acl->line << std::endl;
+  }
   std::unique_ptr<sim::UnitStreamDrillFilter> drills;
   if (o.unit_stream.any())
     drills = std::make_unique<sim::UnitStreamDrillFilter>(
@@ -227,6 +301,12 @@ int run(const CliOptions& o) {
   if (!(s.modbus_response_delay_s >= 0 && s.modbus_response_delay_s <= kMaxModbusResponseDelayS))
     throw InputError("--modbus-response-delay: must be within [0, 60] s");
   check_controller_drills(s.controller);
+  if (s.tt_protocol != "acl" && (s.acl_port || s.acl_pty))
+    throw InputError("--acl-port/--acl-pty serve the table in ACL: add --tt-protocol acl");
+  if (s.tt_protocol == "acl" && (s.modbus_port || s.modbus_rtu))
+    throw InputError("--tt-protocol acl serves the table in ACL: drop --modbus-port/--modbus-rtu");
+  if (s.acl_port && (*s.acl_port < 0 || *s.acl_port > 65535))
+    throw InputError("--acl-port: port must be within 0..65535");
   s.unit_stream.validate();
   const sim::WorldConfig config = sim::world_config(o.rig);
   if (o.capture_path.empty()) return run_server_mode(s, config);
@@ -328,6 +408,30 @@ void add_serve_options(CLI::App& sub, ServeOptions& s) {
   sub.add_option("--modbus-response-delay", s.modbus_response_delay_s,
                  "answer every Modbus request this late, s (fault drill)");
   add_controller_drill_options(sub, s.controller);
+  sub.add_option("--tt-protocol", s.tt_protocol,
+                 "the turntable's protocol: modbus (TT-MB-1, --modbus-port/--modbus-rtu) or acl "
+                 "(ACUTROL3000 ACL, --acl-port/--acl-pty; TCP 9878 by default)")
+      ->check(CLI::IsMember({"modbus", "acl"}));
+  auto* acl_tcp = sub.add_option("--acl-port", s.acl_port,
+                                 "serve ACL on TCP PORT at 127.0.0.1 (0: any free port; printed "
+                                 "as acl:ADDR:PORT)");
+  auto* acl_pty = sub.add_flag("--acl-pty", s.acl_pty,
+                               "serve ACL on a pseudo-terminal (the RS-232 link; printed as "
+                               "acl-serial:DEVICE)");
+  acl_tcp->excludes(acl_pty);
+  sub.add_option("--acl-pty-link", s.acl_pty_link, "also make PATH a symlink to the ACL pty");
+  sub.add_option("--acl-framing", s.acl_framing,
+                 "ACL replies: prefixed (8-byte header, default) or line (text and LF)")
+      ->check(CLI::IsMember({"prefixed", "line"}));
+  sub.add_flag("--acl-mode-words", s.acl_mode_words,
+               ":Mode? answers a word (Position) instead of a letter (P)");
+  sub.add_flag("--acl-pm180", s.acl_pm180, "positions read in (-180, 180] instead of [0, 360)");
+  sub.add_option("--acl-fault-axis", s.acl_fault_axis,
+                 "the axis (1..3) that --tt-fault-at trips with a hardware interlock fault (3)")
+      ->check(CLI::Range(1, 3));
+  sub.add_option("--acl-factory-rate", s.acl_factory_rate,
+                 "the factory rate limit :Limit:Absolute? reports for an axis, AXIS:DPS "
+                 "(repeatable; default the table's)");
   sim::UnitModbusOptions& m = s.unit_modbus;
   auto* mb_tcp = sub.add_option("--unit-modbus-port", s.unit_modbus_port,
                                 "the unit also serves RINS-MB-1 over Modbus TCP on 127.0.0.1:PORT "

@@ -25,6 +25,8 @@
 #include "harness/cli/command.hpp"
 #include "harness/run/station_turntable.hpp"
 #include "harness/station/station.hpp"
+#include "turntable/acl_keeper.hpp"
+#include "turntable/acl_turntable.hpp"
 #include "turntable/attitude.hpp"
 #include "turntable/faults.hpp"
 #include "turntable/in_position.hpp"
@@ -186,6 +188,9 @@ int print_status(Session& s, const Options& o) {
 }
 
 int stop_and_disable(Session& s) {
+  // An ACL table that another process left moving: this process never enabled it, so its own
+  // stop and disable would change nothing; the service command safes it anyway.
+  if (auto* acl = dynamic_cast<turntable::AclTurntable*>(s.table.get())) acl->safe_stop_now();
   s.table->stop_all();
   s.table->disable();
   std::cout << status_line(s.table->status()) << '\n';
@@ -332,6 +337,22 @@ Action setup(CLI::App& sub) {
   add("clear-fault", "clear a latched fault (e.g. the watchdog's)");
   return [o, cmd] { return run(*cmd, *o); };
 }
+
+// `hilt keeper`: the ACL table's keeper, started by the driver (turntable/acl_keeper.hpp); not
+// for operators, so not in the help.
+Action keeper_setup(CLI::App& sub) {
+  sub.group("");
+  auto options = std::make_shared<std::string>();
+  auto parent = std::make_shared<int>(0);
+  sub.add_option("--options", *options, "the driver's options")->required();
+  sub.add_option("--parent", *parent, "the harness's pid (for the record)");
+  return [options] {
+    constexpr int kChannelFd = 3;  // where AclKeeper put its end of the socket
+    return turntable::run_acl_keeper(turntable::parse_keeper_arguments(*options), kChannelFd);
+  };
+}
+
+const RegisterCommand kKeeper{{"keeper", "the ACL table's keeper (started by hilt)", keeper_setup}};
 
 const RegisterCommand kRegister{
     {"turntable", "service work on the station's turntable (status, enable, enu, move, rate, stop)",

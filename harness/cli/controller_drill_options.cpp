@@ -44,12 +44,15 @@ void add_controller_drill_options(CLI::App& sub, turntable::ControllerDrills& d)
   sub.add_flag("--tt-enable-fails", d.enable_fails,
                "controller: every enable answers exception 4 (device failure)");
   sub.add_option("--tt-reboot-at", d.reboot_at_s,
-                 "controller: reboots at rig time S (connections reset, power-up registers)");
+                 "controller: reboots at rig time S (connections reset, power-up registers; ACL: "
+                 "lockout off, axes Off and unservoed)");
   sub.add_option("--tt-half-open-at", d.half_open_at_s,
                  "controller: reboots at rig time S leaving the connections half-open (silent)");
   sub.add_option("--tt-reboot-s", d.reboot_s, "controller: how long a reboot is silent, s (2)");
-  sub.add_option("--tt-fault-at", d.fault_at_s,
-                 "controller: latches an amplifier fault (5) at rig time S");
+  sub.add_option(
+      "--tt-fault-at", d.fault_at_s,
+      "controller: latches an amplifier fault (5) at rig time S (ACL: a hardware interlock "
+      "fault of --acl-fault-axis)");
   sub.add_option("--tt-estop-at", d.estop_at_s,
                  "controller: the emergency stop is pressed at rig time S (and held)");
 }

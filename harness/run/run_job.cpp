@@ -17,6 +17,7 @@
 #include "harness/run/hardware_rig.hpp"
 #include "harness/run/progress_display.hpp"
 #include "harness/run/sim_rig.hpp"
+#include "harness/run/station_turntable.hpp"
 #include "harness/station/station.hpp"
 #include "procedures/loader.hpp"
 
@@ -275,6 +276,7 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
 
   // 3. The rig, 4. the run row before the first motion.
   const std::unique_ptr<procedures::Rig> rig = make_rig(request, station);
+  check_controller_limits(rig->turntable(), station, request.procedure);
   if (const int sig = stop_signal.load(); sig != 0)
     throw Interrupted(interrupted_by(sig) +
                       " before the run started: nothing recorded, nothing moved");
@@ -282,6 +284,10 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
   RunOutcome outcome;
   outcome.run = begin_run(store, request, station, procedure, serial);
   outcome.run_dir = run_directory(store.path(), outcome.run);
+  // The controller's own identity (ACL *IDN?) with the run: which table ran it.
+  if (is_acl(station.turntable.kind))
+    store.add_run_event(outcome.run,
+                        {"turntable", "", "", rig->turntable().identify().description});
   std::cerr << "hilt run: run " << outcome.run << ": " << procedure.name << " " << procedure.version
             << " (" << procedure.source << ", sha256 " << procedure.sha256.substr(0, 12)
             << ") on station " << station.id << ", unit " << serial << ", database "

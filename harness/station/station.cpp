@@ -27,15 +27,36 @@ using procedures::YamlReader;
 constexpr Range kRateLimit{1e-6, 10000.0, "deg/s"};
 constexpr Range kAccelLimit{1e-6, 10000.0, "deg/s^2"};
 
-constexpr std::array<Choice<TurntableKind>, 3> kTurntableKinds = {
+constexpr std::array<Choice<TurntableKind>, 6> kTurntableKinds = {
     {{"simulated", TurntableKind::kSimulated},
+     {"sim", TurntableKind::kSimulated},
      {"modbus_tcp", TurntableKind::kModbusTcp},
-     {"modbus_rtu", TurntableKind::kModbusRtu}}};
+     {"modbus_rtu", TurntableKind::kModbusRtu},
+     {"acl_tcp", TurntableKind::kAclTcp},
+     {"acl_serial", TurntableKind::kAclSerial}}};
+constexpr std::array<Choice<turntable::AclFraming>, 2> kAclFramings = {
+    {{"prefixed", turntable::AclFraming::kPrefixed}, {"line", turntable::AclFraming::kLine}}};
+constexpr std::array<Choice<turntable::AclByteOrder>, 2> kAclByteOrders = {
+    {{"little", turntable::AclByteOrder::kLittle}, {"big", turntable::AclByteOrder::kBig}}};
+constexpr std::array<Choice<turntable::AclTrailer>, 4> kAclTrailers = {
+    {{"none", turntable::AclTrailer::kNone},
+     {"lf", turntable::AclTrailer::kLf},
+     {"crlf", turntable::AclTrailer::kCrLf},
+     {"nul", turntable::AclTrailer::kNul}}};
+constexpr std::array<Choice<turntable::AclTerminator>, 2> kAclTerminators = {
+    {{"lf", turntable::AclTerminator::kLf}, {"crlf", turntable::AclTerminator::kCrLf}}};
+constexpr std::array<Choice<bool>, 2> kAclResets = {{{"no_axis", false}, {"with_axis", true}}};
+using ProfileLimits = turntable::AclOptions::ProfileLimits;
+constexpr std::array<Choice<ProfileLimits>, 3> kAclProfileLimits = {
+    {{"legacy", ProfileLimits::kLegacy},
+     {"axis_first", ProfileLimits::kAxisFirst},
+     {"none", ProfileLimits::kNone}}};
 constexpr std::array<Choice<char>, 3> kParities = {{{"N", 'N'}, {"E", 'E'}, {"O", 'O'}}};
 
 // The fields every Modbus turntable has, after its endpoint's.
 std::vector<std::string> modbus_fields(std::vector<std::string> endpoint_fields) {
-  for (const char* key : {"type", "unit_id", "timeout_ms", "retries", "map"})
+  for (const char* key :
+       {"type", "unit_id", "timeout_ms", "retries", "map", "foreign_master_watch_ms"})
     endpoint_fields.emplace_back(key);
   return endpoint_fields;
 }
@@ -58,6 +79,69 @@ void read_rtu_endpoint(YamlReader& r, const YAML::Node& node, turntable::ModbusE
   r.read(node, "stop_bits", "turntable", e.stop_bits, {1, 2});
 }
 
+// axes: {outer: 1, middle: 2, inner: 3}: the controller's axis numbers (a 2-axis table omits one).
+void read_acl_axes(YamlReader& r, const YAML::Node& node,
+                   std::array<int, turntable::kAxisCount>& axes) {
+  const YAML::Node map = r.field(node, "axes", "turntable", Need::kOptional);
+  if (!map || !r.mapping(map, "turntable.axes", {"outer", "middle", "inner"})) return;
+  for (int k = 0; k < turntable::kAxisCount; ++k) {
+    const std::string name = turntable::axis_name(static_cast<Axis>(k));
+    auto& n = axes[static_cast<std::size_t>(k)];
+    n = 0;
+    r.read(map, name, "turntable.axes", n, {1, 6});
+  }
+  for (int a = 0; a < turntable::kAxisCount; ++a)
+    for (int b = a + 1; b < turntable::kAxisCount; ++b)
+      if (axes[static_cast<std::size_t>(a)] > 0 &&
+          axes[static_cast<std::size_t>(a)] == axes[static_cast<std::size_t>(b)])
+        r.problem(map, fmt::format("turntable.axes: {} and {} are both axis {}",
+                                   turntable::axis_name(static_cast<Axis>(a)),
+                                   turntable::axis_name(static_cast<Axis>(b)),
+                                   axes[static_cast<std::size_t>(a)]));
+  if (axes[0] <= 0 || axes[2] <= 0)
+    r.problem(map, "turntable.axes needs at least outer and inner (a 2-axis table has no middle)");
+}
+
+// An ACUTROL3000 controller in ACL (docs/turntable.md "ACL driver"); every setting the manuals
+// leave open has the lab interface document's default.
+void read_acl(YamlReader& r, const YAML::Node& node, TurntableKind kind, turntable::AclOptions& a) {
+  std::vector<std::string> fields = {
+      "type",           "axes",       "framing",  "byte_order",      "trailer",
+      "terminator",     "timeout_ms", "retries",  "interlock_reset", "reset_faulted_on_enable",
+      "profile_limits", "window_deg", "dwell_ms", "keeper",          "keeper_record"};
+  if (kind == TurntableKind::kAclTcp) {
+    fields.insert(fields.end(), {"host", "port"});
+    r.mapping(node, "turntable", fields);
+    a.transport = turntable::AclTransport::kTcp;
+    r.read(node, "host", "turntable", a.host, Need::kRequired);
+    r.read(node, "port", "turntable", a.port, {1, 65535});
+  } else {
+    fields.insert(fields.end(), {"device", "baud"});
+    r.mapping(node, "turntable", fields);
+    a.transport = turntable::AclTransport::kSerial;
+    r.read(node, "device", "turntable", a.device, Need::kRequired);
+    r.read(node, "baud", "turntable", a.baud, {1200, 460800});
+  }
+  read_acl_axes(r, node, a.axes);
+  r.read(node, "framing", "turntable", a.framing, kAclFramings);
+  r.read(node, "byte_order", "turntable", a.byte_order, kAclByteOrders);
+  r.read(node, "trailer", "turntable", a.trailer, kAclTrailers);
+  r.read(node, "terminator", "turntable", a.terminator, kAclTerminators);
+  int timeout_ms = 0;
+  if (r.read(node, "timeout_ms", "turntable", timeout_ms, {10, 60000, "ms"}))
+    a.response_timeout_s = timeout_ms / 1000.0;
+  r.read(node, "retries", "turntable", a.retries, {0, 10});
+  r.read(node, "interlock_reset", "turntable", a.reset_with_axis, kAclResets);
+  r.read(node, "reset_faulted_on_enable", "turntable", a.reset_faulted_on_enable);
+  r.read(node, "profile_limits", "turntable", a.profile_limits, kAclProfileLimits);
+  r.read(node, "window_deg", "turntable", a.window_deg, {1e-6, 1.0, "deg"});
+  int dwell_ms = 0;
+  if (r.read(node, "dwell_ms", "turntable", dwell_ms, {0, 60000, "ms"}))
+    a.dwell_s = dwell_ms / 1000.0;
+  r.read(node, "keeper", "turntable", a.keeper);
+  r.read(node, "keeper_record", "turntable", a.keeper_record);
+}
+
 StationTurntable read_turntable(YamlReader& r, const YAML::Node& node) {
   StationTurntable t;
   if (!node.IsMap() && !node.IsNull()) {
@@ -77,12 +161,19 @@ StationTurntable read_turntable(YamlReader& r, const YAML::Node& node) {
     case TurntableKind::kModbusRtu:
       read_rtu_endpoint(r, node, m.endpoint);
       break;
+    case TurntableKind::kAclTcp:
+    case TurntableKind::kAclSerial:
+      read_acl(r, node, t.kind, t.acl);
+      return t;
   }
   r.read(node, "unit_id", "turntable", m.unit_id, {0, 247});
   int timeout_ms = 0;
   if (r.read(node, "timeout_ms", "turntable", timeout_ms, {10, 60000, "ms"}))
     m.response_timeout_s = timeout_ms / 1000.0;
   r.read(node, "retries", "turntable", m.retries, {0, 10});
+  int watch_ms = 0;
+  if (r.read(node, "foreign_master_watch_ms", "turntable", watch_ms, {0, 10000, "ms"}))
+    m.foreign_master_watch_s = watch_ms / 1000.0;
   if (const YAML::Node map = r.field(node, "map", "turntable", Need::kOptional))
     m.map = read_register_map(r, map, "turntable.map");
   return t;
@@ -205,6 +296,10 @@ std::string read_fleet(YamlReader& r, const YAML::Node& node) {
 
 }  // namespace
 
+bool is_acl(TurntableKind kind) noexcept {
+  return kind == TurntableKind::kAclTcp || kind == TurntableKind::kAclSerial;
+}
+
 const char* to_string(TurntableKind kind) noexcept {
   for (const Choice<TurntableKind>& c : kTurntableKinds)
     if (c.value == kind) return c.name.data();  // the names are literals: NUL-terminated
@@ -241,6 +336,7 @@ Station parse_station(std::string_view text, std::string_view source_name) {
   r.throw_if_problems();
 
   s.turntable.modbus.limits = s.limits;
+  s.turntable.acl.limits = s.limits;
   s.source = std::string(source_name);
   s.text = std::string(text);
   s.sha256 = sha256_hex(text);
@@ -274,6 +370,16 @@ limits:
 
 turntable::ModbusOptions modbus_options(const Station& station) {
   turntable::ModbusOptions options = station.turntable.modbus;
+  options.limits = station.limits;
+  return options;
+}
+
+}  // namespace hilt::harness
+
+namespace hilt::harness {
+
+turntable::AclOptions acl_options(const Station& station) {
+  turntable::AclOptions options = station.turntable.acl;
   options.limits = station.limits;
   return options;
 }

@@ -10,20 +10,27 @@
 #include <vector>
 
 #include "core/site.hpp"
+#include "turntable/acl_config.hpp"
 #include "turntable/limits.hpp"
 #include "turntable/modbus_config.hpp"
 #include "turntable/register_map.hpp"
 
 namespace hilt::harness {
 
-enum class TurntableKind { kSimulated, kModbusTcp, kModbusRtu };
-const char* to_string(TurntableKind kind) noexcept;  // "simulated", "modbus_tcp", "modbus_rtu"
+// The drivers a station file's turntable.type chooses (docs/turntable.md "Drivers"); `sim` is
+// another name for `simulated`.
+enum class TurntableKind { kSimulated, kModbusTcp, kModbusRtu, kAclTcp, kAclSerial };
+// "simulated", "modbus_tcp", "modbus_rtu", "acl_tcp", "acl_serial"
+const char* to_string(TurntableKind kind) noexcept;
+bool is_acl(TurntableKind kind) noexcept;
 
 struct StationTurntable {
   TurntableKind kind = TurntableKind::kSimulated;
   // Endpoint, unit id, response timeout, retries and register map (Modbus kinds only; the limits
   // inside are overwritten by Station::limits, see modbus_options()).
   turntable::ModbusOptions modbus;
+  // ACL kinds only (the limits inside are Station::limits, see acl_options()).
+  turntable::AclOptions acl;
 };
 
 // The grade of the units the station tests: the random walks `hilt plan` assumes (the ICD
@@ -74,5 +81,7 @@ Station default_sim_station();
 
 // The Modbus options of a Modbus station, with the station's limits.
 turntable::ModbusOptions modbus_options(const Station& station);
+// The ACL options of an ACL station, with the station's limits.
+turntable::AclOptions acl_options(const Station& station);
 
 }  // namespace hilt::harness

@@ -123,6 +123,68 @@ TEST(Station, ShippedFilesAllLoad) {
   EXPECT_EQ(rtu.turntable.modbus.endpoint.parity, 'E');
 }
 
+TEST(Station, AclFilesSayEveryChoiceAndDefaultToTheInterfaceDocument) {
+  const Station tcp = load_station(kStations / "sim-acl.yaml");
+  EXPECT_EQ(tcp.turntable.kind, TurntableKind::kAclTcp);
+  EXPECT_TRUE(is_acl(tcp.turntable.kind));
+  const turntable::AclOptions a = acl_options(tcp);
+  EXPECT_EQ(a.transport, turntable::AclTransport::kTcp);
+  EXPECT_EQ(a.host, "127.0.0.1");
+  EXPECT_EQ(a.port, 9878);
+  EXPECT_EQ(a.axes, (std::array<int, 3>{1, 2, 3}));
+  EXPECT_EQ(a.framing, turntable::AclFraming::kPrefixed);
+  EXPECT_EQ(a.terminator, turntable::AclTerminator::kCrLf);
+  EXPECT_DOUBLE_EQ(a.window_deg, 0.002);
+  EXPECT_DOUBLE_EQ(a.dwell_s, 0.1);
+  EXPECT_TRUE(a.keeper);
+  EXPECT_DOUBLE_EQ(a.limits.axes[2].max_rate_dps, 60);
+  const Station serial = load_station(kStations / "sim-acl-serial.yaml");
+  EXPECT_EQ(serial.turntable.kind, TurntableKind::kAclSerial);
+  EXPECT_EQ(serial.turntable.acl.device, "/tmp/hilt-sim-acl");
+  EXPECT_EQ(serial.turntable.acl.baud, 9600);
+  // The defaults when a field is left out: part A's.
+  const Station minimal = parse_station(
+      "station: a\nturntable:\n  type: acl_tcp\n  host: 10.0.0.5\n"
+      "  axes: {outer: 1, inner: 2}\nunit:\n  link: tcp:127.0.0.1:4001\n"
+      "site: {latitude_deg: 1, longitude_deg: 2, height_m: 3, table_zero_azimuth_deg: 0}\n"
+      "limits:\n  outer: {max_rate_dps: 1, max_accel_dps2: 1}\n"
+      "  middle: {max_rate_dps: 1, max_accel_dps2: 1}\n"
+      "  inner: {max_rate_dps: 1, max_accel_dps2: 1}\n",
+      "a.yaml");
+  const turntable::AclOptions m = minimal.turntable.acl;
+  EXPECT_EQ(m.port, 9878);
+  EXPECT_EQ(m.axes, (std::array<int, 3>{1, 0, 2}));  // a 2-axis table: no middle
+  EXPECT_EQ(m.framing, turntable::AclFraming::kPrefixed);
+  EXPECT_EQ(m.byte_order, turntable::AclByteOrder::kLittle);
+  EXPECT_EQ(m.trailer, turntable::AclTrailer::kNone);
+  EXPECT_EQ(m.terminator, turntable::AclTerminator::kCrLf);
+  EXPECT_FALSE(m.reset_with_axis);
+  EXPECT_FALSE(m.reset_faulted_on_enable);
+  EXPECT_EQ(m.profile_limits, turntable::AclOptions::ProfileLimits::kLegacy);
+  EXPECT_EQ(
+      parse_station(replace(default_sim_station().text, "type: simulated", "type: sim"), "b.yaml")
+          .turntable.kind,
+      TurntableKind::kSimulated);
+}
+
+TEST(Station, BadAclFieldsNameFileLineAndValue) {
+  const std::string base =
+      "station: a\nturntable:\n  type: acl_tcp\n  host: h\n  framing: binary\n"
+      "  axes: {outer: 1, middle: 1, inner: 2}\nunit:\n  link: tcp:127.0.0.1:4001\n"
+      "site: {latitude_deg: 1, longitude_deg: 2, height_m: 3, table_zero_azimuth_deg: 0}\n"
+      "limits:\n  outer: {max_rate_dps: 1, max_accel_dps2: 1}\n"
+      "  middle: {max_rate_dps: 1, max_accel_dps2: 1}\n"
+      "  inner: {max_rate_dps: 1, max_accel_dps2: 1}\n";
+  try {
+    parse_station(base, "st.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("st.yaml:5:12: turntable.framing must be prefixed or line, "
+                                    "not 'binary'"));
+    EXPECT_THAT(e.what(), HasSubstr("turntable.axes: outer and middle are both axis 1"));
+  }
+}
+
 TEST(Station, DefaultSimStationIsTracedLikeAFile) {
   const Station s = default_sim_station();
   EXPECT_EQ(s.id, "sim");
@@ -199,7 +261,8 @@ TEST(Station, ErrorsNameFileLineColumnAndField) {
       error_of(replace(kMinimalTcp, "  inner: {max_rate_dps: 60, max_accel_dps2: 100}\n", "")),
       HasSubstr("st.yaml:10:3: limits needs the field 'inner'"));
   EXPECT_THAT(error_of(replace(kMinimalTcp, "type: modbus_tcp", "type: modbus_udp")),
-              HasSubstr("st.yaml:3:9: turntable.type must be simulated, modbus_tcp or modbus_rtu, "
+              HasSubstr("st.yaml:3:9: turntable.type must be simulated, sim, modbus_tcp, "
+                        "modbus_rtu, acl_tcp or acl_serial, "
                         "not 'modbus_udp'"));
   EXPECT_THAT(error_of(replace(kMinimalTcp, "tcp:127.0.0.1:4001", "tcp:127.0.0.1")),
               HasSubstr("st.yaml:7:9: unit.link: bad link spec 'tcp:127.0.0.1': expected "

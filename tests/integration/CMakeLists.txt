@@ -18,3 +18,9 @@ hilt_test(integration_drill_matrix_test SOURCES drill_matrix_test.cpp LIBS hilt:
 # A Modbus unit that fails mid-scheme (exception 4, silence): the run aborts, the table stops.
 hilt_test(integration_modbus_unit_drill_test SOURCES modbus_unit_drill_test.cpp LIBS hilt::run
   LABELS integration RUNS_HILT TIMEOUT 400)
+# An ACL table end to end: hilt sim --tt-protocol acl, hilt turntable and hilt run as processes.
+hilt_test(integration_hilt_acl_test SOURCES hilt_acl_test.cpp LIBS hilt::run
+  LABELS integration RUNS_HILT TIMEOUT 300)
+# The drill matrix's ACL rows: each simulated ACL controller drill x a ci-acceptance run.
+hilt_test(integration_acl_drill_matrix_test SOURCES acl_drill_matrix_test.cpp LIBS hilt::run
+  LABELS integration RUNS_HILT TIMEOUT 300)

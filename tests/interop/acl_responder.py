@@ -73,6 +73,8 @@ class Axis:
         self.rate_demand = 0.0
         self.abs_rate = args.abs_rate.get(number, 1000.0)
         self.abs_acc = args.abs_acc.get(number, 1000.0)
+        self.limit_rate = {"P": self.abs_rate, "R": self.abs_rate}  # per profiler mode (B.9)
+        self.limit_acc = {"P": self.abs_acc, "R": self.abs_acc}
         self.closed_at = None
         self.trip_after = args.trip.get(number)
 
@@ -98,13 +100,13 @@ class Axis:
             if now - self.closed_at >= self.trip_after:
                 self.trip_after = None
                 self.trip("Axis %d hardware interlock INTLK1 open: drive amplifier fault" % self.n)
-        acc = self.abs_acc
+        acc = self.limit_acc.get(self.mode, self.abs_acc)
         if not self.servoed:
             target_v = 0.0
             acc = acc * 4
         elif self.mode == "P":
             err = self.wrap_err(self.pos_demand - self.pos)
-            vmax = self.abs_rate
+            vmax = self.limit_rate["P"]
             target_v = math.copysign(min(vmax, math.sqrt(2.0 * acc * abs(err))), err)
             if abs(err) < acc * dt * dt and abs(self.vel) < acc * dt * 2:
                 self.pos += err
@@ -328,6 +330,24 @@ def execute(path, query, args):
         ax = axis_arg(args[0])
         return ",".join([fmt(ax.abs_rate), fmt(ax.abs_acc), fmt(10000.0), fmt(-180.0),
                          fmt(180.0), fmt(ax.abs_rate * 1.1)])
+    if key in ("LIMIT:RATE", "LIMIT:ACCELERATION"):
+        # legacy form, mode first: :LIM:RATE P,1,120.0 ; :LIM:ACC P,1,1500.0 (B.9)
+        need(args, 2)
+        m = args[0].strip().upper()[:1]
+        if m not in ("P", "R", "O", "A", "S", "T"):
+            raise AclError(-224, "Illegal mode %s" % args[0])
+        ax = axis_arg(args[1])
+        table = ax.limit_rate if key == "LIMIT:RATE" else ax.limit_acc
+        if query:
+            return fmt(table.get(m, 0.0))
+        need(args, 3)
+        v = number(args[2])
+        cap = ax.abs_rate if key == "LIMIT:RATE" else ax.abs_acc
+        if v <= 0 or v > cap:
+            raise AclError(-222, "PARAMETER OUT OF RANGE: %s beyond the absolute limit %s"
+                           % (fmt(v), fmt(cap)))
+        table[m] = v
+        return None
     if key == "QUERY:SYSTEM" and query:
         return ",".join([str(len(STATE.axes))] + [str(n) for n in sorted(STATE.axes)])
     raise AclError(-113, 'Undefined header "%s%s"' % (key, "?" if query else ""))

@@ -12,3 +12,5 @@ hilt_test(controller_drills_test SOURCES controller_drills_test.cpp LIBS hilt::t
 # pymodbus (software hilt did not write) drives the simulated table: kind integration.
 hilt_test(third_party_client_test SOURCES third_party_client_test.cpp LIBS hilt::turntable_sim
   LABELS integration)
+# AclTurntable against hilt's simulated ACL controller over loopback TCP and ptys.
+hilt_test(acl_turntable_test SOURCES acl_turntable_test.cpp LIBS hilt::turntable_sim LABELS unit)

@@ -1,0 +1,111 @@
+// The drill matrix's ACL rows (docs/turntable.md "Fault drills"): each drill of the simulated
+// ACL controller in both reply framings x a run of ci-acceptance from `hilt run` against
+// `hilt sim --tt-protocol acl`. Every cell ends PASS, or ABORTED with the cause in words in the
+// database and the table left safe (every axis Off, unservoed and at rest, the lockout off, read
+// from the controller), with no hang (each cell bounded in time).
+#include "db/results_store.hpp"
+#include "tests/integration/hilt_acl_sim_fixture.hpp"
+
+namespace hilt {
+namespace {
+
+constexpr auto kCellBound = 150s;
+constexpr double kMidScheme = 150;  // rig seconds after hilt sim started: inside the first scheme
+
+struct AclDrill {
+  std::string name;
+  AclLine line;
+  std::vector<std::string> sim_args;
+  bool passes;
+  std::string cause;  // what an abort's reason must say
+};
+
+void PrintTo(const AclDrill& d, std::ostream* os) { *os << d.name; }
+
+std::string at(double rig_s) { return std::to_string(rig_s); }
+
+const std::vector<AclDrill>& drills() {
+  static const std::vector<AclDrill> d = {
+      {"PrefixedSlowScanAndLongRingDown",
+       AclLine::kTcpPrefixed,
+       {"--tt-scan-ms", "50", "--tt-settle-s", "0.5", "--tt-overshoot", "0.05"},
+       true,
+       ""},
+      {"PrefixedOneReplyInTwentyLate",
+       AclLine::kTcpPrefixed,
+       {"--modbus-late-every", "20", "--modbus-late-s", "0.7"},
+       true,
+       ""},
+      {"LineOneReplyInTwentyLate",
+       AclLine::kTcpLine,
+       {"--modbus-late-every", "20", "--modbus-late-s", "0.7"},
+       true,
+       ""},
+      {"PrefixedDroppedCommandReplies",
+       AclLine::kTcpPrefixed,
+       {"--modbus-lose-write-reply-every", "3"},
+       true,
+       ""},
+      {"LinePtyDroppedCommandReplies",
+       AclLine::kPtyLine,
+       {"--modbus-lose-write-reply-every", "3"},
+       true,
+       ""},
+      {"PrefixedInterlockFaultMidScheme",
+       AclLine::kTcpPrefixed,
+       {"--tt-fault-at", at(kMidScheme)},
+       false,
+       "Axis 3: hardware interlock INTLK1 open"},
+      {"LinePtyInterlockFaultMidScheme",
+       AclLine::kPtyLine,
+       {"--tt-fault-at", at(kMidScheme)},
+       false,
+       "Axis 3: hardware interlock INTLK1 open"},
+      {"PrefixedRestartMidScheme",
+       AclLine::kTcpPrefixed,
+       {"--tt-reboot-at", at(kMidScheme), "--tt-reboot-s", "1"},
+       false,
+       "remote control lost"},
+      {"LineRestartMidScheme",
+       AclLine::kTcpLine,
+       {"--tt-reboot-at", at(kMidScheme), "--tt-reboot-s", "1"},
+       false,
+       "remote control lost"},
+  };
+  return d;
+}
+
+class AclDrillMatrixTest : public HiltAclSimTest, public ::testing::WithParamInterface<AclDrill> {};
+
+TEST_P(AclDrillMatrixTest, EndsPassOrAbortedSafely) {
+  const AclDrill& drill = GetParam();
+  start(drill.line, drill.sim_args);
+  const auto t0 = std::chrono::steady_clock::now();
+  ChildProcess run(run_args());
+  const std::optional<int> code = run.wait(kCellBound);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  RecordProperty("wall_s", std::to_string(wall_s));
+  ASSERT_TRUE(code) << drill.name << ": hilt run hung (no end within the bound)";
+  db::ResultsStore store = db::ResultsStore::open(db_);
+  const std::vector<db::RunSummary> runs = store.history();
+  ASSERT_EQ(runs.size(), 1u) << run.out() << run.err();
+  const db::RunRecord record = store.run(runs[0].id);
+  std::cerr << "[acl drill " << drill.name << "] exit " << *code << " after " << wall_s
+            << " s: " << to_string(record.summary.status) << " " << record.summary.reason << '\n';
+  if (drill.passes) {
+    EXPECT_EQ(*code, 0) << run.out() << run.err();
+    EXPECT_EQ(record.summary.status, RunStatus::kPassed) << record.summary.reason;
+  } else {
+    EXPECT_EQ(*code, 2) << run.out() << run.err();
+    EXPECT_EQ(record.summary.status, RunStatus::kAborted);
+    EXPECT_THAT(record.summary.reason, HasSubstr(drill.cause)) << record.summary.reason;
+  }
+  expect_table_safe();
+}
+
+INSTANTIATE_TEST_SUITE_P(AclDrills, AclDrillMatrixTest, ::testing::ValuesIn(drills()),
+                         [](const ::testing::TestParamInfo<AclDrill>& i) { return i.param.name; });
+
+}  // namespace
+}  // namespace hilt
