@@ -145,7 +145,8 @@ std::string operator_name(const RunRequest& request) {
 
 // The run's row and its start event (who, from where), before the first motion.
 db::RunId begin_run(db::ResultsStore& store, const RunRequest& request, const Station& station,
-                    const procedures::Procedure& procedure, const std::string& serial) {
+                    const procedures::Procedure& procedure, const std::string& serial,
+                    const std::string& start_detail) {
   db::RunStart start;
   start.station = store.upsert_station({station.id, station.description, station.sha256});
   start.unit = store.upsert_unit({serial, request.unit_model});
@@ -155,7 +156,7 @@ db::RunId begin_run(db::ResultsStore& store, const RunRequest& request, const St
   start.software_version = kVersion;
   start.git_hash = kGitHash;
   const db::RunId run = store.begin_run(start);
-  store.add_run_event(run, {"start", start.operator_name, request.client, ""});
+  store.add_run_event(run, {"start", start.operator_name, request.client, start_detail});
   return run;
 }
 
@@ -282,12 +283,11 @@ RunOutcome run_job(const RunRequest& request, std::ostream& out) {
                       " before the run started: nothing recorded, nothing moved");
   const std::string serial = unit_serial(request, station);
   RunOutcome outcome;
-  outcome.run = begin_run(store, request, station, procedure, serial);
+  // The controller's own identity (ACL *IDN?) with the run's start: which table ran it.
+  const std::string table_identity =
+      is_acl(station.turntable.kind) ? "turntable " + rig->turntable().identify().description : "";
+  outcome.run = begin_run(store, request, station, procedure, serial, table_identity);
   outcome.run_dir = run_directory(store.path(), outcome.run);
-  // The controller's own identity (ACL *IDN?) with the run: which table ran it.
-  if (is_acl(station.turntable.kind))
-    store.add_run_event(outcome.run,
-                        {"turntable", "", "", rig->turntable().identify().description});
   std::cerr << "hilt run: run " << outcome.run << ": " << procedure.name << " " << procedure.version
             << " (" << procedure.source << ", sha256 " << procedure.sha256.substr(0, 12)
             << ") on station " << station.id << ", unit " << serial << ", database "

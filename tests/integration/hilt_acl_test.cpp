@@ -74,7 +74,7 @@ TEST_F(HiltAclRun, CiAcceptancePassesAndRecordsTheControllersIdentity) {
   EXPECT_EQ(record.summary.status, RunStatus::kPassed) << record.summary.reason;
   bool identity = false;
   for (const db::RunEventRecord& e : record.events)
-    identity = identity || (e.event.kind == "turntable" &&
+    identity = identity || (e.event.kind == "start" &&
                             e.event.detail.find("*IDN? hilt sim,ACUTROL3000") != std::string::npos);
   EXPECT_TRUE(identity);
   expect_table_safe();
