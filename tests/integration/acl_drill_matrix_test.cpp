@@ -18,6 +18,8 @@ struct AclDrill {
   std::vector<std::string> sim_args;
   bool passes;
   std::string cause;  // what an abort's reason must say
+  int timeout_ms = 500;
+  bool retries = false;  // hilt must have asked again on a reopened link (its log says so)
 };
 
 void PrintTo(const AclDrill& d, std::ostream* os) { *os << d.name; }
@@ -35,22 +37,30 @@ const std::vector<AclDrill>& drills() {
        AclLine::kTcpPrefixed,
        {"--modbus-late-every", "20", "--modbus-late-s", "0.7"},
        true,
-       ""},
+       "",
+       500,
+       true},
       {"LineOneReplyInTwentyLate",
        AclLine::kTcpLine,
        {"--modbus-late-every", "20", "--modbus-late-s", "0.7"},
        true,
-       ""},
+       "",
+       500,
+       true},
       {"PrefixedDroppedCommandReplies",
        AclLine::kTcpPrefixed,
        {"--modbus-lose-write-reply-every", "3"},
        true,
-       ""},
+       "",
+       200,
+       true},
       {"LinePtyDroppedCommandReplies",
        AclLine::kPtyLine,
        {"--modbus-lose-write-reply-every", "3"},
        true,
-       ""},
+       "",
+       200,
+       true},
       {"PrefixedInterlockFaultMidScheme",
        AclLine::kTcpPrefixed,
        {"--tt-fault-at", at(kMidScheme)},
@@ -79,6 +89,7 @@ class AclDrillMatrixTest : public HiltAclSimTest, public ::testing::WithParamInt
 
 TEST_P(AclDrillMatrixTest, EndsPassOrAbortedSafely) {
   const AclDrill& drill = GetParam();
+  timeout_ms_ = drill.timeout_ms;
   start(drill.line, drill.sim_args);
   const auto t0 = std::chrono::steady_clock::now();
   ChildProcess run(run_args());
@@ -96,6 +107,9 @@ TEST_P(AclDrillMatrixTest, EndsPassOrAbortedSafely) {
   if (drill.passes) {
     EXPECT_EQ(*code, 0) << run.out() << run.err();
     EXPECT_EQ(record.summary.status, RunStatus::kPassed) << record.summary.reason;
+    if (drill.retries) {
+      EXPECT_THAT(run.err(), HasSubstr("reopening and asking again"));
+    }
   } else {
     EXPECT_EQ(*code, 2) << run.out() << run.err();
     EXPECT_EQ(record.summary.status, RunStatus::kAborted);

@@ -66,7 +66,8 @@ class HiltAclSimTest : public ::testing::Test {
             ? "  type: acl_serial\n  device: " + tty.string() + "\n  baud: 9600\n"
             : "  type: acl_tcp\n  host: 127.0.0.1\n  port: " + std::to_string(port_) + "\n";
     turntable += std::string("  framing: ") + (line_framed(line) ? "line" : "prefixed") +
-                 "\n  timeout_ms: 1000\n  keeper_record: " + (dir_ / "keeper.log").string() + "\n";
+                 "\n  timeout_ms: " + std::to_string(timeout_ms_) +
+                 "\n  keeper_record: " + (dir_ / "keeper.log").string() + "\n";
     station_ = dir_ / "station.yaml";
     std::ofstream(station_) << "station: hilt-acl-test\nturntable:\n"
                             << turntable << "unit:\n  link: " << *unit
@@ -130,6 +131,7 @@ class HiltAclSimTest : public ::testing::Test {
   const std::filesystem::path dir_ = tmp_.path();
   std::filesystem::path station_, db_;
   int port_ = 0;
+  int timeout_ms_ = 500;  // the station's response timeout
   AclLine line_ = AclLine::kTcpPrefixed;
   std::unique_ptr<ChildProcess> sim_;
 };
