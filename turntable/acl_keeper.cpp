@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <poll.h>
 #include <signal.h>
+#include <spdlog/spdlog.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,7 +14,6 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <iostream>
 #include <map>
 #include <sstream>
 #include <thread>
@@ -93,7 +93,7 @@ std::string axes_message(const AclOptions& o, const char* unit) {
 }
 
 void record(const AclOptions& o, const std::string& line) {
-  std::cerr << "hilt keeper: " << line << std::endl;
+  spdlog::warn("keeper: {}", line);
   if (o.keeper_record.empty()) return;
   std::ofstream out(o.keeper_record, std::ios::app);
   out << line << '\n';

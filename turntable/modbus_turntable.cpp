@@ -205,6 +205,11 @@ class ModbusTurntable::Impl {
     write_register("write heartbeat", options_.map.heartbeat_address, next_heartbeat_value());
   }
 
+  // A value hilt wrote itself (RTU resynchronises the line with heartbeat writes after a failure).
+  bool own_heartbeat(std::uint16_t value) const noexcept {
+    return value == heartbeat_value_ || value == static_cast<std::uint16_t>(heartbeat_value_ - 1);
+  }
+
   std::uint16_t read_heartbeat() {
     std::uint16_t v = 0;
     read_registers("read heartbeat", options_.map.heartbeat_address, 1, &v);
@@ -480,6 +485,10 @@ void ModbusTurntable::refuse_foreign_master(const TurntableStatus& s) {
   while (std::chrono::steady_clock::now() - start < std::chrono::duration<double>(watch_s)) {
     std::this_thread::sleep_for(kPoll);
     const std::uint16_t now = read_beat();
+    if (now != first && impl_->call([&] { return impl_->own_heartbeat(now); })) {
+      first = now;  // hilt's own resynchronising write, not another host's
+      continue;
+    }
     if (now != first)
       throw FaultError(fmt::format(
           "enable refused: the heartbeat register {} changed from {} to {} within {:.2f} s while "
