@@ -3,7 +3,7 @@
 station: lab3-table1
 description: Lab 3, reference three-axis table, Modbus TCP
 turntable:
-  type: modbus_tcp            # simulated | modbus_tcp | modbus_rtu
+  type: modbus_tcp            # sim | modbus_tcp | modbus_rtu | acl_tcp | acl_serial
   host: 192.168.10.20
   port: 502
   unit_id: 1
