@@ -1,6 +1,7 @@
 // The whole acceptance procedure of version 1.0 (acceptance-1.0: about 2 h 10 min of rig time) on
 // the in-process simulated rig, as `hilt run acceptance-1.0` does it: simulation, capture files,
-// estimation, compensation, verification, SQLite records. Target: at most 10 s wall (issue 7).
+// estimation, compensation, verification, SQLite records. Target: at most 10 s wall
+// (docs/performance.md).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -23,10 +24,11 @@ void BM_AcceptanceOnSimRig(benchmark::State& state) {
     std::filesystem::create_directories(dir);
     hilt::harness::run::RunRequest request;
     request.procedure = "acceptance-1.0";
-    request.db_path = (dir / "hilt.db").string();
-    std::ostringstream out;
+    request.db_path = dir / "hilt.db";
+    hilt::harness::run::RunEvents quiet;
     state.ResumeTiming();
-    exit_code = hilt::harness::run::run_job(request, out).exit_code;
+    const auto outcome = hilt::harness::run::run_job(request, quiet);
+    exit_code = outcome.result.status == hilt::RunStatus::kPassed ? 0 : 1;
   }
   std::filesystem::remove_all(dir);
   state.counters["exit_code"] = exit_code;
