@@ -8,6 +8,7 @@
 #include "harness/run/fleet_after_run.hpp"
 #include "harness/run/hardware_rig.hpp"
 #include "harness/run/sim_rig.hpp"
+#include "harness/run/station_turntable.hpp"
 #include "harness/station/station.hpp"
 #include "harness/station/station_lock.hpp"
 #include "procedures/loader.hpp"
@@ -91,7 +92,8 @@ std::string unit_serial(const RunRequest& request, const Station& station) {
 
 // The run's row and its start event (who, from where), before the first motion.
 db::RunId begin_run(db::ResultsStore& store, const RunRequest& request, const Station& station,
-                    const procedures::Procedure& procedure, const std::string& serial) {
+                    const procedures::Procedure& procedure, const std::string& serial,
+                    const std::string& start_detail) {
   db::RunStart start;
   start.station = store.upsert_station({station.id, station.description, station.sha256});
   start.unit = store.upsert_unit({serial, request.unit_model});
@@ -101,7 +103,7 @@ db::RunId begin_run(db::ResultsStore& store, const RunRequest& request, const St
   start.software_version = kVersion;
   start.git_hash = kGitHash;
   const db::RunId run = store.begin_run(start);
-  store.add_run_event(run, {"start", start.operator_name, request.client, ""});
+  store.add_run_event(run, {"start", start.operator_name, request.client, start_detail});
   return run;
 }
 
@@ -188,6 +190,7 @@ RunOutcome run_job(const RunRequest& request, RunEvents& events) {
 
   // 3. The rig, 4. the run row before the first motion.
   const std::unique_ptr<procedures::Rig> rig = make_rig(request, station);
+  check_controller_limits(rig->turntable(), station, request.procedure);
   if (const int sig = stop_signal.load(); sig != 0)
     throw Interrupted(interrupted_by(sig) +
                       " before the run started: nothing recorded, nothing moved");
@@ -197,7 +200,10 @@ RunOutcome run_job(const RunRequest& request, RunEvents& events) {
   outcome.unit_serial = unit_serial(request, station);
   outcome.station = station.id;
   outcome.db_path = store.path();
-  outcome.run = begin_run(store, request, station, procedure, outcome.unit_serial);
+  // The controller's own identity (ACL *IDN?) with the run's start: which table ran it.
+  const std::string table_identity =
+      is_acl(station.turntable.kind) ? "turntable " + rig->turntable().identify().description : "";
+  outcome.run = begin_run(store, request, station, procedure, outcome.unit_serial, table_identity);
   lock.set_run(outcome.run);
   outcome.run_dir = run_directory(store.path(), outcome.run);
   events.log("run " + std::to_string(outcome.run) + ": " + procedure.name + " " +

@@ -179,6 +179,12 @@ fs::path lock_directory() {
 
 std::vector<LockedResource> turntable_resources(const Station& station) {
   if (station.turntable.kind == TurntableKind::kSimulated) return {};
+  if (is_acl(station.turntable.kind)) {
+    const turntable::AclOptions& acl = station.turntable.acl;
+    return {{acl.transport == turntable::AclTransport::kTcp ? tcp_key(acl.host, acl.port)
+                                                            : serial_key(acl.device),
+             "turntable"}};
+  }
   return {{endpoint_key(station.turntable.modbus.endpoint), "turntable"}};
 }
 

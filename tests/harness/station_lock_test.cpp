@@ -49,6 +49,20 @@ TEST_F(StationLockTest, TwoStationFilesForOneTableAndUnitHaveTheSameKeys) {
   EXPECT_TRUE(station_resources(default_sim_station()).empty());  // the in-process rig
 }
 
+TEST_F(StationLockTest, AnAclTableIsKeyedByItsOwnEndpoint) {
+  std::string text = station_text("acl-bay", "127.0.0.1", "tcp:127.0.0.1:4001");
+  const std::string modbus_table =
+      "turntable:\n  type: modbus_tcp\n  host: 127.0.0.1\n  port: 1502\n  unit_id: 1\n  map: "
+      "TT-MB-1\n";
+  ASSERT_NE(text.find(modbus_table), std::string::npos);
+  text.replace(text.find(modbus_table), modbus_table.size(),
+               "turntable:\n  type: acl_tcp\n  host: localhost\n  port: 9878\n");
+  const std::vector<LockedResource> keys = station_resources(parse_station(text, "acl"));
+  ASSERT_EQ(keys.size(), 2u);
+  EXPECT_EQ(keys[0].key, "tcp:127.0.0.1:9878");  // not the Modbus endpoint's defaults
+  EXPECT_EQ(keys[0].role, "turntable");
+}
+
 TEST_F(StationLockTest, ASerialDeviceIsKeyedByItsRealPath) {
   const auto device = tmp_.path() / "ttyUSB7";
   std::ofstream(device) << "";

@@ -24,3 +24,9 @@ hilt_test(integration_production_line_test SOURCES production_line_test.cpp
 # Retries by policy: hilt sim's unit line cut once mid-scheme, the scheme retried (docs/procedures.md).
 hilt_test(integration_retry_drill_test SOURCES retry_drill_test.cpp
   LIBS hilt::run LABELS integration RUNS_HILT TIMEOUT 300)
+# An ACL table end to end: hilt sim --tt-protocol acl, hilt turntable and hilt run as processes.
+hilt_test(integration_hilt_acl_test SOURCES hilt_acl_test.cpp LIBS hilt::run
+  LABELS integration RUNS_HILT TIMEOUT 300)
+# The drill matrix's ACL rows: each simulated ACL controller drill x a ci-acceptance run.
+hilt_test(integration_acl_drill_matrix_test SOURCES acl_drill_matrix_test.cpp LIBS hilt::run
+  LABELS integration RUNS_HILT TIMEOUT 300)
