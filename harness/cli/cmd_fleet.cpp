@@ -10,6 +10,7 @@
 #include "db/fleet/fleet_target.hpp"
 #include "db/fleet/pg.hpp"
 #include "harness/cli/command.hpp"
+#include "harness/cli/terminal/defaults.hpp"
 
 namespace hilt::harness {
 namespace {
@@ -21,7 +22,7 @@ struct FleetInitOptions {
 };
 
 int init(const FleetInitOptions& o) {
-  const fleet::FleetTarget target = fleet::require_fleet_target(o.url);
+  const fleet::FleetTarget target = require_fleet_target(o.url);
   fleet::pg::ConnectOptions connect;
   connect.connect_timeout_s = o.connect_timeout_s;
   connect.application_name = "hilt fleet init";

@@ -459,6 +459,48 @@ procedures: {{allowed: ["{procedure}"]}}
         events = db.execute("SELECT kind, actor, detail FROM run_events ORDER BY id").fetchall()
         self.assertEqual(events, [("start", "Fay", ""), ("prompt", "Gus", '"Unit mounted and cabled?": continue')])
 
+    # A pass inside a marginal band: the banner says PASS in the marginal colour, with the
+    # measurement that was marginal under it; the record says the same.
+    def test_marginal_pass(self):
+        procedure = os.path.join(self.tmp, "line-check.yaml")
+        with open(procedure, "w") as f:
+            f.write('procedure: line-check\nversion: "1"\nsteps:\n'
+                    '  - attitude: {enu: true, settle_s: 1}\n'
+                    '  - nav_reset: {settle_s: 2}\n'
+                    '  - scheme: {name: scheme, inner_rates_dps: [6, 12], cycles: 1, rest_s: 2}\n'
+                    '  - estimate:\n      name: estimate\n      limits:\n'
+                    '        - {measurement: dt_ge_s, max_abs: 2.0e-3, marginal_max_abs: 1.0e-4}\n')
+        station = os.path.join(self.tmp, "station.yaml")
+        with open(station, "w") as f:
+            f.write(f"""station: sim-marginal
+turntable: {{type: simulated}}
+unit: {{link: sim}}
+site: {{latitude_deg: 40.0, longitude_deg: 116.0, height_m: 50.0, table_zero_azimuth_deg: 0.0}}
+limits:
+  outer: {{max_rate_dps: 60, max_accel_dps2: 100}}
+  middle: {{max_rate_dps: 60, max_accel_dps2: 100}}
+  inner: {{max_rate_dps: 60, max_accel_dps2: 100}}
+procedures: {{allowed: ["{procedure}"]}}
+""")
+        s = self.serve("--station", station, "--sim-time-scale", "100")
+        d = self.open(s.url)
+        self.start_run(d, "SN-6006", "Hal", procedure)
+        self.assertEqual(self.verdict(d, ["PASS", "FAIL", "ABORTED", "ERROR"], 90), "PASS")
+        banner = testid(d, "verdict")
+        self.assertIn("marginal", banner.get_attribute("class").split())
+        marginal = testid(d, "verdict-marginal")
+        eventually("the marginal line", lambda: marginal.is_displayed(), 10)
+        self.assertEqual(marginal.text, "marginal: dt_ge_s")
+        # Its own colour: neither the pass green nor the fail red.
+        colour = d.execute_script(
+            "return getComputedStyle(arguments[0]).backgroundColor", banner)
+        self.assertEqual(colour, "rgb(249, 168, 37)")
+        db = sqlite3.connect(f"file:{s.db}?mode=ro", uri=True)
+        run_id, status = db.execute("SELECT id, status FROM runs").fetchone()
+        self.assertEqual(status, "passed")
+        shown = hilt_show(s.db, run_id)
+        self.assertEqual(shown["marginal"], True)
+
     # Restarting after a crash: the run left running is interrupted, and shown.
     def test_restart_after_crash_shows_interrupted(self):
         s = self.serve("--sim-time-scale", "20")
