@@ -209,6 +209,22 @@ class PanelBrowserTest(unittest.TestCase):
         # A barcode scanner types the serial number and presses Enter.
         testid(d, "serial").send_keys(serial + Keys.ENTER)
 
+    def sim_station(self, name, procedure):
+        """A station file for the in-process simulated rig that allows only `procedure`."""
+        station = os.path.join(self.tmp, name + ".yaml")
+        with open(station, "w") as f:
+            f.write(f"""station: {name}
+turntable: {{type: simulated}}
+unit: {{link: sim}}
+site: {{latitude_deg: 40.0, longitude_deg: 116.0, height_m: 50.0, table_zero_azimuth_deg: 0.0}}
+limits:
+  outer: {{max_rate_dps: 60, max_accel_dps2: 100}}
+  middle: {{max_rate_dps: 60, max_accel_dps2: 100}}
+  inner: {{max_rate_dps: 60, max_accel_dps2: 100}}
+procedures: {{allowed: ["{procedure}"]}}
+""")
+        return station
+
     def verdict(self, d, words, timeout_s=90):
         """The verdict's word once it is one of `words` (its first line: the rest names the unit)."""
         return eventually(f"the verdict {words}",
@@ -427,18 +443,7 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
         with open(procedure, "w") as f:
             f.write('procedure: mount-check\nversion: "1"\nsteps:\n'
                     '  - prompt: {message: "Unit mounted and cabled?"}\n  - wait: {duration_s: 5}\n')
-        station = os.path.join(self.tmp, "station.yaml")
-        with open(station, "w") as f:
-            f.write(f"""station: sim-prompt
-turntable: {{type: simulated}}
-unit: {{link: sim}}
-site: {{latitude_deg: 40.0, longitude_deg: 116.0, height_m: 50.0, table_zero_azimuth_deg: 0.0}}
-limits:
-  outer: {{max_rate_dps: 60, max_accel_dps2: 100}}
-  middle: {{max_rate_dps: 60, max_accel_dps2: 100}}
-  inner: {{max_rate_dps: 60, max_accel_dps2: 100}}
-procedures: {{allowed: ["{procedure}"]}}
-""")
+        station = self.sim_station("sim-prompt", procedure)
         s = self.serve("--station", station)
         a = self.open(s.url, "a")
         self.start_run(a, "SN-5005", "Fay", procedure)
@@ -470,18 +475,7 @@ procedures: {{allowed: ["{procedure}"]}}
                     '  - scheme: {name: scheme, inner_rates_dps: [6, 12], cycles: 1, rest_s: 2}\n'
                     '  - estimate:\n      name: estimate\n      limits:\n'
                     '        - {measurement: dt_ge_s, max_abs: 2.0e-3, marginal_max_abs: 1.0e-4}\n')
-        station = os.path.join(self.tmp, "station.yaml")
-        with open(station, "w") as f:
-            f.write(f"""station: sim-marginal
-turntable: {{type: simulated}}
-unit: {{link: sim}}
-site: {{latitude_deg: 40.0, longitude_deg: 116.0, height_m: 50.0, table_zero_azimuth_deg: 0.0}}
-limits:
-  outer: {{max_rate_dps: 60, max_accel_dps2: 100}}
-  middle: {{max_rate_dps: 60, max_accel_dps2: 100}}
-  inner: {{max_rate_dps: 60, max_accel_dps2: 100}}
-procedures: {{allowed: ["{procedure}"]}}
-""")
+        station = self.sim_station("sim-marginal", procedure)
         s = self.serve("--station", station, "--sim-time-scale", "100")
         d = self.open(s.url)
         self.start_run(d, "SN-6006", "Hal", procedure)

@@ -107,7 +107,9 @@ TEST(UnitStreamServer, TcpCarriesBytesBothWaysAndDropsWhatNoHostReads) {
   ::close(host);
 }
 
-TEST(UnitStreamServer, ANewHostReplacesTheOldOne) {
+// One host at a time, as a device server in TCP-server mode with one connection: a second host is
+// accepted and closed at once, and the first keeps its stream.
+TEST(UnitStreamServer, ASecondHostIsRefusedAndTheFirstKeepsItsStream) {
   UnitStreamServer server(tcp());
   rins::NullSink ignored;
   const int first = connect_to(tcp_port(server));
@@ -116,9 +118,10 @@ TEST(UnitStreamServer, ANewHostReplacesTheOldOne) {
   const int second = connect_to(tcp_port(server));
   const std::vector<std::uint8_t> bytes = counting_bytes(20);
   server.send(bytes);
-  EXPECT_TRUE(read_served(server, second, 20, ignored) == bytes);
+  EXPECT_TRUE(read_served(server, first, 20, ignored) == bytes);
+  EXPECT_TRUE(read_served(server, second, 1, ignored).empty());  // closed: no byte, end of file
   std::uint8_t c;
-  EXPECT_EQ(::read(first, &c, 1), 0);  // the first host was hung up on
+  EXPECT_EQ(::read(second, &c, 1), 0);
   ::close(first);
   ::close(second);
 }
