@@ -32,6 +32,7 @@ import time
 from datetime import datetime
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "browser"))
+from ws_viewer import Viewer  # noqa: E402
 import panel_browser_test as pbt  # noqa: E402  (its Serve, browser and eventually helpers)
 
 
@@ -63,48 +64,6 @@ class ApiClient:
         data = r.read()
         c.close()
         return r.status, dict(r.getheaders()), data
-
-
-class Viewer(threading.Thread):
-    """A read-only viewer: a WebSocket client that reads every pushed state."""
-
-    def __init__(self, port, cookie):
-        super().__init__(daemon=True)
-        self.port, self.cookie, self.messages, self.stop = port, cookie, 0, False
-        self.sock = socket.create_connection(("127.0.0.1", port))
-        key = base64.b64encode(os.urandom(16)).decode()
-        self.sock.sendall((f"GET /ws HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nUpgrade: websocket\r\n"
-                           f"Connection: Upgrade\r\nSec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n"
-                           f"Origin: http://127.0.0.1:{port}\r\nCookie: {cookie}\r\n\r\n").encode())
-        head = b""
-        while b"\r\n\r\n" not in head:
-            head += self.sock.recv(4096)
-        assert b" 101 " in head.split(b"\r\n")[0], head
-        self.buffer = head.split(b"\r\n\r\n", 1)[1]
-
-    def read(self, n):
-        while len(self.buffer) < n:
-            chunk = self.sock.recv(65536)
-            if not chunk:
-                raise EOFError
-            self.buffer += chunk
-        out, self.buffer = self.buffer[:n], self.buffer[n:]
-        return out
-
-    def run(self):
-        try:
-            while not self.stop:
-                b0, b1 = self.read(2)
-                n = b1 & 127
-                if n == 126:
-                    n = int.from_bytes(self.read(2), "big")
-                elif n == 127:
-                    n = int.from_bytes(self.read(8), "big")
-                self.read(n)
-                if b0 & 15 == 1:
-                    self.messages += 1
-        except (EOFError, OSError):
-            pass
 
 
 def run_once(viewers, procedure, time_scale):
