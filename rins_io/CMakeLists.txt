@@ -13,6 +13,7 @@ hilt_library(rins_io SOURCES
   tcp_link.cpp
   rins_mb1.cpp
   modbus_unit_link.cpp
+  modbus_window.cpp
   link.cpp
   unit_restart.cpp
   link_pump.cpp

@@ -11,6 +11,7 @@
 #include "modbus/client.hpp"
 #include "rins_io/codec.hpp"
 #include "rins_io/modbus_command_block.hpp"
+#include "rins_io/modbus_window.hpp"
 #include "rins_io/rins_mb1.hpp"
 
 namespace hilt::rins {
@@ -20,22 +21,12 @@ using Clock = std::chrono::steady_clock;
 constexpr auto kBootCheckPeriod = std::chrono::seconds(1);
 constexpr auto kBusyRetry = std::chrono::milliseconds(50);
 constexpr auto kReconnectPause = std::chrono::milliseconds(100);
-constexpr int kStaleBeforeNewStream =
-    3;  // the unit keeps answering older records: not a late reply
 
 Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
 
 std::uint32_t u32(const std::uint16_t* r) { return (std::uint32_t{r[0]} << 16) | r[1]; }
-
-// Registers to bytes, high byte first (ICD RINS-MB-1, Byte order).
-void append_bytes(const std::uint16_t* regs, std::size_t bytes, std::vector<std::uint8_t>& out) {
-  for (std::size_t i = 0; i < bytes; ++i) {
-    const std::uint16_t r = regs[i / 2];
-    out.push_back(static_cast<std::uint8_t>(i % 2 == 0 ? r >> 8 : r & 0xFF));
-  }
-}
 
 modbus::ClientOptions client_options(const ModbusSettings& s) {
   modbus::ClientOptions c;
@@ -69,8 +60,7 @@ struct ModbusUnitLink::Impl {
   int record_registers = mb1::kNavRecord;
   int per_window = 2;
   int window_registers = mb1::window_registers(mb1::kNavRecord);
-  std::uint32_t ack = 0;  // counter of the last record delivered
-  std::uint16_t last_overflow = 0;
+  mb1::WindowState window;        // what was delivered and acknowledged
   ModbusCommandBlock commands;    // the command handshake, on the same client
   std::vector<std::uint8_t> out;  // re-framed bytes not yet returned by read_some()
   std::size_t out_pos = 0;
@@ -80,7 +70,6 @@ struct ModbusUnitLink::Impl {
   Clock::time_point next_poll{}, last_ok{}, next_boot_check{};
   std::optional<Clock::time_point> busy_since;
   bool check_boot = false;
-  int stale_in_a_row = 0;
   bool closed = false;
 
   [[noreturn]] void fail(const std::string& what) const {
@@ -165,8 +154,8 @@ struct ModbusUnitLink::Impl {
   void start_stream() {
     std::uint16_t r[4] = {};
     read("read the FIFO state", mb1::kOldestCounter, 4, r);
-    ack = u32(r) - 1;
-    last_overflow = r[3];
+    window.ack = u32(r) - 1;
+    window.last_overflow = r[3];
   }
 
   void open() {
@@ -231,7 +220,7 @@ struct ModbusUnitLink::Impl {
     note(LinkEventKind::kUnitRestart,
          fmt::format("boot id 0x{:04X} -> 0x{:04X}; the last record before has counter {}; the "
                      "records after are a new stream",
-                     identity.boot_id, id, ack));
+                     identity.boot_id, id, window.ack));
     read_identity();
     check_identity();
     start_stream();
@@ -239,8 +228,8 @@ struct ModbusUnitLink::Impl {
   }
 
   void poll() {
-    std::uint16_t acked[2] = {static_cast<std::uint16_t>(ack >> 16),
-                              static_cast<std::uint16_t>(ack & 0xFFFF)};
+    std::uint16_t acked[2] = {static_cast<std::uint16_t>(window.ack >> 16),
+                              static_cast<std::uint16_t>(window.ack & 0xFFFF)};
     std::uint16_t reply[mb1::kMaxWindowRegisters] = {};
     int errnum = 0;
     const bool was_connected = client.connected();
@@ -272,83 +261,65 @@ struct ModbusUnitLink::Impl {
       next_poll = now;  // the window read belongs to the old acknowledgement: poll again
       return;
     }
-    accept(reply, now);
+    accept(std::span<const std::uint16_t>(reply, static_cast<std::size_t>(window_registers)), now);
   }
 
-  void accept(const std::uint16_t* reply, Clock::time_point now) {
-    const std::uint32_t first = u32(reply);
-    const int n = reply[2];
-    const std::uint16_t overflow = reply[3];
-    if (n > per_window) {  // not a window of this unit's: a reply out of step
-      ++stats.failed_polls;
-      client.recover();
-      next_poll = now;
-      return;
-    }
-    ++stats.polls;
-    if (n == 0) {
-      next_poll = now + seconds(per_window / rate());
-      return;
-    }
-    const auto gap = static_cast<std::int32_t>(first - (ack + 1));
-    if (gap < 0 && ++stale_in_a_row < kStaleBeforeNewStream) {
-      ++stats.stale_replies;  // records up to `ack` again: an earlier request's reply
-      client.recover();
-      next_poll = now;
-      return;
-    }
-    if (gap < 0) {
-      ++stats.counter_jumps;
-      note(LinkEventKind::kCounterJump,
-           fmt::format("the unit keeps answering records from counter {} after "
-                       "counter {} was acknowledged; a new stream starts",
-                       first, ack));
-    } else if (gap > 0) {
-      // The FIFO discards its oldest first: records delivered but not yet acknowledged (the
-      // last window) may be among them, so `discarded` may exceed the records lost by those.
-      const auto discarded = static_cast<std::uint16_t>(overflow - last_overflow);
-      if (discarded >= static_cast<std::uint32_t>(gap)) {
-        stats.overflow_lost += static_cast<std::uint64_t>(gap);
+  void accept(std::span<const std::uint16_t> reply, Clock::time_point now) {
+    const mb1::WindowVerdict v = mb1::judge_window(reply, record_registers, window);
+    switch (v.kind) {
+      case mb1::WindowKind::kOutOfStep:  // not a window of this unit's: a reply out of step
+        ++stats.failed_polls;
+        client.recover();
+        next_poll = now;
+        return;
+      case mb1::WindowKind::kEmpty:
+        ++stats.polls;
+        next_poll = now + seconds(per_window / rate());
+        return;
+      case mb1::WindowKind::kStale:  // records up to `ack` again: an earlier request's reply
+        ++stats.polls;
+        ++stats.stale_replies;
+        window = mb1::after(window, v);
+        client.recover();
+        next_poll = now;
+        return;
+      case mb1::WindowKind::kStaleNewStream:
+        ++stats.counter_jumps;
+        note(LinkEventKind::kCounterJump,
+             fmt::format("the unit keeps answering records from counter {} after "
+                         "counter {} was acknowledged; a new stream starts",
+                         v.first, window.ack));
+        break;
+      case mb1::WindowKind::kOverflow:
+        stats.overflow_lost += v.gap;
         note(LinkEventKind::kFifoOverflow,
              fmt::format("{} records lost: the unit's FIFO was full (overflow "
                          "count {} -> {}), counter {} then {}",
-                         gap, last_overflow, overflow, ack, first));
-      } else if (!boot_id_changed(now)) {
-        ++stats.counter_jumps;
-        note(LinkEventKind::kCounterJump,
-             fmt::format("counter {} then {} ({} overflowed); a new stream starts", ack, first,
-                         discarded));
-      }
+                         v.gap, window.last_overflow, v.overflow, window.ack, v.first));
+        break;
+      case mb1::WindowKind::kJump:
+        if (!boot_id_changed(now)) {
+          ++stats.counter_jumps;
+          note(LinkEventKind::kCounterJump,
+               fmt::format("counter {} then {} ({} overflowed); a new stream starts", window.ack,
+                           v.first, v.discarded));
+        }
+        break;
+      case mb1::WindowKind::kNext:
+        break;
     }
-    stale_in_a_row = 0;
-    deliver(reply, n, first, overflow, now);
-  }
-
-  void deliver(const std::uint16_t* reply, int n, std::uint32_t first, std::uint16_t overflow,
-               Clock::time_point now) {
-    std::vector<std::uint8_t> payload;
-    for (int i = 0; i < n; ++i) {
-      const std::uint16_t* record = reply + mb1::kWindowHeader + i * record_registers;
-      payload.clear();
-      append_bytes(record, kNavPayloadBytes, payload);
-      append_frame(static_cast<std::uint8_t>(MessageId::kNav), payload, out);
-      if (record_registers == mb1::kNavImuRecord) {
-        payload.clear();
-        append_bytes(record + kNavPayloadBytes / 2, kImuPayloadBytes, payload);
-        append_frame(static_cast<std::uint8_t>(MessageId::kImu), payload, out);
-      }
-    }
+    ++stats.polls;
+    mb1::append_window_frames(reply, record_registers, v, out);
+    window = mb1::after(window, v);
     out_time = now;
-    ack = first + static_cast<std::uint32_t>(n) - 1;
-    last_overflow = overflow;
-    stats.records += static_cast<std::uint64_t>(n);
-    if (n == per_window) {
+    stats.records += static_cast<std::uint64_t>(v.records);
+    if (v.records == per_window) {
       ++stats.full_windows;
       next_poll = now;
     } else {
       // Half a period more than the missing records need: the next window is then mostly full
       // (about 100 polls/s at 200 Hz) rather than one record short (about 200).
-      next_poll = now + seconds((per_window - n + 0.5) / rate());
+      next_poll = now + seconds((per_window - v.records + 0.5) / rate());
     }
   }
 };

@@ -3,6 +3,7 @@ hilt_test(rins_io_tests
           serial_link_test.cpp tcp_link_test.cpp
           command_client_test.cpp capture_writer_test.cpp
           link_pump_test.cpp unit_commands_test.cpp counter_continuity_test.cpp read_pacer_test.cpp
+          modbus_window_test.cpp
   LIBS hilt::rins_io util
   LABELS unit)
 # The RINS-MB-1 unit link against the simulated unit's Modbus server (loopback TCP, a pty).
