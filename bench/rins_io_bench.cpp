@@ -19,19 +19,19 @@
 
 namespace {
 
-using hilt::rins::NavFrame;
+using hilt::rins_io::NavFrame;
 
-struct CountingHandler : hilt::rins::FrameHandler {
+struct CountingHandler : hilt::rins_io::FrameHandler {
   std::uint64_t frames = 0;
-  void on_frame(const hilt::rins::RawFrame&) override { ++frames; }
+  void on_frame(const hilt::rins_io::RawFrame&) override { ++frames; }
 };
 
 std::vector<std::uint8_t> nav_stream(std::uint32_t frames) {
   std::vector<std::uint8_t> bytes;
   bytes.reserve(frames * 90u);
   for (std::uint32_t i = 0; i < frames; ++i) {
-    hilt::rins::encode(NavFrame{.counter = i, .heading_deg = i * 1e-3, .inner_counts = i * 977u},
-                       bytes);
+    hilt::rins_io::encode(NavFrame{.counter = i, .heading_deg = i * 1e-3, .inner_counts = i * 977u},
+                          bytes);
   }
   return bytes;
 }
@@ -51,8 +51,8 @@ void BM_Crc(benchmark::State& state) {
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes.size()));
 }
-void BM_CrcBoost(benchmark::State& state) { BM_Crc<hilt::rins::crc16_ccitt_false_boost>(state); }
-void BM_Crc16(benchmark::State& state) { BM_Crc<hilt::rins::crc16_ccitt_false>(state); }
+void BM_CrcBoost(benchmark::State& state) { BM_Crc<hilt::rins_io::crc16_ccitt_false_boost>(state); }
+void BM_Crc16(benchmark::State& state) { BM_Crc<hilt::rins_io::crc16_ccitt_false>(state); }
 BENCHMARK(BM_CrcBoost)->Arg(86)->Arg(1 << 16);
 BENCHMARK(BM_Crc16)->Arg(86)->Arg(1 << 16);
 
@@ -62,7 +62,7 @@ void BM_ParseNavStream(benchmark::State& state) {
   const auto chunk = static_cast<std::size_t>(state.range(0));
   CountingHandler handler;
   for (auto _ : state) {
-    hilt::rins::StreamParser parser(handler);
+    hilt::rins_io::StreamParser parser(handler);
     for (std::size_t i = 0; i < bytes.size(); i += chunk) {
       parser.feed(std::span(bytes).subspan(i, std::min(chunk, bytes.size() - i)));
     }
@@ -87,7 +87,7 @@ void BM_ParseFaultsSample(benchmark::State& state) {
   CountingHandler handler;
   std::uint64_t frames = 0;
   for (auto _ : state) {
-    hilt::rins::StreamParser parser(handler);
+    hilt::rins_io::StreamParser parser(handler);
     parser.feed(bytes);
     parser.finish();
     frames += parser.stats().nav + parser.stats().other;
@@ -110,7 +110,7 @@ void BM_ReadNavCapture(benchmark::State& state) {
   }
   std::uint64_t bytes = 0;
   for (auto _ : state) {
-    const auto capture = hilt::rins::read_nav_capture(file);
+    const auto capture = hilt::rins_io::read_nav_capture(file);
     bytes = capture.stats.bytes;
     benchmark::DoNotOptimize(capture.samples.data());
   }

@@ -22,12 +22,12 @@ void BM_AcceptanceOnSimRig(benchmark::State& state) {
     state.PauseTiming();
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
-    hilt::harness::run::RunRequest request;
+    hilt::run::RunRequest request;
     request.procedure = "acceptance-1.0";
     request.db_path = dir / "hilt.db";
-    hilt::harness::run::RunEvents quiet;
+    hilt::run::RunEvents quiet;
     state.ResumeTiming();
-    const auto outcome = hilt::harness::run::run_job(request, quiet);
+    const auto outcome = hilt::run::run_job(request, quiet);
     exit_code = outcome.result.status == hilt::RunStatus::kPassed ? 0 : 1;
   }
   std::filesystem::remove_all(dir);

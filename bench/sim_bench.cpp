@@ -26,9 +26,9 @@ void BM_DefaultScheme(benchmark::State& state) {
   double rig_s = 0;
   for (auto _ : state) {
     World world(paper_config());
-    hilt::rins::NullSink sink;
-    world.command(hilt::rins::SetScheme{});  // inner 6 deg/s, 4 cycles, outer 30 deg/s, 180 deg
-    world.command(hilt::rins::StartScheme{});
+    hilt::rins_io::NullSink sink;
+    world.command(hilt::rins_io::SetScheme{});  // inner 6 deg/s, 4 cycles, outer 30 deg/s, 180 deg
+    world.command(hilt::rins_io::StartScheme{});
     world.advance_to(world.gimbals().scheme_end_s() + World::kCycleS, sink);
     rig_s += world.now();
     benchmark::DoNotOptimize(sink.bytes());

@@ -57,7 +57,7 @@ AnalysisResult analyze_series(const CaptureSeries& series, const AnalysisOptions
   return estimate(series, segment(series, options.segmentation), options);
 }
 
-AnalysisResult analyze_samples(std::span<const rins::NavSample> samples,
+AnalysisResult analyze_samples(std::span<const rins_io::NavSample> samples,
                                const AnalysisOptions& options) {
   return analyze_series(series_from_samples(samples), options);
 }

@@ -25,7 +25,7 @@ struct AnalysisOptions {
 
 // Throws hilt::InputError for invalid options and when the series holds no NAV frame.
 AnalysisResult analyze_series(const CaptureSeries& series, const AnalysisOptions& options = {});
-AnalysisResult analyze_samples(std::span<const rins::NavSample> samples,
+AnalysisResult analyze_samples(std::span<const rins_io::NavSample> samples,
                                const AnalysisOptions& options = {});
 // Reads the capture in one streaming pass; throws hilt::Error when it cannot be read and
 // hilt::InputError naming the file when it holds no NAV frame.

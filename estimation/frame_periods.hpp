@@ -11,7 +11,7 @@ namespace hilt::estimation {
 // 200 Hz)) without the library call that was 5 % of `hilt analyze`'s instructions (for x in
 // [1.5, 2^52), floor(x + 0.5) is exact and equals round(x); below 1.5 both give 1).
 inline double frame_periods(double dt_s) noexcept {
-  const double x = dt_s * rins::kNavRateHz;
+  const double x = dt_s * rins_io::kNavRateHz;
   return x < 1.5 ? 1.0 : static_cast<double>(static_cast<std::int64_t>(x + 0.5));
 }
 

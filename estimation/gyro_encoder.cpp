@@ -18,8 +18,8 @@
 namespace hilt::estimation {
 namespace {
 
-constexpr double kFrameS = 1.0 / rins::kNavRateHz;
-constexpr double kLsbDeg = 360.0 / rins::kEncoderCountsPerRev;
+constexpr double kFrameS = 1.0 / rins_io::kNavRateHz;
+constexpr double kLsbDeg = 360.0 / rins_io::kEncoderCountsPerRev;
 constexpr int kMaxDense = 12;
 constexpr double kRestCountsPerFrame = 3.0;
 
@@ -375,7 +375,8 @@ class RunFitter {
       for (std::size_t li = 0; li < kLags.size(); ++li) {
         const std::size_t lag = kLags[li];
         for (std::size_t i = i0; i + lag < i1; ++i) {
-          const double f = (pts_[sel_[i + lag]].time_s - pts_[sel_[i]].time_s) * rins::kNavRateHz;
+          const double f =
+              (pts_[sel_[i + lag]].time_s - pts_[sel_[i]].time_s) * rins_io::kNavRateHz;
           if (f < 8) continue;  // quantisation at the two ends no longer correlated
           const double d = level[i + lag] - level[i];
           sum[li] += d * d;

@@ -64,7 +64,7 @@ class AxisTimeline {
 };
 
 std::uint32_t encoder_counts(double angle_deg) {
-  const std::int64_t per_rev = rins::kEncoderCountsPerRev;
+  const std::int64_t per_rev = rins_io::kEncoderCountsPerRev;
   const std::int64_t counts = std::llround(angle_deg / 360.0 * static_cast<double>(per_rev));
   return static_cast<std::uint32_t>(((counts % per_rev) + per_rev) % per_rev);
 }
@@ -78,14 +78,15 @@ double move_s(double distance_deg, double rate_dps, double accel_dps2) {
 std::string SchemeGeometry::validate() const {
   if (inner_rates_dps.empty()) return "inner_rates_dps is empty";
   for (double r : inner_rates_dps)
-    if (!(r >= rins::kMinInnerRateDps && r <= rins::kMaxInnerRateDps))
-      return fmt::format("inner rate {} deg/s is outside {} .. {}", r, rins::kMinInnerRateDps,
-                         rins::kMaxInnerRateDps);
-  if (cycles < 1 || cycles > rins::kMaxInnerCycles) return "cycles must be in 1 .. 100";
+    if (!(r >= rins_io::kMinInnerRateDps && r <= rins_io::kMaxInnerRateDps))
+      return fmt::format("inner rate {} deg/s is outside {} .. {}", r, rins_io::kMinInnerRateDps,
+                         rins_io::kMaxInnerRateDps);
+  if (cycles < 1 || cycles > rins_io::kMaxInnerCycles) return "cycles must be in 1 .. 100";
   if (blocks < 1) return "blocks must be >= 1";
-  if (!(outer_rate_dps >= rins::kMinOuterRateDps && outer_rate_dps <= rins::kMaxOuterRateDps))
+  if (!(outer_rate_dps >= rins_io::kMinOuterRateDps && outer_rate_dps <= rins_io::kMaxOuterRateDps))
     return "outer_rate_dps is outside the ICD's range";
-  if (!(outer_angle_deg >= rins::kMinOuterAngleDeg && outer_angle_deg <= rins::kMaxOuterAngleDeg))
+  if (!(outer_angle_deg >= rins_io::kMinOuterAngleDeg &&
+        outer_angle_deg <= rins_io::kMaxOuterAngleDeg))
     return "outer_angle_deg is outside the ICD's range";
   if (!(rest_s >= 0) || !(tail_s >= 0)) return "rest_s and tail_s must be >= 0";
   if (!(inner_accel_dps2 > 0) || !(outer_accel_dps2 > 0)) return "accelerations must be > 0";
@@ -137,21 +138,21 @@ GeometrySeries geometry_series(std::span<const SchemeGeometry> phase) {
   }
   const SchemeGeometry& g = phase.front();
   const double end_s = t;
-  const auto frames = static_cast<std::int64_t>(std::floor(end_s * rins::kNavRateHz)) + 1;
+  const auto frames = static_cast<std::int64_t>(std::floor(end_s * rins_io::kNavRateHz)) + 1;
   SeriesBuilder builder;
   builder.reserve(static_cast<std::size_t>(frames));
-  rins::NavSample s;
-  s.status = rins::kStatusNavValid;
+  rins_io::NavSample s;
+  s.status = rins_io::kStatusNavValid;
   s.heading_deg = 10.0;  // any constant: the plan reads standard errors, not values
   s.lat_deg = g.lat_deg;
   s.height_m = g.height_m;
   for (std::int64_t k = 0; k < frames; ++k) {
     s.counter = k;
-    s.time_s = static_cast<double>(k) / rins::kNavRateHz;
+    s.time_s = static_cast<double>(k) / rins_io::kNavRateHz;
     s.inner_counts = encoder_counts(inner.angle(s.time_s));
     s.outer_counts = encoder_counts(outer.angle(s.time_s));
-    s.inner_deg = rins::counts_to_deg(s.inner_counts);
-    s.outer_deg = rins::counts_to_deg(s.outer_counts);
+    s.inner_deg = rins_io::counts_to_deg(s.inner_counts);
+    s.outer_deg = rins_io::counts_to_deg(s.outer_counts);
     builder.add(s);
   }
   FrameStats stats;

@@ -10,7 +10,7 @@
 namespace hilt::estimation {
 namespace {
 
-constexpr double kDegPerCount = 360.0 / rins::kEncoderCountsPerRev;
+constexpr double kDegPerCount = 360.0 / rins_io::kEncoderCountsPerRev;
 double frames_between(const NavPoint& a, const NavPoint& b) noexcept {
   return frame_periods(b.time_s - a.time_s);
 }

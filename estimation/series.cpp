@@ -7,15 +7,15 @@
 namespace hilt::estimation {
 namespace {
 
-constexpr double kDegPerCount = 360.0 / rins::kEncoderCountsPerRev;
-constexpr std::int64_t kHalfRev = rins::kEncoderCountsPerRev / 2;
+constexpr double kDegPerCount = 360.0 / rins_io::kEncoderCountsPerRev;
+constexpr std::int64_t kHalfRev = rins_io::kEncoderCountsPerRev / 2;
 
 // Signed encoder change between two readings, counts, taking the shorter way round.
 std::int64_t count_delta(std::uint32_t from, std::uint32_t to) noexcept {
-  std::int64_t d = static_cast<std::int64_t>(to % rins::kEncoderCountsPerRev) -
-                   static_cast<std::int64_t>(from % rins::kEncoderCountsPerRev);
-  if (d >= kHalfRev) d -= rins::kEncoderCountsPerRev;
-  if (d < -kHalfRev) d += rins::kEncoderCountsPerRev;
+  std::int64_t d = static_cast<std::int64_t>(to % rins_io::kEncoderCountsPerRev) -
+                   static_cast<std::int64_t>(from % rins_io::kEncoderCountsPerRev);
+  if (d >= kHalfRev) d -= rins_io::kEncoderCountsPerRev;
+  if (d < -kHalfRev) d += rins_io::kEncoderCountsPerRev;
   return d;
 }
 
@@ -42,9 +42,9 @@ void SeriesBuilder::reserve(std::size_t n) {
       series_.points.capacity(), kAhead);
 }
 
-void SeriesBuilder::add(const rins::NavSample& s) {
-  const rins::CounterStep step = restarts_.on_counter(static_cast<std::uint32_t>(s.counter));
-  if (step == rins::CounterStep::kRestart) {
+void SeriesBuilder::add(const rins_io::NavSample& s) {
+  const rins_io::CounterStep step = restarts_.on_counter(static_cast<std::uint32_t>(s.counter));
+  if (step == rins_io::CounterStep::kRestart) {
     restarted_ = true;
     series_.breaks.push_back(
         {series_.points.size(), restarts_.restart_before(), restarts_.restart_first()});
@@ -53,17 +53,17 @@ void SeriesBuilder::add(const rins::NavSample& s) {
     ++series_.frames.after_restart;
     return;
   }
-  if (step == rins::CounterStep::kStale) {
+  if (step == rins_io::CounterStep::kStale) {
     ++series_.frames.out_of_order;
     return;
   }
-  if ((s.status & rins::kStatusNavValid) == 0) {
+  if ((s.status & rins_io::kStatusNavValid) == 0) {
     ++series_.frames.nav_invalid;
     return;
   }
   if (series_.points.empty()) {
-    inner_unwrapped_ = s.inner_counts % rins::kEncoderCountsPerRev;
-    outer_unwrapped_ = s.outer_counts % rins::kEncoderCountsPerRev;
+    inner_unwrapped_ = s.inner_counts % rins_io::kEncoderCountsPerRev;
+    outer_unwrapped_ = s.outer_counts % rins_io::kEncoderCountsPerRev;
   } else {
     inner_unwrapped_ += count_delta(inner_counts_, s.inner_counts);
     outer_unwrapped_ += count_delta(outer_counts_, s.outer_counts);
@@ -93,10 +93,10 @@ CaptureSeries SeriesBuilder::finish(const FrameStats& stats) && {
   return std::move(series_);
 }
 
-CaptureSeries series_from_samples(std::span<const rins::NavSample> samples) {
+CaptureSeries series_from_samples(std::span<const rins_io::NavSample> samples) {
   SeriesBuilder builder;
   builder.reserve(samples.size());
-  for (const rins::NavSample& s : samples) builder.add(s);
+  for (const rins_io::NavSample& s : samples) builder.add(s);
   FrameStats stats;
   stats.nav = samples.size();
   for (std::size_t i = 1; i < samples.size(); ++i) {
@@ -106,15 +106,15 @@ CaptureSeries series_from_samples(std::span<const rins::NavSample> samples) {
 }
 
 CaptureSeries load_series(const std::filesystem::path& path) {
-  struct Handler : rins::NavSampleHandler {
+  struct Handler : rins_io::NavSampleHandler {
     SeriesBuilder builder;
-    void on_nav(const rins::NavSample& s) override { builder.add(s); }
+    void on_nav(const rins_io::NavSample& s) override { builder.add(s); }
   };
   Handler handler;
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec) handler.builder.reserve(static_cast<std::size_t>(size / 90 + 16));
-  const rins::LinkStats link = rins::read_capture(path, handler);
+  const rins_io::LinkStats link = rins_io::read_capture(path, handler);
   FrameStats stats;
   stats.nav = link.nav;
   stats.other = link.other;

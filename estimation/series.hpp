@@ -46,19 +46,19 @@ struct CaptureSeries {
 
 // Builds the series from decoded samples; frames whose counter does not advance are dropped and
 // counted (a corrupted counter that passed the CRC must not fold time back), and so are NAV-invalid
-// frames; a unit restart (rins::UnitRestartRule, the pump's rule, from the counters: a file holds
-// bytes only) ends the series and is recorded in `breaks`.
-// Each encoder reading is unwrapped from the previous point's by the shorter way round.
+// frames; a unit restart (rins_io::UnitRestartRule, the pump's rule, from the counters: a file
+// holds bytes only) ends the series and is recorded in `breaks`. Each encoder reading is unwrapped
+// from the previous point's by the shorter way round.
 class SeriesBuilder {
  public:
   // Room for n points, on huge pages faulted in ahead of add() on a helper thread.
   void reserve(std::size_t n);
-  void add(const rins::NavSample& sample);
+  void add(const rins_io::NavSample& sample);
   CaptureSeries finish(const FrameStats& stats) &&;
 
  private:
   CaptureSeries series_;
-  rins::UnitRestartRule restarts_;
+  rins_io::UnitRestartRule restarts_;
   bool restarted_ = false;
   double lat_sum_ = 0, height_sum_ = 0;
   std::uint32_t inner_counts_ = 0, outer_counts_ = 0;  // of the last point
@@ -66,7 +66,7 @@ class SeriesBuilder {
   std::unique_ptr<PagePrefaulter> prefaulter_;
 };
 
-CaptureSeries series_from_samples(std::span<const rins::NavSample> samples);
+CaptureSeries series_from_samples(std::span<const rins_io::NavSample> samples);
 // Reads a capture file in one streaming pass (no full NavSample vector). Throws hilt::Error naming
 // the file when it cannot be read.
 CaptureSeries load_series(const std::filesystem::path& path);

@@ -34,14 +34,14 @@ double PhaseStats::crc_error_pct() const noexcept {
 }
 
 CapturePhase::CapturePhase(const std::filesystem::path& path, const std::string& link,
-                           rins::LinkPump& stream, Clock& clock)
+                           rins_io::LinkPump& stream, Clock& clock)
     : stream_(stream),
       clock_(clock),
       writer_(with_directory(path), link),
       start_stats_(stream.stats()),
       start_counters_(stream.link_counters()),
       start_offset_(stream.offset()) {
-  writer_.set_link_counters(rins::counted_since(start_counters_, start_counters_));
+  writer_.set_link_counters(rins_io::counted_since(start_counters_, start_counters_));
   stream_.add_sink(*this);
 }
 
@@ -62,12 +62,12 @@ void CapturePhase::on_bytes(std::span<const std::uint8_t> bytes) {
   writer_.tick();
 }
 
-void CapturePhase::on_link_event(const rins::LinkEvent& event) {
-  rins::LinkEvent here = event;
+void CapturePhase::on_link_event(const rins_io::LinkEvent& event) {
+  rins_io::LinkEvent here = event;
   here.byte_offset -= std::min(event.byte_offset, start_offset_);
   writer_.on_link_event(here);
-  if (event.kind != rins::LinkEventKind::kUnitRestart &&
-      event.kind != rins::LinkEventKind::kCounterJump)
+  if (event.kind != rins_io::LinkEventKind::kUnitRestart &&
+      event.kind != rins_io::LinkEventKind::kCounterJump)
     return;
   // A new stream: the counters before and after are two sequences.
   if (stats_.first_counter >= 0 && stats_.last_counter >= stats_.first_counter)
@@ -85,8 +85,8 @@ void CapturePhase::count_nav(std::int64_t counter) noexcept {
   stats_.last_counter = counter;
 }
 
-rins::LinkStats CapturePhase::frame_stats() const noexcept {
-  rins::LinkStats stats = stream_.stats();
+rins_io::LinkStats CapturePhase::frame_stats() const noexcept {
+  rins_io::LinkStats stats = stream_.stats();
   stats.nav -= start_stats_.nav;
   stats.other -= start_stats_.other;
   stats.crc_errors -= start_stats_.crc_errors;
@@ -98,7 +98,7 @@ rins::LinkStats CapturePhase::frame_stats() const noexcept {
 
 PhaseStats CapturePhase::stats() const noexcept {
   PhaseStats s = stats_;
-  const rins::LinkStats frames = frame_stats();
+  const rins_io::LinkStats frames = frame_stats();
   s.crc_errors = frames.crc_errors;
   s.counter_gaps = frames.counter_gaps;
   return s;
@@ -106,7 +106,7 @@ PhaseStats CapturePhase::stats() const noexcept {
 
 void CapturePhase::refresh_sidecar() {
   writer_.set_stats(frame_stats());
-  writer_.set_link_counters(rins::counted_since(start_counters_, stream_.link_counters()));
+  writer_.set_link_counters(rins_io::counted_since(start_counters_, stream_.link_counters()));
 }
 
 FileDigest CapturePhase::close(const std::string& end_reason) {

@@ -33,18 +33,18 @@ struct PhaseStats {
   double crc_error_pct() const noexcept;
 };
 
-class CapturePhase final : public rins::ByteSink {
+class CapturePhase final : public rins_io::ByteSink {
  public:
   // Creates the file (and its directory) and joins `stream` from its next byte. `link` is the
   // unit's link spec, for the sidecar.
-  CapturePhase(const std::filesystem::path& path, const std::string& link, rins::LinkPump& stream,
-               Clock& clock);
+  CapturePhase(const std::filesystem::path& path, const std::string& link,
+               rins_io::LinkPump& stream, Clock& clock);
   ~CapturePhase() override;  // leaves the stream; an unclosed file ends "aborted"
   CapturePhase(const CapturePhase&) = delete;
   CapturePhase& operator=(const CapturePhase&) = delete;
 
   void on_bytes(std::span<const std::uint8_t> bytes) override;
-  void on_link_event(const rins::LinkEvent& event) override;
+  void on_link_event(const rins_io::LinkEvent& event) override;
   // A NAV frame of the phase (its counter unwrapped), counted for the frame loss.
   void count_nav(std::int64_t counter) noexcept;
 
@@ -59,14 +59,14 @@ class CapturePhase final : public rins::ByteSink {
 
  private:
   void refresh_sidecar();
-  rins::LinkStats frame_stats() const noexcept;
+  rins_io::LinkStats frame_stats() const noexcept;
 
-  rins::LinkPump& stream_;
+  rins_io::LinkPump& stream_;
   Clock& clock_;
-  rins::CaptureWriter writer_;
+  rins_io::CaptureWriter writer_;
   PhaseStats stats_;
-  rins::LinkStats start_stats_;
-  rins::LinkCounters start_counters_;
+  rins_io::LinkStats start_stats_;
+  rins_io::LinkCounters start_counters_;
   std::uint64_t start_offset_;
   double sidecar_clock_s_ = -1e300;  // when the sidecar's statistics were last set
   bool joined_ = true;

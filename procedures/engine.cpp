@@ -44,7 +44,7 @@ class Engine {
     // Stops and disables the turntable and sends STOP to the unit on every exit path of
     // run_procedure, also when an exception escapes it.
     turntable::SafeStopGuard safe_stop(rig_.turntable(), "run",
-                                       [this] { unit_.send_no_wait(rins::Stop{}); });
+                                       [this] { unit_.send_no_wait(rins_io::Stop{}); });
     RunResult result;
     int index = 0;
     bool stop_early = false;
@@ -110,7 +110,7 @@ class Engine {
     const auto& latest = unit_.latest();
     if (latest && step_start_counter_ >= 0)
       current_.done_s =
-          static_cast<double>(latest->counter - step_start_counter_) / rins::kNavRateHz;
+          static_cast<double>(latest->counter - step_start_counter_) / rins_io::kNavRateHz;
     else
       current_.done_s = rig_.clock().now_s() - step_start_clock_s_;
     current_.frames = unit_.link_stats().nav;
@@ -139,14 +139,14 @@ class Engine {
     if (options_.abort_request)
       if (std::optional<std::string> reason = options_.abort_request()) throw AbortError(*reason);
     const double now = rig_.clock().now_s();
-    for (const rins::LinkEvent& e : unit_.take_link_events())
-      progress_.message("unit link: " + std::string(rins::to_string(e.kind)) + " at byte " +
+    for (const rins_io::LinkEvent& e : unit_.take_link_events())
+      progress_.message("unit link: " + std::string(rins_io::to_string(e.kind)) + " at byte " +
                         std::to_string(e.byte_offset) + " of the unit's stream: " + e.detail);
     if (!awaiting_link_ && now - unit_.last_nav_clock_s() > options_.link_timeout_s)
       throw UnitLinkLost("unit link lost: no NAV frame for " +
                          format_s(now - unit_.last_nav_clock_s()) + " (" + rig_.description() +
                          ")");
-    if (unit_.latest() && (unit_.latest()->status & rins::kStatusFault))
+    if (unit_.latest() && (unit_.latest()->status & rins_io::kStatusFault))
       throw AbortError("the unit reports a fault (NAV status bit 15)");
     if (now - last_turntable_poll_s_ >= options_.turntable_poll_s) {
       last_turntable_poll_s_ = now;
@@ -175,12 +175,12 @@ class Engine {
   // scale of a simulated unit behind real links).
   void wait_rig_s(double seconds, const std::string& what) {
     if (seconds <= 0) return;
-    const std::int64_t target = counter_now() + std::llround(seconds * rins::kNavRateHz);
+    const std::int64_t target = counter_now() + std::llround(seconds * rins_io::kNavRateHz);
     wait_for([&] { return counter_now() >= target; }, 2.0 * seconds + options_.link_timeout_s + 5.0,
              what);
   }
 
-  void command(const rins::Command& command) {
+  void command(const rins_io::Command& command) {
     unit_.command(command, [this] { poll(); });
   }
 
@@ -213,10 +213,10 @@ class Engine {
     wait_rig_s(a.settle_s, "the attitude to settle");
     unit_.start_collecting();
     wait_rig_s(options_.attitude_average_s, "NAV frames for the attitude check");
-    const std::vector<rins::NavSample> samples = unit_.stop_collecting();
+    const std::vector<rins_io::NavSample> samples = unit_.stop_collecting();
     if (samples.empty()) throw AbortError("no NAV frames for the attitude check");
     double sin_h = 0, cos_h = 0, pitch = 0, roll_sin = 0, roll_cos = 0;
-    for (const rins::NavSample& s : samples) {
+    for (const rins_io::NavSample& s : samples) {
       sin_h += std::sin(s.heading_deg * M_PI / 180);
       cos_h += std::cos(s.heading_deg * M_PI / 180);
       pitch += s.pitch_deg;
@@ -248,7 +248,7 @@ class Engine {
   }
 
   void run(const NavResetStep& n, StepResult& result) {
-    rins::NavReset reset;
+    rins_io::NavReset reset;
     reset.lat_deg = n.lat_deg.value_or(options_.site.lat_deg);
     reset.lon_deg = n.lon_deg.value_or(options_.site.lon_deg);
     reset.height_m = static_cast<float>(n.height_m.value_or(options_.site.height_m));
@@ -298,13 +298,13 @@ class Engine {
 
   // One SET_SCHEME + START_SCHEME at `rate` with `cycles`, and the wait for its end.
   void run_one_scheme(const SchemeParams& s, double rate, int cycles) {
-    rins::SetScheme set;
+    rins_io::SetScheme set;
     set.inner_rate_dps = static_cast<float>(rate);
     set.inner_cycles = static_cast<std::uint16_t>(cycles);
     set.outer_rate_dps = static_cast<float>(s.outer_rate_dps);
     set.outer_angle_deg = static_cast<float>(s.outer_angle_deg);
     command(set);
-    command(rins::StartScheme{});
+    command(rins_io::StartScheme{});
     std::ostringstream what;
     what << "the scheme at " << rate << " deg/s";
     wait_for([&] { return unit_.latest() && unit_.latest()->scheme_step() != 0; },
@@ -312,8 +312,8 @@ class Engine {
     const double expected = scheme_duration_s(rate, cycles, s.outer_rate_dps, s.outer_angle_deg);
     wait_for(
         [&] {
-          const rins::NavSample& n = *unit_.latest();
-          return n.scheme_step() == 0 && !(n.status & rins::kStatusGimbalsMoving);
+          const rins_io::NavSample& n = *unit_.latest();
+          return n.scheme_step() == 0 && !(n.status & rins_io::kStatusGimbalsMoving);
         },
         1.5 * expected + 60.0, "the end of " + what.str());
   }
@@ -489,11 +489,11 @@ class Engine {
       throw;
     }
     awaiting_link_ = false;
-    command(rins::Stop{});
+    command(rins_io::Stop{});
     wait_for(
         [&] {
-          const rins::NavSample& n = *unit_.latest();
-          return n.scheme_step() == 0 && !(n.status & rins::kStatusGimbalsMoving);
+          const rins_io::NavSample& n = *unit_.latest();
+          return n.scheme_step() == 0 && !(n.status & rins_io::kStatusGimbalsMoving);
         },
         kLinkBackTimeoutS, "the unit's gimbals at rest before the next attempt");
     if (reason == kRetryUnitRestart) {
@@ -553,14 +553,14 @@ class Engine {
       compensation_applied_ = false;
       return;
     }
-    if (std::abs(ge->value) > rins::kMaxCompensationS ||
-        std::abs(ga->value) > rins::kMaxCompensationS) {
+    if (std::abs(ge->value) > rins_io::kMaxCompensationS ||
+        std::abs(ga->value) > rins_io::kMaxCompensationS) {
       result.status = StepStatus::kFailed;
       result.message = "estimates beyond the unit's +-10 ms compensation range; not applied";
       compensation_applied_ = false;
       return;
     }
-    last_compensation_ = rins::SetCompensation{ge->value, ga->value};
+    last_compensation_ = rins_io::SetCompensation{ge->value, ga->value};
     command(*last_compensation_);
     compensation_applied_ = true;
     MeasuredSet set;
@@ -625,9 +625,9 @@ class Engine {
   bool compensated_ = false;
   bool compensation_applied_ = false;
   // What a retry after a unit restart sends again, and the step the attempts belong to.
-  std::optional<rins::NavReset> last_nav_reset_;
+  std::optional<rins_io::NavReset> last_nav_reset_;
   double last_nav_settle_s_ = 0;
-  std::optional<rins::SetCompensation> last_compensation_;
+  std::optional<rins_io::SetCompensation> last_compensation_;
   bool awaiting_link_ = false;  // a retry waits for the link: its silence is expected
   int measure_captures_ = 0, verify_captures_ = 0;
   ArtifactKind capture_kind_ = ArtifactKind::kCapture;

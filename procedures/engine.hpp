@@ -61,7 +61,7 @@ struct ProgressUpdate {
   std::uint64_t frames = 0;
   std::uint64_t crc_errors = 0;
   double frame_loss_pct = 0;  // NAV frames missing from the counter sequence since the phase began
-  std::optional<rins::NavSample> nav;               // the newest NAV frame, once one has arrived
+  std::optional<rins_io::NavSample> nav;            // the newest NAV frame, once one has arrived
   std::optional<turntable::TurntableStatus> table;  // the last turntable status polled
 };
 

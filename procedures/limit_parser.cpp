@@ -7,6 +7,10 @@
 #include "procedures/measurements.hpp"
 
 namespace hilt::procedures {
+
+using yaml_reader::kAnyNumber;
+using yaml_reader::Need;
+using yaml_reader::YamlReader;
 namespace {
 
 std::optional<Limit> parse_limit(YamlReader& r, const YAML::Node& node, const std::string& path,

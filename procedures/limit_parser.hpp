@@ -10,7 +10,7 @@
 namespace hilt::procedures {
 
 // The field `limits` of the step at `path` (none when absent); problems go to `reader`.
-std::vector<Limit> parse_limits(YamlReader& reader, const YAML::Node& step,
+std::vector<Limit> parse_limits(yaml_reader::YamlReader& reader, const YAML::Node& step,
                                 const std::string& path);
 
 }  // namespace hilt::procedures

@@ -8,6 +8,10 @@
 #include "procedures/yaml_reader/yaml_reader.hpp"
 
 namespace hilt::procedures {
+
+using yaml_reader::Need;
+using yaml_reader::read_input_file;
+using yaml_reader::YamlReader;
 namespace {
 
 // The order a procedure's steps depend on: an estimate analyses what a scheme captured, a

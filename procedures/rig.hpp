@@ -25,10 +25,10 @@ class Rig {
   // throws hilt::Error when the unit's link is lost (or a consumer stops the run).
   virtual Clock& clock() = 0;
   // The unit's stream: the rig's one pump (bytes, frames, and the link's events at their offsets).
-  virtual rins::LinkPump& unit_stream() = 0;
+  virtual rins_io::LinkPump& unit_stream() = 0;
   // The unit's commands, typed: the serial encoding on its line, or the link's own channel (the
   // Modbus unit's command block). Throws hilt::Error when the link is lost.
-  virtual rins::UnitCommands& unit_commands() = 0;
+  virtual rins_io::UnitCommands& unit_commands() = 0;
   // One line for logs and records ("in-process simulated rig, seed 1", "Modbus TCP ...").
   virtual std::string description() const = 0;
   // The unit's link alone, as its spec ("modbus-tcp:127.0.0.1:1503?unit=1&timeout=0.05"): the

@@ -11,6 +11,10 @@
 #include "turntable/register_map.hpp"
 
 namespace hilt::procedures {
+
+using yaml_reader::Need;
+using yaml_reader::Range;
+using yaml_reader::YamlReader;
 namespace {
 
 // What a step parser gets: the step's type key (step-level problems are reported there), its
@@ -24,12 +28,12 @@ struct StepInput {
 };
 
 // The ICD's SET_SCHEME ranges.
-constexpr Range kInnerRate{rins::kMinInnerRateDps, rins::kMaxInnerRateDps, "deg/s",
+constexpr Range kInnerRate{rins_io::kMinInnerRateDps, rins_io::kMaxInnerRateDps, "deg/s",
                            "ICD SET_SCHEME"};
-constexpr Range kCycles{rins::kMinInnerCycles, rins::kMaxInnerCycles, "", "ICD SET_SCHEME"};
-constexpr Range kOuterRate{rins::kMinOuterRateDps, rins::kMaxOuterRateDps, "deg/s",
+constexpr Range kCycles{rins_io::kMinInnerCycles, rins_io::kMaxInnerCycles, "", "ICD SET_SCHEME"};
+constexpr Range kOuterRate{rins_io::kMinOuterRateDps, rins_io::kMaxOuterRateDps, "deg/s",
                            "ICD SET_SCHEME"};
-constexpr Range kOuterAngle{rins::kMinOuterAngleDeg, rins::kMaxOuterAngleDeg, "deg",
+constexpr Range kOuterAngle{rins_io::kMinOuterAngleDeg, rins_io::kMaxOuterAngleDeg, "deg",
                             "ICD SET_SCHEME"};
 constexpr Range kSettle{0, 3600, "s"};
 

@@ -12,7 +12,7 @@ namespace hilt::procedures {
 
 // The step `item` (a mapping with one key, the step type) of the list, at `index`; nullopt when
 // it is not a step at all (problems go to `reader`; a step with bad fields is still returned).
-std::optional<Step> parse_step(YamlReader& reader, const YAML::Node& item, std::size_t index,
-                               const turntable::StationLimits& limits);
+std::optional<Step> parse_step(yaml_reader::YamlReader& reader, const YAML::Node& item,
+                               std::size_t index, const turntable::StationLimits& limits);
 
 }  // namespace hilt::procedures

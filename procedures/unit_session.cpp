@@ -31,18 +31,18 @@ std::string UnitSession::unit_time_text() const {
 
 // The open capture phase has the event in its sidecar (the pump hands it to every consumer);
 // here the run stops if it cost data or began the unit's world again.
-void UnitSession::on_link_event(const rins::LinkEvent& event) {
+void UnitSession::on_link_event(const rins_io::LinkEvent& event) {
   // A command and its reply are the run's own doing: in the sidecar, not among the run's messages.
-  if (event.kind == rins::LinkEventKind::kCommand ||
-      event.kind == rins::LinkEventKind::kCommandReply)
+  if (event.kind == rins_io::LinkEventKind::kCommand ||
+      event.kind == rins_io::LinkEventKind::kCommandReply)
     return;
   events_.push_back(event);
-  if (event.kind == rins::LinkEventKind::kLinkLost && capture_) {
+  if (event.kind == rins_io::LinkEventKind::kLinkLost && capture_) {
     throw UnitLinkLost("unit link lost " + unit_time_text() + " (" + event.detail +
                        ") while capturing " + capture_->path().filename().string() +
                        ": the capture has lost data from there (it is kept up to that point)");
   }
-  if (event.kind == rins::LinkEventKind::kUnitRestart) {
+  if (event.kind == rins_io::LinkEventKind::kUnitRestart) {
     throw UnitRestarted("the unit restarted: " + event.detail +
                         ": its navigation, compensation and scheme began again, so nothing "
                         "measured across the restart holds" +
@@ -52,23 +52,24 @@ void UnitSession::on_link_event(const rins::LinkEvent& event) {
   }
 }
 
-void UnitSession::on_frame(const rins::RawFrame& frame) {
-  if (frame.id == static_cast<std::uint8_t>(rins::MessageId::kNav) &&
-      frame.payload.size() == rins::kNavPayloadBytes) {
-    const rins::NavFrame nav = rins::decode_nav(frame.payload.first<rins::kNavPayloadBytes>());
-    latest_ = rins::to_sample(nav, unwrapper_.unwrap(nav.counter));
+void UnitSession::on_frame(const rins_io::RawFrame& frame) {
+  if (frame.id == static_cast<std::uint8_t>(rins_io::MessageId::kNav) &&
+      frame.payload.size() == rins_io::kNavPayloadBytes) {
+    const rins_io::NavFrame nav =
+        rins_io::decode_nav(frame.payload.first<rins_io::kNavPayloadBytes>());
+    latest_ = rins_io::to_sample(nav, unwrapper_.unwrap(nav.counter));
     last_nav_clock_s_ = rig_.clock().now_s();
     if (capture_) capture_->count_nav(latest_->counter);
     if (collecting_) collected_.push_back(*latest_);
   }
 }
 
-void UnitSession::command(const rins::Command& command, const std::function<void()>& poll) {
-  const std::string name(rins::message_name(rins::message_id(command)));
-  rins::UnitCommands& commands = rig_.unit_commands();
+void UnitSession::command(const rins_io::Command& command, const std::function<void()>& poll) {
+  const std::string name(rins_io::message_name(rins_io::message_id(command)));
+  rins_io::UnitCommands& commands = rig_.unit_commands();
   for (int attempt = 1; attempt <= options_.tries; ++attempt) {
     commands.send(command);
-    std::optional<rins::AckResult> reply;
+    std::optional<rins_io::AckResult> reply;
     const bool replied = wait_until(
         rig_.clock(),
         [&] {
@@ -78,15 +79,15 @@ void UnitSession::command(const rins::Command& command, const std::function<void
         },
         options_.ack_timeout_s, 0.005);
     if (!replied) continue;
-    if (*reply == rins::AckResult::kOk) return;
+    if (*reply == rins_io::AckResult::kOk) return;
     throw hilt::Error("the unit refused " + name + ": " +
-                      std::string(rins::ack_result_text(*reply)));
+                      std::string(rins_io::ack_result_text(*reply)));
   }
   throw hilt::Error("no ACK from the unit to " + name + " after " + std::to_string(options_.tries) +
                     " tries of " + std::to_string(options_.ack_timeout_s).substr(0, 4) + " s");
 }
 
-void UnitSession::send_no_wait(const rins::Command& command) noexcept {
+void UnitSession::send_no_wait(const rins_io::Command& command) noexcept {
   try {
     rig_.unit_commands().send(command);
   } catch (...) {
@@ -116,7 +117,7 @@ std::filesystem::path UnitSession::sync_capture() {
   return capture_->path();
 }
 
-std::vector<rins::NavSample> UnitSession::stop_collecting() {
+std::vector<rins_io::NavSample> UnitSession::stop_collecting() {
   collecting_ = false;
   return std::move(collected_);
 }

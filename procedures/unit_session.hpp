@@ -52,7 +52,7 @@ struct ClosedCapture {
   FileDigest digest;
 };
 
-class UnitSession final : public rins::ByteSink, private rins::FrameHandler {
+class UnitSession final : public rins_io::ByteSink, private rins_io::FrameHandler {
  public:
   UnitSession(Rig& rig, CommandOptions options = {});
   ~UnitSession() override;
@@ -62,14 +62,14 @@ class UnitSession final : public rins::ByteSink, private rins::FrameHandler {
   // The bytes go to the capture phase (its own sink of the pump); the session reads frames.
   void on_bytes(std::span<const std::uint8_t>) override {}
   // Throws hilt::Error for the faults above.
-  void on_link_event(const rins::LinkEvent& event) override;
+  void on_link_event(const rins_io::LinkEvent& event) override;
 
   // Sends the command and waits for the unit's reply (clock time), retrying; throws hilt::Error
   // naming the command and the reply's reason, or the missing reply. `poll` runs between polls
   // (abort checks).
-  void command(const rins::Command& command, const std::function<void()>& poll = {});
+  void command(const rins_io::Command& command, const std::function<void()>& poll = {});
   // Sends a command without waiting for the ACK (STOP on the abort path). Never throws.
-  void send_no_wait(const rins::Command& command) noexcept;
+  void send_no_wait(const rins_io::Command& command) noexcept;
 
   // Opens a capture phase: bytes from now on go to `path` too; phase statistics restart.
   void open_capture(const std::filesystem::path& path);
@@ -81,40 +81,40 @@ class UnitSession final : public rins::ByteSink, private rins::FrameHandler {
   // estimate); returns its path. Throws hilt::Error when no capture is open.
   std::filesystem::path sync_capture();
 
-  const rins::LinkStats& link_stats() const noexcept { return rig_.unit_stream().stats(); }
+  const rins_io::LinkStats& link_stats() const noexcept { return rig_.unit_stream().stats(); }
   // Of the open capture phase, or of the last one closed.
   PhaseStats phase_stats() const noexcept { return capture_ ? capture_->stats() : last_phase_; }
   std::uint64_t nav_frames() const noexcept { return link_stats().nav; }
   // Newest valid NAV sample, if any has arrived.
-  const std::optional<rins::NavSample>& latest() const noexcept { return latest_; }
+  const std::optional<rins_io::NavSample>& latest() const noexcept { return latest_; }
   // Clock time at which the last NAV frame arrived.
   double last_nav_clock_s() const noexcept { return last_nav_clock_s_; }
   // The stream's events (the link's and the pump's: unit restarts, FIFO overflow, counter jumps,
   // a line lost and back; not the commands) since the last call, for the run's messages; byte
   // offsets in the unit's stream.
-  std::vector<rins::LinkEvent> take_link_events() { return std::exchange(events_, {}); }
+  std::vector<rins_io::LinkEvent> take_link_events() { return std::exchange(events_, {}); }
 
   // Collects NAV samples until stop_collecting(), which returns them (attitude averaging).
   void start_collecting() {
     collected_.clear();
     collecting_ = true;
   }
-  std::vector<rins::NavSample> stop_collecting();
+  std::vector<rins_io::NavSample> stop_collecting();
 
  private:
-  void on_frame(const rins::RawFrame& frame) override;
+  void on_frame(const rins_io::RawFrame& frame) override;
   std::string unit_time_text() const;
 
   Rig& rig_;
   CommandOptions options_;
-  rins::CounterUnwrapper unwrapper_;
+  rins_io::CounterUnwrapper unwrapper_;
   std::unique_ptr<CapturePhase> capture_;
   PhaseStats last_phase_;
-  std::vector<rins::LinkEvent> events_;  // not yet taken
-  std::optional<rins::NavSample> latest_;
+  std::vector<rins_io::LinkEvent> events_;  // not yet taken
+  std::optional<rins_io::NavSample> latest_;
   double last_nav_clock_s_ = 0;
   bool collecting_ = false;
-  std::vector<rins::NavSample> collected_;
+  std::vector<rins_io::NavSample> collected_;
 };
 
 }  // namespace hilt::procedures

@@ -8,7 +8,7 @@
 
 #include "rins_io/link.hpp"
 
-namespace hilt::rins::detail {
+namespace hilt::rins_io::detail {
 
 struct TimedResult {
   boost::system::error_code ec;
@@ -44,4 +44,4 @@ TimedResult run_with_timeout(boost::asio::io_context& io, boost::asio::steady_ti
   return result;
 }
 
-}  // namespace hilt::rins::detail
+}  // namespace hilt::rins_io::detail

@@ -5,7 +5,7 @@
 #include <cstring>
 #include <type_traits>
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 template <class T>
 inline void put_le(std::uint8_t* p, T value) noexcept {
@@ -40,4 +40,4 @@ inline T get_le(const std::uint8_t* p) noexcept {
   }
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

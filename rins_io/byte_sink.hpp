@@ -6,7 +6,7 @@
 #include <span>
 #include <vector>
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 struct LinkEvent;  // link.hpp
 
@@ -43,4 +43,4 @@ class NullSink final : public ByteSink {
   std::uint64_t bytes_ = 0;
 };
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -17,7 +17,7 @@
 #include "core/error.hpp"
 #include "rins_io/codec.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 class Dispatcher : public FrameHandler {
@@ -216,4 +216,4 @@ NavCapture read_nav_capture(const std::filesystem::path& path) {
   return capture;
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

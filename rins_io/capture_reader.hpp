@@ -6,7 +6,7 @@
 #include "rins_io/nav_sample.hpp"
 #include "rins_io/stream_parser.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 class NavSampleHandler {
  public:
@@ -25,4 +25,4 @@ struct NavCapture {
 };
 NavCapture read_nav_capture(const std::filesystem::path& path);
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

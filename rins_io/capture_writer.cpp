@@ -14,7 +14,7 @@
 #include "rins_io/link_spec.hpp"
 #include "rins_io/stats_json.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 constexpr std::size_t kBufferBytes = 1 << 18;
@@ -276,4 +276,4 @@ void CaptureWriter::write_sidecar(bool complete, const std::string& end_reason) 
   }
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

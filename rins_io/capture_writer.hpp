@@ -29,7 +29,7 @@
 #include "rins_io/link.hpp"
 #include "rins_io/stream_parser.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 struct CaptureWriterOptions {
   bool overwrite = false;                         // replace an existing file instead of failing
@@ -103,4 +103,4 @@ class CaptureWriter final : public ByteSink {
   FileDigest digest_;  // once closed
 };
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -5,7 +5,7 @@
 
 #include "rins_io/byte_order.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 void append_frame(std::uint8_t id, std::span<const std::uint8_t> payload,
                   std::vector<std::uint8_t>& out) {
@@ -280,4 +280,4 @@ std::string_view ack_result_text(AckResult result) noexcept {
   return "unknown result code";
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -7,7 +7,7 @@
 
 #include "rins_io/messages.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 // CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, no reflection, xorout 0), in rins_io/crc16.cpp:
 // carry-less multiplication (PCLMULQDQ) where the CPU has it, else slicing-by-8 tables. The
@@ -53,4 +53,4 @@ int payload_size(std::uint8_t id) noexcept;
 // Fast path for the parser's hot loop: NAV payload (84 bytes) to a NavFrame.
 NavFrame decode_nav(std::span<const std::uint8_t, kNavPayloadBytes> payload) noexcept;
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -2,7 +2,7 @@
 
 #include "rins_io/codec.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 CommandClient::CommandClient(Link& link, FrameHandler& frames, ByteSink* raw,
                              CommandOptions options)
@@ -50,4 +50,4 @@ void CommandClient::send(const Command& command) {
                      id, std::nullopt);
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

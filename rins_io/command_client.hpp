@@ -16,7 +16,7 @@
 #include "rins_io/messages.hpp"
 #include "rins_io/unit_commands.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 struct CommandOptions {
   std::chrono::milliseconds ack_timeout{250};  // per attempt (the unit answers within a cycle)
@@ -62,4 +62,4 @@ class CommandClient {
   UnitCommands& commands_;
 };
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

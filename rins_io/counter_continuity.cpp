@@ -1,6 +1,6 @@
 #include "rins_io/counter_continuity.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 CounterStep CounterContinuity::step(std::uint32_t counter) noexcept {
   if (!started_) {
@@ -30,4 +30,4 @@ CounterStep CounterContinuity::step(std::uint32_t counter) noexcept {
   return CounterStep::kStale;
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

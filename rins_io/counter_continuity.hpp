@@ -10,7 +10,7 @@
 // A restart whose new counter happens to be ahead of the old one looks like a gap.
 #include <cstdint>
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 enum class CounterStep { kFirst, kNext, kGap, kStale, kRestart };
 
@@ -33,4 +33,4 @@ class CounterContinuity {
   std::uint32_t restart_before_ = 0, restart_first_ = 0;
 };
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

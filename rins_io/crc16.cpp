@@ -14,7 +14,7 @@
 
 #include "rins_io/codec.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 constexpr unsigned kPoly = 0x1021;
@@ -135,4 +135,4 @@ std::uint16_t crc16_ccitt_false_boost(std::span<const std::uint8_t> bytes) noexc
   return static_cast<std::uint16_t>(crc.checksum());
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -10,7 +10,7 @@
 
 #include "rins_io/link.hpp"
 
-namespace hilt::rins::detail {
+namespace hilt::rins_io::detail {
 
 class LineEvents {
  public:
@@ -45,4 +45,4 @@ class LineEvents {
   std::vector<LinkEvent> events_;  // not yet taken
 };
 
-}  // namespace hilt::rins::detail
+}  // namespace hilt::rins_io::detail

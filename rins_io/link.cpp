@@ -1,6 +1,6 @@
 #include "rins_io/link.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 std::string_view to_string(LinkEventKind kind) noexcept {
   switch (kind) {
@@ -33,4 +33,4 @@ LinkCounters counted_since(const LinkCounters& before, const LinkCounters& now) 
   return since;
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -22,7 +22,7 @@
 
 #include "core/error.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 using SteadyTime = std::chrono::steady_clock::time_point;
 
@@ -91,4 +91,4 @@ class Link {
   virtual UnitCommands* command_channel() noexcept { return nullptr; }
 };
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -5,7 +5,7 @@
 
 #include "rins_io/byte_order.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 LinkPump::LinkPump(Link* link) : link_(link), parser_(*this), buffer_(1 << 14) {}
 
@@ -95,4 +95,4 @@ void LinkPump::on_frame(const RawFrame& frame) {
   for (FrameHandler* f : frames_) f->on_frame(frame);
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -25,7 +25,7 @@
 #include "rins_io/stream_parser.hpp"
 #include "rins_io/unit_restart.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 class LinkPump final : private FrameHandler {
  public:
@@ -83,4 +83,4 @@ class LinkPump final : private FrameHandler {
   std::vector<std::uint8_t> buffer_;
 };
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

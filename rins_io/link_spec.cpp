@@ -12,7 +12,7 @@
 #include "rins_io/serial_link.hpp"
 #include "rins_io/tcp_link.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 constexpr std::array<unsigned, 11> kBauds = {9600,   19200,  38400,  57600,  115200, 230400,
@@ -310,4 +310,4 @@ std::unique_ptr<Link> open_link(const LinkSpec& spec) {
   return std::make_unique<TcpLink>(std::get<TcpSettings>(spec));
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -15,7 +15,7 @@
 #include "modbus/endpoint.hpp"
 #include "rins_io/link.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 enum class Parity { kNone, kOdd, kEven };
 enum class StopBits { kOne, kTwo };
@@ -74,4 +74,4 @@ std::string to_string(const LinkSpec& spec);
 // ("cannot open /dev/ttyUSB9: No such file or directory").
 std::unique_ptr<Link> open_link(const LinkSpec& spec);
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -5,7 +5,7 @@
 #include <string_view>
 #include <variant>
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 inline constexpr std::uint8_t kSync0 = 0xAA;
 inline constexpr std::uint8_t kSync1 = 0x55;
@@ -106,4 +106,4 @@ inline constexpr double kMinOuterRateDps = 1.0, kMaxOuterRateDps = 60.0;
 inline constexpr double kMinOuterAngleDeg = 1.0, kMaxOuterAngleDeg = 360.0;
 inline constexpr double kMaxCompensationS = 0.010;
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -7,7 +7,7 @@
 #include "rins_io/codec.hpp"
 #include "rins_io/rins_mb1.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 constexpr int kWriteAttempts = 3;
@@ -75,4 +75,4 @@ std::optional<std::uint16_t> ModbusCommandBlock::result_of(std::uint16_t sequenc
   return r[1];
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -14,7 +14,7 @@
 #include "rins_io/link.hpp"
 #include "rins_io/unit_commands.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 class ModbusCommandBlock final : public UnitCommands {
  public:
@@ -45,4 +45,4 @@ class ModbusCommandBlock final : public UnitCommands {
   std::uint64_t executed_ = 0;
 };
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

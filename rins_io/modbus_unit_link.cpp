@@ -13,7 +13,7 @@
 #include "rins_io/modbus_command_block.hpp"
 #include "rins_io/rins_mb1.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -431,4 +431,4 @@ const ModbusUnitStats& ModbusUnitLink::stats() const noexcept {
 }
 const ModbusUnitIdentity& ModbusUnitLink::identity() const noexcept { return impl_->identity; }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -31,7 +31,7 @@
 #include "rins_io/link.hpp"
 #include "rins_io/link_spec.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 struct ModbusUnitStats {
   std::uint64_t polls = 0;          // FC 23 transactions that succeeded
@@ -87,4 +87,4 @@ class ModbusUnitLink final : public Link {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

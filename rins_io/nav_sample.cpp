@@ -1,6 +1,6 @@
 #include "rins_io/nav_sample.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 std::int64_t CounterUnwrapper::unwrap(std::uint32_t counter) noexcept {
   if (!started_) {
@@ -34,4 +34,4 @@ NavSample to_sample(const NavFrame& f, std::int64_t unwrapped_counter) noexcept 
   return s;
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

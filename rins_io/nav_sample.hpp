@@ -6,7 +6,7 @@
 
 #include "rins_io/messages.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 struct NavSample {
   std::int64_t counter = 0;  // unwrapped cycle counter
@@ -38,4 +38,4 @@ inline double counts_to_deg(std::uint32_t counts) noexcept {
 
 NavSample to_sample(const NavFrame& frame, std::int64_t unwrapped_counter) noexcept;
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 void ReadPacer::on_read(std::size_t bytes, Clock::time_point at) noexcept {
   if (bytes == 0) {
@@ -26,4 +26,4 @@ void ReadPacer::on_read(std::size_t bytes, Clock::time_point at) noexcept {
   next_read_ = at + std::min(fill, options_.max_wait);
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

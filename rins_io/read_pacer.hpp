@@ -8,7 +8,7 @@
 #include <chrono>
 #include <cstddef>
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 class ReadPacer {
  public:
@@ -38,4 +38,4 @@ class ReadPacer {
   double rate_ = 0;
 };
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

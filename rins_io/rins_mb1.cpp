@@ -3,7 +3,7 @@
 #include <array>
 #include <cstdio>
 
-namespace hilt::rins::mb1 {
+namespace hilt::rins_io::mb1 {
 namespace {
 
 // The silence between RTU frames: 3.5 characters, fixed at 1.75 ms above 19200 baud (Modbus over
@@ -60,4 +60,4 @@ std::string rtu_budget_problem(unsigned baud, int bits_per_byte, int record_regi
   return text + would;
 }
 
-}  // namespace hilt::rins::mb1
+}  // namespace hilt::rins_io::mb1

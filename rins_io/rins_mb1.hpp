@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-namespace hilt::rins::mb1 {
+namespace hilt::rins_io::mb1 {
 
 // Holding registers (0-based addresses).
 inline constexpr int kIcdRevision = 0;   // 0x0101
@@ -61,4 +61,4 @@ RtuBudget rtu_budget(unsigned baud, int bits_per_byte, int record_registers) noe
 std::string rtu_budget_problem(unsigned baud, int bits_per_byte, int record_registers,
                                double rate_hz);
 
-}  // namespace hilt::rins::mb1
+}  // namespace hilt::rins_io::mb1

@@ -16,7 +16,7 @@
 #include "rins_io/asio_timed.hpp"
 #include "rins_io/line_events.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 namespace asio = boost::asio;
 using boost::system::error_code;
@@ -209,4 +209,4 @@ std::string SerialLink::description() const { return impl_->spec; }
 LinkCounters SerialLink::counters() const { return impl_->line.counters(); }
 std::vector<LinkEvent> SerialLink::take_events() { return impl_->line.take(); }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -10,7 +10,7 @@
 #include "rins_io/link.hpp"
 #include "rins_io/link_spec.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 class SerialLink final : public Link {
  public:
@@ -35,4 +35,4 @@ class SerialLink final : public Link {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

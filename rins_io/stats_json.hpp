@@ -5,7 +5,7 @@
 
 #include "rins_io/stream_parser.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 inline nlohmann::ordered_json frames_json(const LinkStats& s) {
   nlohmann::ordered_json j;
@@ -17,4 +17,4 @@ inline nlohmann::ordered_json frames_json(const LinkStats& s) {
   return j;
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

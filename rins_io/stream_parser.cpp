@@ -6,7 +6,7 @@
 #include "rins_io/byte_order.hpp"
 #include "rins_io/codec.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 void StreamParser::deliver(const std::uint8_t* frame) noexcept {
   const std::uint8_t id = frame[2];
@@ -113,4 +113,4 @@ void StreamParser::finish() noexcept {
   buffered_ = 0;
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

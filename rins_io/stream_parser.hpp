@@ -8,7 +8,7 @@
 
 #include "rins_io/messages.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 // Counters with fixed meanings (tests and tools rely on them; see docs/rins-link.md):
 struct LinkStats {
@@ -59,4 +59,4 @@ class StreamParser {
   std::size_t buffered_ = 0;
 };
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

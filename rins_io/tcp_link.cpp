@@ -9,7 +9,7 @@
 #include "rins_io/asio_timed.hpp"
 #include "rins_io/line_events.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 namespace asio = boost::asio;
 using asio::ip::tcp;
@@ -195,4 +195,4 @@ bool TcpLink::connected() const noexcept { return impl_->connected; }
 LinkCounters TcpLink::counters() const { return impl_->line.counters(); }
 std::vector<LinkEvent> TcpLink::take_events() { return impl_->line.take(); }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

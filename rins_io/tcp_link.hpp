@@ -9,7 +9,7 @@
 #include "rins_io/link.hpp"
 #include "rins_io/link_spec.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 class TcpLink final : public Link {
  public:
@@ -37,4 +37,4 @@ class TcpLink final : public Link {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -2,7 +2,7 @@
 
 #include "rins_io/codec.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 void SerialCommands::send(const Command& command) {
   frame_.clear();
@@ -18,4 +18,4 @@ void SerialCommands::on_frame(const RawFrame& frame) {
     reply_ = static_cast<AckResult>(frame.payload[1]);
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -13,7 +13,7 @@
 #include "rins_io/messages.hpp"
 #include "rins_io/stream_parser.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 class UnitCommands {
  public:
@@ -46,4 +46,4 @@ class SerialCommands final : public UnitCommands, public FrameHandler {
   std::optional<AckResult> reply_;
 };
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -4,7 +4,7 @@
 
 #include "rins_io/messages.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 std::string UnitRestartRule::describe_counter_restart() const {
   const std::uint32_t before = continuity_.restart_before();
@@ -16,4 +16,4 @@ std::string UnitRestartRule::describe_counter_restart() const {
   return text;
 }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

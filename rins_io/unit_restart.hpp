@@ -10,7 +10,7 @@
 
 #include "rins_io/counter_continuity.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 
 class UnitRestartRule {
  public:
@@ -29,4 +29,4 @@ class UnitRestartRule {
   CounterContinuity continuity_;
 };
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -38,20 +38,20 @@ double move_time(double distance_deg, double rate_dps, double accel_dps2) {
 void CaptureProgram::validate() const {
   if (inner_rates_dps.empty()) throw InputError("capture program: inner_rates_dps is empty");
   for (std::size_t i = 0; i < inner_rates_dps.size(); ++i) {
-    check("inner_rates_dps[" + std::to_string(i) + "]", inner_rates_dps[i], rins::kMinInnerRateDps,
-          rins::kMaxInnerRateDps);
+    check("inner_rates_dps[" + std::to_string(i) + "]", inner_rates_dps[i],
+          rins_io::kMinInnerRateDps, rins_io::kMaxInnerRateDps);
   }
-  check("cycles", cycles, rins::kMinInnerCycles, rins::kMaxInnerCycles);
-  check("outer_rate_dps", outer_rate_dps, rins::kMinOuterRateDps, rins::kMaxOuterRateDps);
-  check("outer_angle_deg", outer_angle_deg, rins::kMinOuterAngleDeg, rins::kMaxOuterAngleDeg);
+  check("cycles", cycles, rins_io::kMinInnerCycles, rins_io::kMaxInnerCycles);
+  check("outer_rate_dps", outer_rate_dps, rins_io::kMinOuterRateDps, rins_io::kMaxOuterRateDps);
+  check("outer_angle_deg", outer_angle_deg, rins_io::kMinOuterAngleDeg, rins_io::kMaxOuterAngleDeg);
   check("rest_before_s", rest_before_s, 0.0, 1e6);
   check("gap_s", gap_s, 0.0, 1e6);
   check("rest_after_s", rest_after_s, 0.0, 1e6);
   if (compensation_s) {
-    check("compensation_s[0]", (*compensation_s)[0], -rins::kMaxCompensationS,
-          rins::kMaxCompensationS);
-    check("compensation_s[1]", (*compensation_s)[1], -rins::kMaxCompensationS,
-          rins::kMaxCompensationS);
+    check("compensation_s[0]", (*compensation_s)[0], -rins_io::kMaxCompensationS,
+          rins_io::kMaxCompensationS);
+    check("compensation_s[1]", (*compensation_s)[1], -rins_io::kMaxCompensationS,
+          rins_io::kMaxCompensationS);
   }
 }
 
@@ -64,7 +64,7 @@ double CaptureProgram::duration_s() const {
   return t;
 }
 
-CaptureSummary run_capture(World& world, const CaptureProgram& program, rins::ByteSink& sink,
+CaptureSummary run_capture(World& world, const CaptureProgram& program, rins_io::ByteSink& sink,
                            const std::function<void(double, double)>& progress) {
   program.validate();
   const double total = program.duration_s();
@@ -80,29 +80,29 @@ CaptureSummary run_capture(World& world, const CaptureProgram& program, rins::By
       }
     }
   };
-  auto send = [&](const rins::Command& command, const char* what) {
-    const rins::AckResult result = world.command(command);
-    if (result != rins::AckResult::kOk) {
+  auto send = [&](const rins_io::Command& command, const char* what) {
+    const rins_io::AckResult result = world.command(command);
+    if (result != rins_io::AckResult::kOk) {
       throw Error(std::string("capture: the unit refused ") + what + ": " +
-                  std::string(rins::ack_result_text(result)));
+                  std::string(rins_io::ack_result_text(result)));
     }
   };
 
   CaptureSummary summary;
   if (program.compensation_s) {
-    send(rins::SetCompensation{(*program.compensation_s)[0], (*program.compensation_s)[1]},
+    send(rins_io::SetCompensation{(*program.compensation_s)[0], (*program.compensation_s)[1]},
          "SET_COMPENSATION");
   }
   advance(world.now() + program.rest_before_s);
   for (std::size_t i = 0; i < program.inner_rates_dps.size(); ++i) {
     if (i > 0) advance(world.now() + program.gap_s);
     const double rate = program.inner_rates_dps[i];
-    send(rins::SetScheme{static_cast<float>(rate), static_cast<std::uint16_t>(program.cycles),
-                         static_cast<float>(program.outer_rate_dps),
-                         static_cast<float>(program.outer_angle_deg)},
+    send(rins_io::SetScheme{static_cast<float>(rate), static_cast<std::uint16_t>(program.cycles),
+                            static_cast<float>(program.outer_rate_dps),
+                            static_cast<float>(program.outer_angle_deg)},
          "SET_SCHEME");
     const double t_start = world.now();
-    send(rins::StartScheme{}, "START_SCHEME");
+    send(rins_io::StartScheme{}, "START_SCHEME");
     const double t_end = world.gimbals().scheme_end_s();
     advance(t_end);
     // The scheme ends between two cycles: run to the first cycle boundary after its end.

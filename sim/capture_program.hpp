@@ -45,11 +45,11 @@ struct CaptureSummary {
 };
 
 // progress(t_now_s, t_total_s) is called about every 60 s of rig time when given.
-CaptureSummary run_capture(World& world, const CaptureProgram& program, rins::ByteSink& sink,
+CaptureSummary run_capture(World& world, const CaptureProgram& program, rins_io::ByteSink& sink,
                            const std::function<void(double, double)>& progress = {});
 
 // A capture file: buffered, throws hilt::Error naming the file on any write error.
-class FileSink final : public rins::ByteSink {
+class FileSink final : public rins_io::ByteSink {
  public:
   explicit FileSink(const std::filesystem::path& path);
   ~FileSink() override;

@@ -14,10 +14,10 @@ std::chrono::milliseconds wake_interval(double time_scale) {
 }  // namespace
 
 double run_paced(SharedWorld& shared, UnitStreamServer& stream, const PacingOptions& options,
-                 const std::atomic<int>& stop, rins::ByteSink* also,
+                 const std::atomic<int>& stop, rins_io::ByteSink* also,
                  UnitStreamDrillFilter* drills) {
   WorldInput to_world(shared);
-  rins::VectorSink out;
+  rins_io::VectorSink out;
   std::vector<std::uint8_t> drilled;
   const auto wall_start = std::chrono::steady_clock::now();
   const auto wake = wake_interval(options.time_scale);
@@ -41,7 +41,8 @@ double run_paced(SharedWorld& shared, UnitStreamServer& stream, const PacingOpti
     if (options.duration_s && rig_time_s >= *options.duration_s) break;
     stream.wait_for_io(wake);
   }
-  rins::NullSink ignored;  // the last bytes out (best effort); what the host sends now is dropped
+  rins_io::NullSink
+      ignored;  // the last bytes out (best effort); what the host sends now is dropped
   stream.service(ignored);
   return shared.with_world([](World& w) { return w.now(); });
 }

@@ -22,7 +22,7 @@ struct PacingOptions {
 // it has one) gets the unit's bytes too, as the world made them; the stream gets them through
 // `drills` (the stream's fault drills, when given), which also says when its line is up.
 double run_paced(SharedWorld& shared, UnitStreamServer& stream, const PacingOptions& options,
-                 const std::atomic<int>& stop, rins::ByteSink* also = nullptr,
+                 const std::atomic<int>& stop, rins_io::ByteSink* also = nullptr,
                  UnitStreamDrillFilter* drills = nullptr);
 
 }  // namespace hilt::sim

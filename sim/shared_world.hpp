@@ -29,7 +29,7 @@ class SharedWorld {
 
 // The host's bytes (commands), executed by the shared world between its steps: the input of the
 // unit's stream server and of its Modbus server.
-class WorldInput final : public rins::ByteSink {
+class WorldInput final : public rins_io::ByteSink {
  public:
   explicit WorldInput(SharedWorld& shared) : shared_(shared) {}
   void on_bytes(std::span<const std::uint8_t> bytes) override {

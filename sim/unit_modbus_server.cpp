@@ -32,12 +32,12 @@
 #include "sim/raw_pty.hpp"
 
 namespace hilt::sim {
-namespace mb1 = rins::mb1;
+namespace mb1 = rins_io::mb1;
 namespace {
 
 constexpr int kRegisters = mb1::kLastResult + 1;
 constexpr long kTickUs = 10'000;
-constexpr std::size_t kNavBytes = rins::kNavPayloadBytes, kImuBytes = rins::kImuPayloadBytes;
+constexpr std::size_t kNavBytes = rins_io::kNavPayloadBytes, kImuBytes = rins_io::kImuPayloadBytes;
 constexpr int kMaxCommandParams = 10;  // the longest payload, NAV_RESET, is 20 bytes
 
 struct Record {
@@ -74,8 +74,8 @@ void UnitModbusOptions::validate() const {
     throw InputError("--unit-modbus-port: must be within 0..65535");
 }
 
-struct UnitModbusServer::Impl final : rins::FrameHandler {
-  Impl(const UnitModbusOptions& o, rins::ByteSink& unit)
+struct UnitModbusServer::Impl final : rins_io::FrameHandler {
+  Impl(const UnitModbusOptions& o, rins_io::ByteSink& unit)
       : options(o), to_unit(unit), random(o.seed ^ 0x6D6275), parser(*this) {
     mapping.reset(modbus_mapping_new(0, 0, kRegisters, 0));
     if (!mapping) throw Error("unit Modbus server: cannot allocate the register mapping");
@@ -84,7 +84,7 @@ struct UnitModbusServer::Impl final : rins::FrameHandler {
   }
 
   UnitModbusOptions options;
-  rins::ByteSink& to_unit;
+  rins_io::ByteSink& to_unit;
   Random random;
   modbus::Mapping mapping;
   modbus::Context ctx;
@@ -95,7 +95,7 @@ struct UnitModbusServer::Impl final : rins::FrameHandler {
   std::atomic<bool> stop{false};
 
   mutable std::mutex mutex;  // everything below
-  rins::StreamParser parser;
+  rins_io::StreamParser parser;
   std::deque<Record> fifo;
   std::optional<Record> pending_nav;  // waiting for its IMU frame (records with IMU)
   std::uint16_t overflow = 0, boot_id = 0, records_reg = mb1::kRecordsNav, status = 0;
@@ -116,10 +116,11 @@ struct UnitModbusServer::Impl final : rins::FrameHandler {
 
   // ---- the unit's side (on_bytes, under the mutex) ----
 
-  void on_frame(const rins::RawFrame& f) override {
-    if (f.id == static_cast<std::uint8_t>(rins::MessageId::kNav) && f.payload.size() == kNavBytes) {
+  void on_frame(const rins_io::RawFrame& f) override {
+    if (f.id == static_cast<std::uint8_t>(rins_io::MessageId::kNav) &&
+        f.payload.size() == kNavBytes) {
       nav(f.payload.data());
-    } else if (f.id == static_cast<std::uint8_t>(rins::MessageId::kImu) &&
+    } else if (f.id == static_cast<std::uint8_t>(rins_io::MessageId::kImu) &&
                f.payload.size() == kImuBytes && pending_nav) {
       Record r = *pending_nav;
       pending_nav.reset();
@@ -127,8 +128,8 @@ struct UnitModbusServer::Impl final : rins::FrameHandler {
       std::copy(f.payload.begin(), f.payload.end(), r.bytes.begin() + kNavBytes);
       put_le32(r.bytes.data() + kNavBytes, r.counter);
       push(r);
-    } else if (f.id == static_cast<std::uint8_t>(rins::MessageId::kAck) && f.payload.size() == 2 &&
-               pending_command && pending_command->first == f.payload[0]) {
+    } else if (f.id == static_cast<std::uint8_t>(rins_io::MessageId::kAck) &&
+               f.payload.size() == 2 && pending_command && pending_command->first == f.payload[0]) {
       last_sequence = pending_command->second;
       last_result = f.payload[1];
       pending_command.reset();
@@ -140,7 +141,7 @@ struct UnitModbusServer::Impl final : rins::FrameHandler {
     const std::uint32_t world_counter = le32(payload);
     if (!first_counter) first_counter = world_counter;
     status = static_cast<std::uint16_t>(payload[4] | payload[5] << 8);
-    const double rig_s = (world_counter - *first_counter) / rins::kNavRateHz;
+    const double rig_s = (world_counter - *first_counter) / rins_io::kNavRateHz;
     if (options.restart_at_s && !restarted && rig_s >= *options.restart_at_s)
       restart(world_counter);
     if (options.fail_at_s && !failed && rig_s >= *options.fail_at_s) {
@@ -188,14 +189,14 @@ struct UnitModbusServer::Impl final : rins::FrameHandler {
     boot_id = new_boot_id();
     records_reg = mb1::kRecordsNav;
     const auto boot_cycles =
-        static_cast<std::uint32_t>(std::lround(options.boot_s * rins::kNavRateHz));
+        static_cast<std::uint32_t>(std::lround(options.boot_s * rins_io::kNavRateHz));
     booting_until = world_counter + boot_cycles;
     // The first record after the boot gets an arbitrary counter.
     const auto start = static_cast<std::uint32_t>(random.next());
     counter_offset = start - *booting_until;
     next_counter = start;
     spdlog::info("sim unit: restart at {:.3f} s of rig time (boot {:g} s)",
-                 (world_counter - *first_counter) / rins::kNavRateHz, options.boot_s);
+                 (world_counter - *first_counter) / rins_io::kNavRateHz, options.boot_s);
   }
 
   // ---- the host's side (server thread) ----
@@ -203,7 +204,7 @@ struct UnitModbusServer::Impl final : rins::FrameHandler {
   void fill_registers_locked() {
     std::uint16_t* t = mapping->tab_registers;
     t[mb1::kIcdRevision] = mb1::kRevision;
-    t[mb1::kNavRate] = static_cast<std::uint16_t>(rins::kNavRateHz);
+    t[mb1::kNavRate] = static_cast<std::uint16_t>(rins_io::kNavRateHz);
     t[mb1::kRecordSize] = static_cast<std::uint16_t>(record_registers());
     t[mb1::kFifoDepth] = static_cast<std::uint16_t>(options.fifo_depth);
     for (int i = 0; i < 8; ++i) {
@@ -289,11 +290,11 @@ struct UnitModbusServer::Impl final : rins::FrameHandler {
       }
       if (v[0] > 0xFF || id < 0x10 || id > 0x14) {  // unknown: answered at once
         last_sequence = seq;
-        last_result = static_cast<std::uint16_t>(rins::AckResult::kUnknownCommand);
+        last_result = static_cast<std::uint16_t>(rins_io::AckResult::kUnknownCommand);
         return 0;
       }
       pending_command = {id, seq};
-      rins::append_frame(id, payload, command);
+      rins_io::append_frame(id, payload, command);
       return 0;
     }
     return MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS;
@@ -480,7 +481,7 @@ struct UnitModbusServer::Impl final : rins::FrameHandler {
   }
 };
 
-UnitModbusServer::UnitModbusServer(const UnitModbusOptions& options, rins::ByteSink& to_unit)
+UnitModbusServer::UnitModbusServer(const UnitModbusOptions& options, rins_io::ByteSink& to_unit)
     : impl_(std::make_unique<Impl>(options, to_unit)) {
   options.validate();
   if (options.transport == UnitModbusOptions::Transport::kTcp)

@@ -53,11 +53,11 @@ struct UnitModbusCounters {
   std::uint64_t records = 0, overflowed = 0, restarts = 0, commands = 0;
 };
 
-class UnitModbusServer final : public rins::ByteSink {
+class UnitModbusServer final : public rins_io::ByteSink {
  public:
   // Binds 127.0.0.1:PORT or opens the pty, and starts serving; throws hilt::Error naming what
   // failed. `to_unit` receives the command frames (the simulated unit's input).
-  UnitModbusServer(const UnitModbusOptions& options, rins::ByteSink& to_unit);
+  UnitModbusServer(const UnitModbusOptions& options, rins_io::ByteSink& to_unit);
   ~UnitModbusServer() override;
   UnitModbusServer(const UnitModbusServer&) = delete;
   UnitModbusServer& operator=(const UnitModbusServer&) = delete;

@@ -26,10 +26,10 @@ void check_duration(double s, const char* option) {
 
 // A complete frame with a valid CRC at data[0, size)? Its size, else 0.
 std::size_t valid_frame_at(const std::uint8_t* data, std::size_t size) noexcept {
-  if (size < kHeader + kCrc || data[0] != rins::kSync0 || data[1] != rins::kSync1) return 0;
+  if (size < kHeader + kCrc || data[0] != rins_io::kSync0 || data[1] != rins_io::kSync1) return 0;
   const std::size_t n = kHeader + data[3] + kCrc;
   if (n > size) return 0;
-  const std::uint16_t crc = rins::crc16_ccitt_false({data + 2, n - 2 - kCrc});
+  const std::uint16_t crc = rins_io::crc16_ccitt_false({data + 2, n - 2 - kCrc});
   const std::uint16_t got = static_cast<std::uint16_t>(data[n - 2] | data[n - 1] << 8);
   return crc == got ? n : 0;
 }
@@ -77,8 +77,8 @@ void UnitStreamDrillFilter::apply(std::span<const std::uint8_t> in,
 void UnitStreamDrillFilter::append_garbage(std::vector<std::uint8_t>& out) {
   for (int k = 0; k < drills_.garbage_bytes; ++k) {
     if (k % 8 == 0 && k + 1 < drills_.garbage_bytes) {  // a false sync, then a random length
-      out.push_back(rins::kSync0);
-      out.push_back(rins::kSync1);
+      out.push_back(rins_io::kSync0);
+      out.push_back(rins_io::kSync1);
       ++k;
       continue;
     }
@@ -90,16 +90,17 @@ void UnitStreamDrillFilter::rewrite(std::span<const std::uint8_t> frame,
                                     std::vector<std::uint8_t>& out) {
   const std::uint8_t id = frame[2];
   const auto payload = frame.subspan(kHeader, frame.size() - kHeader - kCrc);
-  const bool nav = id == static_cast<std::uint8_t>(rins::MessageId::kNav) &&
-                   payload.size() == rins::kNavPayloadBytes;
-  const bool imu = id == static_cast<std::uint8_t>(rins::MessageId::kImu) && payload.size() == 52;
+  const bool nav = id == static_cast<std::uint8_t>(rins_io::MessageId::kNav) &&
+                   payload.size() == rins_io::kNavPayloadBytes;
+  const bool imu =
+      id == static_cast<std::uint8_t>(rins_io::MessageId::kImu) && payload.size() == 52;
   if (!nav && !imu) {  // an ACK: the booting unit answers nothing
     if (!booting_) out.insert(out.end(), frame.begin(), frame.end());
     return;
   }
-  const std::uint32_t world_counter = rins::get_le<std::uint32_t>(payload.data());
+  const std::uint32_t world_counter = rins_io::get_le<std::uint32_t>(payload.data());
   // Rig time of the frame's cycle end (world.hpp: cycle j ends at (j+1)T).
-  const double t = (static_cast<double>(world_counter - counter_start_) + 1) / rins::kNavRateHz;
+  const double t = (static_cast<double>(world_counter - counter_start_) + 1) / rins_io::kNavRateHz;
   if (drills_.garbage_at_s && !garbage_sent_ && t >= *drills_.garbage_at_s) {
     garbage_sent_ = true;
     spdlog::info("sim unit: {} bytes of garbage at {:.3f} s of rig time", drills_.garbage_bytes, t);
@@ -117,20 +118,20 @@ void UnitStreamDrillFilter::rewrite(std::span<const std::uint8_t> frame,
       spdlog::info("sim unit: restarted at {:.3f} s of rig time (counter {} then 0)",
                    *drills_.restart_at_s, world_counter - 1);
     }
-    rins::put_le<std::uint32_t>(payload_.data(), world_counter - restart_counter_);
-    if (nav && since < drills_.boot_s + drills_.align_s) payload_[4] &= ~rins::kStatusNavValid;
+    rins_io::put_le<std::uint32_t>(payload_.data(), world_counter - restart_counter_);
+    if (nav && since < drills_.boot_s + drills_.align_s) payload_[4] &= ~rins_io::kStatusNavValid;
     changed = true;
   }
   if (nav && drills_.nav_invalid_at_s && t >= *drills_.nav_invalid_at_s &&
       t < *drills_.nav_invalid_at_s + drills_.nav_invalid_s) {
-    payload_[4] &= ~rins::kStatusNavValid;
+    payload_[4] &= ~rins_io::kStatusNavValid;
     changed = true;
   }
   if (!changed) {
     out.insert(out.end(), frame.begin(), frame.end());
     return;
   }
-  rins::append_frame(id, payload_, out);
+  rins_io::append_frame(id, payload_, out);
 }
 
 }  // namespace hilt::sim

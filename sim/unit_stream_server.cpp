@@ -145,7 +145,7 @@ struct UnitStreamServer::Impl {
   }
 
   // Returns false when the TCP host has gone (the connection is closed then).
-  bool read_host(rins::ByteSink& from_host) {
+  bool read_host(rins_io::ByteSink& from_host) {
     std::uint8_t buffer[4096];
     for (;;) {
       const ssize_t n = ::read(data.get(), buffer, sizeof buffer);
@@ -241,7 +241,7 @@ void UnitStreamServer::wait_for_io(std::chrono::milliseconds timeout) {
     sys_error("poll");
 }
 
-void UnitStreamServer::service(rins::ByteSink& from_host) {
+void UnitStreamServer::service(rins_io::ByteSink& from_host) {
   Impl& m = *impl_;
   m.accept_host();
   if (!m.data) {

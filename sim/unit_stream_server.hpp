@@ -59,7 +59,7 @@ class UnitStreamServer {
   bool line_up() const noexcept;
   // Accepts a new host, passes what the host sent to `from_host`, writes what the host can take;
   // never blocks.
-  void service(rins::ByteSink& from_host);
+  void service(rins_io::ByteSink& from_host);
 
  private:
   struct Impl;

@@ -41,7 +41,7 @@ World::World(const WorldConfig& config)
       nav_outer_encoder_(config.outer_encoder),
       noise_rng_(config.seed),
       link_rng_(config.seed ^ 0x6C696E6B6C696E6Bull),
-      parser_(std::make_unique<rins::StreamParser>(handler_)) {
+      parser_(std::make_unique<rins_io::StreamParser>(handler_)) {
   const ImuErrors& imu = config_.imu;
   Random sign_rng(config.seed ^ 0x7369676E73696773ull);
   Eigen::Vector3d gyro_sign(1, 1, 1), accel_sign(1, 1, 1);
@@ -72,67 +72,67 @@ void World::reset_navigation(double lat_rad, double lon_rad, double height_m) {
              height_m);
 }
 
-void World::CommandHandler::on_frame(const rins::RawFrame& frame) {
+void World::CommandHandler::on_frame(const rins_io::RawFrame& frame) {
   world.last_ack_ = world.execute(frame.id, frame.payload);
-  rins::encode(rins::Ack{frame.id, world.last_ack_}, world.out_);
+  rins_io::encode(rins_io::Ack{frame.id, world.last_ack_}, world.out_);
   world.emit(world.out_.size() - 8);
 }
 
 void World::receive(std::span<const std::uint8_t> bytes) { parser_->feed(bytes); }
 
-rins::AckResult World::command(const rins::Command& command) {
+rins_io::AckResult World::command(const rins_io::Command& command) {
   std::vector<std::uint8_t> frame;
-  rins::encode(command, frame);
-  last_ack_ = rins::AckResult::kUnknownCommand;
+  rins_io::encode(command, frame);
+  last_ack_ = rins_io::AckResult::kUnknownCommand;
   receive(frame);
   return last_ack_;
 }
 
-rins::AckResult World::execute(std::uint8_t id, std::span<const std::uint8_t> payload) {
-  using rins::AckResult;
-  const int size = rins::payload_size(id);
-  const bool is_command = id >= static_cast<std::uint8_t>(rins::MessageId::kSetScheme) &&
-                          id <= static_cast<std::uint8_t>(rins::MessageId::kNavReset);
+rins_io::AckResult World::execute(std::uint8_t id, std::span<const std::uint8_t> payload) {
+  using rins_io::AckResult;
+  const int size = rins_io::payload_size(id);
+  const bool is_command = id >= static_cast<std::uint8_t>(rins_io::MessageId::kSetScheme) &&
+                          id <= static_cast<std::uint8_t>(rins_io::MessageId::kNavReset);
   if (!is_command || size < 0) return AckResult::kUnknownCommand;
   if (payload.size() != static_cast<std::size_t>(size)) return AckResult::kBadLength;
-  rins::Message message;
-  rins::decode(id, payload, message);
+  rins_io::Message message;
+  rins_io::decode(id, payload, message);
   const double t = now();
   const bool busy = gimbals_.busy(t);
 
-  if (const auto* m = std::get_if<rins::SetScheme>(&message)) {
+  if (const auto* m = std::get_if<rins_io::SetScheme>(&message)) {
     if (busy) return AckResult::kBusy;
     const double inner = m->inner_rate_dps, outer = m->outer_rate_dps, angle = m->outer_angle_deg;
-    if (!finite_all({inner, outer, angle}) || inner < rins::kMinInnerRateDps ||
-        inner > rins::kMaxInnerRateDps || m->inner_cycles < rins::kMinInnerCycles ||
-        m->inner_cycles > rins::kMaxInnerCycles || outer < rins::kMinOuterRateDps ||
-        outer > rins::kMaxOuterRateDps || angle < rins::kMinOuterAngleDeg ||
-        angle > rins::kMaxOuterAngleDeg) {
+    if (!finite_all({inner, outer, angle}) || inner < rins_io::kMinInnerRateDps ||
+        inner > rins_io::kMaxInnerRateDps || m->inner_cycles < rins_io::kMinInnerCycles ||
+        m->inner_cycles > rins_io::kMaxInnerCycles || outer < rins_io::kMinOuterRateDps ||
+        outer > rins_io::kMaxOuterRateDps || angle < rins_io::kMinOuterAngleDeg ||
+        angle > rins_io::kMaxOuterAngleDeg) {
       return AckResult::kOutOfRange;
     }
     scheme_ = {inner, m->inner_cycles, outer, angle};
     return AckResult::kOk;
   }
-  if (std::holds_alternative<rins::StartScheme>(message)) {
+  if (std::holds_alternative<rins_io::StartScheme>(message)) {
     if (busy) return AckResult::kBusy;
     gimbals_.start_scheme(scheme_, t);
     return AckResult::kOk;
   }
-  if (std::holds_alternative<rins::Stop>(message)) {
+  if (std::holds_alternative<rins_io::Stop>(message)) {
     gimbals_.stop(t);
     return AckResult::kOk;
   }
-  if (const auto* m = std::get_if<rins::SetCompensation>(&message)) {
+  if (const auto* m = std::get_if<rins_io::SetCompensation>(&message)) {
     if (!finite_all({m->encoder_delay_s, m->accel_delay_s}) ||
-        std::abs(m->encoder_delay_s) > rins::kMaxCompensationS ||
-        std::abs(m->accel_delay_s) > rins::kMaxCompensationS) {
+        std::abs(m->encoder_delay_s) > rins_io::kMaxCompensationS ||
+        std::abs(m->accel_delay_s) > rins_io::kMaxCompensationS) {
       return AckResult::kOutOfRange;
     }
     comp_ge_s_ = m->encoder_delay_s;
     comp_ga_s_ = m->accel_delay_s;
     return AckResult::kOk;
   }
-  if (const auto* m = std::get_if<rins::NavReset>(&message)) {
+  if (const auto* m = std::get_if<rins_io::NavReset>(&message)) {
     if (busy) return AckResult::kBusy;
     const double h = m->height_m;
     if (!finite_all({m->lat_deg, m->lon_deg, h}) || std::abs(m->lat_deg) > 89.0 ||
@@ -202,12 +202,12 @@ Eigen::Matrix3d World::navigate(const Increments& inc, const EncoderCounts& repo
 }
 
 void World::fill_nav_frame(const Eigen::Matrix3d& C_b_n, const EncoderCounts& counts, double t1) {
-  rins::NavFrame& f = last_nav_;
+  rins_io::NavFrame& f = last_nav_;
   f.counter = static_cast<std::uint32_t>(config_.counter_start + cycles_);
   const int step = gimbals_.step(t1);
-  f.status = static_cast<std::uint16_t>(rins::kStatusNavValid |
-                                        (gimbals_.moving(t1) ? rins::kStatusGimbalsMoving : 0) |
-                                        (step << rins::kStatusStepShift));
+  f.status = static_cast<std::uint16_t>(rins_io::kStatusNavValid |
+                                        (gimbals_.moving(t1) ? rins_io::kStatusGimbalsMoving : 0) |
+                                        (step << rins_io::kStatusStepShift));
   f.heading_deg = wrap_360(std::atan2(C_b_n(0, 1), C_b_n(1, 1)) * kRadToDeg);
   f.pitch_deg = std::asin(std::clamp(C_b_n(2, 1), -1.0, 1.0)) * kRadToDeg;
   f.roll_deg = std::atan2(-C_b_n(2, 0), C_b_n(2, 2)) * kRadToDeg;
@@ -227,15 +227,15 @@ void World::send_frames(const Increments& inc) {
   const double drop = config_.link.frame_drop_rate;
   if (drop == 0.0 || link_rng_.uniform() >= drop) {
     const std::size_t start = out_.size();
-    rins::encode(last_nav_, out_);
+    rins_io::encode(last_nav_, out_);
     emit(start);
   }
   if (config_.imu_frames && (drop == 0.0 || link_rng_.uniform() >= drop)) {
     const Eigen::Vector3d& dt = inc.dtheta;
-    const rins::ImuFrame imu{
+    const rins_io::ImuFrame imu{
         last_nav_.counter, {dt.x(), dt.y(), dt.z()}, {inc.dv.x(), inc.dv.y(), inc.dv.z()}};
     const std::size_t start = out_.size();
-    rins::encode(imu, out_);
+    rins_io::encode(imu, out_);
     emit(start);
   }
 }
@@ -270,7 +270,7 @@ void World::emit(std::size_t frame_start) {
   bits_to_next_error_ -= bits;
 }
 
-void World::advance_to(double t_s, rins::ByteSink& sink) {
+void World::advance_to(double t_s, rins_io::ByteSink& sink) {
   // Cycle j runs when its end (j+1)T <= t_s (with a little slack for rounding of t_s).
   const double target_cycles = std::floor(t_s / kCycleS + 1e-9);
   while (static_cast<double>(cycles_) < target_cycles) {

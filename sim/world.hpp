@@ -35,7 +35,7 @@ namespace hilt::sim {
 
 class World {
  public:
-  static constexpr double kCycleS = 1.0 / rins::kNavRateHz;
+  static constexpr double kCycleS = 1.0 / rins_io::kNavRateHz;
 
   // Validates the config (hilt::InputError naming the field).
   explicit World(const WorldConfig& config);
@@ -43,12 +43,12 @@ class World {
   World& operator=(const World&) = delete;
 
   // Runs every cycle that ends at or before t_s and delivers the bytes (queued ACKs first).
-  void advance_to(double t_s, rins::ByteSink& sink);
+  void advance_to(double t_s, rins_io::ByteSink& sink);
   // Bytes from the host, in chunks of any size: each complete command frame is executed at now()
   // and its ACK queued for the stream. Frames with a bad CRC are ignored, as the unit would.
   void receive(std::span<const std::uint8_t> bytes);
   // One command through the same byte path (encoded, then received); returns the ACK result.
-  rins::AckResult command(const rins::Command& command);
+  rins_io::AckResult command(const rins_io::Command& command);
 
   double now() const noexcept { return static_cast<double>(cycles_) * kCycleS; }
   std::uint64_t cycles() const noexcept { return cycles_; }
@@ -60,7 +60,7 @@ class World {
   const TrueMotion& truth() const noexcept { return motion_; }
   const NavComputer& nav() const noexcept { return nav_; }
   const WorldConfig& config() const noexcept { return config_; }
-  const rins::NavFrame& last_nav_frame() const noexcept { return last_nav_; }
+  const rins_io::NavFrame& last_nav_frame() const noexcept { return last_nav_; }
   const SchemeParams& scheme() const noexcept { return scheme_; }
   // SET_COMPENSATION values in effect (encoder delay, accelerometer delay), seconds.
   std::array<double, 2> compensation_s() const noexcept { return {comp_ge_s_, comp_ga_s_}; }
@@ -69,9 +69,9 @@ class World {
   const Eigen::Vector3d& accel_bias_mps2() const noexcept { return accel_bias_mps2_; }
 
  private:
-  struct CommandHandler : rins::FrameHandler {
+  struct CommandHandler : rins_io::FrameHandler {
     explicit CommandHandler(World& w) : world(w) {}
-    void on_frame(const rins::RawFrame& frame) override;
+    void on_frame(const rins_io::RawFrame& frame) override;
     World& world;
   };
 
@@ -84,7 +84,7 @@ class World {
     std::uint32_t inner, outer;
   };
 
-  rins::AckResult execute(std::uint8_t id, std::span<const std::uint8_t> payload);
+  rins_io::AckResult execute(std::uint8_t id, std::span<const std::uint8_t> payload);
   void reset_navigation(double lat_rad, double lon_rad, double height_m);
   // One navigation cycle, in the order below (which fixes the random streams' sequence).
   void run_cycle();
@@ -120,13 +120,13 @@ class World {
   Eigen::Vector3d prev_dv_ = Eigen::Vector3d::Zero();
   bool have_prev_dv_ = false;
 
-  rins::NavFrame last_nav_{};
+  rins_io::NavFrame last_nav_{};
   std::vector<std::uint8_t> out_;
   double bits_to_next_error_ = 0.0;
 
   CommandHandler handler_{*this};
-  std::unique_ptr<rins::StreamParser> parser_;
-  rins::AckResult last_ack_ = rins::AckResult::kOk;
+  std::unique_ptr<rins_io::StreamParser> parser_;
+  rins_io::AckResult last_ack_ = rins_io::AckResult::kOk;
 };
 
 }  // namespace hilt::sim

@@ -7,7 +7,7 @@
 #include "estimation/result_format.hpp"
 #include "harness/cli/command.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 struct AnalyzeArgs {
@@ -26,11 +26,11 @@ Action setup(CLI::App& sub) {
     } else {
       std::cout << args->file << '\n' << estimation::format_summary(result);
     }
-    return kExitOk;
+    return terminal::kExitOk;
   };
 }
 
 const RegisterCommand kRegister{{"analyze", "estimate dt_ge and dt_ga from a capture file", setup}};
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

@@ -20,7 +20,7 @@
 #include "rins_io/link_spec.hpp"
 #include "rins_io/read_pacer.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -37,7 +37,7 @@ class Progress {
  public:
   Progress() : tty_(::isatty(STDERR_FILENO) == 1), start_(Clock::now()), last_(start_) {}
 
-  void update(const rins::LinkStats& s, std::uint64_t bytes, bool force = false) {
+  void update(const rins_io::LinkStats& s, std::uint64_t bytes, bool force = false) {
     const auto now = Clock::now();
     const double since_last = std::chrono::duration<double>(now - last_).count();
     if (!force && since_last < 1.0) return;
@@ -66,20 +66,20 @@ class Progress {
 };
 
 int run(const CaptureOptions& options) {
-  const rins::LinkSpec spec = rins::parse_link_spec(options.link);
+  const rins_io::LinkSpec spec = rins_io::parse_link_spec(options.link);
   if (options.duration_s && !(*options.duration_s > 0)) {
     throw InputError("--duration must be > 0 s");
   }
   // The link's own endpoint, keyed as a station's unit link is: a run on a station that names
   // this link holds it, and is not disturbed (docs/turntable.md, "One station, one master").
-  const StationLock lock = StationLock::take({link_resource(spec)});
-  const std::unique_ptr<rins::Link> link = rins::open_link(spec);
-  rins::CaptureWriterOptions writer_options;
+  const station::StationLock lock = station::StationLock::take({station::link_resource(spec)});
+  const std::unique_ptr<rins_io::Link> link = rins_io::open_link(spec);
+  rins_io::CaptureWriterOptions writer_options;
   writer_options.overwrite = options.force;
-  rins::CaptureWriter writer(options.out, link->description(), writer_options);
+  rins_io::CaptureWriter writer(options.out, link->description(), writer_options);
   // The one pump: the bytes as received and the link's events at their offsets into the file and
   // its sidecar, the frames through the parser for the statistics.
-  rins::LinkPump pump(link.get());
+  rins_io::LinkPump pump(link.get());
   pump.add_sink(writer);
   // A second Ctrl-C kills at once (the file is still valid up to its last sync).
   const ScopedStopSignals signals({.second_signal_kills = true});
@@ -95,8 +95,8 @@ int run(const CaptureOptions& options) {
   constexpr std::chrono::milliseconds kPoll{100};  // bounds the reaction time to Ctrl-C
   // A serial or TCP link is read when about 1 KiB has gathered (ReadPacer), not frame by frame,
   // and what its kernel buffer holds is read out at the end. A Modbus link keeps its own polling.
-  const bool byte_stream = !std::holds_alternative<rins::ModbusSettings>(spec);
-  rins::ReadPacer pacer;
+  const bool byte_stream = !std::holds_alternative<rins_io::ModbusSettings>(spec);
+  rins_io::ReadPacer pacer;
   while (true) {
     if (signals.signal() != 0) {
       end_reason = interrupted_by(signals.signal());
@@ -115,7 +115,7 @@ int run(const CaptureOptions& options) {
     try {
       const std::size_t n = pump.poll(std::min(kPoll, left));
       pacer.on_read(n, Clock::now());
-    } catch (const rins::LinkError& e) {
+    } catch (const rins_io::LinkError& e) {
       lost = e.what();
       end_reason = std::string("link lost: ") + e.what();
       break;
@@ -132,7 +132,7 @@ int run(const CaptureOptions& options) {
       const auto stop = Clock::now() + std::chrono::milliseconds{100};
       while (Clock::now() < stop && pump.poll(std::chrono::milliseconds{1}) > 0) {
       }
-    } catch (const rins::LinkError&) {  // the link ended too: what was read is kept
+    } catch (const rins_io::LinkError&) {  // the link ended too: what was read is kept
     }
   }
   pump.finish();
@@ -145,10 +145,10 @@ int run(const CaptureOptions& options) {
                static_cast<unsigned long long>(writer.bytes()),
                writer.sidecar_path().string().c_str(), end_reason.c_str());
   if (lost) {
-    throw rins::LinkError(*lost + "; " + options.out + " is complete up to that point (" +
-                          std::to_string(writer.bytes()) + " bytes)");
+    throw rins_io::LinkError(*lost + "; " + options.out + " is complete up to that point (" +
+                             std::to_string(writer.bytes()) + " bytes)");
   }
-  return kExitOk;
+  return terminal::kExitOk;
 }
 
 Action setup(CLI::App& sub) {
@@ -169,4 +169,4 @@ const RegisterCommand kRegister({"capture",
                                  setup});
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

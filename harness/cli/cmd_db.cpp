@@ -7,7 +7,7 @@
 #include "harness/cli/command.hpp"
 #include "harness/cli/terminal/defaults.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 struct DbCommandOptions {
@@ -22,11 +22,11 @@ int check(const std::filesystem::path& path) {
       std::cout << ", older than " << db::schema_version() << ": `hilt db migrate` upgrades it";
     }
     std::cout << ")\n";
-    return kExitOk;
+    return terminal::kExitOk;
   }
   std::cout << "database " << path.string() << ": NOT OK\n";
   for (const std::string& problem : result.problems) std::cout << "  " << problem << '\n';
-  return kExitError;
+  return terminal::kExitError;
 }
 
 int migrate(const std::filesystem::path& path) {
@@ -44,12 +44,12 @@ int migrate(const std::filesystem::path& path) {
     if (report.backup) std::cout << "; backup " << report.backup->string();
     std::cout << '\n';
   }
-  return kExitOk;
+  return terminal::kExitOk;
 }
 
 Action setup(CLI::App& sub) {
   auto options = std::make_shared<DbCommandOptions>();
-  sub.add_option("--db", options->db, kDbOptionHelp);
+  sub.add_option("--db", options->db, terminal::kDbOptionHelp);
   sub.require_subcommand(1);
   CLI::App* check_cmd =
       sub.add_subcommand("check", "PRAGMA integrity_check and foreign_key_check (exit 2: not ok)");
@@ -57,18 +57,18 @@ Action setup(CLI::App& sub) {
       sub.add_subcommand("migrate", "upgrade to this hilt's schema version (backup first)");
   CLI::App* path_cmd = sub.add_subcommand("path", "print the database file this command uses");
   for (CLI::App* nested : {check_cmd, migrate_cmd, path_cmd}) {
-    nested->add_option("--db", options->db, kDbOptionHelp);
+    nested->add_option("--db", options->db, terminal::kDbOptionHelp);
   }
   return [options, check_cmd, migrate_cmd]() {
-    const std::filesystem::path path = resolve_database_path(options->db);
+    const std::filesystem::path path = terminal::resolve_database_path(options->db);
     if (check_cmd->parsed()) return check(path);
     if (migrate_cmd->parsed()) return migrate(path);
     std::cout << std::filesystem::absolute(path).string() << '\n';
-    return kExitOk;
+    return terminal::kExitOk;
   };
 }
 
 const RegisterCommand kRegister{{"db", "results database: check, migrate, path", setup}};
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

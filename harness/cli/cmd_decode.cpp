@@ -13,7 +13,7 @@
 #include "rins_io/codec.hpp"
 #include "rins_io/stats_json.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 struct DecodeOptions {
@@ -23,12 +23,12 @@ struct DecodeOptions {
 };
 
 // Counts the frames by kind; in CSV mode writes one row per NAV frame to stdout.
-class DecodeHandler : public rins::NavSampleHandler {
+class DecodeHandler : public rins_io::NavSampleHandler {
  public:
   explicit DecodeHandler(bool csv) : csv_(csv) {}
   ~DecodeHandler() override { flush(); }
 
-  void on_nav(const rins::NavSample& s) override {
+  void on_nav(const rins_io::NavSample& s) override {
     if (nav_ == 0) first_counter_ = s.counter;
     last_counter_ = s.counter;
     ++nav_;
@@ -46,15 +46,15 @@ class DecodeHandler : public rins::NavSampleHandler {
     if (out_.size() > (1 << 20)) flush();
   }
 
-  void on_other(const rins::RawFrame& frame) override {
-    const int expected = rins::payload_size(frame.id);
+  void on_other(const rins_io::RawFrame& frame) override {
+    const int expected = rins_io::payload_size(frame.id);
     if (expected < 0) {
       ++unknown_id_;
     } else if (static_cast<std::size_t>(expected) != frame.payload.size()) {
       ++wrong_length_;
-    } else if (frame.id == static_cast<std::uint8_t>(rins::MessageId::kImu)) {
+    } else if (frame.id == static_cast<std::uint8_t>(rins_io::MessageId::kImu)) {
       ++imu_;
-    } else if (frame.id == static_cast<std::uint8_t>(rins::MessageId::kAck)) {
+    } else if (frame.id == static_cast<std::uint8_t>(rins_io::MessageId::kAck)) {
       ++ack_;
     } else {
       ++command_;
@@ -77,7 +77,7 @@ class DecodeHandler : public rins::NavSampleHandler {
 
 int run(const DecodeOptions& options) {
   DecodeHandler handler(options.csv);
-  const rins::LinkStats stats = rins::read_capture(options.file, handler);
+  const rins_io::LinkStats stats = rins_io::read_capture(options.file, handler);
   handler.flush();
   if (stats.nav + stats.other == 0) {
     throw InputError(options.file + ": no RINS-SER-1 frame found in " +
@@ -89,15 +89,15 @@ int run(const DecodeOptions& options) {
                        " other frames)");
     }
     std::fflush(stdout);
-    return kExitOk;
+    return terminal::kExitOk;
   }
   const double duration_s =
       stats.nav > 0 ? static_cast<double>(handler.last_counter_ - handler.first_counter_ + 1) /
-                          rins::kNavRateHz
+                          rins_io::kNavRateHz
                     : 0.0;
   if (options.json) {
     nlohmann::ordered_json j;
-    j["frames"] = rins::frames_json(stats);
+    j["frames"] = rins_io::frames_json(stats);
     j["frames"]["imu"] = handler.imu_;
     j["frames"]["ack"] = handler.ack_;
     j["frames"]["command"] = handler.command_;
@@ -111,7 +111,7 @@ int run(const DecodeOptions& options) {
       j["duration_s"] = duration_s;
     }
     std::cout << j.dump() << '\n';
-    return kExitOk;
+    return terminal::kExitOk;
   }
   std::cout << fmt::format("file           {} ({} bytes)\n", options.file, stats.bytes);
   if (stats.nav > 0) {
@@ -126,7 +126,7 @@ int run(const DecodeOptions& options) {
       handler.wrong_length_);
   std::cout << fmt::format("CRC errors     {}\nbytes skipped  {}\ncounter gaps   {}\n",
                            stats.crc_errors, stats.bytes_skipped, stats.counter_gaps);
-  return kExitOk;
+  return terminal::kExitOk;
 }
 
 Action setup(CLI::App& sub) {
@@ -146,4 +146,4 @@ const RegisterCommand kRegister({"decode",
                                  setup});
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

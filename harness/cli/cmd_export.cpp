@@ -10,7 +10,7 @@
 #include "harness/cli/terminal/defaults.hpp"
 #include "harness/report/junit.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 struct ExportOptions {
@@ -33,12 +33,12 @@ void export_junit(const db::ResultsStore& store, const ExportOptions& options) {
     const std::vector<db::RunSummary> runs = store.history(filter);
     for (auto it = runs.rbegin(); it != runs.rend(); ++it) records.push_back(store.run(it->id));
   }
-  write_junit(std::cout, records);
+  report::write_junit(std::cout, records);
 }
 
 Action setup(CLI::App& sub) {
   auto options = std::make_shared<ExportOptions>();
-  sub.add_option("--db", options->db, kDbOptionHelp);
+  sub.add_option("--db", options->db, terminal::kDbOptionHelp);
   auto* csv = sub.add_flag("--csv", options->csv, "CSV (RFC 4180 quoting, header line)");
   auto* json = sub.add_flag("--json", options->json, "JSON array of row objects");
   auto* junit = sub.add_flag("--junit", options->junit,
@@ -54,19 +54,19 @@ Action setup(CLI::App& sub) {
       throw InputError("choose --csv, --json or --junit");
     db::ExportFilter filter;
     if (options->since) filter.since_utc = db::normalize_utc(*options->since);
-    db::ResultsStore store = db::open_existing(resolve_database_path(options->db));
+    db::ResultsStore store = db::open_existing(terminal::resolve_database_path(options->db));
     for (const std::string& line : db::describe_open(store)) spdlog::warn("{}", line);
     if (options->junit) {
       export_junit(store, *options);
       std::cout.flush();
       if (!std::cout) throw Error("export: writing to stdout failed");
-      return kExitOk;
+      return terminal::kExitOk;
     }
     db::write_export(std::cout, options->csv ? db::ExportFormat::csv : db::ExportFormat::json,
                      store, filter);
     std::cout.flush();
     if (!std::cout) throw Error("export: writing to stdout failed");
-    return kExitOk;
+    return terminal::kExitOk;
   };
 }
 
@@ -74,4 +74,4 @@ const RegisterCommand kRegister{
     {"export", "export measurements as CSV or JSON, or runs as JUnit XML", setup}};
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

@@ -12,7 +12,7 @@
 #include "harness/cli/command.hpp"
 #include "harness/cli/terminal/defaults.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 struct FleetInitOptions {
@@ -22,7 +22,7 @@ struct FleetInitOptions {
 };
 
 int init(const FleetInitOptions& o) {
-  const fleet::FleetTarget target = require_fleet_target(o.url);
+  const fleet::FleetTarget target = terminal::require_fleet_target(o.url);
   fleet::pg::ConnectOptions connect;
   connect.connect_timeout_s = o.connect_timeout_s;
   connect.application_name = "hilt fleet init";
@@ -37,7 +37,7 @@ int init(const FleetInitOptions& o) {
             << " PASSWORD '...'), or make per-station login roles members of it; stations then "
                "use postgresql://"
             << o.roles.station << "@HOST:PORT/DB\n";
-  return kExitOk;
+  return terminal::kExitOk;
 }
 
 Action setup(CLI::App& sub) {
@@ -60,4 +60,4 @@ const RegisterCommand kRegister{
     {"fleet", "set up the fleet's central PostgreSQL (schema and least-privilege roles)", setup}};
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

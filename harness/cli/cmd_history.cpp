@@ -12,7 +12,7 @@
 #include "harness/cli/command.hpp"
 #include "harness/cli/terminal/defaults.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 struct HistoryOptions {
@@ -36,15 +36,15 @@ int fleet_history(const HistoryOptions& o) {
   if (o.since) filter.since_utc = db::normalize_utc(*o.since);
   filter.marginal_only = o.marginal;
   filter.limit = o.limit;
-  fleet::pg::Connection connection(require_fleet_target(o.fleet_url));
+  fleet::pg::Connection connection(terminal::require_fleet_target(o.fleet_url));
   fleet::ensure_central_schema(connection, fleet::SchemaUse::read);
   fleet::write_fleet_history(std::cout, o.json, fleet::fleet_history(connection, filter));
-  return kExitOk;
+  return terminal::kExitOk;
 }
 
 Action setup(CLI::App& sub) {
   auto options = std::make_shared<HistoryOptions>();
-  sub.add_option("--db", options->db, kDbOptionHelp);
+  sub.add_option("--db", options->db, terminal::kDbOptionHelp);
   sub.add_option("--unit", options->unit, "only runs of this unit serial number");
   sub.add_option("--status", options->status,
                  "only runs with this status: running, passed, failed, aborted, error, "
@@ -70,14 +70,14 @@ Action setup(CLI::App& sub) {
     if (options->since) filter.since_utc = db::normalize_utc(*options->since);
     filter.marginal_only = options->marginal;
     filter.limit = options->limit;
-    db::ResultsStore store = db::open_existing(resolve_database_path(options->db));
+    db::ResultsStore store = db::open_existing(terminal::resolve_database_path(options->db));
     for (const std::string& line : db::describe_open(store)) spdlog::warn("{}", line);
     db::write_history(std::cout, options->json, store, filter);
-    return kExitOk;
+    return terminal::kExitOk;
   };
 }
 
 const RegisterCommand kRegister{{"history", "list runs, newest first", setup}};
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

@@ -12,7 +12,7 @@
 #include "harness/station/station.hpp"
 #include "harness/station/station_lock.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 struct LockOptions {
@@ -21,21 +21,23 @@ struct LockOptions {
 };
 
 int show_status(const LockOptions& o) {
-  std::vector<LockHolder> holders = lock_holders();
+  std::vector<station::LockHolder> holders = station::lock_holders();
   if (!o.station_file.empty()) {
-    const std::vector<LockedResource> mine = station_resources(load_station(o.station_file));
-    std::erase_if(holders, [&](const LockHolder& h) {
+    const std::vector<station::LockedResource> mine =
+        station::station_resources(station::load_station(o.station_file));
+    std::erase_if(holders, [&](const station::LockHolder& h) {
       return std::none_of(mine.begin(), mine.end(),
-                          [&](const LockedResource& r) { return r.key == h.key; });
+                          [&](const station::LockedResource& r) { return r.key == h.key; });
     });
   }
   if (holders.empty()) {
-    std::cout << "no station lock held (lock directory " << lock_directory().string() << ")\n";
-    return kExitOk;
+    std::cout << "no station lock held (lock directory " << station::lock_directory().string()
+              << ")\n";
+    return terminal::kExitOk;
   }
-  for (const LockHolder& h : holders)
-    std::cout << fmt::format("{} ({}): {}\n", h.key, h.role, describe_holder(h));
-  return kExitOk;
+  for (const station::LockHolder& h : holders)
+    std::cout << fmt::format("{} ({}): {}\n", h.key, h.role, station::describe_holder(h));
+  return terminal::kExitOk;
 }
 
 Action setup(CLI::App& sub) {
@@ -51,4 +53,4 @@ const RegisterCommand kRegister{
     {"lock", "the station locks held on this host (who drives which table and unit)", setup}};
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

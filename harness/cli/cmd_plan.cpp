@@ -19,7 +19,7 @@
 #include "procedures/measurement_names.hpp"
 #include "procedures/plan.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 using procedures::ProcedurePlan;
@@ -61,7 +61,7 @@ struct Noise {
   std::vector<std::string> notes;
 };
 
-Noise unit_noise(const PlanArgs& args, const Station& station) {
+Noise unit_noise(const PlanArgs& args, const station::Station& station) {
   Noise noise;
   noise.values = {station.unit_grade.gyro_arw_dpsh, station.unit_grade.accel_vrw_ug_rhz};
   noise.source = "the unit grade of station " + station.id;
@@ -150,8 +150,8 @@ std::string describe_targets(const StepPlan& s) {
   return text;
 }
 
-void print_plan(const procedures::Procedure& proc, const Station& station, const Noise& noise,
-                const ProcedurePlan& plan, std::ostream& out) {
+void print_plan(const procedures::Procedure& proc, const station::Station& station,
+                const Noise& noise, const ProcedurePlan& plan, std::ostream& out) {
   out << fmt::format("plan: {} {} ({}) on station {}\n", proc.name, proc.version, proc.source,
                      station.id);
   out << fmt::format(
@@ -216,8 +216,8 @@ Action setup(CLI::App& sub) {
                  "that reach it for the steps without targets of their own (repeatable)");
   sub.add_flag("--json", args->json, "print the plan as JSON on stdout");
   return [args]() {
-    const Station station =
-        args->station.empty() ? default_sim_station() : load_station(args->station);
+    const station::Station station = args->station.empty() ? station::default_sim_station()
+                                                           : station::load_station(args->station);
     const procedures::Procedure proc =
         procedures::resolve_procedure(args->procedure, station.limits);
     procedures::PlanOptions options;
@@ -231,7 +231,7 @@ Action setup(CLI::App& sub) {
       std::cout << plan_json(proc, noise, plan).dump(1) << '\n';
     else
       print_plan(proc, station, noise, plan, std::cout);
-    return kExitOk;
+    return terminal::kExitOk;
   };
 }
 
@@ -239,4 +239,4 @@ const RegisterCommand kRegister{
     {"plan", "predict a procedure's rig time and the precision of its estimates", setup}};
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

@@ -10,7 +10,7 @@
 #include "harness/cli/terminal/defaults.hpp"
 #include "harness/report/report.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 struct ReportArgs {
@@ -31,17 +31,19 @@ Action setup_report(CLI::App& sub) {
     db::OpenOptions open;
     open.create_if_missing = false;  // a report never creates a database
     open.migrate = false;            // nor changes its schema: `hilt db migrate` does
-    db::ResultsStore store = db::ResultsStore::open(resolve_database_path(args->db_path), open);
+    db::ResultsStore store =
+        db::ResultsStore::open(terminal::resolve_database_path(args->db_path), open);
     try {
-      const std::filesystem::path out = args->out_dir ? std::filesystem::path(*args->out_dir)
-                                                      : default_report_dir(store, args->run);
-      const std::filesystem::path path = write_run_report(store, args->run, out);
+      const std::filesystem::path out = args->out_dir
+                                            ? std::filesystem::path(*args->out_dir)
+                                            : report::default_report_dir(store, args->run);
+      const std::filesystem::path path = report::write_run_report(store, args->run, out);
       std::cout << path.string() << '\n';
     } catch (const db::RunNotFound&) {
       throw hilt::InputError("no run " + std::to_string(args->run) + " in " +
                              store.path().string() + " (hilt history lists the runs)");
     }
-    return kExitOk;
+    return terminal::kExitOk;
   };
 }
 
@@ -50,4 +52,4 @@ const RegisterCommand kRegister{
      setup_report}};
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

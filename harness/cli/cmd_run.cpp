@@ -17,7 +17,7 @@
 #include "harness/report/report.hpp"
 #include "harness/run/run_job.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 // --junit FILE is opened before anything moves (a path that cannot be written is bad input, not a
@@ -30,7 +30,7 @@ std::ofstream open_junit(const std::string& path) {
 
 void write_run_junit(std::ofstream& out, const std::string& path, const run::RunOutcome& outcome) {
   const db::ResultsStore store = db::open_existing(outcome.db_path);
-  write_junit(out, {store.run(outcome.run)});
+  report::write_junit(out, {store.run(outcome.run)});
   out.flush();
   if (!out) throw Error("--junit " + path + ": writing failed");
 }
@@ -55,7 +55,7 @@ Action setup(CLI::App& sub) {
                  "simulated rig: SIM-<seed>)");
   sub.add_option("--operator", *operator_name,
                  "operator name recorded with the run (default $USER)");
-  sub.add_option("--db", *db, kDbOptionHelp);
+  sub.add_option("--db", *db, terminal::kDbOptionHelp);
   auto fleet_url = std::make_shared<std::string>();
   sub.add_option("--fleet-url", *fleet_url,
                  "upload to this central PostgreSQL after the run (default $HILT_FLEET_URL, else "
@@ -72,18 +72,18 @@ Action setup(CLI::App& sub) {
     run::RunRequest r = *request;
     if (!station->empty()) r.station_file = *station;
     if (!unit->empty()) r.unit_serial = *unit;
-    r.operator_name = resolve_operator(*operator_name);
-    r.db_path = resolve_database_path(*db);
-    r.fleet = resolve_fleet_target(*fleet_url);
+    r.operator_name = terminal::resolve_operator(*operator_name);
+    r.db_path = terminal::resolve_database_path(*db);
+    r.fleet = terminal::resolve_fleet_target(*fleet_url);
     r.skip_prompts = *yes;
-    r.report_writer = write_end_of_run_report;
+    r.report_writer = report::write_end_of_run_report;
     std::optional<std::ofstream> junit_file;
     if (!junit->empty()) junit_file = open_junit(*junit);
     const bool interactive = !*yes && ::isatty(STDIN_FILENO) && ::isatty(STDERR_FILENO);
-    ProgressDisplay terminal(stderr, std::cout, ::isatty(STDERR_FILENO) != 0, interactive);
-    const run::RunOutcome outcome = run::run_job(r, terminal);
+    terminal::ProgressDisplay display(stderr, std::cout, ::isatty(STDERR_FILENO) != 0, interactive);
+    const run::RunOutcome outcome = run::run_job(r, display);
     if (junit_file) write_run_junit(*junit_file, *junit, outcome);
-    return exit_code_for(outcome.result.status);
+    return terminal::exit_code_for(outcome.result.status);
   };
 }
 
@@ -93,4 +93,4 @@ const RegisterCommand kRegister{{"run",
                                  setup}};
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

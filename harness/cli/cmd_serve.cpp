@@ -11,7 +11,7 @@
 #include "harness/panel/panel_server.hpp"
 #include "harness/report/report.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 // "127.0.0.1:8080", "0.0.0.0:80", "[::1]:8080", or a port alone (on 127.0.0.1).
@@ -43,7 +43,7 @@ Action setup(CLI::App& sub) {
   sub.add_option("--station", *station,
                  "station file (turntable, unit link, site, limits, procedures); default: the "
                  "built-in in-process simulated rig");
-  sub.add_option("--db", *db, kDbOptionHelp);
+  sub.add_option("--db", *db, terminal::kDbOptionHelp);
   sub.add_option("--bind", *bind,
                  "ADDRESS:PORT to serve on (default 127.0.0.1:8080; port 0: any free port). Any "
                  "address but loopback requires the access token");
@@ -58,15 +58,17 @@ Action setup(CLI::App& sub) {
     // Signals from the first moment: a run on is aborted safely, then the server stops.
     ScopedStopSignals signals;
     panel::PanelSetup setup;
-    setup.station = station->empty() ? default_sim_station() : load_station(*station);
+    setup.station =
+        station->empty() ? station::default_sim_station() : station::load_station(*station);
     if (!station->empty()) setup.station_file = *station;
-    setup.db_path =
-        resolve_database_path(db->empty() ? std::nullopt : std::optional<std::string>(*db));
+    setup.db_path = terminal::resolve_database_path(db->empty() ? std::nullopt
+                                                                : std::optional<std::string>(*db));
     setup.sim = *sim;
     setup.sim_time_scale = *sim_time_scale;
-    setup.report_writer = write_end_of_run_report;
+    setup.report_writer = report::write_end_of_run_report;
     setup.stop_signal = &signals.received();
-    setup.fleet = resolve_fleet_target(std::nullopt, setup.station.fleet_url, setup.station.source);
+    setup.fleet =
+        terminal::resolve_fleet_target(std::nullopt, setup.station.fleet_url, setup.station.source);
 
     panel::ServerOptions options;
     std::tie(options.bind_address, options.port) = parse_bind(*bind);
@@ -103,7 +105,7 @@ Action setup(CLI::App& sub) {
     std::cout << "hilt serve: station " << station_id << ", database " << db_path << '\n'
               << url << std::endl;
     server->run();
-    return kExitOk;
+    return terminal::kExitOk;
   };
 }
 
@@ -113,4 +115,4 @@ const RegisterCommand kRegister{{"serve",
                                  setup}};
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

@@ -9,7 +9,7 @@
 #include "harness/cli/command.hpp"
 #include "harness/cli/terminal/defaults.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 struct ShowOptions {
@@ -20,11 +20,11 @@ struct ShowOptions {
 
 Action setup(CLI::App& sub) {
   auto options = std::make_shared<ShowOptions>();
-  sub.add_option("--db", options->db, kDbOptionHelp);
+  sub.add_option("--db", options->db, terminal::kDbOptionHelp);
   sub.add_option("RUN", options->run, "run id (see hilt history)")->required();
   sub.add_flag("--json", options->json, "JSON object for scripts");
   return [options]() {
-    db::ResultsStore store = db::open_existing(resolve_database_path(options->db));
+    db::ResultsStore store = db::open_existing(terminal::resolve_database_path(options->db));
     for (const std::string& line : db::describe_open(store)) spdlog::warn("{}", line);
     const db::RunRecord run = store.run(options->run);  // RunNotFound: exit 2
     if (options->json) {
@@ -32,7 +32,7 @@ Action setup(CLI::App& sub) {
     } else {
       db::write_run_text(std::cout, run);
     }
-    return kExitOk;
+    return terminal::kExitOk;
   };
 }
 
@@ -40,4 +40,4 @@ const RegisterCommand kRegister{
     {"show", "show one run: steps, measurements, limits, verdicts", setup}};
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

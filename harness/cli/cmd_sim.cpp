@@ -2,7 +2,7 @@
 // on a Modbus TCP port, paced to the wall clock times --time-scale), or a capture at full speed
 // (--capture FILE). The parts are sim/'s and turntable/sim/'s; this file maps options onto them:
 // sim::SimOptions (the rig, shared with `hilt run --sim-...`), sim::CaptureProgram,
-// sim::UnitStreamOptions with sim::PacingOptions, turntable::TurntableServerOptions.
+// sim::UnitStreamOptions with sim::PacingOptions, turntable_sim::TurntableServerOptions.
 #include <pty.h>
 #include <spdlog/spdlog.h>
 #include <termios.h>
@@ -32,7 +32,7 @@
 #include "turntable/sim/acl_server.hpp"
 #include "turntable/sim/turntable_server.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 constexpr double kMaxTimeScale = 10000.0;
@@ -49,7 +49,7 @@ struct ServeOptions {
   std::string modbus_bind = "127.0.0.1";
   std::string modbus_word_order = "ABCD";
   double modbus_response_delay_s = 0.0;
-  turntable::ControllerDrills controller = default_sim_controller();
+  turntable_sim::ControllerDrills controller = default_sim_controller();
   // The turntable as an ACUTROL3000 controller in ACL instead (turntable/sim/acl_server.hpp).
   std::string tt_protocol = "modbus";
   std::optional<int> acl_port;  // TCP (9878 when --tt-protocol acl names no link)
@@ -103,7 +103,7 @@ int run_capture_mode(const CliOptions& o, const sim::WorldConfig& config) {
     std::cout << "scheme inner_rate_dps=" << s.inner_rate_dps << " t_start_s=" << s.t_start_s
               << " t_end_s=" << s.t_end_s << '\n';
   }
-  return kExitOk;
+  return terminal::kExitOk;
 }
 
 // ---- the unit and the turntable as separate hardware -------------------------------------------
@@ -130,7 +130,7 @@ std::unique_ptr<sim::UnitStreamServer> open_unit_stream(const ServeOptions& o) {
 // The turntable's Modbus server and, over RTU, the pty it serves (the server stops before the
 // pty closes).
 struct ServedTable {
-  std::unique_ptr<turntable::TurntableServer> server;
+  std::unique_ptr<turntable_sim::TurntableServer> server;
   int pty_master = -1, pty_slave = -1;
   std::string line;  // what stdout prints: modbus:ADDR:PORT or modbus-rtu:DEVICE
   ServedTable() = default;
@@ -148,14 +148,14 @@ struct ServedTable {
 // over TCP, or over RTU on a pty (libmodbus serves the master; clients open the slave path).
 std::unique_ptr<ServedTable> start_modbus(const ServeOptions& o, sim::SharedWorld& shared) {
   auto table = std::make_unique<ServedTable>();
-  turntable::TurntableServerOptions so;
+  turntable_sim::TurntableServerOptions so;
   so.address = o.modbus_bind;
   so.port = o.modbus_port.value_or(0);
   so.word_order =
       o.modbus_word_order == "CDAB" ? turntable::WordOrder::kCDAB : turntable::WordOrder::kABCD;
   so.drills = o.controller;
-  auto server = std::make_unique<turntable::TurntableServer>(
-      [&shared](const turntable::ModelFunction& f) {
+  auto server = std::make_unique<turntable_sim::TurntableServer>(
+      [&shared](const turntable_sim::ModelFunction& f) {
         shared.with_world([&](sim::World& w) { f(w.turntable(), w.now()); });
       },
       so);
@@ -182,7 +182,7 @@ std::unique_ptr<ServedTable> start_modbus(const ServeOptions& o, sim::SharedWorl
 // The turntable as an ACL controller, over TCP or on a pty (the server stops before the pty
 // closes).
 struct ServedAclTable {
-  std::unique_ptr<turntable::AclServer> server;
+  std::unique_ptr<turntable_sim::AclServer> server;
   sim::RawPty pty;
   std::string line;  // what stdout prints: acl:ADDR:PORT or acl-serial:DEVICE
   ~ServedAclTable() {
@@ -196,7 +196,7 @@ constexpr int kAclDefaultPort = 9878;  // TM-9384C section 1
 
 std::unique_ptr<ServedAclTable> start_acl(const ServeOptions& o, sim::SharedWorld& shared) {
   auto table = std::make_unique<ServedAclTable>();
-  turntable::AclServerOptions so;
+  turntable_sim::AclServerOptions so;
   so.address = o.modbus_bind;
   so.port = o.acl_port.value_or(kAclDefaultPort);
   so.framing =
@@ -219,8 +219,8 @@ std::unique_ptr<ServedAclTable> start_acl(const ServeOptions& o, sim::SharedWorl
       throw InputError("--acl-factory-rate " + item + ": expected AXIS:DPS, axis 1..3, DPS > 0");
     so.factory_rate_dps[static_cast<std::size_t>(axis - 1)] = dps;
   }
-  table->server = std::make_unique<turntable::AclServer>(
-      [&shared](const turntable::ModelFunction& f) {
+  table->server = std::make_unique<turntable_sim::AclServer>(
+      [&shared](const turntable_sim::ModelFunction& f) {
         shared.with_world([&](sim::World& w) { f(w.turntable(), w.now()); });
       },
       so);
@@ -289,7 +289,7 @@ int run_server_mode(const ServeOptions& o, const sim::WorldConfig& config) {
       sim::run_paced(shared, *unit, o.pacing, signals.received(), unit_modbus.get(), drills.get());
   spdlog::info("sim: stopped{} at {:.3f} s of rig time; {} bytes dropped on the link",
                signals.requested() ? " by signal" : "", t_end, unit->dropped_bytes());
-  return kExitOk;
+  return terminal::kExitOk;
 }
 
 int run(const CliOptions& o) {
@@ -472,4 +472,4 @@ const RegisterCommand kRegister{
     {"sim", "the simulated rig: the unit on a pty or TCP port, or a capture at full speed", setup}};
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

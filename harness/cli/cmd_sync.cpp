@@ -11,7 +11,7 @@
 #include "harness/cli/terminal/defaults.hpp"
 #include "harness/station/station.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 struct SyncCommandOptions {
@@ -31,14 +31,14 @@ int show_status(db::ResultsStore& store, bool as_json) {
     std::cout << "database " << store.path().string() << ", ";
     db::write_sync_status_text(std::cout, status);
   }
-  return kExitOk;
+  return terminal::kExitOk;
 }
 
 int run_sync(db::ResultsStore& store, const SyncCommandOptions& o) {
   std::string station_url;
-  if (o.station) station_url = load_station(*o.station).fleet_url;
+  if (o.station) station_url = station::load_station(*o.station).fleet_url;
   const fleet::FleetTarget target =
-      require_fleet_target(o.fleet_url, station_url, o.station.value_or(""));
+      terminal::require_fleet_target(o.fleet_url, station_url, o.station.value_or(""));
   fleet::SyncOptions options;
   options.connect.connect_timeout_s = o.connect_timeout_s;
   options.connect.application_name = "hilt sync";
@@ -66,12 +66,12 @@ int run_sync(db::ResultsStore& store, const SyncCommandOptions& o) {
     std::cout << "; pending " << report.pending << '\n';
   }
   for (const std::string& why : report.refused) std::cerr << "hilt sync: refused: " << why << '\n';
-  return report.refused.empty() ? kExitOk : kExitError;
+  return report.refused.empty() ? terminal::kExitOk : terminal::kExitError;
 }
 
 Action setup(CLI::App& sub) {
   auto o = std::make_shared<SyncCommandOptions>();
-  sub.add_option("--db", o->db, kDbOptionHelp);
+  sub.add_option("--db", o->db, terminal::kDbOptionHelp);
   sub.add_option("--station", o->station, "station file whose fleet url names the server");
   sub.add_option("--fleet-url", o->fleet_url,
                  "central PostgreSQL, postgresql://USER@HOST:PORT/DB (default: $HILT_FLEET_URL, "
@@ -82,7 +82,7 @@ Action setup(CLI::App& sub) {
   sub.add_option("--connect-timeout", o->connect_timeout_s, "seconds to wait for the server")
       ->check(CLI::Range(1, 600));
   return [o]() {
-    db::ResultsStore store = db::open_existing(resolve_database_path(o->db));
+    db::ResultsStore store = db::open_existing(terminal::resolve_database_path(o->db));
     return o->status ? show_status(store, o->json) : run_sync(store, *o);
   };
 }
@@ -91,4 +91,4 @@ const RegisterCommand kRegister{
     {"sync", "upload finished runs to the fleet's central PostgreSQL, or show the outbox", setup}};
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

@@ -13,7 +13,7 @@
 #include "harness/cli/trend_rules_text.hpp"
 #include "harness/report/trend_chart.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 struct TrendOptions {
@@ -43,7 +43,7 @@ std::string unknown_measurement(const std::string& name, const std::vector<std::
 
 db::Trend load(const TrendOptions& o) {
   if (o.fleet) {
-    fleet::pg::Connection connection(require_fleet_target(o.fleet_url));
+    fleet::pg::Connection connection(terminal::require_fleet_target(o.fleet_url));
     fleet::ensure_central_schema(connection, fleet::SchemaUse::read);
     std::vector<db::TrendPoint> points = fleet::fleet_trend_points(connection, o.filter);
     if (points.empty()) {
@@ -54,7 +54,7 @@ db::Trend load(const TrendOptions& o) {
     return db::make_trend(std::move(points), o.filter, "fleet server " + connection.display(),
                           o.chart);
   }
-  const db::ResultsStore store = db::open_existing(resolve_database_path(o.db));
+  const db::ResultsStore store = db::open_existing(terminal::resolve_database_path(o.db));
   std::vector<db::TrendPoint> points = store.trend_points(o.filter);
   if (points.empty()) {
     const std::vector<std::string> names = store.measurement_names();
@@ -83,7 +83,7 @@ Action setup(CLI::App& sub) {
   sub.add_option("--station", o->filter.station,
                  "only runs of this station (name; fleet: or UUID)");
   sub.add_option("--procedure", o->filter.procedure, "only runs of this procedure (name)");
-  sub.add_option("--db", o->db, kDbOptionHelp);
+  sub.add_option("--db", o->db, terminal::kDbOptionHelp);
   CLI::Option* fleet =
       sub.add_flag("--fleet", o->fleet, "every station's runs from the central server");
   sub.add_option("--fleet-url", o->fleet_url, "the central server (default $HILT_FLEET_URL)")
@@ -115,9 +115,9 @@ Action setup(CLI::App& sub) {
       db::write_trend_text(std::cout, trend);
       write_trend_rules_text(std::cout, trend);
     }
-    if (o->svg) write_file(*o->svg, render_trend_svg(trend));
-    if (o->html) write_file(*o->html, render_trend_html(trend));
-    return kExitOk;
+    if (o->svg) write_file(*o->svg, report::render_trend_svg(trend));
+    if (o->html) write_file(*o->html, report::render_trend_html(trend));
+    return terminal::kExitOk;
   };
 }
 
@@ -125,4 +125,4 @@ const RegisterCommand kRegister{
     {"trend", "one measurement over units in time order, with +-3 sigma control limits", setup}};
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

@@ -36,7 +36,7 @@
 #include "turntable/register_map.hpp"
 #include "turntable/safe_stop.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 using turntable::Axis;
@@ -134,7 +134,7 @@ class StatusPrinter {
 };
 
 std::unique_ptr<turntable::Turntable> connected(std::unique_ptr<turntable::Turntable> table,
-                                                const Station& station) {
+                                                const station::Station& station) {
   table->connect();
   const turntable::Identity id = table->identify();
   spdlog::info("station {}: {} ({} axes, firmware {:#06x})", station.id, id.description,
@@ -148,13 +148,14 @@ std::unique_ptr<turntable::Turntable> connected(std::unique_ptr<turntable::Turnt
 // (docs/turntable.md, "One station, one master"): a table a run holds is refused at once.
 struct Session {
   Session(const Options& o, bool exclusive)
-      : station(o.station_file.empty() ? default_sim_station() : load_station(o.station_file)),
-        lock(StationLock::take(exclusive ? turntable_resources(station)
-                                         : std::vector<LockedResource>{})),
+      : station(o.station_file.empty() ? station::default_sim_station()
+                                       : station::load_station(o.station_file)),
+        lock(station::StationLock::take(exclusive ? station::turntable_resources(station)
+                                                  : std::vector<station::LockedResource>{})),
         table(connected(run::make_turntable(station, clock), station)) {}
 
-  Station station;
-  StationLock lock;
+  station::Station station;
+  station::StationLock lock;
   SteadyClock clock;
   std::unique_ptr<turntable::Turntable> table;
   ScopedStopSignals signals;
@@ -181,17 +182,17 @@ bool watch(Session& s, double duration_s, const std::string& during) {
 int hold(Session& s, turntable::SafeStopGuard& guard, const std::string& command,
          double duration_s) {
   if (!watch(s, duration_s, command)) guard.stop_now(signal_name(s.signals.signal()));
-  return kExitOk;
+  return terminal::kExitOk;
 }
 
 int print_status(Session& s, const Options& o) {
   if (o.watch) {
     watch(s, o.duration_s, "");
-    return kExitOk;
+    return terminal::kExitOk;
   }
   const TurntableStatus status = s.table->status();
   std::cout << (o.json ? status_json(status).dump(2) : status_line(status)) << '\n';
-  return kExitOk;
+  return terminal::kExitOk;
 }
 
 int stop_and_disable(Session& s) {
@@ -201,13 +202,13 @@ int stop_and_disable(Session& s) {
   s.table->stop_all();
   s.table->disable();
   std::cout << status_line(s.table->status()) << '\n';
-  return kExitOk;
+  return terminal::kExitOk;
 }
 
 int clear_fault(Session& s) {
   s.table->clear_fault();
   std::cout << status_line(s.table->status()) << '\n';
-  return kExitOk;
+  return terminal::kExitOk;
 }
 
 // The station's limits before a single register is written (enable included).
@@ -285,7 +286,7 @@ int move_and_wait(Session& s, const std::string& command, const Options& o) {
   const AxisTargets targets = command_move(s, command, o);
   wait_arrival(s, guard, command, targets, move_timeout_s(o, before, targets));
   spdlog::info("in position: {}", status_line(s.table->status()));
-  if (!o.hold) return kExitOk;
+  if (!o.hold) return terminal::kExitOk;
   spdlog::info("holding under remote control until Ctrl-C{}",
                o.duration_s > 0 ? fmt::format(" or {} s", o.duration_s) : "");
   return hold(s, guard, command, o.duration_s);
@@ -366,4 +367,4 @@ const RegisterCommand kRegister{
      setup}};
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

@@ -1,6 +1,6 @@
 #include "harness/cli/command.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 std::vector<CommandInfo>& registry() {
   static std::vector<CommandInfo> commands;
@@ -12,4 +12,4 @@ RegisterCommand::RegisterCommand(CommandInfo info) { registry().push_back(std::m
 
 const std::vector<CommandInfo>& registered_commands() { return registry(); }
 
-}  // namespace hilt::harness
+}  // namespace hilt::cli

@@ -8,7 +8,7 @@
 
 #include "harness/cli/terminal/exit_codes.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 
 // What runs once the command line is parsed; returns the process exit code.
 using Action = std::function<int()>;
@@ -27,4 +27,4 @@ struct RegisterCommand {
 
 const std::vector<CommandInfo>& registered_commands();
 
-}  // namespace hilt::harness
+}  // namespace hilt::cli

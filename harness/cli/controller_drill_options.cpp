@@ -5,7 +5,7 @@
 
 #include "core/error.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 void check_range(double value, double low, double high, const char* option, const char* unit) {
@@ -16,15 +16,15 @@ void check_range(double value, double low, double high, const char* option, cons
 
 }  // namespace
 
-turntable::ControllerDrills default_sim_controller() {
-  turntable::ControllerDrills d;
+turntable_sim::ControllerDrills default_sim_controller() {
+  turntable_sim::ControllerDrills d;
   d.scan_s = 0.010;
   d.settle_s = 0.2;
   d.overshoot_deg = 0.01;
   return d;
 }
 
-void add_controller_drill_options(CLI::App& sub, turntable::ControllerDrills& d) {
+void add_controller_drill_options(CLI::App& sub, turntable_sim::ControllerDrills& d) {
   sub.add_option_function<double>(
       "--tt-scan-ms", [&d](double ms) { d.scan_s = ms / 1000; },
       "controller: status and actual values refresh every MS (10; 0: at every request)");
@@ -57,7 +57,7 @@ void add_controller_drill_options(CLI::App& sub, turntable::ControllerDrills& d)
                  "controller: the emergency stop is pressed at rig time S (and held)");
 }
 
-void check_controller_drills(const turntable::ControllerDrills& d) {
+void check_controller_drills(const turntable_sim::ControllerDrills& d) {
   check_range(d.scan_s * 1000, 0, 1000, "--tt-scan-ms", "ms");
   check_range(d.settle_s, 0, 10, "--tt-settle-s", "s");
   check_range(d.overshoot_deg, 0, 1, "--tt-overshoot", "deg");
@@ -69,4 +69,4 @@ void check_controller_drills(const turntable::ControllerDrills& d) {
   check_range(d.reboot_s, 0, 600, "--tt-reboot-s", "s");
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::cli

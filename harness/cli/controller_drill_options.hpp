@@ -5,15 +5,15 @@
 
 #include "turntable/sim/controller_drills.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 
 // hilt sim's defaults: a real controller's 10 ms scan and a 0.2 s ring-down of 0.01 deg after
 // each move; everything else off.
-turntable::ControllerDrills default_sim_controller();
+turntable_sim::ControllerDrills default_sim_controller();
 
-void add_controller_drill_options(CLI::App& sub, turntable::ControllerDrills& drills);
+void add_controller_drill_options(CLI::App& sub, turntable_sim::ControllerDrills& drills);
 
 // Throws hilt::InputError naming the option whose value is out of range.
-void check_controller_drills(const turntable::ControllerDrills& drills);
+void check_controller_drills(const turntable_sim::ControllerDrills& drills);
 
-}  // namespace hilt::harness
+}  // namespace hilt::cli

@@ -13,10 +13,11 @@
 #include "harness/station/station_lock.hpp"
 
 int main(int argc, char** argv) {
-  using namespace hilt::harness;
+  using namespace hilt;
+  using namespace hilt::cli;
   // Where station locks live (tests point it at their own directory).
   if (const char* dir = std::getenv("HILT_LOCK_DIR"); dir != nullptr && *dir != '\0')
-    set_lock_directory(dir);
+    station::set_lock_directory(dir);
   CLI::App app{"hilt: hardware-in-the-loop turntable test harness for dual-axis RINS"};
   app.set_version_flag("--version", std::string(hilt::kVersion) + " (" + hilt::kGitHash + ")");
   std::string log_level = "info";
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitError;
+    return code == 0 ? terminal::kExitOk : terminal::kExitError;
   }
 
   auto logger = spdlog::stderr_color_mt("hilt");
@@ -51,11 +52,11 @@ int main(int argc, char** argv) {
       return action();
     } catch (const hilt::Error& e) {
       std::cerr << "hilt " << sub->get_name() << ": error: " << e.what() << '\n';
-      return kExitError;
+      return terminal::kExitError;
     } catch (const std::exception& e) {
       std::cerr << "hilt " << sub->get_name() << ": internal error: " << e.what() << '\n';
-      return kExitError;
+      return terminal::kExitError;
     }
   }
-  return kExitError;
+  return terminal::kExitError;
 }

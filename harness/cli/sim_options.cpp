@@ -1,6 +1,6 @@
 #include "harness/cli/sim_options.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 
 void add_sim_options(CLI::App& sub, sim::SimOptions& sim, double& time_scale) {
   sub.add_option("--sim-encoder-delay", sim.encoder_delay_s,
@@ -42,4 +42,4 @@ void add_sim_options(CLI::App& sub, sim::SimOptions& sim, double& time_scale) {
       ->check(CLI::Range(0.0, 1e6));
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::cli

@@ -5,9 +5,9 @@
 
 #include "sim/sim_options.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 
 // Adds the options to `sub`, filling `sim` and the rig's pacing `time_scale`.
 void add_sim_options(CLI::App& sub, sim::SimOptions& sim, double& time_scale);
 
-}  // namespace hilt::harness
+}  // namespace hilt::cli

@@ -5,7 +5,7 @@
 
 #include "db/measurement_text.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 // Points as 1-based numbers in time order, runs of consecutive numbers as "21-30".
@@ -63,4 +63,4 @@ void write_trend_rules_text(std::ostream& out, const db::Trend& t) {
   }
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::cli

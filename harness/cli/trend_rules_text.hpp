@@ -5,8 +5,8 @@
 
 #include "db/trend.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 
 void write_trend_rules_text(std::ostream& out, const db::Trend& trend);
 
-}  // namespace hilt::harness
+}  // namespace hilt::cli

@@ -1,6 +1,6 @@
 #include "harness/cli/unit_drill_options.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 
 void add_unit_drill_options(CLI::App& sub, sim::UnitStreamDrills& d) {
   sub.add_option("--unit-line-drop-at", d.line_drop_at_s,
@@ -26,4 +26,4 @@ void add_unit_drill_options(CLI::App& sub, sim::UnitStreamDrills& d) {
                  "unit: how long NAV stays invalid, rig seconds (1)");
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::cli

@@ -6,8 +6,8 @@
 
 #include "sim/unit_stream_drills.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 
 void add_unit_drill_options(CLI::App& sub, sim::UnitStreamDrills& drills);
 
-}  // namespace hilt::harness
+}  // namespace hilt::cli

@@ -15,7 +15,7 @@
 
 #include "core/error.hpp"
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 std::string random_hex(std::size_t bytes) {
   std::string raw(bytes, '\0');
@@ -166,4 +166,4 @@ std::optional<std::string> query_value(std::string_view query, std::string_view 
   return std::nullopt;
 }
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

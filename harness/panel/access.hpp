@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 // `bytes` random bytes from the OS's generator, as lowercase hex. Throws hilt::Error.
 std::string random_hex(std::size_t bytes);
@@ -48,4 +48,4 @@ std::optional<std::string> query_value(std::string_view query, std::string_view 
 // Percent-decoding; nullopt for a malformed escape.
 std::optional<std::string> percent_decode(std::string_view text);
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

@@ -9,7 +9,7 @@
 #include "harness/panel/fleet_view.hpp"
 #include "harness/panel/run_view.hpp"
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 namespace {
 
@@ -64,7 +64,7 @@ std::string string_field(const json& body, const char* name) {
   return body[name].get<std::string>();
 }
 
-db::HistoryFilter history_filter(const std::string& query, const Station& station) {
+db::HistoryFilter history_filter(const std::string& query, const station::Station& station) {
   db::HistoryFilter f;
   f.station_name = station.id;
   f.limit = kDefaultHistoryRows;
@@ -129,7 +129,7 @@ ApiReply Api::handle(const ApiRequest& request) {
 ApiReply Api::get(const ApiRequest& request) {
   const std::string& path = request.path;
   if (path == "/api/session") {
-    const Station& st = panel_.station();
+    const station::Station& st = panel_.station();
     return json_reply(200, {{"client", request.client->tag},
                             {"csrf", request.client->csrf},
                             {"token_required", token_required_},
@@ -257,4 +257,4 @@ ApiReply Api::report(db::RunId run) {
   return error_reply(404, "run " + std::to_string(run) + " has no report");
 }
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

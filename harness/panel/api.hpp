@@ -10,7 +10,7 @@
 #include "harness/panel/control.hpp"
 #include "harness/panel/station_panel.hpp"
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 struct ApiRequest {
   std::string method;  // "GET", "POST"
@@ -57,4 +57,4 @@ class Api {
 // {"error": message[, "field": field]} with the status.
 ApiReply error_reply(int status, const std::string& message, const std::string& field = {});
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

@@ -3,7 +3,7 @@
 // fetched from anywhere else and nothing needs a JavaScript build.
 #include <string_view>
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 struct Asset {
   std::string_view path;          // "/", "/panel.js", ...
@@ -14,4 +14,4 @@ struct Asset {
 // The asset served at `path`, or nullptr.
 const Asset* find_asset(std::string_view path) noexcept;
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

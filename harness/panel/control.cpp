@@ -3,7 +3,7 @@
 #include "db/results_store.hpp"
 #include "harness/panel/access.hpp"
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 Client& Control::client(const std::optional<std::string>& cookie_id, const std::string& address,
                         bool* created) {
@@ -62,4 +62,4 @@ nlohmann::json Control::view() const {
           {"since_utc", since_utc_}};
 }
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

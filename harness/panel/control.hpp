@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 struct Client {
   std::string id;    // the cookie value
@@ -48,4 +48,4 @@ class Control {
   std::string since_utc_;
 };
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

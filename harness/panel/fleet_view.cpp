@@ -3,7 +3,7 @@
 #include "core/error.hpp"
 #include "db/formats.hpp"
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 nlohmann::json fleet_view(const db::ResultsStore& store,
                           const std::optional<fleet::FleetTarget>& fleet) {
@@ -22,4 +22,4 @@ nlohmann::json fleet_view(const db::ResultsStore& store,
   return view;
 }
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

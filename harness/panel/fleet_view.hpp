@@ -7,11 +7,11 @@
 #include "db/fleet/fleet_target.hpp"
 #include "db/results_store.hpp"
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 // { configured, server, pending, oldest_pending_utc, ok, last_attempt_utc, last_success_utc,
 //   last_uploaded, last_error, last_error_utc, station_uuid, target } (docs/panel.md).
 nlohmann::json fleet_view(const db::ResultsStore& store,
                           const std::optional<fleet::FleetTarget>& fleet);
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

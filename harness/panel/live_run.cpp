@@ -6,7 +6,7 @@
 
 #include "core/angles.hpp"
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 namespace {
 
@@ -249,4 +249,4 @@ json LiveRun::view() const {
   return v;
 }
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

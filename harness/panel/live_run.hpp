@@ -16,7 +16,7 @@
 
 #include "harness/run/run_job.hpp"
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 class LiveRun final : public run::RunEvents {
  public:
@@ -89,4 +89,4 @@ class LiveRun final : public run::RunEvents {
   std::int64_t prompts_asked_ = 0;
 };
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

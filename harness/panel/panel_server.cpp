@@ -19,7 +19,7 @@
 #include "harness/panel/api.hpp"
 #include "harness/panel/assets.hpp"
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 namespace asio = boost::asio;
 namespace beast = boost::beast;
@@ -471,4 +471,4 @@ bool is_loopback_address(const std::string& address) {
   return !ec && a.is_loopback();
 }
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

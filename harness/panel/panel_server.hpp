@@ -10,7 +10,7 @@
 #include "harness/panel/access.hpp"
 #include "harness/panel/station_panel.hpp"
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 struct ServerOptions {
   std::string bind_address = "127.0.0.1";
@@ -46,4 +46,4 @@ class PanelServer {
 // True for 127.0.0.0/8 and ::1 (a name is resolved first: "localhost").
 bool is_loopback_address(const std::string& address);
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 namespace {
 
@@ -85,4 +85,4 @@ json history_row(const db::RunSummary& s) {
           {"report", report_url(s.id)}};
 }
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

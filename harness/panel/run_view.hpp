@@ -6,7 +6,7 @@
 
 #include "db/records.hpp"
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 // { id, phase: "finished", status, reason, unit, operator, procedure, procedure_version, station,
 //   start_utc, end_utc, steps [{name, status, message}], failing [{step, name, value, unit, low,
@@ -17,4 +17,4 @@ nlohmann::json run_view(const db::RunRecord& record);
 //   status, reason, pass, fail, none, report }.
 nlohmann::json history_row(const db::RunSummary& run);
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

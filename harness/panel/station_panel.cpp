@@ -6,7 +6,7 @@
 
 #include "harness/panel/run_view.hpp"
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 namespace {
 
@@ -168,4 +168,4 @@ nlohmann::json StationPanel::run_view() {
   return cached_view_;
 }
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

@@ -19,10 +19,10 @@
 #include "harness/run/run_job.hpp"
 #include "harness/station/station.hpp"
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 
 struct PanelSetup {
-  Station station;
+  station::Station station;
   std::optional<std::filesystem::path> station_file;  // none: the built-in simulated rig
   std::filesystem::path db_path;
   sim::SimOptions sim;          // the simulated rig's unit
@@ -74,7 +74,7 @@ class StationPanel {
   StationPanel(const StationPanel&) = delete;
   StationPanel& operator=(const StationPanel&) = delete;
 
-  const Station& station() const noexcept { return setup_.station; }
+  const station::Station& station() const noexcept { return setup_.station; }
   const std::optional<fleet::FleetTarget>& fleet() const noexcept { return setup_.fleet; }
   db::ResultsStore& store() noexcept { return store_; }
 
@@ -115,4 +115,4 @@ class StationPanel {
   nlohmann::json cached_view_;
 };
 
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

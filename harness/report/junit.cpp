@@ -8,7 +8,7 @@
 #include "db/measurement_text.hpp"
 #include "harness/report/svg_plot.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 namespace {
 
 // Escaped for an attribute or text; the control characters XML 1.0 cannot hold (a serial number
@@ -194,4 +194,4 @@ void write_junit(std::ostream& out, const std::vector<db::RunRecord>& runs) {
       << suites << "</testsuites>\n";
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

@@ -8,9 +8,9 @@
 
 #include "db/records.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 
 // The whole document (<?xml ...?><testsuites> with one <testsuite> per run, in the given order).
 void write_junit(std::ostream& out, const std::vector<db::RunRecord>& runs);
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

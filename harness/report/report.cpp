@@ -15,7 +15,7 @@
 #include "harness/report/report_html.hpp"
 #include "harness/report/report_sections.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -245,4 +245,4 @@ std::filesystem::path write_end_of_run_report(db::ResultsStore& store, db::RunId
   return write_run_report(store, run, out_dir, options);
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

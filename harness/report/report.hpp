@@ -12,7 +12,7 @@
 #include "estimation/analysis.hpp"
 #include "harness/report/report_data.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 
 struct ReportOptions {
   // Relative artifact paths are looked up against this directory (empty: the current one), then
@@ -58,4 +58,4 @@ std::filesystem::path write_end_of_run_report(db::ResultsStore& store, db::RunId
                                               const std::filesystem::path& out_dir,
                                               estimation::AnalysedCaptures& analysed);
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

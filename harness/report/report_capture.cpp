@@ -8,7 +8,7 @@
 #include "core/angles.hpp"
 #include "estimation/rate_linearity.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 namespace {
 
 bool is_turn_round(const estimation::InnerEvent& e) noexcept {
@@ -138,4 +138,4 @@ std::vector<PlotPoint> binned(const std::vector<estimation::NavPoint>& points, d
   return out;
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

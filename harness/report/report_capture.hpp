@@ -17,7 +17,7 @@
 #include "estimation/analysis.hpp"
 #include "harness/report/svg_plot.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 
 struct ReportCapture {
   std::string name;  // shown in the report (the artifact path)
@@ -72,4 +72,4 @@ using PointValue = std::function<double(const estimation::NavPoint&)>;
 std::vector<PlotPoint> binned(const std::vector<estimation::NavPoint>& points, double t0, double t1,
                               double t_ref, double scale, int bins, const PointValue& value);
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

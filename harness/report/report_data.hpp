@@ -10,7 +10,7 @@
 #include "core/verdict.hpp"
 #include "harness/report/svg_plot.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 
 struct ReportMeasurement {
   int step_index = 0;
@@ -84,4 +84,4 @@ struct ReportData {
   std::string generator;  // "hilt 0.1.0 (abc123)"
 };
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

@@ -2,7 +2,7 @@
 
 #include "db/measurement_text.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 namespace {
 
 constexpr const char* kStyle = R"css(
@@ -217,4 +217,4 @@ std::string render_report_html(const ReportData& data) {
   return out;
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

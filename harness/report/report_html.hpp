@@ -5,7 +5,7 @@
 
 #include "harness/report/report_data.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 
 std::string render_report_html(const ReportData& data);
 
@@ -14,4 +14,4 @@ std::string format_limits(const ReportMeasurement& m);
 // The value with its standard error when known ("3.5012e-04 ± 1.1e-07"); booleans as true/false.
 std::string format_value(const ReportMeasurement& m);
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

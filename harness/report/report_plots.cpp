@@ -7,7 +7,7 @@
 #include "core/angles.hpp"
 #include "harness/report/report_text.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 namespace {
 
 using estimation::FitLine;
@@ -322,4 +322,4 @@ std::vector<Plot> flip_plots(const ReportCapture& capture) {
   return plots;
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

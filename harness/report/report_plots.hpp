@@ -10,7 +10,7 @@
 #include "harness/report/report_capture.hpp"
 #include "harness/report/svg_plot.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 
 // One plot per rate of `combined` (the captures' estimate, see combined_gyro_encoder) overlaying
 // every turn-round of the captures at that rate; its note is the estimator's stair at that rate.
@@ -30,4 +30,4 @@ std::vector<Plot> flip_plots(const ReportCapture& capture);
 // has no full stair).
 std::vector<estimation::RateStair> turn_round_stairs(const estimation::GyroEncoderResult& result);
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

@@ -7,7 +7,7 @@
 #include "harness/report/report_plots.hpp"
 #include "harness/report/report_text.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 namespace {
 
 constexpr double kMdegPerDeg = 1e3;
@@ -196,4 +196,4 @@ std::vector<ReportSection> capture_sections(const std::vector<ReportCapture>& ca
           flip_section(captures, context)};
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

@@ -9,10 +9,10 @@
 #include "harness/report/report_capture.hpp"
 #include "harness/report/report_data.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 
 // `context` goes into the titles: "before compensation", "after compensation (verification)".
 std::vector<ReportSection> capture_sections(const std::vector<ReportCapture>& captures,
                                             const std::string& context);
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-namespace hilt::harness {
+namespace hilt::report {
 
 inline std::string fixed(double value, int decimals) {
   if (std::abs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0;  // no "-0.00"
@@ -13,4 +13,4 @@ inline std::string fixed(double value, int decimals) {
   return buffer;
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

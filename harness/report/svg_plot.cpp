@@ -8,7 +8,7 @@
 #include <optional>
 #include <utility>
 
-namespace hilt::harness {
+namespace hilt::report {
 namespace {
 
 constexpr double kMarginLeft = 74;
@@ -388,4 +388,4 @@ std::string render_svg(const Plot& plot) {
   return out;
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

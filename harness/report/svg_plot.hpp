@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-namespace hilt::harness {
+namespace hilt::report {
 
 struct PlotPoint {
   double x = 0;
@@ -61,4 +61,4 @@ std::string render_svg(const Plot& plot);
 // Colours that stay distinct on white and in grey print.
 const std::string& palette_color(std::size_t index);
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

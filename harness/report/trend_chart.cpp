@@ -6,7 +6,7 @@
 
 #include "harness/report/svg_plot.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 namespace {
 
 std::string number(double value) {
@@ -163,4 +163,4 @@ std::string render_trend_html(const db::Trend& t) {
   return html;
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

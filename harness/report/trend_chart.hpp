@@ -6,11 +6,11 @@
 
 #include "db/trend.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 
 // One <svg> element.
 std::string render_trend_svg(const db::Trend& trend);
 // A whole page: the summary, the chart and the out-of-control points.
 std::string render_trend_html(const db::Trend& trend);
 
-}  // namespace hilt::harness
+}  // namespace hilt::report

@@ -4,7 +4,7 @@
 
 #include "estimation/analysis.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 
 procedures::MeasuredSet measurements_from(const estimation::AnalysisResult& result) {
   namespace m = procedures::measurement;
@@ -53,4 +53,4 @@ procedures::Analyser estimation_analyser(estimation::AnalysedCaptures* keep) {
   };
 }
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

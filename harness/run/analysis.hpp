@@ -6,7 +6,7 @@
 #include "procedures/engine.hpp"
 #include "procedures/measurements.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 
 // The measurements of docs/procedures.md from an analysis result; blocks the estimators could not
 // produce leave their measurements out and say why in missing_reasons.
@@ -15,4 +15,4 @@ procedures::MeasuredSet measurements_from(const estimation::AnalysisResult& resu
 // Each analysis is also kept in `keep` (when given) for the run's report.
 procedures::Analyser estimation_analyser(estimation::AnalysedCaptures* keep = nullptr);
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

@@ -1,6 +1,6 @@
 #include "harness/run/db_recorder.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 
 db::Measurement to_db(const procedures::Judged& j) {
   db::Measurement m;
@@ -58,4 +58,4 @@ void DbRecorder::add_artifact(ArtifactKind kind, const std::filesystem::path& pa
   }
 }
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

@@ -7,7 +7,7 @@
 #include "db/results_store.hpp"
 #include "procedures/engine.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 
 db::Measurement to_db(const procedures::Judged& judged);
 
@@ -31,4 +31,4 @@ class DbRecorder final : public procedures::Recorder {
   std::map<std::string, db::ArtifactId> begun_;  // absolute path -> incomplete row
 };
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

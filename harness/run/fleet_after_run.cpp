@@ -4,7 +4,7 @@
 
 #include "db/fleet/sync.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 
 std::optional<std::string> sync_after_run(db::ResultsStore& store,
                                           const std::optional<fleet::FleetTarget>& target,
@@ -27,4 +27,4 @@ std::optional<std::string> sync_after_run(db::ResultsStore& store,
   return log.str();
 }
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

@@ -9,7 +9,7 @@
 #include "db/fleet/fleet_target.hpp"
 #include "db/results_store.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 
 // How long a run's end waits for an unreachable server (per address).
 inline constexpr int kAfterRunConnectTimeoutS = 5;
@@ -20,4 +20,4 @@ std::optional<std::string> sync_after_run(db::ResultsStore& store,
                                           const std::optional<fleet::FleetTarget>& target,
                                           db::RunId run);
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

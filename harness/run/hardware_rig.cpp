@@ -7,7 +7,7 @@
 #include "harness/run/station_turntable.hpp"
 #include "rins_io/link_spec.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 
 namespace {
 // Longest single read: short enough to poll abort flags and deadlines promptly.
@@ -15,7 +15,7 @@ constexpr double kMaxReadS = 0.02;
 }  // namespace
 
 struct HardwareRig::Impl final : Clock {
-  Impl(std::unique_ptr<turntable::Turntable> t, std::unique_ptr<rins::Link> l)
+  Impl(std::unique_ptr<turntable::Turntable> t, std::unique_ptr<rins_io::Link> l)
       : table(std::move(t)),
         link(std::move(l)),
         pump(link.get()),
@@ -35,17 +35,17 @@ struct HardwareRig::Impl final : Clock {
 
   SteadyClock steady;
   std::unique_ptr<turntable::Turntable> table;
-  std::unique_ptr<rins::Link> link;
-  rins::LinkPump pump;
-  rins::SerialCommands serial;  // unless the link has a command channel of its own
+  std::unique_ptr<rins_io::Link> link;
+  rins_io::LinkPump pump;
+  rins_io::SerialCommands serial;  // unless the link has a command channel of its own
 };
 
 HardwareRig::HardwareRig(std::unique_ptr<turntable::Turntable> table,
-                         std::unique_ptr<rins::Link> link)
+                         std::unique_ptr<rins_io::Link> link)
     : impl_(std::make_unique<Impl>(std::move(table), std::move(link))) {}
 
-std::unique_ptr<HardwareRig> HardwareRig::from_station(const Station& station) {
-  if (station.turntable.kind == TurntableKind::kSimulated)
+std::unique_ptr<HardwareRig> HardwareRig::from_station(const station::Station& station) {
+  if (station.turntable.kind == station::TurntableKind::kSimulated)
     throw hilt::InputError("station " + station.id +
                            ": a simulated turntable runs on the in-process rig only (unit link "
                            "'sim'); use a modbus_tcp or modbus_rtu turntable for real links");
@@ -53,7 +53,7 @@ std::unique_ptr<HardwareRig> HardwareRig::from_station(const Station& station) {
     throw hilt::InputError("station " + station.id +
                            ": unit link 'sim' needs the simulated turntable; give a serial: or "
                            "tcp: link for a Modbus turntable");
-  auto link = rins::open_link(rins::parse_link_spec(station.unit_link));
+  auto link = rins_io::open_link(rins_io::parse_link_spec(station.unit_link));
   static SteadyClock unused;  // the Modbus backend keeps no clock
   return std::make_unique<HardwareRig>(make_turntable(station, unused), std::move(link));
 }
@@ -62,9 +62,9 @@ HardwareRig::~HardwareRig() = default;
 
 turntable::Turntable& HardwareRig::turntable() { return *impl_->table; }
 Clock& HardwareRig::clock() { return *impl_; }
-rins::LinkPump& HardwareRig::unit_stream() { return impl_->pump; }
-rins::UnitCommands& HardwareRig::unit_commands() {
-  rins::UnitCommands* own = impl_->link->command_channel();
+rins_io::LinkPump& HardwareRig::unit_stream() { return impl_->pump; }
+rins_io::UnitCommands& HardwareRig::unit_commands() {
+  rins_io::UnitCommands* own = impl_->link->command_channel();
   return own != nullptr ? *own : impl_->serial;
 }
 std::string HardwareRig::unit_link_description() const { return impl_->link->description(); }
@@ -73,4 +73,4 @@ std::string HardwareRig::description() const {
          impl_->table->identify().description;
 }
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

@@ -8,21 +8,21 @@
 #include "procedures/rig.hpp"
 #include "rins_io/link.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 
 class HardwareRig final : public procedures::Rig {
  public:
-  // Opens the unit's link (throws rins::LinkError naming it); the turntable connects when the
+  // Opens the unit's link (throws rins_io::LinkError naming it); the turntable connects when the
   // engine calls connect(). The turntable may be any backend (tests pass their own).
-  HardwareRig(std::unique_ptr<turntable::Turntable> table, std::unique_ptr<rins::Link> link);
+  HardwareRig(std::unique_ptr<turntable::Turntable> table, std::unique_ptr<rins_io::Link> link);
   // From a Modbus station file (the turntable from make_turntable, station_turntable.hpp).
-  static std::unique_ptr<HardwareRig> from_station(const Station& station);
+  static std::unique_ptr<HardwareRig> from_station(const station::Station& station);
   ~HardwareRig() override;
 
   turntable::Turntable& turntable() override;
   Clock& clock() override;
-  rins::LinkPump& unit_stream() override;
-  rins::UnitCommands& unit_commands() override;
+  rins_io::LinkPump& unit_stream() override;
+  rins_io::UnitCommands& unit_commands() override;
   std::string description() const override;
   std::string unit_link_description() const override;
 
@@ -31,4 +31,4 @@ class HardwareRig final : public procedures::Rig {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

@@ -11,7 +11,7 @@
 #include "db/records.hpp"
 #include "procedures/engine.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 
 // Someone who acts on a run: the operator's name and where they act from ("terminal", the panel
 // client's address).
@@ -58,4 +58,4 @@ class RunEvents : public procedures::Progress {
   virtual void run_finished(const RunOutcome&) {}
 };
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

@@ -13,12 +13,12 @@
 #include "harness/station/station_lock.hpp"
 #include "procedures/loader.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 
 namespace {
 
-bool is_simulated(const Station& station) {
-  return station.turntable.kind == TurntableKind::kSimulated || station.unit_link == "sim";
+bool is_simulated(const station::Station& station) {
+  return station.turntable.kind == station::TurntableKind::kSimulated || station.unit_link == "sim";
 }
 
 // Next to the database: hilt.db -> hilt-runs/run-<id>/ (another database, another folder). A
@@ -78,22 +78,23 @@ namespace {
 
 // The in-process simulated rig, or Modbus + serial/TCP links (opening the unit's link may fail:
 // nothing is recorded yet).
-std::unique_ptr<procedures::Rig> make_rig(const RunRequest& request, const Station& station) {
+std::unique_ptr<procedures::Rig> make_rig(const RunRequest& request,
+                                          const station::Station& station) {
   if (!is_simulated(station)) return HardwareRig::from_station(station);
   sim::SimOptions sim = request.sim;
   sim.site = station.site;
   return std::make_unique<SimRig>(sim, station.limits, request.sim_time_scale);
 }
 
-std::string unit_serial(const RunRequest& request, const Station& station) {
+std::string unit_serial(const RunRequest& request, const station::Station& station) {
   if (request.unit_serial && !request.unit_serial->empty()) return *request.unit_serial;
   return is_simulated(station) ? "SIM-" + std::to_string(request.sim.seed) : "UNKNOWN";
 }
 
 // The run's row and its start event (who, from where), before the first motion.
-db::RunId begin_run(db::ResultsStore& store, const RunRequest& request, const Station& station,
-                    const procedures::Procedure& procedure, const std::string& serial,
-                    const std::string& start_detail) {
+db::RunId begin_run(db::ResultsStore& store, const RunRequest& request,
+                    const station::Station& station, const procedures::Procedure& procedure,
+                    const std::string& serial, const std::string& start_detail) {
   db::RunStart start;
   start.station = store.upsert_station({station.id, station.description, station.sha256});
   start.unit = store.upsert_unit({serial, request.unit_model});
@@ -108,7 +109,7 @@ db::RunId begin_run(db::ResultsStore& store, const RunRequest& request, const St
 }
 
 // The face's run_started: the steps to come, who and what.
-void announce(RunEvents& events, const RunRequest& request, const Station& station,
+void announce(RunEvents& events, const RunRequest& request, const station::Station& station,
               const procedures::Procedure& procedure, const std::string& serial, db::RunId run) {
   RunStarted started{run,    procedure.name,        procedure.version, {},
                      serial, request.operator_name, station.id};
@@ -116,7 +117,7 @@ void announce(RunEvents& events, const RunRequest& request, const Station& stati
   events.run_started(started);
 }
 
-procedures::RunResult run_recorded(const RunRequest& request, const Station& station,
+procedures::RunResult run_recorded(const RunRequest& request, const station::Station& station,
                                    const procedures::Procedure& procedure, procedures::Rig& rig,
                                    db::ResultsStore& store, const RunOutcome& outcome,
                                    RunEvents& events, const std::atomic<int>& stop_signal,
@@ -174,13 +175,14 @@ RunOutcome run_job(const RunRequest& request, RunEvents& events) {
       request.stop_signal ? *request.stop_signal : own_signals->received();
 
   // 1. Everything validated before anything moves or is recorded.
-  const Station station =
-      request.station_file ? load_station(*request.station_file) : default_sim_station();
+  const station::Station station = request.station_file
+                                       ? station::load_station(*request.station_file)
+                                       : station::default_sim_station();
   const procedures::Procedure procedure =
       procedures::resolve_procedure(request.procedure, station.limits);
   // Nothing else on this host may drive the station's table or unit while the run holds it
   // (refused at once, naming the holder); the lock dies with the process.
-  StationLock lock = StationLock::take(station_resources(station));
+  station::StationLock lock = station::StationLock::take(station::station_resources(station));
 
   // 2. The database (runs left running by a dead process become interrupted here).
   db::ResultsStore store = db::ResultsStore::open(request.db_path);
@@ -201,8 +203,9 @@ RunOutcome run_job(const RunRequest& request, RunEvents& events) {
   outcome.station = station.id;
   outcome.db_path = store.path();
   // The controller's own identity (ACL *IDN?) with the run's start: which table ran it.
-  const std::string table_identity =
-      is_acl(station.turntable.kind) ? "turntable " + rig->turntable().identify().description : "";
+  const std::string table_identity = station::is_acl(station.turntable.kind)
+                                         ? "turntable " + rig->turntable().identify().description
+                                         : "";
   outcome.run = begin_run(store, request, station, procedure, outcome.unit_serial, table_identity);
   lock.set_run(outcome.run);
   outcome.run_dir = run_directory(store.path(), outcome.run);
@@ -231,4 +234,4 @@ RunOutcome run_job(const RunRequest& request, RunEvents& events) {
   return outcome;
 }
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

@@ -19,7 +19,7 @@
 #include "procedures/engine.hpp"
 #include "sim/sim_options.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 
 // Writes the HTML report of a finished run into out_dir; returns its path. `analysed` holds the
 // run's own analyses of its captures (the writer may take them instead of reading the files).
@@ -65,4 +65,4 @@ struct RunOutcome {
 // station or procedure) when the run cannot start; once it is recorded, it returns its outcome.
 RunOutcome run_job(const RunRequest& request, RunEvents& events);
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

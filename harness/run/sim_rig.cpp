@@ -6,9 +6,9 @@
 
 #include "turntable/sim/sim_turntable.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 
-struct SimRig::Impl final : Clock, rins::ByteSink {
+struct SimRig::Impl final : Clock, rins_io::ByteSink {
   Impl(const sim::SimOptions& o, const turntable::StationLimits& limits, double scale)
       : options(o),
         time_scale(scale),
@@ -39,9 +39,9 @@ struct SimRig::Impl final : Clock, rins::ByteSink {
   double time_scale;
   sim::World world;
   // The turntable backend on the world's table model, at the world's time (this clock).
-  turntable::SimTurntable table;
-  rins::LinkPump pump;
-  rins::SerialCommands commands;  // the unit's RINS-SER-1 input
+  turntable_sim::SimTurntable table;
+  rins_io::LinkPump pump;
+  rins_io::SerialCommands commands;  // the unit's RINS-SER-1 input
   std::optional<std::pair<std::chrono::steady_clock::time_point, double>> pace_start;
 };
 
@@ -52,8 +52,8 @@ SimRig::~SimRig() = default;
 
 turntable::Turntable& SimRig::turntable() { return impl_->table; }
 Clock& SimRig::clock() { return *impl_; }
-rins::LinkPump& SimRig::unit_stream() { return impl_->pump; }
-rins::UnitCommands& SimRig::unit_commands() { return impl_->commands; }
+rins_io::LinkPump& SimRig::unit_stream() { return impl_->pump; }
+rins_io::UnitCommands& SimRig::unit_commands() { return impl_->commands; }
 sim::World& SimRig::world() noexcept { return impl_->world; }
 
 std::string SimRig::description() const {
@@ -63,4 +63,4 @@ std::string SimRig::description() const {
   return text;
 }
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

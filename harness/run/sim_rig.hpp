@@ -9,7 +9,7 @@
 #include "sim/world.hpp"
 #include "turntable/limits.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 
 class SimRig final : public procedures::Rig {
  public:
@@ -23,8 +23,8 @@ class SimRig final : public procedures::Rig {
 
   turntable::Turntable& turntable() override;
   Clock& clock() override;
-  rins::LinkPump& unit_stream() override;
-  rins::UnitCommands& unit_commands() override;
+  rins_io::LinkPump& unit_stream() override;
+  rins_io::UnitCommands& unit_commands() override;
   std::string description() const override;
 
   sim::World& world() noexcept;
@@ -34,4 +34,4 @@ class SimRig final : public procedures::Rig {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

@@ -10,20 +10,21 @@
 #include "turntable/modbus_turntable.hpp"
 #include "turntable/sim/sim_turntable.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 
-std::unique_ptr<turntable::Turntable> make_turntable(const Station& station, Clock& clock) {
-  if (station.turntable.kind == TurntableKind::kSimulated)
-    return std::make_unique<turntable::SimTurntable>(clock, station.limits,
-                                                     station.site.table_zero_azimuth_deg);
-  if (is_acl(station.turntable.kind))
-    return std::make_unique<turntable::AclTurntable>(acl_options(station));
-  return std::make_unique<turntable::ModbusTurntable>(modbus_options(station));
+std::unique_ptr<turntable::Turntable> make_turntable(const station::Station& station,
+                                                     Clock& clock) {
+  if (station.turntable.kind == station::TurntableKind::kSimulated)
+    return std::make_unique<turntable_sim::SimTurntable>(clock, station.limits,
+                                                         station.site.table_zero_azimuth_deg);
+  if (station::is_acl(station.turntable.kind))
+    return std::make_unique<turntable::AclTurntable>(station::acl_options(station));
+  return std::make_unique<turntable::ModbusTurntable>(station::modbus_options(station));
 }
 
-void check_controller_limits(turntable::Turntable& table, const Station& station,
+void check_controller_limits(turntable::Turntable& table, const station::Station& station,
                              const std::string& procedure) {
-  if (!is_acl(station.turntable.kind)) return;
+  if (!station::is_acl(station.turntable.kind)) return;
   table.connect();
   const std::optional<turntable::StationLimits> factory = table.controller_limits();
   if (!factory) return;
@@ -57,4 +58,4 @@ void check_controller_limits(turntable::Turntable& table, const Station& station
   }
 }
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

@@ -10,15 +10,15 @@
 #include "harness/station/station.hpp"
 #include "turntable/turntable.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 
 // `clock` must outlive the table (the Modbus backend does not use it).
-std::unique_ptr<turntable::Turntable> make_turntable(const Station& station, Clock& clock);
+std::unique_ptr<turntable::Turntable> make_turntable(const station::Station& station, Clock& clock);
 
 // A table whose controller reports its own (factory) limits (ACL): connects, and refuses a
 // procedure that exceeds them before anything moves (InputError naming the axis, the procedure's
 // value and the limit). Other tables: nothing.
-void check_controller_limits(turntable::Turntable& table, const Station& station,
+void check_controller_limits(turntable::Turntable& table, const station::Station& station,
                              const std::string& procedure);
 
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

@@ -6,17 +6,17 @@
 #include <initializer_list>
 #include <vector>
 
-namespace hilt::harness {
+namespace hilt::station {
 
-using procedures::Choice;
-using procedures::Need;
-using procedures::Range;
-using procedures::YamlReader;
 using turntable::AxisMap;
 using turntable::RegisterMap;
 using turntable::RegisterType;
 using turntable::ValueRegister;
 using turntable::WordOrder;
+using yaml_reader::Choice;
+using yaml_reader::Need;
+using yaml_reader::Range;
+using yaml_reader::YamlReader;
 
 namespace {
 
@@ -213,4 +213,4 @@ RegisterMap read_register_map(YamlReader& r, const YAML::Node& node, const std::
   return map;
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::station

@@ -6,11 +6,11 @@
 #include "procedures/yaml_reader/yaml_reader.hpp"
 #include "turntable/register_map.hpp"
 
-namespace hilt::harness {
+namespace hilt::station {
 
 // "TT-MB-1", a complete map, or {base: TT-MB-1, ...} overriding only what it gives; validated
 // (turntable::validate) when it has no problems of its own. Problems go to `reader`.
-turntable::RegisterMap read_register_map(procedures::YamlReader& reader, const YAML::Node& node,
+turntable::RegisterMap read_register_map(yaml_reader::YamlReader& reader, const YAML::Node& node,
                                          const std::string& path);
 
-}  // namespace hilt::harness
+}  // namespace hilt::station

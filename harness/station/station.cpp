@@ -12,16 +12,16 @@
 #include "procedures/yaml_reader/yaml_reader.hpp"
 #include "rins_io/link_spec.hpp"
 
-namespace hilt::harness {
+namespace hilt::station {
 
 using turntable::Axis;
 
 namespace {
 
-using procedures::Choice;
-using procedures::Need;
-using procedures::Range;
-using procedures::YamlReader;
+using yaml_reader::Choice;
+using yaml_reader::Need;
+using yaml_reader::Range;
+using yaml_reader::YamlReader;
 
 // Station limits: a typo guard, not a physical limit.
 constexpr Range kRateLimit{1e-6, 10000.0, "deg/s"};
@@ -189,13 +189,13 @@ UnitGrade read_unit_grade(YamlReader& r, const YAML::Node& unit) {
   return grade;
 }
 
-// "sim" (the in-process simulated unit) or a link spec that rins::parse_link_spec accepts.
+// "sim" (the in-process simulated unit) or a link spec that rins_io::parse_link_spec accepts.
 std::string read_unit_link(YamlReader& r, const YAML::Node& unit) {
   r.mapping(unit, "unit", {"link", "grade"});
   std::string link = "sim";
   if (!r.read(unit, "link", "unit", link, Need::kRequired) || link == "sim") return link;
   try {
-    rins::parse_link_spec(link);
+    rins_io::parse_link_spec(link);
   } catch (const InputError& e) {
     const bool known_kind = link.starts_with("serial:") || link.starts_with("tcp:");
     r.problem(unit["link"], fmt::format("unit.link: {}{}", e.what(), known_kind ? "" : ", or sim"));
@@ -344,7 +344,7 @@ Station parse_station(std::string_view text, std::string_view source_name) {
 }
 
 Station load_station(const std::filesystem::path& path) {
-  return parse_station(procedures::read_input_file(path, "station file"), path.string());
+  return parse_station(yaml_reader::read_input_file(path, "station file"), path.string());
 }
 
 Station default_sim_station() {
@@ -374,9 +374,9 @@ turntable::ModbusOptions modbus_options(const Station& station) {
   return options;
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::station
 
-namespace hilt::harness {
+namespace hilt::station {
 
 turntable::AclOptions acl_options(const Station& station) {
   turntable::AclOptions options = station.turntable.acl;
@@ -384,4 +384,4 @@ turntable::AclOptions acl_options(const Station& station) {
   return options;
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::station

@@ -15,7 +15,7 @@
 #include "turntable/modbus_config.hpp"
 #include "turntable/register_map.hpp"
 
-namespace hilt::harness {
+namespace hilt::station {
 
 // The drivers a station file's turntable.type chooses (docs/turntable.md "Drivers"); `sim` is
 // another name for `simulated`.
@@ -84,4 +84,4 @@ turntable::ModbusOptions modbus_options(const Station& station);
 // The ACL options of an ACL station, with the station's limits.
 turntable::AclOptions acl_options(const Station& station);
 
-}  // namespace hilt::harness
+}  // namespace hilt::station

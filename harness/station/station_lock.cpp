@@ -20,7 +20,7 @@
 #include "core/sha256.hpp"
 #include "core/utc_time.hpp"
 
-namespace hilt::harness {
+namespace hilt::station {
 namespace {
 
 namespace fs = std::filesystem;
@@ -188,19 +188,19 @@ std::vector<LockedResource> turntable_resources(const Station& station) {
   return {{endpoint_key(station.turntable.modbus.endpoint), "turntable"}};
 }
 
-LockedResource link_resource(const rins::LinkSpec& spec) {
-  if (const auto* serial = std::get_if<rins::SerialSettings>(&spec))
+LockedResource link_resource(const rins_io::LinkSpec& spec) {
+  if (const auto* serial = std::get_if<rins_io::SerialSettings>(&spec))
     return {serial_key(serial->device), "unit link"};
-  if (const auto* tcp = std::get_if<rins::TcpSettings>(&spec))
+  if (const auto* tcp = std::get_if<rins_io::TcpSettings>(&spec))
     return {tcp_key(tcp->host, tcp->port), "unit link"};
-  return {endpoint_key(std::get<rins::ModbusSettings>(spec).endpoint), "unit link"};
+  return {endpoint_key(std::get<rins_io::ModbusSettings>(spec).endpoint), "unit link"};
 }
 
 std::vector<LockedResource> station_resources(const Station& station) {
   // The rig of a station with any simulated part is the in-process one (harness/run).
   if (station.turntable.kind == TurntableKind::kSimulated || station.unit_link == "sim") return {};
   std::vector<LockedResource> out = turntable_resources(station);
-  out.push_back(link_resource(rins::parse_link_spec(station.unit_link)));
+  out.push_back(link_resource(rins_io::parse_link_spec(station.unit_link)));
   return out;
 }
 
@@ -294,4 +294,4 @@ std::string describe_holder(const LockHolder& h) {
                      h.since, h.run.empty() ? "" : ", run " + h.run);
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::station

@@ -18,7 +18,7 @@
 #include "harness/station/station.hpp"
 #include "rins_io/link_spec.hpp"
 
-namespace hilt::harness {
+namespace hilt::station {
 
 // One thing a station drives: its key ("tcp:127.0.0.1:1502", "serial:/dev/pts/3") and what it is
 // to the station ("turntable", "unit link"), for messages.
@@ -58,7 +58,7 @@ std::vector<LockedResource> station_resources(const Station& station);
 // The turntable's endpoint alone (`hilt turntable`); none for a simulated table.
 std::vector<LockedResource> turntable_resources(const Station& station);
 // A unit link's endpoint (`hilt capture`).
-LockedResource link_resource(const rins::LinkSpec& spec);
+LockedResource link_resource(const rins_io::LinkSpec& spec);
 
 class StationLock {
  public:
@@ -91,4 +91,4 @@ std::vector<LockHolder> lock_holders();
 // "held by `hilt run ...` (pid 12, user ci, since ..., run 7)".
 std::string describe_holder(const LockHolder& holder);
 
-}  // namespace hilt::harness
+}  // namespace hilt::station

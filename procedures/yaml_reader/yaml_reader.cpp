@@ -8,7 +8,7 @@
 #include <set>
 #include <sstream>
 
-namespace hilt::procedures {
+namespace hilt::yaml_reader {
 namespace {
 
 // "a, b or c".
@@ -235,4 +235,4 @@ bool YamlReader::read(const YAML::Node& map, std::string_view key, const std::st
   return value.has_value();
 }
 
-}  // namespace hilt::procedures
+}  // namespace hilt::yaml_reader

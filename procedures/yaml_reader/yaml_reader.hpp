@@ -24,7 +24,7 @@
 
 #include "core/diagnostics.hpp"
 
-namespace hilt::procedures {
+namespace hilt::yaml_reader {
 
 // Accepted values, inclusive; the unit and the source of the range appear in messages.
 struct Range {
@@ -143,4 +143,4 @@ bool YamlReader::read(const YAML::Node& map, std::string_view key, const std::st
   return value.has_value();
 }
 
-}  // namespace hilt::procedures
+}  // namespace hilt::yaml_reader

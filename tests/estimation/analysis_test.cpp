@@ -136,11 +136,11 @@ TEST(Analysis, NoFramesIsAnInputErrorNamingTheFile) {
 }
 
 TEST(Analysis, RestOnlyCaptureGivesNullBlocksWithReasons) {
-  std::vector<rins::NavSample> samples(4000);
+  std::vector<rins_io::NavSample> samples(4000);
   for (std::size_t i = 0; i < samples.size(); ++i) {
     samples[i].counter = static_cast<std::int64_t>(i);
     samples[i].time_s = static_cast<double>(i) / 200;
-    samples[i].status = rins::kStatusNavValid;  // NAV-invalid frames are not estimated from
+    samples[i].status = rins_io::kStatusNavValid;  // NAV-invalid frames are not estimated from
   }
   const AnalysisResult r = analyze_samples(samples);
   EXPECT_FALSE(r.gyro_encoder.has_value());

@@ -84,18 +84,18 @@ TEST(Segmentation, DroppedFramesAndCounterWrapLeaveTheSegmentsAlone) {
 }
 
 TEST(Segmentation, EncoderWrapAt360IsUnwrapped) {
-  std::vector<rins::NavSample> samples(3);
-  const std::uint32_t counts[] = {rins::kEncoderCountsPerRev - 10, 5,
-                                  rins::kEncoderCountsPerRev - 2};
+  std::vector<rins_io::NavSample> samples(3);
+  const std::uint32_t counts[] = {rins_io::kEncoderCountsPerRev - 10, 5,
+                                  rins_io::kEncoderCountsPerRev - 2};
   for (std::size_t k = 0; k < samples.size(); ++k) {
     samples[k].counter = static_cast<std::int64_t>(k);
-    samples[k].time_s = static_cast<double>(k) / rins::kNavRateHz;
-    samples[k].status = rins::kStatusNavValid;
+    samples[k].time_s = static_cast<double>(k) / rins_io::kNavRateHz;
+    samples[k].status = rins_io::kStatusNavValid;
     samples[k].inner_counts = counts[k];
     samples[k].outer_counts = counts[2 - k];
   }
   const EncoderTracks tracks = series_from_samples(samples).encoders;
-  const double lsb = 360.0 / rins::kEncoderCountsPerRev;
+  const double lsb = 360.0 / rins_io::kEncoderCountsPerRev;
   ASSERT_EQ(tracks.inner_deg.size(), 3u);
   EXPECT_NEAR(tracks.inner_deg[0], 360 - 10 * lsb, 1e-9);
   EXPECT_NEAR(tracks.inner_deg[1] - tracks.inner_deg[0], 15 * lsb, 1e-12);
@@ -107,7 +107,7 @@ TEST(Segmentation, EncoderWrapAt360IsUnwrapped) {
 TEST(Segmentation, CaptureStartingInMotionMarksThatStartUnusable) {
   SyntheticOptions o;
   o.rates_dps = {6};
-  std::vector<rins::NavFrame> frames = SyntheticCapture(o).frames();
+  std::vector<rins_io::NavFrame> frames = SyntheticCapture(o).frames();
   frames.erase(frames.begin(), frames.begin() + 2100);  // cut the rest and 0.5 s of the pass
   const Segmentation seg = segment(series_from_samples(testing::to_samples(frames)));
   ASSERT_FALSE(seg.transitions.empty());

@@ -300,7 +300,7 @@ TEST(SimAccuracy, StairNotScalingWithRateIsNotLinear) {
     append_track(joined.encoders.inner_deg, part.encoders.inner_deg);
     append_track(joined.encoders.outer_deg, part.encoders.outer_deg);
     joined.pitch_deg.insert(joined.pitch_deg.end(), part.pitch_deg.begin(), part.pitch_deg.end());
-    t0 = points.back().time_s + 1.0 / rins::kNavRateHz;
+    t0 = points.back().time_s + 1.0 / rins_io::kNavRateHz;
     joined.frames.nav += part.frames.nav;
     joined.lat_deg = part.lat_deg;
     joined.height_m = part.height_m;

@@ -19,12 +19,12 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::vector<rins::NavSample> samples(std::int64_t first, int n, std::uint16_t status) {
-  std::vector<rins::NavSample> v;
+std::vector<rins_io::NavSample> samples(std::int64_t first, int n, std::uint16_t status) {
+  std::vector<rins_io::NavSample> v;
   for (int k = 0; k < n; ++k) {
-    rins::NavSample s;
+    rins_io::NavSample s;
     s.counter = first + k;
-    s.time_s = static_cast<double>(s.counter) / rins::kNavRateHz;
+    s.time_s = static_cast<double>(s.counter) / rins_io::kNavRateHz;
     s.status = status;
     v.push_back(s);
   }
@@ -32,8 +32,8 @@ std::vector<rins::NavSample> samples(std::int64_t first, int n, std::uint16_t st
 }
 
 TEST(StreamBreaks, ARestartEndsTheSeriesAndIsRecordedWhereItHappened) {
-  std::vector<rins::NavSample> all = samples(30000, 2000, rins::kStatusNavValid);
-  const std::vector<rins::NavSample> after = samples(0, 1000, rins::kStatusNavValid);
+  std::vector<rins_io::NavSample> all = samples(30000, 2000, rins_io::kStatusNavValid);
+  const std::vector<rins_io::NavSample> after = samples(0, 1000, rins_io::kStatusNavValid);
   all.insert(all.end(), after.begin(), after.end());
   const CaptureSeries series = series_from_samples(all);
   EXPECT_EQ(series.points.size(), 2000u);
@@ -48,8 +48,8 @@ TEST(StreamBreaks, ARestartEndsTheSeriesAndIsRecordedWhereItHappened) {
 }
 
 TEST(StreamBreaks, TheEstimatorsRefuseAStreamWithARestartNamingWhere) {
-  std::vector<rins::NavSample> all = samples(30000, 2000, rins::kStatusNavValid);
-  const std::vector<rins::NavSample> after = samples(0, 1000, rins::kStatusNavValid);
+  std::vector<rins_io::NavSample> all = samples(30000, 2000, rins_io::kStatusNavValid);
+  const std::vector<rins_io::NavSample> after = samples(0, 1000, rins_io::kStatusNavValid);
   all.insert(all.end(), after.begin(), after.end());
   try {
     analyze_samples(all, AnalysisOptions{});
@@ -64,10 +64,10 @@ TEST(StreamBreaks, TheEstimatorsRefuseAStreamWithARestartNamingWhere) {
 TEST(StreamBreaks, AnalyzingACaptureFileWithARestartRefusesNamingTheFile) {
   std::vector<std::uint8_t> bytes;
   for (std::uint32_t k = 0; k < 600; ++k) {
-    rins::NavFrame f{};
+    rins_io::NavFrame f{};
     f.counter = k < 400 ? 5000 + k : k - 400;  // the unit restarted after counter 5399
-    f.status = rins::kStatusNavValid;
-    rins::encode(f, bytes);
+    f.status = rins_io::kStatusNavValid;
+    rins_io::encode(f, bytes);
   }
   const auto path = std::filesystem::temp_directory_path() /
                     ("hilt-restart-" + std::to_string(::getpid()) + ".rins");
@@ -85,7 +85,7 @@ TEST(StreamBreaks, AnalyzingACaptureFileWithARestartRefusesNamingTheFile) {
 }
 
 TEST(StreamBreaks, OneCorruptedCounterIsDroppedAndIsNoRestart) {
-  std::vector<rins::NavSample> all = samples(100, 50, rins::kStatusNavValid);
+  std::vector<rins_io::NavSample> all = samples(100, 50, rins_io::kStatusNavValid);
   all[20].counter = 3;  // passed the CRC with a wrong counter
   const CaptureSeries series = series_from_samples(all);
   EXPECT_TRUE(series.breaks.empty());
@@ -94,7 +94,7 @@ TEST(StreamBreaks, OneCorruptedCounterIsDroppedAndIsNoRestart) {
 }
 
 TEST(StreamBreaks, NavInvalidFramesAreNotInTheSeries) {
-  std::vector<rins::NavSample> all = samples(0, 600, rins::kStatusNavValid);
+  std::vector<rins_io::NavSample> all = samples(0, 600, rins_io::kStatusNavValid);
   for (int k = 200; k < 300; ++k) all[static_cast<std::size_t>(k)].status = 0;
   const CaptureSeries series = series_from_samples(all);
   EXPECT_EQ(series.points.size(), 500u);

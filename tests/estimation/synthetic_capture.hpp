@@ -56,11 +56,11 @@ class SyntheticCapture {
   double duration_s() const { return end_s_; }
 
   // Calls `sink` for every NAV frame that is not dropped, in order.
-  void generate(const std::function<void(const rins::NavFrame&)>& sink) const {
+  void generate(const std::function<void(const rins_io::NavFrame&)>& sink) const {
     std::mt19937_64 rng(o_.seed);
     std::normal_distribution<double> normal(0.0, 1.0);
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    const double T = 1.0 / rins::kNavRateHz;
+    const double T = 1.0 / rins_io::kNavRateHz;
     const double rw_step = o_.arw_dpsh / 60.0 * std::sqrt(T);
     const double vrw_step = o_.vrw_mps_rts * std::sqrt(T);
     const std::int64_t n = static_cast<std::int64_t>(end_s_ / T);
@@ -105,9 +105,9 @@ class SyntheticCapture {
       const double v_v = vel_walk_v;
       const double psi = o_.heading_deg * rad;
       // u = (cos psi, -sin psi), v = (sin psi, cos psi) in (east, north).
-      rins::NavFrame f;
+      rins_io::NavFrame f;
       f.counter = o_.counter_start + static_cast<std::uint32_t>(k);
-      f.status = rins::kStatusNavValid | (s.moving ? rins::kStatusGimbalsMoving : 0);
+      f.status = rins_io::kStatusNavValid | (s.moving ? rins_io::kStatusGimbalsMoving : 0);
       f.heading_deg = std::fmod(heading + 720.0, 360.0);
       f.vel_east_mps = v_u * std::cos(psi) + v_v * std::sin(psi);
       f.vel_north_mps = -v_u * std::sin(psi) + v_v * std::cos(psi);
@@ -122,9 +122,9 @@ class SyntheticCapture {
     }
   }
 
-  std::vector<rins::NavFrame> frames() const {
-    std::vector<rins::NavFrame> out;
-    generate([&](const rins::NavFrame& f) { out.push_back(f); });
+  std::vector<rins_io::NavFrame> frames() const {
+    std::vector<rins_io::NavFrame> out;
+    generate([&](const rins_io::NavFrame& f) { out.push_back(f); });
     return out;
   }
 
@@ -230,14 +230,15 @@ class SyntheticCapture {
   }
 
   std::uint32_t to_counts(double deg) const {
-    const double c = deg / 360.0 * rins::kEncoderCountsPerRev;
+    const double c = deg / 360.0 * rins_io::kEncoderCountsPerRev;
     const double wrapped =
-        std::fmod(std::round(c), static_cast<double>(rins::kEncoderCountsPerRev));
-    return static_cast<std::uint32_t>(wrapped < 0 ? wrapped + rins::kEncoderCountsPerRev : wrapped);
+        std::fmod(std::round(c), static_cast<double>(rins_io::kEncoderCountsPerRev));
+    return static_cast<std::uint32_t>(wrapped < 0 ? wrapped + rins_io::kEncoderCountsPerRev
+                                                  : wrapped);
   }
   // The quantised reading as an angle near `deg` (undoing the wrap to [0, 2^26)).
   static double counts_to_unwrapped(std::uint32_t counts, double deg) {
-    const double lsb = 360.0 / rins::kEncoderCountsPerRev;
+    const double lsb = 360.0 / rins_io::kEncoderCountsPerRev;
     const double base = std::floor(deg / 360.0) * 360.0;
     double v = base + counts * lsb;
     if (v - deg > 180) v -= 360;
@@ -251,12 +252,12 @@ class SyntheticCapture {
 };
 
 // NavSamples as the capture reader would deliver them (counter unwrapped).
-inline std::vector<rins::NavSample> to_samples(const std::vector<rins::NavFrame>& frames) {
-  std::vector<rins::NavSample> out;
+inline std::vector<rins_io::NavSample> to_samples(const std::vector<rins_io::NavFrame>& frames) {
+  std::vector<rins_io::NavSample> out;
   out.reserve(frames.size());
-  rins::CounterUnwrapper unwrapper;
-  for (const rins::NavFrame& f : frames)
-    out.push_back(rins::to_sample(f, unwrapper.unwrap(f.counter)));
+  rins_io::CounterUnwrapper unwrapper;
+  for (const rins_io::NavFrame& f : frames)
+    out.push_back(rins_io::to_sample(f, unwrapper.unwrap(f.counter)));
   return out;
 }
 
@@ -269,9 +270,9 @@ inline void write_capture(const SyntheticCapture& capture, const std::filesystem
   std::geometric_distribution<std::uint64_t> gap(bit_error_rate > 0 ? bit_error_rate : 0.5);
   std::uint64_t next_flip = bit_error_rate > 0 ? gap(rng) : ~0ull, bit = 0;
   std::vector<std::uint8_t> bytes;
-  capture.generate([&](const rins::NavFrame& frame) {
+  capture.generate([&](const rins_io::NavFrame& frame) {
     bytes.clear();
-    rins::encode(frame, bytes);
+    rins_io::encode(frame, bytes);
     for (std::uint8_t& byte : bytes) {
       while (next_flip < bit + 8) {
         byte ^= static_cast<std::uint8_t>(1u << (next_flip - bit));

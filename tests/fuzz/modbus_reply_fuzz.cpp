@@ -117,8 +117,8 @@ class ReplyServer {
 
 void drive_unit(int port) {
   const std::string spec = "modbus-tcp:127.0.0.1:" + std::to_string(port) + "?unit=1&timeout=0.005";
-  const std::unique_ptr<hilt::rins::Link> link =
-      hilt::rins::open_link(hilt::rins::parse_link_spec(spec));
+  const std::unique_ptr<hilt::rins_io::Link> link =
+      hilt::rins_io::open_link(hilt::rins_io::parse_link_spec(spec));
   std::vector<std::uint8_t> buffer(4096);
   for (int i = 0; i < 8; ++i) link->read_some(buffer, std::chrono::milliseconds(2));
   const std::uint8_t start_scheme[] = {0xA5, 0x5A, 0x10, 0x00, 0x00, 0x00};  // any bytes

@@ -1,4 +1,4 @@
-// libFuzzer target: station files (YAML) through the real reader, harness::parse_station. Any
+// libFuzzer target: station files (YAML) through the real reader, station::parse_station. Any
 // input either parses into a station whose every part was validated, or is refused with an
 // InputError naming FILE:LINE:COL; nothing else may escape (no other exception, crash or hang).
 #include <cstdint>
@@ -13,9 +13,9 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {
-    const hilt::harness::Station station = hilt::harness::parse_station(text, "fuzz.yaml");
+    const hilt::station::Station station = hilt::station::parse_station(text, "fuzz.yaml");
     // What a run does next with a valid station: its lock keys (link specs parsed again).
-    (void)hilt::harness::station_resources(station);
+    (void)hilt::station::station_resources(station);
     if (station.id.empty()) {
       std::fprintf(stderr, "a station without an id was accepted\n");
       std::abort();

@@ -16,16 +16,16 @@
 
 namespace {
 
-using hilt::rins::LinkStats;
-using hilt::rins::RawFrame;
+using hilt::rins_io::LinkStats;
+using hilt::rins_io::RawFrame;
 
-struct Recorder : hilt::rins::FrameHandler {
+struct Recorder : hilt::rins_io::FrameHandler {
   std::vector<std::uint8_t> frames;  // every delivered frame, re-encoded: id, length, payload
   std::uint64_t count = 0;
   std::uint64_t frame_bytes = 0;
   void on_frame(const RawFrame& frame) override {
     ++count;
-    frame_bytes += hilt::rins::kHeaderBytes + frame.payload.size() + hilt::rins::kCrcBytes;
+    frame_bytes += hilt::rins_io::kHeaderBytes + frame.payload.size() + hilt::rins_io::kCrcBytes;
     frames.push_back(frame.id);
     frames.push_back(static_cast<std::uint8_t>(frame.payload.size()));
     frames.insert(frames.end(), frame.payload.begin(), frame.payload.end());
@@ -33,15 +33,15 @@ struct Recorder : hilt::rins::FrameHandler {
     const std::uint8_t* crc_at = frame.payload.data() + frame.payload.size();
     std::vector<std::uint8_t> covered{frame.id, static_cast<std::uint8_t>(frame.payload.size())};
     covered.insert(covered.end(), frame.payload.begin(), frame.payload.end());
-    if (hilt::rins::crc16_ccitt_false(covered) != hilt::rins::get_le<std::uint16_t>(crc_at)) {
+    if (hilt::rins_io::crc16_ccitt_false(covered) != hilt::rins_io::get_le<std::uint16_t>(crc_at)) {
       std::fprintf(stderr, "delivered a frame with a bad CRC\n");
       std::abort();
     }
-    hilt::rins::Message message;
-    const int expected = hilt::rins::payload_size(frame.id);
-    const auto status = hilt::rins::decode(frame.id, frame.payload, message);
+    hilt::rins_io::Message message;
+    const int expected = hilt::rins_io::payload_size(frame.id);
+    const auto status = hilt::rins_io::decode(frame.id, frame.payload, message);
     if (expected >= 0 && static_cast<std::size_t>(expected) == frame.payload.size() &&
-        status != hilt::rins::DecodeStatus::kOk) {
+        status != hilt::rins_io::DecodeStatus::kOk) {
       std::fprintf(stderr, "decode failed on a well-formed payload\n");
       std::abort();
     }
@@ -63,12 +63,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::span<const std::uint8_t> stream(data + 1, size - 1);
 
   Recorder whole;
-  hilt::rins::StreamParser one_shot(whole);
+  hilt::rins_io::StreamParser one_shot(whole);
   one_shot.feed(stream);
   one_shot.finish();
 
   Recorder pieces;
-  hilt::rins::StreamParser chunked(pieces);
+  hilt::rins_io::StreamParser chunked(pieces);
   for (std::size_t at = 0; at < stream.size(); at += chunk) {
     chunked.feed(stream.subspan(at, std::min(chunk, stream.size() - at)));
   }

@@ -12,7 +12,7 @@
 #include "tests/support/child_process.hpp"
 #include "tests/support/temp_dir.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 using ::testing::HasSubstr;
@@ -118,4 +118,4 @@ TEST(HiltPlan, BadInputIsExitTwoNamingWhat) {
 }
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

@@ -10,7 +10,7 @@
 #include "harness/report/report.hpp"
 #include "tests/support/child_process.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -95,4 +95,4 @@ TEST(HiltReport, BadRunIdIsAUsageError) {
 }
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::report

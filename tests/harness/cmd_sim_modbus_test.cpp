@@ -25,7 +25,7 @@
 #include "turntable/limits.hpp"
 #include "turntable/modbus_turntable.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 using namespace std::chrono_literals;
@@ -53,7 +53,7 @@ class SimProcess : public hilt::testing::ChildProcess {
 int port_of(const std::string& line) { return std::stoi(line.substr(line.rfind(':') + 1)); }
 
 // The last NAV sample of about `seconds` of the unit's TCP stream.
-class NavReader : public rins::FrameHandler {
+class NavReader : public rins_io::FrameHandler {
  public:
   explicit NavReader(int port) : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
     sockaddr_in a{};
@@ -63,7 +63,7 @@ class NavReader : public rins::FrameHandler {
     EXPECT_EQ(connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
   }
   ~NavReader() override { close(fd_); }
-  std::optional<rins::NavSample> last_after(double seconds) {
+  std::optional<rins_io::NavSample> last_after(double seconds) {
     last_.reset();
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     std::uint8_t buf[4096];
@@ -76,18 +76,19 @@ class NavReader : public rins::FrameHandler {
     }
     return last_;
   }
-  void on_frame(const rins::RawFrame& f) override {
-    if (f.id != static_cast<std::uint8_t>(rins::MessageId::kNav) || f.payload.size() != 84) return;
-    const rins::NavFrame frame =
-        rins::decode_nav(std::span<const std::uint8_t, 84>(f.payload.data(), 84));
-    last_ = rins::to_sample(frame, unwrap_.unwrap(frame.counter));
+  void on_frame(const rins_io::RawFrame& f) override {
+    if (f.id != static_cast<std::uint8_t>(rins_io::MessageId::kNav) || f.payload.size() != 84)
+      return;
+    const rins_io::NavFrame frame =
+        rins_io::decode_nav(std::span<const std::uint8_t, 84>(f.payload.data(), 84));
+    last_ = rins_io::to_sample(frame, unwrap_.unwrap(frame.counter));
   }
 
  private:
   int fd_;
-  rins::StreamParser parser_{*this};
-  rins::CounterUnwrapper unwrap_;
-  std::optional<rins::NavSample> last_;
+  rins_io::StreamParser parser_{*this};
+  rins_io::CounterUnwrapper unwrap_;
+  std::optional<rins_io::NavSample> last_;
 };
 
 TEST(CmdSimModbus, TheUnitReportsTheAttitudeTheServedTableWasCommandedTo) {
@@ -130,4 +131,4 @@ TEST(CmdSimModbus, TheUnitReportsTheAttitudeTheServedTableWasCommandedTo) {
 }
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

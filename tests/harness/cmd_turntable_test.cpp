@@ -15,7 +15,7 @@
 #include "tests/support/eventually.hpp"
 #include "tests/support/temp_dir.hpp"
 
-namespace hilt::harness {
+namespace hilt::cli {
 namespace {
 
 using hilt::testing::eventually;
@@ -147,4 +147,4 @@ TEST(CmdTurntable, BadStationFileNamesTheLine) {
 }
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::cli

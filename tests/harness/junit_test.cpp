@@ -12,7 +12,7 @@
 #include "tests/support/child_process.hpp"
 #include "tests/support/temp_dir.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 namespace {
 
 using ::testing::HasSubstr;
@@ -186,4 +186,4 @@ TEST_F(Junit, TheSchemaRejectsWhatCiServersWouldNot) {
 }
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::report

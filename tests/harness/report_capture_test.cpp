@@ -10,7 +10,7 @@
 #include "report_test_support.hpp"
 #include "tests/support/reference_samples.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -197,4 +197,4 @@ TEST(Binned, BinMeansOverTheWindowRelativeToTheReferenceTime) {
 }
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::report

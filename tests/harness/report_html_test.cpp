@@ -14,7 +14,7 @@
 #include "report_test_support.hpp"
 #include "tests/support/text.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 namespace {
 
 using hilt::testing::occurrences;
@@ -227,4 +227,4 @@ TEST(RenderReportHtml, ChromiumScreenshotShowsTablesPlotsAndVerdictColours) {
 }
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::report

@@ -11,7 +11,7 @@
 #include "harness/report/report_text.hpp"
 #include "report_test_support.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -179,4 +179,4 @@ TEST(RawPlots, WithoutAnEstimateTheRawDataAroundTheSegmentationsEvents) {
 }
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::report

@@ -8,7 +8,7 @@
 #include "harness/report/report_text.hpp"
 #include "report_test_support.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -107,4 +107,4 @@ TEST(CaptureSections, NoCapturesStillGiveTheSectionsWithNotes) {
 }
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::report

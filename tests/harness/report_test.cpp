@@ -13,7 +13,7 @@
 #include "report_test_support.hpp"
 #include "tests/support/text.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 namespace {
 
 using hilt::testing::occurrences;
@@ -349,4 +349,4 @@ TEST(WriteRunReport, ChromiumScreenshotOfARealRunIsNotBlank) {
 }
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::report

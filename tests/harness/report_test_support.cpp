@@ -14,7 +14,7 @@
 
 #include "rins_io/codec.hpp"
 
-namespace hilt::harness::test_support {
+namespace hilt::test_support {
 namespace {
 
 namespace fs = std::filesystem;
@@ -23,8 +23,8 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 std::uint32_t to_counts(double deg) {
   const double wrapped = std::fmod(std::fmod(deg, 360.0) + 360.0, 360.0);
-  return static_cast<std::uint32_t>(std::llround(wrapped / 360.0 * rins::kEncoderCountsPerRev)) %
-         rins::kEncoderCountsPerRev;
+  return static_cast<std::uint32_t>(std::llround(wrapped / 360.0 * rins_io::kEncoderCountsPerRev)) %
+         rins_io::kEncoderCountsPerRev;
 }
 
 bool near(int a, int b) { return std::abs(a - b) <= 6; }
@@ -93,16 +93,16 @@ void write_synthetic_capture(const fs::path& path, const SyntheticScheme& scheme
   for (std::size_t k = 0; k < states.size(); ++k) {
     const State& s = states[k];
     const double rate_dps = k + 1 < states.size() ? (states[k + 1].inner - s.inner) / kFrameS : 0;
-    rins::NavFrame f;
+    rins_io::NavFrame f;
     f.counter = static_cast<std::uint32_t>(k);
-    f.status = rins::kStatusNavValid;
+    f.status = rins_io::kStatusNavValid;
     const double heading = rate_dps * scheme.dt_ge_s * std::cos(s.outer * kDegToRad);
     f.heading_deg = std::fmod(heading + 360.0, 360.0);
     f.vel_east_mps = s.vel;
     f.lat_deg = scheme.lat_deg;
     f.inner_counts = to_counts(s.inner);
     f.outer_counts = to_counts(s.outer);
-    rins::encode(f, bytes);
+    rins_io::encode(f, bytes);
   }
   // Written aside, then renamed into place: ctest runs each test of a binary as its own process,
   // and two of them write the same file while a third may be reading it (the bytes are the same,
@@ -167,4 +167,4 @@ bool screenshot(const fs::path& html_path, const fs::path& png_path, const fs::p
   return std::system(command.c_str()) == 0 && fs::exists(png_path);
 }
 
-}  // namespace hilt::harness::test_support
+}  // namespace hilt::test_support

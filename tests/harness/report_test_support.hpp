@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <vector>
 
-namespace hilt::harness::test_support {
+namespace hilt::test_support {
 
 struct SyntheticScheme {
   std::vector<double> rates_dps = {6.0, 12.0};
@@ -46,4 +46,4 @@ inline bool chromium_available() { return std::filesystem::exists("/usr/bin/chro
 bool screenshot(const std::filesystem::path& html_path, const std::filesystem::path& png_path,
                 const std::filesystem::path& profile_dir);
 
-}  // namespace hilt::harness::test_support
+}  // namespace hilt::test_support

@@ -15,7 +15,7 @@
 
 #include "tests/support/temp_dir.hpp"
 
-namespace hilt::harness {
+namespace hilt::station {
 namespace {
 
 using ::testing::HasSubstr;
@@ -69,9 +69,9 @@ TEST_F(StationLockTest, ASerialDeviceIsKeyedByItsRealPath) {
   const auto by_id = tmp_.path() / "usb-RINS-if00";
   std::filesystem::create_symlink(device, by_id);
   const LockedResource via_link =
-      link_resource(rins::parse_link_spec("serial:" + by_id.string() + "?baud=460800"));
+      link_resource(rins_io::parse_link_spec("serial:" + by_id.string() + "?baud=460800"));
   const LockedResource direct =
-      link_resource(rins::parse_link_spec("modbus-rtu:" + device.string()));
+      link_resource(rins_io::parse_link_spec("modbus-rtu:" + device.string()));
   EXPECT_EQ(via_link.key, "serial:" + std::filesystem::canonical(device).string());
   EXPECT_EQ(direct.key, via_link.key);
 }
@@ -89,7 +89,7 @@ TEST_F(StationLockTest, ASecondTakerIsRefusedNamingTheHolderUntilItLetsGo) {
     EXPECT_EQ(holders[1].role, "unit link");
     try {
       // Only the unit's link, as `hilt capture` takes it: one shared endpoint is enough.
-      StationLock::take({link_resource(rins::parse_link_spec("tcp:localhost:4001"))});
+      StationLock::take({link_resource(rins_io::parse_link_spec("tcp:localhost:4001"))});
       FAIL() << "the second taker was not refused";
     } catch (const StationBusy& e) {
       EXPECT_THAT(e.what(), HasSubstr("unit link tcp:127.0.0.1:4001"));
@@ -127,4 +127,4 @@ TEST_F(StationLockTest, AKilledHolderLeavesNoLock) {
 }
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::station

@@ -12,7 +12,7 @@
 #include "core/error.hpp"
 #include "core/sha256.hpp"
 
-namespace hilt::harness {
+namespace hilt::station {
 namespace {
 
 using ::testing::ElementsAre;
@@ -352,4 +352,4 @@ TEST(Station, UnreadableFileIsAnInputErrorNamingIt) {
 }
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::station

@@ -9,7 +9,7 @@
 
 #include "tests/support/text.hpp"
 
-namespace hilt::harness {
+namespace hilt::report {
 namespace {
 
 using hilt::testing::occurrences;
@@ -152,4 +152,4 @@ TEST(RenderSvg, LegendWrapsAndGrowsTheHeight) {
 }
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::report

@@ -7,7 +7,7 @@
 #include "core/error.hpp"
 #include "harness/cli/terminal/defaults.hpp"
 
-namespace hilt::harness {
+namespace hilt::terminal {
 namespace {
 
 using ::testing::HasSubstr;
@@ -63,4 +63,4 @@ TEST(ResolveOperator, FlagThenUserThenUnknown) {
 }
 
 }  // namespace
-}  // namespace hilt::harness
+}  // namespace hilt::terminal

@@ -18,7 +18,7 @@
 #include "procedures/scheme_timing.hpp"
 #include "tests/support/temp_dir.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 namespace {
 
 int seeds() {
@@ -146,4 +146,4 @@ TEST_F(AcceptanceVersionsTest, TenTimesNoisierUnitRunsToMaxCyclesAndRecordsTheTa
 }
 
 }  // namespace
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

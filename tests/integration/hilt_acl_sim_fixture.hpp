@@ -88,7 +88,7 @@ class HiltAclSimTest : public ::testing::Test {
   // What the controller answers a query on a connection of its own (TCP), or on the pty between
   // hilt's commands (the serial line has one host: only when hilt is not using it).
   std::string ask(const std::string& message) {
-    turntable::AclOptions o = harness::acl_options(harness::load_station(station_));
+    turntable::AclOptions o = station::acl_options(station::load_station(station_));
     o.response_timeout_s = 0.5;
     std::string reply;
     EXPECT_TRUE(eventually(

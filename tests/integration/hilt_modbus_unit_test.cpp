@@ -38,10 +38,10 @@ using namespace std::chrono_literals;
 const std::string kHilt = HILT_EXE;
 
 // NAV payloads by counter, in the order of the file.
-struct Navs final : rins::FrameHandler {
-  void on_frame(const rins::RawFrame& f) override {
-    if (f.id != static_cast<std::uint8_t>(rins::MessageId::kNav)) return;
-    const std::uint32_t c = rins::decode_nav(f.payload.first<84>()).counter;
+struct Navs final : rins_io::FrameHandler {
+  void on_frame(const rins_io::RawFrame& f) override {
+    if (f.id != static_cast<std::uint8_t>(rins_io::MessageId::kNav)) return;
+    const std::uint32_t c = rins_io::decode_nav(f.payload.first<84>()).counter;
     order.push_back(c);
     payload[c].assign(f.payload.begin(), f.payload.end());
   }
@@ -51,7 +51,7 @@ struct Navs final : rins::FrameHandler {
 
 Navs parse(const std::filesystem::path& p) {
   Navs n;
-  rins::StreamParser parser(n);
+  rins_io::StreamParser parser(n);
   parser.feed(read_bytes(p));
   parser.finish();
   return n;
@@ -62,7 +62,7 @@ void write_range(const Navs& navs, std::uint32_t first, std::uint32_t last,
                  const std::filesystem::path& out) {
   std::vector<std::uint8_t> bytes;
   for (std::uint32_t c : navs.order)
-    if (c >= first && c <= last) rins::append_frame(0x01, navs.payload.at(c), bytes);
+    if (c >= first && c <= last) rins_io::append_frame(0x01, navs.payload.at(c), bytes);
   std::ofstream(out, std::ios::binary)
       .write(reinterpret_cast<const char*>(bytes.data()),
              static_cast<std::streamsize>(bytes.size()));
@@ -107,11 +107,11 @@ struct Sim {
 };
 
 TEST(HiltModbusUnit, TheStationFileNamesAModbusUnit) {
-  const harness::Station station =
-      harness::load_station(std::string(HILT_SOURCE_DIR) + "/stations/sim-modbus-unit.yaml");
-  const auto spec = rins::parse_link_spec(station.unit_link);
-  ASSERT_TRUE(std::holds_alternative<rins::ModbusSettings>(spec));
-  EXPECT_EQ(std::get<rins::ModbusSettings>(spec).endpoint.port, 1503);
+  const station::Station station =
+      station::load_station(std::string(HILT_SOURCE_DIR) + "/stations/sim-modbus-unit.yaml");
+  const auto spec = rins_io::parse_link_spec(station.unit_link);
+  ASSERT_TRUE(std::holds_alternative<rins_io::ModbusSettings>(spec));
+  EXPECT_EQ(std::get<rins_io::ModbusSettings>(spec).endpoint.port, 1503);
 }
 
 TEST(HiltModbusUnit, CiAcceptancePassesAndMatchesASerialCaptureOfTheSameRun) {
@@ -297,7 +297,7 @@ TEST(HiltModbusUnit, AUnitRestartInARunStopsItAndItsCaptureSidecarSaysWhere) {
   ASSERT_EQ(offset, side["bytes"].get<std::uint64_t>());
   const std::vector<std::uint8_t> bytes = read_bytes(tmp.path() / "hilt-runs/run-1/capture.rins");
   Navs before;
-  rins::StreamParser parser(before);
+  rins_io::StreamParser parser(before);
   parser.feed(std::span(bytes).first(offset));
   parser.finish();
   EXPECT_EQ(parser.stats().bytes_skipped, 0u);

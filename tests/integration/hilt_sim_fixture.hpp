@@ -162,7 +162,7 @@ class HiltSimRunTest : public ::testing::Test {
   // The table as the server reports it, once it answers again (a rebooted controller is back
   // after --tt-reboot-s).
   turntable::TurntableStatus table_status() {
-    turntable::ModbusOptions o = harness::modbus_options(harness::load_station(station_));
+    turntable::ModbusOptions o = station::modbus_options(station::load_station(station_));
     o.response_timeout_s = 0.3;
     turntable::TurntableStatus status;
     EXPECT_TRUE(eventually(

@@ -60,8 +60,8 @@ TEST_F(HiltSimRunTest, KillNineInASchemeLeavesAnInterruptedRunAndAStoppedTable) 
   ASSERT_EQ(run.wait(5s), 128 + SIGKILL);
 
   // The table of hilt sim stops on its watchdog once the heartbeats stop.
-  const harness::Station station = harness::load_station(station_);
-  turntable::ModbusTurntable table(harness::modbus_options(station));
+  const station::Station station = station::load_station(station_);
+  turntable::ModbusTurntable table(station::modbus_options(station));
   table.connect();
   turntable::TurntableStatus status;
   EXPECT_TRUE(eventually(
@@ -125,7 +125,7 @@ TEST_F(HiltSimSlowControllerTest, SigintWhileConnectingAbortsTheFirstStepWithout
   const db::RunRecord record = store.run(runs[0].id);
   ASSERT_EQ(record.steps.size(), 1u);
   EXPECT_EQ(record.steps[0].status, StepStatus::kAborted);
-  turntable::ModbusTurntable table(harness::modbus_options(harness::load_station(station_)));
+  turntable::ModbusTurntable table(station::modbus_options(station::load_station(station_)));
   table.connect();
   const turntable::TurntableStatus status = table.status();
   EXPECT_FALSE(status.any_moving);

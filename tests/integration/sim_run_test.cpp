@@ -15,7 +15,7 @@
 #include "procedures/loader.hpp"
 #include "tests/support/temp_dir.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 namespace {
 
 using ::testing::HasSubstr;
@@ -33,9 +33,9 @@ class SimRunTest : public ::testing::Test {
   // As `hilt run` renders it (the verdict table in out_), with its exit code.
   RunOutcome run() {
     out_.str("");
-    ProgressDisplay terminal(log_.get(), out_, false);
+    terminal::ProgressDisplay terminal(log_.get(), out_, false);
     RunOutcome outcome = run_job(request_, terminal);
-    exit_code_ = exit_code_for(outcome.result.status);
+    exit_code_ = terminal::exit_code_for(outcome.result.status);
     return outcome;
   }
   // The recorded measurement `name` of the first step whose name starts with `step`.
@@ -204,4 +204,4 @@ TEST_F(SimRunTest, InvalidProcedureRecordsNothing) {
 }
 
 }  // namespace
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

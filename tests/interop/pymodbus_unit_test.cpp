@@ -38,9 +38,9 @@ const std::string kHere = HILT_SOURCE_DIR "/tests/interop/";
 constexpr std::size_t kNav = 84;
 
 // The NAV payloads of a capture, in file order.
-struct NavPayloads final : rins::FrameHandler {
-  void on_frame(const rins::RawFrame& f) override {
-    if (f.id == static_cast<std::uint8_t>(rins::MessageId::kNav) && f.payload.size() == kNav)
+struct NavPayloads final : rins_io::FrameHandler {
+  void on_frame(const rins_io::RawFrame& f) override {
+    if (f.id == static_cast<std::uint8_t>(rins_io::MessageId::kNav) && f.payload.size() == kNav)
       payloads.emplace_back(f.payload.begin(), f.payload.end());
   }
   std::vector<std::vector<std::uint8_t>> payloads;
@@ -54,9 +54,9 @@ std::string hex(std::span<const std::uint8_t> bytes) {
 }
 
 // The payload of a command frame, as the server reports the parameters it executed.
-std::string payload_hex(const rins::Command& c) {
+std::string payload_hex(const rins_io::Command& c) {
   std::vector<std::uint8_t> frame;
-  rins::encode(c, frame);
+  rins_io::encode(c, frame);
   return hex(std::span(frame).subspan(4, frame[3]));
 }
 
@@ -87,12 +87,12 @@ TEST_F(PymodbusUnit, HiltCapturesEveryRecordOfAPymodbusUnitAndItsCommandsRunOnce
   ASSERT_EQ(captured.exit_code, 0) << captured.err;
 
   // Commands through hilt's link: the command block, then 450 reaching the sequence.
-  const rins::SetScheme scheme{12.0f, 2, 30.0f, 180.0f};
-  const rins::NavReset reset{40.5, 116.25, 48.0f};
+  const rins_io::SetScheme scheme{12.0f, 2, 30.0f, 180.0f};
+  const rins_io::NavReset reset{40.5, 116.25, 48.0f};
   {
-    const auto link = rins::open_link(rins::parse_link_spec(*spec));
+    const auto link = rins_io::open_link(rins_io::parse_link_spec(*spec));
     NavPayloads frames;  // whatever arrives meanwhile (none: the unit has stopped)
-    rins::CommandClient client(*link, frames);
+    rins_io::CommandClient client(*link, frames);
     client.send(scheme);
     client.send(reset);
   }
@@ -105,7 +105,7 @@ TEST_F(PymodbusUnit, HiltCapturesEveryRecordOfAPymodbusUnitAndItsCommandsRunOnce
   ASSERT_EQ(served_bytes.size(), kRecords * kNav);
 
   NavPayloads got;
-  rins::StreamParser parser(got);
+  rins_io::StreamParser parser(got);
   parser.feed(read_bytes(out));
   parser.finish();
   EXPECT_EQ(parser.stats().crc_errors, 0u);
@@ -115,9 +115,10 @@ TEST_F(PymodbusUnit, HiltCapturesEveryRecordOfAPymodbusUnitAndItsCommandsRunOnce
     ASSERT_TRUE(std::equal(got.payloads[i].begin(), got.payloads[i].end(),
                            served_bytes.begin() + static_cast<std::ptrdiff_t>(i * kNav)))
         << "record " << i << " differs from the one served";
-  EXPECT_EQ(rins::decode_nav(std::span<const std::uint8_t, kNav>(got.payloads.front().data(), kNav))
-                .counter,
-            0xFFFFFE00u);
+  EXPECT_EQ(
+      rins_io::decode_nav(std::span<const std::uint8_t, kNav>(got.payloads.front().data(), kNav))
+          .counter,
+      0xFFFFFE00u);
 
   const nlohmann::json side = read_json(tmp_.path() / "c.json");
   EXPECT_EQ(side["link_stats"]["records"], kRecords);

@@ -11,7 +11,7 @@
 #include "core/error.hpp"
 #include "tests/support/temp_dir.hpp"
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 namespace {
 
 using ::testing::HasSubstr;
@@ -88,4 +88,4 @@ TEST(PanelAccess, TokenIsCreatedOnceWithMode0600AndAWideFileIsRefused) {
 }
 
 }  // namespace
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

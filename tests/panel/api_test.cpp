@@ -17,7 +17,7 @@
 #include "tests/support/eventually.hpp"
 #include "tests/support/temp_dir.hpp"
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 namespace {
 
 using nlohmann::json;
@@ -26,9 +26,9 @@ using ::testing::HasSubstr;
 class PanelApiTest : public ::testing::Test {
  protected:
   PanelApiTest() {
-    setup_.station = default_sim_station();
+    setup_.station = station::default_sim_station();
     setup_.db_path = dir_.file("hilt.db");
-    setup_.report_writer = write_end_of_run_report;
+    setup_.report_writer = report::write_end_of_run_report;
     setup_.stop_signal = &no_signal_;
   }
 
@@ -272,4 +272,4 @@ TEST_F(PanelApiTest, FleetSyncStatusShowsPendingRunsAndTheLastError) {
 }
 
 }  // namespace
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

@@ -12,7 +12,7 @@
 #include "harness/run/run_job.hpp"
 #include "tests/support/temp_dir.hpp"
 
-namespace hilt::harness::run {
+namespace hilt::run {
 namespace {
 
 using ::testing::HasSubstr;
@@ -128,4 +128,4 @@ TEST_F(RunEventsTest, APromptAnsweredAbortIsOneRecordedAbortByTheOperator) {
 }
 
 }  // namespace
-}  // namespace hilt::harness::run
+}  // namespace hilt::run

@@ -14,7 +14,7 @@
 #include "harness/panel/panel_server.hpp"
 #include "tests/support/temp_dir.hpp"
 
-namespace hilt::harness::panel {
+namespace hilt::panel {
 namespace {
 
 namespace asio = boost::asio;
@@ -34,7 +34,7 @@ class PanelServerTest : public ::testing::Test {
  protected:
   void serve(std::optional<std::string> token = std::nullopt) {
     PanelSetup setup;
-    setup.station = default_sim_station();
+    setup.station = station::default_sim_station();
     setup.db_path = dir_.file("hilt.db");
     setup.stop_signal = &no_signal_;
     ServerOptions options;
@@ -204,4 +204,4 @@ TEST_F(PanelServerTest, WithATokenEveryRequestAndTheWebSocketNeedIt) {
 }
 
 }  // namespace
-}  // namespace hilt::harness::panel
+}  // namespace hilt::panel

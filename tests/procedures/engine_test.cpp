@@ -99,7 +99,7 @@ TEST_F(EngineTest, PassingRunRecordsEveryStep) {
   EXPECT_DOUBLE_EQ(rig_.compensation->accel_delay_s, kPaperGaS);
   int schemes = 0;
   for (const auto& c : rig_.received)
-    if (const auto* s = std::get_if<rins::SetScheme>(&c)) {
+    if (const auto* s = std::get_if<rins_io::SetScheme>(&c)) {
       ++schemes;
       EXPECT_EQ(s->inner_cycles, 1);
     }
@@ -121,7 +121,7 @@ TEST_F(EngineTest, PassingRunRecordsEveryStep) {
 
 TEST_F(EngineTest, CaptureHoldsTheBytesOfThePhase) {
   run(kShort);
-  const rins::NavCapture capture = rins::read_nav_capture(recorder_.artifacts[0].second);
+  const rins_io::NavCapture capture = rins_io::read_nav_capture(recorder_.artifacts[0].second);
   const Judged* frames = recorder_.find("estimate", "nav_frames");
   ASSERT_NE(frames, nullptr);
   EXPECT_EQ(static_cast<double>(capture.stats.nav), frames->measured.value);
@@ -176,7 +176,7 @@ TEST_F(EngineTest, WrongTableZeroShowsInTheAttitudeCheckAndStopsTheRun) {
   EXPECT_EQ(heading->verdict, Verdict::kFail);
   EXPECT_THAT(result.reason, HasSubstr("table_zero_azimuth_deg"));
   for (const auto& c : rig_.received)  // no scheme was set or started
-    EXPECT_TRUE(std::holds_alternative<rins::Stop>(c));
+    EXPECT_TRUE(std::holds_alternative<rins_io::Stop>(c));
   EXPECT_EQ(rig_.stops_received, 1);
 }
 
@@ -233,8 +233,8 @@ std::string with_retry(const std::string& on) {
 void cut_link_in_scheme(FakeRig& rig, int scheme, double seconds = 5, double down_s = 3) {
   rig.on_time = [&rig, scheme, seconds, down_s](double now) {
     int starts = 0;
-    for (const rins::Command& c : rig.received)
-      starts += std::holds_alternative<rins::StartScheme>(c);
+    for (const rins_io::Command& c : rig.received)
+      starts += std::holds_alternative<rins_io::StartScheme>(c);
     if (starts == scheme && rig.link_cuts.size() < static_cast<std::size_t>(scheme))
       rig.link_cuts.push_back({now + seconds, now + seconds + down_s});
   };
@@ -268,8 +268,8 @@ TEST_F(EngineTest, ASchemeWhoseLinkIsCutOnceIsRetriedAndTheRunPasses) {
   EXPECT_EQ(analysed_.front().filename(), "capture-2.rins");
   // The unit's scheme was stopped before the retry and run again from its first rate.
   int set_schemes = 0;
-  for (const rins::Command& c : rig_.received)
-    set_schemes += std::holds_alternative<rins::SetScheme>(c);
+  for (const rins_io::Command& c : rig_.received)
+    set_schemes += std::holds_alternative<rins_io::SetScheme>(c);
   EXPECT_GE(set_schemes, 3);  // at least one of the first attempt, both of the second, the verify's
   EXPECT_GE(rig_.stops_received, 2);  // before the retry, and the safe stop at the end
 }
@@ -290,8 +290,8 @@ TEST_F(EngineTest, ASecondCutAfterTheLastAttemptAborts) {
   MemoryRecorder recorder;
   twice.on_time = [&twice](double now) {
     int starts = 0;
-    for (const rins::Command& c : twice.received)
-      starts += std::holds_alternative<rins::StartScheme>(c);
+    for (const rins_io::Command& c : twice.received)
+      starts += std::holds_alternative<rins_io::StartScheme>(c);
     const std::size_t cuts = twice.link_cuts.size();
     if ((starts == 1 && cuts == 0) || (starts == 3 && cuts == 1))
       twice.link_cuts.push_back({now + 5, now + 8});
@@ -324,7 +324,7 @@ TEST_F(EngineTest, TurntableFaultAborts) {
 }
 
 TEST_F(EngineTest, RefusedCommandAbortsWithTheReason) {
-  rig_.refuse_command = static_cast<std::uint8_t>(rins::MessageId::kNavReset);
+  rig_.refuse_command = static_cast<std::uint8_t>(rins_io::MessageId::kNavReset);
   const RunResult result = run(kShort);
   EXPECT_EQ(result.status, RunStatus::kAborted);
   EXPECT_THAT(result.reason, HasSubstr("step 2 (navigation reset): the unit refused NAV_RESET"));

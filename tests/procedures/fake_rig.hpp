@@ -74,7 +74,7 @@ class FakeTurntable final : public turntable::Turntable {
   int connects = 0, disables = 0, stops = 0, moves = 0, status_reads = 0, fault_code = 0;
 };
 
-class FakeRig final : public Rig, private Clock, private rins::FrameHandler {
+class FakeRig final : public Rig, private Clock, private rins_io::FrameHandler {
  public:
   FakeRig()
       : command_parser_(*this), commands_([this](std::span<const std::uint8_t> frame) {
@@ -87,8 +87,8 @@ class FakeRig final : public Rig, private Clock, private rins::FrameHandler {
 
   turntable::Turntable& turntable() override { return table; }
   Clock& clock() override { return *this; }
-  rins::LinkPump& unit_stream() override { return pump_; }
-  rins::UnitCommands& unit_commands() override { return commands_; }
+  rins_io::LinkPump& unit_stream() override { return pump_; }
+  rins_io::UnitCommands& unit_commands() override { return commands_; }
   std::string description() const override { return "fake rig"; }
 
   double now_s() override { return now_; }
@@ -98,7 +98,7 @@ class FakeRig final : public Rig, private Clock, private rins::FrameHandler {
       table.advance(next_frame_s_ - now_);
       now_ = next_frame_s_;
       emit_frame();
-      next_frame_s_ = static_cast<double>(counter_ + 1) / rins::kNavRateHz;
+      next_frame_s_ = static_cast<double>(counter_ + 1) / rins_io::kNavRateHz;
     }
     table.advance(end - now_);
     now_ = end;
@@ -113,9 +113,9 @@ class FakeRig final : public Rig, private Clock, private rins::FrameHandler {
   std::optional<std::uint8_t> refuse_command;
   bool corrupt_every_100th = false;
   std::function<void(double)> on_time;
-  std::vector<rins::Command> received;
+  std::vector<rins_io::Command> received;
   int nav_resets = 0, stops_received = 0;
-  std::optional<rins::SetCompensation> compensation;
+  std::optional<rins_io::SetCompensation> compensation;
 
  private:
   bool in_cut() const {
@@ -124,45 +124,45 @@ class FakeRig final : public Rig, private Clock, private rins::FrameHandler {
     return false;
   }
 
-  void on_frame(const rins::RawFrame& frame) override {
-    rins::Message m;
-    if (rins::decode(frame.id, frame.payload, m) != rins::DecodeStatus::kOk) return;
-    rins::AckResult result = rins::AckResult::kOk;
+  void on_frame(const rins_io::RawFrame& frame) override {
+    rins_io::Message m;
+    if (rins_io::decode(frame.id, frame.payload, m) != rins_io::DecodeStatus::kOk) return;
+    rins_io::AckResult result = rins_io::AckResult::kOk;
     if (refuse_command && *refuse_command == frame.id) {
-      result = rins::AckResult::kOutOfRange;
-    } else if (auto* s = std::get_if<rins::SetScheme>(&m)) {
+      result = rins_io::AckResult::kOutOfRange;
+    } else if (auto* s = std::get_if<rins_io::SetScheme>(&m)) {
       scheme_ = *s;
       received.emplace_back(*s);
-    } else if (std::get_if<rins::StartScheme>(&m)) {
+    } else if (std::get_if<rins_io::StartScheme>(&m)) {
       scheme_start_s_ = now_;
       scheme_end_s_ = now_ + scheme_duration_s(scheme_.inner_rate_dps, scheme_.inner_cycles,
                                                scheme_.outer_rate_dps, scheme_.outer_angle_deg);
-      received.emplace_back(rins::StartScheme{});
-    } else if (std::get_if<rins::Stop>(&m)) {
+      received.emplace_back(rins_io::StartScheme{});
+    } else if (std::get_if<rins_io::Stop>(&m)) {
       ++stops_received;
       scheme_end_s_ = now_;
-      received.emplace_back(rins::Stop{});
-    } else if (auto* c = std::get_if<rins::SetCompensation>(&m)) {
+      received.emplace_back(rins_io::Stop{});
+    } else if (auto* c = std::get_if<rins_io::SetCompensation>(&m)) {
       compensation = *c;
       received.emplace_back(*c);
-    } else if (auto* n = std::get_if<rins::NavReset>(&m)) {
+    } else if (auto* n = std::get_if<rins_io::NavReset>(&m)) {
       ++nav_resets;
       received.emplace_back(*n);
     }
-    rins::encode(rins::Ack{frame.id, result}, pending_);
+    rins_io::encode(rins_io::Ack{frame.id, result}, pending_);
   }
 
   void emit_frame() {
     ++counter_;
     if (link_lost_at_s && now_ >= *link_lost_at_s) return;
     if (in_cut()) return;
-    rins::NavFrame nav;
+    rins_io::NavFrame nav;
     nav.counter = static_cast<std::uint32_t>(counter_);
-    nav.status = rins::kStatusNavValid;
+    nav.status = rins_io::kStatusNavValid;
     if (now_ < scheme_end_s_) {
       const double fraction = (now_ - scheme_start_s_) / (scheme_end_s_ - scheme_start_s_);
       const int step = fraction < 0.45 ? 1 : fraction < 0.5 ? 2 : fraction < 0.95 ? 3 : 4;
-      nav.status |= rins::kStatusGimbalsMoving | static_cast<std::uint16_t>(step << 8);
+      nav.status |= rins_io::kStatusGimbalsMoving | static_cast<std::uint16_t>(step << 8);
     }
     double heading = std::fmod(table.position[0] + true_zero_azimuth_deg, 360.0);
     if (heading < 0) heading += 360;
@@ -172,20 +172,20 @@ class FakeRig final : public Rig, private Clock, private rins::FrameHandler {
     nav.lat_deg = 40;
     nav.lon_deg = 116;
     std::vector<std::uint8_t> bytes;
-    rins::encode(nav, bytes);
+    rins_io::encode(nav, bytes);
     if (corrupt_every_100th && counter_ % 100 == 0) bytes[20] ^= 0xFF;
     bytes.insert(bytes.end(), pending_.begin(), pending_.end());
     pending_.clear();
     pump_.deliver(bytes);
   }
 
-  rins::StreamParser command_parser_;
-  rins::SerialCommands commands_;
-  rins::LinkPump pump_;
+  rins_io::StreamParser command_parser_;
+  rins_io::SerialCommands commands_;
+  rins_io::LinkPump pump_;
   double now_ = 0;
-  double next_frame_s_ = 1.0 / rins::kNavRateHz;
+  double next_frame_s_ = 1.0 / rins_io::kNavRateHz;
   std::int64_t counter_ = 0;
-  rins::SetScheme scheme_;
+  rins_io::SetScheme scheme_;
   double scheme_start_s_ = 0, scheme_end_s_ = -1;
   std::vector<std::uint8_t> pending_;
 };

@@ -21,27 +21,27 @@ using ::testing::HasSubstr;
 struct StillRig final : Rig, Clock {
   turntable::Turntable& turntable() override { throw hilt::Error("no turntable"); }
   Clock& clock() override { return *this; }
-  rins::LinkPump& unit_stream() override { return pump; }
-  rins::UnitCommands& unit_commands() override { return commands; }
+  rins_io::LinkPump& unit_stream() override { return pump; }
+  rins_io::UnitCommands& unit_commands() override { return commands; }
   std::string description() const override { return "test rig"; }
   double now_s() override { return 0; }
   void sleep_for(double) override {}
-  rins::LinkPump pump;
-  rins::SerialCommands commands{[](std::span<const std::uint8_t>) {}};
+  rins_io::LinkPump pump;
+  rins_io::SerialCommands commands{[](std::span<const std::uint8_t>) {}};
 };
 
 // The link noticed `event` (its line lost and back) after the bytes so far.
-void link_event(StillRig& rig, UnitSession&, rins::LinkEvent event) {
+void link_event(StillRig& rig, UnitSession&, rins_io::LinkEvent event) {
   rig.pump.deliver({}, {}, {std::move(event)});
 }
 
 std::vector<std::uint8_t> nav_frames(std::uint32_t first, int n) {
   std::vector<std::uint8_t> bytes;
   for (int k = 0; k < n; ++k) {
-    rins::NavFrame f{};
+    rins_io::NavFrame f{};
     f.counter = first + static_cast<std::uint32_t>(k);
-    f.status = rins::kStatusNavValid;
-    rins::encode(f, bytes);
+    f.status = rins_io::kStatusNavValid;
+    rins_io::encode(f, bytes);
   }
   return bytes;
 }
@@ -61,14 +61,15 @@ class UnitSessionFaults : public ::testing::Test {
 TEST_F(UnitSessionFaults, ALostLineOutsideACaptureIsCarriedOnInsideOneItStopsTheRun) {
   UnitSession session(rig_);
   rig_.pump.deliver(nav_frames(100, 10));
-  EXPECT_NO_THROW(link_event(rig_, session,
-                             {900, rins::LinkEventKind::kLinkLost, "/dev/x: Input/output error"}));
+  EXPECT_NO_THROW(link_event(
+      rig_, session, {900, rins_io::LinkEventKind::kLinkLost, "/dev/x: Input/output error"}));
   link_event(rig_, session,
-             {900, rins::LinkEventKind::kLinkRestored, "/dev/x re-opened after 0.1 s"});
+             {900, rins_io::LinkEventKind::kLinkRestored, "/dev/x re-opened after 0.1 s"});
   session.open_capture(dir_ / "scheme.rins");
   rig_.pump.deliver(nav_frames(200, 10));
   try {
-    link_event(rig_, session, {1800, rins::LinkEventKind::kLinkLost, "/dev/x: Input/output error"});
+    link_event(rig_, session,
+               {1800, rins_io::LinkEventKind::kLinkLost, "/dev/x: Input/output error"});
     FAIL() << "a capture that lost data went on";
   } catch (const hilt::Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("unit link lost at unit time 1.045 s (counter 209)"));

@@ -25,18 +25,19 @@ std::vector<std::uint8_t> nav_frames(std::uint32_t first, int count, int skip = 
   std::vector<std::uint8_t> out;
   for (int i = 0; i < count; ++i) {
     if (i == skip) continue;
-    rins::NavFrame nav;
+    rins_io::NavFrame nav;
     nav.counter = first + static_cast<std::uint32_t>(i);
     nav.status = 1;
-    rins::encode(nav, out);
+    rins_io::encode(nav, out);
   }
   return out;
 }
 
 // A link whose reads return the chunks the test queued, with the counters and events it sets.
-class ScriptedLink final : public rins::Link {
+class ScriptedLink final : public rins_io::Link {
  public:
-  rins::ReadResult read_some(std::span<std::uint8_t> buffer, std::chrono::milliseconds) override {
+  rins_io::ReadResult read_some(std::span<std::uint8_t> buffer,
+                                std::chrono::milliseconds) override {
     if (chunks.empty()) return {};
     std::vector<std::uint8_t>& chunk = chunks.front();
     const std::size_t n = std::min(chunk.size(), buffer.size());  // the rest at the next read
@@ -48,16 +49,16 @@ class ScriptedLink final : public rins::Link {
   void write(std::span<const std::uint8_t>) override {}
   void close() noexcept override {}
   std::string description() const override { return "modbus-tcp:127.0.0.1:1503?unit=1"; }
-  rins::LinkCounters counters() const override { return report.counters; }
-  std::vector<rins::LinkEvent> take_events() override {
-    std::vector<rins::LinkEvent> fresh(report.events.begin() + static_cast<long>(taken_),
-                                       report.events.end());
+  rins_io::LinkCounters counters() const override { return report.counters; }
+  std::vector<rins_io::LinkEvent> take_events() override {
+    std::vector<rins_io::LinkEvent> fresh(report.events.begin() + static_cast<long>(taken_),
+                                          report.events.end());
     taken_ = report.events.size();
     return fresh;
   }
 
   std::deque<std::vector<std::uint8_t>> chunks;
-  rins::LinkReport report;
+  rins_io::LinkReport report;
 
  private:
   std::size_t taken_ = 0;
@@ -68,8 +69,8 @@ class ChunkRig final : public Rig, private Clock {
  public:
   turntable::Turntable& turntable() override { return table_; }
   Clock& clock() override { return *this; }
-  rins::LinkPump& unit_stream() override { return pump_; }
-  rins::UnitCommands& unit_commands() override { return commands_; }
+  rins_io::LinkPump& unit_stream() override { return pump_; }
+  rins_io::UnitCommands& unit_commands() override { return commands_; }
   std::string description() const override { return "chunk rig"; }
   std::string unit_link_description() const override { return link.description(); }
   double now_s() override { return now_; }
@@ -82,12 +83,12 @@ class ChunkRig final : public Rig, private Clock {
 
  private:
   testing::FakeTurntable table_;
-  rins::LinkPump pump_{&link};
-  rins::SerialCommands commands_{[](std::span<const std::uint8_t>) {}};
+  rins_io::LinkPump pump_{&link};
+  rins_io::SerialCommands commands_{[](std::span<const std::uint8_t>) {}};
   double now_ = 0;
 };
 
-rins::LinkReport counted(std::uint64_t records, std::vector<rins::LinkEvent> events = {}) {
+rins_io::LinkReport counted(std::uint64_t records, std::vector<rins_io::LinkEvent> events = {}) {
   return {{{"records", records}, {"records_lost", 0}, {"counter_jumps", events.size()}},
           std::move(events)};
 }
@@ -113,7 +114,7 @@ TEST(UnitSession, ACounterJumpTheLinkReportsSplitsThePhaseAndTheSidecarHasThePha
   rig.link.report = counted(10 + 80);
   rig.clock().sleep_for(0.05);
   rig.link.report = counted(
-      10 + 100 + 30, {{restart_at, rins::LinkEventKind::kCounterJump, "counter 199 then 5000"}});
+      10 + 100 + 30, {{restart_at, rins_io::LinkEventKind::kCounterJump, "counter 199 then 5000"}});
   rig.clock().sleep_for(0.05);
   rig.link.report = counted(10 + 100 + 99, rig.link.report.events);
   rig.clock().sleep_for(0.05);
@@ -123,7 +124,7 @@ TEST(UnitSession, ACounterJumpTheLinkReportsSplitsThePhaseAndTheSidecarHasThePha
   EXPECT_EQ(phase.streams, 2u);
   EXPECT_EQ(phase.earlier_streams_expected, 100u);
   EXPECT_NEAR(phase.frame_loss_pct(), 100.0 / 200.0, 1e-12);  // 1 of 100 + 100, not 1 of 5000
-  const std::vector<rins::LinkEvent> events = unit.take_link_events();
+  const std::vector<rins_io::LinkEvent> events = unit.take_link_events();
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].byte_offset, restart_at);
   EXPECT_TRUE(unit.take_link_events().empty());  // each event handed over once
@@ -154,7 +155,7 @@ TEST(UnitSession, ARestartTheLinkReportsStopsTheRunOnceAtItsByte) {
   chunk.insert(chunk.end(), after.begin(), after.end());
   rig.link.chunks.push_back(chunk);
   rig.link.report = {{{"restarts", 1}},
-                     {{restart_at, rins::LinkEventKind::kUnitRestart, "boot id 0x1 -> 0x2"}}};
+                     {{restart_at, rins_io::LinkEventKind::kUnitRestart, "boot id 0x1 -> 0x2"}}};
   try {
     rig.clock().sleep_for(0.05);
     FAIL() << "a restart went on";

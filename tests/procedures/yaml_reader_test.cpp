@@ -5,7 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-namespace hilt::procedures {
+namespace hilt::yaml_reader {
 namespace {
 
 using ::testing::ElementsAre;
@@ -137,4 +137,4 @@ TEST(YamlReader, UnreadableFileNamesItself) {
 }
 
 }  // namespace
-}  // namespace hilt::procedures
+}  // namespace hilt::yaml_reader

@@ -13,7 +13,7 @@
 #include "rins_io/codec.hpp"
 #include "tests/support/reference_samples.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 using hilt::testing::reference_sample;
@@ -208,4 +208,4 @@ TEST(CaptureReader, DirectoryIsAnError) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

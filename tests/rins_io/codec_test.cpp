@@ -7,7 +7,7 @@
 
 #include "rins_io/byte_order.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 TEST(Crc16CcittFalse, IcdCheckValue) {
@@ -86,9 +86,9 @@ TEST(Codec, WrongLengthAndUnknownIdAreReported) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 // Every length takes its own path through the folding (16-byte blocks after a first partial one;
@@ -145,4 +145,4 @@ TEST(Codec, AckTextsNameTheReason) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

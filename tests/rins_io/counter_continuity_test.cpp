@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 TEST(CounterContinuity, NextGapAndWrap) {
@@ -39,4 +39,4 @@ TEST(CounterContinuity, ACounterThatBeginsAgainAndGoesOnIsARestart) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -12,7 +12,7 @@
 #include "tests/support/reference_samples.hpp"
 #include "tests/support/temp_dir.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 using namespace std::chrono_literals;
@@ -140,4 +140,4 @@ TEST_F(DecodeCommand, JsonAndCsvExcludeEachOther) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -13,7 +13,7 @@
 #include "rins_io/codec.hpp"
 #include "rins_io/serial_link.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 using namespace std::chrono_literals;
@@ -196,4 +196,4 @@ TEST(LinkPump, RawSinkSeesEveryByteBeforeTheParserAndFramesAreCounted) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

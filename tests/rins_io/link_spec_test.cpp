@@ -7,7 +7,7 @@
 
 #include "rins_io/rins_mb1.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 std::string error_of(const std::string& spec) {
@@ -95,9 +95,9 @@ TEST(LinkSpec, BadSpecsSayWhatIsWrong) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 // Found by tests/fuzz/link_spec_fuzz: a host with ':' or brackets outside [...], or brackets
@@ -190,4 +190,4 @@ TEST(LinkSpec, BadModbusSpecsSayWhatIsWrong) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -25,7 +25,7 @@
 #include "sim/unit_modbus_server.hpp"
 #include "tests/support/eventually.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 using hilt::testing::eventually;
@@ -502,4 +502,4 @@ TEST(ModbusUnitLink, TheFailDrillsRefuseTimesThatAreNotPositive) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

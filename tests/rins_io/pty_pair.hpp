@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace hilt::rins::testing {
+namespace hilt::rins_io::testing {
 
 class PtyPair {
  public:
@@ -69,4 +69,4 @@ class PtyPair {
   std::string slave_path_;
 };
 
-}  // namespace hilt::rins::testing
+}  // namespace hilt::rins_io::testing

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 using Clock = ReadPacer::Clock;
@@ -59,4 +59,4 @@ TEST(ReadPacer, SilenceForgetsTheRate) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -8,7 +8,7 @@
 #include "rins_io/byte_order.hpp"
 #include "rins_io/codec.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 struct Collector : FrameHandler {
@@ -281,4 +281,4 @@ TEST(StreamParser, EmptyAndTinyInputs) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

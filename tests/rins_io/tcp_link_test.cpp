@@ -8,7 +8,7 @@
 #include "rins_io/codec.hpp"
 #include "tcp_server.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 using namespace std::chrono_literals;
@@ -154,4 +154,4 @@ TEST(TcpLink, GivesUpAfterTheReconnectWindowWithoutHanging) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

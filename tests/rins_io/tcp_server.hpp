@@ -11,7 +11,7 @@
 #include <span>
 #include <stdexcept>
 
-namespace hilt::rins::testing {
+namespace hilt::rins_io::testing {
 
 class TcpServer {
  public:
@@ -71,4 +71,4 @@ class TcpServer {
   std::uint16_t port_ = 0;
 };
 
-}  // namespace hilt::rins::testing
+}  // namespace hilt::rins_io::testing

@@ -8,7 +8,7 @@
 #include "rins_io/codec.hpp"
 #include "rins_io/link_pump.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 TEST(SerialCommands, ACommandIsItsFrameAndItsReplyTheAckOfItsIdInTheStream) {
@@ -49,4 +49,4 @@ TEST(SerialCommands, ACommandIsItsFrameAndItsReplyTheAckOfItsIdInTheStream) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -72,14 +72,14 @@ TEST(CaptureProgram, WritesEveryFrameToTheFileAsTheUnitSendsThem) {
     EXPECT_EQ(s.schemes[0].t_start_s, 10.0);
     EXPECT_EQ(w.compensation_s()[1], 2e-4);
   }
-  const rins::NavCapture capture = rins::read_nav_capture(path);
+  const rins_io::NavCapture capture = rins_io::read_nav_capture(path);
   EXPECT_NEAR(static_cast<double>(capture.samples.size()), p.duration_s() / World::kCycleS, 2.0);
   EXPECT_EQ(capture.stats.other, 5u);  // ACKs: SET_COMPENSATION, 2 x (SET_SCHEME, START_SCHEME)
   EXPECT_EQ(capture.stats.crc_errors, 0u);
   EXPECT_EQ(capture.stats.counter_gaps, 0u);
   // The same program on the same seed in memory gives the same bytes.
   World w(c);
-  rins::VectorSink memory;
+  rins_io::VectorSink memory;
   run_capture(w, p, memory);
   std::ifstream in(path, std::ios::binary);
   const std::vector<std::uint8_t> file_bytes((std::istreambuf_iterator<char>(in)), {});
@@ -93,7 +93,7 @@ std::optional<nlohmann::json> load_truth(const std::string& name) {
   return hilt::testing::reference_truth(std::filesystem::path(name).stem().string());
 }
 
-std::vector<rins::NavFrame> parse_file(const std::string& name) {
+std::vector<rins_io::NavFrame> parse_file(const std::string& name) {
   std::ifstream in(hilt::testing::reference_sample(name), std::ios::binary);
   const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
   ParsingSink sink;
@@ -101,19 +101,19 @@ std::vector<rins::NavFrame> parse_file(const std::string& name) {
   return std::move(sink.frames.nav);
 }
 
-double heading_step(const std::vector<rins::NavFrame>& f, const nlohmann::json& reversal) {
+double heading_step(const std::vector<rins_io::NavFrame>& f, const nlohmann::json& reversal) {
   const double before = reversal["t_cruise_end_before"], after = reversal["t_cruise_start_after"];
   return mean_over(f, after + kRampMarginS, after + kLevelWindowS, heading_180) -
          mean_over(f, before - kLevelWindowS, before - kRampMarginS, heading_180);
 }
 
-double velocity_step(const std::vector<rins::NavFrame>& f, const nlohmann::json& move) {
+double velocity_step(const std::vector<rins_io::NavFrame>& f, const nlohmann::json& move) {
   const double t0 = move["t_start"], t1 = move["t_end"];
   return mean_over(f, t1, t1 + kFlipWindowS, vel_east) -
          mean_over(f, t0 - kFlipWindowS, t0, vel_east);
 }
 
-std::vector<rins::NavFrame> own_capture(const nlohmann::json& truth, std::vector<double> rates) {
+std::vector<rins_io::NavFrame> own_capture(const nlohmann::json& truth, std::vector<double> rates) {
   WorldConfig c;
   c.make_ideal();
   c.encoder_delay_s = truth["dt_ge_s"];
@@ -131,8 +131,8 @@ std::vector<rins::NavFrame> own_capture(const nlohmann::json& truth, std::vector
 
 TEST(SharedSamples, GradeSampleStairsAgreeInSizeAndSign) {
   const auto truth = load_truth("grade-6-12.json");
-  const std::vector<rins::NavFrame> ours = own_capture(*truth, {6.0, 12.0});
-  const std::vector<rins::NavFrame> theirs = parse_file("grade-6-12.rins");
+  const std::vector<rins_io::NavFrame> ours = own_capture(*truth, {6.0, 12.0});
+  const std::vector<rins_io::NavFrame> theirs = parse_file("grade-6-12.rins");
   EXPECT_EQ(ours.size(), truth->at("n_cycles").get<std::size_t>());
   for (const auto& r : truth->at("inner_reversals")) {
     const double expected = r["expected_dheading_deg"];
@@ -155,8 +155,8 @@ TEST(SharedSamples, GradeSampleStairsAgreeInSizeAndSign) {
 TEST(SharedSamples, IdealPaperSampleFirstBlockAgrees) {
   const auto truth = load_truth("ideal-paper-1-6-12-steps1-2.json");
   // Its block at 1 deg/s runs steps 1-2 from the start status, as our first scheme does.
-  const std::vector<rins::NavFrame> ours = own_capture(*truth, {1.0});
-  const std::vector<rins::NavFrame> theirs = parse_file("ideal-paper-1-6-12-steps1-2.rins");
+  const std::vector<rins_io::NavFrame> ours = own_capture(*truth, {1.0});
+  const std::vector<rins_io::NavFrame> theirs = parse_file("ideal-paper-1-6-12-steps1-2.rins");
   const auto& r = truth->at("inner_reversals").at(0);
   const auto& m = truth->at("outer_moves").at(0);
   ASSERT_EQ(r["rate_before_dps"].get<double>(), 1.0);

@@ -55,9 +55,9 @@ void pump(int fd, test::ParsingSink& sink, const std::function<bool()>& done,
   }
 }
 
-void send(int fd, const rins::Command& command) {
+void send(int fd, const rins_io::Command& command) {
   std::vector<std::uint8_t> bytes;
-  rins::encode(command, bytes);
+  rins_io::encode(command, bytes);
   ASSERT_EQ(::write(fd, bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
 }
 
@@ -72,18 +72,18 @@ TEST(HiltSim, ServesTheUnitOnLoopbackTcpPacedByTheTimeScale) {
   addr.sin_port = htons(static_cast<std::uint16_t>(port));
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
-  send(fd, rins::SetScheme{60.0f, 1, 60.0f, 90.0f});
-  send(fd, rins::StartScheme{});
-  send(fd, rins::SetScheme{0.01f, 1, 60.0f, 90.0f});  // out of range
+  send(fd, rins_io::SetScheme{60.0f, 1, 60.0f, 90.0f});
+  send(fd, rins_io::StartScheme{});
+  send(fd, rins_io::SetScheme{0.01f, 1, 60.0f, 90.0f});  // out of range
   test::ParsingSink sink;
   pump(fd, sink, [] { return false; });  // to the end: 30 s of rig time take 0.6 s of wall
   ::close(fd);
   EXPECT_EQ(sim.wait(std::chrono::seconds(5)), 0) << sim.read_stderr();
   const auto& f = sink.frames;
   ASSERT_GE(f.acks.size(), 3u);
-  EXPECT_EQ(f.acks[0].result, rins::AckResult::kOk);
-  EXPECT_EQ(f.acks[1].result, rins::AckResult::kOk);
-  EXPECT_EQ(f.acks[2].result, rins::AckResult::kBusy);  // the scheme runs: busy comes first
+  EXPECT_EQ(f.acks[0].result, rins_io::AckResult::kOk);
+  EXPECT_EQ(f.acks[1].result, rins_io::AckResult::kOk);
+  EXPECT_EQ(f.acks[2].result, rins_io::AckResult::kBusy);  // the scheme runs: busy comes first
   ASSERT_GT(f.nav.size(), 1000u);
   EXPECT_EQ(sink.stats().crc_errors, 0u);
   EXPECT_EQ(sink.stats().counter_gaps, 0u);
@@ -102,8 +102,8 @@ TEST(HiltSim, ServesTheUnitOnAPseudoTerminalAndStopsCleanlyOnSigterm) {
   ASSERT_EQ(::tcgetattr(fd, &tio), 0);
   ::cfmakeraw(&tio);
   ::tcsetattr(fd, TCSANOW, &tio);
-  send(fd, rins::SetCompensation{0.02, 0.0});  // out of range
-  send(fd, rins::NavReset{30.0, 100.0, 0.0f});
+  send(fd, rins_io::SetCompensation{0.02, 0.0});  // out of range
+  send(fd, rins_io::NavReset{30.0, 100.0, 0.0f});
   test::ParsingSink sink;
   // Both answers, more than 1000 NAV frames (5 s of rig time, 0.25 s of wall) and the reset seen.
   pump(fd, sink, [&] {
@@ -116,8 +116,8 @@ TEST(HiltSim, ServesTheUnitOnAPseudoTerminalAndStopsCleanlyOnSigterm) {
   const auto& f = sink.frames;
   ASSERT_EQ(f.acks.size(), 2u);
   EXPECT_EQ(f.acks[0].command_id, 0x13);
-  EXPECT_EQ(f.acks[0].result, rins::AckResult::kOutOfRange);
-  EXPECT_EQ(f.acks[1].result, rins::AckResult::kOk);
+  EXPECT_EQ(f.acks[0].result, rins_io::AckResult::kOutOfRange);
+  EXPECT_EQ(f.acks[1].result, rins_io::AckResult::kOk);
   ASSERT_GT(f.nav.size(), 1000u);
   EXPECT_NEAR(f.nav.back().lat_deg, 30.0, 1e-3);  // NAV_RESET took effect
   EXPECT_EQ(sink.stats().crc_errors, 0u);
@@ -130,14 +130,14 @@ TEST(HiltSim, WritesACaptureWithTheStairs) {
   Process sim({"sim", "--capture", path.string(), "--rates", "60", "--cycles", "1", "--ideal",
                "--encoder-delay", "3.5e-4", "--accel-delay", "5.2e-4", "--imu-frames"});
   EXPECT_EQ(sim.wait(std::chrono::seconds(20)), 0) << sim.read_stderr();
-  const rins::NavCapture capture = rins::read_nav_capture(path);
+  const rins_io::NavCapture capture = rins_io::read_nav_capture(path);
   const double expected_frames = (10 + 2 * 14.4 + 2 * 6.3 + 10) / World::kCycleS;
   EXPECT_NEAR(static_cast<double>(capture.samples.size()), expected_frames, 2.0);
   EXPECT_GT(capture.stats.other, capture.samples.size());  // IMU frames and the ACKs
   // Heading in the backward pass below the forward pass by 2 w dt_ge = 0.042 deg.
   double fwd = 0, bwd = 0;
   int nf = 0, nb = 0;
-  for (const rins::NavSample& s : capture.samples) {
+  for (const rins_io::NavSample& s : capture.samples) {
     if (s.time_s > 12 && s.time_s < 16) fwd += wrap_180(s.heading_deg), ++nf;
     if (s.time_s > 19 && s.time_s < 23) bwd += wrap_180(s.heading_deg), ++nb;
   }

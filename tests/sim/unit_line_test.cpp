@@ -105,7 +105,7 @@ TEST_F(UnitLine, ASecondModbusHostIsRefusedAndTheFirstKeepsPolling) {
   line();  // the serial stream
   const std::string spec = line();
   ASSERT_THAT(spec, HasSubstr("modbus-tcp:127.0.0.1:"));
-  const std::unique_ptr<rins::Link> first = rins::open_link(rins::parse_link_spec(spec));
+  const std::unique_ptr<rins_io::Link> first = rins_io::open_link(rins_io::parse_link_spec(spec));
   std::vector<std::uint8_t> buf(4096);
   const auto drain = [&](std::chrono::milliseconds span) {
     long total = 0;

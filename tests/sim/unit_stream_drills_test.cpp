@@ -29,24 +29,24 @@ struct Nav {
   bool valid;
 };
 
-struct Frames : rins::FrameHandler {
+struct Frames : rins_io::FrameHandler {
   std::vector<Nav> nav;
-  void on_frame(const rins::RawFrame& f) override {
+  void on_frame(const rins_io::RawFrame& f) override {
     if (f.id != 0x01 || f.payload.size() != 84) return;
-    const rins::NavFrame n = rins::decode_nav(f.payload.first<84>());
-    nav.push_back({n.counter, (n.status & rins::kStatusNavValid) != 0});
+    const rins_io::NavFrame n = rins_io::decode_nav(f.payload.first<84>());
+    nav.push_back({n.counter, (n.status & rins_io::kStatusNavValid) != 0});
   }
 };
 
 // `seconds` of the world's stream through the drill filter and the parser.
-rins::LinkStats drilled(const UnitStreamDrills& drills, double seconds, Frames& frames,
-                        std::uint32_t counter_start = 1000) {
+rins_io::LinkStats drilled(const UnitStreamDrills& drills, double seconds, Frames& frames,
+                           std::uint32_t counter_start = 1000) {
   WorldConfig config;
   config.counter_start = counter_start;
   World world(config);
   UnitStreamDrillFilter filter(drills, counter_start, 7);
-  rins::StreamParser parser(frames);
-  rins::VectorSink out;
+  rins_io::StreamParser parser(frames);
+  rins_io::VectorSink out;
   std::vector<std::uint8_t> bytes;
   const int chunks = static_cast<int>(std::lround(seconds * 10));
   for (int k = 1; k <= chunks; ++k) {  // chunks as the paced loop makes them
@@ -64,7 +64,7 @@ TEST(UnitStreamDrills, WithoutDrillsTheBytesPassUnchanged) {
   WorldConfig config;
   World world(config);
   UnitStreamDrillFilter filter(UnitStreamDrills{}, 0, 7);
-  rins::VectorSink out;
+  rins_io::VectorSink out;
   world.advance_to(2.0, out);
   std::vector<std::uint8_t> bytes;
   filter.apply(out.bytes(), bytes);
@@ -94,7 +94,7 @@ TEST(UnitStreamDrills, GarbageBurstIsSkippedAndCountedAndNoFrameIsLost) {
   d.garbage_at_s = 1.0;
   d.garbage_bytes = 200;
   Frames f;
-  const rins::LinkStats s = drilled(d, 2.0, f);
+  const rins_io::LinkStats s = drilled(d, 2.0, f);
   EXPECT_EQ(f.nav.size(), 400u);
   EXPECT_EQ(s.counter_gaps, 0u);
   EXPECT_GE(s.bytes_skipped, 200u);
@@ -106,7 +106,7 @@ TEST(UnitStreamDrills, NavInvalidWindowClearsTheValidityBitOnly) {
   d.nav_invalid_at_s = 1.0;
   d.nav_invalid_s = 0.25;
   Frames f;
-  const rins::LinkStats s = drilled(d, 2.0, f);
+  const rins_io::LinkStats s = drilled(d, 2.0, f);
   ASSERT_EQ(f.nav.size(), 400u);
   EXPECT_EQ(s.crc_errors, 0u);
   int invalid = 0;
@@ -129,9 +129,9 @@ TEST(UnitStreamDrills, OutOfRangeOptionsNameTheOption) {
 }
 
 // Reads `link` until it has delivered `want` bytes or the deadline passes; returns the bytes read.
-std::size_t read_for(rins::Link& link, UnitStreamServer& server, std::size_t want,
+std::size_t read_for(rins_io::Link& link, UnitStreamServer& server, std::size_t want,
                      std::chrono::steady_clock::duration limit) {
-  rins::NullSink host;
+  rins_io::NullSink host;
   std::vector<std::uint8_t> chunk(100, 0x42);
   std::array<std::uint8_t, 4096> buffer{};
   std::size_t got = 0;
@@ -151,34 +151,34 @@ TEST(UnitStreamLineDrop, PtyComesBackUnderTheSymlinkAndSerialLinkReopensIt) {
   UnitStreamOptions o;
   o.pty_symlink = (dir / "usb-RINS_SN1-if00").string();
   UnitStreamServer server(o);
-  rins::SerialSettings settings;
+  rins_io::SerialSettings settings;
   settings.device = o.pty_symlink;
   settings.reconnect_s = 5;
-  rins::SerialLink link(settings);
+  rins_io::SerialLink link(settings);
   ASSERT_GE(read_for(link, server, 1000, 5s), 1000u);
   const std::string first_device = server.description();
 
   server.set_line_up(false);
   const auto lost_from = std::chrono::steady_clock::now();
   std::array<std::uint8_t, 256> buffer{};
-  std::vector<rins::LinkEvent> events;
+  std::vector<rins_io::LinkEvent> events;
   while (events.empty() && std::chrono::steady_clock::now() - lost_from < 3s) {
     link.read_some(buffer, 10ms);
-    for (rins::LinkEvent& e : link.take_events()) events.push_back(std::move(e));
+    for (rins_io::LinkEvent& e : link.take_events()) events.push_back(std::move(e));
   }
   const double detect_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - lost_from).count();
   ASSERT_EQ(events.size(), 1u);
-  EXPECT_EQ(events[0].kind, rins::LinkEventKind::kLinkLost);
+  EXPECT_EQ(events[0].kind, rins_io::LinkEventKind::kLinkLost);
   EXPECT_LT(detect_s, 0.5);
   RecordProperty("pty_loss_detected_s", std::to_string(detect_s));
-  EXPECT_THROW(link.write(std::vector<std::uint8_t>{1}), rins::LinkError);
+  EXPECT_THROW(link.write(std::vector<std::uint8_t>{1}), rins_io::LinkError);
 
   server.set_line_up(true);
   EXPECT_GE(read_for(link, server, 1000, 5s), 1000u);
-  for (rins::LinkEvent& e : link.take_events()) events.push_back(std::move(e));
+  for (rins_io::LinkEvent& e : link.take_events()) events.push_back(std::move(e));
   ASSERT_EQ(events.size(), 2u);
-  EXPECT_EQ(events[1].kind, rins::LinkEventKind::kLinkRestored);
+  EXPECT_EQ(events[1].kind, rins_io::LinkEventKind::kLinkRestored);
   EXPECT_EQ(link.counters().at(0), (std::pair<std::string, std::uint64_t>{"reconnects", 1}));
   EXPECT_TRUE(std::filesystem::is_symlink(o.pty_symlink));
   EXPECT_EQ(std::filesystem::read_symlink(o.pty_symlink).string(), server.description());
@@ -193,17 +193,17 @@ TEST(UnitStreamLineDrop, SerialLinkGivesUpAfterItsReconnectWindowNamingTheDevice
   UnitStreamOptions o;
   o.pty_symlink = (dir / "unit").string();
   UnitStreamServer server(o);
-  rins::SerialSettings settings;
+  rins_io::SerialSettings settings;
   settings.device = o.pty_symlink;
   settings.reconnect_s = 0.3;
-  rins::SerialLink link(settings);
+  rins_io::SerialLink link(settings);
   server.set_line_up(false);
   std::array<std::uint8_t, 256> buffer{};
   const auto t0 = std::chrono::steady_clock::now();
   try {
     while (std::chrono::steady_clock::now() - t0 < 5s) link.read_some(buffer, 10ms);
     FAIL() << "no LinkError";
-  } catch (const rins::LinkError& e) {
+  } catch (const rins_io::LinkError& e) {
     EXPECT_NE(std::string(e.what()).find("lost " + o.pty_symlink), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("re-opening it for 0.3 s failed"), std::string::npos)
         << e.what();
@@ -217,28 +217,28 @@ TEST(UnitStreamLineDrop, TcpConnectionIsResetThenTheLinkReconnects) {
   o.transport = UnitStreamOptions::Transport::kTcp;
   UnitStreamServer server(o);
   const std::string spec = server.description();
-  auto link = rins::open_link(rins::parse_link_spec(spec + "?reconnect=5"));
+  auto link = rins_io::open_link(rins_io::parse_link_spec(spec + "?reconnect=5"));
   ASSERT_GE(read_for(*link, server, 1000, 5s), 1000u);
   server.set_line_up(false);
   const auto lost_from = std::chrono::steady_clock::now();
   std::array<std::uint8_t, 256> buffer{};
-  std::vector<rins::LinkEvent> events;
+  std::vector<rins_io::LinkEvent> events;
   while (events.empty() && std::chrono::steady_clock::now() - lost_from < 3s) {
     link->read_some(buffer, 10ms);
-    for (rins::LinkEvent& e : link->take_events()) events.push_back(std::move(e));
+    for (rins_io::LinkEvent& e : link->take_events()) events.push_back(std::move(e));
   }
   const double detect_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - lost_from).count();
   ASSERT_FALSE(events.empty());
-  EXPECT_EQ(events[0].kind, rins::LinkEventKind::kLinkLost);
+  EXPECT_EQ(events[0].kind, rins_io::LinkEventKind::kLinkLost);
   EXPECT_NE(events[0].detail.find("reset"), std::string::npos) << events[0].detail;
   EXPECT_LT(detect_s, 0.5);
   RecordProperty("tcp_reset_detected_s", std::to_string(detect_s));
   server.set_line_up(true);
   EXPECT_GE(read_for(*link, server, 1000, 5s), 1000u);
-  for (rins::LinkEvent& e : link->take_events()) events.push_back(std::move(e));
+  for (rins_io::LinkEvent& e : link->take_events()) events.push_back(std::move(e));
   ASSERT_EQ(events.size(), 2u);
-  EXPECT_EQ(events[1].kind, rins::LinkEventKind::kLinkRestored);
+  EXPECT_EQ(events[1].kind, rins_io::LinkEventKind::kLinkRestored);
 }
 
 }  // namespace

@@ -52,7 +52,7 @@ int connect_to(int port) {
 
 // Services the server until `want` bytes have arrived on `fd` (or the deadline); returns them.
 std::vector<std::uint8_t> read_served(UnitStreamServer& server, int fd, std::size_t want,
-                                      rins::ByteSink& from_host) {
+                                      rins_io::ByteSink& from_host) {
   std::vector<std::uint8_t> got;
   const auto deadline = std::chrono::steady_clock::now() + kDeadline;
   while (got.size() < want && std::chrono::steady_clock::now() < deadline) {
@@ -68,7 +68,7 @@ std::vector<std::uint8_t> read_served(UnitStreamServer& server, int fd, std::siz
 }
 
 // Services the server until `sink` holds `want` bytes (or the deadline).
-void service_until(UnitStreamServer& server, rins::VectorSink& sink, std::size_t want) {
+void service_until(UnitStreamServer& server, rins_io::VectorSink& sink, std::size_t want) {
   const auto deadline = std::chrono::steady_clock::now() + kDeadline;
   while (sink.bytes().size() < want && std::chrono::steady_clock::now() < deadline) {
     server.wait_for_io(10ms);
@@ -79,7 +79,7 @@ void service_until(UnitStreamServer& server, rins::VectorSink& sink, std::size_t
 TEST(UnitStreamServer, TcpCarriesBytesBothWaysAndDropsWhatNoHostReads) {
   UnitStreamServer server(tcp());
   ASSERT_EQ(server.description().rfind("tcp:127.0.0.1:", 0), 0u) << server.description();
-  rins::VectorSink from_host;
+  rins_io::VectorSink from_host;
   const std::vector<std::uint8_t> early = counting_bytes(1000);
   server.send(early);
   server.service(from_host);  // nobody connected: the bytes go nowhere, counted
@@ -111,7 +111,7 @@ TEST(UnitStreamServer, TcpCarriesBytesBothWaysAndDropsWhatNoHostReads) {
 // accepted and closed at once, and the first keeps its stream.
 TEST(UnitStreamServer, ASecondHostIsRefusedAndTheFirstKeepsItsStream) {
   UnitStreamServer server(tcp());
-  rins::NullSink ignored;
+  rins_io::NullSink ignored;
   const int first = connect_to(tcp_port(server));
   server.send(counting_bytes(10));
   ASSERT_EQ(read_served(server, first, 10, ignored).size(), 10u);
@@ -148,7 +148,7 @@ TEST(UnitStreamServer, PtyCarriesBytesBothWaysBehindItsSymlink) {
     ASSERT_EQ(std::filesystem::read_symlink(link), server.description());
     const int host = ::open(link.c_str(), O_RDWR | O_NOCTTY);
     ASSERT_GE(host, 0);
-    rins::VectorSink from_host;
+    rins_io::VectorSink from_host;
     const std::vector<std::uint8_t> bytes = counting_bytes(3000);
     server.send(bytes);
     EXPECT_TRUE(read_served(server, host, bytes.size(), from_host) == bytes);

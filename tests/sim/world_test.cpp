@@ -43,14 +43,14 @@ struct SchemeTimes {
   double start, end;
 };
 
-SchemeTimes start_scheme(World& w, rins::ByteSink& sink, double inner_rate, int cycles,
+SchemeTimes start_scheme(World& w, rins_io::ByteSink& sink, double inner_rate, int cycles,
                          double rest_s = 10.0) {
   w.advance_to(w.now() + rest_s, sink);
-  EXPECT_EQ(w.command(rins::SetScheme{static_cast<float>(inner_rate),
-                                      static_cast<std::uint16_t>(cycles), 30.0f, 180.0f}),
-            rins::AckResult::kOk);
+  EXPECT_EQ(w.command(rins_io::SetScheme{static_cast<float>(inner_rate),
+                                         static_cast<std::uint16_t>(cycles), 30.0f, 180.0f}),
+            rins_io::AckResult::kOk);
   const double start = w.now();
-  EXPECT_EQ(w.command(rins::StartScheme{}), rins::AckResult::kOk);
+  EXPECT_EQ(w.command(rins_io::StartScheme{}), rins_io::AckResult::kOk);
   return {start, w.gimbals().scheme_end_s()};
 }
 
@@ -62,7 +62,7 @@ double step1_stair_deg(double rate_dps, double dt_ge, double comp_ge = 0.0,
   World w(c);
   ParsingSink sink;
   if (comp_ge != 0.0) {
-    EXPECT_EQ(w.command(rins::SetCompensation{comp_ge, 0.0}), rins::AckResult::kOk);
+    EXPECT_EQ(w.command(rins_io::SetCompensation{comp_ge, 0.0}), rins_io::AckResult::kOk);
   }
   const SchemeTimes s = start_scheme(w, sink, rate_dps, 1);
   const double accel_time = rate_dps / GimbalModel::kInnerAccelDps2;
@@ -131,7 +131,7 @@ TEST(HeadingStair, EncoderHarmonicIsPeriodicInTheInnerAngle) {
   const SchemeTimes s = start_scheme(w, sink, kRate, 1);
   w.advance_to(s.start + 12.0, sink);
   double max_err = 0;
-  for (const rins::NavFrame& f : sink.frames.nav) {
+  for (const rins_io::NavFrame& f : sink.frames.nav) {
     if (test::state_time_s(f) < s.start) continue;
     const double phi = EncoderModel::counts_to_deg(f.inner_counts);
     // The reading is true + A sin(true + phase); the reported heading carries it (cos 0 = 1).
@@ -167,7 +167,7 @@ FlipSteps flip_steps(double dt_ga, double comp_ga = 0.0) {
   World w(ideal_config(0.0, dt_ga));
   ParsingSink sink;
   if (comp_ga != 0.0) {
-    EXPECT_EQ(w.command(rins::SetCompensation{0.0, comp_ga}), rins::AckResult::kOk);
+    EXPECT_EQ(w.command(rins_io::SetCompensation{0.0, comp_ga}), rins_io::AckResult::kOk);
   }
   constexpr double kRate = 60.0;
   const SchemeTimes s = start_scheme(w, sink, kRate, 1);
@@ -217,11 +217,11 @@ TEST(Rest, IdealSensorsStayAtTruthForAnHour) {
   c.make_ideal();
   c.site.table_zero_azimuth_deg = 30.0;  // heading 30: the rest is not a special case of identity
   World w(c);
-  rins::NullSink sink;
+  rins_io::NullSink sink;
   double max_att = 0, max_vel = 0;
   for (int minute = 1; minute <= 60; ++minute) {
     w.advance_to(minute * 60.0, sink);
-    const rins::NavFrame& f = w.last_nav_frame();
+    const rins_io::NavFrame& f = w.last_nav_frame();
     max_att = std::max({max_att, std::abs(wrap_180(f.heading_deg - 30.0)), std::abs(f.pitch_deg),
                         std::abs(f.roll_deg)});
     max_vel = std::max({max_vel, std::abs(f.vel_east_mps), std::abs(f.vel_north_mps)});
@@ -292,7 +292,7 @@ TEST(Rest, DefaultBiasesGiveTheSchulerPeriod) {
   c.imu.gyro_arw_dpsh = 0.0;
   c.imu.accel_vrw_ug_rhz = 0.0;
   World w(c);
-  rins::NullSink sink;
+  rins_io::NullSink sink;
   std::vector<double> t, v_north, v_east;
   const double duration = 2.0 * kSchulerPeriodS;
   for (double s = 10.0; s <= duration; s += 10.0) {
@@ -323,10 +323,10 @@ TEST(Determinism, SameSeedSameBytesOtherSeedOtherBytes) {
     c.accel_delay_s = 3e-4;
     c.imu_frames = true;
     World w(c);
-    rins::VectorSink sink;
+    rins_io::VectorSink sink;
     w.advance_to(1.0, sink);
-    w.command(rins::SetScheme{60.0f, 1, 60.0f, 90.0f});
-    w.command(rins::StartScheme{});
+    w.command(rins_io::SetScheme{60.0f, 1, 60.0f, 90.0f});
+    w.command(rins_io::StartScheme{});
     w.advance_to(30.0, sink);
     return sink.bytes();
   };
@@ -339,27 +339,27 @@ TEST(Determinism, SameSeedSameBytesOtherSeedOtherBytes) {
 TEST(Commands, AcksFollowTheIcd) {
   World w(WorldConfig{});
   ParsingSink sink;
-  using rins::AckResult;
-  EXPECT_EQ(w.command(rins::SetScheme{0.05f, 4, 30.0f, 180.0f}), AckResult::kOutOfRange);
-  EXPECT_EQ(w.command(rins::SetScheme{6.0f, 0, 30.0f, 180.0f}), AckResult::kOutOfRange);
-  EXPECT_EQ(w.command(rins::SetScheme{6.0f, 4, 61.0f, 180.0f}), AckResult::kOutOfRange);
-  EXPECT_EQ(w.command(rins::SetScheme{6.0f, 4, 30.0f, 361.0f}), AckResult::kOutOfRange);
-  EXPECT_EQ(w.command(rins::SetScheme{NAN, 4, 30.0f, 180.0f}), AckResult::kOutOfRange);
-  EXPECT_EQ(w.command(rins::SetCompensation{0.011, 0.0}), AckResult::kOutOfRange);
-  EXPECT_EQ(w.command(rins::NavReset{95.0, 0.0, 0.0f}), AckResult::kOutOfRange);
-  EXPECT_EQ(w.command(rins::SetScheme{60.0f, 1, 60.0f, 90.0f}), AckResult::kOk);
-  EXPECT_EQ(w.command(rins::StartScheme{}), AckResult::kOk);
+  using rins_io::AckResult;
+  EXPECT_EQ(w.command(rins_io::SetScheme{0.05f, 4, 30.0f, 180.0f}), AckResult::kOutOfRange);
+  EXPECT_EQ(w.command(rins_io::SetScheme{6.0f, 0, 30.0f, 180.0f}), AckResult::kOutOfRange);
+  EXPECT_EQ(w.command(rins_io::SetScheme{6.0f, 4, 61.0f, 180.0f}), AckResult::kOutOfRange);
+  EXPECT_EQ(w.command(rins_io::SetScheme{6.0f, 4, 30.0f, 361.0f}), AckResult::kOutOfRange);
+  EXPECT_EQ(w.command(rins_io::SetScheme{NAN, 4, 30.0f, 180.0f}), AckResult::kOutOfRange);
+  EXPECT_EQ(w.command(rins_io::SetCompensation{0.011, 0.0}), AckResult::kOutOfRange);
+  EXPECT_EQ(w.command(rins_io::NavReset{95.0, 0.0, 0.0f}), AckResult::kOutOfRange);
+  EXPECT_EQ(w.command(rins_io::SetScheme{60.0f, 1, 60.0f, 90.0f}), AckResult::kOk);
+  EXPECT_EQ(w.command(rins_io::StartScheme{}), AckResult::kOk);
   w.advance_to(1.0, sink);
-  EXPECT_EQ(w.command(rins::StartScheme{}), AckResult::kBusy);
-  EXPECT_EQ(w.command(rins::SetScheme{6.0f, 4, 30.0f, 180.0f}), AckResult::kBusy);
-  EXPECT_EQ(w.command(rins::NavReset{40.0, 116.0, 50.0f}), AckResult::kBusy);
-  EXPECT_EQ(w.command(rins::SetCompensation{1e-4, 2e-4}), AckResult::kOk);  // any time
-  EXPECT_EQ(w.command(rins::Stop{}), AckResult::kOk);
+  EXPECT_EQ(w.command(rins_io::StartScheme{}), AckResult::kBusy);
+  EXPECT_EQ(w.command(rins_io::SetScheme{6.0f, 4, 30.0f, 180.0f}), AckResult::kBusy);
+  EXPECT_EQ(w.command(rins_io::NavReset{40.0, 116.0, 50.0f}), AckResult::kBusy);
+  EXPECT_EQ(w.command(rins_io::SetCompensation{1e-4, 2e-4}), AckResult::kOk);  // any time
+  EXPECT_EQ(w.command(rins_io::Stop{}), AckResult::kOk);
   // Bad length and unknown id through raw frames.
   std::vector<std::uint8_t> bytes;
   const std::uint8_t short_payload[3] = {1, 2, 3};
-  rins::append_frame(0x13, short_payload, bytes);
-  rins::append_frame(0x42, {}, bytes);
+  rins_io::append_frame(0x13, short_payload, bytes);
+  rins_io::append_frame(0x42, {}, bytes);
   w.receive(bytes);
   w.advance_to(2.0, sink);
   const auto& acks = sink.frames.acks;
@@ -375,22 +375,22 @@ TEST(Commands, AcksFollowTheIcd) {
 TEST(Commands, StopReturnsToEncoderZeroAndStatusBitsFollow) {
   World w(WorldConfig{});
   ParsingSink sink;
-  w.command(rins::SetScheme{30.0f, 2, 30.0f, 180.0f});
-  w.command(rins::StartScheme{});
+  w.command(rins_io::SetScheme{30.0f, 2, 30.0f, 180.0f});
+  w.command(rins_io::StartScheme{});
   w.advance_to(5.0, sink);
-  const rins::NavFrame moving = w.last_nav_frame();
-  EXPECT_TRUE(moving.status & rins::kStatusGimbalsMoving);
+  const rins_io::NavFrame moving = w.last_nav_frame();
+  EXPECT_TRUE(moving.status & rins_io::kStatusGimbalsMoving);
   EXPECT_EQ(moving.scheme_step(), 1);
-  EXPECT_TRUE(moving.status & rins::kStatusNavValid);
+  EXPECT_TRUE(moving.status & rins_io::kStatusNavValid);
   EXPECT_NE(moving.inner_counts, 0u);
-  w.command(rins::Stop{});
+  w.command(rins_io::Stop{});
   w.advance_to(30.0, sink);
-  const rins::NavFrame stopped = w.last_nav_frame();
+  const rins_io::NavFrame stopped = w.last_nav_frame();
   EXPECT_EQ(stopped.scheme_step(), 0);
-  EXPECT_FALSE(stopped.status & rins::kStatusGimbalsMoving);
+  EXPECT_FALSE(stopped.status & rins_io::kStatusGimbalsMoving);
   EXPECT_EQ(stopped.inner_counts, 0u);
   EXPECT_EQ(stopped.outer_counts, 0u);
-  EXPECT_EQ(w.command(rins::StartScheme{}), rins::AckResult::kOk);  // no longer busy
+  EXPECT_EQ(w.command(rins_io::StartScheme{}), rins_io::AckResult::kOk);  // no longer busy
 }
 
 TEST(Commands, StepsFollowTheSchemeAndCountersAreConsecutive) {
@@ -398,8 +398,8 @@ TEST(Commands, StepsFollowTheSchemeAndCountersAreConsecutive) {
   c.counter_start = 0xFFFFFFF0u;  // wraps through 2^32
   World w(c);
   ParsingSink sink;
-  w.command(rins::SetScheme{60.0f, 1, 60.0f, 90.0f});
-  w.command(rins::StartScheme{});
+  w.command(rins_io::SetScheme{60.0f, 1, 60.0f, 90.0f});
+  w.command(rins_io::StartScheme{});
   const double end = w.gimbals().scheme_end_s();
   w.advance_to(end + 1.0, sink);
   const auto& f = sink.frames.nav;
@@ -421,11 +421,11 @@ TEST(Commands, StepsFollowTheSchemeAndCountersAreConsecutive) {
 TEST(Commands, NavResetRestartsAtRestAtTheGivenPosition) {
   WorldConfig c;
   World w(c);
-  rins::NullSink sink;
+  rins_io::NullSink sink;
   w.advance_to(600.0, sink);  // biases have built up some velocity
   EXPECT_GT(std::abs(w.last_nav_frame().vel_north_mps) + std::abs(w.last_nav_frame().vel_east_mps),
             1e-3);
-  EXPECT_EQ(w.command(rins::NavReset{30.0, 100.0, 10.0f}), rins::AckResult::kOk);
+  EXPECT_EQ(w.command(rins_io::NavReset{30.0, 100.0, 10.0f}), rins_io::AckResult::kOk);
   w.advance_to(600.005, sink);
   EXPECT_NEAR(w.last_nav_frame().lat_deg, 30.0, 1e-6);
   EXPECT_NEAR(w.last_nav_frame().lon_deg, 100.0, 1e-6);
@@ -442,7 +442,7 @@ TEST(Imu, FramesCarryTheIncrementsOfEarthRateAndGravityAtRest) {
   w.advance_to(1.0, sink);
   ASSERT_EQ(sink.frames.imu.size(), 200u);
   ASSERT_EQ(sink.frames.nav.size(), 200u);
-  const rins::ImuFrame& f = sink.frames.imu.back();
+  const rins_io::ImuFrame& f = sink.frames.imu.back();
   EXPECT_EQ(f.counter, sink.frames.nav.back().counter);
   const double T = World::kCycleS;
   const double lat = 40.0 * kDegToRad;
@@ -481,7 +481,7 @@ TEST(Link, BitErrorsAndDropsReachTheParser) {
   World w(c);
   ParsingSink sink;
   w.advance_to(100.0, sink);  // 20000 frames, 14.4 Mbit
-  const rins::LinkStats& s = sink.stats();
+  const rins_io::LinkStats& s = sink.stats();
   EXPECT_GT(s.crc_errors, 50u);  // ~ 20000 * 720 bits * 1e-5 = 144 frames hit
   EXPECT_LT(s.crc_errors, 300u);
   EXPECT_NEAR(static_cast<double>(s.nav + s.crc_errors), 0.99 * 20000, 200.0);
@@ -512,7 +512,7 @@ TEST(Turntable, ReportedAttitudeFollowsTheTable) {
   WorldConfig c;
   c.make_ideal();
   World w(c);
-  rins::NullSink sink;
+  rins_io::NullSink sink;
   w.advance_to(1.0, sink);
   w.turntable().move_to(TurntableModel::kOuter, 90.0, 30.0, 100.0, w.now());
   w.advance_to(10.0, sink);

@@ -25,6 +25,7 @@
 #include "turntable/sim/acl_server.hpp"
 
 namespace hilt::turntable {
+using namespace hilt::turntable_sim;  // the simulated controllers these tests drive
 namespace {
 
 using hilt::testing::eventually;

@@ -16,6 +16,7 @@
 #include "turntable/modbus_turntable.hpp"
 
 namespace hilt::turntable {
+using namespace hilt::turntable_sim;  // the simulated controllers these tests drive
 namespace {
 
 using hilt::testing::eventually;

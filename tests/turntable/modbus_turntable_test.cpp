@@ -19,6 +19,7 @@
 #include "turntable/limits.hpp"
 
 namespace hilt::turntable {
+using namespace hilt::turntable_sim;  // the simulated controllers these tests drive
 namespace {
 
 using hilt::testing::eventually;

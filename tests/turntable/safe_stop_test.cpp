@@ -12,6 +12,7 @@
 #include "turntable/sim/sim_turntable.hpp"
 
 namespace hilt::turntable {
+using namespace hilt::turntable_sim;  // the simulated controllers these tests drive
 namespace {
 
 // Records the calls a guard makes (the part under test is the guard, not a backend).

@@ -11,6 +11,7 @@
 #include "turntable/sim/turntable_server.hpp"
 
 namespace hilt::turntable::testing {
+using namespace hilt::turntable_sim;  // the simulated controller these tests serve
 
 // Wall seconds since t0.
 inline double seconds_since(std::chrono::steady_clock::time_point t0) {

@@ -11,6 +11,7 @@
 #include "virtual_clock.hpp"
 
 namespace hilt::turntable {
+using namespace hilt::turntable_sim;  // the simulated controllers these tests drive
 namespace {
 
 using testing::limits_60;

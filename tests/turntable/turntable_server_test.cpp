@@ -14,6 +14,7 @@
 #include "turntable/word_codec.hpp"
 
 namespace hilt::turntable {
+using namespace hilt::turntable_sim;  // the simulated controllers these tests drive
 namespace {
 
 using hilt::testing::eventually;

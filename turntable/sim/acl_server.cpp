@@ -24,7 +24,9 @@
 #include "core/error.hpp"
 #include "sim/turntable_model.hpp"
 
-namespace hilt::turntable {
+namespace hilt::turntable_sim {
+
+using namespace hilt::turntable;  // the client's vocabulary: axes, limits, register maps
 namespace {
 
 using WallClock = std::chrono::steady_clock;
@@ -702,4 +704,4 @@ std::uint64_t AclServer::reboots() const noexcept { return impl_->reboots_; }
 void AclServer::trip(int axis, const std::string& text) { impl_->trip(axis, text); }
 void AclServer::take_as_foreign_host(char mode) { impl_->take_as_foreign_host(mode); }
 
-}  // namespace hilt::turntable
+}  // namespace hilt::turntable_sim

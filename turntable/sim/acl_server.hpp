@@ -20,12 +20,12 @@
 #include "turntable/sim/controller_drills.hpp"
 #include "turntable/sim/turntable_server.hpp"
 
-namespace hilt::turntable {
+namespace hilt::turntable_sim {
 
 struct AclServerOptions {
   std::string address = "127.0.0.1";
   int port = 0;  // 0: an ephemeral port (see port())
-  AclFraming framing = AclFraming::kPrefixed;
+  turntable::AclFraming framing = turntable::AclFraming::kPrefixed;
   bool mode_words = false;   // :Mode? answers "Position" instead of "P"
   bool range_pm180 = false;  // positions read in (-180, 180] instead of [0, 360)
   int decimals = 5;          // of every number read
@@ -69,4 +69,4 @@ class AclServer {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace hilt::turntable
+}  // namespace hilt::turntable_sim

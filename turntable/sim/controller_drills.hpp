@@ -8,7 +8,7 @@
 // --time-scale.
 #include <cstdint>
 
-namespace hilt::turntable {
+namespace hilt::turntable_sim {
 
 struct ControllerDrills {
   // 1. Scan cycle: status and actual values refresh once per scan, so a command's effect shows a
@@ -41,4 +41,4 @@ struct ControllerDrills {
   std::uint64_t seed = 1;
 };
 
-}  // namespace hilt::turntable
+}  // namespace hilt::turntable_sim

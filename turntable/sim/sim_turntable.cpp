@@ -9,7 +9,9 @@
 #include "turntable/faults.hpp"
 #include "turntable/register_map.hpp"
 
-namespace hilt::turntable {
+namespace hilt::turntable_sim {
+
+using namespace hilt::turntable;  // the client's vocabulary: axes, limits, register maps
 namespace {
 // The simulated table is a TT-MB-1: its fault texts.
 const RegisterMap& reference_map() {
@@ -129,4 +131,4 @@ void SimTurntable::set_emergency_stop(bool active) noexcept {
   }
 }
 
-}  // namespace hilt::turntable
+}  // namespace hilt::turntable_sim

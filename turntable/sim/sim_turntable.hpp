@@ -14,28 +14,29 @@ namespace hilt::sim {
 class TurntableModel;
 }
 
-namespace hilt::turntable {
+namespace hilt::turntable_sim {
 
-class SimTurntable final : public Turntable {
+class SimTurntable final : public turntable::Turntable {
  public:
   // Drives `model` (owned by the world) at `clock`'s time.
-  SimTurntable(sim::TurntableModel& model, Clock& clock, StationLimits limits);
+  SimTurntable(sim::TurntableModel& model, Clock& clock, turntable::StationLimits limits);
   // Owns a TT-MB-1 model with the given table zero azimuth.
-  SimTurntable(Clock& clock, StationLimits limits, double table_zero_azimuth_deg);
+  SimTurntable(Clock& clock, turntable::StationLimits limits, double table_zero_azimuth_deg);
   ~SimTurntable() override;
 
   void connect() override;
-  Identity identify() override;
+  turntable::Identity identify() override;
   void enable() override;
   void disable() noexcept override;
-  void move_to(Axis axis, double position_deg, double max_rate_dps, double accel_dps2) override;
-  void move_axes(const std::array<double, kAxisCount>& positions_deg,
-                 const std::array<double, kAxisCount>& max_rate_dps,
-                 const std::array<double, kAxisCount>& accel_dps2) override;
-  void set_rate(Axis axis, double rate_dps, double accel_dps2) override;
+  void move_to(turntable::Axis axis, double position_deg, double max_rate_dps,
+               double accel_dps2) override;
+  void move_axes(const std::array<double, turntable::kAxisCount>& positions_deg,
+                 const std::array<double, turntable::kAxisCount>& max_rate_dps,
+                 const std::array<double, turntable::kAxisCount>& accel_dps2) override;
+  void set_rate(turntable::Axis axis, double rate_dps, double accel_dps2) override;
   void stop_all() noexcept override;
   void clear_fault() override;
-  TurntableStatus status() override;
+  turntable::TurntableStatus status() override;
 
   // Fault drills: an emergency stop stops the axes, disables and latches fault 3.
   void set_emergency_stop(bool active) noexcept;
@@ -47,10 +48,10 @@ class SimTurntable final : public Turntable {
   std::unique_ptr<sim::TurntableModel> owned_;
   sim::TurntableModel& model_;
   Clock& clock_;
-  StationLimits limits_;
+  turntable::StationLimits limits_;
   bool enabled_ = false;
   bool estop_ = false;
   int fault_code_ = 0;
 };
 
-}  // namespace hilt::turntable
+}  // namespace hilt::turntable_sim

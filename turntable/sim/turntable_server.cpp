@@ -21,7 +21,9 @@
 #include "sim/turntable_model.hpp"
 #include "turntable/word_codec.hpp"
 
-namespace hilt::turntable {
+namespace hilt::turntable_sim {
+
+using namespace hilt::turntable;  // the client's vocabulary: axes, limits, register maps
 namespace {
 
 // TT-MB-1 layout.
@@ -702,4 +704,4 @@ std::uint64_t TurntableServer::reboots() const noexcept { return impl_->reboots_
 int TurntableServer::fault_code() const { return impl_->fault_code(); }
 bool TurntableServer::remote_enabled() const { return impl_->remote_enabled(); }
 
-}  // namespace hilt::turntable
+}  // namespace hilt::turntable_sim

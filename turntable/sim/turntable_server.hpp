@@ -29,12 +29,12 @@ namespace hilt::sim {
 class TurntableModel;
 }
 
-namespace hilt::turntable {
+namespace hilt::turntable_sim {
 
 struct TurntableServerOptions {
   std::string address = "127.0.0.1";  // TCP: bind address (loopback unless told otherwise)
   int port = 0;                       // TCP: 0 = an ephemeral port (see port())
-  WordOrder word_order = WordOrder::kABCD;
+  turntable::WordOrder word_order = turntable::WordOrder::kABCD;
   int unit_id = 1;          // RTU: the address it answers (TCP ignores the unit id)
   double watchdog_s = 1.0;  // wall time without a heartbeat change before fault 7
   int firmware_version = 0x0100;
@@ -93,4 +93,4 @@ class TurntableServer {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace hilt::turntable
+}  // namespace hilt::turntable_sim

@@ -4,7 +4,7 @@
 
 #include "core/error.hpp"
 
-namespace hilt::harness {
+namespace hilt::terminal {
 
 namespace {
 std::optional<std::string> environment(const char* name) {
@@ -41,4 +41,4 @@ std::string resolve_operator(const std::optional<std::string>& flag) {
   return environment("USER").value_or("unknown");
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::terminal

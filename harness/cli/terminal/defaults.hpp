@@ -8,7 +8,7 @@
 
 #include "db/fleet/fleet_target.hpp"
 
-namespace hilt::harness {
+namespace hilt::terminal {
 
 inline constexpr const char* kDbEnv = "HILT_DB";
 inline constexpr const char* kFleetUrlEnv = "HILT_FLEET_URL";
@@ -32,4 +32,4 @@ fleet::FleetTarget require_fleet_target(const std::optional<std::string>& flag,
 // --operator when given, else $USER, else "unknown".
 std::string resolve_operator(const std::optional<std::string>& flag);
 
-}  // namespace hilt::harness
+}  // namespace hilt::terminal

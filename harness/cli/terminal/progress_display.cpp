@@ -8,7 +8,7 @@
 
 #include "harness/cli/terminal/run_output.hpp"
 
-namespace hilt::harness {
+namespace hilt::terminal {
 
 std::string format_duration(double seconds) {
   const long total = std::lround(std::max(0.0, seconds));
@@ -120,4 +120,4 @@ void ProgressDisplay::message(const std::string& text) {
   std::fflush(out_);
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::terminal

@@ -11,7 +11,7 @@
 
 #include "harness/run/run_events.hpp"
 
-namespace hilt::harness {
+namespace hilt::terminal {
 
 class ProgressDisplay final : public run::RunEvents {
  public:
@@ -51,4 +51,4 @@ std::string format_duration(double seconds);
 // 744600  crc 0"
 std::string progress_line(const procedures::ProgressUpdate& u, int bar_width);
 
-}  // namespace hilt::harness
+}  // namespace hilt::terminal

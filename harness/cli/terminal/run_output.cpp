@@ -6,7 +6,7 @@
 #include "db/measurement_text.hpp"
 #include "harness/cli/terminal/exit_codes.hpp"
 
-namespace hilt::harness {
+namespace hilt::terminal {
 
 namespace {
 
@@ -106,4 +106,4 @@ void print_run_outcome(const run::RunOutcome& outcome, std::ostream& out) {
   out << "database: " << outcome.db_path.string() << " (hilt show " << outcome.run << ")\n";
 }
 
-}  // namespace hilt::harness
+}  // namespace hilt::terminal

@@ -7,7 +7,7 @@
 #include "harness/run/run_job.hpp"
 #include "procedures/engine.hpp"
 
-namespace hilt::harness {
+namespace hilt::terminal {
 
 // 0 pass, 1 fail, 2 abort or error (the engine never ends a run running or interrupted).
 int exit_code_for(RunStatus status) noexcept;
@@ -19,4 +19,4 @@ void print_verdict_table(const procedures::RunResult& result, std::ostream& out)
 // why) and the paths to its captures, report and database record.
 void print_run_outcome(const run::RunOutcome& outcome, std::ostream& out);
 
-}  // namespace hilt::harness
+}  // namespace hilt::terminal
