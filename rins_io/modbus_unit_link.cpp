@@ -14,7 +14,7 @@
 #include "rins_io/modbus_window.hpp"
 #include "rins_io/rins_mb1.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -402,4 +402,4 @@ const ModbusUnitStats& ModbusUnitLink::stats() const noexcept {
 }
 const ModbusUnitIdentity& ModbusUnitLink::identity() const noexcept { return impl_->identity; }
 
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io
