@@ -3,7 +3,7 @@
 #include "rins_io/codec.hpp"
 #include "rins_io/rins_mb1.hpp"
 
-namespace hilt::rins::mb1 {
+namespace hilt::rins_io::mb1 {
 namespace {
 
 // Registers to bytes, high byte first (ICD RINS-MB-1, Byte order).
@@ -78,4 +78,4 @@ void append_window_frames(std::span<const std::uint16_t> window, int record_regi
   }
 }
 
-}  // namespace hilt::rins::mb1
+}  // namespace hilt::rins_io::mb1

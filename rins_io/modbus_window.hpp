@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-namespace hilt::rins::mb1 {
+namespace hilt::rins_io::mb1 {
 
 // An earlier request's reply is refused this many times in a row; then the unit really went back
 // (a new stream).
@@ -56,4 +56,4 @@ WindowState after(const WindowState& state, const WindowVerdict& verdict) noexce
 void append_window_frames(std::span<const std::uint16_t> window, int record_registers,
                           const WindowVerdict& verdict, std::vector<std::uint8_t>& out);
 
-}  // namespace hilt::rins::mb1
+}  // namespace hilt::rins_io::mb1

@@ -99,13 +99,13 @@ class PanelUnderFuzz {
   PanelUnderFuzz() {
     char pattern[] = "/tmp/hilt-panel-fuzz-XXXXXX";
     if (!::mkdtemp(pattern)) fail("mkdtemp");
-    harness::panel::PanelSetup setup;
-    setup.station = harness::default_sim_station();
+    panel::PanelSetup setup;
+    setup.station = station::default_sim_station();
     setup.db_path = std::filesystem::path(pattern) / "hilt.db";
     setup.stop_signal = &no_signal_;
-    harness::panel::ServerOptions options;
+    panel::ServerOptions options;
     options.port = 0;
-    server_ = std::make_unique<harness::panel::PanelServer>(setup, options);
+    server_ = std::make_unique<panel::PanelServer>(setup, options);
     host_ = "127.0.0.1:" + std::to_string(server_->port());
     thread_ = std::thread([this] { server_->run(); });
     const std::string page = exchange(port(), "GET / HTTP/1.1\r\nHost: " + host_ + "\r\n\r\n");
@@ -126,7 +126,7 @@ class PanelUnderFuzz {
   }
 
   std::atomic<int> no_signal_{0};
-  std::unique_ptr<harness::panel::PanelServer> server_;
+  std::unique_ptr<panel::PanelServer> server_;
   std::thread thread_;
   std::string host_, cookie_, csrf_;
 };

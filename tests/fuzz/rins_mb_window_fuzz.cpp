@@ -20,7 +20,7 @@
 
 namespace {
 
-namespace mb1 = hilt::rins::mb1;
+namespace mb1 = hilt::rins_io::mb1;
 
 void check(bool ok, const char* what) {
   if (!ok) {
@@ -29,10 +29,10 @@ void check(bool ok, const char* what) {
   }
 }
 
-struct Frames : hilt::rins::FrameHandler {
+struct Frames : hilt::rins_io::FrameHandler {
   std::vector<std::uint8_t> ids;
   std::vector<std::uint8_t> payloads;  // concatenated
-  void on_frame(const hilt::rins::RawFrame& f) override {
+  void on_frame(const hilt::rins_io::RawFrame& f) override {
     ids.push_back(f.id);
     payloads.insert(payloads.end(), f.payload.begin(), f.payload.end());
   }
@@ -96,10 +96,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       // One parser for the process (its 64 KiB buffer is not cleared per window): its counters'
       // growth is this window's.
       static Frames frames;
-      static hilt::rins::StreamParser parser(frames);
+      static hilt::rins_io::StreamParser parser(frames);
       frames.ids.clear();
       frames.payloads.clear();
-      const hilt::rins::LinkStats before = parser.stats();
+      const hilt::rins_io::LinkStats before = parser.stats();
       parser.feed(bytes);
       parser.finish();
       const std::size_t per_record = record == mb1::kNavImuRecord ? 2 : 1;

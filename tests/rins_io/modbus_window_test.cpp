@@ -10,7 +10,7 @@
 #include "rins_io/rins_mb1.hpp"
 #include "rins_io/stream_parser.hpp"
 
-namespace hilt::rins::mb1 {
+namespace hilt::rins_io::mb1 {
 namespace {
 
 // A window of `n` records of `size` registers from counter `first`; record i's register j is
@@ -139,4 +139,4 @@ TEST(ModbusWindow, RecordsBecomeNavAndImuFramesHighByteFirst) {
 }
 
 }  // namespace
-}  // namespace hilt::rins::mb1
+}  // namespace hilt::rins_io::mb1
