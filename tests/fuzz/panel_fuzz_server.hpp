@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -46,6 +47,7 @@ inline void send_all(int fd, const std::string& bytes) {
   std::size_t at = 0;
   while (at < bytes.size()) {
     const ssize_t n = ::send(fd, bytes.data() + at, bytes.size() - at, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
     if (n <= 0) return;  // the server closed early (a refusal): what it said is still read
     at += static_cast<std::size_t>(n);
   }
@@ -59,8 +61,10 @@ inline std::string read_to_end(int fd) {
   while (true) {
     pollfd p{fd, POLLIN, 0};
     const int ready = ::poll(&p, 1, 10000);
+    if (ready < 0 && errno == EINTR) continue;
     if (ready == 0) fail("the panel neither answered nor closed within 10 s: a hang");
     const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (n < 0 && errno == EINTR) continue;
     if (n <= 0) return out;
     out.append(buf, static_cast<std::size_t>(n));
   }

@@ -4,7 +4,10 @@
 // fragments, control frames); odd, the rest is split at 0xFF bytes into messages that are sent as
 // well-formed masked frames (text, binary, ping, close by their first byte). The server must
 // close or keep pushing, never crash or hang, and answer HTTP afterwards.
+#include <cerrno>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "tests/fuzz/panel_fuzz_server.hpp"
@@ -62,9 +65,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                                panel.host() + "\r\nCookie: " + panel.cookie() + "\r\n\r\n");
   // The handshake's answer first, so that the fuzz bytes reach the WebSocket, not the HTTP parser.
   std::string head;
-  char c;
-  while (head.find("\r\n\r\n") == std::string::npos && ::recv(fd, &c, 1, 0) == 1) head += c;
-  if (head.rfind("HTTP/1.1 101", 0) != 0) hilt::fuzz::fail("the WebSocket handshake was refused");
+  while (head.find("\r\n\r\n") == std::string::npos) {
+    pollfd p{fd, POLLIN, 0};
+    const int ready = ::poll(&p, 1, 10000);
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready == 0)
+      hilt::fuzz::fail("the panel did not answer the WebSocket handshake within 10 s");
+    char c;
+    const ssize_t n = ::recv(fd, &c, 1, 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    head += c;
+  }
+  if (head.rfind("HTTP/1.1 101", 0) != 0) {
+    std::fprintf(stderr, "the WebSocket handshake was refused: '%s'\n", head.c_str());
+    std::abort();
+  }
   hilt::fuzz::send_all(fd, data[0] % 2 == 0 ? rest : as_messages(rest));
   ::shutdown(fd, SHUT_WR);
   hilt::fuzz::read_to_end(fd);
