@@ -25,6 +25,7 @@
 
 #include "core/error.hpp"
 #include "modbus/handle.hpp"
+#include "modbus/server_loop.hpp"
 #include "rins_io/codec.hpp"
 #include "rins_io/rins_mb1.hpp"
 #include "rins_io/stream_parser.hpp"
@@ -74,7 +75,7 @@ void UnitModbusOptions::validate() const {
     throw InputError("--unit-modbus-port: must be within 0..65535");
 }
 
-struct UnitModbusServer::Impl final : rins_io::FrameHandler {
+struct UnitModbusServer::Impl final : rins_io::FrameHandler, modbus::ServedDevice {
   Impl(const UnitModbusOptions& o, rins_io::ByteSink& unit)
       : options(o), to_unit(unit), random(o.seed ^ 0x6D6275), parser(*this) {
     mapping.reset(modbus_mapping_new(0, 0, kRegisters, 0));
@@ -87,12 +88,8 @@ struct UnitModbusServer::Impl final : rins_io::FrameHandler {
   rins_io::ByteSink& to_unit;
   Random random;
   modbus::Mapping mapping;
-  modbus::Context ctx;
-  int listen_fd = -1, pty_slave = -1, port = 0;
-  std::vector<int> clients;
+  int pty_master = -1, pty_slave = -1, port = 0;
   std::string spec, symlink;
-  std::thread thread;
-  std::atomic<bool> stop{false};
 
   mutable std::mutex mutex;  // everything below
   rins_io::StreamParser parser;
@@ -312,8 +309,8 @@ struct UnitModbusServer::Impl final : rins_io::FrameHandler {
   }
 
   // Parses, executes and answers one request (or not: the drills).
-  void handle(const std::uint8_t* q, int len) {
-    const int hl = modbus_get_header_length(ctx.get());
+  void handle(modbus_t* ctx, const std::uint8_t* q, int len) override {
+    const int hl = modbus_get_header_length(ctx);
     const int fc = q[hl];
     const std::uint8_t* body = q + hl + 1;
     int exception = 0;
@@ -357,128 +354,45 @@ struct UnitModbusServer::Impl final : rins_io::FrameHandler {
     if (delay) std::this_thread::sleep_for(std::chrono::duration<double>(options.reply_delay_s));
     std::lock_guard lock(mutex);
     if (exception != 0) {
-      modbus_reply_exception(ctx.get(), q, static_cast<unsigned>(exception));
+      modbus_reply_exception(ctx, q, static_cast<unsigned>(exception));
       return;
     }
     // The registers as they were when the request was executed (FC 23: after its write, which
     // libmodbus' reply also stores into the mapping: 300-301 and 400.. read back what was written).
-    modbus_reply(ctx.get(), q, len, mapping.get());
+    modbus_reply(ctx, q, len, mapping.get());
   }
 
-  // ---- transports ----
+  // ---- transports (modbus::ServerLoop: one host at a time) ----
 
   void start_tcp() {
-    ctx.reset(modbus_new_tcp("127.0.0.1", options.tcp_port));
-    if (!ctx) throw Error(std::string("unit Modbus server: ") + modbus_strerror(errno));
-    listen_fd = modbus_tcp_listen(ctx.get(), 4);
-    if (listen_fd == -1)
-      throw Error("--unit-modbus-port: cannot listen on 127.0.0.1:" +
-                  std::to_string(options.tcp_port) + ": " + modbus_strerror(errno));
-    sockaddr_in bound{};
-    socklen_t blen = sizeof bound;
-    ::getsockname(listen_fd, reinterpret_cast<sockaddr*>(&bound), &blen);
-    port = ntohs(bound.sin_port);
+    port = loop.start_tcp("127.0.0.1", options.tcp_port, 4, "--unit-modbus-port", options.unit_id);
     spec =
         "modbus-tcp:127.0.0.1:" + std::to_string(port) + "?unit=" + std::to_string(options.unit_id);
-    modbus_set_slave(ctx.get(), options.unit_id);
-    thread = std::thread([this] { serve_tcp(); });
   }
 
   void start_pty() {
     const RawPty pty = open_raw_pty("unit Modbus server");
-    const int master = pty.master;
-    const char* name = pty.name.c_str();
+    pty_master = pty.master;
     pty_slave = pty.slave;
-    ctx.reset(modbus_new_rtu(name, 460800, 'E', 8, 1));
-    if (!ctx)
-      throw Error(std::string("unit Modbus server: RTU context: ") + modbus_strerror(errno));
-    modbus_set_slave(ctx.get(), options.unit_id);
-    modbus_set_socket(ctx.get(), master);
-    spec =
-        std::string("modbus-rtu:") + name + "?baud=460800&unit=" + std::to_string(options.unit_id);
+    spec = "modbus-rtu:" + pty.name + "?baud=460800&unit=" + std::to_string(options.unit_id);
     if (!options.pty_symlink.empty()) {
       point_symlink(options.pty_symlink, pty.name);
       symlink = options.pty_symlink;
     }
-    thread = std::thread([this, master] { serve_rtu(master); });
-  }
-
-  void serve_tcp() {
-    while (!stop) {
-      fd_set set;
-      FD_ZERO(&set);
-      FD_SET(listen_fd, &set);
-      int max_fd = listen_fd;
-      for (int fd : clients) {
-        FD_SET(fd, &set);
-        max_fd = std::max(max_fd, fd);
-      }
-      timeval tv{0, kTickUs};
-      if (::select(max_fd + 1, &set, nullptr, nullptr, &tv) <= 0) continue;
-      for (auto it = clients.begin(); it != clients.end();) {
-        if (!FD_ISSET(*it, &set)) {
-          ++it;
-          continue;
-        }
-        modbus_set_socket(ctx.get(), *it);
-        std::array<std::uint8_t, MODBUS_TCP_MAX_ADU_LENGTH> query{};
-        const int len = modbus_receive(ctx.get(), query.data());
-        if (len == -1) {  // the host closed (or sent garbage): drop the connection
-          ::close(*it);
-          it = clients.erase(it);
-          continue;
-        }
-        if (len > 0) handle(query.data(), len);
-        ++it;
-      }
-      // After the clients: one that closed is gone before a new one is turned away.
-      if (FD_ISSET(listen_fd, &set)) accept_client();
-    }
-  }
-
-  // One host at a time, as a gateway with one connection: a second is accepted and closed at
-  // once (the host reads a closed connection before any reply), and the first keeps its unit.
-  void accept_client() {
-    const int fd = ::accept(listen_fd, nullptr, nullptr);
-    if (fd == -1) return;
-    if (!clients.empty()) {
-      spdlog::warn("sim: a second Modbus host on {} refused: the unit's line is in use", spec);
-      ::close(fd);
-      return;
-    }
-    clients.push_back(fd);
-  }
-
-  void serve_rtu(int fd) {
-    while (!stop) {
-      fd_set set;
-      FD_ZERO(&set);
-      FD_SET(fd, &set);
-      timeval tv{0, kTickUs};
-      if (::select(fd + 1, &set, nullptr, nullptr, &tv) <= 0) continue;
-      std::array<std::uint8_t, MODBUS_RTU_MAX_ADU_LENGTH> query{};
-      const int len = modbus_receive(ctx.get(), query.data());
-      if (len > 0) handle(query.data(), len);
-      if (len == -1) modbus_flush(ctx.get());  // bad CRC or a partial frame: resynchronise
-    }
+    loop.start_rtu(pty.master, options.unit_id, "unit Modbus server");
   }
 
   void shutdown() noexcept {
-    stop = true;
-    if (thread.joinable()) thread.join();
-    for (int fd : clients) ::close(fd);
-    clients.clear();
-    if (listen_fd != -1) ::close(listen_fd);
-    listen_fd = -1;
-    if (ctx && options.transport == UnitModbusOptions::Transport::kTcp)
-      modbus_set_socket(ctx.get(), -1);
-    ctx.reset();  // RTU: closes the pty master
+    loop.stop();
+    if (pty_master != -1) ::close(pty_master);
     if (pty_slave != -1) ::close(pty_slave);
     if (!symlink.empty()) {
       std::error_code ec;
       std::filesystem::remove(symlink, ec);
     }
   }
+
+  modbus::ServerLoop loop{*this, {kTickUs, true, "sim unit"}};
 };
 
 UnitModbusServer::UnitModbusServer(const UnitModbusOptions& options, rins_io::ByteSink& to_unit)

@@ -18,6 +18,7 @@
 
 #include "core/error.hpp"
 #include "modbus/handle.hpp"
+#include "modbus/server_loop.hpp"
 #include "sim/turntable_model.hpp"
 #include "turntable/word_codec.hpp"
 
@@ -42,12 +43,6 @@ double seconds_since(WallClock::time_point t) {
   return std::chrono::duration<double>(WallClock::now() - t).count();
 }
 
-// Closes a socket with an RST (SO_LINGER 0), as a rebooting device's stack does.
-void reset_connection(int fd) {
-  const linger hard{1, 0};
-  setsockopt(fd, SOL_SOCKET, SO_LINGER, &hard, sizeof hard);
-  close(fd);
-}
 constexpr long kPollUs = 10'000;  // loop tick: watchdog and register refresh
 
 int axis_base(int k) { return kAxisBase + kAxisStride * k; }
@@ -75,7 +70,7 @@ bool writable(int address) {
 
 }  // namespace
 
-class TurntableServer::Impl {
+class TurntableServer::Impl final : public modbus::ServedDevice {
  public:
   Impl(ModelAccess access, TurntableServerOptions options)
       : access_(std::move(access)), options_(std::move(options)), rng_(options_.drills.seed) {
@@ -100,48 +95,14 @@ class TurntableServer::Impl {
   ~Impl() { stop(); }
 
   void start_tcp() {
-    const std::string port = std::to_string(options_.port);
-    ctx_.reset(modbus_new_tcp(options_.address.c_str(), options_.port));
-    if (!ctx_)
-      throw Error(fmt::format("turntable server: {}:{}: {}", options_.address, port,
-                              modbus_strerror(errno)));
-    listen_fd_ = modbus_tcp_listen(ctx_.get(), 8);
-    if (listen_fd_ == -1)
-      throw Error(fmt::format("turntable server: cannot listen on {}:{}: {}", options_.address,
-                              port, modbus_strerror(errno)));
-    sockaddr_in bound{};
-    socklen_t len = sizeof bound;
-    getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&bound), &len);
-    bound_port_ = ntohs(bound.sin_port);
-    thread_ = std::thread([this] { serve_tcp(); });
+    bound_port_ = loop_.start_tcp(options_.address, options_.port, 8, "turntable server");
     spdlog::info("sim table: Modbus TCP server on {}:{} (TT-MB-1, word order {})", options_.address,
                  bound_port_, to_string(options_.word_order));
   }
 
-  void start_rtu(int fd) {
-    ctx_.reset(modbus_new_rtu("/dev/null", 19200, 'E', 8, 1));
-    if (!ctx_) throw Error(std::string("turntable server: RTU context: ") + modbus_strerror(errno));
-    modbus_set_slave(ctx_.get(), options_.unit_id);
-    modbus_set_socket(ctx_.get(), fd);
-    rtu_fd_ = fd;
-    thread_ = std::thread([this] { serve_rtu(); });
-  }
+  void start_rtu(int fd) { loop_.start_rtu(fd, options_.unit_id, "turntable server"); }
 
-  void stop() noexcept {
-    stop_ = true;
-    if (thread_.joinable()) thread_.join();
-    for (int fd : clients_) {
-      shutdown(fd, SHUT_RDWR);
-      close(fd);
-    }
-    clients_.clear();
-    for (int fd : silent_clients_) close(fd);
-    silent_clients_.clear();
-    if (listen_fd_ != -1) close(listen_fd_);
-    listen_fd_ = -1;
-    if (ctx_) modbus_set_socket(ctx_.get(), -1);  // the fds were ours (or the caller's), not its
-    ctx_.reset();
-  }
+  void stop() noexcept { loop_.stop(); }
 
   // ---- fault injection and inspection (any thread) ----
   void set_emergency_stop(bool active) {
@@ -190,69 +151,8 @@ class TurntableServer::Impl {
   int bound_port_ = 0;
 
  private:
-  void serve_tcp() {
-    while (!stop_) {
-      if (down()) {  // rebooting: nothing accepted, nothing read, nothing answered
-        std::this_thread::sleep_for(std::chrono::microseconds(kPollUs));
-        tick();
-        continue;
-      }
-      fd_set set;
-      FD_ZERO(&set);
-      FD_SET(listen_fd_, &set);
-      int max_fd = listen_fd_;
-      for (int fd : clients_) {
-        FD_SET(fd, &set);
-        max_fd = std::max(max_fd, fd);
-      }
-      timeval tv{0, kPollUs};
-      const int n = select(max_fd + 1, &set, nullptr, nullptr, &tv);
-      tick();
-      if (n <= 0 || down()) continue;
-      if (FD_ISSET(listen_fd_, &set)) {
-        const int fd = accept(listen_fd_, nullptr, nullptr);
-        if (fd != -1) clients_.push_back(fd);
-      }
-      for (auto it = clients_.begin(); it != clients_.end();) {
-        if (!FD_ISSET(*it, &set)) {
-          ++it;
-          continue;
-        }
-        modbus_set_socket(ctx_.get(), *it);
-        std::array<std::uint8_t, MODBUS_TCP_MAX_ADU_LENGTH> query{};
-        const int len = modbus_receive(ctx_.get(), query.data());
-        if (len == -1) {  // peer closed or sent garbage: drop the connection
-          close(*it);
-          it = clients_.erase(it);
-          continue;
-        }
-        if (len > 0) handle(query.data(), len);
-        ++it;
-      }
-    }
-  }
-
-  void serve_rtu() {
-    while (!stop_) {
-      fd_set set;
-      FD_ZERO(&set);
-      FD_SET(rtu_fd_, &set);
-      timeval tv{0, kPollUs};
-      const int n = select(rtu_fd_ + 1, &set, nullptr, nullptr, &tv);
-      tick();
-      if (n <= 0) continue;
-      if (down()) {  // rebooting: what arrives is lost
-        modbus_flush(ctx_.get());
-        continue;
-      }
-      std::array<std::uint8_t, MODBUS_RTU_MAX_ADU_LENGTH> query{};
-      const int len = modbus_receive(ctx_.get(), query.data());
-      if (len > 0) handle(query.data(), len);
-      if (len == -1) modbus_flush(ctx_.get());  // bad CRC or a partial frame: resynchronise
-    }
-  }
-
-  void tick() {
+  // The loop's turn: the scheduled drills, the registers' refresh, the end of a reboot.
+  void tick() override {
     std::lock_guard lock(mutex_);
     with_model([&] {
       run_scheduled_drills_locked();
@@ -261,13 +161,12 @@ class TurntableServer::Impl {
     if (down_until_ && WallClock::now() >= *down_until_) {
       down_until_.reset();
       // Back from a half-open reboot: the old connections are unknown to the new stack.
-      for (int fd : silent_clients_) reset_connection(fd);
-      silent_clients_.clear();
+      loop_.reset_silent_hosts();
       spdlog::warn("sim table: back after the reboot (power-up state, remote control off)");
     }
   }
 
-  bool down() const {
+  bool down() const override {
     std::lock_guard lock(mutex_);
     return down_until_.has_value();
   }
@@ -301,12 +200,7 @@ class TurntableServer::Impl {
     std::fill(mapping_->tab_registers, mapping_->tab_registers + kRegisterCount, 0);
     down_until_ = WallClock::now() + std::chrono::duration_cast<WallClock::duration>(
                                          std::chrono::duration<double>(options_.drills.reboot_s));
-    if (half_open) {
-      silent_clients_.insert(silent_clients_.end(), clients_.begin(), clients_.end());
-    } else {
-      for (int fd : clients_) reset_connection(fd);
-    }
-    clients_.clear();
+    loop_.drop_hosts(half_open);
     ++reboots_;
     spdlog::warn("sim table: rebooting ({}), {} s",
                  half_open ? "connections left half-open" : "connections reset",
@@ -314,12 +208,13 @@ class TurntableServer::Impl {
     scan_locked();
   }
 
-  void handle(const std::uint8_t* q, int len) {
+  void handle(modbus_t* ctx, const std::uint8_t* q, int len) override {
+    ctx_ = ctx;
     ++requests_;
     if (drop_) return;
     if (const double delay = reply_delay_s(); delay > 0)
       std::this_thread::sleep_for(std::chrono::duration<double>(delay));
-    const int hl = modbus_get_header_length(ctx_.get());
+    const int hl = modbus_get_header_length(ctx_);
     const int function = q[hl];
     const int address = (q[hl + 1] << 8) | q[hl + 2];
     std::lock_guard lock(mutex_);
@@ -379,13 +274,13 @@ class TurntableServer::Impl {
         exception = kExIllegalFunction;
     }
     if (exception != 0) {
-      modbus_reply_exception(ctx_.get(), q, exception);
+      modbus_reply_exception(ctx_, q, exception);
       return;
     }
     if (lose_reply) {
       spdlog::debug("sim table: write to register {} executed, its reply lost (drill)", address);
     } else {
-      modbus_reply(ctx_.get(), q, len, mapping_.get());
+      modbus_reply(ctx_, q, len, mapping_.get());
     }
     mapping_->tab_registers[kCommand] = 0;  // the command register reads 0
   }
@@ -643,12 +538,7 @@ class TurntableServer::Impl {
   sim::TurntableModel* model_ = nullptr;  // set inside with_model()
   double t_ = 0;
   modbus::Mapping mapping_;
-  modbus::Context ctx_;
-  std::thread thread_;
-  std::atomic<bool> stop_{false};
-  int listen_fd_ = -1;
-  int rtu_fd_ = -1;
-  std::vector<int> clients_;
+  modbus_t* ctx_ = nullptr;  // the request's context, while handle() answers it
   bool enabled_ = false;
   bool estop_ = false;
   int fault_code_ = 0;
@@ -663,11 +553,12 @@ class TurntableServer::Impl {
   std::array<Settle, 3> settle_{};
   std::optional<WallClock::time_point> last_scan_;
   std::optional<WallClock::time_point> down_until_;  // rebooting until then
-  std::vector<int> silent_clients_;                  // half-open: never read, never answered
   std::mt19937_64 rng_;
   std::uint64_t replies_ = 0;
   int busy_left_ = options_.drills.busy_count;
   bool fault_fired_ = false, estop_fired_ = false, reboot_fired_ = false, half_open_fired_ = false;
+  // Last: stopped (its destructor joins the thread) before the members it calls into go.
+  modbus::ServerLoop loop_{*this, {kPollUs, false, "sim table"}};
 };
 
 TurntableServer::TurntableServer(ModelAccess access, TurntableServerOptions options)
