@@ -9,13 +9,16 @@
 #include <fstream>
 #include <string>
 
-#include "db/formats.hpp"
 #include "db/results_store.hpp"
 #include "db/sqlite.hpp"
+#include "harness/report/record_formats.hpp"
 
 namespace {
 
 using namespace hilt::db;
+using hilt::judge;
+using hilt::Measurement;
+using namespace hilt::report;
 
 constexpr int kMeasurementsPerRun = 10000;
 constexpr int kHistoryRuns = 100000;

@@ -19,6 +19,7 @@
 #include "db/fleet/sync.hpp"
 #include "db/results_store.hpp"
 #include "db/trend.hpp"
+#include "harness/report/trend_formats.hpp"
 #include "tests/support/postgres_server.hpp"
 
 namespace {
@@ -70,13 +71,13 @@ const std::filesystem::path& station_template() {
       for (int s = 0; s < 2; ++s) {
         const db::StepId step = store.begin_step(run, s, s == 0 ? "estimate" : "verify");
         for (int m = 0; m < kMeasurementsPerRun / 2; ++m) {
-          db::Measurement x{.name = "m" + std::to_string(m),
-                            .value = 3e-4 + 1e-7 * (r % 13),
-                            .unit = "s",
-                            .low = -2e-3,
-                            .high = 2e-3,
-                            .std_error = 1e-6};
-          x.verdict = db::judge(x);
+          hilt::Measurement x{.name = "m" + std::to_string(m),
+                              .value = 3e-4 + 1e-7 * (r % 13),
+                              .unit = "s",
+                              .low = -2e-3,
+                              .high = 2e-3,
+                              .std_error = 1e-6};
+          x.verdict = hilt::judge(x);
           store.add_measurement(run, step, x);
         }
         store.finish_step(step, StepStatus::kPassed, "");
@@ -183,7 +184,7 @@ void BM_FleetTrend100kRuns(benchmark::State& state) {
     db::TrendFilter filter{.measurement = "dt_ge_s", .step = "estimate"};
     const db::Trend trend = db::make_trend(fleet::fleet_trend_points(c, filter), filter, "fleet");
     std::ostringstream out;
-    db::write_trend_text(out, trend);
+    report::write_trend_text(out, trend);
     points = trend.points.size();
     benchmark::DoNotOptimize(out.str().size());
   }

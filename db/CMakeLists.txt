@@ -12,12 +12,9 @@ hilt_library(db SOURCES
   results_store_trend.cpp
   trend.cpp
   control_rules.cpp
-  trend_formats.cpp
   database_check.cpp
   utc_time.cpp
   uuid.cpp
-  measurement_text.cpp
-  formats.cpp
   json_records.cpp
 )
 # SQLite is used only inside db/ (design rule), but sqlite.hpp is included by the tests.

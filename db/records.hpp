@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/measurement.hpp"
 #include "core/verdict.hpp"
 
 namespace hilt::db {
@@ -56,28 +57,7 @@ struct RunStart {
   std::string start_utc{};
 };
 
-// One measured value with its limits. Numeric limits: low <= value <= high (either may be absent).
-// Boolean limits (e.g. linear = true): value is 1 or 0 and `expected` holds the required value.
-struct Measurement {
-  std::string name{};
-  double value = 0;
-  std::string unit{};  // physical unit of value and limits ("s", "deg", "%", "" for booleans)
-  std::optional<double> low{};
-  std::optional<double> high{};
-  std::optional<bool> expected{};
-  std::optional<double> std_error{};  // standard error of an estimate, same unit as value
-  // The marginal band inside [low, high] (schema version 5): a passing value outside it is
-  // Verdict::kMarginal.
-  std::optional<double> marginal_low{};
-  std::optional<double> marginal_high{};
-  Verdict verdict = Verdict::kNone;
-};
-
-// The verdict its limits give the measurement's value (hilt::judge, also visible here).
-using hilt::judge;
-inline Verdict judge(const Measurement& m) noexcept {
-  return hilt::judge(m.value, m.low, m.high, m.expected, m.marginal_low, m.marginal_high);
-}
+// A measurement is hilt::Measurement (core/measurement.hpp), judged by hilt::judge.
 
 // A file a run produced (a capture, the report), with its size and hash at the time of recording.
 struct Artifact {

@@ -81,9 +81,4 @@ struct Trend {
 Trend make_trend(std::vector<TrendPoint> points, const TrendFilter& filter, std::string source,
                  const ChartOptions& chart = {});
 
-// The summary (mean, sigma, limits) and the out-of-control points, for people.
-void write_trend_text(std::ostream& out, const Trend& trend);
-// Everything, every point included, for scripts.
-void write_trend_json(std::ostream& out, const Trend& trend);
-
 }  // namespace hilt::db

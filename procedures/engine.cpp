@@ -385,13 +385,13 @@ class Engine {
     msg << "block " << blocks << " of at most " << max_blocks << ":";
     const char* sep = " ";
     for (const Judged& j : judged) {
-      if (!j.high) continue;
-      msg << sep << j.measured.name << ' ';
-      if (std::isnan(j.measured.value))
+      if (!j.measurement.high) continue;
+      msg << sep << j.measurement.name << ' ';
+      if (std::isnan(j.measurement.value))
         msg << "not measured";
       else
-        msg << j.measured.value << ' ' << j.measured.unit;
-      msg << " (target " << *j.high << ")";
+        msg << j.measurement.value << ' ' << j.measurement.unit;
+      msg << " (target " << *j.measurement.high << ")";
       sep = ", ";
     }
     msg << (met ? ": targets met" : blocks == max_blocks ? ": targets NOT met at max_cycles" : "");
@@ -408,16 +408,16 @@ class Engine {
     with_retries(s.scheme, result, [&] { result.measurements = run_targeted_scheme(s.scheme); });
     const bool met = overall(result.measurements) != Verdict::kFail;
     result.status = met ? StepStatus::kPassed : StepStatus::kFailed;
-    const Measured* blocks = nullptr;
+    const Measurement* blocks = nullptr;
     for (const Judged& j : result.measurements)
-      if (j.measured.name == measurement::kBlocks.name) blocks = &j.measured;
+      if (j.measurement.name == measurement::kBlocks.name) blocks = &j.measurement;
     std::ostringstream msg;
     msg << (met ? "precision targets met after " : "precision targets NOT met after ")
         << (blocks ? blocks->value : 0) << " of at most " << s.scheme.max_cycles << " blocks";
     if (!met) {
       msg << ":";
       for (const Judged& j : result.measurements)
-        if (j.verdict == Verdict::kFail) msg << ' ' << j.measured.name;
+        if (j.measurement.verdict == Verdict::kFail) msg << ' ' << j.measurement.name;
     }
     result.message = msg.str();
     note_attempts(result);
@@ -466,10 +466,8 @@ class Engine {
         text += (text.empty() ? "" : "; ") + std::string("attempt ") + std::to_string(a.number) +
                 " retried (" + a.retried + "): " + a.message;
     result.message += (result.message.empty() ? "" : "; ") + text;
-    Judged attempts;
-    attempts.measured = {"attempts", static_cast<double>(result.attempts.size()), "", std::nullopt,
-                         false};
-    result.measurements.push_back(std::move(attempts));
+    result.measurements.push_back(Judged::of(
+        {"attempts", static_cast<double>(result.attempts.size()), "", std::nullopt, false}));
   }
 
   // After an attempt that ended on the unit's side: its capture closed and kept (recorded as an
@@ -533,7 +531,8 @@ class Engine {
                                                 : StepStatus::kDone;
     std::string failed;
     for (const Judged& j : result.measurements)
-      if (j.verdict == Verdict::kFail) failed += (failed.empty() ? "" : ", ") + j.measured.name;
+      if (j.measurement.verdict == Verdict::kFail)
+        failed += (failed.empty() ? "" : ", ") + j.measurement.name;
     if (!failed.empty()) result.message = "failed: " + failed;
   }
 
@@ -647,7 +646,8 @@ std::vector<std::string> RunResult::marginal() const {
   std::vector<std::string> names;
   for (const StepResult& step : steps)
     for (const Judged& j : step.measurements)
-      if (j.verdict == Verdict::kMarginal) names.push_back(step.name + ": " + j.measured.name);
+      if (j.measurement.verdict == Verdict::kMarginal)
+        names.push_back(step.name + ": " + j.measurement.name);
   return names;
 }
 

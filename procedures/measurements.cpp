@@ -44,24 +44,38 @@ Verdict judge_value(const Limit& limit, double value) noexcept {
                limit.marginal_high);
 }
 
+Judged Judged::of(const Measured& m) {
+  Judged j;
+  j.measurement.name = m.name;
+  j.measurement.value = m.value;
+  j.measurement.unit = m.unit;
+  j.measurement.std_error = m.std_error;
+  j.is_bool = m.is_bool;
+  return j;
+}
+
 namespace {
 
+void set_limits(Measurement& m, const Limit& limit) {
+  m.low = limit.low;
+  m.high = limit.high;
+  m.expected = limit.expected;
+  m.marginal_low = limit.marginal_low;
+  m.marginal_high = limit.marginal_high;
+}
+
 Judged judge_one(const MeasuredSet& set, const Limit& limit) {
-  Judged j;
-  j.low = limit.low;
-  j.high = limit.high;
-  j.expected = limit.expected;
-  j.marginal_low = limit.marginal_low;
-  j.marginal_high = limit.marginal_high;
   if (const Measured* m = set.find(limit.name)) {
-    j.measured = *m;
-    j.verdict = judge_value(limit, m->value);
+    Judged j = Judged::of(*m);
+    set_limits(j.measurement, limit);
+    j.measurement.verdict = judge_value(limit, m->value);
     return j;
   }
   const MeasurementInfo* info = find_limitable_measurement(limit.name);
-  j.measured = {limit.name, std::nan(""), info ? std::string(info->unit) : "", std::nullopt,
-                info && info->is_bool};
-  j.verdict = Verdict::kFail;
+  Judged j = Judged::of({limit.name, std::nan(""), info ? std::string(info->unit) : "",
+                         std::nullopt, info && info->is_bool});
+  set_limits(j.measurement, limit);
+  j.measurement.verdict = Verdict::kFail;
   j.note = "not measured";
   const std::string why = set.why_missing(limit.name);
   if (!why.empty()) j.note += ": " + why;
@@ -84,24 +98,24 @@ std::vector<Judged> judge_all(const MeasuredSet& set, const std::vector<Limit>& 
     std::string detail;
     for (const Limit& alternative : limit.any_of) {
       const Judged alt = judge_one(set, alternative);
-      any_pass = any_pass || alt.verdict == Verdict::kPass;
-      any_marginal = any_marginal || alt.verdict == Verdict::kMarginal;
+      any_pass = any_pass || alt.measurement.verdict == Verdict::kPass;
+      any_marginal = any_marginal || alt.measurement.verdict == Verdict::kMarginal;
       if (!detail.empty()) detail += " or ";
-      detail += alternative.name + " " + std::string(to_string(alt.verdict));
+      detail += alternative.name + " " + std::string(to_string(alt.measurement.verdict));
     }
-    Judged j;
-    j.measured = {limit.name, any_pass || any_marginal ? 1.0 : 0.0, "", std::nullopt, true};
-    j.expected = true;
-    j.verdict = any_pass ? Verdict::kPass : any_marginal ? Verdict::kMarginal : Verdict::kFail;
+    Judged j =
+        Judged::of({limit.name, any_pass || any_marginal ? 1.0 : 0.0, "", std::nullopt, true});
+    j.measurement.expected = true;
+    j.measurement.verdict = any_pass       ? Verdict::kPass
+                            : any_marginal ? Verdict::kMarginal
+                                           : Verdict::kFail;
     j.note = "any of: " + detail;
     out.push_back(std::move(j));
     limited.insert(limit.name);
   }
   for (const Measured& m : set.values) {
     if (limited.count(m.name)) continue;
-    Judged j;
-    j.measured = m;
-    out.push_back(std::move(j));
+    out.push_back(Judged::of(m));
   }
   return out;
 }
@@ -109,8 +123,8 @@ std::vector<Judged> judge_all(const MeasuredSet& set, const std::vector<Limit>& 
 Verdict overall(const std::vector<Judged>& judged) noexcept {
   bool any_pass = false;
   for (const Judged& j : judged) {
-    if (j.verdict == Verdict::kFail) return Verdict::kFail;
-    any_pass = any_pass || passes(j.verdict);
+    if (j.measurement.verdict == Verdict::kFail) return Verdict::kFail;
+    any_pass = any_pass || passes(j.measurement.verdict);
   }
   return any_pass ? Verdict::kPass : Verdict::kNone;
 }

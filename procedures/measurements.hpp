@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/measurement.hpp"
 #include "core/verdict.hpp"
 #include "procedures/measurement_names.hpp"
 #include "procedures/procedure.hpp"
@@ -20,13 +21,15 @@ struct Measured {
   bool is_bool = false;
 };
 
+// A measurement judged against its limit (or recorded as data, kNone): the record itself
+// (core/measurement.hpp), as the database, the reports and the fleet keep it.
 struct Judged {
-  Measured measured;
-  std::optional<double> low, high;
-  std::optional<bool> expected;
-  std::optional<double> marginal_low, marginal_high;
-  Verdict verdict = Verdict::kNone;
-  std::string note;  // why a limit failed without a value ("not measured: ...")
+  Measurement measurement;
+  bool is_bool = false;  // shown as true/false
+  std::string note;      // why a limit failed without a value ("not measured: ...")
+
+  // The value of `m`, not yet judged: no limits, Verdict::kNone.
+  static Judged of(const Measured& m);
 };
 
 // What an analysis (or an attitude check) produced; `missing` explains absent measurements

@@ -7,7 +7,6 @@ hilt_library(fleet SOURCES
   sync.cpp
   fleet_roles.cpp
   fleet_queries.cpp
-  fleet_formats.cpp
 )
 # libpq is PRIVATE: its header never reaches the users of hilt::fleet (pg.hpp declares its handles).
 target_link_libraries(hilt_fleet PUBLIC hilt::db

@@ -15,8 +15,6 @@
 namespace hilt::fleet {
 namespace {
 
-using db::number_or_null;
-using db::optional_number;
 using db::time_or_null;
 using nlohmann::json;
 
@@ -29,6 +27,14 @@ std::string text_of(std::string_view text) {
   for (std::size_t at = out.find('\0'); at != std::string::npos; at = out.find('\0', at))
     out.replace(at, 1, "\xEF\xBF\xBD");
   return out;
+}
+
+// Every string of a record's JSON form through text_of.
+json without_nul(json j) {
+  if (j.is_string()) return text_of(j.get_ref<const std::string&>());
+  if (j.is_structured())
+    for (json& item : j) item = without_nul(std::move(item));
+  return j;
 }
 
 using ProcedureKey = std::tuple<std::string, std::string, std::string>;
@@ -80,42 +86,26 @@ void add_run(Batch& batch, db::ResultsStore& store, db::RunId id,
                         {"fail_count", s.fail_count},
                         {"none_count", s.none_count},
                         {"marginal_count", s.marginal_count}});
+  // Steps, measurements and artifacts in their one JSON form (db/json_records.hpp), keyed by
+  // the run's UUID and their ids in the station's database.
   for (const db::StepRecord& step : run.steps) {
-    batch.steps.push_back({{"run_uuid", run.uuid},
-                           {"idx", step.index},
-                           {"name", text_of(step.name)},
-                           {"start_utc", step.start_utc},
-                           {"end_utc", time_or_null(step.end_utc)},
-                           {"status", hilt::to_string(step.status)},
-                           {"message", text_of(step.message)}});
+    json s = db::to_json(step);
+    s["run_uuid"] = run.uuid;
+    batch.steps.push_back(without_nul(std::move(s)));
     for (const db::MeasurementRecord& record : step.measurements) {
-      const db::Measurement& m = record.measurement;
-      batch.measurements.push_back({{"run_uuid", run.uuid},
-                                    {"local_id", record.id},
-                                    {"step_idx", step.index},
-                                    {"step_name", text_of(step.name)},
-                                    {"name", text_of(m.name)},
-                                    {"value", number_or_null(m.value)},
-                                    {"unit", text_of(m.unit)},
-                                    {"low_limit", optional_number(m.low)},
-                                    {"high_limit", optional_number(m.high)},
-                                    {"expected", m.expected ? json(*m.expected) : json(nullptr)},
-                                    {"std_error", optional_number(m.std_error)},
-                                    {"marginal_low", optional_number(m.marginal_low)},
-                                    {"marginal_high", optional_number(m.marginal_high)},
-                                    {"verdict", hilt::to_string(m.verdict)},
-                                    {"recorded_utc", record.recorded_utc}});
+      json m = db::to_json(record);
+      m["run_uuid"] = run.uuid;
+      m["local_id"] = record.id;
+      m["step_idx"] = step.index;
+      m["step_name"] = step.name;
+      batch.measurements.push_back(without_nul(std::move(m)));
     }
   }
   for (const db::ArtifactRecord& a : run.artifacts) {
-    batch.artifacts.push_back({{"run_uuid", run.uuid},
-                               {"local_id", a.id},
-                               {"kind", text_of(a.artifact.kind)},
-                               {"path", text_of(a.artifact.path)},
-                               {"size_bytes", a.artifact.size_bytes},
-                               {"sha256", text_of(a.artifact.sha256)},
-                               {"complete", a.artifact.complete},
-                               {"recorded_utc", a.recorded_utc}});
+    json j = db::to_json(a);
+    j["run_uuid"] = run.uuid;
+    j["local_id"] = a.id;
+    batch.artifacts.push_back(without_nul(std::move(j)));
   }
   batch.ids.push_back(id);
   batch.uuids.push_back(run.uuid);
@@ -157,10 +147,10 @@ RETURNING uuid)sql";
 
 constexpr const char* kInsertSteps = R"sql(
 INSERT INTO hilt.steps (run_uuid, idx, name, start_utc, end_utc, status, message)
-SELECT run_uuid, idx, name, start_utc, end_utc, status, message
-FROM json_to_recordset($1::json) AS s(run_uuid uuid, idx integer, name text,
+SELECT run_uuid, "index", name, start_utc, end_utc, status, message
+FROM json_to_recordset($1::json) AS s(run_uuid uuid, "index" integer, name text,
   start_utc timestamptz, end_utc timestamptz, status text, message text)
-ORDER BY run_uuid, idx
+ORDER BY run_uuid, "index"
 ON CONFLICT (run_uuid, idx) DO NOTHING)sql";
 
 // The run's columns the trend index keeps come from the batch's runs ($2, the same JSON as for
@@ -171,10 +161,10 @@ INSERT INTO hilt.measurements (run_uuid, local_id, step_idx, step_name, start_at
   std_error, verdict, recorded_utc, marginal_low, marginal_high)
 SELECT m.run_uuid, m.local_id, m.step_idx, m.step_name,
   r.start_utc + $3::float8 * interval '1 second', r.station_name, r.unit_serial, r.unit_model,
-  r.station_run_id, m.name, m.value, m.unit, m.low_limit, m.high_limit, m.expected, m.std_error,
+  r.station_run_id, m.name, m.value, m.unit, m.low, m.high, m.expected, m.std_error,
   m.verdict, m.recorded_utc, m.marginal_low, m.marginal_high
 FROM json_to_recordset($1::json) AS m(run_uuid uuid, local_id bigint, step_idx integer,
-  step_name text, name text, value float8, unit text, low_limit float8, high_limit float8,
+  step_name text, name text, value float8, unit text, low float8, high float8,
   expected boolean, std_error float8, verdict text, recorded_utc timestamptz,
   marginal_low float8, marginal_high float8)
 JOIN json_to_recordset($2::json) AS r(uuid uuid, start_utc timestamptz, station_name text,

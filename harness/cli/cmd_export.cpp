@@ -4,11 +4,11 @@
 #include <iostream>
 #include <memory>
 
-#include "db/formats.hpp"
 #include "db/results_store.hpp"
 #include "harness/cli/command.hpp"
 #include "harness/cli/terminal/defaults.hpp"
 #include "harness/report/junit.hpp"
+#include "harness/report/record_formats.hpp"
 
 namespace hilt::cli {
 namespace {
@@ -55,15 +55,16 @@ Action setup(CLI::App& sub) {
     db::ExportFilter filter;
     if (options->since) filter.since_utc = db::normalize_utc(*options->since);
     db::ResultsStore store = db::open_existing(terminal::resolve_database_path(options->db));
-    for (const std::string& line : db::describe_open(store)) spdlog::warn("{}", line);
+    for (const std::string& line : report::describe_open(store)) spdlog::warn("{}", line);
     if (options->junit) {
       export_junit(store, *options);
       std::cout.flush();
       if (!std::cout) throw Error("export: writing to stdout failed");
       return terminal::kExitOk;
     }
-    db::write_export(std::cout, options->csv ? db::ExportFormat::csv : db::ExportFormat::json,
-                     store, filter);
+    report::write_export(std::cout,
+                         options->csv ? report::ExportFormat::csv : report::ExportFormat::json,
+                         store, filter);
     std::cout.flush();
     if (!std::cout) throw Error("export: writing to stdout failed");
     return terminal::kExitOk;

@@ -6,11 +6,11 @@
 #include <memory>
 
 #include "db/fleet/central_schema.hpp"
-#include "db/fleet/fleet_formats.hpp"
-#include "db/formats.hpp"
 #include "db/results_store.hpp"
 #include "harness/cli/command.hpp"
 #include "harness/cli/terminal/defaults.hpp"
+#include "harness/report/fleet_formats.hpp"
+#include "harness/report/record_formats.hpp"
 
 namespace hilt::cli {
 namespace {
@@ -38,7 +38,7 @@ int fleet_history(const HistoryOptions& o) {
   filter.limit = o.limit;
   fleet::pg::Connection connection(terminal::require_fleet_target(o.fleet_url));
   fleet::ensure_central_schema(connection, fleet::SchemaUse::read);
-  fleet::write_fleet_history(std::cout, o.json, fleet::fleet_history(connection, filter));
+  report::write_fleet_history(std::cout, o.json, fleet::fleet_history(connection, filter));
   return terminal::kExitOk;
 }
 
@@ -71,8 +71,8 @@ Action setup(CLI::App& sub) {
     filter.marginal_only = options->marginal;
     filter.limit = options->limit;
     db::ResultsStore store = db::open_existing(terminal::resolve_database_path(options->db));
-    for (const std::string& line : db::describe_open(store)) spdlog::warn("{}", line);
-    db::write_history(std::cout, options->json, store, filter);
+    for (const std::string& line : report::describe_open(store)) spdlog::warn("{}", line);
+    report::write_history(std::cout, options->json, store, filter);
     return terminal::kExitOk;
   };
 }

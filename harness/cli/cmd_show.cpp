@@ -4,10 +4,10 @@
 #include <iostream>
 #include <memory>
 
-#include "db/formats.hpp"
 #include "db/results_store.hpp"
 #include "harness/cli/command.hpp"
 #include "harness/cli/terminal/defaults.hpp"
+#include "harness/report/record_formats.hpp"
 
 namespace hilt::cli {
 namespace {
@@ -25,12 +25,12 @@ Action setup(CLI::App& sub) {
   sub.add_flag("--json", options->json, "JSON object for scripts");
   return [options]() {
     db::ResultsStore store = db::open_existing(terminal::resolve_database_path(options->db));
-    for (const std::string& line : db::describe_open(store)) spdlog::warn("{}", line);
+    for (const std::string& line : report::describe_open(store)) spdlog::warn("{}", line);
     const db::RunRecord run = store.run(options->run);  // RunNotFound: exit 2
     if (options->json) {
-      db::write_run_json(std::cout, run);
+      report::write_run_json(std::cout, run);
     } else {
-      db::write_run_text(std::cout, run);
+      report::write_run_text(std::cout, run);
     }
     return terminal::kExitOk;
   };

@@ -5,10 +5,10 @@
 #include <memory>
 
 #include "db/fleet/sync.hpp"
-#include "db/formats.hpp"
 #include "db/results_store.hpp"
 #include "harness/cli/command.hpp"
 #include "harness/cli/terminal/defaults.hpp"
+#include "harness/report/record_formats.hpp"
 #include "harness/station/station.hpp"
 
 namespace hilt::cli {
@@ -26,10 +26,10 @@ struct SyncCommandOptions {
 int show_status(db::ResultsStore& store, bool as_json) {
   const db::FleetSyncStatus status = store.fleet_sync_status();
   if (as_json) {
-    std::cout << db::sync_status_json(status) << '\n';
+    std::cout << report::sync_status_json(status) << '\n';
   } else {
     std::cout << "database " << store.path().string() << ", ";
-    db::write_sync_status_text(std::cout, status);
+    report::write_sync_status_text(std::cout, status);
   }
   return terminal::kExitOk;
 }

@@ -12,6 +12,7 @@
 #include "harness/cli/terminal/defaults.hpp"
 #include "harness/cli/trend_rules_text.hpp"
 #include "harness/report/trend_chart.hpp"
+#include "harness/report/trend_formats.hpp"
 
 namespace hilt::cli {
 namespace {
@@ -110,9 +111,9 @@ Action setup(CLI::App& sub) {
     if (o->baseline_since) o->chart.baseline_since = db::normalize_utc(*o->baseline_since);
     const db::Trend trend = load(*o);
     if (o->json) {
-      db::write_trend_json(std::cout, trend);
+      report::write_trend_json(std::cout, trend);
     } else {
-      db::write_trend_text(std::cout, trend);
+      report::write_trend_text(std::cout, trend);
       write_trend_rules_text(std::cout, trend);
     }
     if (o->svg) write_file(*o->svg, report::render_trend_svg(trend));

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <string>
 
-#include "db/measurement_text.hpp"
+#include "harness/report/measurement_text.hpp"
 
 namespace hilt::cli {
 namespace {
@@ -30,7 +30,7 @@ std::string index_text(const std::optional<double>& value) {
 }
 
 std::string limit_text(const std::optional<double>& value) {
-  return value ? db::format_number(*value) : std::string("none");
+  return value ? report::format_number(*value) : std::string("none");
 }
 
 }  // namespace
@@ -57,9 +57,9 @@ void write_trend_rules_text(std::ostream& out, const db::Trend& t) {
     out << "  capability over the baseline's " << c.n << " points against LSL " << limit_text(c.lsl)
         << ", USL " << limit_text(c.usl) << ":\n"
         << "    Cp " << index_text(c.cp) << "  Cpk " << index_text(c.cpk) << "  (within sigma "
-        << db::format_number(c.sigma_within) << ": average moving range / 1.128)\n"
+        << report::format_number(c.sigma_within) << ": average moving range / 1.128)\n"
         << "    Pp " << index_text(c.pp) << "  Ppk " << index_text(c.ppk) << "  (overall sigma "
-        << db::format_number(c.sigma_overall) << ": sample standard deviation)\n";
+        << report::format_number(c.sigma_overall) << ": sample standard deviation)\n";
   }
 }
 

@@ -30,5 +30,5 @@ hilt_library(panel SOURCES
   ${CMAKE_CURRENT_BINARY_DIR}/assets.cpp
 )
 target_link_libraries(hilt_panel
-  PUBLIC hilt::run hilt::db hilt::station nlohmann_json::nlohmann_json
+  PUBLIC hilt::run hilt::db hilt::report hilt::station nlohmann_json::nlohmann_json
   PRIVATE Boost::boost Threads::Threads)

@@ -4,10 +4,10 @@
 #include <sstream>
 
 #include "core/version.hpp"
-#include "db/formats.hpp"
 #include "harness/panel/access.hpp"
 #include "harness/panel/fleet_view.hpp"
 #include "harness/panel/run_view.hpp"
+#include "harness/report/record_formats.hpp"
 
 namespace hilt::panel {
 
@@ -147,7 +147,7 @@ ApiReply Api::get(const ApiRequest& request) {
   if (db::RunId run = run_in_path(path, "/api/runs/", ""); run != 0) {
     // Exactly what `hilt show RUN --json` prints.
     std::ostringstream out;
-    db::write_run_json(out, panel_.store().run(run));
+    report::write_run_json(out, panel_.store().run(run));
     ApiReply r;
     r.body = out.str();
     return r;
@@ -224,7 +224,7 @@ ApiReply Api::history(const ApiRequest& request, bool as_csv) {
     e.status = f.status;
     e.station_name = f.station_name;
     std::ostringstream out;
-    db::write_export(out, db::ExportFormat::csv, panel_.store(), e);
+    report::write_export(out, report::ExportFormat::csv, panel_.store(), e);
     ApiReply r;
     r.content_type = "text/csv; charset=utf-8";
     r.body = out.str();

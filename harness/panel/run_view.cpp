@@ -42,7 +42,7 @@ json run_view(const db::RunRecord& record) {
       if (m.measurement.verdict == hilt::Verdict::kMarginal)
         marginal.push_back({{"step", step.name}, {"name", m.measurement.name}});
       if (m.measurement.verdict != hilt::Verdict::kFail) continue;
-      const db::Measurement& x = m.measurement;
+      const hilt::Measurement& x = m.measurement;
       failing.push_back({{"step", step.name},
                          {"name", x.name},
                          {"value", optional_number(x.value)},

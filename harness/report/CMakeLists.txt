@@ -9,5 +9,10 @@ hilt_library(report SOURCES
   report.cpp
   trend_chart.cpp
   junit.cpp
+  measurement_text.cpp
+  record_formats.cpp
+  trend_formats.cpp
+  fleet_formats.cpp
 )
-target_link_libraries(hilt_report PUBLIC hilt::core hilt::db hilt::estimation PRIVATE Threads::Threads)
+target_link_libraries(hilt_report PUBLIC hilt::core hilt::db hilt::fleet hilt::estimation
+  PRIVATE Threads::Threads nlohmann_json::nlohmann_json)

@@ -1,9 +1,12 @@
-#include "db/fleet/fleet_formats.hpp"
+#include "harness/report/fleet_formats.hpp"
 
-#include "db/formats.hpp"
 #include "db/json_records.hpp"
+#include "harness/report/record_formats.hpp"
 
-namespace hilt::fleet {
+namespace hilt::report {
+
+using namespace hilt::db;  // the records these formats show
+using namespace hilt::fleet;
 
 void write_fleet_history(std::ostream& out, bool as_json,
                          const std::vector<FleetRunSummary>& runs) {
@@ -26,13 +29,13 @@ void write_fleet_history(std::ostream& out, bool as_json,
     out << "no runs\n";
     return;
   }
-  std::string text = db::history_header(true);
+  std::string text = report::history_header(true);
   for (const FleetRunSummary& r : runs) {
     db::RunSummary shown = r.summary;
     shown.start_utc = r.start_at;  // the fleet's order and time scale
-    db::append_history_line(text, shown, true);
+    report::append_history_line(text, shown, true);
   }
   out << text;
 }
 
-}  // namespace hilt::fleet
+}  // namespace hilt::report

@@ -7,8 +7,9 @@
 
 #include "db/fleet/fleet_queries.hpp"
 
-namespace hilt::fleet {
+namespace hilt::report {
 
-void write_fleet_history(std::ostream& out, bool as_json, const std::vector<FleetRunSummary>& runs);
+void write_fleet_history(std::ostream& out, bool as_json,
+                         const std::vector<fleet::FleetRunSummary>& runs);
 
-}  // namespace hilt::fleet
+}  // namespace hilt::report

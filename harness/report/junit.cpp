@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "db/measurement_text.hpp"
+#include "harness/report/measurement_text.hpp"
 #include "harness/report/svg_plot.hpp"
 
 namespace hilt::report {
@@ -52,12 +52,13 @@ std::string seconds_between(const std::string& start, const std::string& end) {
 }
 
 // "dt_ge_s = 0.003 s, limit |x| <= 0.002 (s)": value, limit and unit, as `hilt show` reads them.
-std::string measurement_text(const db::Measurement& m) {
-  std::string value = m.expected ? (m.value != 0 ? "true" : "false") : db::format_number(m.value);
+std::string measurement_text(const hilt::Measurement& m) {
+  std::string value =
+      m.expected ? (m.value != 0 ? "true" : "false") : report::format_number(m.value);
   if (!m.unit.empty()) value += " " + m.unit;
   std::string text = m.name + " = " + value;
   const std::string limit =
-      db::format_limit(m.low, m.high, m.expected, m.marginal_low, m.marginal_high);
+      report::format_limit(m.low, m.high, m.expected, m.marginal_low, m.marginal_high);
   if (!limit.empty()) text += ", limit " + limit + (m.unit.empty() ? "" : " (" + m.unit + ")");
   return text;
 }
@@ -106,7 +107,7 @@ Counts step_cases(std::string& out, const db::StepRecord& step) {
   const std::string classname = attr(step.name);
   bool failed_measurement = false;
   for (const db::MeasurementRecord& record : step.measurements) {
-    const db::Measurement& m = record.measurement;
+    const hilt::Measurement& m = record.measurement;
     ++c.tests;
     out +=
         "    <testcase name=\"" + attr(m.name) + "\" classname=\"" + classname + "\" time=\"0\">\n";

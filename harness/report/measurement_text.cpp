@@ -1,10 +1,10 @@
-#include "db/measurement_text.hpp"
+#include "harness/report/measurement_text.hpp"
 
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 
-namespace hilt::db {
+namespace hilt::report {
 
 std::string format_number(double value, int significant) {
   if (std::isnan(value)) return "NaN";
@@ -37,4 +37,4 @@ std::string format_limit(std::optional<double> low, std::optional<double> high,
   return text;
 }
 
-}  // namespace hilt::db
+}  // namespace hilt::report

@@ -4,7 +4,7 @@
 #include <optional>
 #include <string>
 
-namespace hilt::db {
+namespace hilt::report {
 
 // Significant digits for format_number; kShortest: the shortest text that reads back as the same
 // double (exports, limits: exactly what was stored).
@@ -28,4 +28,4 @@ std::string format_limit(std::optional<double> low, std::optional<double> high,
                          std::optional<bool> expected, std::optional<double> marginal_low,
                          std::optional<double> marginal_high);
 
-}  // namespace hilt::db
+}  // namespace hilt::report

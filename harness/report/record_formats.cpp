@@ -1,4 +1,4 @@
-#include "db/formats.hpp"
+#include "harness/report/record_formats.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -6,10 +6,12 @@
 #include <nlohmann/json.hpp>
 
 #include "db/json_records.hpp"
-#include "db/measurement_text.hpp"
 #include "db/results_store.hpp"
+#include "harness/report/measurement_text.hpp"
 
-namespace hilt::db {
+namespace hilt::report {
+
+using namespace hilt::db;  // the records these formats show
 namespace {
 
 using nlohmann::json;
@@ -278,57 +280,7 @@ void write_run_text(std::ostream& out, const RunRecord& run) {
 }
 
 void write_run_json(std::ostream& out, const RunRecord& run) {
-  json j = to_json(run.summary);
-  j["software_version"] = run.software_version;
-  j["git_hash"] = run.git_hash;
-  j["host"] = run.host;
-  j["pid"] = run.pid;
-  j["station_description"] = run.station_description;
-  j["station_config_sha256"] = run.station_config_sha256;
-  j["procedure_sha256"] = run.procedure_sha256;
-  j["uuid"] = run.uuid;
-  j["fleet_synced_utc"] = run.fleet_synced_utc.empty() ? json(nullptr) : json(run.fleet_synced_utc);
-  json steps = json::array();
-  for (const StepRecord& step : run.steps) {
-    json measurements = json::array();
-    for (const MeasurementRecord& record : step.measurements) {
-      json m = to_json(record.measurement);
-      m["id"] = record.id;
-      m["recorded_utc"] = record.recorded_utc;
-      measurements.push_back(std::move(m));
-    }
-    steps.push_back({{"id", step.id},
-                     {"index", step.index},
-                     {"name", step.name},
-                     {"start_utc", step.start_utc},
-                     {"end_utc", step.end_utc.empty() ? json(nullptr) : json(step.end_utc)},
-                     {"status", to_string(step.status)},
-                     {"message", step.message},
-                     {"measurements", std::move(measurements)}});
-  }
-  j["steps"] = std::move(steps);
-  json artifacts = json::array();
-  for (const ArtifactRecord& a : run.artifacts) {
-    artifacts.push_back({{"id", a.id},
-                         {"kind", a.artifact.kind},
-                         {"path", a.artifact.path},
-                         {"size_bytes", a.artifact.size_bytes},
-                         {"sha256", a.artifact.sha256},
-                         {"complete", a.artifact.complete},
-                         {"recorded_utc", a.recorded_utc}});
-  }
-  j["artifacts"] = std::move(artifacts);
-  json events = json::array();
-  for (const RunEventRecord& e : run.events) {
-    events.push_back({{"id", e.id},
-                      {"kind", e.event.kind},
-                      {"actor", e.event.actor},
-                      {"client", e.event.client},
-                      {"detail", e.event.detail},
-                      {"recorded_utc", e.recorded_utc}});
-  }
-  j["events"] = std::move(events);
-  out << dump_json(j, 2) << '\n';
+  out << dump_json(to_json(run), 2) << '\n';
 }
 
 std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsStore& store,
@@ -378,4 +330,4 @@ std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsSt
   return rows;
 }
 
-}  // namespace hilt::db
+}  // namespace hilt::report

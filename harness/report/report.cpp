@@ -114,9 +114,7 @@ void add_steps_and_measurements(const db::RunRecord& record, ReportData& data) {
     data.steps.push_back(
         {s.index, s.name, std::string(to_string(s.status)), s.start_utc, s.end_utc, s.message});
     for (const db::MeasurementRecord& mr : s.measurements) {
-      const db::Measurement& m = mr.measurement;
-      data.measurements.push_back({s.index, s.name, m.name, m.value, m.std_error, m.unit, m.low,
-                                   m.high, m.expected, m.verdict, m.marginal_low, m.marginal_high});
+      data.measurements.push_back({s.index, s.name, mr.measurement});
     }
   }
   for (const db::ArtifactRecord& a : record.artifacts) {

@@ -7,24 +7,17 @@
 #include <string>
 #include <vector>
 
+#include "core/measurement.hpp"
 #include "core/verdict.hpp"
 #include "harness/report/svg_plot.hpp"
 
 namespace hilt::report {
 
+// A measurement as the report lists it: the record itself, with the step it belongs to.
 struct ReportMeasurement {
   int step_index = 0;
   std::string step_name;
-  std::string name;
-  double value = 0;
-  std::optional<double> std_error;
-  std::string unit;
-  std::optional<double> low;
-  std::optional<double> high;
-  std::optional<bool> expected;  // boolean limits: value is 1 or 0
-  Verdict verdict = Verdict::kNone;
-  std::optional<double> marginal_low{};  // the limit's marginal band, if any
-  std::optional<double> marginal_high{};
+  Measurement measurement;
 };
 
 struct ReportStep {

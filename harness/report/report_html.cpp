@@ -1,6 +1,6 @@
 #include "harness/report/report_html.hpp"
 
-#include "db/measurement_text.hpp"
+#include "harness/report/measurement_text.hpp"
 
 namespace hilt::report {
 namespace {
@@ -75,10 +75,11 @@ void render_banner(std::string& out, const ReportData& data) {
     out += "<span class=\"reason\">" + esc(data.trace.reason) + "</span>";
   int pass = 0, fail = 0, none = 0;
   std::string marginal;
-  for (const ReportMeasurement& m : data.measurements) {
+  for (const ReportMeasurement& r : data.measurements) {
+    const Measurement& m = r.measurement;
     (passes(m.verdict) ? pass : m.verdict == Verdict::kFail ? fail : none)++;
     if (m.verdict == Verdict::kMarginal)
-      marginal += (marginal.empty() ? "" : ", ") + esc(m.name) + " (" + esc(m.step_name) + ")";
+      marginal += (marginal.empty() ? "" : ", ") + esc(m.name) + " (" + esc(r.step_name) + ")";
   }
   if (!marginal.empty() && status == "passed")
     out += "<span class=\"banner marginal\">MARGINAL</span>";
@@ -138,8 +139,9 @@ void render_measurements(std::string& out, const ReportData& data) {
   out +=
       "<table><tr><th>step</th><th>measurement</th><th>value</th><th>unit</th><th>limits</th>"
       "<th>verdict</th></tr>\n";
-  for (const ReportMeasurement& m : data.measurements) {
-    out += "<tr><td>" + std::to_string(m.step_index) + " " + esc(m.step_name) + "</td><td>" +
+  for (const ReportMeasurement& r : data.measurements) {
+    const Measurement& m = r.measurement;
+    out += "<tr><td>" + std::to_string(r.step_index) + " " + esc(r.step_name) + "</td><td>" +
            esc(m.name) + "</td><td class=\"num\">" + esc(format_value(m)) + "</td><td>" +
            esc(m.unit) + "</td><td class=\"num\">" + esc(format_limits(m)) + "</td><td class=\"" +
            std::string(to_string(m.verdict)) + "\">" + verdict_text(m.verdict) + "</td></tr>\n";
@@ -180,17 +182,17 @@ void render_section(std::string& out, const ReportSection& section) {
 
 }  // namespace
 
-std::string format_limits(const ReportMeasurement& m) {
-  return db::format_limit(m.low, m.high, m.expected, m.marginal_low, m.marginal_high);
+std::string format_limits(const Measurement& m) {
+  return report::format_limit(m.low, m.high, m.expected, m.marginal_low, m.marginal_high);
 }
 
-std::string format_value(const ReportMeasurement& m) {
+std::string format_value(const Measurement& m) {
   if (m.expected) {
     if (m.value == 1) return "true";
     if (m.value == 0) return "false";
   }
-  std::string text = db::format_number(m.value, 6);
-  if (m.std_error) text += " \u00b1 " + db::format_number(*m.std_error, 2);
+  std::string text = report::format_number(m.value, 6);
+  if (m.std_error) text += " \u00b1 " + report::format_number(*m.std_error, 2);
   return text;
 }
 

@@ -10,8 +10,8 @@ namespace hilt::report {
 std::string render_report_html(const ReportData& data);
 
 // "≤ 0.002", "≥ 1", "[-0.002, 0.002]", "= true", "" (no limit): the limit column of the table.
-std::string format_limits(const ReportMeasurement& m);
+std::string format_limits(const Measurement& m);
 // The value with its standard error when known ("3.5012e-04 ± 1.1e-07"); booleans as true/false.
-std::string format_value(const ReportMeasurement& m);
+std::string format_value(const Measurement& m);
 
 }  // namespace hilt::report

@@ -1,12 +1,14 @@
 // How a trend looks: a summary with the out-of-control points as text, every point as JSON.
 #include <ostream>
 
-#include "db/formats.hpp"
 #include "db/json_records.hpp"
-#include "db/measurement_text.hpp"
 #include "db/trend.hpp"
+#include "harness/report/measurement_text.hpp"
+#include "harness/report/record_formats.hpp"
 
-namespace hilt::db {
+namespace hilt::report {
+
+using namespace hilt::db;  // the records these formats show
 namespace {
 
 using nlohmann::json;
@@ -157,4 +159,4 @@ void write_trend_json(std::ostream& out, const Trend& t) {
   out << "]}\n";
 }
 
-}  // namespace hilt::db
+}  // namespace hilt::report

@@ -2,21 +2,6 @@
 
 namespace hilt::run {
 
-db::Measurement to_db(const procedures::Judged& j) {
-  db::Measurement m;
-  m.name = j.measured.name;
-  m.value = j.measured.value;
-  m.unit = j.measured.unit;
-  m.low = j.low;
-  m.high = j.high;
-  m.expected = j.expected;
-  m.marginal_low = j.marginal_low;
-  m.marginal_high = j.marginal_high;
-  m.std_error = j.measured.std_error;
-  m.verdict = j.verdict;
-  return m;
-}
-
 std::int64_t DbRecorder::begin_step(int index, const std::string& name) {
   return store_.begin_step(run_, index, name);
 }
@@ -26,7 +11,7 @@ void DbRecorder::finish_step(std::int64_t step, StepStatus status, const std::st
 }
 
 void DbRecorder::add_measurement(std::int64_t step, const procedures::Judged& judged) {
-  store_.add_measurement(run_, step, to_db(judged));
+  store_.add_measurement(run_, step, judged.measurement);
 }
 
 namespace {

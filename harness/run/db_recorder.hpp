@@ -9,8 +9,6 @@
 
 namespace hilt::run {
 
-db::Measurement to_db(const procedures::Judged& judged);
-
 class DbRecorder final : public procedures::Recorder {
  public:
   DbRecorder(db::ResultsStore& store, db::RunId run) : store_(store), run_(run) {}

@@ -10,9 +10,9 @@
 #include <sstream>
 
 #include "core/sha256.hpp"
-#include "db/formats.hpp"
 #include "db/process_identity.hpp"
 #include "db/sqlite.hpp"
+#include "harness/report/record_formats.hpp"
 #include "tests/db/temp_dir.hpp"
 #include "tests/support/eventually.hpp"
 
@@ -378,7 +378,7 @@ TEST(ResultsStore, ArtifactBegunAtOpenIsCompletedOrLeftIncompleteWithWhatIsOnDis
   EXPECT_EQ(r.artifacts[1].artifact.size_bytes, 0);
   EXPECT_EQ(r.artifacts[1].artifact.sha256, "");
   std::ostringstream text;
-  write_run_text(text, r);
+  report::write_run_text(text, r);
   EXPECT_THAT(text.str(), HasSubstr("incomplete"));
 }
 

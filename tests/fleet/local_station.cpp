@@ -27,23 +27,23 @@ db::RunId LocalStation::add_run(const RunSpec& spec) {
   const db::StepId estimate = store_.begin_step(run, 0, "estimate asynchronies", t);
   auto add = [&](db::StepId step, std::string name, double value, double limit,
                  std::optional<double> marginal = std::nullopt) {
-    db::Measurement m{.name = std::move(name),
-                      .value = value,
-                      .unit = "s",
-                      .low = -limit,
-                      .high = limit,
-                      .std_error = 1e-6};
+    hilt::Measurement m{.name = std::move(name),
+                        .value = value,
+                        .unit = "s",
+                        .low = -limit,
+                        .high = limit,
+                        .std_error = 1e-6};
     if (marginal) {
       m.marginal_low = -*marginal;
       m.marginal_high = *marginal;
     }
-    m.verdict = db::judge(m);
+    m.verdict = hilt::judge(m);
     store_.add_measurement(run, step, m);
   };
   add(estimate, "dt_ge_s", spec.dt_ge_s, 2e-3, spec.dt_ge_marginal_s);
   add(estimate, "dt_ga_s", 5.2e-4, 2e-3);
-  db::Measurement linear{.name = "linear", .value = 1, .expected = true};
-  linear.verdict = db::judge(linear);
+  hilt::Measurement linear{.name = "linear", .value = 1, .expected = true};
+  linear.verdict = hilt::judge(linear);
   store_.add_measurement(run, estimate, linear);
   for (int i = 0; i < spec.extra_measurements; ++i)
     store_.add_measurement(

@@ -16,6 +16,9 @@ add_library(hilt_report_test_support STATIC report_test_support.cpp)
 target_link_libraries(hilt_report_test_support PUBLIC hilt::rins_io GTest::gtest PNG::PNG)
 hilt_warnings(hilt_report_test_support)
 
+# How the stored records read (history, show, export, sync status, numbers and limits).
+hilt_test(record_formats_test SOURCES record_formats_test.cpp measurement_text_test.cpp
+  LIBS hilt::report hilt::db nlohmann_json::nlohmann_json LABELS unit)
 # The Chromium screenshot tests are of kind browser.
 hilt_test(svg_plot_test SOURCES svg_plot_test.cpp LIBS hilt::report LABELS unit)
 hilt_test(report_html_test SOURCES report_html_test.cpp LIBS hilt::report hilt_report_test_support

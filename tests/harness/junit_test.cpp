@@ -28,7 +28,7 @@ db::StepRecord step(int index, std::string name, StepStatus status, std::string 
   return s;
 }
 
-void measure(db::StepRecord& s, db::Measurement m) {
+void measure(db::StepRecord& s, hilt::Measurement m) {
   db::MeasurementRecord r;
   r.id = static_cast<db::MeasurementId>(s.measurements.size() + 1);
   r.measurement = std::move(m);

@@ -1,4 +1,4 @@
-#include "db/measurement_text.hpp"
+#include "harness/report/measurement_text.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-namespace hilt::db {
+namespace hilt::report {
 namespace {
 
 TEST(FormatNumber, ShortestTextReadsBackTheSameDouble) {
@@ -54,4 +54,4 @@ TEST(FormatLimit, BoundsAreShownExactly) {
 }
 
 }  // namespace
-}  // namespace hilt::db
+}  // namespace hilt::report

@@ -1,4 +1,4 @@
-#include "db/formats.hpp"
+#include "harness/report/record_formats.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,11 +11,12 @@
 #include "db/results_store.hpp"
 #include "tests/db/temp_dir.hpp"
 
-namespace hilt::db {
+namespace hilt::report {
+using namespace hilt::db;
 namespace {
 
+using hilt::testing::TempDir;
 using ::testing::HasSubstr;
-using testing::TempDir;
 
 // RFC 4180 reader for the test: returns records of fields.
 std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
@@ -73,7 +74,7 @@ class ExportFixture : public ::testing::Test {
  protected:
   void SetUp() override {
     store_ = std::make_unique<ResultsStore>(ResultsStore::open(dir_.file("hilt.db")));
-    RunStart start = testing::sample_run_start(*store_, kSerial);
+    RunStart start = db::testing::sample_run_start(*store_, kSerial);
     start.start_utc = "2026-12-01T08:00:00.000Z";
     run_ = store_->begin_run(start);
     const StepId step = store_->begin_step(run_, 3, kStep);
@@ -183,7 +184,7 @@ TEST_F(ExportFixture, HistoryAndShowRenderTextAndJson) {
 TEST(Formats, NotComputedValueIsNaNInShowAndEmptyInCsv) {
   TempDir dir;
   ResultsStore store = ResultsStore::open(dir.file("hilt.db"));
-  const RunId run = store.begin_run(testing::sample_run_start(store, "SN-1"));
+  const RunId run = store.begin_run(db::testing::sample_run_start(store, "SN-1"));
   const StepId step = store.begin_step(run, 0, "estimate");
   store.add_measurement(run, step,
                         {.name = "dt_ga_s",
@@ -205,4 +206,4 @@ TEST(Formats, NotComputedValueIsNaNInShowAndEmptyInCsv) {
 }
 
 }  // namespace
-}  // namespace hilt::db
+}  // namespace hilt::report

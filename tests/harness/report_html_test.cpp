@@ -54,11 +54,13 @@ ReportData synthetic_report() {
              {2, "estimate", "passed", "22:00:03", "22:00:04", ""},
              {3, "verify", "failed", "22:00:04", "22:00:09", "residual too large"}};
   d.measurements = {
-      {2, "estimate", "dt_ge", 3.5012e-4, 1.1e-7, "s", -2e-3, 2e-3, {}, Verdict::kPass},
-      {2, "estimate", "linear", 1, {}, "", {}, {}, true, Verdict::kPass},
-      {2, "estimate", "hysteresis_deg", 1.2e-6, 3e-6, "deg", {}, 1e-4, {}, Verdict::kPass},
-      {3, "verify", "dt_ge_verify", 2.5e-5, 1e-7, "s", -1e-5, 1e-5, {}, Verdict::kFail},
-      {3, "verify", "frames", 189932, {}, "", {}, {}, {}, Verdict::kNone}};
+      {2, "estimate", {"dt_ge", 3.5012e-4, "s", -2e-3, 2e-3, {}, 1.1e-7, {}, {}, Verdict::kPass}},
+      {2, "estimate", {"linear", 1, "", {}, {}, true, {}, {}, {}, Verdict::kPass}},
+      {2,
+       "estimate",
+       {"hysteresis_deg", 1.2e-6, "deg", {}, 1e-4, {}, 3e-6, {}, {}, Verdict::kPass}},
+      {3, "verify", {"dt_ge_verify", 2.5e-5, "s", -1e-5, 1e-5, {}, 1e-7, {}, {}, Verdict::kFail}},
+      {3, "verify", {"frames", 189932, "", {}, {}, {}, {}, {}, {}, Verdict::kNone}}};
   d.artifacts = {{"capture", "runs/42/capture.rins", 17093880, std::string(64, 'c')},
                  {"report", "runs/42/report.html", 0, ""}};
 
@@ -115,7 +117,7 @@ ReportData synthetic_report() {
 }
 
 TEST(FormatLimits, EveryLimitShape) {
-  ReportMeasurement m;
+  Measurement m;
   EXPECT_EQ(format_limits(m), "");
   m.high = 2e-3;
   EXPECT_EQ(format_limits(m), "<= 0.002");
@@ -130,12 +132,12 @@ TEST(FormatLimits, EveryLimitShape) {
 }
 
 TEST(FormatValue, BooleansAndStandardErrors) {
-  ReportMeasurement m;
+  Measurement m;
   m.value = 3.5012e-4;
   EXPECT_EQ(format_value(m), "0.00035012");
   m.std_error = 1.1e-7;
   EXPECT_EQ(format_value(m), "0.00035012 \u00b1 1.1e-07");
-  ReportMeasurement b;
+  Measurement b;
   b.expected = true;
   b.value = 0;
   EXPECT_EQ(format_value(b), "false");
@@ -167,7 +169,7 @@ TEST(RenderReportHtml, EscapesHostileTextAndLoadsNothingExternal) {
   ReportData d = synthetic_report();
   d.trace.operator_name = "<script>alert(1)</script>";
   d.trace.reason = "\"><img src=x onerror=alert(2)>";
-  d.measurements[0].name = "a<b>&c";
+  d.measurements[0].measurement.name = "a<b>&c";
   d.sections[0].plots[0].title = "<script>x</script>";
   const std::string html = render_report_html(d);
   EXPECT_THAT(html, Not(HasSubstr("<script")));

@@ -50,7 +50,8 @@ std::map<std::string, Verdict> verdicts(const RunOutcome& o, const std::string& 
   for (const procedures::StepResult& s : o.result.steps)
     if (s.type == step_type)
       for (const procedures::Judged& j : s.measurements)
-        if (j.verdict != Verdict::kNone) out[j.measured.name] = j.verdict;
+        if (j.measurement.verdict != Verdict::kNone)
+          out[j.measurement.name] = j.measurement.verdict;
   return out;
 }
 
@@ -62,7 +63,7 @@ const procedures::StepResult& scheme_step(const RunOutcome& o) {
 
 double recorded(const procedures::StepResult& s, const std::string& name) {
   for (const procedures::Judged& j : s.measurements)
-    if (j.measured.name == name) return j.measured.value;
+    if (j.measurement.name == name) return j.measurement.value;
   ADD_FAILURE() << "no measurement " << name << " in " << s.name;
   return 0;
 }

@@ -39,7 +39,7 @@ class SimRunTest : public ::testing::Test {
     return outcome;
   }
   // The recorded measurement `name` of the first step whose name starts with `step`.
-  db::Measurement measurement(db::RunId run, const std::string& step, const std::string& name) {
+  hilt::Measurement measurement(db::RunId run, const std::string& step, const std::string& name) {
     db::ResultsStore store = db::ResultsStore::open(dir_ / "hilt.db");
     const db::RunRecord record = store.run(run);
     for (const db::StepRecord& s : record.steps)
@@ -62,7 +62,7 @@ TEST_F(SimRunTest, DefaultUnitPassesAndEverythingIsRecorded) {
   const RunOutcome o = run();
   EXPECT_EQ(exit_code_, 0) << out_.str();
   EXPECT_THAT(out_.str(), HasSubstr("\nPASS\n"));
-  const db::Measurement ge = measurement(o.run, "estimate", "dt_ge_s");
+  const hilt::Measurement ge = measurement(o.run, "estimate", "dt_ge_s");
   EXPECT_NEAR(ge.value, 3.5e-4, kGeTolS);
   EXPECT_EQ(ge.verdict, Verdict::kPass);
   EXPECT_NEAR(measurement(o.run, "estimate", "dt_ga_s").value, 5.2e-4, kGaTolS);
@@ -95,7 +95,7 @@ TEST_F(SimRunTest, EncoderDelayBeyondTheCompensableRangeFails) {
   request_.sim.encoder_delay_s = 3e-3;
   const RunOutcome o = run();
   EXPECT_EQ(exit_code_, 1) << out_.str();
-  const db::Measurement ge = measurement(o.run, "estimate", "dt_ge_s");
+  const hilt::Measurement ge = measurement(o.run, "estimate", "dt_ge_s");
   EXPECT_NEAR(ge.value, 3e-3, 10 * kGeTolS);
   EXPECT_EQ(ge.verdict, Verdict::kFail);
   EXPECT_THAT(out_.str(), HasSubstr("FAIL"));
@@ -159,13 +159,13 @@ TEST_F(SimRunTest, TargetedSchemeStopsAtTheFirstBlockThatMeetsItsTargets) {
   EXPECT_EQ(scheme.status, StepStatus::kPassed);
   EXPECT_THAT(scheme.message, HasSubstr("precision targets met after 1 of at most 3 blocks"));
   EXPECT_EQ(measurement(o.run, "targeted", "blocks").value, 1.0);
-  const db::Measurement ga = measurement(o.run, "targeted", "dt_ga_stderr_s");
+  const hilt::Measurement ga = measurement(o.run, "targeted", "dt_ga_stderr_s");
   EXPECT_EQ(ga.verdict, Verdict::kPass);
   EXPECT_GT(ga.value, 0.5e-6);
   EXPECT_LT(ga.value, 10e-6);
   // The stopping rule read the estimate of the same data the estimate step analyses.
-  const db::Measurement ge = measurement(o.run, "targeted", "dt_ge_stderr_s");
-  const db::Measurement estimated = measurement(o.run, "estimate", "dt_ge_s");
+  const hilt::Measurement ge = measurement(o.run, "targeted", "dt_ge_stderr_s");
+  const hilt::Measurement estimated = measurement(o.run, "estimate", "dt_ge_s");
   ASSERT_TRUE(estimated.std_error);
   EXPECT_NEAR(*estimated.std_error / ge.value, 1.0, 0.01);
   EXPECT_NEAR(estimated.value, 3.5e-4, kGeTolS);
@@ -182,7 +182,7 @@ TEST_F(SimRunTest, TargetedSchemeRunsToMaxCyclesAndRecordsTheTargetNotMet) {
   EXPECT_THAT(scheme.message,
               HasSubstr("precision targets NOT met after 2 of at most 2 blocks: dt_ga_stderr_s"));
   EXPECT_EQ(measurement(o.run, "targeted", "blocks").value, 2.0);
-  const db::Measurement ga = measurement(o.run, "targeted", "dt_ga_stderr_s");
+  const hilt::Measurement ga = measurement(o.run, "targeted", "dt_ga_stderr_s");
   EXPECT_EQ(ga.verdict, Verdict::kFail);
   EXPECT_GT(ga.value, 0.1e-6);
   db::ResultsStore store = db::ResultsStore::open(dir_ / "hilt.db");

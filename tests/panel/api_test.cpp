@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "db/fleet/sync.hpp"
-#include "db/formats.hpp"
+#include "harness/report/record_formats.hpp"
 #include "harness/report/report.hpp"
 #include "tests/db/temp_dir.hpp"
 #include "tests/support/eventually.hpp"
@@ -167,7 +167,7 @@ TEST_F(PanelApiTest, ARunFromThePanelIsRecordedAndReportedLikeOneFromTheCli) {
   EXPECT_THAT(report.body, HasSubstr("SN-API-1"));
   // The API's record is `hilt show --json`'s, with who started it and from where.
   std::ostringstream shown;
-  db::write_run_json(shown, panel_->store().run(id));
+  report::write_run_json(shown, panel_->store().run(id));
   EXPECT_EQ(call("GET", "/api/runs/" + std::to_string(id), nullptr, a).body, shown.str());
   const db::RunRecord record = panel_->store().run(id);
   ASSERT_GE(record.events.size(), 1u);

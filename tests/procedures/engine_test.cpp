@@ -124,13 +124,13 @@ TEST_F(EngineTest, CaptureHoldsTheBytesOfThePhase) {
   const rins_io::NavCapture capture = rins_io::read_nav_capture(recorder_.artifacts[0].second);
   const Judged* frames = recorder_.find("estimate", "nav_frames");
   ASSERT_NE(frames, nullptr);
-  EXPECT_EQ(static_cast<double>(capture.stats.nav), frames->measured.value);
+  EXPECT_EQ(static_cast<double>(capture.stats.nav), frames->measurement.value);
   // Two schemes (12 and 30 deg/s, one cycle) with 1 s rest each, at 200 Hz.
   const double expected_s =
       scheme_duration_s(12, 1, 30, 180) + scheme_duration_s(30, 1, 30, 180) + 2;
   EXPECT_NEAR(static_cast<double>(capture.stats.nav) / 200.0, expected_s, 1.0);
   EXPECT_EQ(capture.stats.crc_errors, 0u);
-  EXPECT_EQ(recorder_.find("estimate", "frame_loss_pct")->measured.value, 0.0);
+  EXPECT_EQ(recorder_.find("estimate", "frame_loss_pct")->measurement.value, 0.0);
   // rins_io's capture writer leaves a complete JSON sidecar beside it.
   std::filesystem::path sidecar = recorder_.artifacts[0].second;
   sidecar.replace_extension(".json");
@@ -145,12 +145,12 @@ TEST_F(EngineTest, DelayBeyondTheCompensableRangeFails) {
   EXPECT_EQ(result.status, RunStatus::kFailed);
   const Judged* ge = recorder_.find("estimate", "dt_ge_s");
   ASSERT_NE(ge, nullptr);
-  EXPECT_EQ(ge->verdict, Verdict::kFail);
-  EXPECT_DOUBLE_EQ(*ge->high, 2e-3);
+  EXPECT_EQ(ge->measurement.verdict, Verdict::kFail);
+  EXPECT_DOUBLE_EQ(*ge->measurement.high, 2e-3);
   EXPECT_EQ(recorder_.steps[3].status, StepStatus::kFailed);
   EXPECT_THAT(recorder_.steps[3].message, HasSubstr("dt_ge_s"));
   EXPECT_THAT(result.reason, HasSubstr("step 4 (estimate) failed"));
-  EXPECT_EQ(recorder_.find("estimate", "dt_ga_s")->verdict, Verdict::kPass);
+  EXPECT_EQ(recorder_.find("estimate", "dt_ga_s")->measurement.verdict, Verdict::kPass);
 }
 
 TEST_F(EngineTest, CrcErrorsFailTheDataQualityLimit) {
@@ -159,10 +159,10 @@ TEST_F(EngineTest, CrcErrorsFailTheDataQualityLimit) {
   EXPECT_EQ(result.status, RunStatus::kFailed);
   const Judged* crc = recorder_.find("estimate", "crc_error_pct");
   ASSERT_NE(crc, nullptr);
-  EXPECT_NEAR(crc->measured.value, 1.0, 0.05);  // one frame in a hundred
-  EXPECT_EQ(crc->verdict, Verdict::kFail);
+  EXPECT_NEAR(crc->measurement.value, 1.0, 0.05);  // one frame in a hundred
+  EXPECT_EQ(crc->measurement.verdict, Verdict::kFail);
   // A corrupted frame is also a lost frame.
-  EXPECT_NEAR(recorder_.find("estimate", "frame_loss_pct")->measured.value, 1.0, 0.05);
+  EXPECT_NEAR(recorder_.find("estimate", "frame_loss_pct")->measurement.value, 1.0, 0.05);
 }
 
 TEST_F(EngineTest, WrongTableZeroShowsInTheAttitudeCheckAndStopsTheRun) {
@@ -172,8 +172,8 @@ TEST_F(EngineTest, WrongTableZeroShowsInTheAttitudeCheckAndStopsTheRun) {
   ASSERT_EQ(recorder_.steps.size(), 1u);
   const Judged* heading = recorder_.find("attitude", "heading_error_deg");
   ASSERT_NE(heading, nullptr);
-  EXPECT_NEAR(heading->measured.value, 0.5, 1e-9);
-  EXPECT_EQ(heading->verdict, Verdict::kFail);
+  EXPECT_NEAR(heading->measurement.value, 0.5, 1e-9);
+  EXPECT_EQ(heading->measurement.verdict, Verdict::kFail);
   EXPECT_THAT(result.reason, HasSubstr("table_zero_azimuth_deg"));
   for (const auto& c : rig_.received)  // no scheme was set or started
     EXPECT_TRUE(std::holds_alternative<rins_io::Stop>(c));
@@ -258,8 +258,8 @@ TEST_F(EngineTest, ASchemeWhoseLinkIsCutOnceIsRetriedAndTheRunPasses) {
   EXPECT_THAT(scheme.message, HasSubstr("attempt 1 retried (unit_link_lost): unit link lost"));
   const Judged* recorded = recorder_.find(scheme.name, "attempts");
   ASSERT_NE(recorded, nullptr);
-  EXPECT_EQ(recorded->measured.value, 2.0);
-  EXPECT_EQ(recorded->verdict, Verdict::kNone);
+  EXPECT_EQ(recorded->measurement.value, 2.0);
+  EXPECT_EQ(recorded->measurement.verdict, Verdict::kNone);
   // The first attempt's capture is kept; the estimate analyses the second attempt's alone.
   ASSERT_GE(recorder_.artifacts.size(), 3u);
   EXPECT_EQ(recorder_.artifacts[0].second.filename(), "capture.rins");

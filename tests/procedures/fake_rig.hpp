@@ -228,7 +228,7 @@ class MemoryRecorder final : public Recorder {
     for (const StepRecord& s : steps)
       if (s.name.rfind(step_prefix, 0) == 0)
         for (const Judged& j : s.measurements)
-          if (j.measured.name == name) return &j;
+          if (j.measurement.name == name) return &j;
     return nullptr;
   }
   std::vector<StepRecord> steps;

@@ -48,9 +48,9 @@ TEST(Measurements, MarginalBandFlagsPassingValuesAndTheRunStillPasses) {
   set.add_bool(measurement::kLinear, true);
   const auto judged = judge_all(set, {l, boolean("linear", true)});
   ASSERT_EQ(judged.size(), 2u);
-  EXPECT_EQ(judged[0].verdict, Verdict::kMarginal);
-  EXPECT_EQ(judged[0].marginal_high, 7e-6);
-  EXPECT_EQ(judged[1].verdict, Verdict::kPass);
+  EXPECT_EQ(judged[0].measurement.verdict, Verdict::kMarginal);
+  EXPECT_EQ(judged[0].measurement.marginal_high, 7e-6);
+  EXPECT_EQ(judged[1].measurement.verdict, Verdict::kPass);
   EXPECT_EQ(overall(judged), Verdict::kPass);  // marginal passes
 
   // any_of: marginal when its only passing alternative is marginal, pass when another passes.
@@ -62,11 +62,11 @@ TEST(Measurements, MarginalBandFlagsPassingValuesAndTheRunStillPasses) {
   MeasuredSet hs;
   hs.add_bool(measurement::kHysteresisSignificant, true);
   hs.add(measurement::kHysteresisAbs, 6e-5);
-  EXPECT_EQ(judge_all(hs, {any})[0].verdict, Verdict::kMarginal);
+  EXPECT_EQ(judge_all(hs, {any})[0].measurement.verdict, Verdict::kMarginal);
   MeasuredSet clean;
   clean.add_bool(measurement::kHysteresisSignificant, false);
   clean.add(measurement::kHysteresisAbs, 6e-5);
-  EXPECT_EQ(judge_all(clean, {any})[0].verdict, Verdict::kPass);
+  EXPECT_EQ(judge_all(clean, {any})[0].measurement.verdict, Verdict::kPass);
 }
 
 TEST(Measurements, BooleanLimits) {
@@ -82,13 +82,13 @@ TEST(Measurements, JudgeAllRecordsLimitsThenData) {
   set.add_bool(measurement::kLinear, true);
   const auto judged = judge_all(set, {numeric("dt_ge_s", -2e-3, 2e-3), boolean("linear", true)});
   ASSERT_EQ(judged.size(), 3u);
-  EXPECT_EQ(judged[0].measured.name, "dt_ge_s");
-  EXPECT_EQ(judged[0].verdict, Verdict::kPass);
-  EXPECT_DOUBLE_EQ(*judged[0].high, 2e-3);
-  EXPECT_DOUBLE_EQ(*judged[0].measured.std_error, 1e-7);
-  EXPECT_EQ(judged[1].verdict, Verdict::kPass);
-  EXPECT_EQ(judged[2].measured.name, "r_squared");
-  EXPECT_EQ(judged[2].verdict, Verdict::kNone);
+  EXPECT_EQ(judged[0].measurement.name, "dt_ge_s");
+  EXPECT_EQ(judged[0].measurement.verdict, Verdict::kPass);
+  EXPECT_DOUBLE_EQ(*judged[0].measurement.high, 2e-3);
+  EXPECT_DOUBLE_EQ(*judged[0].measurement.std_error, 1e-7);
+  EXPECT_EQ(judged[1].measurement.verdict, Verdict::kPass);
+  EXPECT_EQ(judged[2].measurement.name, "r_squared");
+  EXPECT_EQ(judged[2].measurement.verdict, Verdict::kNone);
   EXPECT_EQ(overall(judged), Verdict::kPass);
 }
 
@@ -97,9 +97,9 @@ TEST(Measurements, MissingMeasurementFailsWithTheReason) {
   set.missing_reasons.push_back("gyro_accel: no outer flips");
   const auto judged = judge_all(set, {numeric("dt_ga_s", -2e-3, 2e-3)});
   ASSERT_EQ(judged.size(), 1u);
-  EXPECT_EQ(judged[0].verdict, Verdict::kFail);
-  EXPECT_TRUE(std::isnan(judged[0].measured.value));
-  EXPECT_EQ(judged[0].measured.unit, "s");
+  EXPECT_EQ(judged[0].measurement.verdict, Verdict::kFail);
+  EXPECT_TRUE(std::isnan(judged[0].measurement.value));
+  EXPECT_EQ(judged[0].measurement.unit, "s");
   EXPECT_THAT(judged[0].note, ::testing::HasSubstr("no outer flips"));
   EXPECT_EQ(overall(judged), Verdict::kFail);
 }
@@ -124,16 +124,16 @@ TEST(Measurements, AnyOfPassesWhenOneAlternativePasses) {
     set.add(measurement::kHysteresisAbs, abs_deg);
     return judge_all(set, {hyst});
   };
-  EXPECT_EQ(judge(false, 5e-4)[0].verdict, Verdict::kPass);  // not significant
-  EXPECT_EQ(judge(true, 5e-5)[0].verdict, Verdict::kPass);   // significant but small
+  EXPECT_EQ(judge(false, 5e-4)[0].measurement.verdict, Verdict::kPass);  // not significant
+  EXPECT_EQ(judge(true, 5e-5)[0].measurement.verdict, Verdict::kPass);   // significant but small
   const auto bad = judge(true, 2e-3);
-  EXPECT_EQ(bad[0].verdict, Verdict::kFail);
-  EXPECT_EQ(bad[0].measured.name, "hysteresis_acceptable");
-  EXPECT_EQ(bad[0].measured.value, 0.0);
-  EXPECT_EQ(bad[0].expected, true);
+  EXPECT_EQ(bad[0].measurement.verdict, Verdict::kFail);
+  EXPECT_EQ(bad[0].measurement.name, "hysteresis_acceptable");
+  EXPECT_EQ(bad[0].measurement.value, 0.0);
+  EXPECT_EQ(bad[0].measurement.expected, true);
   // The alternatives' values are still recorded, as data.
   ASSERT_EQ(bad.size(), 3u);
-  EXPECT_EQ(bad[1].verdict, Verdict::kNone);
+  EXPECT_EQ(bad[1].measurement.verdict, Verdict::kNone);
 }
 
 TEST(Measurements, OverallOfDataOnlyIsNone) {

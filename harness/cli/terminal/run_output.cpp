@@ -3,8 +3,8 @@
 #include <cmath>
 #include <iomanip>
 
-#include "db/measurement_text.hpp"
 #include "harness/cli/terminal/exit_codes.hpp"
+#include "harness/report/measurement_text.hpp"
 
 namespace hilt::terminal {
 
@@ -12,15 +12,16 @@ namespace {
 
 // The table's value: 4 significant digits, as a test engineer reads it (hilt show has them all).
 std::string format_value(const procedures::Judged& j) {
-  if (j.measured.is_bool && !std::isnan(j.measured.value))
-    return j.measured.value != 0 ? "true" : "false";
-  std::string text = db::format_number(j.measured.value, 4);
-  if (!j.measured.unit.empty()) text += " " + j.measured.unit;
+  if (j.is_bool && !std::isnan(j.measurement.value))
+    return j.measurement.value != 0 ? "true" : "false";
+  std::string text = report::format_number(j.measurement.value, 4);
+  if (!j.measurement.unit.empty()) text += " " + j.measurement.unit;
   return text;
 }
 
 std::string format_limit(const procedures::Judged& j) {
-  return db::format_limit(j.low, j.high, j.expected, j.marginal_low, j.marginal_high);
+  return report::format_limit(j.measurement.low, j.measurement.high, j.measurement.expected,
+                              j.measurement.marginal_low, j.measurement.marginal_high);
 }
 
 void print_verdict_line(const procedures::RunResult& result, std::ostream& out) {
@@ -68,9 +69,9 @@ void print_verdict_table(const procedures::RunResult& result, std::ostream& out)
   std::size_t step_w = 4, name_w = 11, value_w = 5, limit_w = 5;
   for (const procedures::StepResult& s : result.steps)
     for (const procedures::Judged& j : s.measurements) {
-      if (j.verdict == Verdict::kNone) continue;
+      if (j.measurement.verdict == Verdict::kNone) continue;
       step_w = std::max(step_w, s.name.size());
-      name_w = std::max(name_w, j.measured.name.size());
+      name_w = std::max(name_w, j.measurement.name.size());
       value_w = std::max(value_w, format_value(j).size());
       limit_w = std::max(limit_w, format_limit(j).size());
     }
@@ -84,12 +85,13 @@ void print_verdict_table(const procedures::RunResult& result, std::ostream& out)
   row("step", "measurement", "value", "limit", "verdict");
   for (const procedures::StepResult& s : result.steps) {
     for (const procedures::Judged& j : s.measurements) {
-      if (j.verdict == Verdict::kNone) continue;
-      std::string verdict = j.verdict == Verdict::kPass       ? "pass"
-                            : j.verdict == Verdict::kMarginal ? "marginal"
-                                                              : "FAIL";
-      if (!j.note.empty() && j.verdict == Verdict::kFail) verdict += " (" + j.note + ")";
-      row(s.name, j.measured.name, format_value(j), format_limit(j), verdict);
+      if (j.measurement.verdict == Verdict::kNone) continue;
+      std::string verdict = j.measurement.verdict == Verdict::kPass       ? "pass"
+                            : j.measurement.verdict == Verdict::kMarginal ? "marginal"
+                                                                          : "FAIL";
+      if (!j.note.empty() && j.measurement.verdict == Verdict::kFail)
+        verdict += " (" + j.note + ")";
+      row(s.name, j.measurement.name, format_value(j), format_limit(j), verdict);
     }
   }
 }
