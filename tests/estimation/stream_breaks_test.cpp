@@ -13,6 +13,7 @@
 #include "estimation/analysis.hpp"
 #include "estimation/series.hpp"
 #include "rins_io/codec.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::estimation {
 namespace {
@@ -69,8 +70,8 @@ TEST(StreamBreaks, AnalyzingACaptureFileWithARestartRefusesNamingTheFile) {
     f.status = rins::kStatusNavValid;
     rins::encode(f, bytes);
   }
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("hilt-restart-" + std::to_string(::getpid()) + ".rins");
+  const hilt::testing::TempDir tmp("hilt-restart");
+  const auto path = tmp.file("restart.rins");
   std::ofstream(path, std::ios::binary)
       .write(reinterpret_cast<const char*>(bytes.data()),
              static_cast<std::streamsize>(bytes.size()));
@@ -81,7 +82,6 @@ TEST(StreamBreaks, AnalyzingACaptureFileWithARestartRefusesNamingTheFile) {
     EXPECT_THAT(e.what(), HasSubstr(path.string() + ": the unit restarted after NAV point 400 "
                                                     "(counter 5399 then 0)"));
   }
-  std::filesystem::remove(path);
 }
 
 TEST(StreamBreaks, OneCorruptedCounterIsDroppedAndIsNoRestart) {

@@ -12,12 +12,12 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
 #include "db/fleet/central_schema.hpp"
 #include "db/sqlite.hpp"
 #include "tests/fleet/fleet_server.hpp"
 #include "tests/fleet/local_station.hpp"
+#include "tests/support/eventually.hpp"
 
 namespace hilt::fleet {
 namespace {
@@ -28,6 +28,7 @@ using testing::LocalStation;
 using ::testing::Not;
 using testing::server;
 using namespace std::chrono_literals;
+using hilt::testing::eventually;
 
 constexpr const char* kHilt = HILT_EXE;
 
@@ -154,12 +155,8 @@ TEST_F(FleetCli, KilledBetweenTheServersCommitAndTheAcknowledgementNoDuplicate) 
     ::execl(kHilt, kHilt, "sync", "--db", db.c_str(), "--fleet-url", url_.c_str(), nullptr);
     ::_exit(127);
   }
-  bool committed = false;
-  for (const auto deadline = std::chrono::steady_clock::now() + 20s;
-       !committed && std::chrono::steady_clock::now() < deadline;) {
-    committed = central("SELECT count(*) FROM hilt.runs") == 5;
-    if (!committed) std::this_thread::sleep_for(5ms);
-  }
+  const bool committed =
+      eventually([&] { return central("SELECT count(*) FROM hilt.runs") == 5; }, 20s);
   int status = 0;
   EXPECT_EQ(::waitpid(child, &status, WNOHANG), 0) << "hilt sync ended before it was killed";
   ::kill(child, SIGKILL);

@@ -11,6 +11,7 @@
 #include "fake_rig.hpp"
 #include "procedures/loader.hpp"
 #include "rins_io/capture_reader.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::procedures {
 namespace {
@@ -47,10 +48,6 @@ steps:
 class EngineTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("hilt_engine_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
     options_.capture_dir = dir_;
     // Before compensation the fake unit "has" the paper's delays; after, residuals of 1 us.
     options_.analyser = [this](const std::filesystem::path& path) {
@@ -63,14 +60,13 @@ class EngineTest : public ::testing::Test {
       return set;
     };
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
   RunResult run(const std::string& text) {
     procedure_ = parse_procedure(text, "test.yaml");
     return run_procedure(procedure_, rig_, recorder_, progress_, options_);
   }
 
-  std::filesystem::path dir_;
+  hilt::testing::TempDir tmp_{"hilt-engine"};
+  const std::filesystem::path dir_ = tmp_.path();
   FakeRig rig_;
   MemoryRecorder recorder_;
   Progress progress_;

@@ -14,6 +14,7 @@
 #include "tcp_server.hpp"
 #include "tests/support/child_process.hpp"
 #include "tests/support/eventually.hpp"
+#include "tests/support/file_contents.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace hilt::rins {
@@ -23,6 +24,8 @@ using namespace std::chrono_literals;
 using hilt::testing::ChildProcess;
 using hilt::testing::eventually;
 namespace fs = std::filesystem;
+using hilt::testing::read_bytes;
+using hilt::testing::read_json;
 
 std::vector<std::uint8_t> nav_frames(std::uint32_t first, int count) {
   std::vector<std::uint8_t> out;
@@ -31,14 +34,6 @@ std::vector<std::uint8_t> nav_frames(std::uint32_t first, int count) {
            out);
   }
   return out;
-}
-std::vector<std::uint8_t> read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
 }
 ::testing::AssertionResult appears(const fs::path& p) {
   return eventually([&] { return fs::exists(p); }, 5s);

@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "rins_io/codec.hpp"
 #include "tests/support/reference_samples.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::rins {
 namespace {
@@ -172,8 +173,8 @@ TEST(CaptureReader, PipeAndMappedFileGiveTheSameFrames) {
   std::vector<std::uint8_t> bytes;
   for (std::uint32_t i = 0; i < 5000; ++i) encode(NavFrame{.counter = i}, bytes);
   bytes.push_back(0x00);
-  const auto file = std::filesystem::temp_directory_path() /
-                    ("hilt_capture_reader_test_" + std::to_string(::getpid()) + ".rins");
+  const hilt::testing::TempDir tmp("hilt-capture-reader");
+  const auto file = tmp.file("capture.rins");
   {
     std::ofstream out(file, std::ios::binary);
     out.write(reinterpret_cast<const char*>(bytes.data()),
@@ -195,7 +196,6 @@ TEST(CaptureReader, PipeAndMappedFileGiveTheSameFrames) {
   const NavCapture piped = read_nav_capture("/dev/fd/" + std::to_string(fds[0]));
   writer.join();
   ::close(fds[0]);
-  std::filesystem::remove(file);
   EXPECT_EQ(mapped.stats, piped.stats);
   EXPECT_EQ(mapped.stats.nav, 5000u);
   EXPECT_EQ(mapped.stats.bytes_skipped, 1u);
@@ -204,7 +204,8 @@ TEST(CaptureReader, PipeAndMappedFileGiveTheSameFrames) {
 }
 
 TEST(CaptureReader, DirectoryIsAnError) {
-  EXPECT_THROW(read_nav_capture(std::filesystem::temp_directory_path()), Error);
+  const hilt::testing::TempDir tmp("hilt-capture-reader");
+  EXPECT_THROW(read_nav_capture(tmp.path()), Error);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "rins_io/link_pump.hpp"
 #include "rins_io/serial_link.hpp"
 #include "tests/support/eventually.hpp"
+#include "tests/support/file_contents.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace hilt::rins {
@@ -24,21 +25,14 @@ namespace {
 
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
+using hilt::testing::read_bytes;
+using hilt::testing::read_json;
 
 class CaptureWriterTest : public ::testing::Test {
  protected:
   hilt::testing::TempDir tmp_{"hilt-capture-writer-test"};
   const fs::path dir_ = tmp_.path();
 };
-
-std::vector<std::uint8_t> read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
 
 std::vector<std::uint8_t> nav_frames(int count) {
   std::vector<std::uint8_t> out;

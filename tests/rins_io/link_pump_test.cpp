@@ -12,11 +12,13 @@
 #include "pty_pair.hpp"
 #include "rins_io/codec.hpp"
 #include "rins_io/serial_link.hpp"
+#include "tests/support/eventually.hpp"
 
 namespace hilt::rins {
 namespace {
 
 using namespace std::chrono_literals;
+using hilt::testing::eventually;
 using ::testing::ElementsAre;
 
 constexpr std::uint64_t kFrame = kHeaderBytes + kNavPayloadBytes + kCrcBytes;  // 90
@@ -173,10 +175,13 @@ TEST(LinkPump, RawSinkSeesEveryByteBeforeTheParserAndFramesAreCounted) {
   encode(Ack{0x12, AckResult::kOk}, bytes);
   const auto before = std::chrono::steady_clock::now();
   pty.write(bytes);
-  const auto deadline = before + 5s;
-  while (rec.raw.size() < bytes.size() && std::chrono::steady_clock::now() < deadline) {
-    pump.poll(100ms);
-  }
+  (void)eventually(
+      [&] {
+        if (rec.raw.size() >= bytes.size()) return true;
+        pump.poll(100ms);
+        return rec.raw.size() >= bytes.size();
+      },
+      5s, 0ms);
   EXPECT_EQ(pump.poll(50ms), 0u);  // silence: a timeout, no bytes, no error
   pump.finish();
   EXPECT_TRUE(rec.raw == bytes);

@@ -119,9 +119,13 @@ ModbusSettings settings_for(const std::string& spec) {
 
 // Reads until `records` NAV frames arrived (or 20 s).
 void receive(LinkPump& receiver, const NavLog& log, std::size_t records) {
-  const auto deadline = std::chrono::steady_clock::now() + 20s;
-  while (log.counters.size() < records && std::chrono::steady_clock::now() < deadline)
-    receiver.poll(20ms);
+  (void)eventually(
+      [&] {
+        if (log.counters.size() >= records) return true;
+        receiver.poll(20ms);
+        return log.counters.size() >= records;
+      },
+      20s, 0ms);
 }
 
 // Counters that follow each other (+1) except at the given indices.
@@ -237,9 +241,13 @@ TEST(ModbusUnitLink, UnitRestartIsReportedAndBothStreamsStayReadable) {
   EventLog events;
   LinkPump with_bytes(link, log, &bytes);
   with_bytes.add_sink(events);
-  const auto deadline = std::chrono::steady_clock::now() + 20s;
-  while (link.stats().restarts == 0 && std::chrono::steady_clock::now() < deadline)
-    with_bytes.poll(20ms);
+  (void)eventually(
+      [&] {
+        if (link.stats().restarts != 0) return true;
+        with_bytes.poll(20ms);
+        return link.stats().restarts != 0;
+      },
+      20s, 0ms);
   receive(with_bytes, log, log.counters.size() + 200);
   ASSERT_EQ(link.stats().restarts, 1u);
   EXPECT_NE(link.identity().boot_id, boot_before);

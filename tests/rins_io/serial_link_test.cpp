@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "pty_pair.hpp"
+#include "read_all.hpp"
 #include "rins_io/codec.hpp"
 
 namespace hilt::rins {
@@ -14,6 +15,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using testing::PtyPair;
+using testing::read_all;
 
 SerialSettings settings_for(const PtyPair& pty) {
   SerialSettings s;
@@ -28,20 +30,6 @@ std::vector<std::uint8_t> nav_frames(int count) {
     encode(NavFrame{.counter = static_cast<std::uint32_t>(i), .heading_deg = i * 0.5}, out);
   }
   return out;
-}
-
-// Reads until `want` bytes arrived or `limit` passed.
-std::vector<std::uint8_t> read_all(Link& link, std::size_t want, std::chrono::milliseconds limit,
-                                   std::vector<SteadyTime>* times = nullptr) {
-  std::vector<std::uint8_t> got;
-  std::array<std::uint8_t, 1000> buf{};
-  const auto deadline = std::chrono::steady_clock::now() + limit;
-  while (got.size() < want && std::chrono::steady_clock::now() < deadline) {
-    const ReadResult r = link.read_some(buf, 100ms);
-    got.insert(got.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(r.size));
-    if (times && r.size > 0) times->push_back(r.received_at);
-  }
-  return got;
 }
 
 TEST(SerialLink, FramesWrittenOnTheMasterArriveCompleteAndByteIdentical) {

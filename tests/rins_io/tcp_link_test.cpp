@@ -5,6 +5,7 @@
 
 #include <thread>
 
+#include "read_all.hpp"
 #include "rins_io/codec.hpp"
 #include "tcp_server.hpp"
 
@@ -12,6 +13,7 @@ namespace hilt::rins {
 namespace {
 
 using namespace std::chrono_literals;
+using testing::read_all;
 using testing::TcpServer;
 
 TcpSettings settings_for(const TcpServer& server, double reconnect_s) {
@@ -28,18 +30,6 @@ std::vector<std::uint8_t> nav_frames(std::uint32_t first, int count) {
   for (int i = 0; i < count; ++i)
     encode(NavFrame{.counter = first + static_cast<std::uint32_t>(i)}, out);
   return out;
-}
-
-// Reads until `want` bytes or `limit`; rethrows LinkError.
-std::vector<std::uint8_t> read_all(Link& link, std::size_t want, std::chrono::milliseconds limit) {
-  std::vector<std::uint8_t> got;
-  std::array<std::uint8_t, 1500> buf{};
-  const auto deadline = std::chrono::steady_clock::now() + limit;
-  while (got.size() < want && std::chrono::steady_clock::now() < deadline) {
-    const ReadResult r = link.read_some(buf, 100ms);
-    got.insert(got.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(r.size));
-  }
-  return got;
 }
 
 TEST(TcpLink, BytesArriveCompleteAndByteIdentical) {

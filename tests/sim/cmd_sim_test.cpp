@@ -21,13 +21,14 @@
 #include "rins_io/codec.hpp"
 #include "sim_test_util.hpp"
 #include "tests/support/child_process.hpp"
+#include "tests/support/eventually.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace hilt::sim {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
+using hilt::testing::eventually;
 constexpr auto kStartTimeout = std::chrono::seconds(10);
 
 // `hilt ARGS` as a child process.
@@ -44,15 +45,22 @@ class Process : public hilt::testing::ChildProcess {
 // Reads from fd into the parser until `done` holds, the stream ends or the timeout passes.
 void pump(int fd, test::ParsingSink& sink, const std::function<bool()>& done,
           std::chrono::milliseconds timeout = 10s) {
-  const auto deadline = Clock::now() + timeout;
   std::uint8_t buf[8192];
-  while (!done() && Clock::now() < deadline) {
-    pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, 20) <= 0) continue;
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n <= 0) break;
-    sink.on_bytes(std::span<const std::uint8_t>(buf, static_cast<std::size_t>(n)));
-  }
+  bool ended = false;
+  (void)eventually(
+      [&] {
+        if (done()) return true;
+        pollfd p{fd, POLLIN, 0};
+        if (::poll(&p, 1, 20) > 0) {
+          const ssize_t n = ::read(fd, buf, sizeof buf);
+          if (n <= 0)
+            ended = true;
+          else
+            sink.on_bytes(std::span<const std::uint8_t>(buf, static_cast<std::size_t>(n)));
+        }
+        return ended || done();
+      },
+      timeout, 0ms);
 }
 
 void send(int fd, const rins::Command& command) {
@@ -145,18 +153,20 @@ TEST(HiltSim, WritesACaptureWithTheStairs) {
 }
 
 TEST(HiltSim, BadOptionsGiveAClearErrorAndExitCode2) {
+  const hilt::testing::TempDir dir("hilt-cmd-sim");
+  const std::string never = dir.file("never.rins").string();
   {
-    Process sim({"sim", "--encoder-delay", "0.5", "--capture", "/tmp/never.rins"});
+    Process sim({"sim", "--encoder-delay", "0.5", "--capture", never});
     EXPECT_EQ(sim.wait(std::chrono::seconds(5)), 2);
     EXPECT_NE(sim.read_stderr().find("encoder_delay_s"), std::string::npos);
   }
   {
-    Process sim({"sim", "--rates", "1,x", "--capture", "/tmp/never.rins"});
+    Process sim({"sim", "--rates", "1,x", "--capture", never});
     EXPECT_EQ(sim.wait(std::chrono::seconds(5)), 2);
     EXPECT_NE(sim.read_stderr().find("--rates"), std::string::npos);
   }
   {
-    Process sim({"sim", "--encoder-harmonic", "0.1,2,3", "--capture", "/tmp/never.rins"});
+    Process sim({"sim", "--encoder-harmonic", "0.1,2,3", "--capture", never});
     EXPECT_EQ(sim.wait(std::chrono::seconds(5)), 2);
     EXPECT_NE(sim.read_stderr().find("--encoder-harmonic"), std::string::npos);
   }
@@ -170,7 +180,7 @@ TEST(HiltSim, BadOptionsGiveAClearErrorAndExitCode2) {
     EXPECT_EQ(sim.wait(std::chrono::seconds(10)), 2);
     EXPECT_NE(sim.read_stderr().find("/nonexistent-dir/c.rins"), std::string::npos);
   }
-  EXPECT_FALSE(std::filesystem::exists("/tmp/never.rins"));
+  EXPECT_FALSE(std::filesystem::exists(never));
 }
 
 }  // namespace

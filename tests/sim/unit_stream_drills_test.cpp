@@ -18,11 +18,14 @@
 #include "rins_io/tcp_link.hpp"
 #include "sim/unit_stream_server.hpp"
 #include "sim/world.hpp"
+#include "tests/support/eventually.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hilt::sim {
 namespace {
 
 using namespace std::chrono_literals;
+using hilt::testing::eventually;
 
 struct Nav {
   std::uint32_t counter;
@@ -135,19 +138,20 @@ std::size_t read_for(rins::Link& link, UnitStreamServer& server, std::size_t wan
   std::vector<std::uint8_t> chunk(100, 0x42);
   std::array<std::uint8_t, 4096> buffer{};
   std::size_t got = 0;
-  const auto deadline = std::chrono::steady_clock::now() + limit;
-  while (got < want && std::chrono::steady_clock::now() < deadline) {
-    server.send(chunk);
-    server.service(host);
-    got += link.read_some(buffer, 10ms).size;
-  }
+  (void)eventually(
+      [&] {
+        server.send(chunk);
+        server.service(host);
+        got += link.read_some(buffer, 10ms).size;
+        return got >= want;
+      },
+      std::chrono::duration_cast<std::chrono::milliseconds>(limit), 0ms);
   return got;
 }
 
 TEST(UnitStreamLineDrop, PtyComesBackUnderTheSymlinkAndSerialLinkReopensIt) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("hilt-line-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const hilt::testing::TempDir tmp("hilt-line");
+  const std::filesystem::path dir = tmp.path();
   UnitStreamOptions o;
   o.pty_symlink = (dir / "usb-RINS_SN1-if00").string();
   UnitStreamServer server(o);
@@ -162,10 +166,13 @@ TEST(UnitStreamLineDrop, PtyComesBackUnderTheSymlinkAndSerialLinkReopensIt) {
   const auto lost_from = std::chrono::steady_clock::now();
   std::array<std::uint8_t, 256> buffer{};
   std::vector<rins::LinkEvent> events;
-  while (events.empty() && std::chrono::steady_clock::now() - lost_from < 3s) {
-    link.read_some(buffer, 10ms);
-    for (rins::LinkEvent& e : link.take_events()) events.push_back(std::move(e));
-  }
+  (void)eventually(
+      [&] {
+        link.read_some(buffer, 10ms);
+        for (rins::LinkEvent& e : link.take_events()) events.push_back(std::move(e));
+        return !events.empty();
+      },
+      3s, 0ms);
   const double detect_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - lost_from).count();
   ASSERT_EQ(events.size(), 1u);
@@ -182,14 +189,12 @@ TEST(UnitStreamLineDrop, PtyComesBackUnderTheSymlinkAndSerialLinkReopensIt) {
   EXPECT_EQ(link.counters().at(0), (std::pair<std::string, std::uint64_t>{"reconnects", 1}));
   EXPECT_TRUE(std::filesystem::is_symlink(o.pty_symlink));
   EXPECT_EQ(std::filesystem::read_symlink(o.pty_symlink).string(), server.description());
-  std::filesystem::remove_all(dir);
   (void)first_device;
 }
 
 TEST(UnitStreamLineDrop, SerialLinkGivesUpAfterItsReconnectWindowNamingTheDevice) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("hilt-gone-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const hilt::testing::TempDir tmp("hilt-gone");
+  const std::filesystem::path dir = tmp.path();
   UnitStreamOptions o;
   o.pty_symlink = (dir / "unit").string();
   UnitStreamServer server(o);
@@ -209,7 +214,6 @@ TEST(UnitStreamLineDrop, SerialLinkGivesUpAfterItsReconnectWindowNamingTheDevice
         << e.what();
   }
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 2s);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(UnitStreamLineDrop, TcpConnectionIsResetThenTheLinkReconnects) {
@@ -223,10 +227,13 @@ TEST(UnitStreamLineDrop, TcpConnectionIsResetThenTheLinkReconnects) {
   const auto lost_from = std::chrono::steady_clock::now();
   std::array<std::uint8_t, 256> buffer{};
   std::vector<rins::LinkEvent> events;
-  while (events.empty() && std::chrono::steady_clock::now() - lost_from < 3s) {
-    link->read_some(buffer, 10ms);
-    for (rins::LinkEvent& e : link->take_events()) events.push_back(std::move(e));
-  }
+  (void)eventually(
+      [&] {
+        link->read_some(buffer, 10ms);
+        for (rins::LinkEvent& e : link->take_events()) events.push_back(std::move(e));
+        return !events.empty();
+      },
+      3s, 0ms);
   const double detect_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - lost_from).count();
   ASSERT_FALSE(events.empty());

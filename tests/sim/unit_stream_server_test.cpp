@@ -16,10 +16,14 @@
 #include <numeric>
 #include <vector>
 
+#include "tests/support/eventually.hpp"
+#include "tests/support/temp_dir.hpp"
+
 namespace hilt::sim {
 namespace {
 
 using namespace std::chrono_literals;
+using hilt::testing::eventually;
 constexpr auto kDeadline = 5s;
 
 std::vector<std::uint8_t> counting_bytes(std::size_t n) {
@@ -54,26 +58,35 @@ int connect_to(int port) {
 std::vector<std::uint8_t> read_served(UnitStreamServer& server, int fd, std::size_t want,
                                       rins::ByteSink& from_host) {
   std::vector<std::uint8_t> got;
-  const auto deadline = std::chrono::steady_clock::now() + kDeadline;
-  while (got.size() < want && std::chrono::steady_clock::now() < deadline) {
-    server.service(from_host);
-    pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, 10) <= 0) continue;
-    std::uint8_t buf[4096];
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n <= 0) break;
-    got.insert(got.end(), buf, buf + n);
-  }
+  bool closed = false;
+  (void)eventually(
+      [&] {
+        server.service(from_host);
+        pollfd p{fd, POLLIN, 0};
+        if (::poll(&p, 1, 10) > 0) {
+          std::uint8_t buf[4096];
+          const ssize_t n = ::read(fd, buf, sizeof buf);
+          if (n <= 0)
+            closed = true;
+          else
+            got.insert(got.end(), buf, buf + n);
+        }
+        return closed || got.size() >= want;
+      },
+      kDeadline, 0ms);
   return got;
 }
 
 // Services the server until `sink` holds `want` bytes (or the deadline).
 void service_until(UnitStreamServer& server, rins::VectorSink& sink, std::size_t want) {
-  const auto deadline = std::chrono::steady_clock::now() + kDeadline;
-  while (sink.bytes().size() < want && std::chrono::steady_clock::now() < deadline) {
-    server.wait_for_io(10ms);
-    server.service(sink);
-  }
+  (void)eventually(
+      [&] {
+        if (sink.bytes().size() >= want) return true;
+        server.wait_for_io(10ms);
+        server.service(sink);
+        return sink.bytes().size() >= want;
+      },
+      kDeadline, 0ms);
 }
 
 TEST(UnitStreamServer, TcpCarriesBytesBothWaysAndDropsWhatNoHostReads) {
@@ -138,8 +151,8 @@ TEST(UnitStreamServer, TheQueueHoldsAboutThreeAndAHalfSecondsOfWallTimeAtAnyScal
 }
 
 TEST(UnitStreamServer, PtyCarriesBytesBothWaysBehindItsSymlink) {
-  const std::filesystem::path link =
-      std::filesystem::temp_directory_path() / ("hilt-unit-pty-" + std::to_string(::getpid()));
+  const hilt::testing::TempDir tmp("hilt-unit-pty");
+  const std::filesystem::path link = tmp.file("unit");
   {
     UnitStreamOptions pty;
     pty.pty_symlink = link.string();
