@@ -21,9 +21,8 @@ class StationLockCli : public HiltSimRunTest {
     return {.env = {"HILT_LOCK_DIR=" + (dir_ / "locks").string()}};
   }
   std::vector<std::string> run_on(const std::string& db, const std::string& unit) const {
-    return {kHilt,  "run",  "ci-acceptance", "--station", station_.string(),
-            "--db", db,     "--unit",        unit,        "--operator",
-            "ci",   "--yes"};
+    return {kHilt, "run",        kCiDrill, "--station", station_.string(), "--db", db, "--unit",
+            unit,  "--operator", "ci",     "--yes"};
   }
   std::string lock_status() const {
     ChildProcess status({kHilt, "lock", "--status", "--station", station_.string()}, env());
@@ -55,7 +54,7 @@ class StationLockCli : public HiltSimRunTest {
     EXPECT_THAT(refused.err(), HasSubstr("the station is in use"));
     EXPECT_THAT(refused.err(), HasSubstr("pid " + std::to_string(holder.pid())));
     EXPECT_THAT(refused.err(), HasSubstr("run 1)"));
-    EXPECT_THAT(refused.err(), HasSubstr("`hilt run ci-acceptance"));
+    EXPECT_THAT(refused.err(), HasSubstr("`hilt run " + kCiDrill));
   }
 };
 
@@ -87,8 +86,7 @@ TEST_F(StationLockCli, KillNineOfTheHolderFreesTheStationAtOnce) {
 
   ChildProcess next(run_on((dir_ / "next.db").string(), "TWO-C"), env());
   EXPECT_TRUE(eventually(
-      [&] { return next.err().find("hilt run: run 1: ci-acceptance") != std::string::npos; }, 10s,
-      50ms))
+      [&] { return next.err().find("hilt run: run 1: ci-drill") != std::string::npos; }, 10s, 50ms))
       << next.err();
   EXPECT_THAT(lock_status(), HasSubstr("pid " + std::to_string(next.pid())));
   next.signal(SIGTERM);

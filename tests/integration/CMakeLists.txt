@@ -30,3 +30,5 @@ hilt_test(integration_hilt_acl_test SOURCES hilt_acl_test.cpp LIBS hilt::run
 # The drill matrix's ACL rows: each simulated ACL controller drill x a ci-acceptance run.
 hilt_test(integration_acl_drill_matrix_test SOURCES acl_drill_matrix_test.cpp LIBS hilt::run
   LABELS integration RUNS_HILT TIMEOUT 300)
+# The longest tests first under ctest -j (slow_first.cmake).
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/slow_first.cmake)

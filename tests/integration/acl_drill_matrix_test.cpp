@@ -1,10 +1,12 @@
 // The drill matrix's ACL rows (docs/turntable.md "Fault drills"): each drill of the simulated
-// ACL controller in both reply framings x a run of ci-acceptance from `hilt run` against
-// `hilt sim --tt-protocol acl`. Every cell ends PASS, or ABORTED with the cause in words in the
+// ACL controller in both reply framings x a run of ci-drill (ci-acceptance's scheme and estimate;
+// the whole ci-acceptance on the pty once) from `hilt run` against `hilt sim --tt-protocol acl`.
+// Every cell ends PASS, or ABORTED with the cause in words in the
 // database and the table left safe (every axis Off, unservoed and at rest, the lockout off, read
 // from the controller), with no hang (each cell bounded in time).
 #include "db/results_store.hpp"
 #include "tests/integration/hilt_acl_sim_fixture.hpp"
+#include "tests/support/text.hpp"
 
 namespace hilt {
 namespace {
@@ -20,7 +22,12 @@ struct AclDrill {
   std::string cause;  // what an abort's reason must say
   int timeout_ms = 500;
   bool retries = false;  // hilt must have asked again on a reopened link (its log says so)
+  bool full = false;     // the whole ci-acceptance, else ci-drill (its scheme and estimate)
+  // The interlock fault is scheduled in rig time and acts on the rig: the same at any time scale.
+  double scale = kTimeScale;
 };
+
+const std::string kAskedAgain = "reopening and asking again";
 
 void PrintTo(const AclDrill& d, std::ostream* os) { *os << d.name; }
 
@@ -54,23 +61,33 @@ const std::vector<AclDrill>& drills() {
        "",
        200,
        true},
+      // The one whole ci-acceptance over a serial ACL line.
       {"LinePtyDroppedCommandReplies",
        AclLine::kPtyLine,
        {"--modbus-lose-write-reply-every", "3"},
        true,
        "",
        200,
+       true,
        true},
       {"PrefixedInterlockFaultMidScheme",
        AclLine::kTcpPrefixed,
        {"--tt-fault-at", at(kMidScheme)},
        false,
-       "Axis 3: hardware interlock INTLK1 open"},
+       "Axis 3: hardware interlock INTLK1 open",
+       500,
+       false,
+       false,
+       kFastTimeScale},
       {"LinePtyInterlockFaultMidScheme",
        AclLine::kPtyLine,
        {"--tt-fault-at", at(kMidScheme)},
        false,
-       "Axis 3: hardware interlock INTLK1 open"},
+       "Axis 3: hardware interlock INTLK1 open",
+       500,
+       false,
+       false,
+       kFastTimeScale},
       {"PrefixedRestartMidScheme",
        AclLine::kTcpPrefixed,
        {"--tt-reboot-at", at(kMidScheme), "--tt-reboot-s", "1"},
@@ -90,9 +107,11 @@ class AclDrillMatrixTest : public HiltAclSimTest, public ::testing::WithParamInt
 TEST_P(AclDrillMatrixTest, EndsPassOrAbortedSafely) {
   const AclDrill& drill = GetParam();
   timeout_ms_ = drill.timeout_ms;
-  start(drill.line, drill.sim_args);
+  start(drill.line, drill.sim_args, drill.scale);
   const auto t0 = std::chrono::steady_clock::now();
-  ChildProcess run(run_args());
+  std::vector<std::string> args = run_args();
+  if (!drill.full) args[2] = kCiDrill;
+  ChildProcess run(args);
   const std::optional<int> code = run.wait(kCellBound);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -108,7 +127,9 @@ TEST_P(AclDrillMatrixTest, EndsPassOrAbortedSafely) {
     EXPECT_EQ(*code, 0) << run.out() << run.err();
     EXPECT_EQ(record.summary.status, RunStatus::kPassed) << record.summary.reason;
     if (drill.retries) {
-      EXPECT_THAT(run.err(), HasSubstr("reopening and asking again"));
+      const std::size_t asked_again = testing::occurrences(run.err(), kAskedAgain);
+      std::cerr << "[acl drill " << drill.name << "] asked again " << asked_again << " times\n";
+      EXPECT_GE(asked_again, 1u) << run.err();
     }
   } else {
     EXPECT_EQ(*code, 2) << run.out() << run.err();

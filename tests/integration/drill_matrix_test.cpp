@@ -1,7 +1,9 @@
 // The fault-drill matrix (docs/turntable.md "Fault drills"): each drill of the simulated
-// controller and of the unit's stream x a run of ci-acceptance from `hilt run` against `hilt sim`
-// over real loopback links (Modbus TCP for the table; for the unit a pty, the stable symlink to
-// it, or loopback TCP). Every cell ends PASS with the estimates where
+// controller and of the unit's stream x a run from `hilt run` against `hilt sim` over real
+// loopback links (Modbus TCP for the table; for the unit a pty, the stable symlink to it, or
+// loopback TCP): ci-drill (ci-acceptance's scheme and estimate, ci-drill.yaml), and the whole
+// ci-acceptance over RTU once. The drills that the client rides out must show in hilt run's log
+// (retried attempts, busy answers asked again). Every cell ends PASS with the estimates where
 // they belong, or ABORTED with the cause in words in the database, the table stopped and not
 // commanded again (checked on the server), the capture on disk as recorded, and no hang (each cell
 // bounded in time).
@@ -16,6 +18,7 @@
 
 #include "core/sha256.hpp"
 #include "tests/integration/hilt_sim_fixture.hpp"
+#include "tests/support/text.hpp"
 
 namespace hilt {
 namespace {
@@ -29,7 +32,8 @@ constexpr double kMidScheme = 150;  // rig seconds after hilt sim started: insid
 struct Drill {
   Drill(std::string n, std::vector<std::string> args, bool pass, std::string why,
         UnitLine unit_line = UnitLine::kPty, std::string sidecar_event = {}, bool crc = false,
-        bool over_rtu = false)
+        bool over_rtu = false, std::string log_line = {}, std::size_t log_times = 0,
+        bool full_run = false)
       : name(std::move(n)),
         sim_args(std::move(args)),
         passes(pass),
@@ -37,7 +41,10 @@ struct Drill {
         line(unit_line),
         event(std::move(sidecar_event)),
         crc_errors(crc),
-        rtu(over_rtu) {}
+        rtu(over_rtu),
+        bite(std::move(log_line)),
+        bites(log_times),
+        full(full_run) {}
   std::string name;
   std::vector<std::string> sim_args;
   bool passes;        // else ABORTED with `cause` in the run's reason
@@ -46,7 +53,24 @@ struct Drill {
   std::string event;  // a link_events kind some capture's sidecar must record
   bool crc_errors;    // the sidecars must count CRC errors and skipped bytes
   bool rtu;           // the table over Modbus RTU on a pty
+  std::string bite;   // a line of hilt run's debug log that shows the drill bit, at least
+  std::size_t bites;  // this many times
+  bool full;          // the whole ci-acceptance, else ci-drill (its scheme and estimate)
+  double scale = kTimeScale;
 };
+
+// A drill scheduled in rig time that acts on the rig, the unit or its line (not on the Modbus
+// replies, whose timing is wall time): the same at any time scale, so run at the faster one.
+Drill rig_timed(Drill d) {
+  d.scale = kFastTimeScale;
+  return d;
+}
+
+// Failed Modbus attempts (each retried), heartbeat writes whose reply was lost (the heartbeat has
+// one attempt: most writes are heartbeats) and busy answers asked again, as hilt run logs them.
+const std::string kRetried = "attempt 1/3 failed";
+const std::string kHeartbeatLost = "write heartbeat (register 2) failed";
+const std::string kBusy = "busy, asking again";
 
 void PrintTo(const Drill& d, std::ostream* os) { *os << d.name; }
 
@@ -58,58 +82,91 @@ const std::vector<Drill>& drills() {
        {"--tt-scan-ms", "50", "--tt-settle-s", "0.5", "--tt-overshoot", "0.05"},
        true,
        ""},
-      {"OneReplyInTwentyLate", {"--modbus-late-every", "20", "--modbus-late-s", "0.7"}, true, ""},
+      {"OneReplyInTwentyLate",
+       {"--modbus-late-every", "20", "--modbus-late-s", "0.7"},
+       true,
+       "",
+       UnitLine::kPty,
+       "",
+       false,
+       false,
+       kRetried,
+       5},
       {"JitteredReplies", {"--modbus-jitter-s", "0.05"}, true, ""},
-      {"LostWriteReplies", {"--modbus-lose-write-reply-every", "25"}, true, ""},
-      {"BusyWhileEnabling", {"--tt-busy", "3"}, true, ""},
+      {"LostWriteReplies",
+       {"--modbus-lose-write-reply-every", "25"},
+       true,
+       "",
+       UnitLine::kPty,
+       "",
+       false,
+       false,
+       kHeartbeatLost,
+       1},
+      {"BusyWhileEnabling",
+       {"--tt-busy", "3"},
+       true,
+       "",
+       UnitLine::kPty,
+       "",
+       false,
+       false,
+       kBusy,
+       3},
       {"EnableFails", {"--tt-enable-fails"}, false, "server device failure (Modbus exception 4)"},
       {"RebootMidScheme",
        {"--tt-reboot-at", at(kMidScheme), "--tt-reboot-s", "1"},
        false,
        "remote control lost"},
       {"HalfOpenMidScheme", {"--tt-half-open-at", at(kMidScheme), "--tt-reboot-s", "4"}, false, ""},
-      {"AmplifierFaultMidScheme", {"--tt-fault-at", at(kMidScheme)}, false, "controller fault 5"},
-      {"EmergencyStopMidScheme", {"--tt-estop-at", at(kMidScheme)}, false, "emergency stop active"},
+      rig_timed({"AmplifierFaultMidScheme",
+                 {"--tt-fault-at", at(kMidScheme)},
+                 false,
+                 "controller fault 5"}),
+      rig_timed({"EmergencyStopMidScheme",
+                 {"--tt-estop-at", at(kMidScheme)},
+                 false,
+                 "emergency stop active"}),
       // The controller over Modbus RTU on a pty, where RTU has its own failure (no transaction
       // id: a late reply must never be taken for the next request's).
-      {"RtuAmplifierFaultMidScheme",
-       {"--tt-fault-at", at(kMidScheme)},
-       false,
-       "controller fault 5",
-       UnitLine::kPty,
-       "",
-       false,
-       true},
+      rig_timed({"RtuAmplifierFaultMidScheme",
+                 {"--tt-fault-at", at(kMidScheme)},
+                 false,
+                 "controller fault 5",
+                 UnitLine::kPty,
+                 "",
+                 false,
+                 true}),
       // The unit's side (drills 9-11).
-      {"UnitLineLostPtyMidScheme",
-       {"--unit-line-drop-at", at(kMidScheme), "--unit-line-down-s", "2"},
-       false,
-       "unit link lost",
-       UnitLine::kPtyByIdLink,
-       "link_lost"},
-      {"UnitLineLostTcpMidScheme",
-       {"--unit-line-drop-at", at(kMidScheme), "--unit-line-down-s", "2"},
-       false,
-       "unit link lost",
-       UnitLine::kTcp,
-       "link_lost"},
-      {"UnitRestartMidScheme",
-       {"--unit-restart-at", at(kMidScheme)},
-       false,
-       "the unit restarted",
-       UnitLine::kPty,
-       "unit_restart"},
-      {"GarbageBurstMidScheme",
-       {"--unit-garbage-at", at(kMidScheme), "--unit-garbage-bytes", "32"},
-       true,
-       "",
-       UnitLine::kPty,
-       "",
-       true},
-      {"NavInvalidMidScheme",
-       {"--unit-nav-invalid-at", at(kMidScheme), "--unit-nav-invalid-s", "1"},
-       true,
-       ""},
+      rig_timed({"UnitLineLostPtyMidScheme",
+                 {"--unit-line-drop-at", at(kMidScheme), "--unit-line-down-s", "2"},
+                 false,
+                 "unit link lost",
+                 UnitLine::kPtyByIdLink,
+                 "link_lost"}),
+      rig_timed({"UnitLineLostTcpMidScheme",
+                 {"--unit-line-drop-at", at(kMidScheme), "--unit-line-down-s", "2"},
+                 false,
+                 "unit link lost",
+                 UnitLine::kTcp,
+                 "link_lost"}),
+      rig_timed({"UnitRestartMidScheme",
+                 {"--unit-restart-at", at(kMidScheme)},
+                 false,
+                 "the unit restarted",
+                 UnitLine::kPty,
+                 "unit_restart"}),
+      rig_timed({"GarbageBurstMidScheme",
+                 {"--unit-garbage-at", at(kMidScheme), "--unit-garbage-bytes", "32"},
+                 true,
+                 "",
+                 UnitLine::kPty,
+                 "",
+                 true}),
+      rig_timed({"NavInvalidMidScheme",
+                 {"--unit-nav-invalid-at", at(kMidScheme), "--unit-nav-invalid-s", "1"},
+                 true,
+                 ""}),
   };
   return d;
 }
@@ -119,6 +176,7 @@ class DrillMatrixTest : public HiltSimRunTest, public ::testing::WithParamInterf
   std::vector<std::string> extra_sim_args() const override { return GetParam().sim_args; }
   UnitLine unit_line() const override { return GetParam().line; }
   bool table_over_rtu() const override { return GetParam().rtu; }
+  double time_scale() const override { return GetParam().scale; }
 };
 
 double measured(const db::RunRecord& r, const std::string& name) {
@@ -132,7 +190,10 @@ double measured(const db::RunRecord& r, const std::string& name) {
 TEST_P(DrillMatrixTest, EndsPassOrAbortedSafely) {
   const Drill& drill = GetParam();
   const auto t0 = std::chrono::steady_clock::now();
-  ChildProcess run(run_args());
+  std::vector<std::string> args = run_args();
+  if (!drill.full) args[2] = kCiDrill;
+  args.insert(args.begin() + 1, {"--log-level", "debug"});
+  ChildProcess run(args);
   const std::optional<int> code = run.wait(kCellBound);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -143,8 +204,10 @@ TEST_P(DrillMatrixTest, EndsPassOrAbortedSafely) {
   const std::vector<db::RunSummary> runs = store.history();
   ASSERT_EQ(runs.size(), 1u) << out << run.err();
   const db::RunRecord record = store.run(runs[0].id);
+  const std::size_t bites = drill.bite.empty() ? 0 : testing::occurrences(run.err(), drill.bite);
   std::cerr << "[drill " << drill.name << "] exit " << *code << " after " << wall_s
-            << " s: " << to_string(record.summary.status) << " " << record.summary.reason << '\n';
+            << " s: " << to_string(record.summary.status) << " " << record.summary.reason
+            << " (drill seen in the log " << bites << " times)\n";
   if (drill.passes) {
     EXPECT_EQ(*code, 0) << out << run.err();
     EXPECT_EQ(record.summary.status, RunStatus::kPassed) << record.summary.reason;
@@ -174,6 +237,9 @@ TEST_P(DrillMatrixTest, EndsPassOrAbortedSafely) {
   if (!drill.event.empty()) {
     EXPECT_TRUE(events.count(drill.event)) << drill.event;
   }
+  if (!drill.bite.empty()) {
+    EXPECT_GE(bites, drill.bites) << drill.bite;
+  }
   if (drill.crc_errors) {
     EXPECT_GE(crc_errors, 1u);
     EXPECT_GE(bytes_skipped, 32u);
@@ -195,7 +261,10 @@ const std::vector<Drill>& rtu_recovery_drills() {
        UnitLine::kPty,
        "",
        false,
-       true},
+       true,
+       kRetried,
+       5},
+      // The one whole ci-acceptance over RTU.
       {"RtuLostWriteReplies",
        {"--modbus-lose-write-reply-every", "25"},
        true,
@@ -203,6 +272,9 @@ const std::vector<Drill>& rtu_recovery_drills() {
        UnitLine::kPty,
        "",
        false,
+       true,
+       kHeartbeatLost,
+       1,
        true},
   };
   return d;

@@ -36,19 +36,8 @@ class HiltAclSimTest : public ::testing::Test {
                                   "--tt-protocol",
                                   "acl",
                                   "--acl-framing",
-                                  line_framed(line) ? "line" : "prefixed",
-                                  "--time-scale",
-                                  std::to_string(time_scale),
-                                  "--lat",
-                                  "40",
-                                  "--lon",
-                                  "116",
-                                  "--height",
-                                  "50",
-                                  "--encoder-delay",
-                                  "3.5e-4",
-                                  "--accel-delay",
-                                  "5.2e-4"};
+                                  line_framed(line) ? "line" : "prefixed"};
+    for (const std::string& a : sim_world_args(time_scale)) args.push_back(a);
     const std::filesystem::path tty = dir_ / "acl-tty";
     if (over_pty(line)) {
       args.insert(args.end(), {"--acl-pty", "--acl-pty-link", tty.string()});

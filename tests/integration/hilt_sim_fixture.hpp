@@ -33,7 +33,13 @@ using namespace std::chrono_literals;
 
 inline const std::string kHilt = HILT_EXE;
 constexpr double kTimeScale = 50;  // rig seconds per wall second in hilt sim
+// For runs whose drills are all scheduled in rig time (the Modbus reply drills act in wall time,
+// where a faster rig would change what they do).
+constexpr double kFastTimeScale = 100;
 constexpr int kWatchdogFault = 7;  // TT-MB-1 fault code
+// ci-acceptance up to its estimate, for runs whose point is what happens in the first scheme.
+inline const std::string kCiDrill =
+    std::string(HILT_SOURCE_DIR) + "/tests/integration/ci-drill.yaml";
 
 // A free loopback TCP port (bound and released; good enough for a test).
 inline int free_port() {
@@ -76,6 +82,16 @@ inline std::optional<std::size_t> steps_recorded(const std::filesystem::path& db
   }
 }
 
+// The simulated world every fixture's hilt sim runs: the site and the unit's true delays.
+inline std::vector<std::string> sim_world_args(double time_scale = kTimeScale) {
+  return {"--time-scale",    std::to_string(time_scale),
+          "--lat",           "40",
+          "--lon",           "116",
+          "--height",        "50",
+          "--encoder-delay", "3.5e-4",
+          "--accel-delay",   "5.2e-4"};
+}
+
 // How the unit's stream reaches hilt.
 enum class UnitLine { kPty, kPtyByIdLink, kTcp };
 
@@ -86,22 +102,9 @@ class HiltSimRunTest : public ::testing::Test {
     const UnitLine line = unit_line();
     const bool rtu = table_over_rtu();
     std::vector<std::string> sim_args{
-        kHilt,
-        "sim",
-        line == UnitLine::kTcp ? "--rins-tcp=0" : "--rins-pty",
-        rtu ? "--modbus-rtu" : "--modbus-port=" + std::to_string(port_),
-        "--time-scale",
-        std::to_string(kTimeScale),
-        "--lat",
-        "40",
-        "--lon",
-        "116",
-        "--height",
-        "50",
-        "--encoder-delay",
-        "3.5e-4",
-        "--accel-delay",
-        "5.2e-4"};
+        kHilt, "sim", line == UnitLine::kTcp ? "--rins-tcp=0" : "--rins-pty",
+        rtu ? "--modbus-rtu" : "--modbus-port=" + std::to_string(port_)};
+    for (const std::string& a : sim_world_args(time_scale())) sim_args.push_back(a);
     const std::filesystem::path by_id = dir_ / "usb-RINS_SN-LINK-1-if00-port0";
     if (line == UnitLine::kPtyByIdLink) {
       sim_args.push_back("--pty-link");
@@ -158,6 +161,7 @@ class HiltSimRunTest : public ::testing::Test {
   virtual UnitLine unit_line() const { return UnitLine::kPty; }
   // The table over Modbus RTU on hilt sim's pty (--modbus-rtu) instead of Modbus TCP.
   virtual bool table_over_rtu() const { return false; }
+  virtual double time_scale() const { return kTimeScale; }
 
   // The table as the server reports it, once it answers again (a rebooted controller is back
   // after --tt-reboot-s).
