@@ -17,7 +17,7 @@
 #include "tests/support/file_contents.hpp"
 #include "tests/support/temp_dir.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 using namespace std::chrono_literals;
@@ -192,4 +192,4 @@ TEST_F(CaptureCommand, MissingDeviceAndBadSpecAreClearErrors) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -14,7 +14,7 @@
 #include "tests/support/reference_samples.hpp"
 #include "tests/support/temp_dir.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 using hilt::testing::reference_sample;
@@ -209,4 +209,4 @@ TEST(CaptureReader, DirectoryIsAnError) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -20,7 +20,7 @@
 #include "tests/support/file_contents.hpp"
 #include "tests/support/temp_dir.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 using namespace std::chrono_literals;
@@ -191,4 +191,4 @@ TEST_F(CaptureWriterTest, VanishedSerialDeviceLeavesAFileCompleteUpToThatPoint) 
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -14,7 +14,7 @@
 #include "rins_io/serial_link.hpp"
 #include "tests/support/eventually.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 using namespace std::chrono_literals;
@@ -201,4 +201,4 @@ TEST(LinkPump, RawSinkSeesEveryByteBeforeTheParserAndFramesAreCounted) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

@@ -9,7 +9,7 @@
 
 #include "rins_io/link.hpp"
 
-namespace hilt::rins::testing {
+namespace hilt::rins_io::testing {
 
 // Reads until `want` bytes arrived or `limit` passed; a LinkError propagates. `times`, if given,
 // gets the arrival time of every non-empty read.
@@ -28,4 +28,4 @@ inline std::vector<std::uint8_t> read_all(Link& link, std::size_t want,
   return got;
 }
 
-}  // namespace hilt::rins::testing
+}  // namespace hilt::rins_io::testing

@@ -10,7 +10,7 @@
 #include "read_all.hpp"
 #include "rins_io/codec.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 using namespace std::chrono_literals;
@@ -137,4 +137,4 @@ TEST(SerialLink, OpensThroughALinkSpec) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io

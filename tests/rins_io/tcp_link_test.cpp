@@ -9,7 +9,7 @@
 #include "rins_io/codec.hpp"
 #include "tcp_server.hpp"
 
-namespace hilt::rins {
+namespace hilt::rins_io {
 namespace {
 
 using namespace std::chrono_literals;
@@ -144,4 +144,4 @@ TEST(TcpLink, GivesUpAfterTheReconnectWindowWithoutHanging) {
 }
 
 }  // namespace
-}  // namespace hilt::rins
+}  // namespace hilt::rins_io
