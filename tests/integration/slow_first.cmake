@@ -4,13 +4,13 @@
 # orders by the times it measured). A name that no longer exists is ignored.
 set(hilt_slow_tests
   "HiltModbusUnit.ARunsCaptureSidecarHasTheLinksCountersThroughDroppedAndLateReplies=46"
-  "RetryDrillTest.ALineCutOnceInTheSchemeIsRetriedAndTheRunPasses=20"
   "AclDrills/AclDrillMatrixTest.EndsPassOrAbortedSafely/LinePtyDroppedCommandReplies=19"
   "HiltModbusUnit.CiAcceptancePassesAndMatchesASerialCaptureOfTheSameRun=18"
   "RtuRecovery/DrillMatrixTest.EndsPassOrAbortedSafely/RtuLostWriteReplies=17"
   "HiltSimRunTest.CiAcceptancePassesOverModbusAndAPty=17"
   "HiltAclRun.CiAcceptancePassesAndRecordsTheControllersIdentity=17"
   "RtuRecovery/DrillMatrixTest.EndsPassOrAbortedSafely/RtuOneReplyInTwentyLate=12"
+  "RetryDrillTest.ALineCutOnceInTheSchemeIsRetriedAndTheRunPasses=11"
   "Drills/DrillMatrixTest.EndsPassOrAbortedSafely/OneReplyInTwentyLate=11"
   "AclDrills/AclDrillMatrixTest.EndsPassOrAbortedSafely/PrefixedOneReplyInTwentyLate=10"
   "AclDrills/AclDrillMatrixTest.EndsPassOrAbortedSafely/LineOneReplyInTwentyLate=10"
