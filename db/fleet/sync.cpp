@@ -252,6 +252,82 @@ double measure_clock_offset(pg::Connection& connection, const SyncOptions& optio
   return server - 0.5 * (before + after);
 }
 
+// The station's row is a heartbeat (name, host, version, clock): it need not wait for the
+// server's disk, so a sync with nothing to send costs no fsync. The runs' commits do wait.
+void register_station(pg::Connection& connection, db::ResultsStore& store,
+                      const std::string& station, double clock_offset_s) {
+  pg::Transaction heartbeat(connection);
+  connection.exec("SET LOCAL synchronous_commit = off");
+  connection.exec(kUpsertStation,
+                  {station, station_name_of(store), host_name(),
+                   std::string(kVersion) + " (" + kGitHash + ")", offset_text(clock_offset_s)},
+                  "registering the station");
+  heartbeat.commit();
+}
+
+// Sends the outbox batch by batch, each acknowledged in the station's database once committed.
+class Uploader {
+ public:
+  Uploader(pg::Connection& connection, db::ResultsStore& store, std::string station,
+           std::string offset, SyncReport& report)
+      : connection_(connection),
+        store_(store),
+        station_(std::move(station)),
+        offset_(std::move(offset)),
+        report_(report) {}
+
+  // One run the server refuses must not hold back the others: a refused batch is sent again one
+  // run at a time, and a refused run is left pending with its reason. A lost connection throws.
+  void send_batch(const std::vector<db::RunId>& ids) {
+    try {
+      send(batch_of(ids));
+    } catch (const FleetError& e) {
+      if (e.connection_problem()) throw;
+      if (ids.size() == 1) {
+        report_.refused.push_back(e.what());
+        return;
+      }
+      for (const db::RunId id : ids) {
+        try {
+          send(batch_of({id}));
+        } catch (const FleetError& single) {
+          if (single.connection_problem()) throw;
+          report_.refused.push_back(single.what());
+        }
+      }
+    }
+  }
+
+ private:
+  Batch batch_of(const std::vector<db::RunId>& ids) {
+    Batch batch;
+    for (const db::RunId id : ids) add_run(batch, store_, id, procedures_committed_);
+    return batch;
+  }
+
+  void send(const Batch& batch) {
+    report_.already_there += batch.ids.size() - upload(connection_, batch, station_, offset_);
+    store_.acknowledge_synced(batch.ids);
+    report_.uploaded += batch.ids.size();
+    procedures_committed_.insert(batch.procedure_keys.begin(), batch.procedure_keys.end());
+  }
+
+  pg::Connection& connection_;
+  db::ResultsStore& store_;
+  std::string station_, offset_;
+  SyncReport& report_;
+  std::set<ProcedureKey> procedures_committed_;  // the server has them: not sent again
+};
+
+// What the station's database records of an attempt that reached the end: "" when all went.
+std::string refused_message(const SyncReport& report) {
+  if (report.refused.empty()) return "";
+  std::string message = std::to_string(report.refused.size()) +
+                        " run(s) refused by the server, left pending: " + report.refused[0];
+  if (report.refused.size() > 1) message += " (and more)";
+  return message;
+}
+
 }  // namespace
 
 SyncReport sync(db::ResultsStore& store, const FleetTarget& target, const SyncOptions& options) {
@@ -264,65 +340,21 @@ SyncReport sync(db::ResultsStore& store, const FleetTarget& target, const SyncOp
     report.clock_offset_applied_s =
         std::abs(report.clock_offset_s) <= kClockToleranceS ? 0.0 : report.clock_offset_s;
     const std::string station = store.station_uuid();
-    const std::string offset = offset_text(report.clock_offset_applied_s);
-    // The station's row is a heartbeat (name, host, version, clock): it need not wait for the
-    // server's disk, so a sync with nothing to send costs no fsync. The runs' commits do wait.
-    pg::Transaction heartbeat(connection);
-    connection.exec("SET LOCAL synchronous_commit = off");
-    connection.exec(
-        kUpsertStation,
-        {station, station_name_of(store), host_name(),
-         std::string(kVersion) + " (" + kGitHash + ")", offset_text(report.clock_offset_s)},
-        "registering the station");
-    heartbeat.commit();
+    register_station(connection, store, station, report.clock_offset_s);
 
     const std::size_t total = store.fleet_sync_status().pending;
-    std::set<ProcedureKey> procedures_committed;
-    // Uploads a batch and acknowledges it; false (reason kept) when the server refused it.
-    auto send = [&](const Batch& batch) {
-      report.already_there += batch.ids.size() - upload(connection, batch, station, offset);
-      store.acknowledge_synced(batch.ids);
-      report.uploaded += batch.ids.size();
-      procedures_committed.insert(batch.procedure_keys.begin(), batch.procedure_keys.end());
-    };
+    Uploader uploader(connection, store, station, offset_text(report.clock_offset_applied_s),
+                      report);
     db::RunId after = 0;
-    while (true) {
-      const std::vector<db::RunId> ids = store.outbox(options.runs_per_transaction, after);
-      if (ids.empty()) break;
+    for (std::vector<db::RunId> ids;
+         !(ids = store.outbox(options.runs_per_transaction, after)).empty();) {
       after = ids.back();
-      Batch batch;
-      for (const db::RunId id : ids) add_run(batch, store, id, procedures_committed);
-      try {
-        send(batch);
-      } catch (const FleetError& e) {
-        if (e.connection_problem() || ids.size() == 1) {
-          if (e.connection_problem()) throw;
-          report.refused.push_back(e.what());
-        } else {
-          // One run the server refuses must not hold back the others: one at a time.
-          for (const db::RunId id : ids) {
-            Batch one;
-            add_run(one, store, id, procedures_committed);
-            try {
-              send(one);
-            } catch (const FleetError& single) {
-              if (single.connection_problem()) throw;
-              report.refused.push_back(single.what());
-            }
-          }
-        }
-      }
+      uploader.send_batch(ids);
       if (options.progress) options.progress(report.uploaded, total);
     }
     report.pending = store.fleet_sync_status().pending;
-    if (!report.refused.empty()) {
-      std::string message = std::to_string(report.refused.size()) +
-                            " run(s) refused by the server, left pending: " + report.refused[0];
-      if (report.refused.size() > 1) message += " (and more)";
-      store.record_sync_attempt(report.target, message, static_cast<std::int64_t>(report.uploaded));
-    } else {
-      store.record_sync_attempt(report.target, "", static_cast<std::int64_t>(report.uploaded));
-    }
+    store.record_sync_attempt(report.target, refused_message(report),
+                              static_cast<std::int64_t>(report.uploaded));
     return report;
   } catch (const FleetError& e) {
     const std::size_t pending = store.fleet_sync_status().pending;

@@ -65,6 +65,58 @@ class Progress {
   std::uint64_t last_nav_ = 0;
 };
 
+struct CaptureEnd {
+  std::string reason;
+  std::optional<std::string> lost;  // the link's error, when it ended the capture
+};
+
+Clock::time_point deadline(const std::optional<double>& duration_s) {
+  if (!duration_s) return Clock::time_point::max();
+  return Clock::now() +
+         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*duration_s));
+}
+
+// Pumps the link into the writer until a signal, the deadline or a lost link, keeping the file's
+// statistics and the progress line current. A serial or TCP link is read when about 1 KiB has
+// gathered (ReadPacer), not frame by frame; a Modbus link keeps its own polling.
+CaptureEnd pump_until_stopped(rins_io::LinkPump& pump, rins_io::CaptureWriter& writer,
+                              const rins_io::Link& link, bool byte_stream, Clock::time_point end,
+                              const ScopedStopSignals& signals, Progress& progress) {
+  constexpr std::chrono::milliseconds kPoll{100};  // bounds the reaction time to Ctrl-C
+  rins_io::ReadPacer pacer;
+  while (true) {
+    if (signals.signal() != 0) return {interrupted_by(signals.signal()), std::nullopt};
+    const auto now = Clock::now();
+    if (now >= end) return {"duration reached", std::nullopt};
+    if (byte_stream && now < pacer.next_read()) {
+      std::this_thread::sleep_until(std::min(pacer.next_read(), end));
+      continue;
+    }
+    const auto left = std::chrono::ceil<std::chrono::milliseconds>(end - now);
+    try {
+      const std::size_t n = pump.poll(std::min(kPoll, left));
+      pacer.on_read(n, Clock::now());
+    } catch (const rins_io::LinkError& e) {
+      return {std::string("link lost: ") + e.what(), e.what()};
+    }
+    writer.set_stats(pump.stats());
+    writer.set_link_counters(link.counters());
+    writer.tick();
+    progress.update(pump.stats(), writer.bytes());
+  }
+}
+
+// What arrived before the end is kept: the bytes the kernel still holds are read out (for at most
+// 100 ms: a unit that goes on sending must not hold up the end).
+void read_out_kernel_buffer(rins_io::LinkPump& pump) {
+  try {
+    const auto stop = Clock::now() + std::chrono::milliseconds{100};
+    while (Clock::now() < stop && pump.poll(std::chrono::milliseconds{1}) > 0) {
+    }
+  } catch (const rins_io::LinkError&) {  // the link ended too: what was read is kept
+  }
+}
+
 int run(const CaptureOptions& options) {
   const rins_io::LinkSpec spec = rins_io::parse_link_spec(options.link);
   if (options.duration_s && !(*options.duration_s > 0)) {
@@ -84,68 +136,21 @@ int run(const CaptureOptions& options) {
   // A second Ctrl-C kills at once (the file is still valid up to its last sync).
   const ScopedStopSignals signals({.second_signal_kills = true});
   Progress progress;
-
-  const auto start = Clock::now();
-  const auto end = options.duration_s
-                       ? start + std::chrono::duration_cast<Clock::duration>(
-                                     std::chrono::duration<double>(*options.duration_s))
-                       : Clock::time_point::max();
-  std::string end_reason;
-  std::optional<std::string> lost;
-  constexpr std::chrono::milliseconds kPoll{100};  // bounds the reaction time to Ctrl-C
-  // A serial or TCP link is read when about 1 KiB has gathered (ReadPacer), not frame by frame,
-  // and what its kernel buffer holds is read out at the end. A Modbus link keeps its own polling.
   const bool byte_stream = !std::holds_alternative<rins_io::ModbusSettings>(spec);
-  rins_io::ReadPacer pacer;
-  while (true) {
-    if (signals.signal() != 0) {
-      end_reason = interrupted_by(signals.signal());
-      break;
-    }
-    const auto now = Clock::now();
-    if (now >= end) {
-      end_reason = "duration reached";
-      break;
-    }
-    if (byte_stream && now < pacer.next_read()) {
-      std::this_thread::sleep_until(std::min(pacer.next_read(), end));
-      continue;
-    }
-    const auto left = std::chrono::ceil<std::chrono::milliseconds>(end - now);
-    try {
-      const std::size_t n = pump.poll(std::min(kPoll, left));
-      pacer.on_read(n, Clock::now());
-    } catch (const rins_io::LinkError& e) {
-      lost = e.what();
-      end_reason = std::string("link lost: ") + e.what();
-      break;
-    }
-    writer.set_stats(pump.stats());
-    writer.set_link_counters(link->counters());
-    writer.tick();
-    progress.update(pump.stats(), writer.bytes());
-  }
-  // What arrived before the end is kept: the bytes the kernel still holds are read out first (for
-  // at most 100 ms: a unit that goes on sending must not hold up the end).
-  if (byte_stream && !lost) {
-    try {
-      const auto stop = Clock::now() + std::chrono::milliseconds{100};
-      while (Clock::now() < stop && pump.poll(std::chrono::milliseconds{1}) > 0) {
-      }
-    } catch (const rins_io::LinkError&) {  // the link ended too: what was read is kept
-    }
-  }
+  const CaptureEnd ended = pump_until_stopped(pump, writer, *link, byte_stream,
+                                              deadline(options.duration_s), signals, progress);
+  if (byte_stream && !ended.lost) read_out_kernel_buffer(pump);
   pump.finish();
   writer.set_stats(pump.stats());
   writer.set_link_counters(link->counters());
-  writer.close(end_reason);
+  writer.close(ended.reason);
   progress.update(pump.stats(), writer.bytes(), true);
   progress.end_line();
   std::fprintf(stderr, "capture: %s: %llu bytes, sidecar %s (%s)\n", options.out.c_str(),
                static_cast<unsigned long long>(writer.bytes()),
-               writer.sidecar_path().string().c_str(), end_reason.c_str());
-  if (lost) {
-    throw rins_io::LinkError(*lost + "; " + options.out + " is complete up to that point (" +
+               writer.sidecar_path().string().c_str(), ended.reason.c_str());
+  if (ended.lost) {
+    throw rins_io::LinkError(*ended.lost + "; " + options.out + " is complete up to that point (" +
                              std::to_string(writer.bytes()) + " bytes)");
   }
   return terminal::kExitOk;

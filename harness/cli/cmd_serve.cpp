@@ -32,81 +32,97 @@ std::pair<std::string, std::uint16_t> parse_bind(const std::string& text) {
   return {host, static_cast<std::uint16_t>(std::stoi(port))};
 }
 
+struct ServeOptions {
+  std::string station;
+  std::string db;
+  std::string bind = "127.0.0.1:8080";
+  std::vector<std::string> hosts;
+  sim::SimOptions sim;
+  double sim_time_scale = 0.0;
+  bool require_token = false;
+};
+
+panel::PanelSetup panel_setup(const ServeOptions& o, const ScopedStopSignals& signals) {
+  panel::PanelSetup setup;
+  setup.station =
+      o.station.empty() ? station::default_sim_station() : station::load_station(o.station);
+  if (!o.station.empty()) setup.station_file = o.station;
+  setup.db_path = terminal::resolve_database_path(o.db.empty() ? std::nullopt
+                                                               : std::optional<std::string>(o.db));
+  setup.sim = o.sim;
+  setup.sim_time_scale = o.sim_time_scale;
+  setup.report_writer = report::write_end_of_run_report;
+  setup.stop_signal = &signals.received();
+  setup.fleet =
+      terminal::resolve_fleet_target(std::nullopt, setup.station.fleet_url, setup.station.source);
+  return setup;
+}
+
+// The panel's URL and where its access token is, on stdout (the token itself once, when new).
+void announce(const panel::PanelServer& server, const panel::ServerOptions& options,
+              const std::optional<panel::TokenFile>& token, const std::filesystem::path& token_path,
+              const std::string& station_id, const std::string& db_path) {
+  std::string url = server.url();
+  if (options.bind_address == "0.0.0.0" || options.bind_address == "::")
+    std::cerr << "hilt serve: listening on every address; browsers use this machine's address "
+                 "in place of "
+              << options.bind_address << '\n';
+  if (token && token->created) {
+    std::cout << "hilt serve: a new access token was written to " << token_path.string()
+              << " (mode 0600); it is printed this once:\n";
+    url += "?token=" + token->token;
+  } else if (token) {
+    std::cout << "hilt serve: the access token is in " << token_path.string()
+              << ": open the URL with ?token=<it> once\n";
+  }
+  std::cout << "hilt serve: station " << station_id << ", database " << db_path << '\n'
+            << url << std::endl;
+}
+
+int serve(const ServeOptions& o) {
+  // Signals from the first moment: a run on is aborted safely, then the server stops.
+  ScopedStopSignals signals;
+  panel::PanelSetup setup = panel_setup(o, signals);
+  panel::ServerOptions options;
+  std::tie(options.bind_address, options.port) = parse_bind(o.bind);
+  for (const std::string& h : o.hosts) options.access.allowed_hosts.push_back(panel::host_of(h));
+  std::optional<panel::TokenFile> token;
+  const std::filesystem::path token_path = panel::token_path_for(setup.db_path);
+  if (o.require_token || !panel::is_loopback_address(options.bind_address)) {
+    token = panel::load_or_create_token(token_path);
+    options.access.token = token->token;
+  }
+  const std::string station_id = setup.station.id;
+  const std::string db_path = setup.db_path.string();
+  std::optional<panel::PanelServer> server;
+  try {
+    server.emplace(std::move(setup), options);
+  } catch (...) {
+    // A token nobody was shown would never be printed again.
+    if (token && token->created) std::filesystem::remove(token_path);
+    throw;
+  }
+  announce(*server, options, token, token_path, station_id, db_path);
+  server->run();
+  return terminal::kExitOk;
+}
+
 Action setup(CLI::App& sub) {
-  auto station = std::make_shared<std::string>();
-  auto db = std::make_shared<std::string>();
-  auto bind = std::make_shared<std::string>("127.0.0.1:8080");
-  auto hosts = std::make_shared<std::vector<std::string>>();
-  auto sim = std::make_shared<sim::SimOptions>();
-  auto sim_time_scale = std::make_shared<double>(0.0);
-  auto require_token = std::make_shared<bool>(false);
-  sub.add_option("--station", *station,
+  auto o = std::make_shared<ServeOptions>();
+  sub.add_option("--station", o->station,
                  "station file (turntable, unit link, site, limits, procedures); default: the "
                  "built-in in-process simulated rig");
-  sub.add_option("--db", *db, terminal::kDbOptionHelp);
-  sub.add_option("--bind", *bind,
+  sub.add_option("--db", o->db, terminal::kDbOptionHelp);
+  sub.add_option("--bind", o->bind,
                  "ADDRESS:PORT to serve on (default 127.0.0.1:8080; port 0: any free port). Any "
                  "address but loopback requires the access token");
-  sub.add_option("--allow-host", *hosts,
+  sub.add_option("--allow-host", o->hosts,
                  "a host name browsers may use for this panel besides its IP addresses and "
                  "localhost (repeatable)");
-  sub.add_flag("--require-token", *require_token,
+  sub.add_flag("--require-token", o->require_token,
                "require the access token on loopback too (always required on other addresses)");
-  add_sim_options(sub, *sim, *sim_time_scale);
-
-  return [=]() {
-    // Signals from the first moment: a run on is aborted safely, then the server stops.
-    ScopedStopSignals signals;
-    panel::PanelSetup setup;
-    setup.station =
-        station->empty() ? station::default_sim_station() : station::load_station(*station);
-    if (!station->empty()) setup.station_file = *station;
-    setup.db_path = terminal::resolve_database_path(db->empty() ? std::nullopt
-                                                                : std::optional<std::string>(*db));
-    setup.sim = *sim;
-    setup.sim_time_scale = *sim_time_scale;
-    setup.report_writer = report::write_end_of_run_report;
-    setup.stop_signal = &signals.received();
-    setup.fleet =
-        terminal::resolve_fleet_target(std::nullopt, setup.station.fleet_url, setup.station.source);
-
-    panel::ServerOptions options;
-    std::tie(options.bind_address, options.port) = parse_bind(*bind);
-    for (const std::string& h : *hosts) options.access.allowed_hosts.push_back(panel::host_of(h));
-    std::optional<panel::TokenFile> token;
-    const std::filesystem::path token_path = panel::token_path_for(setup.db_path);
-    if (*require_token || !panel::is_loopback_address(options.bind_address)) {
-      token = panel::load_or_create_token(token_path);
-      options.access.token = token->token;
-    }
-    const std::string station_id = setup.station.id;
-    const std::string db_path = setup.db_path.string();
-    std::optional<panel::PanelServer> server;
-    try {
-      server.emplace(std::move(setup), options);
-    } catch (...) {
-      // A token nobody was shown would never be printed again.
-      if (token && token->created) std::filesystem::remove(token_path);
-      throw;
-    }
-    std::string url = server->url();
-    if (options.bind_address == "0.0.0.0" || options.bind_address == "::")
-      std::cerr << "hilt serve: listening on every address; browsers use this machine's address "
-                   "in place of "
-                << options.bind_address << '\n';
-    if (token && token->created) {
-      std::cout << "hilt serve: a new access token was written to " << token_path.string()
-                << " (mode 0600); it is printed this once:\n";
-      url += "?token=" + token->token;
-    } else if (token) {
-      std::cout << "hilt serve: the access token is in " << token_path.string()
-                << ": open the URL with ?token=<it> once\n";
-    }
-    std::cout << "hilt serve: station " << station_id << ", database " << db_path << '\n'
-              << url << std::endl;
-    server->run();
-    return terminal::kExitOk;
-  };
+  add_sim_options(sub, o->sim, o->sim_time_scale);
+  return [o]() { return serve(*o); };
 }
 
 const RegisterCommand kRegister{{"serve",
