@@ -386,7 +386,8 @@ void add_capture_options(CLI::App& sub, CliOptions& o) {
            "capture: send SET_COMPENSATION ENCODER_S,ACCEL_S before the first scheme", 2, 2);
 }
 
-void add_serve_options(CLI::App& sub, ServeOptions& s) {
+// The unit's serial stream and the pacing of the world.
+void add_unit_stream_options(CLI::App& sub, ServeOptions& s) {
   auto* pty = sub.add_flag("--rins-pty", s.rins_pty, "the unit on a pseudo-terminal (default)");
   auto* tcp = sub.add_option("--rins-tcp", s.rins_tcp_port,
                              "the unit on TCP PORT at 127.0.0.1 (0: any free port; printed)");
@@ -394,6 +395,10 @@ void add_serve_options(CLI::App& sub, ServeOptions& s) {
   sub.add_option("--pty-link", s.pty_link, "also make PATH a symlink to the pty device");
   sub.add_option("--time-scale", s.pacing.time_scale, "rig seconds per wall second (1)");
   sub.add_option("--duration", s.pacing.duration_s, "stop after S seconds of rig time");
+}
+
+// The turntable over TT-MB-1 (Modbus TCP or RTU) with its drills.
+void add_table_modbus_options(CLI::App& sub, ServeOptions& s) {
   sub.add_option("--modbus-port", s.modbus_port,
                  "serve the turntable over Modbus TCP (TT-MB-1) on PORT (0: any free port; printed "
                  "as modbus:ADDR:PORT)");
@@ -408,6 +413,10 @@ void add_serve_options(CLI::App& sub, ServeOptions& s) {
   sub.add_option("--modbus-response-delay", s.modbus_response_delay_s,
                  "answer every Modbus request this late, s (fault drill)");
   add_controller_drill_options(sub, s.controller);
+}
+
+// The turntable over ACL (ACUTROL3000), with the readings of part B it can take.
+void add_table_acl_options(CLI::App& sub, ServeOptions& s) {
   sub.add_option("--tt-protocol", s.tt_protocol,
                  "the turntable's protocol: modbus (TT-MB-1, --modbus-port/--modbus-rtu) or acl "
                  "(ACUTROL3000 ACL, --acl-port/--acl-pty; TCP 9878 by default)")
@@ -432,6 +441,10 @@ void add_serve_options(CLI::App& sub, ServeOptions& s) {
   sub.add_option("--acl-factory-rate", s.acl_factory_rate,
                  "the factory rate limit :Limit:Absolute? reports for an axis, AXIS:DPS "
                  "(repeatable; default the table's)");
+}
+
+// The unit over RINS-MB-1 (Modbus TCP or RTU) and the unit's drills.
+void add_unit_modbus_options(CLI::App& sub, ServeOptions& s) {
   sim::UnitModbusOptions& m = s.unit_modbus;
   auto* mb_tcp = sub.add_option("--unit-modbus-port", s.unit_modbus_port,
                                 "the unit also serves RINS-MB-1 over Modbus TCP on 127.0.0.1:PORT "
@@ -464,7 +477,10 @@ Action setup(CLI::App& sub) {
   auto o = std::make_shared<CliOptions>();
   add_rig_options(sub, o->rig);
   add_capture_options(sub, *o);
-  add_serve_options(sub, o->serve);
+  add_unit_stream_options(sub, o->serve);
+  add_table_modbus_options(sub, o->serve);
+  add_table_acl_options(sub, o->serve);
+  add_unit_modbus_options(sub, o->serve);
   return [o] { return run(*o); };
 }
 

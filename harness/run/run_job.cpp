@@ -161,6 +161,29 @@ std::optional<std::filesystem::path> write_report(const RunRequest& request,
   }
 }
 
+// The run's row, recorded before the first motion, and the outcome that names it.
+RunOutcome begin_outcome(const RunRequest& request, const station::Station& station,
+                         const procedures::Procedure& procedure, db::ResultsStore& store,
+                         procedures::Rig& rig, RunEvents& events) {
+  RunOutcome outcome;
+  outcome.procedure = procedure.name;
+  outcome.procedure_version = procedure.version;
+  outcome.unit_serial = unit_serial(request, station);
+  outcome.station = station.id;
+  outcome.db_path = store.path();
+  // The controller's own identity (ACL *IDN?) with the run's start: which table ran it.
+  const std::string table_identity = station::is_acl(station.turntable.kind)
+                                         ? "turntable " + rig.turntable().identify().description
+                                         : "";
+  outcome.run = begin_run(store, request, station, procedure, outcome.unit_serial, table_identity);
+  outcome.run_dir = run_directory(store.path(), outcome.run);
+  events.log("run " + std::to_string(outcome.run) + ": " + procedure.name + " " +
+             procedure.version + " (" + procedure.source + ", sha256 " +
+             procedure.sha256.substr(0, 12) + ") on station " + station.id + ", unit " +
+             outcome.unit_serial + ", database " + store.path().string());
+  return outcome;
+}
+
 }  // namespace
 
 RunOutcome run_job(const RunRequest& request, RunEvents& events) {
@@ -196,23 +219,8 @@ RunOutcome run_job(const RunRequest& request, RunEvents& events) {
   if (const int sig = stop_signal.load(); sig != 0)
     throw Interrupted(interrupted_by(sig) +
                       " before the run started: nothing recorded, nothing moved");
-  RunOutcome outcome;
-  outcome.procedure = procedure.name;
-  outcome.procedure_version = procedure.version;
-  outcome.unit_serial = unit_serial(request, station);
-  outcome.station = station.id;
-  outcome.db_path = store.path();
-  // The controller's own identity (ACL *IDN?) with the run's start: which table ran it.
-  const std::string table_identity = station::is_acl(station.turntable.kind)
-                                         ? "turntable " + rig->turntable().identify().description
-                                         : "";
-  outcome.run = begin_run(store, request, station, procedure, outcome.unit_serial, table_identity);
+  RunOutcome outcome = begin_outcome(request, station, procedure, store, *rig, events);
   lock.set_run(outcome.run);
-  outcome.run_dir = run_directory(store.path(), outcome.run);
-  events.log("run " + std::to_string(outcome.run) + ": " + procedure.name + " " +
-             procedure.version + " (" + procedure.source + ", sha256 " +
-             procedure.sha256.substr(0, 12) + ") on station " + station.id + ", unit " +
-             outcome.unit_serial + ", database " + store.path().string());
 
   // 5. The procedure, 6. report and verdict.
   announce(events, request, station, procedure, outcome.unit_serial, outcome.run);
