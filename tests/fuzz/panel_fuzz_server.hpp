@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -32,14 +33,33 @@ inline void fail(const char* what) {
   std::abort();
 }
 
+// A blocking connect that a signal interrupts (libFuzzer's -timeout alarm every second) goes on in
+// the kernel: wait for it to finish rather than take EINTR for a refusal. A refusal names errno.
 inline int connect_to(std::uint16_t port) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
   addr.sin_port = htons(port);
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0)
+  int error = 0;
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    error = errno;
+    if (error == EINTR || error == EINPROGRESS) {
+      pollfd p{fd, POLLOUT, 0};
+      int ready = 0;
+      while ((ready = ::poll(&p, 1, 10'000)) < 0 && errno == EINTR) {
+      }
+      socklen_t length = sizeof error;
+      if (ready == 1)
+        ::getsockopt(fd, SOL_SOCKET, SO_ERROR, &error, &length);
+      else
+        error = ETIMEDOUT;
+    }
+  }
+  if (error != 0) {
+    std::fprintf(stderr, "connect to 127.0.0.1:%u: %s\n", port, std::strerror(error));
     fail("cannot connect to the panel");
+  }
   return fd;
 }
 
