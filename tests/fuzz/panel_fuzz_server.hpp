@@ -155,4 +155,13 @@ class PanelUnderFuzz {
   std::string host_, cookie_, csrf_;
 };
 
+// Every 256 inputs: a fixed request is still answered (a panel that stopped serving is a failure).
+inline void check_still_serving(const PanelUnderFuzz& panel) {
+  static unsigned n = 0;
+  if (++n % 256 == 0 && exchange(panel.port(), "GET /api/state HTTP/1.1\r\nHost: " + panel.host() +
+                                                   "\r\nConnection: close\r\n\r\n")
+                                .rfind("HTTP/1.1 ", 0) != 0)
+    fail("the panel stopped answering");
+}
+
 }  // namespace hilt::fuzz

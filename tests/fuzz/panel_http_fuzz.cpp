@@ -13,12 +13,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string response = hilt::fuzz::exchange(panel.port(), request);
   if (!response.empty() && response.rfind("HTTP/1.", 0) != 0)
     hilt::fuzz::fail("the panel answered something that is not HTTP");
-  // Still serving: a fixed request is answered.
-  static unsigned n = 0;
-  if (++n % 256 == 0 &&
-      hilt::fuzz::exchange(panel.port(), "GET /api/state HTTP/1.1\r\nHost: " + panel.host() +
-                                             "\r\nConnection: close\r\n\r\n")
-              .rfind("HTTP/1.1 ", 0) != 0)
-    hilt::fuzz::fail("the panel stopped answering");
+  hilt::fuzz::check_still_serving(panel);
   return 0;
 }

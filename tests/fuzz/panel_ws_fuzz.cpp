@@ -85,11 +85,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ::shutdown(fd, SHUT_WR);
   hilt::fuzz::read_to_end(fd);
   ::close(fd);
-  static unsigned n = 0;
-  if (++n % 256 == 0 &&
-      hilt::fuzz::exchange(panel.port(), "GET /api/state HTTP/1.1\r\nHost: " + panel.host() +
-                                             "\r\nConnection: close\r\n\r\n")
-              .rfind("HTTP/1.1 ", 0) != 0)
-    hilt::fuzz::fail("the panel stopped answering");
+  hilt::fuzz::check_still_serving(panel);
   return 0;
 }

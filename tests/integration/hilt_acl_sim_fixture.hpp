@@ -59,12 +59,8 @@ class HiltAclSimTest : public ::testing::Test {
                  "\n  keeper_record: " + (dir_ / "keeper.log").string() + "\n";
     station_ = dir_ / "station.yaml";
     std::ofstream(station_) << "station: hilt-acl-test\nturntable:\n"
-                            << turntable << "unit:\n  link: " << *unit
-                            << "\nsite:\n  latitude_deg: 40.0\n  longitude_deg: 116.0\n"
-                               "  height_m: 50.0\n  table_zero_azimuth_deg: 0.0\n"
-                               "limits:\n  outer: {max_rate_dps: 60, max_accel_dps2: 100}\n"
-                               "  middle: {max_rate_dps: 60, max_accel_dps2: 100}\n"
-                               "  inner: {max_rate_dps: 60, max_accel_dps2: 100}\n";
+                            << turntable << "unit:\n  link: " << *unit << "\n"
+                            << kSimSiteAndLimits;
     db_ = dir_ / "hilt.db";
   }
   void TearDown() override {

@@ -82,6 +82,14 @@ inline std::optional<std::size_t> steps_recorded(const std::filesystem::path& db
   }
 }
 
+// The site and the limits of every station file the fixtures write for hilt sim's world.
+inline constexpr const char* kSimSiteAndLimits =
+    "site:\n  latitude_deg: 40.0\n  longitude_deg: 116.0\n"
+    "  height_m: 50.0\n  table_zero_azimuth_deg: 0.0\n"
+    "limits:\n  outer: {max_rate_dps: 60, max_accel_dps2: 100}\n"
+    "  middle: {max_rate_dps: 60, max_accel_dps2: 100}\n"
+    "  inner: {max_rate_dps: 60, max_accel_dps2: 100}\n";
+
 // The simulated world every fixture's hilt sim runs: the site and the unit's true delays.
 inline std::vector<std::string> sim_world_args(double time_scale = kTimeScale) {
   return {"--time-scale",    std::to_string(time_scale),
@@ -140,13 +148,8 @@ class HiltSimRunTest : public ::testing::Test {
                             << table
                             << "\n  unit_id: 1\n  timeout_ms: 500\n  retries: 2\n  map: TT-MB-1\n"
                                "unit:\n  link: "
-                            << unit_link
-                            << "\n"
-                               "site:\n  latitude_deg: 40.0\n  longitude_deg: 116.0\n"
-                               "  height_m: 50.0\n  table_zero_azimuth_deg: 0.0\n"
-                               "limits:\n  outer: {max_rate_dps: 60, max_accel_dps2: 100}\n"
-                               "  middle: {max_rate_dps: 60, max_accel_dps2: 100}\n"
-                               "  inner: {max_rate_dps: 60, max_accel_dps2: 100}\n";
+                            << unit_link << "\n"
+                            << kSimSiteAndLimits;
     db_ = dir_ / "hilt.db";
   }
   void TearDown() override {
