@@ -35,7 +35,9 @@ json to_json(const RunSummary& r) {
                {{"pass", r.pass_count},
                 {"fail", r.fail_count},
                 {"none", r.none_count},
-                {"marginal", r.marginal_count}}}};
+                {"marginal", r.marginal_count}}},
+              {"batch_uuid", r.batch_uuid.empty() ? json(nullptr) : json(r.batch_uuid)},
+              {"socket", r.socket}};
 }
 
 json to_json(const Measurement& m) {
@@ -114,6 +116,14 @@ json to_json(const RunRecord& run) {
   json events = json::array();
   for (const RunEventRecord& e : run.events) events.push_back(to_json(e));
   j["events"] = std::move(events);
+  json batch = json::array();
+  for (const RunSummary& r : run.batch)
+    batch.push_back({{"id", r.id},
+                     {"socket", r.socket},
+                     {"unit", r.unit_serial},
+                     {"status", to_string(r.status)},
+                     {"marginal", r.marginal()}});
+  j["batch"] = std::move(batch);
   return j;
 }
 

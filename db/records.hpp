@@ -55,6 +55,10 @@ struct RunStart {
   std::string software_version{};
   std::string git_hash{};
   std::string start_utc{};
+  // A unit of a batch (several units on one table, one run each): the batch's UUID and the
+  // fixture's socket it stands in. Both empty: a run on its own.
+  std::string batch_uuid{};
+  std::string socket{};
 };
 
 // A measurement is hilt::Measurement (core/measurement.hpp), judged by hilt::judge.
@@ -99,7 +103,9 @@ struct RunSummary {
   int pass_count = 0;  // measurements by verdict
   int fail_count = 0;
   int none_count = 0;
-  int marginal_count = 0;  // they pass too, flagged (schema version 5)
+  int marginal_count = 0;    // they pass too, flagged (schema version 5)
+  std::string batch_uuid{};  // the batch the run belongs to (schema version 6); empty: none
+  std::string socket{};      // the fixture's socket of its unit in that batch
   // A passed run with a marginal measurement: PASS, marked marginal.
   bool marginal() const noexcept { return status == RunStatus::kPassed && marginal_count > 0; }
 };
@@ -149,6 +155,7 @@ struct RunRecord {
   std::vector<StepRecord> steps{};
   std::vector<ArtifactRecord> artifacts{};
   std::vector<RunEventRecord> events{};  // in the order they happened
+  std::vector<RunSummary> batch{};       // every run of its batch (itself too), by socket
 };
 
 // Filters of `hilt history`; all optional. since_utc is an ISO-8601 date or date-time (UTC).
@@ -159,6 +166,7 @@ struct HistoryFilter {
   std::optional<std::string> before_utc{};    // runs that started before this (exclusive)
   std::optional<std::string> station_name{};  // runs of this station (any of its configurations)
   bool marginal_only = false;                 // passed runs with a marginal measurement
+  std::optional<std::string> batch_uuid{};    // the runs of one batch (its UUID or a prefix)
   std::size_t limit = 0;                      // 0: all runs
 };
 

@@ -1,4 +1,5 @@
 // ResultsStore's queries: the history listing, one run in full, the export table. Reads only.
+#include <algorithm>
 #include <map>
 #include <unordered_map>
 #include <utility>
@@ -16,7 +17,8 @@ namespace {
 // Columns of the run summary as run() reads them.
 constexpr std::string_view kSummaryColumns = R"sql(
   r.id, r.start_utc, r.end_utc, u.serial_number, u.model, s.name, p.name, p.version, r.operator,
-  r.status, r.reason, r.pass_count, r.fail_count, r.none_count, r.marginal_count)sql";
+  r.status, r.reason, r.pass_count, r.fail_count, r.none_count, r.marginal_count,
+  COALESCE(r.batch_uuid, ''), r.socket)sql";
 constexpr std::string_view kSummaryFrom = R"sql(
 FROM runs r
 JOIN units u ON u.id = r.unit_id
@@ -44,6 +46,8 @@ void read_summary(const Statement& row, RunSummary& summary) {
   summary.fail_count = row.get_int(12);
   summary.none_count = row.get_int(13);
   summary.marginal_count = row.get_int(14);
+  row.get_text(15, summary.batch_uuid);
+  row.get_text(16, summary.socket);
 }
 
 // Reads the kMeasurementColumns starting at `first`.
@@ -85,8 +89,8 @@ void count_verdicts(StatementCache& cached, RunSummary& summary) {
 std::string history_sql(const HistoryFilter& filter) {
   std::string sql =
       "SELECT r.id, r.start_utc, r.end_utc, r.unit_id, r.station_id, r.procedure_id, r.operator, "
-      "r.status, r.reason, r.pass_count, r.fail_count, r.none_count, r.marginal_count FROM runs r "
-      "WHERE 1";
+      "r.status, r.reason, r.pass_count, r.fail_count, r.none_count, r.marginal_count, "
+      "COALESCE(r.batch_uuid, ''), r.socket FROM runs r WHERE 1";
   if (filter.unit_serial)
     sql += " AND r.unit_id = (SELECT id FROM units WHERE serial_number = :unit)";
   if (filter.status) sql += " AND r.status = :status";
@@ -95,6 +99,9 @@ std::string history_sql(const HistoryFilter& filter) {
   if (filter.station_name)
     sql += " AND r.station_id IN (SELECT id FROM stations WHERE name = :station)";
   if (filter.marginal_only) sql += " AND r.status = 'passed' AND r.marginal_count > 0";
+  // The whole UUID or its start (history lines show its first 13 characters).
+  if (filter.batch_uuid)
+    sql += " AND r.batch_uuid IS NOT NULL AND substr(r.batch_uuid, 1, length(:batch)) = :batch";
   sql += " ORDER BY r.start_utc DESC, r.id DESC LIMIT :limit";
   return sql;
 }
@@ -106,6 +113,7 @@ void bind_history_filter(Statement& q, const HistoryFilter& filter) {
   if (filter.since_utc) bind_named(":since", normalize_utc(*filter.since_utc));
   if (filter.before_utc) bind_named(":before", normalize_utc(*filter.before_utc));
   if (filter.station_name) bind_named(":station", *filter.station_name);
+  if (filter.batch_uuid) bind_named(":batch", *filter.batch_uuid);
   bind_named(":limit",
              filter.limit == 0 ? std::int64_t{-1} : static_cast<std::int64_t>(filter.limit));
 }
@@ -160,6 +168,8 @@ class HistoryReader {
     summary.fail_count = q.get_int(10);
     summary.none_count = q.get_int(11);
     summary.marginal_count = q.get_int(12);
+    q.get_text(13, summary.batch_uuid);
+    q.get_text(14, summary.socket);
   }
 
  private:
@@ -181,15 +191,15 @@ void read_run_header(StatementCache& cached, RunId run, RunRecord& record) {
                       std::to_string(run));
   }
   read_summary(*q, record.summary);
-  record.software_version = q->get_text(15);
-  record.git_hash = q->get_text(16);
-  record.host = q->get_text(17);
-  record.pid = q->get_int64(18);
-  record.station_description = q->get_text(19);
-  record.station_config_sha256 = q->get_text(20);
-  record.procedure_sha256 = q->get_text(21);
-  record.uuid = q->get_text(22);
-  record.fleet_synced_utc = q->get_text(23);
+  record.software_version = q->get_text(17);
+  record.git_hash = q->get_text(18);
+  record.host = q->get_text(19);
+  record.pid = q->get_int64(20);
+  record.station_description = q->get_text(21);
+  record.station_config_sha256 = q->get_text(22);
+  record.procedure_sha256 = q->get_text(23);
+  record.uuid = q->get_text(24);
+  record.fleet_synced_utc = q->get_text(25);
 }
 
 // The run's steps in order; returns each step's position in `steps` by id.
@@ -342,6 +352,12 @@ RunRecord ResultsStore::run(RunId run) const {
   read_measurements(impl_->cached, run, step_position, record.steps);
   record.artifacts = read_artifacts(impl_->cached, run);
   record.events = read_events(impl_->cached, run);
+  if (!record.summary.batch_uuid.empty()) {
+    HistoryFilter batch;
+    batch.batch_uuid = record.summary.batch_uuid;
+    record.batch = history(batch);
+    std::ranges::sort(record.batch, {}, &RunSummary::socket);
+  }
   return record;
 }
 

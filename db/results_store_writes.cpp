@@ -49,13 +49,14 @@ ProcedureId ResultsStore::upsert_procedure(const Procedure& procedure) {
 RunId ResultsStore::begin_run(const RunStart& start) {
   Lease q(impl_->cached(
       "INSERT INTO runs (unit_id, station_id, procedure_id, operator, software_version, git_hash, "
-      "host, pid, writer_token, start_utc, uuid, status) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'running')"));
+      "host, pid, writer_token, start_utc, uuid, batch_uuid, socket, status) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, NULLIF(?, ''), ?, 'running')"));
   const ProcessIdentity& self = impl_->self;
   q->bind(1, start.unit).bind(2, start.station).bind(3, start.procedure);
   q->bind(4, start.operator_name).bind(5, start.software_version).bind(6, start.git_hash);
   q->bind(7, self.host).bind(8, self.pid).bind(9, self.start_token);
   q->bind(10, or_now(start.start_utc)).bind(11, uuid_v7());
+  q->bind(12, start.batch_uuid).bind(13, start.socket);
   q->run();
   return impl_->db.last_insert_rowid();
 }

@@ -324,8 +324,23 @@ CREATE TRIGGER measurements_count_update AFTER UPDATE OF run_id, verdict ON meas
 END;
 )sql";
 
-constexpr std::array<std::string_view, 5> kMigrations = {kSchemaV1, kSchemaV2, kSchemaV3, kSchemaV4,
-                                                         kSchemaV5};
+// Version 6, on top of version 5: batches (docs/batch.md). Several units tested together on one
+// table: each unit has its own run, and the runs of one table session share a batch UUID (a
+// version-7 UUID; NULL: a run on its own, as every run before this version) and record the
+// fixture's socket the unit stood in ('' for a run on its own). runs_history is rebuilt to cover
+// them, so `hilt history` still reads the runs table's index only.
+constexpr std::string_view kSchemaV6 = R"sql(
+ALTER TABLE runs ADD COLUMN batch_uuid TEXT;
+ALTER TABLE runs ADD COLUMN socket TEXT NOT NULL DEFAULT '';
+CREATE INDEX runs_by_batch ON runs(batch_uuid, socket) WHERE batch_uuid IS NOT NULL;
+DROP INDEX runs_history;
+CREATE INDEX runs_history ON runs(start_utc, id, end_utc, unit_id, station_id, procedure_id,
+                                  operator, status, reason, pass_count, fail_count, none_count,
+                                  marginal_count, batch_uuid, socket);
+)sql";
+
+constexpr std::array<std::string_view, 6> kMigrations = {kSchemaV1, kSchemaV2, kSchemaV3,
+                                                         kSchemaV4, kSchemaV5, kSchemaV6};
 
 std::filesystem::path free_backup_path(const std::filesystem::path& db_path, int version) {
   const std::string base = db_path.string() + ".v" + std::to_string(version);

@@ -19,6 +19,8 @@ hilt_library(procedures SOURCES
   scheme_timing.cpp
   capture_phase.cpp
   unit_session.cpp
+  mounting.cpp
+  table_barrier.cpp
   engine.cpp
   plan.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_procedures.cpp

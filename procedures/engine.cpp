@@ -7,6 +7,7 @@
 
 #include "core/angles.hpp"
 #include "core/stop_signals.hpp"
+#include "procedures/mounting.hpp"
 #include "procedures/scheme_timing.hpp"
 #include "rins_io/messages.hpp"
 #include "turntable/faults.hpp"
@@ -45,6 +46,7 @@ class Engine {
     // run_procedure, also when an exception escapes it.
     turntable::SafeStopGuard safe_stop(rig_.turntable(), "run",
                                        [this] { unit_.send_no_wait(rins_io::Stop{}); });
+    const BatchLeave leave{options_};
     RunResult result;
     int index = 0;
     bool stop_early = false;
@@ -65,6 +67,7 @@ class Engine {
       progress_.step_started(update());
       try {
         if (index == 0) connect();
+        if (is_table_step(step)) wait_for_batch(index);
         run_step(step, step_result);
       } catch (const std::exception& e) {
         const bool abort = dynamic_cast<const hilt::Error*>(&e) != nullptr;
@@ -118,6 +121,34 @@ class Engine {
     current_.frame_loss_pct = unit_.phase_stats().frame_loss_pct();
     current_.nav = latest;
     return current_;
+  }
+
+  // A batch's run leaves the barrier however it ends: it holds the others back no more.
+  struct BatchLeave {
+    const EngineOptions& options;
+    ~BatchLeave() {
+      if (options.table_barrier) options.table_barrier->leave(options.batch_index);
+    }
+  };
+
+  // The steps that move the table: in a batch they wait until every run has reached them.
+  static bool is_table_step(const Step& step) {
+    return std::holds_alternative<AttitudeStep>(step.params);
+  }
+
+  // Meets the batch's other runs before table step `index` (polling aborts and, on hardware,
+  // reading the link meanwhile); a simulated rig's virtual time then catches up to the last run's.
+  void wait_for_batch(int index) {
+    TableBarrier* barrier = options_.table_barrier;
+    if (!barrier) return;
+    barrier->arrive(options_.batch_index, index, rig_.clock().now_s());
+    std::optional<double> latest;
+    while (!(latest = barrier->released(index))) {
+      poll();
+      rig_.wait_for_batch();
+    }
+    if (const double behind = *latest - rig_.clock().now_s(); behind > 0)
+      rig_.clock().sleep_for(behind);
   }
 
   void connect() {
@@ -226,10 +257,13 @@ class Engine {
     const double heading = std::atan2(sin_h, cos_h) * 180 / M_PI;
     const double roll = std::atan2(roll_sin, roll_cos) * 180 / M_PI;
     pitch /= static_cast<double>(samples.size());
+    // The unit stands on the table at its socket's mounting.
+    const Attitude want =
+        mounted_attitude({a.heading_deg, a.pitch_deg, a.roll_deg}, options_.mounting);
     MeasuredSet set;
-    set.add(measurement::kHeadingError, wrap_180(heading - a.heading_deg));
-    set.add(measurement::kPitchError, pitch - a.pitch_deg);
-    set.add(measurement::kRollError, wrap_180(roll - a.roll_deg));
+    set.add(measurement::kHeadingError, wrap_180(heading - want.heading_deg));
+    set.add(measurement::kPitchError, pitch - want.pitch_deg);
+    set.add(measurement::kRollError, wrap_180(roll - want.roll_deg));
     std::vector<Limit> limits;
     for (const MeasurementInfo& m :
          {measurement::kHeadingError, measurement::kPitchError, measurement::kRollError})
@@ -243,6 +277,9 @@ class Engine {
       msg << "unit reports heading " << wrap_360(heading) << ", pitch " << pitch << ", roll "
           << roll << " deg; requested " << a.heading_deg << ", " << a.pitch_deg << ", "
           << a.roll_deg << " within " << a.tolerance_deg << " deg";
+      if (!options_.mounting.is_zero())
+        msg << " (expected " << want.heading_deg << ", " << want.pitch_deg << ", " << want.roll_deg
+            << " with the socket's mounting)";
       result.message = msg.str();
     }
   }

@@ -12,11 +12,13 @@
 #include "core/artifact_kind.hpp"
 #include "core/error.hpp"
 #include "core/file_digest.hpp"
+#include "core/mounting.hpp"
 #include "core/site.hpp"
 #include "core/verdict.hpp"
 #include "procedures/measurements.hpp"
 #include "procedures/procedure.hpp"
 #include "procedures/rig.hpp"
+#include "procedures/table_barrier.hpp"
 #include "procedures/unit_session.hpp"
 #include "rins_io/nav_sample.hpp"
 #include "turntable/turntable.hpp"
@@ -99,6 +101,12 @@ struct EngineOptions {
   double turntable_poll_s = 0.5;    // clock time between turntable fault checks
   double attitude_average_s = 1.0;  // rig time of NAV frames averaged for the attitude check
   CommandOptions command;
+  // The unit's socket on the table (a batch fixture's drawing): the attitude checks judge the unit
+  // against the step's attitude composed with it. Zero: the unit stands as the table.
+  Mounting mounting;
+  // The runs of a batch meet at each table step (docs/batch.md); none: a run on its own.
+  TableBarrier* table_barrier = nullptr;
+  int batch_index = 0;  // this run's place in the barrier
 };
 
 struct StepResult {

@@ -34,6 +34,9 @@ class Rig {
   // The unit's link alone, as its spec ("modbus-tcp:127.0.0.1:1503?unit=1&timeout=0.05"): the
   // captures' sidecars record it. The rig's description when the rig has no such link.
   virtual std::string unit_link_description() const { return description(); }
+  // One short wait of a batch's run for the others at a table step: on hardware the link is read
+  // meanwhile (clock time passes); a simulated rig's virtual time stands still.
+  virtual void wait_for_batch() { clock().sleep_for(0.02); }
 };
 
 }  // namespace hilt::procedures

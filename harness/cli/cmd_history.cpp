@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "core/error.hpp"
 #include "db/fleet/central_schema.hpp"
 #include "db/results_store.hpp"
 #include "harness/cli/command.hpp"
@@ -26,9 +27,14 @@ struct HistoryOptions {
   bool fleet = false;
   std::optional<std::string> fleet_url;
   std::optional<std::string> station;
+  std::optional<std::string> batch;
 };
 
 int fleet_history(const HistoryOptions& o) {
+  if (o.batch)
+    throw InputError(
+        "--batch with --fleet: the central server does not list batches yet; "
+        "give --batch without --fleet (this station's database)");
   fleet::FleetHistoryFilter filter;
   filter.station = o.station;
   filter.unit_serial = o.unit;
@@ -54,6 +60,8 @@ Action setup(CLI::App& sub) {
   sub.add_flag("--marginal", options->marginal,
                "only passed runs with a marginal measurement (inside its limits, outside its "
                "marginal band)");
+  sub.add_option("--batch", options->batch,
+                 "only the runs of this batch (its UUID, or the start of it as history shows it)");
   sub.add_flag("--json", options->json, "JSON array for scripts");
   CLI::Option* fleet = sub.add_flag(
       "--fleet", options->fleet,
@@ -70,6 +78,12 @@ Action setup(CLI::App& sub) {
     if (options->since) filter.since_utc = db::normalize_utc(*options->since);
     filter.marginal_only = options->marginal;
     filter.limit = options->limit;
+    if (options->batch) {
+      if (options->batch->size() < 8)
+        throw InputError("--batch " + *options->batch +
+                         ": give the batch's UUID or at least its first 8 characters");
+      filter.batch_uuid = options->batch;
+    }
     db::ResultsStore store = db::open_existing(terminal::resolve_database_path(options->db));
     for (const std::string& line : report::describe_open(store)) spdlog::warn("{}", line);
     report::write_history(std::cout, options->json, store, filter);

@@ -1,11 +1,17 @@
-// hilt run [PROCEDURE] [--station FILE] [--unit SN] [--operator NAME] [--db FILE] [--sim-...]:
-// the main job. Exit 0 pass, 1 fail, 2 error or abort.
+// hilt run [PROCEDURE] [--station FILE] [--unit SN]... [--operator NAME] [--db FILE] [--sim-...]:
+// the main job, for one unit or a batch of them (one --unit per socket). Exit 0 pass (every unit),
+// 1 fail, 2 error or abort (the worst of the batch).
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <vector>
 
 #include "db/results_store.hpp"
 #include "harness/cli/command.hpp"
@@ -28,16 +34,60 @@ std::ofstream open_junit(const std::string& path) {
   return out;
 }
 
-void write_run_junit(std::ofstream& out, const std::string& path, const run::RunOutcome& outcome) {
-  const db::ResultsStore store = db::open_existing(outcome.db_path);
-  report::write_junit(out, {store.run(outcome.run)});
+// Every run of the batch (one testsuite each).
+void write_run_junit(std::ofstream& out, const std::string& path, const run::BatchOutcome& batch) {
+  const db::ResultsStore store = db::open_existing(batch.runs.front().db_path);
+  std::vector<db::RunRecord> runs;
+  for (const run::RunOutcome& r : batch.runs) runs.push_back(store.run(r.run));
+  report::write_junit(out, runs);
   out.flush();
   if (!out) throw Error("--junit " + path + ": writing failed");
 }
 
+// The terminal's faces of a run or a batch: one display for a run on its own (the live line on a
+// terminal); for a batch one per socket, its lines labelled with the socket and the unit, its
+// verdict table kept until every run has ended.
+class TerminalFaces {
+ public:
+  explicit TerminalFaces(bool interactive) : interactive_(interactive) {}
+
+  run::RunEvents& face(const run::SocketFace& which) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    auto it = faces_.find(which.socket);
+    if (it != faces_.end()) return *it->second.display;
+    Face& f = faces_[which.socket];
+    if (which.runs == 1)
+      f.display = std::make_unique<terminal::ProgressDisplay>(
+          stderr, std::cout, ::isatty(STDERR_FILENO) != 0, interactive_);
+    else
+      f.display = std::make_unique<terminal::ProgressDisplay>(
+          stderr, f.verdict, false, interactive_, 10.0,
+          "hilt run [" + which.socket + " " + which.unit_serial + "]");
+    return *f.display;
+  }
+
+  // A batch's verdict tables in socket order, then its table.
+  void print(const run::BatchOutcome& batch) {
+    if (batch.runs.size() < 2) return;
+    for (const run::RunOutcome& r : batch.runs)
+      std::cout << "socket " << r.socket << ": " << faces_[r.socket].verdict.str() << '\n';
+    terminal::print_batch_outcome(batch, std::cout);
+  }
+
+ private:
+  struct Face {
+    std::ostringstream verdict;
+    std::unique_ptr<terminal::ProgressDisplay> display;
+  };
+  bool interactive_;
+  std::mutex mutex_;
+  std::map<std::string, Face> faces_;
+};
+
 Action setup(CLI::App& sub) {
   auto request = std::make_shared<run::RunRequest>();
-  auto unit = std::make_shared<std::string>();
+  auto units = std::make_shared<std::vector<std::string>>();
+  auto sim = std::make_shared<SimOptionLists>();
   auto operator_name = std::make_shared<std::string>();
   auto db = std::make_shared<std::string>();
   auto station = std::make_shared<std::string>();
@@ -50,9 +100,14 @@ Action setup(CLI::App& sub) {
   sub.add_option("--station", *station,
                  "station file (turntable, unit link, site, limits); default: the built-in "
                  "in-process simulated rig");
-  sub.add_option("--unit", *unit,
-                 "serial number of the unit under test (default on the "
-                 "simulated rig: SIM-<seed>)");
+  sub.add_option("--unit", *units,
+                 "serial number of the unit under test (default on the simulated rig: "
+                 "SIM-<seed>); on a station of several sockets one --unit per socket, in order, "
+                 "'-' for an empty one");
+  sub.add_option("--sim-units", request->sim_units,
+                 "simulated rig: this many units on the table, sockets A, B, ... (one run each, "
+                 "one batch)")
+      ->check(CLI::Range(1, 16));
   sub.add_option("--operator", *operator_name,
                  "operator name recorded with the run (default $USER)");
   sub.add_option("--db", *db, terminal::kDbOptionHelp);
@@ -66,12 +121,16 @@ Action setup(CLI::App& sub) {
   sub.add_option("--junit", *junit,
                  "also write the run as JUnit XML to this file (one testsuite, a testcase per "
                  "measurement)");
-  add_sim_options(sub, request->sim, request->sim_time_scale);
+  add_sim_options(sub, *sim, request->sim_time_scale);
 
   return [=]() {
     run::RunRequest r = *request;
     if (!station->empty()) r.station_file = *station;
-    if (!unit->empty()) r.unit_serial = *unit;
+    if (units->size() == 1 && units->front() != "-") r.unit_serial = units->front();
+    if (units->size() > 1 || (units->size() == 1 && units->front() == "-")) r.unit_serials = *units;
+    const std::vector<sim::SimOptions> sim_units = simulated_units(*sim);
+    r.sim = sim_units.front();
+    if (sim_units.size() > 1) r.sim_sockets = sim_units;
     r.operator_name = terminal::resolve_operator(*operator_name);
     r.db_path = terminal::resolve_database_path(*db);
     r.fleet = terminal::resolve_fleet_target(*fleet_url);
@@ -80,10 +139,12 @@ Action setup(CLI::App& sub) {
     std::optional<std::ofstream> junit_file;
     if (!junit->empty()) junit_file = open_junit(*junit);
     const bool interactive = !*yes && ::isatty(STDIN_FILENO) && ::isatty(STDERR_FILENO);
-    terminal::ProgressDisplay display(stderr, std::cout, ::isatty(STDERR_FILENO) != 0, interactive);
-    const run::RunOutcome outcome = run::run_job(r, display);
-    if (junit_file) write_run_junit(*junit_file, *junit, outcome);
-    return terminal::exit_code_for(outcome.result.status);
+    TerminalFaces faces(interactive);
+    const run::BatchOutcome batch = run::run_batch(
+        r, [&](const run::SocketFace& which) -> run::RunEvents& { return faces.face(which); });
+    faces.print(batch);
+    if (junit_file) write_run_junit(*junit_file, *junit, batch);
+    return terminal::exit_code_for(batch.status());
   };
 }
 

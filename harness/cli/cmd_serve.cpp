@@ -37,7 +37,7 @@ struct ServeOptions {
   std::string db;
   std::string bind = "127.0.0.1:8080";
   std::vector<std::string> hosts;
-  sim::SimOptions sim;
+  SimOptionLists sim;
   double sim_time_scale = 0.0;
   bool require_token = false;
 };
@@ -49,7 +49,9 @@ panel::PanelSetup panel_setup(const ServeOptions& o, const ScopedStopSignals& si
   if (!o.station.empty()) setup.station_file = o.station;
   setup.db_path = terminal::resolve_database_path(o.db.empty() ? std::nullopt
                                                                : std::optional<std::string>(o.db));
-  setup.sim = o.sim;
+  const std::vector<sim::SimOptions> units = simulated_units(o.sim);
+  setup.sim = units.front();
+  if (units.size() > 1) setup.sim_sockets = units;
   setup.sim_time_scale = o.sim_time_scale;
   setup.report_writer = report::write_end_of_run_report;
   setup.stop_signal = &signals.received();

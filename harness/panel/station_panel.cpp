@@ -109,6 +109,7 @@ void StationPanel::start(const StartForm& form, const run::Actor& by) {
   request.db_path = setup_.db_path;
   request.fleet = setup_.fleet;
   request.sim = setup_.sim;
+  request.sim_sockets = setup_.sim_sockets;
   request.sim_time_scale = setup_.sim_time_scale;
   request.report_writer = setup_.report_writer;
   request.client = by.client;

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "core/error.hpp"
 #include "db/fleet/fleet_target.hpp"
@@ -25,7 +26,8 @@ struct PanelSetup {
   station::Station station;
   std::optional<std::filesystem::path> station_file;  // none: the built-in simulated rig
   std::filesystem::path db_path;
-  sim::SimOptions sim;          // the simulated rig's unit
+  sim::SimOptions sim;                       // the simulated rig's unit
+  std::vector<sim::SimOptions> sim_sockets;  // one per socket, when they differ
   double sim_time_scale = 0.0;  // > 0: its virtual time paced at this many times real time
   run::ReportWriter report_writer;
   const std::atomic<int>* stop_signal = nullptr;  // the server's SIGINT/SIGTERM

@@ -182,6 +182,12 @@ void append_history_line(std::string& out, const RunSummary& r, bool with_statio
   append_int(out, r.none_count, 4);
   out += ' ';
   append_int(out, r.marginal_count, 4);
+  if (!r.socket.empty()) {  // a unit of a batch: its socket and the batch (short, as git's ids)
+    out += "  socket ";
+    append_escaped(out, r.socket);
+    out += " of batch ";
+    out += r.batch_uuid.substr(0, 13);
+  }
   out += '\n';
 }
 
@@ -248,6 +254,15 @@ void write_run_text(std::ostream& out, const RunRecord& run) {
                                             : std::string("pending"))
       << "\n  verdicts   pass " << s.pass_count << ", marginal " << s.marginal_count << ", fail "
       << s.fail_count << ", info " << s.none_count << '\n';
+  if (!s.batch_uuid.empty()) {
+    out << "  batch      " << s.batch_uuid << ", socket " << escape_control(s.socket) << " of "
+        << run.batch.size() << ":";
+    for (const RunSummary& r : run.batch)
+      out << "\n    socket " << escape_control(r.socket) << "  run " << r.id << "  "
+          << escape_control(r.unit_serial) << "  " << to_string(r.status)
+          << (r.marginal() ? " (marginal)" : "") << (r.id == s.id ? "  (this run)" : "");
+    out << '\n';
+  }
   for (const StepRecord& step : run.steps) {
     out << "\nstep " << step.index << " " << escape_control(step.name) << ": "
         << to_string(step.status) << "  " << step.start_utc << " .. "

@@ -2,10 +2,12 @@
 # progress. A library so that the integration tests and the benchmark drive the same code.
 hilt_library(run SOURCES
   analysis.cpp
+  batch_rigs.cpp
   db_recorder.cpp
   fleet_after_run.cpp
   hardware_rig.cpp
   run_job.cpp
+  shared_turntable.cpp
   sim_rig.cpp
   station_turntable.cpp
 )

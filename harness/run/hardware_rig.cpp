@@ -4,9 +4,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "harness/run/station_turntable.hpp"
-#include "rins_io/link_spec.hpp"
-
 namespace hilt::run {
 
 namespace {
@@ -43,20 +40,6 @@ struct HardwareRig::Impl final : Clock {
 HardwareRig::HardwareRig(std::unique_ptr<turntable::Turntable> table,
                          std::unique_ptr<rins_io::Link> link)
     : impl_(std::make_unique<Impl>(std::move(table), std::move(link))) {}
-
-std::unique_ptr<HardwareRig> HardwareRig::from_station(const station::Station& station) {
-  if (station.turntable.kind == station::TurntableKind::kSimulated)
-    throw hilt::InputError("station " + station.id +
-                           ": a simulated turntable runs on the in-process rig only (unit link "
-                           "'sim'); use a modbus_tcp or modbus_rtu turntable for real links");
-  if (station.unit_link == "sim")
-    throw hilt::InputError("station " + station.id +
-                           ": unit link 'sim' needs the simulated turntable; give a serial: or "
-                           "tcp: link for a Modbus turntable");
-  auto link = rins_io::open_link(rins_io::parse_link_spec(station.unit_link));
-  static SteadyClock unused;  // the Modbus backend keeps no clock
-  return std::make_unique<HardwareRig>(make_turntable(station, unused), std::move(link));
-}
 
 HardwareRig::~HardwareRig() = default;
 

@@ -4,7 +4,6 @@
 // behind real links. Its clock is the steady clock; letting time pass pumps the unit's link.
 #include <memory>
 
-#include "harness/station/station.hpp"
 #include "procedures/rig.hpp"
 #include "rins_io/link.hpp"
 
@@ -15,8 +14,6 @@ class HardwareRig final : public procedures::Rig {
   // Opens the unit's link (throws rins_io::LinkError naming it); the turntable connects when the
   // engine calls connect(). The turntable may be any backend (tests pass their own).
   HardwareRig(std::unique_ptr<turntable::Turntable> table, std::unique_ptr<rins_io::Link> link);
-  // From a Modbus station file (the turntable from make_turntable, station_turntable.hpp).
-  static std::unique_ptr<HardwareRig> from_station(const station::Station& station);
   ~HardwareRig() override;
 
   turntable::Turntable& turntable() override;

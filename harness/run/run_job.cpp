@@ -1,13 +1,19 @@
 #include "harness/run/run_job.hpp"
 
+#include <algorithm>
+#include <array>
+#include <exception>
+#include <thread>
+
 #include "core/error.hpp"
 #include "core/stop_signals.hpp"
 #include "core/version.hpp"
+#include "db/uuid.hpp"
 #include "harness/run/analysis.hpp"
+#include "harness/run/batch_rigs.hpp"
 #include "harness/run/db_recorder.hpp"
 #include "harness/run/fleet_after_run.hpp"
-#include "harness/run/hardware_rig.hpp"
-#include "harness/run/sim_rig.hpp"
+#include "harness/run/prompts_once.hpp"
 #include "harness/run/station_turntable.hpp"
 #include "harness/station/station.hpp"
 #include "harness/station/station_lock.hpp"
@@ -16,10 +22,6 @@
 namespace hilt::run {
 
 namespace {
-
-bool is_simulated(const station::Station& station) {
-  return station.turntable.kind == station::TurntableKind::kSimulated || station.unit_link == "sim";
-}
 
 // Next to the database: hilt.db -> hilt-runs/run-<id>/ (another database, another folder). A
 // folder left by an older database of the same name is not reused.
@@ -36,11 +38,12 @@ std::filesystem::path run_directory(const std::filesystem::path& db_path, db::Ru
 // aborted with the run.
 class OperatorHooks {
  public:
-  OperatorHooks(RunEvents& events, db::ResultsStore& store, db::RunId run)
-      : events_(events), store_(store), run_(run) {}
+  OperatorHooks(RunEvents& events, db::ResultsStore& store, db::RunId run, PromptsOnce* batch)
+      : events_(events), store_(store), run_(run), batch_(batch) {}
 
   procedures::PromptAnswer prompt(const std::string& message) {
-    const PromptReply reply = events_.prompt(message);
+    const PromptReply reply = batch_ ? batch_->ask(message, [&] { return events_.prompt(message); })
+                                     : events_.prompt(message);
     if (!reply.cannot_ask.empty()) throw procedures::AbortError(reply.cannot_ask);
     const bool abort = reply.answer == procedures::PromptAnswer::kAbort;
     store_.add_run_event(run_, {"prompt", reply.by.name, reply.by.client,
@@ -69,6 +72,7 @@ class OperatorHooks {
   RunEvents& events_;
   db::ResultsStore& store_;
   db::RunId run_;
+  PromptsOnce* batch_;  // a batch's prompts, asked once for all its runs; none: this run's own
   bool aborted_ = false;
 };
 
@@ -76,28 +80,15 @@ class OperatorHooks {
 
 namespace {
 
-// The in-process simulated rig, or Modbus + serial/TCP links (opening the unit's link may fail:
-// nothing is recorded yet).
-std::unique_ptr<procedures::Rig> make_rig(const RunRequest& request,
-                                          const station::Station& station) {
-  if (!is_simulated(station)) return HardwareRig::from_station(station);
-  sim::SimOptions sim = request.sim;
-  sim.site = station.site;
-  return std::make_unique<SimRig>(sim, station.limits, request.sim_time_scale);
-}
-
-std::string unit_serial(const RunRequest& request, const station::Station& station) {
-  if (request.unit_serial && !request.unit_serial->empty()) return *request.unit_serial;
-  return is_simulated(station) ? "SIM-" + std::to_string(request.sim.seed) : "UNKNOWN";
-}
-
 // The run's row and its start event (who, from where), before the first motion.
 db::RunId begin_run(db::ResultsStore& store, const RunRequest& request,
                     const station::Station& station, const procedures::Procedure& procedure,
-                    const std::string& serial, const std::string& start_detail) {
+                    const RunOutcome& outcome, const std::string& start_detail) {
   db::RunStart start;
+  start.batch_uuid = outcome.batch_uuid;
+  if (!outcome.batch_uuid.empty()) start.socket = outcome.socket;
   start.station = store.upsert_station({station.id, station.description, station.sha256});
-  start.unit = store.upsert_unit({serial, request.unit_model});
+  start.unit = store.upsert_unit({outcome.unit_serial, request.unit_model});
   start.procedure =
       store.upsert_procedure({procedure.name, procedure.version, procedure.sha256, procedure.text});
   start.operator_name = request.operator_name;
@@ -117,13 +108,27 @@ void announce(RunEvents& events, const RunRequest& request, const station::Stati
   events.run_started(started);
 }
 
+// What the runs of one batch share while they run: the table barrier and the operator's prompts
+// (asked once for all: the first run to reach one asks, the others take its answer).
+struct BatchShared {
+  explicit BatchShared(int runs) : barrier(runs) {}
+  procedures::TableBarrier barrier;
+  PromptsOnce prompts;
+};
+
 procedures::RunResult run_recorded(const RunRequest& request, const station::Station& station,
                                    const procedures::Procedure& procedure, procedures::Rig& rig,
                                    db::ResultsStore& store, const RunOutcome& outcome,
                                    RunEvents& events, const std::atomic<int>& stop_signal,
-                                   estimation::AnalysedCaptures& analysed) {
-  OperatorHooks hooks(events, store, outcome.run);
+                                   estimation::AnalysedCaptures& analysed,
+                                   const station::Socket& socket, BatchShared* batch, int index) {
+  OperatorHooks hooks(events, store, outcome.run, batch ? &batch->prompts : nullptr);
   procedures::EngineOptions options;
+  options.mounting = socket.mounting;
+  if (batch) {
+    options.table_barrier = &batch->barrier;
+    options.batch_index = index;
+  }
   options.site = station.site;
   options.capture_dir = outcome.run_dir;
   options.analyser = estimation_analyser(&analysed);
@@ -164,31 +169,83 @@ std::optional<std::filesystem::path> write_report(const RunRequest& request,
 // The run's row, recorded before the first motion, and the outcome that names it.
 RunOutcome begin_outcome(const RunRequest& request, const station::Station& station,
                          const procedures::Procedure& procedure, db::ResultsStore& store,
-                         procedures::Rig& rig, RunEvents& events) {
+                         const SocketRig& unit, const std::string& batch_uuid, RunEvents& events) {
+  procedures::Rig& rig = *unit.rig;
   RunOutcome outcome;
   outcome.procedure = procedure.name;
   outcome.procedure_version = procedure.version;
-  outcome.unit_serial = unit_serial(request, station);
+  outcome.unit_serial = unit.serial;
   outcome.station = station.id;
+  outcome.batch_uuid = batch_uuid;
+  outcome.socket = unit.socket.name;
   outcome.db_path = store.path();
   // The controller's own identity (ACL *IDN?) with the run's start: which table ran it.
   const std::string table_identity = station::is_acl(station.turntable.kind)
                                          ? "turntable " + rig.turntable().identify().description
                                          : "";
-  outcome.run = begin_run(store, request, station, procedure, outcome.unit_serial, table_identity);
+  outcome.run = begin_run(store, request, station, procedure, outcome, table_identity);
   outcome.run_dir = run_directory(store.path(), outcome.run);
-  events.log("run " + std::to_string(outcome.run) + ": " + procedure.name + " " +
-             procedure.version + " (" + procedure.source + ", sha256 " +
-             procedure.sha256.substr(0, 12) + ") on station " + station.id + ", unit " +
-             outcome.unit_serial + ", database " + store.path().string());
+  events.log(
+      "run " + std::to_string(outcome.run) + ": " + procedure.name + " " + procedure.version +
+      " (" + procedure.source + ", sha256 " + procedure.sha256.substr(0, 12) + ") on station " +
+      station.id + ", unit " + outcome.unit_serial +
+      (batch_uuid.empty() ? "" : " in socket " + outcome.socket + " of batch " + batch_uuid) +
+      ", database " + store.path().string());
   return outcome;
+}
+
+// One socket's run once recorded: its own database connection, rig, face and outcome.
+struct SocketJob {
+  SocketRig* unit = nullptr;
+  RunEvents* events = nullptr;
+  std::optional<db::ResultsStore> store;
+  RunOutcome outcome;
+  std::exception_ptr failure;  // what escaped the run (a database error), rethrown after all end
+};
+
+// The procedure, the verdict and the report of one socket's run (on its own thread in a batch).
+void run_socket(const RunRequest& request, const station::Station& station,
+                const procedures::Procedure& procedure, const std::atomic<int>& stop_signal,
+                BatchShared* batch, int index, SocketJob& job) noexcept {
+  try {
+    RunEvents& events = *job.events;
+    db::ResultsStore& store = *job.store;
+    announce(events, request, station, procedure, job.outcome.unit_serial, job.outcome.run);
+    // The estimate steps' analyses, kept for the report (which then reads no capture again).
+    estimation::AnalysedCaptures analysed;
+    job.outcome.result =
+        run_recorded(request, station, procedure, *job.unit->rig, store, job.outcome, events,
+                     stop_signal, analysed, job.unit->socket, batch, index);
+    store.finish_run(job.outcome.run, job.outcome.result.status, job.outcome.result.reason);
+    job.outcome.report = write_report(request, store, job.outcome, analysed, events);
+    events.run_finished(job.outcome);
+  } catch (...) {
+    job.failure = std::current_exception();
+    if (batch) batch->barrier.leave(index);
+  }
 }
 
 }  // namespace
 
 RunOutcome run_job(const RunRequest& request, RunEvents& events) {
+  BatchOutcome batch = run_batch(request, [&](const SocketFace&) -> RunEvents& { return events; });
+  return std::move(batch.runs.at(0));
+}
+
+RunStatus BatchOutcome::status() const {
+  // Worst first, as the exit code ranks them.
+  constexpr std::array<RunStatus, 5> kWorstFirst = {RunStatus::kError, RunStatus::kInterrupted,
+                                                    RunStatus::kAborted, RunStatus::kFailed,
+                                                    RunStatus::kPassed};
+  for (RunStatus s : kWorstFirst)
+    if (std::ranges::any_of(runs, [&](const RunOutcome& r) { return r.result.status == s; }))
+      return s;
+  return RunStatus::kPassed;
+}
+
+BatchOutcome run_batch(const RunRequest& request, const SocketEvents& events_for) {
   // Ctrl-C / SIGTERM from the first moment: during the set-up below it cancels the run before
-  // anything is recorded or moves; later the engine sees it at its next poll and stops the rig.
+  // anything is recorded or moves; later the engines see it at their next poll and stop the rig.
   // (Installed here, not at the first step: a shell's background job inherits SIGINT ignored,
   // and a signal that came while it still was would have been lost.)
   // A caller with its own handler (the panel's server) passes its flag instead.
@@ -198,48 +255,68 @@ RunOutcome run_job(const RunRequest& request, RunEvents& events) {
       request.stop_signal ? *request.stop_signal : own_signals->received();
 
   // 1. Everything validated before anything moves or is recorded.
-  const station::Station station = request.station_file
-                                       ? station::load_station(*request.station_file)
-                                       : station::default_sim_station();
+  const station::Station station = request_station(request);
   const procedures::Procedure procedure =
       procedures::resolve_procedure(request.procedure, station.limits);
-  // Nothing else on this host may drive the station's table or unit while the run holds it
+  // Nothing else on this host may drive the station's table or units while the run holds them
   // (refused at once, naming the holder); the lock dies with the process.
   station::StationLock lock = station::StationLock::take(station::station_resources(station));
 
   // 2. The database (runs left running by a dead process become interrupted here).
   db::ResultsStore store = db::ResultsStore::open(request.db_path);
-  for (db::RunId id : store.open_report().interrupted_runs)
-    events.log("run " + std::to_string(id) +
-               " was left running by a process that is gone: marked interrupted");
 
-  // 3. The rig, 4. the run row before the first motion.
-  const std::unique_ptr<procedures::Rig> rig = make_rig(request, station);
-  check_controller_limits(rig->turntable(), station, request.procedure);
+  // 3. The rigs (every link opened), 4. the runs' rows before the first motion.
+  BatchRigs rigs = make_rigs(request, station);
+  const auto face_of = [&](const SocketRig& unit) -> RunEvents& {
+    return events_for({unit.socket.name, unit.serial, rigs.sockets.size()});
+  };
+  RunEvents& first_events = face_of(rigs.sockets.front());
+  for (db::RunId id : store.open_report().interrupted_runs)
+    first_events.log("run " + std::to_string(id) +
+                     " was left running by a process that is gone: marked interrupted");
+  check_controller_limits(rigs.sockets.front().rig->turntable(), station, request.procedure);
   if (const int sig = stop_signal.load(); sig != 0)
     throw Interrupted(interrupted_by(sig) +
                       " before the run started: nothing recorded, nothing moved");
-  RunOutcome outcome = begin_outcome(request, station, procedure, store, *rig, events);
-  lock.set_run(outcome.run);
+  BatchOutcome batch;
+  if (rigs.sockets.size() > 1) batch.batch_uuid = db::uuid_v7();
+  std::vector<SocketJob> jobs(rigs.sockets.size());
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    SocketJob& job = jobs[k];
+    job.unit = &rigs.sockets[k];
+    job.events = &face_of(*job.unit);
+    job.store.emplace(k == 0 ? std::move(store) : db::ResultsStore::open(request.db_path));
+    job.outcome = begin_outcome(request, station, procedure, *job.store, *job.unit,
+                                batch.batch_uuid, *job.events);
+  }
+  lock.set_run(jobs.front().outcome.run);
 
-  // 5. The procedure, 6. report and verdict.
-  announce(events, request, station, procedure, outcome.unit_serial, outcome.run);
-  // The estimate steps' analyses, kept for the report (which then reads no capture again).
-  estimation::AnalysedCaptures analysed;
-  outcome.result = run_recorded(request, station, procedure, *rig, store, outcome, events,
-                                stop_signal, analysed);
-  store.finish_run(outcome.run, outcome.result.status, outcome.result.reason);
-  outcome.report = write_report(request, store, outcome, analysed, events);
-  events.run_finished(outcome);
+  // 5. The procedure, 6. reports and verdicts: one socket on this thread, a batch on one thread
+  // per socket.
+  if (jobs.size() == 1) {
+    run_socket(request, station, procedure, stop_signal, nullptr, 0, jobs.front());
+  } else {
+    BatchShared shared(static_cast<int>(jobs.size()));
+    std::vector<std::jthread> threads;
+    for (std::size_t k = 0; k < jobs.size(); ++k)
+      threads.emplace_back([&, k] {
+        run_socket(request, station, procedure, stop_signal, &shared, static_cast<int>(k), jobs[k]);
+      });
+  }
+  for (SocketJob& job : jobs)
+    if (job.failure) std::rethrow_exception(job.failure);
 
-  // 7. The fleet, once everything is recorded and the face has the verdict: the run never waits
-  // for the network.
+  // 7. The fleet, once everything is recorded and the faces have the verdicts: the runs never
+  // wait for the network.
   const std::optional<fleet::FleetTarget> fleet =
       request.fleet ? request.fleet
                     : fleet::station_fleet_target(station.fleet_url, station.source);
-  if (const std::optional<std::string> line = sync_after_run(store, fleet, outcome.run))
-    events.log(*line);
-  return outcome;
+  for (SocketJob& job : jobs) {
+    if (const std::optional<std::string> line = sync_after_run(*job.store, fleet, job.outcome.run))
+      job.events->log(*line);
+    batch.runs.push_back(std::move(job.outcome));
+  }
+  return batch;
 }
 
 }  // namespace hilt::run

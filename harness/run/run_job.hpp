@@ -11,6 +11,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "db/fleet/fleet_target.hpp"
 #include "db/results_store.hpp"
@@ -31,13 +32,21 @@ struct RunRequest {
   std::string procedure = "acceptance";               // a file, or a built-in name
   std::optional<std::filesystem::path> station_file;  // none: the built-in simulated rig
   std::optional<std::string> unit_serial;             // none: "SIM-<seed>" on the simulated rig
+  // A batch (docs/batch.md): the serial numbers in the station's socket order, "-" for a socket
+  // left empty; one per socket. Empty: unit_serial, for a station of one socket.
+  std::vector<std::string> unit_serials;
+  // The built-in simulated station with this many sockets (A, B, ...); 0: the station's own.
+  int sim_units = 0;
   std::string unit_model = "reference dual-axis RINS (ICD RINS-SER-1)";
   std::string operator_name = "unknown";  // recorded with the run
   std::filesystem::path db_path = "hilt.db";
   // The fleet server to upload to after the run, as the face chose it (a flag, a variable); none:
   // the station file's, if it names one.
   std::optional<fleet::FleetTarget> fleet;
-  sim::SimOptions sim;          // the simulated rig's unit (its site is the station's)
+  // The simulated rig's unit (its site is the station's); socket k's unit has seed sim.seed + k.
+  sim::SimOptions sim;
+  // One simulated unit per socket, as given (seeds included), instead of `sim` for all.
+  std::vector<sim::SimOptions> sim_sockets;
   double sim_time_scale = 0.0;  // > 0: the simulated rig paced at this many times real time
   // Skip the procedure's operator prompts. Otherwise, on a hardware station, every prompt goes to
   // the face (which may refuse it when it cannot ask); on the simulated rig only to an
@@ -59,10 +68,39 @@ struct RunOutcome {
   std::optional<std::filesystem::path> report;
   std::filesystem::path run_dir;
   std::filesystem::path db_path;  // the database the run is recorded in
+  std::string batch_uuid;         // the batch the run belongs to; empty: a run on its own
+  std::string socket;             // its unit's socket in the batch ("A" for a run on its own)
 };
+
+// The runs of one table session (docs/batch.md), in socket order, the empty sockets left out.
+struct BatchOutcome {
+  std::string batch_uuid;  // empty: one run on its own
+  std::vector<RunOutcome> runs;
+  // The worst of the runs' statuses (error, aborted, failed, passed; interrupted counts as
+  // aborted): what the batch's exit code says.
+  RunStatus status() const;
+};
+
+// Which run a face is for: its socket, its unit, and how many runs the batch has (1: a run on its
+// own).
+struct SocketFace {
+  std::string socket;
+  std::string unit_serial;
+  std::size_t runs = 1;
+};
+// Each socket's face: the run of that socket tells it what happens, from that run's thread.
+using SocketEvents = std::function<RunEvents&(const SocketFace& face)>;
 
 // Runs the job, telling `events` (the face) what happens. Throws hilt::Error (InputError for a bad
 // station or procedure) when the run cannot start; once it is recorded, it returns its outcome.
 RunOutcome run_job(const RunRequest& request, RunEvents& events);
+
+// Runs the job on every socket of the station that has a unit: one run each, recorded with the
+// batch's UUID and the socket when there are several. The table steps run once for all (the runs
+// meet before each); the units' steps run concurrently, each on its own link and thread. A unit's
+// lost link, restart or silence ends its own run; a table fault, an operator's abort or a signal
+// ends them all, and the table stops. Throws as run_job before anything is recorded (a bad
+// station, procedure or serial list; a socket whose link cannot be opened).
+BatchOutcome run_batch(const RunRequest& request, const SocketEvents& events);
 
 }  // namespace hilt::run

@@ -55,6 +55,7 @@ Clock& SimRig::clock() { return *impl_; }
 rins_io::LinkPump& SimRig::unit_stream() { return impl_->pump; }
 rins_io::UnitCommands& SimRig::unit_commands() { return impl_->commands; }
 sim::World& SimRig::world() noexcept { return impl_->world; }
+void SimRig::wait_for_batch() { std::this_thread::sleep_for(std::chrono::milliseconds(1)); }
 
 std::string SimRig::description() const {
   std::string text = "in-process simulated rig (virtual time), " + sim::describe(impl_->options);

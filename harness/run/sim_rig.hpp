@@ -26,6 +26,9 @@ class SimRig final : public procedures::Rig {
   rins_io::LinkPump& unit_stream() override;
   rins_io::UnitCommands& unit_commands() override;
   std::string description() const override;
+  // Waits in wall time only: the world's virtual time stands still while the batch's other runs
+  // catch up (each socket has its own world).
+  void wait_for_batch() override;
 
   sim::World& world() noexcept;
 

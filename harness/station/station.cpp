@@ -9,8 +9,8 @@
 #include "core/error.hpp"
 #include "core/sha256.hpp"
 #include "harness/station/register_map_reader.hpp"
+#include "harness/station/station_units.hpp"
 #include "procedures/yaml_reader/yaml_reader.hpp"
-#include "rins_io/link_spec.hpp"
 
 namespace hilt::station {
 
@@ -179,28 +179,17 @@ StationTurntable read_turntable(YamlReader& r, const YAML::Node& node) {
   return t;
 }
 
-UnitGrade read_unit_grade(YamlReader& r, const YAML::Node& unit) {
+UnitGrade read_grade(YamlReader& r, const YAML::Node& node, const std::string& path) {
   UnitGrade grade;
-  const YAML::Node node = r.field(unit, "grade", "unit", Need::kOptional);
-  if (!node || !r.mapping(node, "unit.grade", {"gyro_arw_dpsh", "accel_vrw_ug_rhz"})) return grade;
-  r.read(node, "gyro_arw_dpsh", "unit.grade", grade.gyro_arw_dpsh, {1e-7, 10, "deg/sqrt(h)"});
-  r.read(node, "accel_vrw_ug_rhz", "unit.grade", grade.accel_vrw_ug_rhz,
-         {1e-4, 1e4, "ug/sqrt(Hz)"});
+  if (!r.mapping(node, path, {"gyro_arw_dpsh", "accel_vrw_ug_rhz"})) return grade;
+  r.read(node, "gyro_arw_dpsh", path, grade.gyro_arw_dpsh, {1e-7, 10, "deg/sqrt(h)"});
+  r.read(node, "accel_vrw_ug_rhz", path, grade.accel_vrw_ug_rhz, {1e-4, 1e4, "ug/sqrt(Hz)"});
   return grade;
 }
 
-// "sim" (the in-process simulated unit) or a link spec that rins_io::parse_link_spec accepts.
-std::string read_unit_link(YamlReader& r, const YAML::Node& unit) {
-  r.mapping(unit, "unit", {"link", "grade"});
-  std::string link = "sim";
-  if (!r.read(unit, "link", "unit", link, Need::kRequired) || link == "sim") return link;
-  try {
-    rins_io::parse_link_spec(link);
-  } catch (const InputError& e) {
-    const bool known_kind = link.starts_with("serial:") || link.starts_with("tcp:");
-    r.problem(unit["link"], fmt::format("unit.link: {}{}", e.what(), known_kind ? "" : ", or sim"));
-  }
-  return link;
+UnitGrade read_unit_grade(YamlReader& r, const YAML::Node& unit) {
+  const YAML::Node node = r.field(unit, "grade", "unit", Need::kOptional);
+  return node ? read_grade(r, node, "unit.grade") : UnitGrade{};
 }
 
 Site read_site(YamlReader& r, const YAML::Node& node) {
@@ -314,17 +303,27 @@ Station parse_station(std::string_view text, std::string_view source_name) {
   r.throw_if_problems();  // nothing more to check without a mapping
 
   Station s;
-  r.mapping(
-      *root, "",
-      {"station", "description", "turntable", "unit", "site", "limits", "procedures", "fleet"});
+  r.mapping(*root, "",
+            {"station", "description", "turntable", "unit", "units", "unit_grade", "site", "limits",
+             "procedures", "fleet"});
   read_station_id(r, *root, s.id);
   r.read(*root, "description", "", s.description);
   if (const YAML::Node node = r.field(*root, "turntable", "", Need::kRequired))
     s.turntable = read_turntable(r, node);
-  if (const YAML::Node node = r.field(*root, "unit", "", Need::kRequired)) {
-    s.unit_link = read_unit_link(r, node);
+  const YAML::Node units = r.field(*root, "units", "", Need::kOptional);
+  if (units && (*root)["unit"]) {
+    r.problem(units, "give unit: (one unit) or units: (a fixture's sockets), not both");
+  } else if (units) {
+    s.sockets = read_units(r, units);
+    if (const YAML::Node grade = r.field(*root, "unit_grade", "", Need::kOptional))
+      s.unit_grade = read_grade(r, grade, "unit_grade");
+  } else if (const YAML::Node node = r.field(*root, "unit", "", Need::kRequired)) {
+    s.sockets = {read_single_unit(r, node)};
     if (node.IsMap()) s.unit_grade = read_unit_grade(r, node);
+    if ((*root)["unit_grade"])
+      r.problem((*root)["unit_grade"], "unit_grade goes with units:; under unit: it is grade");
   }
+  if (!s.sockets.empty()) s.unit_link = s.sockets.front().link;
   if (const YAML::Node node = r.field(*root, "site", "", Need::kRequired))
     s.site = read_site(r, node);
   if (const YAML::Node node = r.field(*root, "limits", "", Need::kRequired))

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/mounting.hpp"
 #include "core/site.hpp"
 #include "turntable/acl_config.hpp"
 #include "turntable/limits.hpp"
@@ -47,12 +48,23 @@ struct StationProcedures {
   std::string default_name = "acceptance";
 };
 
+// One place for a unit on the station's table: its name ("A", "B", ...), its link spec
+// ("serial:/dev/ttyUSB0?baud=460800", "tcp:HOST:PORT", "modbus-tcp:...", or "sim") and mounting.
+struct Socket {
+  std::string name = "A";
+  std::string link = "sim";
+  Mounting mounting;
+};
+
 struct Station {
   std::string id = "sim";
   std::string description;
   StationTurntable turntable;
-  // The unit's link spec: "serial:/dev/ttyUSB0?baud=460800", "tcp:HOST:PORT" or "sim".
+  // The unit's link spec: "serial:/dev/ttyUSB0?baud=460800", "tcp:HOST:PORT" or "sim" (socket
+  // A's, on a station with several).
   std::string unit_link = "sim";
+  // Every socket in order: `unit:` is socket A alone, `units:` a fixture's list.
+  std::vector<Socket> sockets = {Socket{}};
   UnitGrade unit_grade;
   Site site;  // the file's site: latitude_deg, longitude_deg, height_m, table_zero_azimuth_deg
   turntable::StationLimits limits;

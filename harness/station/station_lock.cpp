@@ -188,19 +188,22 @@ std::vector<LockedResource> turntable_resources(const Station& station) {
   return {{endpoint_key(station.turntable.modbus.endpoint), "turntable"}};
 }
 
-LockedResource link_resource(const rins_io::LinkSpec& spec) {
+LockedResource link_resource(const rins_io::LinkSpec& spec, const std::string& what) {
   if (const auto* serial = std::get_if<rins_io::SerialSettings>(&spec))
-    return {serial_key(serial->device), "unit link"};
+    return {serial_key(serial->device), what};
   if (const auto* tcp = std::get_if<rins_io::TcpSettings>(&spec))
-    return {tcp_key(tcp->host, tcp->port), "unit link"};
-  return {endpoint_key(std::get<rins_io::ModbusSettings>(spec).endpoint), "unit link"};
+    return {tcp_key(tcp->host, tcp->port), what};
+  return {endpoint_key(std::get<rins_io::ModbusSettings>(spec).endpoint), what};
 }
 
 std::vector<LockedResource> station_resources(const Station& station) {
   // The rig of a station with any simulated part is the in-process one (harness/run).
   if (station.turntable.kind == TurntableKind::kSimulated || station.unit_link == "sim") return {};
   std::vector<LockedResource> out = turntable_resources(station);
-  out.push_back(link_resource(rins_io::parse_link_spec(station.unit_link)));
+  for (const Socket& socket : station.sockets)
+    out.push_back(link_resource(
+        rins_io::parse_link_spec(socket.link),
+        station.sockets.size() == 1 ? "unit link" : "unit link of socket " + socket.name));
   return out;
 }
 

@@ -58,7 +58,7 @@ std::vector<LockedResource> station_resources(const Station& station);
 // The turntable's endpoint alone (`hilt turntable`); none for a simulated table.
 std::vector<LockedResource> turntable_resources(const Station& station);
 // A unit link's endpoint (`hilt capture`).
-LockedResource link_resource(const rins_io::LinkSpec& spec);
+LockedResource link_resource(const rins_io::LinkSpec& spec, const std::string& what = "unit link");
 
 class StationLock {
  public:

@@ -62,8 +62,8 @@ TEST(Schema, NewFileGetsEveryTableAndColumnOfTheCurrentVersion) {
     EXPECT_FALSE(store.open_report().backup.has_value());  // nothing to back up
   }
   sqlite::Database db(path, SQLITE_OPEN_READWRITE);
-  EXPECT_EQ(read_user_version(db), 5);
-  EXPECT_EQ(schema_version(), 5);
+  EXPECT_EQ(read_user_version(db), 6);
+  EXPECT_EQ(schema_version(), 6);
   sqlite::Statement mode(db, "PRAGMA journal_mode");
   mode.step();
   EXPECT_EQ(mode.get_text(0), "wal");  // persistent in the file
@@ -91,7 +91,9 @@ TEST(Schema, NewFileGetsEveryTableAndColumnOfTheCurrentVersion) {
         "none_count",
         "uuid",
         "fleet_synced_utc",
-        "marginal_count"}},
+        "marginal_count",
+        "batch_uuid",
+        "socket"}},
       {"steps", {"id", "run_id", "idx", "name", "start_utc", "end_utc", "status", "message"}},
       {"measurements",
        {"id", "run_id", "step_id", "name", "value", "unit", "low_limit", "high_limit", "expected",
@@ -108,8 +110,8 @@ TEST(Schema, NewFileGetsEveryTableAndColumnOfTheCurrentVersion) {
   EXPECT_EQ(scalar(db,
                    "SELECT COUNT(*) FROM sqlite_master WHERE type = 'index' AND name IN "
                    "('runs_history', 'runs_by_unit', 'measurements_by_run', 'runs_uuid', "
-                   "'runs_fleet_pending')"),
-            5);
+                   "'runs_fleet_pending', 'runs_by_batch')"),
+            6);
 }
 
 TEST(Schema, VerdictCountsFollowEveryChangeToMeasurements) {
@@ -345,7 +347,7 @@ TEST(Schema, Version4FileMigratesToMarginalResultsWithItsMeasurementsKept) {
   options.recover_interrupted = false;
   ResultsStore store = ResultsStore::open(path, options);
   EXPECT_EQ(store.open_report().version_found, 4);
-  EXPECT_EQ(store.open_report().version_now, 5);
+  EXPECT_EQ(store.open_report().version_now, schema_version());
   ASSERT_TRUE(store.open_report().backup.has_value());
   EXPECT_TRUE(std::filesystem::exists(*store.open_report().backup));
   const RunRecord old = store.run(3);
@@ -409,6 +411,60 @@ TEST(Schema, Version4FileMigratesToMarginalResultsWithItsMeasurementsKept) {
   EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM pragma_foreign_key_check"), 0);
   db.exec("DELETE FROM runs WHERE id = 3");
   EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM measurements WHERE run_id = 3"), 0);
+}
+
+TEST(Schema, Version5FileMigratesToBatchesWithItsRunsOnTheirOwn) {
+  TempDir dir;
+  const auto path = dir.file("hilt.db");
+  {
+    sqlite::Database db(path, kOpenRw);
+    migrate_to(db, 5);
+    db.exec(R"sql(
+      INSERT INTO units (id, serial_number) VALUES (1, 'SN');
+      INSERT INTO stations (id, name) VALUES (1, 'lab');
+      INSERT INTO procedures (id, name, version, sha256, text) VALUES (1, 'p', '1', 'h', 't');
+      INSERT INTO runs (id, unit_id, station_id, procedure_id, operator, start_utc, end_utc,
+                        status, uuid)
+        VALUES (4, 1, 1, 1, 'ann', '2026-01-01T00:00:00.000Z', '2026-01-01T01:00:00.000Z',
+                'running', '01890000-0000-7000-8000-000000000004');
+      INSERT INTO steps (id, run_id, idx, name, start_utc, status)
+        VALUES (1, 4, 0, 'estimate', '2026-01-01T00:00:00.000Z', 'passed');
+      INSERT INTO measurements (id, run_id, step_id, name, value, unit, verdict, recorded_utc)
+        VALUES (11, 4, 1, 'dt_ge_s', 3.5e-4, 's', 'pass', 't1');
+      UPDATE runs SET status = 'passed' WHERE id = 4;
+    )sql");
+  }
+  OpenOptions options;
+  options.recover_interrupted = false;
+  ResultsStore store = ResultsStore::open(path, options);
+  EXPECT_EQ(store.open_report().version_found, 5);
+  EXPECT_EQ(store.open_report().version_now, 6);
+  ASSERT_TRUE(store.open_report().backup.has_value());
+  const RunRecord old = store.run(4);
+  EXPECT_EQ(old.summary.pass_count, 1);
+  EXPECT_EQ(old.summary.batch_uuid, "");  // a run on its own, as every run before batches
+  EXPECT_EQ(old.summary.socket, "");
+  EXPECT_TRUE(old.batch.empty());
+  // New runs of one batch: each its socket, the batch's UUID, found by it (or its start).
+  const RunStart base{1, 1, 1, "bob", "", "", "", "01929d24-0000-7000-8000-00000000b001", ""};
+  for (const char* socket : {"B", "A"}) {
+    RunStart start = base;
+    start.socket = socket;
+    store.finish_run(store.begin_run(start), RunStatus::kPassed, "");
+  }
+  HistoryFilter batch;
+  batch.batch_uuid = "01929d24-0000";
+  const std::vector<RunSummary> runs = store.history(batch);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].socket, "A");
+  EXPECT_EQ(runs[1].batch_uuid, "01929d24-0000-7000-8000-00000000b001");
+  const RunRecord one = store.run(runs[1].id);
+  ASSERT_EQ(one.batch.size(), 2u);
+  EXPECT_EQ(one.batch[0].socket, "A");  // by socket
+  EXPECT_EQ(one.batch[1].id, runs[1].id);
+  EXPECT_EQ(store.history().size(), 3u);
+  batch.batch_uuid = "01929d25";
+  EXPECT_TRUE(store.history(batch).empty());
 }
 
 TEST(Schema, StatusColumnsRejectUnknownValues) {

@@ -1,4 +1,5 @@
-hilt_test(station_test SOURCES station_test.cpp LIBS hilt::station fmt::fmt LABELS unit)
+hilt_test(station_test SOURCES station_test.cpp station_units_test.cpp LIBS hilt::station fmt::fmt
+          LABELS unit)
 hilt_test(station_lock_test SOURCES station_lock_test.cpp LIBS hilt::station LABELS unit)
 # Two terminals on one station: the second hilt run and hilt turntable refused, kill -9 frees it.
 hilt_test(cmd_station_lock_test SOURCES cmd_station_lock_test.cpp

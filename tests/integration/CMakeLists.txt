@@ -1,5 +1,8 @@
 # End-to-end tests of hilt run: in-process simulated rig, and `hilt sim` behind real links.
 hilt_test(integration_sim_run_test SOURCES sim_run_test.cpp LIBS hilt::terminal LABELS integration)
+# Batches: several simulated units on one table, one run each (docs/batch.md).
+hilt_test(integration_batch_run_test SOURCES batch_run_test.cpp LIBS hilt::run
+  nlohmann_json::nlohmann_json LABELS integration RUNS_HILT)
 # Drives the hilt executable (hilt sim, hilt run) as separate processes.
 hilt_test(integration_hilt_sim_run_test SOURCES hilt_sim_run_test.cpp LIBS hilt::run
   LABELS integration RUNS_HILT TIMEOUT 600)

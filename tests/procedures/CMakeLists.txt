@@ -12,3 +12,5 @@ hilt_test(procedures_yaml_reader_test SOURCES yaml_reader_test.cpp LIBS hilt::ya
 hilt_test(procedures_unit_session_test SOURCES unit_session_test.cpp
   unit_session_faults_test.cpp
   LIBS ${HILT_PROCEDURES_TEST_LIBS} nlohmann_json::nlohmann_json LABELS unit)
+hilt_test(procedures_batch_parts_test SOURCES batch_parts_test.cpp LIBS ${HILT_PROCEDURES_TEST_LIBS}
+  LABELS unit)

@@ -36,12 +36,13 @@ std::string progress_line(const procedures::ProgressUpdate& u, int bar_width) {
 }
 
 ProgressDisplay::ProgressDisplay(std::FILE* out, std::ostream& verdict, bool terminal,
-                                 bool interactive, double log_interval_s)
+                                 bool interactive, double log_interval_s, std::string label)
     : out_(out),
       verdict_(verdict),
       terminal_(terminal),
       interactive_(interactive),
-      log_interval_s_(log_interval_s) {}
+      log_interval_s_(log_interval_s),
+      label_(std::move(label)) {}
 
 run::PromptReply ProgressDisplay::prompt(const std::string& message) {
   if (!interactive_) {
@@ -52,7 +53,7 @@ run::PromptReply ProgressDisplay::prompt(const std::string& message) {
     return refused;
   }
   clear_line();
-  std::fprintf(out_, "\nhilt run: %s\n  [Enter] continue, [a] abort: ", message.c_str());
+  std::fprintf(out_, "\n%s: %s\n  [Enter] continue, [a] abort: ", label_.c_str(), message.c_str());
   std::fflush(out_);
   run::PromptReply reply{procedures::PromptAnswer::kAbort, {operator_name_, "terminal"}, {}};
   std::string line;
@@ -74,7 +75,7 @@ void ProgressDisplay::draw(const procedures::ProgressUpdate& u) {
     std::fprintf(out_, "\r\033[K%s", progress_line(u, 24).c_str());
     line_open_ = true;
   } else {
-    std::fprintf(out_, "hilt run: %s\n", progress_line(u, 20).c_str());
+    std::fprintf(out_, "%s: %s\n", label_.c_str(), progress_line(u, 20).c_str());
   }
   std::fflush(out_);
 }
@@ -82,7 +83,7 @@ void ProgressDisplay::draw(const procedures::ProgressUpdate& u) {
 void ProgressDisplay::step_started(const procedures::ProgressUpdate& u) {
   clear_line();
   if (!terminal_) {
-    std::fprintf(out_, "hilt run: step %d/%d: %s\n", u.step_index + 1, u.step_count,
+    std::fprintf(out_, "%s: step %d/%d: %s\n", label_.c_str(), u.step_index + 1, u.step_count,
                  u.step_name.c_str());
     std::fflush(out_);
   }
@@ -101,7 +102,7 @@ void ProgressDisplay::update(const procedures::ProgressUpdate& u) {
 void ProgressDisplay::step_finished(const procedures::ProgressUpdate& u, StepStatus status,
                                     const std::string& message) {
   clear_line();
-  std::fprintf(out_, "hilt run: step %d/%d: %s: %s (%s rig time)%s%s\n", u.step_index + 1,
+  std::fprintf(out_, "%s: step %d/%d: %s: %s (%s rig time)%s%s\n", label_.c_str(), u.step_index + 1,
                u.step_count, u.step_name.c_str(), std::string(to_string(status)).c_str(),
                format_duration(u.done_s).c_str(), message.empty() ? "" : ": ", message.c_str());
   std::fflush(out_);
@@ -116,7 +117,7 @@ void ProgressDisplay::run_finished(const run::RunOutcome& outcome) {
 
 void ProgressDisplay::message(const std::string& text) {
   clear_line();
-  std::fprintf(out_, "hilt run: %s\n", text.c_str());
+  std::fprintf(out_, "%s: %s\n", label_.c_str(), text.c_str());
   std::fflush(out_);
 }
 

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ostream>
+#include <string>
 
 #include "harness/run/run_events.hpp"
 
@@ -15,9 +16,10 @@ namespace hilt::terminal {
 
 class ProgressDisplay final : public run::RunEvents {
  public:
-  // terminal: draw the live line; otherwise log lines. interactive: ask prompts on stdin.
+  // terminal: draw the live line; otherwise log lines. interactive: ask prompts on stdin. Every
+  // line starts with `label` ("hilt run", or "hilt run [B BA-2]" for a batch's socket).
   ProgressDisplay(std::FILE* out, std::ostream& verdict, bool terminal, bool interactive = false,
-                  double log_interval_s = 10.0);
+                  double log_interval_s = 10.0, std::string label = "hilt run");
 
   void run_started(const run::RunStarted& run) override { operator_name_ = run.operator_name; }
   bool interactive() const override { return interactive_; }
@@ -39,6 +41,7 @@ class ProgressDisplay final : public run::RunEvents {
   bool terminal_;
   bool interactive_;
   double log_interval_s_;
+  std::string label_;
   std::string operator_name_;
   std::chrono::steady_clock::time_point last_draw_{};
   bool line_open_ = false;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <sstream>
 
 #include "harness/cli/terminal/exit_codes.hpp"
 #include "harness/report/measurement_text.hpp"
@@ -106,6 +107,34 @@ void print_run_outcome(const run::RunOutcome& outcome, std::ostream& out) {
     out << to_string(kind) << ": " << path.string() << '\n';
   if (outcome.report) out << "report: " << outcome.report->string() << '\n';
   out << "database: " << outcome.db_path.string() << " (hilt show " << outcome.run << ")\n";
+}
+
+}  // namespace hilt::terminal
+
+namespace hilt::terminal {
+
+void print_batch_outcome(const run::BatchOutcome& batch, std::ostream& out) {
+  std::size_t serial_w = 4;
+  for (const run::RunOutcome& r : batch.runs) serial_w = std::max(serial_w, r.unit_serial.size());
+  const run::RunOutcome& first = batch.runs.front();
+  out << "batch " << batch.batch_uuid << ": " << batch.runs.size() << " units, " << first.procedure
+      << " " << first.procedure_version << ", station " << first.station << "\n\n"
+      << std::left << std::setw(8) << "socket" << std::setw(static_cast<int>(serial_w) + 2)
+      << "unit" << std::setw(7) << "run"
+      << "verdict\n";
+  int not_passed = 0;
+  for (const run::RunOutcome& r : batch.runs) {
+    std::ostringstream verdict;
+    print_verdict_line(r.result, verdict);
+    std::string line = verdict.str();
+    line = line.substr(0, line.find('\n'));
+    not_passed += r.result.status != RunStatus::kPassed;
+    out << std::left << std::setw(8) << r.socket << std::setw(static_cast<int>(serial_w) + 2)
+        << r.unit_serial << std::setw(7) << r.run << line << '\n';
+  }
+  out << "\nBATCH " << (not_passed == 0 ? "PASS" : "NOT PASSED") << ": "
+      << batch.runs.size() - static_cast<std::size_t>(not_passed) << " of " << batch.runs.size()
+      << " units passed (hilt history --batch " << batch.batch_uuid << ")\n";
 }
 
 }  // namespace hilt::terminal

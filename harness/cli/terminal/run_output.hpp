@@ -19,4 +19,7 @@ void print_verdict_table(const procedures::RunResult& result, std::ostream& out)
 // why) and the paths to its captures, report and database record.
 void print_run_outcome(const run::RunOutcome& outcome, std::ostream& out);
 
+// A batch's table, one line a socket (socket, unit, run, verdict line) and the batch's line.
+void print_batch_outcome(const run::BatchOutcome& batch, std::ostream& out);
+
 }  // namespace hilt::terminal
