@@ -1,10 +1,11 @@
 #pragma once
-// `hilt sim` serving: the shared world paced to the wall clock times `time_scale`, the unit's
-// bytes streamed through its server and the host's commands fed back into the world, until a stop
+// `hilt sim` serving: the shared worlds paced to the wall clock times `time_scale`, each unit's
+// bytes streamed through its server and the host's commands fed back into its world, until a stop
 // is requested or `duration_s` of rig time has passed. Servers of other threads (the turntable's
-// Modbus server) command the same world between the steps through SharedWorld::with_world.
+// Modbus server) command the same worlds between the steps through SharedWorld.
 #include <atomic>
 #include <optional>
+#include <vector>
 
 #include "sim/shared_world.hpp"
 #include "sim/unit_stream_drills.hpp"
@@ -17,12 +18,25 @@ struct PacingOptions {
   std::optional<double> duration_s;  // stop after this much rig time; none: until `stop`
 };
 
+// One unit's links: its serial stream, `also` (its Modbus server, when it has one) gets its bytes
+// too, as the world made them; the stream gets them through `drills` (the stream's fault drills,
+// when given), which also says when its line is up.
+struct PacedUnit {
+  UnitStreamServer* stream = nullptr;
+  rins_io::ByteSink* also = nullptr;
+  UnitStreamDrillFilter* drills = nullptr;
+};
+
 // Returns the rig time reached. `stop` is polled at least every 5 ms of wall time (a signal's
-// number from ScopedStopSignals, or any non-zero value). `also` (the unit's Modbus server, when
-// it has one) gets the unit's bytes too, as the world made them; the stream gets them through
-// `drills` (the stream's fault drills, when given), which also says when its line is up.
-double run_paced(SharedWorld& shared, UnitStreamServer& stream, const PacingOptions& options,
-                 const std::atomic<int>& stop, rins_io::ByteSink* also = nullptr,
-                 UnitStreamDrillFilter* drills = nullptr);
+// number from ScopedStopSignals, or any non-zero value). units[k] is the world of unit k.
+double run_paced(SharedWorld& shared, const std::vector<PacedUnit>& units,
+                 const PacingOptions& options, const std::atomic<int>& stop);
+
+// One unit.
+inline double run_paced(SharedWorld& shared, UnitStreamServer& stream, const PacingOptions& options,
+                        const std::atomic<int>& stop, rins_io::ByteSink* also = nullptr,
+                        UnitStreamDrillFilter* drills = nullptr) {
+  return run_paced(shared, {PacedUnit{&stream, also, drills}}, options, stop);
+}
 
 }  // namespace hilt::sim

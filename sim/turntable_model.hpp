@@ -74,6 +74,14 @@ class TurntableModel {
   double table_zero_azimuth_deg() const noexcept { return zero_azimuth_deg_; }
   // Bounded memory in long runs: history older than t_s is dropped.
   void forget_before(double t_s);
+  // Moves as `table` does from now on and has moved so far (its profiles, modes and targets), its
+  // own table zero kept: a copy of the one table under another unit of a batch (SharedWorld).
+  void follow(const TurntableModel& table) {
+    profiles_ = table.profiles_;
+    modes_ = table.modes_;
+    targets_deg_ = table.targets_deg_;
+    last_accel_dps2_ = table.last_accel_dps2_;
+  }
 
  private:
   void check_axis(int axis, const char* what) const;

@@ -39,9 +39,13 @@ constexpr double kMaxTimeScale = 10000.0;
 constexpr double kMaxModbusResponseDelayS = 60.0;
 
 struct ServeOptions {
+  // The units on the table (a batch fixture's, docs/batch.md): A, B, ... each with its own links.
+  int units = 1;
   bool rins_pty = false;
-  std::optional<int> rins_tcp_port;
-  std::string pty_link;
+  // TCP ports of the units' serial streams: one per unit, or one for all (0: any free port; P: P,
+  // P+1, ...); none: ptys.
+  std::vector<int> rins_tcp_ports;
+  std::vector<std::string> pty_links;  // one per unit, "" or "-" for none
   sim::PacingOptions pacing;
   // The turntable's Modbus TCP server (turntable/sim/turntable_server.hpp).
   std::optional<int> modbus_port;
@@ -61,17 +65,26 @@ struct ServeOptions {
   int acl_fault_axis = 3;
   std::vector<std::string> acl_factory_rate;  // AXIS:DPS
   // The unit's RINS-MB-1 Modbus server (sim/unit_modbus_server.hpp), beside its serial stream.
-  std::optional<int> unit_modbus_port;
+  // Ports of the units' Modbus servers: one per unit ("-": none), or one for all as --rins-tcp.
+  std::vector<std::string> unit_modbus_ports;
   bool unit_modbus_rtu = false;
   std::string unit_modbus_pty_link;
   sim::UnitModbusOptions unit_modbus;
   std::vector<double> unit_modbus_delay;  // S[,FRACTION]
   // The unit's serial-stream drills (sim/unit_stream_drills.hpp); the restart drives both servers.
   sim::UnitStreamDrills unit_stream;
+  std::string drill_unit;  // the unit (A, B, ...) the --unit-... drills act on; empty: every unit
+};
+
+// Per-unit values of the rig's options, as given: one value (every unit) or one per unit.
+struct RigLists {
+  std::vector<double> encoder_delay_s, accel_delay_s;
+  std::vector<std::uint64_t> seeds;
 };
 
 struct CliOptions {
   sim::SimOptions rig;
+  RigLists rig_lists;
   std::string capture_path;
   sim::CaptureProgram program;
   std::vector<double> compensate;  // ENCODER_S,ACCEL_S
@@ -116,15 +129,46 @@ void check_serve_options(const ServeOptions& o) {
     throw InputError("--duration: must be positive");
 }
 
-std::unique_ptr<sim::UnitStreamServer> open_unit_stream(const ServeOptions& o) {
+// Unit k's value of a list given once for all (0 stays 0: any free port; P: P + k) or per unit.
+int port_of(const std::vector<int>& ports, std::size_t k) {
+  if (ports.size() == 1) return ports[0] == 0 ? 0 : ports[0] + static_cast<int>(k);
+  return ports.at(k);
+}
+
+std::string unit_name(std::size_t k) { return std::string(1, static_cast<char>('A' + k)); }
+
+std::unique_ptr<sim::UnitStreamServer> open_unit_stream(const ServeOptions& o, std::size_t k) {
   sim::UnitStreamOptions so;
-  if (o.rins_tcp_port) {
+  if (!o.rins_tcp_ports.empty()) {
     so.transport = sim::UnitStreamOptions::Transport::kTcp;
-    so.tcp_port = *o.rins_tcp_port;
+    so.tcp_port = port_of(o.rins_tcp_ports, k);
   }
-  so.pty_symlink = o.pty_link;
+  if (k < o.pty_links.size() && o.pty_links[k] != "-") so.pty_symlink = o.pty_links[k];
   so.time_scale = o.pacing.time_scale;
   return std::make_unique<sim::UnitStreamServer>(so);
+}
+
+// Whether unit k takes the --unit-... drills.
+bool drilled(const ServeOptions& o, std::size_t k) {
+  return o.drill_unit.empty() || o.drill_unit == unit_name(k);
+}
+
+// Unit k's Modbus server port (none: it serves only its stream).
+std::optional<int> unit_modbus_port(const ServeOptions& o, std::size_t k) {
+  if (o.unit_modbus_rtu) return 0;
+  if (o.unit_modbus_ports.empty()) return std::nullopt;
+  const std::string& given =
+      o.unit_modbus_ports.size() == 1 ? o.unit_modbus_ports[0] : o.unit_modbus_ports.at(k);
+  if (given == "-") return std::nullopt;
+  int port = 0;
+  try {
+    port = std::stoi(given);
+  } catch (const std::exception&) {
+    throw InputError("--unit-modbus-port " + given + ": a port (0: any free one) or '-' for none");
+  }
+  if (port < 0 || port > 65535)
+    throw InputError("--unit-modbus-port " + given + ": must be within 0..65535");
+  return o.unit_modbus_ports.size() == 1 && port != 0 ? port + static_cast<int>(k) : port;
 }
 
 // The turntable's Modbus server and, over RTU, the pty it serves (the server stops before the
@@ -155,10 +199,7 @@ std::unique_ptr<ServedTable> start_modbus(const ServeOptions& o, sim::SharedWorl
       o.modbus_word_order == "CDAB" ? turntable::WordOrder::kCDAB : turntable::WordOrder::kABCD;
   so.drills = o.controller;
   auto server = std::make_unique<turntable_sim::TurntableServer>(
-      [&shared](const turntable_sim::ModelFunction& f) {
-        shared.with_world([&](sim::World& w) { f(w.turntable(), w.now()); });
-      },
-      so);
+      [&shared](const turntable_sim::ModelFunction& f) { shared.with_table(f); }, so);
   server->set_response_delay(o.modbus_response_delay_s);
   if (o.modbus_rtu) {
     char name[256] = {};
@@ -220,10 +261,7 @@ std::unique_ptr<ServedAclTable> start_acl(const ServeOptions& o, sim::SharedWorl
     so.factory_rate_dps[static_cast<std::size_t>(axis - 1)] = dps;
   }
   table->server = std::make_unique<turntable_sim::AclServer>(
-      [&shared](const turntable_sim::ModelFunction& f) {
-        shared.with_world([&](sim::World& w) { f(w.turntable(), w.now()); });
-      },
-      so);
+      [&shared](const turntable_sim::ModelFunction& f) { shared.with_table(f); }, so);
   if (o.acl_pty) {
     table->pty = sim::open_raw_pty("--acl-pty");
     if (!o.acl_pty_link.empty()) sim::point_symlink(o.acl_pty_link, table->pty.name);
@@ -236,20 +274,29 @@ std::unique_ptr<ServedAclTable> start_acl(const ServeOptions& o, sim::SharedWorl
   return table;
 }
 
-sim::UnitModbusOptions unit_modbus_options(const ServeOptions& o, const sim::WorldConfig& config) {
+sim::UnitModbusOptions unit_modbus_options(const ServeOptions& o, const sim::WorldConfig& config,
+                                           std::size_t k) {
   sim::UnitModbusOptions m = o.unit_modbus;
+  if (!drilled(o, k)) {  // the drills act on another unit: this one's Modbus line is clean
+    const sim::UnitModbusOptions clean;
+    m.drop_replies = clean.drop_replies;
+    m.fail_at_s = clean.fail_at_s;
+    m.silent_at_s = clean.silent_at_s;
+  }
   if (o.unit_modbus_rtu) {
     m.transport = sim::UnitModbusOptions::Transport::kPty;
-    m.pty_symlink = o.unit_modbus_pty_link;
+    if (o.units == 1) m.pty_symlink = o.unit_modbus_pty_link;
   } else {
-    m.tcp_port = o.unit_modbus_port.value_or(0);
+    m.tcp_port = unit_modbus_port(o, k).value_or(0);
   }
-  if (!o.unit_modbus_delay.empty()) {
+  if (!o.unit_modbus_delay.empty() && drilled(o, k)) {
     m.reply_delay_s = o.unit_modbus_delay[0];
     if (o.unit_modbus_delay.size() > 1) m.delay_fraction = o.unit_modbus_delay[1];
   }
-  m.restart_at_s = o.unit_stream.restart_at_s;
-  m.boot_s = o.unit_stream.boot_s;
+  if (drilled(o, k)) {
+    m.restart_at_s = o.unit_stream.restart_at_s;
+    m.boot_s = o.unit_stream.boot_s;
+  }
   m.imu_available = config.imu_frames;
   m.counter_start = config.counter_start;
   m.seed = config.seed;
@@ -257,18 +304,36 @@ sim::UnitModbusOptions unit_modbus_options(const ServeOptions& o, const sim::Wor
   return m;
 }
 
-int run_server_mode(const ServeOptions& o, const sim::WorldConfig& config) {
+// One unit's links in `hilt sim`: its serial stream, its Modbus server and the stream's drills.
+struct ServedUnit {
+  std::unique_ptr<sim::UnitStreamServer> stream;
+  std::unique_ptr<sim::WorldInput> to_world;
+  std::unique_ptr<sim::UnitModbusServer> modbus;
+  std::unique_ptr<sim::UnitStreamDrillFilter> drills;
+};
+
+int run_server_mode(const ServeOptions& o, const std::vector<sim::WorldConfig>& configs) {
   check_serve_options(o);
-  sim::SharedWorld shared(config);
-  const std::unique_ptr<sim::UnitStreamServer> unit = open_unit_stream(o);
-  // The device path (or tcp:HOST:PORT) on stdout, as socat prints it; logs go to stderr.
-  std::cout << unit->description() << std::endl;
-  spdlog::info("sim: unit on {}, time scale {}", unit->description(), o.pacing.time_scale);
-  sim::WorldInput to_world(shared);
-  std::unique_ptr<sim::UnitModbusServer> unit_modbus;
-  if (o.unit_modbus_port || o.unit_modbus_rtu) {
-    unit_modbus = std::make_unique<sim::UnitModbusServer>(unit_modbus_options(o, config), to_world);
-    std::cout << unit_modbus->link_spec() << std::endl;  // what `hilt capture --link` takes
+  sim::SharedWorld shared(configs);
+  std::vector<ServedUnit> units(configs.size());
+  std::vector<sim::PacedUnit> paced;
+  for (std::size_t k = 0; k < units.size(); ++k) {
+    ServedUnit& u = units[k];
+    u.stream = open_unit_stream(o, k);
+    // The device path (or tcp:HOST:PORT) on stdout, as socat prints it; logs go to stderr.
+    std::cout << u.stream->description() << std::endl;
+    spdlog::info("sim: unit {} on {}, time scale {}", unit_name(k), u.stream->description(),
+                 o.pacing.time_scale);
+    u.to_world = std::make_unique<sim::WorldInput>(shared, k);
+    if (unit_modbus_port(o, k)) {
+      u.modbus = std::make_unique<sim::UnitModbusServer>(unit_modbus_options(o, configs[k], k),
+                                                         *u.to_world);
+      std::cout << u.modbus->link_spec() << std::endl;  // what `hilt capture --link` takes
+    }
+    if (o.unit_stream.any() && drilled(o, k))
+      u.drills = std::make_unique<sim::UnitStreamDrillFilter>(
+          o.unit_stream, static_cast<std::uint32_t>(configs[k].counter_start), configs[k].seed);
+    paced.push_back({u.stream.get(), u.modbus.get(), u.drills.get()});
   }
   std::unique_ptr<ServedTable> modbus;
   if (o.modbus_port || o.modbus_rtu) {
@@ -280,22 +345,57 @@ int run_server_mode(const ServeOptions& o, const sim::WorldConfig& config) {
     acl = start_acl(o, shared);
     std::cout << acl->line << std::endl;
   }
-  std::unique_ptr<sim::UnitStreamDrillFilter> drills;
-  if (o.unit_stream.any())
-    drills = std::make_unique<sim::UnitStreamDrillFilter>(
-        o.unit_stream, static_cast<std::uint32_t>(config.counter_start), config.seed);
   const ScopedStopSignals signals;
-  const double t_end =
-      sim::run_paced(shared, *unit, o.pacing, signals.received(), unit_modbus.get(), drills.get());
-  spdlog::info("sim: stopped{} at {:.3f} s of rig time; {} bytes dropped on the link",
-               signals.requested() ? " by signal" : "", t_end, unit->dropped_bytes());
+  const double t_end = sim::run_paced(shared, paced, o.pacing, signals.received());
+  std::size_t dropped = 0;
+  for (const ServedUnit& u : units) dropped += u.stream->dropped_bytes();
+  spdlog::info("sim: stopped{} at {:.3f} s of rig time; {} bytes dropped on the links",
+               signals.requested() ? " by signal" : "", t_end, dropped);
   return terminal::kExitOk;
+}
+
+// The units' rigs: one value of an option for all, or one per unit; seeds S, S+1, ... unless given
+// per unit.
+std::vector<sim::WorldConfig> unit_configs(const CliOptions& o) {
+  const auto n = static_cast<std::size_t>(o.serve.units);
+  const auto check = [&](std::size_t given, const char* flag) {
+    if (given > 1 && given != n)
+      throw InputError(std::string(flag) + ": " + std::to_string(given) + " values for " +
+                       std::to_string(n) + " units (--units): give one or one per unit");
+  };
+  const RigLists& l = o.rig_lists;
+  check(l.encoder_delay_s.size(), "--encoder-delay");
+  check(l.accel_delay_s.size(), "--accel-delay");
+  check(l.seeds.size(), "--seed");
+  check(o.serve.rins_tcp_ports.size(), "--rins-tcp");
+  check(o.serve.pty_links.size(), "--pty-link");
+  check(o.serve.unit_modbus_ports.size(), "--unit-modbus-port");
+  const auto pick = [](const auto& list, std::size_t k) {
+    return list.size() == 1 ? list[0] : list[k];
+  };
+  std::vector<sim::WorldConfig> configs;
+  for (std::size_t k = 0; k < n; ++k) {
+    sim::SimOptions r = o.rig;
+    if (!l.encoder_delay_s.empty()) r.encoder_delay_s = pick(l.encoder_delay_s, k);
+    if (!l.accel_delay_s.empty()) r.accel_delay_s = pick(l.accel_delay_s, k);
+    if (!l.seeds.empty()) r.seed = pick(l.seeds, k);
+    if (l.seeds.size() <= 1) r.seed += k;
+    configs.push_back(sim::world_config(r));
+  }
+  return configs;
 }
 
 int run(const CliOptions& o) {
   const ServeOptions& s = o.serve;
-  if (s.rins_tcp_port && (*s.rins_tcp_port < 0 || *s.rins_tcp_port > 65535))
-    throw InputError("--rins-tcp: port must be within 0..65535");
+  for (int port : s.rins_tcp_ports)
+    if (port < 0 || port > 65535) throw InputError("--rins-tcp: port must be within 0..65535");
+  if (s.units < 1 || s.units > 16) throw InputError("--units: 1 to 16 units");
+  if (!s.drill_unit.empty() &&
+      (s.drill_unit.size() != 1 || s.drill_unit[0] < 'A' || s.drill_unit[0] >= 'A' + s.units))
+    throw InputError("--drill-unit " + s.drill_unit + ": one of the units A.." +
+                     unit_name(static_cast<std::size_t>(s.units - 1)));
+  if (s.units > 1 && s.unit_modbus_rtu && !s.unit_modbus_pty_link.empty())
+    throw InputError("--unit-modbus-pty-link names one pty: not with --units");
   if (s.modbus_port && (*s.modbus_port < 0 || *s.modbus_port > 65535))
     throw InputError("--modbus-port: port must be within 0..65535");
   if (!(s.modbus_response_delay_s >= 0 && s.modbus_response_delay_s <= kMaxModbusResponseDelayS))
@@ -308,13 +408,14 @@ int run(const CliOptions& o) {
   if (s.acl_port && (*s.acl_port < 0 || *s.acl_port > 65535))
     throw InputError("--acl-port: port must be within 0..65535");
   s.unit_stream.validate();
-  const sim::WorldConfig config = sim::world_config(o.rig);
-  if (o.capture_path.empty()) return run_server_mode(s, config);
-  if (s.rins_pty || s.rins_tcp_port)
+  if (o.capture_path.empty()) return run_server_mode(s, unit_configs(o));
+  if (s.units > 1) throw InputError("--capture writes one unit's capture: drop --units");
+  const sim::WorldConfig config = unit_configs(o).front();
+  if (s.rins_pty || !s.rins_tcp_ports.empty())
     throw InputError("--capture runs with no link: drop --rins-pty/--rins-tcp");
   if (s.modbus_port || s.modbus_rtu)
     throw InputError("--capture runs with no link: drop --modbus-port/--modbus-rtu");
-  if (s.unit_modbus_port || s.unit_modbus_rtu)
+  if (!s.unit_modbus_ports.empty() || s.unit_modbus_rtu)
     throw InputError("--capture runs with no link: drop --unit-modbus-port/--unit-modbus-rtu");
   if (s.unit_stream.any())
     throw InputError("--capture runs with no link: the --unit-... drills need one");
@@ -329,13 +430,15 @@ CLI::Option* add_list(CLI::App& sub, const std::string& name, std::vector<double
   return sub.add_option(name, values, help)->delimiter(',')->expected(min, max);
 }
 
-void add_rig_options(CLI::App& sub, sim::SimOptions& r) {
-  sub.add_option("--encoder-delay", r.encoder_delay_s,
+void add_rig_options(CLI::App& sub, sim::SimOptions& r, RigLists& lists) {
+  sub.add_option("--encoder-delay", lists.encoder_delay_s,
                  "gyro-encoder asynchrony dt_ge, s (encoder leads when positive; |S| <= 0.01; "
-                 "default 3.5e-4)");
-  sub.add_option("--accel-delay", r.accel_delay_s,
+                 "default 3.5e-4); with --units, one per unit (comma list)")
+      ->delimiter(',');
+  sub.add_option("--accel-delay", lists.accel_delay_s,
                  "gyro-accelerometer asynchrony dt_ga, s (accelerometer lags when positive; "
-                 "default 5.2e-4)");
+                 "default 5.2e-4); with --units, one per unit")
+      ->delimiter(',');
   sub.add_flag("--ideal", r.ideal,
                "every sensor error off (only the delays and quantisation remain); error options "
                "given as well still apply");
@@ -358,7 +461,10 @@ void add_rig_options(CLI::App& sub, sim::SimOptions& r) {
                "use the bias values as given (default: each axis' sign drawn from the seed)");
   add_list(sub, "--initial-attitude-error", r.initial_attitude_error_arcsec,
            "navigation start error E,N,U arcsec (rotation vector of the computed frame)", 3, 3);
-  sub.add_option("--seed", r.seed, "random seed (same seed, same bytes)");
+  sub.add_option("--seed", lists.seeds,
+                 "random seed (same seed, same bytes); with --units, one per unit (default: "
+                 "S, S+1, ...)")
+      ->delimiter(',');
   sub.add_option("--lat", r.site.lat_deg, "site latitude deg (40)");
   sub.add_option("--lon", r.site.lon_deg, "site longitude deg (116)");
   sub.add_option("--height", r.site.height_m, "site height m (50)");
@@ -389,10 +495,19 @@ void add_capture_options(CLI::App& sub, CliOptions& o) {
 // The unit's serial stream and the pacing of the world.
 void add_unit_stream_options(CLI::App& sub, ServeOptions& s) {
   auto* pty = sub.add_flag("--rins-pty", s.rins_pty, "the unit on a pseudo-terminal (default)");
-  auto* tcp = sub.add_option("--rins-tcp", s.rins_tcp_port,
-                             "the unit on TCP PORT at 127.0.0.1 (0: any free port; printed)");
+  auto* tcp = sub.add_option("--rins-tcp", s.rins_tcp_ports,
+                             "the unit on TCP PORT at 127.0.0.1 (0: any free port; printed); "
+                             "with --units, one port per unit or P for P, P+1, ...")
+                  ->delimiter(',');
   pty->excludes(tcp);
-  sub.add_option("--pty-link", s.pty_link, "also make PATH a symlink to the pty device");
+  sub.add_option("--pty-link", s.pty_links,
+                 "also make PATH a symlink to the pty device (with --units: one per unit)")
+      ->delimiter(',');
+  sub.add_option("--units", s.units,
+                 "this many units on the table, A, B, ... (a batch fixture; docs/batch.md): each "
+                 "its own stream (and Modbus server), one table for all");
+  sub.add_option("--drill-unit", s.drill_unit,
+                 "with --units: the unit (A, B, ...) the --unit-... drills act on (default all)");
   sub.add_option("--time-scale", s.pacing.time_scale, "rig seconds per wall second (1)");
   sub.add_option("--duration", s.pacing.duration_s, "stop after S seconds of rig time");
 }
@@ -446,9 +561,11 @@ void add_table_acl_options(CLI::App& sub, ServeOptions& s) {
 // The unit over RINS-MB-1 (Modbus TCP or RTU) and the unit's drills.
 void add_unit_modbus_options(CLI::App& sub, ServeOptions& s) {
   sim::UnitModbusOptions& m = s.unit_modbus;
-  auto* mb_tcp = sub.add_option("--unit-modbus-port", s.unit_modbus_port,
+  auto* mb_tcp = sub.add_option("--unit-modbus-port", s.unit_modbus_ports,
                                 "the unit also serves RINS-MB-1 over Modbus TCP on 127.0.0.1:PORT "
-                                "(0: any free port; its link spec is printed)");
+                                "(0: any free port; its link spec is printed); with --units, one "
+                                "per unit ('-': none) or P for P, P+1, ...")
+                     ->delimiter(',');
   auto* mb_rtu = sub.add_flag("--unit-modbus-rtu", s.unit_modbus_rtu,
                               "the unit also serves RINS-MB-1 over Modbus RTU on a pty (its link "
                               "spec is printed)");
@@ -475,7 +592,7 @@ void add_unit_modbus_options(CLI::App& sub, ServeOptions& s) {
 
 Action setup(CLI::App& sub) {
   auto o = std::make_shared<CliOptions>();
-  add_rig_options(sub, o->rig);
+  add_rig_options(sub, o->rig, o->rig_lists);
   add_capture_options(sub, *o);
   add_unit_stream_options(sub, o->serve);
   add_table_modbus_options(sub, o->serve);

@@ -3,6 +3,9 @@ hilt_test(integration_sim_run_test SOURCES sim_run_test.cpp LIBS hilt::terminal 
 # Batches: several simulated units on one table, one run each (docs/batch.md).
 hilt_test(integration_batch_run_test SOURCES batch_run_test.cpp LIBS hilt::run
   nlohmann_json::nlohmann_json LABELS integration RUNS_HILT)
+# A batch against hilt sim --units 3 behind real links: a line cut on one socket.
+hilt_test(integration_hilt_sim_batch_test SOURCES hilt_sim_batch_test.cpp LIBS hilt::run
+  LABELS integration RUNS_HILT TIMEOUT 300)
 # Drives the hilt executable (hilt sim, hilt run) as separate processes.
 hilt_test(integration_hilt_sim_run_test SOURCES hilt_sim_run_test.cpp LIBS hilt::run
   LABELS integration RUNS_HILT TIMEOUT 600)
