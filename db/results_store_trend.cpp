@@ -9,7 +9,7 @@ std::vector<TrendPoint> ResultsStore::trend_points(const TrendFilter& filter) co
   // Only the filters that are set go into the SQL; every value is a bound parameter.
   std::string sql =
       "SELECT r.start_utc, r.uuid, r.id, s.name, u.serial_number, u.model, st.name, m.value, "
-      "m.unit, m.low_limit, m.high_limit, m.verdict FROM measurements m "
+      "m.unit, m.low_limit, m.high_limit, m.verdict, r.socket FROM measurements m "
       "JOIN runs r ON r.id = m.run_id JOIN steps st ON st.id = m.step_id "
       "JOIN units u ON u.id = r.unit_id JOIN stations s ON s.id = r.station_id "
       "JOIN procedures p ON p.id = r.procedure_id "
@@ -19,6 +19,7 @@ std::vector<TrendPoint> ResultsStore::trend_points(const TrendFilter& filter) co
   if (filter.since_utc) sql += " AND r.start_utc >= :since";
   if (filter.station) sql += " AND s.name = :station";
   if (filter.procedure) sql += " AND p.name = :procedure";
+  if (filter.socket) sql += " AND r.socket = :socket";
   sql += " ORDER BY r.start_utc, r.id, m.id";
   Lease q(impl_->cached(sql));
   auto bind_named = [&](const char* name, const std::string& value) {
@@ -30,6 +31,7 @@ std::vector<TrendPoint> ResultsStore::trend_points(const TrendFilter& filter) co
   if (filter.since_utc) bind_named(":since", normalize_utc(*filter.since_utc));
   if (filter.station) bind_named(":station", *filter.station);
   if (filter.procedure) bind_named(":procedure", *filter.procedure);
+  if (filter.socket) bind_named(":socket", *filter.socket);
   std::vector<TrendPoint> points;
   while (q->step()) {
     TrendPoint p;
@@ -45,6 +47,7 @@ std::vector<TrendPoint> ResultsStore::trend_points(const TrendFilter& filter) co
     p.low = q->get_optional_double(9);
     p.high = q->get_optional_double(10);
     p.verdict = parse_verdict(q->get_text(11));
+    p.socket = q->get_text(12);
     points.push_back(std::move(p));
   }
   return points;

@@ -22,6 +22,8 @@ struct TrendFilter {
   std::optional<std::string> since_utc{};   // runs started at or after (normalize_utc form)
   std::optional<std::string> station{};     // fleet: station name or UUID
   std::optional<std::string> procedure{};   // only runs of this procedure (name)
+  std::optional<std::string> socket{};      // only the units of this socket of batches
+  bool with_sockets = false;                // fleet: fill TrendPoint::socket (a lookup more)
 };
 
 struct TrendPoint {
@@ -32,6 +34,7 @@ struct TrendPoint {
   std::string unit_serial{};
   std::string unit_model{};
   std::string step{};
+  std::string socket{};  // its unit's socket in a batch ("" for a run on its own)
   double value = 0;
   std::string unit{};
   std::optional<double> low{};

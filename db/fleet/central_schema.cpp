@@ -135,7 +135,14 @@ ALTER TABLE hilt.measurements ADD COLUMN marginal_low double precision,
 ALTER TABLE hilt.runs ADD COLUMN marginal_count integer NOT NULL DEFAULT 0;
 )sql";
 
-constexpr std::array<std::string_view, 2> kCentralMigrations = {kCentralV1, kCentralV2};
+// Version 3: batches (docs/batch.md), as the station's schema version 6: the batch a run belongs to
+// (NULL: a run on its own, and every run an older hilt uploads) and its unit's socket.
+constexpr std::string_view kCentralV3 = R"sql(
+ALTER TABLE hilt.runs ADD COLUMN batch_uuid uuid, ADD COLUMN socket text NOT NULL DEFAULT '';
+CREATE INDEX runs_by_batch ON hilt.runs (batch_uuid, socket) WHERE batch_uuid IS NOT NULL;
+)sql";
+
+constexpr std::array<std::string_view, 3> kCentralMigrations = {kCentralV1, kCentralV2, kCentralV3};
 
 // One lock id for every hilt migrating a server ("hilt" in ASCII).
 constexpr const char* kMigrationLock = "SELECT pg_advisory_xact_lock(1751741556)";

@@ -30,7 +30,8 @@ std::vector<FleetRunSummary> fleet_history(pg::Connection& connection,
       "r.operator, r.status, r.reason, r.pass_count, r.fail_count, r.none_count, "
       "r.uuid, r.station_uuid, " +
       utc_text("r.start_at") + ", " + utc_text("r.received_at") +
-      ", r.clock_offset_s, r.marginal_count FROM hilt.runs r JOIN hilt.procedures p ON "
+      ", r.clock_offset_s, r.marginal_count, COALESCE(r.batch_uuid::text, ''), r.socket "
+      "FROM hilt.runs r JOIN hilt.procedures p ON "
       "p.id = r.procedure_id WHERE true";
   pg::Params params;
   if (filter.station)
@@ -43,6 +44,8 @@ std::vector<FleetRunSummary> fleet_history(pg::Connection& connection,
     add_condition(sql, params, "r.start_at >= ($::timestamp AT TIME ZONE 'UTC')",
                   db::normalize_utc(*filter.since_utc));
   if (filter.marginal_only) sql += " AND r.status = 'passed' AND r.marginal_count > 0";
+  if (filter.batch_uuid)  // the whole UUID or its start, as history shows it
+    add_condition(sql, params, "r.batch_uuid::text LIKE lower($) || '%'", *filter.batch_uuid);
   sql += " ORDER BY r.start_at DESC, r.uuid DESC";
   if (filter.limit > 0) sql += " LIMIT " + std::to_string(filter.limit);
   const pg::Result rows = connection.exec(sql, params, "reading the runs");
@@ -71,6 +74,8 @@ std::vector<FleetRunSummary> fleet_history(pg::Connection& connection,
     run.received_at = rows.get_text(i, 17);
     run.clock_offset_s = rows.get_double(i, 18);
     s.marginal_count = static_cast<int>(rows.get_int64(i, 19));
+    s.batch_uuid = rows.get_text(i, 20);
+    s.socket = rows.get_text(i, 21);
     runs.push_back(std::move(run));
   }
   return runs;
@@ -84,8 +89,11 @@ std::vector<db::TrendPoint> fleet_trend_points(pg::Connection& connection,
   std::string sql =
       "SELECT (date_part('epoch', m.start_at) * 1000)::bigint, m.run_uuid, m.station_run_id, "
       "m.station_name, m.unit_serial, m.unit_model, m.step_name, m.value, m.unit, m.low_limit, "
-      "m.high_limit, m.verdict FROM hilt.measurements m "
-      "WHERE m.name = $1 AND m.value IS NOT NULL";
+      "m.high_limit, m.verdict" +
+      std::string(filter.with_sockets || filter.socket
+                      ? ", (SELECT socket FROM hilt.runs r WHERE r.uuid = m.run_uuid)"
+                      : "") +
+      " FROM hilt.measurements m WHERE m.name = $1 AND m.value IS NOT NULL";
   pg::Params params{filter.measurement};
   if (filter.step) add_condition(sql, params, "m.step_name = $", *filter.step);
   if (filter.unit_model) add_condition(sql, params, "m.unit_model = $", *filter.unit_model);
@@ -102,6 +110,9 @@ std::vector<db::TrendPoint> fleet_trend_points(pg::Connection& connection,
                   "m.run_uuid IN (SELECT r.uuid FROM hilt.runs r JOIN hilt.procedures p ON "
                   "p.id = r.procedure_id WHERE p.name = $)",
                   *filter.procedure);
+  if (filter.socket)
+    add_condition(sql, params, "m.run_uuid IN (SELECT uuid FROM hilt.runs WHERE socket = $)",
+                  *filter.socket);
   sql += " ORDER BY m.start_at, m.run_uuid, m.local_id";
   // Without a step, the points of several steps are sorted: in memory (the default 4 MB spills).
   pg::Transaction transaction(connection);
@@ -124,6 +135,7 @@ std::vector<db::TrendPoint> fleet_trend_points(pg::Connection& connection,
     p.low = rows.get_optional_double(i, 9);
     p.high = rows.get_optional_double(i, 10);
     p.verdict = hilt::parse_verdict(rows.text(i, 11));
+    if (filter.with_sockets || filter.socket) p.socket = rows.get_text(i, 12);
     points.push_back(std::move(p));
   }
   return points;

@@ -15,9 +15,10 @@ struct FleetHistoryFilter {
   std::optional<std::string> station{};  // station name or UUID
   std::optional<std::string> unit_serial{};
   std::optional<RunStatus> status{};
-  std::optional<std::string> since_utc{};  // compared with start_at
-  bool marginal_only = false;              // passed runs with a marginal measurement
-  std::size_t limit = 0;                   // 0: all
+  std::optional<std::string> since_utc{};   // compared with start_at
+  bool marginal_only = false;               // passed runs with a marginal measurement
+  std::optional<std::string> batch_uuid{};  // the runs of one batch (its UUID or a prefix)
+  std::size_t limit = 0;                    // 0: all
 };
 
 // One run on the server: the fields of `hilt history` (summary.id is the run's number on its

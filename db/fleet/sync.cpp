@@ -85,7 +85,9 @@ void add_run(Batch& batch, db::ResultsStore& store, db::RunId id,
                         {"pass_count", s.pass_count},
                         {"fail_count", s.fail_count},
                         {"none_count", s.none_count},
-                        {"marginal_count", s.marginal_count}});
+                        {"marginal_count", s.marginal_count},
+                        {"batch_uuid", s.batch_uuid.empty() ? json(nullptr) : json(s.batch_uuid)},
+                        {"socket", text_of(s.socket)}});
   // Steps, measurements and artifacts in their one JSON form (db/json_records.hpp), keyed by
   // the run's UUID and their ids in the station's database.
   for (const db::StepRecord& step : run.steps) {
@@ -127,18 +129,18 @@ constexpr const char* kInsertRuns = R"sql(
 INSERT INTO hilt.runs (uuid, station_uuid, station_run_id, station_name, station_description,
   station_config_sha256, unit_serial, unit_model, procedure_id, operator, software_version,
   git_hash, host, pid, start_utc, end_utc, clock_offset_s, start_at, status, reason, pass_count,
-  fail_count, none_count, marginal_count)
+  fail_count, none_count, marginal_count, batch_uuid, socket)
 SELECT r.uuid, $2::uuid, r.station_run_id, r.station_name, r.station_description,
   r.station_config_sha256, r.unit_serial, r.unit_model, p.id, r.operator, r.software_version,
   r.git_hash, r.host, r.pid, r.start_utc, r.end_utc, $3::float8,
   r.start_utc + $3::float8 * interval '1 second', r.status, r.reason, r.pass_count,
-  r.fail_count, r.none_count, r.marginal_count
+  r.fail_count, r.none_count, r.marginal_count, r.batch_uuid, COALESCE(r.socket, '')
 FROM json_to_recordset($1::json) AS r(uuid uuid, station_run_id bigint, station_name text,
   station_description text, station_config_sha256 text, unit_serial text, unit_model text,
   procedure_name text, procedure_version text, procedure_sha256 text, operator text,
   software_version text, git_hash text, host text, pid bigint, start_utc timestamptz,
   end_utc timestamptz, status text, reason text, pass_count integer, fail_count integer,
-  none_count integer, marginal_count integer)
+  none_count integer, marginal_count integer, batch_uuid uuid, socket text)
 JOIN hilt.procedures p ON p.name = r.procedure_name AND p.version = r.procedure_version
   AND p.sha256 = r.procedure_sha256
 ORDER BY r.uuid

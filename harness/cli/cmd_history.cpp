@@ -41,6 +41,7 @@ int fleet_history(const HistoryOptions& o) {
   if (o.status) filter.status = hilt::parse_run_status(*o.status);
   if (o.since) filter.since_utc = db::normalize_utc(*o.since);
   filter.marginal_only = o.marginal;
+  filter.batch_uuid = o.batch;
   filter.limit = o.limit;
   fleet::pg::Connection connection(terminal::require_fleet_target(o.fleet_url));
   fleet::ensure_central_schema(connection, fleet::SchemaUse::read);
@@ -71,6 +72,9 @@ Action setup(CLI::App& sub) {
   sub.add_option("--station", options->station, "only runs of this station (name or UUID)")
       ->needs(fleet);
   return [options]() {
+    if (options->batch && options->batch->size() < 8)
+      throw InputError("--batch " + *options->batch +
+                       ": give the batch's UUID or at least its first 8 characters");
     if (options->fleet) return fleet_history(*options);
     db::HistoryFilter filter;
     filter.unit_serial = options->unit;
@@ -78,12 +82,7 @@ Action setup(CLI::App& sub) {
     if (options->since) filter.since_utc = db::normalize_utc(*options->since);
     filter.marginal_only = options->marginal;
     filter.limit = options->limit;
-    if (options->batch) {
-      if (options->batch->size() < 8)
-        throw InputError("--batch " + *options->batch +
-                         ": give the batch's UUID or at least its first 8 characters");
-      filter.batch_uuid = options->batch;
-    }
+    filter.batch_uuid = options->batch;
     db::ResultsStore store = db::open_existing(terminal::resolve_database_path(options->db));
     for (const std::string& line : report::describe_open(store)) spdlog::warn("{}", line);
     report::write_history(std::cout, options->json, store, filter);

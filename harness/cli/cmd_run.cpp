@@ -19,6 +19,7 @@
 #include "harness/cli/terminal/defaults.hpp"
 #include "harness/cli/terminal/progress_display.hpp"
 #include "harness/cli/terminal/run_output.hpp"
+#include "harness/report/batch_report.hpp"
 #include "harness/report/junit.hpp"
 #include "harness/report/report.hpp"
 #include "harness/run/run_job.hpp"
@@ -72,6 +73,7 @@ class TerminalFaces {
     for (const run::RunOutcome& r : batch.runs)
       std::cout << "socket " << r.socket << ": " << faces_[r.socket].verdict.str() << '\n';
     terminal::print_batch_outcome(batch, std::cout);
+    if (batch.report) std::cout << "batch report: " << batch.report->string() << '\n';
   }
 
  private:
@@ -136,6 +138,7 @@ Action setup(CLI::App& sub) {
     r.fleet = terminal::resolve_fleet_target(*fleet_url);
     r.skip_prompts = *yes;
     r.report_writer = report::write_end_of_run_report;
+    r.batch_report_writer = report::write_batch_report;
     std::optional<std::ofstream> junit_file;
     if (!junit->empty()) junit_file = open_junit(*junit);
     const bool interactive = !*yes && ::isatty(STDIN_FILENO) && ::isatty(STDERR_FILENO);

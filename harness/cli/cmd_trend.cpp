@@ -2,6 +2,7 @@
 // control chart (mean, +-3 sigma limits, out-of-control points) in text, JSON, SVG or HTML.
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include "db/fleet/central_schema.hpp"
@@ -29,6 +30,7 @@ struct TrendOptions {
   std::optional<std::size_t> baseline;
   std::optional<std::string> baseline_since;
   std::string rules = "none";
+  bool by_socket = false;
 };
 
 std::string joined(const std::vector<std::string>& names) {
@@ -42,7 +44,8 @@ std::string unknown_measurement(const std::string& name, const std::vector<std::
          "any run; measurements recorded: " + joined(names);
 }
 
-db::Trend load(const TrendOptions& o) {
+// The points of the measurement (with their sockets for --by-socket) and where they come from.
+std::pair<std::vector<db::TrendPoint>, std::string> load_points(const TrendOptions& o) {
   if (o.fleet) {
     fleet::pg::Connection connection(terminal::require_fleet_target(o.fleet_url));
     fleet::ensure_central_schema(connection, fleet::SchemaUse::read);
@@ -52,8 +55,7 @@ db::Trend load(const TrendOptions& o) {
       if (std::find(names.begin(), names.end(), o.filter.measurement) == names.end())
         throw InputError(unknown_measurement(o.filter.measurement, names));
     }
-    return db::make_trend(std::move(points), o.filter, "fleet server " + connection.display(),
-                          o.chart);
+    return {std::move(points), "fleet server " + connection.display()};
   }
   const db::ResultsStore store = db::open_existing(terminal::resolve_database_path(o.db));
   std::vector<db::TrendPoint> points = store.trend_points(o.filter);
@@ -62,7 +64,28 @@ db::Trend load(const TrendOptions& o) {
     if (std::find(names.begin(), names.end(), o.filter.measurement) == names.end())
       throw InputError(unknown_measurement(o.filter.measurement, names));
   }
-  return db::make_trend(std::move(points), o.filter, "database " + store.path().string(), o.chart);
+  return {std::move(points), "database " + store.path().string()};
+}
+
+// One chart per socket of the batches among the points (runs on their own left out), in socket
+// order: a socket whose units drift, or shift together, is a fixture's problem.
+void write_by_socket(const TrendOptions& o, std::vector<db::TrendPoint> points,
+                     const std::string& source) {
+  std::map<std::string, std::vector<db::TrendPoint>> by_socket;
+  for (db::TrendPoint& p : points)
+    if (!p.socket.empty()) by_socket[p.socket].push_back(std::move(p));
+  if (by_socket.empty())
+    throw InputError("--by-socket: no run of a batch measured " + o.filter.measurement +
+                     " (runs on their own have no socket)");
+  for (auto& [socket, socket_points] : by_socket) {
+    db::TrendFilter filter = o.filter;
+    filter.socket = socket;
+    const db::Trend trend = db::make_trend(std::move(socket_points), filter, source, o.chart);
+    std::cout << "socket " << socket << ":\n";
+    report::write_trend_text(std::cout, trend);
+    write_trend_rules_text(std::cout, trend);
+    std::cout << '\n';
+  }
 }
 
 void write_file(const std::string& path, const std::string& text) {
@@ -84,6 +107,11 @@ Action setup(CLI::App& sub) {
   sub.add_option("--station", o->filter.station,
                  "only runs of this station (name; fleet: or UUID)");
   sub.add_option("--procedure", o->filter.procedure, "only runs of this procedure (name)");
+  sub.add_option("--socket", o->filter.socket,
+                 "only the units tested in this socket of batches (docs/batch.md)");
+  CLI::Option* by_socket = sub.add_flag(
+      "--by-socket", o->by_socket,
+      "one chart per socket of the batches (text; a socket whose units drift is the fixture's)");
   sub.add_option("--db", o->db, terminal::kDbOptionHelp);
   CLI::Option* fleet =
       sub.add_flag("--fleet", o->fleet, "every station's runs from the central server");
@@ -102,14 +130,23 @@ Action setup(CLI::App& sub) {
   sub.add_flag("--capability", o->chart.capability,
                "Cp/Cpk (moving-range sigma) and Pp/Ppk (overall sigma) of the baseline against "
                "the measurement's limits");
-  sub.add_option("--svg", o->svg, "also write the control chart as an SVG file");
-  sub.add_option("--html", o->html, "also write a self-contained HTML page with the chart");
+  sub.add_option("--svg", o->svg, "also write the control chart as an SVG file")
+      ->excludes(by_socket);
+  sub.add_option("--html", o->html, "also write a self-contained HTML page with the chart")
+      ->excludes(by_socket);
+  by_socket->excludes("--json")->excludes("--socket");
   return [o]() {
     if (o->filter.since_utc) o->filter.since_utc = db::normalize_utc(*o->filter.since_utc);
     o->chart.rules = db::parse_rule_set(o->rules);
     o->chart.baseline_points = o->baseline;
     if (o->baseline_since) o->chart.baseline_since = db::normalize_utc(*o->baseline_since);
-    const db::Trend trend = load(*o);
+    if (o->by_socket) o->filter.with_sockets = true;
+    auto [points, source] = load_points(*o);
+    if (o->by_socket) {
+      write_by_socket(*o, std::move(points), source);
+      return terminal::kExitOk;
+    }
+    const db::Trend trend = db::make_trend(std::move(points), o->filter, source, o->chart);
     if (o->json) {
       report::write_trend_json(std::cout, trend);
     } else {

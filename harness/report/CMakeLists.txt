@@ -7,6 +7,8 @@ hilt_library(report SOURCES
   report_plots.cpp
   report_sections.cpp
   report.cpp
+  atomic_file.cpp
+  batch_report.cpp
   trend_chart.cpp
   junit.cpp
   measurement_text.cpp

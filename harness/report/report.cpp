@@ -11,6 +11,7 @@
 #include "core/sha256.hpp"
 #include "core/utc_time.hpp"
 #include "core/version.hpp"
+#include "harness/report/atomic_file.hpp"
 #include "harness/report/report_capture.hpp"
 #include "harness/report/report_html.hpp"
 #include "harness/report/report_sections.hpp"
@@ -196,26 +197,8 @@ fs::path write_run_report(db::ResultsStore& store, db::RunId run, const fs::path
   const ReportData data = build_run_report(store, run, options);
   const std::string html = render_report_html(data);
 
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec)
-    throw hilt::Error("cannot create report directory " + out_dir.string() + ": " + ec.message());
   const fs::path path = fs::absolute(out_dir / report_file_name(run)).lexically_normal();
-  const fs::path tmp = fs::path(path.string() + ".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(html.data(), static_cast<std::streamsize>(html.size()));
-    out.close();
-    if (!out) {
-      fs::remove(tmp, ec);
-      throw hilt::Error("cannot write report " + tmp.string());
-    }
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw hilt::Error("cannot rename report " + tmp.string() + " to " + path.string());
-  }
+  write_atomically(path, html, "report");
 
   if (!options.record_artifact) return path;
   const std::string sha = sha256_hex(html);

@@ -28,12 +28,14 @@ std::string describe_filters(const TrendFilter& f) {
   add("since", f.since_utc);
   add("station", f.station);
   add("procedure", f.procedure);
+  add("socket", f.socket);
   return text;
 }
 
 json point_json(const TrendPoint& p) {
   return json{{"time_utc", p.time_utc},
               {"run", p.run},
+              {"socket", p.socket},
               {"station_run_id", p.station_run_id},
               {"station", p.station},
               {"unit", p.unit_serial},

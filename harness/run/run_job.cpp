@@ -305,6 +305,14 @@ BatchOutcome run_batch(const RunRequest& request, const SocketEvents& events_for
   }
   for (SocketJob& job : jobs)
     if (job.failure) std::rethrow_exception(job.failure);
+  if (!batch.batch_uuid.empty() && request.batch_report_writer) {
+    try {
+      batch.report = request.batch_report_writer(*jobs.front().store, batch.batch_uuid,
+                                                 jobs.front().outcome.run_dir.parent_path());
+    } catch (const std::exception& e) {
+      first_events.log(std::string("the batch report could not be written: ") + e.what());
+    }
+  }
 
   // 7. The fleet, once everything is recorded and the faces have the verdicts: the runs never
   // wait for the network.

@@ -28,6 +28,11 @@ using ReportWriter = std::function<std::filesystem::path(db::ResultsStore& store
                                                          const std::filesystem::path& out_dir,
                                                          estimation::AnalysedCaptures& analysed)>;
 
+// Writes the page of a finished batch into out_dir; returns its path.
+using BatchReportWriter = std::function<std::filesystem::path(
+    const db::ResultsStore& store, const std::string& batch_uuid,
+    const std::filesystem::path& out_dir)>;
+
 struct RunRequest {
   std::string procedure = "acceptance";               // a file, or a built-in name
   std::optional<std::filesystem::path> station_file;  // none: the built-in simulated rig
@@ -52,8 +57,9 @@ struct RunRequest {
   // the face (which may refuse it when it cannot ask); on the simulated rig only to an
   // interactive face (there is nothing to do by hand).
   bool skip_prompts = false;
-  ReportWriter report_writer;       // empty: no report
-  std::string client = "terminal";  // where the operator started the run from (recorded)
+  ReportWriter report_writer;             // empty: no report
+  BatchReportWriter batch_report_writer;  // a batch's page linking its runs' reports; empty: none
+  std::string client = "terminal";        // where the operator started the run from (recorded)
   // Set by the caller's signal handler; none: run_job catches SIGINT and SIGTERM itself.
   const std::atomic<int>* stop_signal = nullptr;
 };
@@ -76,6 +82,7 @@ struct RunOutcome {
 struct BatchOutcome {
   std::string batch_uuid;  // empty: one run on its own
   std::vector<RunOutcome> runs;
+  std::optional<std::filesystem::path> report;  // the batch's page, beside its runs' folders
   // The worst of the runs' statuses (error, aborted, failed, passed; interrupted counts as
   // aborted): what the batch's exit code says.
   RunStatus status() const;

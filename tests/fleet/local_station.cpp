@@ -22,6 +22,8 @@ db::RunId LocalStation::add_run(const RunSpec& spec) {
   start.software_version = "0.1.0";
   start.git_hash = "abcdef012345";
   start.start_utc = spec.start_utc;
+  start.batch_uuid = spec.batch_uuid;
+  start.socket = spec.socket;
   const db::RunId run = store_.begin_run(start);
   const std::string t = spec.start_utc;  // steps at the run's start (or now)
   const db::StepId estimate = store_.begin_step(run, 0, "estimate asynchronies", t);

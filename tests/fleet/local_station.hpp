@@ -25,6 +25,8 @@ struct RunSpec {
   RunStatus status = RunStatus::kPassed;
   std::string start_utc{};  // empty: now
   std::string station = "lab-1";
+  std::string batch_uuid{};  // a unit of a batch: its batch and socket
+  std::string socket{};
 };
 
 class LocalStation {

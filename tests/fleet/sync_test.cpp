@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <map>
+#include <set>
 #include <thread>
 
 #include "db/fleet/central_schema.hpp"
@@ -463,6 +464,33 @@ TEST_F(Sync, MarginalResultsArriveAndUpgradeAVersion1Server) {
   // Measurement by measurement, as on the station (verdict 'marginal' included).
   EXPECT_EQ(central_rows(database_, a.store().station_uuid()), local_rows(a.store()));
   EXPECT_THROW(c.exec("UPDATE hilt.measurements SET verdict = 'so-so'"), FleetError);
+}
+
+TEST_F(Sync, BatchesArriveWithTheirSocketsAndUpgradeAVersion2Server) {
+  {
+    pg::Connection c = connect(database_);
+    migrate_central_to(c, 2);
+  }
+  LocalStation a;
+  const std::string batch = "01929d24-0000-7000-8000-00000000ba7c";
+  a.add_run({.serial = "SN-ALONE"});
+  for (const char* socket : {"A", "B", "C"})
+    a.add_run({.serial = std::string("SN-") + socket, .batch_uuid = batch, .socket = socket});
+  EXPECT_EQ(sync(a.store(), target_).uploaded, 4u);
+  pg::Connection c = connect(database_);
+  EXPECT_EQ(read_central_version(c), central_schema_version());
+  EXPECT_EQ(central("SELECT count(*) FROM hilt.runs WHERE batch_uuid = '" + batch + "'"), 3);
+  EXPECT_EQ(central("SELECT count(*) FROM hilt.runs WHERE batch_uuid IS NULL AND socket = ''"), 1);
+  FleetHistoryFilter filter;
+  filter.batch_uuid = batch.substr(0, 13);
+  const std::vector<FleetRunSummary> runs = fleet_history(c, filter);
+  ASSERT_EQ(runs.size(), 3u);
+  std::set<std::string> sockets;
+  for (const FleetRunSummary& r : runs) {
+    EXPECT_EQ(r.summary.batch_uuid, batch);
+    sockets.insert(r.summary.socket);
+  }
+  EXPECT_EQ(sockets, (std::set<std::string>{"A", "B", "C"}));
 }
 
 TEST_F(Sync, ANewerCentralSchemaIsRefusedAndNothingChangesEitherSide) {

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -59,6 +60,17 @@ TEST(BatchRun, ThreeUnitsOneBatchTheThirdFailsItsCompensableRange) {
   EXPECT_THAT(r.out, HasSubstr("BATCH NOT PASSED: 2 of 3 units passed"));
   EXPECT_THAT(r.out, ::testing::ContainsRegex("C +BA-3 +3 +FAIL: step 4 \\(estimate"));
   EXPECT_THAT(r.err, HasSubstr("hilt run [B BA-2]: step 1/"));  // each socket's lines labelled
+  // The batch's page: a verdict tile per socket, a link to each run's report.
+  const std::string::size_type at = r.out.find("batch report: ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const std::string page_path = r.out.substr(at + 14, r.out.find('\n', at) - at - 14);
+  std::ifstream page_file(page_path);
+  const std::string page{std::istreambuf_iterator<char>(page_file), {}};
+  EXPECT_THAT(page, HasSubstr("2 of 3 units passed"));
+  EXPECT_THAT(
+      page, ::testing::ContainsRegex("data-socket=\"C\"><td>C</td><td>BA-3</td><td>3</td><td><span "
+                                     "class=\"tile fail\">FAIL</span>"));
+  EXPECT_THAT(page, HasSubstr("<a href=\"run-2/run-2-report.html\">run 2 report</a>"));
 
   db::ResultsStore store = db::ResultsStore::open(db);
   std::vector<db::RunRecord> runs;
@@ -99,6 +111,22 @@ TEST(BatchRun, ThreeUnitsOneBatchTheThirdFailsItsCompensableRange) {
       {kHilt, "show", std::to_string(of_unit(runs, "BA-2")->summary.id), "--db", db.string()});
   EXPECT_THAT(shown.out, HasSubstr("batch      " + batch + ", socket B of 3:"));
   EXPECT_THAT(shown.out, ::testing::ContainsRegex("socket C +run [0-9]+ +BA-3 +failed"));
+  // The trend split by socket: one chart each, socket C's unit the one with 3 ms.
+  const auto trend =
+      testing::run_program({kHilt, "trend", "dt_ge_s", "--step", "estimate asynchronies",
+                            "--by-socket", "--db", db.string()});
+  EXPECT_EQ(trend.exit_code, 0) << trend.err;
+  EXPECT_THAT(trend.out, HasSubstr("socket A:\ntrend of dt_ge_s"));
+  EXPECT_THAT(trend.out, HasSubstr("(socket C)\n  1 values"));
+  EXPECT_THAT(trend.out, ::testing::ContainsRegex("socket C:\n[^\n]*\n[^\n]*\n  value 0.00299"));
+  const auto one =
+      testing::run_program({kHilt, "trend", "dt_ge_s", "--step", "estimate asynchronies",
+                            "--socket", "B", "--json", "--db", db.string()});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const nlohmann::json points = nlohmann::json::parse(one.out)["points"];
+  ASSERT_EQ(points.size(), 1u);
+  EXPECT_EQ(points[0]["socket"], "B");
+  EXPECT_EQ(points[0]["unit"], "BA-2");
 }
 
 // In-process: run_batch with one face per socket, as the CLI and the panel use it.

@@ -1,8 +1,8 @@
 // A batch against `hilt sim --units 3` behind real links (docs/batch.md): one Modbus TCP table,
-// three units, each on its own line, sockets of mixed link types (two serial streams over TCP, one
-// RINS-MB-1 unit over Modbus TCP). The whole batch passes with each unit's own delay; and when one
-// socket's line is cut mid-scheme, only that unit's run aborts (with the reason), the other two
-// pass, and the table ends stopped.
+// three units, each on its own line (serial streams over TCP: at the fixtures' time scale a
+// RINS-MB-1 unit would need ten thousand records a second of polling, more than Modbus TCP carries
+// on this machine). When one socket's line is cut mid-scheme, only that unit's run aborts (with
+// the reason), the other two pass with their own delays, and the table ends stopped.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -23,20 +23,10 @@ using namespace std::chrono_literals;
 
 class HiltSimBatch : public ::testing::Test {
  protected:
-  // hilt sim with three units (C also over Modbus) and its station file; `drills` for unit B.
+  // hilt sim with three units and its station file; `drills` for unit B.
   void start(const std::vector<std::string>& drills) {
-    std::vector<std::string> args{kHilt,
-                                  "sim",
-                                  "--units",
-                                  "3",
-                                  "--rins-tcp",
-                                  "0",
-                                  "--unit-modbus-port",
-                                  "-,-,0",
-                                  "--modbus-port",
-                                  "0",
-                                  "--drill-unit",
-                                  "B"};
+    std::vector<std::string> args{kHilt,           "sim", "--units",      "3", "--rins-tcp", "0",
+                                  "--modbus-port", "0",   "--drill-unit", "B"};
     // The fixtures' world, each unit with its own encoder delay.
     for (const std::string& a : sim_world_args()) args.push_back(a);
     const auto delay = std::find(args.begin(), args.end(), "--encoder-delay");
@@ -44,19 +34,19 @@ class HiltSimBatch : public ::testing::Test {
     args.insert(args.end(), drills.begin(), drills.end());
     sim_ = std::make_unique<ChildProcess>(args);
     std::vector<std::string> lines;
-    for (int i = 0; i < 5; ++i) {  // A, B, C streams, C's Modbus spec, the table
+    for (int i = 0; i < 4; ++i) {  // A, B, C streams, the table
       const std::optional<std::string> line = sim_->read_line(10s);
       ASSERT_TRUE(line) << "hilt sim printed " << lines.size() << " lines: " << sim_->err();
       lines.push_back(*line);
     }
-    ASSERT_THAT(lines[3], HasSubstr("modbus-tcp:127.0.0.1:"));
-    ASSERT_THAT(lines[4], HasSubstr("modbus:127.0.0.1:"));
-    const std::string table_port = lines[4].substr(lines[4].rfind(':') + 1);
+    ASSERT_THAT(lines[2], HasSubstr("tcp:127.0.0.1:"));
+    ASSERT_THAT(lines[3], HasSubstr("modbus:127.0.0.1:"));
+    const std::string table_port = lines[3].substr(lines[3].rfind(':') + 1);
     std::ofstream(dir_ / "station.yaml")
         << "station: sim-batch-test\nturntable:\n  type: modbus_tcp\n  host: 127.0.0.1\n  port: "
         << table_port << "\n  unit_id: 1\n  timeout_ms: 500\n  retries: 2\n  map: TT-MB-1\n"
         << "units:\n  - {socket: A, link: '" << lines[0] << "'}\n  - {socket: B, link: '"
-        << lines[1] << "'}\n  - {socket: C, link: '" << lines[3] << "'}\n"
+        << lines[1] << "'}\n  - {socket: C, link: '" << lines[2] << "'}\n"
         << kSimSiteAndLimits;
   }
   void TearDown() override {
@@ -114,7 +104,7 @@ TEST_F(HiltSimBatch, ALineCutOnOneSocketAbortsOnlyThatRun) {
     EXPECT_EQ(runs.at(s).summary.batch_uuid, b.summary.batch_uuid);
   }
   EXPECT_NEAR(estimate(runs.at("A"), "dt_ge_s"), 3.5e-4, 5e-6);
-  EXPECT_NEAR(estimate(runs.at("C"), "dt_ge_s"), 5.0e-4, 5e-6);  // over Modbus: its own unit
+  EXPECT_NEAR(estimate(runs.at("C"), "dt_ge_s"), 5.0e-4, 5e-6);  // its own unit
   EXPECT_EQ(estimate(runs.at("C"), "frame_loss_pct"), 0.0);
   // The table stopped and disabled once the last run let go of it.
   turntable::ModbusOptions o =
