@@ -10,6 +10,7 @@
 #include "harness/cli/terminal/defaults.hpp"
 #include "harness/panel/panel_server.hpp"
 #include "harness/report/report.hpp"
+#include "harness/run/batch_rigs.hpp"
 
 namespace hilt::cli {
 namespace {
@@ -38,15 +39,20 @@ struct ServeOptions {
   std::string bind = "127.0.0.1:8080";
   std::vector<std::string> hosts;
   SimOptionLists sim;
+  int sim_units = 0;
   double sim_time_scale = 0.0;
   bool require_token = false;
 };
 
 panel::PanelSetup panel_setup(const ServeOptions& o, const ScopedStopSignals& signals) {
   panel::PanelSetup setup;
-  setup.station =
-      o.station.empty() ? station::default_sim_station() : station::load_station(o.station);
   if (!o.station.empty()) setup.station_file = o.station;
+  // The station as a run sees it: --sim-units' sockets A, B, ... on the simulated one.
+  run::RunRequest sockets;
+  sockets.station_file = setup.station_file;
+  sockets.sim_units = o.sim_units;
+  setup.station = run::request_station(sockets);
+  setup.sim_units = o.sim_units;
   setup.db_path = terminal::resolve_database_path(o.db.empty() ? std::nullopt
                                                                : std::optional<std::string>(o.db));
   const std::vector<sim::SimOptions> units = simulated_units(o.sim);
@@ -123,6 +129,10 @@ Action setup(CLI::App& sub) {
                  "localhost (repeatable)");
   sub.add_flag("--require-token", o->require_token,
                "require the access token on loopback too (always required on other addresses)");
+  sub.add_option("--sim-units", o->sim_units,
+                 "simulated rig: this many units on the table, sockets A, B, ... (one serial "
+                 "field each; one run each, one batch)")
+      ->check(CLI::Range(1, 16));
   add_sim_options(sub, o->sim, o->sim_time_scale);
   return [o]() { return serve(*o); };
 }

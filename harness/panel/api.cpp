@@ -1,5 +1,6 @@
 #include "harness/panel/api.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -64,6 +65,16 @@ std::string string_field(const json& body, const char* name) {
   return body[name].get<std::string>();
 }
 
+// "serials": a list of text, one per socket.
+std::vector<std::string> serials_field(const json& body) {
+  if (!body.contains("serials")) return {};
+  const json& list = body["serials"];
+  if (!list.is_array() || list.empty() ||
+      !std::all_of(list.begin(), list.end(), [](const json& s) { return s.is_string(); }))
+    throw FieldError("serials", "expected a list of serial numbers, one per socket");
+  return list.get<std::vector<std::string>>();
+}
+
 db::HistoryFilter history_filter(const std::string& query, const station::Station& station) {
   db::HistoryFilter f;
   f.station_name = station.id;
@@ -98,10 +109,12 @@ bool Api::handles(std::string_view path) {
 }
 
 json Api::state(std::uint64_t seq, bool push) {
+  StationPanel::Views views = panel_.views();
   return {{"seq", seq},
           {"event_ms", push ? panel_.take_event_ms() : panel_.event_ms()},
           {"running", panel_.running()},
-          {"run", panel_.run_view()},
+          {"run", std::move(views.run)},
+          {"sockets", std::move(views.sockets)},
           {"control", control_.view()},
           {"fleet", fleet_view(panel_.store(), panel_.fleet())}};
 }
@@ -130,6 +143,8 @@ ApiReply Api::get(const ApiRequest& request) {
   const std::string& path = request.path;
   if (path == "/api/session") {
     const station::Station& st = panel_.station();
+    std::vector<std::string> sockets;
+    for (const station::Socket& socket : st.sockets) sockets.push_back(socket.name);
     return json_reply(200, {{"client", request.client->tag},
                             {"csrf", request.client->csrf},
                             {"token_required", token_required_},
@@ -138,6 +153,7 @@ ApiReply Api::get(const ApiRequest& request) {
                              {{"id", st.id},
                               {"description", st.description},
                               {"procedures", st.procedures.allowed},
+                              {"sockets", sockets},
                               {"default_procedure", st.procedures.default_name}}}});
   }
   if (path == "/api/state") return json_reply(200, state(0));
@@ -190,8 +206,8 @@ ApiReply Api::post(const ApiRequest& request) {
   if (!control_.controls(client))
     return error_reply(403, "this browser is a viewer: take control to start, answer or abort");
   if (request.path == "/api/runs") {
-    StartForm form{string_field(body, "serial"), string_field(body, "operator"),
-                   string_field(body, "procedure")};
+    StartForm form{string_field(body, "serial"), serials_field(body),
+                   string_field(body, "operator"), string_field(body, "procedure")};
     if (form.procedure.empty()) form.procedure = panel_.station().procedures.default_name;
     panel_.start(form, {form.operator_name, client_label(client)});
     return json_reply(202, {{"phase", panel_.phase()}});

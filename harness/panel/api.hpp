@@ -38,7 +38,7 @@ class Api {
   static bool handles(std::string_view path);
   ApiReply handle(const ApiRequest& request);
 
-  // The state every browser is pushed: { seq, event_ms, running, run, control, fleet }
+  // The state every browser is pushed: { seq, event_ms, running, run, sockets, control, fleet }
   // (docs/panel.md).
   // push: event_ms is the oldest change since the last push (else the newest change).
   nlohmann::json state(std::uint64_t seq, bool push = false);

@@ -27,6 +27,8 @@ json run_view(const db::RunRecord& record) {
             {"procedure", s.procedure_name},
             {"procedure_version", s.procedure_version},
             {"station", s.station_name},
+            {"batch_uuid", s.batch_uuid},
+            {"socket", s.socket},
             {"start_utc", s.start_utc},
             {"end_utc", s.end_utc},
             {"counts",
@@ -66,6 +68,13 @@ json run_view(const db::RunRecord& record) {
                       {"detail", e.event.detail},
                       {"utc", e.recorded_utc}});
   v["events"] = std::move(events);
+  json batch = json::array();  // the runs of its batch, itself too, by socket
+  for (const db::RunSummary& run : record.batch)
+    batch.push_back({{"id", run.id},
+                     {"socket", run.socket},
+                     {"unit", run.unit_serial},
+                     {"status", hilt::to_string(run.status)}});
+  v["batch"] = std::move(batch);
   return v;
 }
 
@@ -82,7 +91,9 @@ json history_row(const db::RunSummary& s) {
           {"pass", s.pass_count},
           {"fail", s.fail_count},
           {"none", s.none_count},
-          {"report", report_url(s.id)}};
+          {"report", report_url(s.id)},
+          {"batch_uuid", s.batch_uuid},
+          {"socket", s.socket}};
 }
 
 }  // namespace hilt::panel

@@ -56,6 +56,55 @@ std::string check_serial(std::string_view text) {
   return std::string(s);
 }
 
+std::string serial_field(const station::Station& station, std::size_t socket) {
+  return socket == 0 ? "serial" : "serial-" + station.sockets.at(socket).name;
+}
+
+std::vector<std::string> check_serials(const StartForm& form, const station::Station& station) {
+  const std::size_t n = station.sockets.size();
+  std::vector<std::string> given = form.serials;
+  if (given.empty()) {
+    given.assign(n, "");
+    given[0] = form.serial;
+  } else if (!form.serial.empty()) {
+    throw FieldError("serials", "give serial (socket " + station.sockets[0].name +
+                                    ") or serials (every socket), not both");
+  }
+  if (given.size() != n) {
+    std::string names;
+    for (const station::Socket& s : station.sockets) names += (names.empty() ? "" : ", ") + s.name;
+    throw FieldError("serials", "this station has " + std::to_string(n) + " sockets (" + names +
+                                    "): one serial number per socket, empty or \"-\" for an " +
+                                    "empty socket (got " + std::to_string(given.size()) + ")");
+  }
+  std::vector<std::string> serials;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::string_view text = trim(given[k]);
+    if (text.empty() || text == "-") {
+      serials.push_back("-");
+      continue;
+    }
+    const std::string field = serial_field(station, k);
+    const std::string socket = "socket " + station.sockets[k].name + ": ";
+    try {
+      serials.push_back(check_serial(text));
+    } catch (const FieldError& e) {
+      throw FieldError(field, n == 1 ? e.message() : socket + e.message());
+    }
+    for (std::size_t j = 0; j < k; ++j)
+      if (serials[j] == serials[k])
+        throw FieldError(field, socket + serials[k] + " is in socket " + station.sockets[j].name +
+                                    " too (one unit, one socket)");
+  }
+  if (std::all_of(serials.begin(), serials.end(), [](const std::string& s) { return s == "-"; })) {
+    if (n == 1) check_serial("");  // the message of a station of one socket
+    throw FieldError("serial",
+                     "scan or type at least one unit's serial number (an empty field leaves its "
+                     "socket empty)");
+  }
+  return serials;
+}
+
 std::string check_operator(std::string_view text) {
   const std::string_view s = trim(text);
   if (s.empty()) throw FieldError("operator", "enter your name");
@@ -82,7 +131,9 @@ StationPanel::StationPanel(PanelSetup setup, std::function<void(bool urgent)> ch
 StationPanel::~StationPanel() { stop(); }
 
 void StationPanel::stop() {
-  if (live_ && !thread_done_) live_->request_abort({"hilt serve", "shutdown"});
+  if (!thread_done_)
+    for (const std::shared_ptr<LiveRun>& live : lives_)
+      if (live) live->request_abort({"hilt serve", "shutdown"});
   join();
 }
 
@@ -93,7 +144,7 @@ void StationPanel::join() {
 bool StationPanel::running() const { return !thread_done_; }
 
 void StationPanel::start(const StartForm& form, const run::Actor& by) {
-  const std::string serial = check_serial(form.serial);
+  const std::vector<std::string> serials = check_serials(form, setup_.station);
   const std::string operator_name = check_operator(form.operator_name);
   const std::vector<std::string>& allowed = setup_.station.procedures.allowed;
   if (std::find(allowed.begin(), allowed.end(), form.procedure) == allowed.end())
@@ -104,7 +155,12 @@ void StationPanel::start(const StartForm& form, const run::Actor& by) {
   run::RunRequest request;
   request.procedure = form.procedure;
   request.station_file = setup_.station_file;
-  request.unit_serial = serial;
+  // A station of one socket runs exactly as `hilt run --unit SN` does.
+  if (serials.size() == 1)
+    request.unit_serial = serials.front();
+  else
+    request.unit_serials = serials;
+  request.sim_units = setup_.sim_units;
   request.operator_name = operator_name;
   request.db_path = setup_.db_path;
   request.fleet = setup_.fleet;
@@ -114,15 +170,30 @@ void StationPanel::start(const StartForm& form, const run::Actor& by) {
   request.report_writer = setup_.report_writer;
   request.client = by.client;
   request.stop_signal = setup_.stop_signal;
-  live_ = std::make_shared<LiveRun>(serial, operator_name, form.procedure, changed_);
-  cached_run_ = 0;
+  lives_.assign(serials.size(), nullptr);
+  first_.reset();
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < serials.size(); ++k) {
+    names.push_back(setup_.station.sockets[k].name);
+    if (serials[k] == "-") continue;
+    lives_[k] = std::make_shared<LiveRun>(serials[k], operator_name, form.procedure, changed_);
+    if (!first_) first_ = lives_[k];
+  }
+  finished_views_.clear();
   thread_done_ = false;
-  thread_ = std::thread([this, request, live = live_] {
+  thread_ = std::thread([this, request, lives = lives_, names, first = first_] {
+    // Each socket's run reports to its socket's LiveRun, from that run's thread.
+    const run::SocketEvents events = [&](const run::SocketFace& face) -> run::RunEvents& {
+      for (std::size_t k = 0; k < names.size(); ++k)
+        if (names[k] == face.socket && lives[k]) return *lives[k];
+      return *first;  // a station of one socket, whatever its socket's name
+    };
     try {
-      run::run_job(request, *live);
+      run::run_batch(request, events);
     } catch (const std::exception& e) {
       std::cerr << "hilt serve: the run could not start: " << e.what() << '\n';
-      live->start_failed(e.what());
+      for (const std::shared_ptr<LiveRun>& live : lives)
+        if (live) live->start_failed(e.what());
     }
     thread_done_ = true;
     if (changed_) changed_(true);
@@ -131,42 +202,88 @@ void StationPanel::start(const StartForm& form, const run::Actor& by) {
 }
 
 void StationPanel::abort(const run::Actor& by) {
-  if (!live_ || !running()) throw Conflict("no run is on");
-  live_->request_abort(by);
+  if (!first_ || !running()) throw Conflict("no run is on");
+  // An abort ends the whole batch: every run polls its own face.
+  for (const std::shared_ptr<LiveRun>& live : lives_)
+    if (live) live->request_abort(by);
 }
 
 void StationPanel::answer(std::int64_t prompt_id, procedures::PromptAnswer answer,
                           const run::Actor& by) {
-  if (!live_ || !live_->answer_prompt(prompt_id, answer, by))
-    throw Conflict("that prompt is no longer open");
+  // A batch asks a prompt once, on one socket's face (run::PromptsOnce): whichever has it open.
+  for (const std::shared_ptr<LiveRun>& live : lives_)
+    if (live && live->answer_prompt(prompt_id, answer, by)) return;
+  throw Conflict("that prompt is no longer open");
 }
 
-std::string StationPanel::phase() const { return live_ ? live_->phase() : "none"; }
-db::RunId StationPanel::run_id() const { return live_ ? live_->run_id() : 0; }
-std::int64_t StationPanel::event_ms() const { return live_ ? live_->event_ms() : 0; }
-std::int64_t StationPanel::take_event_ms() { return live_ ? live_->take_event_ms() : 0; }
+std::string StationPanel::phase() const { return first_ ? first_->phase() : "none"; }
+db::RunId StationPanel::run_id() const { return first_ ? first_->run_id() : 0; }
 
-nlohmann::json StationPanel::run_view() {
-  db::RunId id = 0;
-  if (live_) {
-    // Live until the engine's thread has recorded the end and left; then the record.
-    if (running() || live_->phase() == "failed" || live_->run_id() == 0) return live_->view();
-    id = live_->run_id();
+std::int64_t StationPanel::event_ms() const {
+  std::int64_t newest = 0;
+  for (const std::shared_ptr<LiveRun>& live : lives_)
+    if (live) newest = std::max(newest, live->event_ms());
+  return newest;
+}
+
+std::int64_t StationPanel::take_event_ms() {
+  std::int64_t oldest = 0;
+  for (const std::shared_ptr<LiveRun>& live : lives_) {
+    const std::int64_t ms = live ? live->take_event_ms() : 0;
+    if (ms != 0 && (oldest == 0 || ms < oldest)) oldest = ms;
+  }
+  return oldest;
+}
+
+nlohmann::json StationPanel::record_view(db::RunId id) {
+  if (auto it = finished_views_.find(id); it != finished_views_.end()) return it->second;
+  nlohmann::json view = panel::run_view(store_.run(id));
+  // A run left `running` by another process (a `hilt run` beside the panel) is shown as
+  // recorded, read again each time; its live view is that process's.
+  if (view["phase"] == "finished") {
+    if (finished_views_.size() >= 64) finished_views_.clear();
+    finished_views_[id] = view;
+  }
+  return view;
+}
+
+nlohmann::json StationPanel::socket_run(const LiveRun& live) {
+  // Live until the run is recorded (its socket's run_finished); the others may still be going.
+  const db::RunId id = live.run_id();
+  if (id == 0 || live.phase() != "finished") return live.view();
+  return record_view(id);
+}
+
+StationPanel::Views StationPanel::views() {
+  const std::vector<station::Socket>& sockets = setup_.station.sockets;
+  std::vector<nlohmann::json> runs(sockets.size(), nullptr);
+  if (!lives_.empty()) {
+    for (std::size_t k = 0; k < sockets.size() && k < lives_.size(); ++k)
+      if (lives_[k]) runs[k] = socket_run(*lives_[k]);
   } else {
+    // Nothing started here yet: the station's newest run, and the rest of its batch.
     db::HistoryFilter latest;
     latest.station_name = setup_.station.id;
     latest.limit = 1;
-    const std::vector<db::RunSummary> runs = store_.history(latest);
-    if (runs.empty()) return nullptr;
-    id = runs.front().id;
+    const std::vector<db::RunSummary> newest = store_.history(latest);
+    if (!newest.empty()) {
+      const nlohmann::json view = record_view(newest.front().id);
+      std::size_t placed = 0;
+      for (const nlohmann::json& member : view["batch"])
+        for (std::size_t k = 0; k < sockets.size(); ++k)
+          if (member["socket"] == sockets[k].name) {
+            runs[k] = record_view(member["id"].get<db::RunId>());
+            ++placed;
+          }
+      if (placed == 0) runs[0] = view;  // a run on its own (or of another fixture)
+    }
   }
-  if (id != cached_run_) {
-    cached_view_ = panel::run_view(store_.run(id));
-    // A run left `running` by another process (a `hilt run` beside the panel) is shown as
-    // recorded; its live view is that process's.
-    cached_run_ = cached_view_["phase"] == "finished" ? id : 0;
+  Views v{nullptr, nlohmann::json::array()};
+  for (std::size_t k = 0; k < sockets.size(); ++k) {
+    if (v.run.is_null() && !runs[k].is_null()) v.run = runs[k];
+    v.sockets.push_back({{"socket", sockets[k].name}, {"run", std::move(runs[k])}});
   }
-  return cached_view_;
+  return v;
 }
 
 }  // namespace hilt::panel

@@ -495,6 +495,62 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
         shown = hilt_show(s.db, run_id)
         self.assertEqual(shown["marginal"], True)
 
+    # A batch: three units on one table, one serial field each (a scanner's Enter moves to the next
+    # field, the last one's starts), one Start, a verdict tile per socket, and history grouping the
+    # three runs under their batch. Socket C's encoder is late beyond dt_ge's 2 ms limit.
+    def test_batch_of_three(self):
+        s = self.serve("--sim-units", "3", "--sim-encoder-delay", "3.5e-4,2.0e-4,3e-3",
+                       "--sim-time-scale", "100")
+        d = self.open(s.url)
+        eventually("control of the station", lambda: "controls" in testid(d, "control").text, 20)
+        testid(d, "operator").clear()
+        testid(d, "operator").send_keys("Ida Batch")
+        Select(testid(d, "procedure")).select_by_value("ci-acceptance")
+        testid(d, "serial").click()
+        for serial, next_field in (("BA-1", "serial-B"), ("BA-2", "serial-C"), ("BA-3", None)):
+            d.switch_to.active_element.send_keys(serial + Keys.ENTER)
+            if next_field:
+                self.assertEqual(d.switch_to.active_element.get_attribute("data-testid"), next_field)
+        tiles = {k: testid(d, "verdict" + ("" if k == "A" else "-" + k)) for k in "ABC"}
+
+        def words():
+            got = {k: d.find_element(By.ID, "verdict-text" + ("" if k == "A" else "-" + k)).text
+                   for k in "ABC"}
+            return got if all(w in ("PASS", "FAIL", "ABORTED", "ERROR") for w in got.values()) else None
+        self.assertEqual(eventually("three verdict tiles", words, 90, 0.2),
+                         {"A": "PASS", "B": "PASS", "C": "FAIL"})
+        if os.environ.get("HILT_SCREENSHOTS"):
+            with open(os.path.join(os.environ["HILT_SCREENSHOTS"], "panel-batch.png"), "wb") as f:
+                f.write(d.get_screenshot_as_png())
+        for k, unit in (("A", "BA-1"), ("B", "BA-2"), ("C", "BA-3")):
+            self.assertIn(unit, tiles[k].text)
+            self.assertIn(k, tiles[k].text.split("\n")[0])  # the tile names its socket
+        self.assertIn("fail", tiles["C"].get_attribute("class").split())
+        self.assertIn("dt_ge_s", testid(d, "failing-C").text)
+        self.assertIn("passed", testid(d, "steps-B").text)
+        # Readable across the room: three tiles side by side, each its verdict's colour.
+        xs = [tiles[k].rect["x"] for k in "ABC"]
+        self.assertTrue(xs[0] < xs[1] < xs[2], xs)
+        colours = [d.execute_script("return getComputedStyle(arguments[0]).backgroundColor", tiles[k])
+                   for k in "ABC"]
+        self.assertEqual(colours, ["rgb(46, 125, 50)", "rgb(46, 125, 50)", "rgb(198, 40, 40)"])
+
+        db = sqlite3.connect(f"file:{s.db}?mode=ro", uri=True)
+        runs = db.execute("SELECT id, batch_uuid, socket, status FROM runs ORDER BY socket").fetchall()
+        self.assertEqual([(r[2], r[3]) for r in runs], [("A", "passed"), ("B", "passed"), ("C", "failed")])
+        batch = runs[0][1]
+        self.assertEqual({r[1] for r in runs}, {batch})
+        group = eventually("the batch in the history", lambda: d.find_element(
+            By.CSS_SELECTOR, f'[data-testid="history"] tr[data-testid="history-batch"][data-batch="{batch}"]'))
+        self.assertIn(f"batch {batch[:13]} · sockets A, B, C", group.text)
+        rows = d.find_elements(By.CSS_SELECTOR, f'[data-testid="history"] tr[data-run][data-batch="{batch}"]')
+        self.assertEqual([int(r.get_attribute("data-run")) for r in rows], [r[0] for r in runs])
+        self.assertEqual([r.text.split()[1] for r in rows], ["A", "B", "C"])
+        for row, unit in zip(rows, ("BA-1", "BA-2", "BA-3")):
+            self.assertIn(unit, row.text)
+            self.assertIn("Ida Batch", row.text)
+        self.assertEqual(hilt_show(s.db, runs[2][0])["batch_uuid"], batch)
+
     # Restarting after a crash: the run left running is interrupted, and shown.
     def test_restart_after_crash_shows_interrupted(self):
         s = self.serve("--sim-time-scale", "20")

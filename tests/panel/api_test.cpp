@@ -7,12 +7,14 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "db/fleet/sync.hpp"
 #include "harness/report/record_formats.hpp"
 #include "harness/report/report.hpp"
+#include "harness/run/batch_rigs.hpp"
 #include "tests/db/temp_dir.hpp"
 #include "tests/support/eventually.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -269,6 +271,148 @@ TEST_F(PanelApiTest, FleetSyncStatusShowsPendingRunsAndTheLastError) {
   EXPECT_TRUE(fleet.at("last_success_utc").is_null());
   EXPECT_THAT(fleet.at("last_error").get<std::string>(), HasSubstr("cannot connect"));
   EXPECT_EQ(state().at("fleet"), fleet);
+}
+
+// A batch (docs/batch.md): three units on the simulated table, one serial each.
+class PanelBatchTest : public PanelApiTest {
+ protected:
+  PanelBatchTest() {
+    run::RunRequest three;
+    three.sim_units = 3;
+    setup_.station = run::request_station(three);
+    setup_.sim_units = 3;
+    // Sockets A and B pass, C's encoder is late beyond ci-acceptance's dt_ge limit (2 ms).
+    setup_.sim_sockets.assign(3, sim::SimOptions{});
+    const double delays[] = {3.5e-4, 2.0e-4, 3e-3};
+    for (std::size_t k = 0; k < 3; ++k) {
+      setup_.sim_sockets[k].seed = 1 + k;
+      setup_.sim_sockets[k].encoder_delay_s = delays[k];
+    }
+  }
+  json start_batch(std::vector<std::string> serials) {
+    return {{"serials", serials}, {"operator", "Ann"}, {"procedure", "ci-acceptance"}};
+  }
+};
+
+TEST_F(PanelBatchTest, StartsOneRunPerSocketEachWithItsOwnStateAndVerdict) {
+  open();
+  Client& a = control_.client(std::nullopt, "127.0.0.1:1001");
+  control_.take(a);
+  const json session = json::parse(call("GET", "/api/session", nullptr, a).body);
+  EXPECT_EQ(session["station"]["sockets"], json({"A", "B", "C"}));
+  ASSERT_EQ(call("POST", "/api/runs", start_batch({"BA-1", " BA-2\r\n", "BA-3"}), a).status, 202);
+  const json live = state();
+  ASSERT_EQ(live["sockets"].size(), 3u) << live.dump();
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(live["sockets"][k]["socket"], std::string(1, static_cast<char>('A' + k)));
+    EXPECT_EQ(live["sockets"][k]["run"]["unit"], "BA-" + std::to_string(k + 1));
+  }
+  EXPECT_EQ(live["run"]["unit"], "BA-1");  // socket A's, as on a station of one socket
+  EXPECT_EQ(call("POST", "/api/runs", start_batch({"BA-4", "BA-5", "BA-6"}), a).status, 409);
+  wait_idle();
+
+  const json done = state();
+  const char* statuses[] = {"passed", "passed", "failed"};
+  std::set<db::RunId> ids;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const json& run = done["sockets"][k]["run"];
+    ASSERT_TRUE(run.is_object()) << done.dump();
+    EXPECT_EQ(run["phase"], "finished");
+    EXPECT_EQ(run["status"], statuses[k]) << run["unit"] << ": " << run["reason"];
+    EXPECT_EQ(run["unit"], "BA-" + std::to_string(k + 1));
+    EXPECT_EQ(run["socket"], std::string(1, static_cast<char>('A' + k)));
+    EXPECT_EQ(run["batch_uuid"], done["sockets"][0]["run"]["batch_uuid"]);
+    EXPECT_EQ(run["batch"].size(), 3u);
+    ids.insert(run["id"].get<db::RunId>());
+  }
+  EXPECT_EQ(ids.size(), 3u);  // three runs, three records
+  EXPECT_EQ(done["sockets"][0]["run"]["batch_uuid"].get<std::string>().size(), 36u);
+  EXPECT_EQ(done["run"], done["sockets"][0]["run"]);
+  // C failed on dt_ge alone.
+  const json& failing = done["sockets"][2]["run"]["failing"];
+  ASSERT_EQ(failing.size(), 1u) << failing.dump();
+  EXPECT_EQ(failing[0]["name"], "dt_ge_s");
+  EXPECT_NEAR(failing[0]["value"].get<double>(), 3e-3, 2e-4);
+
+  // History: every run with its batch and socket; the panel groups them by batch_uuid.
+  const json history = json::parse(call("GET", "/api/history", nullptr, a).body);
+  ASSERT_EQ(history["runs"].size(), 3u);
+  std::set<std::string> sockets;
+  for (const json& row : history["runs"]) {
+    EXPECT_EQ(row["batch_uuid"], done["run"]["batch_uuid"]);
+    sockets.insert(row["socket"].get<std::string>());
+  }
+  EXPECT_EQ(sockets, (std::set<std::string>{"A", "B", "C"}));
+
+  // After a restart the panel shows the newest batch again, each run at its socket.
+  panel_.reset();
+  open();
+  const json reopened = state();
+  for (std::size_t k = 0; k < 3; ++k)
+    EXPECT_EQ(reopened["sockets"][k]["run"]["status"], statuses[k]) << reopened.dump();
+}
+
+TEST_F(PanelBatchTest, OneAbortEndsEveryRunOfTheBatchAndAnEmptySocketHasNone) {
+  open(/*time_scale=*/20);  // long enough to be aborted mid-way
+  Client& a = control_.client(std::nullopt, "127.0.0.1:1001");
+  control_.take(a);
+  ASSERT_EQ(call("POST", "/api/runs", start_batch({"BA-1", "", "BA-3"}), a).status, 202);
+  const auto on = [&](const json& socket) {
+    return socket["run"].is_object() && socket["run"]["phase"] == "running" &&
+           socket["run"]["current"].is_object();
+  };
+  ASSERT_TRUE(testing::eventually(
+      [&] {
+        const json s = state();
+        return on(s["sockets"][0]) && on(s["sockets"][2]);
+      },
+      std::chrono::seconds(30), std::chrono::milliseconds(20)))
+      << state().dump();
+  EXPECT_TRUE(state()["sockets"][1]["run"].is_null());
+  ASSERT_EQ(call("POST", "/api/abort", {{"operator", "Zoe Supervisor"}}, a).status, 202);
+  wait_idle(30);
+  const json done = state();
+  EXPECT_TRUE(done["sockets"][1]["run"].is_null());
+  for (std::size_t k : {0u, 2u}) {
+    const json& run = done["sockets"][k]["run"];
+    EXPECT_EQ(run["status"], "aborted") << run.dump();
+    EXPECT_THAT(run["reason"].get<std::string>(),
+                HasSubstr("aborted by the operator Zoe Supervisor"));
+    EXPECT_EQ(run["batch"].size(), 2u);
+  }
+  EXPECT_EQ(panel_->store().history({}).size(), 2u);  // nothing recorded for socket B
+}
+
+TEST_F(PanelBatchTest, BadSerialListsAreRefusedAtTheSocketsField) {
+  open();
+  Client& a = control_.client(std::nullopt, "127.0.0.1:1001");
+  control_.take(a);
+  auto refused = [&](const json& body) {
+    const ApiReply r = call("POST", "/api/runs", body, a);
+    EXPECT_EQ(r.status, 400) << r.body;
+    return json::parse(r.body);
+  };
+  json e = refused(start_batch({"BA-1", "BA-2"}));
+  EXPECT_EQ(e["field"], "serials");
+  EXPECT_THAT(e["error"].get<std::string>(), HasSubstr("3 sockets (A, B, C)"));
+  EXPECT_THAT(e["error"].get<std::string>(), HasSubstr("(got 2)"));
+  e = refused(start_batch({"BA-1", "BA-2", " BA-1 "}));
+  EXPECT_EQ(e["field"], "serial-C");
+  EXPECT_EQ(e["error"], "socket C: BA-1 is in socket A too (one unit, one socket)");
+  e = refused(start_batch({"BA-1", "BA 2", "BA-3"}));
+  EXPECT_EQ(e["field"], "serial-B");
+  EXPECT_THAT(e["error"].get<std::string>(), HasSubstr("socket B: only letters, digits"));
+  e = refused(start_batch({"-", " ", ""}));
+  EXPECT_EQ(e["field"], "serial");
+  EXPECT_THAT(e["error"].get<std::string>(), HasSubstr("at least one unit"));
+  json body = start_batch({"BA-1", "BA-2", "BA-3"});
+  body["serials"][1] = 7;
+  EXPECT_EQ(refused(body)["field"], "serials");
+  body = start_batch({"BA-1", "BA-2", "BA-3"});
+  body["serial"] = "BA-1";
+  EXPECT_EQ(refused(body)["field"], "serials");
+  EXPECT_TRUE(panel_->store().history({}).empty());
+  EXPECT_FALSE(panel_->running());
 }
 
 }  // namespace

@@ -5,7 +5,11 @@
 const $ = (id) => document.getElementById(id);
 let session = null;   // /api/session: client tag, csrf, station
 let state = null;     // the newest pushed state
-let lastFinishedRun = null;
+let lastFinished = '';  // the finished runs shown, to reload the history when one more is
+// Several sockets (a batch, docs/batch.md): socket A's elements are the page's own (their ids as on
+// a station of one socket), socket B's are copies with ids and data-testids ending in "-B".
+let socketNames = ['A'];
+const suffix = (k) => (k === 0 ? '' : '-' + socketNames[k]);
 // Engine event -> this page, ms, for the benchmark (bench/panel_browser_bench.py).
 window.hiltDelays = [];
 window.hiltStates = 0;
@@ -75,20 +79,20 @@ function renderControl() {
   $('viewer-note').hidden = mine;
 }
 
-function renderVerdict(run) {
-  const v = $('verdict');
-  const text = $('verdict-text');
-  const detail = $('verdict-detail');
-  const failing = $('failing');
-  const link = $('report-link');
-  const marginal = $('verdict-marginal');
+function renderVerdict(run, sfx, emptySocket) {
+  const v = $('verdict' + sfx);
+  const text = $('verdict-text' + sfx);
+  const detail = $('verdict-detail' + sfx);
+  const failing = $('failing' + sfx);
+  const link = $('report-link' + sfx);
+  const marginal = $('verdict-marginal' + sfx);
   failing.hidden = true;
   link.hidden = true;
   marginal.hidden = true;
   marginal.textContent = '';
   if (!run) {
     v.className = 'verdict none';
-    text.textContent = 'NO RUN YET';
+    text.textContent = emptySocket ? 'EMPTY' : 'NO RUN YET';
     detail.textContent = '';
     return;
   }
@@ -125,8 +129,8 @@ function renderVerdict(run) {
   }
 }
 
-function renderSteps(run) {
-  const list = $('steps');
+function renderSteps(run, sfx) {
+  const list = $('steps' + sfx);
   list.replaceChildren();
   if (!run) return;
   for (const s of run.steps || []) {
@@ -135,16 +139,22 @@ function renderSteps(run) {
   }
 }
 
-function renderProgress(run) {
+function renderSocketProgress(run, sfx) {
   const c = run && run.phase === 'running' ? run.current : null;
-  $('bar-fill').style.width = c && c.expected_s > 0
+  $('bar-fill' + sfx).style.width = c && c.expected_s > 0
     ? Math.min(100, 100 * c.done_s / c.expected_s) + '%' : '0';
-  $('progress-text').textContent = !c ? '' :
+  $('progress-text' + sfx).textContent = !c ? '' :
     `step ${c.index + 1}/${c.count} ${c.name}: rig time ${duration(c.done_s)} / ${duration(c.expected_s)}` +
     ` · frames ${c.frames} · CRC errors ${c.crc_errors} · loss ${num(c.frame_loss_pct, 3)} %`;
+}
+
+// The one table's axes (as the first socket's run that has polled it last saw them) and the first
+// run's log.
+function renderProgress(run, runs) {
+  const polled = runs.find((r) => r && r.phase === 'running' && r.table);
   const body = $('axes').querySelector('tbody');
   body.replaceChildren();
-  const table = run && run.phase === 'running' ? run.table : null;
+  const table = polled ? polled.table : null;
   for (const a of table ? table.axes : []) {
     const tr = el('tr');
     tr.append(el('td', a.axis), el('td', num(a.position_deg, 6)), el('td', num(a.rate_dps, 4)));
@@ -191,9 +201,11 @@ function renderPlot(run) {
   g.stroke();
 }
 
-function renderPrompt(run) {
+function renderPrompt(runs) {
   const d = $('prompt-dialog');
-  const p = run && run.phase === 'running' ? run.prompt : null;
+  // A batch asks each prompt once, on one of its runs.
+  const asking = runs.find((r) => r && r.phase === 'running' && r.prompt);
+  const p = asking ? asking.prompt : null;
   if (p && iControl()) {
     $('prompt-message').textContent = p.message;
     d.dataset.id = p.id;
@@ -219,22 +231,33 @@ function renderFleet() {
 
 function render() {
   const run = state.run;
+  const sockets = state.sockets || [{ socket: socketNames[0], run }];
+  const runs = sockets.map((s) => s.run);
   renderControl();
   renderFleet();
-  renderVerdict(run);
-  renderSteps(run);
-  renderProgress(run);
+  sockets.forEach((s, k) => {
+    if (k >= socketNames.length) return;
+    const sfx = suffix(k);
+    renderVerdict(s.run, sfx, run !== null && !s.run);
+    renderSteps(s.run, sfx);
+    renderSocketProgress(s.run, sfx);
+    if (socketNames.length > 1)
+      $('socket-title' + sfx).textContent = `Socket ${s.socket}` + (s.run ? ` · ${s.run.unit}` : ' · empty');
+  });
+  renderProgress(run, runs);
   renderPlot(run);
-  renderPrompt(run);
+  renderPrompt(runs);
   $('run-title').textContent = run ? `${run.id === null ? '' : run.id} · ${run.unit} · ${run.procedure}` : '—';
   const running = state.running;
   $('abort').disabled = !running || !iControl() || (run && run.abort !== null && run.abort !== undefined);
   $('start').disabled = running || !iControl();
   // The operator field stays open: it names whoever answers a prompt or aborts (a supervisor who
   // took over types their name).
-  for (const id of ['serial', 'procedure']) $(id).disabled = running || !iControl();
-  if (run && run.phase === 'finished' && run.id !== lastFinishedRun) {
-    lastFinishedRun = run.id;
+  for (const k of socketNames.keys()) $('serial' + suffix(k)).disabled = running || !iControl();
+  $('procedure').disabled = running || !iControl();
+  const finished = runs.filter((r) => r && r.phase === 'finished').map((r) => r.id).join(',');
+  if (finished && finished !== lastFinished) {
+    lastFinished = finished;
     loadHistory();
   }
 }
@@ -268,13 +291,17 @@ async function takeControl(force) {
 
 // ---- actions ----
 function clearErrors() {
-  for (const id of ['serial', 'operator', 'procedure', 'start']) $(id + '-error').textContent = '';
+  const ids = ['operator', 'procedure', 'start', ...socketNames.map((_, k) => 'serial' + suffix(k))];
+  for (const id of ids) $(id + '-error').textContent = '';
 }
 
 async function start(ev) {
   ev.preventDefault();
   clearErrors();
-  const form = { serial: $('serial').value, operator: $('operator').value, procedure: $('procedure').value };
+  const form = { operator: $('operator').value, procedure: $('procedure').value };
+  // One field per socket, in socket order; an empty one leaves its socket empty.
+  if (socketNames.length > 1) form.serials = socketNames.map((_, k) => $('serial' + suffix(k)).value);
+  else form.serial = $('serial').value;
   if (!form.operator.trim()) {  // the scanner pressed Enter before the name was typed
     $('operator-error').textContent = 'enter your name';
     $('operator').focus();
@@ -288,7 +315,8 @@ async function start(ev) {
     return;
   }
   localStorage.setItem('hilt-operator', form.operator.trim());
-  $('serial').value = '';
+  for (const k of socketNames.keys()) $('serial' + suffix(k)).value = '';
+  if (socketNames.length > 1) $('serial').focus();
 }
 
 async function abortRun() {
@@ -322,21 +350,49 @@ async function loadHistory(ev) {
   if (!r.ok) return;
   const body = $('history').querySelector('tbody');
   body.replaceChildren();
+  // The runs of one batch together, under a line naming the batch (as `hilt history` does, by
+  // its UUID's first 13 characters) and its sockets.
+  const groups = [];
+  const batches = new Map();
   for (const run of r.data.runs) {
-    const tr = el('tr');
-    tr.dataset.run = run.id;
-    const report = el('td');
-    const a = el('a', 'report');
-    a.href = run.report;
-    a.target = '_blank';
-    a.rel = 'noopener';
-    report.append(a);
-    tr.append(el('td', run.id), el('td', run.start_utc), el('td', run.unit), el('td', run.operator),
-              el('td', `${run.procedure} ${run.procedure_version}`),
-              el('td', run.status, 'status-' + run.status), el('td', `${run.pass} / ${run.fail}`), report);
-    tr.addEventListener('click', (e) => { if (e.target.tagName !== 'A') showRun(run.id); });
-    body.append(tr);
+    if (!run.batch_uuid) { groups.push({ batch: null, runs: [run] }); continue; }
+    if (!batches.has(run.batch_uuid)) {
+      batches.set(run.batch_uuid, { batch: run.batch_uuid, runs: [] });
+      groups.push(batches.get(run.batch_uuid));
+    }
+    batches.get(run.batch_uuid).runs.push(run);
   }
+  for (const g of groups) {
+    if (g.batch) {
+      g.runs.sort((a, b) => a.socket.localeCompare(b.socket));
+      const tr = el('tr', null, 'batch-row');
+      tr.dataset.batch = g.batch;
+      tr.dataset.testid = 'history-batch';
+      const td = el('td', `batch ${g.batch.slice(0, 13)} · sockets ${g.runs.map((x) => x.socket).join(', ')}` +
+                          ` · ${g.runs.length} run${g.runs.length === 1 ? '' : 's'}`);
+      td.colSpan = 9;
+      tr.append(td);
+      body.append(tr);
+    }
+    for (const run of g.runs) body.append(historyRow(run, g.batch !== null));
+  }
+}
+
+function historyRow(run, inBatch) {
+  const tr = el('tr', null, inBatch ? 'batch-member' : '');
+  tr.dataset.run = run.id;
+  if (inBatch) tr.dataset.batch = run.batch_uuid;
+  const report = el('td');
+  const a = el('a', 'report');
+  a.href = run.report;
+  a.target = '_blank';
+  a.rel = 'noopener';
+  report.append(a);
+  tr.append(el('td', run.id), el('td', run.socket), el('td', run.start_utc), el('td', run.unit),
+            el('td', run.operator), el('td', `${run.procedure} ${run.procedure_version}`),
+            el('td', run.status, 'status-' + run.status), el('td', `${run.pass} / ${run.fail}`), report);
+  tr.addEventListener('click', (e) => { if (e.target.tagName !== 'A') showRun(run.id); });
+  return tr;
 }
 
 async function showRun(id) {
@@ -364,6 +420,55 @@ async function showRun(id) {
 }
 
 // ---- start ----
+// A copy of socket A's elements for another socket: ids, data-testids and label targets + sfx.
+function copyFor(node, sfx) {
+  const c = node.cloneNode(true);
+  for (const e of [c, ...c.querySelectorAll('*')]) {
+    if (e.id) e.id += sfx;
+    if (e.dataset.testid) e.dataset.testid += sfx;
+    if (e.htmlFor) e.htmlFor += sfx;
+  }
+  return c;
+}
+
+// One serial field, verdict tile and step list per socket; a scanner's Enter moves to the next
+// field (Enter in the last field, or in an empty one, starts).
+function setUpSockets(names) {
+  socketNames = names;
+  if (names.length < 2) return;
+  for (const id of ['verdicts', 'socket-lives']) $(id).style.setProperty('--sockets', names.length);
+  $('verdicts').classList.add('multi');
+  $('serial-label').textContent = `Socket ${names[0]}: unit serial number`;
+  $('verdict-socket').textContent = names[0];
+  $('verdict-socket').hidden = false;
+  $('socket-title').hidden = false;
+  for (let k = 1; k < names.length; k++) {
+    const sfx = suffix(k);
+    const label = el('label', `Socket ${names[k]}: unit serial number`);
+    label.htmlFor = 'serial' + sfx;
+    const input = el('input');
+    input.id = 'serial' + sfx;
+    input.name = 'serial' + sfx;
+    input.dataset.testid = 'serial' + sfx;
+    input.maxLength = 64;
+    const error = el('div', null, 'field-error');
+    error.id = 'serial' + sfx + '-error';
+    error.dataset.testid = 'serial' + sfx + '-error';
+    $('more-serials').append(label, input, error);
+    const tile = copyFor($('verdict'), sfx);
+    tile.querySelector('.verdict-socket').textContent = names[k];
+    $('verdicts').append(tile);
+    $('socket-lives').append(copyFor($('socket-live'), sfx));
+  }
+  names.forEach((_, k) => {
+    $('serial' + suffix(k)).addEventListener('keydown', (ev) => {
+      if (ev.key !== 'Enter' || k === names.length - 1 || !ev.target.value.trim()) return;
+      ev.preventDefault();
+      $('serial' + suffix(k + 1)).focus();
+    });
+  });
+}
+
 async function init() {
   const r = await api('GET', '/api/session');
   if (!r.ok) { $('control').textContent = r.data.error; return; }
@@ -378,6 +483,7 @@ async function init() {
     o.selected = name === session.station.default_procedure;
     select.append(o);
   }
+  setUpSockets(session.station.sockets || ['A']);
   $('operator').value = localStorage.getItem('hilt-operator') || '';
   $('start-form').addEventListener('submit', start);
   $('abort').addEventListener('click', () => $('abort-dialog').showModal());
