@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -381,6 +382,49 @@ TEST_F(PanelBatchTest, OneAbortEndsEveryRunOfTheBatchAndAnEmptySocketHasNone) {
     EXPECT_EQ(run["batch"].size(), 2u);
   }
   EXPECT_EQ(panel_->store().history({}).size(), 2u);  // nothing recorded for socket B
+}
+
+TEST_F(PanelBatchTest, APromptIsAskedOnceForTheBatchAndEveryRunRecordsTheAnswer) {
+  const std::string procedure = dir_.file("mount-check.yaml").string();
+  std::ofstream(procedure) << "procedure: mount-check\nversion: \"1\"\nsteps:\n"
+                              "  - prompt: {message: \"Units mounted and cabled?\"}\n"
+                              "  - wait: {duration_s: 5}\n";
+  setup_.station.procedures.allowed.push_back(procedure);
+  open();
+  Client& a = control_.client(std::nullopt, "127.0.0.1:1001");
+  control_.take(a);
+  json start = start_batch({"BA-1", "BA-2", "BA-3"});
+  start["procedure"] = procedure;
+  ASSERT_EQ(call("POST", "/api/runs", start, a).status, 202);
+  // Every run reaches the prompt; one face asks it, the others wait for its answer.
+  const auto asking = [&] {
+    std::vector<json> prompts;
+    const json now = state();  // kept: a range-for over a temporary's member would dangle
+    for (const json& socket : now["sockets"])
+      if (socket["run"].is_object() && socket["run"]["prompt"].is_object())
+        prompts.push_back(socket["run"]["prompt"]);
+    return prompts;
+  };
+  ASSERT_TRUE(testing::eventually([&] { return !asking().empty(); }, std::chrono::seconds(30),
+                                  std::chrono::milliseconds(20)));
+  const std::vector<json> prompts = asking();
+  ASSERT_EQ(prompts.size(), 1u);
+  EXPECT_EQ(prompts[0]["message"], "Units mounted and cabled?");
+  EXPECT_EQ(call("POST", "/api/prompt", {{"id", 99}, {"answer", "continue"}}, a).status, 409);
+  const ApiReply answered =
+      call("POST", "/api/prompt", {{"id", prompts[0]["id"]}, {"answer", "continue"}}, a);
+  ASSERT_EQ(answered.status, 200) << answered.body;
+  wait_idle();
+  const json done = state();
+  for (const json& socket : done["sockets"]) {
+    const json& run = socket["run"];
+    EXPECT_EQ(run["status"], "passed") << run.dump();
+    const db::RunRecord record = panel_->store().run(run["id"].get<db::RunId>());
+    ASSERT_EQ(record.events.size(), 2u) << run.dump();
+    EXPECT_EQ(record.events[1].event.kind, "prompt");
+    EXPECT_EQ(record.events[1].event.actor, "Ann");
+    EXPECT_EQ(record.events[1].event.detail, "\"Units mounted and cabled?\": continue");
+  }
 }
 
 TEST_F(PanelBatchTest, BadSerialListsAreRefusedAtTheSocketsField) {
