@@ -499,8 +499,9 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
     # field, the last one's starts), one Start, a verdict tile per socket, and history grouping the
     # three runs under their batch. Socket C's encoder is late beyond dt_ge's 2 ms limit.
     def test_batch_of_three(self):
+        # 250x: the batch's ci-acceptance (about 800 s of rig time) in about 3 s, watched live.
         s = self.serve("--sim-units", "3", "--sim-encoder-delay", "3.5e-4,2.0e-4,3e-3",
-                       "--sim-time-scale", "100")
+                       "--sim-time-scale", "250")
         d = self.open(s.url)
         eventually("control of the station", lambda: "controls" in testid(d, "control").text, 20)
         testid(d, "operator").clear()
@@ -512,6 +513,11 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
             if next_field:
                 self.assertEqual(d.switch_to.active_element.get_attribute("data-testid"), next_field)
         tiles = {k: testid(d, "verdict" + ("" if k == "A" else "-" + k)) for k in "ABC"}
+
+        def live():  # every socket's tile RUNNING and a step of its own running
+            return all(d.find_element(By.ID, "verdict-text" + sfx).text == "RUNNING" and
+                       ": running" in testid(d, "steps" + sfx).text for sfx in ("", "-B", "-C"))
+        eventually("three runs live, each with its steps", live, 30, 0.05)
 
         def words():
             got = {k: d.find_element(By.ID, "verdict-text" + ("" if k == "A" else "-" + k)).text
