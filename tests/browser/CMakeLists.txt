@@ -8,7 +8,7 @@ if(NOT HILT_SYSTEM_PYTHON)
 endif()
 foreach(case pass_flow abort_stops_the_table failing_unit viewers_and_security prompt_and_reopen
              restart_after_crash_shows_interrupted marginal_pass
-             batch_of_three)
+             batch_of_three batch_abort_over_real_links)
   add_test(NAME browser_${case}
            COMMAND ${HILT_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/panel_browser_test.py
                    PanelBrowserTest.test_${case})

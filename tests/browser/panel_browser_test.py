@@ -557,6 +557,79 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
             self.assertIn("Ida Batch", row.text)
         self.assertEqual(hilt_show(s.db, runs[2][0])["batch_uuid"], batch)
 
+    # One Abort ends the whole batch, against `hilt sim --units 2` behind real links (a Modbus TCP
+    # table, each unit's stream on its own TCP port): both runs aborted, the table read back stopped
+    # and disabled by pymodbus. The station's table zero is 270 deg from the rig's: a 90 deg turn.
+    def test_batch_abort_over_real_links(self):
+        modbus, rins_a, rins_b = free_port(), free_port(), free_port()
+        sim_log = open(os.path.join(self.tmp, "sim.log"), "ab")
+        sim = subprocess.Popen([HILT, "sim", "--units", "2", "--modbus-port", str(modbus), "--rins-tcp",
+                                f"{rins_a},{rins_b}", "--time-scale", "1"],
+                               stdout=subprocess.DEVNULL, stderr=sim_log)
+        self.cleanups.append(lambda: (sim.terminate(), sim.wait(10), sim_log.close()))
+        station = os.path.join(self.tmp, "station.yaml")
+        with open(station, "w") as f:
+            f.write(f"""station: sim-batch-browser
+turntable: {{type: modbus_tcp, host: 127.0.0.1, port: {modbus}, unit_id: 1, timeout_ms: 500, retries: 2, map: TT-MB-1}}
+units:
+  - {{socket: A, link: "tcp:127.0.0.1:{rins_a}"}}
+  - {{socket: B, link: "tcp:127.0.0.1:{rins_b}"}}
+site: {{latitude_deg: 40.0, longitude_deg: 116.0, height_m: 50.0, table_zero_azimuth_deg: 270.0}}
+limits:
+  outer: {{max_rate_dps: 60, max_accel_dps2: 100}}
+  middle: {{max_rate_dps: 60, max_accel_dps2: 100}}
+  inner: {{max_rate_dps: 60, max_accel_dps2: 100}}
+procedures: {{allowed: [ci-acceptance], default: ci-acceptance}}
+""")
+        eventually("hilt sim's Modbus server", lambda: socket.create_connection(("127.0.0.1", modbus), 1).close() or True, 20)
+        s = self.serve("--station", station)
+        d = self.open(s.url)
+        eventually("control of the station", lambda: "controls" in testid(d, "control").text, 20)
+        testid(d, "operator").send_keys("Jo Night")
+        testid(d, "serial").send_keys("BR-1" + Keys.ENTER)
+        d.switch_to.active_element.send_keys("BR-2" + Keys.ENTER)
+
+        def outer_rate():
+            for line in testid(d, "axes").text.splitlines():
+                if line.startswith("outer "):
+                    return abs(float(line.split()[2]))
+            return 0.0
+        eventually("the outer axis turning", lambda: outer_rate() > 2.0, 60, 0.05)
+        testid(d, "abort").click()
+        eventually("the confirmation", lambda: testid(d, "abort-dialog").is_displayed(), 10)
+        testid(d, "abort-confirm").click()
+
+        def words():
+            got = [d.find_element(By.ID, "verdict-text" + sfx).text for sfx in ("", "-B")]
+            return got if all(w not in ("RUNNING", "STARTING") for w in got) else None
+        self.assertEqual(eventually("both tiles' verdicts", words, 60, 0.1), ["ABORTED", "ABORTED"])
+
+        from pymodbus.client import ModbusTcpClient
+        c = ModbusTcpClient("127.0.0.1", port=modbus, timeout=2)
+        self.assertTrue(c.connect())
+        self.cleanups.append(c.close)
+
+        def read(addr, n):
+            try:
+                return c.read_holding_registers(addr, n, slave=1).registers
+            except TypeError:
+                return c.read_holding_registers(addr, n, unit=1).registers
+
+        def stopped():
+            status = read(0, 1)[0]
+            rates = [struct.unpack(">f", struct.pack(">HH", *read(100 + 20 * k + 12, 2)))[0] for k in range(3)]
+            return (status & (1 << 5)) == 0 and (status & (1 << 2)) == 0 and all(abs(r) < 1e-3 for r in rates)
+        eventually("the table stopped and disabled", stopped, 10)
+
+        db = sqlite3.connect(f"file:{s.db}?mode=ro", uri=True)
+        runs = db.execute("SELECT id, socket, status, reason, batch_uuid FROM runs ORDER BY socket").fetchall()
+        self.assertEqual([(r[1], r[2]) for r in runs], [("A", "aborted"), ("B", "aborted")])
+        self.assertEqual(len({r[4] for r in runs}), 1)
+        for run_id, _, _, reason, _ in runs:
+            self.assertIn("Jo Night", reason)
+            kinds = db.execute("SELECT kind, actor FROM run_events WHERE run_id = ? ORDER BY id", (run_id,)).fetchall()
+            self.assertEqual(kinds, [("start", "Jo Night"), ("abort", "Jo Night")])
+
     # Restarting after a crash: the run left running is interrupted, and shown.
     def test_restart_after_crash_shows_interrupted(self):
         s = self.serve("--sim-time-scale", "20")
