@@ -1,6 +1,7 @@
-// hilt serve [--station FILE] [--db FILE] [--bind 127.0.0.1:8080] [--sim-...]: the operator's
-// panel of one station (docs/panel.md). Runs started there go through the same run engine as
-// `hilt run`: recorded, reported and safe-stopped the same way.
+// hilt serve [--station FILE] [--db FILE] [--bind 127.0.0.1:8080] [--sim-units N] [--sim-...]: the
+// operator's panel of one station (docs/panel.md), of each of its sockets on a station of several
+// (docs/batch.md). Runs started there go through the same run engine as `hilt run`: recorded,
+// reported and safe-stopped the same way.
 #include <iostream>
 
 #include "core/error.hpp"
