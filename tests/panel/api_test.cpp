@@ -274,6 +274,46 @@ TEST_F(PanelApiTest, FleetSyncStatusShowsPendingRunsAndTheLastError) {
   EXPECT_EQ(state().at("fleet"), fleet);
 }
 
+// A batch on hardware whose links cannot be opened (closed loopback ports) stops before anything
+// is recorded; every socket shows the run failed with the engine's reason.
+TEST_F(PanelApiTest, ABatchThatCannotStartShowsEverySocketFailedAndRecordsNothing) {
+  const std::filesystem::path file = dir_.file("closed.yaml");
+  std::ofstream(file) << "station: closed-batch\n"
+                         "turntable: {type: modbus_tcp, host: 127.0.0.1, port: 1, unit_id: 1, "
+                         "timeout_ms: 200, retries: 0, map: TT-MB-1}\n"
+                         "units:\n  - {socket: A, link: 'tcp:127.0.0.1:2'}\n"
+                         "  - {socket: B, link: 'tcp:127.0.0.1:3'}\n"
+                         "site: {latitude_deg: 40.0, longitude_deg: 116.0, height_m: 50.0, "
+                         "table_zero_azimuth_deg: 0.0}\n"
+                         "limits:\n  outer: {max_rate_dps: 60, max_accel_dps2: 100}\n"
+                         "  middle: {max_rate_dps: 60, max_accel_dps2: 100}\n"
+                         "  inner: {max_rate_dps: 60, max_accel_dps2: 100}\n";
+  setup_.station = station::load_station(file);
+  setup_.station_file = file;
+  open();
+  Client& a = control_.client(std::nullopt, "127.0.0.1:1001");
+  control_.take(a);
+  ASSERT_EQ(
+      call("POST", "/api/runs",
+           {{"serials", {"BA-1", "BA-2"}}, {"operator", "Ann"}, {"procedure", "ci-acceptance"}}, a)
+          .status,
+      202);
+  wait_idle(60);
+  const json s = state();
+  ASSERT_EQ(s["sockets"].size(), 2u) << s.dump();
+  for (const json& socket : s["sockets"]) {
+    EXPECT_EQ(socket["run"]["phase"], "failed") << s.dump();
+    EXPECT_EQ(socket["run"]["status"], "error");
+    EXPECT_FALSE(socket["run"]["reason"].get<std::string>().empty());
+    EXPECT_EQ(socket["run"]["reason"], s["sockets"][0]["run"]["reason"]);
+  }
+  EXPECT_THAT(s["run"]["reason"].get<std::string>(),
+              HasSubstr("socket A of station closed-batch: cannot connect to tcp:127.0.0.1:2"));
+  EXPECT_EQ(s["sockets"][1]["run"]["unit"], "BA-2");
+  EXPECT_EQ(s["run"], s["sockets"][0]["run"]);
+  EXPECT_TRUE(panel_->store().history({}).empty());
+}
+
 // A batch (docs/batch.md): three units on the simulated table, one serial each.
 class PanelBatchTest : public PanelApiTest {
  protected:
