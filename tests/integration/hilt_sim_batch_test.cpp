@@ -115,5 +115,25 @@ TEST_F(HiltSimBatch, ALineCutOnOneSocketAbortsOnlyThatRun) {
   EXPECT_FALSE(status.remote_enabled);
 }
 
+TEST_F(HiltSimBatch, ATableFaultMidSchemeAbortsEveryRunAndStopsTheTable) {
+  start({"--tt-fault-at", "150"});
+  if (HasFatalFailure()) return;
+  const auto [code, out] = run_batch();
+  ASSERT_TRUE(code) << "hilt run did not finish";
+  EXPECT_EQ(*code, 2) << out;
+  std::map<std::string, db::RunRecord> runs = runs_by_socket();
+  ASSERT_EQ(runs.size(), 3u) << out;
+  for (const auto& [socket, run] : runs) {
+    EXPECT_EQ(run.summary.status, RunStatus::kAborted) << socket;
+    EXPECT_THAT(run.summary.reason, HasSubstr("turntable")) << socket << ": " << run.summary.reason;
+  }
+  turntable::ModbusOptions o =
+      station::modbus_options(station::load_station(dir_ / "station.yaml"));
+  turntable::ModbusTurntable table(o);
+  const turntable::TurntableStatus status = table.status();
+  EXPECT_FALSE(status.any_moving);
+  EXPECT_FALSE(status.remote_enabled);
+}
+
 }  // namespace
 }  // namespace hilt
