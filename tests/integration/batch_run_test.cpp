@@ -15,6 +15,7 @@
 #include "core/sha256.hpp"
 #include "db/results_store.hpp"
 #include "harness/run/run_job.hpp"
+#include "tests/integration/hilt_sim_fixture.hpp"
 #include "tests/support/child_process.hpp"
 #include "tests/support/file_contents.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -23,7 +24,6 @@ namespace hilt::run {
 namespace {
 
 using ::testing::HasSubstr;
-const std::string kHilt = HILT_EXE;
 
 // Every recorded measurement of a run, by step and name.
 std::map<std::string, double> measurements(const db::RunRecord& run) {
@@ -190,12 +190,7 @@ units:
   - {socket: A, link: sim}
   - {socket: B, link: sim, mounting: {yaw_deg: 90}}
   - {socket: C, link: sim}
-site: {latitude_deg: 40, longitude_deg: 116, height_m: 50, table_zero_azimuth_deg: 0}
-limits:
-  outer: {max_rate_dps: 60, max_accel_dps2: 100}
-  middle: {max_rate_dps: 60, max_accel_dps2: 100}
-  inner: {max_rate_dps: 60, max_accel_dps2: 100}
-)";
+)" << kSimSiteAndLimits;
   RunRequest request;
   request.procedure = "ci-acceptance";
   request.station_file = dir_ / "fixture.yaml";

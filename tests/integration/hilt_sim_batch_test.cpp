@@ -72,6 +72,14 @@ class HiltSimBatch : public ::testing::Test {
     for (const db::RunSummary& s : store.history()) runs[s.socket] = store.run(s.id);
     return runs;
   }
+  // The table as the server reports it after the batch: at rest and disabled.
+  void expect_table_stopped() {
+    turntable::ModbusTurntable table(
+        station::modbus_options(station::load_station(dir_ / "station.yaml")));
+    const turntable::TurntableStatus status = table.status();
+    EXPECT_FALSE(status.any_moving);
+    EXPECT_FALSE(status.remote_enabled);
+  }
   static double estimate(const db::RunRecord& r, const std::string& name) {
     for (const db::StepRecord& s : r.steps)
       if (s.name == "estimate")
@@ -107,12 +115,7 @@ TEST_F(HiltSimBatch, ALineCutOnOneSocketAbortsOnlyThatRun) {
   EXPECT_NEAR(estimate(runs.at("C"), "dt_ge_s"), 5.0e-4, 5e-6);  // its own unit
   EXPECT_EQ(estimate(runs.at("C"), "frame_loss_pct"), 0.0);
   // The table stopped and disabled once the last run let go of it.
-  turntable::ModbusOptions o =
-      station::modbus_options(station::load_station(dir_ / "station.yaml"));
-  turntable::ModbusTurntable table(o);
-  const turntable::TurntableStatus status = table.status();
-  EXPECT_FALSE(status.any_moving);
-  EXPECT_FALSE(status.remote_enabled);
+  expect_table_stopped();
 }
 
 TEST_F(HiltSimBatch, ATableFaultMidSchemeAbortsEveryRunAndStopsTheTable) {
@@ -127,12 +130,7 @@ TEST_F(HiltSimBatch, ATableFaultMidSchemeAbortsEveryRunAndStopsTheTable) {
     EXPECT_EQ(run.summary.status, RunStatus::kAborted) << socket;
     EXPECT_THAT(run.summary.reason, HasSubstr("turntable")) << socket << ": " << run.summary.reason;
   }
-  turntable::ModbusOptions o =
-      station::modbus_options(station::load_station(dir_ / "station.yaml"));
-  turntable::ModbusTurntable table(o);
-  const turntable::TurntableStatus status = table.status();
-  EXPECT_FALSE(status.any_moving);
-  EXPECT_FALSE(status.remote_enabled);
+  expect_table_stopped();
 }
 
 }  // namespace
