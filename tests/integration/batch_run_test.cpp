@@ -55,11 +55,20 @@ TEST(BatchRun, ThreeUnitsOneBatchTheThirdFailsItsCompensableRange) {
   const auto db = tmp.path() / "hilt.db";
   const auto r = testing::run_program({kHilt, "run", "--sim-units", "3", "--sim-encoder-delay",
                                        "3.5e-4,2.0e-4,3e-3", "--unit", "BA-1", "--unit", "BA-2",
-                                       "--unit", "BA-3", "--db", db.string(), "--yes"});
+                                       "--unit", "BA-3", "--db", db.string(), "--yes", "--junit",
+                                       (tmp.path() / "batch.xml").string()});
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("BATCH NOT PASSED: 2 of 3 units passed"));
   EXPECT_THAT(r.out, ::testing::ContainsRegex("C +BA-3 +3 +FAIL: step 4 \\(estimate"));
   EXPECT_THAT(r.err, HasSubstr("hilt run [B BA-2]: step 1/"));  // each socket's lines labelled
+  // JUnit: one testsuite per run of the batch.
+  std::ifstream junit_file(tmp.path() / "batch.xml");
+  const std::string junit{std::istreambuf_iterator<char>(junit_file), {}};
+  std::size_t suites = 0;
+  for (auto at = junit.find("<testsuite "); at != std::string::npos;
+       at = junit.find("<testsuite ", at + 1))
+    ++suites;
+  EXPECT_EQ(suites, 3u);
   // The batch's page: a verdict tile per socket, a link to each run's report.
   const std::string::size_type at = r.out.find("batch report: ");
   ASSERT_NE(at, std::string::npos) << r.out;
