@@ -182,6 +182,8 @@ struct ExportRow {
   int step_index = 0;
   std::string step_name{};
   Measurement measurement{};
+  std::string batch_uuid{};  // the run's batch and socket (docs/batch.md); empty: none
+  std::string socket{};
 };
 
 struct ExportFilter {

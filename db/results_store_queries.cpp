@@ -286,6 +286,7 @@ std::string export_sql(const ExportFilter& filter) {
       "SELECT r.id, u.serial_number, s.name, p.name, p.version, r.start_utc, r.status, st.idx, "
       "st.name, " +
       std::string(kMeasurementColumns) +
+      ", COALESCE(r.batch_uuid, ''), r.socket"
       " FROM measurements m JOIN steps st ON st.id = m.step_id JOIN runs r ON r.id = m.run_id "
       "JOIN units u ON u.id = r.unit_id JOIN stations s ON s.id = r.station_id "
       "JOIN procedures p ON p.id = r.procedure_id";
@@ -319,6 +320,8 @@ void read_export_row(const Statement& q, ExportRow& row) {
   row.step_index = q.get_int(7);
   row.step_name = q.get_text(8);
   row.measurement = read_measurement(q, 9);
+  row.batch_uuid = q.get_text(19);
+  row.socket = q.get_text(20);
 }
 
 }  // namespace

@@ -304,7 +304,7 @@ std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsSt
   if (format == ExportFormat::csv) {
     out << "run_id,unit,station,procedure,procedure_version,run_start_utc,run_status,step_index,"
            "step,measurement,value,unit_of_value,low,high,expected,std_error,verdict,marginal_low,"
-           "marginal_high\n";
+           "marginal_high,batch,socket\n";
     store.export_rows(filter, [&](const ExportRow& r) {
       const Measurement& m = r.measurement;
       auto optional_text = [](const std::optional<double>& v) {
@@ -317,7 +317,8 @@ std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsSt
           << ',' << csv_field(m.unit) << ',' << optional_text(m.low) << ',' << optional_text(m.high)
           << ',' << (m.expected ? (*m.expected ? "true" : "false") : "") << ','
           << optional_text(m.std_error) << ',' << to_string(m.verdict) << ','
-          << optional_text(m.marginal_low) << ',' << optional_text(m.marginal_high) << '\n';
+          << optional_text(m.marginal_low) << ',' << optional_text(m.marginal_high) << ','
+          << r.batch_uuid << ',' << csv_field(r.socket) << '\n';
       ++rows;
     });
     return rows;
@@ -338,6 +339,8 @@ std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsSt
     j["run_status"] = to_string(r.run_status);
     j["step_index"] = r.step_index;
     j["step"] = r.step_name;
+    j["batch_uuid"] = r.batch_uuid.empty() ? json(nullptr) : json(r.batch_uuid);
+    j["socket"] = r.socket;
     out << (rows == 0 ? "\n" : ",\n") << dump_json(j, -1);
     ++rows;
   });

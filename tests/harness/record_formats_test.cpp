@@ -103,10 +103,11 @@ TEST_F(ExportFixture, CsvReadsBackFieldForField) {
   const auto records = parse_csv(out.str());
   ASSERT_EQ(records.size(), 3u);
   const std::vector<std::string> header = {
-      "run_id",        "unit",          "station",      "procedure",    "procedure_version",
-      "run_start_utc", "run_status",    "step_index",   "step",         "measurement",
-      "value",         "unit_of_value", "low",          "high",         "expected",
-      "std_error",     "verdict",       "marginal_low", "marginal_high"};
+      "run_id",        "unit",          "station",      "procedure",     "procedure_version",
+      "run_start_utc", "run_status",    "step_index",   "step",          "measurement",
+      "value",         "unit_of_value", "low",          "high",          "expected",
+      "std_error",     "verdict",       "marginal_low", "marginal_high", "batch",
+      "socket"};
   EXPECT_EQ(records[0], header);
   const std::vector<std::string> first = {std::to_string(run_),
                                           kSerial,
@@ -126,7 +127,9 @@ TEST_F(ExportFixture, CsvReadsBackFieldForField) {
                                           "4e-06",
                                           "pass",
                                           "",
-                                          ""};
+                                          "",
+                                          "",   // no batch:
+                                          ""};  // a run on its own
   EXPECT_EQ(records[1], first);
   EXPECT_EQ(records[2][9], "linear");
   EXPECT_EQ(records[2][14], "true");

@@ -120,6 +120,10 @@ TEST(BatchRun, ThreeUnitsOneBatchTheThirdFailsItsCompensableRange) {
       {kHilt, "show", std::to_string(of_unit(runs, "BA-2")->summary.id), "--db", db.string()});
   EXPECT_THAT(shown.out, HasSubstr("batch      " + batch + ", socket B of 3:"));
   EXPECT_THAT(shown.out, ::testing::ContainsRegex("socket C +run [0-9]+ +BA-3 +failed"));
+  // The export names each row's batch and socket.
+  const auto csv = testing::run_program({kHilt, "export", "--csv", "--db", db.string()});
+  EXPECT_THAT(csv.out, HasSubstr(",batch,socket\n"));
+  EXPECT_THAT(csv.out, HasSubstr(",pass,,," + batch + ",C\n"));
   // The trend split by socket: one chart each, socket C's unit the one with 3 ms.
   const auto trend =
       testing::run_program({kHilt, "trend", "dt_ge_s", "--step", "estimate asynchronies",

@@ -93,8 +93,8 @@ TEST_F(ProductionLine, AUnitInsideTheMarginalBandPassesMarkedMarginalEverywhere)
 
   // The exports carry the verdict and the band.
   const Result csv = hilt("export --csv");
-  EXPECT_THAT(csv.out, HasSubstr(",verdict,marginal_low,marginal_high\n"));
-  EXPECT_THAT(csv.out, HasSubstr(",marginal,-1e-04,1e-04\n"));
+  EXPECT_THAT(csv.out, HasSubstr(",verdict,marginal_low,marginal_high,batch,socket\n"));
+  EXPECT_THAT(csv.out, HasSubstr(",marginal,-1e-04,1e-04,,\n"));
   int marginal_rows = 0;
   for (const json& row : parse(hilt("export --json")))
     marginal_rows += row["verdict"] == "marginal";
