@@ -12,7 +12,6 @@ namespace hilt {
 namespace {
 
 constexpr auto kCellBound = 150s;
-constexpr double kMidScheme = 150;  // rig seconds after hilt sim started: inside the first scheme
 
 struct AclDrill {
   std::string name;
@@ -23,8 +22,6 @@ struct AclDrill {
   int timeout_ms = 500;
   bool retries = false;  // hilt must have asked again on a reopened link (its log says so)
   bool full = false;     // the whole ci-acceptance, else ci-drill (its scheme and estimate)
-  // The interlock fault is scheduled in rig time and acts on the rig: the same at any time scale.
-  double scale = kTimeScale;
 };
 
 const std::string kAskedAgain = "reopening and asking again";
@@ -77,8 +74,7 @@ const std::vector<AclDrill>& drills() {
        "Axis 3: hardware interlock INTLK1 open",
        500,
        false,
-       false,
-       kFastTimeScale},
+       false},
       {"LinePtyInterlockFaultMidScheme",
        AclLine::kPtyLine,
        {"--tt-fault-at", at(kMidScheme)},
@@ -86,8 +82,7 @@ const std::vector<AclDrill>& drills() {
        "Axis 3: hardware interlock INTLK1 open",
        500,
        false,
-       false,
-       kFastTimeScale},
+       false},
       {"PrefixedRestartMidScheme",
        AclLine::kTcpPrefixed,
        {"--tt-reboot-at", at(kMidScheme), "--tt-reboot-s", "1"},
@@ -107,7 +102,7 @@ class AclDrillMatrixTest : public HiltAclSimTest, public ::testing::WithParamInt
 TEST_P(AclDrillMatrixTest, EndsPassOrAbortedSafely) {
   const AclDrill& drill = GetParam();
   timeout_ms_ = drill.timeout_ms;
-  start(drill.line, drill.sim_args, drill.scale);
+  start(drill.line, drill.sim_args);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::string> args = run_args();
   if (!drill.full) args[2] = kCiDrill;
@@ -135,6 +130,9 @@ TEST_P(AclDrillMatrixTest, EndsPassOrAbortedSafely) {
     EXPECT_EQ(*code, 2) << run.out() << run.err();
     EXPECT_EQ(record.summary.status, RunStatus::kAborted);
     EXPECT_THAT(record.summary.reason, HasSubstr(drill.cause)) << record.summary.reason;
+    if (drill.name.ends_with("MidScheme")) {  // the drill landed where it was scheduled
+      EXPECT_THAT(record.summary.reason, HasSubstr("step 3 (scheme")) << record.summary.reason;
+    }
   }
   expect_table_safe();
 }

@@ -26,8 +26,7 @@ namespace {
 // The truth of hilt sim (fixture) and what the estimators resolve in one cycle at 6 and 12 deg/s.
 constexpr double kTrueDtGe = 3.5e-4, kTrueDtGa = 5.2e-4;
 constexpr double kDtGeTolS = 5e-6, kDtGaTolS = 40e-6;
-constexpr auto kCellBound = 150s;   // wall time of one run, PASS or not
-constexpr double kMidScheme = 150;  // rig seconds after hilt sim started: inside the first scheme
+constexpr auto kCellBound = 150s;  // wall time of one run, PASS or not
 
 struct Drill {
   Drill(std::string n, std::vector<std::string> args, bool pass, std::string why,
@@ -56,25 +55,28 @@ struct Drill {
   std::string bite;   // a line of hilt run's debug log that shows the drill bit, at least
   std::size_t bites;  // this many times
   bool full;          // the whole ci-acceptance, else ci-drill (its scheme and estimate)
-  double scale = kTimeScale;
 };
-
-// A drill scheduled in rig time that acts on the rig, the unit or its line (not on the Modbus
-// replies, whose timing is wall time): the same at any time scale, so run at the faster one.
-Drill rig_timed(Drill d) {
-  d.scale = kFastTimeScale;
-  return d;
-}
 
 // Failed Modbus attempts (each retried), heartbeat writes whose reply was lost (the heartbeat has
 // one attempt: most writes are heartbeats) and busy answers asked again, as hilt run logs them.
 const std::string kRetried = "attempt 1/3 failed";
 const std::string kHeartbeatLost = "write heartbeat (register 2) failed";
 const std::string kBusy = "busy, asking again";
+// How the reason of a run aborted in the first scheme of ci-drill (and ci-acceptance) begins.
+const std::string kInTheScheme = "step 3 (scheme";
 
 void PrintTo(const Drill& d, std::ostream* os) { *os << d.name; }
 
 std::string at(double rig_s) { return std::to_string(rig_s); }
+
+// The drills on the controller's replies act in wall time, and a run at kTimeScale lasts a few
+// seconds of it (ci-drill about 4 s, the late replies' own waits on top): fewer replies to act on
+// than at 50. Every 10th write's reply is lost (was every 25th: 1 bite measured at 200, 0 likely
+// on a faster machine); a cell with one reply in 20 late must see at least 3 retried attempts
+// (was 5: 5 and 6 measured at 200, 7 at 50, most of them in the attitude step, whose wall time
+// the rig's scale does not change).
+constexpr std::size_t kLateBites = 3;
+const std::string kLoseWriteEvery = "10";
 
 const std::vector<Drill>& drills() {
   static const std::vector<Drill> d = {
@@ -91,10 +93,10 @@ const std::vector<Drill>& drills() {
        false,
        false,
        kRetried,
-       5},
+       kLateBites},
       {"JitteredReplies", {"--modbus-jitter-s", "0.05"}, true, ""},
       {"LostWriteReplies",
-       {"--modbus-lose-write-reply-every", "25"},
+       {"--modbus-lose-write-reply-every", kLoseWriteEvery},
        true,
        "",
        UnitLine::kPty,
@@ -119,54 +121,48 @@ const std::vector<Drill>& drills() {
        false,
        "remote control lost"},
       {"HalfOpenMidScheme", {"--tt-half-open-at", at(kMidScheme), "--tt-reboot-s", "4"}, false, ""},
-      rig_timed({"AmplifierFaultMidScheme",
-                 {"--tt-fault-at", at(kMidScheme)},
-                 false,
-                 "controller fault 5"}),
-      rig_timed({"EmergencyStopMidScheme",
-                 {"--tt-estop-at", at(kMidScheme)},
-                 false,
-                 "emergency stop active"}),
+      {"AmplifierFaultMidScheme", {"--tt-fault-at", at(kMidScheme)}, false, "controller fault 5"},
+      {"EmergencyStopMidScheme", {"--tt-estop-at", at(kMidScheme)}, false, "emergency stop active"},
       // The controller over Modbus RTU on a pty, where RTU has its own failure (no transaction
       // id: a late reply must never be taken for the next request's).
-      rig_timed({"RtuAmplifierFaultMidScheme",
-                 {"--tt-fault-at", at(kMidScheme)},
-                 false,
-                 "controller fault 5",
-                 UnitLine::kPty,
-                 "",
-                 false,
-                 true}),
+      {"RtuAmplifierFaultMidScheme",
+       {"--tt-fault-at", at(kMidScheme)},
+       false,
+       "controller fault 5",
+       UnitLine::kPty,
+       "",
+       false,
+       true},
       // The unit's side (drills 9-11).
-      rig_timed({"UnitLineLostPtyMidScheme",
-                 {"--unit-line-drop-at", at(kMidScheme), "--unit-line-down-s", "2"},
-                 false,
-                 "unit link lost",
-                 UnitLine::kPtyByIdLink,
-                 "link_lost"}),
-      rig_timed({"UnitLineLostTcpMidScheme",
-                 {"--unit-line-drop-at", at(kMidScheme), "--unit-line-down-s", "2"},
-                 false,
-                 "unit link lost",
-                 UnitLine::kTcp,
-                 "link_lost"}),
-      rig_timed({"UnitRestartMidScheme",
-                 {"--unit-restart-at", at(kMidScheme)},
-                 false,
-                 "the unit restarted",
-                 UnitLine::kPty,
-                 "unit_restart"}),
-      rig_timed({"GarbageBurstMidScheme",
-                 {"--unit-garbage-at", at(kMidScheme), "--unit-garbage-bytes", "32"},
-                 true,
-                 "",
-                 UnitLine::kPty,
-                 "",
-                 true}),
-      rig_timed({"NavInvalidMidScheme",
-                 {"--unit-nav-invalid-at", at(kMidScheme), "--unit-nav-invalid-s", "1"},
-                 true,
-                 ""}),
+      {"UnitLineLostPtyMidScheme",
+       {"--unit-line-drop-at", at(kMidScheme), "--unit-line-down-s", "2"},
+       false,
+       "unit link lost",
+       UnitLine::kPtyByIdLink,
+       "link_lost"},
+      {"UnitLineLostTcpMidScheme",
+       {"--unit-line-drop-at", at(kMidScheme), "--unit-line-down-s", "2"},
+       false,
+       "unit link lost",
+       UnitLine::kTcp,
+       "link_lost"},
+      {"UnitRestartMidScheme",
+       {"--unit-restart-at", at(kMidScheme)},
+       false,
+       "the unit restarted",
+       UnitLine::kPty,
+       "unit_restart"},
+      {"GarbageBurstMidScheme",
+       {"--unit-garbage-at", at(kMidScheme), "--unit-garbage-bytes", "32"},
+       true,
+       "",
+       UnitLine::kPty,
+       "",
+       true},
+      {"NavInvalidMidScheme",
+       {"--unit-nav-invalid-at", at(kMidScheme), "--unit-nav-invalid-s", "1"},
+       true,
+       ""},
   };
   return d;
 }
@@ -176,7 +172,6 @@ class DrillMatrixTest : public HiltSimRunTest, public ::testing::WithParamInterf
   std::vector<std::string> extra_sim_args() const override { return GetParam().sim_args; }
   UnitLine unit_line() const override { return GetParam().line; }
   bool table_over_rtu() const override { return GetParam().rtu; }
-  double time_scale() const override { return GetParam().scale; }
 };
 
 double measured(const db::RunRecord& r, const std::string& name) {
@@ -217,6 +212,9 @@ TEST_P(DrillMatrixTest, EndsPassOrAbortedSafely) {
     EXPECT_EQ(*code, 2) << out << run.err();
     EXPECT_EQ(record.summary.status, RunStatus::kAborted);
     EXPECT_THAT(record.summary.reason, HasSubstr(drill.cause)) << record.summary.reason;
+    if (drill.name.ends_with("MidScheme")) {  // the drill landed where it was scheduled
+      EXPECT_THAT(record.summary.reason, HasSubstr(kInTheScheme)) << record.summary.reason;
+    }
     // The table stands, and stays standing: nothing is commanded after the abort.
     expect_table_stopped_for_good();
   }
@@ -263,10 +261,10 @@ const std::vector<Drill>& rtu_recovery_drills() {
        false,
        true,
        kRetried,
-       5},
+       kLateBites},
       // The one whole ci-acceptance over RTU.
       {"RtuLostWriteReplies",
-       {"--modbus-lose-write-reply-every", "25"},
+       {"--modbus-lose-write-reply-every", kLoseWriteEvery},
        true,
        "",
        UnitLine::kPty,

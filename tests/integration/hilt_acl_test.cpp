@@ -14,8 +14,6 @@
 namespace hilt {
 namespace {
 
-constexpr double kMidScheme = 150;  // rig seconds after hilt sim started: inside the first scheme
-
 struct LineCase {
   AclLine line;
   std::string name;

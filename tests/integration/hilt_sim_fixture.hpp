@@ -32,10 +32,19 @@ using ::testing::HasSubstr;
 using namespace std::chrono_literals;
 
 inline const std::string kHilt = HILT_EXE;
-constexpr double kTimeScale = 50;  // rig seconds per wall second in hilt sim
-// For runs whose drills are all scheduled in rig time (the Modbus reply drills act in wall time,
-// where a faster rig would change what they do).
-constexpr double kFastTimeScale = 100;
+// Rig seconds per wall second in hilt sim. The unit's stream over a pty or loopback TCP keeps up
+// (ci-drill at 500 lost nothing, at 1000 a fifth of its frames), the table's controller answers
+// in wall time at any scale, and a run's waits are in rig time with timeouts in clock time; the
+// wall-time drills on the controller's replies are sized to bite as often at this scale
+// (drill_matrix_test.cpp, acl_drill_matrix_test.cpp).
+constexpr double kTimeScale = 200;
+// Rig seconds after hilt sim started, for the drills scheduled in the first scheme of ci-drill or
+// ci-acceptance: at kTimeScale that scheme's capture begins about 1.5 s of wall time (300 rig s)
+// after hilt sim starts and lasts 420 rig s (2 s of wall).
+constexpr double kMidScheme = 450;
+// A unit over Modbus is polled, two records a poll: at 50 its 10,000 records/s are within what the
+// poller reads on a busy machine (docs/rins-link.md), at 200 they would not be.
+constexpr double kModbusUnitTimeScale = 50;
 constexpr int kWatchdogFault = 7;  // TT-MB-1 fault code
 // ci-acceptance up to its estimate, for runs whose point is what happens in the first scheme.
 inline const std::string kCiDrill =

@@ -52,6 +52,7 @@ class ModbusUnitDrillTest : public HiltSimRunTest, public ::testing::WithParamIn
     for (const std::string& s : GetParam().sim_args) a.push_back(s);
     return a;
   }
+  double time_scale() const override { return kModbusUnitTimeScale; }
   // The fixture's station names the unit's pty; this one names its Modbus port instead.
   void SetUp() override {
     HiltSimRunTest::SetUp();

@@ -13,16 +13,12 @@
 namespace hilt {
 namespace {
 
-constexpr double kMidScheme = 150;  // rig seconds after hilt sim started: inside the first scheme
-
 class RetryDrillTest : public HiltSimRunTest {
  protected:
   std::vector<std::string> extra_sim_args() const override {
     return {"--unit-line-drop-at", std::to_string(kMidScheme), "--unit-line-down-s", "2"};
   }
   UnitLine unit_line() const override { return UnitLine::kTcp; }
-  // The line cut is scheduled in rig time and acts on the unit's line: the same at any time scale.
-  double time_scale() const override { return kFastTimeScale; }
 
   // ci-acceptance with `policy` on its scheme.
   std::vector<std::string> run_with(const std::string& policy) {

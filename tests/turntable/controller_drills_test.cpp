@@ -75,8 +75,12 @@ TEST(ControllerDrills, WithAScanAndARingDownAMoveIsDoneOnlyAtItsTarget) {
   tt.disable();
 }
 
-// One reply in `every` comes 0.8 s late, past the 0.5 s response timeout: every status read
-// either fails or gives each axis its own position (the three axis blocks have the same size).
+// A late reply comes past the response timeout: every status read either fails or gives each axis
+// its own position (the three axis blocks have the same size). The client waits 0.2 s and the late
+// replies come 0.35 s late (the drill's 0.8 s past the default 0.5 s, in proportion): the same
+// race in half the wall time (RTU 16.5 s before, 8 s), as each late reply costs a response timeout
+// and a resynchronisation.
+constexpr double kLateTimeoutS = 0.2, kLateS = 0.35;
 void expect_no_stale_status(ModbusTurntable& tt, int reads) {
   int wrong = 0, good = 0;
   for (int i = 0; i < reads; ++i) {
@@ -104,9 +108,11 @@ TEST(ControllerDrills, LateTcpRepliesAreNeverTakenForTheNextRequest) {
   }
   ControllerDrills d;
   d.late_every = 5;
-  d.late_s = 0.8;
+  d.late_s = kLateS;
   table.server().set_drills_for_test(d);
-  ModbusTurntable tt(client_of(table));
+  ModbusOptions o = client_of(table);
+  o.response_timeout_s = kLateTimeoutS;
+  ModbusTurntable tt(o);
   expect_no_stale_status(tt, 6);
 }
 
@@ -132,9 +138,10 @@ TEST(ControllerDrills, LateRtuRepliesAreDrainedNotTakenForTheNextRequest) {
     tt.disable();
   }
   ControllerDrills d;
-  d.late_every = 4;  // one read in four answered 800 ms late, as in the drill's definition
-  d.late_s = 0.8;
+  d.late_every = 4;  // one read in four answered late
+  d.late_s = kLateS;
   server.set_drills_for_test(d);
+  o.response_timeout_s = kLateTimeoutS;
   {
     ModbusTurntable tt(o);
     expect_no_stale_status(tt, 5);
