@@ -6,6 +6,7 @@ chromium, chromedriver or python3-selenium is absent; scripts/dev setup installs
 
 HILT_EXE: the hilt executable (set by ctest)."""
 import http.client
+import itertools
 import json
 import os
 import shutil
@@ -66,7 +67,9 @@ def free_port():
 
 
 def decode_png(data):
-    """(width, height, rows of (r, g, b)) of an 8-bit RGB or RGBA PNG (what Chromium writes)."""
+    """(width, height, RGB bytes, 3 per pixel, row after row) of an 8-bit RGB or RGBA PNG (what
+    Chromium writes). The common filters (none, sub, up) are undone a row at a time in C (bytes
+    slicing, itertools.accumulate, one big-integer addition): a screenshot in well under a second."""
     assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
     pos, idat, width = 8, b"", 0
     while pos < len(data):
@@ -81,34 +84,54 @@ def decode_png(data):
         pos += 12 + length
     raw = zlib.decompress(idat)
     stride = width * bpp
-    rows, prev = [], bytearray(stride)
+    low = int.from_bytes(b"\x7f" * stride, "big")
+    high = int.from_bytes(b"\x80" * stride, "big")
+    image, prev = bytearray(), bytearray(stride)
     for y in range(height):
         f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for i in range(stride):
-            a = line[i - bpp] if i >= bpp else 0
-            b = prev[i]
-            c = prev[i - bpp] if i >= bpp else 0
-            if f == 1:
-                line[i] = (line[i] + a) & 255
-            elif f == 2:
-                line[i] = (line[i] + b) & 255
-            elif f == 3:
-                line[i] = (line[i] + (a + b) // 2) & 255
-            elif f == 4:
+        if f == 1:  # sub: a running sum of each channel
+            for k in range(bpp):
+                line[k::bpp] = bytes(map((255).__and__, itertools.accumulate(line[k::bpp])))
+        elif f == 2:  # up: bytewise sum with the row above, no carry between bytes
+            x, p = int.from_bytes(line, "big"), int.from_bytes(prev, "big")
+            line = bytearray((((x & low) + (p & low)) ^ ((x ^ p) & high)).to_bytes(stride, "big"))
+        elif f == 3:  # average
+            for i in range(stride):
+                a = line[i - bpp] if i >= bpp else 0
+                line[i] = (line[i] + (a + prev[i]) // 2) & 255
+        elif f == 4:  # Paeth
+            for i in range(stride):
+                if i >= bpp:
+                    a, c = line[i - bpp], prev[i - bpp]
+                else:
+                    a = c = 0
+                b = prev[i]
                 p = a + b - c
                 pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
                 line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        rows.append([tuple(line[x * bpp:x * bpp + 3]) for x in range(width)])
+        if bpp == 4:
+            rgb = bytearray(width * 3)
+            for k in range(3):
+                rgb[k::3] = line[k::4]
+            image += rgb
+        else:
+            image += line
         prev = line
-    return width, height, rows
+    return width, height, bytes(image)
 
 
 def pixel_counts(png, colour):
-    """(non-white pixels, pixels of `colour` within 6 per channel)."""
-    _, _, rows = decode_png(png)
-    non_white = sum(1 for row in rows for p in row if p != (255, 255, 255))
-    near = sum(1 for row in rows for p in row if all(abs(p[k] - colour[k]) <= 6 for k in range(3)))
-    return non_white, near
+    """(non-white pixels, pixels of `colour` within 6 per channel): each channel mapped to one bit
+    per pixel by a translation table, the bits of the three channels combined as integers."""
+    _, _, image = decode_png(png)
+    not_white = bytes(0 if v == 255 else 1 for v in range(256))
+    non_white, near = 0, -1
+    for k in range(3):
+        plane = image[k::3]
+        non_white |= int.from_bytes(plane.translate(not_white), "big")
+        close = bytes(1 if abs(v - colour[k]) <= 6 else 0 for v in range(256))
+        near &= int.from_bytes(plane.translate(close), "big")
+    return non_white.bit_count(), max(near, 0).bit_count()
 
 
 class Serve:
@@ -233,7 +256,7 @@ procedures: {{allowed: ["{procedure}"]}}
 
     # serial -> Start -> live progress updating -> PASS -> history -> report; db row = hilt show.
     def test_pass_flow(self):
-        s = self.serve("--sim-time-scale", "100")
+        s = self.serve("--sim-time-scale", "200")
         d = self.open(s.url)
         self.start_run(d, "SN-1001", "Ann Operator")
         texts = set()
@@ -476,7 +499,7 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
                     '  - estimate:\n      name: estimate\n      limits:\n'
                     '        - {measurement: dt_ge_s, max_abs: 2.0e-3, marginal_max_abs: 1.0e-4}\n')
         station = self.sim_station("sim-marginal", procedure)
-        s = self.serve("--station", station, "--sim-time-scale", "100")
+        s = self.serve("--station", station, "--sim-time-scale", "200")
         d = self.open(s.url)
         self.start_run(d, "SN-6006", "Hal", procedure)
         self.assertEqual(self.verdict(d, ["PASS", "FAIL", "ABORTED", "ERROR"], 90), "PASS")

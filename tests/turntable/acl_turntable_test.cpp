@@ -227,10 +227,14 @@ TEST(AclTurntable, AModeHiltDidNotWriteIsAFault) {
 TEST(AclTurntable, LateAndLostRepliesAreAskedAgainOnAReopenedLink) {
   ControllerDrills d;
   d.late_every = 4;
-  d.late_s = 0.7;  // beyond the 0.5 s timeout
+  // Beyond the client's timeout, 0.2 s here (0.5 and 0.7 before, in proportion: each late or lost
+  // reply costs a timeout and a reopened link, so the case took 6 s).
+  d.late_s = 0.3;
   d.lose_write_reply_every = 3;
   AclTable table(Link::kTcp, AclFraming::kPrefixed, d);
-  AclTurntable tt(table.options());
+  AclOptions o = table.options();
+  o.response_timeout_s = 0.2;
+  AclTurntable tt(o);
   tt.connect();
   tt.enable();
   tt.move_to(Axis::kInner, 90, 200, 400);
