@@ -255,11 +255,12 @@ struct ShortRun {
 
 TEST(HiltModbusUnit, ARunsCaptureSidecarHasTheLinksCountersThroughDroppedAndLateReplies) {
   testing::TempDir tmp("hilt-mb-run-drills");
-  // 4 % dropped and 2 % late: plenty of failed polls, and the poller still outruns the unit's
-  // 200 Hz. Over TCP a failed poll costs its 50 ms timeout and a reconnect, so at 10 % and 5 % the
-  // poller fell behind (about 146 records/s) and the run waited for the backlog (46 s, not 31).
+  // 4 % dropped and 2 % late: plenty of failed polls, and the poller still outruns the unit's 300
+  // records/s at 1.5 times real time. Over TCP a failed poll costs its 50 ms timeout and a
+  // reconnect, so at 10 % and 5 % the poller fell behind even at real time (about 146 records/s
+  // of 200) and the run waited for the backlog (46 s; 31 s at 4 % and 2 % at real time).
   Sim sim({"--unit-modbus-port", "0", "--unit-modbus-drop-replies", "0.04",
-           "--unit-modbus-reply-delay", "0.08,0.02"},
+           "--unit-modbus-reply-delay", "0.08,0.02", "--time-scale", "1.5"},
           true);
   const ShortRun run(sim, tmp.path());
   ASSERT_TRUE(run.code) << "hilt run did not finish";
@@ -270,7 +271,7 @@ TEST(HiltModbusUnit, ARunsCaptureSidecarHasTheLinksCountersThroughDroppedAndLate
   EXPECT_EQ(side["stats"]["frames"]["counter_gaps"], 0);
   EXPECT_EQ(side["link_stats"]["records"], side["stats"]["frames"]["nav"]);  // of the capture
   EXPECT_EQ(side["link_stats"]["records_lost"], 0);
-  EXPECT_GT(side["link_stats"]["failed_polls"].get<int>(), 50);  // 6 % of about 100 polls/s
+  EXPECT_GT(side["link_stats"]["failed_polls"].get<int>(), 50);  // 6 % of 150 polls/s
   EXPECT_TRUE(stream_events(side).empty()) << side["link_events"];
   // SET_SCHEME and START_SCHEME: written to the command block and answered, as sidecar events;
   // the capture holds the re-framed records only (no ACK frame the line never carried).

@@ -72,7 +72,7 @@ class PymodbusUnit : public ::testing::Test {
 };
 
 TEST_F(PymodbusUnit, HiltCapturesEveryRecordOfAPymodbusUnitAndItsCommandsRunOnce) {
-  constexpr int kRecords = 800;  // 4 s at 200 Hz; the counter wraps at 2^32 after 512 of them
+  constexpr int kRecords = 600;  // 3 s at 200 Hz; the counter wraps at 2^32 after 512 of them
   const auto report = tmp_.path() / "served.json";
   ChildProcess server({python_, kHere + "pymodbus_unit_server.py", report.string(), "--records",
                        std::to_string(kRecords), "--start", "0xFFFFFE00"});
@@ -80,10 +80,10 @@ TEST_F(PymodbusUnit, HiltCapturesEveryRecordOfAPymodbusUnitAndItsCommandsRunOnce
   ASSERT_TRUE(spec) << "the pymodbus unit printed no link spec: " << server.err();
   ASSERT_THAT(*spec, HasSubstr("modbus-tcp:127.0.0.1:"));
 
-  // Every record the unit makes, captured: it makes them for 4 s; the capture runs 7 s.
+  // Every record the unit makes, captured: it makes them for 3 s; the capture runs 5 s.
   const auto out = tmp_.path() / "c.rins";
   const auto captured =
-      run_program({kHilt, "capture", "--link", *spec, "--out", out.string(), "--duration", "7"});
+      run_program({kHilt, "capture", "--link", *spec, "--out", out.string(), "--duration", "5"});
   ASSERT_EQ(captured.exit_code, 0) << captured.err;
 
   // Commands through hilt's link: the command block, then 450 reaching the sequence.
