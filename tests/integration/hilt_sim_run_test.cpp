@@ -97,19 +97,21 @@ TEST_F(HiltSimRunTest, KillNineInASchemeLeavesAnInterruptedRunAndAStoppedTable) 
   EXPECT_EQ(artifact.sha256, sha256_file_hex(capture));
 }
 
-// A controller that answers every request 0.4 s late makes connecting to the table (at the first
-// step) last seconds. A SIGINT then, with SIGINT inherited ignored as in a shell's background job,
-// is not lost: the run is aborted at that step, recorded, and the table has not moved.
+// A controller that answers every request 0.2 s late (within the 0.5 s timeout) makes connecting
+// to the table (at the first step) last a second or more. A SIGINT then, with SIGINT inherited
+// ignored as in a shell's background job, is not lost: the run is aborted at that step, recorded,
+// and the table has not moved. (At 0.4 s late the safe stop and the test's own reads took twice
+// as long: 5.5 s in all.)
 class HiltSimSlowControllerTest : public HiltSimRunTest {
  protected:
   std::vector<std::string> extra_sim_args() const override {
-    return {"--modbus-response-delay", "0.4"};
+    return {"--modbus-response-delay", "0.2"};
   }
 };
 
 TEST_F(HiltSimSlowControllerTest, SigintWhileConnectingAbortsTheFirstStepWithoutMotion) {
   ChildProcess run(run_args(), {.merge_stderr = true, .ignore_sigint = true});
-  // The first step (connecting to the table, seconds at 0.4 s per request) has begun.
+  // The first step (connecting to the table, a second or more at 0.2 s per request) has begun.
   ASSERT_TRUE(eventually([&] { return steps_recorded(db_).value_or(0) >= 1; }, 30s, 10ms))
       << run.out();
   run.signal(SIGINT);
