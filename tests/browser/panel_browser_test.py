@@ -188,6 +188,34 @@ def browser(tmp, name):
     return webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
 
 
+class SharedBrowser:
+    """One Chromium for the first browser of every case, as starting one costs seconds. Each case
+    gets it without cookies (the panel's token and client are cookies of 127.0.0.1, whatever the
+    port) and leaves it on a blank page, which closes its WebSocket before hilt serve stops; the
+    origins differ by port, so nothing else carries over. Second browsers, and one a case closes,
+    are their own."""
+    driver = None
+    profile = None
+
+    @classmethod
+    def get(cls):
+        if cls.driver is None:
+            cls.profile = tempfile.mkdtemp(prefix="hilt-browser-shared-")
+            cls.driver = browser(cls.profile, "shared")
+        cls.driver.execute_cdp_cmd("Network.clearBrowserCookies", {})
+        return cls.driver
+
+    @classmethod
+    def release(cls):
+        cls.driver.get("about:blank")
+
+
+def tearDownModule():
+    if SharedBrowser.driver is not None:
+        SharedBrowser.driver.quit()
+        shutil.rmtree(SharedBrowser.profile, ignore_errors=True)
+
+
 def testid(driver, name):
     return driver.find_element(By.CSS_SELECTOR, f'[data-testid="{name}"]')
 
@@ -216,9 +244,14 @@ class PanelBrowserTest(unittest.TestCase):
         self.cleanups.append(s.stop)
         return s
 
-    def open(self, url, name="a"):
-        d = browser(self.tmp, name)
-        self.cleanups.append(d.quit)
+    def open(self, url, name="a", own=False):
+        """A browser on `url` once its page is live: the shared one for "a" unless `own`."""
+        if name == "a" and not own:
+            d = SharedBrowser.get()
+            self.cleanups.append(SharedBrowser.release)
+        else:
+            d = browser(self.tmp, name)
+            self.cleanups.append(d.quit)
         d.get(url)
         eventually("the page's live link", lambda: testid(d, "link").text == "live", 20)
         return d
@@ -468,7 +501,7 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
                     '  - prompt: {message: "Unit mounted and cabled?"}\n  - wait: {duration_s: 5}\n')
         station = self.sim_station("sim-prompt", procedure)
         s = self.serve("--station", station)
-        a = self.open(s.url, "a")
+        a = self.open(s.url, "a", own=True)  # closed below
         self.start_run(a, "SN-5005", "Fay", procedure)
         eventually("the prompt dialog", lambda: testid(a, "prompt").is_displayed(), 30)
         self.assertEqual(testid(a, "prompt-message").text, "Unit mounted and cabled?")

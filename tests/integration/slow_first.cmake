@@ -3,19 +3,17 @@
 # them with the other core idle (once a run has written Testing/Temporary/CTestCostData.txt, CTest
 # orders by the times it measured). A name that no longer exists is ignored.
 set(hilt_slow_tests
-  "HiltModbusUnit.ARunsCaptureSidecarHasTheLinksCountersThroughDroppedAndLateReplies=46"
-  "AclDrills/AclDrillMatrixTest.EndsPassOrAbortedSafely/LinePtyDroppedCommandReplies=19"
+  "HiltModbusUnit.ARunsCaptureSidecarHasTheLinksCountersThroughDroppedAndLateReplies=22"
   "HiltModbusUnit.CiAcceptancePassesAndMatchesASerialCaptureOfTheSameRun=18"
-  "RtuRecovery/DrillMatrixTest.EndsPassOrAbortedSafely/RtuLostWriteReplies=17"
-  "HiltSimRunTest.CiAcceptancePassesOverModbusAndAPty=17"
-  "HiltAclRun.CiAcceptancePassesAndRecordsTheControllersIdentity=17"
-  "RtuRecovery/DrillMatrixTest.EndsPassOrAbortedSafely/RtuOneReplyInTwentyLate=12"
-  "RetryDrillTest.ALineCutOnceInTheSchemeIsRetriedAndTheRunPasses=11"
-  "Drills/DrillMatrixTest.EndsPassOrAbortedSafely/OneReplyInTwentyLate=11"
-  "AclDrills/AclDrillMatrixTest.EndsPassOrAbortedSafely/PrefixedOneReplyInTwentyLate=10"
-  "AclDrills/AclDrillMatrixTest.EndsPassOrAbortedSafely/LineOneReplyInTwentyLate=10"
-  "AclDrills/AclDrillMatrixTest.EndsPassOrAbortedSafely/PrefixedDroppedCommandReplies=10"
-  "Drills/DrillMatrixTest.EndsPassOrAbortedSafely/JitteredReplies=10")
+  "RtuRecovery/DrillMatrixTest.EndsPassOrAbortedSafely/RtuOneReplyInTwentyLate=7"
+  "Drills/DrillMatrixTest.EndsPassOrAbortedSafely/OneReplyInTwentyLate=7"
+  "RetryDrillTest.ALineCutOnceInTheSchemeIsRetriedAndTheRunPasses=7"
+  "Drills/DrillMatrixTest.EndsPassOrAbortedSafely/HalfOpenMidScheme=7"
+  "AclDrills/AclDrillMatrixTest.EndsPassOrAbortedSafely/LinePtyDroppedCommandReplies=7"
+  "RtuRecovery/DrillMatrixTest.EndsPassOrAbortedSafely/RtuLostWriteReplies=7"
+  "HiltSimRunTest.CiAcceptancePassesOverModbusAndAPty=6"
+  "HiltAclRun.CiAcceptancePassesAndRecordsTheControllersIdentity=5"
+  "Drills/DrillMatrixTest.EndsPassOrAbortedSafely/JitteredReplies=5")
 foreach(entry IN LISTS hilt_slow_tests)
   string(REGEX MATCH "^(.*)=([0-9]+)$" _ "${entry}")
   set(name "${CMAKE_MATCH_1}")
