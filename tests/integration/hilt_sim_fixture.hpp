@@ -39,9 +39,10 @@ inline const std::string kHilt = HILT_EXE;
 // (drill_matrix_test.cpp, acl_drill_matrix_test.cpp).
 constexpr double kTimeScale = 200;
 // Rig seconds after hilt sim started, for the drills scheduled in the first scheme of ci-drill or
-// ci-acceptance: at kTimeScale that scheme's capture begins about 1.5 s of wall time (300 rig s)
-// after hilt sim starts and lasts 420 rig s (2 s of wall).
-constexpr double kMidScheme = 450;
+// ci-acceptance. At kTimeScale that scheme's capture begins 0.75 s of wall time after hilt sim
+// starts on an idle machine (150 rig s), 1.55 s at a load of 6 (310 rig s), and lasts 420 rig s:
+// 500 is inside it from 80 to 500 rig s, i.e. up to 2.5 s of wall time before the capture.
+constexpr double kMidScheme = 500;
 // A unit over Modbus is polled, two records a poll: at 50 its 10,000 records/s are within what the
 // poller reads on a busy machine (docs/rins-link.md), at 200 they would not be.
 constexpr double kModbusUnitTimeScale = 50;
