@@ -120,7 +120,9 @@ const std::vector<Drill>& drills() {
        {"--tt-reboot-at", at(kMidScheme), "--tt-reboot-s", "1"},
        false,
        "remote control lost"},
-      {"HalfOpenMidScheme", {"--tt-half-open-at", at(kMidScheme), "--tt-reboot-s", "4"}, false, ""},
+      // Silent for 3 s: twice the 1.5 s in which hilt gives up on a silent controller (3 attempts
+      // of 0.5 s); the run's safe stop ends once it answers again (4 s before: 7 s a cell).
+      {"HalfOpenMidScheme", {"--tt-half-open-at", at(kMidScheme), "--tt-reboot-s", "3"}, false, ""},
       {"AmplifierFaultMidScheme", {"--tt-fault-at", at(kMidScheme)}, false, "controller fault 5"},
       {"EmergencyStopMidScheme", {"--tt-estop-at", at(kMidScheme)}, false, "emergency stop active"},
       // The controller over Modbus RTU on a pty, where RTU has its own failure (no transaction

@@ -8,7 +8,7 @@ set(hilt_slow_tests
   "RtuRecovery/DrillMatrixTest.EndsPassOrAbortedSafely/RtuOneReplyInTwentyLate=7"
   "Drills/DrillMatrixTest.EndsPassOrAbortedSafely/OneReplyInTwentyLate=7"
   "RetryDrillTest.ALineCutOnceInTheSchemeIsRetriedAndTheRunPasses=7"
-  "Drills/DrillMatrixTest.EndsPassOrAbortedSafely/HalfOpenMidScheme=7"
+  "Drills/DrillMatrixTest.EndsPassOrAbortedSafely/HalfOpenMidScheme=6"
   "AclDrills/AclDrillMatrixTest.EndsPassOrAbortedSafely/LinePtyDroppedCommandReplies=7"
   "RtuRecovery/DrillMatrixTest.EndsPassOrAbortedSafely/RtuLostWriteReplies=7"
   "HiltSimRunTest.CiAcceptancePassesOverModbusAndAPty=6"
