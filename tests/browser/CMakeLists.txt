@@ -13,5 +13,5 @@ add_test(NAME browser_panel
 # COST: its wall time in seconds, so that a fresh build tree starts it first under ctest -j2
 # (tests/integration/slow_first.cmake).
 set_tests_properties(browser_panel PROPERTIES
-  LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 600 RESOURCE_LOCK chromium COST 45
+  LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 600 RESOURCE_LOCK chromium COST 60
   ENVIRONMENT "HILT_EXE=$<TARGET_FILE:hilt>")

@@ -551,6 +551,141 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
         shown = hilt_show(s.db, run_id)
         self.assertEqual(shown["marginal"], True)
 
+    # A batch: three units on one table, one serial field each (a scanner's Enter moves to the next
+    # field, the last one's starts), one Start, a verdict tile per socket, and history grouping the
+    # three runs under their batch. Socket C's encoder is late beyond dt_ge's 2 ms limit.
+    def test_batch_of_three(self):
+        # 250x: the batch's ci-acceptance (about 800 s of rig time) in about 3 s, watched live.
+        s = self.serve("--sim-units", "3", "--sim-encoder-delay", "3.5e-4,2.0e-4,3e-3",
+                       "--sim-time-scale", "250")
+        d = self.open(s.url)
+        eventually("control of the station", lambda: "controls" in testid(d, "control").text, 20)
+        testid(d, "operator").clear()
+        testid(d, "operator").send_keys("Ida Batch")
+        Select(testid(d, "procedure")).select_by_value("ci-acceptance")
+        testid(d, "serial").click()
+        for serial, next_field in (("BA-1", "serial-B"), ("BA-2", "serial-C"), ("BA-3", None)):
+            d.switch_to.active_element.send_keys(serial + Keys.ENTER)
+            if next_field:
+                self.assertEqual(d.switch_to.active_element.get_attribute("data-testid"), next_field)
+        tiles = {k: testid(d, "verdict" + ("" if k == "A" else "-" + k)) for k in "ABC"}
+
+        def live():  # every socket's tile RUNNING and a step of its own running
+            return all(d.find_element(By.ID, "verdict-text" + sfx).text == "RUNNING" and
+                       ": running" in testid(d, "steps" + sfx).text for sfx in ("", "-B", "-C"))
+        eventually("three runs live, each with its steps", live, 30, 0.05)
+
+        def words():
+            got = {k: d.find_element(By.ID, "verdict-text" + ("" if k == "A" else "-" + k)).text
+                   for k in "ABC"}
+            return got if all(w in ("PASS", "FAIL", "ABORTED", "ERROR") for w in got.values()) else None
+        self.assertEqual(eventually("three verdict tiles", words, 90, 0.2),
+                         {"A": "PASS", "B": "PASS", "C": "FAIL"})
+        if os.environ.get("HILT_SCREENSHOTS"):
+            with open(os.path.join(os.environ["HILT_SCREENSHOTS"], "panel-batch.png"), "wb") as f:
+                f.write(d.get_screenshot_as_png())
+        for k, unit in (("A", "BA-1"), ("B", "BA-2"), ("C", "BA-3")):
+            self.assertIn(unit, tiles[k].text)
+            self.assertIn(k, tiles[k].text.split("\n")[0])  # the tile names its socket
+        self.assertIn("fail", tiles["C"].get_attribute("class").split())
+        self.assertIn("dt_ge_s", testid(d, "failing-C").text)
+        self.assertIn("passed", testid(d, "steps-B").text)
+        # Readable across the room: three tiles side by side, each its verdict's colour.
+        xs = [tiles[k].rect["x"] for k in "ABC"]
+        self.assertTrue(xs[0] < xs[1] < xs[2], xs)
+        colours = [d.execute_script("return getComputedStyle(arguments[0]).backgroundColor", tiles[k])
+                   for k in "ABC"]
+        self.assertEqual(colours, ["rgb(46, 125, 50)", "rgb(46, 125, 50)", "rgb(198, 40, 40)"])
+
+        db = sqlite3.connect(f"file:{s.db}?mode=ro", uri=True)
+        runs = db.execute("SELECT id, batch_uuid, socket, status FROM runs ORDER BY socket").fetchall()
+        self.assertEqual([(r[2], r[3]) for r in runs], [("A", "passed"), ("B", "passed"), ("C", "failed")])
+        batch = runs[0][1]
+        self.assertEqual({r[1] for r in runs}, {batch})
+        group = eventually("the batch in the history", lambda: d.find_element(
+            By.CSS_SELECTOR, f'[data-testid="history"] tr[data-testid="history-batch"][data-batch="{batch}"]'))
+        self.assertIn(f"batch {batch[:13]} · sockets A, B, C", group.text)
+        rows = d.find_elements(By.CSS_SELECTOR, f'[data-testid="history"] tr[data-run][data-batch="{batch}"]')
+        self.assertEqual([int(r.get_attribute("data-run")) for r in rows], [r[0] for r in runs])
+        self.assertEqual([r.text.split()[1] for r in rows], ["A", "B", "C"])
+        for row, unit in zip(rows, ("BA-1", "BA-2", "BA-3")):
+            self.assertIn(unit, row.text)
+            self.assertIn("Ida Batch", row.text)
+        self.assertEqual(hilt_show(s.db, runs[2][0])["batch_uuid"], batch)
+
+    # One Abort ends the whole batch, against `hilt sim --units 2` behind real links (a Modbus TCP
+    # table, each unit's stream on its own TCP port): both runs aborted, the table read back stopped
+    # and disabled by pymodbus. The station's table zero is 270 deg from the rig's: a 90 deg turn.
+    def test_batch_abort_over_real_links(self):
+        modbus, rins_a, rins_b = free_port(), free_port(), free_port()
+        sim_log = open(os.path.join(self.tmp, "sim.log"), "ab")
+        sim = subprocess.Popen([HILT, "sim", "--units", "2", "--modbus-port", str(modbus), "--rins-tcp",
+                                f"{rins_a},{rins_b}", "--time-scale", "1"],
+                               stdout=subprocess.DEVNULL, stderr=sim_log)
+        self.cleanups.append(lambda: (sim.terminate(), sim.wait(10), sim_log.close()))
+        station = os.path.join(self.tmp, "station.yaml")
+        with open(station, "w") as f:
+            f.write(f"""station: sim-batch-browser
+turntable: {{type: modbus_tcp, host: 127.0.0.1, port: {modbus}, unit_id: 1, timeout_ms: 500, retries: 2, map: TT-MB-1}}
+units:
+  - {{socket: A, link: "tcp:127.0.0.1:{rins_a}"}}
+  - {{socket: B, link: "tcp:127.0.0.1:{rins_b}"}}
+site: {{latitude_deg: 40.0, longitude_deg: 116.0, height_m: 50.0, table_zero_azimuth_deg: 270.0}}
+limits:
+  outer: {{max_rate_dps: 60, max_accel_dps2: 100}}
+  middle: {{max_rate_dps: 60, max_accel_dps2: 100}}
+  inner: {{max_rate_dps: 60, max_accel_dps2: 100}}
+procedures: {{allowed: [ci-acceptance], default: ci-acceptance}}
+""")
+        eventually("hilt sim's Modbus server", lambda: socket.create_connection(("127.0.0.1", modbus), 1).close() or True, 20)
+        s = self.serve("--station", station)
+        d = self.open(s.url)
+        eventually("control of the station", lambda: "controls" in testid(d, "control").text, 20)
+        testid(d, "operator").send_keys("Jo Night")
+        testid(d, "serial").send_keys("BR-1" + Keys.ENTER)
+        d.switch_to.active_element.send_keys("BR-2" + Keys.ENTER)
+
+        def outer_rate():
+            for line in testid(d, "axes").text.splitlines():
+                if line.startswith("outer "):
+                    return abs(float(line.split()[2]))
+            return 0.0
+        eventually("the outer axis turning", lambda: outer_rate() > 2.0, 60, 0.05)
+        testid(d, "abort").click()
+        eventually("the confirmation", lambda: testid(d, "abort-dialog").is_displayed(), 10)
+        testid(d, "abort-confirm").click()
+
+        def words():
+            got = [d.find_element(By.ID, "verdict-text" + sfx).text for sfx in ("", "-B")]
+            return got if all(w not in ("RUNNING", "STARTING") for w in got) else None
+        self.assertEqual(eventually("both tiles' verdicts", words, 60, 0.1), ["ABORTED", "ABORTED"])
+
+        from pymodbus.client import ModbusTcpClient
+        c = ModbusTcpClient("127.0.0.1", port=modbus, timeout=2)
+        self.assertTrue(c.connect())
+        self.cleanups.append(c.close)
+
+        def read(addr, n):
+            try:
+                return c.read_holding_registers(addr, n, slave=1).registers
+            except TypeError:
+                return c.read_holding_registers(addr, n, unit=1).registers
+
+        def stopped():
+            status = read(0, 1)[0]
+            rates = [struct.unpack(">f", struct.pack(">HH", *read(100 + 20 * k + 12, 2)))[0] for k in range(3)]
+            return (status & (1 << 5)) == 0 and (status & (1 << 2)) == 0 and all(abs(r) < 1e-3 for r in rates)
+        eventually("the table stopped and disabled", stopped, 10)
+
+        db = sqlite3.connect(f"file:{s.db}?mode=ro", uri=True)
+        runs = db.execute("SELECT id, socket, status, reason, batch_uuid FROM runs ORDER BY socket").fetchall()
+        self.assertEqual([(r[1], r[2]) for r in runs], [("A", "aborted"), ("B", "aborted")])
+        self.assertEqual(len({r[4] for r in runs}), 1)
+        for run_id, _, _, reason, _ in runs:
+            self.assertIn("Jo Night", reason)
+            kinds = db.execute("SELECT kind, actor FROM run_events WHERE run_id = ? ORDER BY id", (run_id,)).fetchall()
+            self.assertEqual(kinds, [("start", "Jo Night"), ("abort", "Jo Night")])
+
     # Restarting after a crash: the run left running is interrupted, and shown.
     def test_restart_after_crash_shows_interrupted(self):
         s = self.serve("--sim-time-scale", "20")

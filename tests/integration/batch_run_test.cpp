@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,7 @@
 #include "core/sha256.hpp"
 #include "db/results_store.hpp"
 #include "harness/run/run_job.hpp"
+#include "tests/integration/hilt_sim_fixture.hpp"
 #include "tests/support/child_process.hpp"
 #include "tests/support/file_contents.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -22,7 +24,6 @@ namespace hilt::run {
 namespace {
 
 using ::testing::HasSubstr;
-const std::string kHilt = HILT_EXE;
 
 // Every recorded measurement of a run, by step and name.
 std::map<std::string, double> measurements(const db::RunRecord& run) {
@@ -54,11 +55,31 @@ TEST(BatchRun, ThreeUnitsOneBatchTheThirdFailsItsCompensableRange) {
   const auto db = tmp.path() / "hilt.db";
   const auto r = testing::run_program({kHilt, "run", "--sim-units", "3", "--sim-encoder-delay",
                                        "3.5e-4,2.0e-4,3e-3", "--unit", "BA-1", "--unit", "BA-2",
-                                       "--unit", "BA-3", "--db", db.string(), "--yes"});
+                                       "--unit", "BA-3", "--db", db.string(), "--yes", "--junit",
+                                       (tmp.path() / "batch.xml").string()});
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("BATCH NOT PASSED: 2 of 3 units passed"));
   EXPECT_THAT(r.out, ::testing::ContainsRegex("C +BA-3 +3 +FAIL: step 4 \\(estimate"));
   EXPECT_THAT(r.err, HasSubstr("hilt run [B BA-2]: step 1/"));  // each socket's lines labelled
+  // JUnit: one testsuite per run of the batch.
+  std::ifstream junit_file(tmp.path() / "batch.xml");
+  const std::string junit{std::istreambuf_iterator<char>(junit_file), {}};
+  std::size_t suites = 0;
+  for (auto at = junit.find("<testsuite "); at != std::string::npos;
+       at = junit.find("<testsuite ", at + 1))
+    ++suites;
+  EXPECT_EQ(suites, 3u);
+  // The batch's page: a verdict tile per socket, a link to each run's report.
+  const std::string::size_type at = r.out.find("batch report: ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const std::string page_path = r.out.substr(at + 14, r.out.find('\n', at) - at - 14);
+  std::ifstream page_file(page_path);
+  const std::string page{std::istreambuf_iterator<char>(page_file), {}};
+  EXPECT_THAT(page, HasSubstr("2 of 3 units passed"));
+  EXPECT_THAT(
+      page, ::testing::ContainsRegex("data-socket=\"C\"><td>C</td><td>BA-3</td><td>3</td><td><span "
+                                     "class=\"tile fail\">FAIL</span>"));
+  EXPECT_THAT(page, HasSubstr("<a href=\"run-2/run-2-report.html\">run 2 report</a>"));
 
   db::ResultsStore store = db::ResultsStore::open(db);
   std::vector<db::RunRecord> runs;
@@ -99,6 +120,22 @@ TEST(BatchRun, ThreeUnitsOneBatchTheThirdFailsItsCompensableRange) {
       {kHilt, "show", std::to_string(of_unit(runs, "BA-2")->summary.id), "--db", db.string()});
   EXPECT_THAT(shown.out, HasSubstr("batch      " + batch + ", socket B of 3:"));
   EXPECT_THAT(shown.out, ::testing::ContainsRegex("socket C +run [0-9]+ +BA-3 +failed"));
+  // The trend split by socket: one chart each, socket C's unit the one with 3 ms.
+  const auto trend =
+      testing::run_program({kHilt, "trend", "dt_ge_s", "--step", "estimate asynchronies",
+                            "--by-socket", "--db", db.string()});
+  EXPECT_EQ(trend.exit_code, 0) << trend.err;
+  EXPECT_THAT(trend.out, HasSubstr("socket A:\ntrend of dt_ge_s"));
+  EXPECT_THAT(trend.out, HasSubstr("(socket C)\n  1 values"));
+  EXPECT_THAT(trend.out, ::testing::ContainsRegex("socket C:\n[^\n]*\n[^\n]*\n  value 0.00299"));
+  const auto one =
+      testing::run_program({kHilt, "trend", "dt_ge_s", "--step", "estimate asynchronies",
+                            "--socket", "B", "--json", "--db", db.string()});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const nlohmann::json points = nlohmann::json::parse(one.out)["points"];
+  ASSERT_EQ(points.size(), 1u);
+  EXPECT_EQ(points[0]["socket"], "B");
+  EXPECT_EQ(points[0]["unit"], "BA-2");
 }
 
 // In-process: run_batch with one face per socket, as the CLI and the panel use it.
@@ -162,12 +199,7 @@ units:
   - {socket: A, link: sim}
   - {socket: B, link: sim, mounting: {yaw_deg: 90}}
   - {socket: C, link: sim}
-site: {latitude_deg: 40, longitude_deg: 116, height_m: 50, table_zero_azimuth_deg: 0}
-limits:
-  outer: {max_rate_dps: 60, max_accel_dps2: 100}
-  middle: {max_rate_dps: 60, max_accel_dps2: 100}
-  inner: {max_rate_dps: 60, max_accel_dps2: 100}
-)";
+)" << kSimSiteAndLimits;
   RunRequest request;
   request.procedure = "ci-acceptance";
   request.station_file = dir_ / "fixture.yaml";
