@@ -1,5 +1,5 @@
 // A batch against `hilt sim --units 3` behind real links (docs/batch.md): one Modbus TCP table,
-// three units, each on its own line (serial streams over TCP: at the fixtures' time scale a
+// three units, each on its own line (serial streams over TCP: at this test's time scale of 50 a
 // RINS-MB-1 unit would need ten thousand records a second of polling, more than Modbus TCP carries
 // on this machine). When one socket's line is cut mid-scheme, only that unit's run aborts (with
 // the reason), the other two pass with their own delays, and the table ends stopped.
@@ -21,6 +21,10 @@ using testing::ChildProcess;
 using ::testing::HasSubstr;
 using namespace std::chrono_literals;
 
+// Three units' streams at once: the scale this test was written and measured at (the fixtures'
+// single-unit runs are at kTimeScale), and its drills at 150 s of rig time, in the first scheme.
+constexpr double kBatchTimeScale = 50;
+
 class HiltSimBatch : public ::testing::Test {
  protected:
   // hilt sim with three units and its station file; `drills` for unit B.
@@ -28,7 +32,7 @@ class HiltSimBatch : public ::testing::Test {
     std::vector<std::string> args{kHilt,           "sim", "--units",      "3", "--rins-tcp", "0",
                                   "--modbus-port", "0",   "--drill-unit", "B"};
     // The fixtures' world, each unit with its own encoder delay.
-    for (const std::string& a : sim_world_args()) args.push_back(a);
+    for (const std::string& a : sim_world_args(kBatchTimeScale)) args.push_back(a);
     const auto delay = std::find(args.begin(), args.end(), "--encoder-delay");
     *std::next(delay) = "3.5e-4,2.0e-4,5.0e-4";
     args.insert(args.end(), drills.begin(), drills.end());

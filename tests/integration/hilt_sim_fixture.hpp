@@ -32,10 +32,20 @@ using ::testing::HasSubstr;
 using namespace std::chrono_literals;
 
 inline const std::string kHilt = HILT_EXE;
-constexpr double kTimeScale = 50;  // rig seconds per wall second in hilt sim
-// For runs whose drills are all scheduled in rig time (the Modbus reply drills act in wall time,
-// where a faster rig would change what they do).
-constexpr double kFastTimeScale = 100;
+// Rig seconds per wall second in hilt sim. The unit's stream over a pty or loopback TCP keeps up
+// (ci-drill at 500 lost nothing, at 1000 a fifth of its frames), the table's controller answers
+// in wall time at any scale, and a run's waits are in rig time with timeouts in clock time; the
+// wall-time drills on the controller's replies are sized to bite as often at this scale
+// (drill_matrix_test.cpp, acl_drill_matrix_test.cpp).
+constexpr double kTimeScale = 200;
+// Rig seconds after hilt sim started, for the drills scheduled in the first scheme of ci-drill or
+// ci-acceptance. At kTimeScale that scheme's capture begins 0.75 s of wall time after hilt sim
+// starts on an idle machine (150 rig s), 1.55 s at a load of 6 (310 rig s), and lasts 420 rig s:
+// 500 is inside it from 80 to 500 rig s, i.e. up to 2.5 s of wall time before the capture.
+constexpr double kMidScheme = 500;
+// A unit over Modbus is polled, two records a poll: at 50 its 10,000 records/s are within what the
+// poller reads on a busy machine (docs/rins-link.md), at 200 they would not be.
+constexpr double kModbusUnitTimeScale = 50;
 constexpr int kWatchdogFault = 7;  // TT-MB-1 fault code
 // ci-acceptance up to its estimate, for runs whose point is what happens in the first scheme.
 inline const std::string kCiDrill =
