@@ -21,10 +21,6 @@ using testing::ChildProcess;
 using ::testing::HasSubstr;
 using namespace std::chrono_literals;
 
-// Three units' streams at once: the scale this test was written and measured at (the fixtures'
-// single-unit runs are at kTimeScale), and its drills at 150 s of rig time, in the first scheme.
-constexpr double kBatchTimeScale = 50;
-
 class HiltSimBatch : public ::testing::Test {
  protected:
   // hilt sim with three units and its station file; `drills` for unit B.
@@ -32,7 +28,7 @@ class HiltSimBatch : public ::testing::Test {
     std::vector<std::string> args{kHilt,           "sim", "--units",      "3", "--rins-tcp", "0",
                                   "--modbus-port", "0",   "--drill-unit", "B"};
     // The fixtures' world, each unit with its own encoder delay.
-    for (const std::string& a : sim_world_args(kBatchTimeScale)) args.push_back(a);
+    for (const std::string& a : sim_world_args()) args.push_back(a);
     const auto delay = std::find(args.begin(), args.end(), "--encoder-delay");
     *std::next(delay) = "3.5e-4,2.0e-4,5.0e-4";
     args.insert(args.end(), drills.begin(), drills.end());
@@ -98,8 +94,8 @@ class HiltSimBatch : public ::testing::Test {
 };
 
 TEST_F(HiltSimBatch, ALineCutOnOneSocketAbortsOnlyThatRun) {
-  // B's line goes down mid-scheme (150 s of rig time) and stays down.
-  start({"--unit-line-drop-at", "150", "--unit-line-down-s", "3600"});
+  // B's line goes down mid-scheme and stays down.
+  start({"--unit-line-drop-at", std::to_string(kMidScheme), "--unit-line-down-s", "3600"});
   if (HasFatalFailure()) return;
   const auto [code, out] = run_batch();
   ASSERT_TRUE(code) << "hilt run did not finish";
@@ -123,7 +119,7 @@ TEST_F(HiltSimBatch, ALineCutOnOneSocketAbortsOnlyThatRun) {
 }
 
 TEST_F(HiltSimBatch, ATableFaultMidSchemeAbortsEveryRunAndStopsTheTable) {
-  start({"--tt-fault-at", "150"});
+  start({"--tt-fault-at", std::to_string(kMidScheme)});
   if (HasFatalFailure()) return;
   const auto [code, out] = run_batch();
   ASSERT_TRUE(code) << "hilt run did not finish";
@@ -132,6 +128,7 @@ TEST_F(HiltSimBatch, ATableFaultMidSchemeAbortsEveryRunAndStopsTheTable) {
   ASSERT_EQ(runs.size(), 3u) << out;
   for (const auto& [socket, run] : runs) {
     EXPECT_EQ(run.summary.status, RunStatus::kAborted) << socket;
+    EXPECT_THAT(run.summary.reason, HasSubstr("step 3 (scheme")) << socket;  // mid-scheme
     EXPECT_THAT(run.summary.reason, HasSubstr("turntable")) << socket << ": " << run.summary.reason;
   }
   expect_table_stopped();
