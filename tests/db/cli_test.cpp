@@ -90,7 +90,7 @@ TEST_F(Cli, ExportNeedsAFormatAndWritesCsv) {
   const Result csv = hilt("export --csv " + db_arg());
   ASSERT_EQ(csv.exit_code, 0) << csv.err;
   EXPECT_THAT(csv.out, HasSubstr("run_id,unit,station"));
-  EXPECT_THAT(csv.out, HasSubstr(",dt_ge,0.00035,s,-0.002,0.002,,,pass,,\n"));
+  EXPECT_THAT(csv.out, HasSubstr(",dt_ge,0.00035,s,-0.002,0.002,,,pass,,,,\n"));
   EXPECT_EQ(nlohmann::json::parse(hilt("export --json " + db_arg()).out).size(), 1u);
   EXPECT_EQ(hilt("export " + db_arg()).exit_code, 2);
   EXPECT_EQ(hilt("export --csv --json " + db_arg()).exit_code, 2);
