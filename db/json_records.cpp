@@ -16,12 +16,12 @@ json number_or_null(double value) {
   return value;
 }
 
-json time_or_null(const std::string& utc) { return utc.empty() ? json(nullptr) : json(utc); }
+json text_or_null(const std::string& text) { return text.empty() ? json(nullptr) : json(text); }
 
 json to_json(const RunSummary& r) {
   return json{{"id", r.id},
               {"start_utc", r.start_utc},
-              {"end_utc", time_or_null(r.end_utc)},
+              {"end_utc", text_or_null(r.end_utc)},
               {"unit", r.unit_serial},
               {"unit_model", r.unit_model},
               {"station", r.station_name},
@@ -36,7 +36,7 @@ json to_json(const RunSummary& r) {
                 {"fail", r.fail_count},
                 {"none", r.none_count},
                 {"marginal", r.marginal_count}}},
-              {"batch_uuid", r.batch_uuid.empty() ? json(nullptr) : json(r.batch_uuid)},
+              {"batch_uuid", text_or_null(r.batch_uuid)},
               {"socket", r.socket}};
 }
 
@@ -65,7 +65,7 @@ json to_json(const StepRecord& step) {
               {"index", step.index},
               {"name", step.name},
               {"start_utc", step.start_utc},
-              {"end_utc", time_or_null(step.end_utc)},
+              {"end_utc", text_or_null(step.end_utc)},
               {"status", to_string(step.status)},
               {"message", step.message}};
 }
@@ -99,7 +99,7 @@ json to_json(const RunRecord& run) {
   j["station_config_sha256"] = run.station_config_sha256;
   j["procedure_sha256"] = run.procedure_sha256;
   j["uuid"] = run.uuid;
-  j["fleet_synced_utc"] = time_or_null(run.fleet_synced_utc);
+  j["fleet_synced_utc"] = text_or_null(run.fleet_synced_utc);
   json steps = json::array();
   for (const StepRecord& step : run.steps) {
     json s = to_json(step);

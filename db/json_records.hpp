@@ -11,7 +11,7 @@ namespace hilt::db {
 
 nlohmann::json optional_number(const std::optional<double>& value);
 nlohmann::json number_or_null(double value);
-nlohmann::json time_or_null(const std::string& utc);  // "" (not set) is null
+nlohmann::json text_or_null(const std::string& text);  // "" (not set: a time, a batch) is null
 nlohmann::json to_json(const RunSummary& run);
 // The one JSON form of each record: `hilt show --json` and the panel's /api/runs/ID print
 // to_json(RunRecord); the fleet upload sends the measurements, steps and artifacts in these forms

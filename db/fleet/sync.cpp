@@ -15,7 +15,7 @@
 namespace hilt::fleet {
 namespace {
 
-using db::time_or_null;
+using db::text_or_null;
 using nlohmann::json;
 
 // ---- The batch: the runs of one transaction as JSON arrays, one per central table ----
@@ -79,14 +79,14 @@ void add_run(Batch& batch, db::ResultsStore& store, db::RunId id,
                         {"host", text_of(run.host)},
                         {"pid", run.pid},
                         {"start_utc", s.start_utc},
-                        {"end_utc", time_or_null(s.end_utc)},
+                        {"end_utc", text_or_null(s.end_utc)},
                         {"status", hilt::to_string(s.status)},
                         {"reason", text_of(s.reason)},
                         {"pass_count", s.pass_count},
                         {"fail_count", s.fail_count},
                         {"none_count", s.none_count},
                         {"marginal_count", s.marginal_count},
-                        {"batch_uuid", s.batch_uuid.empty() ? json(nullptr) : json(s.batch_uuid)},
+                        {"batch_uuid", text_or_null(s.batch_uuid)},
                         {"socket", text_of(s.socket)}});
   // Steps, measurements and artifacts in their one JSON form (db/json_records.hpp), keyed by
   // the run's UUID and their ids in the station's database.

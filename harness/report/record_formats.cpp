@@ -55,14 +55,14 @@ void write_sync_status_text(std::ostream& out, const FleetSyncStatus& s) {
 std::string sync_status_json(const FleetSyncStatus& s) {
   return dump_json(json{{"station_uuid", s.station_uuid},
                         {"pending", s.pending},
-                        {"oldest_pending_utc", time_or_null(s.oldest_pending_utc)},
+                        {"oldest_pending_utc", text_or_null(s.oldest_pending_utc)},
                         {"target", s.target},
                         {"ok", s.last_attempt_ok()},
-                        {"last_attempt_utc", time_or_null(s.last_attempt_utc)},
-                        {"last_success_utc", time_or_null(s.last_success_utc)},
+                        {"last_attempt_utc", text_or_null(s.last_attempt_utc)},
+                        {"last_success_utc", text_or_null(s.last_success_utc)},
                         {"last_uploaded", s.last_uploaded},
                         {"last_error", s.last_error},
-                        {"last_error_utc", time_or_null(s.last_error_utc)}},
+                        {"last_error_utc", text_or_null(s.last_error_utc)}},
                    -1);
 }
 
@@ -339,7 +339,7 @@ std::size_t write_export(std::ostream& out, ExportFormat format, const ResultsSt
     j["run_status"] = to_string(r.run_status);
     j["step_index"] = r.step_index;
     j["step"] = r.step_name;
-    j["batch_uuid"] = r.batch_uuid.empty() ? json(nullptr) : json(r.batch_uuid);
+    j["batch_uuid"] = text_or_null(r.batch_uuid);
     j["socket"] = r.socket;
     out << (rows == 0 ? "\n" : ",\n") << dump_json(j, -1);
     ++rows;

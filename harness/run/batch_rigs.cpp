@@ -21,29 +21,34 @@ std::string socket_list(const station::Station& station) {
   return names;
 }
 
-// The unit of socket `index` on the simulated rig: its own options or the request's with seed
+// Every socket's unit on the simulated rig: its own options or the request's with seed
 // sim.seed + index; its mounting's yaw as where it really stands on the table.
-sim::SimOptions sim_unit(const RunRequest& request, const station::Station& station,
-                         std::size_t index) {
-  const station::Socket& socket = station.sockets[index];
-  sim::SimOptions sim;
-  if (request.sim_sockets.empty()) {
-    sim = request.sim;
-    sim.seed += index;
-  } else {
-    sim = request.sim_sockets.at(index);
+std::vector<sim::SimOptions> sim_units(const RunRequest& request, const station::Station& station) {
+  const std::size_t n = station.sockets.size();
+  if (!request.sim_sockets.empty() && request.sim_sockets.size() != n)
+    throw InputError("the --sim-... options give " + std::to_string(request.sim_sockets.size()) +
+                     " values for the " + std::to_string(n) + " sockets of station " + station.id +
+                     ": give one value (every unit) or one per socket");
+  std::vector<sim::SimOptions> units;
+  for (std::size_t k = 0; k < n; ++k) {
+    const station::Socket& socket = station.sockets[k];
+    sim::SimOptions sim = request.sim_sockets.empty() ? request.sim : request.sim_sockets[k];
+    if (request.sim_sockets.empty()) sim.seed += k;
+    sim.site = station.site;
+    if (socket.mounting.pitch_deg != 0 || socket.mounting.roll_deg != 0)
+      throw InputError("socket " + socket.name +
+                       ": the simulated rig mounts units in yaw only (mounting pitch_deg and "
+                       "roll_deg must be 0)");
+    sim.table_zero_error_deg += socket.mounting.yaw_deg;
+    units.push_back(sim);
   }
-  sim.site = station.site;
-  if (socket.mounting.pitch_deg != 0 || socket.mounting.roll_deg != 0)
-    throw InputError("socket " + socket.name +
-                     ": the simulated rig mounts units in yaw only (mounting pitch_deg and "
-                     "roll_deg must be 0)");
-  sim.table_zero_error_deg += socket.mounting.yaw_deg;
-  return sim;
+  return units;
 }
 
-// The serial numbers in socket order ("-": empty), checked against the station's sockets.
-std::vector<std::string> serials(const RunRequest& request, const station::Station& station) {
+// The serial numbers in socket order ("-": empty), checked against the station's sockets; a
+// simulated unit's default is SIM-<its seed>.
+std::vector<std::string> serials(const RunRequest& request, const station::Station& station,
+                                 const std::vector<sim::SimOptions>& simulated) {
   std::vector<std::string> given = request.unit_serials;
   if (given.empty() && request.unit_serial && !request.unit_serial->empty())
     given = {*request.unit_serial};
@@ -54,9 +59,8 @@ std::vector<std::string> serials(const RunRequest& request, const station::Stati
                        socket_list(station) +
                        "): give one --unit per socket, in that order ('-' for an empty one)");
     for (std::size_t k = 0; k < n; ++k)
-      given.push_back(is_simulated(station)
-                          ? "SIM-" + std::to_string(sim_unit(request, station, k).seed)
-                          : "UNKNOWN");
+      given.push_back(is_simulated(station) ? "SIM-" + std::to_string(simulated[k].seed)
+                                            : "UNKNOWN");
   }
   if (given.size() != n)
     throw InputError(std::to_string(given.size()) + " unit serial number" +
@@ -117,18 +121,16 @@ station::Station request_station(const RunRequest& request) {
 
 BatchRigs make_rigs(const RunRequest& request, const station::Station& station) {
   const std::size_t n = station.sockets.size();
-  if (!request.sim_sockets.empty() && request.sim_sockets.size() != n)
-    throw InputError("the --sim-... options give " + std::to_string(request.sim_sockets.size()) +
-                     " values for the " + std::to_string(n) + " sockets of station " + station.id +
-                     ": give one value (every unit) or one per socket");
-  const std::vector<std::string> units = serials(request, station);
+  const std::vector<sim::SimOptions> simulated =
+      is_simulated(station) ? sim_units(request, station) : std::vector<sim::SimOptions>{};
+  const std::vector<std::string> units = serials(request, station, simulated);
   BatchRigs rigs;
   if (is_simulated(station)) {
     for (std::size_t k = 0; k < n; ++k) {
       if (units[k] == "-") continue;
-      rigs.sockets.push_back({station.sockets[k], units[k],
-                              std::make_unique<SimRig>(sim_unit(request, station, k),
-                                                       station.limits, request.sim_time_scale)});
+      rigs.sockets.push_back(
+          {station.sockets[k], units[k],
+           std::make_unique<SimRig>(simulated[k], station.limits, request.sim_time_scale)});
     }
     return rigs;
   }

@@ -83,8 +83,8 @@ struct BatchOutcome {
   std::string batch_uuid;  // empty: one run on its own
   std::vector<RunOutcome> runs;
   std::optional<std::filesystem::path> report;  // the batch's page, beside its runs' folders
-  // The worst of the runs' statuses (error, aborted, failed, passed; interrupted counts as
-  // aborted): what the batch's exit code says.
+  // The worst of the runs' statuses, in the order error, interrupted, aborted, failed, passed:
+  // what the batch's exit code says.
   RunStatus status() const;
 };
 
