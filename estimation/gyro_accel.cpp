@@ -44,7 +44,7 @@ class FlipFitter {
     before.modulation = inner_span_deg(before) > 90.0;
     after.modulation = inner_span_deg(after) > 90.0;
     const auto [heading, pitch] = step_direction(before);
-    t_ref_ = pts_[mv.mid].time_s;
+    t_ref_ = mv.mid_s;
     scale_s_ = opt_.fit_window_s;
 
     // Normal equations: increments of each side, plus the bridge increment over the flip.
@@ -64,7 +64,7 @@ class FlipFitter {
                                : chi2 / dof;
     set_flip(mv, heading, sol, vrw_var, out);
     out.gain_mps_per_s = gravity * std::cos(pitch) * mv.angle_deg * kDegToRad;
-    bias_coefficients(bridge.start, mv.mid, bridge.end, out);
+    bias_coefficients(bridge.start, bridge.end, out);
     const double slope_b = side_slope(sol.beta, 0, before, bridge.start);
     const double slope_a = side_slope(sol.beta, kSideCols, after, bridge.end);
     out.before = local_line(before.last, -1, slope_b);
@@ -75,7 +75,7 @@ class FlipFitter {
  private:
   // The samples the bridge increment spans: rest, a margin away from the outer motion.
   struct Bridge {
-    std::size_t start = 0, mid = 0, end = 0;
+    std::size_t start = 0, end = 0;
   };
 
   Bridge bridge_ends(const OuterMove& mv) const {
@@ -83,7 +83,7 @@ class FlipFitter {
     std::size_t s = mv.first, e = mv.last;
     while (s > 0 && t_first - pts_[s].time_s < opt_.margin_s) --s;
     while (e + 1 < pts_.size() && pts_[e].time_s - t_last < opt_.margin_s) ++e;
-    return {s, mv.mid, e};
+    return {s, e};
   }
 
   // Up to fit_window_s of data each side of the bridge, never into another outer move.
@@ -130,17 +130,17 @@ class FlipFitter {
   // ends to mid-flip, and the step.
   void add_bridge(const Bridge& bridge, const Side& before, const Side& after, Eigen::MatrixXd& n,
                   Eigen::VectorXd& b, double& yy, int& rows) const {
-    const std::size_t s = bridge.start, mid = bridge.mid, e = bridge.end;
+    const std::size_t s = bridge.start, e = bridge.end;
     Eigen::Matrix<double, kCols, 1> x = Eigen::Matrix<double, kCols, 1>::Zero();
-    const double tau_s = tau(s), tau_m = tau(mid), tau_e = tau(e);
+    const double tau_s = tau(s), tau_m = 0.0, tau_e = tau(e);  // mid-flip is t_ref_
     for (int j = 1; j <= 2; ++j) {
       x(j - 1) = std::pow(tau_m, j) - std::pow(tau_s, j);
       x(kSideCols + j - 1) = std::pow(tau_e, j) - std::pow(tau_m, j);
     }
     const double a_s = enc_.inner_deg[s] * kDegToRad;
     const double a_e = enc_.inner_deg[e] * kDegToRad;
-    const double dt_b = pts_[mid].time_s - pts_[s].time_s;
-    const double dt_a = pts_[e].time_s - pts_[mid].time_s;
+    const double dt_b = t_ref_ - pts_[s].time_s;
+    const double dt_a = pts_[e].time_s - t_ref_;
     if (before.modulation) {
       x(2) = std::cos(a_s) * dt_b;
       x(3) = std::sin(a_s) * dt_b;
@@ -233,7 +233,7 @@ class FlipFitter {
   // The accelerometer-bias terms the piecewise-linear extrapolation misses during the flip: with
   // the bias b' in the outer-rotating frame, the velocity error rate along x_b is
   // b'_x cos(theta) + b'_z sin(theta) (theta the outer angle).
-  void bias_coefficients(std::size_t s, std::size_t mid, std::size_t e, FlipEvent& out) const {
+  void bias_coefficients(std::size_t s, std::size_t e, FlipEvent& out) const {
     const std::vector<double>& outer = enc_.outer_deg;
     double int_cos = 0, int_sin = 0;
     for (std::size_t k = s + 1; k <= e; ++k) {
@@ -243,8 +243,8 @@ class FlipFitter {
       int_sin += std::sin(a) * dt;
     }
     const double th_s = outer[s] * kDegToRad, th_e = outer[e] * kDegToRad;
-    const double dt_b = pts_[mid].time_s - pts_[s].time_s;
-    const double dt_a = pts_[e].time_s - pts_[mid].time_s;
+    const double dt_b = t_ref_ - pts_[s].time_s;
+    const double dt_a = pts_[e].time_s - t_ref_;
     out.bias_coeff_x_s = int_cos - std::cos(th_s) * dt_b - std::cos(th_e) * dt_a;
     out.bias_coeff_z_s = int_sin - std::sin(th_s) * dt_b - std::sin(th_e) * dt_a;
   }
@@ -310,6 +310,11 @@ std::optional<GyroAccelResult> estimate_gyro_accel(const CaptureSeries& series,
     if (mv.inner_moved) {
       result.notes.push_back("flip at t=" + std::to_string(t) +
                              " s skipped: the inner axis moved during it");
+      continue;
+    }
+    if (mv.hidden) {
+      result.notes.push_back("flip at t=" + std::to_string(t) + " s skipped: no NAV for " +
+                             std::to_string(mv.nav_gap_s) + " s during it (over a quarter of it)");
       continue;
     }
     FlipEvent flip;

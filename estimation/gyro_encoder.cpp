@@ -809,11 +809,14 @@ void fit_inner_runs(const FitPass& pass, GyroEncoderResult& result) {
 void note_unusable_transitions(const CaptureSeries& series, const Segmentation& seg,
                                GyroEncoderResult& result) {
   for (const InnerTransition& tr : seg.transitions) {
-    if (!tr.usable) {
-      result.notes.push_back(std::string(transition_name(tr.kind)) +
-                             " at t=" + std::to_string(series.points[tr.pivot].time_s) +
-                             " s skipped: no constant-rate plateau on both sides");
+    if (tr.usable) continue;
+    std::string why = "no constant-rate plateau on both sides";
+    if (tr.why_unusable == Unusable::kOuterMoved) why = "the outer axis moved during its run";
+    if (tr.why_unusable == Unusable::kNavGap) {
+      why = "no NAV for " + std::to_string(tr.nav_gap_s) + " s over its ramp";
     }
+    result.notes.push_back(std::string(transition_name(tr.kind)) + " at t=" +
+                           std::to_string(series.points[tr.pivot].time_s) + " s skipped: " + why);
   }
 }
 

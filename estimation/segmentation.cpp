@@ -15,6 +15,15 @@ double frames_between(const NavPoint& a, const NavPoint& b) noexcept {
   return frame_periods(b.time_s - a.time_s);
 }
 
+// The longest stretch over samples [first, last] without a NAV point, beyond one frame period.
+double nav_gap_s(const std::vector<NavPoint>& pts, std::size_t first, std::size_t last) noexcept {
+  double gap = 0;
+  for (std::size_t k = first + 1; k <= last && k < pts.size(); ++k) {
+    gap = std::max(gap, pts[k].time_s - pts[k - 1].time_s);
+  }
+  return std::max(0.0, gap - 1.0 / rins_io::kNavRateHz);
+}
+
 // Motions of the two axes overlap when they share more than a few samples: back-to-back moves
 // touch by a sample or two because the encoders are read with their own delays (up to 10 ms).
 bool overlap(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1) noexcept {
@@ -118,6 +127,20 @@ std::vector<std::size_t> reversal_apexes(const std::vector<NavPoint>& pts,
   return apexes;
 }
 
+// When the outer axis crossed the move's half angle: the time of the mid sample, or, when NAV was
+// missing just before it, interpolated over that gap (taking the sample after a 1 s gap moved the
+// flip's step by up to 1 s against the sides' slopes).
+double half_angle_time(const std::vector<NavPoint>& pts, const std::vector<double>& outer,
+                       const OuterMove& move) noexcept {
+  const std::size_t k = move.mid;
+  if (k == move.first || frames_between(pts[k - 1], pts[k]) < 2.0) return pts[k].time_s;
+  const double half = std::abs(move.angle_deg) / 2;
+  const double a0 = std::abs(outer[k - 1] - outer[move.first]);
+  const double a1 = std::abs(outer[k] - outer[move.first]);
+  const double f = a1 > a0 ? std::clamp((half - a0) / (a1 - a0), 0.0, 1.0) : 1.0;
+  return pts[k - 1].time_s + f * (pts[k].time_s - pts[k - 1].time_s);
+}
+
 // One outer motion as a move: angle, start, rate, mid sample, and whether the inner axis moved too.
 OuterMove outer_move(const std::vector<NavPoint>& pts, const EncoderTracks& tracks, const Motion& m,
                      const std::vector<Motion>& inner_motion) {
@@ -134,9 +157,14 @@ OuterMove outer_move(const std::vector<NavPoint>& pts, const EncoderTracks& trac
          std::abs(outer[move.mid] - outer[move.first]) < std::abs(move.angle_deg) / 2) {
     ++move.mid;
   }
+  move.mid_s = half_angle_time(pts, outer, move);
   for (const Motion& im : inner_motion) {
     if (overlap(im.first, im.last, move.first, move.last)) move.inner_moved = true;
   }
+  // A gap in the cruise costs the flip little (its half-angle time is interpolated, the bias
+  // integrals take the midpoint over the gap); one over a quarter of the move hides its profile.
+  move.nav_gap_s = nav_gap_s(pts, move.first, move.last);
+  move.hidden = move.nav_gap_s > 0.25 * (pts[move.last].time_s - pts[move.first].time_s);
   return move;
 }
 
@@ -180,11 +208,13 @@ void add_passes(const std::vector<NavPoint>& pts, const std::vector<double>& inn
 }
 
 // Transition k of a run (0: the start from rest, pass_count: the stop, else the turn-round between
-// passes k-1 and k); usable only when both sides have a plateau or rest, within the capture and
-// without outer motion.
-InnerTransition transition(const Segmentation& seg, const InnerRun& run, std::size_t run_index,
+// passes k-1 and k); usable only when both sides have a plateau or rest, within the capture,
+// without outer motion and with NAV over the whole ramp.
+InnerTransition transition(const std::vector<NavPoint>& pts, const Segmentation& seg,
+                           const InnerRun& run, std::size_t run_index,
                            const std::vector<std::size_t>& bounds, int k, bool outer_moved,
-                           std::size_t sample_count) {
+                           const SegmentationOptions& opt) {
+  const std::size_t sample_count = pts.size();
   auto signed_rate = [&](int p) {
     const InnerPass& pass = seg.passes[static_cast<std::size_t>(p)];
     return pass.direction * pass.rate_dps;
@@ -197,31 +227,37 @@ InnerTransition transition(const Segmentation& seg, const InnerRun& run, std::si
            : k == run.pass_count ? TransitionKind::kStop
                                  : TransitionKind::kTurnRound;
   t.pivot = bounds[static_cast<std::size_t>(k)];
-  t.usable = !outer_moved;
+  bool plateaus = true;
   if (t.pass_before >= 0) {
     const InnerPass& b = seg.passes[static_cast<std::size_t>(t.pass_before)];
     t.dir_before = b.direction;
     t.rate_before_dps = signed_rate(t.pass_before);
     t.ramp_first = b.cruise_last;
-    if (!b.has_cruise()) t.usable = false;
+    if (!b.has_cruise()) plateaus = false;
   } else {
     t.ramp_first = run.first;
-    if (run.first == 0) t.usable = false;  // the capture starts in motion: no rest before
+    if (run.first == 0) plateaus = false;  // the capture starts in motion: no rest before
   }
   if (t.pass_after >= 0) {
     const InnerPass& a = seg.passes[static_cast<std::size_t>(t.pass_after)];
     t.dir_after = a.direction;
     t.rate_after_dps = signed_rate(t.pass_after);
     t.ramp_last = a.cruise_first;
-    if (!a.has_cruise()) t.usable = false;
+    if (!a.has_cruise()) plateaus = false;
   } else {
     t.ramp_last = run.last;
-    if (run.last + 1 >= sample_count) t.usable = false;  // the capture ends in motion
+    if (run.last + 1 >= sample_count) plateaus = false;  // the capture ends in motion
   }
-  if (!t.usable) {
+  if (!plateaus) {
     t.ramp_first = std::min(t.pivot, t.ramp_first);
     t.ramp_last = std::max(t.pivot, t.ramp_last == kNoIndex ? t.pivot : t.ramp_last);
   }
+  t.nav_gap_s = nav_gap_s(pts, t.ramp_first, t.ramp_last);
+  t.why_unusable = outer_moved                      ? Unusable::kOuterMoved
+                   : !plateaus                      ? Unusable::kNoPlateau
+                   : t.nav_gap_s > opt.max_nav_gap_s ? Unusable::kNavGap
+                                                    : Unusable::kNo;
+  t.usable = t.why_unusable == Unusable::kNo;
   return t;
 }
 
@@ -234,7 +270,9 @@ void add_inner_run(const std::vector<NavPoint>& pts, const EncoderTracks& tracks
   InnerRun run;
   run.first = m.first;
   run.last = m.last;
-  run.outer_deg = wrap_360(tracks.outer_deg[m.first]);
+  // The outer angle from the run's middle: a burst of missing NAV may leave its first sample inside
+  // the outer move before it (the last point before the gap), which gave cos(phi_out) 2 % off.
+  run.outer_deg = wrap_360(tracks.outer_deg[m.first + (m.last - m.first) / 2]);
   bool outer_moved = false;
   for (const OuterMove& om : seg.outer_moves) {
     if (overlap(om.first, om.last, m.first, m.last)) outer_moved = true;
@@ -248,7 +286,7 @@ void add_inner_run(const std::vector<NavPoint>& pts, const EncoderTracks& tracks
   const std::size_t run_index = seg.inner_runs.size();
   seg.inner_runs.push_back(run);
   for (int k = 0; k <= run.pass_count; ++k) {
-    seg.transitions.push_back(transition(seg, run, run_index, bounds, k, outer_moved, pts.size()));
+    seg.transitions.push_back(transition(pts, seg, run, run_index, bounds, k, outer_moved, opt));
   }
 }
 
@@ -273,6 +311,7 @@ std::string SegmentationOptions::validate() const {
   if (!(rate_tolerance_dps >= 0)) return "rate_tolerance_dps must be >= 0";
   if (!(transient_margin_s >= 0)) return "transient_margin_s must be >= 0";
   if (!(min_cruise_s > 0)) return "min_cruise_s must be > 0";
+  if (!(max_nav_gap_s > 0)) return "max_nav_gap_s must be > 0";
   return {};
 }
 

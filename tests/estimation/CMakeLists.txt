@@ -7,7 +7,7 @@ hilt_test(estimation_tests
 # The accuracy bars of docs/estimation.md on the simulator (label accuracy; HILT_ACCURACY_SEEDS=20 for the full
 # 20-seed suites).
 hilt_test(estimation_sim_tests
-  SOURCES sim_accuracy_test.cpp
+  SOURCES sim_accuracy_test.cpp nav_gap_sim_test.cpp
   LIBS hilt::estimation hilt::sim
   LABELS accuracy
   TIMEOUT 1200)
