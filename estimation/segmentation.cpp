@@ -253,10 +253,10 @@ InnerTransition transition(const std::vector<NavPoint>& pts, const Segmentation&
     t.ramp_last = std::max(t.pivot, t.ramp_last == kNoIndex ? t.pivot : t.ramp_last);
   }
   t.nav_gap_s = nav_gap_s(pts, t.ramp_first, t.ramp_last);
-  t.why_unusable = outer_moved                      ? Unusable::kOuterMoved
-                   : !plateaus                      ? Unusable::kNoPlateau
+  t.why_unusable = outer_moved                       ? Unusable::kOuterMoved
+                   : !plateaus                       ? Unusable::kNoPlateau
                    : t.nav_gap_s > opt.max_nav_gap_s ? Unusable::kNavGap
-                                                    : Unusable::kNo;
+                                                     : Unusable::kNo;
   t.usable = t.why_unusable == Unusable::kNo;
   return t;
 }

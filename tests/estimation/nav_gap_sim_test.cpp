@@ -62,7 +62,7 @@ TEST(NavGap, ASecondMissingOverAnyRampOrFlipCostsAtMostOneTransition) {
   ASSERT_TRUE(base.gyro_encoder && base.gyro_accel);
   ASSERT_EQ(base.gyro_encoder->events.size(), 12u);
   ASSERT_EQ(base.gyro_accel->flips.size(), 4u);
-  // The gap begins half a second before each ramp, and before each flip's start, half angle and end.
+  // The gap begins half a second before each ramp, and before a flip's start, half angle and end.
   std::vector<double> starts;
   for (const InnerEvent& e : base.gyro_encoder->events) starts.push_back(e.ramp_start_s - 0.5);
   for (const FlipEvent& f : base.gyro_accel->flips) {
