@@ -117,7 +117,9 @@ TEST(HiltModbusUnit, TheStationFileNamesAModbusUnit) {
 TEST(HiltModbusUnit, CiAcceptancePassesAndMatchesASerialCaptureOfTheSameRun) {
   testing::TempDir tmp("hilt-mb-run");
   const auto dir = tmp.path();
-  Sim sim({"--unit-modbus-port", "0", "--time-scale", "50"}, true);
+  // 100x: 20 000 records/s, polled two at a time; the FIFO's 20 s are 0.2 s of wall time to
+  // spare (17.8 s a run at 50x, 10.2 s at 100x; 200x took 6.4 s but a whole core).
+  Sim sim({"--unit-modbus-port", "0", "--time-scale", "100"}, true);
   ASSERT_THAT(sim.lines[1], HasSubstr("modbus-tcp:127.0.0.1:"));
   ChildProcess serial(
       {kHilt, "capture", "--link", sim.lines[0], "--out", (dir / "serial.rins").string()});
@@ -255,12 +257,13 @@ struct ShortRun {
 
 TEST(HiltModbusUnit, ARunsCaptureSidecarHasTheLinksCountersThroughDroppedAndLateReplies) {
   testing::TempDir tmp("hilt-mb-run-drills");
-  // 4 % dropped and 2 % late: plenty of failed polls, and the poller still outruns the unit's 300
-  // records/s at 1.5 times real time. Over TCP a failed poll costs its 50 ms timeout and a
-  // reconnect, so at 10 % and 5 % the poller fell behind even at real time (about 146 records/s
-  // of 200) and the run waited for the backlog (46 s; 31 s at 4 % and 2 % at real time).
-  Sim sim({"--unit-modbus-port", "0", "--unit-modbus-drop-replies", "0.04",
-           "--unit-modbus-reply-delay", "0.08,0.02", "--time-scale", "1.5"},
+  // 2 % dropped and 1 % late by 50 ms: about 100 failed polls, and the poller still outruns the
+  // unit's 1000 records/s at 5 times real time (the FIFO's 20 s are 4 s of wall time to spare).
+  // Over TCP a failed poll costs its 50 ms timeout and a reconnect, so at 10 % and 5 % the poller
+  // fell behind even at real time (about 146 records/s of 200) and the run waited for the backlog
+  // (46 s; 4 % and 2 % by 80 ms held 300 records/s, 21.7 s a run; now 7 s).
+  Sim sim({"--unit-modbus-port", "0", "--unit-modbus-drop-replies", "0.02",
+           "--unit-modbus-reply-delay", "0.05,0.01", "--time-scale", "5"},
           true);
   const ShortRun run(sim, tmp.path());
   ASSERT_TRUE(run.code) << "hilt run did not finish";
@@ -271,7 +274,7 @@ TEST(HiltModbusUnit, ARunsCaptureSidecarHasTheLinksCountersThroughDroppedAndLate
   EXPECT_EQ(side["stats"]["frames"]["counter_gaps"], 0);
   EXPECT_EQ(side["link_stats"]["records"], side["stats"]["frames"]["nav"]);  // of the capture
   EXPECT_EQ(side["link_stats"]["records_lost"], 0);
-  EXPECT_GT(side["link_stats"]["failed_polls"].get<int>(), 50);  // 6 % of 150 polls/s
+  EXPECT_GT(side["link_stats"]["failed_polls"].get<int>(), 50);  // 3 % of about 500 polls/s
   EXPECT_TRUE(stream_events(side).empty()) << side["link_events"];
   // SET_SCHEME and START_SCHEME: written to the command block and answered, as sidecar events;
   // the capture holds the re-framed records only (no ACK frame the line never carried).
