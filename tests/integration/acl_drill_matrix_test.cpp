@@ -69,7 +69,7 @@ const std::vector<AclDrill>& drills() {
        true},
       {"PrefixedInterlockFaultMidScheme",
        AclLine::kTcpPrefixed,
-       {"--tt-fault-at", at(kMidScheme)},
+       {"--tt-fault-at", at(kAclMidScheme)},
        false,
        "Axis 3: hardware interlock INTLK1 open",
        500,
@@ -77,7 +77,7 @@ const std::vector<AclDrill>& drills() {
        false},
       {"LinePtyInterlockFaultMidScheme",
        AclLine::kPtyLine,
-       {"--tt-fault-at", at(kMidScheme)},
+       {"--tt-fault-at", at(kAclMidScheme)},
        false,
        "Axis 3: hardware interlock INTLK1 open",
        500,
@@ -85,12 +85,12 @@ const std::vector<AclDrill>& drills() {
        false},
       {"PrefixedRestartMidScheme",
        AclLine::kTcpPrefixed,
-       {"--tt-reboot-at", at(kMidScheme), "--tt-reboot-s", "1"},
+       {"--tt-reboot-at", at(kAclMidScheme), "--tt-reboot-s", "1"},
        false,
        "remote control lost"},
       {"LineRestartMidScheme",
        AclLine::kTcpLine,
-       {"--tt-reboot-at", at(kMidScheme), "--tt-reboot-s", "1"},
+       {"--tt-reboot-at", at(kAclMidScheme), "--tt-reboot-s", "1"},
        false,
        "remote control lost"},
   };
@@ -102,7 +102,7 @@ class AclDrillMatrixTest : public HiltAclSimTest, public ::testing::WithParamInt
 TEST_P(AclDrillMatrixTest, EndsPassOrAbortedSafely) {
   const AclDrill& drill = GetParam();
   timeout_ms_ = drill.timeout_ms;
-  start(drill.line, drill.sim_args);
+  start(drill.line, drill.sim_args, drill.retries ? kReplyDrillTimeScale : kTimeScale);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::string> args = run_args();
   if (!drill.full) args[2] = kCiDrill;

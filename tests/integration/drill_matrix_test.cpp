@@ -69,12 +69,12 @@ void PrintTo(const Drill& d, std::ostream* os) { *os << d.name; }
 
 std::string at(double rig_s) { return std::to_string(rig_s); }
 
-// The drills on the controller's replies act in wall time, and a run at kTimeScale lasts a few
-// seconds of it (ci-drill about 4 s, the late replies' own waits on top): fewer replies to act on
-// than at 50. Every 10th write's reply is lost (was every 25th: 1 bite measured at 200, 0 likely
-// on a faster machine); a cell with one reply in 20 late must see at least 3 retried attempts
-// (was 5: 5 and 6 measured at 200, 7 at 50, most of them in the attitude step, whose wall time
-// the rig's scale does not change).
+// The drills on the controller's replies act in wall time, and a run at kReplyDrillTimeScale lasts
+// a few seconds of it (ci-drill about 4 s, the late replies' own waits on top): fewer replies to
+// act on than at 50. Every 10th write's reply is lost (was every 25th: 1 bite measured at 200, 0
+// likely on a faster machine); a cell with one reply in 20 late must see at least 3 retried
+// attempts (was 5: 5 and 6 measured at 200, 7 at 50, most of them in the attitude step, whose wall
+// time the rig's scale does not change).
 constexpr std::size_t kLateBites = 3;
 const std::string kLoseWriteEvery = "10";
 
@@ -174,6 +174,9 @@ class DrillMatrixTest : public HiltSimRunTest, public ::testing::WithParamInterf
   std::vector<std::string> extra_sim_args() const override { return GetParam().sim_args; }
   UnitLine unit_line() const override { return GetParam().line; }
   bool table_over_rtu() const override { return GetParam().rtu; }
+  double time_scale() const override {
+    return GetParam().bites > 0 ? kReplyDrillTimeScale : kTimeScale;
+  }
 };
 
 double measured(const db::RunRecord& r, const std::string& name) {

@@ -21,6 +21,11 @@ namespace hilt {
 
 enum class AclLine { kTcpPrefixed, kTcpLine, kPtyPrefixed, kPtyLine };
 
+// As kMidScheme, for an ACL table: enabling it takes no foreign-master watch, so ci-drill's first
+// scheme begins about 0.55 s of wall time after hilt sim starts at kTimeScale (165 rig s) and ends
+// 430 rig s later; 380 is 215 rig s into it, and still 125 with 0.3 s of wall time lost to load.
+constexpr double kAclMidScheme = 380;
+
 inline bool over_pty(AclLine l) { return l == AclLine::kPtyPrefixed || l == AclLine::kPtyLine; }
 inline bool line_framed(AclLine l) { return l == AclLine::kTcpLine || l == AclLine::kPtyLine; }
 

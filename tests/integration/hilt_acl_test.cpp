@@ -94,7 +94,7 @@ TEST_F(HiltAclRun, AFactoryRateLimitBelowTheProceduresRateRefusesBeforeAnythingM
 }
 
 TEST_F(HiltAclRun, AnInterlockFaultMidRunAbortsWithTheControllersText) {
-  start(AclLine::kTcpPrefixed, {"--tt-fault-at", std::to_string(kMidScheme)});
+  start(AclLine::kTcpPrefixed, {"--tt-fault-at", std::to_string(kAclMidScheme)});
   ChildProcess run(run_args());
   const std::optional<int> code = run.wait(150s);
   ASSERT_TRUE(code);

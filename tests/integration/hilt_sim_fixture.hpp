@@ -34,15 +34,18 @@ using namespace std::chrono_literals;
 inline const std::string kHilt = HILT_EXE;
 // Rig seconds per wall second in hilt sim. The unit's stream over a pty or loopback TCP keeps up
 // (ci-drill at 500 lost nothing, at 1000 a fifth of its frames), the table's controller answers
-// in wall time at any scale, and a run's waits are in rig time with timeouts in clock time; the
-// wall-time drills on the controller's replies are sized to bite as often at this scale
-// (drill_matrix_test.cpp, acl_drill_matrix_test.cpp).
-constexpr double kTimeScale = 200;
+// in wall time at any scale, and a run's waits are in rig time with timeouts in clock time.
+constexpr double kTimeScale = 300;
+// The wall-time drills on the controller's replies (late, lost, busy) were sized to bite often
+// enough at 200 (drill_matrix_test.cpp, acl_drill_matrix_test.cpp): the cells that count their
+// bites run there.
+constexpr double kReplyDrillTimeScale = 200;
 // Rig seconds after hilt sim started, for the drills scheduled in the first scheme of ci-drill or
-// ci-acceptance. At kTimeScale that scheme's capture begins 0.75 s of wall time after hilt sim
-// starts on an idle machine (150 rig s), 1.55 s at a load of 6 (310 rig s), and lasts 420 rig s:
-// 500 is inside it from 80 to 500 rig s, i.e. up to 2.5 s of wall time before the capture.
-constexpr double kMidScheme = 500;
+// ci-acceptance. At kTimeScale that scheme begins about 1.2 s of wall time after hilt sim starts
+// on an idle machine (the foreign-master watch and the attitude check: 370 rig s), later on a
+// loaded one (1.6 s: 480 rig s), and lasts 430 rig s: 600 is 120 to 230 rig s into it, with up
+// to 0.4 s of wall time to spare before and 0.65 s after.
+constexpr double kMidScheme = 600;
 // A unit over Modbus is polled, two records a poll: at 50 its 10,000 records/s are within what the
 // poller reads on a busy machine (docs/rins-link.md), at 200 they would not be.
 constexpr double kModbusUnitTimeScale = 50;
