@@ -289,7 +289,8 @@ procedures: {{allowed: ["{procedure}"]}}
 
     # serial -> Start -> live progress updating -> PASS -> history -> report; db row = hilt show.
     def test_pass_flow(self):
-        s = self.serve("--sim-time-scale", "200")
+        # 400x: ci-acceptance (about 900 s of rig time) in about 2.3 s, its steps seen changing.
+        s = self.serve("--sim-time-scale", "400")
         d = self.open(s.url)
         self.start_run(d, "SN-1001", "Ann Operator")
         texts = set()
@@ -506,7 +507,8 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
         eventually("the prompt dialog", lambda: testid(a, "prompt").is_displayed(), 30)
         self.assertEqual(testid(a, "prompt-message").text, "Unit mounted and cabled?")
         a.quit()  # the browser goes; the run waits for its answer
-        c = self.open(s.url, "c")
+        self.cleanups.remove(a.quit)  # (a second quit waits out the driver's connection retries)
+        c = self.open(s.url)  # the shared Chromium, its cookies cleared: a browser new to the panel
         eventually("a viewer of the run", lambda: "Viewer" in testid(c, "control").text, 20)
         self.assertEqual(testid(c, "verdict").text.split("\n")[0], "RUNNING")
         self.assertFalse(testid(c, "prompt").is_displayed())  # a viewer answers nothing
@@ -532,7 +534,7 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
                     '  - estimate:\n      name: estimate\n      limits:\n'
                     '        - {measurement: dt_ge_s, max_abs: 2.0e-3, marginal_max_abs: 1.0e-4}\n')
         station = self.sim_station("sim-marginal", procedure)
-        s = self.serve("--station", station, "--sim-time-scale", "200")
+        s = self.serve("--station", station, "--sim-time-scale", "400")
         d = self.open(s.url)
         self.start_run(d, "SN-6006", "Hal", procedure)
         self.assertEqual(self.verdict(d, ["PASS", "FAIL", "ABORTED", "ERROR"], 90), "PASS")
@@ -555,9 +557,9 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
     # field, the last one's starts), one Start, a verdict tile per socket, and history grouping the
     # three runs under their batch. Socket C's encoder is late beyond dt_ge's 2 ms limit.
     def test_batch_of_three(self):
-        # 250x: the batch's ci-acceptance (about 800 s of rig time) in about 3 s, watched live.
+        # 400x: the batch's ci-acceptance (about 800 s of rig time) in about 2 s, watched live.
         s = self.serve("--sim-units", "3", "--sim-encoder-delay", "3.5e-4,2.0e-4,3e-3",
-                       "--sim-time-scale", "250")
+                       "--sim-time-scale", "400")
         d = self.open(s.url)
         eventually("control of the station", lambda: "controls" in testid(d, "control").text, 20)
         testid(d, "operator").clear()
