@@ -16,6 +16,7 @@ namespace {
 class StationLockCli : public HiltSimRunTest {
  protected:
   UnitLine unit_line() const override { return UnitLine::kTcp; }
+  bool quick_foreign_master_watch() const override { return true; }
 
   testing::ChildOptions env() const {
     return {.env = {"HILT_LOCK_DIR=" + (dir_ / "locks").string()}};

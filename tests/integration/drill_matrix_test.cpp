@@ -117,18 +117,27 @@ const std::vector<Drill>& drills() {
        3},
       {"EnableFails", {"--tt-enable-fails"}, false, "server device failure (Modbus exception 4)"},
       {"RebootMidScheme",
-       {"--tt-reboot-at", at(kMidScheme), "--tt-reboot-s", "1"},
+       {"--tt-reboot-at", at(kMidSchemeQuickWatch), "--tt-reboot-s", "1"},
        false,
        "remote control lost"},
       // Silent for 3 s: twice the 1.5 s in which hilt gives up on a silent controller (3 attempts
       // of 0.5 s); the run's safe stop ends once it answers again (4 s before: 7 s a cell).
-      {"HalfOpenMidScheme", {"--tt-half-open-at", at(kMidScheme), "--tt-reboot-s", "3"}, false, ""},
-      {"AmplifierFaultMidScheme", {"--tt-fault-at", at(kMidScheme)}, false, "controller fault 5"},
-      {"EmergencyStopMidScheme", {"--tt-estop-at", at(kMidScheme)}, false, "emergency stop active"},
+      {"HalfOpenMidScheme",
+       {"--tt-half-open-at", at(kMidSchemeQuickWatch), "--tt-reboot-s", "3"},
+       false,
+       ""},
+      {"AmplifierFaultMidScheme",
+       {"--tt-fault-at", at(kMidSchemeQuickWatch)},
+       false,
+       "controller fault 5"},
+      {"EmergencyStopMidScheme",
+       {"--tt-estop-at", at(kMidSchemeQuickWatch)},
+       false,
+       "emergency stop active"},
       // The controller over Modbus RTU on a pty, where RTU has its own failure (no transaction
       // id: a late reply must never be taken for the next request's).
       {"RtuAmplifierFaultMidScheme",
-       {"--tt-fault-at", at(kMidScheme)},
+       {"--tt-fault-at", at(kMidSchemeQuickWatch)},
        false,
        "controller fault 5",
        UnitLine::kPty,
@@ -137,32 +146,32 @@ const std::vector<Drill>& drills() {
        true},
       // The unit's side (drills 9-11).
       {"UnitLineLostPtyMidScheme",
-       {"--unit-line-drop-at", at(kMidScheme), "--unit-line-down-s", "2"},
+       {"--unit-line-drop-at", at(kMidSchemeQuickWatch), "--unit-line-down-s", "2"},
        false,
        "unit link lost",
        UnitLine::kPtyByIdLink,
        "link_lost"},
       {"UnitLineLostTcpMidScheme",
-       {"--unit-line-drop-at", at(kMidScheme), "--unit-line-down-s", "2"},
+       {"--unit-line-drop-at", at(kMidSchemeQuickWatch), "--unit-line-down-s", "2"},
        false,
        "unit link lost",
        UnitLine::kTcp,
        "link_lost"},
       {"UnitRestartMidScheme",
-       {"--unit-restart-at", at(kMidScheme)},
+       {"--unit-restart-at", at(kMidSchemeQuickWatch)},
        false,
        "the unit restarted",
        UnitLine::kPty,
        "unit_restart"},
       {"GarbageBurstMidScheme",
-       {"--unit-garbage-at", at(kMidScheme), "--unit-garbage-bytes", "32"},
+       {"--unit-garbage-at", at(kMidSchemeQuickWatch), "--unit-garbage-bytes", "32"},
        true,
        "",
        UnitLine::kPty,
        "",
        true},
       {"NavInvalidMidScheme",
-       {"--unit-nav-invalid-at", at(kMidScheme), "--unit-nav-invalid-s", "1"},
+       {"--unit-nav-invalid-at", at(kMidSchemeQuickWatch), "--unit-nav-invalid-s", "1"},
        true,
        ""},
   };
@@ -176,6 +185,9 @@ class DrillMatrixTest : public HiltSimRunTest, public ::testing::WithParamInterf
   bool table_over_rtu() const override { return GetParam().rtu; }
   double time_scale() const override {
     return GetParam().bites > 0 ? kReplyDrillTimeScale : kTimeScale;
+  }
+  bool quick_foreign_master_watch() const override {
+    return GetParam().bites == 0 && !GetParam().full;
   }
 };
 

@@ -46,10 +46,19 @@ constexpr double kReplyDrillTimeScale = 200;
 // loaded one (1.6 s: 480 rig s), and lasts 430 rig s: 600 is 120 to 230 rig s into it, with up
 // to 0.4 s of wall time to spare before and 0.65 s after.
 constexpr double kMidScheme = 600;
+// The same for a run whose station watches for another host only kQuickWatchMs: its scheme
+// begins 0.6 s of wall time earlier (180 rig s idle, 270 with 0.3 s lost to load): 420 is 240 to
+// 150 rig s into it.
+constexpr double kMidSchemeQuickWatch = 420;
 // A unit over Modbus is polled, two records a poll: at 50 its 10,000 records/s are within what the
 // poller reads on a busy machine (docs/rins-link.md), at 200 they would not be.
 constexpr double kModbusUnitTimeScale = 50;
 constexpr int kWatchdogFault = 7;  // TT-MB-1 fault code
+// Nobody else drives hilt sim's table: a 50 ms watch for another host's heartbeat still runs the
+// check before enabling, without its 600 ms (a fifth of a drill cell). The watch's refusal is
+// tested at its full length against a pymodbus writer (tests/interop/foreign_master_test.cpp),
+// and the full runs and the cells that count reply drills keep it.
+constexpr int kQuickWatchMs = 50;
 // ci-acceptance up to its estimate, for runs whose point is what happens in the first scheme.
 inline const std::string kCiDrill =
     std::string(HILT_SOURCE_DIR) + "/tests/integration/ci-drill.yaml";
@@ -160,8 +169,7 @@ class HiltSimRunTest : public ::testing::Test {
                                "turntable:\n"
                             << table
                             << "\n  unit_id: 1\n  timeout_ms: 500\n  retries: 2\n  map: TT-MB-1\n"
-                               "unit:\n  link: "
-                            << unit_link << "\n"
+                            << watch_line() << "unit:\n  link: " << unit_link << "\n"
                             << kSimSiteAndLimits;
     db_ = dir_ / "hilt.db";
   }
@@ -178,6 +186,13 @@ class HiltSimRunTest : public ::testing::Test {
   // The table over Modbus RTU on hilt sim's pty (--modbus-rtu) instead of Modbus TCP.
   virtual bool table_over_rtu() const { return false; }
   virtual double time_scale() const { return kTimeScale; }
+  // true: the station watches the heartbeat for another host for kQuickWatchMs before enabling,
+  // not the 600 ms default (docs/turntable.md), for the runs whose point is a drill elsewhere.
+  virtual bool quick_foreign_master_watch() const { return false; }
+  std::string watch_line() const {
+    if (!quick_foreign_master_watch()) return "";
+    return "  foreign_master_watch_ms: " + std::to_string(kQuickWatchMs) + "\n";
+  }
 
   // The table as the server reports it, once it answers again (a rebooted controller is back
   // after --tt-reboot-s).

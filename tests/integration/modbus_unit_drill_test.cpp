@@ -53,6 +53,7 @@ class ModbusUnitDrillTest : public HiltSimRunTest, public ::testing::WithParamIn
     return a;
   }
   double time_scale() const override { return kModbusUnitTimeScale; }
+  bool quick_foreign_master_watch() const override { return true; }
   // The fixture's station names the unit's pty; this one names its Modbus port instead.
   void SetUp() override {
     HiltSimRunTest::SetUp();

@@ -16,9 +16,10 @@ namespace {
 class RetryDrillTest : public HiltSimRunTest {
  protected:
   std::vector<std::string> extra_sim_args() const override {
-    return {"--unit-line-drop-at", std::to_string(kMidScheme), "--unit-line-down-s", "2"};
+    return {"--unit-line-drop-at", std::to_string(kMidSchemeQuickWatch), "--unit-line-down-s", "2"};
   }
   UnitLine unit_line() const override { return UnitLine::kTcp; }
+  bool quick_foreign_master_watch() const override { return true; }
 
   // ci-acceptance with `policy` on its scheme.
   std::vector<std::string> run_with(const std::string& policy) {
