@@ -130,6 +130,7 @@ TEST(ControllerDrills, LateRtuRepliesAreDrainedNotTakenForTheNextRequest) {
   o.endpoint.device = name;
   o.endpoint.baud = 115200;
   o.limits = generous_limits();
+  o.foreign_master_watch_s = testing::kQuickWatchS;
   {
     ModbusTurntable tt(o);
     tt.connect();

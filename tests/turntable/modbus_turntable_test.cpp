@@ -15,6 +15,7 @@
 #include "served_table.hpp"
 #include "tests/support/eventually.hpp"
 #include "turntable/attitude.hpp"
+#include "turntable/faults.hpp"
 #include "turntable/in_position.hpp"
 #include "turntable/limits.hpp"
 
@@ -54,6 +55,26 @@ TEST(ModbusTurntable, ConnectAndIdentify) {
   EXPECT_TRUE(s.ready);
   EXPECT_TRUE(s.all_in_position);
   EXPECT_FALSE(s.remote_enabled);
+}
+
+// A second host finds remote control enabled by the first: refused before it writes anything.
+TEST(ModbusTurntable, EnableIsRefusedWhileAnotherHostHoldsRemoteControl) {
+  ServedTable table;
+  ModbusTurntable first(options_for(table));
+  first.connect();
+  first.enable();
+  ModbusTurntable second(options_for(table));
+  second.connect();
+  try {
+    second.enable();
+    FAIL() << "a second host enabled a table another host drives";
+  } catch (const FaultError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("enable refused: remote control is already enabled (status "
+                                    "register 0 bit 5): another host is driving the table"));
+  }
+  EXPECT_EQ(second.heartbeats_written(), 0u);    // no heartbeat: nothing written
+  EXPECT_TRUE(table.server().remote_enabled());  // the first host keeps the table
+  first.disable();
 }
 
 TEST(ModbusTurntable, MoveWaitInPositionAndHeartbeat) {
@@ -394,6 +415,7 @@ TEST(ModbusTurntable, RtuOverAPseudoTerminalPair) {
   o.endpoint.baud = 19200;
   o.endpoint.parity = 'E';
   o.limits = generous_limits();
+  o.foreign_master_watch_s = testing::kQuickWatchS;
   {
     SteadyClock clock;
     ModbusTurntable tt(o);

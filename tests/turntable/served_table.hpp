@@ -25,6 +25,11 @@ inline StationLimits generous_limits() {
   return l;
 }
 
+// Nobody else writes a served table's heartbeat: enable's watch for another host runs 50 ms, not
+// the 600 ms default (its refusal is tested at full length against a pymodbus writer,
+// tests/interop/foreign_master_test.cpp).
+inline constexpr double kQuickWatchS = 0.05;
+
 class ServedTable {
  public:
   explicit ServedTable(TurntableServerOptions options = {}, double time_scale = 10.0,
@@ -46,6 +51,7 @@ class ServedTable {
     o.endpoint.transport = ModbusTransport::kTcp;
     o.endpoint.host = "127.0.0.1";
     o.endpoint.port = server_.port();
+    o.foreign_master_watch_s = kQuickWatchS;
     return o;
   }
 
