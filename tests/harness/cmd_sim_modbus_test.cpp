@@ -105,6 +105,7 @@ TEST(CmdSimModbus, TheUnitReportsTheAttitudeTheServedTableWasCommandedTo) {
   o.endpoint.port = port_of(modbus_line);
   o.limits.axes = {turntable::AxisLimits{60, 100}, turntable::AxisLimits{60, 100},
                    turntable::AxisLimits{60, 100}};
+  o.foreign_master_watch_s = 0.05;  // nobody else drives this hilt sim's table
   turntable::ModbusTurntable table(o);
   table.connect();
   EXPECT_EQ(table.identify().axis_count, 3);

@@ -102,7 +102,10 @@ class AclDrillMatrixTest : public HiltAclSimTest, public ::testing::WithParamInt
 TEST_P(AclDrillMatrixTest, EndsPassOrAbortedSafely) {
   const AclDrill& drill = GetParam();
   timeout_ms_ = drill.timeout_ms;
-  start(drill.line, drill.sim_args, drill.retries ? kReplyDrillTimeScale : kTimeScale);
+  // The late replies are counted at kReplyDrillTimeScale (one reply in 20 late gave one re-ask
+  // there); a lost reply in three bites often enough at any scale.
+  const bool late = drill.name.find("Late") != std::string::npos;
+  start(drill.line, drill.sim_args, late ? kReplyDrillTimeScale : kTimeScale);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::string> args = run_args();
   if (!drill.full) args[2] = kCiDrill;
