@@ -50,9 +50,10 @@ constexpr double kMidScheme = 600;
 // begins 0.6 s of wall time earlier (180 rig s idle, 270 with 0.3 s lost to load): 420 is 240 to
 // 150 rig s into it.
 constexpr double kMidSchemeQuickWatch = 420;
-// A unit over Modbus is polled, two records a poll: at 50 its 10,000 records/s are within what the
-// poller reads on a busy machine (docs/rins-link.md), at 200 they would not be.
-constexpr double kModbusUnitTimeScale = 50;
+// A unit over Modbus is polled, two records a poll: at 100 its 20,000 records/s are within what
+// the poller reads (ci-acceptance over Modbus at 100x lost nothing, hilt_modbus_unit_test.cpp;
+// docs/rins-link.md), with the FIFO's 20 s as 0.2 s of wall time to spare.
+constexpr double kModbusUnitTimeScale = 100;
 constexpr int kWatchdogFault = 7;  // TT-MB-1 fault code
 // Nobody else drives hilt sim's table: a 50 ms watch for another host's heartbeat still runs the
 // check before enabling, without its 600 ms (a fifth of a drill cell). The watch's refusal is
