@@ -347,12 +347,13 @@ procedures: {{allowed: ["{procedure}"]}}
     # Abort mid-run, while the table turns: it stops (read back from the rig's own Modbus server by
     # pymodbus, software hilt did not write), the run is recorded aborted with the operator's name.
     # The station's table zero is 270 deg from the rig's, so going to East-North-Up is a 90 deg turn
-    # of the outer axis (4.5 s at 20 deg/s in real time).
+    # of the outer axis (4.5 s at 20 deg/s, 1.5 s of wall time at hilt sim's 3x: the abort lands in
+    # it, and the run stands 2.5 s shorter than at 1x).
     def test_abort_stops_the_table(self):
         modbus, rins = free_port(), free_port()
         sim_log = open(os.path.join(self.tmp, "sim.log"), "ab")
         sim = subprocess.Popen([HILT, "sim", "--modbus-port", str(modbus), "--rins-tcp", str(rins),
-                                "--time-scale", "1"], stdout=subprocess.DEVNULL, stderr=sim_log)
+                                "--time-scale", "3"], stdout=subprocess.DEVNULL, stderr=sim_log)
         self.cleanups.append(lambda: (sim.terminate(), sim.wait(10), sim_log.close()))
         station = os.path.join(self.tmp, "station.yaml")
         with open(station, "w") as f:
