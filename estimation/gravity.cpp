@@ -1,7 +1,8 @@
 #include "estimation/gravity.hpp"
 
 #include <cmath>
-#include <numbers>
+
+#include "core/angles.hpp"
 
 namespace hilt::estimation {
 
@@ -9,7 +10,7 @@ double wgs84_gravity_mps2(double lat_deg, double height_m) noexcept {
   constexpr double kGammaEquator = 9.7803253359;     // m/s^2
   constexpr double kSomiglianaK = 0.00193185265241;  // (b gamma_p) / (a gamma_e) - 1
   constexpr double kFirstEccentricitySq = 0.00669437999013;
-  const double s2 = std::pow(std::sin(lat_deg * std::numbers::pi / 180.0), 2);
+  const double s2 = std::pow(std::sin(lat_deg * kDegToRad), 2);
   const double gamma0 =
       kGammaEquator * (1.0 + kSomiglianaK * s2) / std::sqrt(1.0 - kFirstEccentricitySq * s2);
   // Free-air correction to second order in height (NIMA TR8350.2, eq. 4-3 approximated).

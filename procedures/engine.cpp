@@ -248,14 +248,14 @@ class Engine {
     if (samples.empty()) throw AbortError("no NAV frames for the attitude check");
     double sin_h = 0, cos_h = 0, pitch = 0, roll_sin = 0, roll_cos = 0;
     for (const rins_io::NavSample& s : samples) {
-      sin_h += std::sin(s.heading_deg * M_PI / 180);
-      cos_h += std::cos(s.heading_deg * M_PI / 180);
+      sin_h += std::sin(s.heading_deg * kDegToRad);
+      cos_h += std::cos(s.heading_deg * kDegToRad);
       pitch += s.pitch_deg;
-      roll_sin += std::sin(s.roll_deg * M_PI / 180);
-      roll_cos += std::cos(s.roll_deg * M_PI / 180);
+      roll_sin += std::sin(s.roll_deg * kDegToRad);
+      roll_cos += std::cos(s.roll_deg * kDegToRad);
     }
-    const double heading = std::atan2(sin_h, cos_h) * 180 / M_PI;
-    const double roll = std::atan2(roll_sin, roll_cos) * 180 / M_PI;
+    const double heading = std::atan2(sin_h, cos_h) * kRadToDeg;
+    const double roll = std::atan2(roll_sin, roll_cos) * kRadToDeg;
     pitch /= static_cast<double>(samples.size());
     // The unit stands on the table at its socket's mounting.
     const Attitude want =

@@ -3,16 +3,16 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+
+#include "core/angles.hpp"
 
 namespace hilt::turntable {
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 // cos(pitch) below this: body y (nearly) vertical, heading and roll are one rotation.
 constexpr double kGimbalLockCos = 1e-9;
 
 Eigen::Matrix3d rot(const Eigen::Vector3d& axis, double angle_deg) {
-  return Eigen::AngleAxisd(angle_deg * kDeg, axis).toRotationMatrix();
+  return Eigen::AngleAxisd(angle_deg * kDegToRad, axis).toRotationMatrix();
 }
 
 // The Euler sequence shared by the ICD's attitude and the table's gimbals.
@@ -36,7 +36,7 @@ std::array<double, 3> zxy_angles(const Eigen::Matrix3d& C) {
     // y = 0: C = Rz(-z) Rx(+-90); its x column is (cos z, -sin z, 0).
     z = std::atan2(-C(1, 0), C(0, 0));
   }
-  return {z / kDeg, x / kDeg, y / kDeg};
+  return {z / kDegToRad, x / kDegToRad, y / kDegToRad};
 }
 }  // namespace
 
