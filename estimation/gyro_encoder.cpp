@@ -133,10 +133,10 @@ class RunFitter {
       col.x_before =
           tr.kind == TransitionKind::kStart ? 0.0 : cos_outer_ * rate_dps(col.ramp_first);
       col.x_after = tr.kind == TransitionKind::kStop ? 0.0 : cos_outer_ * rate_dps(col.ramp_last);
-      if (tr.usable && tr.pass_before >= 0) {
+      if (tr.usable() && tr.pass_before >= 0) {
         col.x_before = cos_outer_ * tr.rate_before_dps;
       }
-      if (tr.usable && tr.pass_after >= 0) col.x_after = cos_outer_ * tr.rate_after_dps;
+      if (tr.usable() && tr.pass_after >= 0) col.x_after = cos_outer_ * tr.rate_after_dps;
       col.slot = columns_.size();
       columns_.push_back(col);
       // The encoder's hysteresis jumps where the motion turns, a step in the heading of
@@ -565,7 +565,7 @@ class RunFitter {
     set_run_fit(sol, scale, fit);
     for (const EventColumn& c : columns_) {
       const InnerTransition& tr = seg_.transitions[c.transition];
-      if (!tr.usable) continue;
+      if (!tr.usable()) continue;
       InnerEvent ev;
       if (!event_stair(c, tr, hysteresis_change[c.transition], sol, scale, ev)) continue;
       ev.window_start_s = fit.start_s;
@@ -750,7 +750,7 @@ void fit_transitions_locally(const FitPass& pass, const InnerRun& run,
   const std::vector<NavPoint>& pts = pass.series.points;
   for (std::size_t j = 0; j < in_run.size(); ++j) {
     const InnerTransition& tr = seg.transitions[in_run[j]];
-    if (!tr.usable) continue;
+    if (!tr.usable()) continue;
     std::size_t lo = run.window_first, hi = run.window_last;
     if (j > 0) lo = std::max(lo, seg.transitions[in_run[j - 1]].ramp_last);
     if (j + 1 < in_run.size()) hi = std::min(hi, seg.transitions[in_run[j + 1]].ramp_first);
@@ -809,7 +809,7 @@ void fit_inner_runs(const FitPass& pass, GyroEncoderResult& result) {
 void note_unusable_transitions(const CaptureSeries& series, const Segmentation& seg,
                                GyroEncoderResult& result) {
   for (const InnerTransition& tr : seg.transitions) {
-    if (tr.usable) continue;
+    if (tr.usable()) continue;
     std::string why = "no constant-rate plateau on both sides";
     if (tr.why_unusable == Unusable::kOuterMoved) why = "the outer axis moved during its run";
     if (tr.why_unusable == Unusable::kNavGap) {

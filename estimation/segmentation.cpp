@@ -257,7 +257,6 @@ InnerTransition transition(const std::vector<NavPoint>& pts, const Segmentation&
                    : !plateaus                       ? Unusable::kNoPlateau
                    : t.nav_gap_s > opt.max_nav_gap_s ? Unusable::kNavGap
                                                      : Unusable::kNo;
-  t.usable = t.why_unusable == Unusable::kNo;
   return t;
 }
 

@@ -59,8 +59,8 @@ struct InnerTransition {
   double rate_before_dps = 0, rate_after_dps = 0;  // signed plateau rates (0 at rest)
   int pass_before = -1, pass_after = -1;           // indices into Segmentation::passes
   std::size_t run = 0;                             // index into Segmentation::inner_runs
-  bool usable = true;                              // both sides have a plateau (or rest)
   Unusable why_unusable = Unusable::kNo;
+  bool usable() const noexcept { return why_unusable == Unusable::kNo; }
   double nav_gap_s = 0;  // longest stretch without a NAV point over the ramp, beyond one period
 };
 

@@ -244,6 +244,35 @@ class PanelBrowserTest(unittest.TestCase):
         self.cleanups.append(s.stop)
         return s
 
+    def start_sim(self, modbus, *args):
+        """hilt sim with its table on Modbus TCP port `modbus` (and `args`), once that port answers."""
+        sim_log = open(os.path.join(self.tmp, "sim.log"), "ab")
+        sim = subprocess.Popen([HILT, "sim", "--modbus-port", str(modbus), *args],
+                               stdout=subprocess.DEVNULL, stderr=sim_log)
+        self.cleanups.append(lambda: (sim.terminate(), sim.wait(10), sim_log.close()))
+        eventually("hilt sim's Modbus server",
+                   lambda: socket.create_connection(("127.0.0.1", modbus), 1).close() or True, 20)
+
+    def expect_table_stopped(self, modbus):
+        """The rig itself, read by a Modbus client hilt did not write: every axis at rest, remote
+        control off."""
+        from pymodbus.client import ModbusTcpClient
+        c = ModbusTcpClient("127.0.0.1", port=modbus, timeout=2)
+        self.assertTrue(c.connect())
+        self.cleanups.append(c.close)
+
+        def read(addr, n):
+            try:
+                return c.read_holding_registers(addr, n, slave=1).registers
+            except TypeError:
+                return c.read_holding_registers(addr, n, unit=1).registers
+
+        def stopped():
+            status = read(0, 1)[0]
+            rates = [struct.unpack(">f", struct.pack(">HH", *read(100 + 20 * k + 12, 2)))[0] for k in range(3)]
+            return (status & (1 << 5)) == 0 and (status & (1 << 2)) == 0 and all(abs(r) < 1e-3 for r in rates)
+        eventually("the table stopped and disabled", stopped, 10)
+
     def open(self, url, name="a", own=False):
         """A browser on `url` once its page is live: the shared one for "a" unless `own`."""
         if name == "a" and not own:
@@ -351,10 +380,7 @@ procedures: {{allowed: ["{procedure}"]}}
     # it, and the run stands 2.5 s shorter than at 1x).
     def test_abort_stops_the_table(self):
         modbus, rins = free_port(), free_port()
-        sim_log = open(os.path.join(self.tmp, "sim.log"), "ab")
-        sim = subprocess.Popen([HILT, "sim", "--modbus-port", str(modbus), "--rins-tcp", str(rins),
-                                "--time-scale", "3"], stdout=subprocess.DEVNULL, stderr=sim_log)
-        self.cleanups.append(lambda: (sim.terminate(), sim.wait(10), sim_log.close()))
+        self.start_sim(modbus, "--rins-tcp", str(rins), "--time-scale", "3")
         station = os.path.join(self.tmp, "station.yaml")
         with open(station, "w") as f:
             f.write(f"""station: sim-modbus-browser
@@ -368,7 +394,6 @@ limits:
   inner: {{max_rate_dps: 60, max_accel_dps2: 100}}
 procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
 """)
-        eventually("hilt sim's Modbus server", lambda: socket.create_connection(("127.0.0.1", modbus), 1).close() or True, 20)
         s = self.serve("--station", station)
         d = self.open(s.url)
         self.start_run(d, "SN-3003", "Bea Night")
@@ -384,23 +409,7 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
         self.assertEqual(self.verdict(d, ["ABORTED", "PASS", "FAIL"], 60), "ABORTED")
         self.assertIn("Bea Night", testid(d, "verdict").text)
 
-        # The rig itself, read by a Modbus client hilt did not write.
-        from pymodbus.client import ModbusTcpClient
-        c = ModbusTcpClient("127.0.0.1", port=modbus, timeout=2)
-        self.assertTrue(c.connect())
-        self.cleanups.append(c.close)
-
-        def read(addr, n):
-            try:
-                return c.read_holding_registers(addr, n, slave=1).registers
-            except TypeError:
-                return c.read_holding_registers(addr, n, unit=1).registers
-
-        def stopped():
-            status = read(0, 1)[0]
-            rates = [struct.unpack(">f", struct.pack(">HH", *read(100 + 20 * k + 12, 2)))[0] for k in range(3)]
-            return (status & (1 << 5)) == 0 and (status & (1 << 2)) == 0 and all(abs(r) < 1e-3 for r in rates)
-        eventually("the table stopped and disabled", stopped, 10)
+        self.expect_table_stopped(modbus)
 
         db = sqlite3.connect(f"file:{s.db}?mode=ro", uri=True)
         run_id, status, reason = db.execute("SELECT id, status, reason FROM runs").fetchone()
@@ -621,11 +630,7 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
     # and disabled by pymodbus. The station's table zero is 270 deg from the rig's: a 90 deg turn.
     def test_batch_abort_over_real_links(self):
         modbus, rins_a, rins_b = free_port(), free_port(), free_port()
-        sim_log = open(os.path.join(self.tmp, "sim.log"), "ab")
-        sim = subprocess.Popen([HILT, "sim", "--units", "2", "--modbus-port", str(modbus), "--rins-tcp",
-                                f"{rins_a},{rins_b}", "--time-scale", "1"],
-                               stdout=subprocess.DEVNULL, stderr=sim_log)
-        self.cleanups.append(lambda: (sim.terminate(), sim.wait(10), sim_log.close()))
+        self.start_sim(modbus, "--units", "2", "--rins-tcp", f"{rins_a},{rins_b}", "--time-scale", "1")
         station = os.path.join(self.tmp, "station.yaml")
         with open(station, "w") as f:
             f.write(f"""station: sim-batch-browser
@@ -640,7 +645,6 @@ limits:
   inner: {{max_rate_dps: 60, max_accel_dps2: 100}}
 procedures: {{allowed: [ci-acceptance], default: ci-acceptance}}
 """)
-        eventually("hilt sim's Modbus server", lambda: socket.create_connection(("127.0.0.1", modbus), 1).close() or True, 20)
         s = self.serve("--station", station)
         d = self.open(s.url)
         eventually("control of the station", lambda: "controls" in testid(d, "control").text, 20)
@@ -663,22 +667,7 @@ procedures: {{allowed: [ci-acceptance], default: ci-acceptance}}
             return got if all(w not in ("RUNNING", "STARTING") for w in got) else None
         self.assertEqual(eventually("both tiles' verdicts", words, 60, 0.1), ["ABORTED", "ABORTED"])
 
-        from pymodbus.client import ModbusTcpClient
-        c = ModbusTcpClient("127.0.0.1", port=modbus, timeout=2)
-        self.assertTrue(c.connect())
-        self.cleanups.append(c.close)
-
-        def read(addr, n):
-            try:
-                return c.read_holding_registers(addr, n, slave=1).registers
-            except TypeError:
-                return c.read_holding_registers(addr, n, unit=1).registers
-
-        def stopped():
-            status = read(0, 1)[0]
-            rates = [struct.unpack(">f", struct.pack(">HH", *read(100 + 20 * k + 12, 2)))[0] for k in range(3)]
-            return (status & (1 << 5)) == 0 and (status & (1 << 2)) == 0 and all(abs(r) < 1e-3 for r in rates)
-        eventually("the table stopped and disabled", stopped, 10)
+        self.expect_table_stopped(modbus)
 
         db = sqlite3.connect(f"file:{s.db}?mode=ro", uri=True)
         runs = db.execute("SELECT id, socket, status, reason, batch_uuid FROM runs ORDER BY socket").fetchall()

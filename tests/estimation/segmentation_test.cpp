@@ -27,7 +27,7 @@ TEST(Segmentation, FindsTheSchemeOfEveryRate) {
   ASSERT_EQ(seg.outer_moves.size(), 6u);
   int turns = 0, starts = 0, stops = 0;
   for (const InnerTransition& t : seg.transitions) {
-    EXPECT_TRUE(t.usable);
+    EXPECT_TRUE(t.usable());
     turns += t.kind == TransitionKind::kTurnRound;
     starts += t.kind == TransitionKind::kStart;
     stops += t.kind == TransitionKind::kStop;
@@ -80,7 +80,7 @@ TEST(Segmentation, DroppedFramesAndCounterWrapLeaveTheSegmentsAlone) {
   EXPECT_EQ(seg.passes.size(), 4u);
   EXPECT_EQ(seg.outer_moves.size(), 2u);
   for (const InnerPass& p : seg.passes) EXPECT_NEAR(p.rate_dps, 12, kRateTolDps);
-  for (const InnerTransition& t : seg.transitions) EXPECT_TRUE(t.usable);
+  for (const InnerTransition& t : seg.transitions) EXPECT_TRUE(t.usable());
 }
 
 TEST(Segmentation, EncoderWrapAt360IsUnwrapped) {
@@ -112,7 +112,7 @@ TEST(Segmentation, CaptureStartingInMotionMarksThatStartUnusable) {
   const Segmentation seg = segment(series_from_samples(testing::to_samples(frames)));
   ASSERT_FALSE(seg.transitions.empty());
   EXPECT_EQ(seg.transitions.front().kind, TransitionKind::kStart);
-  EXPECT_FALSE(seg.transitions.front().usable);
+  EXPECT_FALSE(seg.transitions.front().usable());
 }
 
 TEST(SegmentationOptions, ValidateNamesTheField) {

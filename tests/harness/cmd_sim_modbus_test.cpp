@@ -20,6 +20,7 @@
 #include "rins_io/nav_sample.hpp"
 #include "rins_io/stream_parser.hpp"
 #include "tests/support/child_process.hpp"
+#include "tests/support/foreign_master_watch.hpp"
 #include "turntable/attitude.hpp"
 #include "turntable/in_position.hpp"
 #include "turntable/limits.hpp"
@@ -105,7 +106,7 @@ TEST(CmdSimModbus, TheUnitReportsTheAttitudeTheServedTableWasCommandedTo) {
   o.endpoint.port = port_of(modbus_line);
   o.limits.axes = {turntable::AxisLimits{60, 100}, turntable::AxisLimits{60, 100},
                    turntable::AxisLimits{60, 100}};
-  o.foreign_master_watch_s = 0.05;  // nobody else drives this hilt sim's table
+  o.foreign_master_watch_s = hilt::testing::kQuickWatchS;  // nobody else drives this table
   turntable::ModbusTurntable table(o);
   table.connect();
   EXPECT_EQ(table.identify().axis_count, 3);

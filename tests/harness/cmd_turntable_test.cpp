@@ -13,6 +13,7 @@
 #include "../turntable/served_table.hpp"
 #include "tests/support/child_process.hpp"
 #include "tests/support/eventually.hpp"
+#include "tests/support/foreign_master_watch.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace hilt::cli {
@@ -28,13 +29,13 @@ constexpr double kAngleTolDeg = 2e-3;
 
 using hilt::testing::TempDir;
 
-// The served table has no other host: enabling watches for one 50 ms, not 600 (the watch's refusal
-// is tested at full length in tests/interop/foreign_master_test.cpp).
+// The served table has no other host: enabling watches for one kQuickWatchMs.
 std::string station_for(int port,
                         const std::string& limits = "{max_rate_dps: 100, max_accel_dps2: 200}") {
   return "station: test\nturntable:\n  type: modbus_tcp\n  host: 127.0.0.1\n  port: " +
-         std::to_string(port) +
-         "\n  map: TT-MB-1\n  foreign_master_watch_ms: 50\nunit:\n  link: sim\n"
+         std::to_string(port) + "\n  map: TT-MB-1\n  foreign_master_watch_ms: " +
+         std::to_string(hilt::testing::kQuickWatchMs) +
+         "\nunit:\n  link: sim\n"
          "site: {latitude_deg: 45, longitude_deg: 7, "
          "height_m: 0, "
          "table_zero_azimuth_deg: 20}\nlimits:\n  outer: " +

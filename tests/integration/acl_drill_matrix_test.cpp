@@ -4,6 +4,8 @@
 // Every cell ends PASS, or ABORTED with the cause in words in the
 // database and the table left safe (every axis Off, unservoed and at rest, the lockout off, read
 // from the controller), with no hang (each cell bounded in time).
+#include <algorithm>
+
 #include "db/results_store.hpp"
 #include "tests/integration/hilt_acl_sim_fixture.hpp"
 #include "tests/support/text.hpp"
@@ -104,7 +106,8 @@ TEST_P(AclDrillMatrixTest, EndsPassOrAbortedSafely) {
   timeout_ms_ = drill.timeout_ms;
   // The late replies are counted at kReplyDrillTimeScale (one reply in 20 late gave one re-ask
   // there); a lost reply in three bites often enough at any scale.
-  const bool late = drill.name.find("Late") != std::string::npos;
+  const bool late =
+      std::ranges::find(drill.sim_args, "--modbus-late-every") != drill.sim_args.end();
   start(drill.line, drill.sim_args, late ? kReplyDrillTimeScale : kTimeScale);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::string> args = run_args();

@@ -21,6 +21,7 @@
 #include "harness/station/station.hpp"
 #include "tests/support/child_process.hpp"
 #include "tests/support/eventually.hpp"
+#include "tests/support/foreign_master_watch.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "turntable/modbus_turntable.hpp"
 
@@ -55,11 +56,10 @@ constexpr double kMidSchemeQuickWatch = 420;
 // docs/rins-link.md), with the FIFO's 20 s as 0.2 s of wall time to spare.
 constexpr double kModbusUnitTimeScale = 100;
 constexpr int kWatchdogFault = 7;  // TT-MB-1 fault code
-// Nobody else drives hilt sim's table: a 50 ms watch for another host's heartbeat still runs the
-// check before enabling, without its 600 ms (a fifth of a drill cell). The watch's refusal is
-// tested at its full length against a pymodbus writer (tests/interop/foreign_master_test.cpp),
-// and the full runs and the cells that count reply drills keep it.
-constexpr int kQuickWatchMs = 50;
+// Nobody else drives hilt sim's table: the runs whose point is a drill elsewhere watch for another
+// host kQuickWatchMs (tests/support/foreign_master_watch.hpp), not 600 ms (a fifth of a drill
+// cell); the full runs and the cells that count reply drills keep 600.
+using testing::kQuickWatchMs;
 // ci-acceptance up to its estimate, for runs whose point is what happens in the first scheme.
 inline const std::string kCiDrill =
     std::string(HILT_SOURCE_DIR) + "/tests/integration/ci-drill.yaml";

@@ -6,11 +6,13 @@
 #include <memory>
 
 #include "sim/turntable_model.hpp"
+#include "tests/support/foreign_master_watch.hpp"
 #include "turntable/limits.hpp"
 #include "turntable/modbus_config.hpp"
 #include "turntable/sim/turntable_server.hpp"
 
 namespace hilt::turntable::testing {
+using hilt::testing::kQuickWatchS;    // nobody else writes a served table's heartbeat
 using namespace hilt::turntable_sim;  // the simulated controller these tests serve
 
 // Wall seconds since t0.
@@ -24,11 +26,6 @@ inline StationLimits generous_limits() {
   l.axes = {AxisLimits{100, 200}, AxisLimits{100, 200}, AxisLimits{100, 200}};
   return l;
 }
-
-// Nobody else writes a served table's heartbeat: enable's watch for another host runs 50 ms, not
-// the 600 ms default (its refusal is tested at full length against a pymodbus writer,
-// tests/interop/foreign_master_test.cpp).
-inline constexpr double kQuickWatchS = 0.05;
 
 class ServedTable {
  public:
