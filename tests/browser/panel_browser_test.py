@@ -253,6 +253,18 @@ class PanelBrowserTest(unittest.TestCase):
         eventually("hilt sim's Modbus server",
                    lambda: socket.create_connection(("127.0.0.1", modbus), 1).close() or True, 20)
 
+    def abort_while_turning(self, d):
+        """Abort (and confirm) once the panel shows the outer axis turning."""
+        def outer_rate():
+            for line in testid(d, "axes").text.splitlines():
+                if line.startswith("outer "):
+                    return abs(float(line.split()[2]))
+            return 0.0
+        eventually("the outer axis turning", lambda: outer_rate() > 2.0, 60, 0.05)
+        testid(d, "abort").click()
+        eventually("the confirmation", lambda: testid(d, "abort-dialog").is_displayed(), 10)
+        testid(d, "abort-confirm").click()
+
     def expect_table_stopped(self, modbus):
         """The rig itself, read by a Modbus client hilt did not write: every axis at rest, remote
         control off."""
@@ -397,15 +409,7 @@ procedures: {{allowed: [ci-acceptance, acceptance], default: ci-acceptance}}
         s = self.serve("--station", station)
         d = self.open(s.url)
         self.start_run(d, "SN-3003", "Bea Night")
-        def outer_rate():
-            for line in testid(d, "axes").text.splitlines():
-                if line.startswith("outer "):
-                    return abs(float(line.split()[2]))
-            return 0.0
-        eventually("the outer axis turning", lambda: outer_rate() > 2.0, 60, 0.05)
-        testid(d, "abort").click()
-        eventually("the confirmation", lambda: testid(d, "abort-dialog").is_displayed(), 10)
-        testid(d, "abort-confirm").click()
+        self.abort_while_turning(d)
         self.assertEqual(self.verdict(d, ["ABORTED", "PASS", "FAIL"], 60), "ABORTED")
         self.assertIn("Bea Night", testid(d, "verdict").text)
 
@@ -652,15 +656,7 @@ procedures: {{allowed: [ci-acceptance], default: ci-acceptance}}
         testid(d, "serial").send_keys("BR-1" + Keys.ENTER)
         d.switch_to.active_element.send_keys("BR-2" + Keys.ENTER)
 
-        def outer_rate():
-            for line in testid(d, "axes").text.splitlines():
-                if line.startswith("outer "):
-                    return abs(float(line.split()[2]))
-            return 0.0
-        eventually("the outer axis turning", lambda: outer_rate() > 2.0, 60, 0.05)
-        testid(d, "abort").click()
-        eventually("the confirmation", lambda: testid(d, "abort-dialog").is_displayed(), 10)
-        testid(d, "abort-confirm").click()
+        self.abort_while_turning(d)
 
         def words():
             got = [d.find_element(By.ID, "verdict-text" + sfx).text for sfx in ("", "-B")]
